@@ -1,0 +1,161 @@
+"""Load arms into Drake and Pinocchio: the paper's arm and arms from example-robot-data 6."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.metadata
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JointIndex
+
+from afofc_drake.models.two_link import PAPER_ARM, TwoLinkArm, two_link_urdf
+from afofc_drake.validation import InputError
+
+ERD_PACKAGE = "example-robot-data"
+
+# Relative to example-robot-data's `robots` folder.
+ERD_ROBOTS = {
+    "double_pendulum_simple": "double_pendulum_description/urdf/double_pendulum_simple.urdf",
+    "double_pendulum": "double_pendulum_description/urdf/double_pendulum.urdf",
+    "ur3": "ur_description/urdf/ur3_robot.urdf",
+    "ur5": "ur_description/urdf/ur5_robot.urdf",
+    "ur10": "ur_description/urdf/ur10_robot.urdf",
+}
+TWO_LINK_ROBOTS = {
+    "paper-arm": PAPER_ARM,
+    "paper-arm-vertical": dataclasses.replace(PAPER_ARM, vertical=True),
+}
+KNOWN_ROBOTS = tuple(TWO_LINK_ROBOTS) + tuple(ERD_ROBOTS)
+
+PAPER_ARM_URDF = Path(__file__).with_name("paper_arm.urdf")
+
+
+@lru_cache(maxsize=1)
+def erd_share_dir() -> Path:
+    """example-robot-data's share folder (holds `robots/`), found through its installed files."""
+    try:
+        dist = importlib.metadata.distribution(ERD_PACKAGE)
+    except importlib.metadata.PackageNotFoundError as err:
+        raise FileNotFoundError(f"the {ERD_PACKAGE} package is not installed") from err
+    for f in dist.files or ():
+        parts = Path(f).parts
+        if "robots" in parts:
+            robots = Path(dist.locate_file(Path(*parts[: parts.index("robots") + 1])))
+            return robots.parent
+    raise FileNotFoundError(f"no robots/ folder among the files of {ERD_PACKAGE}")
+
+
+def _add_missing_actuators(plant: MultibodyPlant) -> None:
+    # URDFs without <transmission> (the double pendulums) give Drake no actuators.
+    actuated = {plant.get_joint_actuator(i).joint().index() for i in plant.GetJointActuatorIndices()}
+    for i in range(plant.num_joints()):
+        joint = plant.get_joint(JointIndex(i))
+        if joint.num_velocities() > 0 and joint.index() not in actuated:
+            plant.AddJointActuator(f"{joint.name()}_actuator", joint)
+
+
+def _weld_root(plant: MultibodyPlant, model_instance) -> None:
+    # A URDF whose root link is not `world` would otherwise get a floating base.
+    children = {plant.get_joint(j).child_body().index() for j in plant.GetJointIndices(model_instance)}
+    for b in plant.GetBodyIndices(model_instance):
+        if b not in children:
+            plant.WeldFrames(plant.world_frame(), plant.get_body(b).body_frame())
+
+
+def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, time_step: float):
+    if not (np.isfinite(time_step) and time_step >= 0):
+        raise InputError(f"time_step must be >= 0 [s], got {time_step!r}")
+    plant = MultibodyPlant(time_step=time_step)
+    parser = Parser(plant)
+    if urdf_path is not None:
+        parser.package_map().Add(ERD_PACKAGE, str(erd_share_dir()))
+        (model,) = parser.AddModels(str(urdf_path))
+    else:
+        (model,) = parser.AddModelsFromString(urdf_text, "urdf")
+    _weld_root(plant, model)
+    _add_missing_actuators(plant)
+    plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -gravity])
+    plant.Finalize()
+    return plant
+
+
+def make_plant(arm: TwoLinkArm = PAPER_ARM, time_step: float = 0.0) -> MultibodyPlant:
+    """A finalized MultibodyPlant of ``arm`` (continuous when time_step = 0), one actuator per joint."""
+    return _drake_plant(two_link_urdf(arm), None, arm.g, time_step)
+
+
+def _pinocchio_from_xml(urdf: str, gravity: float) -> pin.Model:
+    model = pin.buildModelFromXML(urdf)
+    model.gravity.linear = np.array([0.0, 0.0, -gravity])
+    return model
+
+
+def make_pinocchio_model(arm: TwoLinkArm = PAPER_ARM) -> pin.Model:
+    """The pinocchio.Model built from the same URDF text as make_plant(arm)."""
+    return _pinocchio_from_xml(two_link_urdf(arm), arm.g)
+
+
+@dataclasses.dataclass
+class Robot:
+    """One arm loaded into both libraries.
+
+    ``pin_to_drake_v[k]`` is the Drake velocity index of Pinocchio's velocity k, so
+    ``x_pin = x_drake[pin_to_drake_v]`` (all joints here have nq = nv = 1).
+    """
+
+    name: str
+    plant: MultibodyPlant
+    pin_model: pin.Model
+    closed_form: TwoLinkArm | None
+    pin_to_drake_v: np.ndarray
+
+    @property
+    def num_joints(self) -> int:
+        return self.plant.num_velocities()
+
+
+def _joint_map(plant: MultibodyPlant, model: pin.Model) -> np.ndarray:
+    if model.nq != model.nv:
+        raise InputError(f"Pinocchio gives nq = {model.nq} != nv = {model.nv}: only revolute/prismatic joints are supported")
+    order = np.empty(model.nv, dtype=int)
+    for j in range(1, model.njoints):
+        joint = plant.GetJointByName(model.names[j])
+        order[model.joints[j].idx_v] = joint.velocity_start()
+    if plant.num_velocities() != model.nv:
+        raise InputError(f"Drake has {plant.num_velocities()} velocities, Pinocchio {model.nv}")
+    return order
+
+
+def erd_urdf_path(name: str) -> Path:
+    path = erd_share_dir() / "robots" / ERD_ROBOTS[name]
+    if not path.is_file():
+        raise FileNotFoundError(f"model file for {name!r} not found: {path}")
+    return path
+
+
+def load_robot(name: str, time_step: float = 0.0) -> Robot:
+    """Load a known arm (see KNOWN_ROBOTS) into Drake and Pinocchio."""
+    if name in TWO_LINK_ROBOTS:
+        arm = TWO_LINK_ROBOTS[name]
+        if arm == PAPER_ARM:
+            # The shipped file is what users load; tests check it equals two_link_urdf(PAPER_ARM).
+            if not PAPER_ARM_URDF.is_file():
+                raise FileNotFoundError(f"model file for {name!r} not found: {PAPER_ARM_URDF}")
+            urdf = PAPER_ARM_URDF.read_text()
+        else:
+            urdf = two_link_urdf(arm)
+        plant = _drake_plant(urdf, None, arm.g, time_step)
+        model = _pinocchio_from_xml(urdf, arm.g)
+        return Robot(name, plant, model, arm, _joint_map(plant, model))
+    if name not in ERD_ROBOTS:
+        raise InputError(f"unknown robot {name!r}; known robots: {', '.join(KNOWN_ROBOTS)}")
+    path = erd_urdf_path(name)
+    plant = _drake_plant(None, path, 9.81, time_step)
+    model = pin.buildModelFromUrdf(str(path))
+    model.gravity.linear = np.array([0.0, 0.0, -9.81])
+    return Robot(name, plant, model, None, _joint_map(plant, model))

@@ -1,0 +1,60 @@
+"""Input checks shared by every layer: each names the field and the allowed range."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class InputError(ValueError):
+    """A user-supplied value is outside its allowed range; the message names the field."""
+
+
+def require_finite(name: str, value) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{name} must be finite, got {value!r}")
+    return arr
+
+
+def require_positive(name: str, value) -> np.ndarray:
+    """Finite and > 0 (elementwise)."""
+    arr = require_finite(name, value)
+    if not np.all(arr > 0):
+        raise InputError(f"{name} must be > 0, got {value!r}")
+    return arr
+
+
+def require_nonnegative(name: str, value) -> np.ndarray:
+    arr = require_finite(name, value)
+    if not np.all(arr >= 0):
+        raise InputError(f"{name} must be >= 0, got {value!r}")
+    return arr
+
+
+def require_positive_definite(name: str, matrix) -> np.ndarray:
+    """Square, symmetric, finite, all eigenvalues > 0. A vector is read as a diagonal."""
+    m = require_finite(name, matrix)
+    if m.ndim == 1:
+        m = np.diag(m)
+    if m.ndim != 2 or m.shape[0] != m.shape[1]:
+        raise InputError(f"{name} must be a square matrix, got shape {m.shape}")
+    if not np.allclose(m, m.T, atol=1e-12 * max(1.0, np.abs(m).max())):
+        raise InputError(f"{name} must be symmetric")
+    if np.linalg.eigvalsh(m).min() <= 0:
+        raise InputError(f"{name} must be positive definite (all eigenvalues > 0)")
+    return m
+
+
+def require_size(name: str, value, size: int) -> np.ndarray:
+    arr = np.asarray(value, dtype=float).reshape(-1)
+    if arr.size != size:
+        raise InputError(f"{name} must have {size} entries, got {arr.size}")
+    return arr
+
+
+def require_in_range(name: str, value: float, lo: float, hi: float) -> float:
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise InputError(f"{name} must be in [{lo}, {hi}], got {value!r}")
+    return float(value)
