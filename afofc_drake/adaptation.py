@@ -1,0 +1,57 @@
+"""Projection for the adaptive laws and the Lyapunov matrix P of eq. (5). Plain numpy (+ Drake's solver)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RealContinuousLyapunovEquation
+
+from afofc_drake.validation import InputError, require_positive_definite
+
+
+def check_box(name: str, lo: float, hi: float, delta: float) -> None:
+    """lo < hi and delta > 0, all finite."""
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise InputError(f"{name}: the box needs finite lo < hi, got lo = {lo!r}, hi = {hi!r}")
+    if not (np.isfinite(delta) and delta > 0):
+        raise InputError(f"{name}: delta must be > 0, got {delta!r}")
+
+
+def project(theta, rate, lo, hi, delta):
+    """The paper's projection of ``rate`` (already multiplied by the gain) at ``theta``.
+
+    Inside [lo, hi] the rate passes unchanged; beyond hi an outward rate is scaled by
+    1 + (hi - theta)/delta (zero on the outer edge hi + delta), and symmetrically below lo, so a
+    parameter starting in the box stays in [lo - delta, hi + delta].
+    """
+    theta = np.asarray(theta, dtype=float)
+    rate = np.asarray(rate, dtype=float)
+    scale = np.ones_like(theta)
+    above = (theta > hi) & (rate > 0)
+    below = (theta < lo) & (rate < 0)
+    scale = np.where(above, 1.0 + (hi - theta) / delta, scale)
+    scale = np.where(below, 1.0 + (theta - lo) / delta, scale)
+    return scale * rate
+
+
+def error_dynamics(KP, KD) -> tuple[np.ndarray, np.ndarray]:
+    """A = [[0, I], [-KP, -KD]], B = [[0], [I]] of the tracking error e = (e1, e2), eq. (4)."""
+    KP = np.atleast_2d(np.asarray(KP, dtype=float))
+    KD = np.atleast_2d(np.asarray(KD, dtype=float))
+    n = KP.shape[0]
+    if KP.shape != (n, n) or KD.shape != (n, n):
+        raise InputError(f"KP and KD must both be {n}x{n}, got {KP.shape} and {KD.shape}")
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-KP, -KD]])
+    B = np.vstack([np.zeros((n, n)), np.eye(n)])
+    return A, B
+
+
+def lyapunov_P(KP, KD, Q) -> np.ndarray:
+    """P > 0 with A^T P + P A = -Q, eq. (5). Raises if A is not Hurwitz or Q is not PD."""
+    A, _ = error_dynamics(KP, KD)
+    Q = require_positive_definite("Q", Q)
+    if Q.shape != A.shape:
+        raise InputError(f"Q must be {A.shape[0]}x{A.shape[0]}, got {Q.shape}")
+    if np.max(np.linalg.eigvals(A).real) >= 0:
+        raise InputError("A = [[0, I], [-KP, -KD]] must be Hurwitz (KP, KD positive definite)")
+    P = RealContinuousLyapunovEquation(A, Q)
+    return 0.5 * (P + P.T)

@@ -1,0 +1,154 @@
+"""Membership functions and the normalised fuzzy basis xi(x) of eq. (3). Plain numpy, no Drake.
+
+Product inference, centre-average defuzzifier, singleton fuzzifier over the full grid of rules.
+Because the rule grid is an outer product, the normaliser factorises:
+sum_k prod_i mu_i(k) = prod_i sum_j mu_ij, so xi is the outer product of the per-input
+normalised memberships. Each input is normalised in the log domain, so memberships that all
+underflow (far outside every set) still give a finite xi that sums to one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from afofc_drake.validation import InputError, require_finite
+
+GAUSS = "gauss"
+_TINY = 1e-250  # below this a per-input membership sum is treated as underflowed
+SIG = "sig"
+
+
+def gauss(x, c: float, s: float):
+    """exp(-((x - c) / s)^2), s > 0."""
+    return np.exp(-(((np.asarray(x, dtype=float) - c) / s) ** 2))
+
+
+def sig(x, c: float, w: float):
+    """1 / (1 + exp((x - c) / w)), w != 0; computed without overflow (far away it is 0 or 1)."""
+    z = (np.asarray(x, dtype=float) - c) / w
+    return np.exp(-np.logaddexp(0.0, z))
+
+
+@dataclasses.dataclass(frozen=True)
+class MembershipFunction:
+    """One fuzzy set: ``gauss`` with centre c and width s, or ``sig`` with centre c and slope w."""
+
+    kind: str  # "gauss" or "sig"
+    c: float  # centre, in the unit of its input (rad or rad/s)
+    width: float  # gauss: s > 0; sig: w != 0 (w < 0 rises with x, w > 0 falls)
+
+    def __post_init__(self):
+        require_finite("membership centre c", self.c)
+        require_finite("membership width", self.width)
+        if self.kind == GAUSS and not self.width > 0:
+            raise InputError(f"gauss width s must be > 0, got {self.width!r}")
+        if self.kind == SIG and self.width == 0:
+            raise InputError("sig width w must be != 0, got 0")
+        if self.kind not in (GAUSS, SIG):
+            raise InputError(f"membership kind must be 'gauss' or 'sig', got {self.kind!r}")
+
+    def __call__(self, x):
+        return gauss(x, self.c, self.width) if self.kind == GAUSS else sig(x, self.c, self.width)
+
+    def log(self, x):
+        z = (np.asarray(x, dtype=float) - self.c) / self.width
+        return -(z**2) if self.kind == GAUSS else -np.logaddexp(0.0, z)
+
+
+class FuzzyBasis:
+    """xi(x) over the full grid of rules for ``sets[i]`` = the fuzzy sets of input i.
+
+    Rule order is the C order of the outer product over the inputs in their given order:
+    ``xi(x).reshape([len(s) for s in sets])[a, b, ...]`` is the rule (set a of input 0, ...).
+    """
+
+    def __init__(self, sets: list[list[MembershipFunction]]):
+        if not sets or any(len(s) == 0 for s in sets):
+            raise InputError("FuzzyBasis needs at least one input with at least one set each")
+        self.sets = [list(s) for s in sets]
+        self.shape = tuple(len(s) for s in sets)
+        self.num_inputs = len(sets)
+        self.num_rules = int(np.prod(self.shape))
+        flat = [mf for s in sets for mf in s]
+        self._input_of = np.repeat(np.arange(self.num_inputs), self.shape)
+        self._c = np.array([mf.c for mf in flat])
+        self._inv_w = 1.0 / np.array([mf.width for mf in flat])
+        is_gauss = np.array([mf.kind == GAUSS for mf in flat])
+        self._gauss = np.flatnonzero(is_gauss)
+        self._sig = np.flatnonzero(~is_gauss)
+        self._bounds = np.cumsum((0,) + self.shape)
+        self._uniform = len(set(self.shape)) == 1
+
+    def _scaled(self, x) -> np.ndarray:
+        return (np.asarray(x, dtype=float)[self._input_of] - self._c) * self._inv_w
+
+    def log_memberships(self, x) -> np.ndarray:
+        """log mu of every set of every input, concatenated in input order."""
+        z = self._scaled(x)
+        out = np.empty_like(z)
+        out[self._gauss] = -z[self._gauss] ** 2
+        out[self._sig] = -np.logaddexp(0.0, z[self._sig])
+        return out
+
+    def _split(self, flat: np.ndarray) -> list[np.ndarray]:
+        if self._uniform:
+            return list(flat.reshape(self.num_inputs, self.shape[0]))
+        return [flat[self._bounds[i]:self._bounds[i + 1]] for i in range(self.num_inputs)]
+
+    def normalised_memberships(self, x) -> list[np.ndarray]:
+        """Per input, mu_ij / sum_j mu_ij (each sums to one)."""
+        z = self._scaled(x)
+        mu = np.empty_like(z)
+        zg = z[self._gauss]
+        mu[self._gauss] = np.exp(-zg * zg)
+        # Clipped exponent: exp(700) is finite, so the sigmoid never overflows; beyond, it is ~0.
+        mu[self._sig] = 1.0 / (1.0 + np.exp(np.minimum(z[self._sig], 700.0)))
+        if self._uniform:
+            rows = mu.reshape(self.num_inputs, self.shape[0])
+            sums = rows.sum(axis=1)
+            if sums.min() > _TINY:
+                return list(rows / sums[:, None])
+        else:
+            parts = self._split(mu)
+            if min(p.sum() for p in parts) > _TINY:
+                return [p / p.sum() for p in parts]
+        # Far outside every set of some input: normalise in the log domain instead.
+        out = []
+        for seg in self._split(self.log_memberships(x)):
+            m = np.exp(seg - seg.max())
+            out.append(m / m.sum())
+        return out
+
+    def __call__(self, x) -> np.ndarray:
+        """xi(x), shape (num_rules,): non-negative, sums to one."""
+        x = np.asarray(x, dtype=float)
+        if x.shape != (self.num_inputs,):
+            raise InputError(f"fuzzy input x must have {self.num_inputs} entries, got shape {x.shape}")
+        factors = self.normalised_memberships(x)
+        # Outer products pairwise (a tree), cheaper than a left-to-right chain; C order is kept.
+        while len(factors) > 1:
+            paired = [(a[:, None] * b).reshape(-1) for a, b in zip(factors[::2], factors[1::2])]
+            factors = paired + ([factors[-1]] if len(factors) % 2 else [])
+        return factors[0]
+
+
+def paper_position_sets() -> list[MembershipFunction]:
+    """The paper's five sets on a joint position [rad] (Section V)."""
+    return [MembershipFunction(SIG, -0.75, 0.1), MembershipFunction(GAUSS, -0.5, 0.3),
+            MembershipFunction(GAUSS, 0.0, 0.3), MembershipFunction(GAUSS, 0.5, 0.3),
+            MembershipFunction(SIG, 0.75, -0.1)]
+
+
+def paper_velocity_sets() -> list[MembershipFunction]:
+    """The paper's five sets on a joint velocity [rad/s] (Section V)."""
+    return [MembershipFunction(SIG, -1.13, 0.2), MembershipFunction(GAUSS, -0.75, 0.45),
+            MembershipFunction(GAUSS, 0.0, 0.45), MembershipFunction(GAUSS, 0.75, 0.45),
+            MembershipFunction(SIG, 1.13, -0.2)]
+
+
+def paper_basis(num_joints: int = 2) -> FuzzyBasis:
+    """The paper's basis over x = (q1, ..., qn, q1', ..., qn'): 5^(2n) rules (625 for n = 2)."""
+    return FuzzyBasis([paper_position_sets() for _ in range(num_joints)]
+                      + [paper_velocity_sets() for _ in range(num_joints)])

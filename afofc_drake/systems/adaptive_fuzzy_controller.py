@@ -1,0 +1,88 @@
+"""The adaptive fuzzy approximator tau_d = Theta^T xi(x), eqs. (3) and (6), with projection."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from afofc_drake.adaptation import check_box, project
+from afofc_drake.fuzzy import FuzzyBasis
+from afofc_drake.validation import InputError, require_positive
+
+
+@dataclasses.dataclass
+class FuzzyAdaptationParams:
+    gamma: float = 3000.0  # [-] adaptation gain Gd (Theta' = Proj(Gd xi s^T))
+    lo: float = -10.0  # [N m] lower bound of every consequent
+    hi: float = 10.0  # [N m] upper bound of every consequent
+    delta: float = 0.1  # [N m] projection boundary width
+    theta0: float = 0.0  # [N m] initial value of every consequent
+
+    def validate(self) -> None:
+        require_positive("fuzzy.gamma", self.gamma)
+        check_box("fuzzy", self.lo, self.hi, self.delta)
+        if not (self.lo <= self.theta0 <= self.hi):
+            raise InputError(f"fuzzy.theta0 must be in [lo, hi] = [{self.lo}, {self.hi}], got {self.theta0!r}")
+
+    def torque_bound(self) -> float:
+        """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""
+        return max(abs(self.lo), abs(self.hi)) + self.delta
+
+
+class AdaptiveFuzzyController(LeafSystem):
+    """tau_d = Theta^T xi(x) with the adaptive law Theta' = Proj(Theta, Gd xi(x) s^T).
+
+    Inputs: ``x`` (the fuzzy input, basis.num_inputs; (q [rad], q' [rad/s]) under state feedback,
+    (q, q_d' - e2_hat) under output feedback) and ``s`` (n) = phi_g0 B^T P e.
+    Continuous state: Theta, R x n [N m], stored row-major (Theta[l, j] at l * n + j).
+    Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
+    xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
+    """
+
+    def __init__(self, basis: FuzzyBasis, params: FuzzyAdaptationParams, num_joints: int = 2, theta0=None):
+        super().__init__()
+        params.validate()
+        self.basis, self.params, self.n = basis, params, num_joints
+        R, n = basis.num_rules, num_joints
+        self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
+        self.s_port = self.DeclareVectorInputPort("s", n)
+        if theta0 is None:
+            theta0 = np.full(R * n, params.theta0)
+        theta0 = np.asarray(theta0, dtype=float).reshape(-1)
+        if theta0.size != R * n:
+            raise InputError(f"fuzzy theta0 must have R n = {R * n} entries, got {theta0.size}")
+        if np.any(theta0 < params.lo) or np.any(theta0 > params.hi):
+            raise InputError(f"fuzzy theta0 must lie in its box [{params.lo}, {params.hi}]")
+        self.DeclareContinuousState(BasicVector(theta0))
+        self._xi_cache = self.DeclareCacheEntry(
+            "xi", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(R)), calc=self._calc_xi),
+            prerequisites_of_calc={self.x_port.ticket()})
+        self.tau_d_port = self.DeclareVectorOutputPort(
+            "tau_d", n, self._calc_tau_d,
+            prerequisites_of_calc={self.xc_ticket(), self._xi_cache.ticket()})
+        self.theta_port = self.DeclareVectorOutputPort(
+            "theta", R * n, self._calc_theta, prerequisites_of_calc={self.xc_ticket()})
+
+    def _calc_xi(self, context, value):
+        value.set_value(self.basis(self.x_port.Eval(context)))
+
+    def xi(self, context) -> np.ndarray:
+        return self._xi_cache.Eval(context)
+
+    def _theta(self, context) -> np.ndarray:
+        return context.get_continuous_state_vector().CopyToVector().reshape(self.basis.num_rules, self.n)
+
+    def _calc_tau_d(self, context, output):
+        output.SetFromVector(self.xi(context) @ self._theta(context))
+
+    def _calc_theta(self, context, output):
+        output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        p = self.params
+        theta = context.get_continuous_state_vector().CopyToVector()
+        raw = p.gamma * np.outer(self.xi(context), self.s_port.Eval(context)).reshape(-1)
+        derivatives.get_mutable_vector().SetFromVector(project(theta, raw, p.lo, p.hi, p.delta))

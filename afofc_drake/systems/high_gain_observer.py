@@ -1,0 +1,67 @@
+"""High-gain observer of the tracking error, eq. (13)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from afofc_drake.validation import InputError, require_positive, require_positive_definite
+
+
+@dataclasses.dataclass
+class ObserverParams:
+    eps: float = 0.01  # [s] observer time scale; poles scale like 1/eps
+    H1: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H1 (one per joint)
+    H2: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H2
+
+    def validate(self, num_joints: int) -> None:
+        require_positive("observer.eps", self.eps)
+        for name in ("H1", "H2"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape not in ((num_joints,), (num_joints, num_joints)):
+                raise InputError(f"observer.{name} must have {num_joints} diagonal entries (or be "
+                                 f"{num_joints}x{num_joints}), got shape {value.shape}")
+            require_positive_definite(f"observer.{name}", value)
+
+    def matrices(self, num_joints: int) -> tuple[np.ndarray, np.ndarray]:
+        self.validate(num_joints)
+        as_matrix = lambda v: np.diag(v) if np.ndim(v) == 1 else np.asarray(v, dtype=float)  # noqa: E731
+        return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
+
+
+class HighGainObserver(LeafSystem):
+    """Estimates e = (e1, e2) from the position error e1 = q_d - q alone, eq. (13):
+
+        e1_hat' = e2_hat + (H1 / eps) (e1 - e1_hat)
+        e2_hat' = (H2 / eps^2) (e1 - e1_hat)
+
+    Input ``e1`` (n) [rad]. Continuous state e_hat = (e1_hat [rad], e2_hat [rad/s]) (2n).
+    Output ``e_hat`` (2n), a function of the state only (no direct feedthrough).
+    """
+
+    def __init__(self, params: ObserverParams, num_joints: int = 2, e_hat0=None):
+        super().__init__()
+        n = num_joints
+        H1, H2 = params.matrices(n)
+        self.n = n
+        self.L1 = H1 / params.eps
+        self.L2 = H2 / params.eps**2
+        self.e1_port = self.DeclareVectorInputPort("e1", n)
+        x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
+        if x0.shape != (2 * n,):
+            raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
+        self.DeclareContinuousState(BasicVector(x0))
+        self.e_hat_port = self.DeclareVectorOutputPort(
+            "e_hat", 2 * n, self._calc_e_hat, prerequisites_of_calc={self.xc_ticket()})
+
+    def _calc_e_hat(self, context, output):
+        output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        n = self.n
+        x = context.get_continuous_state_vector().CopyToVector()
+        innovation = self.e1_port.Eval(context) - x[:n]
+        derivatives.get_mutable_vector().SetFromVector(
+            np.concatenate([x[n:] + self.L1 @ innovation, self.L2 @ innovation]))

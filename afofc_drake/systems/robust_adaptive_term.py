@@ -1,0 +1,72 @@
+"""The robust adaptive term tau_s = theta_s tanh(s / eps0) and its adaptive law (design page)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from afofc_drake.adaptation import check_box, project
+from afofc_drake.validation import InputError, require_positive
+
+
+@dataclasses.dataclass
+class RobustTermParams:
+    gamma: float = 3000.0  # [-] adaptation gain Gs
+    eps0: float = 0.001  # [-] width of tanh(s / eps0), same unit as s
+    lo: float = -10.0  # [N m] lower bound of theta_s
+    hi: float = 10.0  # [N m] upper bound of theta_s
+    delta: float = 0.1  # [N m] projection boundary width
+    theta_s0: float = 0.0  # [N m] initial theta_s
+
+    def validate(self) -> None:
+        require_positive("robust.gamma", self.gamma)
+        require_positive("robust.eps0", self.eps0)
+        check_box("robust", self.lo, self.hi, self.delta)
+        if not (self.lo <= self.theta_s0 <= self.hi):
+            raise InputError(f"robust.theta_s0 must be in [lo, hi] = [{self.lo}, {self.hi}], got {self.theta_s0!r}")
+
+    def torque_bound(self) -> float:
+        """S2 >= max |tau_s| = max |theta_s| (|tanh| < 1)."""
+        return max(abs(self.lo), abs(self.hi)) + self.delta
+
+
+def robust_torque(theta_s: float, s, eps0: float) -> np.ndarray:
+    """tau_s = theta_s tanh(s / eps0) [N m], elementwise in s."""
+    return theta_s * np.tanh(np.asarray(s) / eps0)
+
+
+class RobustAdaptiveTerm(LeafSystem):
+    """tau_s = theta_s tanh(s / eps0), theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)).
+
+    Input ``s`` (n) = phi_g0 B^T P e. Continuous state theta_s (1) [N m].
+    Outputs ``tau_s`` (n) [N m] and ``theta_s`` (1) [N m] (state only).
+    Signs as on the design page (the paper's printed minus signs are typos).
+    """
+
+    def __init__(self, params: RobustTermParams, num_joints: int = 2):
+        super().__init__()
+        params.validate()
+        self.params, self.n = params, num_joints
+        self.s_port = self.DeclareVectorInputPort("s", num_joints)
+        self.DeclareContinuousState(BasicVector([params.theta_s0]))
+        self.tau_s_port = self.DeclareVectorOutputPort("tau_s", num_joints, self._calc_tau_s)
+        self.theta_s_port = self.DeclareVectorOutputPort(
+            "theta_s", 1, self._calc_theta_s, prerequisites_of_calc={self.xc_ticket()})
+
+    def _theta_s(self, context) -> float:
+        return context.get_continuous_state_vector()[0]
+
+    def _calc_tau_s(self, context, output):
+        output.SetFromVector(robust_torque(self._theta_s(context), self.s_port.Eval(context), self.params.eps0))
+
+    def _calc_theta_s(self, context, output):
+        output.SetFromVector([self._theta_s(context)])
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        p = self.params
+        s = self.s_port.Eval(context)
+        raw = p.gamma * float(s @ np.tanh(s / p.eps0))
+        derivatives.get_mutable_vector().SetFromVector(
+            project(np.array([self._theta_s(context)]), np.array([raw]), p.lo, p.hi, p.delta))

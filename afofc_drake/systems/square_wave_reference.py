@@ -1,0 +1,76 @@
+"""Square-wave reference through a critically damped second-order filter (Section V)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from afofc_drake.validation import require_positive
+
+
+@dataclasses.dataclass
+class ReferenceParams:
+    period: float = 8.0  # [s] square-wave period: +amplitude on [0, T/2), -amplitude on [T/2, T)
+    amplitude: float = 1.0  # [rad] square-wave amplitude
+    wn: float = 2.0  # [rad/s] natural frequency of the critically damped filter
+
+    def validate(self) -> None:
+        for name in ("period", "amplitude", "wn"):
+            require_positive(f"reference.{name}", getattr(self, name))
+
+
+def filtered_square_wave(t, params: ReferenceParams) -> np.ndarray:
+    """Closed form q_d(t) [rad]: the filter's step responses summed over the square wave's jumps."""
+    t = np.asarray(t, dtype=float)
+    wn, A, half = params.wn, params.amplitude, params.period / 2
+    out = np.zeros_like(t)
+    jumps = int(np.floor(t.max() / half)) + 1 if t.size else 0
+    for k in range(jumps):
+        tk = k * half
+        size = A if k == 0 else (-2 * A if k % 2 else 2 * A)
+        tau = np.maximum(t - tk, 0.0)
+        out += np.where(t >= tk, size * (1 - (1 + wn * tau) * np.exp(-wn * tau)), 0.0)
+    return out
+
+
+class SquareWaveReference(LeafSystem):
+    """q_d'' = wn^2 (r - q_d) - 2 wn q_d', r a square wave (the same on every joint).
+
+    No inputs. Discrete state r (n) [rad], flipped by a periodic event every T/2 so the integrator
+    lands exactly on each jump. Continuous state (q_d [rad], q_d' [rad/s]) (2n), at rest at 0.
+    Outputs ``q_desired`` (n) [rad], ``v_desired`` (n) [rad/s], ``a_desired`` (n) [rad/s^2].
+    """
+
+    def __init__(self, params: ReferenceParams, num_joints: int = 2):
+        super().__init__()
+        params.validate()
+        self.params, self.n = params, num_joints
+        self.DeclareContinuousState(2 * num_joints)
+        self.DeclareDiscreteState(BasicVector(np.full(num_joints, params.amplitude)))
+        self.DeclarePeriodicDiscreteUpdateEvent(params.period / 2, params.period / 2, self._flip)
+        n = num_joints
+        state = {self.xc_ticket()}
+        self.q_port = self.DeclareVectorOutputPort(
+            "q_desired", n, lambda c, o: o.SetFromVector(self._x(c)[:n]), prerequisites_of_calc=state)
+        self.v_port = self.DeclareVectorOutputPort(
+            "v_desired", n, lambda c, o: o.SetFromVector(self._x(c)[n:]), prerequisites_of_calc=state)
+        self.a_port = self.DeclareVectorOutputPort(
+            "a_desired", n, lambda c, o: o.SetFromVector(self._accel(c)),
+            prerequisites_of_calc={self.xc_ticket(), self.xd_ticket()})
+
+    def _x(self, context) -> np.ndarray:
+        return context.get_continuous_state_vector().CopyToVector()
+
+    def _accel(self, context) -> np.ndarray:
+        x, wn = self._x(context), self.params.wn
+        r = context.get_discrete_state(0).value()
+        return wn**2 * (r - x[:self.n]) - 2 * wn * x[self.n:]
+
+    def _flip(self, context, discrete_state):
+        discrete_state.set_value(0, -context.get_discrete_state(0).value())
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        derivatives.get_mutable_vector().SetFromVector(
+            np.concatenate([self._x(context)[self.n:], self._accel(context)]))
