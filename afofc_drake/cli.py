@@ -21,6 +21,70 @@ def _cmd_check_model(args) -> int:
     return 0 if report.ok else 1
 
 
+def _metrics_table(metrics: dict) -> str:
+    n = len(metrics["steady_rms_error"])
+    lines = [f"{'metric':<20}" + "".join(f"{'joint ' + str(j + 1):>12}" for j in range(n))]
+    for key, unit in (("rms_error", "rad"), ("max_error", "rad"), ("steady_rms_error", "rad"),
+                      ("steady_max_error", "rad"), ("peak_torque", "N m")):
+        lines.append(f"{key + ' [' + unit + ']':<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
+    lines.append(f"theta range [N m]   {metrics['theta_min']:.4g} .. {metrics['theta_max']:.4g}"
+                 f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
+    lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
+                 f"{metrics['integrator']['num_steps_taken']} steps")
+    return "\n".join(lines)
+
+
+def _cmd_run(args) -> int:
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation import simulate
+
+    scenario = load_scenario(args.scenario, args.set or [])  # every field checked before running
+    print(f"running {args.scenario} ({scenario.feedback} feedback, {scenario.duration:g} s) ...", flush=True)
+    result = simulate(scenario)
+    folder = result.save(args.out)
+    print(_metrics_table(result.metrics))
+    print(f"wrote {folder}/ (log.npz, metrics.json, scenario.yaml, tracking.png)")
+    return 0
+
+
+def _cmd_list(args) -> int:
+    from afofc_drake.models.robots import KNOWN_ROBOTS
+    from afofc_drake.scenario import load_scenario, preset_names
+
+    print("scenarios:")
+    for name in preset_names():
+        print(f"  {name:<24} {load_scenario(name).description}")
+    print("robots (check-model):")
+    for name in KNOWN_ROBOTS:
+        print(f"  {name}")
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from afofc_drake.plots import plot_tracking
+    from afofc_drake.simulation import FIGURE_FILE, load_result
+
+    result = load_result(args.folder)
+    out = plot_tracking(result, args.output or f"{args.folder}/{FIGURE_FILE}")
+    print(f"wrote {out}")
+    return 0
+
+
+def _cmd_recovery(args) -> int:
+    from afofc_drake.recovery import run_recovery
+    from afofc_drake.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, args.set or [])
+    eps = [float(e) for e in args.eps.split(",")]
+    result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True))
+    result.save(args.out)
+    print(result.csv(), end="")
+    slopes = ", ".join(f"{s:.2f}" for s in result.loglog_slope())
+    print(f"log-log slope of max |q_OF - q_SF| against eps, per joint: {slopes}")
+    print(f"wrote {args.out}/ (recovery.csv, recovery.png)")
+    return 0
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -40,6 +104,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="also write the report as JSON to this file")
     p.set_defaults(func=_cmd_check_model)
+
+    set_help = "override one scenario value, e.g. --set observer.eps=0.005 (repeatable; YAML syntax)"
+    p = sub.add_parser("run", help="simulate a scenario, print its metrics, save log, metrics, config and figure")
+    p.add_argument("scenario", help="a preset name (see `afofc list`) or a YAML file")
+    p.add_argument("--out", required=True, help="result folder (written atomically)")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("list", help="list the scenario presets and robots")
+    p.set_defaults(func=_cmd_list)
+
+    p = sub.add_parser("plot", help="redraw the tracking figure of a saved result folder")
+    p.add_argument("folder")
+    p.add_argument("--output", help="PNG path (default: FOLDER/tracking.png)")
+    p.set_defaults(func=_cmd_plot)
+
+    p = sub.add_parser("recovery", help="Theorem 2: max |q_OF - q_SF| for several observer eps")
+    p.add_argument("--scenario", default="paper-output-feedback")
+    p.add_argument("--eps", default="0.04,0.02,0.01,0.005,0.0025", help="comma-separated eps values [s]")
+    p.add_argument("--out", required=True)
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    p.set_defaults(func=_cmd_recovery)
     return parser
 
 

@@ -86,6 +86,7 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
 
 def make_plant(arm: TwoLinkArm = PAPER_ARM, time_step: float = 0.0) -> MultibodyPlant:
     """A finalized MultibodyPlant of ``arm`` (continuous when time_step = 0), one actuator per joint."""
+    arm.validate()
     return _drake_plant(two_link_urdf(arm), None, arm.g, time_step)
 
 
@@ -97,6 +98,7 @@ def _pinocchio_from_xml(urdf: str, gravity: float) -> pin.Model:
 
 def make_pinocchio_model(arm: TwoLinkArm = PAPER_ARM) -> pin.Model:
     """The pinocchio.Model built from the same URDF text as make_plant(arm)."""
+    arm.validate()
     return _pinocchio_from_xml(two_link_urdf(arm), arm.g)
 
 

@@ -9,8 +9,6 @@ Vertical arm: the axes are horizontal (world -y) and q = 0 points the arm along 
 link heights are l1 sin q1 and l1 sin q1 + l2 sin(q1 + q2).
 """
 
-from __future__ import annotations
-
 import dataclasses
 import math
 
@@ -19,9 +17,12 @@ import numpy as np
 from afofc_drake.validation import InputError, require_finite, require_positive
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass
 class TwoLinkArm:
-    """Geometry and masses of the planar arm; validated on construction."""
+    """Geometry and masses of the planar arm; validated on construction (and by ``validate``).
+
+    Mutable so that it can be a node of a YAML-loaded scenario (`plant:`).
+    """
 
     l1: float = 1.0  # [m] link 1 length (joint 1 to mass 1 and joint 2)
     l2: float = 1.0  # [m] link 2 length (joint 2 to mass 2)
@@ -31,11 +32,14 @@ class TwoLinkArm:
     g: float = 9.81  # [m/s^2] gravity magnitude (used by Drake and Pinocchio too)
 
     def __post_init__(self):
+        self.validate()
+
+    def validate(self, prefix: str = "TwoLinkArm") -> None:
         for field in ("l1", "l2", "m1", "m2"):
-            require_positive(f"TwoLinkArm.{field}", getattr(self, field))
-        require_finite("TwoLinkArm.g", self.g)
+            require_positive(f"{prefix}.{field}", getattr(self, field))
+        require_finite(f"{prefix}.g", self.g)
         if self.g < 0:
-            raise InputError(f"TwoLinkArm.g must be >= 0, got {self.g!r}")
+            raise InputError(f"{prefix}.g must be >= 0 [m/s^2], got {self.g!r}")
 
     num_joints = 2
 

@@ -1,7 +1,5 @@
 """The adaptive fuzzy approximator tau_d = Theta^T xi(x), eqs. (3) and (6), with projection."""
 
-from __future__ import annotations
-
 import dataclasses
 
 import numpy as np

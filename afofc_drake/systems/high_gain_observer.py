@@ -1,7 +1,5 @@
 """High-gain observer of the tracking error, eq. (13)."""
 
-from __future__ import annotations
-
 import dataclasses
 
 import numpy as np

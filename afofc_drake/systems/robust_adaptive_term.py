@@ -1,7 +1,5 @@
 """The robust adaptive term tau_s = theta_s tanh(s / eps0) and its adaptive law (design page)."""
 
-from __future__ import annotations
-
 import dataclasses
 
 import numpy as np

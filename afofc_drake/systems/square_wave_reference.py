@@ -1,7 +1,5 @@
 """Square-wave reference through a critically damped second-order filter (Section V)."""
 
-from __future__ import annotations
-
 import dataclasses
 
 import numpy as np

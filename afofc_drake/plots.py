@@ -1,0 +1,55 @@
+"""Figures like the paper's Fig. 1 (Theorem 1) and Fig. 2 (Theorem 2). Matplotlib, Agg backend, PNG."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_tracking(result, path) -> Path:
+    """Per joint: desired (dashed) and actual (solid) position [rad]; control torque [N m]."""
+    a, scenario = result.arrays, result.scenario
+    n = a["q"].shape[1]
+    theorem = "Theorem 1, state feedback" if scenario.feedback == "state" else "Theorem 2, output feedback"
+    fig, axes = plt.subplots(2, n, figsize=(5.5 * n, 6.5), sharex=True, squeeze=False)
+    for j in range(n):
+        ax = axes[0, j]
+        ax.plot(a["t"], a["q_desired"][:, j], "k--", lw=1.2, label="desired")
+        ax.plot(a["t"], a["q"][:, j], "b-", lw=1.2, label="actual")
+        ax.set_ylabel(f"q{j + 1} [rad]")
+        ax.set_title(f"joint {j + 1}: steady RMS error {result.metrics['steady_rms_error'][j]:.3g} rad")
+        ax.legend(loc="lower left", fontsize=8)
+        ax.grid(alpha=0.3)
+        ax = axes[1, j]
+        ax.plot(a["t"], a["tau"][:, j], "r-", lw=1.0)
+        ax.set_ylabel(f"tau{j + 1} [N m]")
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{scenario.description or 'afofc run'} ({theorem})", fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_recovery(recovery, path) -> Path:
+    """Log-log plot of max_t |q_OF - q_SF| against eps, per joint, with the fitted slope."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    slopes = recovery.loglog_slope()
+    for j in range(recovery.max_deviation.shape[1]):
+        ax.loglog(recovery.eps, recovery.max_deviation[:, j], "o-", label=f"joint {j + 1} (slope {slopes[j]:.2f})")
+    ax.set_xlabel("observer eps [s]")
+    ax.set_ylabel("max_t |q_OF - q_SF| [rad]")
+    ax.set_title("Theorem 2: output feedback recovers state feedback as eps -> 0", fontsize=10)
+    ax.grid(which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,72 @@
+"""Theorem 2 measured: the same scenario under state and output feedback for a list of eps."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from afofc_drake.io import AtomicFolder
+from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.simulation import RunResult, simulate
+
+DEFAULT_EPS = (0.04, 0.02, 0.01, 0.005, 0.0025)
+CSV_FILE, FIGURE_FILE = "recovery.csv", "recovery.png"
+
+
+@dataclasses.dataclass
+class RecoveryResult:
+    eps: list[float]
+    max_deviation: np.ndarray  # (len(eps), n) [rad] max_t |q_OF(t) - q_SF(t)| per joint
+    steady_rms_state: list[float]  # [rad] per joint, state feedback
+    steady_rms_output: np.ndarray  # (len(eps), n) [rad]
+    state_feedback: RunResult
+
+    def loglog_slope(self) -> np.ndarray:
+        """Least-squares slope of log max deviation against log eps, per joint."""
+        x = np.log(np.asarray(self.eps))
+        return np.array([np.polyfit(x, np.log(col), 1)[0] for col in self.max_deviation.T])
+
+    def csv(self) -> str:
+        n = self.max_deviation.shape[1]
+        head = ["eps"] + [f"max_dev_q{j + 1}_rad" for j in range(n)] + \
+               [f"steady_rms_of_q{j + 1}_rad" for j in range(n)] + [f"steady_rms_sf_q{j + 1}_rad" for j in range(n)]
+        rows = [",".join(head)]
+        for i, e in enumerate(self.eps):
+            vals = [e, *self.max_deviation[i], *self.steady_rms_output[i], *self.steady_rms_state]
+            rows.append(",".join(f"{v:.9g}" for v in vals))
+        return "\n".join(rows) + "\n"
+
+    def save(self, folder) -> Path:
+        from afofc_drake.plots import plot_recovery
+
+        with AtomicFolder(folder) as tmp:
+            (tmp / CSV_FILE).write_text(self.csv())
+            plot_recovery(self, tmp / FIGURE_FILE)
+        return Path(folder)
+
+
+def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
+                 progress: Callable[[str], None] | None = None) -> RecoveryResult:
+    """max |q_OF - q_SF| for each eps; everything is validated before the first run."""
+    eps_values = [float(e) for e in eps_values]
+    runs = [dataclasses.replace(scenario, feedback="output",
+                                observer=dataclasses.replace(scenario.observer, eps=e)) for e in eps_values]
+    state = dataclasses.replace(scenario, feedback="state")
+    for s in [state, *runs]:
+        validate_scenario(s)
+    total = len(runs) + 1
+    say = progress or (lambda _msg: None)
+    say(f"[1/{total}] state feedback")
+    sf = simulate(state)
+    devs, rms = [], []
+    for i, (e, s) in enumerate(zip(eps_values, runs), start=2):
+        say(f"[{i}/{total}] output feedback, eps = {e:g}")
+        of = simulate(s)
+        if of.arrays["t"].shape != sf.arrays["t"].shape:
+            raise RuntimeError("state- and output-feedback logs have different sample times")
+        devs.append(np.max(np.abs(of.arrays["q"] - sf.arrays["q"]), axis=0))
+        rms.append(of.metrics["steady_rms_error"])
+    return RecoveryResult(eps_values, np.array(devs), sf.metrics["steady_rms_error"], np.array(rms), sf)

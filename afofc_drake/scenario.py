@@ -1,0 +1,184 @@
+"""Scenarios: every number a run depends on, in one typed tree loaded from YAML.
+
+Loaded with ``pydrake.common.yaml.yaml_load_typed``; the presets live in
+``afofc_drake/presets/*.yaml``, and a user's own YAML file works the same way (fields it leaves
+out keep the defaults below, which are the paper's Section V values). ``validate_scenario``
+checks every field, naming it, before any diagram is built or simulation started.
+"""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.systems.analysis import SimulatorConfig
+
+from afofc_drake.models.two_link import TwoLinkArm
+from afofc_drake.systems.adaptive_fuzzy_controller import FuzzyAdaptationParams
+from afofc_drake.systems.high_gain_observer import ObserverParams
+from afofc_drake.systems.robust_adaptive_term import RobustTermParams
+from afofc_drake.systems.square_wave_reference import ReferenceParams
+from afofc_drake.validation import InputError, require_nonnegative, require_positive
+
+PRESET_DIR = Path(__file__).parent / "presets"
+FEEDBACK_KINDS = ("state", "output")
+DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
+INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
+                       "radau1", "radau3", "implicit_euler", "explicit_euler", "semi_explicit_euler",
+                       "velocity_implicit_euler")
+
+
+@dataclasses.dataclass
+class GainsConfig:
+    KP: list[float] = dataclasses.field(default_factory=lambda: [150.0, 150.0])  # [1/s^2] diagonal of KP
+    KD: list[float] = dataclasses.field(default_factory=lambda: [120.0, 120.0])  # [1/s] diagonal of KD
+    Q: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0, 1.0, 1.0])  # [-] diagonal of Q (2n)
+    phi_g0: float = 1.0  # [1/(kg m^2)] known bound standing in for M^-1 (Assumption 2); 1 = model-free
+
+
+@dataclasses.dataclass
+class DisturbanceConfig:
+    kind: str = "none"  # "none", "constant" or "sinusoid": d in M q'' + C q' + G = tau + d
+    amplitude: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [N m] per joint
+    frequency: float = 1.0  # [rad/s] sinusoid only
+    phase: float = 0.0  # [rad] sinusoid only
+
+
+@dataclasses.dataclass
+class EncoderConfig:
+    counts_per_rev: int = 0  # [counts/rev] quantisation of the measured q; 0 = none
+    noise_std: float = 0.0  # [rad] standard deviation of additive Gaussian noise; 0 = none
+    seed: int = 0  # noise seed
+    sample_period: float = 0.001  # [s] encoder sampling when quantisation or noise is on
+
+    @property
+    def ideal(self) -> bool:
+        return self.counts_per_rev == 0 and self.noise_std == 0.0
+
+
+def default_simulator_config() -> SimulatorConfig:
+    return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4)
+
+
+@dataclasses.dataclass
+class Scenario:
+    description: str = ""
+    feedback: str = "output"  # "state" (Theorem 1: e measured) or "output" (Theorem 2: e from the observer)
+    duration: float = 16.0  # [s]
+    steady_start: float = 8.0  # [s] steady-state metrics over t >= steady_start (the last reference period)
+    log_period: float = 0.01  # [s] logging period of every VectorLogSink
+    plant: TwoLinkArm = dataclasses.field(default_factory=TwoLinkArm)
+    reference: ReferenceParams = dataclasses.field(default_factory=ReferenceParams)
+    gains: GainsConfig = dataclasses.field(default_factory=GainsConfig)
+    fuzzy: FuzzyAdaptationParams = dataclasses.field(default_factory=FuzzyAdaptationParams)
+    robust: RobustTermParams = dataclasses.field(default_factory=RobustTermParams)
+    observer: ObserverParams = dataclasses.field(default_factory=ObserverParams)
+    disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
+    encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
+    simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
+
+    @property
+    def num_joints(self) -> int:
+        return self.plant.num_joints
+
+
+def _require_len(name: str, value, size: int) -> None:
+    if len(value) != size:
+        raise InputError(f"{name} must have {size} entries (one per {'joint' if size == 2 else 'error state'}), got {len(value)}")
+
+
+def validate_scenario(s: Scenario) -> Scenario:
+    """Check every field; raise InputError naming the first bad one. Returns ``s``."""
+    from afofc_drake.adaptation import lyapunov_P
+
+    n = s.num_joints
+    if s.feedback not in FEEDBACK_KINDS:
+        raise InputError(f"feedback must be one of {FEEDBACK_KINDS}, got {s.feedback!r}")
+    require_positive("duration", s.duration)
+    require_positive("log_period", s.log_period)
+    if not (0 <= s.steady_start < s.duration):
+        raise InputError(f"steady_start must be in [0, duration) = [0, {s.duration}), got {s.steady_start!r}")
+    s.plant.validate("plant")
+    s.reference.validate()
+    _require_len("gains.KP", s.gains.KP, n)
+    _require_len("gains.KD", s.gains.KD, n)
+    _require_len("gains.Q", s.gains.Q, 2 * n)
+    require_positive("gains.KP", s.gains.KP)
+    require_positive("gains.KD", s.gains.KD)
+    require_positive("gains.Q", s.gains.Q)
+    require_positive("gains.phi_g0", s.gains.phi_g0)
+    lyapunov_P(np.diag(s.gains.KP), np.diag(s.gains.KD), np.diag(s.gains.Q))
+    s.fuzzy.validate()
+    s.robust.validate()
+    s.observer.validate(n)
+    d = s.disturbance
+    if d.kind not in DISTURBANCE_KINDS:
+        raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")
+    _require_len("disturbance.amplitude", d.amplitude, n)
+    from afofc_drake.validation import require_finite
+
+    require_finite("disturbance.amplitude", d.amplitude)
+    require_nonnegative("disturbance.frequency", d.frequency)
+    require_finite("disturbance.phase", d.phase)
+    e = s.encoder
+    if not (isinstance(e.counts_per_rev, int) and e.counts_per_rev >= 0):
+        raise InputError(f"encoder.counts_per_rev must be an integer >= 0 (0 = no quantisation), got {e.counts_per_rev!r}")
+    require_nonnegative("encoder.noise_std", e.noise_std)
+    require_positive("encoder.sample_period", e.sample_period)
+    c = s.simulator
+    if c.integration_scheme not in INTEGRATION_SCHEMES:
+        raise InputError(f"simulator.integration_scheme must be one of {INTEGRATION_SCHEMES}, got {c.integration_scheme!r}")
+    require_positive("simulator.max_step_size", c.max_step_size)
+    require_positive("simulator.accuracy", c.accuracy)
+    if c.accuracy > 1:
+        raise InputError(f"simulator.accuracy must be in (0, 1], got {c.accuracy!r}")
+    return s
+
+
+def preset_names() -> list[str]:
+    return sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
+
+
+def _load(**kwargs) -> Scenario:
+    try:
+        return yaml_load_typed(**kwargs)
+    except (RuntimeError, ValueError, TypeError) as err:
+        raise InputError(f"scenario: {err}") from err
+
+
+def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
+    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides."""
+    path = Path(name_or_path)
+    if name_or_path in preset_names():
+        path = PRESET_DIR / f"{name_or_path}.yaml"
+    elif not path.is_file():
+        raise InputError(f"unknown scenario {name_or_path!r}: not a preset ({', '.join(preset_names())}) "
+                         "nor a YAML file")
+    scenario = _load(schema=Scenario, filename=str(path))
+    scenario = apply_overrides(scenario, overrides)
+    return validate_scenario(scenario)
+
+
+def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
+    """Apply ``a.b.c=value`` strings (value in YAML syntax, e.g. ``gains.KP=[200, 200]``)."""
+    for item in overrides:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"override {item!r} must look like field.subfield=value")
+        parts = key.strip().split(".")
+        text = value.strip()
+        for part in reversed(parts):
+            text = f"{{{part}: {text}}}"
+        try:
+            scenario = yaml_load_typed(data=text, defaults=scenario)
+        except (RuntimeError, ValueError, TypeError) as err:
+            raise InputError(f"override {key.strip()!r}: {err}") from err
+    return scenario
+
+
+def scenario_from_yaml_text(text: str) -> Scenario:
+    return validate_scenario(_load(schema=Scenario, data=text))
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    return yaml_dump_typed(scenario)
