@@ -25,12 +25,23 @@ def project(theta, rate, lo, hi, delta):
     """
     theta = np.asarray(theta, dtype=float)
     rate = np.asarray(rate, dtype=float)
+    if theta.min() >= lo and theta.max() <= hi:
+        return rate  # the common case in a run: everything inside the box
     scale = np.ones_like(theta)
     above = (theta > hi) & (rate > 0)
     below = (theta < lo) & (rate < 0)
     scale = np.where(above, 1.0 + (hi - theta) / delta, scale)
     scale = np.where(below, 1.0 + (theta - lo) / delta, scale)
     return scale * rate
+
+
+def project_scalar(theta: float, rate: float, lo: float, hi: float, delta: float) -> float:
+    """``project`` for one parameter, in plain floats (the robust term's theta_s)."""
+    if theta > hi and rate > 0:
+        return (1.0 + (hi - theta) / delta) * rate
+    if theta < lo and rate < 0:
+        return (1.0 + (theta - lo) / delta) * rate
+    return rate
 
 
 def error_dynamics(KP, KD) -> tuple[np.ndarray, np.ndarray]:

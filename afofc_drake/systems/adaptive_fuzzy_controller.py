@@ -71,16 +71,17 @@ class AdaptiveFuzzyController(LeafSystem):
         return self._xi_cache.Eval(context)
 
     def _theta(self, context) -> np.ndarray:
-        return context.get_continuous_state_vector().CopyToVector().reshape(self.basis.num_rules, self.n)
+        # A read-only view of the state, no copy.
+        return context.get_continuous_state_vector().get_value().reshape(self.basis.num_rules, self.n)
 
     def _calc_tau_d(self, context, output):
         output.SetFromVector(self.xi(context) @ self._theta(context))
 
     def _calc_theta(self, context, output):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+        output.SetFromVector(context.get_continuous_state_vector().get_value())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         p = self.params
-        theta = context.get_continuous_state_vector().CopyToVector()
-        raw = p.gamma * np.outer(self.xi(context), self.s_port.Eval(context)).reshape(-1)
+        theta = context.get_continuous_state_vector().get_value()
+        raw = np.outer(self.xi(context), p.gamma * self.s_port.Eval(context)).reshape(-1)
         derivatives.get_mutable_vector().SetFromVector(project(theta, raw, p.lo, p.hi, p.delta))

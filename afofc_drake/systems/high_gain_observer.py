@@ -44,8 +44,9 @@ class HighGainObserver(LeafSystem):
         n = num_joints
         H1, H2 = params.matrices(n)
         self.n = n
-        self.L1 = H1 / params.eps
-        self.L2 = H2 / params.eps**2
+        # e_hat' = A_obs e_hat + B_obs e1, the same eq. (13) as one affine map (one matmul per call).
+        self.A_obs = np.block([[-H1 / params.eps, np.eye(n)], [-H2 / params.eps**2, np.zeros((n, n))]])
+        self.B_obs = np.vstack([H1 / params.eps, H2 / params.eps**2])
         self.e1_port = self.DeclareVectorInputPort("e1", n)
         x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
         if x0.shape != (2 * n,):
@@ -58,8 +59,5 @@ class HighGainObserver(LeafSystem):
         output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        n = self.n
-        x = context.get_continuous_state_vector().CopyToVector()
-        innovation = self.e1_port.Eval(context) - x[:n]
-        derivatives.get_mutable_vector().SetFromVector(
-            np.concatenate([x[n:] + self.L1 @ innovation, self.L2 @ innovation]))
+        x = context.get_continuous_state_vector().get_value()
+        derivatives.get_mutable_vector().SetFromVector(self.A_obs @ x + self.B_obs @ self.e1_port.Eval(context))

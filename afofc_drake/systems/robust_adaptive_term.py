@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from afofc_drake.adaptation import check_box, project
+from afofc_drake.adaptation import check_box, project_scalar
 from afofc_drake.validation import InputError, require_positive
 
 
@@ -66,5 +66,5 @@ class RobustAdaptiveTerm(LeafSystem):
         p = self.params
         s = self.s_port.Eval(context)
         raw = p.gamma * float(s @ np.tanh(s / p.eps0))
-        derivatives.get_mutable_vector().SetFromVector(
-            project(np.array([self._theta_s(context)]), np.array([raw]), p.lo, p.hi, p.delta))
+        derivatives.get_mutable_vector().SetAtIndex(
+            0, project_scalar(self._theta_s(context), raw, p.lo, p.hi, p.delta))

@@ -45,10 +45,13 @@ class SquareWaveReference(LeafSystem):
         super().__init__()
         params.validate()
         self.params, self.n = params, num_joints
+        n, wn = num_joints, params.wn
+        # (q_d, q_d')' = A_ref (q_d, q_d') + B_ref r, and q_d'' is its second half.
+        self.A_ref = np.block([[np.zeros((n, n)), np.eye(n)], [-wn**2 * np.eye(n), -2 * wn * np.eye(n)]])
+        self.B_ref = np.vstack([np.zeros((n, n)), wn**2 * np.eye(n)])
         self.DeclareContinuousState(2 * num_joints)
         self.DeclareDiscreteState(BasicVector(np.full(num_joints, params.amplitude)))
         self.DeclarePeriodicDiscreteUpdateEvent(params.period / 2, params.period / 2, self._flip)
-        n = num_joints
         state = {self.xc_ticket()}
         self.q_port = self.DeclareVectorOutputPort(
             "q_desired", n, lambda c, o: o.SetFromVector(self._x(c)[:n]), prerequisites_of_calc=state)
@@ -59,16 +62,16 @@ class SquareWaveReference(LeafSystem):
             prerequisites_of_calc={self.xc_ticket(), self.xd_ticket()})
 
     def _x(self, context) -> np.ndarray:
-        return context.get_continuous_state_vector().CopyToVector()
+        return context.get_continuous_state_vector().get_value()
+
+    def _xdot(self, context) -> np.ndarray:
+        return self.A_ref @ self._x(context) + self.B_ref @ context.get_discrete_state(0).get_value()
 
     def _accel(self, context) -> np.ndarray:
-        x, wn = self._x(context), self.params.wn
-        r = context.get_discrete_state(0).value()
-        return wn**2 * (r - x[:self.n]) - 2 * wn * x[self.n:]
+        return self._xdot(context)[self.n:]
 
     def _flip(self, context, discrete_state):
         discrete_state.set_value(0, -context.get_discrete_state(0).value())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        derivatives.get_mutable_vector().SetFromVector(
-            np.concatenate([self._x(context)[self.n:], self._accel(context)]))
+        derivatives.get_mutable_vector().SetFromVector(self._xdot(context))
