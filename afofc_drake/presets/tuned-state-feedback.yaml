@@ -13,7 +13,7 @@ gains:
   KD: [120.0, 120.0]
   Q: [30.0, 30.0, 1.0, 1.0]     # paper: I; s = 0.1 e1 + 0.005 e2 (slope 20 1/s instead of 0.79 1/s)
   phi_g0: 1.0
-fuzzy: {gamma: 3.0e6, lo: -149.9, hi: 149.9, delta: 0.1, theta0: 0.0}      # paper: 3000, [-10, 10]
-robust: {gamma: 3.0e5, eps0: 0.002, lo: -99.9, hi: 99.9, delta: 0.1, theta_s0: 0.0}  # paper: 3000, 0.001, [-10, 10]
+fuzzy: {gamma: 3.0e6, lo: -145.0, hi: 145.0, delta: 5.0, theta0: 0.0}      # paper: 3000, [-10, 10], 0.1
+robust: {gamma: 3.0e5, eps0: 0.002, lo: -95.0, hi: 95.0, delta: 5.0, theta_s0: 0.0}  # paper: 3000, 0.001, [-10, 10], 0.1
 observer: {eps: 0.0025, H1: [1.0, 1.0], H2: [1.0, 1.0]}                     # paper: eps = 0.01
 simulator: {integration_scheme: runge_kutta3, max_step_size: 0.01, accuracy: 1.0e-4}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, DiscreteStateIndex, LeafSystem
 
 from afofc_drake.validation import InputError, require_positive
 
@@ -31,9 +31,9 @@ class Encoder(LeafSystem):
         self.counts_per_rev = counts_per_rev
         self.q_port = self.DeclareVectorInputPort("q", num_joints)
         q0 = np.zeros(num_joints) if q0 is None else np.asarray(q0, dtype=float)
-        self.DeclareDiscreteState(BasicVector(quantise(q0, counts_per_rev)))
+        index = self.DeclareDiscreteState(BasicVector(quantise(q0, counts_per_rev)))
         self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self._sample)
-        self.DeclareStateOutputPort("q_measured", 0)
+        self.DeclareStateOutputPort("q_measured", index)
 
     def _sample(self, context, discrete_state):
         discrete_state.set_value(0, quantise(self.q_port.Eval(context), self.counts_per_rev))

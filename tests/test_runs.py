@@ -1,0 +1,153 @@
+"""Full runs: fidelity against an independent scipy integration, Theorem 2's recovery, the tuned
+preset's target, the projection box, saving and reloading, and clear errors before any run."""
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from afofc_drake import simulation
+from afofc_drake.cli import main
+from afofc_drake.recovery import DEFAULT_EPS, run_recovery
+from afofc_drake.scenario import apply_overrides, load_scenario, preset_names, scenario_from_yaml_text
+from afofc_drake.simulation import ARRAY_DOC, load_result, simulate
+from afofc_drake.validation import InputError
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def paper_runs():
+    return {fb: simulate(load_scenario(f"paper-{fb}-feedback")) for fb in ("state", "output")}
+
+
+@pytest.fixture(scope="module")
+def tuned_output():
+    return simulate(load_scenario("tuned-output-feedback"))
+
+
+@pytest.mark.parametrize("feedback", ["state", "output"])
+def test_drake_loop_matches_independent_scipy_integration(paper_runs, feedback):
+    from afofc_drake.verification import simulate_scipy
+
+    run = paper_runs[feedback]
+    q_scipy, _ = simulate_scipy(run.scenario, run.arrays["t"], rtol=1e-10, atol=1e-10)
+    err = np.max(np.abs(q_scipy - run.arrays["q"]))
+    assert run.arrays["t"][-1] == pytest.approx(16.0)
+    assert err < 1e-4, f"paper-{feedback}-feedback: max |q_drake - q_scipy| = {err:.2e} rad over 16 s"
+
+
+def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_output):
+    for run in [*paper_runs.values(), tuned_output]:
+        f, r = run.scenario.fuzzy, run.scenario.robust
+        assert run.arrays["theta_min"].min() >= f.lo - f.delta - 1e-9, run.scenario.description
+        assert run.arrays["theta_max"].max() <= f.hi + f.delta + 1e-9, run.scenario.description
+        assert r.lo - r.delta - 1e-9 <= run.arrays["theta_s"].min()
+        assert run.arrays["theta_s"].max() <= r.hi + r.delta + 1e-9
+    # the paper preset pushes Theta into the boundary layer: the box is really tested
+    assert paper_runs["output"].arrays["theta_min"].min() < paper_runs["output"].scenario.fuzzy.lo
+
+
+def test_tuned_output_feedback_meets_its_target(tuned_output):
+    m = tuned_output.metrics
+    assert tuned_output.scenario.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
+    assert max(m["steady_rms_error"]) <= 0.02, m["steady_rms_error"]
+    assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
+
+
+def test_paper_preset_tracks_badly_as_the_design_page_predicts(paper_runs):
+    # |tau_d| <= 10.1 N m cannot deliver joint 1's ~160 N m: reported, not hidden.
+    assert paper_runs["output"].metrics["steady_rms_error"][0] > 0.1
+
+
+def test_recovery_decreases_monotonically_as_eps_shrinks():
+    scenario = load_scenario("paper-output-feedback")
+    result = run_recovery(scenario, DEFAULT_EPS)
+    dev = result.max_deviation
+    assert dev.shape == (5, 2)
+    for j in range(2):
+        assert np.all(np.diff(dev[:, j]) < 0), f"joint {j + 1}: max |q_OF - q_SF| = {dev[:, j]}"
+    assert np.all(result.loglog_slope() > 0.5)
+    lines = result.csv().splitlines()
+    assert lines[0].startswith("eps,max_dev_q1_rad") and len(lines) == 6
+
+
+def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_path):
+    run = paper_runs["output"]
+    folder = run.save(tmp_path / "result")
+    assert sorted(p.name for p in folder.iterdir()) == ["log.npz", "metrics.json", "scenario.yaml", "tracking.png"]
+    back = load_result(folder)
+    assert set(back.arrays) == set(ARRAY_DOC)
+    for key, value in run.arrays.items():
+        np.testing.assert_array_equal(back.arrays[key], value)
+        assert value.shape[0] == run.arrays["t"].shape[0], key
+    assert back.metrics == json.loads(json.dumps(run.metrics))
+    for key in ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "peak_torque",
+                "wall_time_s", "real_time_factor", "integrator"):
+        assert key in back.metrics
+    assert simulation.dump_scenario(back.scenario) == simulation.dump_scenario(run.scenario)  # SimulatorConfig has no ==
+
+
+def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path, monkeypatch):
+    import afofc_drake.plots as plots
+
+    def broken(*_args, **_kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(plots, "plot_tracking", broken)
+    with pytest.raises(RuntimeError, match="disk full"):
+        paper_runs["state"].save(tmp_path / "new")
+    assert list(tmp_path.iterdir()) == []
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "keep.txt").write_text("previous result")
+    with pytest.raises(RuntimeError):
+        paper_runs["state"].save(old)
+    assert (old / "keep.txt").read_text() == "previous result"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old"]
+
+
+@pytest.mark.parametrize("override,field", [
+    ("observer.eps=0", "observer.eps"), ("fuzzy.lo=20", "fuzzy"), ("robust.delta=-1", "robust"),
+    ("gains.KP=[150]", "gains.KP"), ("feedback=both", "feedback"), ("encoder.counts_per_rev=-5", "counts_per_rev"),
+    ("fuzzy.theta0=11", "fuzzy.theta0"), ("simulator.integration_scheme=rk99", "integration_scheme"),
+    ("steady_start=20", "steady_start"), ("nonsense.x=1", "nonsense"),
+])
+def test_invalid_value_is_rejected_naming_the_field_before_any_simulation(override, field, monkeypatch):
+    def no_build(*_a, **_k):
+        raise AssertionError("a diagram was built for an invalid scenario")
+
+    monkeypatch.setattr(simulation, "make_closed_loop_diagram", no_build)
+    with pytest.raises(InputError, match=field):
+        simulate(apply_overrides(load_scenario("paper-output-feedback"), [override]))
+
+
+def test_user_yaml_file_and_overrides(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text("feedback: state\nobserver: {eps: 0.005}\nduration: 4.0\nsteady_start: 2.0\n")
+    scenario = load_scenario(str(path), ["gains.KP=[200, 210]"])
+    assert scenario.feedback == "state" and scenario.observer.eps == 0.005 and scenario.gains.KP == [200.0, 210.0]
+    assert scenario.fuzzy.gamma == 3000.0  # unspecified fields keep the paper defaults
+    dumped = simulation.dump_scenario(scenario)
+    assert simulation.dump_scenario(scenario_from_yaml_text(dumped)) == dumped
+    assert {"paper-state-feedback", "paper-output-feedback", "tuned-state-feedback",
+            "tuned-output-feedback"} <= set(preset_names())
+    with pytest.raises(InputError, match="field.subfield=value"):
+        apply_overrides(scenario, ["gains.KP"])
+
+
+def test_cli_run_plot_list_and_errors(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", "paper-state-feedback", "--out", str(out), "--set", "duration=2", "--set", "steady_start=1"]) == 0
+    printed = capsys.readouterr().out
+    assert "steady_rms_error" in printed and "real-time factor" in printed
+    assert load_result(out).scenario.duration == 2.0
+    (out / "tracking.png").unlink()
+    assert main(["plot", str(out)]) == 0 and (out / "tracking.png").stat().st_size > 10_000
+    assert main(["list"]) == 0 and "tuned-output-feedback" in capsys.readouterr().out
+    assert main(["run", "paper-state-feedback", "--out", str(tmp_path / "bad"), "--set", "observer.eps=-1"]) == 2
+    err = capsys.readouterr().err
+    assert "observer.eps" in err and err.count("\n") == 1
+    assert not (tmp_path / "bad").exists()
+    assert main(["plot", str(tmp_path / "nothing")]) == 2
