@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -43,6 +44,8 @@ def plot_recovery(recovery, path) -> Path:
     slopes = recovery.loglog_slope()
     for j in range(recovery.max_deviation.shape[1]):
         ax.loglog(recovery.eps, recovery.max_deviation[:, j], "o-", label=f"joint {j + 1} (slope {slopes[j]:.2f})")
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xticks(recovery.eps, [f"{e:g}" for e in recovery.eps])
     ax.set_xlabel("observer eps [s]")
     ax.set_ylabel("max_t |q_OF - q_SF| [rad]")
     ax.set_title("Theorem 2: output feedback recovers state feedback as eps -> 0", fontsize=10)

@@ -6,9 +6,11 @@ real-time factor, and whether it meets the target (steady RMS <= 0.02 rad on eac
 |tau| <= 250 N m). Runs on all cores (multiprocessing).
 
 Fixed across the sweep, with the reason:
-- fuzzy box [-149.9, 149.9], robust box [-99.9, 99.9], delta 0.1: S = S1 + S2 = 150 + 100 = 250 N m,
-  the torque budget; joint 1 needs ~160 N m at the reference's peak acceleration (8 rad/s^2 against
-  an inertia up to 20 kg m^2), which the paper's [-10, 10] cannot deliver.
+- fuzzy box [-145, 145], robust box [-95, 95], delta 5: S = S1 + S2 = 150 + 100 = 250 N m, the
+  torque budget; joint 1 needs ~160 N m at the reference's peak acceleration (8 rad/s^2 against an
+  inertia up to 20 kg m^2), which the paper's [-10, 10] cannot deliver. The wider boundary layer
+  (paper: 0.1) slows the projection's relaxation time delta / |rate|, which under high gains is the
+  stiffest mode of the loop; it leaves the metrics unchanged to 4 digits and saves steps.
 - Gs = 3e5: theta_s then reaches its bound within the first transient instead of over many seconds.
 Swept: Q = diag(a, a, 1, 1) (the sliding surface s = B^T P e has slope a KD / (KP + a) [1/s]),
 the fuzzy gain Gd, the robust boundary layer eps0 and the observer eps.
@@ -22,7 +24,8 @@ from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 
 TARGET_RMS, TARGET_TORQUE = 0.02, 250.0
-FIXED = ["fuzzy.lo=-149.9", "fuzzy.hi=149.9", "robust.lo=-99.9", "robust.hi=99.9", "robust.gamma=3.0e5"]
+FIXED = ["fuzzy.lo=-145", "fuzzy.hi=145", "fuzzy.delta=5", "robust.lo=-95", "robust.hi=95", "robust.delta=5",
+         "robust.gamma=3.0e5"]
 
 
 def grid(quick: bool):

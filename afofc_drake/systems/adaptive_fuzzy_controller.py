@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
 
 from afofc_drake.adaptation import check_box, project
 from afofc_drake.fuzzy import FuzzyBasis
@@ -61,8 +61,7 @@ class AdaptiveFuzzyController(LeafSystem):
         self.tau_d_port = self.DeclareVectorOutputPort(
             "tau_d", n, self._calc_tau_d,
             prerequisites_of_calc={self.xc_ticket(), self._xi_cache.ticket()})
-        self.theta_port = self.DeclareVectorOutputPort(
-            "theta", R * n, self._calc_theta, prerequisites_of_calc={self.xc_ticket()})
+        self.theta_port = self.DeclareStateOutputPort("theta", ContinuousStateIndex(0))
 
     def _calc_xi(self, context, value):
         value.set_value(self.basis(self.x_port.Eval(context)))
@@ -76,9 +75,6 @@ class AdaptiveFuzzyController(LeafSystem):
 
     def _calc_tau_d(self, context, output):
         output.SetFromVector(self.xi(context) @ self._theta(context))
-
-    def _calc_theta(self, context, output):
-        output.SetFromVector(context.get_continuous_state_vector().get_value())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         p = self.params

@@ -3,7 +3,7 @@
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
 from afofc_drake.validation import InputError, require_positive, require_positive_definite
 
@@ -52,11 +52,8 @@ class HighGainObserver(LeafSystem):
         if x0.shape != (2 * n,):
             raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
         self.DeclareContinuousState(BasicVector(x0))
-        self.e_hat_port = self.DeclareVectorOutputPort(
-            "e_hat", 2 * n, self._calc_e_hat, prerequisites_of_calc={self.xc_ticket()})
-
-    def _calc_e_hat(self, context, output):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector())
+        # A state output port: no direct feedthrough, and computed in C++ (no Python callback).
+        self.e_hat_port = self.DeclareStateOutputPort("e_hat", ContinuousStateIndex(0))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().get_value()

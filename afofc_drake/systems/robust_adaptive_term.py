@@ -3,7 +3,7 @@
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
 from afofc_drake.adaptation import check_box, project_scalar
 from afofc_drake.validation import InputError, require_positive
@@ -50,17 +50,13 @@ class RobustAdaptiveTerm(LeafSystem):
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
         self.DeclareContinuousState(BasicVector([params.theta_s0]))
         self.tau_s_port = self.DeclareVectorOutputPort("tau_s", num_joints, self._calc_tau_s)
-        self.theta_s_port = self.DeclareVectorOutputPort(
-            "theta_s", 1, self._calc_theta_s, prerequisites_of_calc={self.xc_ticket()})
+        self.theta_s_port = self.DeclareStateOutputPort("theta_s", ContinuousStateIndex(0))
 
     def _theta_s(self, context) -> float:
         return context.get_continuous_state_vector()[0]
 
     def _calc_tau_s(self, context, output):
         output.SetFromVector(robust_torque(self._theta_s(context), self.s_port.Eval(context), self.params.eps0))
-
-    def _calc_theta_s(self, context, output):
-        output.SetFromVector([self._theta_s(context)])
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         p = self.params
