@@ -8,12 +8,20 @@ from pydrake.math import RealContinuousLyapunovEquation
 from afofc_drake.validation import InputError, require_positive_definite
 
 
-def check_box(name: str, lo: float, hi: float, delta: float) -> None:
-    """lo < hi and delta > 0, all finite."""
+def check_box(name: str, lo: float, hi: float, delta: float, initial_name: str, initial) -> None:
+    """lo < hi and delta > 0, all finite, and every initial value in [lo, hi]."""
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
         raise InputError(f"{name}: the box needs finite lo < hi, got lo = {lo!r}, hi = {hi!r}")
     if not (np.isfinite(delta) and delta > 0):
         raise InputError(f"{name}: delta must be > 0, got {delta!r}")
+    initial = np.asarray(initial, dtype=float)
+    if not np.all((initial >= lo) & (initial <= hi)):
+        raise InputError(f"{name}.{initial_name} must lie in its box [lo, hi] = [{lo}, {hi}]")
+
+
+def box_bound(lo: float, hi: float, delta: float) -> float:
+    """max |theta| over [lo - delta, hi + delta], where projection keeps theta."""
+    return max(abs(lo), abs(hi)) + delta
 
 
 def project(theta, rate, lo, hi, delta):

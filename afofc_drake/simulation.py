@@ -11,8 +11,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from afofc_drake.diagrams.closed_loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.io import AtomicFolder

@@ -97,7 +97,7 @@ def test_encoder_quantises_and_seeded_noise_is_reproducible(paper):
     # a reading is at most half a count plus one sample's motion away from the true q
     max_motion = np.max(np.abs(run.arrays["v"])) * 0.001
     assert np.max(np.abs(run.arrays["q_measured"] - run.arrays["q"])) <= np.pi / cpr + max_motion + 1e-12
-    noisy = lambda seed: simulate(dataclasses.replace(short, encoder=EncoderConfig(noise_std=1e-3, seed=seed)))  # noqa: E731
+    noisy = lambda seed: simulate(dataclasses.replace(short, encoder=EncoderConfig(noise_std=1e-3, seed=seed)))
     a, b, c = noisy(1), noisy(1), noisy(2)
     np.testing.assert_array_equal(a.arrays["q_measured"], b.arrays["q_measured"])
     assert np.max(np.abs(a.arrays["q_measured"] - c.arrays["q_measured"])) > 1e-4

@@ -9,8 +9,14 @@ import pytest
 from afofc_drake.cli import main
 from afofc_drake.models import robots as robots_mod
 from afofc_drake.models.crosscheck import check_model
-from afofc_drake.models.robots import (ERD_ROBOTS, KNOWN_ROBOTS, PAPER_ARM_URDF, load_robot,
-                                       make_pinocchio_model, make_plant)
+from afofc_drake.models.robots import (
+    ERD_ROBOTS,
+    KNOWN_ROBOTS,
+    PAPER_ARM_URDF,
+    load_robot,
+    make_pinocchio_model,
+    make_plant,
+)
 from afofc_drake.models.two_link import PAPER_ARM, TwoLinkArm, two_link_urdf
 from afofc_drake.validation import InputError
 

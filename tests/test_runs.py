@@ -1,7 +1,6 @@
 """Full runs: fidelity against an independent scipy integration, Theorem 2's recovery, the tuned
 preset's target, the projection box, saving and reloading, and clear errors before any run."""
 
-import dataclasses
 import json
 
 import numpy as np
@@ -90,7 +89,7 @@ def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_pat
 
 
 def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path, monkeypatch):
-    import afofc_drake.plots as plots
+    from afofc_drake import plots
 
     def broken(*_args, **_kwargs):
         raise RuntimeError("disk full")

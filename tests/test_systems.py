@@ -4,13 +4,20 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
 from afofc_drake.adaptation import project
 from afofc_drake.fuzzy import paper_basis
-from afofc_drake.systems import (AdaptiveFuzzyController, FuzzyAdaptationParams, HighGainObserver,
-                                 ObserverParams, ReferenceParams, RobustAdaptiveTerm, RobustTermParams,
-                                 SquareWaveReference)
+from afofc_drake.systems import (
+    AdaptiveFuzzyController,
+    FuzzyAdaptationParams,
+    HighGainObserver,
+    ObserverParams,
+    ReferenceParams,
+    RobustAdaptiveTerm,
+    RobustTermParams,
+    SquareWaveReference,
+)
 from afofc_drake.systems.sliding_gain import make_sliding_gain, sliding_gain_matrix
 from afofc_drake.systems.square_wave_reference import filtered_square_wave
 from afofc_drake.validation import InputError
@@ -58,7 +65,7 @@ def _observer_steady_error(eps):
 
 
 def test_observer_converges_and_error_scales_with_eps():
-    e1_err_a, e2_err_a = _observer_steady_error(0.02)
+    _, e2_err_a = _observer_steady_error(0.02)
     e1_err_b, e2_err_b = _observer_steady_error(0.01)
     assert e2_err_a < 0.05 and e2_err_b < 0.025, (e2_err_a, e2_err_b)
     ratio = e2_err_a / e2_err_b

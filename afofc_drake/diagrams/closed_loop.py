@@ -21,14 +21,23 @@ import dataclasses
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import (Adder, ConstantVectorSource, Gain, LogVectorOutput, MatrixGain,
-                                        Multiplexer, RandomSource, Saturation, Sine, VectorLogSink)
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    Gain,
+    LogVectorOutput,
+    MatrixGain,
+    Multiplexer,
+    RandomSource,
+    Saturation,
+    Sine,
+    VectorLogSink,
+)
 
 from afofc_drake.fuzzy import paper_basis
 from afofc_drake.models.robots import make_plant
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.systems import (AdaptiveFuzzyController, HighGainObserver, RobustAdaptiveTerm,
-                                 SquareWaveReference)
+from afofc_drake.systems import AdaptiveFuzzyController, HighGainObserver, RobustAdaptiveTerm, SquareWaveReference
 from afofc_drake.systems.encoder import Encoder
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
@@ -46,10 +55,6 @@ class ClosedLoop:
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
-
-
-def _selector(n: int, blocks: list[np.ndarray]) -> np.ndarray:
-    return np.hstack(blocks)
 
 
 def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:

@@ -5,5 +5,13 @@ from afofc_drake.systems.high_gain_observer import HighGainObserver, ObserverPar
 from afofc_drake.systems.robust_adaptive_term import RobustAdaptiveTerm, RobustTermParams
 from afofc_drake.systems.square_wave_reference import ReferenceParams, SquareWaveReference
 
-__all__ = ["AdaptiveFuzzyController", "FuzzyAdaptationParams", "HighGainObserver", "ObserverParams",
-           "RobustAdaptiveTerm", "RobustTermParams", "ReferenceParams", "SquareWaveReference"]
+__all__ = [
+           "AdaptiveFuzzyController",
+           "FuzzyAdaptationParams",
+           "HighGainObserver",
+           "ObserverParams",
+           "ReferenceParams",
+           "RobustAdaptiveTerm",
+           "RobustTermParams",
+           "SquareWaveReference",
+]

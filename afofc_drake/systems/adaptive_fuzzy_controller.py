@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
 
-from afofc_drake.adaptation import check_box, project
+from afofc_drake.adaptation import box_bound, check_box, project
 from afofc_drake.fuzzy import FuzzyBasis
 from afofc_drake.validation import InputError, require_positive
 
@@ -21,13 +21,11 @@ class FuzzyAdaptationParams:
 
     def validate(self) -> None:
         require_positive("fuzzy.gamma", self.gamma)
-        check_box("fuzzy", self.lo, self.hi, self.delta)
-        if not (self.lo <= self.theta0 <= self.hi):
-            raise InputError(f"fuzzy.theta0 must be in [lo, hi] = [{self.lo}, {self.hi}], got {self.theta0!r}")
+        check_box("fuzzy", self.lo, self.hi, self.delta, "theta0", self.theta0)
 
     def torque_bound(self) -> float:
         """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""
-        return max(abs(self.lo), abs(self.hi)) + self.delta
+        return box_bound(self.lo, self.hi, self.delta)
 
 
 class AdaptiveFuzzyController(LeafSystem):
@@ -52,8 +50,7 @@ class AdaptiveFuzzyController(LeafSystem):
         theta0 = np.asarray(theta0, dtype=float).reshape(-1)
         if theta0.size != R * n:
             raise InputError(f"fuzzy theta0 must have R n = {R * n} entries, got {theta0.size}")
-        if np.any(theta0 < params.lo) or np.any(theta0 > params.hi):
-            raise InputError(f"fuzzy theta0 must lie in its box [{params.lo}, {params.hi}]")
+        check_box("fuzzy", params.lo, params.hi, params.delta, "theta0", theta0)
         self.DeclareContinuousState(BasicVector(theta0))
         self._xi_cache = self.DeclareCacheEntry(
             "xi", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(R)), calc=self._calc_xi),

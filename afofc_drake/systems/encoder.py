@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, DiscreteStateIndex, LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 from afofc_drake.validation import InputError, require_positive
 

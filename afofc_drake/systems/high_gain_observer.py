@@ -25,7 +25,7 @@ class ObserverParams:
 
     def matrices(self, num_joints: int) -> tuple[np.ndarray, np.ndarray]:
         self.validate(num_joints)
-        as_matrix = lambda v: np.diag(v) if np.ndim(v) == 1 else np.asarray(v, dtype=float)  # noqa: E731
+        as_matrix = lambda v: np.diag(v) if np.ndim(v) == 1 else np.asarray(v, dtype=float)
         return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
 
 

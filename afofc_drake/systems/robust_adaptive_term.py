@@ -5,8 +5,8 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
-from afofc_drake.adaptation import check_box, project_scalar
-from afofc_drake.validation import InputError, require_positive
+from afofc_drake.adaptation import box_bound, check_box, project_scalar
+from afofc_drake.validation import require_positive
 
 
 @dataclasses.dataclass
@@ -21,13 +21,11 @@ class RobustTermParams:
     def validate(self) -> None:
         require_positive("robust.gamma", self.gamma)
         require_positive("robust.eps0", self.eps0)
-        check_box("robust", self.lo, self.hi, self.delta)
-        if not (self.lo <= self.theta_s0 <= self.hi):
-            raise InputError(f"robust.theta_s0 must be in [lo, hi] = [{self.lo}, {self.hi}], got {self.theta_s0!r}")
+        check_box("robust", self.lo, self.hi, self.delta, "theta_s0", self.theta_s0)
 
     def torque_bound(self) -> float:
         """S2 >= max |tau_s| = max |theta_s| (|tanh| < 1)."""
-        return max(abs(self.lo), abs(self.hi)) + self.delta
+        return box_bound(self.lo, self.hi, self.delta)
 
 
 def robust_torque(theta_s: float, s, eps0: float) -> np.ndarray:
