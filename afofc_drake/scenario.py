@@ -13,12 +13,13 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import SimulatorConfig
 
+from afofc_drake.adaptation import lyapunov_P
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.systems.adaptive_fuzzy_controller import FuzzyAdaptationParams
 from afofc_drake.systems.high_gain_observer import ObserverParams
 from afofc_drake.systems.robust_adaptive_term import RobustTermParams
 from afofc_drake.systems.square_wave_reference import ReferenceParams
-from afofc_drake.validation import InputError, require_nonnegative, require_positive
+from afofc_drake.validation import InputError, require_finite, require_nonnegative, require_positive
 
 PRESET_DIR = Path(__file__).parent / "presets"
 FEEDBACK_KINDS = ("state", "output")
@@ -84,20 +85,21 @@ class Scenario:
 
 def _require_len(name: str, value, size: int) -> None:
     if len(value) != size:
-        raise InputError(f"{name} must have {size} entries (one per {'joint' if size == 2 else 'error state'}), got {len(value)}")
+        raise InputError(f"{name} must have {size} entries, got {len(value)}")
 
 
 def validate_scenario(s: Scenario) -> Scenario:
     """Check every field; raise InputError naming the first bad one. Returns ``s``."""
-    from afofc_drake.adaptation import lyapunov_P
-
     n = s.num_joints
     if s.feedback not in FEEDBACK_KINDS:
         raise InputError(f"feedback must be one of {FEEDBACK_KINDS}, got {s.feedback!r}")
     require_positive("duration", s.duration)
-    require_positive("log_period", s.log_period)
     if not (0 <= s.steady_start < s.duration):
         raise InputError(f"steady_start must be in [0, duration) = [0, {s.duration}), got {s.steady_start!r}")
+    require_positive("log_period", s.log_period)
+    if s.log_period > s.duration - s.steady_start:
+        raise InputError(f"log_period must be in (0, duration - steady_start] = (0, {s.duration - s.steady_start}] "
+                         f"so that the steady window has samples, got {s.log_period!r}")
     s.plant.validate("plant")
     s.reference.validate()
     _require_len("gains.KP", s.gains.KP, n)
@@ -115,8 +117,6 @@ def validate_scenario(s: Scenario) -> Scenario:
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")
     _require_len("disturbance.amplitude", d.amplitude, n)
-    from afofc_drake.validation import require_finite
-
     require_finite("disturbance.amplitude", d.amplitude)
     require_nonnegative("disturbance.frequency", d.frequency)
     require_finite("disturbance.phase", d.phase)
