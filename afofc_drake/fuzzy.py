@@ -75,9 +75,9 @@ class FuzzyBasis:
         self._input_of = np.repeat(np.arange(self.num_inputs), self.shape)
         self._c = np.array([mf.c for mf in flat])
         self._inv_w = 1.0 / np.array([mf.width for mf in flat])
-        is_gauss = np.array([mf.kind == GAUSS for mf in flat])
-        self._gauss = np.flatnonzero(is_gauss)
-        self._sig = np.flatnonzero(~is_gauss)
+        self._is_gauss = np.array([mf.kind == GAUSS for mf in flat])
+        self._gauss = np.flatnonzero(self._is_gauss)
+        self._sig = np.flatnonzero(~self._is_gauss)
         self._bounds = np.cumsum((0,) + self.shape)
         self._uniform = len(set(self.shape)) == 1
 
@@ -100,16 +100,14 @@ class FuzzyBasis:
     def normalised_memberships(self, x) -> list[np.ndarray]:
         """Per input, mu_ij / sum_j mu_ij (each sums to one)."""
         z = self._scaled(x)
-        mu = np.empty_like(z)
-        zg = z[self._gauss]
-        mu[self._gauss] = np.exp(-zg * zg)
+        # Both forms on all sets, then pick: cheaper than fancy-indexed assignment for ~20 sets.
         # Clipped exponent: exp(700) is finite, so the sigmoid never overflows; beyond, it is ~0.
-        mu[self._sig] = 1.0 / (1.0 + np.exp(np.minimum(z[self._sig], 700.0)))
+        mu = np.where(self._is_gauss, np.exp(-z * z), 1.0 / (1.0 + np.exp(np.minimum(z, 700.0))))
         if self._uniform:
             rows = mu.reshape(self.num_inputs, self.shape[0])
             sums = rows.sum(axis=1)
             if sums.min() > _TINY:
-                return list(rows / sums[:, None])
+                return rows / sums[:, None]
         else:
             parts = self._split(mu)
             if min(p.sum() for p in parts) > _TINY:
@@ -128,8 +126,13 @@ class FuzzyBasis:
             raise InputError(f"fuzzy input x must have {self.num_inputs} entries, got shape {x.shape}")
         factors = self.normalised_memberships(x)
         # Outer products pairwise (a tree), cheaper than a left-to-right chain; C order is kept.
+        # Equal-sized rows are paired all at once, one batched outer product per tree level.
+        while isinstance(factors, np.ndarray) and factors.shape[0] > 1 and factors.shape[0] % 2 == 0:
+            k = factors.shape[0]
+            factors = (factors[0::2, :, None] * factors[1::2, None, :]).reshape(k // 2, -1)
+        factors = list(factors)
         while len(factors) > 1:
-            paired = [(a[:, None] * b).reshape(-1) for a, b in zip(factors[::2], factors[1::2])]
+            paired = [(a[:, None] * b).ravel() for a, b in zip(factors[::2], factors[1::2])]
             factors = paired + ([factors[-1]] if len(factors) % 2 else [])
         return factors[0]
 

@@ -70,6 +70,14 @@ def test_xi_uneven_grid_equals_brute_force():
     assert basis(x).reshape(2, 3).shape == (2, 3)
 
 
+def test_xi_odd_number_of_equal_inputs_equals_brute_force():
+    from afofc_drake.fuzzy import paper_position_sets
+
+    basis = FuzzyBasis([paper_position_sets()] * 3)  # batched tree level, then an odd leftover
+    x = np.array([0.1, -0.6, 0.9])
+    np.testing.assert_allclose(basis(x), brute_force_xi(basis, x), atol=1e-12)
+
+
 def test_xi_far_outside_every_set_stays_finite():
     basis = paper_basis()
     xi = basis(np.array([0.1, -0.2, 50.0, -50.0]))
