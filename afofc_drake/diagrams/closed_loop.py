@@ -88,19 +88,21 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
             builder.Connect(noise_gain.get_output_port(), noisy.get_input_port(1))
             q_port = noisy.get_output_port()
 
-    desired_and_measured = add("position_error_inputs", Multiplexer([n, n]))
-    builder.Connect(reference.GetOutputPort("q_desired"), desired_and_measured.get_input_port(0))
+    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
+    x_desired = reference.GetOutputPort("x_desired")
+    desired_and_measured = add("position_error_inputs", Multiplexer([2 * n, n]))
+    builder.Connect(x_desired, desired_and_measured.get_input_port(0))
     builder.Connect(q_port, desired_and_measured.get_input_port(1))
-    position_error = add("position_error", MatrixGain(np.hstack([I, -I])))
+    position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
     builder.Connect(desired_and_measured.get_output_port(), position_error.get_input_port())
 
     if scenario.feedback == "state":
         velocity_sensor = add("velocity_sensor", MatrixGain(np.hstack([Z, I])))
         builder.Connect(plant.get_state_output_port(), velocity_sensor.get_input_port())
-        velocity_inputs = add("velocity_error_inputs", Multiplexer([n, n]))
-        builder.Connect(reference.GetOutputPort("v_desired"), velocity_inputs.get_input_port(0))
+        velocity_inputs = add("velocity_error_inputs", Multiplexer([2 * n, n]))
+        builder.Connect(x_desired, velocity_inputs.get_input_port(0))
         builder.Connect(velocity_sensor.get_output_port(), velocity_inputs.get_input_port(1))
-        velocity_error = add("velocity_error", MatrixGain(np.hstack([I, -I])))
+        velocity_error = add("velocity_error", MatrixGain(np.hstack([Z, I, -I])))
         builder.Connect(velocity_inputs.get_output_port(), velocity_error.get_input_port())
         error_state = add("error_state", Multiplexer([n, n]))
         builder.Connect(position_error.get_output_port(), error_state.get_input_port(0))
@@ -116,11 +118,11 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     builder.Connect(e_port, sliding.get_input_port())
 
     # x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback.
-    fuzzy_input_signals = add("fuzzy_input_signals", Multiplexer([n, n, 2 * n]))
+    fuzzy_input_signals = add("fuzzy_input_signals", Multiplexer([n, 2 * n, 2 * n]))
     builder.Connect(q_port, fuzzy_input_signals.get_input_port(0))
-    builder.Connect(reference.GetOutputPort("v_desired"), fuzzy_input_signals.get_input_port(1))
+    builder.Connect(x_desired, fuzzy_input_signals.get_input_port(1))
     builder.Connect(e_port, fuzzy_input_signals.get_input_port(2))
-    fuzzy_input = add("fuzzy_input", MatrixGain(np.block([[I, Z, Z, Z], [Z, I, Z, -I]])))
+    fuzzy_input = add("fuzzy_input", MatrixGain(np.block([[I, Z, Z, Z, Z], [Z, Z, I, Z, -I]])))
     builder.Connect(fuzzy_input_signals.get_output_port(), fuzzy_input.get_input_port())
 
     basis = paper_basis(n)

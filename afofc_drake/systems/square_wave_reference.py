@@ -3,7 +3,7 @@
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
 from afofc_drake.validation import require_positive
 
@@ -38,7 +38,8 @@ class SquareWaveReference(LeafSystem):
 
     No inputs. Discrete state r (n) [rad], flipped by a periodic event every T/2 so the integrator
     lands exactly on each jump. Continuous state (q_d [rad], q_d' [rad/s]) (2n), at rest at 0.
-    Outputs ``q_desired`` (n) [rad], ``v_desired`` (n) [rad/s], ``a_desired`` (n) [rad/s^2].
+    Outputs ``q_desired`` (n) [rad], ``v_desired`` (n) [rad/s], ``x_desired`` = (q_desired,
+    v_desired) (2n, the state), ``a_desired`` (n) [rad/s^2].
     """
 
     def __init__(self, params: ReferenceParams, num_joints: int = 2):
@@ -57,6 +58,8 @@ class SquareWaveReference(LeafSystem):
             "q_desired", n, lambda c, o: o.SetFromVector(self._x(c)[:n]), prerequisites_of_calc=state)
         self.v_port = self.DeclareVectorOutputPort(
             "v_desired", n, lambda c, o: o.SetFromVector(self._x(c)[n:]), prerequisites_of_calc=state)
+        # (q_d, q_d') as one state output port: computed in C++, no Python callback per evaluation.
+        self.x_port = self.DeclareStateOutputPort("x_desired", ContinuousStateIndex(0))
         self.a_port = self.DeclareVectorOutputPort(
             "a_desired", n, lambda c, o: o.SetFromVector(self._accel(c)),
             prerequisites_of_calc={self.xc_ticket(), self.xd_ticket()})
