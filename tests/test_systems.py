@@ -117,9 +117,9 @@ def test_reference_matches_closed_form_over_two_periods():
     params = ReferenceParams(period=8.0, amplitude=1.0, wn=2.0)
     builder = DiagramBuilder()
     ref = builder.AddSystem(SquareWaveReference(params))
-    assert ports(ref) == ({}, {"q_desired": 2, "v_desired": 2, "a_desired": 2})
+    assert ports(ref) == ({}, {"q_desired": 2, "v_desired": 2, "x_desired": 4, "a_desired": 2})
     logs = {name: LogVectorOutput(ref.GetOutputPort(name), builder, publish_period=0.01)
-            for name in ("q_desired", "v_desired", "a_desired")}
+            for name in ("q_desired", "v_desired", "x_desired", "a_desired")}
     diagram = builder.Build()
     sim = Simulator(diagram)
     sim.get_mutable_integrator().set_target_accuracy(1e-9)
@@ -140,6 +140,8 @@ def test_reference_matches_closed_form_over_two_periods():
     a = logs["a_desired"].FindLog(sim.get_context()).data()
     np.testing.assert_allclose(v[:, away], np.tile(v_exp[away], (2, 1)), atol=1e-5)
     np.testing.assert_allclose(a[:, away], np.tile(a_exp[away], (2, 1)), atol=1e-5)
+    x = logs["x_desired"].FindLog(sim.get_context()).data()
+    np.testing.assert_array_equal(x, np.vstack([q.data(), v]))
 
 
 def test_filtered_square_wave_closed_form_basics():
