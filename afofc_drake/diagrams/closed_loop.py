@@ -1,6 +1,6 @@
 """The Theorem 1 (state feedback) and Theorem 2 (output feedback) loops around the arm.
 
-    reference ─► q_d, q_d', q_d''
+    reference ─► x_d = (q_d, q_d')                 (its state output port)
     plant ─► position_sensor ─► [encoder (+ encoder_noise)] ─► q
     e1 = q_d - q                                   (position_error, MatrixGain)
     e  = (e1, q_d' - q')        state feedback     (velocity_sensor, velocity_error, error_state)
@@ -41,6 +41,17 @@ from afofc_drake.systems import AdaptiveFuzzyController, HighGainObserver, Robus
 from afofc_drake.systems.encoder import Encoder
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
+
+# Logger name -> what it records (all at scenario.log_period).
+LOGGED_SIGNALS = {
+    "state": "plant state (q [rad], q' [rad/s])",
+    "q_measured": "q as the controller reads it [rad]",
+    "q_desired": "[rad]", "v_desired": "[rad/s]",
+    "e_used": "the error the controller uses: e (state feedback) or e_hat (output feedback)",
+    "fuzzy_input": "x = (q, q_d' - e2) [rad, rad/s]",
+    "tau": "saturated torque [N m]", "tau_d": "fuzzy torque [N m]", "tau_s": "robust torque [N m]",
+    "theta_s": "[N m]", "theta_summary": "(||Theta||, min Theta, max Theta) [N m]",
+}
 
 
 @dataclasses.dataclass
@@ -170,6 +181,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         "theta_s": robust.GetOutputPort("theta_s"),
         "theta_summary": monitor.get_output_port(),
     }
+    assert sources.keys() == LOGGED_SIGNALS.keys()
     loggers = {}
     for name, port in sources.items():
         logger = LogVectorOutput(port, builder, publish_period=period)
