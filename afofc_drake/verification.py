@@ -57,12 +57,12 @@ def make_rhs(scenario: Scenario):
             e = np.concatenate([e1, vd - v])
         s = K @ e
         xi = basis(np.concatenate([q, vd - e[n:]]))
-        tau_d = theta.reshape(R, n).T @ xi
+        tau_d = theta.reshape(n, R) @ xi  # Theta stored column by column, as in the LeafSystem
         tanh = np.tanh(s / rb.eps0)
         tau = np.clip(tau_d + theta_s * tanh, -S, S)
         qdd = arm.forward_dynamics(q, v, tau)
         ad = wn**2 * (r - qd) - 2 * wn * vd
-        theta_dot = project(theta, fz.gamma * np.outer(xi, s).reshape(-1), fz.lo, fz.hi, fz.delta)
+        theta_dot = project(theta, fz.gamma * np.outer(s, xi).reshape(-1), fz.lo, fz.hi, fz.delta)
         theta_s_dot = project(np.array([theta_s]), np.array([rb.gamma * s @ tanh]), rb.lo, rb.hi, rb.delta)
         parts = [v, qdd, vd, ad] + ([e_hat_dot] if output else []) + [theta_dot, theta_s_dot]
         return np.concatenate(parts)

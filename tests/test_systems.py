@@ -89,9 +89,9 @@ def test_fuzzy_controller_ports_outputs_and_derivatives():
         dut.GetInputPort("x").FixValue(context, x)
         dut.GetInputPort("s").FixValue(context, s)
         xi = basis(x)
-        np.testing.assert_allclose(dut.GetOutputPort("tau_d").Eval(context), theta.reshape(625, 2).T @ xi, rtol=1e-12)
+        np.testing.assert_allclose(dut.GetOutputPort("tau_d").Eval(context), theta.reshape(625, 2, order="F").T @ xi, rtol=1e-12)
         np.testing.assert_array_equal(dut.GetOutputPort("theta").Eval(context), theta)
-        expected = project(theta, 50.0 * np.outer(xi, s).reshape(-1), -2.0, 3.0, 0.2)
+        expected = project(theta, 50.0 * np.outer(xi, s).reshape(-1, order="F"), -2.0, 3.0, 0.2)
         np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), expected, rtol=1e-12)
 
 

@@ -33,7 +33,8 @@ class AdaptiveFuzzyController(LeafSystem):
 
     Inputs: ``x`` (the fuzzy input, basis.num_inputs; (q [rad], q' [rad/s]) under state feedback,
     (q, q_d' - e2_hat) under output feedback) and ``s`` (n) = phi_g0 B^T P e.
-    Continuous state: Theta, R x n [N m], stored row-major (Theta[l, j] at l * n + j).
+    Continuous state: Theta, R x n [N m], stored column by column (joint j's consequents
+    Theta[:, j] at j * R ... j * R + R - 1), i.e. Theta flattened in Fortran order.
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
     xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
     """
@@ -66,15 +67,16 @@ class AdaptiveFuzzyController(LeafSystem):
     def xi(self, context) -> np.ndarray:
         return self._xi_cache.Eval(context)
 
-    def _theta(self, context) -> np.ndarray:
-        # A read-only view of the state, no copy.
-        return context.get_continuous_state_vector().get_value().reshape(self.basis.num_rules, self.n)
+    def theta_columns(self, context) -> np.ndarray:
+        """Theta^T (n x R) [N m]: row j holds joint j's consequents. A view of the state, no copy."""
+        return context.get_continuous_state_vector().get_value().reshape(self.n, self.basis.num_rules)
 
     def _calc_tau_d(self, context, output):
-        output.SetFromVector(self.xi(context) @ self._theta(context))
+        output.SetFromVector(self.theta_columns(context) @ self.xi(context))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         p = self.params
         theta = context.get_continuous_state_vector().get_value()
-        raw = np.outer(self.xi(context), p.gamma * self.s_port.Eval(context)).reshape(-1)
+        # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy.
+        raw = ((p.gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
         derivatives.get_mutable_vector().SetFromVector(project(theta, raw, p.lo, p.hi, p.delta))
