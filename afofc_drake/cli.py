@@ -71,11 +71,11 @@ def _cmd_plot(args) -> int:
 
 
 def _cmd_recovery(args) -> int:
-    from afofc_drake.recovery import run_recovery
+    from afofc_drake.recovery import DEFAULT_EPS, run_recovery
     from afofc_drake.scenario import load_scenario
 
     scenario = load_scenario(args.scenario, args.set or [])
-    eps = [float(e) for e in args.eps.split(",")]
+    eps = DEFAULT_EPS if args.eps is None else [float(e) for e in args.eps.split(",")]
     result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True))
     result.save(args.out)
     print(result.csv(), end="")
@@ -122,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("recovery", help="Theorem 2: max |q_OF - q_SF| for several observer eps")
     p.add_argument("--scenario", default="paper-output-feedback")
-    p.add_argument("--eps", default="0.04,0.02,0.01,0.005,0.0025", help="comma-separated eps values [s]")
+    p.add_argument("--eps", help="comma-separated eps values [s] (default: 0.04,0.02,0.01,0.005,0.0025)")
     p.add_argument("--out", required=True)
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.set_defaults(func=_cmd_recovery)

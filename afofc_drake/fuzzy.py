@@ -3,8 +3,8 @@
 Product inference, centre-average defuzzifier, singleton fuzzifier over the full grid of rules.
 Because the rule grid is an outer product, the normaliser factorises:
 sum_k prod_i mu_i(k) = prod_i sum_j mu_ij, so xi is the outer product of the per-input
-normalised memberships. Each input is normalised in the log domain, so memberships that all
-underflow (far outside every set) still give a finite xi that sums to one.
+normalised memberships. An input whose memberships all underflow (far outside every set) is
+normalised in the log domain instead, so xi stays finite and sums to one.
 """
 
 from __future__ import annotations
@@ -51,10 +51,6 @@ class MembershipFunction:
 
     def __call__(self, x):
         return gauss(x, self.c, self.width) if self.kind == GAUSS else sig(x, self.c, self.width)
-
-    def log(self, x):
-        z = (np.asarray(x, dtype=float) - self.c) / self.width
-        return -(z**2) if self.kind == GAUSS else -np.logaddexp(0.0, z)
 
 
 class FuzzyBasis:

@@ -11,6 +11,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
+def _save(fig, path) -> Path:
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_tracking(result, path) -> Path:
     """Per joint: desired (dashed) and actual (solid) position [rad]; control torque [N m]."""
     a, scenario = result.arrays, result.scenario
@@ -31,11 +39,7 @@ def plot_tracking(result, path) -> Path:
         ax.set_xlabel("t [s]")
         ax.grid(alpha=0.3)
     fig.suptitle(f"{scenario.description or 'afofc run'} ({theorem})", fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_recovery(recovery, path) -> Path:
@@ -51,8 +55,4 @@ def plot_recovery(recovery, path) -> Path:
     ax.set_title("Theorem 2: output feedback recovers state feedback as eps -> 0", fontsize=10)
     ax.grid(which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)

@@ -42,16 +42,15 @@ class RunResult:
     arrays: dict[str, np.ndarray]  # see ARRAY_DOC
     metrics: dict  # see compute_metrics
 
-    def save(self, folder, figures: bool = True) -> Path:
+    def save(self, folder) -> Path:
         """Write log.npz, metrics.json, scenario.yaml and the figure into ``folder`` atomically."""
         with AtomicFolder(folder) as tmp:
             np.savez(tmp / LOG_FILE, **self.arrays)
             (tmp / METRICS_FILE).write_text(json.dumps(self.metrics, indent=2) + "\n")
             (tmp / SCENARIO_FILE).write_text(dump_scenario(self.scenario))
-            if figures:
-                from afofc_drake.plots import plot_tracking
+            from afofc_drake.plots import plot_tracking
 
-                plot_tracking(self, tmp / FIGURE_FILE)
+            plot_tracking(self, tmp / FIGURE_FILE)
         return Path(folder)
 
 
@@ -132,10 +131,8 @@ def integrator_statistics(simulator: Simulator) -> dict:
     }
 
 
-def simulate(scenario: Scenario, feedback: str | None = None) -> RunResult:
+def simulate(scenario: Scenario) -> RunResult:
     """Validate, build, run for ``scenario.duration`` and return logged arrays plus metrics."""
-    if feedback is not None:
-        scenario = dataclasses.replace(scenario, feedback=feedback)
     validate_scenario(scenario)
     loop = make_closed_loop_diagram(scenario)
     simulator = make_simulator(loop, scenario)

@@ -19,7 +19,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import ContinuousStateIndex, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
-from afofc_drake.diagrams import make_closed_loop_diagram
+from afofc_drake.diagrams.closed_loop import LOGGED_SIGNALS
 from afofc_drake.models.robots import make_plant
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
@@ -68,7 +68,7 @@ def framework_floor(run):
     builder.Connect(fuzzy.get_output_port(), torque.get_input_port(0))
     builder.Connect(robust.get_output_port(), torque.get_input_port(1))
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
-    for _ in range(len(make_closed_loop_diagram(run.scenario).loggers)):
+    for _ in range(len(LOGGED_SIGNALS)):
         LogVectorOutput(plant.get_state_output_port(), builder, publish_period=run.scenario.log_period)
     diagram = builder.Build()
     simulator = Simulator(diagram)
