@@ -1,6 +1,7 @@
 """Membership functions and the normalised fuzzy basis xi(x) of eq. (3). Plain numpy, no Drake.
 
-Product inference, centre-average defuzzifier, singleton fuzzifier over the full grid of rules.
+Product inference, centre-average defuzzifier, singleton fuzzifier, over the full grid of rules
+(``FuzzyBasis``, the paper's) or per joint (``PerJointBasis``, 25 rules a joint).
 Because the rule grid is an outer product, the normaliser factorises:
 sum_k prod_i mu_i(k) = prod_i sum_j mu_ij, so xi is the outer product of the per-input
 normalised memberships. An input whose memberships all underflow (far outside every set) is
@@ -133,11 +134,11 @@ class FuzzyBasis:
         return factors[0]
 
 
-def paper_position_sets() -> list[MembershipFunction]:
-    """The paper's five sets on a joint position [rad] (Section V)."""
-    return [MembershipFunction(SIG, -0.75, 0.1), MembershipFunction(GAUSS, -0.5, 0.3),
-            MembershipFunction(GAUSS, 0.0, 0.3), MembershipFunction(GAUSS, 0.5, 0.3),
-            MembershipFunction(SIG, 0.75, -0.1)]
+def paper_position_sets(centre: float = 0.0) -> list[MembershipFunction]:
+    """The paper's five sets on a joint position [rad] (Section V), shifted to ``centre`` [rad]."""
+    return [MembershipFunction(SIG, centre - 0.75, 0.1), MembershipFunction(GAUSS, centre - 0.5, 0.3),
+            MembershipFunction(GAUSS, centre, 0.3), MembershipFunction(GAUSS, centre + 0.5, 0.3),
+            MembershipFunction(SIG, centre + 0.75, -0.1)]
 
 
 def paper_velocity_sets() -> list[MembershipFunction]:
@@ -147,7 +148,75 @@ def paper_velocity_sets() -> list[MembershipFunction]:
             MembershipFunction(SIG, 1.13, -0.2)]
 
 
-def paper_basis(num_joints: int = 2) -> FuzzyBasis:
-    """The paper's basis over x = (q1, ..., qn, q1', ..., qn'): 5^(2n) rules (625 for n = 2)."""
-    return FuzzyBasis([paper_position_sets() for _ in range(num_joints)]
-                      + [paper_velocity_sets() for _ in range(num_joints)])
+def _centres(num_joints: int, home) -> np.ndarray:
+    home = np.zeros(num_joints) if home is None else require_finite("home posture", home).reshape(-1)
+    if home.shape != (num_joints,):
+        raise InputError(f"home posture must have {num_joints} entries, got {home.size}")
+    return home
+
+
+def paper_basis(num_joints: int = 2, home=None) -> FuzzyBasis:
+    """The paper's basis over x = (q1, ..., qn, q1', ..., qn'): 5^(2n) rules (625 for n = 2).
+
+    ``home`` [rad] (default 0) shifts each joint's position sets to its home posture.
+    """
+    home = _centres(num_joints, home)
+    return FuzzyBasis([paper_position_sets(c) for c in home] + [paper_velocity_sets() for _ in range(num_joints)])
+
+
+class PerJointBasis:
+    """Joint j's rules over its own (q_j, q_j') only: R = 25 rules a joint, 25 n parameters in all.
+
+    Input x = (q1, ..., qn, q1', ..., qn') as for ``paper_basis``. ``__call__`` returns Xi (n, R):
+    row j is joint j's normalised basis, in the C order of (position set, velocity set), i.e. row j
+    equals ``FuzzyBasis([paper_position_sets(home_j), paper_velocity_sets()])((q_j, q_j'))``.
+
+    Effect on the Lyapunov argument: the adaptation still cancels the Theta~ term exactly
+    (s^T Theta~^T xi becomes sum_j s_j Theta~_j^T xi_j, cancelled by Theta_j' = Gd xi_j s_j), but the
+    best approximator Theta* now lives in a smaller class, sums of per-joint functions of (q_j, q_j').
+    The coupling of tau*_j on the other joints' states is not representable, so it moves into the
+    approximation error w_e, which is larger and no longer shrinks with more rules; the ultimate
+    bound on e grows with sup |w_e|, and the robust term theta_s tanh(s / eps0) must dominate it.
+    Universal approximation of tau* is lost; uniform ultimate boundedness is kept as long as
+    |w_e| stays below theta_s's bound on the region of interest.
+    """
+
+    def __init__(self, num_joints: int, home=None):
+        self.n = num_joints
+        self._grid = paper_basis(num_joints, home)  # same sets; only its per-input memberships are used
+        self.sets_per_input = self._grid.shape[0]
+        self.num_inputs = 2 * num_joints
+        self.num_rules = self.sets_per_input**2  # per joint
+
+    def __call__(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        if x.shape != (self.num_inputs,):
+            raise InputError(f"fuzzy input x must have {self.num_inputs} entries, got shape {x.shape}")
+        rows = np.asarray(self._grid.normalised_memberships(x))  # (2n, 5): positions then velocities
+        n = self.n
+        return (rows[:n, :, None] * rows[n:, None, :]).reshape(n, self.num_rules)
+
+
+RULE_BASES = ("full", "per_joint")
+MAX_FULL_GRID_RULES = 5**6  # 15625 rules (3 joints); 5^(2n) beyond that is too many to integrate
+
+
+def full_grid_rules(num_joints: int) -> int:
+    """Rules of the paper's full grid over (q, q'), 5 sets an input."""
+    return 5 ** (2 * num_joints)
+
+
+def check_rule_base(kind: str, num_joints: int) -> None:
+    """Raise InputError for an unknown structure or a full grid above ``MAX_FULL_GRID_RULES``."""
+    if kind not in RULE_BASES:
+        raise InputError(f"fuzzy.rule_base must be one of {RULE_BASES}, got {kind!r}")
+    if kind == "full" and full_grid_rules(num_joints) > MAX_FULL_GRID_RULES:
+        raise InputError(f"fuzzy.rule_base: the full grid for {num_joints} joints has 5^{2 * num_joints} = "
+                         f"{full_grid_rules(num_joints)} rules, above the limit {MAX_FULL_GRID_RULES}; "
+                         "use rule_base: per_joint")
+
+
+def make_rule_base(kind: str, num_joints: int, home=None) -> FuzzyBasis | PerJointBasis:
+    """``full``: the paper's grid (one xi shared by every joint); ``per_joint``: ``PerJointBasis``."""
+    check_rule_base(kind, num_joints)
+    return paper_basis(num_joints, home) if kind == "full" else PerJointBasis(num_joints, home)

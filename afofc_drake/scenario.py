@@ -7,6 +7,7 @@ checks every field, naming it, before any diagram is built or simulation started
 """
 
 import dataclasses
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,8 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.adaptation import lyapunov_P
+from afofc_drake.fuzzy import check_rule_base
+from afofc_drake.models.plant_config import PlantConfig, plant_num_joints
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.systems.adaptive_fuzzy_controller import FuzzyAdaptationParams
 from afofc_drake.systems.high_gain_observer import ObserverParams
@@ -24,6 +27,10 @@ from afofc_drake.validation import InputError, require_finite, require_nonnegati
 PRESET_DIR = Path(__file__).parent / "presets"
 FEEDBACK_KINDS = ("state", "output")
 DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
+# Occupants of the controller slot (each built by its own function in afofc_drake/diagrams/).
+CONTROLLER_KINDS = ("fuzzy",)
+JOINT_SCALE_SOURCES = ("none", "home_inertia", "listed")
+ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "listed")
 INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
                        "radau1", "radau3", "implicit_euler", "explicit_euler", "semi_explicit_euler",
                        "velocity_implicit_euler")
@@ -57,6 +64,30 @@ class EncoderConfig:
         return self.counts_per_rev == 0 and self.noise_std == 0.0
 
 
+@dataclasses.dataclass
+class JointScaleConfig:
+    """Per-joint scale k_j of the fuzzy controller's torque: tau = diag(k) clip(tau_d + tau_s, -S, S).
+
+    Equivalent to scaling joint j's adaptation gains Gd, Gs, its boxes and its budget S by k_j (the
+    laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF:
+    ``home_inertia`` uses k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1]; ``listed`` takes
+    ``values``. In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0
+    bounds that instead of M^-1 (Assumption 2): with k from the home inertia, M^-1 diag(k) is close
+    to I / max M_ii near home, which is what the scalar phi_g0 assumes.
+    """
+
+    source: str = "none"  # "none" (k = 1), "home_inertia" or "listed"
+    values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
+
+
+@dataclasses.dataclass
+class ActuationConfig:
+    """An actuator limit between the controller and the plant (the controller's own bound S is separate)."""
+
+    limit: str = "none"  # "none", "urdf" (the model file's effort limits) or "listed"
+    values: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint, for "listed"
+
+
 def default_simulator_config() -> SimulatorConfig:
     return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4)
 
@@ -68,29 +99,54 @@ class Scenario:
     duration: float = 16.0  # [s]
     steady_start: float = 8.0  # [s] steady-state metrics over t >= steady_start (the last reference period)
     log_period: float = 0.01  # [s] logging period of every VectorLogSink
-    plant: TwoLinkArm = dataclasses.field(default_factory=TwoLinkArm)
+    # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
+    plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
+    controller: str = "fuzzy"  # the controller slot's occupant, one of CONTROLLER_KINDS
     reference: ReferenceParams = dataclasses.field(default_factory=ReferenceParams)
     gains: GainsConfig = dataclasses.field(default_factory=GainsConfig)
     fuzzy: FuzzyAdaptationParams = dataclasses.field(default_factory=FuzzyAdaptationParams)
     robust: RobustTermParams = dataclasses.field(default_factory=RobustTermParams)
     observer: ObserverParams = dataclasses.field(default_factory=ObserverParams)
+    joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
+    actuation: ActuationConfig = dataclasses.field(default_factory=ActuationConfig)
     disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
     encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
 
     @property
     def num_joints(self) -> int:
-        return self.plant.num_joints
+        return plant_num_joints(self.plant)
+
+    @property
+    def home(self) -> np.ndarray:
+        """[rad] the home posture: the reference's offset, where the plant and the reference start at rest."""
+        return np.asarray(self.reference.offset, dtype=float)
 
 
 def _require_len(name: str, value, size: int) -> None:
     if len(value) != size:
-        raise InputError(f"{name} must have {size} entries, got {len(value)}")
+        raise InputError(f"{name} must have {size} entries (one per joint), got {len(value)}")
+
+
+def _check_listed(name: str, config, sources: tuple[str, ...], field: str, n: int) -> None:
+    source = getattr(config, field)
+    if source not in sources:
+        raise InputError(f"{name}.{field} must be one of {sources}, got {source!r}")
+    if source == "listed":
+        _require_len(f"{name}.values", config.values, n)
+        require_positive(f"{name}.values", config.values)
+    elif config.values:
+        raise InputError(f"{name}.values is only read with {field}: listed, got {config.values!r} with {source!r}")
 
 
 def validate_scenario(s: Scenario) -> Scenario:
     """Check every field; raise InputError naming the first bad one. Returns ``s``."""
+    if not isinstance(s.plant, typing.get_args(PlantConfig)):
+        raise InputError(f"plant must be a !TwoLinkArm or a !LibraryRobot, got {type(s.plant).__name__}")
+    s.plant.validate("plant")
     n = s.num_joints
+    if s.controller not in CONTROLLER_KINDS:
+        raise InputError(f"controller must be one of {CONTROLLER_KINDS}, got {s.controller!r}")
     if s.feedback not in FEEDBACK_KINDS:
         raise InputError(f"feedback must be one of {FEEDBACK_KINDS}, got {s.feedback!r}")
     require_positive("duration", s.duration)
@@ -100,8 +156,7 @@ def validate_scenario(s: Scenario) -> Scenario:
     if s.log_period > s.duration - s.steady_start:
         raise InputError(f"log_period must be in (0, duration - steady_start] = (0, {s.duration - s.steady_start}] "
                          f"so that the steady window has samples, got {s.log_period!r}")
-    s.plant.validate("plant")
-    s.reference.validate()
+    s.reference.validate(n)
     _require_len("gains.KP", s.gains.KP, n)
     _require_len("gains.KD", s.gains.KD, n)
     _require_len("gains.Q", s.gains.Q, 2 * n)
@@ -111,8 +166,11 @@ def validate_scenario(s: Scenario) -> Scenario:
     require_positive("gains.phi_g0", s.gains.phi_g0)
     lyapunov_P(np.diag(s.gains.KP), np.diag(s.gains.KD), np.diag(s.gains.Q))
     s.fuzzy.validate()
+    check_rule_base(s.fuzzy.rule_base, n)
     s.robust.validate()
     s.observer.validate(n)
+    _check_listed("joint_scale", s.joint_scale, JOINT_SCALE_SOURCES, "source", n)
+    _check_listed("actuation", s.actuation, ACTUATOR_LIMIT_SOURCES, "limit", n)
     d = s.disturbance
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")
@@ -166,14 +224,32 @@ def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
         if not sep or not key.strip():
             raise InputError(f"override {item!r} must look like field.subfield=value")
         parts = key.strip().split(".")
+        tags = _variant_tags(scenario, parts)
         text = value.strip()
-        for part in reversed(parts):
-            text = f"{{{part}: {text}}}"
+        for part, tag in zip(reversed(parts), reversed(tags)):
+            text = f"{{{part}: {tag}{text}}}"
         try:
             scenario = yaml_load_typed(data=text, defaults=scenario)
         except (RuntimeError, ValueError, TypeError) as err:
             raise InputError(f"override {key.strip()!r}: {err}") from err
     return scenario
+
+
+def _variant_tags(scenario: Scenario, parts: list[str]) -> list[str]:
+    """Per level of ``parts``, the YAML tag of the current variant where the field is a Union.
+
+    For ``plant.name=ur10`` under ``plant: !LibraryRobot`` the ``plant`` level gets ``!LibraryRobot``, so the
+    override edits the current variant instead of the untagged (first) type. The last level's value is
+    the user's own YAML, which may carry its own tag.
+    """
+    tags, node = [], scenario
+    for i, part in enumerate(parts):
+        parent = node
+        node = getattr(parent, part, None) if dataclasses.is_dataclass(parent) else None
+        hint = typing.get_type_hints(type(parent)).get(part) if dataclasses.is_dataclass(parent) else None
+        is_union = typing.get_origin(hint) is typing.Union
+        tags.append(f"!{type(node).__name__} " if is_union and i < len(parts) - 1 and node is not None else "")
+    return tags
 
 
 def scenario_from_yaml_text(text: str) -> Scenario:

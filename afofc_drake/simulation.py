@@ -74,16 +74,20 @@ def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
     """Tracking and torque metrics per joint [rad, N m]; steady over t >= steady_start."""
     err = arrays["q_desired"] - arrays["q"]
     steady = arrays["t"] >= steady_start
-    return {
+    metrics = {
         "rms_error": _per_joint_rms(err),
         "max_error": np.max(np.abs(err), axis=0).tolist(),
         "steady_rms_error": _per_joint_rms(err[steady]),
         "steady_max_error": np.max(np.abs(err[steady]), axis=0).tolist(),
         "peak_torque": np.max(np.abs(arrays["tau"]), axis=0).tolist(),
-        "theta_min": float(arrays["theta_min"].min()),
-        "theta_max": float(arrays["theta_max"].max()),
-        "theta_s_final": float(arrays["theta_s"][-1]),
     }
+    if "theta_min" in arrays:  # the fuzzy controller's parameters
+        metrics.update({
+            "theta_min": float(arrays["theta_min"].min()),
+            "theta_max": float(arrays["theta_max"].max()),
+            "theta_s_final": float(arrays["theta_s"][-1]),
+        })
+    return metrics
 
 
 def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
@@ -94,14 +98,16 @@ def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
         "t": logs["state"].sample_times().copy(),
         "q": data["state"][:, :n], "v": data["state"][:, n:],
         "q_desired": data["q_desired"], "v_desired": data["v_desired"],
-        "q_measured": data["q_measured"],
-        "tau": data["tau"], "tau_d": data["tau_d"], "tau_s": data["tau_s"],
-        "theta_s": data["theta_s"][:, 0],
-        "theta_norm": data["theta_summary"][:, 0], "theta_min": data["theta_summary"][:, 1],
-        "theta_max": data["theta_summary"][:, 2],
+        "q_measured": data["q_measured"], "tau": data["tau"],
     }
     arrays["e"] = np.hstack([arrays["q_desired"] - arrays["q"], arrays["v_desired"] - arrays["v"]])
-    if loop.feedback == "output":
+    if "theta_summary" in data:  # the fuzzy controller's signals
+        arrays.update({
+            "tau_d": data["tau_d"], "tau_s": data["tau_s"], "theta_s": data["theta_s"][:, 0],
+            "theta_norm": data["theta_summary"][:, 0], "theta_min": data["theta_summary"][:, 1],
+            "theta_max": data["theta_summary"][:, 2],
+        })
+    if loop.feedback == "output" and "e_used" in data:
         arrays["e_hat"] = data["e_used"]
         arrays["v_hat"] = data["fuzzy_input"][:, n:]
     return {k: np.ascontiguousarray(v) for k, v in arrays.items()}
@@ -145,6 +151,7 @@ def simulate(scenario: Scenario) -> RunResult:
     metrics.update({
         "feedback": scenario.feedback,
         "torque_bound": loop.torque_bound,
+        "joint_torque_bound": loop.joint_torque_bound,
         "wall_time_s": wall,
         "real_time_factor": scenario.duration / wall,
         "integrator": integrator_statistics(simulator),

@@ -13,6 +13,7 @@ import numpy as np
 
 from afofc_drake.adaptation import project
 from afofc_drake.fuzzy import paper_basis
+from afofc_drake.models import TwoLinkArm
 from afofc_drake.scenario import Scenario, validate_scenario
 
 
@@ -32,8 +33,13 @@ def make_rhs(scenario: Scenario):
     validate_scenario(scenario)
     if scenario.disturbance.kind != "none" or not scenario.encoder.ideal:
         raise ValueError("the independent loop covers the disturbance-free, ideal-encoder scenarios")
+    if not isinstance(scenario.plant, TwoLinkArm) or scenario.fuzzy.rule_base != "full" \
+            or scenario.joint_scale.source != "none" or scenario.actuation.limit != "none":
+        raise ValueError("the independent loop covers the paper's structure: a TwoLinkArm plant in closed form, "
+                         "the full rule grid, no joint scale, no actuator limit")
     n, arm = scenario.num_joints, scenario.plant
-    basis = paper_basis(n)
+    home = np.asarray(scenario.reference.offset, dtype=float)
+    basis = paper_basis(n, home)
     R = basis.num_rules
     K = _sliding_gain(scenario)
     fz, rb, ob, wn = scenario.fuzzy, scenario.robust, scenario.observer, scenario.reference.wn
@@ -68,6 +74,7 @@ def make_rhs(scenario: Scenario):
         return np.concatenate(parts)
 
     y0 = np.zeros(start)
+    y0[layout["q"]] = y0[layout["q_d"]] = home  # plant and reference start at rest at the home posture
     y0[layout["theta"]] = fz.theta0
     y0[layout["theta_s"]] = rb.theta_s0
     return rhs, y0, layout
@@ -86,7 +93,7 @@ def simulate_scipy(scenario: Scenario, t_eval: np.ndarray, rtol: float = 1e-10, 
     t0, k, nfev = 0.0, 0, 0
     while t0 < scenario.duration:
         t1 = min((k + 1) * half, scenario.duration)
-        r = np.full(n, ref.amplitude if k % 2 == 0 else -ref.amplitude)
+        r = np.asarray(ref.offset) + (1 if k % 2 == 0 else -1) * np.asarray(ref.amplitude, dtype=float)
         inside = (t_eval >= t0) & (t_eval < t1)
         # Evaluate at the samples of this segment and at t1, whose state starts the next segment.
         times = np.append(t_eval[inside], t1)

@@ -114,7 +114,7 @@ def test_robust_term_ports_outputs_and_derivatives():
 
 
 def test_reference_matches_closed_form_over_two_periods():
-    params = ReferenceParams(period=8.0, amplitude=1.0, wn=2.0)
+    params = ReferenceParams(period=8.0, amplitude=[1.0, 1.0], wn=2.0)
     builder = DiagramBuilder()
     ref = builder.AddSystem(SquareWaveReference(params))
     assert ports(ref) == ({}, {"q_desired": 2, "v_desired": 2, "x_desired": 4, "a_desired": 2})
@@ -126,7 +126,7 @@ def test_reference_matches_closed_form_over_two_periods():
     sim.AdvanceTo(16.0)
     q = logs["q_desired"].FindLog(sim.get_context())
     t = q.sample_times()
-    expected = filtered_square_wave(t, params)
+    expected = filtered_square_wave(t, params).T
     err = np.max(np.abs(q.data() - expected))
     assert err < 1e-6, f"max |q_d - closed form| = {err:.2e}"
     # v and a against the derivatives of the step responses (jump instants excluded: a jumps there)
@@ -146,9 +146,26 @@ def test_reference_matches_closed_form_over_two_periods():
 
 def test_filtered_square_wave_closed_form_basics():
     params = ReferenceParams()
-    assert filtered_square_wave(np.array([0.0]), params)[0] == 0.0
+    assert filtered_square_wave(np.array([0.0]), params)[0, 0] == 0.0
     # end of the first half period: 1 - (1 + 8) e^-8
-    assert filtered_square_wave(np.array([4.0 - 1e-12]), params)[0] == pytest.approx(1 - 9 * np.exp(-8), abs=1e-9)
+    assert filtered_square_wave(np.array([4.0 - 1e-12]), params)[0, 1] == pytest.approx(1 - 9 * np.exp(-8), abs=1e-9)
+
+
+def test_reference_with_per_joint_amplitude_and_home_offset_matches_closed_form():
+    params = ReferenceParams(period=2.0, amplitude=[0.5, 0.2, 0.1], offset=[0.3, -1.57, 1.0], wn=3.0)
+    builder = DiagramBuilder()
+    ref = builder.AddSystem(SquareWaveReference(params, 3))
+    log = LogVectorOutput(ref.GetOutputPort("q_desired"), builder, publish_period=0.01)
+    sim = Simulator(builder.Build())
+    sim.get_mutable_integrator().set_target_accuracy(1e-9)
+    context = ref.GetMyContextFromRoot(sim.get_context())
+    np.testing.assert_array_equal(ref.GetOutputPort("q_desired").Eval(context), params.offset)  # at rest at home
+    sim.AdvanceTo(4.0)
+    data = log.FindLog(sim.get_context())
+    err = np.max(np.abs(data.data().T - filtered_square_wave(data.sample_times(), params)))
+    assert err < 1e-6, f"max |q_d - closed form| = {err:.2e}"
+    with pytest.raises(InputError, match="reference.offset must have 2 entries"):
+        SquareWaveReference(ReferenceParams(offset=[0.0]), 2)
 
 
 def test_sliding_gain_is_a_matrix_gain_of_B_T_P():

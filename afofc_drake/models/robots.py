@@ -161,3 +161,19 @@ def load_robot(name: str, time_step: float = 0.0) -> Robot:
     model = pin.buildModelFromUrdf(str(path))
     model.gravity.linear = np.array([0.0, 0.0, -9.81])
     return Robot(name, plant, model, None, _joint_map(plant, model))
+
+
+def effort_limits(plant: MultibodyPlant) -> np.ndarray:
+    """Each joint's actuator effort limit [N m], in velocity order (inf for an added actuator)."""
+    limits = np.full(plant.num_velocities(), np.inf)
+    for i in plant.GetJointActuatorIndices():
+        actuator = plant.get_joint_actuator(i)
+        limits[actuator.joint().velocity_start()] = actuator.effort_limit()
+    return limits
+
+
+def mass_matrix_at(plant: MultibodyPlant, q) -> np.ndarray:
+    """M(q) [kg m^2] of a finalized plant."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, np.asarray(q, dtype=float))
+    return plant.CalcMassMatrix(context)

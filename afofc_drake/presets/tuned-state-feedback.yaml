@@ -7,7 +7,7 @@ duration: 16.0
 steady_start: 8.0
 log_period: 0.01
 plant: {l1: 1.0, l2: 1.0, m1: 4.0, m2: 4.0, vertical: false}
-reference: {period: 8.0, amplitude: 1.0, wn: 2.0}
+reference: {period: 8.0, amplitude: [1.0, 1.0], offset: [0.0, 0.0], wn: 2.0}
 gains:
   KP: [150.0, 150.0]
   KD: [120.0, 120.0]

@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
 
 from afofc_drake.adaptation import box_bound, check_box, project
-from afofc_drake.fuzzy import FuzzyBasis
+from afofc_drake.fuzzy import RULE_BASES, FuzzyBasis, PerJointBasis
 from afofc_drake.validation import InputError, require_positive
 
 
@@ -18,10 +18,13 @@ class FuzzyAdaptationParams:
     hi: float = 10.0  # [N m] upper bound of every consequent
     delta: float = 0.1  # [N m] projection boundary width
     theta0: float = 0.0  # [N m] initial value of every consequent
+    rule_base: str = "full"  # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (see PerJointBasis)
 
     def validate(self) -> None:
         require_positive("fuzzy.gamma", self.gamma)
         check_box("fuzzy", self.lo, self.hi, self.delta, "theta0", self.theta0)
+        if self.rule_base not in RULE_BASES:  # the rule limit needs the joint count: fuzzy.check_rule_base
+            raise InputError(f"fuzzy.rule_base must be one of {RULE_BASES}, got {self.rule_base!r}")
 
     def torque_bound(self) -> float:
         """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""
@@ -35,15 +38,21 @@ class AdaptiveFuzzyController(LeafSystem):
     (q, q_d' - e2_hat) under output feedback) and ``s`` (n) = phi_g0 B^T P e.
     Continuous state: Theta, R x n [N m], stored column by column (joint j's consequents
     Theta[:, j] at j * R ... j * R + R - 1), i.e. Theta flattened in Fortran order.
+    With a full grid (``FuzzyBasis``) every column multiplies the same xi (R); with a
+    ``PerJointBasis`` column j multiplies joint j's own xi_j (R = 25): tau_d,j = Theta[:, j]^T xi_j and
+    Theta[:, j]' = Proj(Gd xi_j s_j).
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
     xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
     """
 
-    def __init__(self, basis: FuzzyBasis, params: FuzzyAdaptationParams, num_joints: int = 2, theta0=None):
+    def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyAdaptationParams, num_joints: int = 2,
+                 theta0=None):
         super().__init__()
         params.validate()
         self.basis, self.params, self.n = basis, params, num_joints
         R, n = basis.num_rules, num_joints
+        if isinstance(basis, PerJointBasis) and basis.n != n:
+            raise InputError(f"fuzzy: a per-joint basis for {basis.n} joints cannot drive {n} joints")
         self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
         self.s_port = self.DeclareVectorInputPort("s", n)
         if theta0 is None:
@@ -72,11 +81,15 @@ class AdaptiveFuzzyController(LeafSystem):
         return context.get_continuous_state_vector().get_value().reshape(self.n, self.basis.num_rules)
 
     def _calc_tau_d(self, context, output):
-        output.SetFromVector(self.theta_columns(context) @ self.xi(context))
+        xi = self.xi(context)
+        theta = self.theta_columns(context)
+        # Shared xi (R): one matrix-vector product; per-joint Xi (n, R): row-wise dot products.
+        output.SetFromVector(theta @ xi if xi.ndim == 1 else np.einsum("jr,jr->j", theta, xi))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         p = self.params
         theta = context.get_continuous_state_vector().get_value()
-        # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy.
+        # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy
+        # (xi broadcasts over the joints for a full grid; a per-joint Xi is already (n, R)).
         raw = ((p.gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
         derivatives.get_mutable_vector().SetFromVector(project(theta, raw, p.lo, p.hi, p.delta))

@@ -1,0 +1,84 @@
+"""The controller slot: what every occupant reads and writes, the registry of occupants, and the
+tracking-error source that the Theorem 1 and Theorem 2 loops differ in.
+
+Contract of an occupant, ``add_<name>(builder, scenario, inputs) -> ControllerOutputs``:
+reads ``inputs.q`` (measured q, n) [rad], ``inputs.x_desired`` = (q_d [rad], q_d' [rad/s]) (2n) and,
+under state feedback only, ``inputs.v`` (the plant's q', n) [rad/s]; writes ``tau`` (n) [N m].
+It adds its blocks under its own names and may name further signals for the loggers.
+A new controller is a new entry of ``CONTROLLER_BUILDERS``, never a branch in another's builder.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import DiagramBuilder, OutputPort
+from pydrake.systems.primitives import MatrixGain, Multiplexer
+
+from afofc_drake.scenario import Scenario
+from afofc_drake.systems import HighGainObserver
+
+
+@dataclasses.dataclass
+class ControllerInputs:
+    q: OutputPort  # (n) [rad] measured joint positions (after the sensing part)
+    x_desired: OutputPort  # (2n) [rad, rad/s] the reference's (q_d, q_d')
+    v: OutputPort | None  # (n) [rad/s] the plant's velocity: state feedback only, None under output feedback
+    plant: MultibodyPlant  # for occupants that use model knowledge (stated in their docstrings)
+    num_joints: int
+
+
+@dataclasses.dataclass
+class ControllerOutputs:
+    tau: OutputPort  # (n) [N m] the controller's torque command
+    torque_bound: np.ndarray  # (n) [N m] the bound the controller keeps on |tau_j| itself (inf: none)
+    signals: dict[str, OutputPort] = dataclasses.field(default_factory=dict)  # logger name -> port
+
+
+ControllerBuilder = Callable[[DiagramBuilder, Scenario, ControllerInputs], ControllerOutputs]
+
+
+def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
+    """e = (e1, e2) (2n) [rad, rad/s]: measured under state feedback, e_hat of the observer under output.
+
+    Blocks: ``position_error_inputs``, ``position_error`` (e1 = q_d - q); then ``velocity_error_inputs``,
+    ``velocity_error``, ``error_state`` (e2 = q_d' - q') for state feedback, or ``observer`` (eq. 13).
+    """
+    n = inputs.num_joints
+    I, Z = np.eye(n), np.zeros((n, n))
+    add = builder.AddNamedSystem
+    desired_and_measured = add("position_error_inputs", Multiplexer([2 * n, n]))
+    builder.Connect(inputs.x_desired, desired_and_measured.get_input_port(0))
+    builder.Connect(inputs.q, desired_and_measured.get_input_port(1))
+    position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
+    builder.Connect(desired_and_measured.get_output_port(), position_error.get_input_port())
+    if scenario.feedback == "output":
+        observer = add("observer", HighGainObserver(scenario.observer, n))
+        builder.Connect(position_error.get_output_port(), observer.get_input_port())
+        return observer.GetOutputPort("e_hat")
+    if inputs.v is None:
+        raise ValueError("state feedback needs the plant's velocity port")
+    velocity_inputs = add("velocity_error_inputs", Multiplexer([2 * n, n]))
+    builder.Connect(inputs.x_desired, velocity_inputs.get_input_port(0))
+    builder.Connect(inputs.v, velocity_inputs.get_input_port(1))
+    velocity_error = add("velocity_error", MatrixGain(np.hstack([Z, I, -I])))
+    builder.Connect(velocity_inputs.get_output_port(), velocity_error.get_input_port())
+    error_state = add("error_state", Multiplexer([n, n]))
+    builder.Connect(position_error.get_output_port(), error_state.get_input_port(0))
+    builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
+    return error_state.get_output_port()
+
+
+def controller_builders() -> dict[str, ControllerBuilder]:
+    """scenario.controller -> the function that adds that occupant (see scenario.CONTROLLER_KINDS)."""
+    from afofc_drake.diagrams.fuzzy_controller import add_fuzzy_controller
+
+    return {"fuzzy": add_fuzzy_controller}
+
+
+def add_controller(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> ControllerOutputs:
+    """Fill the controller slot with ``scenario.controller``."""
+    return controller_builders()[scenario.controller](builder, scenario, inputs)

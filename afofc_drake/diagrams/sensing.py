@@ -1,0 +1,37 @@
+"""The sensing part: the plant's q as the controller reads it, ideal or through an encoder.
+
+Contract: in, the plant's state port (2n); out, the measured q (n) [rad]. Velocity is never
+measured here: a state-feedback controller reads it from the plant through its own block.
+"""
+
+import numpy as np
+from pydrake.common import RandomDistribution
+from pydrake.systems.framework import DiagramBuilder, OutputPort
+from pydrake.systems.primitives import Adder, Gain, MatrixGain, RandomSource
+
+from afofc_drake.scenario import EncoderConfig
+from afofc_drake.systems.encoder import Encoder
+
+
+def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: OutputPort, n: int,
+                q0: np.ndarray) -> OutputPort:
+    """Blocks ``position_sensor`` [, ``encoder`` (sampled, quantising, starting at q0) [, ``encoder_noise``,
+    ``encoder_noise_gain``, ``noisy_position``]]; returns the measured-q port."""
+    add = builder.AddNamedSystem
+    position_sensor = add("position_sensor", MatrixGain(np.hstack([np.eye(n), np.zeros((n, n))])))
+    builder.Connect(state_port, position_sensor.get_input_port())
+    q_port = position_sensor.get_output_port()
+    if encoder.ideal:
+        return q_port
+    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, encoder.sample_period, q0=q0))
+    builder.Connect(q_port, sampled.get_input_port())
+    q_port = sampled.get_output_port()
+    if encoder.noise_std > 0:
+        noise = add("encoder_noise", RandomSource(RandomDistribution.kGaussian, n, encoder.sample_period))
+        noise_gain = add("encoder_noise_gain", Gain(encoder.noise_std, n))
+        noisy = add("noisy_position", Adder(2, n))
+        builder.Connect(noise.get_output_port(), noise_gain.get_input_port())
+        builder.Connect(q_port, noisy.get_input_port(0))
+        builder.Connect(noise_gain.get_output_port(), noisy.get_input_port(1))
+        q_port = noisy.get_output_port()
+    return q_port

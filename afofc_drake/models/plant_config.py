@@ -1,0 +1,60 @@
+"""The plant slot of a scenario: a ``TwoLinkArm`` in closed form or a named robot.
+
+No ``from __future__ import annotations`` here: pydrake's YAML reader needs real types in the
+dataclass fields of a scenario.
+"""
+
+import dataclasses
+import typing
+from functools import cache
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+
+from afofc_drake.models.robots import KNOWN_ROBOTS, effort_limits, load_robot, make_plant
+from afofc_drake.models.two_link import TwoLinkArm
+from afofc_drake.validation import InputError
+
+
+@dataclasses.dataclass
+class LibraryRobot:
+    """A plant slot occupant by name: any arm of ``KNOWN_ROBOTS`` (YAML: ``plant: !LibraryRobot {name: ur5}``)."""
+
+    name: str = "paper-arm"  # one of KNOWN_ROBOTS
+
+    def validate(self, prefix: str = "plant") -> None:
+        if self.name not in KNOWN_ROBOTS:
+            raise InputError(f"{prefix}.name: unknown robot {self.name!r}; known robots: {', '.join(KNOWN_ROBOTS)}")
+
+
+PlantConfig = typing.Union[TwoLinkArm, LibraryRobot]  # noqa: UP007 (pydrake's YAML reads typing.Union)
+
+
+def make_loop_plant(config: PlantConfig, time_step: float = 0.0) -> MultibodyPlant:
+    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm`` or a named robot."""
+    if isinstance(config, TwoLinkArm):
+        return make_plant(config, time_step)
+    config.validate()
+    return load_robot(config.name, time_step).plant
+
+
+@cache
+def _library_robot_info(name: str) -> tuple[int, tuple[float, ...]]:
+    plant = load_robot(name).plant
+    return plant.num_velocities(), tuple(effort_limits(plant))
+
+
+def plant_num_joints(config: PlantConfig) -> int:
+    """Joint count of a plant slot occupant, without building a diagram (cached per robot name)."""
+    if isinstance(config, TwoLinkArm):
+        return config.num_joints
+    config.validate()
+    return _library_robot_info(config.name)[0]
+
+
+def plant_effort_limits(config: PlantConfig) -> np.ndarray:
+    """Per-joint effort limits [N m] that the model file declares (inf where it declares none)."""
+    if isinstance(config, TwoLinkArm):
+        return np.full(config.num_joints, np.inf)  # the generated URDF's 1e6 is a placeholder, not a limit
+    config.validate()
+    return np.array(_library_robot_info(config.name)[1])
