@@ -24,16 +24,23 @@ def plot_tracking(result, path) -> Path:
     a, scenario = result.arrays, result.scenario
     n = a["q"].shape[1]
     theorem = "Theorem 1, state feedback" if scenario.feedback == "state" else "Theorem 2, output feedback"
-    fig, axes = plt.subplots(2, n, figsize=(5.5 * n, 6.5), sharex=True, squeeze=False)
+    cols = min(n, 3)  # joints in rows of three, each joint a position panel above a torque panel
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(2 * rows, cols, figsize=(5.5 * cols, 6.5 * rows), sharex=True, squeeze=False)
+    for j in range(n, rows * cols):  # empty slots of the last row
+        r, c = divmod(j, cols)
+        axes[2 * r, c].set_visible(False)
+        axes[2 * r + 1, c].set_visible(False)
     for j in range(n):
-        ax = axes[0, j]
+        r, c = divmod(j, cols)
+        ax = axes[2 * r, c]
         ax.plot(a["t"], a["q_desired"][:, j], "k--", lw=1.2, label="desired")
         ax.plot(a["t"], a["q"][:, j], "b-", lw=1.2, label="actual")
         ax.set_ylabel(f"q{j + 1} [rad]")
         ax.set_title(f"joint {j + 1}: steady RMS error {result.metrics['steady_rms_error'][j]:.3g} rad")
         ax.legend(loc="lower left", fontsize=8)
         ax.grid(alpha=0.3)
-        ax = axes[1, j]
+        ax = axes[2 * r + 1, c]
         ax.plot(a["t"], a["tau"][:, j], "r-", lw=1.0)
         ax.set_ylabel(f"tau{j + 1} [N m]")
         ax.set_xlabel("t [s]")

@@ -16,7 +16,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.adaptation import lyapunov_P
 from afofc_drake.fuzzy import check_rule_base
-from afofc_drake.models.plant_config import PlantConfig, plant_num_joints
+from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.systems.adaptive_fuzzy_controller import FuzzyAdaptationParams
 from afofc_drake.systems.high_gain_observer import ObserverParams
@@ -171,6 +171,9 @@ def validate_scenario(s: Scenario) -> Scenario:
     s.observer.validate(n)
     _check_listed("joint_scale", s.joint_scale, JOINT_SCALE_SOURCES, "source", n)
     _check_listed("actuation", s.actuation, ACTUATOR_LIMIT_SOURCES, "limit", n)
+    if s.actuation.limit == "urdf" and not np.all(np.isfinite(plant_effort_limits(s.plant))):
+        raise InputError(f"actuation.limit: urdf, but the model file of {s.plant} declares no effort limit on "
+                         "some joints; use limit: listed with values")
     d = s.disturbance
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")

@@ -24,11 +24,16 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink
 
 from afofc_drake.diagrams.actuation import add_actuation
-from afofc_drake.diagrams.controller_slot import ControllerInputs, add_controller
+from afofc_drake.diagrams.controller_slot import ControllerBuilder, ControllerInputs
+from afofc_drake.diagrams.fuzzy_controller import add_fuzzy_controller
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.sensing import add_sensing
-from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.scenario import CONTROLLER_KINDS, Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
+
+# The controller slot's occupants: scenario.controller -> the function that adds it.
+CONTROLLER_BUILDERS: dict[str, ControllerBuilder] = {"fuzzy": add_fuzzy_controller}
+assert set(CONTROLLER_BUILDERS) == set(CONTROLLER_KINDS), "scenario.CONTROLLER_KINDS and the builders disagree"
 
 # Logger name -> what it records (all at scenario.log_period). The first five exist in every loop;
 # the rest are the fuzzy controller's (another occupant logs what it names).
@@ -77,7 +82,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         v_port = velocity_sensor.get_output_port()
     # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
     inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), v_port, plant, n)
-    controller = add_controller(builder, scenario, inputs)
+    controller = CONTROLLER_BUILDERS[scenario.controller](builder, scenario, inputs)
     add_actuation(builder, scenario, controller.tau, plant)
 
     sources = {

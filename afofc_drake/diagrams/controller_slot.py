@@ -1,5 +1,6 @@
-"""The controller slot: what every occupant reads and writes, the registry of occupants, and the
-tracking-error source that the Theorem 1 and Theorem 2 loops differ in.
+"""The controller slot: what every occupant reads and writes, and the tracking-error source that
+the Theorem 1 and Theorem 2 loops differ in. The registry of occupants is
+``closed_loop.CONTROLLER_BUILDERS``.
 
 Contract of an occupant, ``add_<name>(builder, scenario, inputs) -> ControllerOutputs``:
 reads ``inputs.q`` (measured q, n) [rad], ``inputs.x_desired`` = (q_d [rad], q_d' [rad/s]) (2n) and,
@@ -71,14 +72,3 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
     return error_state.get_output_port()
 
-
-def controller_builders() -> dict[str, ControllerBuilder]:
-    """scenario.controller -> the function that adds that occupant (see scenario.CONTROLLER_KINDS)."""
-    from afofc_drake.diagrams.fuzzy_controller import add_fuzzy_controller
-
-    return {"fuzzy": add_fuzzy_controller}
-
-
-def add_controller(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> ControllerOutputs:
-    """Fill the controller slot with ``scenario.controller``."""
-    return controller_builders()[scenario.controller](builder, scenario, inputs)

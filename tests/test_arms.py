@@ -1,0 +1,238 @@
+"""Any arm, any controller: the plant slot, the per-joint rule base, the controller slot's contract,
+actuation, the UR5 and double-pendulum presets, and bad input for arms of other sizes."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from pydrake.systems.primitives import MatrixGain, Multiplexer
+
+from afofc_drake import simulation
+from afofc_drake.diagrams import closed_loop, make_output_feedback_diagram, make_state_feedback_diagram
+from afofc_drake.diagrams.controller_slot import ControllerOutputs
+from afofc_drake.fuzzy import (
+    MAX_FULL_GRID_RULES,
+    FuzzyBasis,
+    PerJointBasis,
+    make_rule_base,
+    paper_position_sets,
+    paper_velocity_sets,
+)
+from afofc_drake.models import LibraryRobot, Robot, TwoLinkArm, load_robot, make_pinocchio_model, make_plant
+from afofc_drake.models.crosscheck import _Evaluators
+from afofc_drake.scenario import apply_overrides, load_scenario, validate_scenario
+from afofc_drake.simulation import simulate
+from afofc_drake.systems import AdaptiveFuzzyController, FuzzyAdaptationParams
+from afofc_drake.validation import InputError
+
+UR5_HOME = [0.0, -1.57, 1.57, -1.57, -1.57, 0.0]
+UR5_EFFORT = [150.0, 150.0, 150.0, 28.0, 28.0, 28.0]
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    return load_scenario("ur5-output-feedback")
+
+
+def test_models_is_a_package_exporting_the_arm_api():
+    from afofc_drake import models
+
+    assert models.__file__.endswith("__init__.py")
+    for name in ("TwoLinkArm", "make_plant", "make_pinocchio_model", "load_robot"):
+        assert name in models.__all__
+    assert make_plant(TwoLinkArm(m2=5.0)).num_velocities() == make_pinocchio_model(TwoLinkArm(m2=5.0)).nv == 2
+
+
+def test_per_joint_basis_rows_equal_a_two_input_grid_per_joint():
+    home = np.array(UR5_HOME)
+    dut = PerJointBasis(6, home)
+    assert dut.num_rules == 25 and dut.num_inputs == 12
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        x = np.concatenate([home + rng.uniform(-1.2, 1.2, 6), rng.uniform(-2, 2, 6)])
+        xi = dut(x)
+        assert xi.shape == (6, 25)
+        np.testing.assert_allclose(xi.sum(axis=1), 1.0, rtol=1e-13)
+        for j in range(6):
+            own = FuzzyBasis([paper_position_sets(home[j]), paper_velocity_sets()])
+            np.testing.assert_allclose(xi[j], own(np.array([x[j], x[6 + j]])), rtol=1e-12, atol=1e-300)
+
+
+def test_full_grid_is_capped_and_per_joint_grows_linearly():
+    assert make_rule_base("full", 3).num_rules == MAX_FULL_GRID_RULES
+    with pytest.raises(InputError, match=r"fuzzy.rule_base.*244140625 rules.*per_joint"):
+        make_rule_base("full", 6)
+    with pytest.raises(InputError, match="fuzzy.rule_base must be one of"):
+        make_rule_base("tree", 2)
+    for n in (1, 2, 6, 7):
+        assert make_rule_base("per_joint", n).num_rules * n == 25 * n
+
+
+def test_fuzzy_controller_with_a_per_joint_basis_matches_its_formula():
+    n = 3
+    basis = PerJointBasis(n)
+    params = FuzzyAdaptationParams(gamma=20.0, lo=-1.0, hi=2.0, delta=0.1, rule_base="per_joint")
+    dut = AdaptiveFuzzyController(basis, params, n)
+    context = dut.CreateDefaultContext()
+    rng = np.random.default_rng(5)
+    theta = rng.uniform(-1.1, 2.1, 25 * n)
+    x, s = rng.normal(size=2 * n), rng.normal(size=n)
+    context.SetContinuousState(theta)
+    dut.GetInputPort("x").FixValue(context, x)
+    dut.GetInputPort("s").FixValue(context, s)
+    Xi, columns = basis(x), theta.reshape(n, 25)
+    np.testing.assert_allclose(dut.GetOutputPort("tau_d").Eval(context), [columns[j] @ Xi[j] for j in range(n)],
+                               rtol=1e-12)
+    from afofc_drake.adaptation import project
+
+    expected = project(theta, 20.0 * (s[:, None] * Xi).reshape(-1), -1.0, 2.0, 0.1)
+    np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), expected, rtol=1e-12)
+
+
+def test_library_robot_in_the_plant_slot_starts_at_home_with_the_urdf_limits(ur5):
+    loop = make_output_feedback_diagram(ur5)
+    assert loop.num_joints == 6
+    names = {s.get_name() for s in loop.diagram.GetSystems()}
+    assert {"plant", "reference", "observer", "fuzzy_controller", "robust_term", "saturation", "joint_scale",
+            "actuator_limit"} <= names
+    context = loop.diagram.CreateDefaultContext()
+    plant = loop.subsystem("plant")
+    np.testing.assert_array_equal(plant.GetPositions(plant.GetMyContextFromRoot(context)), UR5_HOME)
+    limit = loop.subsystem("actuator_limit")
+    limit_context = limit.GetMyContextFromRoot(context)
+    limit.get_input_port().FixValue(limit_context, np.full(6, 1e3))
+    np.testing.assert_array_equal(limit.get_output_port().Eval(limit_context), UR5_EFFORT)
+    # per-joint rule base: 25 rules a joint, 150 consequents in all
+    assert loop.subsystem("fuzzy_controller").get_output_port(1).size() == 150
+
+
+def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
+    loop = make_state_feedback_diagram(dataclasses.replace(ur5, actuation=dataclasses.replace(ur5.actuation,
+                                                                                              limit="none")))
+    robot = load_robot("ur5")
+    context = robot.plant.CreateDefaultContext()
+    robot.plant.SetPositions(context, UR5_HOME)
+    inertia = np.diag(robot.plant.CalcMassMatrix(context))
+    S = ur5.fuzzy.torque_bound() + ur5.robust.torque_bound()
+    np.testing.assert_allclose(loop.joint_torque_bound, S * inertia / inertia.max(), rtol=1e-12)
+    # Theta far outside its box: the torque is clipped at S, then scaled per joint
+    context = loop.diagram.CreateDefaultContext()
+    loop.subsystem("fuzzy_controller").GetMyMutableContextFromRoot(context).SetContinuousState(np.full(150, 1e4))
+    plant = loop.subsystem("plant")
+    tau = plant.get_actuation_input_port().Eval(plant.GetMyContextFromRoot(context))
+    np.testing.assert_allclose(tau, S * inertia / inertia.max(), rtol=1e-12)
+    assert max(loop.joint_torque_bound) <= min(UR5_EFFORT[:3]) and np.all(np.array(loop.joint_torque_bound) <= UR5_EFFORT)
+
+
+def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_builder(monkeypatch):
+    """A PD law made of Drake primitives, plugged in through the slot's contract."""
+    from afofc_drake import scenario as scenario_mod
+
+    def add_pd(builder, scenario, inputs):
+        n = inputs.num_joints
+        KP, KD = np.diag(scenario.gains.KP), np.diag(scenario.gains.KD)
+        signals = builder.AddNamedSystem("pd_inputs", Multiplexer([2 * n, n, n]))
+        builder.Connect(inputs.x_desired, signals.get_input_port(0))
+        builder.Connect(inputs.q, signals.get_input_port(1))
+        builder.Connect(inputs.v, signals.get_input_port(2))
+        pd = builder.AddNamedSystem("pd", MatrixGain(np.hstack([KP, KD, -KP, -KD])))  # KP e1 + KD e2
+        builder.Connect(signals.get_output_port(), pd.get_input_port())
+        return ControllerOutputs(pd.get_output_port(), np.full(n, np.inf))
+
+    monkeypatch.setitem(closed_loop.CONTROLLER_BUILDERS, "pd-test", add_pd)
+    monkeypatch.setattr(scenario_mod, "CONTROLLER_KINDS", (*scenario_mod.CONTROLLER_KINDS, "pd-test"))
+    scenario = apply_overrides(load_scenario("paper-state-feedback"), ["controller=pd-test", "duration=2",
+                                                                       "steady_start=1", "gains.KP=[4000, 4000]",
+                                                                       "gains.KD=[400, 400]"])
+    loop = make_state_feedback_diagram(scenario)
+    names = {s.get_name() for s in loop.diagram.GetSystems()}
+    assert "pd" in names and "fuzzy_controller" not in names and "observer" not in names
+    result = simulate(scenario)
+    assert set(result.arrays) >= {"t", "q", "v", "q_desired", "tau"} and "theta_min" not in result.arrays
+    # a stiff PD on the paper arm tracks the slow reference to a few hundredths of a radian
+    assert 1e-4 < max(result.metrics["max_error"]) < 0.1, result.metrics["max_error"]
+
+
+@pytest.mark.parametrize("override,field", [
+    ("plant=!LibraryRobot {name: ur7}", "plant.name"),
+    ("plant=!LibraryRobot {name: ur5}", "reference.amplitude must have 6"),
+    ("fuzzy.rule_base=tree", "fuzzy.rule_base"),
+    ("controller=mpc", "controller"),
+    ("actuation.limit=urdf", "actuation.limit"),
+    ("actuation.limit=listed", "actuation.values must have 2"),
+    ("joint_scale.source=listed", "joint_scale.values must have 2"),
+    ("joint_scale.source=inertia", "joint_scale.source"),
+    ("reference.offset=[0.1]", "reference.offset must have 2"),
+])
+def test_bad_arm_input_is_rejected_naming_the_field_before_any_build(override, field, monkeypatch):
+    def no_build(*_a, **_k):
+        raise AssertionError("a diagram was built for an invalid scenario")
+
+    monkeypatch.setattr(simulation, "make_closed_loop_diagram", no_build)
+    with pytest.raises(InputError, match=field):
+        simulate(apply_overrides(load_scenario("paper-output-feedback"), [override]))
+
+
+@pytest.mark.parametrize("override,field", [
+    ("gains.KP=[150, 150]", "gains.KP must have 6"),
+    ("gains.Q=[1, 1, 1, 1]", "gains.Q must have 12"),
+    ("observer.H1=[1, 1]", "observer.H1"),
+    ("fuzzy.rule_base=full", "244140625 rules"),
+    ("reference.amplitude=[0.5, 0.5, 0.5]", "reference.amplitude must have 6"),
+])
+def test_ur5_with_two_joint_sizes_is_rejected_naming_the_field(ur5, override, field):
+    with pytest.raises(InputError, match=field):
+        validate_scenario(apply_overrides(ur5, [override]))
+
+
+def test_overrides_edit_the_current_plant_variant():
+    scenario = load_scenario("paper-output-feedback", ["plant.m2=5"])
+    assert scenario.plant == TwoLinkArm(m2=5.0)
+    scenario = apply_overrides(scenario, ["plant=!LibraryRobot {name: ur5}", "plant.name=ur10"])
+    assert scenario.plant == LibraryRobot(name="ur10")
+
+
+@pytest.mark.slow
+def test_ur5_output_feedback_meets_its_target_and_its_plant_is_pinocchios(ur5):
+    run = simulate(ur5)
+    a, m = run.arrays, run.metrics
+    assert all(np.all(np.isfinite(v)) for v in a.values())
+    assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
+    assert np.all(np.array(m["peak_torque"]) <= UR5_EFFORT), m["peak_torque"]
+    f = ur5.fuzzy
+    assert f.lo - f.delta - 1e-9 <= a["theta_min"].min() and a["theta_max"].max() <= f.hi + f.delta + 1e-9
+    # The loop's plant at the logged states against Pinocchio's forward dynamics (ABA) of the same URDF.
+    loop = make_output_feedback_diagram(ur5)
+    library = load_robot("ur5")
+    evaluators = _Evaluators(Robot("ur5", loop.subsystem("plant"), library.pin_model, None, library.pin_to_drake_v))
+    worst = 0.0
+    for k in range(0, len(a["t"]), 40):
+        drake = evaluators.drake_qdd(a["q"][k], a["v"][k], a["tau"][k])
+        pin_qdd = evaluators.pinocchio_qdd(a["q"][k], a["v"][k], a["tau"][k])
+        worst = max(worst, np.max(np.abs(drake - pin_qdd)) / max(1.0, np.max(np.abs(pin_qdd))))
+    assert worst < 1e-9, f"loop plant vs Pinocchio ABA: {worst:.2e}"
+
+
+@pytest.mark.slow
+def test_ur5_fixed_step_run_matches_an_error_controlled_one(ur5):
+    """The preset's fixed 5 ms RK3 steps against RK3 with error control at accuracy 1e-6."""
+    fine = apply_overrides(ur5, ["simulator.use_error_control=true", "simulator.accuracy=1e-6",
+                                 "simulator.max_step_size=0.01", "duration=8", "steady_start=4"])
+    coarse = apply_overrides(ur5, ["duration=8", "steady_start=4"])
+    q_fine, q_coarse = simulate(fine).arrays["q"], simulate(coarse).arrays["q"]
+    err = np.max(np.abs(q_fine - q_coarse))
+    assert err < 1e-4, f"max |q_fixed - q_controlled| = {err:.2e} rad"
+
+
+@pytest.mark.slow
+def test_double_pendulum_output_feedback_runs_and_saves(tmp_path):
+    from afofc_drake.cli import main
+
+    assert main(["run", "double-pendulum-output-feedback", "--out", str(tmp_path / "dp")]) == 0
+    result = simulation.load_result(tmp_path / "dp")
+    assert result.arrays["q"].shape[1] == 2 and np.all(np.isfinite(result.arrays["q"]))
+    assert isinstance(result.scenario.plant, LibraryRobot)
+    assert max(result.metrics["steady_rms_error"]) <= DOUBLE_PENDULUM_TARGET, result.metrics["steady_rms_error"]
+
+
+DOUBLE_PENDULUM_TARGET = 0.01  # [rad] steady RMS on every joint (measured: 0.0051, 0.0033)
