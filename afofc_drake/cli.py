@@ -34,14 +34,24 @@ def _metrics_table(metrics: dict) -> str:
     return "\n".join(lines)
 
 
+def _print_progress(t: float, duration: float, wall: float) -> None:
+    end = "\r" if sys.stderr.isatty() else "\n"
+    print(f"  t = {t:.2f} / {duration:g} s simulated, {wall:.0f} s wall", end=end, file=sys.stderr, flush=True)
+
+
 def _cmd_run(args) -> int:
-    from afofc_drake.scenario import load_scenario
+    from afofc_drake.scenario import likely_causes, load_scenario
     from afofc_drake.simulation import simulate
 
     scenario = load_scenario(args.scenario, args.set or [])  # every field checked before running
     print(f"running {args.scenario} ({scenario.feedback} feedback, {scenario.duration:g} s) ...", flush=True)
-    result = simulate(scenario)
+    result = simulate(scenario, wall_budget=args.timeout, progress=_print_progress, progress_every=3.0)
     folder = result.save(args.out)
+    if not result.ok:
+        m = result.metrics
+        print(f"afofc: run {m['status']}: {m['message']}; likely cause: {likely_causes(scenario)}; "
+              f"partial log in {folder}/", file=sys.stderr)
+        return 1
     print(_metrics_table(result.metrics))
     print(f"wrote {folder}/ (log.npz, metrics.json, scenario.yaml, tracking.png)")
     return 0
@@ -76,7 +86,8 @@ def _cmd_recovery(args) -> int:
 
     scenario = load_scenario(args.scenario, args.set or [])
     eps = DEFAULT_EPS if args.eps is None else [float(e) for e in args.eps.split(",")]
-    result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True))
+    result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True), workers=args.workers,
+                          scheduler=args.scheduler)
     result.save(args.out)
     print(result.csv(), end="")
     slopes = ", ".join(f"{s:.2f}" for s in result.loglog_slope())
@@ -85,11 +96,39 @@ def _cmd_recovery(args) -> int:
     return 0
 
 
+def _cmd_sweep(args) -> int:
+    from afofc_drake.sweep import CSV_FILE, FIGURE_FILE, RUNS_DIR, SPEC_FILE, expand, load_sweep_spec, run_sweep
+
+    spec = load_sweep_spec(args.spec)
+    total = len(expand(spec))  # every case validated before a worker starts
+    where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
+    print(f"sweep of {total} runs on {where} into {args.out}/", flush=True)
+    summary = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler,
+                        run_timeout=args.run_timeout, keep_logs=args.keep_logs)
+    counts = ", ".join(f"{v} {k}" for k, v in sorted(summary.counts.items())) or "nothing new"
+    print(f"{summary.total} runs: {summary.skipped} already done, this call {counts}, {summary.wall_s:.1f} s")
+    logs = f", {RUNS_DIR}/" if args.keep_logs else ""
+    print(f"wrote {args.out}/ ({CSV_FILE}, {SPEC_FILE}, {FIGURE_FILE}{logs})")
+    return 0
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
     return value
+
+
+def _positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {value}")
+    return value
+
+
+def _add_engine_options(p) -> None:
+    p.add_argument("--workers", type=_positive_int, help="local worker processes (default: the machine's cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler, e.g. tcp://host:8786")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -110,6 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="a preset name (see `afofc list`) or a YAML file")
     p.add_argument("--out", required=True, help="result folder (written atomically)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    p.add_argument("--timeout", type=_positive_float, help="wall-clock budget [s]; the run stops as 'timeout' past it")
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("list", help="list the scenario presets and robots")
@@ -120,10 +160,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--output", help="PNG path (default: FOLDER/tracking.png)")
     p.set_defaults(func=_cmd_plot)
 
+    p = sub.add_parser("sweep", help="many runs on dask.distributed: a grid and a seeded Monte Carlo draw, "
+                                     "resumable, failures recorded as rows")
+    p.add_argument("spec", help="sweep spec YAML (base, set, grid, random)")
+    p.add_argument("--out", required=True, help="sweep folder: sweep.csv grows a row per finished run")
+    _add_engine_options(p)
+    p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
+    p.add_argument("--keep-logs", action="store_true", help="also save each run's folder under FOLDER/runs/")
+    p.set_defaults(func=_cmd_sweep)
+
     p = sub.add_parser("recovery", help="Theorem 2: max |q_OF - q_SF| for several observer eps")
     p.add_argument("--scenario", default="paper-output-feedback")
     p.add_argument("--eps", help="comma-separated eps values [s] (default: 0.04,0.02,0.01,0.005,0.0025)")
     p.add_argument("--out", required=True)
+    _add_engine_options(p)
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.set_defaults(func=_cmd_recovery)
     return parser

@@ -63,3 +63,32 @@ def plot_recovery(recovery, path) -> Path:
     ax.grid(which="both", alpha=0.3)
     ax.legend()
     return _save(fig, path)
+
+
+def plot_sweep(rows: list[dict], fields: list[str], num_joints: int, path) -> Path:
+    """Worst-joint steady RMS error of every run (log scale); failed and timed-out runs marked at the top."""
+    import numpy as np
+
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.25 * len(rows) + 3), 4.5))
+    names = [r["run"] for r in rows]
+    worst = np.array([max(float(r[f"steady_rms_q{j + 1}"]) for j in range(num_joints)) if r["status"] == "ok"
+                      else np.nan for r in rows])
+    x = np.arange(len(rows))
+    ok = np.isfinite(worst) & (worst > 0)
+    ax.semilogy(x[ok], worst[ok], "o", color="tab:blue", label="ok")
+    top = np.nanmax(worst[ok]) * 2 if ok.any() else 1.0
+    for status, marker, color in (("failed", "x", "tab:red"), ("timeout", "s", "tab:orange")):
+        bad = np.array([r["status"] == status for r in rows], dtype=bool)
+        if bad.any():
+            ax.semilogy(x[bad], np.full(bad.sum(), top), marker, color=color, label=status)
+    ax.set_xticks(x, names, rotation=90, fontsize=7)
+    ax.set_ylabel("max over joints of steady RMS error [rad]")
+    ax.set_title(f"sweep over {', '.join(fields) or 'the base scenario'}: {len(rows)} runs", fontsize=10)
+    ax.grid(which="both", alpha=0.3)
+    if rows:
+        ax.legend(fontsize=8)
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    _save(fig, tmp)
+    tmp.replace(path)  # never a half-written figure under the real name
+    return path

@@ -10,7 +10,7 @@ import numpy as np
 
 from afofc_drake.io import AtomicFolder
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.simulation import RunResult, simulate
+from afofc_drake.simulation import RunResult
 
 DEFAULT_EPS = (0.04, 0.02, 0.01, 0.005, 0.0025)
 CSV_FILE, FIGURE_FILE = "recovery.csv", "recovery.png"
@@ -49,22 +49,42 @@ class RecoveryResult:
 
 
 def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
-                 progress: Callable[[str], None] | None = None) -> RecoveryResult:
-    """max |q_OF - q_SF| for each eps; everything is validated before the first run."""
+                 progress: Callable[[str], None] | None = None, workers: int | None = None,
+                 scheduler: str | None = None, client=None) -> RecoveryResult:
+    """max |q_OF - q_SF| for each eps, the runs as tasks on the sweep engine (``afofc_drake.sweep``).
+
+    Everything is validated before the first run; a run that fails raises RuntimeError naming it.
+    """
+    from afofc_drake.sweep import Case, close_client, make_client, run_cases
+
     eps_values = [float(e) for e in eps_values]
-    runs = [dataclasses.replace(scenario, feedback="output",
-                                observer=dataclasses.replace(scenario.observer, eps=e)) for e in eps_values]
-    state = dataclasses.replace(scenario, feedback="state")
-    for s in [state, *runs]:
-        validate_scenario(s)
-    total = len(runs) + 1
+    state = Case("state feedback", {}, dataclasses.replace(scenario, feedback="state"))
+    cases = [state] + [Case(f"output feedback, eps = {e:g}", {"observer.eps": repr(e)}, dataclasses.replace(
+        scenario, feedback="output", observer=dataclasses.replace(scenario.observer, eps=e))) for e in eps_values]
+    for case in cases:
+        validate_scenario(case.scenario)
     say = progress or (lambda _msg: None)
-    say(f"[1/{total}] state feedback")
-    sf = simulate(state)
+    results: dict[str, RunResult] = {}
+
+    def on_done(case, outcome):
+        result = outcome["result"]
+        if result is None or not result.ok:
+            raise RuntimeError(f"recovery: the {case.run} run {outcome['metrics'].get('status', 'failed')}: "
+                               f"{outcome['metrics'].get('message', '')}")
+        results[case.run] = result
+        say(f"[{len(results)}/{len(cases)}] {case.run} done")
+
+    own_client = client is None
+    client = make_client(workers, scheduler) if own_client else client
+    try:
+        run_cases(cases, on_done, client, keep_result=True)
+    finally:
+        if own_client:
+            close_client(client)
+    sf = results[state.run]
     devs, rms = [], []
-    for i, (e, s) in enumerate(zip(eps_values, runs), start=2):
-        say(f"[{i}/{total}] output feedback, eps = {e:g}")
-        of = simulate(s)
+    for case in cases[1:]:
+        of = results[case.run]
         if of.arrays["t"].shape != sf.arrays["t"].shape:
             raise RuntimeError("state- and output-feedback logs have different sample times")
         devs.append(np.max(np.abs(of.arrays["q"] - sf.arrays["q"]), axis=0))

@@ -196,6 +196,20 @@ def validate_scenario(s: Scenario) -> Scenario:
     return s
 
 
+def likely_causes(s: Scenario) -> str:
+    """The parameters that most often make a run of this loop diverge or stall, with their values."""
+    hints = []
+    if s.feedback == "output":
+        hints.append(f"the observer's eps (observer.eps = {s.observer.eps:g} s: poles near 1/eps, peaking when large, "
+                     "stiff when small)")
+    if s.controller == "fuzzy":
+        hints.append(f"the adaptation gains (fuzzy.gamma = {s.fuzzy.gamma:g}, robust.gamma = {s.robust.gamma:g})")
+    c = s.simulator
+    if not c.use_error_control:
+        hints.append(f"the fixed step (simulator.max_step_size = {c.max_step_size:g} s, no error control)")
+    return "; ".join(hints) or "the scenario's gains"
+
+
 def preset_names() -> list[str]:
     return sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
 

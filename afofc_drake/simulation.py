@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import EventStatus
 
 from afofc_drake.diagrams.closed_loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.io import AtomicFolder
@@ -40,7 +41,20 @@ ARRAY_DOC = {
 class RunResult:
     scenario: Scenario
     arrays: dict[str, np.ndarray]  # see ARRAY_DOC
-    metrics: dict  # see compute_metrics
+    metrics: dict  # see compute_metrics and simulate ("status", "message", ...)
+
+    @property
+    def ok(self) -> bool:
+        return self.metrics.get("status", "ok") == "ok"
+
+    # Pickled through the scenario's YAML (Drake's SimulatorConfig does not pickle), so a result can
+    # travel from a sweep worker to the client.
+    def __getstate__(self):
+        return {"scenario": dump_scenario(self.scenario), "arrays": self.arrays, "metrics": self.metrics}
+
+    def __setstate__(self, state):
+        self.scenario = scenario_from_yaml_text(state["scenario"])
+        self.arrays, self.metrics = state["arrays"], state["metrics"]
 
     def save(self, folder) -> Path:
         """Write log.npz, metrics.json, scenario.yaml and the figure into ``folder`` atomically."""
@@ -67,7 +81,15 @@ def load_result(folder) -> RunResult:
 
 
 def _per_joint_rms(err: np.ndarray) -> list[float]:
+    if err.shape[0] == 0:  # a run that stopped before the window: no figure, not a zero
+        return [float("nan")] * err.shape[1]
     return np.sqrt(np.mean(err**2, axis=0)).tolist()
+
+
+def _per_joint_max(values: np.ndarray) -> list[float]:
+    if values.shape[0] == 0:
+        return [float("nan")] * values.shape[1]
+    return np.max(np.abs(values), axis=0).tolist()
 
 
 def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
@@ -76,12 +98,12 @@ def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
     steady = arrays["t"] >= steady_start
     metrics = {
         "rms_error": _per_joint_rms(err),
-        "max_error": np.max(np.abs(err), axis=0).tolist(),
+        "max_error": _per_joint_max(err),
         "steady_rms_error": _per_joint_rms(err[steady]),
-        "steady_max_error": np.max(np.abs(err[steady]), axis=0).tolist(),
-        "peak_torque": np.max(np.abs(arrays["tau"]), axis=0).tolist(),
+        "steady_max_error": _per_joint_max(err[steady]),
+        "peak_torque": _per_joint_max(arrays["tau"]),
     }
-    if "theta_min" in arrays:  # the fuzzy controller's parameters
+    if "theta_min" in arrays and arrays["t"].size:  # the fuzzy controller's parameters
         metrics.update({
             "theta_min": float(arrays["theta_min"].min()),
             "theta_max": float(arrays["theta_max"].max()),
@@ -137,23 +159,87 @@ def integrator_statistics(simulator: Simulator) -> dict:
     }
 
 
-def simulate(scenario: Scenario) -> RunResult:
-    """Validate, build, run for ``scenario.duration`` and return logged arrays plus metrics."""
+# A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
+DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
+DIVERGENCE_BOUND_V = 1e4  # [rad/s] |q_j'|
+STATUSES = ("ok", "failed", "timeout")
+
+
+class _Watch:
+    """The Simulator's monitor: stops a run that diverges or exceeds its wall-clock budget, reports progress.
+
+    Called after every integrator step; adds no step boundaries, so a run's numbers do not change.
+    """
+
+    def __init__(self, loop: ClosedLoop, duration: float, wall_budget: float | None, progress, progress_every: float):
+        self.plant = loop.subsystem("plant")
+        self.diagram = loop.diagram
+        self.duration, self.wall_budget = duration, wall_budget
+        self.progress, self.progress_every = progress, progress_every
+        self.start = time.perf_counter()
+        self.next_report = self.start + progress_every
+        self.status, self.message = "ok", ""
+
+    def stop(self, status: str, message: str):
+        self.status, self.message = status, message
+        return EventStatus.ReachedTermination(self.diagram, message)
+
+    def __call__(self, context):
+        t = context.get_time()
+        if not np.all(np.isfinite(context.get_continuous_state_vector().CopyToVector())):
+            return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
+        x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
+        nq = self.plant.num_positions()
+        if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
+            return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= {DIVERGENCE_BOUND_Q:g} rad, "
+                                       f"|q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
+        now = time.perf_counter()
+        if self.wall_budget is not None and now - self.start > self.wall_budget:
+            return self.stop("timeout", f"wall-clock budget of {self.wall_budget:g} s exceeded at t = {t:.4g} s "
+                                        f"of {self.duration:g} s")
+        if self.progress is not None and now >= self.next_report:
+            self.progress(t, self.duration, now - self.start)
+            self.next_report = now + self.progress_every
+        return EventStatus.Succeeded()
+
+
+def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None,
+             progress_every: float = 2.0) -> RunResult:
+    """Validate, build, run for ``scenario.duration`` and return logged arrays plus metrics.
+
+    A run that fails is returned, not raised: ``metrics["status"]`` is "ok", "failed" (Drake's
+    integrator gave up, a non-finite value, or a plant state beyond ``DIVERGENCE_BOUND_Q`` /
+    ``DIVERGENCE_BOUND_V``, or any exception while stepping) or "timeout" (``wall_budget`` [s] of
+    wall-clock exceeded), ``metrics["message"]`` says when and why, and the arrays hold the logs up
+    to the time reached. ``progress(t, duration, wall)`` is called every ``progress_every`` s of wall time.
+    Bad input still raises InputError, before anything is built.
+    """
     validate_scenario(scenario)
     loop = make_closed_loop_diagram(scenario)
     simulator = make_simulator(loop, scenario)
+    watch = _Watch(loop, scenario.duration, wall_budget, progress, progress_every)
+    simulator.set_monitor(watch)
     start = time.perf_counter()
-    simulator.Initialize()
-    simulator.AdvanceTo(scenario.duration)
+    # A diverging run overflows on its way out; the monitor's message says what happened instead.
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        try:
+            simulator.Initialize()
+            simulator.AdvanceTo(scenario.duration)
+        except Exception as err:  # noqa: BLE001 (Drake raises RuntimeError, a Python block anything: a failed run is data)
+            t = simulator.get_context().get_time()
+            watch.status, watch.message = "failed", f"at t = {t:.4g} s: {' '.join(str(err).split())}"
     wall = time.perf_counter() - start
     arrays = collect_arrays(loop, simulator.get_context())
     metrics = compute_metrics(arrays, scenario.steady_start)
     metrics.update({
+        "status": watch.status,
+        "message": watch.message,
+        "t_end": float(simulator.get_context().get_time()),
         "feedback": scenario.feedback,
         "torque_bound": loop.torque_bound,
         "joint_torque_bound": loop.joint_torque_bound,
         "wall_time_s": wall,
-        "real_time_factor": scenario.duration / wall,
+        "real_time_factor": simulator.get_context().get_time() / wall,
         "integrator": integrator_statistics(simulator),
     })
     return RunResult(scenario, arrays, metrics)

@@ -1,0 +1,360 @@
+"""Sweeps: many runs of the loop as tasks on ``dask.distributed``; rows appended as runs finish.
+
+A sweep spec (YAML, ``SweepSpec``) is a base scenario, overrides, a cartesian grid over dotted
+fields and an optional seeded Monte Carlo draw. ``expand`` turns it into cases, each a validated
+scenario with a stable run name. ``run_cases`` submits them to a client (a ``LocalCluster`` of
+worker processes bound to localhost, or an existing scheduler) and hands each finished run to a
+callback as it completes; ``run_sweep`` appends each one as a row of ``sweep.csv`` at once, so a
+sweep killed half way keeps every finished row, and the same command into the same folder runs
+only the missing runs (the folder's ``sweep.yaml`` carries the spec hash). A run that fails is a
+row with its status and message, never an exception. Knows nothing of what a run computes beyond
+its scenario and metrics.
+"""
+
+# No `from __future__ import annotations`: pydrake's YAML reader needs real types in SweepSpec.
+
+import csv
+import dataclasses
+import hashlib
+import io
+import itertools
+import os
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
+
+from afofc_drake.io import write_text_atomic
+from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.validation import InputError
+
+CSV_FILE, SPEC_FILE, FIGURE_FILE, RUNS_DIR = "sweep.csv", "sweep.yaml", "summary.png", "runs"
+
+
+@dataclasses.dataclass
+class RandomField:
+    """One Monte Carlo field: exactly one of ``uniform: [lo, hi]`` (floats) or ``integers: [lo, hi)``."""
+
+    uniform: list[float] = dataclasses.field(default_factory=list)
+    integers: list[int] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass
+class RandomSpec:
+    samples: int = 0  # draws; 0 = no Monte Carlo
+    seed: int = 0  # numpy default_rng seed: the same spec draws the same values
+    fields: dict[str, RandomField] = dataclasses.field(default_factory=dict)
+
+
+@dataclasses.dataclass
+class SweepSpec:
+    base: str = "paper-state-feedback"  # a preset name or a scenario YAML path
+    set: list[str] = dataclasses.field(default_factory=list)  # overrides for every run, as --set
+    # dotted field -> values; each value is kept as YAML text ("3000", "[1, 2]", "state")
+    grid: dict[str, list[str]] = dataclasses.field(default_factory=dict)
+    random: RandomSpec = dataclasses.field(default_factory=RandomSpec)
+
+
+@dataclasses.dataclass
+class Case:
+    run: str  # stable name, e.g. "run-0003"
+    values: dict[str, str]  # swept field -> value (YAML text)
+    scenario: Scenario
+
+
+def load_sweep_spec(path) -> SweepSpec:
+    """Read a spec file. Grid values may be any YAML (numbers, strings, lists): each is kept as YAML text."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"sweep spec {str(path)!r} not found")
+    return sweep_spec_from_text(path.read_text(), base_dir=path.parent)
+
+
+def sweep_spec_from_text(text: str, base_dir: Path | None = None) -> SweepSpec:
+    raw = yaml_load(data=text) or {}
+    if not isinstance(raw, dict):
+        raise InputError("sweep spec: expected a mapping with base, set, grid, random")
+    grid = raw.pop("grid", None) or {}
+    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
+        raise InputError("sweep spec: grid must map each dotted field to a non-empty list of values")
+    try:
+        spec = yaml_load_typed(schema=SweepSpec, data=yaml_dump(raw) if raw else "{}")
+    except (RuntimeError, ValueError, TypeError) as err:
+        raise InputError(f"sweep spec: {err}") from err
+    spec.grid = {key: [_as_yaml_text(v) for v in values] for key, values in grid.items()}
+    if base_dir is not None and not Path(spec.base).is_absolute() and (base_dir / spec.base).is_file():
+        spec.base = str(base_dir / spec.base)
+    return spec
+
+
+def _as_yaml_text(value) -> str:
+    if isinstance(value, str):
+        return value
+    return yaml_dump(value).strip().removesuffix("...").strip()
+
+
+def dump_sweep_spec(spec: SweepSpec) -> str:
+    return yaml_dump_typed(spec)
+
+
+def _draws(spec: RandomSpec) -> list[dict[str, str]]:
+    if spec.samples < 0:
+        raise InputError(f"random.samples must be >= 0, got {spec.samples}")
+    if spec.samples == 0:
+        return [{}]
+    if not spec.fields:
+        raise InputError("random.fields is empty: name at least one field to draw")
+    rng = np.random.default_rng(spec.seed)
+    draws = [{} for _ in range(spec.samples)]
+    for key, field in spec.fields.items():  # field by field, so adding a field leaves the others' draws alone
+        if bool(field.uniform) == bool(field.integers):
+            raise InputError(f"random.fields.{key}: give exactly one of uniform: [lo, hi] or integers: [lo, hi]")
+        bounds = field.uniform or field.integers
+        if len(bounds) != 2 or not bounds[0] < bounds[1]:
+            raise InputError(f"random.fields.{key}: bounds must be [lo, hi] with lo < hi, got {bounds}")
+        if field.uniform:
+            values = [repr(float(v)) for v in rng.uniform(bounds[0], bounds[1], spec.samples)]
+        else:
+            values = [str(int(v)) for v in rng.integers(bounds[0], bounds[1], spec.samples)]
+        for draw, value in zip(draws, values):
+            draw[key] = value
+    return draws
+
+
+def expand(spec: SweepSpec) -> list[Case]:
+    """Every case of the spec (grid x draws, in a stable order), each scenario validated.
+
+    A bad value raises InputError naming the field and the run it came from, before any run starts.
+    """
+    base = load_scenario(spec.base, spec.set)
+    keys = list(spec.grid)
+    combos = list(itertools.product(*(spec.grid[k] for k in keys))) if keys else [()]
+    draws = _draws(spec.random)
+    cases = []
+    for i, (combo, draw) in enumerate(itertools.product(combos, draws)):
+        values = dict(zip(keys, combo)) | draw
+        run = f"run-{i:04d}"
+        try:
+            scenario = validate_scenario(apply_overrides(base, [f"{k}={v}" for k, v in values.items()]))
+        except InputError as err:
+            described = ", ".join(f"{k}={v}" for k, v in values.items())
+            raise InputError(f"{run} ({described}): {err}") from err
+        cases.append(Case(run, values, scenario))
+    return cases
+
+
+def spec_hash(cases: list[Case]) -> str:
+    """Hash of what the runs compute: the expanded scenarios (so an edit of a base preset counts)."""
+    digest = hashlib.sha256()
+    for case in cases:
+        digest.update(case.run.encode())
+        digest.update(dump_scenario(case.scenario).encode())
+    return digest.hexdigest()[:16]
+
+
+# ---- one run as a task --------------------------------------------------------------------------
+
+def one_line(err: BaseException, limit: int = 300) -> str:
+    """An exception as one line of at most ``limit`` characters (a row's message, not a traceback)."""
+    text = f"{type(err).__name__}: {' '.join(str(err).split())}"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool) -> dict:
+    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status."""
+    from afofc_drake.scenario import scenario_from_yaml_text
+    from afofc_drake.simulation import simulate
+
+    start = time.perf_counter()
+    try:
+        result = simulate(scenario_from_yaml_text(scenario_yaml), wall_budget=run_timeout)
+        out = {"metrics": result.metrics, "result": result if keep_result else None}
+    except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
+        out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
+    out["task_wall_s"] = time.perf_counter() - start
+    return out
+
+
+def make_client(workers: int | None = None, scheduler: str | None = None):
+    """A dask.distributed Client: an existing scheduler at ``scheduler``, else a LocalCluster of
+    ``workers`` single-threaded worker processes (default: the machine's cores) on localhost only."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler)
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=40)
+    return Client(cluster)
+
+
+def close_client(client) -> None:
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
+              keep_result: bool = False) -> None:
+    """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
+
+    A worker that dies (a crash, a kill) makes its run a failed row, not an exception.
+    """
+    from distributed import as_completed
+
+    if not cases:
+        return
+    submitted = [(client.submit(run_task, dump_scenario(case.scenario), run_timeout, keep_result, pure=False), case)
+                 for case in cases]
+    case_of = {future.key: case for future, case in submitted}
+    for future in as_completed([future for future, _ in submitted]):
+        case = case_of[future.key]
+        try:
+            outcome = future.result()
+        except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
+            outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None,
+                       "task_wall_s": float("nan")}
+        future.release()
+        on_done(case, outcome)
+
+
+# ---- rows ---------------------------------------------------------------------------------------
+
+def csv_columns(fields: list[str], num_joints: int) -> list[str]:
+    per_joint = [f"{name}_q{j + 1}" for name in ("steady_rms", "max_error", "peak_torque") for j in range(num_joints)]
+    return ["run", *fields, "status", "message", *per_joint, "wall_time_s"]
+
+
+def make_row(case: Case, metrics: dict, num_joints: int) -> dict:
+    row = {"run": case.run, **case.values, "status": metrics.get("status", "failed"),
+           "message": metrics.get("message", "")}
+    for name, key in (("steady_rms", "steady_rms_error"), ("max_error", "max_error"), ("peak_torque", "peak_torque")):
+        values = list(metrics.get(key, [])) + [float("nan")] * num_joints
+        for j in range(num_joints):
+            row[f"{name}_q{j + 1}"] = repr(float(values[j]))
+    row["wall_time_s"] = repr(float(metrics.get("wall_time_s", float("nan"))))
+    return row
+
+
+def _csv_line(columns: list[str], row: dict) -> str:
+    buffer = io.StringIO()
+    csv.DictWriter(buffer, columns, lineterminator="\n").writerow(row)
+    return buffer.getvalue()
+
+
+def read_rows(path) -> list[dict]:
+    """The complete rows of a sweep.csv (a line cut off by a kill is dropped)."""
+    path = Path(path)
+    if not path.is_file():
+        return []
+    text = path.read_text()
+    lines = text.splitlines(keepends=True)
+    if lines and not lines[-1].endswith("\n"):
+        lines = lines[:-1]
+    reader = csv.DictReader(io.StringIO("".join(lines)))
+    return [row for row in reader if row.get("wall_time_s") not in (None, "")]
+
+
+class RowFile:
+    """sweep.csv, appended a row at a time (flushed and fsynced), repaired of a cut-off last line."""
+
+    def __init__(self, path: Path, columns: list[str]):
+        self.path, self.columns = path, columns
+        rows = read_rows(path)
+        # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
+        write_text_atomic(path, "".join([_csv_line(columns, dict(zip(columns, columns)))]
+                                        + [_csv_line(columns, r) for r in rows]))
+        self.done = {r["run"] for r in rows}
+
+    def append(self, row: dict) -> None:
+        with open(self.path, "a") as f:
+            f.write(_csv_line(self.columns, row))
+            f.flush()
+            os.fsync(f.fileno())
+        self.done.add(row["run"])
+
+
+# ---- the sweep ----------------------------------------------------------------------------------
+
+@dataclasses.dataclass
+class SweepSummary:
+    folder: Path
+    total: int
+    skipped: int  # already in sweep.csv from an earlier, interrupted or finished, call
+    counts: dict[str, int]  # status -> rows of this call
+    wall_s: float
+
+
+class Progress:
+    """A count, the statuses so far and an ETA on one terminal line (one line per run when not a tty)."""
+
+    def __init__(self, total: int, already: int, stream=None):
+        self.total, self.done, self.already = total, already, already
+        self.counts = {}
+        self.stream = stream or sys.stderr
+        self.start = time.perf_counter()
+
+    def update(self, run: str, status: str) -> None:
+        self.done += 1
+        self.counts[status] = self.counts.get(status, 0) + 1
+        elapsed = time.perf_counter() - self.start
+        finished_here = self.done - self.already
+        eta = elapsed / finished_here * (self.total - self.done)
+        width = 24
+        filled = int(width * self.done / max(self.total, 1))
+        statuses = " ".join(f"{k} {v}" for k, v in sorted(self.counts.items()))
+        line = (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} ({statuses}) "
+                f"last {run}: {status}, ETA {eta:.0f} s")
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        print(line, end="\r" if tty and self.done < self.total else "\n", file=self.stream, flush=True)
+
+
+def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: str | None = None,
+              run_timeout: float | None = None, keep_logs: bool = False, client=None,
+              progress: bool = True) -> SweepSummary:
+    """Run every case of ``spec`` not yet in ``folder/sweep.csv``; append each row as it finishes."""
+    from afofc_drake.plots import plot_sweep
+
+    cases = expand(spec)  # validates every scenario first
+    folder = Path(folder)
+    digest = spec_hash(cases)
+    spec_text = f"# spec hash {digest}\n" + dump_sweep_spec(spec)
+    existing = folder / SPEC_FILE
+    if existing.is_file():
+        first = existing.read_text().splitlines()[0] if existing.read_text() else ""
+        if first != f"# spec hash {digest}":
+            raise InputError(f"{folder} holds another sweep ({first.removeprefix('# ').strip() or 'no hash'}); "
+                             f"this spec has hash {digest}: use another --out")
+    folder.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(existing, spec_text)
+    n = max(case.scenario.num_joints for case in cases)
+    rows = RowFile(folder / CSV_FILE, csv_columns(list(spec.grid) + list(spec.random.fields), n))
+    todo = [case for case in cases if case.run not in rows.done]
+    bar = Progress(len(cases), len(cases) - len(todo)) if progress else None
+    counts: dict[str, int] = {}
+    start = time.perf_counter()
+
+    def on_done(case: Case, outcome: dict) -> None:
+        metrics = outcome["metrics"]
+        if keep_logs and outcome["result"] is not None:
+            outcome["result"].save(folder / RUNS_DIR / case.run)
+        row = make_row(case, metrics, n)
+        rows.append(row)
+        counts[row["status"]] = counts.get(row["status"], 0) + 1
+        if bar is not None:
+            bar.update(case.run, row["status"])
+
+    own_client = client is None and bool(todo)
+    if own_client:
+        client = make_client(workers, scheduler)
+    try:
+        run_cases(todo, on_done, client, run_timeout, keep_result=keep_logs)
+    finally:
+        if own_client:
+            close_client(client)
+    plot_sweep(read_rows(folder / CSV_FILE), list(spec.grid) + list(spec.random.fields), n, folder / FIGURE_FILE)
+    return SweepSummary(folder, len(cases), len(cases) - len(todo), counts, time.perf_counter() - start)

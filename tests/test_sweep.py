@@ -1,0 +1,154 @@
+"""The sweep engine on a real dask LocalCluster: failures are rows, a killed sweep resumes without
+losing or duplicating a row, and a sweep's rows equal single runs. Plus failing runs in `afofc run`."""
+
+import json
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from afofc_drake.cli import main
+from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario
+from afofc_drake.simulation import load_result, simulate
+from afofc_drake.sweep import (
+    CSV_FILE,
+    SPEC_FILE,
+    close_client,
+    expand,
+    make_client,
+    read_rows,
+    run_sweep,
+    sweep_spec_from_text,
+)
+from afofc_drake.validation import InputError
+
+# eps = 1e-4 with fixed 1 ms steps and the tuned gains diverges within 0.1 s (the observer's poles at
+# 1e4 rad/s are far outside RK3's stability region at that step); eps = 0.0025 runs.
+DIVERGING_SPEC = """
+base: tuned-output-feedback
+set: [duration=1, steady_start=0.5, simulator.use_error_control=false, simulator.max_step_size=0.001]
+grid:
+  observer.eps: [0.0025, 1.0e-4]
+  fuzzy.gamma: [3.0e6, 1.0e6]
+"""
+
+
+@pytest.fixture(scope="module")
+def client():
+    dask_client = make_client(workers=2)
+    yield dask_client
+    close_client(dask_client)
+
+
+def test_spec_expands_to_a_seeded_grid_times_draws_and_names_a_bad_run():
+    spec = sweep_spec_from_text("""
+base: paper-state-feedback
+set: ["duration=2", "steady_start=1"]
+grid: {fuzzy.gamma: [3000, 30000], feedback: [state, output]}
+random: {samples: 3, seed: 7, fields: {plant.m2: {uniform: [2.8, 5.2]}, encoder.seed: {integers: [0, 1000]}}}
+""")
+    cases = expand(spec)
+    assert len(cases) == 2 * 2 * 3
+    assert [c.run for c in cases] == [f"run-{i:04d}" for i in range(12)]
+    assert {c.scenario.feedback for c in cases} == {"state", "output"}
+    masses = [c.scenario.plant.m2 for c in cases[:3]]
+    assert all(2.8 <= m <= 5.2 for m in masses) and len(set(masses)) == 3
+    assert [c.scenario.plant.m2 for c in expand(spec)[:3]] == masses  # seeded: the same draw every time
+    assert cases[4].scenario.fuzzy.gamma == 3000.0 and cases[4].scenario.feedback == "output"
+    bad = sweep_spec_from_text("base: paper-state-feedback\ngrid: {observer.eps: [0.01, -1]}\n")
+    with pytest.raises(InputError, match=r"run-0001 \(observer.eps=-1\): observer.eps must be > 0"):
+        expand(bad)
+    with pytest.raises(InputError, match="exactly one of uniform"):
+        expand(sweep_spec_from_text("random: {samples: 2, fields: {plant.m2: {}}}\n"))
+
+
+def test_a_run_result_pickles_through_its_scenario_yaml():
+    run = simulate(load_scenario("paper-state-feedback", ["duration=0.2", "steady_start=0.1"]))
+    back = pickle.loads(pickle.dumps(run))
+    assert dump_scenario(back.scenario) == dump_scenario(run.scenario)
+    np.testing.assert_array_equal(back.arrays["q"], run.arrays["q"])
+
+
+@pytest.mark.slow
+def test_diverging_run_is_a_failed_row_and_rows_equal_single_runs(client, tmp_path):
+    spec = sweep_spec_from_text(DIVERGING_SPEC)
+    summary = run_sweep(spec, tmp_path / "sweep", client=client, progress=False)
+    rows = {r["run"]: r for r in read_rows(tmp_path / "sweep" / CSV_FILE)}
+    assert sorted(rows) == ["run-0000", "run-0001", "run-0002", "run-0003"]
+    statuses = {run: (r["observer.eps"], r["status"]) for run, r in rows.items()}
+    assert all(status == ("ok" if eps == "0.0025" else "failed") for eps, status in statuses.values()), statuses
+    failed = [r for r in rows.values() if r["status"] == "failed"]
+    assert all("diverged at t = " in r["message"] or "NaN" in r["message"] for r in failed), failed
+    assert summary.counts == {"ok": 2, "failed": 2}
+    # every ok row equals the same scenario run on its own, to the last digit written
+    for case in expand(spec):
+        row = rows[case.run]
+        if row["status"] != "ok":
+            continue
+        single = simulate(case.scenario).metrics
+        for j in range(2):
+            assert float(row[f"steady_rms_q{j + 1}"]) == single["steady_rms_error"][j]
+            assert float(row[f"max_error_q{j + 1}"]) == single["max_error"][j]
+            assert float(row[f"peak_torque_q{j + 1}"]) == single["peak_torque"][j]
+    assert (tmp_path / "sweep" / "summary.png").stat().st_size > 5000
+    assert "spec hash" in (tmp_path / "sweep" / SPEC_FILE).read_text().splitlines()[0]
+
+
+@pytest.mark.slow
+def test_killed_sweep_keeps_its_rows_and_resumes_only_what_is_missing(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: paper-state-feedback\nset: [duration=8, steady_start=4]\n"
+                    "grid: {fuzzy.gamma: [1000, 2000, 3000, 4000, 5000, 6000]}\n")
+    out = tmp_path / "sweep"
+    command = [sys.executable, "-m", "afofc_drake.cli", "sweep", str(spec), "--out", str(out), "--workers", "1"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not read_rows(out / CSV_FILE) and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)  # the client and its worker processes, mid-sweep
+    process.wait()
+    before = {r["run"]: r for r in read_rows(out / CSV_FILE)}
+    assert 1 <= len(before) < 6, f"the kill should land mid-sweep, found {len(before)} rows"
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    after = read_rows(out / CSV_FILE)
+    runs = [r["run"] for r in after]
+    assert sorted(runs) == [f"run-{i:04d}" for i in range(6)], runs  # every run once, none twice
+    for run, row in before.items():  # rows of the killed call were kept, not run again
+        assert next(r for r in after if r["run"] == run) == row
+    assert all(r["status"] == "ok" for r in after)
+    assert main(["sweep", str(spec), "--out", str(out)]) == 0  # nothing missing: nothing runs
+    assert read_rows(out / CSV_FILE) == after
+
+
+def test_a_folder_of_another_sweep_is_refused(tmp_path):
+    (tmp_path / SPEC_FILE).write_text("# spec hash 0000000000000000\nbase: paper-state-feedback\n")
+    spec = sweep_spec_from_text("base: paper-state-feedback\nset: [duration=1, steady_start=0.5]\n")
+    with pytest.raises(InputError, match="holds another sweep"):
+        run_sweep(spec, tmp_path, progress=False)
+
+
+@pytest.mark.slow
+def test_cli_run_that_diverges_exits_1_with_one_line_and_a_partial_log(tmp_path, capsys):
+    args = ["run", "tuned-output-feedback", "--out", str(tmp_path / "bad")]
+    for item in ("observer.eps=1e-4", "duration=1", "steady_start=0.5", "simulator.use_error_control=false",
+                 "simulator.max_step_size=0.001"):
+        args += ["--set", item]
+    assert main(args) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "t = " in err[0] and "observer.eps" in err[0] and "Traceback" not in err[0], err
+    metrics = json.loads((tmp_path / "bad" / "metrics.json").read_text())
+    assert metrics["status"] == "failed" and metrics["t_end"] < 1.0
+    partial = load_result(tmp_path / "bad")
+    assert 0 < partial.arrays["t"].size < 100  # logged up to the failure, not the whole second
+
+
+def test_cli_run_past_its_wall_budget_is_a_timeout(tmp_path):
+    scenario = apply_overrides(load_scenario("tuned-output-feedback"), ["duration=16"])
+    run = simulate(scenario, wall_budget=0.3)
+    assert run.metrics["status"] == "timeout" and run.metrics["t_end"] < 16.0
+    assert "wall-clock budget" in run.metrics["message"]
