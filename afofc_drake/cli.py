@@ -27,8 +27,9 @@ def _metrics_table(metrics: dict) -> str:
     for key, unit in (("rms_error", "rad"), ("max_error", "rad"), ("steady_rms_error", "rad"),
                       ("steady_max_error", "rad"), ("peak_torque", "N m")):
         lines.append(f"{key + ' [' + unit + ']':<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
-    lines.append(f"theta range [N m]   {metrics['theta_min']:.4g} .. {metrics['theta_max']:.4g}"
-                 f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
+    if "theta_min" in metrics:  # the fuzzy controller's parameters
+        lines.append(f"theta range [N m]   {metrics['theta_min']:.4g} .. {metrics['theta_max']:.4g}"
+                     f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
     lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
                  f"{metrics['integrator']['num_steps_taken']} steps")
     return "\n".join(lines)
@@ -112,6 +113,25 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _cmd_compare(args) -> int:
+    from afofc_drake.compare import BASE, CHART_FILE, CSV_FILE, TABLE_FILE, TRACES_FILE, run_compare, save_compare
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.sweep import Progress
+
+    base = load_scenario(args.base or BASE, args.set or [])
+    bar = Progress(0, 0)
+
+    def progress(done, total, run, status):
+        bar.total = total
+        bar.update(run, status)
+
+    rows, nominal = run_compare(base, workers=args.workers, scheduler=args.scheduler, progress=progress)
+    folder = save_compare(rows, nominal, args.out)
+    print((folder / TABLE_FILE).read_text(), end="")
+    print(f"wrote {folder}/ ({CSV_FILE}, {TABLE_FILE}, {CHART_FILE}, {TRACES_FILE})")
+    return 0
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -168,6 +188,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
     p.add_argument("--keep-logs", action="store_true", help="also save each run's folder under FOLDER/runs/")
     p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser("compare", help="the fuzzy controller against computed torque, PD and Slotine-Li under "
+                                       "disturbance, mass mismatch, encoder effects and a torque limit")
+    p.add_argument("--out", required=True, help="folder for compare.csv, compare.md and the figures")
+    p.add_argument("--base", help="base scenario (default: tuned-output-feedback)")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    _add_engine_options(p)
+    p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("recovery", help="Theorem 2: max |q_OF - q_SF| for several observer eps")
     p.add_argument("--scenario", default="paper-output-feedback")

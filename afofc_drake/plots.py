@@ -92,3 +92,49 @@ def plot_sweep(rows: list[dict], fields: list[str], num_joints: int, path) -> Pa
     _save(fig, tmp)
     tmp.replace(path)  # never a half-written figure under the real name
     return path
+
+
+def plot_compare_chart(rows, path) -> Path:
+    """Grouped bars: worst-joint steady RMS error per controller (bars) and condition (groups), log scale."""
+    import numpy as np
+
+    controllers = list(dict.fromkeys(r.controller for r in rows))
+    conditions = list(dict.fromkeys(r.condition for r in rows))
+    cell = {(r.controller, r.condition): r.metrics for r in rows}
+    fig, ax = plt.subplots(figsize=(max(8.0, 1.6 * len(conditions)), 5))
+    width = 0.8 / len(controllers)
+    x = np.arange(len(conditions))
+    for i, k in enumerate(controllers):
+        values = []
+        for c in conditions:
+            m = cell[(k, c)]
+            rms = m.get("steady_rms_error", [np.nan])
+            values.append(max(rms) if m.get("status") == "ok" else np.nan)
+        values = np.maximum(np.array(values, dtype=float), 1e-12)  # an exact cancellation (0) shows at the floor
+        ax.bar(x + (i - (len(controllers) - 1) / 2) * width, values, width, label=k)
+    ax.set_yscale("log")
+    ax.set_xticks(x, conditions, rotation=20, ha="right", fontsize=8)
+    ax.set_ylabel("steady RMS error, worse joint [rad]")
+    ax.set_title("controllers side by side (missing bar: the run failed)", fontsize=10)
+    ax.grid(axis="y", which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    return _save(fig, path)
+
+
+def plot_nominal_errors(results: dict, path) -> Path:
+    """Tracking error q_d - q of every controller's nominal run, per joint, log scale."""
+    import numpy as np
+
+    n = max((r.arrays["q"].shape[1] for r in results.values()), default=2)
+    fig, axes = plt.subplots(n, 1, figsize=(10, 3.2 * n), sharex=True, squeeze=False)
+    for name, result in results.items():
+        err = np.abs(result.arrays["q_desired"] - result.arrays["q"])
+        for j in range(err.shape[1]):
+            axes[j, 0].semilogy(result.arrays["t"], np.maximum(err[:, j], 1e-12), lw=1.0, label=name)
+    for j in range(n):
+        axes[j, 0].set_ylabel(f"|e1_{j + 1}| [rad]")
+        axes[j, 0].grid(which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=2)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle("nominal tracking error of every controller (floor 1e-12)", fontsize=10)
+    return _save(fig, path)

@@ -16,7 +16,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.adaptation import lyapunov_P
 from afofc_drake.fuzzy import check_rule_base
-from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
+from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints, two_link_arm_of
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.systems.adaptive_fuzzy_controller import FuzzyAdaptationParams
 from afofc_drake.systems.high_gain_observer import ObserverParams
@@ -28,7 +28,7 @@ PRESET_DIR = Path(__file__).parent / "presets"
 FEEDBACK_KINDS = ("state", "output")
 DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
 # Occupants of the controller slot (each built by its own function in afofc_drake/diagrams/).
-CONTROLLER_KINDS = ("fuzzy",)
+CONTROLLER_KINDS = ("fuzzy", "computed-torque", "pd", "slotine-li")
 JOINT_SCALE_SOURCES = ("none", "home_inertia", "listed")
 ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "listed")
 INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
@@ -88,6 +88,23 @@ class ActuationConfig:
     values: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint, for "listed"
 
 
+@dataclasses.dataclass
+class ComputedTorqueConfig:
+    """The computed-torque baseline (eq. 4) on Drake's InverseDynamicsController; gains are gains.KP, KD."""
+
+    model_mass_scale: float = 1.0  # [-] the controller's model: every link's mass (and inertia) x this; 1 = exact
+
+
+@dataclasses.dataclass
+class SlotineLiConfig:
+    """The Slotine-Li adaptive baseline (two-link arms): tau = Y p_hat + K s, s = e2 + Lambda e1."""
+
+    Lambda: list[float] = dataclasses.field(default_factory=lambda: [10.0, 10.0])  # [1/s] per joint
+    K: list[float] = dataclasses.field(default_factory=lambda: [400.0, 400.0])  # [N m s/rad] per joint
+    gamma: list[float] = dataclasses.field(default_factory=lambda: [50.0, 50.0])  # [kg^2 s/(N m rad)] for (m1, m2)
+    model_mass_scale: float = 1.0  # [-] initial estimates p_hat(0) = the plant's (m1, m2) x this
+
+
 def default_simulator_config() -> SimulatorConfig:
     return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4)
 
@@ -109,6 +126,8 @@ class Scenario:
     observer: ObserverParams = dataclasses.field(default_factory=ObserverParams)
     joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
     actuation: ActuationConfig = dataclasses.field(default_factory=ActuationConfig)
+    computed_torque: ComputedTorqueConfig = dataclasses.field(default_factory=ComputedTorqueConfig)
+    slotine_li: SlotineLiConfig = dataclasses.field(default_factory=SlotineLiConfig)
     disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
     encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
@@ -174,6 +193,15 @@ def validate_scenario(s: Scenario) -> Scenario:
     if s.actuation.limit == "urdf" and not np.all(np.isfinite(plant_effort_limits(s.plant))):
         raise InputError(f"actuation.limit: urdf, but the model file of {s.plant} declares no effort limit on "
                          "some joints; use limit: listed with values")
+    require_positive("computed_torque.model_mass_scale", s.computed_torque.model_mass_scale)
+    if s.controller == "slotine-li":
+        if two_link_arm_of(s.plant) is None:
+            raise InputError(f"controller: slotine-li needs a two-link arm (its regressor is the TwoLinkArm's), "
+                             f"got plant {s.plant}")
+        for name in ("Lambda", "K", "gamma"):
+            _require_len(f"slotine_li.{name}", getattr(s.slotine_li, name), n)
+            require_positive(f"slotine_li.{name}", getattr(s.slotine_li, name))
+        require_positive("slotine_li.model_mass_scale", s.slotine_li.model_mass_scale)
     d = s.disturbance
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")

@@ -31,7 +31,7 @@ ARRAY_DOC = {
     "e": "[rad, rad/s] true tracking error (q_d - q, q_d' - q')",
     "e_hat": "[rad, rad/s] observer estimate (output feedback only)",
     "v_hat": "[rad/s] q_d' - e2_hat (output feedback only)",
-    "tau": "[N m] saturated control torque", "tau_d": "[N m] fuzzy torque", "tau_s": "[N m] robust torque",
+    "tau": "[N m] the controller's torque", "tau_applied": "[N m] the torque the plant receives (limit, + d)", "tau_d": "[N m] fuzzy torque", "tau_s": "[N m] robust torque",
     "theta_s": "[N m] robust adaptive gain", "theta_norm": "[N m] Frobenius norm of Theta",
     "theta_min": "[N m] smallest entry of Theta", "theta_max": "[N m] largest entry of Theta",
 }
@@ -102,6 +102,11 @@ def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
         "steady_rms_error": _per_joint_rms(err[steady]),
         "steady_max_error": _per_joint_max(err[steady]),
         "peak_torque": _per_joint_max(arrays["tau"]),
+        "peak_applied_torque": _per_joint_max(arrays["tau_applied"]),
+        # sum_k |tau_k+1 - tau_k| / duration, at the log period: a chattering figure
+        "torque_tv_per_s": (np.sum(np.abs(np.diff(arrays["tau"], axis=0)), axis=0)
+                            / max(float(arrays["t"][-1] - arrays["t"][0]), 1e-12)).tolist()
+        if arrays["t"].size > 1 else [float("nan")] * arrays["tau"].shape[1],
     }
     if "theta_min" in arrays and arrays["t"].size:  # the fuzzy controller's parameters
         metrics.update({
@@ -121,6 +126,7 @@ def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
         "q": data["state"][:, :n], "v": data["state"][:, n:],
         "q_desired": data["q_desired"], "v_desired": data["v_desired"],
         "q_measured": data["q_measured"], "tau": data["tau"],
+        "tau_applied": data.get("tau_applied", data["tau"]),
     }
     arrays["e"] = np.hstack([arrays["q_desired"] - arrays["q"], arrays["v_desired"] - arrays["v"]])
     if "theta_summary" in data:  # the fuzzy controller's signals

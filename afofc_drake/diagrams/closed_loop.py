@@ -24,6 +24,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink
 
 from afofc_drake.diagrams.actuation import add_actuation
+from afofc_drake.diagrams.baselines import add_computed_torque, add_pd, add_slotine_li
 from afofc_drake.diagrams.controller_slot import ControllerBuilder, ControllerInputs
 from afofc_drake.diagrams.fuzzy_controller import add_fuzzy_controller
 from afofc_drake.diagrams.plant import add_plant
@@ -32,7 +33,12 @@ from afofc_drake.scenario import CONTROLLER_KINDS, Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
 
 # The controller slot's occupants: scenario.controller -> the function that adds it.
-CONTROLLER_BUILDERS: dict[str, ControllerBuilder] = {"fuzzy": add_fuzzy_controller}
+CONTROLLER_BUILDERS: dict[str, ControllerBuilder] = {
+    "fuzzy": add_fuzzy_controller,
+    "computed-torque": add_computed_torque,
+    "pd": add_pd,
+    "slotine-li": add_slotine_li,
+}
 assert set(CONTROLLER_BUILDERS) == set(CONTROLLER_KINDS), "scenario.CONTROLLER_KINDS and the builders disagree"
 
 # Logger name -> what it records (all at scenario.log_period). The first five exist in every loop;
@@ -42,6 +48,8 @@ LOGGED_SIGNALS = {
     "q_measured": "q as the controller reads it [rad]",
     "q_desired": "[rad]", "v_desired": "[rad/s]",
     "tau": "the controller's torque [N m] (saturated, and scaled per joint when joint_scale is set)",
+    "tau_applied": "the torque the plant receives [N m]: after the actuator limit, plus the disturbance "
+                   "(logged only when the actuation part has either)",
     "e_used": "the error the controller uses: e (state feedback) or e_hat (output feedback)",
     "fuzzy_input": "x = (q, q_d' - e2) [rad, rad/s]",
     "tau_d": "fuzzy torque [N m] (before the joint scale)", "tau_s": "robust torque [N m] (before the joint scale)",
@@ -81,9 +89,10 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = velocity_sensor.get_output_port()
     # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
-    inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), v_port, plant, n)
+    inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"),
+                              v_port, plant, n)
     controller = CONTROLLER_BUILDERS[scenario.controller](builder, scenario, inputs)
-    add_actuation(builder, scenario, controller.tau, plant)
+    applied = add_actuation(builder, scenario, controller.tau, plant)
 
     sources = {
         "state": state,
@@ -93,6 +102,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         "tau": controller.tau,
         **controller.signals,
     }
+    if applied is not controller.tau:  # an actuator limit or a disturbance sits between
+        sources["tau_applied"] = applied
     unknown = set(sources) - set(LOGGED_SIGNALS)
     assert not unknown, f"signals without a LOGGED_SIGNALS entry: {unknown}"
     loggers = {}

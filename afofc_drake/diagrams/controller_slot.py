@@ -3,8 +3,9 @@ the Theorem 1 and Theorem 2 loops differ in. The registry of occupants is
 ``closed_loop.CONTROLLER_BUILDERS``.
 
 Contract of an occupant, ``add_<name>(builder, scenario, inputs) -> ControllerOutputs``:
-reads ``inputs.q`` (measured q, n) [rad], ``inputs.x_desired`` = (q_d [rad], q_d' [rad/s]) (2n) and,
-under state feedback only, ``inputs.v`` (the plant's q', n) [rad/s]; writes ``tau`` (n) [N m].
+reads ``inputs.q`` (measured q, n) [rad], ``inputs.x_desired`` = (q_d [rad], q_d' [rad/s]) (2n),
+``inputs.a_desired`` = q_d'' (n) [rad/s^2] and, under state feedback only, ``inputs.v`` (the plant's
+q', n) [rad/s]; writes ``tau`` (n) [N m]. ``add_state_estimate`` gives (q, q') or (q, v_hat).
 It adds its blocks under its own names and may name further signals for the loggers.
 A new controller is a new entry of ``CONTROLLER_BUILDERS``, never a branch in another's builder.
 """
@@ -27,6 +28,7 @@ from afofc_drake.systems import HighGainObserver
 class ControllerInputs:
     q: OutputPort  # (n) [rad] measured joint positions (after the sensing part)
     x_desired: OutputPort  # (2n) [rad, rad/s] the reference's (q_d, q_d')
+    a_desired: OutputPort  # (n) [rad/s^2] the reference's q_d''
     v: OutputPort | None  # (n) [rad/s] the plant's velocity: state feedback only, None under output feedback
     plant: MultibodyPlant  # for occupants that use model knowledge (stated in their docstrings)
     num_joints: int
@@ -72,3 +74,25 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
     return error_state.get_output_port()
 
+
+
+def add_state_estimate(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
+    """(q, q') under state feedback, (q, v_hat) with v_hat = q_d' - e2_hat under output feedback (2n).
+
+    Blocks: ``measured_state`` (Multiplexer), or the error source's and ``velocity_estimate``.
+    """
+    n = inputs.num_joints
+    I, Z = np.eye(n), np.zeros((n, n))
+    if scenario.feedback == "state":
+        state = builder.AddNamedSystem("measured_state", Multiplexer([n, n]))
+        builder.Connect(inputs.q, state.get_input_port(0))
+        builder.Connect(inputs.v, state.get_input_port(1))
+        return state.get_output_port()
+    e_hat = add_error_source(builder, scenario, inputs)
+    signals = builder.AddNamedSystem("velocity_estimate_inputs", Multiplexer([n, 2 * n, 2 * n]))
+    builder.Connect(inputs.q, signals.get_input_port(0))
+    builder.Connect(inputs.x_desired, signals.get_input_port(1))
+    builder.Connect(e_hat, signals.get_input_port(2))
+    estimate = builder.AddNamedSystem("velocity_estimate", MatrixGain(np.block([[I, Z, Z, Z, Z], [Z, Z, I, Z, -I]])))
+    builder.Connect(signals.get_output_port(), estimate.get_input_port())
+    return estimate.get_output_port()

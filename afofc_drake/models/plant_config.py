@@ -10,8 +10,9 @@ from functools import cache
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import BodyIndex
 
-from afofc_drake.models.robots import KNOWN_ROBOTS, effort_limits, load_robot, make_plant
+from afofc_drake.models.robots import KNOWN_ROBOTS, TWO_LINK_ROBOTS, effort_limits, load_robot, make_plant
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.validation import InputError
 
@@ -58,3 +59,22 @@ def plant_effort_limits(config: PlantConfig) -> np.ndarray:
         return np.full(config.num_joints, np.inf)  # the generated URDF's 1e6 is a placeholder, not a limit
     config.validate()
     return np.array(_library_robot_info(config.name)[1])
+
+
+def two_link_arm_of(config: PlantConfig) -> TwoLinkArm | None:
+    """The closed-form arm behind a plant slot occupant (a TwoLinkArm or a named paper arm), else None."""
+    if isinstance(config, TwoLinkArm):
+        return config
+    return TWO_LINK_ROBOTS.get(config.name)
+
+
+def scaled_mass_context(plant: MultibodyPlant, scale: float):
+    """A context of ``plant`` whose every body's mass (hence its rotational inertia) is x ``scale``.
+
+    Drake stores a body's spatial inertia as its mass times a unit inertia, so SetMass scales both.
+    """
+    context = plant.CreateDefaultContext()
+    for index in range(1, plant.num_bodies()):  # body 0 is the world
+        body = plant.get_body(BodyIndex(index))
+        body.SetMass(context, body.get_mass(context) * scale)
+    return context

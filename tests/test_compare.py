@@ -1,0 +1,106 @@
+"""Baselines in the controller slot, checked against closed forms, and the side-by-side comparison."""
+
+import csv
+import io
+
+import numpy as np
+import pytest
+
+from afofc_drake.compare import CONDITIONS, CONTROLLERS, compare_table, run_compare, save_compare
+from afofc_drake.models import TwoLinkArm
+from afofc_drake.regressors import christoffel_coriolis, two_link_regressor
+from afofc_drake.scenario import apply_overrides, load_scenario
+from afofc_drake.simulation import simulate
+from afofc_drake.sweep import close_client, make_client
+from afofc_drake.systems.slotine_li_controller import SlotineLiController
+from afofc_drake.validation import InputError
+
+
+@pytest.mark.parametrize("arm", [TwoLinkArm(l1=0.7, l2=1.2, m1=3.0, m2=1.5), TwoLinkArm(m1=2.0, vertical=True)])
+def test_regressor_times_masses_is_the_closed_form_dynamics(arm):
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        q, v, a = rng.uniform(-3, 3, 2), rng.uniform(-2, 2, 2), rng.uniform(-5, 5, 2)
+        Y = two_link_regressor(arm, q, v, v, a)
+        expected = arm.mass_matrix(q) @ a + arm.bias(q, v) + arm.gravity(q)  # the paper's C v: the same product
+        np.testing.assert_allclose(Y @ [arm.m1, arm.m2], expected, rtol=1e-12, atol=1e-12)
+        # with v_r != v the Christoffel C is the one that enters
+        v_r = rng.uniform(-2, 2, 2)
+        np.testing.assert_allclose(two_link_regressor(arm, q, v, v_r, a) @ [arm.m1, arm.m2],
+                                   arm.mass_matrix(q) @ a + christoffel_coriolis(arm, q, v) @ v_r + arm.gravity(q),
+                                   rtol=1e-12, atol=1e-12)
+
+
+def test_christoffel_coriolis_makes_m_dot_minus_2c_skew():
+    arm, rng, h = TwoLinkArm(m2=2.5), np.random.default_rng(4), 1e-6
+    for _ in range(5):
+        q, v = rng.uniform(-3, 3, 2), rng.uniform(-2, 2, 2)
+        m_dot = (arm.mass_matrix(q + h * v) - arm.mass_matrix(q - h * v)) / (2 * h)
+        N = m_dot - 2 * christoffel_coriolis(arm, q, v)
+        np.testing.assert_allclose(N + N.T, 0.0, atol=1e-8)
+
+
+def test_slotine_li_block_computes_its_law():
+    arm = TwoLinkArm()
+    dut = SlotineLiController(arm, Lambda=[5.0, 6.0], K=[100.0, 80.0], Gamma=[2.0, 3.0], p0=[5.0, 4.5])
+    context = dut.CreateDefaultContext()
+    x, xd, ad = np.array([0.1, -0.2, 0.3, 0.4]), np.array([0.2, 0.1, -0.1, 0.5]), np.array([1.0, -2.0])
+    dut.GetInputPort("x").FixValue(context, x)
+    dut.GetInputPort("x_desired").FixValue(context, xd)
+    dut.GetInputPort("a_desired").FixValue(context, ad)
+    e1, e2 = xd[:2] - x[:2], xd[2:] - x[2:]
+    s = e2 + np.array([5.0, 6.0]) * e1
+    Y = two_link_regressor(arm, x[:2], x[2:], xd[2:] + np.array([5.0, 6.0]) * e1, ad + np.array([5.0, 6.0]) * e2)
+    np.testing.assert_allclose(dut.GetOutputPort("tau").Eval(context), Y @ [5.0, 4.5] + np.array([100.0, 80.0]) * s,
+                               rtol=1e-13)
+    np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), np.array([2.0, 3.0]) * (Y.T @ s),
+                               rtol=1e-13)
+    with pytest.raises(InputError, match="slotine_li.K"):
+        SlotineLiController(arm, [5.0, 6.0], [100.0, -1.0], [2.0, 3.0], [5.0, 4.5])
+
+
+def test_slotine_li_needs_a_two_link_arm():
+    with pytest.raises(InputError, match="slotine-li needs a two-link arm"):
+        load_scenario("ur5-output-feedback", ["controller=slotine-li"])
+
+
+@pytest.mark.slow
+def test_computed_torque_cancels_the_dynamics_and_a_wrong_model_shows():
+    base = load_scenario("tuned-output-feedback", ["duration=8", "steady_start=4"])
+    exact = simulate(apply_overrides(base, CONTROLLERS["computed-torque"]))
+    wrong = simulate(apply_overrides(base, CONTROLLERS["computed-torque-mass+30%"]))
+    assert max(exact.metrics["steady_rms_error"]) <= 1e-3, exact.metrics["steady_rms_error"]
+    assert max(wrong.metrics["steady_rms_error"]) > 1e-4 and \
+        max(wrong.metrics["steady_rms_error"]) > 10 * max(exact.metrics["steady_rms_error"]), wrong.metrics
+
+
+@pytest.mark.slow
+def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
+    base = load_scenario("tuned-output-feedback", ["duration=8", "steady_start=4"])
+    client = make_client(workers=2)
+    try:
+        rows, nominal = run_compare(base, conditions=["nominal", "actuator limit 150 N m"], client=client)
+    finally:
+        close_client(client)
+    assert len(rows) == 2 * len(CONTROLLERS) and set(nominal) == set(CONTROLLERS)
+    for r in rows:
+        m = r.metrics
+        assert m["status"] == "ok", (r.controller, r.condition, m.get("message"))
+        for key in ("steady_rms_error", "steady_max_error", "peak_torque", "torque_tv_per_s"):
+            assert np.all(np.isfinite(m[key])), (r.controller, r.condition, key)
+        if r.condition.startswith("actuator limit"):
+            assert max(m["peak_applied_torque"]) <= 150.0 + 1e-9, (r.controller, m["peak_applied_torque"])
+        if r.controller.startswith("fuzzy"):  # Theta and theta_s in their widened boxes
+            f = base.fuzzy
+            assert f.lo - f.delta - 1e-9 <= m["theta_min"] and m["theta_max"] <= f.hi + f.delta + 1e-9
+    for result in nominal.values():
+        assert all(np.all(np.isfinite(v)) for v in result.arrays.values())
+    folder = save_compare(rows, nominal, tmp_path / "compare")
+    table = (folder / "compare.md").read_text()
+    body = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith("| controller")]
+    assert len(body) == len(CONTROLLERS) and sum(line.count("**") for line in body) == 2 * 2  # one best a condition
+    parsed = list(csv.DictReader(io.StringIO((folder / "compare.csv").read_text())))
+    assert len(parsed) == 14 and {p["status"] for p in parsed} == {"ok"}
+    for name in ("compare.png", "nominal_errors.png"):
+        assert (folder / name).stat().st_size > 10_000
+    assert set(CONDITIONS) >= {"nominal", "actuator limit 150 N m"} and compare_table(rows).startswith("Steady RMS")
