@@ -1,10 +1,17 @@
-"""The `afofc` command line: argument parsing and printing only."""
+"""afofc: the adaptive fuzzy output-feedback controller for robot arms as Drake block diagrams.
+
+Start with `afofc reproduce --out results/reproduce`: the paper's Section V (the paper and tuned
+presets, the Theorem 2 recovery) with plots, reports and Meshcat replays; open its index.html.
+"""
+
+# This module only parses arguments and prints; the work is in the package's other modules.
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+import time
 
 
 def _cmd_check_model(args) -> int:
@@ -54,7 +61,7 @@ def _cmd_run(args) -> int:
               f"partial log in {folder}/", file=sys.stderr)
         return 1
     print(_metrics_table(result.metrics))
-    print(f"wrote {folder}/ (log.npz, metrics.json, scenario.yaml, tracking.png)")
+    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png)")
     return 0
 
 
@@ -132,6 +139,25 @@ def _cmd_compare(args) -> int:
     return 0
 
 
+def _cmd_animate(args) -> int:
+    from afofc_drake.replay import write_replay
+    from afofc_drake.simulation import REPLAY_FILE, load_result
+
+    out = write_replay(load_result(args.folder), args.out or f"{args.folder}/{REPLAY_FILE}")
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, self-contained: open it from the file)")
+    return 0
+
+
+def _cmd_reproduce(args) -> int:
+    from afofc_drake.reproduce import INDEX_FILE, run_reproduce
+
+    start = time.perf_counter()
+    folder = run_reproduce(args.out, workers=args.workers, scheduler=args.scheduler,
+                           progress=lambda msg: print(msg, flush=True))
+    print(f"wrote {folder}/{INDEX_FILE} (and runs/*/report.html, recovery/) in {time.perf_counter() - start:.0f} s")
+    return 0
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -154,8 +180,15 @@ def _add_engine_options(p) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from afofc_drake.models.robots import KNOWN_ROBOTS
 
-    parser = argparse.ArgumentParser(prog="afofc", description=__doc__)
+    parser = argparse.ArgumentParser(prog="afofc", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("reproduce", help="the paper's Section V: four presets and the recovery, with index.html "
+                                         "(the main job)")
+    p.add_argument("--out", required=True, help="folder for index.html, runs/ and recovery/ (written atomically)")
+    _add_engine_options(p)
+    p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("check-model", help="cross-check M, C(q,v)v and G: closed form, Pinocchio, Drake")
     p.add_argument("name", help=f"one of: {', '.join(KNOWN_ROBOTS)}")
@@ -174,6 +207,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("list", help="list the scenario presets and robots")
     p.set_defaults(func=_cmd_list)
+
+    p = sub.add_parser("animate", help="replay a result folder's logged q in Meshcat, beside a ghost at q_desired, "
+                                       "as one self-contained HTML page")
+    p.add_argument("folder", help="a result folder (afofc run --out)")
+    p.add_argument("--out", help="HTML path (default: FOLDER/replay.html)")
+    p.set_defaults(func=_cmd_animate)
 
     p = sub.add_parser("plot", help="redraw the tracking figure of a saved result folder")
     p.add_argument("folder")

@@ -138,3 +138,38 @@ def plot_nominal_errors(results: dict, path) -> Path:
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle("nominal tracking error of every controller (floor 1e-12)", fontsize=10)
     return _save(fig, path)
+
+
+def plot_errors(result, path) -> Path:
+    """Per joint: |q_d - q| on a log scale; under output feedback also v_hat against the true q'."""
+    import numpy as np
+
+    a, n = result.arrays, result.arrays["q"].shape[1]
+    observer = "v_hat" in a
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    panels = 2 if observer else 1
+    fig, axes = plt.subplots(panels * rows, cols, figsize=(5.5 * cols, 3.4 * panels * rows), sharex=True,
+                             squeeze=False)
+    for j in range(n, rows * cols):
+        r, c = divmod(j, cols)
+        for k in range(panels):
+            axes[panels * r + k, c].set_visible(False)
+    for j in range(n):
+        r, c = divmod(j, cols)
+        ax = axes[panels * r, c]
+        ax.semilogy(a["t"], np.maximum(np.abs(a["q_desired"][:, j] - a["q"][:, j]), 1e-12), "b-", lw=0.9)
+        ax.set_ylabel(f"|e1_{j + 1}| [rad]")
+        ax.set_title(f"joint {j + 1}: tracking error (floor 1e-12)", fontsize=9)
+        ax.grid(which="both", alpha=0.3)
+        if observer:
+            ax = axes[panels * r + 1, c]
+            ax.plot(a["t"], a["v"][:, j], "k-", lw=1.2, label="true q'")
+            ax.plot(a["t"], a["v_hat"][:, j], "r--", lw=0.9, label="v_hat = q_d' - e2_hat")
+            ax.set_ylabel(f"q{j + 1}' [rad/s]")
+            ax.legend(fontsize=7, loc="lower left")
+            ax.grid(alpha=0.3)
+        axes[-1, c].set_xlabel("t [s]")
+    title = "tracking error" + (" and the observer's velocity estimate" if observer else "")
+    fig.suptitle(f"{result.scenario.description or 'afofc run'}: {title}", fontsize=10)
+    return _save(fig, path)

@@ -13,7 +13,7 @@ from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.simulation import RunResult
 
 DEFAULT_EPS = (0.04, 0.02, 0.01, 0.005, 0.0025)
-CSV_FILE, FIGURE_FILE = "recovery.csv", "recovery.png"
+CSV_FILE, FIGURE_FILE, REPORT_FILE = "recovery.csv", "recovery.png", "report.html"
 
 
 @dataclasses.dataclass
@@ -40,11 +40,18 @@ class RecoveryResult:
         return "\n".join(rows) + "\n"
 
     def save(self, folder) -> Path:
+        """recovery.csv, recovery.png and report.html, atomically."""
         from afofc_drake.plots import plot_recovery
+        from afofc_drake.report import csv_page
 
+        slopes = ", ".join(f"{v:.2f}" for v in self.loglog_slope())
         with AtomicFolder(folder) as tmp:
             (tmp / CSV_FILE).write_text(self.csv())
             plot_recovery(self, tmp / FIGURE_FILE)
+            (tmp / REPORT_FILE).write_text(csv_page(
+                "Theorem 2: output feedback recovers state feedback",
+                f"max_t |q_OF(t) - q_SF(t)| per joint for each observer eps [s]; fitted log-log slope per joint: "
+                f"{slopes}. Data: <a href=\"{CSV_FILE}\">{CSV_FILE}</a>.", self.csv(), [FIGURE_FILE]))
         return Path(folder)
 
 

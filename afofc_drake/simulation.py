@@ -20,7 +20,8 @@ from afofc_drake.io import AtomicFolder
 from afofc_drake.scenario import Scenario, dump_scenario, scenario_from_yaml_text, validate_scenario
 
 LOG_FILE, METRICS_FILE, SCENARIO_FILE = "log.npz", "metrics.json", "scenario.yaml"
-FIGURE_FILE = "tracking.png"
+FIGURE_FILE, ERRORS_FILE = "tracking.png", "errors.png"
+REPORT_FILE, REPLAY_FILE = "report.html", "replay.html"
 
 # Arrays of log.npz, time along the first axis.
 ARRAY_DOC = {
@@ -56,15 +57,27 @@ class RunResult:
         self.scenario = scenario_from_yaml_text(state["scenario"])
         self.arrays, self.metrics = state["arrays"], state["metrics"]
 
-    def save(self, folder) -> Path:
-        """Write log.npz, metrics.json, scenario.yaml and the figure into ``folder`` atomically."""
+    def save(self, folder, replay: bool = True) -> Path:
+        """Write log.npz, metrics.json, scenario.yaml, the figures, report.html and (``replay``) the
+        Meshcat replay.html into ``folder`` atomically."""
+        from afofc_drake.plots import plot_errors, plot_tracking
+        from afofc_drake.report import run_report
+
         with AtomicFolder(folder) as tmp:
             np.savez(tmp / LOG_FILE, **self.arrays)
             (tmp / METRICS_FILE).write_text(json.dumps(self.metrics, indent=2) + "\n")
             (tmp / SCENARIO_FILE).write_text(dump_scenario(self.scenario))
-            from afofc_drake.plots import plot_tracking
+            figures = []
+            if self.arrays["t"].size > 1:
+                plot_tracking(self, tmp / FIGURE_FILE)
+                plot_errors(self, tmp / ERRORS_FILE)
+                figures = [FIGURE_FILE, ERRORS_FILE]
+            if replay and self.arrays["t"].size > 1:
+                from afofc_drake.replay import write_replay
 
-            plot_tracking(self, tmp / FIGURE_FILE)
+                write_replay(self, tmp / REPLAY_FILE)
+            (tmp / REPORT_FILE).write_text(run_report(self, figures, REPLAY_FILE if (tmp / REPLAY_FILE).is_file()
+                                                      else None))
         return Path(folder)
 
 

@@ -32,6 +32,7 @@ from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_
 from afofc_drake.validation import InputError
 
 CSV_FILE, SPEC_FILE, FIGURE_FILE, RUNS_DIR = "sweep.csv", "sweep.yaml", "summary.png", "runs"
+REPORT_FILE = "report.html"
 
 
 @dataclasses.dataclass
@@ -280,6 +281,18 @@ class RowFile:
 
 # ---- the sweep ----------------------------------------------------------------------------------
 
+def write_sweep_page(folder: Path) -> Path:
+    """report.html of a sweep folder: every row, the summary plot, the spec, links to kept run reports."""
+    from afofc_drake.report import csv_page, write_page
+
+    runs = sorted(p.parent.name for p in (folder / RUNS_DIR).glob("*/report.html"))
+    links = [(f"{run}: report", f"{RUNS_DIR}/{run}/report.html") for run in runs]
+    intro = (f"One row per run, in the order the runs finished. The spec as run: <a href=\"{SPEC_FILE}\">{SPEC_FILE}</a>;"
+             f" the rows: <a href=\"{CSV_FILE}\">{CSV_FILE}</a>.")
+    return write_page(folder / REPORT_FILE, csv_page(f"afofc sweep: {folder.name}", intro,
+                                                     (folder / CSV_FILE).read_text(), [FIGURE_FILE], links))
+
+
 @dataclasses.dataclass
 class SweepSummary:
     folder: Path
@@ -357,4 +370,5 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
         if own_client:
             close_client(client)
     plot_sweep(read_rows(folder / CSV_FILE), list(spec.grid) + list(spec.random.fields), n, folder / FIGURE_FILE)
+    write_sweep_page(folder)
     return SweepSummary(folder, len(cases), len(cases) - len(todo), counts, time.perf_counter() - start)

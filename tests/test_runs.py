@@ -75,7 +75,8 @@ def test_recovery_decreases_monotonically_as_eps_shrinks():
 def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_path):
     run = paper_runs["output"]
     folder = run.save(tmp_path / "result")
-    assert sorted(p.name for p in folder.iterdir()) == ["log.npz", "metrics.json", "scenario.yaml", "tracking.png"]
+    assert sorted(p.name for p in folder.iterdir()) == ["errors.png", "log.npz", "metrics.json", "replay.html",
+                                                        "report.html", "scenario.yaml", "tracking.png"]
     back = load_result(folder)
     assert set(back.arrays) == set(ARRAY_DOC)
     for key, value in run.arrays.items():

@@ -10,11 +10,11 @@
     </inertial>
     <visual>
       <origin xyz="0.5 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.02" length="1.0"/></geometry>
+      <geometry><cylinder radius="0.04" length="1.0"/></geometry>
     </visual>
     <visual>
       <origin xyz="1.0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.06"/></geometry>
+      <geometry><sphere radius="0.09"/></geometry>
     </visual>
   </link>
   <link name="link2">
@@ -25,11 +25,11 @@
     </inertial>
     <visual>
       <origin xyz="0.5 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.02" length="1.0"/></geometry>
+      <geometry><cylinder radius="0.04" length="1.0"/></geometry>
     </visual>
     <visual>
       <origin xyz="1.0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.06"/></geometry>
+      <geometry><sphere radius="0.09"/></geometry>
     </visual>
   </link>
   <joint name="joint1" type="revolute">

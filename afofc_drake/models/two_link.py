@@ -100,11 +100,11 @@ def _point_mass_link(name: str, mass: float, x: float) -> str:
     </inertial>
     <visual>
       <origin xyz="{x / 2!r} 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.02" length="{x!r}"/></geometry>
+      <geometry><cylinder radius="0.04" length="{x!r}"/></geometry>
     </visual>
     <visual>
       <origin xyz="{x!r} 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.06"/></geometry>
+      <geometry><sphere radius="0.09"/></geometry>
     </visual>
   </link>
 """
