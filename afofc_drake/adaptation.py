@@ -52,6 +52,16 @@ def project_scalar(theta: float, rate: float, lo: float, hi: float, delta: float
     return rate
 
 
+def projected_step(theta, projected_rate, h: float, lo: float, hi: float, delta: float) -> np.ndarray:
+    """One sampled-data tick of a projected law: theta + h rate, clipped to [lo - delta, hi + delta].
+
+    In continuous time the projection alone keeps theta in the widened box; an explicit step of
+    length h can overshoot the boundary layer's outer edge, so the clip makes the bound hold at every
+    tick by construction (it acts only where h |rate| exceeds the distance to that edge).
+    """
+    return np.clip(np.asarray(theta, dtype=float) + h * np.asarray(projected_rate, dtype=float), lo - delta, hi + delta)
+
+
 def error_dynamics(KP, KD) -> tuple[np.ndarray, np.ndarray]:
     """A = [[0, I], [-KP, -KD]], B = [[0], [I]] of the tracking error e = (e1, e2), eq. (4)."""
     KP = np.atleast_2d(np.asarray(KP, dtype=float))

@@ -105,6 +105,15 @@ class SlotineLiConfig:
     model_mass_scale: float = 1.0  # [-] initial estimates p_hat(0) = the plant's (m1, m2) x this
 
 
+@dataclasses.dataclass
+class SamplingConfig:
+    """The controller as a sampled-data system: every ``period`` the encoder samples q (and the reference,
+    and under state feedback q', are sampled too), the observer (exact ZOH of eq. 13), Theta and theta_s
+    take one discrete step, and the torque is held until the next tick. The plant stays continuous."""
+
+    period: float = 0.0  # [s] 0 = the continuous controller
+
+
 def default_simulator_config() -> SimulatorConfig:
     return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4)
 
@@ -126,6 +135,7 @@ class Scenario:
     observer: ObserverParams = dataclasses.field(default_factory=ObserverParams)
     joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
     actuation: ActuationConfig = dataclasses.field(default_factory=ActuationConfig)
+    sampling: SamplingConfig = dataclasses.field(default_factory=SamplingConfig)
     computed_torque: ComputedTorqueConfig = dataclasses.field(default_factory=ComputedTorqueConfig)
     slotine_li: SlotineLiConfig = dataclasses.field(default_factory=SlotineLiConfig)
     disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
@@ -194,6 +204,9 @@ def validate_scenario(s: Scenario) -> Scenario:
         raise InputError(f"actuation.limit: urdf, but the model file of {s.plant} declares no effort limit on "
                          "some joints; use limit: listed with values")
     require_positive("computed_torque.model_mass_scale", s.computed_torque.model_mass_scale)
+    require_nonnegative("sampling.period", s.sampling.period)
+    if s.sampling.period > s.duration:
+        raise InputError(f"sampling.period must be in [0, duration] = [0, {s.duration}], got {s.sampling.period!r}")
     if s.controller == "slotine-li":
         if two_link_arm_of(s.plant) is None:
             raise InputError(f"controller: slotine-li needs a two-link arm (its regressor is the TwoLinkArm's), "

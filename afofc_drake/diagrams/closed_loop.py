@@ -21,7 +21,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink
+from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink, ZeroOrderHold
 
 from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.baselines import add_computed_torque, add_pd, add_slotine_li
@@ -82,14 +82,16 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     n = plant.num_velocities()
     reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n))
     state = plant.get_state_output_port()
-    q_port = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home)
+    h = scenario.sampling.period
+    q_port = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
     v_port = None
     if scenario.feedback == "state":
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
-        v_port = velocity_sensor.get_output_port()
-    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
-    inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"),
+        v_port = _held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
+    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port (held under sampling).
+    inputs = ControllerInputs(q_port, _held(builder, "reference_sample", reference.GetOutputPort("x_desired"), h),
+                              _held(builder, "acceleration_sample", reference.GetOutputPort("a_desired"), h),
                               v_port, plant, n)
     controller = CONTROLLER_BUILDERS[scenario.controller](builder, scenario, inputs)
     applied = add_actuation(builder, scenario, controller.tau, plant)
@@ -115,6 +117,15 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, loggers, scenario.feedback, float(bounds.max()), n, bounds.tolist())
+
+
+def _held(builder: DiagramBuilder, name: str, port, period: float):
+    """``port`` itself for a continuous controller; sampled every ``period`` and held (ZeroOrderHold) otherwise."""
+    if period == 0:
+        return port
+    hold = builder.AddNamedSystem(name, ZeroOrderHold(period, port.size()))
+    builder.Connect(port, hold.get_input_port())
+    return hold.get_output_port()
 
 
 def make_state_feedback_diagram(scenario: Scenario) -> ClosedLoop:

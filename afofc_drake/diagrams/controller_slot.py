@@ -59,7 +59,7 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
     builder.Connect(desired_and_measured.get_output_port(), position_error.get_input_port())
     if scenario.feedback == "output":
-        observer = add("observer", HighGainObserver(scenario.observer, n))
+        observer = add("observer", HighGainObserver(scenario.observer, n, sample_period=scenario.sampling.period))
         builder.Connect(position_error.get_output_port(), observer.get_input_port())
         return observer.GetOutputPort("e_hat")
     if inputs.v is None:

@@ -54,8 +54,9 @@ def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: Co
 
     # Position sets centred on the home posture (the paper's arm: home = 0).
     basis = make_rule_base(scenario.fuzzy.rule_base, n, scenario.home)
-    controller = add("fuzzy_controller", AdaptiveFuzzyController(basis, scenario.fuzzy, n))
-    robust = add("robust_term", RobustAdaptiveTerm(scenario.robust, n))
+    h = scenario.sampling.period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
+    controller = add("fuzzy_controller", AdaptiveFuzzyController(basis, scenario.fuzzy, n, sample_period=h))
+    robust = add("robust_term", RobustAdaptiveTerm(scenario.robust, n, sample_period=h))
     builder.Connect(fuzzy_input.get_output_port(), controller.GetInputPort("x"))
     builder.Connect(sliding.get_output_port(), controller.GetInputPort("s"))
     builder.Connect(sliding.get_output_port(), robust.GetInputPort("s"))

@@ -14,20 +14,24 @@ from afofc_drake.systems.encoder import Encoder
 
 
 def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: OutputPort, n: int,
-                q0: np.ndarray) -> OutputPort:
+                q0: np.ndarray, sample_period: float = 0.0) -> OutputPort:
     """Blocks ``position_sensor`` [, ``encoder`` (sampled, quantising, starting at q0) [, ``encoder_noise``,
-    ``encoder_noise_gain``, ``noisy_position``]]; returns the measured-q port."""
+    ``encoder_noise_gain``, ``noisy_position``]]; returns the measured-q port.
+
+    A sampled-data controller (``sample_period`` > 0) always reads q through the encoder, sampled at
+    its tick (``encoder.sample_period`` is then the controller's period)."""
     add = builder.AddNamedSystem
     position_sensor = add("position_sensor", MatrixGain(np.hstack([np.eye(n), np.zeros((n, n))])))
     builder.Connect(state_port, position_sensor.get_input_port())
     q_port = position_sensor.get_output_port()
-    if encoder.ideal:
+    if encoder.ideal and sample_period == 0:
         return q_port
-    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, encoder.sample_period, q0=q0))
+    period = sample_period or encoder.sample_period
+    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, period, q0=q0))
     builder.Connect(q_port, sampled.get_input_port())
     q_port = sampled.get_output_port()
     if encoder.noise_std > 0:
-        noise = add("encoder_noise", RandomSource(RandomDistribution.kGaussian, n, encoder.sample_period))
+        noise = add("encoder_noise", RandomSource(RandomDistribution.kGaussian, n, period))
         noise_gain = add("encoder_noise_gain", Gain(encoder.noise_std, n))
         noisy = add("noisy_position", Adder(2, n))
         builder.Connect(noise.get_output_port(), noise_gain.get_input_port())

@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
 
-from afofc_drake.adaptation import box_bound, check_box, project
+from afofc_drake.adaptation import box_bound, check_box, project, projected_step
 from afofc_drake.fuzzy import RULE_BASES, FuzzyBasis, PerJointBasis
 from afofc_drake.validation import InputError, require_positive
 
@@ -41,12 +41,15 @@ class AdaptiveFuzzyController(LeafSystem):
     With a full grid (``FuzzyBasis``) every column multiplies the same xi (R); with a
     ``PerJointBasis`` column j multiplies joint j's own xi_j (R = 25): tau_d,j = Theta[:, j]^T xi_j and
     Theta[:, j]' = Proj(Gd xi_j s_j).
+    With ``sample_period`` h > 0, Theta is discrete state updated once a tick by the same law and
+    projection, clipped to [lo - delta, hi + delta] (``adaptation.projected_step``); tau_d is then
+    held between ticks as long as x is.
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
     xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyAdaptationParams, num_joints: int = 2,
-                 theta0=None):
+                 theta0=None, sample_period: float = 0.0):
         super().__init__()
         params.validate()
         self.basis, self.params, self.n = basis, params, num_joints
@@ -61,14 +64,21 @@ class AdaptiveFuzzyController(LeafSystem):
         if theta0.size != R * n:
             raise InputError(f"fuzzy theta0 must have R n = {R * n} entries, got {theta0.size}")
         check_box("fuzzy", params.lo, params.hi, params.delta, "theta0", theta0)
-        self.DeclareContinuousState(BasicVector(theta0))
+        self.sample_period = float(sample_period)
+        if self.sample_period > 0:
+            state_index = self.DeclareDiscreteState(BasicVector(theta0))
+            self.DeclarePeriodicDiscreteUpdateEvent(self.sample_period, 0.0, self._tick)
+            state_ticket = self.xd_ticket()
+        else:
+            self.DeclareContinuousState(BasicVector(theta0))
+            state_index, state_ticket = ContinuousStateIndex(0), self.xc_ticket()
         self._xi_cache = self.DeclareCacheEntry(
             "xi", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(R)), calc=self._calc_xi),
             prerequisites_of_calc={self.x_port.ticket()})
         self.tau_d_port = self.DeclareVectorOutputPort(
             "tau_d", n, self._calc_tau_d,
-            prerequisites_of_calc={self.xc_ticket(), self._xi_cache.ticket()})
-        self.theta_port = self.DeclareStateOutputPort("theta", ContinuousStateIndex(0))
+            prerequisites_of_calc={state_ticket, self._xi_cache.ticket()})
+        self.theta_port = self.DeclareStateOutputPort("theta", state_index)
 
     def _calc_xi(self, context, value):
         value.set_value(self.basis(self.x_port.Eval(context)))
@@ -76,9 +86,26 @@ class AdaptiveFuzzyController(LeafSystem):
     def xi(self, context) -> np.ndarray:
         return self._xi_cache.Eval(context)
 
+    def _theta(self, context) -> np.ndarray:
+        if self.sample_period > 0:
+            return context.get_discrete_state(0).get_value()
+        return context.get_continuous_state_vector().get_value()
+
     def theta_columns(self, context) -> np.ndarray:
         """Theta^T (n x R) [N m]: row j holds joint j's consequents. A view of the state, no copy."""
-        return context.get_continuous_state_vector().get_value().reshape(self.n, self.basis.num_rules)
+        return self._theta(context).reshape(self.n, self.basis.num_rules)
+
+    def _projected_rate(self, context, theta) -> np.ndarray:
+        p = self.params
+        # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy
+        # (xi broadcasts over the joints for a full grid; a per-joint Xi is already (n, R)).
+        raw = ((p.gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
+        return project(theta, raw, p.lo, p.hi, p.delta)
+
+    def _tick(self, context, discrete_state):
+        p, theta = self.params, self._theta(context)
+        discrete_state.set_value(0, projected_step(theta, self._projected_rate(context, theta), self.sample_period,
+                                                   p.lo, p.hi, p.delta))
 
     def _calc_tau_d(self, context, output):
         xi = self.xi(context)
@@ -87,9 +114,7 @@ class AdaptiveFuzzyController(LeafSystem):
         output.SetFromVector(theta @ xi if xi.ndim == 1 else np.einsum("jr,jr->j", theta, xi))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        p = self.params
+        if self.sample_period > 0:  # discrete state only: nothing to integrate
+            return
         theta = context.get_continuous_state_vector().get_value()
-        # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy
-        # (xi broadcasts over the joints for a full grid; a per-joint Xi is already (n, R)).
-        raw = ((p.gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
-        derivatives.get_mutable_vector().SetFromVector(project(theta, raw, p.lo, p.hi, p.delta))
+        derivatives.get_mutable_vector().SetFromVector(self._projected_rate(context, theta))

@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
-from afofc_drake.adaptation import box_bound, check_box, project_scalar
+from afofc_drake.adaptation import box_bound, check_box, project_scalar, projected_step
 from afofc_drake.validation import require_positive
 
 
@@ -39,24 +39,47 @@ class RobustAdaptiveTerm(LeafSystem):
     Input ``s`` (n) = phi_g0 B^T P e. Continuous state theta_s (1) [N m].
     Outputs ``tau_s`` (n) [N m] and ``theta_s`` (1) [N m] (state only).
     Signs as on the design page (the paper's printed minus signs are typos).
+
+    With ``sample_period`` h > 0, theta_s is discrete state updated once a tick by the same law:
+    theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step``).
     """
 
-    def __init__(self, params: RobustTermParams, num_joints: int = 2):
+    def __init__(self, params: RobustTermParams, num_joints: int = 2, sample_period: float = 0.0):
         super().__init__()
         params.validate()
         self.params, self.n = params, num_joints
+        self.sample_period = float(sample_period)
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
-        self.DeclareContinuousState(BasicVector([params.theta_s0]))
-        self.tau_s_port = self.DeclareVectorOutputPort("tau_s", num_joints, self._calc_tau_s)
-        self.theta_s_port = self.DeclareStateOutputPort("theta_s", ContinuousStateIndex(0))
+        if self.sample_period > 0:
+            index = self.DeclareDiscreteState(BasicVector([params.theta_s0]))
+            self.DeclarePeriodicDiscreteUpdateEvent(self.sample_period, 0.0, self._tick)
+            state = {self.xd_ticket()}
+        else:
+            index = ContinuousStateIndex(0)
+            self.DeclareContinuousState(BasicVector([params.theta_s0]))
+            state = {self.xc_ticket()}
+        self.tau_s_port = self.DeclareVectorOutputPort("tau_s", num_joints, self._calc_tau_s,
+                                                       prerequisites_of_calc=state | {self.s_port.ticket()})
+        self.theta_s_port = self.DeclareStateOutputPort("theta_s", index)
 
     def _theta_s(self, context) -> float:
+        if self.sample_period > 0:
+            return context.get_discrete_state(0)[0]
         return context.get_continuous_state_vector()[0]
+
+    def _tick(self, context, discrete_state):
+        p = self.params
+        s = self.s_port.Eval(context)
+        rate = project_scalar(self._theta_s(context), p.gamma * float(s @ np.tanh(s / p.eps0)), p.lo, p.hi, p.delta)
+        discrete_state.set_value(0, projected_step(np.array([self._theta_s(context)]), np.array([rate]),
+                                                   self.sample_period, p.lo, p.hi, p.delta))
 
     def _calc_tau_s(self, context, output):
         output.SetFromVector(robust_torque(self._theta_s(context), self.s_port.Eval(context), self.params.eps0))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
+        if self.sample_period > 0:  # discrete state only: nothing to integrate
+            return
         p = self.params
         s = self.s_port.Eval(context)
         raw = p.gamma * float(s @ np.tanh(s / p.eps0))
