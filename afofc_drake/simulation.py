@@ -198,6 +198,7 @@ class _Watch:
         self.start = time.perf_counter()
         self.next_report = self.start + progress_every
         self.status, self.message = "ok", ""
+        self.steps = 0
 
     def stop(self, status: str, message: str):
         self.status, self.message = status, message
@@ -205,13 +206,16 @@ class _Watch:
 
     def __call__(self, context):
         t = context.get_time()
-        if not np.all(np.isfinite(context.get_continuous_state_vector().CopyToVector())):
+        # Every step: one sum tells whether any state is non-finite (cheap); the plant's bound every 32 steps.
+        if not np.isfinite(context.get_continuous_state_vector().CopyToVector().sum()):
             return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
-        x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
-        nq = self.plant.num_positions()
-        if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
-            return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= {DIVERGENCE_BOUND_Q:g} rad, "
-                                       f"|q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
+        self.steps += 1
+        if self.steps % 32 == 0:
+            x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
+            nq = self.plant.num_positions()
+            if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
+                return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= "
+                                           f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
         now = time.perf_counter()
         if self.wall_budget is not None and now - self.start > self.wall_budget:
             return self.stop("timeout", f"wall-clock budget of {self.wall_budget:g} s exceeded at t = {t:.4g} s "

@@ -65,6 +65,7 @@ class AdaptiveFuzzyController(LeafSystem):
             raise InputError(f"fuzzy theta0 must have R n = {R * n} entries, got {theta0.size}")
         check_box("fuzzy", params.lo, params.hi, params.delta, "theta0", theta0)
         self.sample_period = float(sample_period)
+        self._last_x, self._last_xi = None, None
         if self.sample_period > 0:
             state_index = self.DeclareDiscreteState(BasicVector(theta0))
             self.DeclarePeriodicDiscreteUpdateEvent(self.sample_period, 0.0, self._tick)
@@ -81,7 +82,15 @@ class AdaptiveFuzzyController(LeafSystem):
         self.theta_port = self.DeclareStateOutputPort("theta", state_index)
 
     def _calc_xi(self, context, value):
-        value.set_value(self.basis(self.x_port.Eval(context)))
+        x = self.x_port.Eval(context)
+        # Drake invalidates this cache whenever time moves (x comes through primitives that depend on
+        # time); under sampling x is held between ticks, so the last xi is reused when x is unchanged.
+        if self._last_x is not None and np.array_equal(x, self._last_x):
+            value.set_value(self._last_xi)
+            return
+        xi = self.basis(x)
+        self._last_x, self._last_xi = x.copy(), xi
+        value.set_value(xi)
 
     def xi(self, context) -> np.ndarray:
         return self._xi_cache.Eval(context)

@@ -1,0 +1,80 @@
+"""The sampled-data controller: the cost of one controller tick and the real-time factor of 16 s runs.
+
+Run: .venv/bin/python benchmarks/bench_sampled.py [--period H]   (default H = 0.001 s)
+Tick cost: at the state a run reaches at t = 8 s, the periodic discrete update of the three
+blocks (observer, fuzzy controller, robust term) plus the outputs the plant's torque needs
+(tau_d, tau_s), each block alone with its inputs fixed to their values in the loop, the
+controller's memo of xi cleared so xi is computed as at a real tick. Then the real-time factor of
+the 16 s runs of paper-output-feedback and tuned-output-feedback sampled at H, with the
+continuous runs beside them. All in one run; compare ratios.
+"""
+
+import sys
+import time
+
+from afofc_drake.diagrams import make_closed_loop_diagram
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import make_simulator, simulate
+
+BLOCKS = {"observer": [], "fuzzy_controller": ["tau_d"], "robust_term": ["tau_s"]}
+
+
+def _per_call_us(fn, min_time=0.3) -> float:
+    fn()
+    calls, start = 0, time.perf_counter()
+    while time.perf_counter() - start < min_time:
+        fn()
+        calls += 1
+    return (time.perf_counter() - start) / calls * 1e6
+
+
+def tick_cost(name: str, period: float) -> dict:
+    scenario = load_scenario(name, [f"sampling.period={period}"])
+    loop = make_closed_loop_diagram(scenario)
+    simulator = make_simulator(loop, scenario)
+    simulator.Initialize()
+    simulator.AdvanceTo(scenario.steady_start)
+    root = simulator.get_context()
+    costs = {}
+    for block, outputs in BLOCKS.items():
+        system = loop.subsystem(block)
+        alone = system.CreateDefaultContext()
+        alone.SetTimeStateAndParametersFrom(system.GetMyContextFromRoot(root))
+        for i in range(system.num_input_ports()):
+            port = system.get_input_port(i)
+            port.FixValue(alone, port.Eval(system.GetMyContextFromRoot(root)))
+        state = alone.get_discrete_state_vector().CopyToVector()
+
+        def one_tick(system=system, alone=alone, state=state, outputs=outputs):
+            alone.SetDiscreteState(state)  # invalidates the outputs' caches
+            if hasattr(system, "_last_x"):
+                system._last_x = None  # a real tick sees a new x
+            system.EvalUniquePeriodicDiscreteUpdate(alone)
+            for port in outputs:
+                system.GetOutputPort(port).Eval(alone)
+
+        costs[block] = _per_call_us(one_tick)
+    return costs
+
+
+def main(argv: list[str]) -> int:
+    period = float(argv[argv.index("--period") + 1]) if "--period" in argv else 0.001
+    print(f"controller tick at period {period * 1e3:g} ms (microseconds; the budget of 10 % is {period * 1e5:.0f} us)")
+    for name in ("paper-output-feedback", "tuned-output-feedback"):
+        costs = tick_cost(name, period)
+        cells = "  ".join(f"{k} {v:6.1f}" for k, v in costs.items())
+        print(f"  {name:<24} {cells}  all three {sum(costs.values()):6.1f} us "
+              f"({sum(costs.values()) / (period * 1e6):.1%} of the period)")
+    print("16 s runs (build excluded):")
+    for name in ("paper-output-feedback", "tuned-output-feedback"):
+        for h in (0.0, period):
+            m = simulate(load_scenario(name, [f"sampling.period={h}"])).metrics
+            label = "continuous" if h == 0 else f"sampled {h * 1e3:g} ms"
+            print(f"  {name:<24} {label:<16} wall {m['wall_time_s']:6.2f} s  real-time factor "
+                  f"{m['real_time_factor']:5.1f}  steps {m['integrator']['num_steps_taken']:6d}  "
+                  f"steady RMS {', '.join(f'{v:.3g}' for v in m['steady_rms_error'])} rad")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

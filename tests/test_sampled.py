@@ -1,0 +1,93 @@
+"""The sampled-data controller: its blocks' discrete updates against their formulas, the projection box
+at every tick, and the trajectories approaching the continuous loop's as the period shrinks."""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from afofc_drake.adaptation import project, projected_step
+from afofc_drake.diagrams import make_output_feedback_diagram
+from afofc_drake.fuzzy import paper_basis
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import simulate
+from afofc_drake.systems import (
+    AdaptiveFuzzyController,
+    FuzzyAdaptationParams,
+    HighGainObserver,
+    ObserverParams,
+    RobustAdaptiveTerm,
+    RobustTermParams,
+)
+
+
+def _tick(system, context):
+    """The discrete state after one periodic update of ``system`` at ``context``."""
+    return system.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector()
+
+
+def test_sampled_observer_is_the_exact_zoh_of_eq_13():
+    params, h = ObserverParams(eps=0.01, H1=[1.5, 1.0], H2=[0.8, 1.0]), 0.004
+    dut = HighGainObserver(params, 2, sample_period=h)
+    continuous = HighGainObserver(params, 2)
+    n = 2
+    # Ad, Bd from the block exponential exp([[A, B], [0, 0]] h), independent of Drake's discretisation
+    M = np.zeros((3 * n, 3 * n))
+    M[:2 * n, :2 * n], M[:2 * n, 2 * n:] = continuous.A_obs, continuous.B_obs
+    E = expm(M * h)
+    context = dut.CreateDefaultContext()
+    x, e1 = np.array([0.1, -0.2, 0.5, 0.3]), np.array([0.05, -0.02])
+    context.SetDiscreteState(x)
+    dut.get_input_port(0).FixValue(context, e1)
+    np.testing.assert_allclose(_tick(dut, context), E[:2 * n, :2 * n] @ x + E[:2 * n, 2 * n:] @ e1, rtol=1e-10)
+    assert dut.num_continuous_states() == 0 and not dut.HasDirectFeedthrough(0, 0)
+
+
+def test_sampled_fuzzy_and_robust_steps_are_the_projected_law_and_stay_in_the_box():
+    h, basis = 0.001, paper_basis()
+    params = FuzzyAdaptationParams(gamma=5e4, lo=-1.0, hi=1.0, delta=0.1)
+    dut = AdaptiveFuzzyController(basis, params, 2, sample_period=h)
+    context = dut.CreateDefaultContext()
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        theta = rng.uniform(-1.1, 1.1, 1250)
+        x, s = rng.normal(size=4), rng.normal(size=2)
+        context.SetDiscreteState(theta)
+        dut.GetInputPort("x").FixValue(context, x)
+        dut.GetInputPort("s").FixValue(context, s)
+        rate = project(theta, 5e4 * np.outer(basis(x), s).reshape(-1, order="F"), -1.0, 1.0, 0.1)
+        after = _tick(dut, context)
+        np.testing.assert_allclose(after, projected_step(theta, rate, h, -1.0, 1.0, 0.1), rtol=1e-9, atol=1e-12)
+        assert after.min() >= -1.1 and after.max() <= 1.1  # by construction, even for a large h |rate|
+    robust = RobustAdaptiveTerm(RobustTermParams(gamma=1e6, eps0=0.01, lo=0.0, hi=2.0, delta=0.1), 2, sample_period=h)
+    context = robust.CreateDefaultContext()
+    context.SetDiscreteState([2.05])
+    robust.GetInputPort("s").FixValue(context, np.array([0.5, -0.3]))
+    assert _tick(robust, context)[0] <= 2.1
+
+
+def test_sampled_loop_holds_the_torque_between_ticks():
+    scenario = load_scenario("paper-output-feedback", ["sampling.period=0.004", "duration=0.1", "steady_start=0.05",
+                                                       "log_period=0.001"])
+    names = {s.get_name() for s in make_output_feedback_diagram(scenario).diagram.GetSystems()}
+    assert {"encoder", "reference_sample", "observer", "fuzzy_controller", "robust_term"} <= names
+    tau = simulate(scenario).arrays["tau"]
+    changes = np.flatnonzero(np.any(np.abs(np.diff(tau, axis=0)) > 0, axis=1)) + 1  # log samples where tau moves
+    # logs every 1 ms, ticks every 4 ms: tau moves once a tick, always at the same place in the tick
+    assert len(changes) > 5 and len(set(changes % 4)) == 1 and np.all(np.diff(changes) == 4), changes
+
+
+@pytest.mark.slow
+def test_sampled_trajectories_approach_the_continuous_one_as_the_period_shrinks():
+    short = ["duration=5", "steady_start=2.5"]  # one reference jump and the start of the next half-period
+    q_continuous = simulate(load_scenario("paper-output-feedback", short)).arrays["q"]
+    periods = [0.004, 0.002, 0.001, 0.0005]
+    deviation = []
+    for h in periods:
+        run = simulate(load_scenario("paper-output-feedback", [*short, f"sampling.period={h}"]))
+        assert run.ok
+        deviation.append(np.max(np.abs(run.arrays["q"] - q_continuous), axis=0))
+    deviation = np.array(deviation)
+    for j in range(2):
+        assert np.all(np.diff(deviation[:, j]) < 0), f"joint {j + 1}: {deviation[:, j]}"
+    order = np.polyfit(np.log(periods), np.log(deviation), 1)[0]
+    assert np.all(order > 0.8), f"fitted order {order}"
