@@ -15,6 +15,8 @@ plumbing (MatrixGains, multiplexers, saturation, state vectors). All in one run;
 import sys
 import time
 
+from timing import per_call_us
+
 from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
@@ -25,15 +27,6 @@ PRESETS = ["ur5-output-feedback", "double-pendulum-output-feedback"]
 BLOCKS = {"plant": [], "reference": [], "observer": [], "fuzzy_controller": ["tau_d"], "robust_term": ["tau_s"]}
 
 
-def _per_call_us(fn, min_time=0.3) -> float:
-    fn()
-    calls, start = 0, time.perf_counter()
-    while time.perf_counter() - start < min_time:
-        fn()
-        calls += 1
-    return (time.perf_counter() - start) / calls * 1e6
-
-
 def _whole_cost(diagram, context) -> float:
     derivatives = diagram.AllocateTimeDerivatives()
     x = context.get_continuous_state_vector().CopyToVector()
@@ -42,7 +35,7 @@ def _whole_cost(diagram, context) -> float:
         context.SetContinuousState(x)  # invalidates every cache that depends on the state
         diagram.CalcTimeDerivatives(context, derivatives)
 
-    return _per_call_us(evaluate)
+    return per_call_us(evaluate)
 
 
 def _block_cost(diagram, root_context, name) -> float | None:
@@ -67,7 +60,7 @@ def _block_cost(diagram, root_context, name) -> float | None:
         for port in outputs:
             port.Eval(alone)
 
-    return _per_call_us(evaluate)
+    return per_call_us(evaluate)
 
 
 def bench(name: str, repeat: int) -> dict:

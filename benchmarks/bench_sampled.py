@@ -10,22 +10,14 @@ continuous runs beside them. All in one run; compare ratios.
 """
 
 import sys
-import time
+
+from timing import per_call_us
 
 from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator, simulate
 
 BLOCKS = {"observer": [], "fuzzy_controller": ["tau_d"], "robust_term": ["tau_s"]}
-
-
-def _per_call_us(fn, min_time=0.3) -> float:
-    fn()
-    calls, start = 0, time.perf_counter()
-    while time.perf_counter() - start < min_time:
-        fn()
-        calls += 1
-    return (time.perf_counter() - start) / calls * 1e6
 
 
 def tick_cost(name: str, period: float) -> dict:
@@ -53,7 +45,7 @@ def tick_cost(name: str, period: float) -> dict:
             for port in outputs:
                 system.GetOutputPort(port).Eval(alone)
 
-        costs[block] = _per_call_us(one_tick)
+        costs[block] = per_call_us(one_tick)
     return costs
 
 
