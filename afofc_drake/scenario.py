@@ -218,7 +218,8 @@ def validate_scenario(s: Scenario) -> Scenario:
     d = s.disturbance
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")
-    _require_len("disturbance.amplitude", d.amplitude, n)
+    if d.kind != "none":  # with no disturbance its amplitude is not read
+        _require_len("disturbance.amplitude", d.amplitude, n)
     require_finite("disturbance.amplitude", d.amplitude)
     require_nonnegative("disturbance.frequency", d.frequency)
     require_finite("disturbance.phase", d.phase)
