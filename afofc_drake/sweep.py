@@ -267,8 +267,8 @@ class RowFile:
         self.path, self.columns = path, columns
         rows = read_rows(path)
         # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
-        write_text_atomic(path, "".join([_csv_line(columns, dict(zip(columns, columns)))]
-                                        + [_csv_line(columns, r) for r in rows]))
+        header = ",".join(columns) + "\n"  # column names are dotted fields and plain words: no quoting
+        write_text_atomic(path, header + "".join(_csv_line(columns, r) for r in rows))
         self.done = {r["run"] for r in rows}
 
     def append(self, row: dict) -> None:
