@@ -69,7 +69,7 @@ def test_sampled_loop_holds_the_torque_between_ticks():
     scenario = load_scenario("paper-output-feedback", ["sampling.period=0.004", "duration=0.1", "steady_start=0.05",
                                                        "log_period=0.001"])
     names = {s.get_name() for s in make_output_feedback_diagram(scenario).diagram.GetSystems()}
-    assert {"encoder", "reference_sample", "observer", "fuzzy_controller", "robust_term"} <= names
+    assert {"encoder", "reference", "observer", "fuzzy_controller", "robust_term"} <= names
     tau = simulate(scenario).arrays["tau"]
     changes = np.flatnonzero(np.any(np.abs(np.diff(tau, axis=0)) > 0, axis=1)) + 1  # log samples where tau moves
     # logs every 1 ms, ticks every 4 ms: tau moves once a tick, always at the same place in the tick
@@ -91,3 +91,32 @@ def test_sampled_trajectories_approach_the_continuous_one_as_the_period_shrinks(
         assert np.all(np.diff(deviation[:, j]) < 0), f"joint {j + 1}: {deviation[:, j]}"
     order = np.polyfit(np.log(periods), np.log(deviation), 1)[0]
     assert np.all(order > 0.8), f"fitted order {order}"
+
+
+def test_sampled_reference_is_exact_at_every_tick():
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import LogVectorOutput
+
+    from afofc_drake.systems import ReferenceParams, SquareWaveReference
+    from afofc_drake.systems.square_wave_reference import filtered_square_wave
+
+    params = ReferenceParams(period=2.0, amplitude=[0.5, 0.2], offset=[0.3, -1.0], wn=3.0)
+    builder = DiagramBuilder()
+    h = 0.004
+    ref = builder.AddSystem(SquareWaveReference(params, 2, sample_period=h))
+    held = LogVectorOutput(ref.GetOutputPort("x_desired"), builder, publish_period=h)
+    now = LogVectorOutput(ref.GetOutputPort("v_desired"), builder, publish_period=0.02)
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(4.0)
+    data = held.FindLog(simulator.get_context())
+    # a log at t_k sees the value held over [t_k-1, t_k): the reference at the previous tick
+    t_prev = np.maximum(data.sample_times() - h, 0.0)
+    expected = np.hstack([filtered_square_wave(t_prev, params), filtered_square_wave(t_prev, params, derivative=True)])
+    err = np.max(np.abs(data.data().T - expected))
+    assert ref.num_continuous_states() == 0 and err < 1e-12, f"max |x_d - closed form| at the ticks = {err:.2e}"
+    v = now.FindLog(simulator.get_context())
+    v_err = np.max(np.abs(v.data().T - filtered_square_wave(v.sample_times(), params, derivative=True)))
+    assert v_err < 1e-12
+    with pytest.raises(Exception, match="must divide"):
+        SquareWaveReference(params, 2, sample_period=0.003)

@@ -80,18 +80,18 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     builder = DiagramBuilder()
     plant = add_plant(builder, scenario)
     n = plant.num_velocities()
-    reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n))
-    state = plant.get_state_output_port()
     h = scenario.sampling.period
+    # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
+    reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n, sample_period=h))
+    state = plant.get_state_output_port()
     q_port = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
     v_port = None
     if scenario.feedback == "state":
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = _held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
-    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port (held under sampling).
-    inputs = ControllerInputs(q_port, _held(builder, "reference_sample", reference.GetOutputPort("x_desired"), h),
-                              _held(builder, "acceleration_sample", reference.GetOutputPort("a_desired"), h),
+    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
+    inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"),
                               v_port, plant, n)
     controller = CONTROLLER_BUILDERS[scenario.controller](builder, scenario, inputs)
     applied = add_actuation(builder, scenario, controller.tau, plant)

@@ -22,6 +22,7 @@ from pydrake.systems.primitives import MatrixGain, Multiplexer
 
 from afofc_drake.scenario import Scenario
 from afofc_drake.systems import HighGainObserver
+from afofc_drake.systems.held_multiplexer import HeldMultiplexer
 
 
 @dataclasses.dataclass
@@ -44,6 +45,12 @@ class ControllerOutputs:
 ControllerBuilder = Callable[[DiagramBuilder, Scenario, ControllerInputs], ControllerOutputs]
 
 
+def add_mux(builder: DiagramBuilder, name: str, sizes: list[int], scenario: Scenario):
+    """A named multiplexer: Drake's (C++) for a continuous controller, ``HeldMultiplexer`` for a sampled one,
+    whose output does not depend on time, so the controller's held outputs stay cached between ticks."""
+    return builder.AddNamedSystem(name, HeldMultiplexer(sizes) if scenario.sampling.period > 0 else Multiplexer(sizes))
+
+
 def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
     """e = (e1, e2) (2n) [rad, rad/s]: measured under state feedback, e_hat of the observer under output.
 
@@ -53,7 +60,7 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
     add = builder.AddNamedSystem
-    desired_and_measured = add("position_error_inputs", Multiplexer([2 * n, n]))
+    desired_and_measured = add_mux(builder, "position_error_inputs", [2 * n, n], scenario)
     builder.Connect(inputs.x_desired, desired_and_measured.get_input_port(0))
     builder.Connect(inputs.q, desired_and_measured.get_input_port(1))
     position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
@@ -64,12 +71,12 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
         return observer.GetOutputPort("e_hat")
     if inputs.v is None:
         raise ValueError("state feedback needs the plant's velocity port")
-    velocity_inputs = add("velocity_error_inputs", Multiplexer([2 * n, n]))
+    velocity_inputs = add_mux(builder, "velocity_error_inputs", [2 * n, n], scenario)
     builder.Connect(inputs.x_desired, velocity_inputs.get_input_port(0))
     builder.Connect(inputs.v, velocity_inputs.get_input_port(1))
     velocity_error = add("velocity_error", MatrixGain(np.hstack([Z, I, -I])))
     builder.Connect(velocity_inputs.get_output_port(), velocity_error.get_input_port())
-    error_state = add("error_state", Multiplexer([n, n]))
+    error_state = add_mux(builder, "error_state", [n, n], scenario)
     builder.Connect(position_error.get_output_port(), error_state.get_input_port(0))
     builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
     return error_state.get_output_port()
@@ -84,12 +91,12 @@ def add_state_estimate(builder: DiagramBuilder, scenario: Scenario, inputs: Cont
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
     if scenario.feedback == "state":
-        state = builder.AddNamedSystem("measured_state", Multiplexer([n, n]))
+        state = add_mux(builder, "measured_state", [n, n], scenario)
         builder.Connect(inputs.q, state.get_input_port(0))
         builder.Connect(inputs.v, state.get_input_port(1))
         return state.get_output_port()
     e_hat = add_error_source(builder, scenario, inputs)
-    signals = builder.AddNamedSystem("velocity_estimate_inputs", Multiplexer([n, 2 * n, 2 * n]))
+    signals = add_mux(builder, "velocity_estimate_inputs", [n, 2 * n, 2 * n], scenario)
     builder.Connect(inputs.q, signals.get_input_port(0))
     builder.Connect(inputs.x_desired, signals.get_input_port(1))
     builder.Connect(e_hat, signals.get_input_port(2))

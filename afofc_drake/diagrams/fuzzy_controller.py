@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, MatrixGain, Multiplexer, Saturation
+from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
-from afofc_drake.diagrams.controller_slot import ControllerInputs, ControllerOutputs, add_error_source
+from afofc_drake.diagrams.controller_slot import ControllerInputs, ControllerOutputs, add_error_source, add_mux
 from afofc_drake.fuzzy import make_rule_base
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.scenario import Scenario
@@ -45,7 +45,7 @@ def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: Co
     builder.Connect(e_port, sliding.get_input_port())
 
     # x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback.
-    fuzzy_input_signals = add("fuzzy_input_signals", Multiplexer([n, 2 * n, 2 * n]))
+    fuzzy_input_signals = add_mux(builder, "fuzzy_input_signals", [n, 2 * n, 2 * n], scenario)
     builder.Connect(inputs.q, fuzzy_input_signals.get_input_port(0))
     builder.Connect(inputs.x_desired, fuzzy_input_signals.get_input_port(1))
     builder.Connect(e_port, fuzzy_input_signals.get_input_port(2))

@@ -83,8 +83,7 @@ class AdaptiveFuzzyController(LeafSystem):
 
     def _calc_xi(self, context, value):
         x = self.x_port.Eval(context)
-        # Drake invalidates this cache whenever time moves (x comes through primitives that depend on
-        # time); under sampling x is held between ticks, so the last xi is reused when x is unchanged.
+        # The loggers' publish events ask again for the x the last derivative evaluation saw: reuse xi.
         if self._last_x is not None and np.array_equal(x, self._last_x):
             value.set_value(self._last_xi)
             return

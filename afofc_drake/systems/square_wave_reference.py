@@ -3,7 +3,9 @@
 import dataclasses
 
 import numpy as np
+from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+from pydrake.systems.primitives import LinearSystem
 
 from afofc_drake.validation import InputError, require_finite, require_positive
 
@@ -27,8 +29,11 @@ class ReferenceParams:
                     raise InputError(f"reference.{name} must have {num_joints} entries (one per joint), got {size}")
 
 
-def filtered_square_wave(t, params: ReferenceParams) -> np.ndarray:
-    """Closed form q_d(t) (len(t), n) [rad]: offset plus the filter's step responses summed over the jumps."""
+def filtered_square_wave(t, params: ReferenceParams, derivative: bool = False) -> np.ndarray:
+    """Closed form q_d(t) (len(t), n) [rad]: offset plus the filter's step responses summed over the jumps.
+
+    ``derivative=True``: q_d'(t) [rad/s] instead (each step response's derivative wn^2 tau e^(-wn tau)).
+    """
     t = np.asarray(t, dtype=float)
     wn, half = params.wn, params.period / 2
     unit = np.zeros_like(t)
@@ -37,8 +42,10 @@ def filtered_square_wave(t, params: ReferenceParams) -> np.ndarray:
         tk = k * half
         size = 1.0 if k == 0 else (-2.0 if k % 2 else 2.0)
         tau = np.maximum(t - tk, 0.0)
-        unit += np.where(t >= tk, size * (1 - (1 + wn * tau) * np.exp(-wn * tau)), 0.0)
-    return np.asarray(params.offset, dtype=float) + unit[:, None] * np.asarray(params.amplitude, dtype=float)
+        response = wn**2 * tau * np.exp(-wn * tau) if derivative else 1 - (1 + wn * tau) * np.exp(-wn * tau)
+        unit += np.where(t >= tk, size * response, 0.0)
+    offset = 0.0 if derivative else np.asarray(params.offset, dtype=float)
+    return offset + unit[:, None] * np.asarray(params.amplitude, dtype=float)
 
 
 class SquareWaveReference(LeafSystem):
@@ -49,18 +56,27 @@ class SquareWaveReference(LeafSystem):
     (2n), at rest at the offset (the home posture).
     Outputs ``q_desired`` (n) [rad], ``v_desired`` (n) [rad/s], ``x_desired`` = (q_desired,
     v_desired) (2n, the state), ``a_desired`` (n) [rad/s^2].
+
+    With ``sample_period`` h > 0 (h must divide T/2) the state (q_d, q_d') is discrete instead: every
+    h it takes the exact zero-order-hold step of the filter over the last tick, whose square-wave level
+    is constant (no jump falls inside a tick), so the state is the continuous reference at every tick,
+    held in between; nothing is integrated.
     """
 
-    def __init__(self, params: ReferenceParams, num_joints: int = 2):
+    def __init__(self, params: ReferenceParams, num_joints: int = 2, sample_period: float = 0.0):
         super().__init__()
         params.validate(num_joints)
         self.params, self.n = params, num_joints
+        self.sample_period = float(sample_period)
         n, wn = num_joints, params.wn
         offset = np.asarray(params.offset, dtype=float)
         # (q_d, q_d')' = A_ref (q_d, q_d') + B_ref r, and q_d'' is its second half.
         self.A_ref = np.block([[np.zeros((n, n)), np.eye(n)], [-wn**2 * np.eye(n), -2 * wn * np.eye(n)]])
         self.B_ref = np.vstack([np.zeros((n, n)), wn**2 * np.eye(n)])
         self.c_ref = self.B_ref @ offset  # the constant part of r
+        if self.sample_period > 0:
+            self._declare_sampled(offset)
+            return
         self.DeclareContinuousState(BasicVector(np.concatenate([offset, np.zeros(n)])))
         self.DeclareDiscreteState(BasicVector(np.asarray(params.amplitude, dtype=float)))
         self.DeclarePeriodicDiscreteUpdateEvent(params.period / 2, params.period / 2, self._flip)
@@ -75,10 +91,54 @@ class SquareWaveReference(LeafSystem):
             "a_desired", n, lambda c, o: o.SetFromVector(self._accel(c)),
             prerequisites_of_calc={self.xc_ticket(), self.xd_ticket()})
 
+    def _declare_sampled(self, offset):
+        n, h, half = self.n, self.sample_period, self.params.period / 2
+        ticks = half / h
+        if abs(ticks - round(ticks)) > 1e-9 * ticks:
+            raise InputError(f"sampling.period must divide reference.period / 2 = {half:g} s so that no jump falls "
+                             f"inside a tick, got {h!r}")
+        exact = DiscreteTimeApproximation(LinearSystem(self.A_ref, self.B_ref, np.eye(2 * n), np.zeros((2 * n, n))), h)
+        self.Ad, self.Bd = exact.A(), exact.B()
+        index = self.DeclareDiscreteState(BasicVector(np.concatenate([offset, np.zeros(n)])))
+        # On the controller's ticks (offset 0, the same event times); the state after the update at t_k
+        # is the reference at t_k, so the update at t = 0 keeps the initial state.
+        self.DeclarePeriodicDiscreteUpdateEvent(h, 0.0, self._tick)
+        # q_desired and v_desired (read by the loggers) are the reference at the current time, in closed
+        # form; x_desired (read by the controller) is the state, the reference at the last tick, held.
+        now = {self.time_ticket()}
+        self.q_port = self.DeclareVectorOutputPort(
+            "q_desired", n, lambda c, o: o.SetFromVector(filtered_square_wave([c.get_time()], self.params)[0]),
+            prerequisites_of_calc=now)
+        self.v_port = self.DeclareVectorOutputPort(
+            "v_desired", n, lambda c, o: o.SetFromVector(
+                filtered_square_wave([c.get_time()], self.params, derivative=True)[0]), prerequisites_of_calc=now)
+        self.x_port = self.DeclareStateOutputPort("x_desired", index)
+        self.a_port = self.DeclareVectorOutputPort(
+            "a_desired", n, lambda c, o: o.SetFromVector(self._accel(c)),
+            prerequisites_of_calc={self.xd_ticket(), self.time_ticket()})
+
+    def _level(self, t: float) -> np.ndarray:
+        """The square wave's +-amplitude on the half period containing t (the sampled form's time base)."""
+        half_periods = int(np.floor(t / (self.params.period / 2) + 1e-9))
+        sign = 1.0 if half_periods % 2 == 0 else -1.0
+        return sign * np.asarray(self.params.amplitude, dtype=float)
+
+    def _tick(self, context, discrete_state):
+        t, h = context.get_time(), self.sample_period
+        if t < h / 2:
+            discrete_state.set_value(0, self._x(context))
+            return
+        r = np.asarray(self.params.offset, dtype=float) + self._level(t - h / 2)  # the level over [t - h, t)
+        discrete_state.set_value(0, self.Ad @ self._x(context) + self.Bd @ r)
+
     def _x(self, context) -> np.ndarray:
+        if self.sample_period > 0:
+            return context.get_discrete_state(0).get_value()
         return context.get_continuous_state_vector().get_value()
 
     def _xdot(self, context) -> np.ndarray:
+        if self.sample_period > 0:
+            return self.A_ref @ self._x(context) + self.B_ref @ self._level(context.get_time()) + self.c_ref
         return self.A_ref @ self._x(context) + self.B_ref @ context.get_discrete_state(0).get_value() + self.c_ref
 
     def _accel(self, context) -> np.ndarray:
@@ -88,4 +148,6 @@ class SquareWaveReference(LeafSystem):
         discrete_state.set_value(0, -context.get_discrete_state(0).value())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
+        if self.sample_period > 0:  # discrete state only: nothing to integrate
+            return
         derivatives.get_mutable_vector().SetFromVector(self._xdot(context))
