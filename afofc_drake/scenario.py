@@ -207,6 +207,11 @@ def validate_scenario(s: Scenario) -> Scenario:
     require_nonnegative("sampling.period", s.sampling.period)
     if s.sampling.period > s.duration:
         raise InputError(f"sampling.period must be in [0, duration] = [0, {s.duration}], got {s.sampling.period!r}")
+    if s.sampling.period > 0:
+        ticks = s.reference.period / 2 / s.sampling.period
+        if abs(ticks - round(ticks)) > 1e-9 * ticks:
+            raise InputError(f"sampling.period must divide reference.period / 2 = {s.reference.period / 2:g} s "
+                             f"(no square-wave jump inside a tick), got {s.sampling.period!r}")
     if s.controller == "slotine-li":
         if two_link_arm_of(s.plant) is None:
             raise InputError(f"controller: slotine-li needs a two-link arm (its regressor is the TwoLinkArm's), "

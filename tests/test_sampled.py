@@ -120,3 +120,7 @@ def test_sampled_reference_is_exact_at_every_tick():
     assert v_err < 1e-12
     with pytest.raises(Exception, match="must divide"):
         SquareWaveReference(params, 2, sample_period=0.003)
+    from afofc_drake.validation import InputError
+
+    with pytest.raises(InputError, match="sampling.period must divide"):
+        load_scenario("tuned-output-feedback", ["sampling.period=0.006"])
