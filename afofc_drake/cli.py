@@ -71,7 +71,7 @@ def _cmd_list(args) -> int:
 
     print("scenarios:")
     for name in preset_names():
-        print(f"  {name:<24} {load_scenario(name).description}")
+        print(f"  {name:<34} {load_scenario(name).description}")
     print("robots (check-model):")
     for name in KNOWN_ROBOTS:
         print(f"  {name}")
