@@ -236,3 +236,17 @@ def test_double_pendulum_output_feedback_runs_and_saves(tmp_path):
 
 
 DOUBLE_PENDULUM_TARGET = 0.01  # [rad] steady RMS on every joint (measured: 0.0051, 0.0033)
+
+
+def test_replays_of_library_arms_embed_their_geometry():
+    from afofc_drake.replay import _simple_geometry, replay_html, visual_urdf
+
+    t = np.linspace(0.0, 0.2, 6)
+    q = np.tile(UR5_HOME, (6, 1))
+    page = replay_html(LibraryRobot("ur5"), t, q, q + 0.1)
+    assert "<collision" not in visual_urdf(LibraryRobot("ur5")) and len(page) > 5e6  # the COLLADA meshes, embedded
+    small = replay_html(LibraryRobot("double_pendulum_simple"), t, np.zeros((6, 2)), np.zeros((6, 2)))
+    assert 1e5 < len(small) < len(page)
+    # where Drake cannot read a mesh format, spheres stand in
+    fallback = _simple_geometry('<visual><geometry><mesh filename="package://x/y.abc"/></geometry></visual>')
+    assert "<mesh" not in fallback and '<sphere radius="0.04"/>' in fallback

@@ -101,6 +101,7 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     assert len(body) == len(CONTROLLERS) and sum(line.count("**") for line in body) == 2 * 2  # one best a condition
     parsed = list(csv.DictReader(io.StringIO((folder / "compare.csv").read_text())))
     assert len(parsed) == 14 and {p["status"] for p in parsed} == {"ok"}
+    assert all(k in (folder / "report.html").read_text() for k in CONTROLLERS)
     for name in ("compare.png", "nominal_errors.png"):
         assert (folder / name).stat().st_size > 10_000
     assert set(CONDITIONS) >= {"nominal", "actuator limit 150 N m"} and compare_table(rows).startswith("Steady RMS")

@@ -96,6 +96,8 @@ def test_diverging_run_is_a_failed_row_and_rows_equal_single_runs(client, tmp_pa
             assert float(row[f"max_error_q{j + 1}"]) == single["max_error"][j]
             assert float(row[f"peak_torque_q{j + 1}"]) == single["peak_torque"][j]
     assert (tmp_path / "sweep" / "summary.png").stat().st_size > 5000
+    page = (tmp_path / "sweep" / "report.html").read_text()
+    assert all(run in page for run in rows) and "summary.png" in page and "failed" in page
     assert "spec hash" in (tmp_path / "sweep" / SPEC_FILE).read_text().splitlines()[0]
 
 
