@@ -107,9 +107,9 @@ class SlotineLiConfig:
 
 @dataclasses.dataclass
 class SamplingConfig:
-    """The controller as a sampled-data system: every ``period`` the encoder samples q (and the reference,
-    and under state feedback q', are sampled too), the observer (exact ZOH of eq. 13), Theta and theta_s
-    take one discrete step, and the torque is held until the next tick. The plant stays continuous."""
+    """The controller as a sampled-data system: every ``period`` the encoder samples q (under state
+    feedback q' too), the reference, the observer (both exact ZOH steps), Theta and theta_s take one
+    discrete step, and the torque is held until the next tick. The plant stays continuous."""
 
     period: float = 0.0  # [s] 0 = the continuous controller
 
