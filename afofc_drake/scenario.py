@@ -22,7 +22,13 @@ from afofc_drake.systems.adaptive_fuzzy_controller import FuzzyAdaptationParams
 from afofc_drake.systems.high_gain_observer import ObserverParams
 from afofc_drake.systems.robust_adaptive_term import RobustTermParams
 from afofc_drake.systems.square_wave_reference import ReferenceParams
-from afofc_drake.validation import InputError, require_finite, require_nonnegative, require_positive
+from afofc_drake.validation import (
+    InputError,
+    require_divides,
+    require_finite,
+    require_nonnegative,
+    require_positive,
+)
 
 PRESET_DIR = Path(__file__).parent / "presets"
 FEEDBACK_KINDS = ("state", "output")
@@ -208,10 +214,7 @@ def validate_scenario(s: Scenario) -> Scenario:
     if s.sampling.period > s.duration:
         raise InputError(f"sampling.period must be in [0, duration] = [0, {s.duration}], got {s.sampling.period!r}")
     if s.sampling.period > 0:
-        ticks = s.reference.period / 2 / s.sampling.period
-        if abs(ticks - round(ticks)) > 1e-9 * ticks:
-            raise InputError(f"sampling.period must divide reference.period / 2 = {s.reference.period / 2:g} s "
-                             f"(no square-wave jump inside a tick), got {s.sampling.period!r}")
+        require_divides("sampling.period", s.sampling.period, s.reference.period / 2, "reference.period / 2")
     if s.controller == "slotine-li":
         if two_link_arm_of(s.plant) is None:
             raise InputError(f"controller: slotine-li needs a two-link arm (its regressor is the TwoLinkArm's), "

@@ -32,7 +32,8 @@ ARRAY_DOC = {
     "e": "[rad, rad/s] true tracking error (q_d - q, q_d' - q')",
     "e_hat": "[rad, rad/s] observer estimate (output feedback only)",
     "v_hat": "[rad/s] q_d' - e2_hat (output feedback only)",
-    "tau": "[N m] the controller's torque", "tau_applied": "[N m] the torque the plant receives (limit, + d)", "tau_d": "[N m] fuzzy torque", "tau_s": "[N m] robust torque",
+    "tau": "[N m] the controller's torque", "tau_applied": "[N m] the torque the plant receives (limit, + d)",
+    "tau_d": "[N m] fuzzy torque", "tau_s": "[N m] robust torque",
     "theta_s": "[N m] robust adaptive gain", "theta_norm": "[N m] Frobenius norm of Theta",
     "theta_min": "[N m] smallest entry of Theta", "theta_max": "[N m] largest entry of Theta",
 }
@@ -67,17 +68,16 @@ class RunResult:
             np.savez(tmp / LOG_FILE, **self.arrays)
             (tmp / METRICS_FILE).write_text(json.dumps(self.metrics, indent=2) + "\n")
             (tmp / SCENARIO_FILE).write_text(dump_scenario(self.scenario))
-            figures = []
-            if self.arrays["t"].size > 1:
+            figures, replay_file = [], None
+            if self.arrays["t"].size > 1:  # a run that failed at once has nothing to draw
                 plot_tracking(self, tmp / FIGURE_FILE)
                 plot_errors(self, tmp / ERRORS_FILE)
                 figures = [FIGURE_FILE, ERRORS_FILE]
-            if replay and self.arrays["t"].size > 1:
-                from afofc_drake.replay import write_replay
+                if replay:
+                    from afofc_drake.replay import write_replay
 
-                write_replay(self, tmp / REPLAY_FILE)
-            (tmp / REPORT_FILE).write_text(run_report(self, figures, REPLAY_FILE if (tmp / REPLAY_FILE).is_file()
-                                                      else None))
+                    replay_file = write_replay(self, tmp / REPLAY_FILE).name
+            (tmp / REPORT_FILE).write_text(run_report(self, figures, replay_file))
         return Path(folder)
 
 
@@ -181,7 +181,6 @@ def integrator_statistics(simulator: Simulator) -> dict:
 # A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
 DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
 DIVERGENCE_BOUND_V = 1e4  # [rad/s] |q_j'|
-STATUSES = ("ok", "failed", "timeout")
 
 
 class _Watch:

@@ -58,3 +58,11 @@ def require_in_range(name: str, value: float, lo: float, hi: float) -> float:
     if not (math.isfinite(value) and lo <= value <= hi):
         raise InputError(f"{name} must be in [{lo}, {hi}], got {value!r}")
     return float(value)
+
+
+def require_divides(name: str, period: float, span: float, span_name: str) -> None:
+    """``period`` > 0 divides ``span`` (to 1e-9 relative), so that ticks land on the span's ends."""
+    ticks = span / period
+    if abs(ticks - round(ticks)) > 1e-9 * ticks:
+        raise InputError(f"{name} must divide {span_name} = {span:g} s (no square-wave jump inside a tick), "
+                         f"got {period!r}")

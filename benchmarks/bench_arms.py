@@ -15,7 +15,7 @@ plumbing (MatrixGains, multiplexers, saturation, state vectors). All in one run;
 import sys
 import time
 
-from timing import per_call_us
+from timing import isolated_context, per_call_us
 
 from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
@@ -43,13 +43,7 @@ def _block_cost(diagram, root_context, name) -> float | None:
     system = diagram.GetSubsystemByName(name) if diagram.HasSubsystemNamed(name) else None
     if system is None:
         return None
-    inside = system.GetMyContextFromRoot(root_context)
-    alone = system.CreateDefaultContext()
-    alone.SetTimeStateAndParametersFrom(inside)
-    for i in range(system.num_input_ports()):
-        port = system.get_input_port(i)
-        if port.HasValue(inside):  # the plant has unconnected optional ports (geometry, applied forces)
-            port.FixValue(alone, port.Eval(inside))
+    alone = isolated_context(system, root_context)
     derivatives = system.AllocateTimeDerivatives()
     x = alone.get_continuous_state_vector().CopyToVector()
     outputs = [system.GetOutputPort(port) for port in BLOCKS[name]]

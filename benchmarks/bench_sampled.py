@@ -11,7 +11,7 @@ continuous runs beside them. All in one run; compare ratios.
 
 import sys
 
-from timing import per_call_us
+from timing import isolated_context, per_call_us
 
 from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
@@ -30,11 +30,7 @@ def tick_cost(name: str, period: float) -> dict:
     costs = {}
     for block, outputs in BLOCKS.items():
         system = loop.subsystem(block)
-        alone = system.CreateDefaultContext()
-        alone.SetTimeStateAndParametersFrom(system.GetMyContextFromRoot(root))
-        for i in range(system.num_input_ports()):
-            port = system.get_input_port(i)
-            port.FixValue(alone, port.Eval(system.GetMyContextFromRoot(root)))
+        alone = isolated_context(system, root)
         state = alone.get_discrete_state_vector().CopyToVector()
 
         def one_tick(system=system, alone=alone, state=state, outputs=outputs):

@@ -11,3 +11,16 @@ def per_call_us(fn, min_time: float = 0.3) -> float:
         fn()
         calls += 1
     return (time.perf_counter() - start) / calls * 1e6
+
+
+def isolated_context(system, root_context):
+    """A context of ``system`` alone: its time, state and parameters from the loop's ``root_context`` and
+    every connected input fixed to its value there (the plant has unconnected optional ports)."""
+    inside = system.GetMyContextFromRoot(root_context)
+    alone = system.CreateDefaultContext()
+    alone.SetTimeStateAndParametersFrom(inside)
+    for i in range(system.num_input_ports()):
+        port = system.get_input_port(i)
+        if port.HasValue(inside):
+            port.FixValue(alone, port.Eval(inside))
+    return alone

@@ -7,7 +7,7 @@ from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 from pydrake.systems.primitives import LinearSystem
 
-from afofc_drake.validation import InputError, require_finite, require_positive
+from afofc_drake.validation import InputError, require_divides, require_finite, require_positive
 
 
 @dataclasses.dataclass
@@ -93,10 +93,7 @@ class SquareWaveReference(LeafSystem):
 
     def _declare_sampled(self, offset):
         n, h, half = self.n, self.sample_period, self.params.period / 2
-        ticks = half / h
-        if abs(ticks - round(ticks)) > 1e-9 * ticks:
-            raise InputError(f"sampling.period must divide reference.period / 2 = {half:g} s so that no jump falls "
-                             f"inside a tick, got {h!r}")
+        require_divides("sampling.period", h, half, "reference.period / 2")
         exact = DiscreteTimeApproximation(LinearSystem(self.A_ref, self.B_ref, np.eye(2 * n), np.zeros((2 * n, n))), h)
         self.Ad, self.Bd = exact.A(), exact.B()
         index = self.DeclareDiscreteState(BasicVector(np.concatenate([offset, np.zeros(n)])))
