@@ -154,10 +154,21 @@ def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
     return {k: np.ascontiguousarray(v) for k, v in arrays.items()}
 
 
+SLIVER_STRETCH = 1e-9  # [-] relative: far below the 0.1 % Drake stretches by, far above the 4e-16 s slivers
+
+
 def make_simulator(loop: ClosedLoop, scenario: Scenario) -> Simulator:
     """A Simulator with the scenario's integrator settings and the encoder noise seed applied."""
     simulator = Simulator(loop.diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
+    if scenario.simulator.use_error_control:
+        # Drake's error-controlled step stretches by up to 0.1 % to land on an event instead of leaving a
+        # sliver, then clamps the stretched step back to the maximum step (IntegratorBase::
+        # StepOnceErrorControlledAtMost). With a log period equal to the maximum step, one step in eight
+        # then ends 4e-16 s short of a publish and a full RK3 step is spent on the sliver. A maximum step
+        # larger by SLIVER_STRETCH lets the stretch through; the trajectory moves by about 1e-13 rad.
+        integrator = simulator.get_mutable_integrator()
+        integrator.set_maximum_step_size(scenario.simulator.max_step_size * (1 + SLIVER_STRETCH))
     if not scenario.encoder.ideal and scenario.encoder.noise_std > 0:
         context = simulator.get_mutable_context()
         loop.diagram.SetRandomContext(context, RandomGenerator(scenario.encoder.seed))
@@ -183,11 +194,22 @@ DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
 DIVERGENCE_BOUND_V = 1e4  # [rad/s] |q_j'|
 
 
+def _state_is_finite(context) -> bool:
+    """Every continuous and discrete state of the loop is finite (one sum per group is cheap)."""
+    if not np.isfinite(context.get_continuous_state_vector().CopyToVector().sum()):
+        return False
+    discrete = context.get_discrete_state()
+    return all(np.isfinite(discrete.get_vector(i).get_value().sum()) for i in range(discrete.num_groups()))
+
+
 class _Watch:
     """The Simulator's monitor: stops a run that diverges or exceeds its wall-clock budget, reports progress.
 
     Called after every integrator step; adds no step boundaries, so a run's numbers do not change.
     """
+
+    CHECK_EVERY = 16  # [steps]
+    SUCCEEDED = EventStatus.Succeeded()
 
     def __init__(self, loop: ClosedLoop, duration: float, wall_budget: float | None, progress, progress_every: float):
         self.plant = loop.subsystem("plant")
@@ -204,17 +226,19 @@ class _Watch:
         return EventStatus.ReachedTermination(self.diagram, message)
 
     def __call__(self, context):
-        t = context.get_time()
-        # Every step: one sum tells whether any state is non-finite (cheap); the plant's bound every 32 steps.
-        if not np.isfinite(context.get_continuous_state_vector().CopyToVector().sum()):
-            return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
+        # Called after every step, so it must cost next to nothing: the checks run every CHECK_EVERY steps
+        # (a non-finite state stays non-finite, a diverging one keeps diverging, the budget is in seconds).
         self.steps += 1
-        if self.steps % 32 == 0:
-            x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
-            nq = self.plant.num_positions()
-            if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
-                return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= "
-                                           f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
+        if self.steps % self.CHECK_EVERY:
+            return self.SUCCEEDED
+        t = context.get_time()
+        if not _state_is_finite(context):
+            return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
+        x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
+        nq = self.plant.num_positions()
+        if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
+            return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= "
+                                       f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
         now = time.perf_counter()
         if self.wall_budget is not None and now - self.start > self.wall_budget:
             return self.stop("timeout", f"wall-clock budget of {self.wall_budget:g} s exceeded at t = {t:.4g} s "
@@ -222,7 +246,7 @@ class _Watch:
         if self.progress is not None and now >= self.next_report:
             self.progress(t, self.duration, now - self.start)
             self.next_report = now + self.progress_every
-        return EventStatus.Succeeded()
+        return self.SUCCEEDED
 
 
 def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None,
