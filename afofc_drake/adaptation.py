@@ -59,7 +59,14 @@ def projected_step(theta, projected_rate, h: float, lo: float, hi: float, delta:
     length h can overshoot the boundary layer's outer edge, so the clip makes the bound hold at every
     tick by construction (it acts only where h |rate| exceeds the distance to that edge).
     """
-    return np.clip(np.asarray(theta, dtype=float) + h * np.asarray(projected_rate, dtype=float), lo - delta, hi + delta)
+    stepped = np.asarray(theta, dtype=float) + h * np.asarray(projected_rate, dtype=float)
+    # np.clip's Python wrapper costs more than the two ufuncs on a 1250-vector.
+    return np.minimum(np.maximum(stepped, lo - delta, out=stepped), hi + delta, out=stepped)
+
+
+def projected_step_scalar(theta: float, projected_rate: float, h: float, lo: float, hi: float, delta: float) -> float:
+    """``projected_step`` for one parameter, in plain floats (the robust term's theta_s)."""
+    return min(max(theta + h * projected_rate, lo - delta), hi + delta)
 
 
 def error_dynamics(KP, KD) -> tuple[np.ndarray, np.ndarray]:

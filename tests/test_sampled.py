@@ -3,9 +3,12 @@ at every tick, and the trajectories approaching the continuous loop's as the per
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Integrator
 from scipy.linalg import expm
 
-from afofc_drake.adaptation import project, projected_step
+from afofc_drake.adaptation import project, projected_step, projected_step_scalar
 from afofc_drake.diagrams import make_output_feedback_diagram
 from afofc_drake.fuzzy import paper_basis
 from afofc_drake.scenario import load_scenario
@@ -56,13 +59,45 @@ def test_sampled_fuzzy_and_robust_steps_are_the_projected_law_and_stay_in_the_bo
         dut.GetInputPort("s").FixValue(context, s)
         rate = project(theta, 5e4 * np.outer(basis(x), s).reshape(-1, order="F"), -1.0, 1.0, 0.1)
         after = _tick(dut, context)
-        np.testing.assert_allclose(after, projected_step(theta, rate, h, -1.0, 1.0, 0.1), rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(after, np.clip(theta + h * rate, -1.1, 1.1), rtol=1e-9, atol=1e-12)
         assert after.min() >= -1.1 and after.max() <= 1.1  # by construction, even for a large h |rate|
     robust = RobustAdaptiveTerm(RobustTermParams(gamma=1e6, eps0=0.01, lo=0.0, hi=2.0, delta=0.1), 2, sample_period=h)
     context = robust.CreateDefaultContext()
     context.SetDiscreteState([2.05])
     robust.GetInputPort("s").FixValue(context, np.array([0.5, -0.3]))
     assert _tick(robust, context)[0] <= 2.1
+
+
+def test_projected_steps_clip_to_the_widened_box_in_arrays_and_in_floats():
+    rng = np.random.default_rng(3)
+    theta, rate = rng.uniform(-1.2, 1.2, 200), rng.normal(scale=300.0, size=200)
+    expected = np.clip(theta + 0.001 * rate, -1.1, 1.1)
+    np.testing.assert_array_equal(projected_step(theta, rate, 0.001, -1.0, 1.0, 0.1), expected)
+    assert [projected_step_scalar(a, b, 0.001, -1.0, 1.0, 0.1) for a, b in zip(theta, rate)] == expected.tolist()
+
+
+def test_sampled_blocks_do_not_call_python_between_ticks(monkeypatch):
+    """A sampled block's class has Drake's DoCalcTimeDerivatives, so the integrator's derivative
+    evaluations never enter Python for it; the continuous form still integrates in Python."""
+    calls = []
+    python_derivatives = HighGainObserver.DoCalcTimeDerivatives
+    monkeypatch.setattr(HighGainObserver, "DoCalcTimeDerivatives",
+                        lambda self, context, derivatives: (calls.append(1), python_derivatives(self, context,
+                                                                                               derivatives)))
+    counts = {}
+    for h in (0.0, 0.01):
+        calls.clear()
+        builder = DiagramBuilder()
+        observer = builder.AddSystem(HighGainObserver(ObserverParams(), 2, sample_period=h))
+        integrator = builder.AddSystem(Integrator(2))
+        source = builder.AddSystem(ConstantVectorSource(np.ones(2)))
+        builder.Connect(source.get_output_port(), integrator.get_input_port())
+        builder.Connect(integrator.get_output_port(), observer.get_input_port())
+        simulator = Simulator(builder.Build())
+        simulator.AdvanceTo(0.1)
+        assert isinstance(observer, HighGainObserver) and type(observer).__name__ == "HighGainObserver"
+        counts[h] = len(calls)
+    assert counts[0.0] > 0 and counts[0.01] == 0, counts
 
 
 def test_sampled_loop_holds_the_torque_between_ticks():

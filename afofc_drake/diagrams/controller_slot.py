@@ -45,10 +45,13 @@ class ControllerOutputs:
 ControllerBuilder = Callable[[DiagramBuilder, Scenario, ControllerInputs], ControllerOutputs]
 
 
-def add_mux(builder: DiagramBuilder, name: str, sizes: list[int], scenario: Scenario):
+def add_mux(builder: DiagramBuilder, name: str, sizes: list[int], scenario: Scenario, read_between_ticks: bool = True):
     """A named multiplexer: Drake's (C++) for a continuous controller, ``HeldMultiplexer`` for a sampled one,
-    whose output does not depend on time, so the controller's held outputs stay cached between ticks."""
-    return builder.AddNamedSystem(name, HeldMultiplexer(sizes) if scenario.sampling.period > 0 else Multiplexer(sizes))
+    whose output does not depend on time, so the controller's held outputs stay cached between ticks.
+
+    ``read_between_ticks=False``: only discrete updates read it (at the ticks), so Drake's C++ one serves."""
+    held = scenario.sampling.period > 0 and read_between_ticks
+    return builder.AddNamedSystem(name, HeldMultiplexer(sizes) if held else Multiplexer(sizes))
 
 
 def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
@@ -60,7 +63,9 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
     add = builder.AddNamedSystem
-    desired_and_measured = add_mux(builder, "position_error_inputs", [2 * n, n], scenario)
+    # Under output feedback e1 reaches only the observer's update; under state feedback it reaches tau_s.
+    desired_and_measured = add_mux(builder, "position_error_inputs", [2 * n, n], scenario,
+                                   read_between_ticks=scenario.feedback == "state")
     builder.Connect(inputs.x_desired, desired_and_measured.get_input_port(0))
     builder.Connect(inputs.q, desired_and_measured.get_input_port(1))
     position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))

@@ -4,10 +4,11 @@ import dataclasses
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, ValueProducer
 
 from afofc_drake.adaptation import box_bound, check_box, project, projected_step
 from afofc_drake.fuzzy import RULE_BASES, FuzzyBasis, PerJointBasis
+from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
 from afofc_drake.validation import InputError, require_positive
 
 
@@ -31,7 +32,7 @@ class FuzzyAdaptationParams:
         return box_bound(self.lo, self.hi, self.delta)
 
 
-class AdaptiveFuzzyController(LeafSystem):
+class AdaptiveFuzzyController(ContinuousOrSampled):
     """tau_d = Theta^T xi(x) with the adaptive law Theta' = Proj(Theta, Gd xi(x) s^T).
 
     Inputs: ``x`` (the fuzzy input, basis.num_inputs; (q [rad], q' [rad/s]) under state feedback,
@@ -49,7 +50,7 @@ class AdaptiveFuzzyController(LeafSystem):
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyAdaptationParams, num_joints: int = 2,
-                 theta0=None, sample_period: float = 0.0):
+                 theta0=None, *, sample_period: float = 0.0):
         super().__init__()
         params.validate()
         self.basis, self.params, self.n = basis, params, num_joints
@@ -84,11 +85,12 @@ class AdaptiveFuzzyController(LeafSystem):
     def _calc_xi(self, context, value):
         x = self.x_port.Eval(context)
         # The loggers' publish events ask again for the x the last derivative evaluation saw: reuse xi.
-        if self._last_x is not None and np.array_equal(x, self._last_x):
+        key = x.tobytes()  # exact equality, and cheaper than np.array_equal for a few entries
+        if key == self._last_x:
             value.set_value(self._last_xi)
             return
         xi = self.basis(x)
-        self._last_x, self._last_xi = x.copy(), xi
+        self._last_x, self._last_xi = key, xi
         value.set_value(xi)
 
     def xi(self, context) -> np.ndarray:
@@ -122,7 +124,5 @@ class AdaptiveFuzzyController(LeafSystem):
         output.SetFromVector(theta @ xi if xi.ndim == 1 else np.einsum("jr,jr->j", theta, xi))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        if self.sample_period > 0:  # discrete state only: nothing to integrate
-            return
         theta = context.get_continuous_state_vector().get_value()
         derivatives.get_mutable_vector().SetFromVector(self._projected_rate(context, theta))

@@ -4,9 +4,10 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 from pydrake.systems.primitives import LinearSystem
 
+from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
 from afofc_drake.validation import InputError, require_positive, require_positive_definite
 
 
@@ -31,7 +32,7 @@ class ObserverParams:
         return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
 
 
-class HighGainObserver(LeafSystem):
+class HighGainObserver(ContinuousOrSampled):
     """Estimates e = (e1, e2) from the position error e1 = q_d - q alone, eq. (13):
 
         e1_hat' = e2_hat + (H1 / eps) (e1 - e1_hat)
@@ -45,7 +46,7 @@ class HighGainObserver(LeafSystem):
     e_hat[k+1] = Ad e_hat[k] + Bd e1[k], Ad = exp(A h), Bd = int_0^h exp(A s) ds B.
     """
 
-    def __init__(self, params: ObserverParams, num_joints: int = 2, e_hat0=None, sample_period: float = 0.0):
+    def __init__(self, params: ObserverParams, num_joints: int = 2, e_hat0=None, *, sample_period: float = 0.0):
         super().__init__()
         n = num_joints
         H1, H2 = params.matrices(n)
@@ -75,7 +76,5 @@ class HighGainObserver(LeafSystem):
         discrete_state.set_value(0, self.Ad @ x + self.Bd @ self.e1_port.Eval(context))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        if self.sample_period > 0:  # discrete state only: nothing to integrate
-            return
         x = context.get_continuous_state_vector().get_value()
         derivatives.get_mutable_vector().SetFromVector(self.A_obs @ x + self.B_obs @ self.e1_port.Eval(context))

@@ -3,9 +3,10 @@
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 
-from afofc_drake.adaptation import box_bound, check_box, project_scalar, projected_step
+from afofc_drake.adaptation import box_bound, check_box, project_scalar, projected_step_scalar
+from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
 from afofc_drake.validation import require_positive
 
 
@@ -33,7 +34,7 @@ def robust_torque(theta_s: float, s, eps0: float) -> np.ndarray:
     return theta_s * np.tanh(np.asarray(s) / eps0)
 
 
-class RobustAdaptiveTerm(LeafSystem):
+class RobustAdaptiveTerm(ContinuousOrSampled):
     """tau_s = theta_s tanh(s / eps0), theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)).
 
     Input ``s`` (n) = phi_g0 B^T P e. Continuous state theta_s (1) [N m].
@@ -41,10 +42,10 @@ class RobustAdaptiveTerm(LeafSystem):
     Signs as on the design page (the paper's printed minus signs are typos).
 
     With ``sample_period`` h > 0, theta_s is discrete state updated once a tick by the same law:
-    theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step``).
+    theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step_scalar``).
     """
 
-    def __init__(self, params: RobustTermParams, num_joints: int = 2, sample_period: float = 0.0):
+    def __init__(self, params: RobustTermParams, num_joints: int = 2, *, sample_period: float = 0.0):
         super().__init__()
         params.validate()
         self.params, self.n = params, num_joints
@@ -70,16 +71,15 @@ class RobustAdaptiveTerm(LeafSystem):
     def _tick(self, context, discrete_state):
         p = self.params
         s = self.s_port.Eval(context)
-        rate = project_scalar(self._theta_s(context), p.gamma * float(s @ np.tanh(s / p.eps0)), p.lo, p.hi, p.delta)
-        discrete_state.set_value(0, projected_step(np.array([self._theta_s(context)]), np.array([rate]),
-                                                   self.sample_period, p.lo, p.hi, p.delta))
+        theta_s = self._theta_s(context)
+        rate = project_scalar(theta_s, p.gamma * float(s @ np.tanh(s / p.eps0)), p.lo, p.hi, p.delta)
+        stepped = projected_step_scalar(theta_s, rate, self.sample_period, p.lo, p.hi, p.delta)
+        discrete_state.get_mutable_vector(0).SetAtIndex(0, stepped)
 
     def _calc_tau_s(self, context, output):
         output.SetFromVector(robust_torque(self._theta_s(context), self.s_port.Eval(context), self.params.eps0))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        if self.sample_period > 0:  # discrete state only: nothing to integrate
-            return
         p = self.params
         s = self.s_port.Eval(context)
         raw = p.gamma * float(s @ np.tanh(s / p.eps0))

@@ -1,12 +1,14 @@
 """Square-wave reference through a critically damped second-order filter (Section V)."""
 
 import dataclasses
+import math
 
 import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 from pydrake.systems.primitives import LinearSystem
 
+from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
 from afofc_drake.validation import InputError, require_divides, require_finite, require_positive
 
 
@@ -36,19 +38,20 @@ def filtered_square_wave(t, params: ReferenceParams, derivative: bool = False) -
     """
     t = np.asarray(t, dtype=float)
     wn, half = params.wn, params.period / 2
-    unit = np.zeros_like(t)
     jumps = int(np.floor(t.max() / half)) + 1 if t.size else 0
-    for k in range(jumps):
-        tk = k * half
-        size = 1.0 if k == 0 else (-2.0 if k % 2 else 2.0)
-        tau = np.maximum(t - tk, 0.0)
-        response = wn**2 * tau * np.exp(-wn * tau) if derivative else 1 - (1 + wn * tau) * np.exp(-wn * tau)
-        unit += np.where(t >= tk, size * response, 0.0)
+    # One column per jump k at t_k = k T/2: +1 first, then -2, +2, ... (all at once: the loggers call this
+    # for a single t at every publish).
+    k = np.arange(jumps)
+    sizes = np.where(k == 0, 1.0, np.where(k % 2 == 1, -2.0, 2.0))
+    tau = np.maximum(t[:, None] - k * half, 0.0)  # zero before each jump, where both responses vanish
+    decay = np.exp(-wn * tau)
+    response = wn**2 * tau * decay if derivative else 1 - (1 + wn * tau) * decay
+    unit = response @ sizes
     offset = 0.0 if derivative else np.asarray(params.offset, dtype=float)
     return offset + unit[:, None] * np.asarray(params.amplitude, dtype=float)
 
 
-class SquareWaveReference(LeafSystem):
+class SquareWaveReference(ContinuousOrSampled):
     """q_d'' = wn^2 (r - q_d) - 2 wn q_d', r = offset + amplitude * (+1, -1, ...) a square wave per joint.
 
     No inputs. Discrete state a (n) = +-amplitude [rad], flipped by a periodic event every T/2 so the
@@ -63,13 +66,14 @@ class SquareWaveReference(LeafSystem):
     held in between; nothing is integrated.
     """
 
-    def __init__(self, params: ReferenceParams, num_joints: int = 2, sample_period: float = 0.0):
+    def __init__(self, params: ReferenceParams, num_joints: int = 2, *, sample_period: float = 0.0):
         super().__init__()
         params.validate(num_joints)
         self.params, self.n = params, num_joints
         self.sample_period = float(sample_period)
         n, wn = num_joints, params.wn
         offset = np.asarray(params.offset, dtype=float)
+        self._amplitude = np.asarray(params.amplitude, dtype=float)
         # (q_d, q_d')' = A_ref (q_d, q_d') + B_ref r, and q_d'' is its second half.
         self.A_ref = np.block([[np.zeros((n, n)), np.eye(n)], [-wn**2 * np.eye(n), -2 * wn * np.eye(n)]])
         self.B_ref = np.vstack([np.zeros((n, n)), wn**2 * np.eye(n)])
@@ -96,6 +100,7 @@ class SquareWaveReference(LeafSystem):
         require_divides("sampling.period", h, half, "reference.period / 2")
         exact = DiscreteTimeApproximation(LinearSystem(self.A_ref, self.B_ref, np.eye(2 * n), np.zeros((2 * n, n))), h)
         self.Ad, self.Bd = exact.A(), exact.B()
+        self._drive = (self.Bd @ (offset + self._amplitude), self.Bd @ (offset - self._amplitude))
         index = self.DeclareDiscreteState(BasicVector(np.concatenate([offset, np.zeros(n)])))
         # On the controller's ticks (offset 0, the same event times); the state after the update at t_k
         # is the reference at t_k, so the update at t = 0 keeps the initial state.
@@ -116,17 +121,19 @@ class SquareWaveReference(LeafSystem):
 
     def _level(self, t: float) -> np.ndarray:
         """The square wave's +-amplitude on the half period containing t (the sampled form's time base)."""
-        half_periods = int(np.floor(t / (self.params.period / 2) + 1e-9))
-        sign = 1.0 if half_periods % 2 == 0 else -1.0
-        return sign * np.asarray(self.params.amplitude, dtype=float)
+        return self._amplitude if self._half_period_index(t) % 2 == 0 else -self._amplitude
+
+    def _half_period_index(self, t: float) -> int:
+        return math.floor(t / (self.params.period / 2) + 1e-9)
 
     def _tick(self, context, discrete_state):
         t, h = context.get_time(), self.sample_period
         if t < h / 2:
             discrete_state.set_value(0, self._x(context))
             return
-        r = np.asarray(self.params.offset, dtype=float) + self._level(t - h / 2)  # the level over [t - h, t)
-        discrete_state.set_value(0, self.Ad @ self._x(context) + self.Bd @ r)
+        # Bd r for the level over [t - h, t), one of two vectors computed once.
+        drive = self._drive[self._half_period_index(t - h / 2) % 2]
+        discrete_state.set_value(0, self.Ad @ self._x(context) + drive)
 
     def _x(self, context) -> np.ndarray:
         if self.sample_period > 0:
@@ -145,6 +152,4 @@ class SquareWaveReference(LeafSystem):
         discrete_state.set_value(0, -context.get_discrete_state(0).value())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        if self.sample_period > 0:  # discrete state only: nothing to integrate
-            return
         derivatives.get_mutable_vector().SetFromVector(self._xdot(context))
