@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomGenerator
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import EventStatus
 
 from afofc_drake.diagrams.closed_loop import ClosedLoop, make_closed_loop_diagram
@@ -157,18 +157,24 @@ def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
 SLIVER_STRETCH = 1e-9  # [-] relative: far below the 0.1 % Drake stretches by, far above the 4e-16 s slivers
 
 
+def apply_simulator_config(config: SimulatorConfig, simulator: Simulator) -> None:
+    """Drake's ApplySimulatorConfig, plus a maximum step larger by SLIVER_STRETCH under error control.
+
+    Drake's error-controlled step stretches by up to 0.1 % to land on an event instead of leaving a
+    sliver, then clamps the stretched step back to the maximum step (IntegratorBase::
+    StepOnceErrorControlledAtMost). With a log period equal to the maximum step, one step in eight then
+    ends 4e-16 s short of a publish and a full RK3 step is spent on the sliver (270 of a paper run's 2088
+    steps). The larger maximum lets the stretch through; the trajectory moves by about 1e-13 rad.
+    """
+    ApplySimulatorConfig(config, simulator)
+    if config.use_error_control:
+        simulator.get_mutable_integrator().set_maximum_step_size(config.max_step_size * (1 + SLIVER_STRETCH))
+
+
 def make_simulator(loop: ClosedLoop, scenario: Scenario) -> Simulator:
     """A Simulator with the scenario's integrator settings and the encoder noise seed applied."""
     simulator = Simulator(loop.diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
-    if scenario.simulator.use_error_control:
-        # Drake's error-controlled step stretches by up to 0.1 % to land on an event instead of leaving a
-        # sliver, then clamps the stretched step back to the maximum step (IntegratorBase::
-        # StepOnceErrorControlledAtMost). With a log period equal to the maximum step, one step in eight
-        # then ends 4e-16 s short of a publish and a full RK3 step is spent on the sliver. A maximum step
-        # larger by SLIVER_STRETCH lets the stretch through; the trajectory moves by about 1e-13 rad.
-        integrator = simulator.get_mutable_integrator()
-        integrator.set_maximum_step_size(scenario.simulator.max_step_size * (1 + SLIVER_STRETCH))
+    apply_simulator_config(scenario.simulator, simulator)
     if not scenario.encoder.ideal and scenario.encoder.noise_std > 0:
         context = simulator.get_mutable_context()
         loop.diagram.SetRandomContext(context, RandomGenerator(scenario.encoder.seed))

@@ -5,9 +5,10 @@ For each preset: best-of-N wall time of `simulate` (build excluded, Drake Simula
 real-time factor (16 s simulated / wall time). For the paper presets, the same loop as one numpy
 right-hand side (afofc_drake.verification) is integrated by scipy's solve_ivp at "equal accuracy":
 the loosest tolerance (RK45, rtol = atol from 1e-4 down) whose max |q - q_ref| is no larger than
-Drake's, q_ref being scipy at 1e-10. Last, a framework floor: the same diagram shape with Python
-systems that compute nothing, which bounds the real-time factor any controller of this structure
-can reach with these integrator settings. All in one run, so the ratios are comparable; absolute
+Drake's, q_ref being scipy at 1e-10, timed best-of-N as well. Last, two floors with the same state sizes, loggers
+and integrator settings: Python systems that compute nothing (the framework's cost with these
+callbacks), and no Python at all (Drake Integrator primitives hold the states: the integrator's own
+vector work on the 1266-element Diagram state, which bounds what any controller of this size can reach). All in one run, so the ratios are comparable; absolute
 seconds depend on the (shared, noisy) machine.
 """
 
@@ -15,14 +16,14 @@ import sys
 import time
 
 import numpy as np
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import ContinuousStateIndex, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Adder, LogVectorOutput
+from pydrake.systems.primitives import Adder, ConstantVectorSource, Integrator, LogVectorOutput
 
 from afofc_drake.diagrams.closed_loop import LOGGED_SIGNALS
 from afofc_drake.models.robots import make_plant
 from afofc_drake.scenario import load_scenario
-from afofc_drake.simulation import simulate
+from afofc_drake.simulation import apply_simulator_config, simulate
 
 PRESETS = ["paper-state-feedback", "paper-output-feedback", "tuned-state-feedback", "tuned-output-feedback"]
 
@@ -51,10 +52,25 @@ class _Idle(LeafSystem):
         derivatives.get_mutable_vector().SetFromVector(self.zeros_x)
 
 
+STATE_SIZES = {"reference": 4, "observer": 4, "fuzzy_controller": 1250, "robust_term": 1}
+
+
+def _timed_run(builder, plant, run):
+    for _ in range(len(LOGGED_SIGNALS)):
+        LogVectorOutput(plant.get_state_output_port(), builder, publish_period=run.scenario.log_period)
+    simulator = Simulator(builder.Build())
+    apply_simulator_config(run.scenario.simulator, simulator)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(run.scenario.duration)
+    integrator = simulator.get_integrator()
+    return time.perf_counter() - start, integrator.get_num_derivative_evaluations(), integrator.get_num_steps_taken()
+
+
 def framework_floor(run):
     """The same plant, state sizes (reference 4, observer 4, Theta 1250, theta_s 1), callbacks and
     loggers with Python systems that compute nothing, on the same integrator settings: what the
-    Drake framework costs before any controller maths. Returns (wall [s], derivative evaluations)."""
+    Drake framework costs before any controller maths. Returns (wall [s], derivative evaluations, steps)."""
     builder = DiagramBuilder()
     plant = builder.AddSystem(make_plant())
     reference = builder.AddSystem(_Idle(4, 0, 4))
@@ -68,36 +84,49 @@ def framework_floor(run):
     builder.Connect(fuzzy.get_output_port(), torque.get_input_port(0))
     builder.Connect(robust.get_output_port(), torque.get_input_port(1))
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
-    for _ in range(len(LOGGED_SIGNALS)):
-        LogVectorOutput(plant.get_state_output_port(), builder, publish_period=run.scenario.log_period)
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(run.scenario.simulator, simulator)
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(run.scenario.duration)
-    return time.perf_counter() - start, simulator.get_integrator().get_num_derivative_evaluations()
+    return _timed_run(builder, plant, run)
 
 
-def best_run(name, repeat):
-    runs = [simulate(load_scenario(name)) for _ in range(repeat)]
+def cpp_floor(run, theta_size=STATE_SIZES["fuzzy_controller"]):
+    """The same plant, state sizes and loggers with no Python at all (Drake Integrator primitives hold
+    the states): the integrator's own work on a 1266-element Diagram state (16 with ``theta_size`` 1).
+    Returns (wall [s], derivative evaluations, steps)."""
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(make_plant())
+    for name, size in STATE_SIZES.items():
+        size = theta_size if name == "fuzzy_controller" else size
+        held = builder.AddSystem(Integrator(size))
+        rate = builder.AddSystem(ConstantVectorSource(np.zeros(size)))
+        builder.Connect(rate.get_output_port(), held.get_input_port())
+    torque = builder.AddSystem(ConstantVectorSource(np.zeros(2)))
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
+    return _timed_run(builder, plant, run)
+
+
+def best_run(name, repeat, overrides=()):
+    runs = [simulate(load_scenario(name, list(overrides))) for _ in range(repeat)]
     return min(runs, key=lambda r: r.metrics["wall_time_s"])
 
 
-def scipy_equal_accuracy(run):
+def scipy_equal_accuracy(run, repeat):
+    """The loosest RK45 tolerance whose error is no larger than Drake's, and its best-of-``repeat`` wall time."""
     from afofc_drake.verification import simulate_scipy
 
     t = run.arrays["t"]
     q_ref, _ = simulate_scipy(run.scenario, t, rtol=1e-10, atol=1e-10)
     drake_err = float(np.max(np.abs(run.arrays["q"] - q_ref)))
     for tol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9):
-        start = time.perf_counter()
-        q, info = simulate_scipy(run.scenario, t, rtol=tol, atol=tol, method="RK45")
-        wall = time.perf_counter() - start
-        err = float(np.max(np.abs(q - q_ref)))
+        walls = []
+        for _ in range(repeat):
+            start = time.perf_counter()
+            q, info = simulate_scipy(run.scenario, t, rtol=tol, atol=tol, method="RK45")
+            walls.append(time.perf_counter() - start)
+            err = float(np.max(np.abs(q - q_ref)))
+            if err > drake_err:
+                break  # too loose: no need to time it again
         if err <= drake_err:
-            return drake_err, tol, err, wall, info["nfev"]
-    return drake_err, None, err, wall, info["nfev"]
+            return drake_err, tol, err, min(walls), info["nfev"]
+    return drake_err, None, err, min(walls), info["nfev"]
 
 
 def main():
@@ -115,18 +144,25 @@ def main():
           f"{'scipy/Drake':>13}")
     for name in PRESETS[:2]:
         run = results[name]
-        drake_err, tol, err, wall, nfev = scipy_equal_accuracy(run)
+        drake_err, tol, err, wall, nfev = scipy_equal_accuracy(run, repeat)
         ratio = wall / run.metrics["wall_time_s"]
         tol_text = f"{tol:.0e}" if tol else "none"
         print(f"{name:<24}{drake_err:11.2e}{tol_text:>8}{err:11.2e}{wall:10.3f}{nfev:9d}{ratio:13.2f}", flush=True)
     print()
     run = results["paper-output-feedback"]
-    wall, evals = min(framework_floor(run) for _ in range(repeat))
-    per_eval_floor = wall / evals * 1e6
-    per_eval = run.metrics["wall_time_s"] / run.metrics["integrator"]["num_derivative_evaluations"] * 1e6
-    print("framework floor (same state sizes, callbacks and loggers; Python systems that compute nothing):")
-    print(f"  {wall:.3f} s, RTF {run.scenario.duration / wall:.1f}, {per_eval_floor:.0f} us per derivative evaluation;"
-          f" paper-output-feedback: {per_eval:.0f} us, ratio {per_eval / per_eval_floor:.2f}")
+    m = run.metrics
+    per_step = m["wall_time_s"] / m["integrator"]["num_steps_taken"] * 1e6
+    per_eval = m["wall_time_s"] / m["integrator"]["num_derivative_evaluations"] * 1e6
+    print(f"per step and per derivative evaluation (paper-output-feedback: {per_step:.0f} us a step, "
+          f"{per_eval:.0f} us an evaluation):")
+    for label, floor in (("Python systems that compute nothing", framework_floor),
+                         ("no Python at all (C++ Integrator primitives)", cpp_floor),
+                         ("no Python, and Theta of 1 instead of 1250", lambda run: cpp_floor(run, theta_size=1))):
+        wall, evals, steps = min(floor(run) for _ in range(repeat))
+        print(f"  {label:<46} {wall:6.3f} s, {steps} steps, RTF {run.scenario.duration / wall:5.1f}, "
+              f"{wall / steps * 1e6:4.0f} us a step, {wall / evals * 1e6:3.0f} us an evaluation; "
+              f"at the preset's {m['integrator']['num_steps_taken']} steps: "
+              f"{wall / steps * m['integrator']['num_steps_taken']:.3f} s")
 
 
 if __name__ == "__main__":
