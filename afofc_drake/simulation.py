@@ -164,7 +164,7 @@ def apply_simulator_config(config: SimulatorConfig, simulator: Simulator) -> Non
     sliver, then clamps the stretched step back to the maximum step (IntegratorBase::
     StepOnceErrorControlledAtMost). With a log period equal to the maximum step, one step in eight then
     ends 4e-16 s short of a publish and a full RK3 step is spent on the sliver (270 of a paper run's 2088
-    steps). The larger maximum lets the stretch through; the trajectory moves by about 1e-13 rad.
+    steps). The larger maximum lets the stretch through; that run's q moves by 5e-14 rad at most.
     """
     ApplySimulatorConfig(config, simulator)
     if config.use_error_control:

@@ -37,6 +37,29 @@ def test_drake_loop_matches_independent_scipy_integration(paper_runs, feedback):
     assert err < 1e-4, f"paper-{feedback}-feedback: max |q_drake - q_scipy| = {err:.2e} rad over 16 s"
 
 
+def test_no_sliver_steps_and_the_same_trajectory_as_drakes_plain_config():
+    """Drake's error-controlled step, clamped to the maximum step, leaves 4e-16 s slivers before the
+    publishes; apply_simulator_config removes them without moving the trajectory."""
+    from pydrake.systems.analysis import ApplySimulatorConfig
+    from pydrake.systems.framework import EventStatus
+
+    scenario = load_scenario("paper-output-feedback", ["duration=8", "steady_start=4"])
+    runs = {}
+    for label, configure in (("plain", ApplySimulatorConfig), ("ours", simulation.apply_simulator_config)):
+        loop = simulation.make_closed_loop_diagram(scenario)
+        simulator = simulation.Simulator(loop.diagram)
+        configure(scenario.simulator, simulator)
+        times = []
+        simulator.set_monitor(lambda context, times=times: (times.append(context.get_time()), EventStatus.Succeeded())[1])
+        simulator.Initialize()
+        simulator.AdvanceTo(scenario.duration)
+        runs[label] = np.diff(times), simulation.collect_arrays(loop, simulator.get_context())["q"]
+    (plain_steps, plain_q), (steps, q) = runs["plain"], runs["ours"]
+    assert np.sum(plain_steps < 1e-9) > 10, "Drake's plain configuration no longer leaves slivers: drop the stretch"
+    assert np.sum(steps < 1e-9) == 0 and len(steps) < len(plain_steps)
+    np.testing.assert_allclose(q, plain_q, rtol=0, atol=1e-12)
+
+
 def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_output):
     for run in [*paper_runs.values(), tuned_output]:
         f, r = run.scenario.fuzzy, run.scenario.robust
