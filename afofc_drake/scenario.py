@@ -11,7 +11,7 @@ import typing
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.adaptation import lyapunov_P
@@ -268,7 +268,33 @@ def _load(**kwargs) -> Scenario:
     try:
         return yaml_load_typed(**kwargs)
     except (RuntimeError, ValueError, TypeError) as err:
-        raise InputError(f"scenario: {err}") from err
+        raw = _raw_yaml(kwargs.get("data"), kwargs.get("filename"))
+        raise InputError(_list_field_given_a_scalar(raw, kwargs["schema"]) or f"scenario: {err}") from err
+
+
+def _raw_yaml(data: str | None, filename: str | None):
+    try:
+        return yaml_load(data=data) if data is not None else yaml_load(filename=filename)
+    except Exception:  # noqa: BLE001 (only to improve a message; the typed loader's error stands)
+        return None
+
+
+def _list_field_given_a_scalar(raw, schema, prefix: str = "") -> str | None:
+    """The message for a list field (per joint, or Q's 2n entries) given a single value (``yaml_load_typed`` says
+    "'float' object is not iterable"), found by walking the untyped YAML along the dataclasses."""
+    if not isinstance(raw, dict) or not dataclasses.is_dataclass(schema):
+        return None
+    hints = typing.get_type_hints(schema)
+    for key, value in raw.items():
+        hint = hints.get(key)
+        if hint is None:
+            continue
+        if typing.get_origin(hint) is list and not isinstance(value, list):
+            return f"{prefix}{key} must be a list (e.g. [{value}, {value}]), got the single value {value!r}"
+        found = _list_field_given_a_scalar(value, hint, f"{prefix}{key}.")
+        if found:
+            return found
+    return None
 
 
 def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
@@ -298,7 +324,8 @@ def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
         try:
             scenario = yaml_load_typed(data=text, defaults=scenario)
         except (RuntimeError, ValueError, TypeError) as err:
-            raise InputError(f"override {key.strip()!r}: {err}") from err
+            hint = _list_field_given_a_scalar(_raw_yaml(text, None), Scenario)
+            raise InputError(f"override {key.strip()!r}: {hint or err}") from err
     return scenario
 
 

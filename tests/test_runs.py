@@ -147,6 +147,16 @@ def test_invalid_value_is_rejected_naming_the_field_before_any_simulation(overri
         simulate(apply_overrides(load_scenario("paper-output-feedback"), [override]))
 
 
+def test_a_single_value_for_a_list_field_is_named(tmp_path):
+    """Older scenarios had a scalar amplitude; yaml_load_typed alone says "'float' object is not iterable"."""
+    path = tmp_path / "old.yaml"
+    path.write_text("reference: {period: 8.0, amplitude: 1.0}\n")
+    with pytest.raises(InputError, match=r"reference\.amplitude must be a list .*single value 1\.0"):
+        load_scenario(str(path))
+    with pytest.raises(InputError, match=r"gains\.KP must be a list"):
+        load_scenario("paper-output-feedback", ["gains.KP=150"])
+
+
 def test_user_yaml_file_and_overrides(tmp_path):
     path = tmp_path / "mine.yaml"
     path.write_text("feedback: state\nobserver: {eps: 0.005}\nduration: 4.0\nsteady_start: 2.0\n")
