@@ -7,16 +7,23 @@ blocks (observer, fuzzy controller, robust term) plus the outputs the plant's to
 controller's memo of xi cleared so xi is computed as at a real tick. Then the real-time factor of
 the 16 s runs of paper-output-feedback and tuned-output-feedback sampled at H, with the
 continuous runs beside them, and last the continuous paper-output-feedback against the scipy
-version of the same loop at equal accuracy (as in bench_closed_loop.py). All in one run, best of
---repeat N (default 3); compare ratios.
+version of the same loop at equal accuracy (as in bench_closed_loop.py), and the sampled run once
+more with xi and the projections replaced by constants: a wrong controller, timed only to show what
+the loop's structure costs without its heaviest maths. All in one run, best of --repeat N
+(default 3); compare ratios.
 """
 
 import sys
+from unittest import mock
 
+import numpy as np
 from bench_closed_loop import best_run, scipy_equal_accuracy
 from timing import isolated_context, per_call_us
 
+import afofc_drake.systems.adaptive_fuzzy_controller as fuzzy_block
+import afofc_drake.systems.robust_adaptive_term as robust_block
 from afofc_drake.diagrams import make_closed_loop_diagram
+from afofc_drake.fuzzy import FuzzyBasis
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
 
@@ -48,6 +55,18 @@ def tick_cost(name: str, period: float) -> dict:
     return costs
 
 
+def without_the_heavy_maths(name: str, period: float, repeat: int) -> float:
+    """Best wall time [s] of the sampled run with xi and the projections replaced by constants (a wrong
+    controller, kept only to time the rest): what the loop's structure costs, Python traffic included."""
+    xi = np.full(625, 1 / 625)
+    with mock.patch.object(FuzzyBasis, "__call__", lambda self, x: xi[: self.num_rules]), \
+            mock.patch.object(fuzzy_block, "project", lambda theta, rate, *_: rate), \
+            mock.patch.object(fuzzy_block, "projected_step", lambda theta, rate, *_: theta), \
+            mock.patch.object(robust_block, "project_scalar", lambda theta, rate, *_: rate), \
+            mock.patch.object(robust_block, "projected_step_scalar", lambda theta, rate, *_: theta):
+        return best_run(name, repeat, [f"sampling.period={period}"]).metrics["wall_time_s"]
+
+
 def main(argv: list[str]) -> int:
     period = float(argv[argv.index("--period") + 1]) if "--period" in argv else 0.001
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
@@ -72,6 +91,10 @@ def main(argv: list[str]) -> int:
     print(f"continuous paper-output-feedback against scipy (RK45 at {tol:.0e}, error {err:.2e} <= Drake's "
           f"{drake_err:.2e}): scipy {wall:.3f} s, Drake {run.metrics['wall_time_s']:.3f} s, "
           f"scipy/Drake {wall / run.metrics['wall_time_s']:.2f}")
+    ticks = round(16.0 / period)
+    wall = without_the_heavy_maths("paper-output-feedback", period, repeat)
+    print(f"paper-output-feedback sampled, xi and the projections replaced by constants: wall {wall:.2f} s, "
+          f"{wall / ticks * 1e6:.0f} us a tick, real-time factor {16.0 / wall:.1f}")
     return 0
 
 
