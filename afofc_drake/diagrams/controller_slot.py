@@ -88,23 +88,33 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
 
 
 
+def add_velocity_from_error(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs, e: OutputPort,
+                            name: str, signals_name: str) -> OutputPort:
+    """(q, q_d' - e2) (2n) from an error e = (e1, e2): (q, q') for the measured e, (q, v_hat) for e_hat.
+
+    Blocks ``signals_name`` (a multiplexer of q, x_desired, e) and ``name`` (MatrixGain)."""
+    n = inputs.num_joints
+    I, Z = np.eye(n), np.zeros((n, n))
+    signals = add_mux(builder, signals_name, [n, 2 * n, 2 * n], scenario)
+    builder.Connect(inputs.q, signals.get_input_port(0))
+    builder.Connect(inputs.x_desired, signals.get_input_port(1))
+    builder.Connect(e, signals.get_input_port(2))
+    estimate = builder.AddNamedSystem(name, MatrixGain(np.block([[I, Z, Z, Z, Z], [Z, Z, I, Z, -I]])))
+    builder.Connect(signals.get_output_port(), estimate.get_input_port())
+    return estimate.get_output_port()
+
+
 def add_state_estimate(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
     """(q, q') under state feedback, (q, v_hat) with v_hat = q_d' - e2_hat under output feedback (2n).
 
-    Blocks: ``measured_state`` (Multiplexer), or the error source's and ``velocity_estimate``.
+    Blocks: ``measured_state`` (Multiplexer), or the error source's, ``velocity_estimate_inputs`` and
+    ``velocity_estimate`` (``add_velocity_from_error``).
     """
     n = inputs.num_joints
-    I, Z = np.eye(n), np.zeros((n, n))
     if scenario.feedback == "state":
         state = add_mux(builder, "measured_state", [n, n], scenario)
         builder.Connect(inputs.q, state.get_input_port(0))
         builder.Connect(inputs.v, state.get_input_port(1))
         return state.get_output_port()
     e_hat = add_error_source(builder, scenario, inputs)
-    signals = add_mux(builder, "velocity_estimate_inputs", [n, 2 * n, 2 * n], scenario)
-    builder.Connect(inputs.q, signals.get_input_port(0))
-    builder.Connect(inputs.x_desired, signals.get_input_port(1))
-    builder.Connect(e_hat, signals.get_input_port(2))
-    estimate = builder.AddNamedSystem("velocity_estimate", MatrixGain(np.block([[I, Z, Z, Z, Z], [Z, Z, I, Z, -I]])))
-    builder.Connect(signals.get_output_port(), estimate.get_input_port())
-    return estimate.get_output_port()
+    return add_velocity_from_error(builder, scenario, inputs, e_hat, "velocity_estimate", "velocity_estimate_inputs")

@@ -13,7 +13,12 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
-from afofc_drake.diagrams.controller_slot import ControllerInputs, ControllerOutputs, add_error_source, add_mux
+from afofc_drake.diagrams.controller_slot import (
+    ControllerInputs,
+    ControllerOutputs,
+    add_error_source,
+    add_velocity_from_error,
+)
 from afofc_drake.fuzzy import make_rule_base
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.scenario import Scenario
@@ -36,7 +41,6 @@ def joint_scale(scenario: Scenario, inputs: ControllerInputs) -> np.ndarray:
 def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> ControllerOutputs:
     """The adaptive fuzzy controller with the robust term and the bound S = S1 + S2 (eq. 17)."""
     n = inputs.num_joints
-    I, Z = np.eye(n), np.zeros((n, n))
     add = builder.AddNamedSystem
     e_port = add_error_source(builder, scenario, inputs)
 
@@ -45,19 +49,14 @@ def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: Co
     builder.Connect(e_port, sliding.get_input_port())
 
     # x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback.
-    fuzzy_input_signals = add_mux(builder, "fuzzy_input_signals", [n, 2 * n, 2 * n], scenario)
-    builder.Connect(inputs.q, fuzzy_input_signals.get_input_port(0))
-    builder.Connect(inputs.x_desired, fuzzy_input_signals.get_input_port(1))
-    builder.Connect(e_port, fuzzy_input_signals.get_input_port(2))
-    fuzzy_input = add("fuzzy_input", MatrixGain(np.block([[I, Z, Z, Z, Z], [Z, Z, I, Z, -I]])))
-    builder.Connect(fuzzy_input_signals.get_output_port(), fuzzy_input.get_input_port())
+    fuzzy_input = add_velocity_from_error(builder, scenario, inputs, e_port, "fuzzy_input", "fuzzy_input_signals")
 
     # Position sets centred on the home posture (the paper's arm: home = 0).
     basis = make_rule_base(scenario.fuzzy.rule_base, n, scenario.home)
     h = scenario.sampling.period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
     controller = add("fuzzy_controller", AdaptiveFuzzyController(basis, scenario.fuzzy, n, sample_period=h))
     robust = add("robust_term", RobustAdaptiveTerm(scenario.robust, n, sample_period=h))
-    builder.Connect(fuzzy_input.get_output_port(), controller.GetInputPort("x"))
+    builder.Connect(fuzzy_input, controller.GetInputPort("x"))
     builder.Connect(sliding.get_output_port(), controller.GetInputPort("s"))
     builder.Connect(sliding.get_output_port(), robust.GetInputPort("s"))
 
@@ -78,7 +77,7 @@ def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: Co
     builder.Connect(controller.GetOutputPort("theta"), monitor.get_input_port())
     signals = {
         "e_used": e_port,
-        "fuzzy_input": fuzzy_input.get_output_port(),
+        "fuzzy_input": fuzzy_input,
         "tau_d": controller.GetOutputPort("tau_d"),
         "tau_s": robust.GetOutputPort("tau_s"),
         "theta_s": robust.GetOutputPort("theta_s"),
