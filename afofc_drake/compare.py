@@ -13,7 +13,7 @@ import numpy as np
 
 from afofc_drake.io import AtomicFolder
 from afofc_drake.scenario import Scenario, apply_overrides, load_scenario, validate_scenario
-from afofc_drake.sweep import Case, close_client, make_client, run_cases
+from afofc_drake.sweep import Case, engine, joint_values, run_cases
 
 BASE = "tuned-output-feedback"
 CSV_FILE, TABLE_FILE, CHART_FILE, TRACES_FILE = "compare.csv", "compare.md", "compare.png", "nominal_errors.png"
@@ -75,23 +75,13 @@ def run_compare(base: Scenario | None = None, controllers=None, conditions=None,
         if progress is not None:
             progress(len(rows), len(cases), case.run, outcome["metrics"].get("status", "failed"))
 
-    own = client is None
-    client = make_client(workers, scheduler) if own else client
-    try:
+    with engine(client, workers, scheduler) as running:
         nominal_cases = [c for c in cases if c.values["condition"] == "nominal"]
-        run_cases(nominal_cases, on_done, client, keep_result=True)
-        run_cases([c for c in cases if c.values["condition"] != "nominal"], on_done, client)
-    finally:
-        if own:
-            close_client(client)
+        run_cases(nominal_cases, on_done, running, keep_result=True)
+        run_cases([c for c in cases if c.values["condition"] != "nominal"], on_done, running)
     order = {(a, b): i for i, (a, b) in enumerate(itertools.product(CONTROLLERS, CONDITIONS))}
     rows.sort(key=lambda r: order[(r.controller, r.condition)])
     return rows, nominal
-
-
-def _joint_values(metrics: dict, key: str, n: int) -> list[float]:
-    values = list(metrics.get(key, [])) + [float("nan")] * n
-    return [float(v) for v in values[:n]]
 
 
 def compare_csv(rows: list[CompareRow], n: int = 2) -> str:
@@ -104,14 +94,14 @@ def compare_csv(rows: list[CompareRow], n: int = 2) -> str:
     writer.writerow(head)
     for r in rows:
         cells = [r.controller, r.condition, r.metrics.get("status", "failed")]
-        cells += [f"{v:.6g}" for _, key in keys for v in _joint_values(r.metrics, key, n)]
+        cells += [f"{v:.6g}" for _, key in keys for v in joint_values(r.metrics, key, n)]
         cells += [f"{r.metrics.get('wall_time_s', float('nan')):.3g}", r.metrics.get("message", "")]
         writer.writerow(cells)
     return buffer.getvalue()
 
 
 def _worst(metrics: dict) -> float:
-    values = _joint_values(metrics, "steady_rms_error", 2)
+    values = joint_values(metrics, "steady_rms_error", 2)
     return max(values) if metrics.get("status") == "ok" and all(np.isfinite(values)) else float("inf")
 
 
@@ -131,7 +121,7 @@ def compare_table(rows: list[CompareRow]) -> str:
             if m.get("status") != "ok":
                 cells.append(m.get("status", "failed"))
                 continue
-            text = f"{_worst(m):.2g} ({max(_joint_values(m, 'peak_applied_torque', 2)):.0f})"
+            text = f"{_worst(m):.2g} ({max(joint_values(m, 'peak_applied_torque', 2)):.0f})"
             cells.append(f"**{text}**" if best[c] == k else text)
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

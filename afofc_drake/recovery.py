@@ -62,7 +62,7 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
 
     Everything is validated before the first run; a run that fails raises RuntimeError naming it.
     """
-    from afofc_drake.sweep import Case, close_client, make_client, run_cases
+    from afofc_drake.sweep import Case, engine, run_cases
 
     eps_values = [float(e) for e in eps_values]
     state = Case("state feedback", {}, dataclasses.replace(scenario, feedback="state"))
@@ -81,13 +81,8 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
         results[case.run] = result
         say(f"[{len(results)}/{len(cases)}] {case.run} done")
 
-    own_client = client is None
-    client = make_client(workers, scheduler) if own_client else client
-    try:
-        run_cases(cases, on_done, client, keep_result=True)
-    finally:
-        if own_client:
-            close_client(client)
+    with engine(client, workers, scheduler) as running:
+        run_cases(cases, on_done, running, keep_result=True)
     sf = results[state.run]
     devs, rms = [], []
     for case in cases[1:]:

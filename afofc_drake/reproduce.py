@@ -11,7 +11,7 @@ from afofc_drake.io import AtomicFolder
 from afofc_drake.recovery import DEFAULT_EPS, run_recovery
 from afofc_drake.report import metrics_table, page, table
 from afofc_drake.scenario import load_scenario
-from afofc_drake.sweep import Case, close_client, make_client, run_cases
+from afofc_drake.sweep import Case, engine, run_cases
 
 PRESETS = ("paper-state-feedback", "paper-output-feedback", "tuned-state-feedback", "tuned-output-feedback")
 RUNS_DIR, RECOVERY_DIR, INDEX_FILE = "runs", "recovery", "index.html"
@@ -87,24 +87,20 @@ def run_reproduce(folder, workers: int | None = None, scheduler: str | None = No
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
     cases = [Case(name, {}, load_scenario(name)) for name in PRESETS]  # every preset validated first
-    client = make_client(workers, scheduler)
     results = {}
-    try:
-        with AtomicFolder(folder) as tmp:
-            def on_done(case, outcome):
-                result = outcome["result"]
-                if result is None:
-                    raise RuntimeError(f"reproduce: {case.run} failed: {outcome['metrics'].get('message')}")
-                result.save(tmp / RUNS_DIR / case.run)
-                results[case.run] = result
-                say(f"[{len(results)}/{len(cases)}] {case.run}: {result.metrics['status']}")
+    with engine(None, workers, scheduler) as client, AtomicFolder(folder) as tmp:
+        def on_done(case, outcome):
+            result = outcome["result"]
+            if result is None:
+                raise RuntimeError(f"reproduce: {case.run} failed: {outcome['metrics'].get('message')}")
+            result.save(tmp / RUNS_DIR / case.run)
+            results[case.run] = result
+            say(f"[{len(results)}/{len(cases)}] {case.run}: {result.metrics['status']}")
 
-            run_cases(cases, on_done, client, keep_result=True)
-            say(f"recovery: {len(DEFAULT_EPS) + 1} runs")
-            recovery = run_recovery(load_scenario("paper-output-feedback"), DEFAULT_EPS, client=client)
-            recovery.save(tmp / RECOVERY_DIR)
-            results = {name: results[name] for name in PRESETS}
-            (tmp / INDEX_FILE).write_text(index_page(results, recovery, time.perf_counter() - start))
-    finally:
-        close_client(client)
+        run_cases(cases, on_done, client, keep_result=True)
+        say(f"recovery: {len(DEFAULT_EPS) + 1} runs")
+        recovery = run_recovery(load_scenario("paper-output-feedback"), DEFAULT_EPS, client=client)
+        recovery.save(tmp / RECOVERY_DIR)
+        results = {name: results[name] for name in PRESETS}
+        (tmp / INDEX_FILE).write_text(index_page(results, recovery, time.perf_counter() - start))
     return Path(folder)

@@ -13,6 +13,7 @@ its scenario and metrics.
 
 # No `from __future__ import annotations`: pydrake's YAML reader needs real types in SweepSpec.
 
+import contextlib
 import csv
 import dataclasses
 import hashlib
@@ -199,6 +200,20 @@ def close_client(client) -> None:
         cluster.close()
 
 
+@contextlib.contextmanager
+def engine(client=None, workers: int | None = None, scheduler: str | None = None, needed: bool = True):
+    """``client`` itself when given; else, when ``needed``, a new ``make_client(workers, scheduler)``
+    closed on exit (else None: nothing to run, no cluster started)."""
+    if client is not None or not needed:
+        yield client
+        return
+    own = make_client(workers, scheduler)
+    try:
+        yield own
+    finally:
+        close_client(own)
+
+
 def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
               keep_result: bool = False) -> None:
     """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
@@ -230,13 +245,18 @@ def csv_columns(fields: list[str], num_joints: int) -> list[str]:
     return ["run", *fields, "status", "message", *per_joint, "wall_time_s"]
 
 
+def joint_values(metrics: dict, key: str, n: int) -> list[float]:
+    """``metrics[key]`` as n floats, NaN where a failed run has none."""
+    values = list(metrics.get(key, [])) + [float("nan")] * n
+    return [float(v) for v in values[:n]]
+
+
 def make_row(case: Case, metrics: dict, num_joints: int) -> dict:
     row = {"run": case.run, **case.values, "status": metrics.get("status", "failed"),
            "message": metrics.get("message", "")}
     for name, key in (("steady_rms", "steady_rms_error"), ("max_error", "max_error"), ("peak_torque", "peak_torque")):
-        values = list(metrics.get(key, [])) + [float("nan")] * num_joints
-        for j in range(num_joints):
-            row[f"{name}_q{j + 1}"] = repr(float(values[j]))
+        for j, value in enumerate(joint_values(metrics, key, num_joints)):
+            row[f"{name}_q{j + 1}"] = repr(value)
     row["wall_time_s"] = repr(float(metrics.get("wall_time_s", float("nan"))))
     return row
 
@@ -361,14 +381,8 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
         if bar is not None:
             bar.update(case.run, row["status"])
 
-    own_client = client is None and bool(todo)
-    if own_client:
-        client = make_client(workers, scheduler)
-    try:
-        run_cases(todo, on_done, client, run_timeout, keep_result=keep_logs)
-    finally:
-        if own_client:
-            close_client(client)
+    with engine(client, workers, scheduler, needed=bool(todo)) as running:
+        run_cases(todo, on_done, running, run_timeout, keep_result=keep_logs)
     plot_sweep(read_rows(folder / CSV_FILE), list(spec.grid) + list(spec.random.fields), n, folder / FIGURE_FILE)
     write_sweep_page(folder)
     return SweepSummary(folder, len(cases), len(cases) - len(todo), counts, time.perf_counter() - start)

@@ -10,7 +10,7 @@ a run (serialisation, scheduling, the result's trip back). Both in one run, so t
 import sys
 import time
 
-from afofc_drake.sweep import close_client, expand, make_client, run_cases, sweep_spec_from_text
+from afofc_drake.sweep import engine, expand, run_cases, sweep_spec_from_text
 
 
 def spec_text(runs: int) -> str:
@@ -19,16 +19,13 @@ def spec_text(runs: int) -> str:
 
 
 def time_engine(cases, workers: int) -> tuple[float, float]:
-    client = make_client(workers=workers)
-    try:
+    with engine(workers=workers) as client:
         warm = expand(sweep_spec_from_text("base: paper-state-feedback\nset: [duration=0.05, steady_start=0.01]\n"))
         run_cases(warm * workers, lambda c, o: None, client)
         task_walls = []
         start = time.perf_counter()
         run_cases(cases, lambda c, o: task_walls.append(o["task_wall_s"]), client)
         wall = time.perf_counter() - start
-    finally:
-        close_client(client)
     return wall, sum(task_walls)
 
 

@@ -11,7 +11,6 @@ from afofc_drake.models import TwoLinkArm
 from afofc_drake.regressors import christoffel_coriolis, two_link_regressor
 from afofc_drake.scenario import apply_overrides, load_scenario
 from afofc_drake.simulation import simulate
-from afofc_drake.sweep import close_client, make_client
 from afofc_drake.systems.slotine_li_controller import SlotineLiController
 from afofc_drake.validation import InputError
 
@@ -77,11 +76,7 @@ def test_computed_torque_cancels_the_dynamics_and_a_wrong_model_shows():
 @pytest.mark.slow
 def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     base = load_scenario("tuned-output-feedback", ["duration=8", "steady_start=4"])
-    client = make_client(workers=2)
-    try:
-        rows, nominal = run_compare(base, conditions=["nominal", "actuator limit 150 N m"], client=client)
-    finally:
-        close_client(client)
+    rows, nominal = run_compare(base, conditions=["nominal", "actuator limit 150 N m"], workers=2)
     assert len(rows) == 2 * len(CONTROLLERS) and set(nominal) == set(CONTROLLERS)
     for r in rows:
         m = r.metrics
