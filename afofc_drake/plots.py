@@ -19,32 +19,43 @@ def _save(fig, path) -> Path:
     return path
 
 
+def _joint_grid(n: int, panels: int, panel_height: float):
+    """Joints in rows of three, each joint a column of ``panels`` axes, the last row's empty slots hidden.
+
+    Returns the figure, per joint its axes from top to bottom, and the whole grid of axes (panels x rows, columns)."""
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(panels * rows, cols, figsize=(5.5 * cols, panel_height * panels * rows), sharex=True,
+                             squeeze=False)
+    per_joint = []
+    for j in range(rows * cols):
+        r, c = divmod(j, cols)
+        column = [axes[panels * r + k, c] for k in range(panels)]
+        if j < n:
+            per_joint.append(column)
+        else:
+            for ax in column:
+                ax.set_visible(False)
+    return fig, per_joint, axes
+
+
 def plot_tracking(result, path) -> Path:
     """Per joint: desired (dashed) and actual (solid) position [rad]; control torque [N m]."""
     a, scenario = result.arrays, result.scenario
     n = a["q"].shape[1]
     theorem = "Theorem 1, state feedback" if scenario.feedback == "state" else "Theorem 2, output feedback"
-    cols = min(n, 3)  # joints in rows of three, each joint a position panel above a torque panel
-    rows = -(-n // cols)
-    fig, axes = plt.subplots(2 * rows, cols, figsize=(5.5 * cols, 6.5 * rows), sharex=True, squeeze=False)
-    for j in range(n, rows * cols):  # empty slots of the last row
-        r, c = divmod(j, cols)
-        axes[2 * r, c].set_visible(False)
-        axes[2 * r + 1, c].set_visible(False)
-    for j in range(n):
-        r, c = divmod(j, cols)
-        ax = axes[2 * r, c]
+    fig, joints, _ = _joint_grid(n, 2, 3.25)
+    for j, (ax, torque_ax) in enumerate(joints):  # position panel, then torque panel
         ax.plot(a["t"], a["q_desired"][:, j], "k--", lw=1.2, label="desired")
         ax.plot(a["t"], a["q"][:, j], "b-", lw=1.2, label="actual")
         ax.set_ylabel(f"q{j + 1} [rad]")
         ax.set_title(f"joint {j + 1}: steady RMS error {result.metrics['steady_rms_error'][j]:.3g} rad")
         ax.legend(loc="lower left", fontsize=8)
         ax.grid(alpha=0.3)
-        ax = axes[2 * r + 1, c]
-        ax.plot(a["t"], a["tau"][:, j], "r-", lw=1.0)
-        ax.set_ylabel(f"tau{j + 1} [N m]")
-        ax.set_xlabel("t [s]")
-        ax.grid(alpha=0.3)
+        torque_ax.plot(a["t"], a["tau"][:, j], "r-", lw=1.0)
+        torque_ax.set_ylabel(f"tau{j + 1} [N m]")
+        torque_ax.set_xlabel("t [s]")
+        torque_ax.grid(alpha=0.3)
     fig.suptitle(f"{scenario.description or 'afofc run'} ({theorem})", fontsize=10)
     return _save(fig, path)
 
@@ -146,30 +157,21 @@ def plot_errors(result, path) -> Path:
 
     a, n = result.arrays, result.arrays["q"].shape[1]
     observer = "v_hat" in a
-    cols = min(n, 3)
-    rows = -(-n // cols)
-    panels = 2 if observer else 1
-    fig, axes = plt.subplots(panels * rows, cols, figsize=(5.5 * cols, 3.4 * panels * rows), sharex=True,
-                             squeeze=False)
-    for j in range(n, rows * cols):
-        r, c = divmod(j, cols)
-        for k in range(panels):
-            axes[panels * r + k, c].set_visible(False)
-    for j in range(n):
-        r, c = divmod(j, cols)
-        ax = axes[panels * r, c]
+    fig, joints, axes = _joint_grid(n, 2 if observer else 1, 3.4)
+    for j, column in enumerate(joints):
+        ax = column[0]
         ax.semilogy(a["t"], np.maximum(np.abs(a["q_desired"][:, j] - a["q"][:, j]), 1e-12), "b-", lw=0.9)
         ax.set_ylabel(f"|e1_{j + 1}| [rad]")
         ax.set_title(f"joint {j + 1}: tracking error (floor 1e-12)", fontsize=9)
         ax.grid(which="both", alpha=0.3)
         if observer:
-            ax = axes[panels * r + 1, c]
+            ax = column[1]
             ax.plot(a["t"], a["v"][:, j], "k-", lw=1.2, label="true q'")
             ax.plot(a["t"], a["v_hat"][:, j], "r--", lw=0.9, label="v_hat = q_d' - e2_hat")
             ax.set_ylabel(f"q{j + 1}' [rad/s]")
             ax.legend(fontsize=7, loc="lower left")
             ax.grid(alpha=0.3)
-        axes[-1, c].set_xlabel("t [s]")
+        axes[-1, j % axes.shape[1]].set_xlabel("t [s]")
     title = "tracking error" + (" and the observer's velocity estimate" if observer else "")
     fig.suptitle(f"{result.scenario.description or 'afofc run'}: {title}", fontsize=10)
     return _save(fig, path)
