@@ -38,7 +38,7 @@ def make_rhs(scenario: Scenario):
         raise ValueError("the independent loop covers the paper's structure: a TwoLinkArm plant in closed form, "
                          "the full rule grid, no joint scale, no actuator limit")
     n, arm = scenario.num_joints, scenario.plant
-    home = np.asarray(scenario.reference.offset, dtype=float)
+    home = scenario.home
     basis = paper_basis(n, home)
     R = basis.num_rules
     K = _sliding_gain(scenario)

@@ -82,7 +82,7 @@ class SquareWaveReference(ContinuousOrSampled):
             self._declare_sampled(offset)
             return
         self.DeclareContinuousState(BasicVector(np.concatenate([offset, np.zeros(n)])))
-        self.DeclareDiscreteState(BasicVector(np.asarray(params.amplitude, dtype=float)))
+        self.DeclareDiscreteState(BasicVector(self._amplitude))
         self.DeclarePeriodicDiscreteUpdateEvent(params.period / 2, params.period / 2, self._flip)
         state = {self.xc_ticket()}
         self.q_port = self.DeclareVectorOutputPort(
