@@ -164,11 +164,8 @@ def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_b
     ("joint_scale.source=inertia", "joint_scale.source"),
     ("reference.offset=[0.1]", "reference.offset must have 2"),
 ])
-def test_bad_arm_input_is_rejected_naming_the_field_before_any_build(override, field, monkeypatch):
-    def no_build(*_a, **_k):
-        raise AssertionError("a diagram was built for an invalid scenario")
-
-    monkeypatch.setattr(simulation, "make_closed_loop_diagram", no_build)
+@pytest.mark.usefixtures("no_diagram_build")
+def test_bad_arm_input_is_rejected_naming_the_field_before_any_build(override, field):
     with pytest.raises(InputError, match=field):
         simulate(apply_overrides(load_scenario("paper-output-feedback"), [override]))
 

@@ -138,11 +138,8 @@ def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path,
     ("steady_start=20", "steady_start"), ("nonsense.x=1", "nonsense"), ("log_period=9", "log_period"),
     ("plant.m2=0", "plant.m2"), ("gains.Q=[1, 1, 1, -1]", "gains.Q"), ("disturbance.kind=gust", "disturbance.kind"),
 ])
-def test_invalid_value_is_rejected_naming_the_field_before_any_simulation(override, field, monkeypatch):
-    def no_build(*_a, **_k):
-        raise AssertionError("a diagram was built for an invalid scenario")
-
-    monkeypatch.setattr(simulation, "make_closed_loop_diagram", no_build)
+@pytest.mark.usefixtures("no_diagram_build")
+def test_invalid_value_is_rejected_naming_the_field_before_any_simulation(override, field):
     with pytest.raises(InputError, match=field):
         simulate(apply_overrides(load_scenario("paper-output-feedback"), [override]))
 
