@@ -4,7 +4,7 @@ Start with `afofc reproduce --out results/reproduce`: the paper's Section V (the
 presets, the Theorem 2 recovery) with plots, reports and Meshcat replays; open its index.html.
 """
 
-# This module only parses arguments and prints; the work is in the package's other modules.
+# This module only parses arguments, dispatches and prints; the work is in the package's stages.
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def _cmd_check_model(args) -> int:
     print(report.table())
     print("PASS" if report.ok else "FAIL")
     if args.json:
-        from afofc_drake.io import write_text_atomic
+        from afofc_drake.results import write_text_atomic
 
         write_text_atomic(args.json, json.dumps(report.to_dict(), indent=2))
     return 0 if report.ok else 1
@@ -42,19 +42,24 @@ def _metrics_table(metrics: dict) -> str:
     return "\n".join(lines)
 
 
-def _print_progress(t: float, duration: float, wall: float) -> None:
-    end = "\r" if sys.stderr.isatty() else "\n"
-    print(f"  t = {t:.2f} / {duration:g} s simulated, {wall:.0f} s wall", end=end, file=sys.stderr, flush=True)
+def _print_progress(report) -> None:
+    end = "\r" if sys.stderr.isatty() and not report.collapsed else "\n"
+    print(f"  {report.line()}", end=end, file=sys.stderr, flush=True)
 
 
 def _cmd_run(args) -> int:
+    from afofc_drake.diagrams import validate_loop
+    from afofc_drake.pages import save_run_with_pages
+    from afofc_drake.results import require_writable
     from afofc_drake.scenario import likely_causes, load_scenario
     from afofc_drake.simulation import simulate
 
     scenario = load_scenario(args.scenario, args.set or [])  # every field checked before running
+    validate_loop(scenario)  # and the controller's own sections
+    require_writable(args.out)
     print(f"running {args.scenario} ({scenario.feedback} feedback, {scenario.duration:g} s) ...", flush=True)
     result = simulate(scenario, wall_budget=args.timeout, progress=_print_progress, progress_every=3.0)
-    folder = result.save(args.out)
+    folder = save_run_with_pages(result, args.out)  # the data (results), then its pages
     if not result.ok:
         m = result.metrics
         print(f"afofc: run {m['status']}: {m['message']}; likely cause: {likely_causes(scenario)}; "
@@ -79,20 +84,23 @@ def _cmd_list(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from afofc_drake.plots import plot_tracking
-    from afofc_drake.simulation import FIGURE_FILE, load_result
+    from afofc_drake.pages.plots import plot_tracking
+    from afofc_drake.results import load_result
+    from afofc_drake.results.files import TRACKING_FIGURE
 
     result = load_result(args.folder)
-    out = plot_tracking(result, args.output or f"{args.folder}/{FIGURE_FILE}")
+    out = plot_tracking(result, args.out or f"{args.folder}/{TRACKING_FIGURE}")
     print(f"wrote {out}")
     return 0
 
 
 def _cmd_recovery(args) -> int:
-    from afofc_drake.recovery import DEFAULT_EPS, run_recovery
+    from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
+    from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 
     scenario = load_scenario(args.scenario, args.set or [])
+    require_writable(args.out)
     eps = DEFAULT_EPS if args.eps is None else [float(e) for e in args.eps.split(",")]
     result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True), workers=args.workers,
                           scheduler=args.scheduler)
@@ -105,10 +113,13 @@ def _cmd_recovery(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from afofc_drake.sweep import CSV_FILE, FIGURE_FILE, RUNS_DIR, SPEC_FILE, expand, load_sweep_spec, run_sweep
+    from afofc_drake.results import require_writable
+    from afofc_drake.results.files import RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
+    from afofc_drake.studies.sweep import expand, load_sweep_spec, run_sweep
 
     spec = load_sweep_spec(args.spec)
     total = len(expand(spec))  # every case validated before a worker starts
+    require_writable(args.out)
     where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
     print(f"sweep of {total} runs on {where} into {args.out}/", flush=True)
     summary = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler,
@@ -116,16 +127,19 @@ def _cmd_sweep(args) -> int:
     counts = ", ".join(f"{v} {k}" for k, v in sorted(summary.counts.items())) or "nothing new"
     print(f"{summary.total} runs: {summary.skipped} already done, this call {counts}, {summary.wall_s:.1f} s")
     logs = f", {RUNS_DIR}/" if args.keep_logs else ""
-    print(f"wrote {args.out}/ ({CSV_FILE}, {SPEC_FILE}, {FIGURE_FILE}{logs})")
+    print(f"wrote {args.out}/ ({SWEEP_CSV}, {SWEEP_SPEC}, {SWEEP_FIGURE}{logs})")
     return 0
 
 
 def _cmd_compare(args) -> int:
-    from afofc_drake.compare import BASE, CHART_FILE, CSV_FILE, TABLE_FILE, TRACES_FILE, run_compare, save_compare
+    from afofc_drake.results import require_writable
+    from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.sweep import Progress
+    from afofc_drake.studies.compare import BASE, run_compare, save_compare
+    from afofc_drake.studies.engine import Progress
 
     base = load_scenario(args.base or BASE, args.set or [])
+    require_writable(args.out)
     bar = Progress(0, 0)
 
     def progress(done, total, run, status):
@@ -134,14 +148,15 @@ def _cmd_compare(args) -> int:
 
     rows, nominal = run_compare(base, workers=args.workers, scheduler=args.scheduler, progress=progress)
     folder = save_compare(rows, nominal, args.out)
-    print((folder / TABLE_FILE).read_text(), end="")
-    print(f"wrote {folder}/ ({CSV_FILE}, {TABLE_FILE}, {CHART_FILE}, {TRACES_FILE})")
+    print((folder / COMPARE_TABLE).read_text(), end="")
+    print(f"wrote {folder}/ ({COMPARE_CSV}, {COMPARE_TABLE}, {COMPARE_CHART}, {COMPARE_TRACES})")
     return 0
 
 
 def _cmd_animate(args) -> int:
-    from afofc_drake.replay import write_replay
-    from afofc_drake.simulation import REPLAY_FILE, load_result
+    from afofc_drake.pages.replay import write_replay
+    from afofc_drake.results import load_result
+    from afofc_drake.results.files import REPLAY_FILE
 
     out = write_replay(load_result(args.folder), args.out or f"{args.folder}/{REPLAY_FILE}")
     print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, self-contained: open it from the file)")
@@ -149,8 +164,11 @@ def _cmd_animate(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    from afofc_drake.reproduce import INDEX_FILE, run_reproduce
+    from afofc_drake.results import require_writable
+    from afofc_drake.results.files import INDEX_FILE
+    from afofc_drake.studies.reproduce import run_reproduce
 
+    require_writable(args.out)
     start = time.perf_counter()
     folder = run_reproduce(args.out, workers=args.workers, scheduler=args.scheduler,
                            progress=lambda msg: print(msg, flush=True))
@@ -216,7 +234,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plot", help="redraw the tracking figure of a saved result folder")
     p.add_argument("folder")
-    p.add_argument("--output", help="PNG path (default: FOLDER/tracking.png)")
+    p.add_argument("--out", "--output", dest="out", help="PNG path (default: FOLDER/tracking.png; --output is "
+                                                          "the old spelling)")
     p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("sweep", help="many runs on dask.distributed: a grid and a seeded Monte Carlo draw, "

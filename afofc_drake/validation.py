@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 
@@ -47,22 +45,19 @@ def require_positive_definite(name: str, matrix) -> np.ndarray:
     return m
 
 
-def require_size(name: str, value, size: int) -> np.ndarray:
-    arr = np.asarray(value, dtype=float).reshape(-1)
-    if arr.size != size:
-        raise InputError(f"{name} must have {size} entries, got {arr.size}")
-    return arr
-
-
-def require_in_range(name: str, value: float, lo: float, hi: float) -> float:
-    if not (math.isfinite(value) and lo <= value <= hi):
-        raise InputError(f"{name} must be in [{lo}, {hi}], got {value!r}")
-    return float(value)
-
-
 def require_divides(name: str, period: float, span: float, span_name: str) -> None:
     """``period`` > 0 divides ``span`` (to 1e-9 relative), so that ticks land on the span's ends."""
     ticks = span / period
     if abs(ticks - round(ticks)) > 1e-9 * ticks:
         raise InputError(f"{name} must divide {span_name} = {span:g} s (no square-wave jump inside a tick), "
                          f"got {period!r}")
+
+
+def yaml_syntax_error(err: Exception, where: str) -> InputError | None:
+    """One line for a YAML syntax error in ``where`` (a file path or an override), with line and column
+    (1-based); None when ``err`` is no YAML syntax error."""
+    mark = getattr(err, "problem_mark", None)
+    if mark is None or not type(err).__module__.startswith("yaml"):
+        return None
+    problem = " ".join(f"{getattr(err, 'problem', '') or ''} {getattr(err, 'context', '') or ''}".split())
+    return InputError(f"{where}:{mark.line + 1}:{mark.column + 1}: YAML syntax error: {problem or err}")

@@ -3,7 +3,7 @@
 Run: .venv/bin/python benchmarks/bench_closed_loop.py [--repeat N]
 For each preset: best-of-N wall time of `simulate` (build excluded, Drake Simulator only) and the
 real-time factor (16 s simulated / wall time). For the paper presets, the same loop as one numpy
-right-hand side (afofc_drake.verification) is integrated by scipy's solve_ivp at "equal accuracy":
+right-hand side (scipy_loop) is integrated by scipy's solve_ivp at "equal accuracy":
 the loosest tolerance (RK45, rtol = atol from 1e-4 down) whose max |q - q_ref| is no larger than
 Drake's, q_ref being scipy at 1e-10, timed best-of-N as well. Last, two floors with the same state sizes, loggers
 and integrator settings: Python systems that compute nothing (the framework's cost with these
@@ -14,6 +14,7 @@ seconds depend on the (shared, noisy) machine.
 
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
@@ -110,7 +111,8 @@ def best_run(name, repeat, overrides=()):
 
 def scipy_equal_accuracy(run, repeat):
     """The loosest RK45 tolerance whose error is no larger than Drake's, and its best-of-``repeat`` wall time."""
-    from afofc_drake.verification import simulate_scipy
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "integration"))  # the scipy loop lives with its tests
+    from scipy_loop import simulate_scipy
 
     t = run.arrays["t"]
     q_ref, _ = simulate_scipy(run.scenario, t, rtol=1e-10, atol=1e-10)

@@ -9,7 +9,7 @@ import timeit
 
 import numpy as np
 
-from afofc_drake.fuzzy import paper_basis
+from afofc_drake.laws.fuzzy import paper_basis
 
 
 def brute_force(basis, x):

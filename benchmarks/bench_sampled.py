@@ -23,7 +23,7 @@ from timing import isolated_context, per_call_us
 import afofc_drake.systems.adaptive_fuzzy_controller as fuzzy_block
 import afofc_drake.systems.robust_adaptive_term as robust_block
 from afofc_drake.diagrams import make_closed_loop_diagram
-from afofc_drake.fuzzy import FuzzyBasis
+from afofc_drake.laws.fuzzy import FuzzyBasis
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
 

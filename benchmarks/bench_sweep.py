@@ -10,7 +10,8 @@ a run (serialisation, scheduling, the result's trip back). Both in one run, so t
 import sys
 import time
 
-from afofc_drake.sweep import engine, expand, run_cases, sweep_spec_from_text
+from afofc_drake.studies.engine import engine, run_cases
+from afofc_drake.studies.sweep import expand, sweep_spec_from_text
 
 
 def spec_text(runs: int) -> str:

@@ -2,7 +2,7 @@
 
 import pytest
 
-from afofc_drake import simulation
+from afofc_drake.simulation import run
 
 
 @pytest.fixture
@@ -12,4 +12,4 @@ def no_diagram_build(monkeypatch):
     def no_build(*_a, **_k):
         raise AssertionError("a diagram was built for an invalid scenario")
 
-    monkeypatch.setattr(simulation, "make_closed_loop_diagram", no_build)
+    monkeypatch.setattr(run, "make_closed_loop_diagram", no_build)

@@ -10,28 +10,30 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Saturation, Sine
 
-from afofc_drake.models.plant_config import plant_effort_limits
-from afofc_drake.scenario import Scenario
+from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits
+from afofc_drake.scenario import ActuationConfig, DisturbanceConfig
 
 
-def actuator_limits(scenario: Scenario) -> np.ndarray | None:
+def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np.ndarray | None:
     """Per-joint actuator limit [N m], or None for no limit."""
-    a = scenario.actuation
-    if a.limit == "none":
+    if actuation.limit == "none":
         return None
-    return np.asarray(a.values, dtype=float) if a.limit == "listed" else plant_effort_limits(scenario.plant)
+    if actuation.limit == "listed":
+        return np.asarray(actuation.values, dtype=float)
+    return plant_effort_limits(plant_config)
 
 
-def add_actuation(builder: DiagramBuilder, scenario: Scenario, tau: OutputPort, plant: MultibodyPlant) -> OutputPort:
+def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturbance: DisturbanceConfig,
+                  plant_config: PlantConfig, tau: OutputPort, plant: MultibodyPlant) -> OutputPort:
     """Blocks [``actuator_limit``] [, ``disturbance``, ``disturbed_torque``]; returns the applied-torque port."""
     add = builder.AddNamedSystem
     n = plant.num_velocities()
-    limits = actuator_limits(scenario)
+    limits = actuator_limits(actuation, plant_config)
     if limits is not None:
         limit = add("actuator_limit", Saturation(-limits, limits))
         builder.Connect(tau, limit.get_input_port())
         tau = limit.get_output_port()
-    d = scenario.disturbance
+    d = disturbance
     if d.kind != "none":
         amplitude = np.asarray(d.amplitude, dtype=float)
         if d.kind == "constant":

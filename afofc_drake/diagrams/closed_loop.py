@@ -5,10 +5,10 @@
         └──────────────┴──────────── measured q (and the plant's v for state feedback) ◄────┘
 
     reference   SquareWaveReference, x_d = (q_d, q_d') from its state port   (this module)
-    plant       diagrams/plant.py: a TwoLinkArm or a named robot, at rest at the home posture
+    plant       diagrams/plant.py: the scenario's arm, at rest at the home posture
     sensing     diagrams/sensing.py: position_sensor [, encoder (+ noise)] -> q
-    controller  diagrams/controller_slot.py: scenario.controller picks the occupant
-                (fuzzy: diagrams/fuzzy_controller.py)
+    controller  diagrams/controllers/: the slot's contract (slot.py) and the table CONTROLLERS,
+                from scenario.controller to its occupant (one file each: fuzzy.py, pd.py, ...)
     actuation   diagrams/actuation.py: [actuator_limit] [+ disturbance] -> plant
 
 The two loops differ only in where the controller's e comes from (``feedback``). Under output
@@ -24,22 +24,11 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink, ZeroOrderHold
 
 from afofc_drake.diagrams.actuation import add_actuation
-from afofc_drake.diagrams.baselines import add_computed_torque, add_pd, add_slotine_li
-from afofc_drake.diagrams.controller_slot import ControllerBuilder, ControllerInputs
-from afofc_drake.diagrams.fuzzy_controller import add_fuzzy_controller
+from afofc_drake.diagrams.controllers import ControllerInputs, occupant
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.sensing import add_sensing
-from afofc_drake.scenario import CONTROLLER_KINDS, Scenario, validate_scenario
+from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
-
-# The controller slot's occupants: scenario.controller -> the function that adds it.
-CONTROLLER_BUILDERS: dict[str, ControllerBuilder] = {
-    "fuzzy": add_fuzzy_controller,
-    "computed-torque": add_computed_torque,
-    "pd": add_pd,
-    "slotine-li": add_slotine_li,
-}
-assert set(CONTROLLER_BUILDERS) == set(CONTROLLER_KINDS), "scenario.CONTROLLER_KINDS and the builders disagree"
 
 # Logger name -> what it records (all at scenario.log_period). The first five exist in every loop;
 # the rest are the fuzzy controller's (another occupant logs what it names).
@@ -72,13 +61,25 @@ class ClosedLoop:
         return self.diagram.GetSubsystemByName(name)
 
 
+def validate_loop(scenario: Scenario) -> Scenario:
+    """Everything checked before a loop is built: ``validate_scenario``, then the controller's own sections
+    (its entry of ``CONTROLLERS``). Raises InputError naming the first bad field; returns ``scenario``."""
+    validate_scenario(scenario)
+    occupant(scenario)
+    return scenario
+
+
 def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:
-    """Build the loop of ``scenario`` (``feedback`` overrides ``scenario.feedback``)."""
+    """Build the loop of a validated ``scenario`` (``feedback`` overrides ``scenario.feedback``).
+
+    ``simulate`` calls ``validate_loop`` first; here only the controller's own check runs again, before any
+    block is added.
+    """
     if feedback is not None:
         scenario = dataclasses.replace(scenario, feedback=feedback)
-    validate_scenario(scenario)
+    controller_entry = occupant(scenario)
     builder = DiagramBuilder()
-    plant = add_plant(builder, scenario)
+    plant = add_plant(builder, scenario.plant, home=scenario.home)
     n = plant.num_velocities()
     h = scenario.sampling.period
     # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
@@ -93,8 +94,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
     inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"),
                               v_port, plant, n)
-    controller = CONTROLLER_BUILDERS[scenario.controller](builder, scenario, inputs)
-    applied = add_actuation(builder, scenario, controller.tau, plant)
+    controller = controller_entry.add(builder, scenario, inputs)
+    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant)
 
     sources = {
         "state": state,

@@ -8,16 +8,15 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
-from afofc_drake.models.plant_config import make_loop_plant
-from afofc_drake.scenario import Scenario
+from afofc_drake.models.plant_config import PlantConfig, make_loop_plant
 from afofc_drake.validation import InputError
 
 
-def add_plant(builder: DiagramBuilder, scenario: Scenario) -> MultibodyPlant:
-    """Add the block ``plant``; its default state is (q_home, 0), where the reference starts too."""
-    plant = builder.AddNamedSystem("plant", make_loop_plant(scenario.plant))
+def add_plant(builder: DiagramBuilder, config: PlantConfig, home) -> MultibodyPlant:
+    """Add the block ``plant``; its default state is (``home`` [rad], 0), where the reference starts too."""
+    plant = builder.AddNamedSystem("plant", make_loop_plant(config))
     n = plant.num_velocities()
     if not np.array_equal(plant.MakeActuationMatrix(), np.eye(n)):
-        raise InputError(f"plant: the actuators of {scenario.plant} are not one per joint in velocity order")
-    plant.SetDefaultPositions(scenario.home)
+        raise InputError(f"plant: the actuators of {config} are not one per joint in velocity order")
+    plant.SetDefaultPositions(home)
     return plant

@@ -1,19 +1,10 @@
-"""Drake LeafSystems of the controller: one per file, each wiring ports to the maths modules."""
+"""Drake LeafSystems of the controller: one per file, each wiring ports to the maths in ``afofc_drake.laws``."""
 
-from afofc_drake.systems.adaptive_fuzzy_controller import AdaptiveFuzzyController, FuzzyAdaptationParams
+from afofc_drake.systems.adaptive_fuzzy_controller import AdaptiveFuzzyController
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
-from afofc_drake.systems.high_gain_observer import HighGainObserver, ObserverParams
-from afofc_drake.systems.robust_adaptive_term import RobustAdaptiveTerm, RobustTermParams
-from afofc_drake.systems.square_wave_reference import ReferenceParams, SquareWaveReference
+from afofc_drake.systems.high_gain_observer import HighGainObserver
+from afofc_drake.systems.robust_adaptive_term import RobustAdaptiveTerm
+from afofc_drake.systems.square_wave_reference import SquareWaveReference
 
-__all__ = [
-           "AdaptiveFuzzyController",
-           "ContinuousOrSampled",
-           "FuzzyAdaptationParams",
-           "HighGainObserver",
-           "ObserverParams",
-           "ReferenceParams",
-           "RobustAdaptiveTerm",
-           "RobustTermParams",
-           "SquareWaveReference",
-]
+__all__ = ["AdaptiveFuzzyController", "ContinuousOrSampled", "HighGainObserver", "RobustAdaptiveTerm",
+           "SquareWaveReference"]

@@ -1,35 +1,15 @@
 """The adaptive fuzzy approximator tau_d = Theta^T xi(x), eqs. (3) and (6), with projection."""
 
-import dataclasses
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, ValueProducer
 
-from afofc_drake.adaptation import box_bound, check_box, project, projected_step
-from afofc_drake.fuzzy import RULE_BASES, FuzzyBasis, PerJointBasis
+from afofc_drake.laws.adaptation import check_box, project, projected_step
+from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
+from afofc_drake.scenario.configs import FuzzyConfig
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
-from afofc_drake.validation import InputError, require_positive
-
-
-@dataclasses.dataclass
-class FuzzyAdaptationParams:
-    gamma: float = 3000.0  # [-] adaptation gain Gd (Theta' = Proj(Gd xi s^T))
-    lo: float = -10.0  # [N m] lower bound of every consequent
-    hi: float = 10.0  # [N m] upper bound of every consequent
-    delta: float = 0.1  # [N m] projection boundary width
-    theta0: float = 0.0  # [N m] initial value of every consequent
-    rule_base: str = "full"  # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (see PerJointBasis)
-
-    def validate(self) -> None:
-        require_positive("fuzzy.gamma", self.gamma)
-        check_box("fuzzy", self.lo, self.hi, self.delta, "theta0", self.theta0)
-        if self.rule_base not in RULE_BASES:  # the rule limit needs the joint count: fuzzy.check_rule_base
-            raise InputError(f"fuzzy.rule_base must be one of {RULE_BASES}, got {self.rule_base!r}")
-
-    def torque_bound(self) -> float:
-        """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""
-        return box_bound(self.lo, self.hi, self.delta)
+from afofc_drake.validation import InputError
 
 
 class AdaptiveFuzzyController(ContinuousOrSampled):
@@ -49,7 +29,7 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
     xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
     """
 
-    def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyAdaptationParams, num_joints: int = 2,
+    def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int = 2,
                  theta0=None, *, sample_period: float = 0.0):
         super().__init__()
         params.validate()

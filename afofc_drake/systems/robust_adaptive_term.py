@@ -1,37 +1,13 @@
 """The robust adaptive term tau_s = theta_s tanh(s / eps0) and its adaptive law (design page)."""
 
-import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 
-from afofc_drake.adaptation import box_bound, check_box, project_scalar, projected_step_scalar
+from afofc_drake.laws.adaptation import project_scalar, projected_step_scalar
+from afofc_drake.laws.robust import robust_torque
+from afofc_drake.scenario.configs import RobustConfig
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
-from afofc_drake.validation import require_positive
-
-
-@dataclasses.dataclass
-class RobustTermParams:
-    gamma: float = 3000.0  # [-] adaptation gain Gs
-    eps0: float = 0.001  # [-] width of tanh(s / eps0), same unit as s
-    lo: float = -10.0  # [N m] lower bound of theta_s
-    hi: float = 10.0  # [N m] upper bound of theta_s
-    delta: float = 0.1  # [N m] projection boundary width
-    theta_s0: float = 0.0  # [N m] initial theta_s
-
-    def validate(self) -> None:
-        require_positive("robust.gamma", self.gamma)
-        require_positive("robust.eps0", self.eps0)
-        check_box("robust", self.lo, self.hi, self.delta, "theta_s0", self.theta_s0)
-
-    def torque_bound(self) -> float:
-        """S2 >= max |tau_s| = max |theta_s| (|tanh| < 1)."""
-        return box_bound(self.lo, self.hi, self.delta)
-
-
-def robust_torque(theta_s: float, s, eps0: float) -> np.ndarray:
-    """tau_s = theta_s tanh(s / eps0) [N m], elementwise in s."""
-    return theta_s * np.tanh(np.asarray(s) / eps0)
 
 
 class RobustAdaptiveTerm(ContinuousOrSampled):
@@ -45,7 +21,7 @@ class RobustAdaptiveTerm(ContinuousOrSampled):
     theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step_scalar``).
     """
 
-    def __init__(self, params: RobustTermParams, num_joints: int = 2, *, sample_period: float = 0.0):
+    def __init__(self, params: RobustConfig, num_joints: int = 2, *, sample_period: float = 0.0):
         super().__init__()
         params.validate()
         self.params, self.n = params, num_joints

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.primitives import MatrixGain
 
-from afofc_drake.adaptation import error_dynamics, lyapunov_P
+from afofc_drake.laws.adaptation import error_dynamics, lyapunov_P
 from afofc_drake.validation import require_positive
 
 

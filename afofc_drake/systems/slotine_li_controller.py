@@ -2,13 +2,13 @@
 
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
+from afofc_drake.models.regressors import two_link_regressor
 from afofc_drake.models.two_link import TwoLinkArm
-from afofc_drake.regressors import two_link_regressor
 from afofc_drake.validation import InputError, require_positive
 
 
 class SlotineLiController(LeafSystem):
-    """Slotine-Li adaptive control with the two-link regressor (``afofc_drake.regressors``):
+    """Slotine-Li adaptive control with the two-link regressor (``afofc_drake.models.regressors``):
 
         e1 = q_d - q,  e2 = q_d' - q',  s = e2 + Lambda e1            (the sliding variable)
         v_r = q_d' + Lambda e1,  a_r = q_d'' + Lambda e2

@@ -1,6 +1,5 @@
 """Square-wave reference through a critically damped second-order filter (Section V)."""
 
-import dataclasses
 import math
 
 import numpy as np
@@ -8,47 +7,10 @@ from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 from pydrake.systems.primitives import LinearSystem
 
+from afofc_drake.laws.reference import filtered_square_wave
+from afofc_drake.scenario.configs import ReferenceConfig
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
-from afofc_drake.validation import InputError, require_divides, require_finite, require_positive
-
-
-@dataclasses.dataclass
-class ReferenceParams:
-    period: float = 8.0  # [s] square-wave period: offset + amplitude on [0, T/2), offset - amplitude on [T/2, T)
-    amplitude: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [rad] per joint
-    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [rad] home posture, per joint
-    wn: float = 2.0  # [rad/s] natural frequency of the critically damped filter
-
-    def validate(self, num_joints: int | None = None) -> None:
-        require_positive("reference.period", self.period)
-        require_positive("reference.wn", self.wn)
-        require_positive("reference.amplitude", self.amplitude)
-        require_finite("reference.offset", self.offset)
-        if num_joints is not None:
-            for name in ("amplitude", "offset"):
-                size = len(getattr(self, name))
-                if size != num_joints:
-                    raise InputError(f"reference.{name} must have {num_joints} entries (one per joint), got {size}")
-
-
-def filtered_square_wave(t, params: ReferenceParams, derivative: bool = False) -> np.ndarray:
-    """Closed form q_d(t) (len(t), n) [rad]: offset plus the filter's step responses summed over the jumps.
-
-    ``derivative=True``: q_d'(t) [rad/s] instead (each step response's derivative wn^2 tau e^(-wn tau)).
-    """
-    t = np.asarray(t, dtype=float)
-    wn, half = params.wn, params.period / 2
-    jumps = int(np.floor(t.max() / half)) + 1 if t.size else 0
-    # One column per jump k at t_k = k T/2: +1 first, then -2, +2, ... (all at once: the loggers call this
-    # for a single t at every publish).
-    k = np.arange(jumps)
-    sizes = np.where(k == 0, 1.0, np.where(k % 2 == 1, -2.0, 2.0))
-    tau = np.maximum(t[:, None] - k * half, 0.0)  # zero before each jump, where both responses vanish
-    decay = np.exp(-wn * tau)
-    response = wn**2 * tau * decay if derivative else 1 - (1 + wn * tau) * decay
-    unit = response @ sizes
-    offset = 0.0 if derivative else np.asarray(params.offset, dtype=float)
-    return offset + unit[:, None] * np.asarray(params.amplitude, dtype=float)
+from afofc_drake.validation import require_divides
 
 
 class SquareWaveReference(ContinuousOrSampled):
@@ -66,7 +28,7 @@ class SquareWaveReference(ContinuousOrSampled):
     held in between; nothing is integrated.
     """
 
-    def __init__(self, params: ReferenceParams, num_joints: int = 2, *, sample_period: float = 0.0):
+    def __init__(self, params: ReferenceConfig, num_joints: int = 2, *, sample_period: float = 0.0):
         super().__init__()
         params.validate(num_joints)
         self.params, self.n = params, num_joints

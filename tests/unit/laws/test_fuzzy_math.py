@@ -5,8 +5,8 @@ import itertools
 import numpy as np
 import pytest
 
-from afofc_drake.adaptation import lyapunov_P, project
-from afofc_drake.fuzzy import FuzzyBasis, MembershipFunction, gauss, paper_basis, sig
+from afofc_drake.laws.adaptation import lyapunov_P, project
+from afofc_drake.laws.fuzzy import FuzzyBasis, MembershipFunction, gauss, paper_basis, sig
 from afofc_drake.validation import InputError
 
 
@@ -71,7 +71,7 @@ def test_xi_uneven_grid_equals_brute_force():
 
 
 def test_xi_odd_number_of_equal_inputs_equals_brute_force():
-    from afofc_drake.fuzzy import paper_position_sets
+    from afofc_drake.laws.fuzzy import paper_position_sets
 
     basis = FuzzyBasis([paper_position_sets()] * 3)  # batched tree level, then an odd leftover
     x = np.array([0.1, -0.6, 0.9])

@@ -7,6 +7,9 @@ import html
 import json
 from pathlib import Path
 
+from afofc_drake.results.atomic import write_text_atomic
+from afofc_drake.scenario import dump_scenario
+
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
 table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.92em; }
@@ -47,8 +50,6 @@ def metrics_table(metrics: dict) -> str:
 
 def run_report(result, figures: list[str], replay: str | None) -> str:
     """report.html of one run folder (the files named in ``figures`` and ``replay`` sit beside it)."""
-    from afofc_drake.scenario import dump_scenario
-
     m, s = result.metrics, result.scenario
     status = m.get("status", "ok")
     parts = [(f"<p>{html.escape(s.description or 'afofc run')}: {html.escape(str(s.plant))}, controller "
@@ -87,7 +88,5 @@ def csv_page(title: str, intro: str, csv_text: str, figures: list[str], links: l
 
 
 def write_page(path, text: str) -> Path:
-    from afofc_drake.io import write_text_atomic
-
     write_text_atomic(path, text)
     return Path(path)

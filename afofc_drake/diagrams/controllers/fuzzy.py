@@ -13,13 +13,13 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
-from afofc_drake.diagrams.controller_slot import (
+from afofc_drake.diagrams.controllers.slot import (
     ControllerInputs,
     ControllerOutputs,
     add_error_source,
     add_velocity_from_error,
 )
-from afofc_drake.fuzzy import make_rule_base
+from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.scenario import Scenario
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm

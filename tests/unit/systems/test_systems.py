@@ -6,20 +6,17 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from afofc_drake.adaptation import project
-from afofc_drake.fuzzy import paper_basis
+from afofc_drake.laws.adaptation import project
+from afofc_drake.laws.fuzzy import paper_basis
+from afofc_drake.laws.reference import filtered_square_wave
+from afofc_drake.scenario import FuzzyConfig, ObserverConfig, ReferenceConfig, RobustConfig
 from afofc_drake.systems import (
     AdaptiveFuzzyController,
-    FuzzyAdaptationParams,
     HighGainObserver,
-    ObserverParams,
-    ReferenceParams,
     RobustAdaptiveTerm,
-    RobustTermParams,
     SquareWaveReference,
 )
 from afofc_drake.systems.sliding_gain import make_sliding_gain, sliding_gain_matrix
-from afofc_drake.systems.square_wave_reference import filtered_square_wave
 from afofc_drake.validation import InputError
 
 
@@ -30,7 +27,7 @@ def ports(system):
 
 
 def test_observer_ports_derivatives_and_no_feedthrough():
-    params = ObserverParams(eps=0.02, H1=[1.5, 2.0], H2=[0.7, 1.2])
+    params = ObserverConfig(eps=0.02, H1=[1.5, 2.0], H2=[0.7, 1.2])
     dut = HighGainObserver(params)
     assert ports(dut) == ({"e1": 2}, {"e_hat": 4})
     assert not dut.HasDirectFeedthrough(0, 0)
@@ -51,7 +48,7 @@ def _observer_steady_error(eps):
 
     builder = DiagramBuilder()
     source = builder.AddSystem(Sine(amplitude=1.0, frequency=1.0, phase=0.0, size=2))
-    obs = builder.AddSystem(HighGainObserver(ObserverParams(eps=eps)))
+    obs = builder.AddSystem(HighGainObserver(ObserverConfig(eps=eps)))
     builder.Connect(source.get_output_port(0), obs.get_input_port(0))
     log = LogVectorOutput(obs.get_output_port(0), builder, publish_period=0.01)
     diagram = builder.Build()
@@ -76,7 +73,7 @@ def test_observer_converges_and_error_scales_with_eps():
 
 def test_fuzzy_controller_ports_outputs_and_derivatives():
     basis = paper_basis()
-    params = FuzzyAdaptationParams(gamma=50.0, lo=-2.0, hi=3.0, delta=0.2)
+    params = FuzzyConfig(gamma=50.0, lo=-2.0, hi=3.0, delta=0.2)
     dut = AdaptiveFuzzyController(basis, params)
     assert ports(dut) == ({"x": 4, "s": 2}, {"tau_d": 2, "theta": 1250})
     assert not dut.HasDirectFeedthrough(1, 0) and dut.HasDirectFeedthrough(0, 0)  # s -/-> tau_d, x -> tau_d
@@ -96,7 +93,7 @@ def test_fuzzy_controller_ports_outputs_and_derivatives():
 
 
 def test_robust_term_ports_outputs_and_derivatives():
-    params = RobustTermParams(gamma=40.0, eps0=0.05, lo=0.0, hi=5.0, delta=0.1, theta_s0=1.0)
+    params = RobustConfig(gamma=40.0, eps0=0.05, lo=0.0, hi=5.0, delta=0.1, theta_s0=1.0)
     dut = RobustAdaptiveTerm(params)
     assert ports(dut) == ({"s": 2}, {"tau_s": 2, "theta_s": 1})
     context = dut.CreateDefaultContext()
@@ -114,7 +111,7 @@ def test_robust_term_ports_outputs_and_derivatives():
 
 
 def test_reference_matches_closed_form_over_two_periods():
-    params = ReferenceParams(period=8.0, amplitude=[1.0, 1.0], wn=2.0)
+    params = ReferenceConfig(period=8.0, amplitude=[1.0, 1.0], wn=2.0)
     builder = DiagramBuilder()
     ref = builder.AddSystem(SquareWaveReference(params))
     assert ports(ref) == ({}, {"q_desired": 2, "v_desired": 2, "x_desired": 4, "a_desired": 2})
@@ -145,14 +142,14 @@ def test_reference_matches_closed_form_over_two_periods():
 
 
 def test_filtered_square_wave_closed_form_basics():
-    params = ReferenceParams()
+    params = ReferenceConfig()
     assert filtered_square_wave(np.array([0.0]), params)[0, 0] == 0.0
     # end of the first half period: 1 - (1 + 8) e^-8
     assert filtered_square_wave(np.array([4.0 - 1e-12]), params)[0, 1] == pytest.approx(1 - 9 * np.exp(-8), abs=1e-9)
 
 
 def test_reference_with_per_joint_amplitude_and_home_offset_matches_closed_form():
-    params = ReferenceParams(period=2.0, amplitude=[0.5, 0.2, 0.1], offset=[0.3, -1.57, 1.0], wn=3.0)
+    params = ReferenceConfig(period=2.0, amplitude=[0.5, 0.2, 0.1], offset=[0.3, -1.57, 1.0], wn=3.0)
     builder = DiagramBuilder()
     ref = builder.AddSystem(SquareWaveReference(params, 3))
     log = LogVectorOutput(ref.GetOutputPort("q_desired"), builder, publish_period=0.01)
@@ -165,7 +162,7 @@ def test_reference_with_per_joint_amplitude_and_home_offset_matches_closed_form(
     err = np.max(np.abs(data.data().T - filtered_square_wave(data.sample_times(), params)))
     assert err < 1e-6, f"max |q_d - closed form| = {err:.2e}"
     with pytest.raises(InputError, match="reference.offset must have 2 entries"):
-        SquareWaveReference(ReferenceParams(offset=[0.0]), 2)
+        SquareWaveReference(ReferenceConfig(offset=[0.0]), 2)
 
 
 def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
@@ -180,19 +177,19 @@ def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
 
 
 @pytest.mark.parametrize("make,field", [
-    (lambda: HighGainObserver(ObserverParams(eps=0.0)), "eps"),
-    (lambda: HighGainObserver(ObserverParams(H1=[1.0, -1.0])), "H1"),
-    (lambda: HighGainObserver(ObserverParams(H2=[1.0, 0.0])), "H2"),
-    (lambda: HighGainObserver(ObserverParams(H1=[1.0, 1.0, 1.0])), "H1"),
-    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyAdaptationParams(gamma=0.0)), "gamma"),
-    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyAdaptationParams(lo=1.0, hi=1.0)), "lo"),
-    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyAdaptationParams(delta=0.0)), "delta"),
-    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyAdaptationParams(theta0=20.0)), "theta0"),
-    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyAdaptationParams(), theta0=np.zeros(7)), "theta0"),
-    (lambda: RobustAdaptiveTerm(RobustTermParams(eps0=-1.0)), "eps0"),
-    (lambda: RobustAdaptiveTerm(RobustTermParams(gamma=-3.0)), "gamma"),
-    (lambda: RobustAdaptiveTerm(RobustTermParams(theta_s0=11.0)), "theta_s0"),
-    (lambda: SquareWaveReference(ReferenceParams(wn=0.0)), "wn"),
+    (lambda: HighGainObserver(ObserverConfig(eps=0.0)), "eps"),
+    (lambda: HighGainObserver(ObserverConfig(H1=[1.0, -1.0])), "H1"),
+    (lambda: HighGainObserver(ObserverConfig(H2=[1.0, 0.0])), "H2"),
+    (lambda: HighGainObserver(ObserverConfig(H1=[1.0, 1.0, 1.0])), "H1"),
+    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyConfig(gamma=0.0)), "gamma"),
+    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyConfig(lo=1.0, hi=1.0)), "lo"),
+    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyConfig(delta=0.0)), "delta"),
+    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyConfig(theta0=20.0)), "theta0"),
+    (lambda: AdaptiveFuzzyController(paper_basis(), FuzzyConfig(), theta0=np.zeros(7)), "theta0"),
+    (lambda: RobustAdaptiveTerm(RobustConfig(eps0=-1.0)), "eps0"),
+    (lambda: RobustAdaptiveTerm(RobustConfig(gamma=-3.0)), "gamma"),
+    (lambda: RobustAdaptiveTerm(RobustConfig(theta_s0=11.0)), "theta_s0"),
+    (lambda: SquareWaveReference(ReferenceConfig(wn=0.0)), "wn"),
     (lambda: make_sliding_gain(np.eye(2), np.eye(2), np.eye(4), phi_g0=0.0), "phi_g0"),
 ])
 def test_bad_parameters_name_the_field(make, field):

@@ -23,10 +23,10 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import DiagramBuilder
 
-from afofc_drake.io import write_text_atomic
 from afofc_drake.models.plant_config import LibraryRobot, two_link_arm_of
 from afofc_drake.models.robots import ERD_PACKAGE, _weld_root, erd_share_dir, erd_urdf_path
 from afofc_drake.models.two_link import two_link_urdf
+from afofc_drake.results.atomic import write_text_atomic
 
 FRAME_RATE = 25.0  # [1/s] replay frames (the log is decimated to this)
 GHOST_OPACITY = 0.35

@@ -6,11 +6,12 @@ import io
 import numpy as np
 import pytest
 
-from afofc_drake.compare import CONDITIONS, CONTROLLERS, compare_table, run_compare, save_compare
+from afofc_drake.diagrams import validate_loop
 from afofc_drake.models import TwoLinkArm
-from afofc_drake.regressors import christoffel_coriolis, two_link_regressor
+from afofc_drake.models.regressors import christoffel_coriolis, two_link_regressor
 from afofc_drake.scenario import apply_overrides, load_scenario
 from afofc_drake.simulation import simulate
+from afofc_drake.studies.compare import CONDITIONS, CONTROLLERS, compare_table, run_compare, save_compare
 from afofc_drake.systems.slotine_li_controller import SlotineLiController
 from afofc_drake.validation import InputError
 
@@ -60,7 +61,7 @@ def test_slotine_li_block_computes_its_law():
 
 def test_slotine_li_needs_a_two_link_arm():
     with pytest.raises(InputError, match="slotine-li needs a two-link arm"):
-        load_scenario("ur5-output-feedback", ["controller=slotine-li"])
+        validate_loop(load_scenario("ur5-output-feedback", ["controller=slotine-li"]))
 
 
 @pytest.mark.slow

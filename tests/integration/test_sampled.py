@@ -8,18 +8,15 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 from scipy.linalg import expm
 
-from afofc_drake.adaptation import project, projected_step, projected_step_scalar
 from afofc_drake.diagrams import make_output_feedback_diagram
-from afofc_drake.fuzzy import paper_basis
-from afofc_drake.scenario import load_scenario
+from afofc_drake.laws.adaptation import project, projected_step, projected_step_scalar
+from afofc_drake.laws.fuzzy import paper_basis
+from afofc_drake.scenario import FuzzyConfig, ObserverConfig, RobustConfig, load_scenario
 from afofc_drake.simulation import simulate
 from afofc_drake.systems import (
     AdaptiveFuzzyController,
-    FuzzyAdaptationParams,
     HighGainObserver,
-    ObserverParams,
     RobustAdaptiveTerm,
-    RobustTermParams,
 )
 
 
@@ -29,7 +26,7 @@ def _tick(system, context):
 
 
 def test_sampled_observer_is_the_exact_zoh_of_eq_13():
-    params, h = ObserverParams(eps=0.01, H1=[1.5, 1.0], H2=[0.8, 1.0]), 0.004
+    params, h = ObserverConfig(eps=0.01, H1=[1.5, 1.0], H2=[0.8, 1.0]), 0.004
     dut = HighGainObserver(params, 2, sample_period=h)
     continuous = HighGainObserver(params, 2)
     n = 2
@@ -47,7 +44,7 @@ def test_sampled_observer_is_the_exact_zoh_of_eq_13():
 
 def test_sampled_fuzzy_and_robust_steps_are_the_projected_law_and_stay_in_the_box():
     h, basis = 0.001, paper_basis()
-    params = FuzzyAdaptationParams(gamma=5e4, lo=-1.0, hi=1.0, delta=0.1)
+    params = FuzzyConfig(gamma=5e4, lo=-1.0, hi=1.0, delta=0.1)
     dut = AdaptiveFuzzyController(basis, params, 2, sample_period=h)
     context = dut.CreateDefaultContext()
     rng = np.random.default_rng(7)
@@ -61,7 +58,7 @@ def test_sampled_fuzzy_and_robust_steps_are_the_projected_law_and_stay_in_the_bo
         after = _tick(dut, context)
         np.testing.assert_allclose(after, np.clip(theta + h * rate, -1.1, 1.1), rtol=1e-9, atol=1e-12)
         assert after.min() >= -1.1 and after.max() <= 1.1  # by construction, even for a large h |rate|
-    robust = RobustAdaptiveTerm(RobustTermParams(gamma=1e6, eps0=0.01, lo=0.0, hi=2.0, delta=0.1), 2, sample_period=h)
+    robust = RobustAdaptiveTerm(RobustConfig(gamma=1e6, eps0=0.01, lo=0.0, hi=2.0, delta=0.1), 2, sample_period=h)
     context = robust.CreateDefaultContext()
     context.SetDiscreteState([2.05])
     robust.GetInputPort("s").FixValue(context, np.array([0.5, -0.3]))
@@ -88,7 +85,7 @@ def test_sampled_blocks_do_not_call_python_between_ticks(monkeypatch):
     for h in (0.0, 0.01):
         calls.clear()
         builder = DiagramBuilder()
-        observer = builder.AddSystem(HighGainObserver(ObserverParams(), 2, sample_period=h))
+        observer = builder.AddSystem(HighGainObserver(ObserverConfig(), 2, sample_period=h))
         integrator = builder.AddSystem(Integrator(2))
         source = builder.AddSystem(ConstantVectorSource(np.ones(2)))
         builder.Connect(source.get_output_port(), integrator.get_input_port())
@@ -133,10 +130,11 @@ def test_sampled_reference_is_exact_at_every_tick():
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import LogVectorOutput
 
-    from afofc_drake.systems import ReferenceParams, SquareWaveReference
-    from afofc_drake.systems.square_wave_reference import filtered_square_wave
+    from afofc_drake.laws.reference import filtered_square_wave
+    from afofc_drake.scenario import ReferenceConfig
+    from afofc_drake.systems import SquareWaveReference
 
-    params = ReferenceParams(period=2.0, amplitude=[0.5, 0.2], offset=[0.3, -1.0], wn=3.0)
+    params = ReferenceConfig(period=2.0, amplitude=[0.5, 0.2], offset=[0.3, -1.0], wn=3.0)
     builder = DiagramBuilder()
     h = 0.004
     ref = builder.AddSystem(SquareWaveReference(params, 2, sample_period=h))

@@ -8,9 +8,11 @@ import pytest
 
 from afofc_drake import simulation
 from afofc_drake.cli import main
-from afofc_drake.recovery import DEFAULT_EPS, run_recovery
-from afofc_drake.scenario import apply_overrides, load_scenario, preset_names, scenario_from_yaml_text
-from afofc_drake.simulation import ARRAY_DOC, load_result, simulate
+from afofc_drake.pages import save_run_with_pages
+from afofc_drake.results import load_result
+from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario, preset_names, scenario_from_yaml_text
+from afofc_drake.simulation import ARRAY_DOC, simulate
+from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 from afofc_drake.validation import InputError
 
 pytestmark = pytest.mark.slow
@@ -28,7 +30,7 @@ def tuned_output():
 
 @pytest.mark.parametrize("feedback", ["state", "output"])
 def test_drake_loop_matches_independent_scipy_integration(paper_runs, feedback):
-    from afofc_drake.verification import simulate_scipy
+    from scipy_loop import simulate_scipy
 
     run = paper_runs[feedback]
     q_scipy, _ = simulate_scipy(run.scenario, run.arrays["t"], rtol=1e-10, atol=1e-10)
@@ -40,14 +42,16 @@ def test_drake_loop_matches_independent_scipy_integration(paper_runs, feedback):
 def test_no_sliver_steps_and_the_same_trajectory_as_drakes_plain_config():
     """Drake's error-controlled step, clamped to the maximum step, leaves 4e-16 s slivers before the
     publishes; apply_simulator_config removes them without moving the trajectory."""
-    from pydrake.systems.analysis import ApplySimulatorConfig
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
     from pydrake.systems.framework import EventStatus
+
+    from afofc_drake.diagrams import make_closed_loop_diagram
 
     scenario = load_scenario("paper-output-feedback", ["duration=8", "steady_start=4"])
     runs = {}
     for label, configure in (("plain", ApplySimulatorConfig), ("ours", simulation.apply_simulator_config)):
-        loop = simulation.make_closed_loop_diagram(scenario)
-        simulator = simulation.Simulator(loop.diagram)
+        loop = make_closed_loop_diagram(scenario)
+        simulator = Simulator(loop.diagram)
         configure(scenario.simulator, simulator)
         times = []
         simulator.set_monitor(lambda context, times=times: (times.append(context.get_time()), EventStatus.Succeeded())[1])
@@ -97,7 +101,7 @@ def test_recovery_decreases_monotonically_as_eps_shrinks():
 
 def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_path):
     run = paper_runs["output"]
-    folder = run.save(tmp_path / "result")
+    folder = save_run_with_pages(run, tmp_path / "result")
     assert sorted(p.name for p in folder.iterdir()) == ["errors.png", "log.npz", "metrics.json", "replay.html",
                                                         "report.html", "scenario.yaml", "tracking.png"]
     back = load_result(folder)
@@ -109,24 +113,24 @@ def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_pat
     for key in ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "peak_torque",
                 "wall_time_s", "real_time_factor", "integrator"):
         assert key in back.metrics
-    assert simulation.dump_scenario(back.scenario) == simulation.dump_scenario(run.scenario)  # SimulatorConfig has no ==
+    assert dump_scenario(back.scenario) == dump_scenario(run.scenario)  # SimulatorConfig has no ==
 
 
 def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path, monkeypatch):
-    from afofc_drake import plots
+    from afofc_drake.pages import run_pages
 
     def broken(*_args, **_kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(plots, "plot_tracking", broken)
+    monkeypatch.setattr(run_pages, "plot_tracking", broken)  # the pages fail after the data was written
     with pytest.raises(RuntimeError, match="disk full"):
-        paper_runs["state"].save(tmp_path / "new")
+        save_run_with_pages(paper_runs["state"], tmp_path / "new")
     assert list(tmp_path.iterdir()) == []
     old = tmp_path / "old"
     old.mkdir()
     (old / "keep.txt").write_text("previous result")
     with pytest.raises(RuntimeError):
-        paper_runs["state"].save(old)
+        save_run_with_pages(paper_runs["state"], old)
     assert (old / "keep.txt").read_text() == "previous result"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old"]
 
@@ -160,8 +164,8 @@ def test_user_yaml_file_and_overrides(tmp_path):
     scenario = load_scenario(str(path), ["gains.KP=[200, 210]"])
     assert scenario.feedback == "state" and scenario.observer.eps == 0.005 and scenario.gains.KP == [200.0, 210.0]
     assert scenario.fuzzy.gamma == 3000.0  # unspecified fields keep the paper defaults
-    dumped = simulation.dump_scenario(scenario)
-    assert simulation.dump_scenario(scenario_from_yaml_text(dumped)) == dumped
+    dumped = dump_scenario(scenario)
+    assert dump_scenario(scenario_from_yaml_text(dumped)) == dumped
     assert {"paper-state-feedback", "paper-output-feedback", "tuned-state-feedback",
             "tuned-output-feedback"} <= set(preset_names())
     with pytest.raises(InputError, match="field.subfield=value"):

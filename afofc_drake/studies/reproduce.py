@@ -7,14 +7,15 @@ import html
 import time
 from pathlib import Path
 
-from afofc_drake.io import AtomicFolder
-from afofc_drake.recovery import DEFAULT_EPS, run_recovery
-from afofc_drake.report import metrics_table, page, table
+from afofc_drake.pages import save_run_with_pages
+from afofc_drake.pages.report import metrics_table, page, table
+from afofc_drake.results.atomic import AtomicFolder
+from afofc_drake.results.files import INDEX_FILE, RECOVERY_DIR, REPORT_FILE, RUNS_DIR, TRACKING_FIGURE
 from afofc_drake.scenario import load_scenario
-from afofc_drake.sweep import Case, engine, run_cases
+from afofc_drake.studies.engine import Case, engine, run_cases
+from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 
 PRESETS = ("paper-state-feedback", "paper-output-feedback", "tuned-state-feedback", "tuned-output-feedback")
-RUNS_DIR, RECOVERY_DIR, INDEX_FILE = "runs", "recovery", "index.html"
 
 # Every change of the tuned preset from the paper's, with its reason (the README has the long form).
 TUNED_CHANGES = [
@@ -29,9 +30,9 @@ TUNED_CHANGES = [
 
 
 def _figure(run: str, caption: str) -> str:
-    src = f"{RUNS_DIR}/{run}/tracking.png"
+    src = f"{RUNS_DIR}/{run}/{TRACKING_FIGURE}"
     return (f"<figure><img src=\"{src}\" alt=\"{html.escape(run)}\"><figcaption>{html.escape(caption)} "
-            f"(<a href=\"{RUNS_DIR}/{run}/report.html\">report, replay and scenario</a>)</figcaption></figure>")
+            f"(<a href=\"{RUNS_DIR}/{run}/{REPORT_FILE}\">report, replay and scenario</a>)</figcaption></figure>")
 
 
 def index_page(results: dict, recovery, wall: float) -> str:
@@ -75,7 +76,7 @@ def index_page(results: dict, recovery, wall: float) -> str:
         f"(<a href=\"{RECOVERY_DIR}/report.html\">recovery report</a>)</p>"),
         f"<img src=\"{RECOVERY_DIR}/recovery.png\" alt=\"recovery\">",
         "<h2>Every run</h2><ul>" + "".join(
-            f"<li><a href=\"{RUNS_DIR}/{name}/report.html\">{name}</a>: status {html.escape(r.metrics['status'])}, "
+            f"<li><a href=\"{RUNS_DIR}/{name}/{REPORT_FILE}\">{name}</a>: status {html.escape(r.metrics['status'])}, "
             f"steady RMS {', '.join(f'{v:.3g}' for v in r.metrics['steady_rms_error'])} rad</li>"
             for name, r in results.items()) + "</ul>",
     ]
@@ -93,7 +94,7 @@ def run_reproduce(folder, workers: int | None = None, scheduler: str | None = No
             result = outcome["result"]
             if result is None:
                 raise RuntimeError(f"reproduce: {case.run} failed: {outcome['metrics'].get('message')}")
-            result.save(tmp / RUNS_DIR / case.run)
+            save_run_with_pages(result, tmp / RUNS_DIR / case.run)
             results[case.run] = result
             say(f"[{len(results)}/{len(cases)}] {case.run}: {result.metrics['status']}")
 

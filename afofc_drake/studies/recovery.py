@@ -8,12 +8,15 @@ from pathlib import Path
 
 import numpy as np
 
-from afofc_drake.io import AtomicFolder
+from afofc_drake.pages.plots import plot_recovery
+from afofc_drake.pages.report import csv_page
+from afofc_drake.results.atomic import AtomicFolder
+from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.simulation import RunResult
+from afofc_drake.studies.engine import Case, engine, run_cases
 
 DEFAULT_EPS = (0.04, 0.02, 0.01, 0.005, 0.0025)
-CSV_FILE, FIGURE_FILE, REPORT_FILE = "recovery.csv", "recovery.png", "report.html"
 
 
 @dataclasses.dataclass
@@ -41,29 +44,24 @@ class RecoveryResult:
 
     def save(self, folder) -> Path:
         """recovery.csv, recovery.png and report.html, atomically."""
-        from afofc_drake.plots import plot_recovery
-        from afofc_drake.report import csv_page
-
         slopes = ", ".join(f"{v:.2f}" for v in self.loglog_slope())
         with AtomicFolder(folder) as tmp:
-            (tmp / CSV_FILE).write_text(self.csv())
-            plot_recovery(self, tmp / FIGURE_FILE)
+            (tmp / RECOVERY_CSV).write_text(self.csv())
+            plot_recovery(self, tmp / RECOVERY_FIGURE)
             (tmp / REPORT_FILE).write_text(csv_page(
                 "Theorem 2: output feedback recovers state feedback",
                 f"max_t |q_OF(t) - q_SF(t)| per joint for each observer eps [s]; fitted log-log slope per joint: "
-                f"{slopes}. Data: <a href=\"{CSV_FILE}\">{CSV_FILE}</a>.", self.csv(), [FIGURE_FILE]))
+                f"{slopes}. Data: <a href=\"{RECOVERY_CSV}\">{RECOVERY_CSV}</a>.", self.csv(), [RECOVERY_FIGURE]))
         return Path(folder)
 
 
 def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
                  progress: Callable[[str], None] | None = None, workers: int | None = None,
                  scheduler: str | None = None, client=None) -> RecoveryResult:
-    """max |q_OF - q_SF| for each eps, the runs as tasks on the sweep engine (``afofc_drake.sweep``).
+    """max |q_OF - q_SF| for each eps, the runs as tasks on the sweep engine (``afofc_drake.studies.sweep``).
 
     Everything is validated before the first run; a run that fails raises RuntimeError naming it.
     """
-    from afofc_drake.sweep import Case, engine, run_cases
-
     eps_values = [float(e) for e in eps_values]
     state = Case("state feedback", {}, dataclasses.replace(scenario, feedback="state"))
     cases = [state] + [Case(f"output feedback, eps = {e:g}", {"observer.eps": repr(e)}, dataclasses.replace(

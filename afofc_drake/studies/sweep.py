@@ -13,27 +13,26 @@ its scenario and metrics.
 
 # No `from __future__ import annotations`: pydrake's YAML reader needs real types in SweepSpec.
 
-import contextlib
 import csv
 import dataclasses
 import hashlib
 import io
 import itertools
 import os
-import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 
-from afofc_drake.io import write_text_atomic
-from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
-from afofc_drake.validation import InputError
-
-CSV_FILE, SPEC_FILE, FIGURE_FILE, RUNS_DIR = "sweep.csv", "sweep.yaml", "summary.png", "runs"
-REPORT_FILE = "report.html"
+from afofc_drake.pages import save_run_with_pages
+from afofc_drake.pages.plots import plot_sweep
+from afofc_drake.pages.report import csv_page, write_page
+from afofc_drake.results.atomic import write_text_atomic
+from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
+from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario
+from afofc_drake.studies.engine import Case, Progress, check_case, engine, joint_values, run_cases
+from afofc_drake.validation import InputError, yaml_syntax_error
 
 
 @dataclasses.dataclass
@@ -60,23 +59,21 @@ class SweepSpec:
     random: RandomSpec = dataclasses.field(default_factory=RandomSpec)
 
 
-@dataclasses.dataclass
-class Case:
-    run: str  # stable name, e.g. "run-0003"
-    values: dict[str, str]  # swept field -> value (YAML text)
-    scenario: Scenario
-
-
 def load_sweep_spec(path) -> SweepSpec:
     """Read a spec file. Grid values may be any YAML (numbers, strings, lists): each is kept as YAML text."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"sweep spec {str(path)!r} not found")
-    return sweep_spec_from_text(path.read_text(), base_dir=path.parent)
+    return sweep_spec_from_text(path.read_text(), base_dir=path.parent, where=str(path))
 
 
-def sweep_spec_from_text(text: str, base_dir: Path | None = None) -> SweepSpec:
-    raw = yaml_load(data=text) or {}
+def sweep_spec_from_text(text: str, base_dir: Path | None = None, where: str = "sweep spec") -> SweepSpec:
+    try:
+        raw = yaml_load(data=text) or {}
+    except Exception as err:
+        if (syntax := yaml_syntax_error(err, where)) is not None:
+            raise syntax from err
+        raise
     if not isinstance(raw, dict):
         raise InputError("sweep spec: expected a mapping with base, set, grid, random")
     grid = raw.pop("grid", None) or {}
@@ -140,7 +137,7 @@ def expand(spec: SweepSpec) -> list[Case]:
         values = dict(zip(keys, combo)) | draw
         run = f"run-{i:04d}"
         try:
-            scenario = validate_scenario(apply_overrides(base, [f"{k}={v}" for k, v in values.items()]))
+            scenario = check_case(apply_overrides(base, [f"{k}={v}" for k, v in values.items()]))
         except InputError as err:
             described = ", ".join(f"{k}={v}" for k, v in values.items())
             raise InputError(f"{run} ({described}): {err}") from err
@@ -157,98 +154,11 @@ def spec_hash(cases: list[Case]) -> str:
     return digest.hexdigest()[:16]
 
 
-# ---- one run as a task --------------------------------------------------------------------------
-
-def one_line(err: BaseException, limit: int = 300) -> str:
-    """An exception as one line of at most ``limit`` characters (a row's message, not a traceback)."""
-    text = f"{type(err).__name__}: {' '.join(str(err).split())}"
-    return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool) -> dict:
-    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status."""
-    from afofc_drake.scenario import scenario_from_yaml_text
-    from afofc_drake.simulation import simulate
-
-    start = time.perf_counter()
-    try:
-        result = simulate(scenario_from_yaml_text(scenario_yaml), wall_budget=run_timeout)
-        out = {"metrics": result.metrics, "result": result if keep_result else None}
-    except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
-        out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
-    out["task_wall_s"] = time.perf_counter() - start
-    return out
-
-
-def make_client(workers: int | None = None, scheduler: str | None = None):
-    """A dask.distributed Client: an existing scheduler at ``scheduler``, else a LocalCluster of
-    ``workers`` single-threaded worker processes (default: the machine's cores) on localhost only."""
-    from distributed import Client, LocalCluster
-
-    if scheduler:
-        return Client(scheduler)
-    n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=40)
-    return Client(cluster)
-
-
-def close_client(client) -> None:
-    cluster = getattr(client, "cluster", None)
-    client.close()
-    if cluster is not None:
-        cluster.close()
-
-
-@contextlib.contextmanager
-def engine(client=None, workers: int | None = None, scheduler: str | None = None, needed: bool = True):
-    """``client`` itself when given; else, when ``needed``, a new ``make_client(workers, scheduler)``
-    closed on exit (else None: nothing to run, no cluster started)."""
-    if client is not None or not needed:
-        yield client
-        return
-    own = make_client(workers, scheduler)
-    try:
-        yield own
-    finally:
-        close_client(own)
-
-
-def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
-              keep_result: bool = False) -> None:
-    """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
-
-    A worker that dies (a crash, a kill) makes its run a failed row, not an exception.
-    """
-    from distributed import as_completed
-
-    if not cases:
-        return
-    submitted = [(client.submit(run_task, dump_scenario(case.scenario), run_timeout, keep_result, pure=False), case)
-                 for case in cases]
-    case_of = {future.key: case for future, case in submitted}
-    for future in as_completed([future for future, _ in submitted]):
-        case = case_of[future.key]
-        try:
-            outcome = future.result()
-        except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
-            outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None,
-                       "task_wall_s": float("nan")}
-        future.release()
-        on_done(case, outcome)
-
-
 # ---- rows ---------------------------------------------------------------------------------------
 
 def csv_columns(fields: list[str], num_joints: int) -> list[str]:
     per_joint = [f"{name}_q{j + 1}" for name in ("steady_rms", "max_error", "peak_torque") for j in range(num_joints)]
     return ["run", *fields, "status", "message", *per_joint, "wall_time_s"]
-
-
-def joint_values(metrics: dict, key: str, n: int) -> list[float]:
-    """``metrics[key]`` as n floats, NaN where a failed run has none."""
-    values = list(metrics.get(key, [])) + [float("nan")] * n
-    return [float(v) for v in values[:n]]
 
 
 def make_row(case: Case, metrics: dict, num_joints: int) -> dict:
@@ -303,14 +213,12 @@ class RowFile:
 
 def write_sweep_page(folder: Path) -> Path:
     """report.html of a sweep folder: every row, the summary plot, the spec, links to kept run reports."""
-    from afofc_drake.report import csv_page, write_page
-
-    runs = sorted(p.parent.name for p in (folder / RUNS_DIR).glob("*/report.html"))
-    links = [(f"{run}: report", f"{RUNS_DIR}/{run}/report.html") for run in runs]
-    intro = (f"One row per run, in the order the runs finished. The spec as run: <a href=\"{SPEC_FILE}\">{SPEC_FILE}</a>;"
-             f" the rows: <a href=\"{CSV_FILE}\">{CSV_FILE}</a>.")
+    runs = sorted(p.parent.name for p in (folder / RUNS_DIR).glob(f"*/{REPORT_FILE}"))
+    links = [(f"{run}: report", f"{RUNS_DIR}/{run}/{REPORT_FILE}") for run in runs]
+    intro = (f"One row per run, in the order the runs finished. The spec as run: <a href=\"{SWEEP_SPEC}\">{SWEEP_SPEC}</a>;"
+             f" the rows: <a href=\"{SWEEP_CSV}\">{SWEEP_CSV}</a>.")
     return write_page(folder / REPORT_FILE, csv_page(f"afofc sweep: {folder.name}", intro,
-                                                     (folder / CSV_FILE).read_text(), [FIGURE_FILE], links))
+                                                     (folder / SWEEP_CSV).read_text(), [SWEEP_FIGURE], links))
 
 
 @dataclasses.dataclass
@@ -322,41 +230,15 @@ class SweepSummary:
     wall_s: float
 
 
-class Progress:
-    """A count, the statuses so far and an ETA on one terminal line (one line per run when not a tty)."""
-
-    def __init__(self, total: int, already: int, stream=None):
-        self.total, self.done, self.already = total, already, already
-        self.counts = {}
-        self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
-
-    def update(self, run: str, status: str) -> None:
-        self.done += 1
-        self.counts[status] = self.counts.get(status, 0) + 1
-        elapsed = time.perf_counter() - self.start
-        finished_here = self.done - self.already
-        eta = elapsed / finished_here * (self.total - self.done)
-        width = 24
-        filled = int(width * self.done / max(self.total, 1))
-        statuses = " ".join(f"{k} {v}" for k, v in sorted(self.counts.items()))
-        line = (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} ({statuses}) "
-                f"last {run}: {status}, ETA {eta:.0f} s")
-        tty = getattr(self.stream, "isatty", lambda: False)()
-        print(line, end="\r" if tty and self.done < self.total else "\n", file=self.stream, flush=True)
-
-
 def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: str | None = None,
               run_timeout: float | None = None, keep_logs: bool = False, client=None,
               progress: bool = True) -> SweepSummary:
     """Run every case of ``spec`` not yet in ``folder/sweep.csv``; append each row as it finishes."""
-    from afofc_drake.plots import plot_sweep
-
     cases = expand(spec)  # validates every scenario first
     folder = Path(folder)
     digest = spec_hash(cases)
     spec_text = f"# spec hash {digest}\n" + dump_sweep_spec(spec)
-    existing = folder / SPEC_FILE
+    existing = folder / SWEEP_SPEC
     if existing.is_file():
         first = existing.read_text().splitlines()[0] if existing.read_text() else ""
         if first != f"# spec hash {digest}":
@@ -365,7 +247,7 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
     folder.mkdir(parents=True, exist_ok=True)
     write_text_atomic(existing, spec_text)
     n = max(case.scenario.num_joints for case in cases)
-    rows = RowFile(folder / CSV_FILE, csv_columns(list(spec.grid) + list(spec.random.fields), n))
+    rows = RowFile(folder / SWEEP_CSV, csv_columns(list(spec.grid) + list(spec.random.fields), n))
     todo = [case for case in cases if case.run not in rows.done]
     bar = Progress(len(cases), len(cases) - len(todo)) if progress else None
     counts: dict[str, int] = {}
@@ -374,7 +256,7 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
     def on_done(case: Case, outcome: dict) -> None:
         metrics = outcome["metrics"]
         if keep_logs and outcome["result"] is not None:
-            outcome["result"].save(folder / RUNS_DIR / case.run)
+            save_run_with_pages(outcome["result"], folder / RUNS_DIR / case.run)
         row = make_row(case, metrics, n)
         rows.append(row)
         counts[row["status"]] = counts.get(row["status"], 0) + 1
@@ -383,6 +265,6 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
 
     with engine(client, workers, scheduler, needed=bool(todo)) as running:
         run_cases(todo, on_done, running, run_timeout, keep_result=keep_logs)
-    plot_sweep(read_rows(folder / CSV_FILE), list(spec.grid) + list(spec.random.fields), n, folder / FIGURE_FILE)
+    plot_sweep(read_rows(folder / SWEEP_CSV), list(spec.grid) + list(spec.random.fields), n, folder / SWEEP_FIGURE)
     write_sweep_page(folder)
     return SweepSummary(folder, len(cases), len(cases) - len(todo), counts, time.perf_counter() - start)

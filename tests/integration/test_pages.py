@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from afofc_drake.replay import empty_scene_html
+from afofc_drake.pages import save_run_with_pages
+from afofc_drake.pages.replay import empty_scene_html
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 
@@ -55,7 +56,7 @@ def unresolved(page: Path) -> list[str]:
 @pytest.fixture(scope="module")
 def run_folder(tmp_path_factory):
     folder = tmp_path_factory.mktemp("pages") / "run"
-    simulate(load_scenario("paper-output-feedback", ["duration=3", "steady_start=1.5"])).save(folder)
+    save_run_with_pages(simulate(load_scenario("paper-output-feedback", ["duration=3", "steady_start=1.5"])), folder)
     return folder
 
 

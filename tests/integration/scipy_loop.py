@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from afofc_drake.adaptation import project
-from afofc_drake.fuzzy import paper_basis
+from afofc_drake.laws.adaptation import project
+from afofc_drake.laws.fuzzy import paper_basis
 from afofc_drake.models import TwoLinkArm
 from afofc_drake.scenario import Scenario, validate_scenario
 

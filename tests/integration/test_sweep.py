@@ -13,18 +13,12 @@ import numpy as np
 import pytest
 
 from afofc_drake.cli import main
+from afofc_drake.results import load_result
+from afofc_drake.results.files import SWEEP_CSV, SWEEP_SPEC
 from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario
-from afofc_drake.simulation import load_result, simulate
-from afofc_drake.sweep import (
-    CSV_FILE,
-    SPEC_FILE,
-    close_client,
-    expand,
-    make_client,
-    read_rows,
-    run_sweep,
-    sweep_spec_from_text,
-)
+from afofc_drake.simulation import simulate
+from afofc_drake.studies.engine import close_client, make_client
+from afofc_drake.studies.sweep import expand, read_rows, run_sweep, sweep_spec_from_text
 from afofc_drake.validation import InputError
 
 # eps = 1e-4 with fixed 1 ms steps and the tuned gains diverges within 0.1 s (the observer's poles at
@@ -78,7 +72,7 @@ def test_a_run_result_pickles_through_its_scenario_yaml():
 def test_diverging_run_is_a_failed_row_and_rows_equal_single_runs(client, tmp_path):
     spec = sweep_spec_from_text(DIVERGING_SPEC)
     summary = run_sweep(spec, tmp_path / "sweep", client=client, progress=False)
-    rows = {r["run"]: r for r in read_rows(tmp_path / "sweep" / CSV_FILE)}
+    rows = {r["run"]: r for r in read_rows(tmp_path / "sweep" / SWEEP_CSV)}
     assert sorted(rows) == ["run-0000", "run-0001", "run-0002", "run-0003"]
     statuses = {run: (r["observer.eps"], r["status"]) for run, r in rows.items()}
     assert all(status == ("ok" if eps == "0.0025" else "failed") for eps, status in statuses.values()), statuses
@@ -98,7 +92,7 @@ def test_diverging_run_is_a_failed_row_and_rows_equal_single_runs(client, tmp_pa
     assert (tmp_path / "sweep" / "summary.png").stat().st_size > 5000
     page = (tmp_path / "sweep" / "report.html").read_text()
     assert all(run in page for run in rows) and "summary.png" in page and "failed" in page
-    assert "spec hash" in (tmp_path / "sweep" / SPEC_FILE).read_text().splitlines()[0]
+    assert "spec hash" in (tmp_path / "sweep" / SWEEP_SPEC).read_text().splitlines()[0]
 
 
 @pytest.mark.slow
@@ -110,25 +104,25 @@ def test_killed_sweep_keeps_its_rows_and_resumes_only_what_is_missing(tmp_path):
     command = [sys.executable, "-m", "afofc_drake.cli", "sweep", str(spec), "--out", str(out), "--workers", "1"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
-    while not read_rows(out / CSV_FILE) and time.monotonic() < deadline and process.poll() is None:
+    while not read_rows(out / SWEEP_CSV) and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGKILL)  # the client and its worker processes, mid-sweep
     process.wait()
-    before = {r["run"]: r for r in read_rows(out / CSV_FILE)}
+    before = {r["run"]: r for r in read_rows(out / SWEEP_CSV)}
     assert 1 <= len(before) < 6, f"the kill should land mid-sweep, found {len(before)} rows"
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "2"]) == 0
-    after = read_rows(out / CSV_FILE)
+    after = read_rows(out / SWEEP_CSV)
     runs = [r["run"] for r in after]
     assert sorted(runs) == [f"run-{i:04d}" for i in range(6)], runs  # every run once, none twice
     for run, row in before.items():  # rows of the killed call were kept, not run again
         assert next(r for r in after if r["run"] == run) == row
     assert all(r["status"] == "ok" for r in after)
     assert main(["sweep", str(spec), "--out", str(out)]) == 0  # nothing missing: nothing runs
-    assert read_rows(out / CSV_FILE) == after
+    assert read_rows(out / SWEEP_CSV) == after
 
 
 def test_a_folder_of_another_sweep_is_refused(tmp_path):
-    (tmp_path / SPEC_FILE).write_text("# spec hash 0000000000000000\nbase: paper-state-feedback\n")
+    (tmp_path / SWEEP_SPEC).write_text("# spec hash 0000000000000000\nbase: paper-state-feedback\n")
     spec = sweep_spec_from_text("base: paper-state-feedback\nset: [duration=1, steady_start=0.5]\n")
     with pytest.raises(InputError, match="holds another sweep"):
         run_sweep(spec, tmp_path, progress=False)

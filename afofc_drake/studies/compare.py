@@ -11,13 +11,14 @@ from pathlib import Path
 
 import numpy as np
 
-from afofc_drake.io import AtomicFolder
+from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors
+from afofc_drake.pages.report import csv_page
+from afofc_drake.results.atomic import AtomicFolder
+from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES, REPORT_FILE
 from afofc_drake.scenario import Scenario, apply_overrides, load_scenario, validate_scenario
-from afofc_drake.sweep import Case, engine, joint_values, run_cases
+from afofc_drake.studies.engine import Case, engine, joint_values, run_cases
 
 BASE = "tuned-output-feedback"
-CSV_FILE, TABLE_FILE, CHART_FILE, TRACES_FILE = "compare.csv", "compare.md", "compare.png", "nominal_errors.png"
-REPORT_FILE = "report.html"
 MISMATCH = 1.3  # the computed-torque and Slotine-Li models' masses: +30 %
 
 # controller -> overrides on the base (the tuned preset: KP, KD, observer eps and the fuzzy gains)
@@ -128,17 +129,14 @@ def compare_table(rows: list[CompareRow]) -> str:
 
 
 def save_compare(rows: list[CompareRow], nominal: dict, folder) -> Path:
-    from afofc_drake.plots import plot_compare_chart, plot_nominal_errors
-    from afofc_drake.report import csv_page
-
     with AtomicFolder(folder) as tmp:
-        (tmp / CSV_FILE).write_text(compare_csv(rows))
-        (tmp / TABLE_FILE).write_text(compare_table(rows))
-        plot_compare_chart(rows, tmp / CHART_FILE)
-        plot_nominal_errors(nominal, tmp / TRACES_FILE)
+        (tmp / COMPARE_CSV).write_text(compare_csv(rows))
+        (tmp / COMPARE_TABLE).write_text(compare_table(rows))
+        plot_compare_chart(rows, tmp / COMPARE_CHART)
+        plot_nominal_errors(nominal, tmp / COMPARE_TRACES)
         (tmp / REPORT_FILE).write_text(csv_page(
             "afofc compare: controllers side by side",
             f"Every controller on the same plant, reference, sensing and metrics, under every condition. "
-            f"Data: <a href=\"{CSV_FILE}\">{CSV_FILE}</a>, table: <a href=\"{TABLE_FILE}\">{TABLE_FILE}</a>.",
-            compare_csv(rows), [CHART_FILE, TRACES_FILE]))
+            f"Data: <a href=\"{COMPARE_CSV}\">{COMPARE_CSV}</a>, table: <a href=\"{COMPARE_TABLE}\">{COMPARE_TABLE}</a>.",
+            compare_csv(rows), [COMPARE_CHART, COMPARE_TRACES]))
     return Path(folder)

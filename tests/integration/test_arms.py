@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 from pydrake.systems.primitives import MatrixGain, Multiplexer
 
-from afofc_drake import simulation
-from afofc_drake.diagrams import closed_loop, make_output_feedback_diagram, make_state_feedback_diagram
-from afofc_drake.diagrams.controller_slot import ControllerOutputs
-from afofc_drake.fuzzy import (
+from afofc_drake.diagrams import make_output_feedback_diagram, make_state_feedback_diagram
+from afofc_drake.diagrams.controllers.slot import ControllerOutputs
+from afofc_drake.laws.fuzzy import (
     MAX_FULL_GRID_RULES,
     FuzzyBasis,
     PerJointBasis,
@@ -20,9 +19,10 @@ from afofc_drake.fuzzy import (
 )
 from afofc_drake.models import LibraryRobot, Robot, TwoLinkArm, load_robot, make_pinocchio_model, make_plant
 from afofc_drake.models.crosscheck import _Evaluators
-from afofc_drake.scenario import apply_overrides, load_scenario, validate_scenario
+from afofc_drake.results import load_result
+from afofc_drake.scenario import FuzzyConfig, apply_overrides, load_scenario, validate_scenario
 from afofc_drake.simulation import simulate
-from afofc_drake.systems import AdaptiveFuzzyController, FuzzyAdaptationParams
+from afofc_drake.systems import AdaptiveFuzzyController
 from afofc_drake.validation import InputError
 
 UR5_HOME = [0.0, -1.57, 1.57, -1.57, -1.57, 0.0]
@@ -71,7 +71,7 @@ def test_full_grid_is_capped_and_per_joint_grows_linearly():
 def test_fuzzy_controller_with_a_per_joint_basis_matches_its_formula():
     n = 3
     basis = PerJointBasis(n)
-    params = FuzzyAdaptationParams(gamma=20.0, lo=-1.0, hi=2.0, delta=0.1, rule_base="per_joint")
+    params = FuzzyConfig(gamma=20.0, lo=-1.0, hi=2.0, delta=0.1, rule_base="per_joint")
     dut = AdaptiveFuzzyController(basis, params, n)
     context = dut.CreateDefaultContext()
     rng = np.random.default_rng(5)
@@ -83,7 +83,7 @@ def test_fuzzy_controller_with_a_per_joint_basis_matches_its_formula():
     Xi, columns = basis(x), theta.reshape(n, 25)
     np.testing.assert_allclose(dut.GetOutputPort("tau_d").Eval(context), [columns[j] @ Xi[j] for j in range(n)],
                                rtol=1e-12)
-    from afofc_drake.adaptation import project
+    from afofc_drake.laws.adaptation import project
 
     expected = project(theta, 20.0 * (s[:, None] * Xi).reshape(-1), -1.0, 2.0, 0.1)
     np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), expected, rtol=1e-12)
@@ -126,7 +126,7 @@ def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
 
 def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_builder(monkeypatch):
     """A PD law made of Drake primitives, plugged in through the slot's contract."""
-    from afofc_drake import scenario as scenario_mod
+    from afofc_drake.diagrams import controllers
 
     def add_pd(builder, scenario, inputs):
         n = inputs.num_joints
@@ -139,8 +139,7 @@ def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_b
         builder.Connect(signals.get_output_port(), pd.get_input_port())
         return ControllerOutputs(pd.get_output_port(), np.full(n, np.inf))
 
-    monkeypatch.setitem(closed_loop.CONTROLLER_BUILDERS, "pd-test", add_pd)
-    monkeypatch.setattr(scenario_mod, "CONTROLLER_KINDS", (*scenario_mod.CONTROLLER_KINDS, "pd-test"))
+    monkeypatch.setitem(controllers.CONTROLLERS, "pd-test", controllers.Occupant(add_pd))
     scenario = apply_overrides(load_scenario("paper-state-feedback"), ["controller=pd-test", "duration=2",
                                                                        "steady_start=1", "gains.KP=[4000, 4000]",
                                                                        "gains.KD=[400, 400]"])
@@ -226,7 +225,7 @@ def test_double_pendulum_output_feedback_runs_and_saves(tmp_path):
     from afofc_drake.cli import main
 
     assert main(["run", "double-pendulum-output-feedback", "--out", str(tmp_path / "dp")]) == 0
-    result = simulation.load_result(tmp_path / "dp")
+    result = load_result(tmp_path / "dp")
     assert result.arrays["q"].shape[1] == 2 and np.all(np.isfinite(result.arrays["q"]))
     assert isinstance(result.scenario.plant, LibraryRobot)
     assert max(result.metrics["steady_rms_error"]) <= DOUBLE_PENDULUM_TARGET, result.metrics["steady_rms_error"]
@@ -236,7 +235,7 @@ DOUBLE_PENDULUM_TARGET = 0.01  # [rad] steady RMS on every joint (measured: 0.00
 
 
 def test_replays_of_library_arms_embed_their_geometry():
-    from afofc_drake.replay import _simple_geometry, replay_html, visual_urdf
+    from afofc_drake.pages.replay import _simple_geometry, replay_html, visual_urdf
 
     t = np.linspace(0.0, 0.2, 6)
     q = np.tile(UR5_HOME, (6, 1))

@@ -7,6 +7,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from afofc_drake.validation import InputError
+
 
 def _umask() -> int:
     mask = os.umask(0)
@@ -57,3 +59,21 @@ class AtomicFolder:
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
         return False
+
+
+def require_writable(folder) -> Path:
+    """Check, before any run, that ``folder`` can be made and written: InputError naming it otherwise.
+
+    Creates the parent folder (as the atomic writers would) and a probe file beside the result folder."""
+
+    path = Path(folder)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.probe.", dir=path.parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        raise InputError(f"--out {str(path)!r} cannot be written: {err.strerror or err}") from err
+    if path.exists() and not path.is_dir():
+        raise InputError(f"--out {str(path)!r} exists and is not a folder")
+    return path

@@ -1,0 +1,97 @@
+"""The Simulator's monitor: stops a run that diverges or exceeds its wall-clock budget, reports progress."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+from pydrake.systems.framework import EventStatus
+
+from afofc_drake.diagrams import ClosedLoop
+
+# A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
+DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
+DIVERGENCE_BOUND_V = 1e4  # [rad/s] |q_j'|
+# A mean step below this fraction of the maximum step, over a progress interval, is a collapsed step:
+# the loop has gone stiff (a tiny observer eps, huge gains) and the run will take far longer than usual.
+COLLAPSED_STEP_FRACTION = 1e-4
+
+
+@dataclasses.dataclass
+class ProgressReport:
+    """What ``simulate`` passes to its ``progress`` callback every ``progress_every`` s of wall time."""
+
+    t: float  # [s] simulated time reached
+    duration: float  # [s] the scenario's duration
+    wall: float  # [s] wall time so far
+    mean_step: float  # [s] the integrator's mean step since the last report
+    collapsed: bool  # mean_step < COLLAPSED_STEP_FRACTION x the maximum step
+    likely_cause: str  # the scenario's parameters that most often make a step collapse
+
+    def line(self) -> str:
+        text = (f"t = {self.t:.2f} / {self.duration:g} s simulated, {self.wall:.0f} s wall, "
+                f"step {self.mean_step:.2g} s")
+        if self.collapsed:
+            text += f" (the step has collapsed; likely cause: {self.likely_cause})"
+        return text
+
+
+def _state_is_finite(context) -> bool:
+    """Every continuous and discrete state of the loop is finite (one sum per group is cheap)."""
+    if not np.isfinite(context.get_continuous_state_vector().CopyToVector().sum()):
+        return False
+    discrete = context.get_discrete_state()
+    return all(np.isfinite(discrete.get_vector(i).get_value().sum()) for i in range(discrete.num_groups()))
+
+
+class RunMonitor:
+    """Called by the Simulator after every integrator step; adds no step boundaries, so a run's numbers do not
+    change. Stops a run whose state is not finite or leaves the divergence bounds ("failed"), or that exceeds
+    ``wall_budget`` [s] ("timeout"); calls ``progress(ProgressReport)`` every ``progress_every`` s of wall time.
+    """
+
+    CHECK_EVERY = 16  # [steps]
+    SUCCEEDED = EventStatus.Succeeded()
+
+    def __init__(self, loop: ClosedLoop, duration: float, max_step: float, wall_budget: float | None, progress,
+                 progress_every: float, likely_cause: str = ""):
+        self.plant = loop.subsystem("plant")
+        self.diagram = loop.diagram
+        self.duration, self.max_step, self.wall_budget = duration, max_step, wall_budget
+        self.progress, self.progress_every, self.likely_cause = progress, progress_every, likely_cause
+        self.start = time.perf_counter()
+        self.next_report = self.start + progress_every
+        self.status, self.message = "ok", ""
+        self.steps = 0
+        self.last_report_t, self.last_report_steps = 0.0, 0
+
+    def stop(self, status: str, message: str):
+        self.status, self.message = status, message
+        return EventStatus.ReachedTermination(self.diagram, message)
+
+    def __call__(self, context):
+        # Called after every step, so it must cost next to nothing: the checks run every CHECK_EVERY steps
+        # (a non-finite state stays non-finite, a diverging one keeps diverging, the budget is in seconds).
+        self.steps += 1
+        if self.steps % self.CHECK_EVERY:
+            return self.SUCCEEDED
+        t = context.get_time()
+        if not _state_is_finite(context):
+            return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
+        x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
+        nq = self.plant.num_positions()
+        if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
+            return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= "
+                                       f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
+        now = time.perf_counter()
+        if self.wall_budget is not None and now - self.start > self.wall_budget:
+            return self.stop("timeout", f"wall-clock budget of {self.wall_budget:g} s exceeded at t = {t:.4g} s "
+                                        f"of {self.duration:g} s")
+        if self.progress is not None and now >= self.next_report:
+            mean_step = (t - self.last_report_t) / max(self.steps - self.last_report_steps, 1)
+            self.progress(ProgressReport(t, self.duration, now - self.start, mean_step,
+                                         mean_step < COLLAPSED_STEP_FRACTION * self.max_step, self.likely_cause))
+            self.next_report = now + self.progress_every
+            self.last_report_t, self.last_report_steps = t, self.steps
+        return self.SUCCEEDED

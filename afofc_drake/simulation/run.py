@@ -1,0 +1,83 @@
+"""Run a closed loop with Drake's Simulator: a scenario in, a ``RunResult`` (arrays and metrics) out.
+
+Knows nothing of fuzzy logic (it reads the loggers the diagram builder returns), nor of files or
+pages: ``afofc_drake.results`` saves a result, ``afofc_drake.pages`` draws it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from afofc_drake.diagrams import make_closed_loop_diagram, validate_loop
+from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
+from afofc_drake.simulation.logs import collect_arrays
+from afofc_drake.simulation.metrics import compute_metrics
+from afofc_drake.simulation.monitor import RunMonitor
+from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
+
+
+@dataclasses.dataclass
+class RunResult:
+    scenario: Scenario
+    arrays: dict[str, np.ndarray]  # see ARRAY_DOC
+    metrics: dict  # see compute_metrics and simulate ("status", "message", ...)
+
+    @property
+    def ok(self) -> bool:
+        return self.metrics.get("status", "ok") == "ok"
+
+    # Pickled through the scenario's YAML (Drake's SimulatorConfig does not pickle), so a result can
+    # travel from a sweep worker to the client.
+    def __getstate__(self):
+        return {"scenario": dump_scenario(self.scenario), "arrays": self.arrays, "metrics": self.metrics}
+
+    def __setstate__(self, state):
+        self.scenario = scenario_from_yaml_text(state["scenario"])
+        self.arrays, self.metrics = state["arrays"], state["metrics"]
+
+
+def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None,
+             progress_every: float = 2.0) -> RunResult:
+    """Validate, build, run for ``scenario.duration`` and return logged arrays plus metrics.
+
+    A run that fails is returned, not raised: ``metrics["status"]`` is "ok", "failed" (Drake's
+    integrator gave up, a non-finite value, or a plant state beyond ``DIVERGENCE_BOUND_Q`` /
+    ``DIVERGENCE_BOUND_V``, or any exception while stepping) or "timeout" (``wall_budget`` [s] of
+    wall-clock exceeded), ``metrics["message"]`` says when and why, and the arrays hold the logs up
+    to the time reached. ``progress(report)`` is called with a ``ProgressReport`` (time reached, wall
+    time, mean step, and whether the step has collapsed) every ``progress_every`` s of wall time.
+    Bad input still raises InputError, before anything is built.
+    """
+    validate_loop(scenario)
+    loop = make_closed_loop_diagram(scenario)
+    simulator = make_simulator(loop, scenario)
+    watch = RunMonitor(loop, scenario.duration, scenario.simulator.max_step_size, wall_budget, progress,
+                       progress_every, likely_causes(scenario))
+    simulator.set_monitor(watch)
+    start = time.perf_counter()
+    # A diverging run overflows on its way out; the monitor's message says what happened instead.
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        try:
+            simulator.Initialize()
+            simulator.AdvanceTo(scenario.duration)
+        except Exception as err:  # noqa: BLE001 (Drake raises RuntimeError, a Python block anything: a failed run is data)
+            t = simulator.get_context().get_time()
+            watch.status, watch.message = "failed", f"at t = {t:.4g} s: {' '.join(str(err).split())}"
+    wall = time.perf_counter() - start
+    arrays = collect_arrays(loop, simulator.get_context())
+    metrics = compute_metrics(arrays, scenario.steady_start)
+    metrics.update({
+        "status": watch.status,
+        "message": watch.message,
+        "t_end": float(simulator.get_context().get_time()),
+        "feedback": scenario.feedback,
+        "torque_bound": loop.torque_bound,
+        "joint_torque_bound": loop.joint_torque_bound,
+        "wall_time_s": wall,
+        "real_time_factor": simulator.get_context().get_time() / wall,
+        "integrator": integrator_statistics(simulator),
+    })
+    return RunResult(scenario, arrays, metrics)

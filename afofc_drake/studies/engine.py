@@ -1,0 +1,163 @@
+"""The engine of every study: cases (a named, validated scenario each) run as tasks on ``dask.distributed``.
+
+``engine()`` gives a client (the caller's, an existing scheduler's, or a ``LocalCluster`` of worker processes
+bound to 127.0.0.1, closed on exit); ``run_cases`` submits cases and hands each finished run to a callback as
+it completes. A run that fails, times out or loses its worker is an outcome with its status, never an
+exception. ``Progress`` is the one-line progress bar of sweep, compare, recovery and reproduce.
+"""
+
+import contextlib
+import dataclasses
+import os
+import sys
+import time
+from collections.abc import Callable
+
+from afofc_drake.diagrams import validate_loop
+from afofc_drake.scenario import Scenario, dump_scenario
+from afofc_drake.validation import InputError
+
+
+@dataclasses.dataclass
+class Case:
+    run: str  # stable name, e.g. "run-0003"
+    values: dict[str, str]  # swept field -> value (YAML text)
+    scenario: Scenario
+
+
+
+def check_case(scenario: Scenario) -> Scenario:
+    """Everything a run checks before it is built (the scenario, and its controller's own sections), so that
+    a study rejects a bad case before any worker starts."""
+    return validate_loop(scenario)
+
+
+def one_line(err: BaseException, limit: int = 300) -> str:
+    """An exception as one line of at most ``limit`` characters (a row's message, not a traceback)."""
+    text = f"{type(err).__name__}: {' '.join(str(err).split())}"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool) -> dict:
+    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status."""
+    from afofc_drake.scenario import scenario_from_yaml_text
+    from afofc_drake.simulation import simulate
+
+    start = time.perf_counter()
+    try:
+        result = simulate(scenario_from_yaml_text(scenario_yaml), wall_budget=run_timeout)
+        out = {"metrics": result.metrics, "result": result if keep_result else None}
+    except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
+        out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
+    out["task_wall_s"] = time.perf_counter() - start
+    return out
+
+
+# What a client needs to reach a tls:// scheduler (dask's config, e.g. ~/.config/dask/*.yaml or DASK_* variables).
+TLS_CLIENT_KEYS = ("distributed.comm.tls.ca-file", "distributed.comm.tls.client.cert")
+
+
+def check_tls_config(scheduler: str) -> None:
+    """For a ``tls://`` address, InputError naming the ``distributed.comm.tls.*`` keys that are not set (dask
+    would fail later with "TLS expects a ssl_context argument")."""
+    if not scheduler.startswith("tls://"):
+        return
+    import dask.config
+
+    missing = [key for key in TLS_CLIENT_KEYS if not dask.config.get(key, None)]
+    if missing:
+        raise InputError(f"--scheduler {scheduler}: a tls:// scheduler needs dask's TLS config, and "
+                         f"{', '.join(missing)} {'is' if len(missing) == 1 else 'are'} not set "
+                         "(see docs/clusters.md)")
+
+
+def make_client(workers: int | None = None, scheduler: str | None = None):
+    """A dask.distributed Client: an existing scheduler at ``scheduler``, else a LocalCluster of
+    ``workers`` single-threaded worker processes (default: the machine's cores) on localhost only."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        check_tls_config(scheduler)
+        return Client(scheduler)
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=40)
+    return Client(cluster)
+
+
+def close_client(client) -> None:
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+@contextlib.contextmanager
+def engine(client=None, workers: int | None = None, scheduler: str | None = None, needed: bool = True):
+    """``client`` itself when given; else, when ``needed``, a new ``make_client(workers, scheduler)``
+    closed on exit (else None: nothing to run, no cluster started)."""
+    if client is not None or not needed:
+        yield client
+        return
+    own = make_client(workers, scheduler)
+    try:
+        yield own
+    finally:
+        close_client(own)
+
+
+def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
+              keep_result: bool = False) -> None:
+    """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
+
+    A worker that dies (a crash, a kill) makes its run a failed row, not an exception.
+    """
+    from distributed import as_completed
+
+    if not cases:
+        return
+    submitted = [(client.submit(run_task, dump_scenario(case.scenario), run_timeout, keep_result, pure=False), case)
+                 for case in cases]
+    case_of = {future.key: case for future, case in submitted}
+    for future in as_completed([future for future, _ in submitted]):
+        case = case_of[future.key]
+        try:
+            outcome = future.result()
+        except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
+            outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None,
+                       "task_wall_s": float("nan")}
+        future.release()
+        on_done(case, outcome)
+
+
+def joint_values(metrics: dict, key: str, n: int) -> list[float]:
+    """``metrics[key]`` as n floats, NaN where a failed run has none."""
+    values = list(metrics.get(key, [])) + [float("nan")] * n
+    return [float(v) for v in values[:n]]
+
+
+
+class Progress:
+    """A count, the statuses so far and an ETA on one terminal line (one line per run when not a tty)."""
+
+    def __init__(self, total: int, already: int, stream=None):
+        self.total, self.done, self.already = total, already, already
+        self.counts = {}
+        self.stream = stream or sys.stderr
+        self.start = time.perf_counter()
+
+    def update(self, run: str, status: str) -> None:
+        self.done += 1
+        self.counts[status] = self.counts.get(status, 0) + 1
+        elapsed = time.perf_counter() - self.start
+        finished_here = self.done - self.already
+        eta = elapsed / finished_here * (self.total - self.done)
+        width = 24
+        filled = int(width * self.done / max(self.total, 1))
+        statuses = " ".join(f"{k} {v}" for k, v in sorted(self.counts.items()))
+        line = (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} ({statuses}) "
+                f"last {run}: {status}, ETA {eta:.0f} s")
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        print(line, end="\r" if tty and self.done < self.total else "\n", file=self.stream, flush=True)
+
+
