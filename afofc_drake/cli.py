@@ -16,9 +16,11 @@ import time
 
 def _cmd_check_model(args) -> int:
     from afofc_drake.models.crosscheck import check_model
-    from afofc_drake.models.robots import load_robot
+    from afofc_drake.models.robots import KNOWN_ROBOTS, load_robot, load_urdf_arm
+    from afofc_drake.models.urdf_arm import UrdfArm
 
-    report = check_model(load_robot(args.name), samples=args.samples, seed=args.seed)
+    robot = load_robot(args.name) if args.name in KNOWN_ROBOTS else load_urdf_arm(UrdfArm(file=args.name))
+    report = check_model(robot, samples=args.samples, seed=args.seed)
     print(report.table())
     print("PASS" if report.ok else "FAIL")
     if args.json:
@@ -72,14 +74,18 @@ def _cmd_run(args) -> int:
 
 def _cmd_list(args) -> int:
     from afofc_drake.models.robots import KNOWN_ROBOTS
+    from afofc_drake.models.urdf_arm import library_urdf_arms
     from afofc_drake.scenario import load_scenario, preset_names
 
     print("scenarios:")
     for name in preset_names():
         print(f"  {name:<34} {load_scenario(name).description}")
-    print("robots (check-model):")
+    print("robots (plant: !LibraryRobot {name: NAME}; afofc check-model NAME):")
     for name in KNOWN_ROBOTS:
         print(f"  {name}")
+    print("example-robot-data arms that load as !UrdfArm {file: PATH} (afofc check-model PATH):")
+    for path, joints in library_urdf_arms():
+        print(f"  {path:<58} {joints} joints")
     return 0
 
 
@@ -209,7 +215,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("check-model", help="cross-check M, C(q,v)v and G: closed form, Pinocchio, Drake")
-    p.add_argument("name", help=f"one of: {', '.join(KNOWN_ROBOTS)}")
+    p.add_argument("name", help=f"one of: {', '.join(KNOWN_ROBOTS)}; or a URDF file (see `afofc list`)")
     p.add_argument("--samples", type=_positive_int, default=200, help="random states (default 200)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="also write the report as JSON to this file")

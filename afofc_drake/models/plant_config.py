@@ -1,4 +1,4 @@
-"""The plant slot of a scenario: a ``TwoLinkArm`` in closed form or a named robot.
+"""The plant slot of a scenario: a ``TwoLinkArm`` in closed form, a named robot, or an arm from a URDF file.
 
 No ``from __future__ import annotations`` here: pydrake's YAML reader needs real types in the
 dataclass fields of a scenario.
@@ -12,8 +12,16 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import BodyIndex
 
-from afofc_drake.models.robots import KNOWN_ROBOTS, TWO_LINK_ROBOTS, effort_limits, load_robot, make_plant
+from afofc_drake.models.robots import (
+    KNOWN_ROBOTS,
+    TWO_LINK_ROBOTS,
+    effort_limits,
+    load_robot,
+    load_urdf_arm,
+    make_plant,
+)
 from afofc_drake.models.two_link import TwoLinkArm
+from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.validation import InputError
 
 
@@ -28,7 +36,7 @@ class LibraryRobot:
             raise InputError(f"{prefix}.name: unknown robot {self.name!r}; known robots: {', '.join(KNOWN_ROBOTS)}")
 
 
-PlantConfig = typing.Union[TwoLinkArm, LibraryRobot]  # noqa: UP007 (pydrake's YAML reads typing.Union)
+PlantConfig = typing.Union[TwoLinkArm, LibraryRobot, UrdfArm]  # noqa: UP007 (pydrake's YAML reads typing.Union)
 
 
 def make_loop_plant(config: PlantConfig, time_step: float = 0.0) -> MultibodyPlant:
@@ -36,7 +44,22 @@ def make_loop_plant(config: PlantConfig, time_step: float = 0.0) -> MultibodyPla
     if isinstance(config, TwoLinkArm):
         return make_plant(config, time_step)
     config.validate()
+    if isinstance(config, UrdfArm):
+        return load_urdf_arm(config, time_step).plant
     return load_robot(config.name, time_step).plant
+
+
+@cache
+def _urdf_arm_info(file: str, joints: tuple[str, ...]) -> tuple[int, tuple[float, ...]]:
+    prepared = prepare_urdf(file, joints)
+    return len(prepared.arm_joints), tuple(prepared.effort_limits[name] for name in prepared.arm_joints)
+
+
+def _info(config) -> tuple[int, tuple[float, ...]]:
+    config.validate()
+    if isinstance(config, UrdfArm):
+        return _urdf_arm_info(config.file, tuple(config.joints))
+    return _library_robot_info(config.name)
 
 
 @cache
@@ -49,22 +72,22 @@ def plant_num_joints(config: PlantConfig) -> int:
     """Joint count of a plant slot occupant, without building a diagram (cached per robot name)."""
     if isinstance(config, TwoLinkArm):
         return config.num_joints
-    config.validate()
-    return _library_robot_info(config.name)[0]
+    return _info(config)[0]
 
 
 def plant_effort_limits(config: PlantConfig) -> np.ndarray:
     """Per-joint effort limits [N m] that the model file declares (inf where it declares none)."""
     if isinstance(config, TwoLinkArm):
         return np.full(config.num_joints, np.inf)  # the generated URDF's 1e6 is a placeholder, not a limit
-    config.validate()
-    return np.array(_library_robot_info(config.name)[1])
+    return np.array(_info(config)[1])
 
 
 def two_link_arm_of(config: PlantConfig) -> TwoLinkArm | None:
     """The closed-form arm behind a plant slot occupant (a TwoLinkArm or a named paper arm), else None."""
     if isinstance(config, TwoLinkArm):
         return config
+    if isinstance(config, UrdfArm):
+        return None
     return TWO_LINK_ROBOTS.get(config.name)
 
 

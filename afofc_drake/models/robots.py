@@ -14,6 +14,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JointIndex
 
 from afofc_drake.models.two_link import PAPER_ARM, TwoLinkArm, two_link_urdf
+from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.validation import InputError
 
 ERD_PACKAGE = "example-robot-data"
@@ -50,13 +51,14 @@ def erd_share_dir() -> Path:
     raise FileNotFoundError(f"no robots/ folder among the files of {ERD_PACKAGE}")
 
 
-def _add_missing_actuators(plant: MultibodyPlant) -> None:
-    # URDFs without <transmission> (the double pendulums) give Drake no actuators.
+def _add_missing_actuators(plant: MultibodyPlant, effort_limits: dict | None = None) -> None:
+    # URDFs without <transmission> (the double pendulums, most files of a user's own) give Drake no actuators.
     actuated = {plant.get_joint_actuator(i).joint().index() for i in plant.GetJointActuatorIndices()}
     for i in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(i))
         if joint.num_velocities() > 0 and joint.index() not in actuated:
-            plant.AddJointActuator(f"{joint.name()}_actuator", joint)
+            limit = (effort_limits or {}).get(joint.name(), np.inf)
+            plant.AddJointActuator(f"{joint.name()}_actuator", joint, effort_limit=limit)
 
 
 def _weld_root(plant: MultibodyPlant, model_instance) -> None:
@@ -67,7 +69,8 @@ def _weld_root(plant: MultibodyPlant, model_instance) -> None:
             plant.WeldFrames(plant.world_frame(), plant.get_body(b).body_frame())
 
 
-def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, time_step: float):
+def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, time_step: float,
+                 effort_limits: dict | None = None):
     if not (np.isfinite(time_step) and time_step >= 0):
         raise InputError(f"time_step must be >= 0 [s], got {time_step!r}")
     plant = MultibodyPlant(time_step=time_step)
@@ -78,7 +81,7 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
     else:
         (model,) = parser.AddModelsFromString(urdf_text, "urdf")
     _weld_root(plant, model)
-    _add_missing_actuators(plant)
+    _add_missing_actuators(plant, effort_limits)
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -gravity])
     plant.Finalize()
     return plant
@@ -161,6 +164,14 @@ def load_robot(name: str, time_step: float = 0.0) -> Robot:
     model = pin.buildModelFromUrdf(str(path))
     model.gravity.linear = np.array([0.0, 0.0, -9.81])
     return Robot(name, plant, model, None, _joint_map(plant, model))
+
+
+def load_urdf_arm(config: UrdfArm, time_step: float = 0.0) -> Robot:
+    """Load a ``UrdfArm`` (see ``models.urdf_arm``) into Drake and Pinocchio from the same prepared text."""
+    prepared = prepare_urdf(config.file, tuple(config.joints))
+    plant = _drake_plant(prepared.text, None, config.gravity, time_step, prepared.effort_limits)
+    model = _pinocchio_from_xml(prepared.text, config.gravity)
+    return Robot(prepared.path.stem, plant, model, None, _joint_map(plant, model))
 
 
 def effort_limits(plant: MultibodyPlant) -> np.ndarray:

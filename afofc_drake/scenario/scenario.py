@@ -101,7 +101,7 @@ def _check_listed(name: str, config, sources: tuple[str, ...], field: str, n: in
 def validate_scenario(s: Scenario) -> Scenario:
     """Check every field; raise InputError naming the first bad one. Returns ``s``."""
     if not isinstance(s.plant, typing.get_args(PlantConfig)):
-        raise InputError(f"plant must be a !TwoLinkArm or a !LibraryRobot, got {type(s.plant).__name__}")
+        raise InputError(f"plant must be a !TwoLinkArm, a !LibraryRobot or a !UrdfArm, got {type(s.plant).__name__}")
     s.plant.validate("plant")
     n = s.num_joints
     if s.feedback not in FEEDBACK_KINDS:

@@ -1,0 +1,51 @@
+"""Markdown tables of measured results, made from result files (never typed by hand): the docs site's
+``hooks.py`` puts them into its pages, and anyone can print them from a folder of their own."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE
+
+
+def _joints(values) -> str:
+    return ", ".join(f"{float(v):.3g}" for v in values)
+
+
+def runs_markdown(runs_dir) -> str:
+    """One row per run folder under ``runs_dir`` (a reproduce's ``runs/``): worst-joint figures per joint.
+
+    Columns: steady RMS and max error [rad], peak torque [N m], integrator steps; steady = t >= steady_start."""
+    rows = ["| run | status | steady RMS error [rad] | steady max error [rad] | peak torque [N m] | steps |",
+            "|---|---|---|---|---|---|"]
+    folders = sorted(p.parent for p in Path(runs_dir).glob(f"*/{METRICS_FILE}"))
+    if not folders:
+        raise FileNotFoundError(f"no run folders (with {METRICS_FILE}) under {runs_dir}")
+    for folder in folders:
+        m = json.loads((folder / METRICS_FILE).read_text())
+        rows.append(f"| `{folder.name}` | {m['status']} | {_joints(m['steady_rms_error'])} | "
+                    f"{_joints(m['steady_max_error'])} | {_joints(m['peak_torque'])} | "
+                    f"{m['integrator']['num_steps_taken']} |")
+    return "\n".join(rows) + "\n"
+
+
+def recovery_markdown(csv_path) -> str:
+    """The recovery table: max_t |q_OF - q_SF| per joint for each eps, from recovery.csv."""
+    with open(csv_path) as f:
+        reader = list(csv.DictReader(f))
+    if not reader:
+        raise ValueError(f"{csv_path} has no rows")
+    joints = [k.removeprefix("max_dev_q").removesuffix("_rad") for k in reader[0] if k.startswith("max_dev_q")]
+    head = "| eps [s] | " + " | ".join(f"max \\|q{j}_OF - q{j}_SF\\| [rad]" for j in joints) + " |"
+    rows = [head, "|" + "---|" * (len(joints) + 1)]
+    for r in reader:
+        rows.append(f"| {float(r['eps']):g} | " + " | ".join(f"{float(r[f'max_dev_q{j}_rad']):.3g}" for j in joints)
+                    + " |")
+    return "\n".join(rows) + "\n"
+
+
+def scenario_text(folder) -> str:
+    """The scenario as run (scenario.yaml of a run folder), for a page to quote."""
+    return (Path(folder) / SCENARIO_FILE).read_text()

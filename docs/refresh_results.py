@@ -1,0 +1,40 @@
+"""Rewrite the result files the docs' tables are made from: ``afofc reproduce`` and ``afofc compare``, then
+copy their data files (not the pages) under docs/results/. Run it after a change that moves a figure:
+
+    .venv/bin/python docs/refresh_results.py [--workers N]
+"""
+
+import argparse
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+DOCS_RESULTS = Path(__file__).parent / "results"
+ARM_PRESETS = ("ur5-output-feedback", "double-pendulum-output-feedback")
+KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--workers", default="2")
+    args = parser.parse_args()
+    afofc = [sys.executable, "-m", "afofc_drake.cli"]
+    with tempfile.TemporaryDirectory() as tmp:
+        for command in (["reproduce", "--out", f"{tmp}/reproduce"], ["compare", "--out", f"{tmp}/compare"]):
+            subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
+        for preset in ARM_PRESETS:
+            subprocess.run([*afofc, "run", preset, "--out", f"{tmp}/arms/{preset}"], check=True)
+        shutil.rmtree(DOCS_RESULTS, ignore_errors=True)
+        for path in Path(tmp).rglob("*"):
+            if path.name in KEPT:
+                target = DOCS_RESULTS / path.relative_to(tmp)
+                target.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(path, target)
+    print(f"wrote {DOCS_RESULTS}/")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

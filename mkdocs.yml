@@ -1,0 +1,45 @@
+site_name: afofc_drake
+site_description: Adaptive fuzzy output-feedback control of robot manipulators as Drake block diagrams
+repo_name: afofc_drake
+docs_dir: docs
+strict: true
+theme:
+  name: material
+  features: [navigation.sections, content.code.copy]
+hooks:
+  - docs/hooks.py
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          options:
+            show_source: false
+            docstring_style: sphinx
+            show_root_heading: true
+            heading_level: 3
+            show_signature_annotations: true
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+exclude_docs: |
+  hooks.py
+  refresh_results.py
+  results/
+  sweep_tuned.txt
+nav:
+  - Home: index.md
+  - The controller as implemented: controller.md
+  - The loop and its parts: loop.md
+  - Presets and results: presets.md
+  - Arms: arms.md
+  - Sweeps and clusters: sweeps.md
+  - Baselines: baselines.md
+  - Sampled-data form: sampled.md
+  - Pages and replays: pages.md
+  - Benchmarks: benchmarks.md
+  - Caveats: caveats.md
+  - API reference: api.md
