@@ -19,7 +19,10 @@ def _cmd_check_model(args) -> int:
     from afofc_drake.models.robots import KNOWN_ROBOTS, load_robot, load_urdf_arm
     from afofc_drake.models.urdf_arm import UrdfArm
 
-    robot = load_robot(args.name) if args.name in KNOWN_ROBOTS else load_urdf_arm(UrdfArm(file=args.name))
+    if args.name in KNOWN_ROBOTS or not args.name.endswith(".urdf"):
+        robot = load_robot(args.name)  # an unknown name: one line listing the known robots
+    else:
+        robot = load_urdf_arm(UrdfArm(file=args.name))
     report = check_model(robot, samples=args.samples, seed=args.seed)
     print(report.table())
     print("PASS" if report.ok else "FAIL")

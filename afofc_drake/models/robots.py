@@ -158,7 +158,8 @@ def load_robot(name: str, time_step: float = 0.0) -> Robot:
         model = _pinocchio_from_xml(urdf, arm.g)
         return Robot(name, plant, model, arm, _joint_map(plant, model))
     if name not in ERD_ROBOTS:
-        raise InputError(f"unknown robot {name!r}; known robots: {', '.join(KNOWN_ROBOTS)}")
+        raise InputError(f"unknown robot {name!r}; known robots: {', '.join(KNOWN_ROBOTS)}; or a URDF file "
+                         "(`afofc list` shows the library's)")
     path = erd_urdf_path(name)
     plant = _drake_plant(None, path, 9.81, time_step)
     model = pin.buildModelFromUrdf(str(path))

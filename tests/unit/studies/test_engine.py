@@ -1,0 +1,26 @@
+"""The engine's client: a tls:// scheduler without dask's TLS config is one line naming the missing keys."""
+
+import dask.config
+import pytest
+
+from afofc_drake.studies.engine import TLS_CLIENT_KEYS, check_tls_config, make_client
+from afofc_drake.validation import InputError
+
+
+def test_a_tls_scheduler_without_tls_config_names_the_missing_keys():
+    with dask.config.set({key: None for key in TLS_CLIENT_KEYS}), pytest.raises(InputError) as caught:
+        make_client(scheduler="tls://127.0.0.1:8797")
+    message = str(caught.value)
+    assert all(key in message for key in TLS_CLIENT_KEYS) and "\n" not in message, message
+
+
+def test_a_partly_set_tls_config_names_only_what_is_missing(tmp_path):
+    with dask.config.set({"distributed.comm.tls.ca-file": str(tmp_path / "ca.pem"),
+                          "distributed.comm.tls.client.cert": None}), pytest.raises(InputError) as caught:
+        check_tls_config("tls://127.0.0.1:8797")
+    assert "distributed.comm.tls.client.cert is not set" in str(caught.value)
+    assert "ca-file" not in str(caught.value)
+
+
+def test_tcp_needs_no_tls_config():
+    check_tls_config("tcp://127.0.0.1:8786")  # returns without a word: nothing to check for tcp
