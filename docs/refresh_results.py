@@ -11,9 +11,21 @@ import sys
 import tempfile
 from pathlib import Path
 
+from afofc_drake.pages.tables import COMMAND_FILE
+
 DOCS_RESULTS = Path(__file__).parent / "results"
 ARM_PRESETS = ("ur5-output-feedback", "double-pendulum-output-feedback")
-KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md")
+# The generic preset on arms it was never tuned for: name -> the plant override.
+GENERIC_ARMS = {
+    "ur3": "plant=!LibraryRobot {name: ur3}",
+    "ur5": "plant=!LibraryRobot {name: ur5}",
+    "ur10": "plant=!LibraryRobot {name: ur10}",
+    "xarm7": "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}",
+    "panda": "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}",
+    "z1": "plant=!UrdfArm {file: z1_description/urdf/z1.urdf}",
+    "three-link-example": "plant=!UrdfArm {file: examples/three_link_arm.urdf}",
+}
+KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", COMMAND_FILE)
 
 
 def main() -> int:
@@ -26,6 +38,11 @@ def main() -> int:
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
         for preset in ARM_PRESETS:
             subprocess.run([*afofc, "run", preset, "--out", f"{tmp}/arms/{preset}"], check=True)
+        for name, plant in GENERIC_ARMS.items():
+            out = Path(tmp) / "generic" / name
+            # A run that fails is a row with its status (exit 1), not the end of the refresh.
+            subprocess.run([*afofc, "run", "arm-output-feedback", "--set", plant, "--out", str(out)], check=False)
+            (out / COMMAND_FILE).write_text(f"afofc run arm-output-feedback --set '{plant}' --out F\n")
         shutil.rmtree(DOCS_RESULTS, ignore_errors=True)
         for path in Path(tmp).rglob("*"):
             if path.name in KEPT:

@@ -12,6 +12,8 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import BodyIndex
 
+from afofc_drake.laws.home import least_coupled_home
+from afofc_drake.laws.joint_scale import square_wave_peak_acceleration
 from afofc_drake.models.robots import (
     KNOWN_ROBOTS,
     TWO_LINK_ROBOTS,
@@ -101,3 +103,37 @@ def scaled_mass_context(plant: MultibodyPlant, scale: float):
         body = plant.get_body(BodyIndex(index))
         body.SetMass(context, body.get_mass(context) * scale)
     return context
+
+
+@cache
+def _home_of(kind: str, key: tuple, amplitude: tuple[float, ...], wn: float) -> tuple[float, ...]:
+    config = LibraryRobot(*key) if kind == "LibraryRobot" else UrdfArm(key[0], list(key[1]), key[2])
+    plant = make_loop_plant(config)
+    context = plant.CreateDefaultContext()
+
+    def mass_matrix(q):
+        plant.SetPositions(context, q)
+        return plant.CalcMassMatrix(context)
+
+    def gravity(q):
+        plant.SetPositions(context, q)
+        return -plant.CalcGravityGeneralizedForces(context)
+
+    limits = effort_limits(plant)
+    effort = np.where(np.isfinite(limits), limits, 1e3)  # [N m] a joint with no limit: its gravity barely counts
+    home = least_coupled_home(mass_matrix, gravity, plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits(),
+                              np.asarray(amplitude), square_wave_peak_acceleration(amplitude, wn), effort)
+    return tuple(float(round(v, 3)) for v in home)
+
+
+def plant_home(config: PlantConfig, amplitude, wn: float) -> np.ndarray:
+    """[rad] the arm's own home posture for a filtered square-wave reference of ``amplitude`` [rad] per joint
+    and ``wn`` [rad/s]: zero for a ``TwoLinkArm``; else the least-coupled posture
+    (``laws.home.least_coupled_home``), rounded to 1 mrad."""
+    if isinstance(config, TwoLinkArm):
+        return np.zeros(config.num_joints)
+    config.validate()
+    amplitude = tuple(float(a) for a in amplitude)
+    if isinstance(config, UrdfArm):
+        return np.array(_home_of("UrdfArm", (config.file, tuple(config.joints), config.gravity), amplitude, wn))
+    return np.array(_home_of("LibraryRobot", (config.name,), amplitude, wn))

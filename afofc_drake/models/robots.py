@@ -189,3 +189,20 @@ def mass_matrix_at(plant: MultibodyPlant, q) -> np.ndarray:
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, np.asarray(q, dtype=float))
     return plant.CalcMassMatrix(context)
+
+
+def gravity_at(plant: MultibodyPlant, q) -> np.ndarray:
+    """G(q) [N m] of a finalized plant: the torque that holds the arm still at q."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, np.asarray(q, dtype=float))
+    return -plant.CalcGravityGeneralizedForces(context)
+
+
+def joint_damping(plant: MultibodyPlant) -> np.ndarray:
+    """[N m s/rad] each joint's viscous damping from the model file, in velocity order (0 where none)."""
+    damping = np.zeros(plant.num_velocities())
+    for index in plant.GetJointIndices():
+        joint = plant.get_joint(index)
+        if joint.num_velocities() == 1:
+            damping[joint.velocity_start()] = joint.default_damping_vector()[0]
+    return damping

@@ -26,6 +26,7 @@ from pydrake.systems.framework import DiagramBuilder
 from afofc_drake.models.plant_config import LibraryRobot, two_link_arm_of
 from afofc_drake.models.robots import ERD_PACKAGE, _weld_root, erd_share_dir, erd_urdf_path
 from afofc_drake.models.two_link import two_link_urdf
+from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import write_text_atomic
 
 FRAME_RATE = 25.0  # [1/s] replay frames (the log is decimated to this)
@@ -40,24 +41,34 @@ def _meshcat() -> Meshcat:
 
 
 def visual_urdf(plant_config) -> str:
-    """URDF text with visuals only, for any plant slot occupant."""
+    """URDF text with visuals only, for any plant slot occupant (a UrdfArm's extra joints fixed, as in the loop)."""
     arm = two_link_arm_of(plant_config)
     if arm is not None:
         return two_link_urdf(arm)
+    if isinstance(plant_config, UrdfArm):
+        return prepare_urdf(plant_config.file, tuple(plant_config.joints)).visual_text
     assert isinstance(plant_config, LibraryRobot)
     return re.sub(r"<collision.*?</collision>", "", erd_urdf_path(plant_config.name).read_text(), flags=re.DOTALL)
+
+
+def package_dirs(plant_config) -> dict:
+    """package name -> folder for the visuals' package:// URIs."""
+    if isinstance(plant_config, UrdfArm):
+        return dict(prepare_urdf(plant_config.file, tuple(plant_config.joints)).package_dirs)
+    return {ERD_PACKAGE: erd_share_dir()}
 
 
 def _simple_geometry(urdf: str) -> str:
     return re.sub(r"<mesh[^>]*/>", '<sphere radius="0.04"/>', urdf)
 
 
-def _add_arm(builder: DiagramBuilder, meshcat: Meshcat, urdf: str, prefix: str):
+def _add_arm(builder: DiagramBuilder, meshcat: Meshcat, urdf: str, prefix: str, packages: dict):
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
     plant.set_name(f"{prefix}_plant")
     scene_graph.set_name(f"{prefix}_scene_graph")
     parser = Parser(plant)
-    parser.package_map().Add(ERD_PACKAGE, str(erd_share_dir()))
+    for name, folder in packages.items():
+        parser.package_map().Add(name, str(folder))
     (model,) = parser.AddModelsFromString(urdf, "urdf")
     _weld_root(plant, model)
     plant.Finalize()
@@ -66,10 +77,10 @@ def _add_arm(builder: DiagramBuilder, meshcat: Meshcat, urdf: str, prefix: str):
     return plant
 
 
-def _build(meshcat: Meshcat, urdf: str):
+def _build(meshcat: Meshcat, urdf: str, packages: dict):
     builder = DiagramBuilder()
-    robot = _add_arm(builder, meshcat, urdf, "robot")
-    ghost = _add_arm(builder, meshcat, urdf, "ghost")
+    robot = _add_arm(builder, meshcat, urdf, "robot", packages)
+    ghost = _add_arm(builder, meshcat, urdf, "ghost", packages)
     return builder.Build(), robot, ghost
 
 
@@ -95,10 +106,10 @@ def replay_html(plant_config, t, q, q_desired) -> str:
     meshcat.DeleteRecording()
     urdf = visual_urdf(plant_config)
     try:
-        diagram, robot, ghost = _build(meshcat, urdf)
+        diagram, robot, ghost = _build(meshcat, urdf, package_dirs(plant_config))
     except RuntimeError:  # a mesh format Drake does not read: simple geometry instead
         meshcat.Delete()
-        diagram, robot, ghost = _build(meshcat, _simple_geometry(urdf))
+        diagram, robot, ghost = _build(meshcat, _simple_geometry(urdf), {})
     context = diagram.CreateDefaultContext()
     reach = _reach(robot, q_desired[0])
     offset = 2.2 * reach

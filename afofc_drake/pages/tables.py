@@ -49,3 +49,26 @@ def recovery_markdown(csv_path) -> str:
 def scenario_text(folder) -> str:
     """The scenario as run (scenario.yaml of a run folder), for a page to quote."""
     return (Path(folder) / SCENARIO_FILE).read_text()
+
+
+COMMAND_FILE = "command.txt"  # beside a run's data in docs/results: the command line that made it
+
+
+def arms_markdown(runs_dir) -> str:
+    """One row per run folder under ``runs_dir`` that holds a command.txt: the command, the status, the worst
+    joint's steady RMS error [rad], the largest |tau_j| as a fraction of its effort limit, the real-time
+    factor and the integrator steps."""
+    rows = [("| command | status | worst steady RMS error [rad] | steady RMS error per joint [rad] | "
+            "max \\|tau_j\\| / effort limit | real-time factor | steps |"), "|---|---|---|---|---|---|---|"]
+    folders = sorted(p.parent for p in Path(runs_dir).glob(f"*/{COMMAND_FILE}"))
+    if not folders:
+        raise FileNotFoundError(f"no run folders (with {COMMAND_FILE}) under {runs_dir}")
+    for folder in folders:
+        m = json.loads((folder / METRICS_FILE).read_text())
+        limits = m.get("effort_limits") or [float("inf")] * len(m["peak_torque"])
+        share = max(abs(t) / lim for t, lim in zip(m["peak_applied_torque"], limits))
+        command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
+        rows.append(f"| `{command}` | {m['status']} | {max(m['steady_rms_error']):.2g} | "
+                    f"{_joints(m['steady_rms_error'])} | {share:.2f} | {m['real_time_factor']:.1f} | "
+                    f"{m['integrator']['num_steps_taken']} |")
+    return "\n".join(rows) + "\n"

@@ -123,20 +123,36 @@ class EncoderConfig:
         return self.counts_per_rev == 0 and self.noise_std == 0.0
 
 
+# [kg m^2] the inertia the per-unit gains were tuned for: the UR5's largest M_ii at its home posture (shoulder
+# lift, M_22 at (0, -1.57, 1.57, -1.57, -1.57, 0)). Gains, boxes and budget under ``per_unit_inertia`` read as
+# "per this much joint inertia".
+UR5_REFERENCE_INERTIA = 2.62
+
+
 @dataclasses.dataclass
 class JointScaleConfig:
-    """Per-joint scale k_j of the fuzzy controller's torque: tau = diag(k) clip(tau_d + tau_s, -S, S).
+    """Per-joint scale k_j of the fuzzy controller's torque: tau = diag(k) clip(tau_d + tau_s, -S_j, S_j).
 
     Equivalent to scaling joint j's adaptation gains Gd, Gs, its boxes and its budget S by k_j (the
     laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF:
-    ``home_inertia`` uses k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1]; ``listed`` takes
-    ``values``. In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0
-    bounds that instead of M^-1 (Assumption 2): with k from the home inertia, M^-1 diag(k) is close
-    to I / max M_ii near home, which is what the scalar phi_g0 assumes.
+
+    - ``home_inertia``: k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1], relative to the arm itself;
+    - ``per_unit_inertia``: k_j = max(M_jj(q_home) / ``reference_inertia``, ``load_margin`` load_j / S), so
+      that the gains, boxes and budget are per unit of joint inertia and carry from arm to arm (the default
+      reference is the UR5's), while a joint whose load (gravity over the reference's range, plus M_jj
+      times the reference's peak acceleration) is large per unit of inertia keeps a budget that covers it
+      (``laws.joint_scale.per_unit_inertia_scale``);
+    - ``listed``: ``values``.
+
+    In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0 bounds that instead
+    of M^-1 (Assumption 2): with k from the home inertia, M^-1 diag(k) is close to a multiple of I near home,
+    which is what the scalar phi_g0 assumes.
     """
 
-    source: str = "none"  # "none" (k = 1), "home_inertia" or "listed"
+    source: str = "none"  # "none" (k = 1), "home_inertia", "per_unit_inertia" or "listed"
     values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
+    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia"
+    load_margin: float = 1.0  # [-] a joint's budget covers its load this many times, for "per_unit_inertia"
 
 
 @dataclasses.dataclass

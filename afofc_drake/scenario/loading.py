@@ -10,6 +10,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 
+from afofc_drake.models.plant_config import plant_home
 from afofc_drake.scenario.scenario import Scenario, validate_scenario
 from afofc_drake.validation import InputError, yaml_syntax_error
 
@@ -66,7 +67,7 @@ def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
         raise InputError(f"unknown scenario {name_or_path!r}: not a preset ({', '.join(preset_names())}) "
                          "nor a YAML file")
     scenario = _load(str(path), schema=Scenario, filename=str(path))
-    scenario = apply_overrides(scenario, overrides)
+    scenario = apply_overrides(scenario, overrides)  # then the per-joint lists are sized by the arm
     return validate_scenario(scenario)
 
 
@@ -90,7 +91,7 @@ def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
                 raise
             hint = _list_field_given_a_scalar(_raw_yaml(text, None), Scenario)
             raise InputError(f"override {key.strip()!r}: {hint or err}") from err
-    return scenario
+    return resolve_per_joint(scenario)
 
 
 def _variant_tags(scenario: Scenario, parts: list[str]) -> list[str]:
@@ -111,7 +112,38 @@ def _variant_tags(scenario: Scenario, parts: list[str]) -> list[str]:
 
 
 def scenario_from_yaml_text(text: str) -> Scenario:
-    return validate_scenario(_load("scenario", schema=Scenario, data=text))
+    return validate_scenario(resolve_per_joint(_load("scenario", schema=Scenario, data=text)))
+
+
+# Per-joint list fields: one entry applies to every joint. gains.Q has 2n entries: one entry applies to all,
+# two entries are (every position weight, every velocity weight).
+PER_JOINT_FIELDS = (("gains", "KP"), ("gains", "KD"), ("observer", "H1"), ("observer", "H2"),
+                    ("reference", "amplitude"), ("reference", "offset"), ("disturbance", "amplitude"),
+                    ("slotine_li", "Lambda"), ("slotine_li", "K"), ("joint_scale", "values"), ("actuation", "values"))
+
+
+def resolve_per_joint(scenario: Scenario) -> Scenario:
+    """The scenario with its per-joint lists sized by the arm: a one-entry list becomes one entry per joint,
+    gains.Q of one or two entries becomes 2n, and an empty reference.offset becomes the arm's own home
+    posture (``models.plant_config.plant_home``: the least-coupled posture over the reference's range).
+    Lists of any other length are left for ``validate_scenario`` to judge. Returns a new scenario."""
+    n = scenario.num_joints
+    changes = {}
+    for section, field in PER_JOINT_FIELDS:
+        value = getattr(getattr(scenario, section), field)
+        if len(value) == 1 and n != 1 and not isinstance(value[0], list):
+            changes.setdefault(section, {})[field] = list(value) * n
+    Q = scenario.gains.Q
+    if len(Q) == 1 or (n != 1 and len(Q) == 2):
+        changes.setdefault("gains", {})["Q"] = [Q[0]] * n + [Q[-1]] * n
+    if not scenario.reference.offset:
+        amplitude = changes.get("reference", {}).get("amplitude", scenario.reference.amplitude)
+        if len(amplitude) == n:  # else validate_scenario names the amplitude's length
+            changes.setdefault("reference", {})["offset"] = plant_home(scenario.plant, amplitude, scenario.reference.wn).tolist()
+    if not changes:
+        return scenario
+    return dataclasses.replace(scenario, **{section: dataclasses.replace(getattr(scenario, section), **fields)
+                                            for section, fields in changes.items()})
 
 
 def dump_scenario(scenario: Scenario) -> str:

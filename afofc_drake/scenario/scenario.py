@@ -41,7 +41,7 @@ from afofc_drake.validation import (
 
 FEEDBACK_KINDS = ("state", "output")
 DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
-JOINT_SCALE_SOURCES = ("none", "home_inertia", "listed")
+JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "listed")
 ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "listed")
 INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
                        "radau1", "radau3", "implicit_euler", "explicit_euler", "semi_explicit_euler",
@@ -127,6 +127,8 @@ def validate_scenario(s: Scenario) -> Scenario:
     s.robust.validate()
     s.observer.validate(n)
     _check_listed("joint_scale", s.joint_scale, JOINT_SCALE_SOURCES, "source", n)
+    require_positive("joint_scale.reference_inertia", s.joint_scale.reference_inertia)
+    require_nonnegative("joint_scale.load_margin", s.joint_scale.load_margin)
     _check_listed("actuation", s.actuation, ACTUATOR_LIMIT_SOURCES, "limit", n)
     if s.actuation.limit == "urdf" and not np.all(np.isfinite(plant_effort_limits(s.plant))):
         raise InputError(f"actuation.limit: urdf, but the model file of {s.plant} declares no effort limit on "

@@ -12,6 +12,7 @@ import time
 import numpy as np
 
 from afofc_drake.diagrams import make_closed_loop_diagram, validate_loop
+from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics
@@ -76,6 +77,7 @@ def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None
         "feedback": scenario.feedback,
         "torque_bound": loop.torque_bound,
         "joint_torque_bound": loop.joint_torque_bound,
+        "effort_limits": plant_effort_limits(scenario.plant).tolist(),  # [N m] the model file's (inf: none)
         "wall_time_s": wall,
         "real_time_factor": simulator.get_context().get_time() / wall,
         "integrator": integrator_statistics(simulator),

@@ -161,7 +161,7 @@ def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_b
     ("actuation.limit=listed", "actuation.values must have 2"),
     ("joint_scale.source=listed", "joint_scale.values must have 2"),
     ("joint_scale.source=inertia", "joint_scale.source"),
-    ("reference.offset=[0.1]", "reference.offset must have 2"),
+    ("reference.offset=[0.1, 0.2, 0.3]", "reference.offset must have 2"),
 ])
 @pytest.mark.usefixtures("no_diagram_build")
 def test_bad_arm_input_is_rejected_naming_the_field_before_any_build(override, field):

@@ -1,0 +1,35 @@
+"""The per-joint scale k of the fuzzy controller's torque, tau = diag(k) clip(tau_d + tau_s, -S, S)."""
+
+import numpy as np
+
+
+def square_wave_peak_acceleration(amplitude, wn: float) -> np.ndarray:
+    """[rad/s^2] a bound on |q_d''| of the filtered square wave per joint: a jump of 2 a through the critically
+    damped filter, whose step response's second derivative peaks at wn^2 per unit step (at the jump); reached
+    when the filter has settled before the jump."""
+    return 2.0 * np.abs(np.asarray(amplitude, dtype=float)) * wn**2
+
+
+def square_wave_peak_velocity(amplitude, wn: float) -> np.ndarray:
+    """[rad/s] a bound on |q_d'| of the filtered square wave per joint: wn^2 tau e^(-wn tau) peaks at wn / e per
+    unit step, so a jump of 2 a gives 2 a wn / e (reached when the filter has settled before the jump)."""
+    return 2.0 * np.abs(np.asarray(amplitude, dtype=float)) * wn / np.e
+
+
+def joint_load(inertia, gravity_over_range, damping, peak_velocity, peak_acceleration) -> np.ndarray:
+    """[N m] what joint j must hold along the reference: max |g_j| over its range, plus its joint damping
+    at the peak velocity, plus M_jj at the peak acceleration (coupling left out: the per-joint structure
+    does not see it)."""
+    return (np.asarray(gravity_over_range, dtype=float) + np.asarray(damping, dtype=float) * peak_velocity
+            + np.asarray(inertia, dtype=float) * peak_acceleration)
+
+
+def per_unit_inertia_scale(inertia, load, budget: float, reference_inertia: float, load_margin: float) -> np.ndarray:
+    """k_j = max(M_jj / M_ref, load_margin load_j / S).
+
+    The first term makes the gains, boxes and budget per unit of joint inertia (M_jj at the home posture
+    [kg m^2], M_ref [kg m^2]); the second keeps a joint whose load per unit of inertia is large
+    (``joint_load`` [N m]) from starving: its budget k_j S covers that load ``load_margin`` times (0: the
+    inertia term alone). S [N m] is the controller's own bound."""
+    inertia = np.asarray(inertia, dtype=float)
+    return np.maximum(inertia / reference_inertia, load_margin * np.asarray(load, dtype=float) / budget)

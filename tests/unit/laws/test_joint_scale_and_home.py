@@ -1,0 +1,70 @@
+"""The per-unit-inertia scale, the reference's peaks and the home search, against closed forms."""
+
+import numpy as np
+import pytest
+
+from afofc_drake.laws.home import cross_coupling, gravity_jacobian, least_coupled_home
+from afofc_drake.laws.joint_scale import (
+    joint_load,
+    per_unit_inertia_scale,
+    square_wave_peak_acceleration,
+    square_wave_peak_velocity,
+)
+from afofc_drake.laws.reference import filtered_square_wave
+from afofc_drake.scenario import ReferenceConfig
+
+
+def test_the_reference_peaks_match_the_closed_form_sampled_finely():
+    params = ReferenceConfig(period=8.0, amplitude=[0.5, 0.2], offset=[0.0, 0.0], wn=2.0)
+    t = np.linspace(0.0, 16.0, 160001)
+    v = filtered_square_wave(t, params, derivative=True)
+    a = np.gradient(v, t, axis=0)
+    # Bounds, reached when the filter has settled before a jump: at wn T/2 = 8 it is 0.3 % short of settled.
+    peak_v, bound_v = np.abs(v).max(axis=0), square_wave_peak_velocity(params.amplitude, params.wn)
+    assert np.all(peak_v <= bound_v), (peak_v, bound_v)
+    np.testing.assert_allclose(peak_v, bound_v, rtol=5e-3)
+    # q_d'' jumps at each step; its finite difference straddles the jump, so only the size is compared.
+    np.testing.assert_allclose(np.abs(a).max(axis=0), square_wave_peak_acceleration(params.amplitude, params.wn),
+                               rtol=5e-3)
+
+
+def test_the_scale_is_the_inertia_ratio_until_the_load_needs_more():
+    inertia = np.array([2.62, 0.5, 0.001])
+    load = joint_load(inertia, gravity_over_range=[10.0, 60.0, 0.0], damping=[0.0, 0.0, 2.0], peak_velocity=0.5,
+                      peak_acceleration=4.0)
+    np.testing.assert_allclose(load, [10 + 2.62 * 4, 60 + 0.5 * 4, 1.0 + 0.004])
+    k = per_unit_inertia_scale(inertia, load, budget=150.0, reference_inertia=2.62, load_margin=1.0)
+    np.testing.assert_allclose(k, [1.0, 62.0 / 150, 1.004 / 150])
+    k0 = per_unit_inertia_scale(inertia, load, budget=150.0, reference_inertia=2.62, load_margin=0.0)
+    np.testing.assert_allclose(k0, inertia / 2.62)
+
+
+def test_cross_coupling_is_zero_for_a_decoupled_arm_and_the_off_diagonal_share_otherwise():
+    A, a = np.array([4.0, 4.0]), np.array([0.5, 0.5])
+    np.testing.assert_allclose(cross_coupling(np.diag([3.0, 0.1]), np.diag([5.0, 1.0]), a, A), [0.0, 0.0])
+    M, dG = np.array([[2.0, 0.5], [0.5, 1.0]]), np.array([[0.0, 4.0], [0.0, 0.0]])
+    # joint 1: (0.5 * 4 + 4 * 0.5) / (2 * 4); joint 2: (0.5 * 4) / (1 * 4)
+    np.testing.assert_allclose(cross_coupling(M, dG, a, A), [0.5, 0.5])
+
+
+def test_the_gravity_jacobian_of_a_pendulum():
+    J = gravity_jacobian(lambda q: np.array([3.0 * np.sin(q[0]), 0.0]), np.array([0.4, 0.0]))
+    np.testing.assert_allclose(J, [[3.0 * np.cos(0.4), 0.0], [0.0, 0.0]], atol=1e-5)
+
+
+def test_the_home_search_finds_the_least_coupled_posture_of_a_known_arm():
+    """M(q) = [[2, c], [c, 1]] with c = cos(q1 - 0.7): decoupled only at q1 = 0.7 +- pi/2; no gravity."""
+    def mass_matrix(q):
+        c = 0.9 * np.cos(q[0] - 0.7)
+        return np.array([[2.0, c], [c, 1.0]])
+
+    home = least_coupled_home(mass_matrix, lambda q: np.zeros(2), [-3.0, -3.0], [3.0, 3.0], [0.0, 0.0],
+                              [4.0, 4.0], np.array([10.0, 10.0]))
+    assert home[0] == pytest.approx(0.7 - np.pi / 2, abs=0.03), home
+
+
+def test_the_home_search_keeps_the_reference_inside_the_limits():
+    home = least_coupled_home(lambda q: np.eye(2), lambda q: np.array([q[0] - 2.0, 0.0]), [-1.0, -1.0], [1.0, 1.0],
+                              [0.4, 0.4], [4.0, 4.0], np.array([1.0, 1.0]))
+    assert np.all(np.abs(home) <= 0.6 + 1e-12), home
+    assert home[0] == pytest.approx(0.6, abs=1e-9)  # gravity pulls it to the shrunk upper limit
