@@ -24,12 +24,19 @@ def joint_load(inertia, gravity_over_range, damping, peak_velocity, peak_acceler
             + np.asarray(inertia, dtype=float) * peak_acceleration)
 
 
-def per_unit_inertia_scale(inertia, load, budget: float, reference_inertia: float, load_margin: float) -> np.ndarray:
-    """k_j = max(M_jj / M_ref, load_margin load_j / S).
+def per_unit_inertia_scale(inertia, reference_inertia: float) -> np.ndarray:
+    """k_j = M_jj / M_ref: the gains, boxes and budget per unit of joint inertia (M_jj at the home posture
+    [kg m^2], M_ref [kg m^2])."""
+    return np.asarray(inertia, dtype=float) / reference_inertia
 
-    The first term makes the gains, boxes and budget per unit of joint inertia (M_jj at the home posture
-    [kg m^2], M_ref [kg m^2]); the second keeps a joint whose load per unit of inertia is large
-    (``joint_load`` [N m]) from starving: its budget k_j S covers that load ``load_margin`` times (0: the
-    inertia term alone). S [N m] is the controller's own bound."""
-    inertia = np.asarray(inertia, dtype=float)
-    return np.maximum(inertia / reference_inertia, load_margin * np.asarray(load, dtype=float) / budget)
+
+def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin: float) -> np.ndarray:
+    """b_j >= 1, the factor on joint j's fuzzy box such that its budget k_j (b_j S1 + S2) covers
+    ``load_margin`` x its load [N m] (``joint_load``).
+
+    Scaling joint j's fuzzy output by b_j and its adaptation gain by 1 / b_j is the same loop as widening its
+    consequent box b_j times (Psi_j = b_j Theta_j obeys Psi_j' = Gd xi s_j, box b_j [lo, hi]): the budget grows,
+    the adaptation's speed does not. A joint whose load per unit of inertia is large (gravity, damping) so
+    keeps the budget it needs without stiffer gains. S1, S2 [N m] are the fuzzy and robust bounds."""
+    need = load_margin * np.asarray(load, dtype=float) / np.asarray(k, dtype=float)
+    return np.maximum(1.0, (need - robust_bound) / fuzzy_bound)

@@ -137,11 +137,12 @@ class JointScaleConfig:
     laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF:
 
     - ``home_inertia``: k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1], relative to the arm itself;
-    - ``per_unit_inertia``: k_j = max(M_jj(q_home) / ``reference_inertia``, ``load_margin`` load_j / S), so
-      that the gains, boxes and budget are per unit of joint inertia and carry from arm to arm (the default
-      reference is the UR5's), while a joint whose load (gravity over the reference's range, plus M_jj
-      times the reference's peak acceleration) is large per unit of inertia keeps a budget that covers it
-      (``laws.joint_scale.per_unit_inertia_scale``);
+    - ``per_unit_inertia``: k_j = M_jj(q_home) / ``reference_inertia``, so that the gains, boxes and budget
+      are per unit of joint inertia and carry from arm to arm (the default reference is the UR5's). A joint
+      whose load (gravity over the reference's range, its damping at the peak velocity, M_jj at the peak
+      acceleration) is large per unit of inertia gets a fuzzy box b_j >= 1 times wider, with its adaptation
+      gain / b_j, so that its budget covers ``load_margin`` x that load without stiffer adaptation
+      (``laws.joint_scale.budget_factor``);
     - ``listed``: ``values``.
 
     In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0 bounds that instead
@@ -152,7 +153,7 @@ class JointScaleConfig:
     source: str = "none"  # "none" (k = 1), "home_inertia", "per_unit_inertia" or "listed"
     values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
     reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia"
-    load_margin: float = 1.0  # [-] a joint's budget covers its load this many times, for "per_unit_inertia"
+    load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for "per_unit_inertia"
 
 
 @dataclasses.dataclass

@@ -1,7 +1,7 @@
 """Scenarios: every number a run depends on, in one typed tree loaded from YAML.
 
 Loaded with ``pydrake.common.yaml.yaml_load_typed``; the presets live in
-``afofc_drake/presets/*.yaml``, and a user's own YAML file works the same way (fields it leaves
+``afofc_drake/scenario/presets/*.yaml``, and a user's own YAML file works the same way (fields it leaves
 out keep the defaults below, which are the paper's Section V values). ``validate_scenario``
 checks every field, naming it, before any diagram is built or simulation started.
 """

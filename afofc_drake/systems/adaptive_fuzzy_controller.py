@@ -27,10 +27,12 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
     held between ticks as long as x is.
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
     xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
+    ``gain_scale`` (n, optional) multiplies joint j's adaptation gain: Gd c_j (the joint budget factor of
+    ``laws.joint_scale.budget_factor`` sets c_j = 1 / b_j).
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int = 2,
-                 theta0=None, *, sample_period: float = 0.0):
+                 theta0=None, *, sample_period: float = 0.0, gain_scale=None):
         super().__init__()
         params.validate()
         self.basis, self.params, self.n = basis, params, num_joints
@@ -46,6 +48,10 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
             raise InputError(f"fuzzy theta0 must have R n = {R * n} entries, got {theta0.size}")
         check_box("fuzzy", params.lo, params.hi, params.delta, "theta0", theta0)
         self.sample_period = float(sample_period)
+        # Gd per joint column: Gd c_j, with c_j = gain_scale[j] (1 when not given).
+        self._gamma = params.gamma if gain_scale is None else params.gamma * np.asarray(gain_scale, dtype=float)
+        if np.ndim(self._gamma) and np.shape(self._gamma) != (n,):
+            raise InputError(f"fuzzy gain_scale must have {n} entries, got {np.size(gain_scale)}")
         self._last_x, self._last_xi = None, None
         if self.sample_period > 0:
             state_index = self.DeclareDiscreteState(BasicVector(theta0))
@@ -89,7 +95,7 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
         p = self.params
         # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy
         # (xi broadcasts over the joints for a full grid; a per-joint Xi is already (n, R)).
-        raw = ((p.gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
+        raw = ((self._gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
         return project(theta, raw, p.lo, p.hi, p.delta)
 
     def _tick(self, context, discrete_state):

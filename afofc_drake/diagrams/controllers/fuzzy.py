@@ -1,11 +1,12 @@
 """The fuzzy controller as the controller slot's first occupant (state or output feedback).
 
-    e  = (q_d - q, q_d' - q') or e_hat            (controller_slot.add_error_source)
+    e  = (q_d - q, q_d' - q') or e_hat            (slot.add_error_source)
     s  = phi_g0 B^T P e                           (sliding_gain, MatrixGain)
     x  = (q, q_d' - e2)                           (fuzzy_input, MatrixGain): (q, q') or (q, v_hat)
-    tau = K clip(tau_d(x) + tau_s(s), -S_j, S_j)  (fuzzy_controller, robust_term, torque_sum, saturation,
-                                                   joint_scale when K = diag(k) != I)
-    S_j = min(S, effort_limit_j / k_j)            (the budget k_j S capped by the joint's effort limit)
+    tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   (fuzzy_controller, [fuzzy_budget], robust_term, torque_sum,
+                                                     saturation, joint_scale when K = diag(k) != I)
+    S_j = min(b_j S1 + S2, effort_limit_j / k_j)      (the budget capped by the joint's effort limit)
+    B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from afofc_drake.diagrams.controllers.slot import (
 )
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
+    budget_factor,
     joint_load,
     per_unit_inertia_scale,
     square_wave_peak_acceleration,
@@ -35,24 +37,34 @@ from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 
 
-def joint_scale(scenario: Scenario, inputs: ControllerInputs, budget: float) -> np.ndarray:
-    """k (n) [-]: ones, listed, M_jj(q_home) / max_i M_ii(q_home), or per unit of inertia with the load covered
-    (``laws.joint_scale.per_unit_inertia_scale``), from the plant (model knowledge)."""
+def joint_scale(scenario: Scenario, inputs: ControllerInputs) -> np.ndarray:
+    """k (n) [-]: ones, listed, M_jj(q_home) / max_i M_ii(q_home) or M_jj(q_home) / M_ref, from the plant
+    (model knowledge)."""
     config = scenario.joint_scale
     if config.source == "listed":
         return np.asarray(config.values, dtype=float)
+    if config.source == "none":
+        return np.ones(inputs.num_joints)
     inertia = np.diag(mass_matrix_at(inputs.plant, scenario.home))
     if config.source == "home_inertia":
         return inertia / inertia.max()
-    if config.source == "per_unit_inertia":
-        a = np.asarray(scenario.reference.amplitude, dtype=float)
-        corners = (scenario.home - a, scenario.home, scenario.home + a)  # the reference's range, every joint at once
-        gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
-        wn = scenario.reference.wn
-        load = joint_load(inertia, gravity, joint_damping(inputs.plant), square_wave_peak_velocity(a, wn),
-                          square_wave_peak_acceleration(a, wn))
-        return per_unit_inertia_scale(inertia, load, budget, config.reference_inertia, config.load_margin)
-    return np.ones(inputs.num_joints)
+    return per_unit_inertia_scale(inertia, config.reference_inertia)
+
+
+def joint_budget_factor(scenario: Scenario, inputs: ControllerInputs, k: np.ndarray) -> np.ndarray:
+    """b (n) >= 1 under ``per_unit_inertia`` (``laws.joint_scale.budget_factor``, the load from the URDF along
+    the reference); ones otherwise."""
+    config = scenario.joint_scale
+    if config.source != "per_unit_inertia" or config.load_margin == 0:
+        return np.ones(inputs.num_joints)
+    a = np.asarray(scenario.reference.amplitude, dtype=float)
+    corners = (scenario.home - a, scenario.home, scenario.home + a)  # the reference's range, every joint at once
+    gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
+    wn = scenario.reference.wn
+    inertia = np.diag(mass_matrix_at(inputs.plant, scenario.home))
+    load = joint_load(inertia, gravity, joint_damping(inputs.plant), square_wave_peak_velocity(a, wn),
+                      square_wave_peak_acceleration(a, wn))
+    return budget_factor(load, k, scenario.fuzzy.torque_bound(), scenario.robust.torque_bound(), config.load_margin)
 
 
 def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> ControllerOutputs:
@@ -71,19 +83,27 @@ def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: Co
     # Position sets centred on the home posture (the paper's arm: home = 0).
     basis = make_rule_base(scenario.fuzzy.rule_base, n, scenario.home)
     h = scenario.sampling.period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
-    controller = add("fuzzy_controller", AdaptiveFuzzyController(basis, scenario.fuzzy, n, sample_period=h))
+    k = joint_scale(scenario, inputs)
+    b = joint_budget_factor(scenario, inputs, k)  # ones but where a joint's load needs a wider fuzzy box
+    controller = add("fuzzy_controller", AdaptiveFuzzyController(
+        basis, scenario.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
     robust = add("robust_term", RobustAdaptiveTerm(scenario.robust, n, sample_period=h))
     builder.Connect(fuzzy_input, controller.GetInputPort("x"))
     builder.Connect(sliding.get_output_port(), controller.GetInputPort("s"))
     builder.Connect(sliding.get_output_port(), robust.GetInputPort("s"))
 
     torque_sum = add("torque_sum", Adder(2, n))
-    builder.Connect(controller.GetOutputPort("tau_d"), torque_sum.get_input_port(0))
+    tau_d = controller.GetOutputPort("tau_d")
+    if not np.all(b == 1.0):
+        budget = add("fuzzy_budget", MatrixGain(np.diag(b)))
+        builder.Connect(tau_d, budget.get_input_port())
+        tau_d = budget.get_output_port()
+    builder.Connect(tau_d, torque_sum.get_input_port(0))
     builder.Connect(robust.GetOutputPort("tau_s"), torque_sum.get_input_port(1))
-    bound = scenario.fuzzy.torque_bound() + scenario.robust.torque_bound()  # S = S1 + S2, eq. (17)
-    k = joint_scale(scenario, inputs, bound)
-    # Each joint's budget k_j S is capped by its effort limit: S_j = min(S, limit_j / k_j) before the scale.
-    per_joint = np.minimum(bound, plant_effort_limits(scenario.plant) / k)
+    # S_j = b_j S1 + S2 (eq. 17, with joint j's fuzzy box b_j times wider), and each joint's budget k_j S_j
+    # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / k_j) before the scale.
+    bounds = b * scenario.fuzzy.torque_bound() + scenario.robust.torque_bound()
+    per_joint = np.minimum(bounds, plant_effort_limits(scenario.plant) / k)
     saturation = add("saturation", Saturation(-per_joint, per_joint))
     builder.Connect(torque_sum.get_output_port(), saturation.get_input_port())
     tau = saturation.get_output_port()

@@ -1,13 +1,12 @@
 """The controller slot: what every occupant reads and writes, and the tracking-error source that
-the Theorem 1 and Theorem 2 loops differ in. The registry of occupants is
-``closed_loop.CONTROLLER_BUILDERS``.
+the Theorem 1 and Theorem 2 loops differ in. The table of occupants is ``controllers.CONTROLLERS``.
 
 Contract of an occupant, ``add_<name>(builder, scenario, inputs) -> ControllerOutputs``:
 reads ``inputs.q`` (measured q, n) [rad], ``inputs.x_desired`` = (q_d [rad], q_d' [rad/s]) (2n),
 ``inputs.a_desired`` = q_d'' (n) [rad/s^2] and, under state feedback only, ``inputs.v`` (the plant's
 q', n) [rad/s]; writes ``tau`` (n) [N m]. ``add_state_estimate`` gives (q, q') or (q, v_hat).
 It adds its blocks under its own names and may name further signals for the loggers.
-A new controller is a new entry of ``CONTROLLER_BUILDERS``, never a branch in another's builder.
+A new controller is a new entry of ``CONTROLLERS``, never a branch in another's builder.
 """
 
 from __future__ import annotations

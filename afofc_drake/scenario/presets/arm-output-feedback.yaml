@@ -1,10 +1,12 @@
 # Any serial arm, output feedback: the UR5 preset's gains read per unit of joint inertia. Switch the arm with
 # --set 'plant=!UrdfArm {file: PATH}' (or !LibraryRobot {name: ...}); nothing here is sized for one arm.
 # - Every per-joint list has one entry, which applies to every joint (gains.Q: position, velocity weights).
-# - reference.offset: [] is the arm's own home posture: its zero configuration, clipped into the joint limits.
+# - reference.offset: [] is the arm's own home posture: the least-coupled posture over the reference's range
+#   (laws.home: the least of each joint's load comes from the other joints' motion), found by a seeded search.
 #   Give a sized list for another home, e.g. --set 'reference.offset=[0, -0.5, 0, 0.8, 0, 1.3, 0]'.
 # - k_j = M_jj(q_home) / 2.62 kg m^2 (the UR5's largest home inertia, which the gains were tuned for), and each
-#   joint's budget k_j S is capped by the file's effort limit.
+#   joint's budget k_j S is capped by the file's effort limit; where a joint's load (gravity, damping, the
+#   reference's acceleration) needs more, its fuzzy box widens (load_margin: the budget covers twice the load).
 # - Error-controlled steps: the stable step follows the arm (the UR3 needs about 1 ms where the UR5 takes 5 ms).
 description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback
 feedback: output
@@ -17,7 +19,7 @@ gains: {KP: [150.0], KD: [120.0], Q: [30.0, 1.0], phi_g0: 1.0}
 fuzzy: {gamma: 1.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
 robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
 observer: {eps: 0.0025, H1: [1.0], H2: [1.0]}
-joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 1.0}
+joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0}
 actuation: {limit: urdf}
 disturbance: {kind: none, amplitude: [0.0]}
 simulator: {integration_scheme: runge_kutta3, max_step_size: 0.005, accuracy: 1.0e-4, use_error_control: true}

@@ -25,5 +25,5 @@ actuation: {limit: urdf}
 disturbance: {kind: none, amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
 # Fixed 5 ms RK3 steps: the step is limited by stability (observer poles at 1/eps = 400 rad/s), not by
 # accuracy; error control bounces on that edge and wastes 13 % of the evaluations in rejected steps.
-# tests/test_arms.py checks this run against an error-controlled one at accuracy 1e-6.
+# tests/integration/test_arms.py checks this run against an error-controlled one at accuracy 1e-6.
 simulator: {integration_scheme: runge_kutta3, max_step_size: 0.005, use_error_control: false}

@@ -5,6 +5,7 @@ import pytest
 
 from afofc_drake.laws.home import cross_coupling, gravity_jacobian, least_coupled_home
 from afofc_drake.laws.joint_scale import (
+    budget_factor,
     joint_load,
     per_unit_inertia_scale,
     square_wave_peak_acceleration,
@@ -28,15 +29,17 @@ def test_the_reference_peaks_match_the_closed_form_sampled_finely():
                                rtol=5e-3)
 
 
-def test_the_scale_is_the_inertia_ratio_until_the_load_needs_more():
+def test_the_load_and_the_budget_factor_in_closed_form():
     inertia = np.array([2.62, 0.5, 0.001])
     load = joint_load(inertia, gravity_over_range=[10.0, 60.0, 0.0], damping=[0.0, 0.0, 2.0], peak_velocity=0.5,
                       peak_acceleration=4.0)
     np.testing.assert_allclose(load, [10 + 2.62 * 4, 60 + 0.5 * 4, 1.0 + 0.004])
-    k = per_unit_inertia_scale(inertia, load, budget=150.0, reference_inertia=2.62, load_margin=1.0)
-    np.testing.assert_allclose(k, [1.0, 62.0 / 150, 1.004 / 150])
-    k0 = per_unit_inertia_scale(inertia, load, budget=150.0, reference_inertia=2.62, load_margin=0.0)
-    np.testing.assert_allclose(k0, inertia / 2.62)
+    k = per_unit_inertia_scale(inertia, reference_inertia=2.62)
+    np.testing.assert_allclose(k, inertia / 2.62)
+    b = budget_factor(load, k, fuzzy_bound=100.0, robust_bound=50.0, load_margin=2.0)
+    # joint 1: 2 x 20.48 / 1 = 41 N m < S2 + S1: no widening; joint 2: (2 x 62 / k2 - 50) / 100; joint 3 likewise
+    np.testing.assert_allclose(b, [1.0, (2 * 62 / k[1] - 50) / 100, (2 * 1.004 / k[2] - 50) / 100])
+    assert np.all(k * (b * 100.0 + 50.0) >= 2.0 * load - 1e-9)  # every budget covers twice its load
 
 
 def test_cross_coupling_is_zero_for_a_decoupled_arm_and_the_off_diagonal_share_otherwise():
@@ -68,3 +71,16 @@ def test_the_home_search_keeps_the_reference_inside_the_limits():
                               [0.4, 0.4], [4.0, 4.0], np.array([1.0, 1.0]))
     assert np.all(np.abs(home) <= 0.6 + 1e-12), home
     assert home[0] == pytest.approx(0.6, abs=1e-9)  # gravity pulls it to the shrunk upper limit
+
+
+def test_a_wider_box_equals_a_scaled_output_with_a_scaled_down_gain():
+    """budget_factor's claim: project(b theta, b rate, b lo, b hi, b delta) = b project(theta, rate, lo, hi, delta),
+    so Psi = b Theta with gain Gd and box b [lo, hi] moves exactly as b x (Theta with gain Gd / b, box [lo, hi])."""
+    from afofc_drake.laws.adaptation import project
+
+    rng = np.random.default_rng(3)
+    theta = rng.uniform(-12.0, 12.0, 400)  # inside, in the boundary layer, and beyond it
+    rate = rng.normal(0.0, 50.0, 400)
+    for b in (1.7, 25.0):
+        np.testing.assert_allclose(project(b * theta, b * rate, -10.0 * b, 10.0 * b, 0.5 * b),
+                                   b * project(theta, rate, -10.0, 10.0, 0.5), rtol=1e-12, atol=1e-12)

@@ -30,7 +30,7 @@ def test_a_users_file_gets_actuators_and_its_finger_is_fixed():
     assert "<collision" not in prepared.text and "<visual" not in prepared.text and "<visual" in prepared.visual_text
     assert 'name="finger_joint" type="fixed"' in prepared.text
     assert plant_num_joints(arm) == 3
-    np.testing.assert_array_equal(plant_effort_limits(arm), [60, 30, 10])
+    np.testing.assert_array_equal(plant_effort_limits(arm), [120, 60, 20])
     robot = load_urdf_arm(arm)
     assert robot.plant.num_actuators() == 3 and check_model(robot, samples=10).ok
 

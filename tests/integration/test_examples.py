@@ -1,0 +1,38 @@
+"""Every example runs (short durations) and does what its docstring says."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_controller_of_your_own_fills_the_slot_and_tracks(monkeypatch):
+    from afofc_drake.diagrams import controllers
+
+    monkeypatch.setattr(controllers, "CONTROLLERS", dict(controllers.CONTROLLERS))  # the example registers my-pd
+    metrics = _load("custom_controller").main(["--duration", "2"])
+    assert metrics["status"] == "ok" and max(metrics["steady_rms_error"]) < 0.05, metrics["steady_rms_error"]
+
+
+def test_an_arm_from_a_urdf_file_runs_within_its_effort_limits():
+    metrics = _load("urdf_arm").main(["--duration", "2"])
+    assert metrics["status"] == "ok", metrics["message"]
+    assert len(metrics["steady_rms_error"]) == 3 and np.all(np.isfinite(metrics["steady_rms_error"]))
+    assert np.all(np.array(metrics["peak_applied_torque"]) <= np.array(metrics["effort_limits"]) + 1e-9)
+
+
+@pytest.mark.slow
+def test_a_sweep_from_python_writes_its_rows(tmp_path):
+    rows = _load("sweep_from_python").main(["--out", str(tmp_path / "sweep"), "--duration", "1", "--workers", "2"])
+    assert sorted(r["observer.eps"] for r in rows) == ["0.005", "0.01", "0.02"]
+    assert all(r["status"] == "ok" for r in rows), rows
