@@ -140,6 +140,28 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _cmd_tune(args) -> int:
+    import dataclasses
+
+    from afofc_drake.results import require_writable
+    from afofc_drake.results.files import REPORT_FILE, TUNE_BEST, TUNE_CSV
+    from afofc_drake.studies.tune import load_tune_spec, run_tune
+
+    spec = load_tune_spec(args.spec)  # every key checked before any trial starts
+    if args.trials is not None:
+        spec = dataclasses.replace(spec, trials=args.trials)
+    require_writable(args.out)
+    where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
+    print(f"tune of {spec.trials} trials ({spec.sampler}, {len(spec.space)} parameters) on {where} into {args.out}/",
+          flush=True)
+    summary = run_tune(spec, args.out, workers=args.workers, scheduler=args.scheduler, run_timeout=args.run_timeout,
+                       log=lambda msg: print(msg, flush=True))
+    best = f"trial {summary.best_trial}, {summary.best_value:.4g} rad" if summary.best_trial is not None else "none"
+    print(f"{summary.finished} trials finished ({summary.ran} this call, {summary.wall_s:.0f} s); best: {best}")
+    print(f"wrote {args.out}/ ({TUNE_CSV}, {TUNE_BEST}, {REPORT_FILE})")
+    return 0
+
+
 def _cmd_compare(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES
@@ -255,6 +277,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
     p.add_argument("--keep-logs", action="store_true", help="also save each run's folder under FOLDER/runs/")
     p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser("tune", help="tune a scenario's gains with Optuna on the Dask engine, resumable; writes "
+                                    "trials.csv, best.yaml and report.html")
+    p.add_argument("spec", help="tune spec YAML (base, set, space, trials, seed, sampler)")
+    p.add_argument("--out", required=True, help="tune folder: the study, trials.csv, best.yaml, report.html")
+    p.add_argument("--trials", type=_positive_int, help="finished trials to reach (default: the spec's)")
+    _add_engine_options(p)
+    p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one trial [s] (default: "
+                                                               "derived from the base run's wall time)")
+    p.set_defaults(func=_cmd_tune)
 
     p = sub.add_parser("compare", help="the fuzzy controller against computed torque, PD and Slotine-Li under "
                                        "disturbance, mass mismatch, encoder effects and a torque limit")

@@ -1,0 +1,415 @@
+"""Tuning: a scenario's gains found by Optuna, trials run on the Dask engine, resumable from the folder.
+
+A tune spec (YAML, ``TuneSpec``) is a base scenario, overrides for every trial, and a search space over
+dotted scenario fields. Trials run as tasks on the study engine, as many in flight as there are workers
+(Optuna's ask and tell), each with a wall budget derived from the base run's wall time.
+
+- Objective: the worst joint's steady RMS error [rad], minimised.
+- A trial that fails or times out is recorded as failed, with its reason. A trial whose applied torque
+  exceeds a joint's effort limit (or the spec's ``peak_torque_limit``) is completed but infeasible
+  (Optuna's constraints: the samplers prefer feasible trials). Neither stops the tune.
+- The study lives in ``FOLDER/study.journal`` (Optuna's journal storage). A killed tune keeps every finished
+  trial; the same command resumes up to ``trials``; a different spec into the same folder is refused.
+- Outputs: ``trials.csv``, ``best.yaml`` (the best feasible trial's complete scenario: ``afofc run best.yaml``
+  gives its metrics again) and ``report.html`` with the optimisation history and the objective against
+  each parameter.
+"""
+
+# No `from __future__ import annotations`: pydrake's YAML reader needs real types in TuneSpec.
+
+import csv
+import dataclasses
+import hashlib
+import io
+import math
+import time
+import typing
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+
+from afofc_drake.diagrams import validate_loop
+from afofc_drake.results.atomic import write_text_atomic
+from afofc_drake.results.files import REPORT_FILE, TUNE_BEST, TUNE_CSV, TUNE_HISTORY, TUNE_SLICE, TUNE_SPEC, TUNE_STUDY
+from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario
+from afofc_drake.studies.engine import engine, joint_values, one_line, run_task
+from afofc_drake.validation import InputError, yaml_syntax_error
+
+SAMPLERS = ("tpe", "random", "cmaes")
+STUDY_NAME = "afofc-tune"
+
+
+@dataclasses.dataclass
+class SearchRange:
+    """One searched field: ``low``/``high`` (with ``log``) or ``choices``. For a list field, ``entries`` names the
+    indices the one searched value is written to (empty: every entry)."""
+
+    low: typing.Optional[float] = None  # noqa: UP045 (pydrake's YAML reads typing.Optional)
+    high: typing.Optional[float] = None  # noqa: UP045
+    log: bool = False
+    choices: list[float] = dataclasses.field(default_factory=list)
+    entries: list[int] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass
+class TuneSpec:
+    base: str = "arm-output-feedback"  # a preset name or a scenario YAML path (relative to the spec)
+    set: list[str] = dataclasses.field(default_factory=list)  # overrides for every trial, as --set
+    space: dict[str, SearchRange] = dataclasses.field(default_factory=dict)  # dotted field -> its range
+    trials: int = 40  # finished trials to reach (failed ones count; interrupted ones do not)
+    seed: int = 0  # the sampler's seed
+    sampler: str = "tpe"  # tpe, random or cmaes
+    wall_budget_factor: float = 8.0  # [-] a trial's wall budget = this x the base run's wall time
+    min_wall_budget: float = 20.0  # [s] ... and at least this
+    peak_torque_limit: typing.Optional[float] = None  # noqa: UP045 ([N m] on every joint; None: effort limits only)
+
+
+@dataclasses.dataclass
+class TuneSummary:
+    folder: Path
+    finished: int  # trials finished in the study (this call and earlier ones)
+    ran: int  # trials this call ran
+    best_value: float  # [rad] the best feasible objective (inf when none)
+    best_trial: int | None
+    wall_s: float
+    trial_budget_s: float
+
+
+def load_tune_spec(path) -> TuneSpec:
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"tune spec {str(path)!r} not found")
+    return tune_spec_from_text(path.read_text(), base_dir=path.parent, where=str(path))
+
+
+def tune_spec_from_text(text: str, base_dir: Path | None = None, where: str = "tune spec") -> TuneSpec:
+    try:
+        raw = yaml_load(data=text) or {}
+    except Exception as err:
+        if (syntax := yaml_syntax_error(err, where)) is not None:
+            raise syntax from err
+        raise
+    if not isinstance(raw, dict):
+        raise InputError(f"{where}: expected a mapping with base, set, space, trials, seed, sampler")
+    try:
+        spec = yaml_load_typed(schema=TuneSpec, data=text)
+    except (RuntimeError, ValueError, TypeError) as err:
+        raise InputError(f"{where}: {' '.join(str(err).split())}") from err
+    if base_dir is not None and not Path(spec.base).is_absolute() and (base_dir / spec.base).is_file():
+        spec.base = str(base_dir / spec.base)
+    check_spec(spec)
+    return spec
+
+
+def _field_value(scenario: Scenario, key: str):
+    node = scenario
+    for part in key.split("."):
+        if not dataclasses.is_dataclass(node) or not hasattr(node, part):
+            raise InputError(f"space.{key}: unknown scenario field")
+        node = getattr(node, part)
+    return node
+
+
+def check_spec(spec: TuneSpec) -> Scenario:
+    """Every key of the spec checked, each error naming its key; returns the base scenario."""
+    if spec.sampler not in SAMPLERS:
+        raise InputError(f"sampler must be one of {SAMPLERS}, got {spec.sampler!r}")
+    if spec.trials < 1:
+        raise InputError(f"trials must be >= 1, got {spec.trials}")
+    if not spec.space:
+        raise InputError("space is empty: name at least one field to search")
+    if not (spec.wall_budget_factor > 0 and spec.min_wall_budget > 0):
+        raise InputError("wall_budget_factor and min_wall_budget must be > 0")
+    base = load_scenario(spec.base, spec.set)
+    for key, r in spec.space.items():
+        if r.choices:
+            if r.low is not None or r.high is not None or r.log:
+                raise InputError(f"space.{key}: give either choices or low/high, not both")
+        else:
+            if r.low is None or r.high is None:
+                raise InputError(f"space.{key}: give low and high (or choices)")
+            if not r.low < r.high:
+                raise InputError(f"space.{key}: low must be < high, got low {r.low} and high {r.high}")
+            if r.log and r.low <= 0:
+                raise InputError(f"space.{key}: log needs low > 0, got {r.low}")
+        value = _field_value(base, key)
+        if isinstance(value, list):
+            bad = [i for i in r.entries if not 0 <= i < len(value)]
+            if bad:
+                raise InputError(f"space.{key}.entries: {bad} out of range for a list of {len(value)}")
+        elif r.entries:
+            raise InputError(f"space.{key}.entries: {key} is not a list field")
+        elif not isinstance(value, (int, float)) or isinstance(value, bool):
+            raise InputError(f"space.{key}: not a number field (it is {type(value).__name__})")
+        for probe in (r.choices or [r.low, r.high]):  # each end of the range is a valid scenario
+            try:
+                validate_loop(apply_overrides(base, overrides_for(base, spec, {key: probe})))
+            except InputError as err:
+                raise InputError(f"space.{key} = {probe}: {err}") from err
+    return base
+
+
+def overrides_for(base: Scenario, spec: TuneSpec, params: dict[str, float]) -> list[str]:
+    """``--set`` strings that write a trial's parameters into the scenario."""
+    out = []
+    for key, value in params.items():
+        current = _field_value(base, key)
+        if isinstance(current, list):
+            entries = spec.space[key].entries or range(len(current))
+            new = list(current)
+            for i in entries:
+                new[i] = float(value)
+            out.append(f"{key}={new!r}")
+        else:
+            out.append(f"{key}={value!r}")
+    return out
+
+
+def spec_hash(spec: TuneSpec, base: Scenario) -> str:
+    """What the trials compute: the spec (less its trial count, which a resumed tune may raise) and the
+    expanded base scenario (so an edited preset counts as another spec)."""
+    digest = hashlib.sha256(yaml_dump_typed(dataclasses.replace(spec, trials=0)).encode())
+    digest.update(dump_scenario(base).encode())
+    return digest.hexdigest()[:16]
+
+
+def _distributions(spec: TuneSpec) -> dict:
+    from optuna.distributions import CategoricalDistribution, FloatDistribution
+
+    return {key: CategoricalDistribution(r.choices) if r.choices else FloatDistribution(r.low, r.high, log=r.log)
+            for key, r in spec.space.items()}
+
+
+def _sampler(spec: TuneSpec, seed: int):
+    """The spec's sampler. ``seed`` is the spec's seed plus the trials already in the study, so that a resumed
+    tune does not draw its first trials again."""
+    import optuna
+
+    if spec.sampler == "random":
+        return optuna.samplers.RandomSampler(seed=seed)
+    if spec.sampler == "cmaes":
+        try:
+            import cmaes  # noqa: F401 (Optuna's CmaEsSampler needs it)
+        except ImportError as err:
+            raise InputError("sampler: cmaes needs the cmaes package (pip install cmaes)") from err
+        return optuna.samplers.CmaEsSampler(seed=seed)
+    return optuna.samplers.TPESampler(seed=seed)  # it reads the trials' constraints (Trial.set_constraint)
+
+
+def torque_violation(metrics: dict, limit: float | None) -> float:
+    """max_j |tau_j| / limit_j - 1 over the joints with a finite limit (<= 0: within them)."""
+    peaks = np.asarray(metrics.get("peak_applied_torque", []), dtype=float)
+    limits = np.asarray(metrics.get("effort_limits", [math.inf] * peaks.size), dtype=float)
+    if limit is not None:
+        limits = np.minimum(limits, limit)
+    finite = np.isfinite(limits)
+    return float(np.max(peaks[finite] / limits[finite]) - 1.0) if finite.any() else -1.0
+
+
+def _open_study(folder: Path, spec: TuneSpec, digest: str):
+    import optuna
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    folder.mkdir(parents=True, exist_ok=True)
+    storage = JournalStorage(JournalFileBackend(str(folder / TUNE_STUDY)))
+    study = optuna.create_study(study_name=STUDY_NAME, storage=storage, direction="minimize",
+                                sampler=_sampler(spec, spec.seed), load_if_exists=True)
+    study.sampler = _sampler(spec, spec.seed + len(study.trials))
+    held = study.user_attrs.get("spec_hash")
+    if held is None:
+        study.set_user_attr("spec_hash", digest)
+    elif held != digest:
+        raise InputError(f"{folder} holds another tune (spec hash {held}); this spec has hash {digest}: "
+                         "use another --out")
+    return study
+
+
+def _close_interrupted(study) -> None:
+    """Trials left running by a killed tune never finished: close them as failed, not counted."""
+    from optuna.trial import Trial, TrialState
+
+    for frozen in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+        trial = Trial(study, frozen._trial_id)
+        trial.set_user_attr("reason", "interrupted: the tune was stopped before this trial finished")
+        trial.set_user_attr("counted", False)
+        study.tell(frozen.number, state=TrialState.FAIL)
+
+
+def _counted(study) -> list:
+    from optuna.trial import TrialState
+
+    return [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.FAIL))
+            if t.user_attrs.get("counted", True)]
+
+
+def _best(study):
+    from optuna.trial import TrialState
+
+    feasible = [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+                if t.user_attrs.get("constraint", 0.0) <= 0 and t.value is not None]
+    return min(feasible, key=lambda t: (t.value, t.number)) if feasible else None
+
+
+def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
+    keys = list(spec.space)
+    head = ["trial", *keys, "status", "reason", "objective",
+            *[f"steady_rms_q{j + 1}" for j in range(num_joints)], *[f"peak_torque_q{j + 1}" for j in range(num_joints)],
+            "wall_time_s"]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(head)
+    for t in _counted(study):
+        a = t.user_attrs
+        writer.writerow([t.number, *[repr(t.params.get(k, float("nan"))) for k in keys], a.get("status", t.state.name),
+                         a.get("reason", ""), repr(t.value) if t.value is not None else "",
+                         *[repr(v) for v in a.get("steady_rms", [float("nan")] * num_joints)],
+                         *[repr(v) for v in a.get("peak_torque", [float("nan")] * num_joints)],
+                         repr(a.get("wall_time_s", float("nan")))])
+    return buffer.getvalue()
+
+
+class TuneProgress:
+    """One line: trials done, failed, the best value so far, an ETA."""
+
+    def __init__(self, total: int, done: int, stream):
+        self.total, self.done, self.already, self.stream = total, done, done, stream
+        self.failed, self.start = 0, time.perf_counter()
+
+    def update(self, trial: int, status: str, best: float) -> None:
+        self.done += 1
+        self.failed += status != "ok"
+        ran = self.done - self.already
+        eta = (time.perf_counter() - self.start) / ran * (self.total - self.done)
+        filled = int(24 * self.done / max(self.total, 1))
+        line = (f"[{'#' * filled}{'.' * (24 - filled)}] {self.done}/{self.total} trials ({self.failed} not ok this "
+                f"call), last {trial}: {status}, best {best:.3g} rad, ETA {eta:.0f} s")
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        print(line, end="\r" if tty and self.done < self.total else "\n", file=self.stream, flush=True)
+
+
+def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str | None = None,
+             run_timeout: float | None = None, client=None, progress: bool = True,
+             log: Callable[[str], None] | None = None) -> TuneSummary:
+    """Run the spec's trials not yet in ``folder``'s study; write trials.csv, best.yaml and report.html."""
+    import sys
+
+    from distributed import wait
+
+    base = check_spec(spec)  # every key checked before any trial starts
+    folder = Path(folder)
+    digest = spec_hash(spec, base)
+    study = _open_study(folder, spec, digest)
+    write_text_atomic(folder / TUNE_SPEC, f"# spec hash {digest}\n" + yaml_dump_typed(spec))
+    _close_interrupted(study)
+    distributions = _distributions(spec)
+    n = base.num_joints
+    start = time.perf_counter()
+    ran = 0
+    budget = run_timeout
+    todo = spec.trials - len(_counted(study))
+    with engine(client, workers, scheduler, needed=todo > 0) as running:
+        if todo > 0 and budget is None:
+            # The base run's wall time sets each trial's budget: gains that track badly are also the stiff ones.
+            base_out = running.submit(run_task, dump_scenario(base), None, False, pure=False).result()
+            budget = max(spec.min_wall_budget, spec.wall_budget_factor * base_out["task_wall_s"])
+            if log:
+                log(f"base run: {base_out['metrics'].get('status')} in {base_out['task_wall_s']:.1f} s; "
+                    f"trial wall budget {budget:.0f} s")
+        slots = max(1, len(running.scheduler_info().get("workers", {}))) if todo > 0 else 1
+        bar = TuneProgress(spec.trials, spec.trials - todo, sys.stderr) if progress and todo > 0 else None
+        in_flight = {}
+        while todo > 0 or in_flight:
+            while todo > 0 and len(in_flight) < slots:
+                trial = study.ask(distributions)
+                scenario = apply_overrides(base, overrides_for(base, spec, trial.params))
+                future = running.submit(run_task, dump_scenario(scenario), budget, False, pure=False)
+                in_flight[future.key] = (future, trial)
+                todo -= 1
+            done, _ = wait([f for f, _ in in_flight.values()], return_when="FIRST_COMPLETED")
+            for future in done:
+                _, trial = in_flight.pop(future.key)
+                try:
+                    outcome = future.result()
+                except Exception as err:  # noqa: BLE001 (a worker that died: a failed trial)
+                    outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "task_wall_s": float("nan")}
+                future.release()
+                status = _tell(study, trial, outcome, spec, n)
+                ran += 1
+                best = _best(study)
+                if bar is not None:
+                    bar.update(trial.number, status, best.value if best else math.inf)
+                write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
+    best = _best(study)
+    write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
+    if best is not None:
+        scenario = apply_overrides(base, overrides_for(base, spec, best.params))
+        scenario = dataclasses.replace(scenario, description=f"{scenario.description} (afofc tune: trial "
+                                                             f"{best.number}, {best.value:.4g} rad)")
+        write_text_atomic(folder / TUNE_BEST, dump_scenario(scenario))
+    write_tune_page(study, spec, folder, best)
+    return TuneSummary(folder, len(_counted(study)), ran, best.value if best else math.inf,
+                       best.number if best else None, time.perf_counter() - start, budget or float("nan"))
+
+
+def _tell(study, trial, outcome: dict, spec: TuneSpec, n: int) -> str:
+    from optuna.trial import TrialState
+
+    m = outcome["metrics"]
+    status = m.get("status", "failed")
+    trial.set_user_attr("status", status)
+    trial.set_user_attr("wall_time_s", float(outcome.get("task_wall_s", float("nan"))))
+    trial.set_user_attr("steady_rms", joint_values(m, "steady_rms_error", n))
+    trial.set_user_attr("peak_torque", joint_values(m, "peak_applied_torque", n))
+    objective = max(joint_values(m, "steady_rms_error", n))
+    if status != "ok" or not math.isfinite(objective):
+        trial.set_user_attr("reason", m.get("message", "") or status)
+        study.tell(trial, state=TrialState.FAIL)
+        return status
+    violation = torque_violation(m, spec.peak_torque_limit)
+    trial.set_user_attr("constraint", violation)
+    trial.set_constraint("torque", violation)
+    if violation > 0:
+        trial.set_user_attr("reason", f"applied torque {100 * violation:.0f} % over a joint's limit")
+        status = "infeasible"
+    study.tell(trial, objective)
+    return status
+
+
+def write_tune_page(study, spec: TuneSpec, folder: Path, best) -> Path:
+    """report.html: the best trial, the optimisation history, the objective against each parameter, the rows."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import optuna.visualization.matplotlib as ovm
+
+    from afofc_drake.pages.report import csv_page, write_page
+
+    figures = []
+    completed = [t for t in study.trials if t.value is not None]
+    if completed:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # Optuna's matplotlib plots are marked experimental
+            ovm.plot_optimization_history(study)
+            plt.gcf().set_size_inches(8, 4.5)
+            plt.tight_layout()
+            plt.savefig(folder / TUNE_HISTORY, dpi=110)
+            plt.close("all")
+            ovm.plot_slice(study)
+            plt.gcf().set_size_inches(max(4.0 * len(spec.space), 6.0), 4.0)
+            plt.tight_layout()
+            plt.savefig(folder / TUNE_SLICE, dpi=110)
+            plt.close("all")
+        figures = [TUNE_HISTORY, TUNE_SLICE]
+    summary = (f"best: trial {best.number}, worst joint's steady RMS error {best.value:.4g} rad; its scenario: "
+               f"<a href=\"{TUNE_BEST}\">{TUNE_BEST}</a>") if best else "no feasible trial yet"
+    intro = (f"{summary}. Objective: the worst joint's steady RMS error, minimised; failed and infeasible trials are "
+             f"rows with their reason. The spec: <a href=\"{TUNE_SPEC}\">{TUNE_SPEC}</a>; the rows: "
+             f"<a href=\"{TUNE_CSV}\">{TUNE_CSV}</a>.")
+    return write_page(folder / REPORT_FILE, csv_page(f"afofc tune: {folder.name}", intro,
+                                                     (folder / TUNE_CSV).read_text(), figures))

@@ -1,0 +1,93 @@
+"""afofc tune: trials on a real LocalCluster, resumable after a kill, every spec key checked first."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from afofc_drake.cli import main
+from afofc_drake.results.files import TUNE_BEST, TUNE_CSV
+from afofc_drake.studies.tune import torque_violation, tune_spec_from_text
+from afofc_drake.validation import InputError
+
+SHORT = """
+base: paper-output-feedback
+set: ["duration=1", "steady_start=0.5"]
+space:
+  fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}
+  gains.Q: {low: 1.0, high: 30.0, entries: [0, 1]}
+  robust.eps0: {choices: [0.001, 0.002]}
+trials: TRIALS
+seed: 3
+min_wall_budget: 60.0
+"""
+
+
+def _rows(folder):
+    path = folder / TUNE_CSV
+    return list(csv.DictReader(path.open())) if path.is_file() else []
+
+
+@pytest.mark.slow
+def test_a_killed_tune_keeps_its_trials_resumes_and_its_best_yaml_runs_to_the_same_metrics(tmp_path, capsys):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SHORT.replace("TRIALS", "6"))
+    out = tmp_path / "tune"
+    command = [sys.executable, "-m", "afofc_drake.cli", "tune", str(spec), "--out", str(out), "--workers", "1"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 180
+    while len(_rows(out)) < 2 and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)  # the client and its worker, mid-tune
+    process.wait()
+    before = _rows(out)
+    assert 2 <= len(before) < 6, f"the kill should land mid-tune, found {len(before)} trials"
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    after = _rows(out)
+    assert len(after) == 6, [r["trial"] for r in after]
+    for row in before:  # finished trials were kept as they were, not run again
+        assert row in after
+    params = [tuple(r[k] for k in ("fuzzy.gamma", "gains.Q", "robust.eps0")) for r in after]
+    assert len(set(params)) == 6, "a trial was repeated"
+    best = min((r for r in after if r["status"] == "ok"), key=lambda r: float(r["objective"]))
+    assert main(["run", str(out / TUNE_BEST), "--out", str(tmp_path / "best")]) == 0
+    metrics = json.loads((tmp_path / "best" / "metrics.json").read_text())
+    assert repr(max(metrics["steady_rms_error"])) == best["objective"]  # to the last digit written
+    # A different spec into the same folder is refused; more trials resume the same study.
+    spec.write_text(SHORT.replace("TRIALS", "6").replace("seed: 3", "seed: 4"))
+    assert main(["tune", str(spec), "--out", str(out)]) == 2
+    assert "holds another tune" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("change,key", [
+    (("fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "fuzzy.gama: {low: 1.0, high: 2.0}"), "space.fuzzy.gama"),
+    (("fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "fuzzy.gamma: {low: 5.0, high: 2.0}"), "space.fuzzy.gamma"),
+    (("fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "fuzzy.gamma: {low: 0.0, high: 2.0, log: true}"),
+     "space.fuzzy.gamma: log needs low > 0"),
+    (("seed: 3", "seed: 3\nsampler: grid"), "sampler must be one of"),
+    (("gains.Q: {low: 1.0, high: 30.0, entries: [0, 1]}", "gains.Q: {low: 1.0, high: 30.0, entries: [7]}"),
+     "space.gains.Q.entries"),
+    (("robust.eps0: {choices: [0.001, 0.002]}", "robust.eps0: {choices: [0.001, -1.0]}"), "space.robust.eps0 = -1.0"),
+])
+def test_a_bad_spec_is_one_line_naming_the_key(change, key, no_diagram_build):
+    text = SHORT.replace("TRIALS", "4").replace(*change)
+    with pytest.raises(InputError) as caught:
+        tune_spec_from_text(text)
+    assert key in str(caught.value) and "\n" not in str(caught.value), caught.value
+
+
+def test_an_empty_space_is_refused():
+    with pytest.raises(InputError, match="space is empty"):
+        tune_spec_from_text("base: paper-output-feedback\nspace: {}\n")
+
+
+def test_the_torque_constraint_reads_the_effort_limits_and_the_spec_limit():
+    metrics = {"peak_applied_torque": [100.0, 10.0], "effort_limits": [150.0, float("inf")]}
+    assert torque_violation(metrics, None) == pytest.approx(100 / 150 - 1)
+    assert torque_violation(metrics, 50.0) == pytest.approx(1.0)
+    assert torque_violation({"peak_applied_torque": [1.0], "effort_limits": [float("inf")]}, None) < 0
