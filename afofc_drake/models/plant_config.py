@@ -17,9 +17,12 @@ from afofc_drake.laws.joint_scale import square_wave_peak_acceleration
 from afofc_drake.models.robots import (
     KNOWN_ROBOTS,
     TWO_LINK_ROBOTS,
+    Robot,
+    _joint_map,
     effort_limits,
     load_robot,
     load_urdf_arm,
+    make_pinocchio_model,
     make_plant,
 )
 from afofc_drake.models.two_link import TwoLinkArm
@@ -137,3 +140,14 @@ def plant_home(config: PlantConfig, amplitude, wn: float) -> np.ndarray:
     if isinstance(config, UrdfArm):
         return np.array(_home_of("UrdfArm", (config.file, tuple(config.joints), config.gravity), amplitude, wn))
     return np.array(_home_of("LibraryRobot", (config.name,), amplitude, wn))
+
+
+def load_plant_robot(config: PlantConfig) -> Robot:
+    """The plant slot occupant in both libraries (Drake's plant and Pinocchio's model, with their joint map)."""
+    if isinstance(config, TwoLinkArm):
+        plant, model = make_plant(config), make_pinocchio_model(config)
+        return Robot("two-link", plant, model, config, _joint_map(plant, model))
+    config.validate()
+    if isinstance(config, UrdfArm):
+        return load_urdf_arm(config)
+    return load_robot(config.name)

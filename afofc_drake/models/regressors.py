@@ -40,3 +40,43 @@ def two_link_regressor(arm: TwoLinkArm, q, v, v_ref, a_ref) -> np.ndarray:
          (l1**2 + l2**2 + 2 * c) * a1 + (l2**2 + c) * a2 - h * (v[1] * r1 + (v[0] + v[1]) * r2) + l1 * g1 + l2 * g12],
         [0.0, (l2**2 + c) * a1 + l2**2 * a2 + h * v[0] * r1 + l2 * g12],
     ])
+
+
+class InertialRegressor:
+    """Any arm's dynamics as linear in its inertial parameters, from Pinocchio: Y(q, q', v, a) pi =
+    M(q) a + C(q, q') v + g(q), pi the 10 parameters of every link (Pinocchio's ``toDynamicParameters``:
+    m [kg], m c [kg m], the rotational inertia about the joint frame [kg m^2]) and C the Christoffel form,
+    so that M' - 2C is skew.
+
+    ``computeJointTorqueRegressor(q, u, a)`` is the regressor of M a + C(q, u) u + g. The Christoffel symbols
+    are symmetric in their two lower indices, so h(u, w) = C(q, u) w is a symmetric bilinear form and
+    h(q', v) = (h(q' + v, q' + v) - h(q' - v, q' - v)) / 4: two velocity-only regressors, whose g terms cancel.
+
+    Vectors are in the Drake plant's velocity order: ``pin_to_drake_v[k]`` is the Drake index of Pinocchio's
+    velocity k (``models.robots.Robot``).
+    """
+
+    def __init__(self, pin_model, pin_to_drake_v):
+        import pinocchio as pin
+
+        self._pin = pin
+        self.model, self.data = pin_model, pin_model.createData()
+        self.order = np.asarray(pin_to_drake_v, dtype=int)
+        self.n = pin_model.nv
+        self.zero = np.zeros(self.n)
+
+    def parameters(self) -> np.ndarray:
+        """pi (10 per link, Pinocchio's joint order) of the model: the true values for the plant's own model."""
+        return np.concatenate([self.model.inertias[i].toDynamicParameters() for i in range(1, self.model.njoints)])
+
+    def _raw(self, q, u, a) -> np.ndarray:
+        return self._pin.computeJointTorqueRegressor(self.model, self.data, q, u, a).copy()
+
+    def __call__(self, q, v, v_ref, a_ref) -> np.ndarray:
+        """Y (n, 10 n): rows in Drake's velocity order."""
+        o = self.order
+        q, v, v_ref, a_ref = (np.asarray(x, dtype=float)[o] for x in (q, v, v_ref, a_ref))
+        Y = self._raw(q, self.zero, a_ref) + (self._raw(q, v + v_ref, self.zero) - self._raw(q, v - v_ref, self.zero)) / 4
+        out = np.empty_like(Y)
+        out[o] = Y
+        return out

@@ -173,12 +173,13 @@ class ComputedTorqueConfig:
 
 @dataclasses.dataclass
 class SlotineLiConfig:
-    """The Slotine-Li adaptive baseline (two-link arms): tau = Y p_hat + K s, s = e2 + Lambda e1."""
+    """The Slotine-Li adaptive baseline (any arm): tau = Y p_hat + K s, s = e2 + Lambda e1, p the 10 inertial
+    parameters of every link (Pinocchio's regressor)."""
 
     Lambda: list[float] = dataclasses.field(default_factory=lambda: [10.0, 10.0])  # [1/s] per joint
     K: list[float] = dataclasses.field(default_factory=lambda: [400.0, 400.0])  # [N m s/rad] per joint
-    gamma: list[float] = dataclasses.field(default_factory=lambda: [50.0, 50.0])  # [kg^2 s/(N m rad)] for (m1, m2)
-    model_mass_scale: float = 1.0  # [-] initial estimates p_hat(0) = the plant's (m1, m2) x this
+    gamma: list[float] = dataclasses.field(default_factory=lambda: [50.0, 50.0])  # adaptation gain of each link's 10
+    model_mass_scale: float = 1.0  # [-] initial estimates p_hat(0) = the plant's parameters x this
 
 
 @dataclasses.dataclass

@@ -41,8 +41,13 @@ def test_christoffel_coriolis_makes_m_dot_minus_2c_skew():
 
 
 def test_slotine_li_block_computes_its_law():
-    arm = TwoLinkArm()
-    dut = SlotineLiController(arm, Lambda=[5.0, 6.0], K=[100.0, 80.0], Gamma=[2.0, 3.0], p0=[5.0, 4.5])
+    from afofc_drake.models.plant_config import load_plant_robot
+    from afofc_drake.models.regressors import InertialRegressor
+
+    robot = load_plant_robot(TwoLinkArm())
+    regressor = InertialRegressor(robot.pin_model, robot.pin_to_drake_v)
+    gamma, p0 = np.repeat([2.0, 3.0], 10), regressor.parameters() * 1.1
+    dut = SlotineLiController(regressor, Lambda=[5.0, 6.0], K=[100.0, 80.0], Gamma=gamma, p0=p0)
     context = dut.CreateDefaultContext()
     x, xd, ad = np.array([0.1, -0.2, 0.3, 0.4]), np.array([0.2, 0.1, -0.1, 0.5]), np.array([1.0, -2.0])
     dut.GetInputPort("x").FixValue(context, x)
@@ -50,18 +55,20 @@ def test_slotine_li_block_computes_its_law():
     dut.GetInputPort("a_desired").FixValue(context, ad)
     e1, e2 = xd[:2] - x[:2], xd[2:] - x[2:]
     s = e2 + np.array([5.0, 6.0]) * e1
-    Y = two_link_regressor(arm, x[:2], x[2:], xd[2:] + np.array([5.0, 6.0]) * e1, ad + np.array([5.0, 6.0]) * e2)
-    np.testing.assert_allclose(dut.GetOutputPort("tau").Eval(context), Y @ [5.0, 4.5] + np.array([100.0, 80.0]) * s,
+    Y = regressor(x[:2], x[2:], xd[2:] + np.array([5.0, 6.0]) * e1, ad + np.array([5.0, 6.0]) * e2)
+    np.testing.assert_allclose(dut.GetOutputPort("tau").Eval(context), Y @ p0 + np.array([100.0, 80.0]) * s,
                                rtol=1e-13)
-    np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), np.array([2.0, 3.0]) * (Y.T @ s),
-                               rtol=1e-13)
+    np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), gamma * (Y.T @ s), rtol=1e-13)
     with pytest.raises(InputError, match="slotine_li.K"):
-        SlotineLiController(arm, [5.0, 6.0], [100.0, -1.0], [2.0, 3.0], [5.0, 4.5])
+        SlotineLiController(regressor, [5.0, 6.0], [100.0, -1.0], gamma, p0)
 
 
-def test_slotine_li_needs_a_two_link_arm():
-    with pytest.raises(InputError, match="slotine-li needs a two-link arm"):
-        validate_loop(load_scenario("ur5-output-feedback", ["controller=slotine-li"]))
+def test_slotine_li_takes_any_arm_and_names_a_wrong_length():
+    overrides = ["controller=slotine-li", "feedback=state", "slotine_li.Lambda=[10]", "slotine_li.K=[400]"]
+    scenario = validate_loop(load_scenario("ur5-output-feedback", [*overrides, "slotine_li.gamma=[50]"]))
+    assert scenario.slotine_li.K == [400.0] * 6
+    with pytest.raises(InputError, match="slotine_li.gamma must have 6 entries"):
+        validate_loop(load_scenario("ur5-output-feedback", [*overrides, "slotine_li.gamma=[50, 50]"]))
 
 
 @pytest.mark.slow

@@ -33,7 +33,7 @@ CONTROLLERS: dict[str, Occupant] = {
     "computed-torque": Occupant(add_computed_torque, check_computed_torque,
                                 "computed torque on Drake's InverseDynamicsController (eq. 4)"),
     "pd": Occupant(add_pd, description="PD on Drake's PidController"),
-    "slotine-li": Occupant(add_slotine_li, check_slotine_li, "Slotine-Li adaptive control (two-link arms)"),
+    "slotine-li": Occupant(add_slotine_li, check_slotine_li, "Slotine-Li adaptive control on Pinocchio's regressor (any arm)"),
 }
 
 
