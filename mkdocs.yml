@@ -28,6 +28,7 @@ markdown_extensions:
 exclude_docs: |
   hooks.py
   refresh_results.py
+  refresh_tunes.sh
   results/
   sweep_tuned.txt
 nav:
@@ -37,6 +38,7 @@ nav:
   - Presets and results: presets.md
   - Arms: arms.md
   - Sweeps and clusters: sweeps.md
+  - Tuning with Optuna: tune.md
   - Baselines: baselines.md
   - Sampled-data form: sampled.md
   - Pages and replays: pages.md

@@ -2,13 +2,13 @@
 ``docs/results/`` by ``afofc_drake.pages.tables`` (``docs/refresh_results.py`` rewrites those files).
 
 KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each),
-``recovery`` (a recovery.csv) or ``include`` (a generated
+``tunes`` (tune folders), ``recovery`` (a recovery.csv) or ``include`` (a generated
 markdown file, such as compare.md, put in as it is). A missing file fails the build."""
 
 import re
 from pathlib import Path
 
-from afofc_drake.pages.tables import arms_markdown, recovery_markdown, runs_markdown
+from afofc_drake.pages.tables import arms_markdown, recovery_markdown, runs_markdown, tunes_markdown
 
 MARKER = re.compile(r"<!-- results: (\w+) (\S+) -->")
 RESULTS = Path(__file__).parent / "results"
@@ -20,6 +20,8 @@ def _table(match: re.Match) -> str:
         return runs_markdown(path)
     if kind == "arms":
         return arms_markdown(path)
+    if kind == "tunes":
+        return tunes_markdown(path)
     if kind == "recovery":
         return recovery_markdown(path)
     if kind == "include":

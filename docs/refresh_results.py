@@ -1,7 +1,10 @@
-"""Rewrite the result files the docs' tables are made from: ``afofc reproduce`` and ``afofc compare``, then
-copy their data files (not the pages) under docs/results/. Run it after a change that moves a figure:
+"""Rewrite the result files the docs' tables are made from: ``afofc reproduce``, ``afofc compare``, the arm
+presets and the generic preset on several arms, then copy their data files (not the pages) under
+docs/results/. Run it after a change that moves a figure:
 
     .venv/bin/python docs/refresh_results.py [--workers N]
+
+The tunes (docs/results/tune/) take longer and are rewritten by ``docs/refresh_tunes.sh``.
 """
 
 import argparse
@@ -43,7 +46,8 @@ def main() -> int:
             # A run that fails is a row with its status (exit 1), not the end of the refresh.
             subprocess.run([*afofc, "run", "arm-output-feedback", "--set", plant, "--out", str(out)], check=False)
             (out / COMMAND_FILE).write_text(f"afofc run arm-output-feedback --set '{plant}' --out F\n")
-        shutil.rmtree(DOCS_RESULTS, ignore_errors=True)
+        for written in Path(tmp).iterdir():  # the folders this script makes; docs/results/tune/ is kept
+            shutil.rmtree(DOCS_RESULTS / written.name, ignore_errors=True)
         for path in Path(tmp).rglob("*"):
             if path.name in KEPT:
                 target = DOCS_RESULTS / path.relative_to(tmp)

@@ -7,7 +7,7 @@ import csv
 import json
 from pathlib import Path
 
-from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE
+from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE, TUNE_CALLS, TUNE_CSV
 
 
 def _joints(values) -> str:
@@ -71,4 +71,26 @@ def arms_markdown(runs_dir) -> str:
         rows.append(f"| `{command}` | {m['status']} | {max(m['steady_rms_error']):.2g} | "
                     f"{_joints(m['steady_rms_error'])} | {share:.2f} | {m['real_time_factor']:.1f} | "
                     f"{m['integrator']['num_steps_taken']} |")
+    return "\n".join(rows) + "\n"
+
+
+def tunes_markdown(tunes_dir) -> str:
+    """One row per tune folder under ``tunes_dir`` (with command.txt): the command, the trials, how many did not
+    finish ok, the best feasible trial and its objective [rad], the wall time of every call and the workers."""
+    rows = ["| command | trials | not ok | best trial | best worst-joint steady RMS [rad] | wall time [s] | workers |",
+            "|---|---|---|---|---|---|---|"]
+    folders = sorted(p.parent for p in Path(tunes_dir).glob(f"*/{COMMAND_FILE}"))
+    if not folders:
+        raise FileNotFoundError(f"no tune folders (with {COMMAND_FILE}) under {tunes_dir}")
+    for folder in folders:
+        with open(folder / TUNE_CSV) as f:
+            trials = list(csv.DictReader(f))
+        calls = json.loads((folder / TUNE_CALLS).read_text())
+        ok = [t for t in trials if t["status"] == "ok"]
+        best = min(ok, key=lambda t: float(t["objective"])) if ok else None
+        command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
+        best_cells = f"{best['trial']} | {float(best['objective']):.3g}" if best else "- | -"
+        walls = " + ".join(f"{c['wall_s']:.0f}" for c in calls if c["trials_run"])
+        workers = ", ".join(sorted({str(c["workers"]) for c in calls if c["trials_run"]}))
+        rows.append(f"| `{command}` | {len(trials)} | {len(trials) - len(ok)} | {best_cells} | {walls} | {workers} |")
     return "\n".join(rows) + "\n"

@@ -21,6 +21,7 @@ import csv
 import dataclasses
 import hashlib
 import io
+import json
 import math
 import time
 import typing
@@ -33,7 +34,16 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 
 from afofc_drake.diagrams import validate_loop
 from afofc_drake.results.atomic import write_text_atomic
-from afofc_drake.results.files import REPORT_FILE, TUNE_BEST, TUNE_CSV, TUNE_HISTORY, TUNE_SLICE, TUNE_SPEC, TUNE_STUDY
+from afofc_drake.results.files import (
+    REPORT_FILE,
+    TUNE_BEST,
+    TUNE_CALLS,
+    TUNE_CSV,
+    TUNE_HISTORY,
+    TUNE_SLICE,
+    TUNE_SPEC,
+    TUNE_STUDY,
+)
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario
 from afofc_drake.studies.engine import engine, joint_values, one_line, run_task
 from afofc_drake.validation import InputError, yaml_syntax_error
@@ -312,6 +322,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     ran = 0
     budget = run_timeout
     todo = spec.trials - len(_counted(study))
+    todo_at_start, slots = todo > 0, 0
     with engine(client, workers, scheduler, needed=todo > 0) as running:
         if todo > 0 and budget is None:
             # The base run's wall time sets each trial's budget: gains that track badly are also the stiff ones.
@@ -352,6 +363,10 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
                                                              f"{best.number}, {best.value:.4g} rad)")
         write_text_atomic(folder / TUNE_BEST, dump_scenario(scenario))
     write_tune_page(study, spec, folder, best)
+    calls = json.loads((folder / TUNE_CALLS).read_text()) if (folder / TUNE_CALLS).is_file() else []
+    calls.append({"trials_run": ran, "wall_s": time.perf_counter() - start, "workers": slots if todo_at_start else 0,
+                  "trial_budget_s": budget, "finished_after": len(_counted(study))})
+    write_text_atomic(folder / TUNE_CALLS, json.dumps(calls, indent=2) + "\n")  # how long each call took
     return TuneSummary(folder, len(_counted(study)), ran, best.value if best else math.inf,
                        best.number if best else None, time.perf_counter() - start, budget or float("nan"))
 

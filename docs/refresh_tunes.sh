@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Run the shipped tune specs on 2 local workers and keep their data files under docs/results/tune/ (the docs'
+# tune table is made from them). Takes tens of minutes: .venv/bin/... must exist (the README's install).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+for name in two-link-output-feedback ur3 ur10; do
+  out="results/tune-$name"
+  rm -rf "$out"
+  command=".venv/bin/afofc tune specs/tune/$name.yaml --out $out --workers 2"
+  echo "+ $command"
+  $command
+  mkdir -p "docs/results/tune/$name"
+  cp "$out"/{trials.csv,best.yaml,tune.yaml,calls.json} "docs/results/tune/$name/"
+  echo "afofc tune specs/tune/$name.yaml --out F --workers 2" > "docs/results/tune/$name/command.txt"
+done
