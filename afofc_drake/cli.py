@@ -166,10 +166,11 @@ def _cmd_compare(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.studies.compare import BASE, run_compare, save_compare
+    from afofc_drake.studies.compare import BASE, default_spec, load_compare_spec, run_compare, save_compare
     from afofc_drake.studies.engine import Progress
 
     base = load_scenario(args.base or BASE, args.set or [])
+    spec = load_compare_spec(args.spec or default_spec(base))
     require_writable(args.out)
     bar = Progress(0, 0)
 
@@ -177,7 +178,7 @@ def _cmd_compare(args) -> int:
         bar.total = total
         bar.update(run, status)
 
-    rows, nominal = run_compare(base, workers=args.workers, scheduler=args.scheduler, progress=progress)
+    rows, nominal = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=progress)
     folder = save_compare(rows, nominal, args.out)
     print((folder / COMPARE_TABLE).read_text(), end="")
     print(f"wrote {folder}/ ({COMPARE_CSV}, {COMPARE_TABLE}, {COMPARE_CHART}, {COMPARE_TRACES})")
@@ -292,6 +293,8 @@ def build_parser() -> argparse.ArgumentParser:
                                        "disturbance, mass mismatch, encoder effects and a torque limit")
     p.add_argument("--out", required=True, help="folder for compare.csv, compare.md and the figures")
     p.add_argument("--base", help="base scenario (default: tuned-output-feedback)")
+    p.add_argument("--spec", help="controllers x conditions YAML (default: the two-link spec for the paper's arms, "
+                                  "the any-arm spec otherwise; both in afofc_drake/studies/specs/)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     _add_engine_options(p)
     p.set_defaults(func=_cmd_compare)

@@ -7,43 +7,83 @@ import csv
 import dataclasses
 import io
 import itertools
+import math
+import re
 from pathlib import Path
 
 import numpy as np
+from pydrake.common.yaml import yaml_load_typed
 
+from afofc_drake.diagrams import validate_loop
+from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits, two_link_arm_of
+from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors
 from afofc_drake.pages.report import csv_page
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES, REPORT_FILE
-from afofc_drake.scenario import Scenario, apply_overrides, load_scenario, validate_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, load_scenario
 from afofc_drake.studies.engine import Case, engine, joint_values, run_cases
+from afofc_drake.validation import InputError, yaml_syntax_error
 
+SPEC_DIR = Path(__file__).parent / "specs"
+TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
 BASE = "tuned-output-feedback"
-MISMATCH = 1.3  # the computed-torque and Slotine-Li models' masses: +30 %
+NOT_APPLICABLE = "n/a"  # a row's status where the controller or the condition cannot apply to the arm
+SIZED = re.compile(r"^([\w.]+)=(effort|inertia)\*([-+0-9.eE]+)$")  # field=effort*F, field=inertia*F
 
-# controller -> overrides on the base (the tuned preset: KP, KD, observer eps and the fuzzy gains)
-CONTROLLERS = {
-    "fuzzy-state-feedback": ["feedback=state"],
-    "fuzzy-output-feedback": ["feedback=output"],
-    "computed-torque": ["controller=computed-torque", "feedback=state"],
-    "computed-torque-mass+30%": ["controller=computed-torque", "feedback=state",
-                                 f"computed_torque.model_mass_scale={MISMATCH}"],
-    "pd": ["controller=pd", "feedback=state"],
-    "pd-output-feedback": ["controller=pd", "feedback=output"],
-    "slotine-li": ["controller=slotine-li", "feedback=state", f"slotine_li.model_mass_scale={MISMATCH}"],
-}
 
-# condition -> overrides on the base; no controller's model changes with the plant
-CONDITIONS = {
-    "nominal": [],
-    "disturbance 10 N m, 0.5 Hz": ["disturbance.kind=sinusoid", "disturbance.amplitude=[10, 10]",
-                                   f"disturbance.frequency={np.pi!r}"],
-    "masses +30%": ["plant.m1=5.2", "plant.m2=5.2"],
-    "masses -30%": ["plant.m1=2.8", "plant.m2=2.8"],
-    "encoder 4096 counts/rev": ["encoder.counts_per_rev=4096"],
-    "noise 1e-3 rad": ["encoder.noise_std=0.001", "encoder.seed=1"],
-    "actuator limit 150 N m": ["actuation.limit=listed", "actuation.values=[150, 150]"],
-}
+@dataclasses.dataclass
+class CompareSpec:
+    """Controllers x conditions, each a list of ``--set`` overrides on the base (YAML; see ``specs/``)."""
+
+    base: str = BASE  # a preset or a scenario YAML
+    set: list[str] = dataclasses.field(default_factory=list)  # overrides for every run
+    controllers: dict[str, list[str]] = dataclasses.field(default_factory=dict)
+    conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
+
+
+def load_compare_spec(path) -> CompareSpec:
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"compare spec {str(path)!r} not found")
+    try:
+        spec = yaml_load_typed(schema=CompareSpec, filename=str(path))
+    except Exception as err:
+        if (syntax := yaml_syntax_error(err, str(path))) is not None:
+            raise syntax from err
+        raise InputError(f"{path}: {' '.join(str(err).split())}") from err
+    if not spec.controllers or not spec.conditions:
+        raise InputError(f"{path}: name at least one controller and one condition")
+    if "nominal" not in spec.conditions:
+        raise InputError(f"{path}: conditions must include nominal (the traces figure and the reading use it)")
+    return spec
+
+
+def default_spec(base: Scenario) -> Path:
+    """The two-link spec for the paper's arms, the any-arm spec otherwise."""
+    return TWO_LINK_SPEC if two_link_arm_of(base.plant) is not None else ANY_ARM_SPEC
+
+
+def sized_overrides(base: Scenario, overrides: list[str]) -> list[str]:
+    """``field=effort*F`` and ``field=inertia*F`` written out per joint for the base's arm; others unchanged.
+
+    InputError when the arm declares no effort limit on some joint."""
+    out, robot = [], None
+    for item in overrides:
+        match = SIZED.match(item.replace(" ", ""))
+        if match is None:
+            out.append(item)
+            continue
+        field, source, factor = match.group(1), match.group(2), float(match.group(3))
+        if source == "effort":
+            values = plant_effort_limits(base.plant)
+            if not np.all(np.isfinite(values)):
+                raise InputError(f"{item}: the arm declares no effort limit on some joint")
+        else:
+            robot = robot or make_loop_plant(base.plant)
+            values = np.diag(mass_matrix_at(robot, base.home))
+        out.append(f"{field}={[float(v) for v in factor * values]!r}")
+    return out
 
 
 @dataclasses.dataclass
@@ -53,39 +93,55 @@ class CompareRow:
     metrics: dict  # the run's metrics (status, message, steady_rms_error, ...)
 
 
-def compare_cases(base: Scenario, controllers=None, conditions=None) -> list[Case]:
-    """One case per (controller, condition), validated before any run."""
-    cases = []
-    for controller, condition in itertools.product(controllers or CONTROLLERS, conditions or CONDITIONS):
-        scenario = validate_scenario(apply_overrides(base, CONTROLLERS[controller] + CONDITIONS[condition]))
-        cases.append(Case(f"{controller} | {condition}", {"controller": controller, "condition": condition}, scenario))
-    return cases
+def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["CompareRow"]]:
+    """One case per (controller, condition), each checked before any run; a pair that cannot apply to the
+    arm (an unknown field for it, a two-link-only override, no effort limit) is a row with its reason."""
+    cases, rows = [], []
+    for controller, condition in itertools.product(spec.controllers, spec.conditions):
+        values = {"controller": controller, "condition": condition}
+        try:
+            overrides = sized_overrides(base, spec.controllers[controller] + spec.conditions[condition])
+            scenario = validate_loop(apply_overrides(base, overrides))
+        except InputError as err:
+            rows.append(CompareRow(controller, condition, {"status": NOT_APPLICABLE, "message": str(err)}))
+            continue
+        cases.append(Case(f"{controller} | {condition}", values, scenario))
+    return cases, rows
 
 
-def run_compare(base: Scenario | None = None, controllers=None, conditions=None, workers=None, scheduler=None,
+def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, workers=None, scheduler=None,
                 client=None, progress=None) -> tuple[list[CompareRow], dict]:
-    """Run every case; returns the rows and the nominal runs' results (for the traces figure)."""
-    base = base or load_scenario(BASE)
-    cases = compare_cases(base, controllers, conditions)
-    rows, nominal = [], {}
+    """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with
+    its ``set``); returns the rows and the nominal runs' results (for the traces figure)."""
+    if spec is None:
+        spec = load_compare_spec(default_spec(base or load_scenario(BASE)))
+    base = base if base is not None else load_scenario(spec.base)
+    base = apply_overrides(base, spec.set)
+    cases, rows = compare_cases(base, spec)
+    nominal, not_applicable = {}, len(rows)
 
     def on_done(case, outcome):
         rows.append(CompareRow(case.values["controller"], case.values["condition"], outcome["metrics"]))
         if outcome["result"] is not None:
             nominal[case.values["controller"]] = outcome["result"]
         if progress is not None:
-            progress(len(rows), len(cases), case.run, outcome["metrics"].get("status", "failed"))
+            progress(len(rows) - not_applicable, len(cases), case.run, outcome["metrics"].get("status", "failed"))
 
     with engine(client, workers, scheduler) as running:
         nominal_cases = [c for c in cases if c.values["condition"] == "nominal"]
         run_cases(nominal_cases, on_done, running, keep_result=True)
         run_cases([c for c in cases if c.values["condition"] != "nominal"], on_done, running)
-    order = {(a, b): i for i, (a, b) in enumerate(itertools.product(CONTROLLERS, CONDITIONS))}
+    order = {(a, b): i for i, (a, b) in enumerate(itertools.product(spec.controllers, spec.conditions))}
     rows.sort(key=lambda r: order[(r.controller, r.condition)])
     return rows, nominal
 
 
-def compare_csv(rows: list[CompareRow], n: int = 2) -> str:
+def _num_joints(rows: list[CompareRow]) -> int:
+    return max((len(r.metrics.get("steady_rms_error", [])) for r in rows), default=0) or 1
+
+
+def compare_csv(rows: list[CompareRow]) -> str:
+    n = _num_joints(rows)
     keys = (("steady_rms", "steady_rms_error"), ("steady_max", "steady_max_error"), ("peak_torque", "peak_torque"),
             ("peak_applied_torque", "peak_applied_torque"), ("torque_tv_per_s", "torque_tv_per_s"))
     head = ["controller", "condition", "status"] + [f"{name}_q{j + 1}" for name, _ in keys for j in range(n)] + \
@@ -102,7 +158,7 @@ def compare_csv(rows: list[CompareRow], n: int = 2) -> str:
 
 
 def _worst(metrics: dict) -> float:
-    values = joint_values(metrics, "steady_rms_error", 2)
+    values = list(metrics.get("steady_rms_error", [float("nan")]))
     return max(values) if metrics.get("status") == "ok" and all(np.isfinite(values)) else float("inf")
 
 
@@ -112,8 +168,10 @@ def compare_table(rows: list[CompareRow]) -> str:
     conditions = list(dict.fromkeys(r.condition for r in rows))
     cell = {(r.controller, r.condition): r.metrics for r in rows}
     best = {c: min(controllers, key=lambda k: _worst(cell[(k, c)])) for c in conditions}
-    lines = [("Steady RMS tracking error [rad], worse of the two joints (t >= steady_start); in brackets the "
-             "peak |tau| the plant receives [N m]; **best** per condition."), "",
+    best = {c: k for c, k in best.items() if math.isfinite(_worst(cell[(k, c)]))}
+    lines = [("Steady RMS tracking error [rad], worst joint (t >= steady_start); in brackets the peak |tau| the "
+             f"plant receives [N m]; **best** per condition; {NOT_APPLICABLE}: cannot apply to this arm (see "
+             f"{COMPARE_CSV})."), "",
              "| controller | " + " | ".join(conditions) + " |", "|---" * (len(conditions) + 1) + "|"]
     for k in controllers:
         cells = []
@@ -122,8 +180,8 @@ def compare_table(rows: list[CompareRow]) -> str:
             if m.get("status") != "ok":
                 cells.append(m.get("status", "failed"))
                 continue
-            text = f"{_worst(m):.2g} ({max(joint_values(m, 'peak_applied_torque', 2)):.0f})"
-            cells.append(f"**{text}**" if best[c] == k else text)
+            text = f"{_worst(m):.2g} ({max(m['peak_applied_torque']):.3g})"
+            cells.append(f"**{text}**" if best.get(c) == k else text)
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

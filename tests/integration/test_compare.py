@@ -11,7 +11,16 @@ from afofc_drake.models import TwoLinkArm
 from afofc_drake.models.regressors import christoffel_coriolis, two_link_regressor
 from afofc_drake.scenario import apply_overrides, load_scenario
 from afofc_drake.simulation import simulate
-from afofc_drake.studies.compare import CONDITIONS, CONTROLLERS, compare_table, run_compare, save_compare
+from afofc_drake.studies.compare import (
+    ANY_ARM_SPEC,
+    NOT_APPLICABLE,
+    TWO_LINK_SPEC,
+    compare_cases,
+    compare_table,
+    load_compare_spec,
+    run_compare,
+    save_compare,
+)
 from afofc_drake.systems.slotine_li_controller import SlotineLiController
 from afofc_drake.validation import InputError
 
@@ -74,8 +83,9 @@ def test_slotine_li_takes_any_arm_and_names_a_wrong_length():
 @pytest.mark.slow
 def test_computed_torque_cancels_the_dynamics_and_a_wrong_model_shows():
     base = load_scenario("tuned-output-feedback", ["duration=8", "steady_start=4"])
-    exact = simulate(apply_overrides(base, CONTROLLERS["computed-torque"]))
-    wrong = simulate(apply_overrides(base, CONTROLLERS["computed-torque-mass+30%"]))
+    controllers = load_compare_spec(TWO_LINK_SPEC).controllers
+    exact = simulate(apply_overrides(base, controllers["computed-torque"]))
+    wrong = simulate(apply_overrides(base, controllers["computed-torque-mass+30%"]))
     assert max(exact.metrics["steady_rms_error"]) <= 1e-3, exact.metrics["steady_rms_error"]
     assert max(wrong.metrics["steady_rms_error"]) > 1e-4 and \
         max(wrong.metrics["steady_rms_error"]) > 10 * max(exact.metrics["steady_rms_error"]), wrong.metrics
@@ -84,7 +94,11 @@ def test_computed_torque_cancels_the_dynamics_and_a_wrong_model_shows():
 @pytest.mark.slow
 def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     base = load_scenario("tuned-output-feedback", ["duration=8", "steady_start=4"])
-    rows, nominal = run_compare(base, conditions=["nominal", "actuator limit 150 N m"], workers=2)
+    spec = load_compare_spec(TWO_LINK_SPEC)
+    assert set(spec.conditions) >= {"nominal", "actuator limit 150 N m"}
+    spec.conditions = {k: spec.conditions[k] for k in ("nominal", "actuator limit 150 N m")}
+    CONTROLLERS = spec.controllers
+    rows, nominal = run_compare(base, spec, workers=2)
     assert len(rows) == 2 * len(CONTROLLERS) and set(nominal) == set(CONTROLLERS)
     for r in rows:
         m = r.metrics
@@ -107,4 +121,27 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     assert all(k in (folder / "report.html").read_text() for k in CONTROLLERS)
     for name in ("compare.png", "nominal_errors.png"):
         assert (folder / name).stat().st_size > 10_000
-    assert set(CONDITIONS) >= {"nominal", "actuator limit 150 N m"} and compare_table(rows).startswith("Steady RMS")
+    assert compare_table(rows).startswith("Steady RMS")
+
+
+def test_the_any_arm_spec_sizes_its_values_by_the_arm_and_reports_what_cannot_apply():
+    spec = load_compare_spec(ANY_ARM_SPEC)
+    ur5 = load_scenario("arm-output-feedback", ["plant=!LibraryRobot {name: ur5}"])
+    cases, na = compare_cases(ur5, spec)
+    assert not na and len(cases) == len(spec.controllers) * len(spec.conditions)
+    by_name = {c.run: c.scenario for c in cases}
+    disturbed = by_name["fuzzy-output-feedback | disturbance 5% of effort, 0.5 Hz"]
+    np.testing.assert_allclose(disturbed.disturbance.amplitude, 0.05 * np.array([150, 150, 150, 28, 28, 28]))
+    limited = by_name["pd | actuator limit 50% of effort"]
+    np.testing.assert_allclose(limited.actuation.values, [75, 75, 75, 14, 14, 14])
+    from afofc_drake.models.robots import load_robot, mass_matrix_at
+
+    inertia = np.diag(mass_matrix_at(load_robot("ur5").plant, ur5.home))
+    np.testing.assert_allclose(by_name["pd | nominal"].gains.KP, 57.0 * inertia)
+    # The paper's arm declares no effort limit: the effort-sized conditions are rows with their reason.
+    cases, na = compare_cases(load_scenario("tuned-output-feedback"), spec)
+    assert {r.condition for r in na} == {"disturbance 5% of effort, 0.5 Hz", "actuator limit 50% of effort"}
+    assert all(r.metrics["status"] == NOT_APPLICABLE and "no effort limit" in r.metrics["message"] for r in na)
+    # A two-link-only condition on the UR5: a row, never a crash.
+    cases, na = compare_cases(ur5, load_compare_spec(TWO_LINK_SPEC))
+    assert any(r.condition == "masses +30%" and r.metrics["status"] == NOT_APPLICABLE for r in na)

@@ -1,0 +1,20 @@
+# The comparison on any serial arm: the generic preset's fuzzy controller against computed torque, PD and
+# Slotine-Li. Values sized by the arm: `field=effort*F` is F x each joint's effort limit [N m], and
+# `field=inertia*F` is F x each joint's M_jj at the home posture (gains per unit of inertia, as the fuzzy
+# controller's). A condition or controller that cannot apply to the arm is a row with its reason.
+base: arm-output-feedback
+controllers:
+  fuzzy-output-feedback: [feedback=output]
+  fuzzy-state-feedback: [feedback=state]
+  computed-torque: [controller=computed-torque, feedback=state]
+  computed-torque-mass+30%: [controller=computed-torque, feedback=state, computed_torque.model_mass_scale=1.3]
+  pd: [controller=pd, feedback=state, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
+  slotine-li: [controller=slotine-li, feedback=state, slotine_li.model_mass_scale=1.3, "slotine_li.Lambda=[10]",
+               slotine_li.K=inertia*150.0, "slotine_li.gamma=[50]"]
+conditions:
+  nominal: []
+  disturbance 5% of effort, 0.5 Hz: [disturbance.kind=sinusoid, disturbance.amplitude=effort*0.05,
+                                     disturbance.frequency=3.141592653589793]
+  encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
+  noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
+  actuator limit 50% of effort: [actuation.limit=listed, actuation.values=effort*0.5]

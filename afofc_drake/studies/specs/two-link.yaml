@@ -1,0 +1,20 @@
+# The comparison on the paper's two-link arm: 7 controllers x 7 conditions on the tuned preset.
+# Every controller runs the same plant, reference, sensing, logs and metrics; no controller's model changes
+# with the plant. A per-joint list of one entry applies to every joint.
+base: tuned-output-feedback
+controllers:
+  fuzzy-state-feedback: [feedback=state]
+  fuzzy-output-feedback: [feedback=output]
+  computed-torque: [controller=computed-torque, feedback=state]
+  computed-torque-mass+30%: [controller=computed-torque, feedback=state, computed_torque.model_mass_scale=1.3]
+  pd: [controller=pd, feedback=state]
+  pd-output-feedback: [controller=pd, feedback=output]
+  slotine-li: [controller=slotine-li, feedback=state, slotine_li.model_mass_scale=1.3]
+conditions:
+  nominal: []
+  disturbance 10 N m, 0.5 Hz: [disturbance.kind=sinusoid, "disturbance.amplitude=[10]", disturbance.frequency=3.141592653589793]
+  masses +30%: [plant.m1=5.2, plant.m2=5.2]
+  masses -30%: [plant.m1=2.8, plant.m2=2.8]
+  encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
+  noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
+  actuator limit 150 N m: [actuation.limit=listed, "actuation.values=[150]"]
