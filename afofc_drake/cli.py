@@ -178,8 +178,8 @@ def _cmd_compare(args) -> int:
         bar.total = total
         bar.update(run, status)
 
-    rows, nominal = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=progress)
-    folder = save_compare(rows, nominal, args.out)
+    rows, traces = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=progress)
+    folder = save_compare(rows, traces, args.out)
     print((folder / COMPARE_TABLE).read_text(), end="")
     print(f"wrote {folder}/ ({COMPARE_CSV}, {COMPARE_TABLE}, {COMPARE_CHART}, {COMPARE_TRACES})")
     return 0

@@ -1,7 +1,8 @@
 """The actuation part, between the controller slot and the plant: an actuator limit, then the disturbance.
 
 Contract: in, the controller's torque (n) [N m]; out, the torque the plant receives, connected to
-its actuation input: clip(tau, -limit, limit) + d. The limit is the actuator's, separate from any
+its actuation input: clip(tau, -limit, limit) + d (+ the plant's joint friction tau_f(q'), when the scenario
+gives one: a torque the plant has and no controller models). The limit is the actuator's, separate from any
 bound a controller keeps itself (the fuzzy controller's S).
 """
 
@@ -11,7 +12,8 @@ from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Saturation, Sine
 
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits
-from afofc_drake.scenario import ActuationConfig, DisturbanceConfig
+from afofc_drake.scenario import ActuationConfig, DisturbanceConfig, FrictionConfig
+from afofc_drake.systems.joint_friction import JointFriction
 
 
 def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np.ndarray | None:
@@ -24,7 +26,8 @@ def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np
 
 
 def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturbance: DisturbanceConfig,
-                  plant_config: PlantConfig, tau: OutputPort, plant: MultibodyPlant) -> OutputPort:
+                  plant_config: PlantConfig, tau: OutputPort, plant: MultibodyPlant,
+                  friction: FrictionConfig | None = None) -> OutputPort:
     """Blocks [``actuator_limit``] [, ``disturbance``, ``disturbed_torque``]; returns the applied-torque port."""
     add = builder.AddNamedSystem
     n = plant.num_velocities()
@@ -44,5 +47,13 @@ def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturban
         builder.Connect(tau, disturbed.get_input_port(0))
         builder.Connect(source.get_output_port(0), disturbed.get_input_port(1))
         tau = disturbed.get_output_port()
+    if friction is not None and friction.active:  # the plant's own friction, which no controller models
+        joint_friction = add("joint_friction", JointFriction(friction, n))
+        builder.Connect(plant.get_state_output_port(), joint_friction.get_input_port())
+        with_friction = add("torque_with_friction", Adder(2, n))
+        builder.Connect(tau, with_friction.get_input_port(0))
+        builder.Connect(joint_friction.get_output_port(), with_friction.get_input_port(1))
+        builder.Connect(with_friction.get_output_port(), plant.get_actuation_input_port())
+        return tau  # the logged applied torque is the actuator's; friction is the plant's
     builder.Connect(tau, plant.get_actuation_input_port())
     return tau

@@ -95,7 +95,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"),
                               v_port, plant, n)
     controller = controller_entry.add(builder, scenario, inputs)
-    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant)
+    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
+                            scenario.friction)
 
     sources = {
         "state": state,

@@ -27,7 +27,7 @@ def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: Out
     if encoder.ideal and sample_period == 0:
         return q_port
     period = sample_period or encoder.sample_period
-    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, period, q0=q0))
+    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, period, q0=q0, delay_samples=encoder.delay_samples))
     builder.Connect(q_port, sampled.get_input_port())
     q_port = sampled.get_output_port()
     if encoder.noise_std > 0:

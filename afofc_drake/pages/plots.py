@@ -151,6 +151,28 @@ def plot_nominal_errors(results: dict, path) -> Path:
     return _save(fig, path)
 
 
+def plot_payload_errors(results: dict, at_time: float, path) -> Path:
+    """|q_d - q| of every controller around the payload's step (from 1 s before it to 4 s after), per joint."""
+    import numpy as np
+
+    n = max((r.arrays["q"].shape[1] for r in results.values()), default=2)
+    fig, axes = plt.subplots(n, 1, figsize=(10, 2.6 * n), sharex=True, squeeze=False)
+    for name, result in results.items():
+        t = result.arrays["t"]
+        window = (t >= at_time - 1.0) & (t <= at_time + 4.0)
+        err = np.abs(result.arrays["q_desired"] - result.arrays["q"])[window]
+        for j in range(err.shape[1]):
+            axes[j, 0].semilogy(t[window], np.maximum(err[:, j], 1e-12), lw=1.0, label=name)
+    for j in range(n):
+        axes[j, 0].axvline(at_time, color="k", lw=0.8, ls="--")
+        axes[j, 0].set_ylabel(f"|e1_{j + 1}| [rad]")
+        axes[j, 0].grid(which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=2)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"tracking error around the payload's step at t = {at_time:g} s (dashed)", fontsize=10)
+    return _save(fig, path)
+
+
 def plot_errors(result, path) -> Path:
     """Per joint: |q_d - q| on a log scale; under output feedback also v_hat against the true q'."""
     import numpy as np

@@ -116,11 +116,36 @@ class EncoderConfig:
     counts_per_rev: int = 0  # [counts/rev] quantisation of the measured q; 0 = none
     noise_std: float = 0.0  # [rad] standard deviation of additive Gaussian noise; 0 = none
     seed: int = 0  # noise seed
-    sample_period: float = 0.001  # [s] encoder sampling when quantisation or noise is on
+    sample_period: float = 0.001  # [s] encoder sampling when quantisation, noise or delay is on
+    delay_samples: int = 0  # [samples] the controller reads each reading this many samples late; 0 = none
 
     @property
     def ideal(self) -> bool:
-        return self.counts_per_rev == 0 and self.noise_std == 0.0
+        return self.counts_per_rev == 0 and self.noise_std == 0.0 and self.delay_samples == 0
+
+
+@dataclasses.dataclass
+class FrictionConfig:
+    """Joint friction the plant has and no controller models: tau_f = -(viscous v + coulomb tanh(v / velocity_scale)),
+    added to the torque the plant receives (``laws.friction``). Empty lists: none."""
+
+    viscous: list[float] = dataclasses.field(default_factory=list)  # [N m s/rad] per joint
+    coulomb: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
+    velocity_scale: float = 0.01  # [rad/s] the tanh's width: Coulomb friction smoothed below this speed
+
+    @property
+    def active(self) -> bool:
+        return bool(self.viscous) or bool(self.coulomb)
+
+
+@dataclasses.dataclass
+class PayloadConfig:
+    """A point mass added to the last link while the arm moves: the plant changes at ``at_time``, no controller
+    is told."""
+
+    mass: float = 0.0  # [kg] 0 = none
+    at_time: float = 4.0  # [s] when it is added
+    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m] in the last link's frame
 
 
 # [kg m^2] the inertia the per-unit gains were tuned for: the UR5's largest M_ii at its home posture (shoulder

@@ -119,7 +119,7 @@ def scenario_from_yaml_text(text: str) -> Scenario:
 # two entries are (every position weight, every velocity weight).
 PER_JOINT_FIELDS = (("gains", "KP"), ("gains", "KD"), ("observer", "H1"), ("observer", "H2"),
                     ("reference", "amplitude"), ("reference", "offset"), ("disturbance", "amplitude"),
-                    ("slotine_li", "Lambda"), ("slotine_li", "K"), ("slotine_li", "gamma"), ("joint_scale", "values"),
+                    ("slotine_li", "Lambda"), ("slotine_li", "K"), ("slotine_li", "gamma"), ("joint_scale", "values"), ("friction", "viscous"), ("friction", "coulomb"),
                     ("actuation", "values"))
 
 

@@ -21,10 +21,12 @@ from afofc_drake.scenario.configs import (
     ComputedTorqueConfig,
     DisturbanceConfig,
     EncoderConfig,
+    FrictionConfig,
     FuzzyConfig,
     GainsConfig,
     JointScaleConfig,
     ObserverConfig,
+    PayloadConfig,
     ReferenceConfig,
     RobustConfig,
     SamplingConfig,
@@ -70,6 +72,8 @@ class Scenario:
     slotine_li: SlotineLiConfig = dataclasses.field(default_factory=SlotineLiConfig)
     disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
     encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
+    friction: FrictionConfig = dataclasses.field(default_factory=FrictionConfig)
+    payload: PayloadConfig = dataclasses.field(default_factory=PayloadConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
 
     @property
@@ -151,6 +155,21 @@ def validate_scenario(s: Scenario) -> Scenario:
         raise InputError(f"encoder.counts_per_rev must be an integer >= 0 (0 = no quantisation), got {e.counts_per_rev!r}")
     require_nonnegative("encoder.noise_std", e.noise_std)
     require_positive("encoder.sample_period", e.sample_period)
+    if not (isinstance(e.delay_samples, int) and e.delay_samples >= 0):
+        raise InputError(f"encoder.delay_samples must be an integer >= 0, got {e.delay_samples!r}")
+    f = s.friction
+    for name in ("viscous", "coulomb"):
+        if getattr(f, name):
+            _require_len(f"friction.{name}", getattr(f, name), n)
+            require_nonnegative(f"friction.{name}", getattr(f, name))
+    require_positive("friction.velocity_scale", f.velocity_scale)
+    require_nonnegative("payload.mass", s.payload.mass)
+    if s.payload.mass > 0 and not (0 < s.payload.at_time < s.duration):
+        raise InputError(f"payload.at_time must be in (0, duration) = (0, {s.duration}), got {s.payload.at_time!r}")
+    if len(s.payload.offset) != 3:
+        raise InputError(f"payload.offset must have 3 entries (x, y, z in the last link's frame), got "
+                         f"{len(s.payload.offset)}")
+    require_finite("payload.offset", s.payload.offset)
     c = s.simulator
     if c.integration_scheme not in INTEGRATION_SCHEMES:
         raise InputError(f"simulator.integration_scheme must be one of {INTEGRATION_SCHEMES}, got {c.integration_scheme!r}")

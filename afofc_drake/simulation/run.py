@@ -10,6 +10,7 @@ import dataclasses
 import time
 
 import numpy as np
+from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
 from afofc_drake.diagrams import make_closed_loop_diagram, validate_loop
 from afofc_drake.models import plant_effort_limits
@@ -40,6 +41,20 @@ class RunResult:
         self.arrays, self.metrics = state["arrays"], state["metrics"]
 
 
+def add_payload(loop, context, payload) -> None:
+    """The last link's spatial inertia plus a point mass of ``payload.mass`` [kg] at ``payload.offset`` [m] in its
+    frame, set in the plant's context (a parameter change: the run goes on from the same state)."""
+    plant = loop.subsystem("plant")
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    last_joint = max((plant.get_joint(i) for i in plant.GetJointIndices() if plant.get_joint(i).num_velocities()),
+                     key=lambda joint: joint.velocity_start())
+    body = last_joint.child_body()
+    inertia = body.CalcSpatialInertiaInBodyFrame(plant_context)
+    inertia += SpatialInertia.MakeFromCentralInertia(payload.mass, np.asarray(payload.offset, dtype=float),
+                                                      RotationalInertia(0.0, 0.0, 0.0))  # a point mass
+    body.SetSpatialInertiaInBodyFrame(plant_context, inertia)
+
+
 def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None,
              progress_every: float = 2.0) -> RunResult:
     """Validate, build, run for ``scenario.duration`` and return logged arrays plus metrics.
@@ -63,7 +78,12 @@ def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         try:
             simulator.Initialize()
-            simulator.AdvanceTo(scenario.duration)
+            if scenario.payload.mass > 0:  # the plant changes while the arm moves; no controller is told
+                simulator.AdvanceTo(scenario.payload.at_time)
+                if watch.status == "ok":
+                    add_payload(loop, simulator.get_mutable_context(), scenario.payload)
+            if watch.status == "ok":
+                simulator.AdvanceTo(scenario.duration)
         except Exception as err:  # noqa: BLE001 (Drake raises RuntimeError, a Python block anything: a failed run is data)
             t = simulator.get_context().get_time()
             watch.status, watch.message = "failed", f"at t = {t:.4g} s: {' '.join(str(err).split())}"

@@ -17,10 +17,17 @@ from pydrake.common.yaml import yaml_load_typed
 from afofc_drake.diagrams import validate_loop
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits, two_link_arm_of
 from afofc_drake.models.robots import mass_matrix_at
-from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors
+from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors, plot_payload_errors
 from afofc_drake.pages.report import csv_page
 from afofc_drake.results.atomic import AtomicFolder
-from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES, REPORT_FILE
+from afofc_drake.results.files import (
+    COMPARE_CHART,
+    COMPARE_CSV,
+    COMPARE_PAYLOAD,
+    COMPARE_TABLE,
+    COMPARE_TRACES,
+    REPORT_FILE,
+)
 from afofc_drake.scenario import Scenario, apply_overrides, load_scenario
 from afofc_drake.studies.engine import Case, engine, joint_values, run_cases
 from afofc_drake.validation import InputError, yaml_syntax_error
@@ -93,6 +100,14 @@ class CompareRow:
     metrics: dict  # the run's metrics (status, message, steady_rms_error, ...)
 
 
+@dataclasses.dataclass
+class CompareTraces:
+    """The runs that come back whole, for the figures: controller -> RunResult."""
+
+    nominal: dict = dataclasses.field(default_factory=dict)
+    payload: dict = dataclasses.field(default_factory=dict)  # the payload condition's runs, if the spec has one
+
+
 def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["CompareRow"]]:
     """One case per (controller, condition), each checked before any run; a pair that cannot apply to the
     arm (an unknown field for it, a two-link-only override, no effort limit) is a row with its reason."""
@@ -110,30 +125,32 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
 
 
 def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, workers=None, scheduler=None,
-                client=None, progress=None) -> tuple[list[CompareRow], dict]:
+                client=None, progress=None) -> tuple[list[CompareRow], CompareTraces]:
     """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with
-    its ``set``); returns the rows and the nominal runs' results (for the traces figure)."""
+    its ``set``); returns the rows and the runs the figures need whole."""
     if spec is None:
         spec = load_compare_spec(default_spec(base or load_scenario(BASE)))
     base = base if base is not None else load_scenario(spec.base)
     base = apply_overrides(base, spec.set)
     cases, rows = compare_cases(base, spec)
-    nominal, not_applicable = {}, len(rows)
+    traces, not_applicable = CompareTraces(), len(rows)
 
     def on_done(case, outcome):
         rows.append(CompareRow(case.values["controller"], case.values["condition"], outcome["metrics"]))
         if outcome["result"] is not None:
-            nominal[case.values["controller"]] = outcome["result"]
+            kept = traces.nominal if case.values["condition"] == "nominal" else traces.payload
+            kept[case.values["controller"]] = outcome["result"]
         if progress is not None:
             progress(len(rows) - not_applicable, len(cases), case.run, outcome["metrics"].get("status", "failed"))
 
     with engine(client, workers, scheduler) as running:
-        nominal_cases = [c for c in cases if c.values["condition"] == "nominal"]
-        run_cases(nominal_cases, on_done, running, keep_result=True)
-        run_cases([c for c in cases if c.values["condition"] != "nominal"], on_done, running)
+        # The nominal and payload runs come back whole: the traces figures need their logs.
+        traced = [c for c in cases if c.values["condition"] == "nominal" or c.scenario.payload.mass > 0]
+        run_cases(traced, on_done, running, keep_result=True)
+        run_cases([c for c in cases if c not in traced], on_done, running)
     order = {(a, b): i for i, (a, b) in enumerate(itertools.product(spec.controllers, spec.conditions))}
     rows.sort(key=lambda r: order[(r.controller, r.condition)])
-    return rows, nominal
+    return rows, traces
 
 
 def _num_joints(rows: list[CompareRow]) -> int:
@@ -186,15 +203,20 @@ def compare_table(rows: list[CompareRow]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def save_compare(rows: list[CompareRow], nominal: dict, folder) -> Path:
+def save_compare(rows: list[CompareRow], traces: CompareTraces, folder) -> Path:
+    figures = [COMPARE_CHART, COMPARE_TRACES]
     with AtomicFolder(folder) as tmp:
         (tmp / COMPARE_CSV).write_text(compare_csv(rows))
         (tmp / COMPARE_TABLE).write_text(compare_table(rows))
         plot_compare_chart(rows, tmp / COMPARE_CHART)
-        plot_nominal_errors(nominal, tmp / COMPARE_TRACES)
+        plot_nominal_errors(traces.nominal, tmp / COMPARE_TRACES)
+        if traces.payload:
+            at_time = next(iter(traces.payload.values())).scenario.payload.at_time
+            plot_payload_errors(traces.payload, at_time, tmp / COMPARE_PAYLOAD)
+            figures.append(COMPARE_PAYLOAD)
         (tmp / REPORT_FILE).write_text(csv_page(
             "afofc compare: controllers side by side",
             f"Every controller on the same plant, reference, sensing and metrics, under every condition. "
             f"Data: <a href=\"{COMPARE_CSV}\">{COMPARE_CSV}</a>, table: <a href=\"{COMPARE_TABLE}\">{COMPARE_TABLE}</a>.",
-            compare_csv(rows), [COMPARE_CHART, COMPARE_TRACES]))
+            compare_csv(rows), figures))
     return Path(folder)

@@ -17,23 +17,36 @@ def quantise(q, counts_per_rev: int) -> np.ndarray:
 
 
 class Encoder(LeafSystem):
-    """Samples q every ``sample_period`` and rounds it to the encoder's counts.
+    """Samples q every ``sample_period``, rounds it to the encoder's counts, and hands it on ``delay_samples``
+    samples late.
 
-    Input ``q`` (n) [rad]. Discrete state: the last reading (n) [rad], starting at ``q0``.
-    Output ``q_measured`` (n) [rad], piecewise constant between samples.
+    Input ``q`` (n) [rad]. Discrete state: the last 1 + delay_samples readings (n each) [rad], newest first,
+    all starting at ``q0``. Output ``q_measured`` (n) [rad]: the oldest, piecewise constant between samples.
     """
 
-    def __init__(self, num_joints: int, counts_per_rev: int, sample_period: float, q0=None):
+    def __init__(self, num_joints: int, counts_per_rev: int, sample_period: float, q0=None, delay_samples: int = 0):
         super().__init__()
         if counts_per_rev < 0:
             raise InputError(f"encoder.counts_per_rev must be >= 0, got {counts_per_rev}")
+        if delay_samples < 0:
+            raise InputError(f"encoder.delay_samples must be >= 0, got {delay_samples}")
         require_positive("encoder.sample_period", sample_period)
-        self.counts_per_rev = counts_per_rev
+        self.counts_per_rev, self.n = counts_per_rev, num_joints
         self.q_port = self.DeclareVectorInputPort("q", num_joints)
         q0 = np.zeros(num_joints) if q0 is None else np.asarray(q0, dtype=float)
-        index = self.DeclareDiscreteState(BasicVector(quantise(q0, counts_per_rev)))
+        readings = np.tile(quantise(q0, counts_per_rev), delay_samples + 1)
+        index = self.DeclareDiscreteState(BasicVector(readings))
         self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self._sample)
-        self.DeclareStateOutputPort("q_measured", index)
+        if delay_samples == 0:
+            self.DeclareStateOutputPort("q_measured", index)
+        else:
+            self.DeclareVectorOutputPort("q_measured", num_joints, self._oldest,
+                                         prerequisites_of_calc={self.xd_ticket()})
 
     def _sample(self, context, discrete_state):
-        discrete_state.set_value(0, quantise(self.q_port.Eval(context), self.counts_per_rev))
+        readings = context.get_discrete_state(0).get_value()
+        newest = quantise(self.q_port.Eval(context), self.counts_per_rev)
+        discrete_state.set_value(0, np.concatenate([newest, readings[:-self.n]]))
+
+    def _oldest(self, context, output):
+        output.SetFromVector(context.get_discrete_state(0).get_value()[-self.n:])

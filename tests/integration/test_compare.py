@@ -98,8 +98,8 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     assert set(spec.conditions) >= {"nominal", "actuator limit 150 N m"}
     spec.conditions = {k: spec.conditions[k] for k in ("nominal", "actuator limit 150 N m")}
     CONTROLLERS = spec.controllers
-    rows, nominal = run_compare(base, spec, workers=2)
-    assert len(rows) == 2 * len(CONTROLLERS) and set(nominal) == set(CONTROLLERS)
+    rows, traces = run_compare(base, spec, workers=2)
+    assert len(rows) == 2 * len(CONTROLLERS) and set(traces.nominal) == set(CONTROLLERS) and not traces.payload
     for r in rows:
         m = r.metrics
         assert m["status"] == "ok", (r.controller, r.condition, m.get("message"))
@@ -110,9 +110,9 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
         if r.controller.startswith("fuzzy"):  # Theta and theta_s in their widened boxes
             f = base.fuzzy
             assert f.lo - f.delta - 1e-9 <= m["theta_min"] and m["theta_max"] <= f.hi + f.delta + 1e-9
-    for result in nominal.values():
+    for result in traces.nominal.values():
         assert all(np.all(np.isfinite(v)) for v in result.arrays.values())
-    folder = save_compare(rows, nominal, tmp_path / "compare")
+    folder = save_compare(rows, traces, tmp_path / "compare")
     table = (folder / "compare.md").read_text()
     body = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith("| controller")]
     assert len(body) == len(CONTROLLERS) and sum(line.count("**") for line in body) == 2 * 2  # one best a condition

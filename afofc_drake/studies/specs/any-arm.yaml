@@ -18,3 +18,6 @@ conditions:
   encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
   noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
   actuator limit 50% of effort: [actuation.limit=listed, actuation.values=effort*0.5]
+  friction 2% of effort: [friction.viscous=effort*0.02, friction.coulomb=effort*0.02]
+  payload 2 kg, t = 4 s: [payload.mass=2.0, payload.at_time=4.0]
+  delay 1 ms: [encoder.delay_samples=1, encoder.sample_period=0.001]

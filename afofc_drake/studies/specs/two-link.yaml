@@ -1,4 +1,6 @@
-# The comparison on the paper's two-link arm: 7 controllers x 7 conditions on the tuned preset.
+# The comparison on the paper's two-link arm: 7 controllers x 10 conditions on the tuned preset.
+# friction: viscous [N m s/rad] and Coulomb [N m] (tanh); payload: a point mass at the tip of link 2 (l2 = 1 m)
+# while the arm moves, the steady window (t >= 8 s) measuring the re-adapted loop; delay: q read 1 ms late.
 # Every controller runs the same plant, reference, sensing, logs and metrics; no controller's model changes
 # with the plant. A per-joint list of one entry applies to every joint.
 base: tuned-output-feedback
@@ -18,3 +20,6 @@ conditions:
   encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
   noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
   actuator limit 150 N m: [actuation.limit=listed, "actuation.values=[150]"]
+  friction: [friction.viscous=[10.0], friction.coulomb=[10.0]]
+  payload 1 kg at the tip, t = 4 s: [payload.mass=1.0, "payload.offset=[1.0, 0.0, 0.0]", payload.at_time=4.0]
+  delay 1 ms: [encoder.delay_samples=1, encoder.sample_period=0.001]

@@ -1,0 +1,24 @@
+"""The plant's unmodelled joint friction as a block (a condition of the comparison)."""
+
+from pydrake.systems.framework import LeafSystem
+
+from afofc_drake.laws.friction import friction_torque
+from afofc_drake.scenario.configs import FrictionConfig
+
+
+class JointFriction(LeafSystem):
+    """tau_f = -(viscous v + coulomb tanh(v / velocity_scale))   (``laws.friction``).
+
+    Input ``state`` (2n) = the plant's (q [rad], v [rad/s]). Output ``tau_f`` (n) [N m]. No state.
+    """
+
+    def __init__(self, config: FrictionConfig, num_joints: int):
+        super().__init__()
+        self.config, self.n = config, num_joints
+        self.state_port = self.DeclareVectorInputPort("state", 2 * num_joints)
+        self.DeclareVectorOutputPort("tau_f", num_joints, self._calc)
+
+    def _calc(self, context, output):
+        c = self.config
+        v = self.state_port.Eval(context)[self.n:]
+        output.SetFromVector(friction_torque(v, c.viscous, c.coulomb, c.velocity_scale))
