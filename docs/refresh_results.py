@@ -28,6 +28,10 @@ GENERIC_ARMS = {
     "z1": "plant=!UrdfArm {file: z1_description/urdf/z1.urdf}",
     "three-link-example": "plant=!UrdfArm {file: examples/three_link_arm.urdf}",
 }
+FIGURES = {"compare/compare.png": "compare.png", "compare/payload_errors.png": "payload_errors.png",
+           "reproduce/recovery/recovery.png": "recovery.png",
+           "reproduce/runs/paper-output-feedback/tracking.png": "paper-output-feedback.png",
+           "reproduce/runs/tuned-output-feedback/tracking.png": "tuned-output-feedback.png"}
 KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", COMMAND_FILE)
 
 
@@ -37,7 +41,9 @@ def main() -> int:
     args = parser.parse_args()
     afofc = [sys.executable, "-m", "afofc_drake.cli"]
     with tempfile.TemporaryDirectory() as tmp:
-        for command in (["reproduce", "--out", f"{tmp}/reproduce"], ["compare", "--out", f"{tmp}/compare"]):
+        for command in (["reproduce", "--out", f"{tmp}/reproduce"], ["compare", "--out", f"{tmp}/compare"],
+                        ["compare", "--base", "arm-output-feedback", "--set", "plant=!LibraryRobot {name: ur5}",
+                         "--out", f"{tmp}/compare-ur5"]):
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
         for preset in ARM_PRESETS:
             subprocess.run([*afofc, "run", preset, "--out", f"{tmp}/arms/{preset}"], check=True)
@@ -53,6 +59,8 @@ def main() -> int:
                 target = DOCS_RESULTS / path.relative_to(tmp)
                 target.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copy2(path, target)
+        for source, name in FIGURES.items():  # the pages' figures, from the same runs
+            shutil.copy2(Path(tmp) / source, DOCS_RESULTS.parent / name)
     print(f"wrote {DOCS_RESULTS}/")
     return 0
 
