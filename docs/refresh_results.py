@@ -42,8 +42,7 @@ def main() -> int:
     afofc = [sys.executable, "-m", "afofc_drake.cli"]
     with tempfile.TemporaryDirectory() as tmp:
         for command in (["reproduce", "--out", f"{tmp}/reproduce"], ["compare", "--out", f"{tmp}/compare"],
-                        ["compare", "--base", "arm-output-feedback", "--set", "plant=!LibraryRobot {name: ur5}",
-                         "--out", f"{tmp}/compare-ur5"]):
+                        ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"]):
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
         for preset in ARM_PRESETS:
             subprocess.run([*afofc, "run", preset, "--out", f"{tmp}/arms/{preset}"], check=True)

@@ -140,8 +140,18 @@ def test_the_any_arm_spec_sizes_its_values_by_the_arm_and_reports_what_cannot_ap
     np.testing.assert_allclose(by_name["pd | nominal"].gains.KP, 57.0 * inertia)
     # The paper's arm declares no effort limit: the effort-sized conditions are rows with their reason.
     cases, na = compare_cases(load_scenario("tuned-output-feedback"), spec)
-    assert {r.condition for r in na} == {"disturbance 5% of effort, 0.5 Hz", "actuator limit 50% of effort"}
+    assert {r.condition for r in na} == {"disturbance 5% of effort, 0.5 Hz", "constant disturbance 5% of effort",
+                                         "actuator limit 50% of effort", "friction 2% of effort"}
     assert all(r.metrics["status"] == NOT_APPLICABLE and "no effort limit" in r.metrics["message"] for r in na)
     # A two-link-only condition on the UR5: a row, never a crash.
     cases, na = compare_cases(ur5, load_compare_spec(TWO_LINK_SPEC))
     assert any(r.condition == "masses +30%" and r.metrics["status"] == NOT_APPLICABLE for r in na)
+
+
+@pytest.mark.parametrize("spec_path,base,shape", [(TWO_LINK_SPEC, "tuned-output-feedback", (7, 10)),
+                                                  (ANY_ARM_SPEC, "ur5-output-feedback", (7, 9))])
+def test_the_shipped_specs_apply_whole_to_their_arms(spec_path, base, shape):
+    spec = load_compare_spec(spec_path)
+    cases, na = compare_cases(load_scenario(base), spec)
+    assert (len(spec.controllers), len(spec.conditions)) == shape and not na, [r.metrics["message"] for r in na]
+    assert len(cases) == shape[0] * shape[1]

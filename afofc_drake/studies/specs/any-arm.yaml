@@ -9,12 +9,14 @@ controllers:
   computed-torque: [controller=computed-torque, feedback=state]
   computed-torque-mass+30%: [controller=computed-torque, feedback=state, computed_torque.model_mass_scale=1.3]
   pd: [controller=pd, feedback=state, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
+  pd-output-feedback: [controller=pd, feedback=output, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
   slotine-li: [controller=slotine-li, feedback=state, slotine_li.model_mass_scale=1.3, "slotine_li.Lambda=[10]",
                slotine_li.K=inertia*150.0, "slotine_li.gamma=[50]"]
 conditions:
   nominal: []
   disturbance 5% of effort, 0.5 Hz: [disturbance.kind=sinusoid, disturbance.amplitude=effort*0.05,
                                      disturbance.frequency=3.141592653589793]
+  constant disturbance 5% of effort: [disturbance.kind=constant, disturbance.amplitude=effort*0.05]
   encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
   noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
   actuator limit 50% of effort: [actuation.limit=listed, actuation.values=effort*0.5]

@@ -20,6 +20,6 @@ conditions:
   encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
   noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
   actuator limit 150 N m: [actuation.limit=listed, "actuation.values=[150]"]
-  friction: [friction.viscous=[10.0], friction.coulomb=[10.0]]
+  friction: ["friction.viscous=[10.0]", "friction.coulomb=[10.0]"]
   payload 1 kg at the tip, t = 4 s: [payload.mass=1.0, "payload.offset=[1.0, 0.0, 0.0]", payload.at_time=4.0]
   delay 1 ms: [encoder.delay_samples=1, encoder.sample_period=0.001]
