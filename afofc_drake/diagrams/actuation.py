@@ -22,7 +22,8 @@ def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np
         return None
     if actuation.limit == "listed":
         return np.asarray(actuation.values, dtype=float)
-    return plant_effort_limits(plant_config)
+    limits = plant_effort_limits(plant_config)  # "urdf" (all declared: checked) or "declared" (inf where not)
+    return limits if np.any(np.isfinite(limits)) else None
 
 
 def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturbance: DisturbanceConfig,

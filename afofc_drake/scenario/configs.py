@@ -185,7 +185,7 @@ class JointScaleConfig:
 class ActuationConfig:
     """An actuator limit between the controller and the plant (the controller's own bound S is separate)."""
 
-    limit: str = "none"  # "none", "urdf" (the model file's effort limits) or "listed"
+    limit: str = "none"  # "none", "urdf" (the model file's effort limits), "declared" (those it declares) or "listed"
     values: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint, for "listed"
 
 

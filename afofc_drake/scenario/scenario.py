@@ -44,7 +44,7 @@ from afofc_drake.validation import (
 FEEDBACK_KINDS = ("state", "output")
 DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
 JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "listed")
-ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "listed")
+ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "declared", "listed")
 INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
                        "radau1", "radau3", "implicit_euler", "explicit_euler", "semi_explicit_euler",
                        "velocity_implicit_euler")
