@@ -48,7 +48,7 @@ def test_the_check_sees_a_violation(tmp_path):
 
 
 def test_every_package_folder_is_a_regular_package():
-    """A folder without __init__.py would be left out of a non-editable install."""
+    """A folder without __init__.py would be left out of a non-editable install (data folders: package-data)."""
     missing = [str(d.relative_to(PACKAGE)) for d in PACKAGE.rglob("*")
-               if d.is_dir() and d.name not in ("__pycache__", "presets") and not (d / "__init__.py").is_file()]
+               if d.is_dir() and d.name not in ("__pycache__", "presets", "specs") and not (d / "__init__.py").is_file()]
     assert not missing, missing
