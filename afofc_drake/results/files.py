@@ -1,0 +1,21 @@
+"""Every file name a result folder holds, defined once."""
+
+# A run's folder (``afofc run --out``): data, then its pages.
+LOG_FILE = "log.npz"  # the logged arrays (simulation.logs.ARRAY_DOC)
+METRICS_FILE = "metrics.json"  # the metrics, the status and the integrator statistics
+SCENARIO_FILE = "scenario.yaml"  # the scenario as run: ``afofc run scenario.yaml`` runs it again
+TRACKING_FIGURE = "tracking.png"
+ERRORS_FIGURE = "errors.png"
+REPLAY_FILE = "replay.html"  # the Meshcat replay
+REPORT_FILE = "report.html"  # every study's page too
+
+# A study's folder.
+RUNS_DIR = "runs"  # one run folder per case (sweep --keep-logs, reproduce)
+SWEEP_CSV, SWEEP_SPEC, SWEEP_FIGURE = "sweep.csv", "sweep.yaml", "summary.png"
+COMPARE_CSV, COMPARE_TABLE, COMPARE_CHART, COMPARE_TRACES = "compare.csv", "compare.md", "compare.png", \
+    "nominal_errors.png"
+COMPARE_PAYLOAD = "payload_errors.png"
+RECOVERY_CSV, RECOVERY_FIGURE = "recovery.csv", "recovery.png"
+RECOVERY_DIR, INDEX_FILE = "recovery", "index.html"  # reproduce
+TUNE_SPEC, TUNE_STUDY, TUNE_CSV, TUNE_BEST = "tune.yaml", "study.journal", "trials.csv", "best.yaml"
+TUNE_HISTORY, TUNE_SLICE, TUNE_CALLS = "history.png", "parameters.png", "calls.json"
