@@ -12,10 +12,13 @@ import os
 import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_load
 
 from afofc_drake.diagrams import validate_loop
 from afofc_drake.scenario import Scenario, dump_scenario
-from afofc_drake.validation import InputError
+from afofc_drake.validation import InputError, yaml_syntax_error
 
 
 @dataclasses.dataclass
@@ -24,6 +27,28 @@ class Case:
     values: dict[str, str]  # swept field -> value (YAML text)
     scenario: Scenario
 
+
+
+def read_spec_file(path, kind: str) -> tuple[str, Path, str]:
+    """(text, folder, name) of a study's spec file; InputError naming it when it is missing."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{kind} {str(path)!r} not found")
+    return path.read_text(), path.parent, str(path)
+
+
+def spec_mapping(text: str, where: str, keys: str) -> dict:
+    """A spec's YAML text as a mapping: a syntax error is one line with its place, anything but a mapping is
+    refused naming the ``keys`` expected."""
+    try:
+        raw = yaml_load(data=text) or {}
+    except Exception as err:
+        if (syntax := yaml_syntax_error(err, where)) is not None:
+            raise syntax from err
+        raise
+    if not isinstance(raw, dict):
+        raise InputError(f"{where}: expected a mapping with {keys}")
+    return raw
 
 
 def check_case(scenario: Scenario) -> Scenario:

@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load_typed
 
 from afofc_drake.pages import save_run_with_pages
 from afofc_drake.pages.plots import plot_sweep
@@ -31,8 +31,17 @@ from afofc_drake.pages.report import csv_page, write_page
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
 from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario
-from afofc_drake.studies.engine import Case, Progress, check_case, engine, joint_values, run_cases
-from afofc_drake.validation import InputError, yaml_syntax_error
+from afofc_drake.studies.engine import (
+    Case,
+    Progress,
+    check_case,
+    engine,
+    joint_values,
+    read_spec_file,
+    run_cases,
+    spec_mapping,
+)
+from afofc_drake.validation import InputError
 
 
 @dataclasses.dataclass
@@ -61,21 +70,12 @@ class SweepSpec:
 
 def load_sweep_spec(path) -> SweepSpec:
     """Read a spec file. Grid values may be any YAML (numbers, strings, lists): each is kept as YAML text."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"sweep spec {str(path)!r} not found")
-    return sweep_spec_from_text(path.read_text(), base_dir=path.parent, where=str(path))
+    text, folder, where = read_spec_file(path, "sweep spec")
+    return sweep_spec_from_text(text, base_dir=folder, where=where)
 
 
 def sweep_spec_from_text(text: str, base_dir: Path | None = None, where: str = "sweep spec") -> SweepSpec:
-    try:
-        raw = yaml_load(data=text) or {}
-    except Exception as err:
-        if (syntax := yaml_syntax_error(err, where)) is not None:
-            raise syntax from err
-        raise
-    if not isinstance(raw, dict):
-        raise InputError("sweep spec: expected a mapping with base, set, grid, random")
+    raw = spec_mapping(text, where, "base, set, grid, random")
     grid = raw.pop("grid", None) or {}
     if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
         raise InputError("sweep spec: grid must map each dotted field to a non-empty list of values")

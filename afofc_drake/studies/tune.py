@@ -30,7 +30,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from afofc_drake.diagrams import validate_loop
 from afofc_drake.results.atomic import write_text_atomic
@@ -45,8 +45,8 @@ from afofc_drake.results.files import (
     TUNE_STUDY,
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario
-from afofc_drake.studies.engine import engine, joint_values, one_line, run_task
-from afofc_drake.validation import InputError, yaml_syntax_error
+from afofc_drake.studies.engine import engine, joint_values, one_line, read_spec_file, run_task, spec_mapping
+from afofc_drake.validation import InputError
 
 SAMPLERS = ("tpe", "random", "cmaes")
 STUDY_NAME = "afofc-tune"
@@ -89,21 +89,12 @@ class TuneSummary:
 
 
 def load_tune_spec(path) -> TuneSpec:
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"tune spec {str(path)!r} not found")
-    return tune_spec_from_text(path.read_text(), base_dir=path.parent, where=str(path))
+    text, folder, where = read_spec_file(path, "tune spec")
+    return tune_spec_from_text(text, base_dir=folder, where=where)
 
 
 def tune_spec_from_text(text: str, base_dir: Path | None = None, where: str = "tune spec") -> TuneSpec:
-    try:
-        raw = yaml_load(data=text) or {}
-    except Exception as err:
-        if (syntax := yaml_syntax_error(err, where)) is not None:
-            raise syntax from err
-        raise
-    if not isinstance(raw, dict):
-        raise InputError(f"{where}: expected a mapping with base, set, space, trials, seed, sampler")
+    spec_mapping(text, where, "base, set, space, trials, seed, sampler")
     try:
         spec = yaml_load_typed(schema=TuneSpec, data=text)
     except (RuntimeError, ValueError, TypeError) as err:
