@@ -178,7 +178,8 @@ def _cmd_compare(args) -> int:
         bar.total = total
         bar.update(run, status)
 
-    rows, traces = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=progress)
+    rows, traces = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=progress,
+                               run_timeout=args.run_timeout)
     folder = save_compare(rows, traces, args.out)
     print((folder / COMPARE_TABLE).read_text(), end="")
     print(f"wrote {folder}/ ({COMPARE_CSV}, {COMPARE_TABLE}, {COMPARE_CHART}, {COMPARE_TRACES})")
@@ -295,6 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--base", help="base scenario (default: tuned-output-feedback)")
     p.add_argument("--spec", help="controllers x conditions YAML (default: the two-link spec for the paper's arms, "
                                   "the any-arm spec otherwise; both in afofc_drake/studies/specs/)")
+    p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     _add_engine_options(p)
     p.set_defaults(func=_cmd_compare)

@@ -41,7 +41,10 @@ def main() -> int:
     args = parser.parse_args()
     afofc = [sys.executable, "-m", "afofc_drake.cli"]
     with tempfile.TemporaryDirectory() as tmp:
-        for command in (["reproduce", "--out", f"{tmp}/reproduce"], ["compare", "--out", f"{tmp}/compare"],
+        # The two-link comparison runs error-controlled steps, where a chattering loop (encoder effects under
+        # output feedback) can take many minutes: past 300 s a run is a timeout row.
+        for command in (["reproduce", "--out", f"{tmp}/reproduce"],
+                        ["compare", "--out", f"{tmp}/compare", "--run-timeout", "300"],
                         ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"]):
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
         for preset in ARM_PRESETS:

@@ -125,9 +125,10 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
 
 
 def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, workers=None, scheduler=None,
-                client=None, progress=None) -> tuple[list[CompareRow], CompareTraces]:
+                client=None, progress=None, run_timeout: float | None = None) -> tuple[list[CompareRow], CompareTraces]:
     """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with
-    its ``set``); returns the rows and the runs the figures need whole."""
+    its ``set``); returns the rows and the runs the figures need whole. A run past ``run_timeout`` [s] of wall
+    time is a row with status timeout."""
     if spec is None:
         spec = load_compare_spec(default_spec(base or load_scenario(BASE)))
     base = base if base is not None else load_scenario(spec.base)
@@ -146,8 +147,8 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, w
     with engine(client, workers, scheduler) as running:
         # The nominal and payload runs come back whole: the traces figures need their logs.
         traced = [c for c in cases if c.values["condition"] == "nominal" or c.scenario.payload.mass > 0]
-        run_cases(traced, on_done, running, keep_result=True)
-        run_cases([c for c in cases if c not in traced], on_done, running)
+        run_cases(traced, on_done, running, run_timeout, keep_result=True)
+        run_cases([c for c in cases if c not in traced], on_done, running, run_timeout)
     order = {(a, b): i for i, (a, b) in enumerate(itertools.product(spec.controllers, spec.conditions))}
     rows.sort(key=lambda r: order[(r.controller, r.condition)])
     return rows, traces
