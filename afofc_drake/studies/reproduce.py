@@ -11,22 +11,31 @@ from afofc_drake.pages import save_run_with_pages
 from afofc_drake.pages.report import metrics_table, page, table
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import INDEX_FILE, RECOVERY_DIR, REPORT_FILE, RUNS_DIR, TRACKING_FIGURE
-from afofc_drake.scenario import load_scenario
+from afofc_drake.scenario import Scenario, load_scenario
 from afofc_drake.studies.engine import Case, engine, run_cases
 from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 
 PRESETS = ("paper-state-feedback", "paper-output-feedback", "tuned-state-feedback", "tuned-output-feedback")
 
-# Every change of the tuned preset from the paper's, with its reason (the README has the long form).
+# Every change of the tuned preset from the paper's: (field, the paper's value, the tuned value read from the
+# preset itself, the reason). The docs' presets page has the long form.
 TUNED_CHANGES = [
-    ["gains.Q", "I", "diag(30, 30, 1, 1)", "s = B^T P e becomes 0.1 e1 + 0.005 e2: slope 20 1/s instead of 0.79 1/s"],
-    ["fuzzy box, delta", "[-10, 10], 0.1", "[-145, 145], 5", "S1 = 150 N m: joint 1 needs about 160 N m"],
-    ["robust box, delta", "[-10, 10], 0.1", "[-95, 95], 5", "S2 = 100 N m, S = 250 N m in all"],
-    ["fuzzy.gamma (Gd)", "3000", "3e6", "learn a torque that changes within 0.5 s"],
-    ["robust.gamma (Gs)", "3000", "3e5", "theta_s reaches its bound in the first transient"],
-    ["robust.eps0", "0.001 (not in the paper)", "0.002", "boundary layer |e2 + 20 e1| < 0.4 rad/s"],
-    ["observer.eps", "0.01", "0.0025", "observer poles at 400 rad/s, well above the loop's"],
+    ("gains.Q", "I", lambda s: f"diag({', '.join(f'{v:g}' for v in s.gains.Q)})",
+     "s = B^T P e: the surface the adaptation drives to zero, steeper in e1"),
+    ("fuzzy box, delta", "[-10, 10], 0.1", lambda s: f"[{s.fuzzy.lo:g}, {s.fuzzy.hi:g}], {s.fuzzy.delta:g}",
+     "S1 covers joint 1's need of about 160 N m"),
+    ("robust box, delta", "[-10, 10], 0.1", lambda s: f"[{s.robust.lo:g}, {s.robust.hi:g}], {s.robust.delta:g}",
+     "S = S1 + S2 is the torque budget"),
+    ("fuzzy.gamma (Gd)", "3000", lambda s: f"{s.fuzzy.gamma:.3g}", "learn a torque that changes within 0.5 s"),
+    ("robust.gamma (Gs)", "3000", lambda s: f"{s.robust.gamma:.3g}", "theta_s reaches its bound in the first transient"),
+    ("robust.eps0", "0.001 (not in the paper)", lambda s: f"{s.robust.eps0:.3g}", "the robust term's boundary layer"),
+    ("observer.eps", "0.01", lambda s: f"{s.observer.eps:.3g}", "observer poles at 1/eps, well above the loop's"),
 ]
+
+
+def tuned_changes(tuned: Scenario) -> list[list[str]]:
+    """The table of TUNED_CHANGES with the tuned preset's own values."""
+    return [[name, paper, value(tuned), why] for name, paper, value, why in TUNED_CHANGES]
 
 
 def _figure(run: str, caption: str) -> str:
@@ -64,11 +73,12 @@ def index_page(results: dict, recovery, wall: float) -> str:
         f"tracks joint 1 to {pof['steady_rms_error'][0]:.2f} rad steady RMS, not to the figures the paper prints. "
         "It is reported as it is, not tuned.</p>"),
         "<h2>The tuned preset: same structure, model-free</h2>",
-        table(["parameter", "paper", "tuned", "why"], TUNED_CHANGES),
+        table(["parameter", "paper", "tuned", "why"], tuned_changes(results["tuned-output-feedback"].scenario)),
         _figure("tuned-state-feedback", "tuned preset, state feedback"),
         _figure("tuned-output-feedback", "tuned preset, output feedback"), metrics_table(tof),
         (f"<p>Under output feedback the tuned preset tracks to {max(tof['steady_rms_error']):.4f} rad steady RMS "
-        f"with |tau| &le; {max(tof['peak_torque']):.0f} N m (target: 0.02 rad within 250 N m).</p>"),
+        f"with |tau| &le; {max(tof['peak_torque']):.0f} N m (target: 0.002 rad within 250 N m; the gains found by "
+        "<code>afofc tune</code>).</p>"),
         "<h2>Theorem 2, measured: output feedback recovers state feedback as eps &rarr; 0</h2>",
         table(["eps [s]", *[f"max |q{j + 1}_OF - q{j + 1}_SF| [rad]" for j in range(recovery.max_deviation.shape[1])]],
               rec_rows),
