@@ -76,9 +76,10 @@ def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_outpu
 
 
 def test_tuned_output_feedback_meets_its_target(tuned_output):
+    """The target afofc tune met (issue 17): <= 0.002 rad on both joints within the 250 N m budget."""
     m = tuned_output.metrics
     assert tuned_output.scenario.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
-    assert max(m["steady_rms_error"]) <= 0.02, m["steady_rms_error"]
+    assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
 
 
