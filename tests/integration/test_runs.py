@@ -138,7 +138,7 @@ def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path,
 
 @pytest.mark.parametrize("override,field", [
     ("observer.eps=0", "observer.eps"), ("fuzzy.lo=20", "fuzzy"), ("robust.delta=-1", "robust"),
-    ("gains.KP=[150]", "gains.KP"), ("feedback=both", "feedback"), ("encoder.counts_per_rev=-5", "counts_per_rev"),
+    ("gains.KP=[150, 150, 150]", "gains.KP"), ("feedback=both", "feedback"), ("encoder.counts_per_rev=-5", "counts_per_rev"),
     ("fuzzy.theta0=11", "fuzzy.theta0"), ("simulator.integration_scheme=rk99", "integration_scheme"),
     ("steady_start=20", "steady_start"), ("nonsense.x=1", "nonsense"), ("log_period=9", "log_period"),
     ("plant.m2=0", "plant.m2"), ("gains.Q=[1, 1, 1, -1]", "gains.Q"), ("disturbance.kind=gust", "disturbance.kind"),
