@@ -10,8 +10,10 @@ controllers:
   computed-torque-mass+30%: [controller=computed-torque, feedback=state, computed_torque.model_mass_scale=1.3]
   pd: [controller=pd, feedback=state, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
   pd-output-feedback: [controller=pd, feedback=output, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
+  # Slotine-Li's adaptation is unstable at a fixed 5 ms step on the UR5 (its preset's): it runs error-controlled.
   slotine-li: [controller=slotine-li, feedback=state, slotine_li.model_mass_scale=1.3, "slotine_li.Lambda=[10]",
-               slotine_li.K=inertia*150.0, "slotine_li.gamma=[50]"]
+               slotine_li.K=inertia*150.0, "slotine_li.gamma=[50]", simulator.use_error_control=true,
+               simulator.accuracy=1.0e-4, simulator.max_step_size=0.005]
 conditions:
   nominal: []
   disturbance 5% of effort, 0.5 Hz: [disturbance.kind=sinusoid, disturbance.amplitude=effort*0.05,

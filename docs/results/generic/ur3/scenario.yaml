@@ -40,7 +40,7 @@ joint_scale:
   reference_inertia: 2.62
   load_margin: 2.0
 actuation:
-  limit: urdf
+  limit: declared
   values: []
 sampling:
   period: 0.0
@@ -61,6 +61,15 @@ encoder:
   noise_std: 0.0
   seed: 0
   sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 0.0
+  at_time: 4.0
+  offset: [0.0, 0.0, 0.0]
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005

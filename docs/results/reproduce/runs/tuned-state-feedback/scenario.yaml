@@ -19,24 +19,24 @@ reference:
 gains:
   KP: [150.0, 150.0]
   KD: [120.0, 120.0]
-  Q: [30.0, 30.0, 1.0, 1.0]
+  Q: [58.7, 58.7, 1.0, 1.0]
   phi_g0: 1.0
 fuzzy:
-  gamma: 3000000.0
+  gamma: 19300000.0
   lo: -145.0
   hi: 145.0
   delta: 5.0
   theta0: 0.0
   rule_base: full
 robust:
-  gamma: 300000.0
-  eps0: 0.002
+  gamma: 369000.0
+  eps0: 0.000963
   lo: -95.0
   hi: 95.0
   delta: 5.0
   theta_s0: 0.0
 observer:
-  eps: 0.0025
+  eps: 0.00119
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
 joint_scale:
@@ -66,6 +66,15 @@ encoder:
   noise_std: 0.0
   seed: 0
   sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 0.0
+  at_time: 4.0
+  offset: [0.0, 0.0, 0.0]
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.01
