@@ -18,11 +18,10 @@ from afofc_drake.models.robots import (
     KNOWN_ROBOTS,
     TWO_LINK_ROBOTS,
     Robot,
-    _joint_map,
     effort_limits,
     load_robot,
+    load_two_link_robot,
     load_urdf_arm,
-    make_pinocchio_model,
     make_plant,
 )
 from afofc_drake.models.two_link import TwoLinkArm
@@ -145,8 +144,7 @@ def plant_home(config: PlantConfig, amplitude, wn: float) -> np.ndarray:
 def load_plant_robot(config: PlantConfig) -> Robot:
     """The plant slot occupant in both libraries (Drake's plant and Pinocchio's model, with their joint map)."""
     if isinstance(config, TwoLinkArm):
-        plant, model = make_plant(config), make_pinocchio_model(config)
-        return Robot("two-link", plant, model, config, _joint_map(plant, model))
+        return load_two_link_robot(config)
     config.validate()
     if isinstance(config, UrdfArm):
         return load_urdf_arm(config)

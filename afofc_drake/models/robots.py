@@ -143,20 +143,27 @@ def erd_urdf_path(name: str) -> Path:
     return path
 
 
+def load_two_link_robot(arm: TwoLinkArm, name: str = "two-link", urdf: str | None = None,
+                        time_step: float = 0.0) -> Robot:
+    """A ``TwoLinkArm`` in both libraries, from ``urdf`` (default: ``two_link_urdf(arm)``)."""
+    arm.validate()
+    urdf = urdf if urdf is not None else two_link_urdf(arm)
+    plant = _drake_plant(urdf, None, arm.g, time_step)
+    model = _pinocchio_from_xml(urdf, arm.g)
+    return Robot(name, plant, model, arm, _joint_map(plant, model))
+
+
 def load_robot(name: str, time_step: float = 0.0) -> Robot:
     """Load a known arm (see KNOWN_ROBOTS) into Drake and Pinocchio."""
     if name in TWO_LINK_ROBOTS:
         arm = TWO_LINK_ROBOTS[name]
+        urdf = None
         if arm == PAPER_ARM:
             # The shipped file is what users load; tests check it equals two_link_urdf(PAPER_ARM).
             if not PAPER_ARM_URDF.is_file():
                 raise FileNotFoundError(f"model file for {name!r} not found: {PAPER_ARM_URDF}")
             urdf = PAPER_ARM_URDF.read_text()
-        else:
-            urdf = two_link_urdf(arm)
-        plant = _drake_plant(urdf, None, arm.g, time_step)
-        model = _pinocchio_from_xml(urdf, arm.g)
-        return Robot(name, plant, model, arm, _joint_map(plant, model))
+        return load_two_link_robot(arm, name, urdf, time_step)
     if name not in ERD_ROBOTS:
         raise InputError(f"unknown robot {name!r}; known robots: {', '.join(KNOWN_ROBOTS)}; or a URDF file "
                          "(`afofc list` shows the library's)")
