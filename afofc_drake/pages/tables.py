@@ -10,6 +10,15 @@ from pathlib import Path
 from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE, TUNE_CALLS, TUNE_CSV
 
 
+def _folders(parent, marker: str, kind: str = "run") -> list[Path]:
+    """The folders under ``parent`` that hold ``marker``, sorted; FileNotFoundError when there is none (a docs
+    table must not be silently empty)."""
+    folders = sorted(p.parent for p in Path(parent).glob(f"*/{marker}"))
+    if not folders:
+        raise FileNotFoundError(f"no {kind} folders (with {marker}) under {parent}")
+    return folders
+
+
 def _joints(values) -> str:
     return ", ".join(f"{float(v):.3g}" for v in values)
 
@@ -20,10 +29,7 @@ def runs_markdown(runs_dir) -> str:
     Columns: steady RMS and max error [rad], peak torque [N m], integrator steps; steady = t >= steady_start."""
     rows = ["| run | status | steady RMS error [rad] | steady max error [rad] | peak torque [N m] | steps |",
             "|---|---|---|---|---|---|"]
-    folders = sorted(p.parent for p in Path(runs_dir).glob(f"*/{METRICS_FILE}"))
-    if not folders:
-        raise FileNotFoundError(f"no run folders (with {METRICS_FILE}) under {runs_dir}")
-    for folder in folders:
+    for folder in _folders(runs_dir, METRICS_FILE):
         m = json.loads((folder / METRICS_FILE).read_text())
         rows.append(f"| `{folder.name}` | {m['status']} | {_joints(m['steady_rms_error'])} | "
                     f"{_joints(m['steady_max_error'])} | {_joints(m['peak_torque'])} | "
@@ -60,10 +66,7 @@ def arms_markdown(runs_dir) -> str:
     factor and the integrator steps."""
     rows = [("| command | status | worst steady RMS error [rad] | steady RMS error per joint [rad] | "
             "max \\|tau_j\\| / effort limit | real-time factor | steps |"), "|---|---|---|---|---|---|---|"]
-    folders = sorted(p.parent for p in Path(runs_dir).glob(f"*/{COMMAND_FILE}"))
-    if not folders:
-        raise FileNotFoundError(f"no run folders (with {COMMAND_FILE}) under {runs_dir}")
-    for folder in folders:
+    for folder in _folders(runs_dir, COMMAND_FILE):
         m = json.loads((folder / METRICS_FILE).read_text())
         limits = m.get("effort_limits") or [float("inf")] * len(m["peak_torque"])
         share = max(abs(t) / lim for t, lim in zip(m["peak_applied_torque"], limits))
@@ -79,10 +82,7 @@ def tunes_markdown(tunes_dir) -> str:
     finish ok, the best feasible trial and its objective [rad], the wall time of every call and the workers."""
     rows = ["| command | trials | not ok | best trial | best worst-joint steady RMS [rad] | wall time [s] | workers |",
             "|---|---|---|---|---|---|---|"]
-    folders = sorted(p.parent for p in Path(tunes_dir).glob(f"*/{COMMAND_FILE}"))
-    if not folders:
-        raise FileNotFoundError(f"no tune folders (with {COMMAND_FILE}) under {tunes_dir}")
-    for folder in folders:
+    for folder in _folders(tunes_dir, COMMAND_FILE, "tune"):
         with open(folder / TUNE_CSV) as f:
             trials = list(csv.DictReader(f))
         calls = json.loads((folder / TUNE_CALLS).read_text())

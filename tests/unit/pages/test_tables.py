@@ -1,0 +1,37 @@
+"""The docs' tables are made from result files: a row per folder, the figures as written, an error when empty."""
+
+import json
+
+import pytest
+
+from afofc_drake.pages.tables import COMMAND_FILE, arms_markdown, recovery_markdown, runs_markdown
+
+
+def _run(folder, rms, steps=10, command=None):
+    folder.mkdir(parents=True)
+    metrics = {"status": "ok", "steady_rms_error": rms, "steady_max_error": [2 * v for v in rms],
+               "peak_torque": [5.0] * len(rms), "peak_applied_torque": [5.0] * len(rms),
+               "effort_limits": [10.0] * len(rms), "real_time_factor": 3.25, "integrator": {"num_steps_taken": steps}}
+    (folder / "metrics.json").write_text(json.dumps(metrics))
+    if command:
+        (folder / COMMAND_FILE).write_text(command + "\n")
+
+
+def test_a_row_per_run_folder_with_its_figures(tmp_path):
+    _run(tmp_path / "b-run", [0.25, 0.5], steps=42, command="afofc run b")
+    _run(tmp_path / "a-run", [0.125, 0.0625])
+    lines = runs_markdown(tmp_path).splitlines()
+    assert lines[2].startswith("| `a-run` | ok | 0.125, 0.0625 | 0.25, 0.125 |") and lines[3].endswith("| 42 |")
+    arms = arms_markdown(tmp_path).splitlines()  # only the folder with a command
+    assert len(arms) == 3 and arms[2] == "| `afofc run b` | ok | 0.5 | 0.25, 0.5 | 0.50 | 3.2 | 42 |"
+
+
+def test_the_recovery_table_reads_the_csv(tmp_path):
+    path = tmp_path / "recovery.csv"
+    path.write_text("eps,max_dev_q1_rad,max_dev_q2_rad\n0.01,0.0076,0.0075\n0.005,0.0037,0.0033\n")
+    assert recovery_markdown(path).splitlines()[2:] == ["| 0.01 | 0.0076 | 0.0075 |", "| 0.005 | 0.0037 | 0.0033 |"]
+
+
+def test_an_empty_folder_is_an_error_not_an_empty_table(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no run folders"):
+        runs_markdown(tmp_path)
