@@ -56,9 +56,18 @@ class ClosedLoop:
     torque_bound: float  # [N m] the largest per-joint bound the controller keeps (S = S1 + S2 for fuzzy)
     num_joints: int
     joint_torque_bound: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
+    # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
+    held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
+
+    def set_initial_values(self, root_context) -> None:
+        """Give every hold in ``held_initial_values`` its initial value in ``root_context`` (a ZeroOrderHold
+        takes it from the context, not from its constructor)."""
+        for name, value in self.held_initial_values.items():
+            hold = self.subsystem(name)
+            hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)
 
 
 def validate_loop(scenario: Scenario) -> Scenario:
@@ -85,7 +94,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
     reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n, sample_period=h))
     state = plant.get_state_output_port()
-    q_port = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
+    q_port, held_initial_values = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
     v_port = None
     if scenario.feedback == "state":
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
@@ -118,7 +127,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     diagram = builder.Build()
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
-    return ClosedLoop(diagram, loggers, scenario.feedback, float(bounds.max()), n, bounds.tolist())
+    return ClosedLoop(diagram, loggers, scenario.feedback, float(bounds.max()), n, bounds.tolist(), held_initial_values)
 
 
 def _held(builder: DiagramBuilder, name: str, port, period: float):

@@ -7,25 +7,31 @@ measured here: a state-feedback controller reads it from the plant through its o
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder, OutputPort
-from pydrake.systems.primitives import Adder, Gain, MatrixGain, RandomSource
+from pydrake.systems.primitives import Adder, Gain, MatrixGain, RandomSource, ZeroOrderHold
 
 from afofc_drake.scenario import EncoderConfig
 from afofc_drake.systems.encoder import Encoder
 
 
 def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: OutputPort, n: int,
-                q0: np.ndarray, sample_period: float = 0.0) -> OutputPort:
+                q0: np.ndarray, sample_period: float = 0.0) -> tuple[OutputPort, dict[str, np.ndarray]]:
     """Blocks ``position_sensor`` [, ``encoder`` (sampled, quantising, starting at q0) [, ``encoder_noise``,
-    ``encoder_noise_gain``, ``noisy_position``]]; returns the measured-q port.
+    ``encoder_noise_gain``, ``noisy_position``]]; returns the measured-q port, and the initial values
+    (block name -> value) that the root context must be given (``ClosedLoop.set_initial_values``).
 
     A sampled-data controller (``sample_period`` > 0) always reads q through the encoder, sampled at
-    its tick (``encoder.sample_period`` is then the controller's period)."""
+    its tick (``encoder.sample_period`` is then the controller's period). An ideal encoder there is
+    Drake's ZeroOrderHold (C++), holding q0 until its first sample at t = 0."""
     add = builder.AddNamedSystem
     position_sensor = add("position_sensor", MatrixGain(np.hstack([np.eye(n), np.zeros((n, n))])))
     builder.Connect(state_port, position_sensor.get_input_port())
     q_port = position_sensor.get_output_port()
     if encoder.ideal and sample_period == 0:
-        return q_port
+        return q_port, {}
+    if encoder.ideal:
+        hold = add("encoder", ZeroOrderHold(sample_period, n))
+        builder.Connect(q_port, hold.get_input_port())
+        return hold.get_output_port(), {"encoder": np.asarray(q0, dtype=float)}
     period = sample_period or encoder.sample_period
     sampled = add("encoder", Encoder(n, encoder.counts_per_rev, period, q0=q0, delay_samples=encoder.delay_samples))
     builder.Connect(q_port, sampled.get_input_port())
@@ -38,4 +44,4 @@ def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: Out
         builder.Connect(q_port, noisy.get_input_port(0))
         builder.Connect(noise_gain.get_output_port(), noisy.get_input_port(1))
         q_port = noisy.get_output_port()
-    return q_port
+    return q_port, {}

@@ -24,7 +24,8 @@ def apply_simulator_config(config: SimulatorConfig, simulator: Simulator) -> Non
 
 
 def make_simulator(loop: ClosedLoop, scenario: Scenario) -> Simulator:
-    """A Simulator with the scenario's integrator settings and the encoder noise seed applied."""
+    """A Simulator with the scenario's integrator settings, the encoder noise seed and the holds' initial values
+    applied."""
     simulator = Simulator(loop.diagram)
     apply_simulator_config(scenario.simulator, simulator)
     if not scenario.encoder.ideal and scenario.encoder.noise_std > 0:
@@ -33,6 +34,7 @@ def make_simulator(loop: ClosedLoop, scenario: Scenario) -> Simulator:
         # SetRandomContext also re-draws the plant state; the paper starts at rest at q = 0.
         plant = loop.subsystem("plant")
         plant.SetDefaultContext(plant.GetMyMutableContextFromRoot(context))
+    loop.set_initial_values(simulator.get_mutable_context())
     return simulator
 
 

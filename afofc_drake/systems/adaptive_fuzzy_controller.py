@@ -2,10 +2,10 @@
 
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, ValueProducer
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 
-from afofc_drake.laws.adaptation import check_box, project, projected_step
+from afofc_drake.laws import kernels
+from afofc_drake.laws.adaptation import check_box
 from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
 from afofc_drake.scenario.configs import FuzzyConfig
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
@@ -26,7 +26,8 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
     projection, clipped to [lo - delta, hi + delta] (``adaptation.projected_step``); tau_d is then
     held between ticks as long as x is.
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
-    xi(x) is computed once per context (a cache entry shared by the output and the derivatives).
+    xi(x) is computed once per distinct x (the output and the derivatives of one evaluation share it).
+    The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy`` and ``laws.adaptation`` define it.
     ``gain_scale`` (n, optional) multiplies joint j's adaptation gain: Gd c_j (the joint budget factor of
     ``laws.joint_scale.budget_factor`` sets c_j = 1 / b_j).
     """
@@ -49,9 +50,11 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
         check_box("fuzzy", params.lo, params.hi, params.delta, "theta0", theta0)
         self.sample_period = float(sample_period)
         # Gd per joint column: Gd c_j, with c_j = gain_scale[j] (1 when not given).
-        self._gamma = params.gamma if gain_scale is None else params.gamma * np.asarray(gain_scale, dtype=float)
-        if np.ndim(self._gamma) and np.shape(self._gamma) != (n,):
-            raise InputError(f"fuzzy gain_scale must have {n} entries, got {np.size(gain_scale)}")
+        scale = np.ones(n) if gain_scale is None else np.asarray(gain_scale, dtype=float).reshape(-1)
+        if scale.shape != (n,):
+            raise InputError(f"fuzzy gain_scale must have {n} entries, got {scale.size}")
+        self._gamma = params.gamma * scale
+        self._compiled = kernels.CompiledBasis(basis)
         self._last_x, self._last_xi = None, None
         if self.sample_period > 0:
             state_index = self.DeclareDiscreteState(BasicVector(theta0))
@@ -60,55 +63,42 @@ class AdaptiveFuzzyController(ContinuousOrSampled):
         else:
             self.DeclareContinuousState(BasicVector(theta0))
             state_index, state_ticket = ContinuousStateIndex(0), self.xc_ticket()
-        self._xi_cache = self.DeclareCacheEntry(
-            "xi", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(R)), calc=self._calc_xi),
-            prerequisites_of_calc={self.x_port.ticket()})
         self.tau_d_port = self.DeclareVectorOutputPort(
-            "tau_d", n, self._calc_tau_d,
-            prerequisites_of_calc={state_ticket, self._xi_cache.ticket()})
+            "tau_d", n, self._calc_tau_d, prerequisites_of_calc={state_ticket, self.x_port.ticket()})
         self.theta_port = self.DeclareStateOutputPort("theta", state_index)
 
-    def _calc_xi(self, context, value):
-        x = self.x_port.Eval(context)
-        # The loggers' publish events ask again for the x the last derivative evaluation saw: reuse xi.
-        key = x.tobytes()  # exact equality, and cheaper than np.array_equal for a few entries
-        if key == self._last_x:
-            value.set_value(self._last_xi)
-            return
-        xi = self.basis(x)
-        self._last_x, self._last_xi = key, xi
-        value.set_value(xi)
-
     def xi(self, context) -> np.ndarray:
-        return self._xi_cache.Eval(context)
+        """xi(x) at the context's input x: (1, R) for a full grid (shared by every joint), (n, R) per joint."""
+        x = self.x_port.Eval(context)
+        # The derivatives ask for the x the output just saw, and the loggers' publish events for the x the
+        # last evaluation saw: one memo, not a Drake cache entry (a second call into Python).
+        key = x.tobytes()  # exact equality, and cheaper than np.array_equal for a few entries
+        if key != self._last_x:
+            self._last_x, self._last_xi = key, self._compiled(x)
+        return self._last_xi
 
     def _theta(self, context) -> np.ndarray:
         if self.sample_period > 0:
-            return context.get_discrete_state(0).get_value()
-        return context.get_continuous_state_vector().get_value()
+            return context.get_discrete_state(0).CopyToVector()  # a copy is writable: one kernel signature
+        return context.get_continuous_state_vector().CopyToVector()
 
     def theta_columns(self, context) -> np.ndarray:
-        """Theta^T (n x R) [N m]: row j holds joint j's consequents. A view of the state, no copy."""
+        """Theta^T (n x R) [N m]: row j holds joint j's consequents (a copy of the state)."""
         return self._theta(context).reshape(self.n, self.basis.num_rules)
 
     def _projected_rate(self, context, theta) -> np.ndarray:
         p = self.params
-        # (Gd xi s^T) column by column; the (n, R) product is a fast contiguous loop in numpy
-        # (xi broadcasts over the joints for a full grid; a per-joint Xi is already (n, R)).
-        raw = ((self._gamma * self.s_port.Eval(context))[:, None] * self.xi(context)).reshape(-1)
-        return project(theta, raw, p.lo, p.hi, p.delta)
+        return kernels.projected_rate(theta, self.s_port.Eval(context), self._gamma, self.xi(context), p.lo, p.hi,
+                                      p.delta)
 
     def _tick(self, context, discrete_state):
         p, theta = self.params, self._theta(context)
-        discrete_state.set_value(0, projected_step(theta, self._projected_rate(context, theta), self.sample_period,
-                                                   p.lo, p.hi, p.delta))
+        discrete_state.set_value(0, kernels.projected_step(theta, self._projected_rate(context, theta),
+                                                           self.sample_period, p.lo, p.hi, p.delta))
 
     def _calc_tau_d(self, context, output):
-        xi = self.xi(context)
-        theta = self.theta_columns(context)
-        # Shared xi (R): one matrix-vector product; per-joint Xi (n, R): row-wise dot products.
-        output.SetFromVector(theta @ xi if xi.ndim == 1 else np.einsum("jr,jr->j", theta, xi))
+        output.SetFromVector(kernels.fuzzy_torque(self._theta(context), self.xi(context)))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        theta = context.get_continuous_state_vector().get_value()
+        theta = context.get_continuous_state_vector().CopyToVector()
         derivatives.get_mutable_vector().SetFromVector(self._projected_rate(context, theta))

@@ -4,8 +4,8 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex
 
-from afofc_drake.laws.adaptation import project_scalar, projected_step_scalar
-from afofc_drake.laws.robust import robust_torque
+from afofc_drake.laws import kernels
+from afofc_drake.laws.adaptation import projected_step_scalar
 from afofc_drake.scenario.configs import RobustConfig
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
 
@@ -19,6 +19,7 @@ class RobustAdaptiveTerm(ContinuousOrSampled):
 
     With ``sample_period`` h > 0, theta_s is discrete state updated once a tick by the same law:
     theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step_scalar``).
+    The arithmetic is ``laws.kernels.robust_term`` (compiled); ``laws.robust`` and ``laws.adaptation`` define it.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int = 2, *, sample_period: float = 0.0):
@@ -44,20 +45,19 @@ class RobustAdaptiveTerm(ContinuousOrSampled):
             return context.get_discrete_state(0)[0]
         return context.get_continuous_state_vector()[0]
 
+    def _torque_and_rate(self, context) -> tuple[np.ndarray, float]:
+        p = self.params
+        return kernels.robust_term(self._theta_s(context), self.s_port.Eval(context), p.eps0, p.gamma, p.lo, p.hi,
+                                   p.delta)
+
     def _tick(self, context, discrete_state):
         p = self.params
-        s = self.s_port.Eval(context)
-        theta_s = self._theta_s(context)
-        rate = project_scalar(theta_s, p.gamma * float(s @ np.tanh(s / p.eps0)), p.lo, p.hi, p.delta)
-        stepped = projected_step_scalar(theta_s, rate, self.sample_period, p.lo, p.hi, p.delta)
+        _, rate = self._torque_and_rate(context)
+        stepped = projected_step_scalar(self._theta_s(context), rate, self.sample_period, p.lo, p.hi, p.delta)
         discrete_state.get_mutable_vector(0).SetAtIndex(0, stepped)
 
     def _calc_tau_s(self, context, output):
-        output.SetFromVector(robust_torque(self._theta_s(context), self.s_port.Eval(context), self.params.eps0))
+        output.SetFromVector(self._torque_and_rate(context)[0])
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        p = self.params
-        s = self.s_port.Eval(context)
-        raw = p.gamma * float(s @ np.tanh(s / p.eps0))
-        derivatives.get_mutable_vector().SetAtIndex(
-            0, project_scalar(self._theta_s(context), raw, p.lo, p.hi, p.delta))
+        derivatives.get_mutable_vector().SetAtIndex(0, self._torque_and_rate(context)[1])

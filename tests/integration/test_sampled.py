@@ -12,7 +12,7 @@ from afofc_drake.diagrams import make_output_feedback_diagram
 from afofc_drake.laws.adaptation import project, projected_step, projected_step_scalar
 from afofc_drake.laws.fuzzy import paper_basis
 from afofc_drake.scenario import FuzzyConfig, ObserverConfig, RobustConfig, load_scenario
-from afofc_drake.simulation import simulate
+from afofc_drake.simulation import make_simulator, simulate
 from afofc_drake.systems import (
     AdaptiveFuzzyController,
     HighGainObserver,
@@ -77,24 +77,45 @@ def test_sampled_blocks_do_not_call_python_between_ticks(monkeypatch):
     """A sampled block's class has Drake's DoCalcTimeDerivatives, so the integrator's derivative
     evaluations never enter Python for it; the continuous form still integrates in Python."""
     calls = []
-    python_derivatives = HighGainObserver.DoCalcTimeDerivatives
-    monkeypatch.setattr(HighGainObserver, "DoCalcTimeDerivatives",
+    python_derivatives = RobustAdaptiveTerm.DoCalcTimeDerivatives
+    monkeypatch.setattr(RobustAdaptiveTerm, "DoCalcTimeDerivatives",
                         lambda self, context, derivatives: (calls.append(1), python_derivatives(self, context,
                                                                                                derivatives)))
     counts = {}
     for h in (0.0, 0.01):
         calls.clear()
         builder = DiagramBuilder()
-        observer = builder.AddSystem(HighGainObserver(ObserverConfig(), 2, sample_period=h))
+        robust = builder.AddSystem(RobustAdaptiveTerm(RobustConfig(), 2, sample_period=h))
         integrator = builder.AddSystem(Integrator(2))
         source = builder.AddSystem(ConstantVectorSource(np.ones(2)))
         builder.Connect(source.get_output_port(), integrator.get_input_port())
-        builder.Connect(integrator.get_output_port(), observer.get_input_port())
+        builder.Connect(integrator.get_output_port(), robust.get_input_port())
         simulator = Simulator(builder.Build())
         simulator.AdvanceTo(0.1)
-        assert isinstance(observer, HighGainObserver) and type(observer).__name__ == "HighGainObserver"
+        assert isinstance(robust, RobustAdaptiveTerm) and type(robust).__name__ == "RobustAdaptiveTerm"
         counts[h] = len(calls)
     assert counts[0.0] > 0 and counts[0.01] == 0, counts
+
+
+@pytest.mark.parametrize("period", [0.0, 0.001])
+def test_observer_reference_and_ideal_encoder_are_drake_primitives(period):
+    """No Python LeafSystem inside the observer and the reference (but the sampled reference's closed form,
+    read by the loggers alone), and the sampled loop's ideal encoder is Drake's ZeroOrderHold holding the
+    home posture until its first sample."""
+    scenario = load_scenario("ur5-output-feedback", [f"sampling.period={period}", "duration=0.02", "steady_start=0.01"])
+    loop = make_output_feedback_diagram(scenario)
+    for name in ("observer", "reference"):
+        python = [sub.get_name() for sub in loop.subsystem(name).GetSystems()
+                  if not type(sub).__module__.startswith("pydrake")]
+        assert python == ([] if period == 0 or name == "observer" else ["closed_form"]), (name, python)
+    if period:
+        from pydrake.systems.primitives import ZeroOrderHold
+
+        assert isinstance(loop.subsystem("encoder"), ZeroOrderHold)
+        simulator = make_simulator(loop, scenario)
+        hold = loop.subsystem("encoder")
+        held = hold.get_output_port().Eval(hold.GetMyContextFromRoot(simulator.get_context()))
+        np.testing.assert_array_equal(held, scenario.home)
 
 
 def test_sampled_loop_holds_the_torque_between_ticks():

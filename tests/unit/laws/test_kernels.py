@@ -1,0 +1,83 @@
+"""The compiled kernels against their numpy references, to 1e-12, at random inputs (far outside every set too)."""
+
+import numpy as np
+import pytest
+
+from afofc_drake.laws import kernels
+from afofc_drake.laws.adaptation import project, project_scalar, projected_step
+from afofc_drake.laws.fuzzy import GAUSS, SIG, FuzzyBasis, MembershipFunction, PerJointBasis, paper_basis
+from afofc_drake.laws.robust import robust_torque
+
+TOL = 1e-12
+RNG = np.random.default_rng(19)
+
+
+def _inputs(num_inputs: int, count: int = 40) -> list[np.ndarray]:
+    """Near the sets, and far outside them (where memberships underflow and the log domain takes over)."""
+    near = [RNG.uniform(-2.0, 2.0, num_inputs) for _ in range(count)]
+    far = [RNG.uniform(-2.0, 2.0, num_inputs) * np.where(RNG.random(num_inputs) < 0.5, 1.0, 1e3)
+           for _ in range(count)]
+    return near + far + [np.full(num_inputs, 1e6), np.full(num_inputs, -1e6), np.zeros(num_inputs)]
+
+
+@pytest.mark.parametrize("basis", [
+    paper_basis(2), paper_basis(1, home=[0.3]),
+    FuzzyBasis([[MembershipFunction(GAUSS, 0.0, 0.2), MembershipFunction(SIG, 0.5, -0.1)],
+                [MembershipFunction(GAUSS, -1.0, 0.5), MembershipFunction(GAUSS, 0.0, 0.5),
+                 MembershipFunction(SIG, 1.0, -0.3)]]),
+], ids=["paper-2", "paper-1-shifted", "uneven-2x3"])
+def test_compiled_full_grid_equals_the_numpy_basis(basis):
+    compiled = kernels.CompiledBasis(basis)
+    worst = 0.0
+    for x in _inputs(basis.num_inputs):
+        xi = compiled(x)
+        assert xi.shape == (1, basis.num_rules)
+        worst = max(worst, np.max(np.abs(xi[0] - basis(x))))
+    assert worst < TOL, f"max |xi_compiled - xi_numpy| = {worst:.2e}"
+
+
+@pytest.mark.parametrize("n", [1, 6])
+def test_compiled_per_joint_basis_equals_the_numpy_basis(n):
+    basis = PerJointBasis(n, home=RNG.uniform(-1.5, 1.5, n))
+    compiled = kernels.CompiledBasis(basis)
+    worst = 0.0
+    for x in _inputs(2 * n):
+        worst = max(worst, np.max(np.abs(compiled(x) - basis(x))))
+    assert worst < TOL, f"max |Xi_compiled - Xi_numpy| = {worst:.2e}"
+
+
+def test_far_outside_inputs_still_give_a_normalised_basis():
+    compiled = kernels.CompiledBasis(paper_basis(2))
+    xi = compiled(np.array([1e8, -1e8, 3e5, 0.0]))
+    assert np.all(np.isfinite(xi)) and abs(xi.sum() - 1.0) < 1e-12
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_compiled_law_and_torque_equal_numpy_inside_and_beyond_the_box(shared):
+    n, R, lo, hi, delta = 3, 25, -2.0, 2.0, 0.5
+    for _ in range(30):
+        xi = RNG.random((1 if shared else n, R))
+        theta = RNG.uniform(lo - delta, hi + delta, n * R)  # some inside, some in the boundary layer
+        s = RNG.normal(size=n) * 10.0 ** RNG.integers(-3, 3)
+        gamma = RNG.uniform(1e3, 1e6, n)
+        raw = ((gamma * s)[:, None] * np.broadcast_to(xi, (n, R))).reshape(-1)
+        rate = project(theta, raw, lo, hi, delta)
+        compiled_rate = kernels.projected_rate(theta, s, gamma, xi, lo, hi, delta)
+        scale = max(1.0, np.max(np.abs(rate)))
+        assert np.max(np.abs(compiled_rate - rate)) / scale < TOL
+        torque = np.einsum("jr,jr->j", theta.reshape(n, R), np.broadcast_to(xi, (n, R)))
+        assert np.max(np.abs(kernels.fuzzy_torque(theta, xi) - torque)) < TOL
+        h = 1e-3
+        np.testing.assert_allclose(kernels.projected_step(theta, rate, h, lo, hi, delta),
+                                   projected_step(theta, rate, h, lo, hi, delta), rtol=0, atol=TOL * scale)
+
+
+def test_compiled_robust_term_equals_numpy():
+    lo, hi, delta, eps0, gamma = -40.0, 40.0, 5.0, 0.002, 3e5
+    for theta_s in (-44.0, -40.5, 0.0, 12.0, 41.0, 44.9):
+        for _ in range(10):
+            s = RNG.normal(size=6) * 10.0 ** RNG.integers(-5, 1)
+            tau, rate = kernels.robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
+            assert np.max(np.abs(tau - robust_torque(theta_s, s, eps0))) < TOL
+            expected = project_scalar(theta_s, gamma * float(s @ np.tanh(s / eps0)), lo, hi, delta)
+            assert abs(rate - expected) <= TOL * max(1.0, abs(expected)), (rate, expected)
