@@ -28,6 +28,7 @@ class RobustAdaptiveTerm(ContinuousOrSampled):
         self.params, self.n = params, num_joints
         self.sample_period = float(sample_period)
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
+        self._last_key, self._last_value = None, None
         if self.sample_period > 0:
             index = self.DeclareDiscreteState(BasicVector([params.theta_s0]))
             self.DeclarePeriodicDiscreteUpdateEvent(self.sample_period, 0.0, self._tick)
@@ -47,8 +48,13 @@ class RobustAdaptiveTerm(ContinuousOrSampled):
 
     def _torque_and_rate(self, context) -> tuple[np.ndarray, float]:
         p = self.params
-        return kernels.robust_term(self._theta_s(context), self.s_port.Eval(context), p.eps0, p.gamma, p.lo, p.hi,
-                                   p.delta)
+        s, theta_s = self.s_port.Eval(context), self._theta_s(context)
+        # The derivatives ask for the (s, theta_s) the output just saw: one memo, one kernel call an evaluation.
+        key = (s.tobytes(), theta_s)
+        if key != self._last_key:
+            self._last_key, self._last_value = key, kernels.robust_term(theta_s, s, p.eps0, p.gamma, p.lo, p.hi,
+                                                                        p.delta)
+        return self._last_value
 
     def _tick(self, context, discrete_state):
         p = self.params
