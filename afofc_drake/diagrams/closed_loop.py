@@ -63,11 +63,15 @@ class ClosedLoop:
         return self.diagram.GetSubsystemByName(name)
 
     def set_initial_values(self, root_context) -> None:
-        """Give every hold in ``held_initial_values`` its initial value in ``root_context`` (a ZeroOrderHold
-        takes it from the context, not from its constructor)."""
+        """Give every hold its initial value in ``root_context`` (a ZeroOrderHold takes it from the context, not
+        from its constructor): those of ``held_initial_values``, and those of every block with its own
+        ``set_initial_values`` (the sampled controller blocks, whose state is a hold)."""
         for name, value in self.held_initial_values.items():
             hold = self.subsystem(name)
             hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)
+        for system in self.diagram.GetSystems():
+            if hasattr(system, "set_initial_values"):
+                system.set_initial_values(root_context)
 
 
 def validate_loop(scenario: Scenario) -> Scenario:

@@ -159,6 +159,43 @@ def robust_term(theta_s, s, eps0, gamma, lo, hi, delta):
     return tau, raw
 
 
+@njit(cache=True)
+def fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, h):
+    """One sampled tick in one pass, (tau_d (n), Theta_next (R n)) concatenated: ``fuzzy_torque`` at this Theta,
+    and ``projected_step`` of ``projected_rate``, with the same sums in the same order."""
+    rules = xi.shape[1]
+    n = s.size
+    shared = xi.shape[0] == 1
+    out = np.empty(n + n * rules)
+    for j in range(n):
+        row = 0 if shared else j
+        gain = gamma[j] * s[j]
+        total = 0.0
+        for r in range(rules):
+            k = j * rules + r
+            t = theta[k]
+            total += t * xi[row, r]
+            raw = gain * xi[row, r]
+            if t > hi and raw > 0.0:
+                raw *= 1.0 + (hi - t) / delta
+            elif t < lo and raw < 0.0:
+                raw *= 1.0 + (t - lo) / delta
+            out[n + k] = min(max(t + h * raw, lo - delta), hi + delta)
+        out[j] = total
+    return out
+
+
+@njit(cache=True)
+def robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, h):
+    """One sampled tick of the robust term, (tau_s (n), theta_s_next) concatenated: ``robust_term``, and
+    ``adaptation.projected_step_scalar`` of its rate."""
+    tau, rate = robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
+    out = np.empty(s.size + 1)
+    out[:s.size] = tau
+    out[s.size] = min(max(theta_s + h * rate, lo - delta), hi + delta)
+    return out
+
+
 class CompiledBasis:
     """A ``FuzzyBasis`` or ``PerJointBasis`` evaluated by the kernels: ``__call__(x)`` gives xi as (1, R) for
     a full grid, (n, R) per joint, the same numbers as the numpy basis (to rounding)."""
@@ -179,4 +216,4 @@ class CompiledBasis:
 
 
 KERNELS = (normalised_memberships, grid_basis, per_joint_basis, fuzzy_torque, projected_rate, projected_step,
-           robust_term)
+           robust_term, fuzzy_tick, robust_tick)

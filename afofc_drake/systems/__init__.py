@@ -1,4 +1,5 @@
-"""Drake LeafSystems of the controller: one per file, each wiring ports to the maths in ``afofc_drake.laws``."""
+"""The controller's systems, one per file: Python LeafSystems wiring ports to the maths in ``afofc_drake.laws``, and
+Diagrams of Drake's C++ primitives where the maths is linear (the observer, the reference) or a state is held."""
 
 from afofc_drake.systems.adaptive_fuzzy_controller import AdaptiveFuzzyController
 from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled

@@ -4,11 +4,10 @@ at every tick, and the trajectories approaching the continuous loop's as the per
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Integrator
+from pydrake.systems.framework import Diagram, DiagramBuilder
 from scipy.linalg import expm
 
-from afofc_drake.diagrams import make_output_feedback_diagram
+from afofc_drake.diagrams import make_closed_loop_diagram, make_output_feedback_diagram
 from afofc_drake.laws.adaptation import project, projected_step, projected_step_scalar
 from afofc_drake.laws.fuzzy import paper_basis
 from afofc_drake.scenario import FuzzyConfig, ObserverConfig, RobustConfig, load_scenario
@@ -73,28 +72,41 @@ def test_projected_steps_clip_to_the_widened_box_in_arrays_and_in_floats():
     assert [projected_step_scalar(a, b, 0.001, -1.0, 1.0, 0.1) for a, b in zip(theta, rate)] == expected.tolist()
 
 
-def test_sampled_blocks_do_not_call_python_between_ticks(monkeypatch):
-    """A sampled block's class has Drake's DoCalcTimeDerivatives, so the integrator's derivative
-    evaluations never enter Python for it; the continuous form still integrates in Python."""
-    calls = []
-    python_derivatives = RobustAdaptiveTerm.DoCalcTimeDerivatives
-    monkeypatch.setattr(RobustAdaptiveTerm, "DoCalcTimeDerivatives",
-                        lambda self, context, derivatives: (calls.append(1), python_derivatives(self, context,
-                                                                                               derivatives)))
-    counts = {}
-    for h in (0.0, 0.01):
-        calls.clear()
-        builder = DiagramBuilder()
-        robust = builder.AddSystem(RobustAdaptiveTerm(RobustConfig(), 2, sample_period=h))
-        integrator = builder.AddSystem(Integrator(2))
-        source = builder.AddSystem(ConstantVectorSource(np.ones(2)))
-        builder.Connect(source.get_output_port(), integrator.get_input_port())
-        builder.Connect(integrator.get_output_port(), robust.get_input_port())
-        simulator = Simulator(builder.Build())
-        simulator.AdvanceTo(0.1)
-        assert isinstance(robust, RobustAdaptiveTerm) and type(robust).__name__ == "RobustAdaptiveTerm"
-        counts[h] = len(calls)
-    assert counts[0.0] > 0 and counts[0.01] == 0, counts
+def _python_leaves(diagram, prefix: str = "") -> list[str]:
+    """Paths of the LeafSystems written in Python inside ``diagram`` (Diagrams are looked into)."""
+    leaves = []
+    for system in diagram.GetSystems():
+        if isinstance(system, Diagram):
+            leaves += _python_leaves(system, f"{prefix}{system.get_name()}/")
+        elif not type(system).__module__.startswith("pydrake"):
+            leaves.append(prefix + system.get_name())
+    return leaves
+
+
+@pytest.mark.parametrize("preset", ["paper-output-feedback", "paper-state-feedback", "ur5-output-feedback"])
+def test_sampled_loop_enters_python_at_most_once_per_block_per_tick(monkeypatch, preset):
+    """Every Python block of the sampled loop is computed at most once a tick: its inputs are held, and its
+    state (if any) is a C++ ZeroOrderHold, so no Python discrete update and no Python derivatives."""
+    from afofc_drake.systems.sampled_adaptive_fuzzy_controller import FuzzyTick
+    from afofc_drake.systems.sampled_robust_adaptive_term import RobustTick
+
+    calls = {}
+    for cls in (FuzzyTick, RobustTick):
+        original = cls._calc
+        monkeypatch.setattr(cls, "_calc", lambda self, context, output, original=original: (
+            calls.__setitem__(f"{type(self).__name__} {self.get_name()}", calls.get(f"{type(self).__name__} {self.get_name()}", 0) + 1),
+            original(self, context, output)))
+    h, duration = 0.001, 0.1
+    scenario = load_scenario(preset, [f"sampling.period={h}", f"duration={duration}", "steady_start=0.05"])
+    loop = make_closed_loop_diagram(scenario)
+    expected = {"fuzzy_controller/tick", "robust_term/tick", "theta_monitor", "reference/closed_form"}
+    assert set(_python_leaves(loop.diagram)) == expected  # the rest is C++
+    simulator = make_simulator(loop, scenario)
+    simulator.AdvanceTo(duration)
+    ticks = round(duration / h)
+    # once after each of the ticks at 0, h, ..., and once before the first (a publish at t = 0)
+    assert calls and all(count <= ticks + 1 for count in calls.values()), calls
+    assert calls["FuzzyTick tick"] >= ticks and calls["RobustTick tick"] >= ticks, calls
 
 
 @pytest.mark.parametrize("period", [0.0, 0.001])
@@ -105,8 +117,7 @@ def test_observer_reference_and_ideal_encoder_are_drake_primitives(period):
     scenario = load_scenario("ur5-output-feedback", [f"sampling.period={period}", "duration=0.02", "steady_start=0.01"])
     loop = make_output_feedback_diagram(scenario)
     for name in ("observer", "reference"):
-        python = [sub.get_name() for sub in loop.subsystem(name).GetSystems()
-                  if not type(sub).__module__.startswith("pydrake")]
+        python = _python_leaves(loop.subsystem(name))
         assert python == ([] if period == 0 or name == "observer" else ["closed_form"]), (name, python)
     if period:
         from pydrake.systems.primitives import ZeroOrderHold
@@ -147,8 +158,6 @@ def test_sampled_trajectories_approach_the_continuous_one_as_the_period_shrinks(
 
 
 def test_sampled_reference_is_exact_at_every_tick():
-    from pydrake.systems.analysis import Simulator
-    from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import LogVectorOutput
 
     from afofc_drake.laws.reference import filtered_square_wave

@@ -17,11 +17,10 @@ from collections.abc import Callable
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder, OutputPort
-from pydrake.systems.primitives import MatrixGain, Multiplexer
+from pydrake.systems.primitives import MatrixGain, Selector, SelectorParams
 
 from afofc_drake.scenario import Scenario
 from afofc_drake.systems import HighGainObserver
-from afofc_drake.systems.held_multiplexer import HeldMultiplexer
 
 
 @dataclasses.dataclass
@@ -44,13 +43,18 @@ class ControllerOutputs:
 ControllerBuilder = Callable[[DiagramBuilder, Scenario, ControllerInputs], ControllerOutputs]
 
 
-def add_mux(builder: DiagramBuilder, name: str, sizes: list[int], scenario: Scenario, read_between_ticks: bool = True):
-    """A named multiplexer: Drake's (C++) for a continuous controller, ``HeldMultiplexer`` for a sampled one,
-    whose output does not depend on time, so the controller's held outputs stay cached between ticks.
+def add_mux(builder: DiagramBuilder, name: str, sizes: list[int]):
+    """A named concatenation of inputs ``u0``, ``u1``, ... of the given sizes into ``y``: Drake's ``Selector`` (C++).
 
-    ``read_between_ticks=False``: only discrete updates read it (at the ticks), so Drake's C++ one serves."""
-    held = scenario.sampling.period > 0 and read_between_ticks
-    return builder.AddNamedSystem(name, HeldMultiplexer(sizes) if held else Multiplexer(sizes))
+    Not Drake's ``Multiplexer``, whose output depends on time: in the sampled loop, where every signal is
+    held between ticks, that would make the Python blocks downstream recompute at every integrator stage.
+    The Selector's output depends on its inputs alone, so they stay cached from one tick to the next."""
+    params = SelectorParams()
+    params.inputs = [SelectorParams.InputPortParams(name=f"u{i}", size=size) for i, size in enumerate(sizes)]
+    params.outputs = [SelectorParams.OutputPortParams(name="y", selections=[
+        SelectorParams.OutputSelection(input_port_index=i, input_offset=k) for i, size in enumerate(sizes)
+        for k in range(size)])]
+    return builder.AddNamedSystem(name, Selector(params))
 
 
 def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
@@ -62,9 +66,7 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
     add = builder.AddNamedSystem
-    # Under output feedback e1 reaches only the observer's update; under state feedback it reaches tau_s.
-    desired_and_measured = add_mux(builder, "position_error_inputs", [2 * n, n], scenario,
-                                   read_between_ticks=scenario.feedback == "state")
+    desired_and_measured = add_mux(builder, "position_error_inputs", [2 * n, n])
     builder.Connect(inputs.x_desired, desired_and_measured.get_input_port(0))
     builder.Connect(inputs.q, desired_and_measured.get_input_port(1))
     position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
@@ -75,12 +77,12 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
         return observer.GetOutputPort("e_hat")
     if inputs.v is None:
         raise ValueError("state feedback needs the plant's velocity port")
-    velocity_inputs = add_mux(builder, "velocity_error_inputs", [2 * n, n], scenario)
+    velocity_inputs = add_mux(builder, "velocity_error_inputs", [2 * n, n])
     builder.Connect(inputs.x_desired, velocity_inputs.get_input_port(0))
     builder.Connect(inputs.v, velocity_inputs.get_input_port(1))
     velocity_error = add("velocity_error", MatrixGain(np.hstack([Z, I, -I])))
     builder.Connect(velocity_inputs.get_output_port(), velocity_error.get_input_port())
-    error_state = add_mux(builder, "error_state", [n, n], scenario)
+    error_state = add_mux(builder, "error_state", [n, n])
     builder.Connect(position_error.get_output_port(), error_state.get_input_port(0))
     builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
     return error_state.get_output_port()
@@ -94,7 +96,7 @@ def add_velocity_from_error(builder: DiagramBuilder, scenario: Scenario, inputs:
     Blocks ``signals_name`` (a multiplexer of q, x_desired, e) and ``name`` (MatrixGain)."""
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
-    signals = add_mux(builder, signals_name, [n, 2 * n, 2 * n], scenario)
+    signals = add_mux(builder, signals_name, [n, 2 * n, 2 * n])
     builder.Connect(inputs.q, signals.get_input_port(0))
     builder.Connect(inputs.x_desired, signals.get_input_port(1))
     builder.Connect(e, signals.get_input_port(2))
@@ -106,12 +108,12 @@ def add_velocity_from_error(builder: DiagramBuilder, scenario: Scenario, inputs:
 def add_state_estimate(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
     """(q, q') under state feedback, (q, v_hat) with v_hat = q_d' - e2_hat under output feedback (2n).
 
-    Blocks: ``measured_state`` (Multiplexer), or the error source's, ``velocity_estimate_inputs`` and
+    Blocks: ``measured_state`` (``add_mux``), or the error source's, ``velocity_estimate_inputs`` and
     ``velocity_estimate`` (``add_velocity_from_error``).
     """
     n = inputs.num_joints
     if scenario.feedback == "state":
-        state = add_mux(builder, "measured_state", [n, n], scenario)
+        state = add_mux(builder, "measured_state", [n, n])
         builder.Connect(inputs.q, state.get_input_port(0))
         builder.Connect(inputs.v, state.get_input_port(1))
         return state.get_output_port()

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from afofc_drake.laws import kernels
-from afofc_drake.laws.adaptation import project, project_scalar, projected_step
+from afofc_drake.laws.adaptation import project, project_scalar, projected_step, projected_step_scalar
 from afofc_drake.laws.fuzzy import GAUSS, SIG, FuzzyBasis, MembershipFunction, PerJointBasis, paper_basis
 from afofc_drake.laws.robust import robust_torque
 
@@ -70,6 +70,9 @@ def test_compiled_law_and_torque_equal_numpy_inside_and_beyond_the_box(shared):
         h = 1e-3
         np.testing.assert_allclose(kernels.projected_step(theta, rate, h, lo, hi, delta),
                                    projected_step(theta, rate, h, lo, hi, delta), rtol=0, atol=TOL * scale)
+        tick = kernels.fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, h)
+        assert np.max(np.abs(tick[:n] - torque)) < TOL
+        assert np.max(np.abs(tick[n:] - projected_step(theta, rate, h, lo, hi, delta))) < TOL * scale
 
 
 def test_compiled_robust_term_equals_numpy():
@@ -81,3 +84,6 @@ def test_compiled_robust_term_equals_numpy():
             assert np.max(np.abs(tau - robust_torque(theta_s, s, eps0))) < TOL
             expected = project_scalar(theta_s, gamma * float(s @ np.tanh(s / eps0)), lo, hi, delta)
             assert abs(rate - expected) <= TOL * max(1.0, abs(expected)), (rate, expected)
+            tick = kernels.robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
+            assert np.max(np.abs(tick[:-1] - tau)) == 0.0
+            assert abs(tick[-1] - projected_step_scalar(theta_s, expected, 1e-3, lo, hi, delta)) <= TOL * max(1.0, abs(expected))
