@@ -3,7 +3,8 @@
 Run: .venv/bin/python benchmarks/bench_peers.py [--repeat N]   (best of N, default 3)
 
 1. ur5-output-feedback in Drake (``simulate``, build excluded) against numpy_peer.py (numpy + Pinocchio's ABA, the
-   same law and the same fixed RK3 steps), with their largest difference in q.
+   same law and the same fixed RK3 steps), with their largest difference in q, and the Simulator's floor for
+   this loop (its plant, state size and loggers with no controller and no Python).
 2. paper-output-feedback (continuous, error-controlled) against scipy's RK45 at equal accuracy (the loosest
    tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py).
 3. paper-output-feedback sampled at 1 kHz against its continuous run.
@@ -14,9 +15,13 @@ import sys
 import time
 
 import numpy as np
-from bench_closed_loop import best_run, scipy_equal_accuracy
+from bench_closed_loop import _timed_run, best_run, scipy_equal_accuracy
 from numpy_peer import peer_loop
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
+from afofc_drake.diagrams import make_closed_loop_diagram
+from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.scenario import load_scenario
 
 
@@ -27,6 +32,22 @@ def best_wall(fn, repeat: int) -> tuple[float, object]:
         value = fn()
         best = min(best, time.perf_counter() - start)
     return best, value
+
+
+def cpp_floor(run) -> float:
+    """Wall time [s] of the same plant, the same continuous state size as the loop (a C++ Integrator holding
+    the controller's and the reference's part) and as many loggers, on the same integrator settings, with no
+    controller and no Python: what the Simulator costs for this loop before any block computes anything."""
+    scenario = run.scenario
+    loop_states = make_closed_loop_diagram(scenario).diagram.CreateDefaultContext().num_continuous_states()
+    builder = DiagramBuilder()
+    plant = add_plant(builder, scenario.plant, home=scenario.home)
+    held = builder.AddSystem(Integrator(loop_states - plant.num_multibody_states()))
+    rate = builder.AddSystem(ConstantVectorSource(np.zeros(held.get_input_port().size())))
+    builder.Connect(rate.get_output_port(), held.get_input_port())
+    torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
+    return _timed_run(builder, plant, run)[0]
 
 
 def main(argv: list[str]) -> int:
@@ -40,6 +61,9 @@ def main(argv: list[str]) -> int:
     drake_wall = drake.metrics["wall_time_s"]
     print(f"ur5-output-feedback: Drake {drake_wall:.3f} s, numpy + Pinocchio peer {peer_wall:.3f} s, "
           f"peer/Drake {peer_wall / drake_wall:.2f} (max |q_peer - q_drake| = {agreement:.1e} rad)", flush=True)
+    floor = min(cpp_floor(drake) for _ in range(repeat))
+    print(f"  the Simulator alone on this loop's plant, state size and loggers, no Python: {floor:.3f} s "
+          f"(peer/floor {peer_wall / floor:.2f})", flush=True)
 
     continuous = best_run("paper-output-feedback", repeat)
     drake_err, tol, err, scipy_wall, nfev = scipy_equal_accuracy(continuous, repeat)

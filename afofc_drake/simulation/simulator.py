@@ -29,11 +29,11 @@ def make_simulator(loop: ClosedLoop, scenario: Scenario) -> Simulator:
     simulator = Simulator(loop.diagram)
     apply_simulator_config(scenario.simulator, simulator)
     if not scenario.encoder.ideal and scenario.encoder.noise_std > 0:
-        context = simulator.get_mutable_context()
-        loop.diagram.SetRandomContext(context, RandomGenerator(scenario.encoder.seed))
-        # SetRandomContext also re-draws the plant state; the paper starts at rest at q = 0.
-        plant = loop.subsystem("plant")
-        plant.SetDefaultContext(plant.GetMyMutableContextFromRoot(context))
+        # Only the noise source draws from the seed: its samples do not depend on which other blocks the
+        # diagram holds (the whole diagram's SetRandomContext would hand the generator to every block in turn).
+        noise = loop.subsystem("encoder_noise")
+        noise.SetRandomContext(noise.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
+                               RandomGenerator(scenario.encoder.seed))
     loop.set_initial_values(simulator.get_mutable_context())
     return simulator
 
