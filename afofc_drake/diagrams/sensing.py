@@ -7,8 +7,9 @@ measured here: a state-feedback controller reads it from the plant through its o
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder, OutputPort
-from pydrake.systems.primitives import Adder, Gain, MatrixGain, RandomSource, ZeroOrderHold
+from pydrake.systems.primitives import MatrixGain, RandomSource, ZeroOrderHold
 
+from afofc_drake.diagrams.concatenation import add_concatenation
 from afofc_drake.scenario import EncoderConfig
 from afofc_drake.systems.encoder import Encoder
 
@@ -16,7 +17,7 @@ from afofc_drake.systems.encoder import Encoder
 def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: OutputPort, n: int,
                 q0: np.ndarray, sample_period: float = 0.0) -> tuple[OutputPort, dict[str, np.ndarray]]:
     """Blocks ``position_sensor`` [, ``encoder`` (sampled, quantising, starting at q0) [, ``encoder_noise``,
-    ``encoder_noise_gain``, ``noisy_position``]]; returns the measured-q port, and the initial values
+    ``noisy_position_inputs``, ``noisy_position``]]; returns the measured-q port, and the initial values
     (block name -> value) that the root context must be given (``ClosedLoop.set_initial_values``).
 
     A sampled-data controller (``sample_period`` > 0) always reads q through the encoder, sampled at
@@ -38,10 +39,12 @@ def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: Out
     q_port = sampled.get_output_port()
     if encoder.noise_std > 0:
         noise = add("encoder_noise", RandomSource(RandomDistribution.kGaussian, n, period))
-        noise_gain = add("encoder_noise_gain", Gain(encoder.noise_std, n))
-        noisy = add("noisy_position", Adder(2, n))
-        builder.Connect(noise.get_output_port(), noise_gain.get_input_port())
-        builder.Connect(q_port, noisy.get_input_port(0))
-        builder.Connect(noise_gain.get_output_port(), noisy.get_input_port(1))
+        # q + noise_std w as a MatrixGain of (q, w): unlike Gain and Adder, its output does not depend on time, so
+        # what a sampled controller computes from it stays cached between ticks.
+        inputs = add_concatenation(builder, "noisy_position_inputs", [n, n])
+        noisy = add("noisy_position", MatrixGain(np.hstack([np.eye(n), encoder.noise_std * np.eye(n)])))
+        builder.Connect(q_port, inputs.get_input_port(0))
+        builder.Connect(noise.get_output_port(), inputs.get_input_port(1))
+        builder.Connect(inputs.get_output_port(), noisy.get_input_port())
         q_port = noisy.get_output_port()
     return q_port, {}

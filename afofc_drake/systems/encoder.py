@@ -21,7 +21,8 @@ class Encoder(LeafSystem):
     samples late.
 
     Input ``q`` (n) [rad]. Discrete state: the last 1 + delay_samples readings (n each) [rad], newest first,
-    all starting at ``q0``. Output ``q_measured`` (n) [rad]: the oldest, piecewise constant between samples.
+    all starting at ``q0``, and (with a delay) a copy of the oldest as a second group. Output ``q_measured``
+    (n) [rad]: the oldest, piecewise constant between samples; a state output port (no Python call to read it).
     """
 
     def __init__(self, num_joints: int, counts_per_rev: int, sample_period: float, q0=None, delay_samples: int = 0):
@@ -37,16 +38,15 @@ class Encoder(LeafSystem):
         readings = np.tile(quantise(q0, counts_per_rev), delay_samples + 1)
         index = self.DeclareDiscreteState(BasicVector(readings))
         self.DeclarePeriodicDiscreteUpdateEvent(sample_period, 0.0, self._sample)
-        if delay_samples == 0:
-            self.DeclareStateOutputPort("q_measured", index)
-        else:
-            self.DeclareVectorOutputPort("q_measured", num_joints, self._oldest,
-                                         prerequisites_of_calc={self.xd_ticket()})
+        self.delayed = delay_samples > 0
+        if self.delayed:
+            index = self.DeclareDiscreteState(BasicVector(readings[-num_joints:]))
+        self.DeclareStateOutputPort("q_measured", index)
 
     def _sample(self, context, discrete_state):
         readings = context.get_discrete_state(0).get_value()
         newest = quantise(self.q_port.Eval(context), self.counts_per_rev)
-        discrete_state.set_value(0, np.concatenate([newest, readings[:-self.n]]))
-
-    def _oldest(self, context, output):
-        output.SetFromVector(context.get_discrete_state(0).get_value()[-self.n:])
+        readings = np.concatenate([newest, readings[:-self.n]])
+        discrete_state.set_value(0, readings)
+        if self.delayed:
+            discrete_state.set_value(1, readings[-self.n:])

@@ -17,8 +17,9 @@ from collections.abc import Callable
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder, OutputPort
-from pydrake.systems.primitives import MatrixGain, Selector, SelectorParams
+from pydrake.systems.primitives import MatrixGain
 
+from afofc_drake.diagrams.concatenation import add_concatenation
 from afofc_drake.scenario import Scenario
 from afofc_drake.systems import HighGainObserver
 
@@ -43,20 +44,6 @@ class ControllerOutputs:
 ControllerBuilder = Callable[[DiagramBuilder, Scenario, ControllerInputs], ControllerOutputs]
 
 
-def add_mux(builder: DiagramBuilder, name: str, sizes: list[int]):
-    """A named concatenation of inputs ``u0``, ``u1``, ... of the given sizes into ``y``: Drake's ``Selector`` (C++).
-
-    Not Drake's ``Multiplexer``, whose output depends on time: in the sampled loop, where every signal is
-    held between ticks, that would make the Python blocks downstream recompute at every integrator stage.
-    The Selector's output depends on its inputs alone, so they stay cached from one tick to the next."""
-    params = SelectorParams()
-    params.inputs = [SelectorParams.InputPortParams(name=f"u{i}", size=size) for i, size in enumerate(sizes)]
-    params.outputs = [SelectorParams.OutputPortParams(name="y", selections=[
-        SelectorParams.OutputSelection(input_port_index=i, input_offset=k) for i, size in enumerate(sizes)
-        for k in range(size)])]
-    return builder.AddNamedSystem(name, Selector(params))
-
-
 def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
     """e = (e1, e2) (2n) [rad, rad/s]: measured under state feedback, e_hat of the observer under output.
 
@@ -66,7 +53,7 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
     add = builder.AddNamedSystem
-    desired_and_measured = add_mux(builder, "position_error_inputs", [2 * n, n])
+    desired_and_measured = add_concatenation(builder, "position_error_inputs", [2 * n, n])
     builder.Connect(inputs.x_desired, desired_and_measured.get_input_port(0))
     builder.Connect(inputs.q, desired_and_measured.get_input_port(1))
     position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
@@ -77,12 +64,12 @@ def add_error_source(builder: DiagramBuilder, scenario: Scenario, inputs: Contro
         return observer.GetOutputPort("e_hat")
     if inputs.v is None:
         raise ValueError("state feedback needs the plant's velocity port")
-    velocity_inputs = add_mux(builder, "velocity_error_inputs", [2 * n, n])
+    velocity_inputs = add_concatenation(builder, "velocity_error_inputs", [2 * n, n])
     builder.Connect(inputs.x_desired, velocity_inputs.get_input_port(0))
     builder.Connect(inputs.v, velocity_inputs.get_input_port(1))
     velocity_error = add("velocity_error", MatrixGain(np.hstack([Z, I, -I])))
     builder.Connect(velocity_inputs.get_output_port(), velocity_error.get_input_port())
-    error_state = add_mux(builder, "error_state", [n, n])
+    error_state = add_concatenation(builder, "error_state", [n, n])
     builder.Connect(position_error.get_output_port(), error_state.get_input_port(0))
     builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
     return error_state.get_output_port()
@@ -96,7 +83,7 @@ def add_velocity_from_error(builder: DiagramBuilder, scenario: Scenario, inputs:
     Blocks ``signals_name`` (a multiplexer of q, x_desired, e) and ``name`` (MatrixGain)."""
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
-    signals = add_mux(builder, signals_name, [n, 2 * n, 2 * n])
+    signals = add_concatenation(builder, signals_name, [n, 2 * n, 2 * n])
     builder.Connect(inputs.q, signals.get_input_port(0))
     builder.Connect(inputs.x_desired, signals.get_input_port(1))
     builder.Connect(e, signals.get_input_port(2))
@@ -108,12 +95,12 @@ def add_velocity_from_error(builder: DiagramBuilder, scenario: Scenario, inputs:
 def add_state_estimate(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> OutputPort:
     """(q, q') under state feedback, (q, v_hat) with v_hat = q_d' - e2_hat under output feedback (2n).
 
-    Blocks: ``measured_state`` (``add_mux``), or the error source's, ``velocity_estimate_inputs`` and
+    Blocks: ``measured_state`` (``add_concatenation``), or the error source's, ``velocity_estimate_inputs`` and
     ``velocity_estimate`` (``add_velocity_from_error``).
     """
     n = inputs.num_joints
     if scenario.feedback == "state":
-        state = add_mux(builder, "measured_state", [n, n])
+        state = add_concatenation(builder, "measured_state", [n, n])
         builder.Connect(inputs.q, state.get_input_port(0))
         builder.Connect(inputs.v, state.get_input_port(1))
         return state.get_output_port()
