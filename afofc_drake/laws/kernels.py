@@ -94,51 +94,44 @@ def per_joint_basis(x, input_of, c, inv_w, is_gauss, bounds, num_joints):
 
 
 @njit(cache=True)
-def fuzzy_torque(theta, xi):
-    """tau_d = Theta^T xi (n): xi (1, R) shared by every joint, or (n, R) one row a joint."""
-    rules = xi.shape[1]
-    n = theta.size // rules
-    shared = xi.shape[0] == 1
-    tau = np.empty(n)
-    for j in range(n):
-        row = 0 if shared else j
-        total = 0.0
-        for r in range(rules):
-            total += theta[j * rules + r] * xi[row, r]
-        tau[j] = total
-    return tau
-
-
-@njit(cache=True)
-def projected_rate(theta, s, gamma, xi, lo, hi, delta):
-    """Theta' = Proj(Theta, Gd_j s_j xi) column by column (``adaptation.project`` of the outer product),
-    ``gamma`` (n) the per-joint gains."""
+def _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h):
+    """tau_d = Theta^T xi (xi (1, R) shared by every joint, or (n, R) one row a joint) and the projected law
+    Proj(Theta, Gd_j s_j xi) column by column, in one pass, concatenated (n + R n). h = 0: the rate itself;
+    h > 0: the sampled step, clip(Theta + h rate, lo - delta, hi + delta)."""
     rules = xi.shape[1]
     n = s.size
     shared = xi.shape[0] == 1
-    rate = np.empty(n * rules)
+    out = np.empty(n + n * rules)
     for j in range(n):
         row = 0 if shared else j
         gain = gamma[j] * s[j]
+        total = 0.0
         for r in range(rules):
             k = j * rules + r
-            raw = gain * xi[row, r]
             t = theta[k]
+            total += t * xi[row, r]
+            raw = gain * xi[row, r]
             if t > hi and raw > 0.0:
                 raw *= 1.0 + (hi - t) / delta
             elif t < lo and raw < 0.0:
                 raw *= 1.0 + (t - lo) / delta
-            rate[k] = raw
-    return rate
+            out[n + k] = raw if h == 0.0 else min(max(t + h * raw, lo - delta), hi + delta)
+        out[j] = total
+    return out
 
 
 @njit(cache=True)
-def projected_step(theta, rate, h, lo, hi, delta):
-    """theta + h rate, clipped to [lo - delta, hi + delta] (``adaptation.projected_step``)."""
-    out = np.empty(theta.size)
-    for k in range(theta.size):
-        out[k] = min(max(theta[k] + h * rate[k], lo - delta), hi + delta)
-    return out
+def fuzzy_rates(theta, s, gamma, xi, lo, hi, delta):
+    """(tau_d (n), Theta' (R n)) concatenated: ``fuzzy.FuzzyBasis`` products summed into Theta^T xi, and
+    ``adaptation.project`` of the outer product Gd_j s_j xi, ``gamma`` (n) the per-joint gains."""
+    return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, 0.0)
+
+
+@njit(cache=True)
+def fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, h):
+    """One sampled tick, (tau_d (n), Theta_next (R n)) concatenated: tau_d at this Theta, and
+    ``adaptation.projected_step`` of the projected rate."""
+    return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
 
 
 @njit(cache=True)
@@ -160,28 +153,12 @@ def robust_term(theta_s, s, eps0, gamma, lo, hi, delta):
 
 
 @njit(cache=True)
-def fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, h):
-    """One sampled tick in one pass, (tau_d (n), Theta_next (R n)) concatenated: ``fuzzy_torque`` at this Theta,
-    and ``projected_step`` of ``projected_rate``, with the same sums in the same order."""
-    rules = xi.shape[1]
-    n = s.size
-    shared = xi.shape[0] == 1
-    out = np.empty(n + n * rules)
-    for j in range(n):
-        row = 0 if shared else j
-        gain = gamma[j] * s[j]
-        total = 0.0
-        for r in range(rules):
-            k = j * rules + r
-            t = theta[k]
-            total += t * xi[row, r]
-            raw = gain * xi[row, r]
-            if t > hi and raw > 0.0:
-                raw *= 1.0 + (hi - t) / delta
-            elif t < lo and raw < 0.0:
-                raw *= 1.0 + (t - lo) / delta
-            out[n + k] = min(max(t + h * raw, lo - delta), hi + delta)
-        out[j] = total
+def robust_rates(theta_s, s, eps0, gamma, lo, hi, delta):
+    """(tau_s (n), theta_s') concatenated: ``robust_term`` as one vector."""
+    tau, rate = robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
+    out = np.empty(s.size + 1)
+    out[:s.size] = tau
+    out[s.size] = rate
     return out
 
 
@@ -215,5 +192,5 @@ class CompiledBasis:
         return grid_basis(x, *self._args)
 
 
-KERNELS = (normalised_memberships, grid_basis, per_joint_basis, fuzzy_torque, projected_rate, projected_step,
-           robust_term, fuzzy_tick, robust_tick)
+KERNELS = (normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, robust_term, robust_rates,
+           robust_tick)

@@ -2,10 +2,8 @@
 Diagrams of Drake's C++ primitives where the maths is linear (the observer, the reference) or a state is held."""
 
 from afofc_drake.systems.adaptive_fuzzy_controller import AdaptiveFuzzyController
-from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
 from afofc_drake.systems.high_gain_observer import HighGainObserver
 from afofc_drake.systems.robust_adaptive_term import RobustAdaptiveTerm
 from afofc_drake.systems.square_wave_reference import SquareWaveReference
 
-__all__ = ["AdaptiveFuzzyController", "ContinuousOrSampled", "HighGainObserver", "RobustAdaptiveTerm",
-           "SquareWaveReference"]
+__all__ = ["AdaptiveFuzzyController", "HighGainObserver", "RobustAdaptiveTerm", "SquareWaveReference"]

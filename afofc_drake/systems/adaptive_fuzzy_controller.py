@@ -1,14 +1,13 @@
 """The adaptive fuzzy approximator tau_d = Theta^T xi(x), eqs. (3) and (6), with projection."""
 
-
 import numpy as np
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer, Integrator, ZeroOrderHold
 
-from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import check_box
 from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
 from afofc_drake.scenario.configs import FuzzyConfig
-from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
+from afofc_drake.systems.fuzzy_law import FuzzyLaw
 from afofc_drake.validation import InputError
 
 
@@ -30,68 +29,61 @@ def checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, 
     return theta0, params.gamma * scale
 
 
-class AdaptiveFuzzyController(ContinuousOrSampled):
+class AdaptiveFuzzyController(Diagram):
     """tau_d = Theta^T xi(x) with the adaptive law Theta' = Proj(Theta, Gd xi(x) s^T).
 
     Inputs: ``x`` (the fuzzy input, basis.num_inputs; (q [rad], q' [rad/s]) under state feedback,
     (q, q_d' - e2_hat) under output feedback) and ``s`` (n) = phi_g0 B^T P e.
     Continuous state: Theta, R x n [N m], stored column by column (joint j's consequents
-    Theta[:, j] at j * R ... j * R + R - 1), i.e. Theta flattened in Fortran order.
+    Theta[:, j] at j * R ... j * R + R - 1), i.e. Theta flattened in Fortran order, from ``theta0``.
     With a full grid (``FuzzyBasis``) every column multiplies the same xi (R); with a
     ``PerJointBasis`` column j multiplies joint j's own xi_j (R = 25): tau_d,j = Theta[:, j]^T xi_j and
     Theta[:, j]' = Proj(Gd xi_j s_j).
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
-    xi(x) is computed once per distinct x (the output and the derivatives of one evaluation share it).
-    The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy`` and ``laws.adaptation`` define it.
     ``gain_scale`` (n, optional) multiplies joint j's adaptation gain: Gd c_j (the joint budget factor of
     ``laws.joint_scale.budget_factor`` sets c_j = 1 / b_j).
 
-    With ``sample_period`` h > 0 the constructor returns the sampled form instead,
-    ``SampledAdaptiveFuzzyController`` (same ports): Theta is discrete, one step of the same law a tick.
+    With ``sample_period`` h > 0, Theta is discrete state instead, one step of the same law a tick:
+    Theta[k+1] = clip(Theta[k] + h Proj(...), lo - delta, hi + delta) with x and s as held before the tick
+    (``adaptation.projected_step``); after the tick tau_d = Theta[k+1]^T xi(x) at the new x, held.
+
+    Inside: ``law`` (``FuzzyLaw``, the one Python block: tau_d and Theta' (or Theta_next) in one call, so a
+    derivative evaluation or a tick enters Python once), ``split`` (Demultiplexer) and ``theta_state``:
+    a C++ ``Integrator`` of Theta' starting at theta0, or, sampled, a ``ZeroOrderHold`` that samples
+    Theta_next at each tick and starts at theta0 once ``set_initial_values`` has run on the context
+    (``make_simulator`` does it for a loop). The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy``
+    and ``laws.adaptation`` define it. Drake sees ``s`` reach ``tau_d`` (one output carries both parts);
+    tau_d itself reads only x and Theta.
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int = 2,
-                 theta0=None, *, gain_scale=None, sample_period: float = 0.0):
-        super().__init__()  # sample_period is 0 here: ContinuousOrSampled.__new__ built the sampled form otherwise
-        theta0, self._gamma = checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
-        self.basis, self.params, self.n = basis, params, num_joints
-        self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
-        self.s_port = self.DeclareVectorInputPort("s", num_joints)
-        self._compiled = kernels.CompiledBasis(basis)
-        self._last_x, self._last_xi = None, None
-        self.DeclareContinuousState(BasicVector(theta0))
-        self.tau_d_port = self.DeclareVectorOutputPort(
-            "tau_d", num_joints, self._calc_tau_d, prerequisites_of_calc={self.xc_ticket(), self.x_port.ticket()})
-        self.theta_port = self.DeclareStateOutputPort("theta", ContinuousStateIndex(0))
+                 theta0=None, *, sample_period: float = 0.0, gain_scale=None):
+        super().__init__()
+        theta0, gamma = checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
+        self.basis, self.params, self.n, self.sample_period = basis, params, num_joints, float(sample_period)
+        size = basis.num_rules * num_joints
+        builder = DiagramBuilder()
+        law = builder.AddNamedSystem("law", FuzzyLaw(basis, params, num_joints, gamma, self.sample_period))
+        split = builder.AddNamedSystem("split", Demultiplexer([num_joints, size]))
+        if self.sample_period > 0:
+            state = builder.AddNamedSystem("theta_state", ZeroOrderHold(self.sample_period, size))
+            self.held_initial_values = {"theta_state": theta0}
+        else:
+            state = builder.AddNamedSystem("theta_state", Integrator(size))
+            state.set_default_integral_value(theta0)
+            self.held_initial_values = {}
+        builder.Connect(law.get_output_port(), split.get_input_port())
+        builder.Connect(split.get_output_port(1), state.get_input_port())
+        builder.Connect(state.get_output_port(), law.GetInputPort("theta"))
+        builder.ExportInput(law.GetInputPort("x"), "x")
+        builder.ExportInput(law.GetInputPort("s"), "s")
+        builder.ExportOutput(split.get_output_port(0), "tau_d")
+        builder.ExportOutput(state.get_output_port(), "theta")
+        builder.BuildInto(self)
 
-    @classmethod
-    def sampled_form(cls, *args, **kwargs):
-        from afofc_drake.systems.sampled_adaptive_fuzzy_controller import SampledAdaptiveFuzzyController
-
-        return SampledAdaptiveFuzzyController(*args, **kwargs)
-
-    def xi(self, context) -> np.ndarray:
-        """xi(x) at the context's input x: (1, R) for a full grid (shared by every joint), (n, R) per joint."""
-        x = self.x_port.Eval(context)
-        # The derivatives ask for the x the output just saw, and the loggers' publish events for the x the
-        # last evaluation saw: one memo, not a Drake cache entry (a second call into Python).
-        key = x.tobytes()  # exact equality, and cheaper than np.array_equal for a few entries
-        if key != self._last_x:
-            self._last_x, self._last_xi = key, self._compiled(x)
-        return self._last_xi
-
-    def _theta(self, context) -> np.ndarray:
-        return context.get_continuous_state_vector().CopyToVector()  # a copy is writable: one kernel signature
-
-    def theta_columns(self, context) -> np.ndarray:
-        """Theta^T (n x R) [N m]: row j holds joint j's consequents (a copy of the state)."""
-        return self._theta(context).reshape(self.n, self.basis.num_rules)
-
-    def _calc_tau_d(self, context, output):
-        output.SetFromVector(kernels.fuzzy_torque(self._theta(context), self.xi(context)))
-
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        p = self.params
-        rate = kernels.projected_rate(self._theta(context), self.s_port.Eval(context), self._gamma, self.xi(context),
-                                      p.lo, p.hi, p.delta)
-        derivatives.get_mutable_vector().SetFromVector(rate)
+    def set_initial_values(self, root_context) -> None:
+        """Theta = theta0 in ``root_context`` (a context of this block, or of a diagram holding it); only the
+        sampled form needs it (a ZeroOrderHold takes its initial value from the context)."""
+        for name, value in self.held_initial_values.items():
+            hold = self.GetSubsystemByName(name)
+            hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)

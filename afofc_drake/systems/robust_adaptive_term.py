@@ -1,56 +1,51 @@
 """The robust adaptive term tau_s = theta_s tanh(s / eps0) and its adaptive law (design page)."""
 
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer, Integrator, ZeroOrderHold
 
-import numpy as np
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex
-
-from afofc_drake.laws import kernels
 from afofc_drake.scenario.configs import RobustConfig
-from afofc_drake.systems.continuous_or_sampled import ContinuousOrSampled
+from afofc_drake.systems.robust_law import RobustLaw
 
 
-class RobustAdaptiveTerm(ContinuousOrSampled):
+class RobustAdaptiveTerm(Diagram):
     """tau_s = theta_s tanh(s / eps0), theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)).
 
-    Input ``s`` (n) = phi_g0 B^T P e. Continuous state theta_s (1) [N m].
+    Input ``s`` (n) = phi_g0 B^T P e. Continuous state theta_s (1) [N m], from theta_s0.
     Outputs ``tau_s`` (n) [N m] and ``theta_s`` (1) [N m] (state only).
     Signs as on the design page (the paper's printed minus signs are typos).
-    The arithmetic is ``laws.kernels.robust_term`` (compiled); ``laws.robust`` and ``laws.adaptation`` define it.
 
-    With ``sample_period`` h > 0 the constructor returns the sampled form instead,
-    ``SampledRobustAdaptiveTerm`` (same ports): theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta,
-    hi + delta) (``adaptation.projected_step_scalar``).
+    With ``sample_period`` h > 0, theta_s is discrete state instead:
+    theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step_scalar``).
+
+    Inside: ``law`` (``RobustLaw``, the one Python block, compiled by ``laws.kernels``; ``laws.robust`` and
+    ``laws.adaptation`` define it), ``split`` (Demultiplexer) and ``theta_s_state``: a C++ ``Integrator``, or,
+    sampled, a ``ZeroOrderHold`` that starts at theta_s0 once ``set_initial_values`` has run on the context.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int = 2, *, sample_period: float = 0.0):
-        super().__init__()  # sample_period is 0 here: ContinuousOrSampled.__new__ built the sampled form otherwise
+        super().__init__()
         params.validate()
-        self.params, self.n = params, num_joints
-        self.s_port = self.DeclareVectorInputPort("s", num_joints)
-        self._last_key, self._last_value = None, None
-        self.DeclareContinuousState(BasicVector([params.theta_s0]))
-        self.tau_s_port = self.DeclareVectorOutputPort("tau_s", num_joints, self._calc_tau_s,
-                                                       prerequisites_of_calc={self.xc_ticket(), self.s_port.ticket()})
-        self.theta_s_port = self.DeclareStateOutputPort("theta_s", ContinuousStateIndex(0))
+        self.params, self.n, self.sample_period = params, num_joints, float(sample_period)
+        builder = DiagramBuilder()
+        law = builder.AddNamedSystem("law", RobustLaw(params, num_joints, self.sample_period))
+        split = builder.AddNamedSystem("split", Demultiplexer([num_joints, 1]))
+        if self.sample_period > 0:
+            state = builder.AddNamedSystem("theta_s_state", ZeroOrderHold(self.sample_period, 1))
+            self.held_initial_values = {"theta_s_state": [params.theta_s0]}
+        else:
+            state = builder.AddNamedSystem("theta_s_state", Integrator(1))
+            state.set_default_integral_value([params.theta_s0])
+            self.held_initial_values = {}
+        builder.Connect(law.get_output_port(), split.get_input_port())
+        builder.Connect(split.get_output_port(1), state.get_input_port())
+        builder.Connect(state.get_output_port(), law.GetInputPort("theta_s"))
+        builder.ExportInput(law.GetInputPort("s"), "s")
+        builder.ExportOutput(split.get_output_port(0), "tau_s")
+        builder.ExportOutput(state.get_output_port(), "theta_s")
+        builder.BuildInto(self)
 
-    @classmethod
-    def sampled_form(cls, *args, **kwargs):
-        from afofc_drake.systems.sampled_robust_adaptive_term import SampledRobustAdaptiveTerm
-
-        return SampledRobustAdaptiveTerm(*args, **kwargs)
-
-    def _torque_and_rate(self, context) -> tuple[np.ndarray, float]:
-        p = self.params
-        s, theta_s = self.s_port.Eval(context), context.get_continuous_state_vector()[0]
-        # The derivatives ask for the (s, theta_s) the output just saw: one memo, one kernel call an evaluation.
-        key = (s.tobytes(), theta_s)
-        if key != self._last_key:
-            self._last_key, self._last_value = key, kernels.robust_term(theta_s, s, p.eps0, p.gamma, p.lo, p.hi,
-                                                                        p.delta)
-        return self._last_value
-
-    def _calc_tau_s(self, context, output):
-        output.SetFromVector(self._torque_and_rate(context)[0])
-
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        derivatives.get_mutable_vector().SetAtIndex(0, self._torque_and_rate(context)[1])
+    def set_initial_values(self, root_context) -> None:
+        """theta_s = theta_s0 in ``root_context``; only the sampled form needs it (see AdaptiveFuzzyController)."""
+        for name, value in self.held_initial_values.items():
+            hold = self.GetSubsystemByName(name)
+            hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)

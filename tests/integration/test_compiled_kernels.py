@@ -13,4 +13,5 @@ def test_every_loop_calls_each_kernel_with_one_signature():
         assert simulate(load_scenario(name, short + extra)).metrics["status"] == "ok", name
     signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernels.KERNELS}
     assert all(count <= 1 for count in signatures.values()), signatures
-    assert signatures["grid_basis"] == signatures["per_joint_basis"] == signatures["robust_term"] == 1, signatures
+    called_by_the_systems = ("grid_basis", "per_joint_basis", "fuzzy_rates", "fuzzy_tick", "robust_rates", "robust_tick")
+    assert all(signatures[name] == 1 for name in called_by_the_systems), signatures

@@ -83,30 +83,36 @@ def _python_leaves(diagram, prefix: str = "") -> list[str]:
     return leaves
 
 
+@pytest.mark.parametrize("period", [0.0, 0.001])
 @pytest.mark.parametrize("preset", ["paper-output-feedback", "paper-state-feedback", "ur5-output-feedback"])
-def test_sampled_loop_enters_python_at_most_once_per_block_per_tick(monkeypatch, preset):
-    """Every Python block of the sampled loop is computed at most once a tick: its inputs are held, and its
-    state (if any) is a C++ ZeroOrderHold, so no Python discrete update and no Python derivatives."""
-    from afofc_drake.systems.sampled_adaptive_fuzzy_controller import FuzzyTick
-    from afofc_drake.systems.sampled_robust_adaptive_term import RobustTick
+def test_the_loop_enters_python_once_per_block_per_evaluation_or_tick(monkeypatch, preset, period):
+    """The fuzzy controller's and the robust term's Python (their ``law``) runs once per derivative evaluation of
+    the continuous loop, and once per tick of the sampled one: a law computes its output and its state's rate
+    (or next value) in one call, and a C++ Integrator or ZeroOrderHold holds the state. Publishes add at most
+    one call each."""
+    from afofc_drake.systems.fuzzy_law import FuzzyLaw
+    from afofc_drake.systems.robust_law import RobustLaw
 
     calls = {}
-    for cls in (FuzzyTick, RobustTick):
+    for cls in (FuzzyLaw, RobustLaw):
         original = cls._calc
-        monkeypatch.setattr(cls, "_calc", lambda self, context, output, original=original: (
-            calls.__setitem__(f"{type(self).__name__} {self.get_name()}", calls.get(f"{type(self).__name__} {self.get_name()}", 0) + 1),
-            original(self, context, output)))
-    h, duration = 0.001, 0.1
-    scenario = load_scenario(preset, [f"sampling.period={h}", f"duration={duration}", "steady_start=0.05"])
+        monkeypatch.setattr(cls, "_calc", lambda self, context, output, original=original, name=cls.__name__: (
+            calls.__setitem__(name, calls.get(name, 0) + 1), original(self, context, output)))
+    duration = 0.1
+    scenario = load_scenario(preset, [f"sampling.period={period}", f"duration={duration}", "steady_start=0.05"])
     loop = make_closed_loop_diagram(scenario)
-    expected = {"fuzzy_controller/tick", "robust_term/tick", "theta_monitor", "reference/closed_form"}
+    expected = {"fuzzy_controller/law", "robust_term/law", "theta_monitor"} | (
+        {"reference/closed_form"} if period else set())
     assert set(_python_leaves(loop.diagram)) == expected  # the rest is C++
     simulator = make_simulator(loop, scenario)
     simulator.AdvanceTo(duration)
-    ticks = round(duration / h)
-    # once after each of the ticks at 0, h, ..., and once before the first (a publish at t = 0)
-    assert calls and all(count <= ticks + 1 for count in calls.values()), calls
-    assert calls["FuzzyTick tick"] >= ticks and calls["RobustTick tick"] >= ticks, calls
+    publishes = round(duration / scenario.log_period) + 1
+    if period:
+        budget = round(duration / period) + 1  # once after each tick, and once before the first (t = 0)
+        assert min(calls.values()) >= budget - 1, calls
+    else:
+        budget = simulator.get_integrator().get_num_derivative_evaluations() + publishes
+    assert set(calls) == {"FuzzyLaw", "RobustLaw"} and max(calls.values()) <= budget, (calls, budget)
 
 
 @pytest.mark.parametrize("period", [0.0, 0.001])

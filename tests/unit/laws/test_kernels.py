@@ -62,14 +62,12 @@ def test_compiled_law_and_torque_equal_numpy_inside_and_beyond_the_box(shared):
         gamma = RNG.uniform(1e3, 1e6, n)
         raw = ((gamma * s)[:, None] * np.broadcast_to(xi, (n, R))).reshape(-1)
         rate = project(theta, raw, lo, hi, delta)
-        compiled_rate = kernels.projected_rate(theta, s, gamma, xi, lo, hi, delta)
-        scale = max(1.0, np.max(np.abs(rate)))
-        assert np.max(np.abs(compiled_rate - rate)) / scale < TOL
         torque = np.einsum("jr,jr->j", theta.reshape(n, R), np.broadcast_to(xi, (n, R)))
-        assert np.max(np.abs(kernels.fuzzy_torque(theta, xi) - torque)) < TOL
+        scale = max(1.0, np.max(np.abs(rate)))
+        rates = kernels.fuzzy_rates(theta, s, gamma, xi, lo, hi, delta)
+        assert np.max(np.abs(rates[:n] - torque)) < TOL
+        assert np.max(np.abs(rates[n:] - rate)) / scale < TOL
         h = 1e-3
-        np.testing.assert_allclose(kernels.projected_step(theta, rate, h, lo, hi, delta),
-                                   projected_step(theta, rate, h, lo, hi, delta), rtol=0, atol=TOL * scale)
         tick = kernels.fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, h)
         assert np.max(np.abs(tick[:n] - torque)) < TOL
         assert np.max(np.abs(tick[n:] - projected_step(theta, rate, h, lo, hi, delta))) < TOL * scale
@@ -84,6 +82,8 @@ def test_compiled_robust_term_equals_numpy():
             assert np.max(np.abs(tau - robust_torque(theta_s, s, eps0))) < TOL
             expected = project_scalar(theta_s, gamma * float(s @ np.tanh(s / eps0)), lo, hi, delta)
             assert abs(rate - expected) <= TOL * max(1.0, abs(expected)), (rate, expected)
+            rates = kernels.robust_rates(theta_s, s, eps0, gamma, lo, hi, delta)
+            assert np.array_equal(rates[:-1], tau) and rates[-1] == rate
             tick = kernels.robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
             assert np.max(np.abs(tick[:-1] - tau)) == 0.0
             assert abs(tick[-1] - projected_step_scalar(theta_s, expected, 1e-3, lo, hi, delta)) <= TOL * max(1.0, abs(expected))

@@ -76,7 +76,7 @@ def test_fuzzy_controller_ports_outputs_and_derivatives():
     params = FuzzyConfig(gamma=50.0, lo=-2.0, hi=3.0, delta=0.2)
     dut = AdaptiveFuzzyController(basis, params)
     assert ports(dut) == ({"x": 4, "s": 2}, {"tau_d": 2, "theta": 1250})
-    assert not dut.HasDirectFeedthrough(1, 0) and dut.HasDirectFeedthrough(0, 0)  # s -/-> tau_d, x -> tau_d
+    assert dut.HasDirectFeedthrough(0, 0) and not dut.HasDirectFeedthrough(0, 1)  # x -> tau_d, nothing -> theta
     rng = np.random.default_rng(1)
     context = dut.CreateDefaultContext()
     for _ in range(5):

@@ -1,0 +1,42 @@
+"""The adaptive fuzzy law's arithmetic as one block: what AdaptiveFuzzyController computes in Python."""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from afofc_drake.laws import kernels
+from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
+from afofc_drake.scenario.configs import FuzzyConfig
+
+
+class FuzzyLaw(LeafSystem):
+    """tau_d = Theta^T xi(x), eq. (3), and Theta's law, eq. (6), at the Theta it is given (no state of its own).
+
+    Inputs ``x`` (the fuzzy input, basis.num_inputs), ``s`` (n) and ``theta`` (R n) [N m].
+    Output ``tau_d_and_rate`` (n + R n): tau_d [N m], then
+    - ``sample_period`` = 0: Theta' = Proj(Theta, Gd_j xi s_j) column by column [N m / s];
+    - ``sample_period`` h > 0: Theta_next = clip(Theta + h Proj(...), lo - delta, hi + delta) [N m]
+      (``adaptation.projected_step``).
+    One output, so that a derivative evaluation (or a tick) enters Python once: ``laws.kernels.fuzzy_rates`` or
+    ``fuzzy_tick`` computes both parts in one pass. ``gamma`` (n): the per-joint gains Gd c_j.
+    """
+
+    def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int, gamma,
+                 sample_period: float = 0.0):
+        super().__init__()
+        self.params, self.h, self._gamma = params, float(sample_period), np.asarray(gamma, dtype=float)
+        self._compiled = kernels.CompiledBasis(basis)
+        self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
+        self.s_port = self.DeclareVectorInputPort("s", num_joints)
+        self.theta_port = self.DeclareVectorInputPort("theta", basis.num_rules * num_joints)
+        self.DeclareVectorOutputPort("tau_d_and_rate", num_joints * (1 + basis.num_rules), self._calc,
+                                     prerequisites_of_calc={self.x_port.ticket(), self.s_port.ticket(),
+                                                            self.theta_port.ticket()})
+
+    def _calc(self, context, output):
+        p = self.params
+        xi = self._compiled(self.x_port.Eval(context))
+        theta, s = self.theta_port.Eval(context), self.s_port.Eval(context)
+        if self.h > 0:
+            output.SetFromVector(kernels.fuzzy_tick(theta, s, self._gamma, xi, p.lo, p.hi, p.delta, self.h))
+        else:
+            output.SetFromVector(kernels.fuzzy_rates(theta, s, self._gamma, xi, p.lo, p.hi, p.delta))

@@ -1,0 +1,33 @@
+"""The robust term's arithmetic as one block: what RobustAdaptiveTerm computes in Python."""
+
+from pydrake.systems.framework import LeafSystem
+
+from afofc_drake.laws import kernels
+from afofc_drake.scenario.configs import RobustConfig
+
+
+class RobustLaw(LeafSystem):
+    """tau_s = theta_s tanh(s / eps0) and theta_s's law at the theta_s it is given (no state of its own).
+
+    Inputs ``s`` (n) and ``theta_s`` (1) [N m]. Output ``tau_s_and_rate`` (n + 1): tau_s [N m], then
+    - ``sample_period`` = 0: theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)) [N m / s];
+    - ``sample_period`` h > 0: theta_s_next = clip(theta_s + h Proj(...), lo - delta, hi + delta) [N m].
+    One output, one call into Python a derivative evaluation (or a tick): ``laws.kernels.robust_rates`` or
+    ``robust_tick``.
+    """
+
+    def __init__(self, params: RobustConfig, num_joints: int, sample_period: float = 0.0):
+        super().__init__()
+        self.params, self.h = params, float(sample_period)
+        self.s_port = self.DeclareVectorInputPort("s", num_joints)
+        self.theta_s_port = self.DeclareVectorInputPort("theta_s", 1)
+        self.DeclareVectorOutputPort("tau_s_and_rate", num_joints + 1, self._calc,
+                                     prerequisites_of_calc={self.s_port.ticket(), self.theta_s_port.ticket()})
+
+    def _calc(self, context, output):
+        p = self.params
+        theta_s, s = float(self.theta_s_port.Eval(context)[0]), self.s_port.Eval(context)
+        if self.h > 0:
+            output.SetFromVector(kernels.robust_tick(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))
+        else:
+            output.SetFromVector(kernels.robust_rates(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta))
