@@ -20,7 +20,6 @@ import numpy as np
 from bench_closed_loop import best_run, scipy_equal_accuracy
 from timing import isolated_context, per_call_us
 
-import afofc_drake.systems.robust_adaptive_term as robust_block
 from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.laws import kernels
 from afofc_drake.scenario import load_scenario
@@ -58,12 +57,9 @@ def without_the_heavy_maths(name: str, period: float, repeat: int) -> float:
     """Best wall time [s] of the sampled run with xi and the projections replaced by constants (a wrong
     controller, kept only to time the rest): what the loop's structure costs, Python traffic included."""
     xi = np.full((1, 625), 1 / 625)
-    zero_rate = np.zeros(1250)
     with mock.patch.object(kernels.CompiledBasis, "__call__", lambda self, x: xi[:, : self.num_rules]), \
-            mock.patch.object(kernels, "projected_rate", lambda theta, *_: zero_rate[: theta.size]), \
-            mock.patch.object(kernels, "projected_step", lambda theta, rate, *_: theta), \
-            mock.patch.object(kernels, "robust_term", lambda theta_s, s, *_: (np.zeros(s.size), 0.0)), \
-            mock.patch.object(robust_block, "projected_step_scalar", lambda theta, rate, *_: theta):
+            mock.patch.object(kernels, "fuzzy_tick", lambda theta, s, *_: np.concatenate([np.zeros(s.size), theta])), \
+            mock.patch.object(kernels, "robust_tick", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)):
         return best_run(name, repeat, [f"sampling.period={period}"]).metrics["wall_time_s"]
 
 
