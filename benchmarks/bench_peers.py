@@ -6,7 +6,8 @@ Run: .venv/bin/python benchmarks/bench_peers.py [--repeat N]   (best of N, defau
    same law and the same fixed RK3 steps), with their largest difference in q, and the Simulator's floor for
    this loop (its plant, state size and loggers with no controller and no Python).
 2. paper-output-feedback (continuous, error-controlled) against scipy's RK45 at equal accuracy (the loosest
-   tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py).
+   tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py), and the
+   Simulator's floor for it, flat and with the state nested one Diagram deeper.
 3. paper-output-feedback sampled at 1 kHz against its continuous run.
 Ratios are the figures to read: the machine is shared, so absolute seconds move from run to run.
 """
@@ -34,17 +35,24 @@ def best_wall(fn, repeat: int) -> tuple[float, object]:
     return best, value
 
 
-def cpp_floor(run) -> float:
+def cpp_floor(run, nested: bool = False) -> float:
     """Wall time [s] of the same plant, the same continuous state size as the loop (a C++ Integrator holding
     the controller's and the reference's part) and as many loggers, on the same integrator settings, with no
-    controller and no Python: what the Simulator costs for this loop before any block computes anything."""
+    controller and no Python: what the Simulator costs for this loop before any block computes anything.
+    ``nested``: that Integrator inside a Diagram of its own, as the fuzzy controller's Theta is in the loop
+    (each state element is then reached through one more level of Drake's Supervector)."""
     scenario = run.scenario
     loop_states = make_closed_loop_diagram(scenario).diagram.CreateDefaultContext().num_continuous_states()
     builder = DiagramBuilder()
     plant = add_plant(builder, scenario.plant, home=scenario.home)
-    held = builder.AddSystem(Integrator(loop_states - plant.num_multibody_states()))
-    rate = builder.AddSystem(ConstantVectorSource(np.zeros(held.get_input_port().size())))
-    builder.Connect(rate.get_output_port(), held.get_input_port())
+    size = loop_states - plant.num_multibody_states()
+    inner = DiagramBuilder() if nested else builder
+    held = inner.AddSystem(Integrator(size))
+    rate = inner.AddSystem(ConstantVectorSource(np.zeros(size)))
+    inner.Connect(rate.get_output_port(), held.get_input_port())
+    if nested:
+        inner.ExportOutput(held.get_output_port(), "y")
+        builder.AddSystem(inner.Build())
     torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
     return _timed_run(builder, plant, run)[0]
@@ -71,6 +79,10 @@ def main(argv: list[str]) -> int:
     print(f"paper-output-feedback: Drake {wall:.3f} s (error {drake_err:.1e} rad), scipy RK45 at {tol:.0e} "
           f"{scipy_wall:.3f} s (error {err:.1e} rad, {nfev} evaluations), scipy/Drake {scipy_wall / wall:.2f}",
           flush=True)
+
+    flat, nested = (min(cpp_floor(continuous, nested) for _ in range(repeat)) for nested in (False, True))
+    print(f"  the Simulator alone on this loop's plant, state size and loggers, no Python: {flat:.3f} s; with the "
+          f"state nested one Diagram deeper: {nested:.3f} s", flush=True)
 
     sampled = best_run("paper-output-feedback", repeat, ["sampling.period=0.001"])
     sampled_wall = sampled.metrics["wall_time_s"]
