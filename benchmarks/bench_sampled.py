@@ -4,7 +4,7 @@ Run: .venv/bin/python benchmarks/bench_sampled.py [--period H] [--repeat N]   (d
 Tick cost: at the state a run reaches at t = 8 s, the periodic discrete update of the three
 blocks (observer, fuzzy controller, robust term) plus the outputs the plant's torque needs
 (tau_d, tau_s), each block alone with its inputs fixed to their values in the loop, the
-controller's memo of xi cleared so xi is computed as at a real tick. Then the real-time factor of
+state re-set before each tick, so the controller's law is computed afresh as at a real tick. Then the real-time factor of
 the 16 s runs of paper-output-feedback and tuned-output-feedback sampled at H, with the
 continuous runs beside them, and last the continuous paper-output-feedback against the scipy
 version of the same loop at equal accuracy (as in bench_closed_loop.py), and the sampled run once
@@ -43,8 +43,6 @@ def tick_cost(name: str, period: float) -> dict:
 
         def one_tick(system=system, alone=alone, state=state, outputs=outputs):
             alone.SetDiscreteState(state)  # invalidates the outputs' caches
-            if hasattr(system, "_last_x"):
-                system._last_x = None  # a real tick sees a new x
             system.EvalUniquePeriodicDiscreteUpdate(alone)
             for port in outputs:
                 system.GetOutputPort(port).Eval(alone)

@@ -29,6 +29,7 @@ from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
+from afofc_drake.systems.law_with_state import set_held_values
 
 # Logger name -> what it records (all at scenario.log_period). The first five exist in every loop;
 # the rest are the fuzzy controller's (another occupant logs what it names).
@@ -66,9 +67,7 @@ class ClosedLoop:
         """Give every hold its initial value in ``root_context`` (a ZeroOrderHold takes it from the context, not
         from its constructor): those of ``held_initial_values``, and those of every block with its own
         ``set_initial_values`` (the sampled controller blocks, whose state is a hold)."""
-        for name, value in self.held_initial_values.items():
-            hold = self.subsystem(name)
-            hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)
+        set_held_values(self.diagram, self.held_initial_values, root_context)
         for system in self.diagram.GetSystems():
             if hasattr(system, "set_initial_values"):
                 system.set_initial_values(root_context)

@@ -3,13 +3,13 @@
 Each kernel computes what its numpy reference computes (``laws.fuzzy``, ``laws.adaptation``,
 ``laws.robust``), which stays the definition; tests/unit/laws/test_kernels.py holds the two to 1e-12 at
 random inputs, far outside every set included. The kernels exist because a derivative evaluation of the
-loop calls each block once: a dozen small numpy calls cost about 1 us each, a compiled loop over the same
-few hundred numbers a fraction of that.
+loop calls each block's law once: a dozen small numpy calls cost about 1 us each, a compiled loop over the
+same few hundred numbers a fraction of that.
 
 Compiled on first call and cached on disk (``cache=True``, next to this file or in ``NUMBA_CACHE_DIR``),
 so a fresh process, a Dask worker included, loads them instead of compiling. Every caller passes the
 same types (float64 arrays, float scalars), so each kernel has one signature: one compilation a process
-at most. Theta is laid out as in the LeafSystem: joint j's R consequents at j R ... j R + R - 1.
+at most. Theta is laid out as in ``AdaptiveFuzzyController``: joint j's R consequents at j R ... j R + R - 1.
 """
 
 from __future__ import annotations
@@ -153,24 +153,26 @@ def robust_term(theta_s, s, eps0, gamma, lo, hi, delta):
 
 
 @njit(cache=True)
-def robust_rates(theta_s, s, eps0, gamma, lo, hi, delta):
-    """(tau_s (n), theta_s') concatenated: ``robust_term`` as one vector."""
+def _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h):
+    """(tau_s (n), then theta_s' (h = 0) or the sampled step clip(theta_s + h theta_s', lo - delta, hi + delta))."""
     tau, rate = robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
     out = np.empty(s.size + 1)
     out[:s.size] = tau
-    out[s.size] = rate
+    out[s.size] = rate if h == 0.0 else min(max(theta_s + h * rate, lo - delta), hi + delta)
     return out
+
+
+@njit(cache=True)
+def robust_rates(theta_s, s, eps0, gamma, lo, hi, delta):
+    """(tau_s (n), theta_s') concatenated: ``robust_term`` as one vector."""
+    return _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, 0.0)
 
 
 @njit(cache=True)
 def robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, h):
     """One sampled tick of the robust term, (tau_s (n), theta_s_next) concatenated: ``robust_term``, and
     ``adaptation.projected_step_scalar`` of its rate."""
-    tau, rate = robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
-    out = np.empty(s.size + 1)
-    out[:s.size] = tau
-    out[s.size] = min(max(theta_s + h * rate, lo - delta), hi + delta)
-    return out
+    return _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h)
 
 
 class CompiledBasis:

@@ -2,16 +2,16 @@
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, Integrator, ZeroOrderHold
 
 from afofc_drake.laws.adaptation import check_box
 from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
 from afofc_drake.scenario.configs import FuzzyConfig
 from afofc_drake.systems.fuzzy_law import FuzzyLaw
+from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.validation import InputError
 
 
-def checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int, theta0,
+def _checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int, theta0,
                         gain_scale) -> tuple[np.ndarray, np.ndarray]:
     """(theta0 (R n), the per-joint gains Gd c_j (n)), checked: the basis fits the joints, theta0 has R n
     entries inside its box, gain_scale has n entries."""
@@ -59,31 +59,20 @@ class AdaptiveFuzzyController(Diagram):
     def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int = 2,
                  theta0=None, *, sample_period: float = 0.0, gain_scale=None):
         super().__init__()
-        theta0, gamma = checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
+        theta0, gamma = _checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
         self.basis, self.params, self.n, self.sample_period = basis, params, num_joints, float(sample_period)
-        size = basis.num_rules * num_joints
         builder = DiagramBuilder()
         law = builder.AddNamedSystem("law", FuzzyLaw(basis, params, num_joints, gamma, self.sample_period))
-        split = builder.AddNamedSystem("split", Demultiplexer([num_joints, size]))
-        if self.sample_period > 0:
-            state = builder.AddNamedSystem("theta_state", ZeroOrderHold(self.sample_period, size))
-            self.held_initial_values = {"theta_state": theta0}
-        else:
-            state = builder.AddNamedSystem("theta_state", Integrator(size))
-            state.set_default_integral_value(theta0)
-            self.held_initial_values = {}
-        builder.Connect(law.get_output_port(), split.get_input_port())
-        builder.Connect(split.get_output_port(1), state.get_input_port())
-        builder.Connect(state.get_output_port(), law.GetInputPort("theta"))
+        tau_d, theta, self.held_initial_values = add_law_with_state(
+            builder, law.get_output_port(), num_joints, law.GetInputPort("theta"), theta0, self.sample_period,
+            "theta_state")
         builder.ExportInput(law.GetInputPort("x"), "x")
         builder.ExportInput(law.GetInputPort("s"), "s")
-        builder.ExportOutput(split.get_output_port(0), "tau_d")
-        builder.ExportOutput(state.get_output_port(), "theta")
+        builder.ExportOutput(tau_d, "tau_d")
+        builder.ExportOutput(theta, "theta")
         builder.BuildInto(self)
 
     def set_initial_values(self, root_context) -> None:
         """Theta = theta0 in ``root_context`` (a context of this block, or of a diagram holding it); only the
         sampled form needs it (a ZeroOrderHold takes its initial value from the context)."""
-        for name, value in self.held_initial_values.items():
-            hold = self.GetSubsystemByName(name)
-            hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)
+        set_held_values(self, self.held_initial_values, root_context)

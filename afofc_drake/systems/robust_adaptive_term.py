@@ -1,9 +1,9 @@
 """The robust adaptive term tau_s = theta_s tanh(s / eps0) and its adaptive law (design page)."""
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, Integrator, ZeroOrderHold
 
 from afofc_drake.scenario.configs import RobustConfig
+from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.systems.robust_law import RobustLaw
 
 
@@ -28,24 +28,14 @@ class RobustAdaptiveTerm(Diagram):
         self.params, self.n, self.sample_period = params, num_joints, float(sample_period)
         builder = DiagramBuilder()
         law = builder.AddNamedSystem("law", RobustLaw(params, num_joints, self.sample_period))
-        split = builder.AddNamedSystem("split", Demultiplexer([num_joints, 1]))
-        if self.sample_period > 0:
-            state = builder.AddNamedSystem("theta_s_state", ZeroOrderHold(self.sample_period, 1))
-            self.held_initial_values = {"theta_s_state": [params.theta_s0]}
-        else:
-            state = builder.AddNamedSystem("theta_s_state", Integrator(1))
-            state.set_default_integral_value([params.theta_s0])
-            self.held_initial_values = {}
-        builder.Connect(law.get_output_port(), split.get_input_port())
-        builder.Connect(split.get_output_port(1), state.get_input_port())
-        builder.Connect(state.get_output_port(), law.GetInputPort("theta_s"))
+        tau_s, theta_s, self.held_initial_values = add_law_with_state(
+            builder, law.get_output_port(), num_joints, law.GetInputPort("theta_s"), [params.theta_s0],
+            self.sample_period, "theta_s_state")
         builder.ExportInput(law.GetInputPort("s"), "s")
-        builder.ExportOutput(split.get_output_port(0), "tau_s")
-        builder.ExportOutput(state.get_output_port(), "theta_s")
+        builder.ExportOutput(tau_s, "tau_s")
+        builder.ExportOutput(theta_s, "theta_s")
         builder.BuildInto(self)
 
     def set_initial_values(self, root_context) -> None:
         """theta_s = theta_s0 in ``root_context``; only the sampled form needs it (see AdaptiveFuzzyController)."""
-        for name, value in self.held_initial_values.items():
-            hold = self.GetSubsystemByName(name)
-            hold.SetVectorState(hold.GetMyMutableContextFromRoot(root_context), value)
+        set_held_values(self, self.held_initial_values, root_context)
