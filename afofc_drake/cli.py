@@ -12,6 +12,7 @@ import argparse
 import json
 import sys
 import time
+from pathlib import Path
 
 
 def _cmd_check_model(args) -> int:
@@ -53,14 +54,12 @@ def _print_progress(report) -> None:
 
 
 def _cmd_run(args) -> int:
-    from afofc_drake.diagrams import validate_loop
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import likely_causes, load_scenario
     from afofc_drake.simulation import simulate
 
     scenario = load_scenario(args.scenario, args.set or [])  # every field checked before running
-    validate_loop(scenario)  # and the controller's own sections
     require_writable(args.out)
     print(f"running {args.scenario} ({scenario.feedback} feedback, {scenario.duration:g} s) ...", flush=True)
     result = simulate(scenario, wall_budget=args.timeout, progress=_print_progress, progress_every=3.0)
@@ -112,7 +111,7 @@ def _cmd_recovery(args) -> int:
     require_writable(args.out)
     eps = DEFAULT_EPS if args.eps is None else [float(e) for e in args.eps.split(",")]
     result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True), workers=args.workers,
-                          scheduler=args.scheduler)
+                          scheduler=args.scheduler, run_timeout=args.run_timeout)
     result.save(args.out)
     print(result.csv(), end="")
     slopes = ", ".join(f"{s:.2f}" for s in result.loglog_slope())
@@ -169,8 +168,12 @@ def _cmd_compare(args) -> int:
     from afofc_drake.studies.compare import BASE, default_spec, load_compare_spec, run_compare, save_compare
     from afofc_drake.studies.engine import Progress
 
-    base = load_scenario(args.base or BASE, args.set or [])
-    spec = load_compare_spec(args.spec or default_spec(base))
+    if args.spec is not None:  # the spec's own base, unless --base is given
+        spec = load_compare_spec(args.spec)
+        base = load_scenario(args.base or spec.base, args.set or [])
+    else:
+        base = load_scenario(args.base or BASE, args.set or [])
+        spec = load_compare_spec(default_spec(base))
     require_writable(args.out)
     bar = Progress(0, 0)
 
@@ -189,9 +192,10 @@ def _cmd_compare(args) -> int:
 def _cmd_animate(args) -> int:
     from afofc_drake.pages.replay import write_replay
     from afofc_drake.results import load_result
-    from afofc_drake.results.files import REPLAY_FILE
+    from afofc_drake.results.files import ARM_FILE, REPLAY_FILE
 
-    out = write_replay(load_result(args.folder), args.out or f"{args.folder}/{REPLAY_FILE}")
+    out = write_replay(load_result(args.folder), args.out or f"{args.folder}/{REPLAY_FILE}",
+                       saved_urdf=Path(args.folder) / ARM_FILE)
     print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, self-contained: open it from the file)")
     return 0
 
@@ -290,10 +294,11 @@ def build_parser() -> argparse.ArgumentParser:
                                                                "derived from the base run's wall time)")
     p.set_defaults(func=_cmd_tune)
 
-    p = sub.add_parser("compare", help="the fuzzy controller against computed torque, PD and Slotine-Li under "
-                                       "disturbance, mass mismatch, encoder effects and a torque limit")
+    p = sub.add_parser("compare", help="the fuzzy controller against computed torque, PD and Slotine-Li under a "
+                                       "spec's conditions: disturbance, mass mismatch, encoder effects, a torque "
+                                       "limit, friction, payload, delay")
     p.add_argument("--out", required=True, help="folder for compare.csv, compare.md and the figures")
-    p.add_argument("--base", help="base scenario (default: tuned-output-feedback)")
+    p.add_argument("--base", help="base scenario (default: the spec's base; tuned-output-feedback without --spec)")
     p.add_argument("--spec", help="controllers x conditions YAML (default: the two-link spec for the paper's arms, "
                                   "the any-arm spec otherwise; both in afofc_drake/studies/specs/)")
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
@@ -306,17 +311,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--eps", help="comma-separated eps values [s] (default: 0.04,0.02,0.01,0.005,0.0025)")
     p.add_argument("--out", required=True)
     _add_engine_options(p)
+    p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.set_defaults(func=_cmd_recovery)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    from afofc_drake.validation import InputError
+
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, FileNotFoundError, OSError) as err:
-        # Bad input is a one-line message, not a traceback.
+    except InputError as err:
+        # Bad input is a one-line message; anything else is a bug, and keeps its traceback.
         print(f"afofc: error: {err}", file=sys.stderr)
         return 2
 

@@ -61,3 +61,9 @@ def yaml_syntax_error(err: Exception, where: str) -> InputError | None:
         return None
     problem = " ".join(f"{getattr(err, 'problem', '') or ''} {getattr(err, 'context', '') or ''}".split())
     return InputError(f"{where}:{mark.line + 1}:{mark.column + 1}: YAML syntax error: {problem or err}")
+
+
+def require_per_joint(name: str, value, num_joints: int) -> None:
+    """A per-joint list has one entry per joint; one entry would have applied to every joint."""
+    if len(value) != num_joints:
+        raise InputError(f"{name} must have {num_joints} entries (one per joint) or 1, got {len(value)}")

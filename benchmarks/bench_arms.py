@@ -17,7 +17,7 @@ import time
 
 from timing import isolated_context, per_call_us
 
-from afofc_drake.diagrams import make_closed_loop_diagram
+from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
 

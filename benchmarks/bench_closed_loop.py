@@ -21,7 +21,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import ContinuousStateIndex, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Integrator, LogVectorOutput
 
-from afofc_drake.diagrams.closed_loop import LOGGED_SIGNALS
+from afofc_drake.loop.closed_loop import LOGGED_SIGNALS
 from afofc_drake.models.robots import make_plant
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import apply_simulator_config, simulate

@@ -21,8 +21,8 @@ from numpy_peer import peer_loop
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
-from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.diagrams.plant import add_plant
+from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 
 

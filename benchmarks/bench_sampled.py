@@ -20,8 +20,8 @@ import numpy as np
 from bench_closed_loop import best_run, scipy_equal_accuracy
 from timing import isolated_context, per_call_us
 
-from afofc_drake.diagrams import make_closed_loop_diagram
 from afofc_drake.laws import kernels
+from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
 

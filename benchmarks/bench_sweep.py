@@ -16,7 +16,7 @@ from afofc_drake.studies.sweep import expand, sweep_spec_from_text
 
 def spec_text(runs: int) -> str:
     gammas = ", ".join(str(1000 + 250 * i) for i in range(runs))
-    return f"base: paper-state-feedback\ngrid: {{fuzzy.gamma: [{gammas}]}}\n"
+    return f"base: paper-state-feedback\ngrid: {{controller.fuzzy.gamma: [{gammas}]}}\n"
 
 
 def time_engine(cases, workers: int) -> tuple[float, float]:
@@ -34,7 +34,7 @@ def main(argv: list[str]) -> int:
     runs = int(argv[argv.index("--runs") + 1]) if "--runs" in argv else 16
     cases = expand(sweep_spec_from_text(spec_text(runs)))
     results = {w: time_engine(cases, w) for w in (1, 2)}
-    print(f"{runs} runs of paper-state-feedback (16 s simulated each), fuzzy.gamma varied")
+    print(f"{runs} runs of paper-state-feedback (16 s simulated each), controller.fuzzy.gamma varied")
     print(f"{'workers':>8}{'wall [s]':>10}{'sum of runs [s]':>17}{'overhead / task [ms]':>22}")
     for workers, (wall, busy) in results.items():
         print(f"{workers:>8}{wall:>10.2f}{busy:>17.2f}{(wall * workers - busy) / runs * 1e3:>22.1f}")

@@ -11,11 +11,12 @@ the loop). The square wave's level is that of the step's start (the steps land o
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pinocchio as pin
 
 from afofc_drake.diagrams.controllers.fuzzy import joint_scale
-from afofc_drake.diagrams.controllers.slot import ControllerInputs
 from afofc_drake.laws.fuzzy import PerJointBasis
 from afofc_drake.models.plant_config import load_plant_robot, plant_effort_limits
 from afofc_drake.scenario import Scenario
@@ -25,19 +26,19 @@ from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 def peer_loop(scenario: Scenario):
     """(run(), layout): ``run()`` integrates the scenario and returns q at every step (steps + 1, n)."""
     s = scenario
-    assert s.feedback == "output" and s.fuzzy.rule_base == "per_joint" and not s.simulator.use_error_control
+    assert s.feedback == "output" and s.controller.fuzzy.rule_base == "per_joint" and not s.simulator.use_error_control
     robot = load_plant_robot(s.plant)
     model, data = robot.pin_model, robot.pin_model.createData()
     perm, inv = robot.pin_to_drake_v, np.argsort(robot.pin_to_drake_v)
     n = robot.num_joints
-    g, fz, rb, ob, ref = s.gains, s.fuzzy, s.robust, s.observer, s.reference
+    g, fz, rb, ob, ref = s.controller.gains, s.controller.fuzzy, s.controller.robust, s.observer, s.reference
     K = sliding_gain_matrix(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q), g.phi_g0)
     H1, H2 = ob.matrices(n)
     A_obs = np.block([[-H1 / ob.eps, np.eye(n)], [-H2 / ob.eps**2, np.zeros((n, n))]])
     B_obs = np.vstack([H1 / ob.eps, H2 / ob.eps**2])
     basis = PerJointBasis(n, s.home)
     R = basis.num_rules
-    k = joint_scale(s, ControllerInputs(None, None, None, None, robot.plant, n))
+    k = joint_scale(s.controller.joint_scale, SimpleNamespace(plant=robot.plant, home=s.home, num_joints=n))
     S = np.minimum(fz.torque_bound() + rb.torque_bound(), plant_effort_limits(s.plant) / k)
     effort = plant_effort_limits(s.plant)
     damping = model.damping[inv]  # Drake's plant has the URDF's joint damping; Pinocchio's ABA does not

@@ -24,16 +24,16 @@ from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 
 TARGET_RMS, TARGET_TORQUE = 0.02, 250.0
-FIXED = ["fuzzy.lo=-145", "fuzzy.hi=145", "fuzzy.delta=5", "robust.lo=-95", "robust.hi=95", "robust.delta=5",
-         "robust.gamma=3.0e5"]
+FIXED = ["controller.fuzzy.lo=-145", "controller.fuzzy.hi=145", "controller.fuzzy.delta=5", "controller.robust.lo=-95", "controller.robust.hi=95", "controller.robust.delta=5",
+         "controller.robust.gamma=3.0e5"]
 
 
 def grid(quick: bool):
     if quick:
-        return [["gains.Q=[30, 30, 1, 1]", f"fuzzy.gamma={g}", "robust.eps0=0.002", "observer.eps=0.0025"]
+        return [["controller.gains.Q=[30, 30, 1, 1]", f"controller.fuzzy.gamma={g}", "controller.robust.eps0=0.002", "observer.eps=0.0025"]
                 for g in (3e4, 3e5, 3e6)]
     axes = itertools.product([1, 30, 100], [3e4, 3e5, 3e6], [0.002, 0.005], [0.0025, 0.005])
-    return [[f"gains.Q=[{a}, {a}, 1, 1]", f"fuzzy.gamma={g}", f"robust.eps0={e0}", f"observer.eps={e}"]
+    return [[f"controller.gains.Q=[{a}, {a}, 1, 1]", f"controller.fuzzy.gamma={g}", f"controller.robust.eps0={e0}", f"observer.eps={e}"]
             for a, g, e0, e in axes]
 
 

@@ -6,14 +6,31 @@ gives one: a torque the plant has and no controller models). The limit is the ac
 bound a controller keeps itself (the fuzzy controller's S).
 """
 
+import dataclasses
+
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Saturation, Sine
 
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits
-from afofc_drake.scenario import ActuationConfig, DisturbanceConfig, FrictionConfig
-from afofc_drake.systems.joint_friction import JointFriction
+from afofc_drake.systems.joint_friction import FrictionConfig, JointFriction
+
+
+@dataclasses.dataclass
+class ActuationConfig:
+    """An actuator limit between the controller and the plant (the controller's own bound S is separate)."""
+
+    limit: str = "none"  # "none", "urdf" (the model file's effort limits), "declared" (those it declares) or "listed"
+    values: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint, for "listed"
+
+
+@dataclasses.dataclass
+class DisturbanceConfig:
+    kind: str = "none"  # "none", "constant" or "sinusoid": d in M q'' + C q' + G = tau + d
+    amplitude: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [N m] per joint
+    frequency: float = 1.0  # [rad/s] sinusoid only
+    phase: float = 0.0  # [rad] sinusoid only
 
 
 def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np.ndarray | None:

@@ -4,14 +4,28 @@ Contract: in, the plant's state port (2n); out, the measured q (n) [rad]. Veloci
 measured here: a state-feedback controller reads it from the plant through its own block.
 """
 
+import dataclasses
+
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import MatrixGain, RandomSource, ZeroOrderHold
 
 from afofc_drake.diagrams.concatenation import add_concatenation
-from afofc_drake.scenario import EncoderConfig
 from afofc_drake.systems.encoder import Encoder
+
+
+@dataclasses.dataclass
+class EncoderConfig:
+    counts_per_rev: int = 0  # [counts/rev] quantisation of the measured q; 0 = none
+    noise_std: float = 0.0  # [rad] standard deviation of additive Gaussian noise; 0 = none
+    seed: int = 0  # noise seed
+    sample_period: float = 0.001  # [s] encoder sampling when quantisation, noise or delay is on
+    delay_samples: int = 0  # [samples] the controller reads each reading this many samples late; 0 = none
+
+    @property
+    def ideal(self) -> bool:
+        return self.counts_per_rev == 0 and self.noise_std == 0.0 and self.delay_samples == 0
 
 
 def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: OutputPort, n: int,

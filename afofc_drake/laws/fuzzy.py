@@ -206,12 +206,12 @@ def full_grid_rules(num_joints: int) -> int:
     return 5 ** (2 * num_joints)
 
 
-def check_rule_base(kind: str, num_joints: int) -> None:
+def check_rule_base(kind: str, num_joints: int, name: str = "fuzzy.rule_base") -> None:
     """Raise InputError for an unknown structure or a full grid above ``MAX_FULL_GRID_RULES``."""
     if kind not in RULE_BASES:
-        raise InputError(f"fuzzy.rule_base must be one of {RULE_BASES}, got {kind!r}")
+        raise InputError(f"{name} must be one of {RULE_BASES}, got {kind!r}")
     if kind == "full" and full_grid_rules(num_joints) > MAX_FULL_GRID_RULES:
-        raise InputError(f"fuzzy.rule_base: the full grid for {num_joints} joints has 5^{2 * num_joints} = "
+        raise InputError(f"{name}: the full grid for {num_joints} joints has 5^{2 * num_joints} = "
                          f"{full_grid_rules(num_joints)} rules, above the limit {MAX_FULL_GRID_RULES}; "
                          "use rule_base: per_joint")
 

@@ -61,8 +61,9 @@ def _add_missing_actuators(plant: MultibodyPlant, effort_limits: dict | None = N
             plant.AddJointActuator(f"{joint.name()}_actuator", joint, effort_limit=limit)
 
 
-def _weld_root(plant: MultibodyPlant, model_instance) -> None:
-    # A URDF whose root link is not `world` would otherwise get a floating base.
+def weld_root(plant: MultibodyPlant, model_instance) -> None:
+    """Weld ``model_instance``'s root link to the world: a URDF whose root link is not ``world`` would otherwise
+    get a floating base."""
     children = {plant.get_joint(j).child_body().index() for j in plant.GetJointIndices(model_instance)}
     for b in plant.GetBodyIndices(model_instance):
         if b not in children:
@@ -80,7 +81,7 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
         (model,) = parser.AddModels(str(urdf_path))
     else:
         (model,) = parser.AddModelsFromString(urdf_text, "urdf")
-    _weld_root(plant, model)
+    weld_root(plant, model)
     _add_missing_actuators(plant, effort_limits)
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -gravity])
     plant.Finalize()

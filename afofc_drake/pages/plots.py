@@ -1,21 +1,26 @@
-"""Figures like the paper's Fig. 1 (Theorem 1) and Fig. 2 (Theorem 2). Matplotlib, Agg backend, PNG."""
+"""Figures like the paper's Fig. 1 (Theorem 1) and Fig. 2 (Theorem 2), as PNG files.
+
+Matplotlib's object API (``Figure``), not pyplot: no backend is chosen and no global state changes, on import
+or on a call.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
 import matplotlib.ticker
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+
+def _subplots(*grid, figsize, **kwargs):
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*grid, **kwargs)
 
 
 def _save(fig, path) -> Path:
     fig.tight_layout()
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -25,7 +30,7 @@ def _joint_grid(n: int, panels: int, panel_height: float):
     Returns the figure, per joint its axes from top to bottom, and the whole grid of axes (panels x rows, columns)."""
     cols = min(n, 3)
     rows = -(-n // cols)
-    fig, axes = plt.subplots(panels * rows, cols, figsize=(5.5 * cols, panel_height * panels * rows), sharex=True,
+    fig, axes = _subplots(panels * rows, cols, figsize=(5.5 * cols, panel_height * panels * rows), sharex=True,
                              squeeze=False)
     per_joint = []
     for j in range(rows * cols):
@@ -62,7 +67,7 @@ def plot_tracking(result, path) -> Path:
 
 def plot_recovery(recovery, path) -> Path:
     """Log-log plot of max_t |q_OF - q_SF| against eps, per joint, with the fitted slope."""
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig, ax = _subplots(figsize=(6, 4.5))
     slopes = recovery.loglog_slope()
     for j in range(recovery.max_deviation.shape[1]):
         ax.loglog(recovery.eps, recovery.max_deviation[:, j], "o-", label=f"joint {j + 1} (slope {slopes[j]:.2f})")
@@ -80,7 +85,7 @@ def plot_sweep(rows: list[dict], fields: list[str], num_joints: int, path) -> Pa
     """Worst-joint steady RMS error of every run (log scale); failed and timed-out runs marked at the top."""
     import numpy as np
 
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.25 * len(rows) + 3), 4.5))
+    fig, ax = _subplots(figsize=(max(6.0, 0.25 * len(rows) + 3), 4.5))
     names = [r["run"] for r in rows]
     worst = np.array([max(float(r[f"steady_rms_q{j + 1}"]) for j in range(num_joints)) if r["status"] == "ok"
                       else np.nan for r in rows])
@@ -112,7 +117,7 @@ def plot_compare_chart(rows, path) -> Path:
     controllers = list(dict.fromkeys(r.controller for r in rows))
     conditions = list(dict.fromkeys(r.condition for r in rows))
     cell = {(r.controller, r.condition): r.metrics for r in rows}
-    fig, ax = plt.subplots(figsize=(max(8.0, 1.6 * len(conditions)), 5))
+    fig, ax = _subplots(figsize=(max(8.0, 1.6 * len(conditions)), 5))
     width = 0.8 / len(controllers)
     x = np.arange(len(conditions))
     for i, k in enumerate(controllers):
@@ -137,7 +142,7 @@ def plot_nominal_errors(results: dict, path) -> Path:
     import numpy as np
 
     n = max((r.arrays["q"].shape[1] for r in results.values()), default=2)
-    fig, axes = plt.subplots(n, 1, figsize=(10, 3.2 * n), sharex=True, squeeze=False)
+    fig, axes = _subplots(n, 1, figsize=(10, 3.2 * n), sharex=True, squeeze=False)
     for name, result in results.items():
         err = np.abs(result.arrays["q_desired"] - result.arrays["q"])
         for j in range(err.shape[1]):
@@ -156,7 +161,7 @@ def plot_payload_errors(results: dict, at_time: float, path) -> Path:
     import numpy as np
 
     n = max((r.arrays["q"].shape[1] for r in results.values()), default=2)
-    fig, axes = plt.subplots(n, 1, figsize=(10, 2.6 * n), sharex=True, squeeze=False)
+    fig, axes = _subplots(n, 1, figsize=(10, 2.6 * n), sharex=True, squeeze=False)
     for name, result in results.items():
         t = result.arrays["t"]
         window = (t >= at_time - 1.0) & (t <= at_time + 4.0)

@@ -10,13 +10,12 @@ in place of meshes where Drake cannot read the format. ``Meshcat.StaticHtml()`` 
 
 from __future__ import annotations
 
-import logging
 import re
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.geometry import Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -24,9 +23,9 @@ from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.models.plant_config import LibraryRobot, two_link_arm_of
-from afofc_drake.models.robots import ERD_PACKAGE, _weld_root, erd_share_dir, erd_urdf_path
+from afofc_drake.models.robots import ERD_PACKAGE, erd_share_dir, erd_urdf_path, weld_root
 from afofc_drake.models.two_link import two_link_urdf
-from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
+from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf, resolve_urdf_path
 from afofc_drake.results.atomic import write_text_atomic
 
 FRAME_RATE = 25.0  # [1/s] replay frames (the log is decimated to this)
@@ -35,9 +34,9 @@ GHOST_OPACITY = 0.35
 
 @lru_cache(maxsize=1)
 def _meshcat() -> Meshcat:
-    # One Meshcat server per process (localhost), cleared between replays; its "listening" line is noise here.
-    logging.getLogger("drake").setLevel(logging.WARNING)
-    return Meshcat()
+    """One Meshcat server per process, cleared between replays. It listens on localhost only (Drake's default is
+    every interface): the replay is exported as a file, and no one else needs to reach the server."""
+    return Meshcat(MeshcatParams(host="localhost"))
 
 
 def visual_urdf(plant_config) -> str:
@@ -70,7 +69,7 @@ def _add_arm(builder: DiagramBuilder, meshcat: Meshcat, urdf: str, prefix: str, 
     for name, folder in packages.items():
         parser.package_map().Add(name, str(folder))
     (model,) = parser.AddModelsFromString(urdf, "urdf")
-    _weld_root(plant, model)
+    weld_root(plant, model)
     plant.Finalize()
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                    MeshcatVisualizerParams(prefix=prefix, role=Role.kIllustration))
@@ -99,14 +98,20 @@ def _reach(plant, q) -> float:
     return far
 
 
-def replay_html(plant_config, t, q, q_desired) -> str:
-    """The replay page of logged q (len(t), n) and q_desired, as self-contained HTML text."""
+def replay_html(plant_config, t, q, q_desired, saved_urdf: Path | None = None) -> str:
+    """The replay page of logged q (len(t), n) and q_desired, as self-contained HTML text. A URDF arm whose file
+    is absent here is drawn from ``saved_urdf`` (a result folder's arm.urdf; meshes it cannot find become
+    spheres)."""
     meshcat = _meshcat()
     meshcat.Delete()
     meshcat.DeleteRecording()
-    urdf = visual_urdf(plant_config)
+    if isinstance(plant_config, UrdfArm) and saved_urdf is not None and saved_urdf.is_file() \
+            and not resolve_urdf_path(plant_config.file).is_file():
+        urdf, packages = saved_urdf.read_text(), {}
+    else:
+        urdf, packages = visual_urdf(plant_config), package_dirs(plant_config)
     try:
-        diagram, robot, ghost = _build(meshcat, urdf, package_dirs(plant_config))
+        diagram, robot, ghost = _build(meshcat, urdf, packages)
     except RuntimeError:  # a mesh format Drake does not read: simple geometry instead
         meshcat.Delete()
         diagram, robot, ghost = _build(meshcat, _simple_geometry(urdf), {})
@@ -134,11 +139,11 @@ def replay_html(plant_config, t, q, q_desired) -> str:
     return meshcat.StaticHtml()
 
 
-def write_replay(result, path) -> Path:
-    """Write the replay page of a RunResult to ``path`` (atomically)."""
+def write_replay(result, path, saved_urdf: Path | None = None) -> Path:
+    """Write the replay page of a RunResult to ``path`` (atomically); ``saved_urdf``: see ``replay_html``."""
     a = result.arrays
     path = Path(path)
-    write_text_atomic(path, replay_html(result.scenario.plant, a["t"], a["q"], a["q_desired"]))
+    write_text_atomic(path, replay_html(result.scenario.plant, a["t"], a["q"], a["q_desired"], saved_urdf))
     return path
 
 

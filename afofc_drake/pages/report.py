@@ -7,6 +7,7 @@ import html
 import json
 from pathlib import Path
 
+from afofc_drake.diagrams.controllers import controller_name
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import dump_scenario
 
@@ -53,7 +54,7 @@ def run_report(result, figures: list[str], replay: str | None) -> str:
     m, s = result.metrics, result.scenario
     status = m.get("status", "ok")
     parts = [(f"<p>{html.escape(s.description or 'afofc run')}: {html.escape(str(s.plant))}, controller "
-             f"<b>{html.escape(s.controller)}</b>, {html.escape(s.feedback)} feedback, {s.duration:g} s simulated.</p>"),
+             f"<b>{html.escape(controller_name(s.controller))}</b>, {html.escape(s.feedback)} feedback, {s.duration:g} s simulated.</p>"),
              f"<p class=\"status-{html.escape(status)}\">status: {html.escape(status)}"
              + (f": {html.escape(m.get('message', ''))}" if status != "ok" else "") + "</p>",
              "<h2>Metrics</h2>", f"<p>steady = t &ge; {s.steady_start:g} s.</p>", metrics_table(m)]
@@ -69,7 +70,7 @@ def run_report(result, figures: list[str], replay: str | None) -> str:
                   f"(Drake Meshcat; <a href=\"{html.escape(replay)}\">open the replay alone</a>).</p>"),
                   f"<iframe src=\"{html.escape(replay)}\" title=\"replay\"></iframe>"]
     parts += ["<h2>Scenario as run</h2>", f"<pre>{html.escape(dump_scenario(s))}</pre>"]
-    return page(f"afofc run: {s.description or s.controller}", "\n".join(parts))
+    return page(f"afofc run: {s.description or controller_name(s.controller)}", "\n".join(parts))
 
 
 def csv_page(title: str, intro: str, csv_text: str, figures: list[str], links: list[tuple[str, str]] = ()) -> str:

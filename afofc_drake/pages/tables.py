@@ -7,7 +7,7 @@ import csv
 import json
 from pathlib import Path
 
-from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE, TUNE_CALLS, TUNE_CSV
+from afofc_drake.results.files import METRICS_FILE, TUNE_CALLS, TUNE_CSV
 
 
 def _folders(parent, marker: str, kind: str = "run") -> list[Path]:
@@ -50,11 +50,6 @@ def recovery_markdown(csv_path) -> str:
         rows.append(f"| {float(r['eps']):g} | " + " | ".join(f"{float(r[f'max_dev_q{j}_rad']):.3g}" for j in joints)
                     + " |")
     return "\n".join(rows) + "\n"
-
-
-def scenario_text(folder) -> str:
-    """The scenario as run (scenario.yaml of a run folder), for a page to quote."""
-    return (Path(folder) / SCENARIO_FILE).read_text()
 
 
 COMMAND_FILE = "command.txt"  # beside a run's data in docs/results: the command line that made it

@@ -4,6 +4,7 @@
 LOG_FILE = "log.npz"  # the logged arrays (simulation.logs.ARRAY_DOC)
 METRICS_FILE = "metrics.json"  # the metrics, the status and the integrator statistics
 SCENARIO_FILE = "scenario.yaml"  # the scenario as run: ``afofc run scenario.yaml`` runs it again
+ARM_FILE = "arm.urdf"  # a URDF arm's prepared text (visuals kept), so that the folder replays on any machine
 TRACKING_FIGURE = "tracking.png"
 ERRORS_FIGURE = "errors.png"
 REPLAY_FILE = "replay.html"  # the Meshcat replay

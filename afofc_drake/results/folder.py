@@ -1,5 +1,5 @@
-"""A run's folder: ``save_result`` writes log.npz, metrics.json and scenario.yaml atomically; ``load_result``
-reads them back into the same ``RunResult``."""
+"""A run's folder: ``save_result`` writes log.npz, metrics.json, scenario.yaml (and a URDF arm's text, arm.urdf)
+atomically; ``load_result`` reads them back into the same ``RunResult``, on any machine that has the folder."""
 
 from __future__ import annotations
 
@@ -8,10 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
+from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import AtomicFolder
-from afofc_drake.results.files import LOG_FILE, METRICS_FILE, SCENARIO_FILE
+from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, SCENARIO_FILE
 from afofc_drake.scenario import dump_scenario, scenario_from_yaml_text
 from afofc_drake.simulation import RunResult
+from afofc_drake.validation import InputError
 
 
 def write_result_files(result: RunResult, folder: Path) -> None:
@@ -19,6 +21,9 @@ def write_result_files(result: RunResult, folder: Path) -> None:
     np.savez(folder / LOG_FILE, **result.arrays)
     (folder / METRICS_FILE).write_text(json.dumps(result.metrics, indent=2) + "\n")
     (folder / SCENARIO_FILE).write_text(dump_scenario(result.scenario))
+    plant = result.scenario.plant
+    if isinstance(plant, UrdfArm):  # the arm as the run read it, for a replay where the file is absent
+        (folder / ARM_FILE).write_text(prepare_urdf(plant.file, tuple(plant.joints)).visual_text)
 
 
 def save_result(result: RunResult, folder) -> Path:
@@ -33,8 +38,9 @@ def load_result(folder) -> RunResult:
     folder = Path(folder)
     for name in (LOG_FILE, METRICS_FILE, SCENARIO_FILE):
         if not (folder / name).is_file():
-            raise FileNotFoundError(f"{folder / name} not found: not a result folder")
+            raise InputError(f"{folder / name} not found: not a result folder")
     with np.load(folder / LOG_FILE) as data:
         arrays = {k: data[k] for k in data.files}
     metrics = json.loads((folder / METRICS_FILE).read_text())
-    return RunResult(scenario_from_yaml_text((folder / SCENARIO_FILE).read_text()), arrays, metrics)
+    # The scenario as it ran, taken as it is: its arm's file may be absent on this machine (ARM_FILE has its text).
+    return RunResult(scenario_from_yaml_text((folder / SCENARIO_FILE).read_text(), trusted=True), arrays, metrics)

@@ -1,25 +1,18 @@
-"""What to run: the ``Scenario`` (every number a run depends on), every part's ``*Config``, loading from a
-preset or YAML file with ``--set`` overrides, and dumping back to YAML.
+"""What to run: the ``Scenario`` (every number a run depends on), composed of every part's config (each beside
+its builder, re-exported here), loading from a preset or YAML file with ``--set`` overrides, and dumping back
+to YAML.
 
 The presets live in ``afofc_drake/scenario/presets/*.yaml``.
 """
 
-from afofc_drake.scenario.configs import (
-    ActuationConfig,
-    ComputedTorqueConfig,
-    DisturbanceConfig,
-    EncoderConfig,
-    FrictionConfig,
-    FuzzyConfig,
-    GainsConfig,
-    JointScaleConfig,
-    ObserverConfig,
-    PayloadConfig,
-    ReferenceConfig,
-    RobustConfig,
-    SamplingConfig,
-    SlotineLiConfig,
-)
+from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
+from afofc_drake.diagrams.controllers import ComputedTorque, ControllerConfig, Fuzzy, Pd, Python, SlotineLi
+from afofc_drake.diagrams.controllers.fuzzy import GainsConfig, JointScaleConfig
+from afofc_drake.diagrams.sensing import EncoderConfig
+from afofc_drake.models.plant_config import LibraryRobot, PlantConfig
+from afofc_drake.models.two_link import TwoLinkArm
+from afofc_drake.models.urdf_arm import UrdfArm
+from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig
 from afofc_drake.scenario.loading import (
     PRESET_DIR,
     apply_overrides,
@@ -28,30 +21,44 @@ from afofc_drake.scenario.loading import (
     preset_names,
     scenario_from_yaml_text,
 )
-from afofc_drake.scenario.scenario import Scenario, likely_causes, validate_scenario
+from afofc_drake.scenario.scenario import Scenario, likely_causes, trust_scenario, validate_scenario
+from afofc_drake.systems.closed_form_reference import ReferenceConfig
+from afofc_drake.systems.fuzzy_law import FuzzyConfig
+from afofc_drake.systems.high_gain_observer import ObserverConfig
+from afofc_drake.systems.joint_friction import FrictionConfig
+from afofc_drake.systems.robust_law import RobustConfig
 
 __all__ = [
     "PRESET_DIR",
     "ActuationConfig",
-    "ComputedTorqueConfig",
+    "ComputedTorque",
+    "ControllerConfig",
     "DisturbanceConfig",
     "EncoderConfig",
     "FrictionConfig",
+    "Fuzzy",
     "FuzzyConfig",
     "GainsConfig",
     "JointScaleConfig",
+    "LibraryRobot",
     "ObserverConfig",
     "PayloadConfig",
+    "Pd",
+    "PlantConfig",
+    "Python",
     "ReferenceConfig",
     "RobustConfig",
     "SamplingConfig",
     "Scenario",
-    "SlotineLiConfig",
+    "SlotineLi",
+    "TwoLinkArm",
+    "UrdfArm",
     "apply_overrides",
     "dump_scenario",
     "likely_causes",
     "load_scenario",
     "preset_names",
     "scenario_from_yaml_text",
+    "trust_scenario",
     "validate_scenario",
 ]

@@ -1,27 +1,135 @@
 """Loading a scenario: a preset or a YAML file, then ``--set`` overrides; and dumping one back to YAML.
 
-Every error is one line naming the file (with line and column for a YAML syntax error), the
-override, or the field.
+Every error is one line naming the file (with line and column for a YAML syntax error), the override, or
+the field; an unknown tag lists the variants (with a did-you-mean), an unknown field lists its section's
+fields, and a file in the shape before ``controller:`` became a variant names the new shape.
 """
 
 import dataclasses
+import difflib
 import typing
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+import yaml
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from afofc_drake.models.plant_config import plant_home
-from afofc_drake.scenario.scenario import Scenario, validate_scenario
+from afofc_drake.scenario.scenario import Scenario, trust_scenario, validate_scenario
 from afofc_drake.validation import InputError, yaml_syntax_error
 
 PRESET_DIR = Path(__file__).parent / "presets"
+
+# The controller's sections before controller: became a variant, and where each went.
+OLD_CONTROLLER_SECTIONS = {
+    "gains": "controller: !Fuzzy {gains: ...} (PD and computed torque: their own kp, kd)",
+    "fuzzy": "controller: !Fuzzy {fuzzy: ...}", "robust": "controller: !Fuzzy {robust: ...}",
+    "joint_scale": "controller: !Fuzzy {joint_scale: ...}",
+    "computed_torque": "controller: !ComputedTorque {kp, kd, model_mass_scale}",
+    "slotine_li": "controller: !SlotineLi {Lambda, K, gamma, model_mass_scale}",
+}
+OLD_CONTROLLER_NAMES = {"fuzzy": "!Fuzzy {...}", "pd": "!Pd {kp: [...], kd: [...]}",
+                        "computed-torque": "!ComputedTorque {kp: [...], kd: [...]}", "slotine-li": "!SlotineLi {...}"}
+NEW_SHAPE = "controller: !Fuzzy {gains, fuzzy, robust, joint_scale} (or !Pd, !ComputedTorque, !SlotineLi, !Python)"
 
 
 def preset_names() -> list[str]:
     return sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
 
 
+# ---- the untyped YAML, tags kept, to explain an error of the typed reader -----------------------------------
+
+TAG = "__tag__"
+
+
+class _TaggedLoader(yaml.SafeLoader):
+    """Reads ``!Tag {...}`` as a mapping with its tag under ``TAG`` (PyYAML drops nothing, pydrake reads it)."""
+
+
+def _tagged(loader, suffix, node):
+    if isinstance(node, yaml.MappingNode):
+        return {TAG: suffix, **loader.construct_mapping(node, deep=True)}
+    return {TAG: suffix}
+
+
+_TaggedLoader.add_multi_constructor("!", _tagged)
+
+
+def _raw_yaml(data: str | None, filename: str | None):
+    try:
+        text = data if data is not None else Path(filename).read_text()
+        return yaml.load(text, Loader=_TaggedLoader)  # a SafeLoader with one constructor added
+    except Exception:  # noqa: BLE001 (only to improve a message; the typed loader's error stands)
+        return None
+
+
+def _variants(hint) -> tuple[type, ...]:
+    if typing.get_origin(hint) is typing.Union:
+        return tuple(a for a in typing.get_args(hint) if dataclasses.is_dataclass(a))
+    return (hint,) if dataclasses.is_dataclass(hint) else ()
+
+
+def _did_you_mean(word: str, options) -> str:
+    lowered = {o.lower(): o for o in options}
+    close = difflib.get_close_matches(word.lower(), list(lowered), n=1, cutoff=0.6)
+    return f" (did you mean {lowered[close[0]]}?)" if close else ""
+
+
+def _explain(raw, schema, prefix: str = "") -> str | None:
+    """One line for the first thing in ``raw`` (untyped YAML, tags kept) that ``schema`` does not take: an unknown
+    field (its section's fields listed), an unknown tag (the variants listed), a list field given one value."""
+    if not isinstance(raw, dict) or not dataclasses.is_dataclass(schema):
+        return None
+    hints = typing.get_type_hints(schema)
+    fields = [f.name for f in dataclasses.fields(schema)]
+    where = prefix.rstrip(".") or "the scenario"
+    for key, value in raw.items():
+        if key == TAG:
+            continue
+        if key not in hints or key not in fields:
+            return (f"{prefix}{key}: unknown field{_did_you_mean(str(key), fields)}; {where} has "
+                    f"{', '.join(fields)}")
+        hint = hints[key]
+        if typing.get_origin(hint) is list and not isinstance(value, list):
+            return f"{prefix}{key} must be a list (e.g. [{value}, {value}]), got the single value {value!r}"
+        variants = _variants(hint)
+        if not variants:
+            if typing.get_origin(hint) is dict and isinstance(value, dict):
+                inner = typing.get_args(hint)[1]
+                for name, item in value.items():
+                    found = _explain(item, inner, f"{prefix}{key}.{name}.")
+                    if found:
+                        return found
+            continue
+        chosen = variants[0]
+        if isinstance(value, dict) and TAG in value:
+            names = {v.__name__: v for v in variants}
+            chosen = names.get(value[TAG])
+            if chosen is None:
+                return (f"{prefix}{key}: unknown tag !{value[TAG]}{_did_you_mean('!' + value[TAG], ['!' + n for n in names])}; "
+                        f"one of {', '.join('!' + n for n in names)}")
+        found = _explain(value, chosen, f"{prefix}{key}.")
+        if found:
+            return found
+    return None
+
+
+def _old_shape(raw, where: str) -> None:
+    """InputError naming the new shape when ``raw`` (a scenario's mapping) is in the shape before the variant."""
+    if not isinstance(raw, dict):
+        return
+    old = [key for key in OLD_CONTROLLER_SECTIONS if key in raw]
+    if isinstance(raw.get("controller"), str) or old:
+        moved = "; ".join(f"{key} -> {OLD_CONTROLLER_SECTIONS[key]}" for key in old)
+        named = raw.get("controller")
+        hint = f"controller: {named} -> controller: {OLD_CONTROLLER_NAMES.get(named, '!Fuzzy {...}')}; " \
+            if isinstance(named, str) else ""
+        raise InputError(f"{where}: this file has the old shape (the controller as a name, its sections at the top); "
+                         f"write {NEW_SHAPE}: {hint}{moved}".rstrip("; "))
+
+
 def _load(where: str, **kwargs) -> Scenario:
+    raw = _raw_yaml(kwargs.get("data"), kwargs.get("filename"))
+    _old_shape(raw, where)
     try:
         return yaml_load_typed(**kwargs)
     except Exception as err:
@@ -29,42 +137,17 @@ def _load(where: str, **kwargs) -> Scenario:
             raise syntax from err
         if not isinstance(err, (RuntimeError, ValueError, TypeError)):
             raise
-        raw = _raw_yaml(kwargs.get("data"), kwargs.get("filename"))
-        raise InputError(_list_field_given_a_scalar(raw, kwargs["schema"]) or f"scenario: {err}") from err
-
-
-def _raw_yaml(data: str | None, filename: str | None):
-    try:
-        return yaml_load(data=data) if data is not None else yaml_load(filename=filename)
-    except Exception:  # noqa: BLE001 (only to improve a message; the typed loader's error stands)
-        return None
-
-
-def _list_field_given_a_scalar(raw, schema, prefix: str = "") -> str | None:
-    """The message for a list field (per joint, or Q's 2n entries) given a single value (``yaml_load_typed`` says
-    "'float' object is not iterable"), found by walking the untyped YAML along the dataclasses."""
-    if not isinstance(raw, dict) or not dataclasses.is_dataclass(schema):
-        return None
-    hints = typing.get_type_hints(schema)
-    for key, value in raw.items():
-        hint = hints.get(key)
-        if hint is None:
-            continue
-        if typing.get_origin(hint) is list and not isinstance(value, list):
-            return f"{prefix}{key} must be a list (e.g. [{value}, {value}]), got the single value {value!r}"
-        found = _list_field_given_a_scalar(value, hint, f"{prefix}{key}.")
-        if found:
-            return found
-    return None
+        raise InputError(f"{where}: {_explain(raw, kwargs['schema']) or ' '.join(str(err).split())}") from err
 
 
 def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
-    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides."""
+    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides; checked."""
     path = Path(name_or_path)
     if name_or_path in preset_names():
         path = PRESET_DIR / f"{name_or_path}.yaml"
     elif not path.is_file():
-        raise InputError(f"unknown scenario {name_or_path!r}: not a preset ({', '.join(preset_names())}) "
+        close = _did_you_mean(name_or_path, preset_names())
+        raise InputError(f"unknown scenario {name_or_path!r}{close}: not a preset ({', '.join(preset_names())}) "
                          "nor a YAML file")
     scenario = _load(str(path), schema=Scenario, filename=str(path))
     scenario = apply_overrides(scenario, overrides)  # then the per-joint lists are sized by the arm
@@ -72,25 +155,32 @@ def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
 
 
 def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
-    """Apply ``a.b.c=value`` strings (value in YAML syntax, e.g. ``gains.KP=[200, 200]``)."""
+    """Apply ``a.b.c=value`` strings (value in YAML syntax, e.g. ``controller.gains.KP=[200, 200]``)."""
     for item in overrides:
         key, sep, value = item.partition("=")
-        if not sep or not key.strip():
+        key, text = key.strip(), value.strip()
+        if not sep or not key:
             raise InputError(f"override {item!r} must look like field.subfield=value")
-        parts = key.strip().split(".")
+        parts = key.split(".")
+        if parts[0] in OLD_CONTROLLER_SECTIONS:
+            raise InputError(f"override {key!r}: {parts[0]} is now inside the controller: write controller.{key}=... "
+                             f"({OLD_CONTROLLER_SECTIONS[parts[0]]})")
+        if parts == ["controller"] and text in OLD_CONTROLLER_NAMES:
+            raise InputError(f"override {key!r}: the controller is a variant with its own settings: write "
+                             f"controller={OLD_CONTROLLER_NAMES[text]}")
         tags = _variant_tags(scenario, parts)
-        text = value.strip()
+        wrapped = text
         for part, tag in zip(reversed(parts), reversed(tags)):
-            text = f"{{{part}: {tag}{text}}}"
+            wrapped = f"{{{part}: {tag}{wrapped}}}"
         try:
-            scenario = yaml_load_typed(data=text, defaults=scenario)
+            scenario = yaml_load_typed(data=wrapped, defaults=scenario)
         except Exception as err:
-            if (syntax := yaml_syntax_error(err, f"override {key.strip()!r}")) is not None:
-                raise InputError(f"{syntax} (in {value.strip()!r})") from err
+            if (syntax := yaml_syntax_error(err, f"override {key!r}")) is not None:
+                raise InputError(f"{syntax} (in {text!r})") from err
             if not isinstance(err, (RuntimeError, ValueError, TypeError)):
                 raise
-            hint = _list_field_given_a_scalar(_raw_yaml(text, None), Scenario)
-            raise InputError(f"override {key.strip()!r}: {hint or err}") from err
+            hint = _explain(_raw_yaml(wrapped, None), Scenario)
+            raise InputError(f"override {key!r}: {hint or ' '.join(str(err).split())}") from err
     return resolve_per_joint(scenario)
 
 
@@ -111,40 +201,53 @@ def _variant_tags(scenario: Scenario, parts: list[str]) -> list[str]:
     return tags
 
 
-def scenario_from_yaml_text(text: str) -> Scenario:
-    return validate_scenario(resolve_per_joint(_load("scenario", schema=Scenario, data=text)))
+def scenario_from_yaml_text(text: str, trusted: bool = False) -> Scenario:
+    """A scenario from its YAML text: checked, or with ``trusted`` taken as it is (a result folder's scenario, or a
+    study's case on a worker: checked where it came from; a result folder's arm file may be absent here)."""
+    scenario = _load("scenario", schema=Scenario, data=text)
+    if trusted:
+        return trust_scenario(scenario)
+    return validate_scenario(resolve_per_joint(scenario))
 
 
-# Per-joint list fields: one entry applies to every joint. gains.Q has 2n entries: one entry applies to all,
-# two entries are (every position weight, every velocity weight).
-PER_JOINT_FIELDS = (("gains", "KP"), ("gains", "KD"), ("observer", "H1"), ("observer", "H2"),
-                    ("reference", "amplitude"), ("reference", "offset"), ("disturbance", "amplitude"),
-                    ("slotine_li", "Lambda"), ("slotine_li", "K"), ("slotine_li", "gamma"), ("joint_scale", "values"), ("friction", "viscous"), ("friction", "coulomb"),
-                    ("actuation", "values"))
+# Per-joint list fields (dotted): one entry applies to every joint. The controller's come from its variant
+# (its PER_JOINT); the fuzzy controller's gains.Q has 2n entries: one entry applies to all, two entries are
+# (every position weight, every velocity weight).
+PER_JOINT_FIELDS = ("observer.H1", "observer.H2", "reference.amplitude", "reference.offset", "disturbance.amplitude",
+                    "friction.viscous", "friction.coulomb", "actuation.values")
+
+
+def _get(node, dotted: str):
+    for part in dotted.split("."):
+        node = getattr(node, part)
+    return node
+
+
+def _replace(node, dotted: str, value):
+    head, _, rest = dotted.partition(".")
+    if not rest:
+        return dataclasses.replace(node, **{head: value})
+    return dataclasses.replace(node, **{head: _replace(getattr(node, head), rest, value)})
 
 
 def resolve_per_joint(scenario: Scenario) -> Scenario:
     """The scenario with its per-joint lists sized by the arm: a one-entry list becomes one entry per joint,
-    gains.Q of one or two entries becomes 2n, and an empty reference.offset becomes the arm's own home
-    posture (``models.plant_config.plant_home``: the least-coupled posture over the reference's range).
-    Lists of any other length are left for ``validate_scenario`` to judge. Returns a new scenario."""
+    the fuzzy controller's gains.Q of one or two entries becomes 2n, and an empty reference.offset becomes the
+    arm's own home posture (``models.plant_config.plant_home``: the least-coupled posture over the reference's
+    range). Lists of any other length are left for ``validate_scenario`` to judge. Returns a new scenario."""
     n = scenario.num_joints
-    changes = {}
-    for section, field in PER_JOINT_FIELDS:
-        value = getattr(getattr(scenario, section), field)
+    fields = PER_JOINT_FIELDS + tuple(f"controller.{f}" for f in type(scenario.controller).PER_JOINT)
+    for dotted in fields:
+        value = _get(scenario, dotted)
         if len(value) == 1 and n != 1 and not isinstance(value[0], list):
-            changes.setdefault(section, {})[field] = list(value) * n
-    Q = scenario.gains.Q
-    if len(Q) == 1 or (n != 1 and len(Q) == 2):
-        changes.setdefault("gains", {})["Q"] = [Q[0]] * n + [Q[-1]] * n
-    if not scenario.reference.offset:
-        amplitude = changes.get("reference", {}).get("amplitude", scenario.reference.amplitude)
-        if len(amplitude) == n:  # else validate_scenario names the amplitude's length
-            changes.setdefault("reference", {})["offset"] = plant_home(scenario.plant, amplitude, scenario.reference.wn).tolist()
-    if not changes:
-        return scenario
-    return dataclasses.replace(scenario, **{section: dataclasses.replace(getattr(scenario, section), **fields)
-                                            for section, fields in changes.items()})
+            scenario = _replace(scenario, dotted, list(value) * n)
+    gains = getattr(scenario.controller, "gains", None)
+    if gains is not None and (len(gains.Q) == 1 or (n != 1 and len(gains.Q) == 2)):
+        scenario = _replace(scenario, "controller.gains.Q", [gains.Q[0]] * n + [gains.Q[-1]] * n)
+    if not scenario.reference.offset and len(scenario.reference.amplitude) == n:  # else the check names the length
+        home = plant_home(scenario.plant, scenario.reference.amplitude, scenario.reference.wn).tolist()
+        scenario = _replace(scenario, "reference.offset", home)
+    return scenario
 
 
 def dump_scenario(scenario: Scenario) -> str:

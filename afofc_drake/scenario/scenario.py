@@ -7,43 +7,33 @@ checks every field, naming it, before any diagram is built or simulation started
 """
 
 import dataclasses
+import hashlib
 import typing
 
 import numpy as np
+from pydrake.common.yaml import yaml_dump_typed
 from pydrake.systems.analysis import SimulatorConfig
 
-from afofc_drake.laws.adaptation import lyapunov_P
-from afofc_drake.laws.fuzzy import check_rule_base
+from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
+from afofc_drake.diagrams.controllers import ControllerConfig, Fuzzy
+from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.two_link import TwoLinkArm
-from afofc_drake.scenario.configs import (
-    ActuationConfig,
-    ComputedTorqueConfig,
-    DisturbanceConfig,
-    EncoderConfig,
-    FrictionConfig,
-    FuzzyConfig,
-    GainsConfig,
-    JointScaleConfig,
-    ObserverConfig,
-    PayloadConfig,
-    ReferenceConfig,
-    RobustConfig,
-    SamplingConfig,
-    SlotineLiConfig,
-    default_simulator_config,
-)
+from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, default_simulator_config
+from afofc_drake.systems.closed_form_reference import ReferenceConfig
+from afofc_drake.systems.high_gain_observer import ObserverConfig
+from afofc_drake.systems.joint_friction import FrictionConfig
 from afofc_drake.validation import (
     InputError,
     require_divides,
     require_finite,
     require_nonnegative,
+    require_per_joint,
     require_positive,
 )
 
 FEEDBACK_KINDS = ("state", "output")
 DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
-JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "listed")
 ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "declared", "listed")
 INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
                        "radau1", "radau3", "implicit_euler", "explicit_euler", "semi_explicit_euler",
@@ -59,17 +49,15 @@ class Scenario:
     log_period: float = 0.01  # [s] logging period of every VectorLogSink
     # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
-    controller: str = "fuzzy"  # the controller slot's occupant: a key of diagrams.controllers.CONTROLLERS
+    # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:
+    # the controller that runs, with its own settings only (diagrams.controllers)
+    controller: ControllerConfig = dataclasses.field(default_factory=Fuzzy)
     reference: ReferenceConfig = dataclasses.field(default_factory=ReferenceConfig)
-    gains: GainsConfig = dataclasses.field(default_factory=GainsConfig)
-    fuzzy: FuzzyConfig = dataclasses.field(default_factory=FuzzyConfig)
-    robust: RobustConfig = dataclasses.field(default_factory=RobustConfig)
+    # The high-gain observer of the output-feedback loop (read only under feedback: output). It belongs to the
+    # loop, not to one controller: every controller of an output-feedback loop reads the same e_hat, v_hat.
     observer: ObserverConfig = dataclasses.field(default_factory=ObserverConfig)
-    joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
     actuation: ActuationConfig = dataclasses.field(default_factory=ActuationConfig)
     sampling: SamplingConfig = dataclasses.field(default_factory=SamplingConfig)
-    computed_torque: ComputedTorqueConfig = dataclasses.field(default_factory=ComputedTorqueConfig)
-    slotine_li: SlotineLiConfig = dataclasses.field(default_factory=SlotineLiConfig)
     disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
     encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
     friction: FrictionConfig = dataclasses.field(default_factory=FrictionConfig)
@@ -86,24 +74,40 @@ class Scenario:
         return np.asarray(self.reference.offset, dtype=float)
 
 
-def _require_len(name: str, value, size: int) -> None:
-    if len(value) != size:
-        raise InputError(f"{name} must have {size} entries (one per joint), got {len(value)}")
+_require_len = require_per_joint
+
+# The YAML text of every scenario checked in this process (bounded): a scenario is checked once on its way in
+# (loading, or building a loop from Python), and a second check of the same text returns at once.
+_CHECKED: dict[str, None] = {}
+_CHECKED_LIMIT = 4096
 
 
-def _check_listed(name: str, config, sources: tuple[str, ...], field: str, n: int) -> None:
-    source = getattr(config, field)
-    if source not in sources:
-        raise InputError(f"{name}.{field} must be one of {sources}, got {source!r}")
-    if source == "listed":
-        _require_len(f"{name}.values", config.values, n)
-        require_positive(f"{name}.values", config.values)
-    elif config.values:
-        raise InputError(f"{name}.values is only read with {field}: listed, got {config.values!r} with {source!r}")
+def _fingerprint(s: Scenario) -> str:
+    return hashlib.sha256(yaml_dump_typed(s).encode()).hexdigest()
+
+
+def trust_scenario(s: Scenario) -> Scenario:
+    """Mark ``s`` as checked, without checking it: a scenario read back from a result folder or handed to a worker
+    by a study that checked it already. Returns ``s``."""
+    if len(_CHECKED) >= _CHECKED_LIMIT:
+        _CHECKED.pop(next(iter(_CHECKED)))
+    _CHECKED[_fingerprint(s)] = None
+    return s
 
 
 def validate_scenario(s: Scenario) -> Scenario:
-    """Check every field; raise InputError naming the first bad one. Returns ``s``."""
+    """Check every field, the controller's included; raise InputError naming the first bad one. Returns ``s``.
+
+    A scenario whose YAML text was checked (or trusted) before in this process is not checked again."""
+    if not isinstance(s, Scenario):
+        raise InputError(f"expected a Scenario, got {type(s).__name__}")
+    if _fingerprint(s) in _CHECKED:
+        return s
+    _check(s)
+    return trust_scenario(s)
+
+
+def _check(s: Scenario) -> None:
     if not isinstance(s.plant, typing.get_args(PlantConfig)):
         raise InputError(f"plant must be a !TwoLinkArm, a !LibraryRobot or a !UrdfArm, got {type(s.plant).__name__}")
     s.plant.validate("plant")
@@ -118,22 +122,19 @@ def validate_scenario(s: Scenario) -> Scenario:
         raise InputError(f"log_period must be in (0, duration - steady_start] = (0, {s.duration - s.steady_start}] "
                          f"so that the steady window has samples, got {s.log_period!r}")
     s.reference.validate(n)
-    _require_len("gains.KP", s.gains.KP, n)
-    _require_len("gains.KD", s.gains.KD, n)
-    _require_len("gains.Q", s.gains.Q, 2 * n)
-    require_positive("gains.KP", s.gains.KP)
-    require_positive("gains.KD", s.gains.KD)
-    require_positive("gains.Q", s.gains.Q)
-    require_positive("gains.phi_g0", s.gains.phi_g0)
-    lyapunov_P(np.diag(s.gains.KP), np.diag(s.gains.KD), np.diag(s.gains.Q))
-    s.fuzzy.validate()
-    check_rule_base(s.fuzzy.rule_base, n)
-    s.robust.validate()
+    if not isinstance(s.controller, typing.get_args(ControllerConfig)):
+        raise InputError(f"controller must be a !Fuzzy, !Pd, !ComputedTorque, !SlotineLi or !Python, got "
+                         f"{type(s.controller).__name__}")
+    s.controller.validate(n, "controller")
     s.observer.validate(n)
-    _check_listed("joint_scale", s.joint_scale, JOINT_SCALE_SOURCES, "source", n)
-    require_positive("joint_scale.reference_inertia", s.joint_scale.reference_inertia)
-    require_nonnegative("joint_scale.load_margin", s.joint_scale.load_margin)
-    _check_listed("actuation", s.actuation, ACTUATOR_LIMIT_SOURCES, "limit", n)
+    a = s.actuation
+    if a.limit not in ACTUATOR_LIMIT_SOURCES:
+        raise InputError(f"actuation.limit must be one of {ACTUATOR_LIMIT_SOURCES}, got {a.limit!r}")
+    if a.limit == "listed":
+        _require_len("actuation.values", a.values, n)
+        require_positive("actuation.values", a.values)
+    elif a.values:
+        raise InputError(f"actuation.values is only read with limit: listed, got {a.values!r} with {a.limit!r}")
     if s.actuation.limit == "urdf" and not np.all(np.isfinite(plant_effort_limits(s.plant))):
         raise InputError(f"actuation.limit: urdf, but the model file of {s.plant} declares no effort limit on "
                          "some joints; use limit: listed with values")
@@ -177,7 +178,6 @@ def validate_scenario(s: Scenario) -> Scenario:
     require_positive("simulator.accuracy", c.accuracy)
     if c.accuracy > 1:
         raise InputError(f"simulator.accuracy must be in (0, 1], got {c.accuracy!r}")
-    return s
 
 
 def likely_causes(s: Scenario) -> str:
@@ -186,8 +186,10 @@ def likely_causes(s: Scenario) -> str:
     if s.feedback == "output":
         hints.append(f"the observer's eps (observer.eps = {s.observer.eps:g} s: poles near 1/eps, peaking when large, "
                      "stiff when small)")
-    if s.controller == "fuzzy":
-        hints.append(f"the adaptation gains (fuzzy.gamma = {s.fuzzy.gamma:g}, robust.gamma = {s.robust.gamma:g})")
+    if isinstance(s.controller, Fuzzy):
+        c = s.controller
+        hints.append(f"the adaptation gains (controller.fuzzy.gamma = {c.fuzzy.gamma:g}, controller.robust.gamma = "
+                     f"{c.robust.gamma:g})")
     c = s.simulator
     if not c.use_error_control:
         hints.append(f"the fixed step (simulator.max_step_size = {c.max_step_size:g} s, no error control)")

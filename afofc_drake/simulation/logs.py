@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from afofc_drake.diagrams import ClosedLoop
+from afofc_drake.loop import ClosedLoop
 
 # Arrays of log.npz, time along the first axis.
 ARRAY_DOC = {

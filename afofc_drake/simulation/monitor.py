@@ -8,7 +8,7 @@ import time
 import numpy as np
 from pydrake.systems.framework import EventStatus
 
-from afofc_drake.diagrams import ClosedLoop
+from afofc_drake.loop import ClosedLoop
 
 # A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
 DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|

@@ -12,7 +12,7 @@ import time
 import numpy as np
 from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
-from afofc_drake.diagrams import make_closed_loop_diagram, validate_loop
+from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
 from afofc_drake.simulation.logs import collect_arrays
@@ -29,7 +29,7 @@ class RunResult:
 
     @property
     def ok(self) -> bool:
-        return self.metrics.get("status", "ok") == "ok"
+        return self.metrics.get("status") == "ok"  # a result without a status is no finished run
 
     # Pickled through the scenario's YAML (Drake's SimulatorConfig does not pickle), so a result can
     # travel from a sweep worker to the client.
@@ -37,7 +37,7 @@ class RunResult:
         return {"scenario": dump_scenario(self.scenario), "arrays": self.arrays, "metrics": self.metrics}
 
     def __setstate__(self, state):
-        self.scenario = scenario_from_yaml_text(state["scenario"])
+        self.scenario = scenario_from_yaml_text(state["scenario"], trusted=True)  # checked where it ran
         self.arrays, self.metrics = state["arrays"], state["metrics"]
 
 
@@ -55,9 +55,13 @@ def add_payload(loop, context, payload) -> None:
     body.SetSpatialInertiaInBodyFrame(plant_context, inertia)
 
 
-def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None,
+def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None = None, progress=None,
              progress_every: float = 2.0) -> RunResult:
-    """Validate, build, run for ``scenario.duration`` and return logged arrays plus metrics.
+    """Run a loop for its scenario's ``duration`` and return logged arrays plus metrics.
+
+    ``scenario_or_loop`` is a scenario (its loop is built here, ``loop.make_closed_loop_diagram``, which checks
+    it once) or a ``ClosedLoop`` built and perhaps changed by the caller: its diagram runs as it is, with the
+    settings (duration, integrator, seed, payload) of the scenario it was built from.
 
     A run that fails is returned, not raised: ``metrics["status"]`` is "ok", "failed" (Drake's
     integrator gave up, a non-finite value, or a plant state beyond ``DIVERGENCE_BOUND_Q`` /
@@ -67,8 +71,13 @@ def simulate(scenario: Scenario, wall_budget: float | None = None, progress=None
     time, mean step, and whether the step has collapsed) every ``progress_every`` s of wall time.
     Bad input still raises InputError, before anything is built.
     """
-    validate_loop(scenario)
-    loop = make_closed_loop_diagram(scenario)
+    if isinstance(scenario_or_loop, ClosedLoop):
+        loop = scenario_or_loop
+        if loop.scenario is None:
+            raise ValueError("simulate: this ClosedLoop has no scenario (build it with loop.make_closed_loop_diagram)")
+    else:
+        loop = make_closed_loop_diagram(scenario_or_loop)
+    scenario = loop.scenario
     simulator = make_simulator(loop, scenario)
     watch = RunMonitor(loop, scenario.duration, scenario.simulator.max_step_size, wall_budget, progress,
                        progress_every, likely_causes(scenario))

@@ -3,7 +3,7 @@
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 
-from afofc_drake.diagrams import ClosedLoop
+from afofc_drake.loop import ClosedLoop
 from afofc_drake.scenario import Scenario
 
 SLIVER_STRETCH = 1e-9  # [-] relative: far below the 0.1 % Drake stretches by, far above the 4e-16 s slivers

@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_load_typed
 
-from afofc_drake.diagrams import validate_loop
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits, two_link_arm_of
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors, plot_payload_errors
@@ -28,7 +27,7 @@ from afofc_drake.results.files import (
     COMPARE_TRACES,
     REPORT_FILE,
 )
-from afofc_drake.scenario import Scenario, apply_overrides, load_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, load_scenario, validate_scenario
 from afofc_drake.studies.engine import Case, engine, joint_values, run_cases
 from afofc_drake.validation import InputError, yaml_syntax_error
 
@@ -116,7 +115,7 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
         values = {"controller": controller, "condition": condition}
         try:
             overrides = sized_overrides(base, spec.controllers[controller] + spec.conditions[condition])
-            scenario = validate_loop(apply_overrides(base, overrides))
+            scenario = validate_scenario(apply_overrides(base, overrides))
         except InputError as err:
             rows.append(CompareRow(controller, condition, {"status": NOT_APPLICABLE, "message": str(err)}))
             continue

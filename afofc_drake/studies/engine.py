@@ -16,8 +16,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_load
 
-from afofc_drake.diagrams import validate_loop
-from afofc_drake.scenario import Scenario, dump_scenario
+from afofc_drake.scenario import Scenario, dump_scenario, validate_scenario
 from afofc_drake.validation import InputError, yaml_syntax_error
 
 
@@ -54,7 +53,7 @@ def spec_mapping(text: str, where: str, keys: str) -> dict:
 def check_case(scenario: Scenario) -> Scenario:
     """Everything a run checks before it is built (the scenario, and its controller's own sections), so that
     a study rejects a bad case before any worker starts."""
-    return validate_loop(scenario)
+    return validate_scenario(scenario)
 
 
 def one_line(err: BaseException, limit: int = 300) -> str:
@@ -70,7 +69,8 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool) -
 
     start = time.perf_counter()
     try:
-        result = simulate(scenario_from_yaml_text(scenario_yaml), wall_budget=run_timeout)
+        # The study checked the case before submitting it: the worker trusts it.
+        result = simulate(scenario_from_yaml_text(scenario_yaml, trusted=True), wall_budget=run_timeout)
         out = {"metrics": result.metrics, "result": result if keep_result else None}
     except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
         out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
@@ -131,16 +131,49 @@ def engine(client=None, workers: int | None = None, scheduler: str | None = None
         close_client(own)
 
 
+def _import_factory(factory: str) -> str:
+    """On a worker: import a ``!Python`` controller's factory; the one-line reason when it cannot."""
+    from afofc_drake.diagrams.controllers.python import Python, load_factory
+
+    try:
+        load_factory(Python(factory=factory))
+    except InputError as err:
+        return str(err)
+    return ""
+
+
+def prepare_workers(client, scenarios: list[Scenario]) -> None:
+    """Make every ``!Python`` controller of ``scenarios`` importable on every worker of ``client``: a
+    ``file.py`` factory is shipped to them (Dask's ``upload_file``, so a scheduler's workers on other machines
+    get it too); then each worker imports each factory. InputError naming the worker and the factory
+    otherwise, before any run."""
+    from afofc_drake.diagrams.controllers import Python
+
+    factories = {s.controller.factory: s.controller for s in scenarios if isinstance(s.controller, Python)}
+    if not factories:
+        return
+    for config in factories.values():
+        if config.file is not None and config.file.is_file():
+            client.upload_file(str(config.file), load=False)
+    for factory in factories:
+        failed = {worker: why for worker, why in client.run(_import_factory, factory).items() if why}
+        if failed:
+            worker, why = next(iter(failed.items()))
+            raise InputError(f"worker {worker} ({len(failed)} of {len(client.scheduler_info()['workers'])}): {why}")
+
+
 def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
               keep_result: bool = False) -> None:
     """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
 
-    A worker that dies (a crash, a kill) makes its run a failed row, not an exception.
+    A worker that dies (a crash, a kill) makes its run a failed row, not an exception. A ``!Python``
+    controller is made importable on every worker first (``prepare_workers``).
     """
     from distributed import as_completed
 
     if not cases:
         return
+    prepare_workers(client, [case.scenario for case in cases])
     submitted = [(client.submit(run_task, dump_scenario(case.scenario), run_timeout, keep_result, pure=False), case)
                  for case in cases]
     case_of = {future.key: case for future, case in submitted}

@@ -15,6 +15,12 @@ from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.simulation import RunResult
 from afofc_drake.studies.engine import Case, engine, run_cases
+from afofc_drake.validation import InputError
+
+
+class RecoveryFailed(InputError):
+    """A run of the recovery did not finish: one line naming it, its status and why (the scenario's settings are
+    what to change, so it is reported as bad input, exit 2, not as a bug)."""
 
 DEFAULT_EPS = (0.04, 0.02, 0.01, 0.005, 0.0025)
 
@@ -57,10 +63,11 @@ class RecoveryResult:
 
 def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
                  progress: Callable[[str], None] | None = None, workers: int | None = None,
-                 scheduler: str | None = None, client=None) -> RecoveryResult:
-    """max |q_OF - q_SF| for each eps, the runs as tasks on the sweep engine (``afofc_drake.studies.sweep``).
+                 scheduler: str | None = None, client=None, run_timeout: float | None = None) -> RecoveryResult:
+    """max |q_OF - q_SF| for each eps, the runs as cases on the study engine (``studies.engine.run_cases``).
 
-    Everything is validated before the first run; a run that fails raises RuntimeError naming it.
+    Everything is validated before the first run. Every run is let finish (each within ``run_timeout`` [s] of
+    wall time, when given); then, if any failed or timed out, ``RecoveryFailed`` names each, in one line.
     """
     eps_values = [float(e) for e in eps_values]
     state = Case("state feedback", {}, dataclasses.replace(scenario, feedback="state"))
@@ -70,23 +77,26 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
         validate_scenario(case.scenario)
     say = progress or (lambda _msg: None)
     results: dict[str, RunResult] = {}
+    failed: list[str] = []
 
     def on_done(case, outcome):
-        result = outcome["result"]
+        result, m = outcome["result"], outcome["metrics"]
+        status = m.get("status", "failed")
         if result is None or not result.ok:
-            raise RuntimeError(f"recovery: the {case.run} run {outcome['metrics'].get('status', 'failed')}: "
-                               f"{outcome['metrics'].get('message', '')}")
-        results[case.run] = result
-        say(f"[{len(results)}/{len(cases)}] {case.run} done")
+            failed.append(f"{case.run} {status} ({m.get('message', '')})")
+        else:
+            results[case.run] = result
+        say(f"[{len(results) + len(failed)}/{len(cases)}] {case.run}: {status}")
 
     with engine(client, workers, scheduler) as running:
-        run_cases(cases, on_done, running, keep_result=True)
+        run_cases(cases, on_done, running, run_timeout, keep_result=True)
+    if failed:
+        raise RecoveryFailed(f"recovery: {len(failed)} of {len(cases)} runs did not finish: {'; '.join(failed)}")
     sf = results[state.run]
     devs, rms = [], []
     for case in cases[1:]:
         of = results[case.run]
-        if of.arrays["t"].shape != sf.arrays["t"].shape:
-            raise RuntimeError("state- and output-feedback logs have different sample times")
+        assert of.arrays["t"].shape == sf.arrays["t"].shape, "one scenario, one log period: the same sample times"
         devs.append(np.max(np.abs(of.arrays["q"] - sf.arrays["q"]), axis=0))
         rms.append(of.metrics["steady_rms_error"])
     return RecoveryResult(eps_values, np.array(devs), sf.metrics["steady_rms_error"], np.array(rms), sf)

@@ -32,7 +32,6 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from afofc_drake.diagrams import validate_loop
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import (
     REPORT_FILE,
@@ -44,7 +43,7 @@ from afofc_drake.results.files import (
     TUNE_SPEC,
     TUNE_STUDY,
 )
-from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
 from afofc_drake.studies.engine import engine, joint_values, one_line, read_spec_file, run_task, spec_mapping
 from afofc_drake.validation import InputError
 
@@ -147,7 +146,7 @@ def check_spec(spec: TuneSpec) -> Scenario:
             raise InputError(f"space.{key}: not a number field (it is {type(value).__name__})")
         for probe in (r.choices or [r.low, r.high]):  # each end of the range is a valid scenario
             try:
-                validate_loop(apply_overrides(base, overrides_for(base, spec, {key: probe})))
+                validate_scenario(apply_overrides(base, overrides_for(base, spec, {key: probe})))
             except InputError as err:
                 raise InputError(f"space.{key} = {probe}: {err}") from err
     return base
@@ -388,10 +387,7 @@ def _tell(study, trial, outcome: dict, spec: TuneSpec, n: int) -> str:
 
 def write_tune_page(study, spec: TuneSpec, folder: Path, best) -> Path:
     """report.html: the best trial, the optimisation history, the objective against each parameter, the rows."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # Optuna's plots draw with pyplot (headless: its default backend is Agg)
     import optuna.visualization.matplotlib as ovm
 
     from afofc_drake.pages.report import csv_page, write_page

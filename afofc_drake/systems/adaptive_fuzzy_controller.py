@@ -5,8 +5,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from afofc_drake.laws.adaptation import check_box
 from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
-from afofc_drake.scenario.configs import FuzzyConfig
-from afofc_drake.systems.fuzzy_law import FuzzyLaw
+from afofc_drake.systems.fuzzy_law import FuzzyConfig, FuzzyLaw
 from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.validation import InputError
 
@@ -15,7 +14,7 @@ def _checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig,
                         gain_scale) -> tuple[np.ndarray, np.ndarray]:
     """(theta0 (R n), the per-joint gains Gd c_j (n)), checked: the basis fits the joints, theta0 has R n
     entries inside its box, gain_scale has n entries."""
-    params.validate()
+    params.validate(num_joints)
     R, n = basis.num_rules, num_joints
     if isinstance(basis, PerJointBasis) and basis.n != n:
         raise InputError(f"fuzzy: a per-joint basis for {basis.n} joints cannot drive {n} joints")

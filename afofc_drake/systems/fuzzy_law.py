@@ -1,11 +1,33 @@
 """The adaptive fuzzy law's arithmetic as one block: what AdaptiveFuzzyController computes in Python."""
 
+import dataclasses
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import kernels
-from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
-from afofc_drake.scenario.configs import FuzzyConfig
+from afofc_drake.laws.adaptation import box_bound, check_box
+from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis, check_rule_base
+from afofc_drake.validation import require_positive
+
+
+@dataclasses.dataclass
+class FuzzyConfig:
+    gamma: float = 3000.0  # [-] adaptation gain Gd (Theta' = Proj(Gd xi s^T))
+    lo: float = -10.0  # [N m] lower bound of every consequent
+    hi: float = 10.0  # [N m] upper bound of every consequent
+    delta: float = 0.1  # [N m] projection boundary width
+    theta0: float = 0.0  # [N m] initial value of every consequent
+    rule_base: str = "full"  # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (see PerJointBasis)
+
+    def validate(self, num_joints: int, prefix: str = "fuzzy") -> None:
+        require_positive(f"{prefix}.gamma", self.gamma)
+        check_box(prefix, self.lo, self.hi, self.delta, "theta0", self.theta0)
+        check_rule_base(self.rule_base, num_joints, f"{prefix}.rule_base")
+
+    def torque_bound(self) -> float:
+        """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""
+        return box_bound(self.lo, self.hi, self.delta)
 
 
 class FuzzyLaw(LeafSystem):

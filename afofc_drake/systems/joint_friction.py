@@ -1,9 +1,24 @@
 """The plant's unmodelled joint friction as a block (a condition of the comparison)."""
 
+import dataclasses
+
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws.friction import friction_torque
-from afofc_drake.scenario.configs import FrictionConfig
+
+
+@dataclasses.dataclass
+class FrictionConfig:
+    """Joint friction the plant has and no controller models: tau_f = -(viscous v + coulomb tanh(v / velocity_scale)),
+    added to the torque the plant receives (``laws.friction``). Empty lists: none."""
+
+    viscous: list[float] = dataclasses.field(default_factory=list)  # [N m s/rad] per joint
+    coulomb: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
+    velocity_scale: float = 0.01  # [rad/s] the tanh's width: Coulomb friction smoothed below this speed
+
+    @property
+    def active(self) -> bool:
+        return bool(self.viscous) or bool(self.coulomb)
 
 
 class JointFriction(LeafSystem):

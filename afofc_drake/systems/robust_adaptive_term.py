@@ -2,9 +2,8 @@
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
-from afofc_drake.scenario.configs import RobustConfig
 from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
-from afofc_drake.systems.robust_law import RobustLaw
+from afofc_drake.systems.robust_law import RobustConfig, RobustLaw
 
 
 class RobustAdaptiveTerm(Diagram):

@@ -1,9 +1,31 @@
 """The robust term's arithmetic as one block: what RobustAdaptiveTerm computes in Python."""
 
+import dataclasses
+
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import kernels
-from afofc_drake.scenario.configs import RobustConfig
+from afofc_drake.laws.adaptation import box_bound, check_box
+from afofc_drake.validation import require_positive
+
+
+@dataclasses.dataclass
+class RobustConfig:
+    gamma: float = 3000.0  # [-] adaptation gain Gs
+    eps0: float = 0.001  # [-] width of tanh(s / eps0), same unit as s
+    lo: float = -10.0  # [N m] lower bound of theta_s
+    hi: float = 10.0  # [N m] upper bound of theta_s
+    delta: float = 0.1  # [N m] projection boundary width
+    theta_s0: float = 0.0  # [N m] initial theta_s
+
+    def validate(self, prefix: str = "robust") -> None:
+        require_positive(f"{prefix}.gamma", self.gamma)
+        require_positive(f"{prefix}.eps0", self.eps0)
+        check_box(prefix, self.lo, self.hi, self.delta, "theta_s0", self.theta_s0)
+
+    def torque_bound(self) -> float:
+        """S2 >= max |tau_s| = max |theta_s| (|tanh| < 1)."""
+        return box_bound(self.lo, self.hi, self.delta)
 
 
 class RobustLaw(LeafSystem):

@@ -1,9 +1,8 @@
-"""s = phi_g0 B^T P e as a Drake MatrixGain (the paper's adaptation signal, eq. (8))."""
+"""s = phi_g0 B^T P e, the paper's adaptation signal (eq. (8)): its matrix, for a Drake MatrixGain."""
 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.primitives import MatrixGain
 
 from afofc_drake.laws.adaptation import error_dynamics, lyapunov_P
 from afofc_drake.validation import require_positive
@@ -14,8 +13,3 @@ def sliding_gain_matrix(KP, KD, Q, phi_g0: float) -> np.ndarray:
     require_positive("phi_g0", phi_g0)
     _, B = error_dynamics(KP, KD)
     return phi_g0 * B.T @ lyapunov_P(KP, KD, Q)
-
-
-def make_sliding_gain(KP, KD, Q, phi_g0: float) -> MatrixGain:
-    """MatrixGain with input e (2n) [rad, rad/s] and output s (n)."""
-    return MatrixGain(sliding_gain_matrix(KP, KD, Q, phi_g0))

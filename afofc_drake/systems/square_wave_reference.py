@@ -5,8 +5,7 @@ from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, LinearSystem, MatrixGain
 
-from afofc_drake.scenario.configs import ReferenceConfig
-from afofc_drake.systems.closed_form_reference import ClosedFormReference
+from afofc_drake.systems.closed_form_reference import ClosedFormReference, ReferenceConfig
 from afofc_drake.validation import require_divides
 
 

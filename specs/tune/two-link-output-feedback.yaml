@@ -2,11 +2,11 @@
 # afofc tune specs/tune/two-link-output-feedback.yaml --out results/tune-two-link
 base: tuned-output-feedback
 space:
-  fuzzy.gamma: {low: 1.0e6, high: 2.0e7, log: true}     # Gd
-  robust.gamma: {low: 1.0e5, high: 2.0e6, log: true}    # Gs
+  controller.fuzzy.gamma: {low: 1.0e6, high: 2.0e7, log: true}     # Gd
+  controller.robust.gamma: {low: 1.0e5, high: 2.0e6, log: true}    # Gs
   observer.eps: {low: 1.0e-3, high: 4.0e-3, log: true}  # [s]
-  robust.eps0: {low: 5.0e-4, high: 5.0e-3, log: true}
-  gains.Q: {low: 10.0, high: 80.0, entries: [0, 1]}     # the position weights of Q
+  controller.robust.eps0: {low: 5.0e-4, high: 5.0e-3, log: true}
+  controller.gains.Q: {low: 10.0, high: 80.0, entries: [0, 1]}     # the position weights of Q
 trials: 40
 seed: 0
 sampler: tpe

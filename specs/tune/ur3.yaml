@@ -3,11 +3,11 @@
 base: arm-output-feedback
 set: ["plant=!LibraryRobot {name: ur3}"]
 space:
-  fuzzy.gamma: {low: 2.0e5, high: 5.0e6, log: true}
-  robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}
+  controller.fuzzy.gamma: {low: 2.0e5, high: 5.0e6, log: true}
+  controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}
   observer.eps: {low: 1.5e-3, high: 5.0e-3, log: true}
-  robust.eps0: {low: 5.0e-4, high: 5.0e-3, log: true}
-  gains.Q: {low: 10.0, high: 80.0, entries: [0, 1, 2, 3, 4, 5]}  # the position weights of Q
+  controller.robust.eps0: {low: 5.0e-4, high: 5.0e-3, log: true}
+  controller.gains.Q: {low: 10.0, high: 80.0, entries: [0, 1, 2, 3, 4, 5]}  # the position weights of Q
 trials: 60
 seed: 0
 sampler: tpe

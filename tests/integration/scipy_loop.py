@@ -20,7 +20,7 @@ from afofc_drake.scenario import Scenario, validate_scenario
 def _sliding_gain(scenario: Scenario) -> np.ndarray:
     from scipy.linalg import solve_continuous_lyapunov
 
-    g = scenario.gains
+    g = scenario.controller.gains
     n = scenario.num_joints
     KP, KD = np.diag(g.KP), np.diag(g.KD)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-KP, -KD]])
@@ -33,8 +33,8 @@ def make_rhs(scenario: Scenario):
     validate_scenario(scenario)
     if scenario.disturbance.kind != "none" or not scenario.encoder.ideal:
         raise ValueError("the independent loop covers the disturbance-free, ideal-encoder scenarios")
-    if not isinstance(scenario.plant, TwoLinkArm) or scenario.fuzzy.rule_base != "full" \
-            or scenario.joint_scale.source != "none" or scenario.actuation.limit != "none":
+    if not isinstance(scenario.plant, TwoLinkArm) or scenario.controller.fuzzy.rule_base != "full" \
+            or scenario.controller.joint_scale.source != "none" or scenario.actuation.limit != "none":
         raise ValueError("the independent loop covers the paper's structure: a TwoLinkArm plant in closed form, "
                          "the full rule grid, no joint scale, no actuator limit")
     n, arm = scenario.num_joints, scenario.plant
@@ -42,7 +42,7 @@ def make_rhs(scenario: Scenario):
     basis = paper_basis(n, home)
     R = basis.num_rules
     K = _sliding_gain(scenario)
-    fz, rb, ob, wn = scenario.fuzzy, scenario.robust, scenario.observer, scenario.reference.wn
+    fz, rb, ob, wn = scenario.controller.fuzzy, scenario.controller.robust, scenario.observer, scenario.reference.wn
     S = fz.torque_bound() + rb.torque_bound()
     output = scenario.feedback == "output"
     H1, H2 = ob.matrices(n)

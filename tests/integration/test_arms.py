@@ -2,13 +2,11 @@
 actuation, the UR5 and double-pendulum presets, and bad input for arms of other sizes."""
 
 import dataclasses
+import textwrap
 
 import numpy as np
 import pytest
-from pydrake.systems.primitives import MatrixGain, Multiplexer
 
-from afofc_drake.diagrams import make_output_feedback_diagram, make_state_feedback_diagram
-from afofc_drake.diagrams.controllers.slot import ControllerOutputs
 from afofc_drake.laws.fuzzy import (
     MAX_FULL_GRID_RULES,
     FuzzyBasis,
@@ -17,6 +15,7 @@ from afofc_drake.laws.fuzzy import (
     paper_position_sets,
     paper_velocity_sets,
 )
+from afofc_drake.loop import make_output_feedback_diagram, make_state_feedback_diagram
 from afofc_drake.models import LibraryRobot, Robot, TwoLinkArm, load_robot, make_pinocchio_model, make_plant
 from afofc_drake.models.crosscheck import _Evaluators
 from afofc_drake.results import load_result
@@ -113,7 +112,7 @@ def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
     context = robot.plant.CreateDefaultContext()
     robot.plant.SetPositions(context, UR5_HOME)
     inertia = np.diag(robot.plant.CalcMassMatrix(context))
-    S = ur5.fuzzy.torque_bound() + ur5.robust.torque_bound()
+    S = ur5.controller.fuzzy.torque_bound() + ur5.controller.robust.torque_bound()
     np.testing.assert_allclose(loop.joint_torque_bound, S * inertia / inertia.max(), rtol=1e-12)
     # Theta far outside its box: the torque is clipped at S, then scaled per joint
     context = loop.diagram.CreateDefaultContext()
@@ -124,29 +123,33 @@ def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
     assert max(loop.joint_torque_bound) <= min(UR5_EFFORT[:3]) and np.all(np.array(loop.joint_torque_bound) <= UR5_EFFORT)
 
 
-def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_builder(monkeypatch):
-    """A PD law made of Drake primitives, plugged in through the slot's contract."""
-    from afofc_drake.diagrams import controllers
+def test_a_python_controller_fills_the_slot_without_touching_the_fuzzy_builder(tmp_path):
+    """A PD law made of Drake primitives, in a file of the user's, plugged in through the slot's contract."""
+    factory = tmp_path / "pd_test.py"
+    factory.write_text(textwrap.dedent("""
+        import numpy as np
+        from pydrake.systems.primitives import MatrixGain, Multiplexer
+        from afofc_drake.diagrams.controllers import ControllerOutputs
 
-    def add_pd(builder, scenario, inputs):
-        n = inputs.num_joints
-        KP, KD = np.diag(scenario.gains.KP), np.diag(scenario.gains.KD)
-        signals = builder.AddNamedSystem("pd_inputs", Multiplexer([2 * n, n, n]))
-        builder.Connect(inputs.x_desired, signals.get_input_port(0))
-        builder.Connect(inputs.q, signals.get_input_port(1))
-        builder.Connect(inputs.v, signals.get_input_port(2))
-        pd = builder.AddNamedSystem("pd", MatrixGain(np.hstack([KP, KD, -KP, -KD])))  # KP e1 + KD e2
-        builder.Connect(signals.get_output_port(), pd.get_input_port())
-        return ControllerOutputs(pd.get_output_port(), np.full(n, np.inf))
-
-    monkeypatch.setitem(controllers.CONTROLLERS, "pd-test", controllers.Occupant(add_pd))
-    scenario = apply_overrides(load_scenario("paper-state-feedback"), ["controller=pd-test", "duration=2",
-                                                                       "steady_start=1", "gains.KP=[4000, 4000]",
-                                                                       "gains.KD=[400, 400]"])
+        def make(kp, kd):
+            def add(builder, inputs):
+                n = inputs.num_joints
+                KP, KD = np.diag(kp), np.diag(kd)
+                signals = builder.AddNamedSystem("pd_inputs", Multiplexer([2 * n, n, n]))
+                builder.Connect(inputs.x_desired, signals.get_input_port(0))
+                builder.Connect(inputs.q, signals.get_input_port(1))
+                builder.Connect(inputs.v, signals.get_input_port(2))
+                pd = builder.AddNamedSystem("pd", MatrixGain(np.hstack([KP, KD, -KP, -KD])))  # KP e1 + KD e2
+                builder.Connect(signals.get_output_port(), pd.get_input_port())
+                return ControllerOutputs(pd.get_output_port(), np.full(n, np.inf))
+            return add
+        """))
+    controller = f"controller=!Python {{factory: '{factory}:make', params: {{kp: [4000, 4000], kd: [400, 400]}}}}"
+    scenario = load_scenario("paper-state-feedback", [controller, "duration=2", "steady_start=1"])
     loop = make_state_feedback_diagram(scenario)
     names = {s.get_name() for s in loop.diagram.GetSystems()}
     assert "pd" in names and "fuzzy_controller" not in names and "observer" not in names
-    result = simulate(scenario)
+    result = simulate(loop)  # the loop as built
     assert set(result.arrays) >= {"t", "q", "v", "q_desired", "tau"} and "theta_min" not in result.arrays
     # a stiff PD on the paper arm tracks the slow reference to a few hundredths of a radian
     assert 1e-4 < max(result.metrics["max_error"]) < 0.1, result.metrics["max_error"]
@@ -155,12 +158,13 @@ def test_another_occupant_fills_the_controller_slot_without_touching_the_fuzzy_b
 @pytest.mark.parametrize("override,field", [
     ("plant=!LibraryRobot {name: ur7}", "plant.name"),
     ("plant=!LibraryRobot {name: ur5}", "reference.amplitude must have 6"),
-    ("fuzzy.rule_base=tree", "fuzzy.rule_base"),
-    ("controller=mpc", "controller"),
+    ("controller.fuzzy.rule_base=tree", "controller.fuzzy.rule_base"),
+    ("controller=!Mpc {}", "controller: unknown tag !Mpc"),
+    ("controller=pd", "controller=!Pd"),
     ("actuation.limit=urdf", "actuation.limit"),
     ("actuation.limit=listed", "actuation.values must have 2"),
-    ("joint_scale.source=listed", "joint_scale.values must have 2"),
-    ("joint_scale.source=inertia", "joint_scale.source"),
+    ("controller.joint_scale.source=listed", "controller.joint_scale.values must have 2"),
+    ("controller.joint_scale.source=inertia", "controller.joint_scale.source"),
     ("reference.offset=[0.1, 0.2, 0.3]", "reference.offset must have 2"),
 ])
 @pytest.mark.usefixtures("no_diagram_build")
@@ -170,10 +174,10 @@ def test_bad_arm_input_is_rejected_naming_the_field_before_any_build(override, f
 
 
 @pytest.mark.parametrize("override,field", [
-    ("gains.KP=[150, 150]", "gains.KP must have 6"),
-    ("gains.Q=[1, 1, 1, 1]", "gains.Q must have 12"),
+    ("controller.gains.KP=[150, 150]", "controller.gains.KP must have 6"),
+    ("controller.gains.Q=[1, 1, 1, 1]", "controller.gains.Q must have 12"),
     ("observer.H1=[1, 1]", "observer.H1"),
-    ("fuzzy.rule_base=full", "244140625 rules"),
+    ("controller.fuzzy.rule_base=full", "244140625 rules"),
     ("reference.amplitude=[0.5, 0.5, 0.5]", "reference.amplitude must have 6"),
 ])
 def test_ur5_with_two_joint_sizes_is_rejected_naming_the_field(ur5, override, field):
@@ -195,7 +199,7 @@ def test_ur5_output_feedback_meets_its_target_and_its_plant_is_pinocchios(ur5):
     assert all(np.all(np.isfinite(v)) for v in a.values())
     assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
     assert np.all(np.array(m["peak_torque"]) <= UR5_EFFORT), m["peak_torque"]
-    f = ur5.fuzzy
+    f = ur5.controller.fuzzy
     assert f.lo - f.delta - 1e-9 <= a["theta_min"].min() and a["theta_max"].max() <= f.hi + f.delta + 1e-9
     # The loop's plant at the logged states against Pinocchio's forward dynamics (ABA) of the same URDF.
     loop = make_output_feedback_diagram(ur5)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pydrake.systems.primitives import MatrixGain, Saturation
 
-from afofc_drake.diagrams import make_closed_loop_diagram, make_output_feedback_diagram, make_state_feedback_diagram
+from afofc_drake.loop import make_closed_loop_diagram, make_output_feedback_diagram, make_state_feedback_diagram
 from afofc_drake.scenario import DisturbanceConfig, EncoderConfig, load_scenario
 from afofc_drake.simulation import simulate
 

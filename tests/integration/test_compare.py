@@ -6,7 +6,6 @@ import io
 import numpy as np
 import pytest
 
-from afofc_drake.diagrams import validate_loop
 from afofc_drake.models import TwoLinkArm
 from afofc_drake.models.regressors import christoffel_coriolis, two_link_regressor
 from afofc_drake.scenario import apply_overrides, load_scenario
@@ -73,11 +72,11 @@ def test_slotine_li_block_computes_its_law():
 
 
 def test_slotine_li_takes_any_arm_and_names_a_wrong_length():
-    overrides = ["controller=slotine-li", "feedback=state", "slotine_li.Lambda=[10]", "slotine_li.K=[400]"]
-    scenario = validate_loop(load_scenario("ur5-output-feedback", [*overrides, "slotine_li.gamma=[50]"]))
-    assert scenario.slotine_li.K == [400.0] * 6
-    with pytest.raises(InputError, match="slotine_li.gamma must have 6 entries"):
-        validate_loop(load_scenario("ur5-output-feedback", [*overrides, "slotine_li.gamma=[50, 50]"]))
+    overrides = ["controller=!SlotineLi {Lambda: [10], K: [400]}", "feedback=state"]
+    scenario = load_scenario("ur5-output-feedback", [*overrides, "controller.gamma=[50]"])
+    assert scenario.controller.K == [400.0] * 6
+    with pytest.raises(InputError, match=r"controller.gamma must have 6 entries \(one per joint\) or 1"):
+        load_scenario("ur5-output-feedback", [*overrides, "controller.gamma=[50, 50]"])
 
 
 @pytest.mark.slow
@@ -108,7 +107,7 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
         if r.condition.startswith("actuator limit"):
             assert max(m["peak_applied_torque"]) <= 150.0 + 1e-9, (r.controller, m["peak_applied_torque"])
         if r.controller.startswith("fuzzy"):  # Theta and theta_s in their widened boxes
-            f = base.fuzzy
+            f = base.controller.fuzzy
             assert f.lo - f.delta - 1e-9 <= m["theta_min"] and m["theta_max"] <= f.hi + f.delta + 1e-9
     for result in traces.nominal.values():
         assert all(np.all(np.isfinite(v)) for v in result.arrays.values())
@@ -137,7 +136,7 @@ def test_the_any_arm_spec_sizes_its_values_by_the_arm_and_reports_what_cannot_ap
     from afofc_drake.models.robots import load_robot, mass_matrix_at
 
     inertia = np.diag(mass_matrix_at(load_robot("ur5").plant, ur5.home))
-    np.testing.assert_allclose(by_name["pd | nominal"].gains.KP, 57.0 * inertia)
+    np.testing.assert_allclose(by_name["pd | nominal"].controller.kp, 57.0 * inertia)
     # The paper's arm declares no effort limit: the effort-sized conditions are rows with their reason.
     cases, na = compare_cases(load_scenario("tuned-output-feedback"), spec)
     assert {r.condition for r in na} == {"disturbance 5% of effort, 0.5 Hz", "constant disturbance 5% of effort",

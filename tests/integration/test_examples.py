@@ -16,10 +16,7 @@ def _load(name: str):
     return module
 
 
-def test_a_controller_of_your_own_fills_the_slot_and_tracks(monkeypatch):
-    from afofc_drake.diagrams import controllers
-
-    monkeypatch.setattr(controllers, "CONTROLLERS", dict(controllers.CONTROLLERS))  # the example registers my-pd
+def test_a_controller_of_your_own_fills_the_slot_and_tracks():
     metrics = _load("custom_controller").main(["--duration", "2"])
     assert metrics["status"] == "ok" and max(metrics["steady_rms_error"]) < 0.05, metrics["steady_rms_error"]
 

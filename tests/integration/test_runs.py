@@ -45,7 +45,7 @@ def test_no_sliver_steps_and_the_same_trajectory_as_drakes_plain_config():
     from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
     from pydrake.systems.framework import EventStatus
 
-    from afofc_drake.diagrams import make_closed_loop_diagram
+    from afofc_drake.loop import make_closed_loop_diagram
 
     scenario = load_scenario("paper-output-feedback", ["duration=8", "steady_start=4"])
     runs = {}
@@ -66,19 +66,19 @@ def test_no_sliver_steps_and_the_same_trajectory_as_drakes_plain_config():
 
 def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_output):
     for run in [*paper_runs.values(), tuned_output]:
-        f, r = run.scenario.fuzzy, run.scenario.robust
+        f, r = run.scenario.controller.fuzzy, run.scenario.controller.robust
         assert run.arrays["theta_min"].min() >= f.lo - f.delta - 1e-9, run.scenario.description
         assert run.arrays["theta_max"].max() <= f.hi + f.delta + 1e-9, run.scenario.description
         assert r.lo - r.delta - 1e-9 <= run.arrays["theta_s"].min()
         assert run.arrays["theta_s"].max() <= r.hi + r.delta + 1e-9
     # the paper preset pushes Theta into the boundary layer: the box is really tested
-    assert paper_runs["output"].arrays["theta_min"].min() < paper_runs["output"].scenario.fuzzy.lo
+    assert paper_runs["output"].arrays["theta_min"].min() < paper_runs["output"].scenario.controller.fuzzy.lo
 
 
 def test_tuned_output_feedback_meets_its_target(tuned_output):
     """The target afofc tune met (issue 17): <= 0.002 rad on both joints within the 250 N m budget."""
     m = tuned_output.metrics
-    assert tuned_output.scenario.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
+    assert tuned_output.scenario.controller.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
     assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
 
@@ -137,11 +137,11 @@ def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path,
 
 
 @pytest.mark.parametrize("override,field", [
-    ("observer.eps=0", "observer.eps"), ("fuzzy.lo=20", "fuzzy"), ("robust.delta=-1", "robust"),
-    ("gains.KP=[150, 150, 150]", "gains.KP"), ("feedback=both", "feedback"), ("encoder.counts_per_rev=-5", "counts_per_rev"),
-    ("fuzzy.theta0=11", "fuzzy.theta0"), ("simulator.integration_scheme=rk99", "integration_scheme"),
+    ("observer.eps=0", "observer.eps"), ("controller.fuzzy.lo=20", "fuzzy"), ("controller.robust.delta=-1", "robust"),
+    ("controller.gains.KP=[150, 150, 150]", "controller.gains.KP"), ("feedback=both", "feedback"), ("encoder.counts_per_rev=-5", "counts_per_rev"),
+    ("controller.fuzzy.theta0=11", "controller.fuzzy.theta0"), ("simulator.integration_scheme=rk99", "integration_scheme"),
     ("steady_start=20", "steady_start"), ("nonsense.x=1", "nonsense"), ("log_period=9", "log_period"),
-    ("plant.m2=0", "plant.m2"), ("gains.Q=[1, 1, 1, -1]", "gains.Q"), ("disturbance.kind=gust", "disturbance.kind"),
+    ("plant.m2=0", "plant.m2"), ("controller.gains.Q=[1, 1, 1, -1]", "controller.gains.Q"), ("disturbance.kind=gust", "disturbance.kind"),
 ])
 @pytest.mark.usefixtures("no_diagram_build")
 def test_invalid_value_is_rejected_naming_the_field_before_any_simulation(override, field):
@@ -156,21 +156,21 @@ def test_a_single_value_for_a_list_field_is_named(tmp_path):
     with pytest.raises(InputError, match=r"reference\.amplitude must be a list .*single value 1\.0"):
         load_scenario(str(path))
     with pytest.raises(InputError, match=r"gains\.KP must be a list"):
-        load_scenario("paper-output-feedback", ["gains.KP=150"])
+        load_scenario("paper-output-feedback", ["controller.gains.KP=150"])
 
 
 def test_user_yaml_file_and_overrides(tmp_path):
     path = tmp_path / "mine.yaml"
     path.write_text("feedback: state\nobserver: {eps: 0.005}\nduration: 4.0\nsteady_start: 2.0\n")
-    scenario = load_scenario(str(path), ["gains.KP=[200, 210]"])
-    assert scenario.feedback == "state" and scenario.observer.eps == 0.005 and scenario.gains.KP == [200.0, 210.0]
-    assert scenario.fuzzy.gamma == 3000.0  # unspecified fields keep the paper defaults
+    scenario = load_scenario(str(path), ["controller.gains.KP=[200, 210]"])
+    assert scenario.feedback == "state" and scenario.observer.eps == 0.005 and scenario.controller.gains.KP == [200.0, 210.0]
+    assert scenario.controller.fuzzy.gamma == 3000.0  # unspecified fields keep the paper defaults
     dumped = dump_scenario(scenario)
     assert dump_scenario(scenario_from_yaml_text(dumped)) == dumped
     assert {"paper-state-feedback", "paper-output-feedback", "tuned-state-feedback",
             "tuned-output-feedback"} <= set(preset_names())
     with pytest.raises(InputError, match="field.subfield=value"):
-        apply_overrides(scenario, ["gains.KP"])
+        apply_overrides(scenario, ["controller.gains.KP"])
 
 
 def test_cli_run_plot_list_and_errors(tmp_path, capsys):
@@ -187,3 +187,35 @@ def test_cli_run_plot_list_and_errors(tmp_path, capsys):
     assert "observer.eps" in err and err.count("\n") == 1
     assert not (tmp_path / "bad").exists()
     assert main(["plot", str(tmp_path / "nothing")]) == 2
+
+
+def test_a_result_folder_travels_without_its_arm_file(tmp_path):
+    """A URDF arm's folder keeps the arm's text: moved to where the file is absent, it still plots and replays."""
+    import shutil
+    from pathlib import Path
+
+    arm = tmp_path / "mine" / "arm.urdf"
+    arm.parent.mkdir()
+    shutil.copy(Path(__file__).resolve().parents[2] / "examples" / "three_link_arm.urdf", arm)
+    scenario = load_scenario("arm-output-feedback", [f"plant=!UrdfArm {{file: {arm}}}", "duration=0.5",
+                                                     "steady_start=0.25"])
+    folder = save_run_with_pages(simulate(scenario), tmp_path / "run")
+    assert (folder / "arm.urdf").read_text().startswith("<robot")
+    moved = tmp_path / "elsewhere" / "run"
+    moved.parent.mkdir()
+    shutil.move(folder, moved)
+    shutil.rmtree(arm.parent)  # the arm's file is gone
+    assert load_result(moved).scenario.plant.file == str(arm)
+    (moved / "tracking.png").unlink()
+    (moved / "replay.html").unlink()
+    assert main(["plot", str(moved)]) == 0 and (moved / "tracking.png").stat().st_size > 10_000
+    assert main(["animate", str(moved)]) == 0 and (moved / "replay.html").stat().st_size > 100_000
+
+
+def test_a_recovery_whose_runs_fail_is_one_line_not_a_traceback(tmp_path, capsys):
+    code = main(["recovery", "--eps", "0.01", "--workers", "1", "--out", str(tmp_path / "rec"),
+                 "--set", "controller.fuzzy.gamma=1e30", "--set", "duration=1", "--set", "steady_start=0.5"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "\n" not in err and "Traceback" not in err, err
+    assert err.startswith("afofc: error: recovery: 2 of 2 runs did not finish: state feedback failed"), err
+    assert not (tmp_path / "rec").exists()

@@ -7,9 +7,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from scipy.linalg import expm
 
-from afofc_drake.diagrams import make_closed_loop_diagram, make_output_feedback_diagram
 from afofc_drake.laws.adaptation import project, projected_step, projected_step_scalar
 from afofc_drake.laws.fuzzy import paper_basis
+from afofc_drake.loop import make_closed_loop_diagram, make_output_feedback_diagram
 from afofc_drake.scenario import FuzzyConfig, ObserverConfig, RobustConfig, load_scenario
 from afofc_drake.simulation import make_simulator, simulate
 from afofc_drake.systems import (

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,7 +29,7 @@ base: tuned-output-feedback
 set: [duration=1, steady_start=0.5, simulator.use_error_control=false, simulator.max_step_size=0.001]
 grid:
   observer.eps: [0.0025, 1.0e-4]
-  fuzzy.gamma: [3.0e6, 1.0e6]
+  controller.fuzzy.gamma: [3.0e6, 1.0e6]
 """
 
 
@@ -43,7 +44,7 @@ def test_spec_expands_to_a_seeded_grid_times_draws_and_names_a_bad_run():
     spec = sweep_spec_from_text("""
 base: paper-state-feedback
 set: ["duration=2", "steady_start=1"]
-grid: {fuzzy.gamma: [3000, 30000], feedback: [state, output]}
+grid: {controller.fuzzy.gamma: [3000, 30000], feedback: [state, output]}
 random: {samples: 3, seed: 7, fields: {plant.m2: {uniform: [2.8, 5.2]}, encoder.seed: {integers: [0, 1000]}}}
 """)
     cases = expand(spec)
@@ -53,7 +54,7 @@ random: {samples: 3, seed: 7, fields: {plant.m2: {uniform: [2.8, 5.2]}, encoder.
     masses = [c.scenario.plant.m2 for c in cases[:3]]
     assert all(2.8 <= m <= 5.2 for m in masses) and len(set(masses)) == 3
     assert [c.scenario.plant.m2 for c in expand(spec)[:3]] == masses  # seeded: the same draw every time
-    assert cases[4].scenario.fuzzy.gamma == 3000.0 and cases[4].scenario.feedback == "output"
+    assert cases[4].scenario.controller.fuzzy.gamma == 3000.0 and cases[4].scenario.feedback == "output"
     bad = sweep_spec_from_text("base: paper-state-feedback\ngrid: {observer.eps: [0.01, -1]}\n")
     with pytest.raises(InputError, match=r"run-0001 \(observer.eps=-1\): observer.eps must be > 0"):
         expand(bad)
@@ -99,7 +100,7 @@ def test_diverging_run_is_a_failed_row_and_rows_equal_single_runs(client, tmp_pa
 def test_killed_sweep_keeps_its_rows_and_resumes_only_what_is_missing(tmp_path):
     spec = tmp_path / "spec.yaml"
     spec.write_text("base: paper-state-feedback\nset: [duration=8, steady_start=4]\n"
-                    "grid: {fuzzy.gamma: [1000, 2000, 3000, 4000, 5000, 6000]}\n")
+                    "grid: {controller.fuzzy.gamma: [1000, 2000, 3000, 4000, 5000, 6000]}\n")
     out = tmp_path / "sweep"
     command = [sys.executable, "-m", "afofc_drake.cli", "sweep", str(spec), "--out", str(out), "--workers", "1"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -148,3 +149,37 @@ def test_cli_run_past_its_wall_budget_is_a_timeout(tmp_path):
     run = simulate(scenario, wall_budget=0.3)
     assert run.metrics["status"] == "timeout" and run.metrics["t_end"] < 16.0
     assert "wall-clock budget" in run.metrics["message"]
+
+
+def test_a_python_controller_runs_in_a_sweep_on_every_worker(client, tmp_path):
+    """The example's factory, named by its file, on a 2-worker LocalCluster: every worker imports it (the engine
+    ships the file), and each row equals the same run in this process."""
+    example = Path(__file__).resolve().parents[2] / "examples" / "custom_controller.py"
+    spec = sweep_spec_from_text(f"""
+base: paper-state-feedback
+set: ["duration=1", "steady_start=0.5", "controller=!Python {{factory: '{example}:my_pd', params: {{kp: [4000], kd: [400]}}}}"]
+grid: {{controller.params.kp: ["[2000]", "[4000]", "[8000]"]}}
+""")
+    summary = run_sweep(spec, tmp_path / "sweep", client=client, progress=False)
+    assert summary.counts == {"ok": 3}, summary.counts
+    rows = {r["controller.params.kp"]: r for r in read_rows(tmp_path / "sweep" / SWEEP_CSV)}
+    assert len(rows) == 3
+    errors = [float(rows[kp]["steady_rms_q1"]) for kp in ("[2000]", "[4000]", "[8000]")]
+    assert errors[0] > errors[1] > errors[2], errors  # a stiffer PD tracks closer
+    here = simulate(load_scenario("paper-state-feedback", [*spec.set[:2], spec.set[2], "controller.params.kp=[4000]"]))
+    assert float(rows["[4000]"]["steady_rms_q1"]) == here.metrics["steady_rms_error"][0]
+
+
+def test_a_python_factory_that_fails_is_one_line_before_any_run(tmp_path):
+    bad = tmp_path / "bad_factory.py"
+    bad.write_text("def make(kp):\n    return 42\n")
+    for controller, message in [
+        (f"!Python {{factory: '{bad}:make', params: {{kp: 1.0}}}}", "returned int, not a builder"),
+        (f"!Python {{factory: '{bad}:make', params: {{kd: 1.0}}}}", "controller.params: .*unexpected keyword"),
+        (f"!Python {{factory: '{bad}:missing'}}", "has no function 'missing'"),
+        ("!Python {factory: 'no_such_package.mod:make'}", "cannot import 'no_such_package.mod'"),
+        ("!Python {factory: 'make'}", "must look like package.module:function"),
+    ]:
+        spec = sweep_spec_from_text(f"base: paper-state-feedback\nset: [\"controller={controller}\"]\n")
+        with pytest.raises(InputError, match=message):
+            expand(spec)

@@ -19,9 +19,9 @@ SHORT = """
 base: paper-output-feedback
 set: ["duration=1", "steady_start=0.5"]
 space:
-  fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}
-  gains.Q: {low: 1.0, high: 30.0, entries: [0, 1]}
-  robust.eps0: {choices: [0.001, 0.002]}
+  controller.fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}
+  controller.gains.Q: {low: 1.0, high: 30.0, entries: [0, 1]}
+  controller.robust.eps0: {choices: [0.001, 0.002]}
 trials: TRIALS
 seed: 3
 min_wall_budget: 60.0
@@ -52,7 +52,7 @@ def test_a_killed_tune_keeps_its_trials_resumes_and_its_best_yaml_runs_to_the_sa
     assert len(after) == 6, [r["trial"] for r in after]
     for row in before:  # finished trials were kept as they were, not run again
         assert row in after
-    params = [tuple(r[k] for k in ("fuzzy.gamma", "gains.Q", "robust.eps0")) for r in after]
+    params = [tuple(r[k] for k in ("controller.fuzzy.gamma", "controller.gains.Q", "controller.robust.eps0")) for r in after]
     assert len(set(params)) == 6, "a trial was repeated"
     best = min((r for r in after if r["status"] == "ok"), key=lambda r: float(r["objective"]))
     assert main(["run", str(out / TUNE_BEST), "--out", str(tmp_path / "best")]) == 0
@@ -65,14 +65,14 @@ def test_a_killed_tune_keeps_its_trials_resumes_and_its_best_yaml_runs_to_the_sa
 
 
 @pytest.mark.parametrize("change,key", [
-    (("fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "fuzzy.gama: {low: 1.0, high: 2.0}"), "space.fuzzy.gama"),
-    (("fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "fuzzy.gamma: {low: 5.0, high: 2.0}"), "space.fuzzy.gamma"),
-    (("fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "fuzzy.gamma: {low: 0.0, high: 2.0, log: true}"),
-     "space.fuzzy.gamma: log needs low > 0"),
+    (("controller.fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "controller.fuzzy.gama: {low: 1.0, high: 2.0}"), "space.controller.fuzzy.gama"),
+    (("controller.fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "controller.fuzzy.gamma: {low: 5.0, high: 2.0}"), "space.controller.fuzzy.gamma"),
+    (("controller.fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}", "controller.fuzzy.gamma: {low: 0.0, high: 2.0, log: true}"),
+     "space.controller.fuzzy.gamma: log needs low > 0"),
     (("seed: 3", "seed: 3\nsampler: grid"), "sampler must be one of"),
-    (("gains.Q: {low: 1.0, high: 30.0, entries: [0, 1]}", "gains.Q: {low: 1.0, high: 30.0, entries: [7]}"),
-     "space.gains.Q.entries"),
-    (("robust.eps0: {choices: [0.001, 0.002]}", "robust.eps0: {choices: [0.001, -1.0]}"), "space.robust.eps0 = -1.0"),
+    (("controller.gains.Q: {low: 1.0, high: 30.0, entries: [0, 1]}", "controller.gains.Q: {low: 1.0, high: 30.0, entries: [7]}"),
+     "space.controller.gains.Q.entries"),
+    (("controller.robust.eps0: {choices: [0.001, 0.002]}", "controller.robust.eps0: {choices: [0.001, -1.0]}"), "space.controller.robust.eps0 = -1.0"),
 ])
 def test_a_bad_spec_is_one_line_naming_the_key(change, key, no_diagram_build):
     text = SHORT.replace("TRIALS", "4").replace(*change)

@@ -1,49 +1,42 @@
-"""The controller slot's occupants: one table, ``CONTROLLERS``, from ``scenario.controller`` to the occupant.
+"""The controller slot's variants: ``controller:`` in a scenario is one of them, each a config dataclass in
+the file of its builder (YAML tag = class name), as ``plant:`` is.
 
-Each occupant is one file here: ``add(builder, scenario, inputs) -> ControllerOutputs`` (the contract in
-``slot.py``) and ``check(scenario)``, which raises InputError naming a bad field of the occupant's own
-sections. A new controller is a new entry of this table, never a branch in another's builder.
+- ``!Fuzzy`` (``fuzzy.py``): the paper's adaptive fuzzy controller with the robust term (the default);
+- ``!Pd`` (``pd.py``): PD on Drake's PidController, torque gains;
+- ``!ComputedTorque`` (``computed_torque.py``): Drake's InverseDynamicsController (eq. 4);
+- ``!SlotineLi`` (``slotine_li.py``): Slotine-Li adaptive control on Pinocchio's regressor;
+- ``!Python`` (``python.py``): a controller of your own, loaded by import.
+
+Each variant has ``validate(num_joints, prefix)`` (InputError naming a bad field) and a builder
+``add_<name>(builder, config, inputs) -> ControllerOutputs`` (the contract in ``slot.py``).
 """
 
-import dataclasses
-from collections.abc import Callable
+import typing
 
-from afofc_drake.diagrams.controllers.computed_torque import add_computed_torque, check_computed_torque
-from afofc_drake.diagrams.controllers.fuzzy import add_fuzzy_controller
-from afofc_drake.diagrams.controllers.pd import add_pd
+from pydrake.systems.framework import DiagramBuilder
+
+from afofc_drake.diagrams.controllers.computed_torque import ComputedTorque, add_computed_torque
+from afofc_drake.diagrams.controllers.fuzzy import Fuzzy, add_fuzzy_controller
+from afofc_drake.diagrams.controllers.pd import Pd, add_pd
+from afofc_drake.diagrams.controllers.python import Python, add_python_controller
 from afofc_drake.diagrams.controllers.slot import ControllerBuilder, ControllerInputs, ControllerOutputs
-from afofc_drake.diagrams.controllers.slotine_li import add_slotine_li, check_slotine_li
-from afofc_drake.scenario import Scenario
-from afofc_drake.validation import InputError
+from afofc_drake.diagrams.controllers.slotine_li import SlotineLi, add_slotine_li
+
+ControllerConfig = typing.Union[Fuzzy, Pd, ComputedTorque, SlotineLi, Python]  # noqa: UP007 (pydrake's YAML)
+
+BUILDERS = {Fuzzy: add_fuzzy_controller, Pd: add_pd, ComputedTorque: add_computed_torque,
+            SlotineLi: add_slotine_li, Python: add_python_controller}
 
 
-def _nothing_to_check(scenario: Scenario) -> None:
-    """The occupant reads only sections that ``validate_scenario`` checks already."""
+def controller_name(config: ControllerConfig) -> str:
+    """The variant's YAML tag, and a ``!Python`` controller's factory: ``!Fuzzy``, ``!Python pkg.mod:make``."""
+    return f"!{type(config).__name__}" + (f" {config.factory}" if isinstance(config, Python) else "")
 
 
-@dataclasses.dataclass(frozen=True)
-class Occupant:
-    add: ControllerBuilder
-    check: Callable[[Scenario], None] = _nothing_to_check
-    description: str = ""
+def add_controller(builder: DiagramBuilder, config: ControllerConfig, inputs: ControllerInputs) -> ControllerOutputs:
+    """The blocks of ``config``'s variant in the slot (a validated config)."""
+    return BUILDERS[type(config)](builder, config, inputs)
 
 
-CONTROLLERS: dict[str, Occupant] = {
-    "fuzzy": Occupant(add_fuzzy_controller, description="the paper's adaptive fuzzy controller (Theorems 1 and 2)"),
-    "computed-torque": Occupant(add_computed_torque, check_computed_torque,
-                                "computed torque on Drake's InverseDynamicsController (eq. 4)"),
-    "pd": Occupant(add_pd, description="PD on Drake's PidController"),
-    "slotine-li": Occupant(add_slotine_li, check_slotine_li, "Slotine-Li adaptive control on Pinocchio's regressor (any arm)"),
-}
-
-
-def occupant(scenario: Scenario) -> Occupant:
-    """The entry of ``scenario.controller``, after its own check: InputError naming the field otherwise."""
-    entry = CONTROLLERS.get(scenario.controller)
-    if entry is None:
-        raise InputError(f"controller must be one of {tuple(CONTROLLERS)}, got {scenario.controller!r}")
-    entry.check(scenario)
-    return entry
-
-
-__all__ = ["CONTROLLERS", "ControllerInputs", "ControllerOutputs", "Occupant", "occupant"]
+__all__ = ["BUILDERS", "ComputedTorque", "ControllerBuilder", "ControllerConfig", "ControllerInputs",
+           "ControllerOutputs", "Fuzzy", "Pd", "Python", "SlotineLi", "add_controller", "controller_name"]

@@ -1,4 +1,4 @@
-"""The fuzzy controller as the controller slot's first occupant (state or output feedback).
+"""``controller: !Fuzzy``: the paper's adaptive fuzzy controller with the robust term (state or output feedback).
 
     e  = (q_d - q, q_d' - q') or e_hat            (slot.add_error_source)
     s  = phi_g0 B^T P e                           (sliding_gain, MatrixGain)
@@ -9,18 +9,16 @@
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 """
 
-from __future__ import annotations
+# No `from __future__ import annotations`: pydrake's YAML reader needs real types in the configs.
+
+import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
-from afofc_drake.diagrams.controllers.slot import (
-    ControllerInputs,
-    ControllerOutputs,
-    add_error_source,
-    add_velocity_from_error,
-)
+from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
+from afofc_drake.laws.adaptation import lyapunov_P
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
@@ -29,65 +27,150 @@ from afofc_drake.laws.joint_scale import (
     square_wave_peak_acceleration,
     square_wave_peak_velocity,
 )
-from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
-from afofc_drake.scenario import Scenario
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
+from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
+from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
+from afofc_drake.validation import InputError, require_nonnegative, require_per_joint, require_positive
+
+JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "listed")
 
 
-def joint_scale(scenario: Scenario, inputs: ControllerInputs) -> np.ndarray:
+@dataclasses.dataclass
+class GainsConfig:
+    KP: list[float] = dataclasses.field(default_factory=lambda: [150.0, 150.0])  # [1/s^2] diagonal of KP
+    KD: list[float] = dataclasses.field(default_factory=lambda: [120.0, 120.0])  # [1/s] diagonal of KD
+    Q: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0, 1.0, 1.0])  # [-] diagonal of Q (2n)
+    phi_g0: float = 1.0  # [1/(kg m^2)] known bound standing in for M^-1 (Assumption 2); 1 = model-free
+
+
+# [kg m^2] the inertia the per-unit gains were tuned for: the UR5's largest M_ii at its home posture (shoulder
+# lift, M_22 at (0, -1.57, 1.57, -1.57, -1.57, 0)). Gains, boxes and budget under ``per_unit_inertia`` read as
+# "per this much joint inertia".
+UR5_REFERENCE_INERTIA = 2.62
+
+
+@dataclasses.dataclass
+class JointScaleConfig:
+    """Per-joint scale k_j of the fuzzy controller's torque: tau = diag(k) clip(tau_d + tau_s, -S_j, S_j).
+
+    Equivalent to scaling joint j's adaptation gains Gd, Gs, its boxes and its budget S by k_j (the
+    laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF:
+
+    - ``home_inertia``: k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1], relative to the arm itself;
+    - ``per_unit_inertia``: k_j = M_jj(q_home) / ``reference_inertia``, so that the gains, boxes and budget
+      are per unit of joint inertia and carry from arm to arm (the default reference is the UR5's). A joint
+      whose load (gravity over the reference's range, its damping at the peak velocity, M_jj at the peak
+      acceleration) is large per unit of inertia gets a fuzzy box b_j >= 1 times wider, with its adaptation
+      gain / b_j, so that its budget covers ``load_margin`` x that load without stiffer adaptation
+      (``laws.joint_scale.budget_factor``);
+    - ``listed``: ``values``.
+
+    In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0 bounds that instead
+    of M^-1 (Assumption 2): with k from the home inertia, M^-1 diag(k) is close to a multiple of I near home,
+    which is what the scalar phi_g0 assumes.
+    """
+
+    source: str = "none"  # "none" (k = 1), "home_inertia", "per_unit_inertia" or "listed"
+    values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
+    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia"
+    load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for "per_unit_inertia"
+
+
+@dataclasses.dataclass
+class Fuzzy:
+    """``controller: !Fuzzy {gains, fuzzy, robust, joint_scale}``: the paper's controller (the default).
+
+    Its defaults are the paper's Section V values. Under output feedback it reads the loop's observer
+    (``observer:``, shared by every controller of that loop).
+    """
+
+    gains: GainsConfig = dataclasses.field(default_factory=GainsConfig)
+    fuzzy: FuzzyConfig = dataclasses.field(default_factory=FuzzyConfig)
+    robust: RobustConfig = dataclasses.field(default_factory=RobustConfig)
+    joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
+
+    # Per-joint lists (dotted, below the variant) whose single entry applies to every joint; gains.Q is 2n long.
+    PER_JOINT = ("gains.KP", "gains.KD", "joint_scale.values")
+
+    def validate(self, num_joints: int, prefix: str = "controller") -> None:
+        n, g = num_joints, self.gains
+        require_per_joint(f"{prefix}.gains.KP", g.KP, n)
+        require_per_joint(f"{prefix}.gains.KD", g.KD, n)
+        if len(g.Q) != 2 * n:
+            raise InputError(f"{prefix}.gains.Q must have {2 * n} entries (2 per joint), 2 (every position weight, "
+                             f"every velocity weight) or 1, got {len(g.Q)}")
+        for name in ("KP", "KD", "Q"):
+            require_positive(f"{prefix}.gains.{name}", getattr(g, name))
+        require_positive(f"{prefix}.gains.phi_g0", g.phi_g0)
+        lyapunov_P(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q))
+        self.fuzzy.validate(n, f"{prefix}.fuzzy")
+        self.robust.validate(f"{prefix}.robust")
+        j = self.joint_scale
+        if j.source not in JOINT_SCALE_SOURCES:
+            raise InputError(f"{prefix}.joint_scale.source must be one of {JOINT_SCALE_SOURCES}, got {j.source!r}")
+        if j.source == "listed":
+            require_per_joint(f"{prefix}.joint_scale.values", j.values, n)
+            require_positive(f"{prefix}.joint_scale.values", j.values)
+        elif j.values:
+            raise InputError(f"{prefix}.joint_scale.values is only read with source: listed, got {j.values!r} "
+                             f"with {j.source!r}")
+        require_positive(f"{prefix}.joint_scale.reference_inertia", j.reference_inertia)
+        require_nonnegative(f"{prefix}.joint_scale.load_margin", j.load_margin)
+
+
+def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarray:
     """k (n) [-]: ones, listed, M_jj(q_home) / max_i M_ii(q_home) or M_jj(q_home) / M_ref, from the plant
     (model knowledge)."""
-    config = scenario.joint_scale
     if config.source == "listed":
         return np.asarray(config.values, dtype=float)
     if config.source == "none":
         return np.ones(inputs.num_joints)
-    inertia = np.diag(mass_matrix_at(inputs.plant, scenario.home))
+    inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
     if config.source == "home_inertia":
         return inertia / inertia.max()
     return per_unit_inertia_scale(inertia, config.reference_inertia)
 
 
-def joint_budget_factor(scenario: Scenario, inputs: ControllerInputs, k: np.ndarray) -> np.ndarray:
+def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) -> np.ndarray:
     """b (n) >= 1 under ``per_unit_inertia`` (``laws.joint_scale.budget_factor``, the load from the URDF along
     the reference); ones otherwise."""
-    config = scenario.joint_scale
-    if config.source != "per_unit_inertia" or config.load_margin == 0:
+    scale = config.joint_scale
+    if scale.source != "per_unit_inertia" or scale.load_margin == 0:
         return np.ones(inputs.num_joints)
-    a = np.asarray(scenario.reference.amplitude, dtype=float)
-    corners = (scenario.home - a, scenario.home, scenario.home + a)  # the reference's range, every joint at once
+    a = np.asarray(inputs.reference.amplitude, dtype=float)
+    corners = (inputs.home - a, inputs.home, inputs.home + a)  # the reference's range, every joint at once
     gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
-    wn = scenario.reference.wn
-    inertia = np.diag(mass_matrix_at(inputs.plant, scenario.home))
+    wn = inputs.reference.wn
+    inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
     load = joint_load(inertia, gravity, joint_damping(inputs.plant), square_wave_peak_velocity(a, wn),
                       square_wave_peak_acceleration(a, wn))
-    return budget_factor(load, k, scenario.fuzzy.torque_bound(), scenario.robust.torque_bound(), config.load_margin)
+    return budget_factor(load, k, config.fuzzy.torque_bound(), config.robust.torque_bound(), scale.load_margin)
 
 
-def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> ControllerOutputs:
+def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: ControllerInputs) -> ControllerOutputs:
     """The adaptive fuzzy controller with the robust term and the bound S = S1 + S2 (eq. 17)."""
     n = inputs.num_joints
     add = builder.AddNamedSystem
-    e_port = add_error_source(builder, scenario, inputs)
+    e_port = inputs.e
 
-    g = scenario.gains
+    g = config.gains
     sliding = add("sliding_gain", MatrixGain(sliding_gain_matrix(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q), g.phi_g0)))
     builder.Connect(e_port, sliding.get_input_port())
 
     # x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback.
-    fuzzy_input = add_velocity_from_error(builder, scenario, inputs, e_port, "fuzzy_input", "fuzzy_input_signals")
+    fuzzy_input = add_velocity_from_error(builder, inputs, "fuzzy_input", "fuzzy_input_signals")
 
     # Position sets centred on the home posture (the paper's arm: home = 0).
-    basis = make_rule_base(scenario.fuzzy.rule_base, n, scenario.home)
-    h = scenario.sampling.period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
-    k = joint_scale(scenario, inputs)
-    b = joint_budget_factor(scenario, inputs, k)  # ones but where a joint's load needs a wider fuzzy box
+    basis = make_rule_base(config.fuzzy.rule_base, n, inputs.home)
+    h = inputs.sample_period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
+    k = joint_scale(config.joint_scale, inputs)
+    b = joint_budget_factor(config, inputs, k)  # ones but where a joint's load needs a wider fuzzy box
     controller = add("fuzzy_controller", AdaptiveFuzzyController(
-        basis, scenario.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
-    robust = add("robust_term", RobustAdaptiveTerm(scenario.robust, n, sample_period=h))
+        basis, config.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
+    robust = add("robust_term", RobustAdaptiveTerm(config.robust, n, sample_period=h))
     builder.Connect(fuzzy_input, controller.GetInputPort("x"))
     builder.Connect(sliding.get_output_port(), controller.GetInputPort("s"))
     builder.Connect(sliding.get_output_port(), robust.GetInputPort("s"))
@@ -102,8 +185,8 @@ def add_fuzzy_controller(builder: DiagramBuilder, scenario: Scenario, inputs: Co
     builder.Connect(robust.GetOutputPort("tau_s"), torque_sum.get_input_port(1))
     # S_j = b_j S1 + S2 (eq. 17, with joint j's fuzzy box b_j times wider), and each joint's budget k_j S_j
     # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / k_j) before the scale.
-    bounds = b * scenario.fuzzy.torque_bound() + scenario.robust.torque_bound()
-    per_joint = np.minimum(bounds, plant_effort_limits(scenario.plant) / k)
+    bounds = b * config.fuzzy.torque_bound() + config.robust.torque_bound()
+    per_joint = np.minimum(bounds, inputs.effort_limits / k)
     saturation = add("saturation", Saturation(-per_joint, per_joint))
     builder.Connect(torque_sum.get_output_port(), saturation.get_input_port())
     tau = saturation.get_output_port()

@@ -1,24 +1,39 @@
-"""Occupant ``pd``: tau = KP e1 + KD e2, with gains.KP, KD read as torque gains [N m/rad, N m s/rad].
+"""``controller: !Pd {kp, kd}``: tau = kp e1 + kd e2, torque gains [N m/rad, N m s/rad].
 
 Drake's PidController with ki = 0; e2 from the plant (state feedback) or q_d' - v_hat from the
 high-gain observer (output feedback). It keeps no torque bound itself.
 """
+
+import dataclasses
 
 import numpy as np
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_state_estimate
-from afofc_drake.scenario import Scenario
+from afofc_drake.validation import require_per_joint, require_positive
 
 
-def add_pd(builder: DiagramBuilder, scenario: Scenario, inputs: ControllerInputs) -> ControllerOutputs:
+@dataclasses.dataclass
+class Pd:
+    """PD in torque units (not per unit of inertia, unlike the fuzzy controller's gains)."""
+
+    kp: list[float] = dataclasses.field(default_factory=lambda: [150.0, 150.0])  # [N m/rad] per joint
+    kd: list[float] = dataclasses.field(default_factory=lambda: [120.0, 120.0])  # [N m s/rad] per joint
+
+    PER_JOINT = ("kp", "kd")
+
+    def validate(self, num_joints: int, prefix: str = "controller") -> None:
+        for name in ("kp", "kd"):
+            require_per_joint(f"{prefix}.{name}", getattr(self, name), num_joints)
+            require_positive(f"{prefix}.{name}", getattr(self, name))
+
+
+def add_pd(builder: DiagramBuilder, config: Pd, inputs: ControllerInputs) -> ControllerOutputs:
     """Block ``pd`` (PidController, ki = 0)."""
     n = inputs.num_joints
-    pd = builder.AddNamedSystem("pd", PidController(kp=np.asarray(scenario.gains.KP, dtype=float), ki=np.zeros(n),
-                                                    kd=np.asarray(scenario.gains.KD, dtype=float)))
-    builder.Connect(add_state_estimate(builder, scenario, inputs), pd.get_input_port_estimated_state())
+    pd = builder.AddNamedSystem("pd", PidController(kp=np.asarray(config.kp, dtype=float), ki=np.zeros(n),
+                                                    kd=np.asarray(config.kd, dtype=float)))
+    builder.Connect(add_state_estimate(builder, inputs), pd.get_input_port_estimated_state())
     builder.Connect(inputs.x_desired, pd.get_input_port_desired_state())
     return ControllerOutputs(pd.get_output_port_control(), np.full(n, np.inf))
-
-

@@ -15,11 +15,12 @@ steady_start: 8.0
 log_period: 0.01
 plant: !LibraryRobot {name: ur5}
 reference: {period: 8.0, amplitude: [0.5], offset: [], wn: 2.0}
-gains: {KP: [150.0], KD: [120.0], Q: [30.0, 1.0], phi_g0: 1.0}
-fuzzy: {gamma: 1.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
-robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+controller: !Fuzzy
+  gains: {KP: [150.0], KD: [120.0], Q: [30.0, 1.0], phi_g0: 1.0}
+  fuzzy: {gamma: 1.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
+  robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+  joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0}
 observer: {eps: 0.0025, H1: [1.0], H2: [1.0]}
-joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}
 simulator: {integration_scheme: runge_kutta3, max_step_size: 0.005, accuracy: 1.0e-4, use_error_control: true}

@@ -12,15 +12,16 @@ reference:
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.0, -1.57, 1.57, -1.57, -1.57, 0.0]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
-  KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-  Q: [30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy: {gamma: 1.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
-robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+controller: !Fuzzy
+  gains:
+    KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
+    KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
+    Q: [30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy: {gamma: 1.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
+  robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+  joint_scale: {source: home_inertia}
 observer: {eps: 0.0025, H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0], H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]}
-joint_scale: {source: home_inertia}
 actuation: {limit: urdf}
 disturbance: {kind: none, amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
 # Fixed 5 ms RK3 steps: the step is limited by stability (observer poles at 1/eps = 400 rad/s), not by

@@ -6,14 +6,15 @@ base: arm-output-feedback
 controllers:
   fuzzy-output-feedback: [feedback=output]
   fuzzy-state-feedback: [feedback=state]
-  computed-torque: [controller=computed-torque, feedback=state]
-  computed-torque-mass+30%: [controller=computed-torque, feedback=state, computed_torque.model_mass_scale=1.3]
-  pd: [controller=pd, feedback=state, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
-  pd-output-feedback: [controller=pd, feedback=output, gains.KP=inertia*57.0, gains.KD=inertia*46.0]
+  computed-torque: ["controller=!ComputedTorque {kp: [150], kd: [120]}", feedback=state]
+  computed-torque-mass+30%: ["controller=!ComputedTorque {kp: [150], kd: [120], model_mass_scale: 1.3}", feedback=state]
+  # PD's gains are torque gains: sized per unit of each joint's inertia.
+  pd: ["controller=!Pd {}", feedback=state, controller.kp=inertia*57.0, controller.kd=inertia*46.0]
+  pd-output-feedback: ["controller=!Pd {}", feedback=output, controller.kp=inertia*57.0, controller.kd=inertia*46.0]
   # Slotine-Li's adaptation is unstable at a fixed 5 ms step on the UR5 (its preset's): it runs error-controlled.
-  slotine-li: [controller=slotine-li, feedback=state, slotine_li.model_mass_scale=1.3, "slotine_li.Lambda=[10]",
-               slotine_li.K=inertia*150.0, "slotine_li.gamma=[50]", simulator.use_error_control=true,
-               simulator.accuracy=1.0e-4, simulator.max_step_size=0.005]
+  slotine-li: ["controller=!SlotineLi {model_mass_scale: 1.3, Lambda: [10], gamma: [50]}", feedback=state,
+               controller.K=inertia*150.0, simulator.use_error_control=true, simulator.accuracy=1.0e-4,
+               simulator.max_step_size=0.005]
 conditions:
   nominal: []
   disturbance 5% of effort, 0.5 Hz: [disturbance.kind=sinusoid, disturbance.amplitude=effort*0.05,

@@ -7,11 +7,12 @@ base: tuned-output-feedback
 controllers:
   fuzzy-state-feedback: [feedback=state]
   fuzzy-output-feedback: [feedback=output]
-  computed-torque: [controller=computed-torque, feedback=state]
-  computed-torque-mass+30%: [controller=computed-torque, feedback=state, computed_torque.model_mass_scale=1.3]
-  pd: [controller=pd, feedback=state]
-  pd-output-feedback: [controller=pd, feedback=output]
-  slotine-li: [controller=slotine-li, feedback=state, slotine_li.model_mass_scale=1.3]
+  computed-torque: ["controller=!ComputedTorque {kp: [150], kd: [120]}", feedback=state]
+  computed-torque-mass+30%: ["controller=!ComputedTorque {kp: [150], kd: [120], model_mass_scale: 1.3}", feedback=state]
+  # PD's gains are torque gains [N m/rad, N m s/rad].
+  pd: ["controller=!Pd {kp: [150], kd: [120]}", feedback=state]
+  pd-output-feedback: ["controller=!Pd {kp: [150], kd: [120]}", feedback=output]
+  slotine-li: ["controller=!SlotineLi {model_mass_scale: 1.3}", feedback=state]
 conditions:
   nominal: []
   disturbance 10 N m, 0.5 Hz: [disturbance.kind=sinusoid, "disturbance.amplitude=[10]", disturbance.frequency=3.141592653589793]

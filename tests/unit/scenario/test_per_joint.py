@@ -1,4 +1,4 @@
-"""Per-joint lists sized by the arm: one entry applies to every joint, gains.Q's two to positions and velocities,
+"""Per-joint lists sized by the arm: one entry applies to every joint, controller.gains.Q's two to positions and velocities,
 an empty offset is the arm's own home; sized lists are kept, and a wrong length is still named."""
 
 import numpy as np
@@ -15,8 +15,8 @@ UR3 = "plant=!LibraryRobot {name: ur3}"
 def test_one_entry_applies_to_every_joint_and_q_takes_positions_then_velocities():
     s = load_scenario("arm-output-feedback", [UR3])
     assert s.num_joints == 6
-    assert s.gains.KP == [150.0] * 6 and s.observer.H1 == [1.0] * 6 and s.reference.amplitude == [0.5] * 6
-    assert s.gains.Q == [30.0] * 6 + [1.0] * 6
+    assert s.controller.gains.KP == [150.0] * 6 and s.observer.H1 == [1.0] * 6 and s.reference.amplitude == [0.5] * 6
+    assert s.controller.gains.Q == [30.0] * 6 + [1.0] * 6
 
 
 def test_an_empty_offset_is_the_arms_own_home_and_the_dump_is_explicit():
@@ -27,13 +27,13 @@ def test_an_empty_offset_is_the_arms_own_home_and_the_dump_is_explicit():
 
 def test_sized_lists_are_kept():
     offset = [0.0, -1.57, 1.57, -1.57, -1.57, 0.0]
-    s = load_scenario("arm-output-feedback", [UR3, f"reference.offset={offset}", "gains.KP=[1, 2, 3, 4, 5, 6]"])
-    assert s.reference.offset == offset and s.gains.KP == [1, 2, 3, 4, 5, 6]
+    s = load_scenario("arm-output-feedback", [UR3, f"reference.offset={offset}", "controller.gains.KP=[1, 2, 3, 4, 5, 6]"])
+    assert s.reference.offset == offset and s.controller.gains.KP == [1, 2, 3, 4, 5, 6]
 
 
 def test_a_wrong_length_is_still_named():
-    with pytest.raises(InputError, match="gains.KD must have 6 entries"):
-        load_scenario("arm-output-feedback", [UR3, "gains.KD=[1, 2]"])
+    with pytest.raises(InputError, match="controller.gains.KD must have 6 entries"):
+        load_scenario("arm-output-feedback", [UR3, "controller.gains.KD=[1, 2]"])
 
 
 def test_the_paper_and_ur5_presets_are_read_as_written():

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from afofc_drake.diagrams import make_state_feedback_diagram
 from afofc_drake.laws.friction import friction_torque
+from afofc_drake.loop import make_state_feedback_diagram
 from afofc_drake.models import TwoLinkArm
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.scenario import FrictionConfig, PayloadConfig, load_scenario

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, MatrixGain
 
 from afofc_drake.laws.adaptation import project
 from afofc_drake.laws.fuzzy import paper_basis
@@ -16,7 +16,7 @@ from afofc_drake.systems import (
     RobustAdaptiveTerm,
     SquareWaveReference,
 )
-from afofc_drake.systems.sliding_gain import make_sliding_gain, sliding_gain_matrix
+from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 from afofc_drake.validation import InputError
 
 
@@ -167,7 +167,7 @@ def test_reference_with_per_joint_amplitude_and_home_offset_matches_closed_form(
 
 def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
     KP, KD, Q = np.diag([150.0, 150.0]), np.diag([120.0, 120.0]), np.eye(4)
-    gain = make_sliding_gain(KP, KD, Q, phi_g0=2.0)
+    gain = MatrixGain(sliding_gain_matrix(KP, KD, Q, phi_g0=2.0))  # as the fuzzy controller's builder adds it
     context = gain.CreateDefaultContext()
     e = np.array([0.1, -0.2, 0.3, 0.4])
     gain.get_input_port(0).FixValue(context, e)
@@ -190,7 +190,7 @@ def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
     (lambda: RobustAdaptiveTerm(RobustConfig(gamma=-3.0)), "gamma"),
     (lambda: RobustAdaptiveTerm(RobustConfig(theta_s0=11.0)), "theta_s0"),
     (lambda: SquareWaveReference(ReferenceConfig(wn=0.0)), "wn"),
-    (lambda: make_sliding_gain(np.eye(2), np.eye(2), np.eye(4), phi_g0=0.0), "phi_g0"),
+    (lambda: sliding_gain_matrix(np.eye(2), np.eye(2), np.eye(4), phi_g0=0.0), "phi_g0"),
 ])
 def test_bad_parameters_name_the_field(make, field):
     with pytest.raises(InputError, match=field):

@@ -7,12 +7,14 @@
     reference   SquareWaveReference, x_d = (q_d, q_d') from its state port   (this module)
     plant       diagrams/plant.py: the scenario's arm, at rest at the home posture
     sensing     diagrams/sensing.py: position_sensor [, encoder (+ noise)] -> q
-    controller  diagrams/controllers/: the slot's contract (slot.py) and the table CONTROLLERS,
-                from scenario.controller to its occupant (one file each: fuzzy.py, pd.py, ...)
+    error       diagrams/controllers/slot.py: e measured (state feedback) or e_hat of the observer (output)
+    controller  diagrams/controllers/: the slot's contract (slot.py) and scenario.controller's variant
+                (one file each: fuzzy.py, pd.py, computed_torque.py, slotine_li.py, python.py)
     actuation   diagrams/actuation.py: [actuator_limit] [+ disturbance] -> plant
 
 The two loops differ only in where the controller's e comes from (``feedback``). Under output
-feedback nothing reads the plant's velocity: the slot is given no velocity port.
+feedback nothing reads the plant's velocity: the slot is given no velocity port. The observer belongs to
+the loop, not to one controller, so every controller of an output-feedback loop reads the same e_hat.
 """
 
 from __future__ import annotations
@@ -24,9 +26,11 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink, ZeroOrderHold
 
 from afofc_drake.diagrams.actuation import add_actuation
-from afofc_drake.diagrams.controllers import ControllerInputs, occupant
+from afofc_drake.diagrams.controllers import ControllerInputs, add_controller
+from afofc_drake.diagrams.controllers.slot import add_error_source
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.sensing import add_sensing
+from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
 from afofc_drake.systems.law_with_state import set_held_values
@@ -59,6 +63,7 @@ class ClosedLoop:
     joint_torque_bound: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
     # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
@@ -73,23 +78,13 @@ class ClosedLoop:
                 system.set_initial_values(root_context)
 
 
-def validate_loop(scenario: Scenario) -> Scenario:
-    """Everything checked before a loop is built: ``validate_scenario``, then the controller's own sections
-    (its entry of ``CONTROLLERS``). Raises InputError naming the first bad field; returns ``scenario``."""
-    validate_scenario(scenario)
-    occupant(scenario)
-    return scenario
-
-
 def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:
-    """Build the loop of a validated ``scenario`` (``feedback`` overrides ``scenario.feedback``).
-
-    ``simulate`` calls ``validate_loop`` first; here only the controller's own check runs again, before any
-    block is added.
-    """
+    """Build the loop of ``scenario`` (``feedback`` overrides ``scenario.feedback``), checked first (once: a
+    loaded scenario was checked on its way in) so that a bad field is an InputError before any block is added.
+    ``ClosedLoop.scenario`` is the scenario it was built from."""
     if feedback is not None:
         scenario = dataclasses.replace(scenario, feedback=feedback)
-    controller_entry = occupant(scenario)
+    validate_scenario(scenario)
     builder = DiagramBuilder()
     plant = add_plant(builder, scenario.plant, home=scenario.home)
     n = plant.num_velocities()
@@ -104,9 +99,12 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = _held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
     # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
-    inputs = ControllerInputs(q_port, reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"),
-                              v_port, plant, n)
-    controller = controller_entry.add(builder, scenario, inputs)
+    x_desired = reference.GetOutputPort("x_desired")
+    e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
+    inputs = ControllerInputs(q_port, x_desired, reference.GetOutputPort("a_desired"), e_port, v_port,
+                              scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
+                              plant_effort_limits(scenario.plant), h, n)
+    controller = add_controller(builder, scenario.controller, inputs)
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
                             scenario.friction)
 
@@ -130,7 +128,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     diagram = builder.Build()
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
-    return ClosedLoop(diagram, loggers, scenario.feedback, float(bounds.max()), n, bounds.tolist(), held_initial_values)
+    return ClosedLoop(diagram, loggers, scenario.feedback, float(bounds.max()), n, bounds.tolist(), held_initial_values,
+                      scenario)
 
 
 def _held(builder: DiagramBuilder, name: str, port, period: float):
