@@ -105,12 +105,13 @@ def _cmd_plot(args) -> int:
 def _cmd_recovery(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
+    from afofc_drake.studies.engine import Progress
     from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 
     scenario = load_scenario(args.scenario, args.set or [])
     require_writable(args.out)
     eps = DEFAULT_EPS if args.eps is None else [float(e) for e in args.eps.split(",")]
-    result = run_recovery(scenario, eps, progress=lambda msg: print(msg, flush=True), workers=args.workers,
+    result = run_recovery(scenario, eps, progress=Progress(), workers=args.workers,
                           scheduler=args.scheduler, run_timeout=args.run_timeout)
     result.save(args.out)
     print(result.csv(), end="")
@@ -123,6 +124,7 @@ def _cmd_recovery(args) -> int:
 def _cmd_sweep(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
+    from afofc_drake.studies.engine import Progress
     from afofc_drake.studies.sweep import expand, load_sweep_spec, run_sweep
 
     spec = load_sweep_spec(args.spec)
@@ -131,7 +133,7 @@ def _cmd_sweep(args) -> int:
     where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
     print(f"sweep of {total} runs on {where} into {args.out}/", flush=True)
     summary = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler,
-                        run_timeout=args.run_timeout, keep_logs=args.keep_logs)
+                        run_timeout=args.run_timeout, keep_logs=args.keep_logs, progress=Progress())
     counts = ", ".join(f"{v} {k}" for k, v in sorted(summary.counts.items())) or "nothing new"
     print(f"{summary.total} runs: {summary.skipped} already done, this call {counts}, {summary.wall_s:.1f} s")
     logs = f", {RUNS_DIR}/" if args.keep_logs else ""
@@ -144,6 +146,7 @@ def _cmd_tune(args) -> int:
 
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import REPORT_FILE, TUNE_BEST, TUNE_CSV
+    from afofc_drake.studies.engine import Progress
     from afofc_drake.studies.tune import load_tune_spec, run_tune
 
     spec = load_tune_spec(args.spec)  # every key checked before any trial starts
@@ -154,7 +157,7 @@ def _cmd_tune(args) -> int:
     print(f"tune of {spec.trials} trials ({spec.sampler}, {len(spec.space)} parameters) on {where} into {args.out}/",
           flush=True)
     summary = run_tune(spec, args.out, workers=args.workers, scheduler=args.scheduler, run_timeout=args.run_timeout,
-                       log=lambda msg: print(msg, flush=True))
+                       progress=Progress())
     best = f"trial {summary.best_trial}, {summary.best_value:.4g} rad" if summary.best_trial is not None else "none"
     print(f"{summary.finished} trials finished ({summary.ran} this call, {summary.wall_s:.0f} s); best: {best}")
     print(f"wrote {args.out}/ ({TUNE_CSV}, {TUNE_BEST}, {REPORT_FILE})")
@@ -175,13 +178,7 @@ def _cmd_compare(args) -> int:
         base = load_scenario(args.base or BASE, args.set or [])
         spec = load_compare_spec(default_spec(base))
     require_writable(args.out)
-    bar = Progress(0, 0)
-
-    def progress(done, total, run, status):
-        bar.total = total
-        bar.update(run, status)
-
-    rows, traces = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=progress,
+    rows, traces = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=Progress(),
                                run_timeout=args.run_timeout)
     folder = save_compare(rows, traces, args.out)
     print((folder / COMPARE_TABLE).read_text(), end="")
@@ -207,8 +204,9 @@ def _cmd_reproduce(args) -> int:
 
     require_writable(args.out)
     start = time.perf_counter()
-    folder = run_reproduce(args.out, workers=args.workers, scheduler=args.scheduler,
-                           progress=lambda msg: print(msg, flush=True))
+    from afofc_drake.studies.engine import Progress
+
+    folder = run_reproduce(args.out, workers=args.workers, scheduler=args.scheduler, progress=Progress())
     print(f"wrote {folder}/{INDEX_FILE} (and runs/*/report.html, recovery/) in {time.perf_counter() - start:.0f} s")
     return 0
 

@@ -74,7 +74,7 @@ def _did_you_mean(word: str, options) -> str:
     return f" (did you mean {lowered[close[0]]}?)" if close else ""
 
 
-def _explain(raw, schema, prefix: str = "") -> str | None:
+def explain(raw, schema, prefix: str = "") -> str | None:
     """One line for the first thing in ``raw`` (untyped YAML, tags kept) that ``schema`` does not take: an unknown
     field (its section's fields listed), an unknown tag (the variants listed), a list field given one value."""
     if not isinstance(raw, dict) or not dataclasses.is_dataclass(schema):
@@ -96,7 +96,7 @@ def _explain(raw, schema, prefix: str = "") -> str | None:
             if typing.get_origin(hint) is dict and isinstance(value, dict):
                 inner = typing.get_args(hint)[1]
                 for name, item in value.items():
-                    found = _explain(item, inner, f"{prefix}{key}.{name}.")
+                    found = explain(item, inner, f"{prefix}{key}.{name}.")
                     if found:
                         return found
             continue
@@ -107,7 +107,7 @@ def _explain(raw, schema, prefix: str = "") -> str | None:
             if chosen is None:
                 return (f"{prefix}{key}: unknown tag !{value[TAG]}{_did_you_mean('!' + value[TAG], ['!' + n for n in names])}; "
                         f"one of {', '.join('!' + n for n in names)}")
-        found = _explain(value, chosen, f"{prefix}{key}.")
+        found = explain(value, chosen, f"{prefix}{key}.")
         if found:
             return found
     return None
@@ -137,7 +137,7 @@ def _load(where: str, **kwargs) -> Scenario:
             raise syntax from err
         if not isinstance(err, (RuntimeError, ValueError, TypeError)):
             raise
-        raise InputError(f"{where}: {_explain(raw, kwargs['schema']) or ' '.join(str(err).split())}") from err
+        raise InputError(f"{where}: {explain(raw, kwargs['schema']) or ' '.join(str(err).split())}") from err
 
 
 def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
@@ -179,7 +179,7 @@ def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
                 raise InputError(f"{syntax} (in {text!r})") from err
             if not isinstance(err, (RuntimeError, ValueError, TypeError)):
                 raise
-            hint = _explain(_raw_yaml(wrapped, None), Scenario)
+            hint = explain(_raw_yaml(wrapped, None), Scenario)
             raise InputError(f"override {key!r}: {hint or ' '.join(str(err).split())}") from err
     return resolve_per_joint(scenario)
 

@@ -12,7 +12,6 @@ import re
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits, two_link_arm_of
 from afofc_drake.models.robots import mass_matrix_at
@@ -28,8 +27,8 @@ from afofc_drake.results.files import (
     REPORT_FILE,
 )
 from afofc_drake.scenario import Scenario, apply_overrides, load_scenario, validate_scenario
-from afofc_drake.studies.engine import Case, engine, joint_values, run_cases
-from afofc_drake.validation import InputError, yaml_syntax_error
+from afofc_drake.studies.engine import Case, Progress, engine, joint_values, load_spec, run_cases
+from afofc_drake.validation import InputError
 
 SPEC_DIR = Path(__file__).parent / "specs"
 TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
@@ -48,20 +47,14 @@ class CompareSpec:
     conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
 
 
-def load_compare_spec(path) -> CompareSpec:
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"compare spec {str(path)!r} not found")
-    try:
-        spec = yaml_load_typed(schema=CompareSpec, filename=str(path))
-    except Exception as err:
-        if (syntax := yaml_syntax_error(err, str(path))) is not None:
-            raise syntax from err
-        raise InputError(f"{path}: {' '.join(str(err).split())}") from err
+def load_compare_spec(path=None, text: str | None = None) -> CompareSpec:
+    """A compare spec file (or its ``text``): controllers x conditions, each a list of overrides."""
+    spec = load_spec(CompareSpec, "compare spec", path, text)
+    where = str(path) if text is None else "compare spec"
     if not spec.controllers or not spec.conditions:
-        raise InputError(f"{path}: name at least one controller and one condition")
+        raise InputError(f"{where}: name at least one controller and one condition")
     if "nominal" not in spec.conditions:
-        raise InputError(f"{path}: conditions must include nominal (the traces figure and the reading use it)")
+        raise InputError(f"{where}: conditions must include nominal (the traces figure and the reading use it)")
     return spec
 
 
@@ -124,7 +117,8 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
 
 
 def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, workers=None, scheduler=None,
-                client=None, progress=None, run_timeout: float | None = None) -> tuple[list[CompareRow], CompareTraces]:
+                client=None, progress: Progress | None = None,
+                run_timeout: float | None = None) -> tuple[list[CompareRow], CompareTraces]:
     """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with
     its ``set``); returns the rows and the runs the figures need whole. A run past ``run_timeout`` [s] of wall
     time is a row with status timeout."""
@@ -133,15 +127,17 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, w
     base = base if base is not None else load_scenario(spec.base)
     base = apply_overrides(base, spec.set)
     cases, rows = compare_cases(base, spec)
-    traces, not_applicable = CompareTraces(), len(rows)
+    traces = CompareTraces()
+    if progress:
+        progress.start(len(cases))
 
     def on_done(case, outcome):
         rows.append(CompareRow(case.values["controller"], case.values["condition"], outcome["metrics"]))
         if outcome["result"] is not None:
             kept = traces.nominal if case.values["condition"] == "nominal" else traces.payload
             kept[case.values["controller"]] = outcome["result"]
-        if progress is not None:
-            progress(len(rows) - not_applicable, len(cases), case.run, outcome["metrics"].get("status", "failed"))
+        if progress:
+            progress.update(case.run, outcome["metrics"].get("status", "failed"))
 
     with engine(client, workers, scheduler) as running:
         # The nominal and payload runs come back whole: the traces figures need their logs.

@@ -1,22 +1,30 @@
 """The engine of every study: cases (a named, validated scenario each) run as tasks on ``dask.distributed``.
 
-``engine()`` gives a client (the caller's, an existing scheduler's, or a ``LocalCluster`` of worker processes
-bound to 127.0.0.1, closed on exit); ``run_cases`` submits cases and hands each finished run to a callback as
-it completes. A run that fails, times out or loses its worker is an outcome with its status, never an
-exception. ``Progress`` is the one-line progress bar of sweep, compare, recovery and reproduce.
+Every study reads as spec -> cases -> rows -> page on this one engine:
+- ``load_spec`` reads a study's spec file (one line naming the file, the key or the field on bad input) and
+  ``content_hash`` fingerprints what its runs compute, so that a folder refuses another spec;
+- ``engine()`` gives a client (the caller's, an existing scheduler's, or a ``LocalCluster`` of worker processes
+  bound to 127.0.0.1, closed on exit);
+- ``run_cases`` submits cases and hands each finished run to a callback as it completes (``submit`` and
+  ``outcome_of`` are its two halves, for a study that decides what to run next, as the tuner does). A run
+  that fails, times out or loses its worker is an outcome with its status, never an exception;
+- ``Progress`` is the one progress protocol: ``start(total, already)``, ``update(run, status, note)`` and
+  ``say(line)``, on one terminal line; a study given none is silent.
 """
 
 import contextlib
 import dataclasses
+import hashlib
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load
+from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
 
 from afofc_drake.scenario import Scenario, dump_scenario, validate_scenario
+from afofc_drake.scenario.loading import explain
 from afofc_drake.validation import InputError, yaml_syntax_error
 
 
@@ -48,6 +56,36 @@ def spec_mapping(text: str, where: str, keys: str) -> dict:
     if not isinstance(raw, dict):
         raise InputError(f"{where}: expected a mapping with {keys}")
     return raw
+
+
+def load_spec(schema, kind: str, path=None, text: str | None = None, prepare: Callable[[dict], dict] | None = None):
+    """A study's spec (a ``schema`` dataclass) from the file ``path`` or from ``text``; ``prepare`` may take keys
+    out of the raw mapping first (the sweep's grid values stay YAML text). A relative ``base`` that names a file
+    beside the spec is read from there. InputError in one line naming the file and the key otherwise."""
+    folder, where = None, kind
+    if text is None:
+        text, folder, where = read_spec_file(path, kind)
+    keys = ", ".join(f.name for f in dataclasses.fields(schema))
+    raw = spec_mapping(text, where, keys)
+    if prepare is not None:
+        raw = prepare(raw)
+    try:
+        spec = yaml_load_typed(schema=schema, data=yaml_dump(raw) if raw else "{}")
+    except (RuntimeError, ValueError, TypeError) as err:
+        raise InputError(f"{where}: {explain(raw, schema) or ' '.join(str(err).split())}") from err
+    base = getattr(spec, "base", None)
+    if folder is not None and base and not Path(base).is_absolute() and (folder / base).is_file():
+        spec.base = str(folder / base)
+    return spec
+
+
+def content_hash(parts: Iterable[str]) -> str:
+    """16 hex digits of what a study's runs compute (its expanded scenarios, and what else decides them): a
+    folder holding another study's rows is refused by it."""
+    digest = hashlib.sha256()
+    for part in parts:
+        digest.update(part.encode())
+    return digest.hexdigest()[:16]
 
 
 def check_case(scenario: Scenario) -> Scenario:
@@ -162,30 +200,38 @@ def prepare_workers(client, scenarios: list[Scenario]) -> None:
             raise InputError(f"worker {worker} ({len(failed)} of {len(client.scheduler_info()['workers'])}): {why}")
 
 
+def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False):
+    """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it."""
+    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, pure=False)
+
+
+def outcome_of(future) -> dict:
+    """A finished task's outcome ({"metrics", "result", "task_wall_s"}); a worker that died (a crash, a kill) is a
+    failed outcome, not an exception. The future is released."""
+    try:
+        outcome = future.result()
+    except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
+        outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None,
+                   "task_wall_s": float("nan")}
+    future.release()
+    return outcome
+
+
 def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
               keep_result: bool = False) -> None:
     """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
 
-    A worker that dies (a crash, a kill) makes its run a failed row, not an exception. A ``!Python``
-    controller is made importable on every worker first (``prepare_workers``).
+    A ``!Python`` controller is made importable on every worker first (``prepare_workers``).
     """
     from distributed import as_completed
 
     if not cases:
         return
     prepare_workers(client, [case.scenario for case in cases])
-    submitted = [(client.submit(run_task, dump_scenario(case.scenario), run_timeout, keep_result, pure=False), case)
-                 for case in cases]
-    case_of = {future.key: case for future, case in submitted}
-    for future in as_completed([future for future, _ in submitted]):
-        case = case_of[future.key]
-        try:
-            outcome = future.result()
-        except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
-            outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None,
-                       "task_wall_s": float("nan")}
-        future.release()
-        on_done(case, outcome)
+    futures = [submit(client, case.scenario, run_timeout, keep_result) for case in cases]
+    case_of = {future.key: case for future, case in zip(futures, cases)}
+    for future in as_completed(futures):
+        on_done(case_of[future.key], outcome_of(future))
 
 
 def joint_values(metrics: dict, key: str, n: int) -> list[float]:
@@ -196,26 +242,36 @@ def joint_values(metrics: dict, key: str, n: int) -> list[float]:
 
 
 class Progress:
-    """A count, the statuses so far and an ETA on one terminal line (one line per run when not a tty)."""
+    """The one progress protocol of every study: a count, the statuses so far, a note and an ETA on one
+    terminal line (one line per run when not a tty). A study calls ``start(total, already)`` once, then
+    ``update(run, status, note)`` as each run finishes; ``say(line)`` prints a line of its own."""
 
-    def __init__(self, total: int, already: int, stream=None):
-        self.total, self.done, self.already = total, already, already
-        self.counts = {}
+    def __init__(self, stream=None):
         self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
+        self.start(0)
 
-    def update(self, run: str, status: str) -> None:
+    def start(self, total: int, already: int = 0) -> None:
+        self.total, self.done, self.already = total, already, already
+        self.counts: dict[str, int] = {}
+        self.started = time.perf_counter()
+
+    def update(self, run: str, status: str, note: str = "") -> None:
         self.done += 1
         self.counts[status] = self.counts.get(status, 0) + 1
-        elapsed = time.perf_counter() - self.start
+        elapsed = time.perf_counter() - self.started
         finished_here = self.done - self.already
-        eta = elapsed / finished_here * (self.total - self.done)
+        eta = elapsed / finished_here * max(self.total - self.done, 0)
         width = 24
-        filled = int(width * self.done / max(self.total, 1))
+        filled = int(width * min(self.done, self.total) / max(self.total, 1))
         statuses = " ".join(f"{k} {v}" for k, v in sorted(self.counts.items()))
         line = (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} ({statuses}) "
-                f"last {run}: {status}, ETA {eta:.0f} s")
-        tty = getattr(self.stream, "isatty", lambda: False)()
-        print(line, end="\r" if tty and self.done < self.total else "\n", file=self.stream, flush=True)
+                f"last {run}: {status}{', ' + note if note else ''}, ETA {eta:.0f} s")
+        print(line, end="\r" if self._tty() and self.done < self.total else "\n", file=self.stream, flush=True)
+
+    def say(self, line: str) -> None:
+        print(line, file=self.stream, flush=True)
+
+    def _tty(self) -> bool:
+        return getattr(self.stream, "isatty", lambda: False)()
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +13,7 @@ from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.simulation import RunResult
-from afofc_drake.studies.engine import Case, engine, run_cases
+from afofc_drake.studies.engine import Case, Progress, engine, run_cases
 from afofc_drake.validation import InputError
 
 
@@ -62,7 +61,7 @@ class RecoveryResult:
 
 
 def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
-                 progress: Callable[[str], None] | None = None, workers: int | None = None,
+                 progress: Progress | None = None, workers: int | None = None,
                  scheduler: str | None = None, client=None, run_timeout: float | None = None) -> RecoveryResult:
     """max |q_OF - q_SF| for each eps, the runs as cases on the study engine (``studies.engine.run_cases``).
 
@@ -75,7 +74,8 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
         scenario, feedback="output", observer=dataclasses.replace(scenario.observer, eps=e))) for e in eps_values]
     for case in cases:
         validate_scenario(case.scenario)
-    say = progress or (lambda _msg: None)
+    if progress:
+        progress.start(len(cases))
     results: dict[str, RunResult] = {}
     failed: list[str] = []
 
@@ -86,7 +86,8 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
             failed.append(f"{case.run} {status} ({m.get('message', '')})")
         else:
             results[case.run] = result
-        say(f"[{len(results) + len(failed)}/{len(cases)}] {case.run}: {status}")
+        if progress:
+            progress.update(case.run, status)
 
     with engine(client, workers, scheduler) as running:
         run_cases(cases, on_done, running, run_timeout, keep_result=True)

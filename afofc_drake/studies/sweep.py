@@ -15,7 +15,6 @@ its scenario and metrics.
 
 import csv
 import dataclasses
-import hashlib
 import io
 import itertools
 import os
@@ -23,7 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed
 
 from afofc_drake.pages import save_run_with_pages
 from afofc_drake.pages.plots import plot_sweep
@@ -35,11 +34,11 @@ from afofc_drake.studies.engine import (
     Case,
     Progress,
     check_case,
+    content_hash,
     engine,
     joint_values,
-    read_spec_file,
+    load_spec,
     run_cases,
-    spec_mapping,
 )
 from afofc_drake.validation import InputError
 
@@ -68,25 +67,26 @@ class SweepSpec:
     random: RandomSpec = dataclasses.field(default_factory=RandomSpec)
 
 
-def load_sweep_spec(path) -> SweepSpec:
-    """Read a spec file. Grid values may be any YAML (numbers, strings, lists): each is kept as YAML text."""
-    text, folder, where = read_spec_file(path, "sweep spec")
-    return sweep_spec_from_text(text, base_dir=folder, where=where)
+def _grid_as_text(raw: dict, where: str, grid: dict) -> dict:
+    values = raw.pop("grid", None) or {}
+    if not isinstance(values, dict) or not all(isinstance(v, list) and v for v in values.values()):
+        raise InputError(f"{where}: grid must map each dotted field to a non-empty list of values")
+    grid.update({key: [_as_yaml_text(v) for v in vs] for key, vs in values.items()})
+    return raw
 
 
-def sweep_spec_from_text(text: str, base_dir: Path | None = None, where: str = "sweep spec") -> SweepSpec:
-    raw = spec_mapping(text, where, "base, set, grid, random")
-    grid = raw.pop("grid", None) or {}
-    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
-        raise InputError("sweep spec: grid must map each dotted field to a non-empty list of values")
-    try:
-        spec = yaml_load_typed(schema=SweepSpec, data=yaml_dump(raw) if raw else "{}")
-    except (RuntimeError, ValueError, TypeError) as err:
-        raise InputError(f"sweep spec: {err}") from err
-    spec.grid = {key: [_as_yaml_text(v) for v in values] for key, values in grid.items()}
-    if base_dir is not None and not Path(spec.base).is_absolute() and (base_dir / spec.base).is_file():
-        spec.base = str(base_dir / spec.base)
+def load_sweep_spec(path=None, text: str | None = None) -> SweepSpec:
+    """A spec file (or its ``text``). Grid values may be any YAML (numbers, strings, lists): each is kept as YAML
+    text."""
+    grid: dict[str, list[str]] = {}
+    where = "sweep spec" if text is not None else str(path)
+    spec = load_spec(SweepSpec, "sweep spec", path, text, prepare=lambda raw: _grid_as_text(raw, where, grid))
+    spec.grid = grid
     return spec
+
+
+def sweep_spec_from_text(text: str) -> SweepSpec:
+    return load_sweep_spec(text=text)
 
 
 def _as_yaml_text(value) -> str:
@@ -146,12 +146,8 @@ def expand(spec: SweepSpec) -> list[Case]:
 
 
 def spec_hash(cases: list[Case]) -> str:
-    """Hash of what the runs compute: the expanded scenarios (so an edit of a base preset counts)."""
-    digest = hashlib.sha256()
-    for case in cases:
-        digest.update(case.run.encode())
-        digest.update(dump_scenario(case.scenario).encode())
-    return digest.hexdigest()[:16]
+    """What the runs compute: the expanded scenarios, by run (so an edit of a base preset counts)."""
+    return content_hash(part for case in cases for part in (case.run, dump_scenario(case.scenario)))
 
 
 # ---- rows ---------------------------------------------------------------------------------------
@@ -232,7 +228,7 @@ class SweepSummary:
 
 def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: str | None = None,
               run_timeout: float | None = None, keep_logs: bool = False, client=None,
-              progress: bool = True) -> SweepSummary:
+              progress: Progress | None = None) -> SweepSummary:
     """Run every case of ``spec`` not yet in ``folder/sweep.csv``; append each row as it finishes."""
     cases = expand(spec)  # validates every scenario first
     folder = Path(folder)
@@ -249,7 +245,8 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
     n = max(case.scenario.num_joints for case in cases)
     rows = RowFile(folder / SWEEP_CSV, csv_columns(list(spec.grid) + list(spec.random.fields), n))
     todo = [case for case in cases if case.run not in rows.done]
-    bar = Progress(len(cases), len(cases) - len(todo)) if progress else None
+    if progress:
+        progress.start(len(cases), len(cases) - len(todo))
     counts: dict[str, int] = {}
     start = time.perf_counter()
 
@@ -260,8 +257,8 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
         row = make_row(case, metrics, n)
         rows.append(row)
         counts[row["status"]] = counts.get(row["status"], 0) + 1
-        if bar is not None:
-            bar.update(case.run, row["status"])
+        if progress:
+            progress.update(case.run, row["status"])
 
     with engine(client, workers, scheduler, needed=bool(todo)) as running:
         run_cases(todo, on_done, running, run_timeout, keep_result=keep_logs)

@@ -19,18 +19,16 @@ dotted scenario fields. Trials run as tasks on the study engine, as many in flig
 
 import csv
 import dataclasses
-import hashlib
 import io
 import json
 import math
 import time
 import typing
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed
 
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import (
@@ -44,7 +42,17 @@ from afofc_drake.results.files import (
     TUNE_STUDY,
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
-from afofc_drake.studies.engine import engine, joint_values, one_line, read_spec_file, run_task, spec_mapping
+from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
+from afofc_drake.studies.engine import (
+    Progress,
+    content_hash,
+    engine,
+    joint_values,
+    load_spec,
+    outcome_of,
+    prepare_workers,
+    submit,
+)
 from afofc_drake.validation import InputError
 
 SAMPLERS = ("tpe", "random", "cmaes")
@@ -87,28 +95,24 @@ class TuneSummary:
     trial_budget_s: float
 
 
-def load_tune_spec(path) -> TuneSpec:
-    text, folder, where = read_spec_file(path, "tune spec")
-    return tune_spec_from_text(text, base_dir=folder, where=where)
-
-
-def tune_spec_from_text(text: str, base_dir: Path | None = None, where: str = "tune spec") -> TuneSpec:
-    spec_mapping(text, where, "base, set, space, trials, seed, sampler")
-    try:
-        spec = yaml_load_typed(schema=TuneSpec, data=text)
-    except (RuntimeError, ValueError, TypeError) as err:
-        raise InputError(f"{where}: {' '.join(str(err).split())}") from err
-    if base_dir is not None and not Path(spec.base).is_absolute() and (base_dir / spec.base).is_file():
-        spec.base = str(base_dir / spec.base)
+def load_tune_spec(path=None, text: str | None = None) -> TuneSpec:
+    """A tune spec file (or its ``text``), every key checked (``check_spec``)."""
+    spec = load_spec(TuneSpec, "tune spec", path, text)
     check_spec(spec)
     return spec
+
+
+def tune_spec_from_text(text: str) -> TuneSpec:
+    return load_tune_spec(text=text)
 
 
 def _field_value(scenario: Scenario, key: str):
     node = scenario
     for part in key.split("."):
         if not dataclasses.is_dataclass(node) or not hasattr(node, part):
-            raise InputError(f"space.{key}: unknown scenario field")
+            moved = OLD_CONTROLLER_SECTIONS.get(key.split(".")[0])
+            hint = f" (it is inside the controller now: controller.{key})" if moved else ""
+            raise InputError(f"space.{key}: unknown scenario field{hint}")
         node = getattr(node, part)
     return node
 
@@ -171,9 +175,7 @@ def overrides_for(base: Scenario, spec: TuneSpec, params: dict[str, float]) -> l
 def spec_hash(spec: TuneSpec, base: Scenario) -> str:
     """What the trials compute: the spec (less its trial count, which a resumed tune may raise) and the
     expanded base scenario (so an edited preset counts as another spec)."""
-    digest = hashlib.sha256(yaml_dump_typed(dataclasses.replace(spec, trials=0)).encode())
-    digest.update(dump_scenario(base).encode())
-    return digest.hexdigest()[:16]
+    return content_hash([yaml_dump_typed(dataclasses.replace(spec, trials=0)), dump_scenario(base)])
 
 
 def _distributions(spec: TuneSpec) -> dict:
@@ -273,31 +275,10 @@ def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
     return buffer.getvalue()
 
 
-class TuneProgress:
-    """One line: trials done, failed, the best value so far, an ETA."""
-
-    def __init__(self, total: int, done: int, stream):
-        self.total, self.done, self.already, self.stream = total, done, done, stream
-        self.failed, self.start = 0, time.perf_counter()
-
-    def update(self, trial: int, status: str, best: float) -> None:
-        self.done += 1
-        self.failed += status != "ok"
-        ran = self.done - self.already
-        eta = (time.perf_counter() - self.start) / ran * (self.total - self.done)
-        filled = int(24 * self.done / max(self.total, 1))
-        line = (f"[{'#' * filled}{'.' * (24 - filled)}] {self.done}/{self.total} trials ({self.failed} not ok this "
-                f"call), last {trial}: {status}, best {best:.3g} rad, ETA {eta:.0f} s")
-        tty = getattr(self.stream, "isatty", lambda: False)()
-        print(line, end="\r" if tty and self.done < self.total else "\n", file=self.stream, flush=True)
-
-
 def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str | None = None,
-             run_timeout: float | None = None, client=None, progress: bool = True,
-             log: Callable[[str], None] | None = None) -> TuneSummary:
-    """Run the spec's trials not yet in ``folder``'s study; write trials.csv, best.yaml and report.html."""
-    import sys
-
+             run_timeout: float | None = None, client=None, progress: Progress | None = None) -> TuneSummary:
+    """Run the spec's trials not yet in ``folder``'s study, on the engine; write trials.csv, best.yaml and
+    report.html."""
     from distributed import wait
 
     base = check_spec(spec)  # every key checked before any trial starts
@@ -314,36 +295,34 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     todo = spec.trials - len(_counted(study))
     todo_at_start, slots = todo > 0, 0
     with engine(client, workers, scheduler, needed=todo > 0) as running:
+        if todo > 0:
+            prepare_workers(running, [base])
         if todo > 0 and budget is None:
             # The base run's wall time sets each trial's budget: gains that track badly are also the stiff ones.
-            base_out = running.submit(run_task, dump_scenario(base), None, False, pure=False).result()
+            base_out = outcome_of(submit(running, base))
             budget = max(spec.min_wall_budget, spec.wall_budget_factor * base_out["task_wall_s"])
-            if log:
-                log(f"base run: {base_out['metrics'].get('status')} in {base_out['task_wall_s']:.1f} s; "
-                    f"trial wall budget {budget:.0f} s")
+            if progress:
+                progress.say(f"base run: {base_out['metrics'].get('status')} in {base_out['task_wall_s']:.1f} s; "
+                             f"trial wall budget {budget:.0f} s")
         slots = max(1, len(running.scheduler_info().get("workers", {}))) if todo > 0 else 1
-        bar = TuneProgress(spec.trials, spec.trials - todo, sys.stderr) if progress and todo > 0 else None
+        if progress and todo > 0:
+            progress.start(spec.trials, spec.trials - todo)
         in_flight = {}
-        while todo > 0 or in_flight:
+        while todo > 0 or in_flight:  # as many trials in flight as workers: Optuna asks with what it was told
             while todo > 0 and len(in_flight) < slots:
                 trial = study.ask(distributions)
-                scenario = apply_overrides(base, overrides_for(base, spec, trial.params))
-                future = running.submit(run_task, dump_scenario(scenario), budget, False, pure=False)
+                scenario = validate_scenario(apply_overrides(base, overrides_for(base, spec, trial.params)))
+                future = submit(running, scenario, budget)
                 in_flight[future.key] = (future, trial)
                 todo -= 1
             done, _ = wait([f for f, _ in in_flight.values()], return_when="FIRST_COMPLETED")
             for future in done:
                 _, trial = in_flight.pop(future.key)
-                try:
-                    outcome = future.result()
-                except Exception as err:  # noqa: BLE001 (a worker that died: a failed trial)
-                    outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "task_wall_s": float("nan")}
-                future.release()
-                status = _tell(study, trial, outcome, spec, n)
+                status = _tell(study, trial, outcome_of(future), spec, n)
                 ran += 1
                 best = _best(study)
-                if bar is not None:
-                    bar.update(trial.number, status, best.value if best else math.inf)
+                if progress:
+                    progress.update(f"trial {trial.number}", status, f"best {best.value if best else math.inf:.3g} rad")
                 write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
     best = _best(study)
     write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))

@@ -215,7 +215,8 @@ def test_a_result_folder_travels_without_its_arm_file(tmp_path):
 def test_a_recovery_whose_runs_fail_is_one_line_not_a_traceback(tmp_path, capsys):
     code = main(["recovery", "--eps", "0.01", "--workers", "1", "--out", str(tmp_path / "rec"),
                  "--set", "controller.fuzzy.gamma=1e30", "--set", "duration=1", "--set", "steady_start=0.5"])
-    err = capsys.readouterr().err.strip()
-    assert code == 2 and "\n" not in err and "Traceback" not in err, err
+    lines = capsys.readouterr().err.strip().splitlines()
+    err = lines[-1]  # the lines before it are the progress, one a run
+    assert code == 2 and not any("Traceback" in line for line in lines), lines
     assert err.startswith("afofc: error: recovery: 2 of 2 runs did not finish: state feedback failed"), err
     assert not (tmp_path / "rec").exists()

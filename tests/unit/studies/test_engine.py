@@ -1,6 +1,7 @@
 """The engine's client: a tls:// scheduler without dask's TLS config is one line naming the missing keys."""
 
 import dask.config
+import distributed  # noqa: F401 (its config defaults loaded first, so that dask.config.set restores them)
 import pytest
 
 from afofc_drake.studies.engine import TLS_CLIENT_KEYS, check_tls_config, make_client
