@@ -75,8 +75,7 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_list(args) -> int:
-    from afofc_drake.models.robots import KNOWN_ROBOTS
-    from afofc_drake.models.urdf_arm import library_urdf_arms
+    from afofc_drake.models.robots import KNOWN_ROBOTS, library_urdf_arms
     from afofc_drake.scenario import load_scenario, preset_names
 
     print("scenarios:")

@@ -1,6 +1,8 @@
-"""The arm and its dynamics: closed form, URDF, loading into Drake and Pinocchio, the cross-check.
+"""The arm and its dynamics: the closed form, URDF files, loading into Drake and Pinocchio, the cross-check, the
+regressors, and the plant: slot's variants (``TwoLinkArm``, ``LibraryRobot``, ``UrdfArm``).
 
-Knows nothing of control.
+Knows nothing of the controller's blocks; ``plant_config.plant_home`` reads the reference's range (``laws``) only
+to choose an arm's home posture.
 """
 
 from afofc_drake.models.plant_config import (

@@ -44,7 +44,7 @@ PlantConfig = typing.Union[TwoLinkArm, LibraryRobot, UrdfArm]  # noqa: UP007 (py
 
 
 def make_loop_plant(config: PlantConfig, time_step: float = 0.0) -> MultibodyPlant:
-    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm`` or a named robot."""
+    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm``, a named robot or a ``UrdfArm``."""
     if isinstance(config, TwoLinkArm):
         return make_plant(config, time_step)
     config.validate()

@@ -1,4 +1,10 @@
-"""The planar two-link arm's dynamics as linear in its masses: the Slotine-Li regressor. Plain numpy.
+"""Dynamics linear in the inertial parameters: the regressors of Slotine-Li adaptive control.
+
+- ``two_link_regressor``: the planar two-link arm, linear in its point masses (plain numpy, closed form);
+- ``InertialRegressor``: any arm, linear in the 10 inertial parameters of every link (Pinocchio's
+  ``computeJointTorqueRegressor``), in Drake's velocity order.
+
+The closed form:
 
 With the link lengths l1, l2 known and the point masses p = (m1, m2) unknown (the ``TwoLinkArm``
 model), M(q) a + C(q, q') v + G(q) = Y(q, q', v, a) p for any vectors a, v, where C is the

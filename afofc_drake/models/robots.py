@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib.metadata
-from functools import lru_cache
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -13,11 +12,10 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JointIndex
 
+from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
 from afofc_drake.models.two_link import PAPER_ARM, TwoLinkArm, two_link_urdf
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.validation import InputError
-
-ERD_PACKAGE = "example-robot-data"
 
 # Relative to example-robot-data's `robots` folder.
 ERD_ROBOTS = {
@@ -34,21 +32,6 @@ TWO_LINK_ROBOTS = {
 KNOWN_ROBOTS = tuple(TWO_LINK_ROBOTS) + tuple(ERD_ROBOTS)
 
 PAPER_ARM_URDF = Path(__file__).with_name("paper_arm.urdf")
-
-
-@lru_cache(maxsize=1)
-def erd_share_dir() -> Path:
-    """example-robot-data's share folder (holds `robots/`), found through its installed files."""
-    try:
-        dist = importlib.metadata.distribution(ERD_PACKAGE)
-    except importlib.metadata.PackageNotFoundError as err:
-        raise FileNotFoundError(f"the {ERD_PACKAGE} package is not installed") from err
-    for f in dist.files or ():
-        parts = Path(f).parts
-        if "robots" in parts:
-            robots = Path(dist.locate_file(Path(*parts[: parts.index("robots") + 1])))
-            return robots.parent
-    raise FileNotFoundError(f"no robots/ folder among the files of {ERD_PACKAGE}")
 
 
 def _add_missing_actuators(plant: MultibodyPlant, effort_limits: dict | None = None) -> None:
@@ -214,3 +197,23 @@ def joint_damping(plant: MultibodyPlant) -> np.ndarray:
         if joint.num_velocities() == 1:
             damping[joint.velocity_start()] = joint.default_damping_vector()[0]
     return damping
+
+
+def library_urdf_arms() -> list[tuple[str, int]]:
+    """The example-robot-data URDF files that load as a serial arm this way: (path relative to its robots/
+    folder, joint count). Each is checked by loading it into Drake and Pinocchio."""
+    robots = erd_share_dir() / "robots"
+    found = []
+    drake_log = logging.getLogger("drake")
+    level = drake_log.level
+    drake_log.setLevel(logging.ERROR)  # the files' friction and mesh notes are noise here; restored below
+    try:
+        for path in sorted(robots.glob("*/urdf/*.urdf")):
+            try:
+                if prepare_urdf(str(path)).serial:
+                    found.append((str(path.relative_to(robots)), load_urdf_arm(UrdfArm(file=str(path))).num_joints))
+            except (InputError, RuntimeError, ValueError):  # not a fixed-base serial arm in both libraries
+                continue
+    finally:
+        drake_log.setLevel(level)
+    return found

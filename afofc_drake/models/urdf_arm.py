@@ -18,6 +18,7 @@ import xml.etree.ElementTree as ET
 from functools import lru_cache
 from pathlib import Path
 
+from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
 from afofc_drake.validation import InputError
 
 ARM_JOINT_TYPES = ("revolute", "continuous")
@@ -56,8 +57,6 @@ def resolve_urdf_path(file: str) -> Path:
     path = Path(file)
     if path.is_file() or path.is_absolute():
         return path
-    from afofc_drake.models.robots import erd_share_dir
-
     library = erd_share_dir() / "robots" / path
     return library if library.is_file() else path
 
@@ -70,8 +69,6 @@ def _package_dirs(path: Path, text: str) -> dict:
     """package name -> folder for every package:// URI in ``text``: the file's own tree first, then
     example-robot-data."""
     import re
-
-    from afofc_drake.models.robots import ERD_PACKAGE, erd_share_dir
 
     dirs = {}
     for name in sorted(set(re.findall(r"package://([^/\"']+)/", text))):
@@ -174,22 +171,3 @@ def _is_serial(root: ET.Element, arm: set) -> bool:
         return joint.get("name") in arm or any(holds_arm(j) for j in children.get(joint.find("child").get("link"), []))
 
     return all(sum(holds_arm(j) for j in joints) <= 1 for joints in children.values())
-
-
-def library_urdf_arms() -> list[tuple[str, int]]:
-    """The example-robot-data URDF files that load as a serial arm this way: (path relative to its robots/
-    folder, joint count). Each is checked by loading it into Drake and Pinocchio."""
-    import logging
-
-    from afofc_drake.models.robots import erd_share_dir, load_urdf_arm
-
-    logging.getLogger("drake").setLevel(logging.ERROR)  # the files' friction and mesh notes are noise here
-    robots = erd_share_dir() / "robots"
-    found = []
-    for path in sorted(robots.glob("*/urdf/*.urdf")):
-        try:
-            if prepare_urdf(str(path)).serial:
-                found.append((str(path.relative_to(robots)), load_urdf_arm(UrdfArm(file=str(path))).num_joints))
-        except (InputError, RuntimeError, ValueError):  # not a fixed-base serial arm in both libraries
-            continue
-    return found

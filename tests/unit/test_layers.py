@@ -54,3 +54,37 @@ def test_every_package_folder_is_a_regular_package():
     missing = [str(d.relative_to(PACKAGE)) for d in PACKAGE.rglob("*")
                if d.is_dir() and d.name not in ("__pycache__", "presets", "specs") and not (d / "__init__.py").is_file()]
     assert not missing, missing
+
+
+def _module_graph() -> dict[str, set[str]]:
+    modules = {".".join(("afofc_drake", *p.relative_to(PACKAGE).with_suffix("").parts)).removesuffix(".__init__"): p
+               for p in PACKAGE.rglob("*.py")}
+    return {name: {m for m in _imports(path) if m in modules} for name, path in modules.items()}
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    found, state = [], {}
+
+    def visit(node, path):
+        state[node] = "open"
+        for other in sorted(graph.get(node, ())):
+            if state.get(other) == "open":
+                found.append(path[path.index(other):] + [other])
+            elif other not in state:
+                visit(other, path + [other])
+        state[node] = "done"
+
+    for node in sorted(graph):
+        if node not in state:
+            visit(node, [node])
+    return found
+
+
+def test_no_module_imports_itself_back_through_others():
+    """No circle between modules (lazy imports included): e.g. models.robots and models.urdf_arm once did."""
+    cycles = _cycles(_module_graph())
+    assert not cycles, "import circles:\n" + "\n".join(" -> ".join(c) for c in cycles)
+
+
+def test_the_circle_check_sees_a_circle():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c", "a"]]

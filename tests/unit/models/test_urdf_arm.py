@@ -7,8 +7,8 @@ import pytest
 
 from afofc_drake.models import UrdfArm, load_urdf_arm, plant_effort_limits, plant_num_joints
 from afofc_drake.models.crosscheck import check_model
-from afofc_drake.models.robots import effort_limits
-from afofc_drake.models.urdf_arm import library_urdf_arms, prepare_urdf
+from afofc_drake.models.robots import effort_limits, library_urdf_arms
+from afofc_drake.models.urdf_arm import prepare_urdf
 from afofc_drake.validation import InputError
 
 XARM7 = "xarm_description/urdf/xarm7.urdf"
