@@ -35,6 +35,7 @@ nav:
   - Home: index.md
   - The controller as implemented: controller.md
   - The loop and its parts: loop.md
+  - Scenario and spec reference: scenario.md
   - Presets and results: presets.md
   - Arms: arms.md
   - Sweeps and clusters: sweeps.md

@@ -3,14 +3,25 @@
 
 KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each),
 ``tunes`` (tune folders), ``recovery`` (a recovery.csv) or ``include`` (a generated
-markdown file, such as compare.md, put in as it is). A missing file fails the build."""
+markdown file, such as compare.md, put in as it is). A missing file fails the build.
+
+``<!-- fields: scenario -->`` is the table of every scenario field, read from the dataclasses themselves, and
+``<!-- cell: FILE | CONTROLLER | CONDITION -->`` one cell of a compare.csv, for a figure quoted in prose."""
 
 import re
 from pathlib import Path
 
-from afofc_drake.pages.tables import arms_markdown, recovery_markdown, runs_markdown, tunes_markdown
+from afofc_drake.pages.tables import (
+    arms_markdown,
+    compare_cell,
+    recovery_markdown,
+    runs_markdown,
+    scenario_fields_markdown,
+    tunes_markdown,
+)
 
 MARKER = re.compile(r"<!-- results: (\w+) (\S+) -->")
+CELL = re.compile(r"<!-- cell: (\S+) \| ([^|]+?) \| (.+?) -->")
 RESULTS = Path(__file__).parent / "results"
 
 
@@ -30,4 +41,6 @@ def _table(match: re.Match) -> str:
 
 
 def on_page_markdown(markdown, page, config, files):
+    markdown = markdown.replace("<!-- fields: scenario -->", scenario_fields_markdown())
+    markdown = CELL.sub(lambda m: compare_cell(RESULTS / m.group(1), m.group(2).strip(), m.group(3).strip()), markdown)
     return MARKER.sub(_table, markdown)

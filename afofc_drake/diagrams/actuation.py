@@ -27,6 +27,8 @@ class ActuationConfig:
 
 @dataclasses.dataclass
 class DisturbanceConfig:
+    """A torque disturbance d the plant receives and no controller is told of."""
+
     kind: str = "none"  # "none", "constant" or "sinusoid": d in M q'' + C q' + G = tau + d
     amplitude: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [N m] per joint
     frequency: float = 1.0  # [rad/s] sinusoid only

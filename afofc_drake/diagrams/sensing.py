@@ -17,6 +17,8 @@ from afofc_drake.systems.encoder import Encoder
 
 @dataclasses.dataclass
 class EncoderConfig:
+    """The encoder between the plant's q and the controller: quantisation, noise and delay (ideal by default)."""
+
     counts_per_rev: int = 0  # [counts/rev] quantisation of the measured q; 0 = none
     noise_std: float = 0.0  # [rad] standard deviation of additive Gaussian noise; 0 = none
     seed: int = 0  # noise seed

@@ -31,7 +31,7 @@ from afofc_drake.validation import InputError
 
 @dataclasses.dataclass
 class LibraryRobot:
-    """A plant slot occupant by name: any arm of ``KNOWN_ROBOTS`` (YAML: ``plant: !LibraryRobot {name: ur5}``)."""
+    """The plant slot's variant by name: any arm of ``KNOWN_ROBOTS`` (YAML: ``plant: !LibraryRobot {name: ur5}``)."""
 
     name: str = "paper-arm"  # one of KNOWN_ROBOTS
 

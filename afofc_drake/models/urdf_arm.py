@@ -27,7 +27,7 @@ MOVABLE_JOINT_TYPES = ("revolute", "continuous", "prismatic", "floating", "plana
 
 @dataclasses.dataclass
 class UrdfArm:
-    """A plant slot occupant from a URDF file (YAML: ``plant: !UrdfArm {file: arm.urdf}``)."""
+    """The plant slot's variant from a URDF file (YAML: ``plant: !UrdfArm {file: arm.urdf}``)."""
 
     file: str = ""  # path of the URDF file, or a path under example-robot-data's robots/ folder
     joints: list[str] = dataclasses.field(default_factory=list)  # the arm's joints, in order; [] = every revolute one

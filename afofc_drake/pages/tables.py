@@ -4,7 +4,9 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
+import re
 from pathlib import Path
 
 from afofc_drake.results.files import METRICS_FILE, TUNE_CALLS, TUNE_CSV
@@ -89,3 +91,91 @@ def tunes_markdown(tunes_dir) -> str:
         workers = ", ".join(sorted({str(c["workers"]) for c in calls if c["trials_run"]}))
         rows.append(f"| `{command}` | {len(trials)} | {len(trials) - len(ok)} | {best_cells} | {walls} | {workers} |")
     return "\n".join(rows) + "\n"
+
+
+def _field_comments(cls) -> dict[str, str]:
+    """field name -> the comment on its line in ``cls``'s source (units first, in brackets)."""
+    import inspect
+    import io
+    import tokenize
+
+    comments, source = {}, inspect.getsource(cls)
+    lines = source.splitlines()
+    for token in tokenize.generate_tokens(io.StringIO(source).readline):
+        if token.type == tokenize.COMMENT:
+            line = lines[token.start[0] - 1].strip()
+            name = line.split(":", 1)[0].strip()
+            if name.isidentifier() and ":" in line:
+                comments.setdefault(name, token.string.lstrip("# ").strip())
+    return comments
+
+
+def _summary(cls) -> str:
+    """The first sentence of a class docstring, as markdown."""
+    text = " ".join((cls.__doc__ or "").split("\n\n")[0].split())
+    sentence = re.split(r"\.\s+(?=[A-Z`])", text)[0].rstrip(".")
+    return sentence.replace("``", "`").replace("|", "/")
+
+
+def _default_text(value) -> str:
+    if dataclasses.is_dataclass(value):
+        return f"!{type(value).__name__}" if type(value).__name__ not in _SECTIONS else ""
+    text = repr(value) if not isinstance(value, float) else f"{value:g}"
+    return text.replace("|", "\\|")
+
+
+_SECTIONS = set()  # config classes drawn as sections of their own, filled by scenario_fields_markdown
+
+
+def scenario_fields_markdown() -> str:
+    """Every field of a scenario (each variant of ``plant:`` and ``controller:`` too): its dotted name, its default
+    and its comment (unit and meaning), read from the dataclasses themselves, so that the table cannot go stale."""
+    import typing
+
+    from afofc_drake.scenario import Scenario
+
+    rows = ["| field | default | unit and meaning |", "|---|---|---|"]
+
+    def walk(cls, prefix: str, instance) -> None:
+        hints = typing.get_type_hints(cls)
+        comments = _field_comments(cls)
+        for field in dataclasses.fields(cls):
+            value = getattr(instance, field.name)
+            hint = hints[field.name]
+            variants = [a for a in typing.get_args(hint) if dataclasses.is_dataclass(a)] \
+                if typing.get_origin(hint) is typing.Union else []
+            name = f"{prefix}{field.name}"
+            if variants:
+                for variant in variants:
+                    tag = f"!{variant.__name__}"
+                    first = " (the default)" if variant is type(value) else ""
+                    rows.append(f"| **`{name}: {tag}`**{first} | | {_summary(variant)} |")
+                    walk(variant, f"{name}.", value if variant is type(value) else variant())
+            elif hasattr(type(value), "__fields__"):  # a C++ struct of Drake's, read by the same YAML reader
+                rows.append(f"| **`{name}`** | | Drake's `{type(value).__name__}` (`ApplySimulatorConfig`) |")
+                for sub in type(value).__fields__:
+                    rows.append(f"| `{name}.{sub.name}` | `{_default_text(getattr(value, sub.name))}` | |")
+            elif dataclasses.is_dataclass(value):
+                _SECTIONS.add(type(value).__name__)
+                doc = comments.get(field.name, "").replace("|", "/") or _summary(type(value))
+                rows.append(f"| **`{name}`** | | {doc} |")
+                walk(type(value), f"{name}.", value)
+            else:
+                comment = comments.get(field.name, "")
+                rows.append(f"| `{name}` | `{_default_text(value)}` | {comment.replace('|', '/')} |")
+
+    walk(Scenario, "", Scenario())
+    return "\n".join(rows) + "\n"
+
+
+def compare_cell(csv_path, controller: str, condition: str) -> str:
+    """One cell of a compare.csv for a page's prose: the worst joint's steady RMS error ("0.0051 rad"), or the
+    row's status when it did not finish ("timeout"). KeyError naming the pair when the file has no such row."""
+    with open(csv_path) as f:
+        for row in csv.DictReader(f):
+            if row["controller"] == controller and row["condition"] == condition:
+                if row["status"] != "ok":
+                    return row["status"]
+                worst = max(float(v) for k, v in row.items() if k.startswith("steady_rms_q"))
+                return f"{worst:.2g} rad"
+    raise KeyError(f"{csv_path} has no row {controller!r} | {condition!r}")

@@ -131,7 +131,7 @@ def check_tls_config(scheduler: str) -> None:
     if missing:
         raise InputError(f"--scheduler {scheduler}: a tls:// scheduler needs dask's TLS config, and "
                          f"{', '.join(missing)} {'is' if len(missing) == 1 else 'are'} not set "
-                         "(see docs/clusters.md)")
+                         "(see docs/sweeps.md, On a cluster)")
 
 
 def make_client(workers: int | None = None, scheduler: str | None = None):

@@ -10,6 +10,8 @@ from afofc_drake.validation import InputError, require_finite, require_positive
 
 @dataclasses.dataclass
 class ReferenceConfig:
+    """The reference: a square wave about the home posture through a critically damped filter."""
+
     period: float = 8.0  # [s] square-wave period: offset + amplitude on [0, T/2), offset - amplitude on [T/2, T)
     amplitude: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [rad] per joint
     offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [rad] home posture, per joint

@@ -13,6 +13,8 @@ from afofc_drake.validation import require_positive
 
 @dataclasses.dataclass
 class FuzzyConfig:
+    """The fuzzy approximator's adaptation and its consequents' box (eqs. 3, 6)."""
+
     gamma: float = 3000.0  # [-] adaptation gain Gd (Theta' = Proj(Gd xi s^T))
     lo: float = -10.0  # [N m] lower bound of every consequent
     hi: float = 10.0  # [N m] upper bound of every consequent

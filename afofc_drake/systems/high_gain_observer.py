@@ -13,6 +13,8 @@ from afofc_drake.validation import InputError, require_positive, require_positiv
 
 @dataclasses.dataclass
 class ObserverConfig:
+    """The high-gain observer of the output-feedback loop (eq. 13), which every controller of that loop reads."""
+
     eps: float = 0.01  # [s] observer time scale; poles scale like 1/eps
     H1: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H1 (one per joint)
     H2: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H2

@@ -11,6 +11,8 @@ from afofc_drake.validation import require_positive
 
 @dataclasses.dataclass
 class RobustConfig:
+    """The robust term tau_s = theta_s tanh(s / eps0) and theta_s's box (eq. 16)."""
+
     gamma: float = 3000.0  # [-] adaptation gain Gs
     eps0: float = 0.001  # [-] width of tanh(s / eps0), same unit as s
     lo: float = -10.0  # [N m] lower bound of theta_s

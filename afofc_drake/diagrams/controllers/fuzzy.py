@@ -40,6 +40,8 @@ JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "listed")
 
 @dataclasses.dataclass
 class GainsConfig:
+    """The error dynamics' gains and the Lyapunov weight: e' = A e + B (...), A^T P + P A = -Q (eqs. 4-8)."""
+
     KP: list[float] = dataclasses.field(default_factory=lambda: [150.0, 150.0])  # [1/s^2] diagonal of KP
     KD: list[float] = dataclasses.field(default_factory=lambda: [120.0, 120.0])  # [1/s] diagonal of KD
     Q: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0, 1.0, 1.0])  # [-] diagonal of Q (2n)

@@ -35,3 +35,26 @@ def test_the_recovery_table_reads_the_csv(tmp_path):
 def test_an_empty_folder_is_an_error_not_an_empty_table(tmp_path):
     with pytest.raises(FileNotFoundError, match="no run folders"):
         runs_markdown(tmp_path)
+
+
+def test_the_field_reference_lists_every_field_of_every_variant_with_its_default():
+    from afofc_drake.pages.tables import scenario_fields_markdown
+
+    text = scenario_fields_markdown()
+    for row in ("| `observer.eps` | `0.01` | [s] observer time scale", "| `controller.gains.KP` | `[150.0, 150.0]` | [1/s^2]",
+                "| `controller.kp` | `[150.0, 150.0]` | [N m/rad] per joint", "**`controller: !Python`**",
+                "| `plant.file` | `''` |", "| `simulator.max_step_size` | `0.01` |", "| `payload.at_time` | `4` | [s]"):
+        assert row in text, row
+    assert "**`controller: !Fuzzy`** (the default)" in text and "**`controller: !Pd`** |" in text
+
+
+def test_a_compare_cell_reads_the_worst_joint_or_the_status(tmp_path):
+    from afofc_drake.pages.tables import compare_cell
+
+    path = tmp_path / "compare.csv"
+    path.write_text("controller,condition,status,steady_rms_q1,steady_rms_q2,message\n"
+                    "fuzzy,nominal,ok,0.00012,0.00051,\nfuzzy,noise,timeout,nan,nan,past 300 s\n")
+    assert compare_cell(path, "fuzzy", "nominal") == "0.00051 rad"
+    assert compare_cell(path, "fuzzy", "noise") == "timeout"
+    with pytest.raises(KeyError, match="'pd' \\| 'nominal'"):
+        compare_cell(path, "pd", "nominal")
