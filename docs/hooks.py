@@ -2,7 +2,8 @@
 ``docs/results/`` by ``afofc_drake.pages.tables`` (``docs/refresh_results.py`` rewrites those files).
 
 KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each),
-``tunes`` (tune folders), ``recovery`` (a recovery.csv) or ``include`` (a generated
+``tunes`` (tune folders), ``timings`` (the wall times of the studies below PATH), ``recovery`` (a
+recovery.csv) or ``include`` (a generated
 markdown file, such as compare.md, put in as it is). A missing file fails the build.
 
 ``<!-- fields: scenario -->`` is the table of every scenario field, read from the dataclasses themselves, and
@@ -17,6 +18,7 @@ from afofc_drake.pages.tables import (
     recovery_markdown,
     runs_markdown,
     scenario_fields_markdown,
+    timings_markdown,
     tunes_markdown,
 )
 
@@ -35,6 +37,8 @@ def _table(match: re.Match) -> str:
         return tunes_markdown(path)
     if kind == "recovery":
         return recovery_markdown(path)
+    if kind == "timings":
+        return timings_markdown(path)
     if kind == "include":
         return path.read_text()
     raise ValueError(f"unknown results marker kind {kind!r} (runs, recovery, include)")

@@ -8,13 +8,16 @@ The tunes (docs/results/tune/) take longer and are rewritten by ``docs/refresh_t
 """
 
 import argparse
+import json
+import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
-from afofc_drake.pages.tables import COMMAND_FILE
+from afofc_drake.pages.tables import COMMAND_FILE, WALL_FILE
 
 DOCS_RESULTS = Path(__file__).parent / "results"
 ARM_PRESETS = ("ur5-output-feedback", "double-pendulum-output-feedback")
@@ -32,7 +35,7 @@ FIGURES = {"compare/compare.png": "compare.png", "compare/payload_errors.png": "
            "reproduce/recovery/recovery.png": "recovery.png",
            "reproduce/runs/paper-output-feedback/tracking.png": "paper-output-feedback.png",
            "reproduce/runs/tuned-output-feedback/tracking.png": "tuned-output-feedback.png"}
-KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", COMMAND_FILE)
+KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", COMMAND_FILE, WALL_FILE)
 
 
 def main() -> int:
@@ -46,7 +49,12 @@ def main() -> int:
         for command in (["reproduce", "--out", f"{tmp}/reproduce"],
                         ["compare", "--out", f"{tmp}/compare", "--run-timeout", "300"],
                         ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"]):
+            start = time.perf_counter()
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
+            shown = " ".join(word if not word.startswith(tmp) else "F" for word in ["afofc", *command])
+            (Path(command[command.index("--out") + 1]) / WALL_FILE).write_text(json.dumps(
+                {"command": f"{shown} --workers {args.workers}", "wall_s": time.perf_counter() - start,
+                 "workers": int(args.workers), "cores": os.cpu_count()}) + "\n")
         for preset in ARM_PRESETS:
             subprocess.run([*afofc, "run", preset, "--out", f"{tmp}/arms/{preset}"], check=True)
         for name, plant in GENERIC_ARMS.items():

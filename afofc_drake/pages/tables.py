@@ -55,6 +55,25 @@ def recovery_markdown(csv_path) -> str:
 
 
 COMMAND_FILE = "command.txt"  # beside a run's data in docs/results: the command line that made it
+WALL_FILE = "wall.json"  # beside a study's data in docs/results: {"command", "wall_s", "workers", "cores"}
+
+
+def timings_markdown(results_dir) -> str:
+    """How long each study took where its result files were made: one row per ``wall.json`` under
+    ``results_dir`` (reproduce, compare), then one per tune folder (its calls.json)."""
+    rows = ["| command | wall time | workers | cores |", "|---|---|---|---|"]
+    for path in sorted(Path(results_dir).glob(f"*/{WALL_FILE}")):
+        w = json.loads(path.read_text())
+        rows.append(f"| `{w['command']}` | {w['wall_s'] / 60:.1f} min | {w['workers']} | {w['cores']} |")
+    for folder in _folders(Path(results_dir) / "tune", COMMAND_FILE, "tune"):
+        calls = [c for c in json.loads((folder / TUNE_CALLS).read_text()) if c["trials_run"]]
+        command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
+        trials = sum(c["trials_run"] for c in calls)
+        rows.append(f"| `{command}` ({trials} trials) | {sum(c['wall_s'] for c in calls) / 60:.1f} min | "
+                    f"{', '.join(sorted({str(c['workers']) for c in calls}))} | |")
+    if len(rows) == 2:
+        raise FileNotFoundError(f"no {WALL_FILE} nor tune folder under {results_dir}")
+    return "\n".join(rows) + "\n"
 
 
 def arms_markdown(runs_dir) -> str:
