@@ -10,7 +10,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import DiagramBuilder, OutputPort
+from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Saturation, Sine
 
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits
@@ -46,9 +46,10 @@ def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np
 
 
 def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturbance: DisturbanceConfig,
-                  plant_config: PlantConfig, tau: OutputPort, plant: MultibodyPlant,
+                  plant_config: PlantConfig, tau: OutputPort, plant: MultibodyPlant, torque_input: InputPort,
                   friction: FrictionConfig | None = None) -> OutputPort:
-    """Blocks [``actuator_limit``] [, ``disturbance``, ``disturbed_torque``]; returns the applied-torque port."""
+    """Blocks [``actuator_limit``] [, ``disturbance``, ``disturbed_torque``], connected to ``torque_input`` (the
+    plant's torque in velocity order, ``diagrams.plant.AddedPlant``); returns the applied-torque port."""
     add = builder.AddNamedSystem
     n = plant.num_velocities()
     limits = actuator_limits(actuation, plant_config)
@@ -73,7 +74,7 @@ def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturban
         with_friction = add("torque_with_friction", Adder(2, n))
         builder.Connect(tau, with_friction.get_input_port(0))
         builder.Connect(joint_friction.get_output_port(), with_friction.get_input_port(1))
-        builder.Connect(with_friction.get_output_port(), plant.get_actuation_input_port())
+        builder.Connect(with_friction.get_output_port(), torque_input)
         return tau  # the logged applied torque is the actuator's; friction is the plant's
-    builder.Connect(tau, plant.get_actuation_input_port())
+    builder.Connect(tau, torque_input)
     return tau

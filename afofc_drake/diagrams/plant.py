@@ -1,22 +1,48 @@
 """The plant slot: the scenario's arm as a continuous MultibodyPlant, at rest at the home posture.
 
-Contract: the returned plant's ``get_state_output_port()`` gives (q [rad], q' [rad/s]) (2n) and its
-``get_actuation_input_port()`` takes the applied torque (n) [N m], actuator order = velocity order.
+Contract: ``AddedPlant.plant.get_state_output_port()`` gives (q [rad], q' [rad/s]) (2n), and
+``AddedPlant.torque_input`` takes the applied torque (n) [N m] in velocity order. A file whose actuators are
+declared in another order than its joints' (a URDF's transmissions, or its joints out of tree order) gets a
+``MatrixGain`` ``actuator_order`` in front of the plant's actuation port: each actuator is fed its own joint's
+torque.
 """
+
+import dataclasses
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, InputPort
+from pydrake.systems.primitives import MatrixGain
 
 from afofc_drake.models.plant_config import PlantConfig, make_loop_plant
 from afofc_drake.validation import InputError
 
 
-def add_plant(builder: DiagramBuilder, config: PlantConfig, home) -> MultibodyPlant:
-    """Add the block ``plant``; its default state is (``home`` [rad], 0), where the reference starts too."""
-    plant = builder.AddNamedSystem("plant", make_loop_plant(config))
+@dataclasses.dataclass
+class AddedPlant:
+    plant: MultibodyPlant
+    torque_input: InputPort  # (n) [N m] the applied torque, in velocity order
+
+
+def actuator_order(plant: MultibodyPlant, where: str = "plant") -> np.ndarray | None:
+    """B^T, the map from velocity order to actuator order (u = B^T tau, B = ``MakeActuationMatrix()``), or None
+    when the actuators are in velocity order already. InputError unless there is exactly one actuator per joint."""
+    B = plant.MakeActuationMatrix()
     n = plant.num_velocities()
-    if not np.array_equal(plant.MakeActuationMatrix(), np.eye(n)):
-        raise InputError(f"plant: the actuators of {config} are not one per joint in velocity order")
+    if B.shape != (n, n) or not (np.all(np.isin(B, (0.0, 1.0))) and np.all(B.sum(0) == 1) and np.all(B.sum(1) == 1)):
+        raise InputError(f"{where}: the arm needs exactly one actuator on each of its {n} joints; it has "
+                         f"{B.shape[1]} actuators on {int(np.count_nonzero(B.sum(1)))} joints")
+    return None if np.array_equal(B, np.eye(n)) else B.T
+
+
+def add_plant(builder: DiagramBuilder, config: PlantConfig, home) -> AddedPlant:
+    """Add the block ``plant`` [and ``actuator_order``]; its default state is (``home`` [rad], 0), where the
+    reference starts too."""
+    plant = builder.AddNamedSystem("plant", make_loop_plant(config))
     plant.SetDefaultPositions(home)
-    return plant
+    order = actuator_order(plant, f"plant ({config})")
+    if order is None:
+        return AddedPlant(plant, plant.get_actuation_input_port())
+    mapping = builder.AddNamedSystem("actuator_order", MatrixGain(order))
+    builder.Connect(mapping.get_output_port(), plant.get_actuation_input_port())
+    return AddedPlant(plant, mapping.get_input_port())

@@ -86,7 +86,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         scenario = dataclasses.replace(scenario, feedback=feedback)
     validate_scenario(scenario)
     builder = DiagramBuilder()
-    plant = add_plant(builder, scenario.plant, home=scenario.home)
+    added = add_plant(builder, scenario.plant, home=scenario.home)
+    plant = added.plant
     n = plant.num_velocities()
     h = scenario.sampling.period
     # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
@@ -106,7 +107,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
                               plant_effort_limits(scenario.plant), h, n)
     controller = add_controller(builder, scenario.controller, inputs)
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
-                            scenario.friction)
+                            added.torque_input, scenario.friction)
 
     sources = {
         "state": state,

@@ -12,13 +12,14 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 
-from afofc_drake.models.robots import Robot
+from afofc_drake.models.robots import Robot, effort_limits
 
 ATOL = 1e-9
 RTOL_LARGE = 1e-9
 SKEW_TOL = 1e-6  # M' by central differences (h = 1e-6): O(h^2) truncation plus round-off / h
 Q_RANGE = np.pi  # [rad] samples |q| <= pi
 V_RANGE = 5.0  # [rad/s] samples |v| <= 5
+TAU_RANGE = 10.0  # [N m] samples |tau_j| <= min(this, the joint's effort limit)
 
 
 @dataclasses.dataclass
@@ -113,7 +114,8 @@ class _Evaluators:
 
 
 def check_model(robot: Robot, samples: int = 200, seed: int = 0) -> CheckReport:
-    """Largest differences over seeded random states |q| <= pi, |v| <= 5 rad/s."""
+    """Largest differences over seeded random states |q| <= pi, |v| <= 5 rad/s, and torques within
+    +-min(TAU_RANGE, the joint's effort limit)."""
     if samples < 1:
         raise ValueError(f"samples must be >= 1, got {samples}")
     ev = _Evaluators(robot)
@@ -128,11 +130,13 @@ def check_model(robot: Robot, samples: int = 200, seed: int = 0) -> CheckReport:
         diffs[key] = max(diffs.get(key, 0.0), float(np.max(np.abs(a - b))))
         scale[quantity] = max(scale.get(quantity, 0.0), float(np.max(np.abs(a))))
 
+    # Within each joint's effort limit: Drake clips an actuation beyond it, Pinocchio's ABA does not.
+    torque_range = np.minimum(TAU_RANGE, effort_limits(robot.plant))
     h = 1e-6
     for _ in range(samples):
         q = rng.uniform(-Q_RANGE, Q_RANGE, n)
         v = rng.uniform(-V_RANGE, V_RANGE, n)
-        tau = rng.uniform(-10.0, 10.0, n)
+        tau = rng.uniform(-1.0, 1.0, n) * torque_range
         dM, dCv, dG = ev.drake(q, v)
         pM, pCv, pG = ev.pinocchio(q, v)
         record("M", "pinocchio-drake", pM, dM)

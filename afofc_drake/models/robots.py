@@ -36,6 +36,7 @@ PAPER_ARM_URDF = Path(__file__).with_name("paper_arm.urdf")
 
 def _add_missing_actuators(plant: MultibodyPlant, effort_limits: dict | None = None) -> None:
     # URDFs without <transmission> (the double pendulums, most files of a user's own) give Drake no actuators.
+    # In the file's joint order, which may differ from the velocity order: diagrams.plant maps them.
     actuated = {plant.get_joint_actuator(i).joint().index() for i in plant.GetJointActuatorIndices()}
     for i in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(i))

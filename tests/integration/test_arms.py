@@ -3,9 +3,11 @@ actuation, the UR5 and double-pendulum presets, and bad input for arms of other 
 
 import dataclasses
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
+from pydrake.systems.primitives import MatrixGain
 
 from afofc_drake.laws.fuzzy import (
     MAX_FULL_GRID_RULES,
@@ -250,3 +252,89 @@ def test_replays_of_library_arms_embed_their_geometry():
     # where Drake cannot read a mesh format, spheres stand in
     fallback = _simple_geometry('<visual><geometry><mesh filename="package://x/y.abc"/></geometry></visual>')
     assert "<mesh" not in fallback and '<sphere radius="0.04"/>' in fallback
+
+
+def _reordered_arm(tmp_path, transmissions: bool) -> Path:
+    """The three-link example with its joints declared child first (Drake's joint order is then the reverse of
+    the tree's velocity order) and, with ``transmissions``, one transmission a joint, also child first."""
+    import re
+
+    text = (Path(__file__).resolve().parents[2] / "examples" / "three_link_arm.urdf").read_text()
+    joints = re.findall(r"  <joint name=\"(?:upper_arm|forearm|hand)_joint\".*?</joint>\n", text)
+    for joint in joints:
+        text = text.replace(joint, "")
+    extra = "".join(reversed(joints))
+    if transmissions:
+        extra += "".join(f'  <transmission name="{j}_tr"><type>transmission_interface/SimpleTransmission</type>'
+                         f'<joint name="{j}"/><actuator name="{j}_motor"/></transmission>\n'
+                         for j in ("hand_joint", "forearm_joint", "upper_arm_joint"))
+    path = tmp_path / ("with_transmissions.urdf" if transmissions else "reordered.urdf")
+    path.write_text(text.replace("</robot>", extra + "</robot>"))
+    return path
+
+
+def test_an_arm_whose_actuators_are_out_of_joint_order_runs_as_the_same_arm_in_order(tmp_path):
+    """Each actuator is mapped to its joint: the loop on the reordered file equals the loop on the example."""
+    example = Path(__file__).resolve().parents[2] / "examples" / "three_link_arm.urdf"
+    short = ["duration=0.5", "steady_start=0.25", "controller=!Pd {kp: [400], kd: [40]}", "feedback=state"]
+    scenarios = [load_scenario("arm-output-feedback", [f"plant=!UrdfArm {{file: {path}}}", *short])
+                 for path in (example, _reordered_arm(tmp_path, transmissions=False))]
+    loops = [make_state_feedback_diagram(s) for s in scenarios]
+    assert [any(s.get_name() == "actuator_order" for s in loop.diagram.GetSystems()) for loop in loops] == [False, True]
+    runs = [simulate(loop) for loop in loops]
+    assert all(r.metrics["status"] == "ok" for r in runs), [r.metrics["message"] for r in runs]
+    np.testing.assert_allclose(runs[1].arrays["q"], runs[0].arrays["q"], rtol=0, atol=1e-9)
+
+
+def test_a_plant_with_transmissions_out_of_order_gets_its_actuators_mapped(tmp_path):
+    """Drake reads the transmissions as they are (actuator k on the k-th declared one): ``actuator_order``
+    feeds each actuator its own joint's torque, and the accelerations equal the in-order plant's."""
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from afofc_drake.diagrams.plant import actuator_order
+    from afofc_drake.models.robots import weld_root
+
+    def accelerations(path, tau):
+        builder = DiagramBuilder()
+        plant = builder.AddSystem(MultibodyPlant(0.0))
+        text = Path(path).read_text().replace('type="prismatic"', 'type="fixed"')  # the finger: not a joint here
+        (model,) = Parser(plant).AddModelsFromString(text, "urdf")
+        weld_root(plant, model)
+        if plant.num_actuators() == 0:
+            for name in ("upper_arm_joint", "forearm_joint", "hand_joint"):
+                plant.AddJointActuator(name, plant.GetJointByName(name))
+        plant.Finalize()
+        order = actuator_order(plant)
+        source = builder.AddSystem(ConstantVectorSource(tau))
+        if order is None:
+            builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
+        else:
+            gain = builder.AddSystem(MatrixGain(order))
+            builder.Connect(source.get_output_port(), gain.get_input_port())
+            builder.Connect(gain.get_output_port(), plant.get_actuation_input_port())
+        diagram = builder.Build()
+        context = diagram.CreateDefaultContext()
+        plant.SetPositions(plant.GetMyMutableContextFromRoot(context), [0.3, -0.5, 0.8])
+        return order, diagram.EvalTimeDerivatives(context).CopyToVector()[3:6]
+
+    tau = np.array([5.0, -2.0, 0.5])  # velocity order: upper arm, forearm, hand
+    order, mapped = accelerations(_reordered_arm(tmp_path, transmissions=True), tau)
+    assert order is not None and not np.array_equal(order, np.eye(3)), "the file's actuators are out of order"
+    _, in_order = accelerations(Path(__file__).resolve().parents[2] / "examples" / "three_link_arm.urdf", tau)
+    np.testing.assert_allclose(mapped, in_order, rtol=1e-12)
+
+
+def test_check_model_draws_torques_within_each_joints_effort_limit(tmp_path):
+    """A correct file with a joint limited below 10 N m passes (Drake clips beyond the limit, Pinocchio does
+    not); the three-link example's hand is limited to 20 N m, here to 8."""
+    from afofc_drake.models import UrdfArm, load_urdf_arm
+    from afofc_drake.models.crosscheck import check_model
+
+    text = (Path(__file__).resolve().parents[2] / "examples" / "three_link_arm.urdf").read_text()
+    path = tmp_path / "weak_wrist.urdf"
+    path.write_text(text.replace('effort="20"', 'effort="8"'))
+    report = check_model(load_urdf_arm(UrdfArm(file=str(path))), samples=30)
+    assert report.ok, report.table()
