@@ -43,8 +43,15 @@ def _metrics_table(metrics: dict) -> str:
     if "theta_min" in metrics:  # the fuzzy controller's parameters
         lines.append(f"theta range [N m]   {metrics['theta_min']:.4g} .. {metrics['theta_max']:.4g}"
                      f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
+    if "joint_torque_bound" in metrics:  # the controller's own budget per joint, and the share of the window at it
+        lines.append(f"{'budget [N m]':<20}" + "".join(f"{v:12.4g}" for v in metrics["joint_torque_bound"]))
+        lines.append(f"{'at budget [%]':<20}" + "".join(f"{100 * v:12.0f}" if v == v else f"{'-':>12}"
+                                                        for v in metrics.get("time_at_bound", [])))
     lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
                  f"{metrics['integrator']['num_steps_taken']} steps")
+    warnings = metrics.get("warnings", [])
+    lines.append(f"status: {metrics['status']}" + (f", {len(warnings)} warning(s):" if warnings else ""))
+    lines += [f"  warning: {w}" for w in warnings]
     return "\n".join(lines)
 
 

@@ -20,6 +20,7 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.4em 0; }
 iframe { width: 100%; height: 560px; border: 1px solid #bbb; }
 pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
 .status-ok { color: #176f2c; } .status-failed, .status-timeout { color: #b00020; font-weight: bold; }
+.status-warning { color: #9a5b00; font-weight: bold; }
 .note { background: #fff8e1; border-left: 4px solid #f0b400; padding: 0.5em 1em; }
 """
 
@@ -57,7 +58,15 @@ def run_report(result, figures: list[str], replay: str | None) -> str:
              f"<b>{html.escape(controller_name(s.controller))}</b>, {html.escape(s.feedback)} feedback, {s.duration:g} s simulated.</p>"),
              f"<p class=\"status-{html.escape(status)}\">status: {html.escape(status)}"
              + (f": {html.escape(m.get('message', ''))}" if status != "ok" else "") + "</p>",
+             *[f"<p class=\"status-warning\">warning: {html.escape(w)}</p>" for w in m.get("warnings", [])],
              "<h2>Metrics</h2>", f"<p>steady = t &ge; {s.steady_start:g} s.</p>", metrics_table(m)]
+    if "joint_torque_bound" in m:
+        n = len(m["joint_torque_bound"])
+        parts += ["<h3>Limits, per joint</h3>", table(["limit", *[f"joint {j + 1}" for j in range(n)]], [
+            ["the controller's budget [N m]", *[float(v) for v in m["joint_torque_bound"]]],
+            ["peak |tau| [N m]", *[float(v) for v in m.get("peak_torque", [])]],
+            ["steady window at the budget [%]", *[100 * float(v) for v in m.get("time_at_bound", [])]],
+            ["the file's effort limit [N m]", *[float(v) for v in m.get("effort_limits", [])]]])]
     extra = [(k, m[k]) for k in ("torque_bound", "theta_min", "theta_max", "theta_s_final", "wall_time_s",
                                  "real_time_factor", "t_end") if k in m]
     parts.append(table(["quantity", "value"], [[k, float(v)] for k, v in extra]))

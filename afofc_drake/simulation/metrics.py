@@ -38,3 +38,33 @@ def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
             "theta_s_final": float(arrays["theta_s"][-1]),
         })
     return metrics
+
+
+AT_BOUND_SHARE = 0.2  # [-] a joint whose |tau| sits at its budget this share of the steady window is flagged
+AT_BOUND_TOLERANCE = 1e-3  # [-] |tau_j| >= (1 - this) x its bound counts as at the bound
+
+
+def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound, lower, upper) -> dict:
+    """Where a run sits at its limits: per joint, the share of the steady window (t >= steady_start) that |tau_j|
+    spends at the controller's own bound ``joint_bound`` [N m] (NaN where it keeps none), and the warnings: a
+    joint at its bound for more than ``AT_BOUND_SHARE`` of that window, and a reference that reaches a joint's
+    position limit (``lower``, ``upper`` [rad]). A run with warnings can still read "ok"."""
+    bound = np.asarray(joint_bound, dtype=float)
+    steady = arrays["t"] >= steady_start
+    tau = np.abs(arrays["tau"][steady])
+    share = np.full(bound.size, np.nan)
+    finite = np.isfinite(bound)
+    if tau.shape[0]:
+        share[finite] = np.mean(tau[:, finite] >= (1 - AT_BOUND_TOLERANCE) * bound[finite], axis=0)
+    warnings = [f"joint {j + 1} sits at its torque budget ({bound[j]:.3g} N m) {100 * share[j]:.0f} % of the "
+                f"steady window: it needs more than the controller may give"
+                for j in range(bound.size) if share[j] > AT_BOUND_SHARE]
+    q_desired = arrays["q_desired"]
+    if q_desired.shape[0]:
+        reach_low, reach_high = q_desired.min(axis=0), q_desired.max(axis=0)
+        for j in range(q_desired.shape[1]):
+            if reach_low[j] < lower[j] or reach_high[j] > upper[j]:
+                warnings.append(f"the reference takes joint {j + 1} over its position limits: it swings over "
+                                f"[{reach_low[j]:.3g}, {reach_high[j]:.3g}] rad, the joint's range is "
+                                f"[{lower[j]:.3g}, {upper[j]:.3g}] rad")
+    return {"time_at_bound": share.tolist(), "warnings": warnings}

@@ -16,7 +16,7 @@ from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import compute_metrics
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags
 from afofc_drake.simulation.monitor import RunMonitor
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
 
@@ -111,4 +111,7 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
         "real_time_factor": simulator.get_context().get_time() / wall,
         "integrator": integrator_statistics(simulator),
     })
+    plant = loop.subsystem("plant")
+    metrics.update(limit_flags(arrays, scenario.steady_start, loop.joint_torque_bound,
+                               plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
     return RunResult(scenario, arrays, metrics)

@@ -1,5 +1,8 @@
 """The progress line says when the integrator's step has collapsed, and names the likely cause."""
 
+import numpy as np
+import pytest
+
 from afofc_drake.scenario import likely_causes, load_scenario
 from afofc_drake.simulation import ProgressReport, simulate
 
@@ -20,3 +23,21 @@ def test_a_collapsed_step_is_reported_with_the_likely_cause():
 def test_a_healthy_run_reports_no_collapse():
     report = ProgressReport(t=1.0, duration=16.0, wall=2.0, mean_step=0.005, collapsed=False, likely_cause="x")
     assert "collapsed" not in report.line() and "step 0.005 s" in report.line()
+
+
+def test_limit_flags_measure_the_share_at_the_budget_and_a_reference_beyond_the_limits():
+    from afofc_drake.simulation.metrics import limit_flags
+
+    t = np.linspace(0.0, 2.0, 201)  # steady window t >= 1: 101 samples
+    tau = np.column_stack([np.where(t >= 1.5, 10.0, 3.0), np.full_like(t, 2.0), np.full_like(t, -7.0)])
+    q_desired = np.column_stack([0.5 * np.sin(t), np.zeros_like(t), 1.2 * np.ones_like(t)])
+    flags = limit_flags({"t": t, "tau": tau, "q_desired": q_desired}, 1.0, [10.0, np.inf, 7.0],
+                        lower=[-1.0, -1.0, -1.0], upper=[1.0, 1.0, 1.0])
+    share = flags["time_at_bound"]
+    assert share[0] == pytest.approx(51 / 101) and np.isnan(share[1]) and share[2] == 1.0, share
+    assert len(flags["warnings"]) == 3, flags["warnings"]
+    assert flags["warnings"][0].startswith("joint 1 sits at its torque budget (10 N m) 50 %")
+    assert flags["warnings"][2].startswith("the reference takes joint 3 over its position limits")
+    calm = limit_flags({"t": t, "tau": 0.5 * tau, "q_desired": 0.5 * q_desired}, 1.0, [10.0, np.inf, 7.0],
+                       lower=[-1.0] * 3, upper=[1.0] * 3)
+    assert calm["warnings"] == [] and calm["time_at_bound"][0] == 0.0
