@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -45,7 +46,7 @@ def _metrics_table(metrics: dict) -> str:
                      f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
     if "joint_torque_bound" in metrics:  # the controller's own budget per joint, and the share of the window at it
         lines.append(f"{'budget [N m]':<20}" + "".join(f"{v:12.4g}" for v in metrics["joint_torque_bound"]))
-        lines.append(f"{'at budget [%]':<20}" + "".join(f"{100 * v:12.0f}" if v == v else f"{'-':>12}"
+        lines.append(f"{'at budget [%]':<20}" + "".join(f"{100 * v:12.0f}" if math.isfinite(v) else f"{'-':>12}"
                                                         for v in metrics.get("time_at_bound", [])))
     lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
                  f"{metrics['integrator']['num_steps_taken']} steps")
