@@ -166,7 +166,8 @@ def _cmd_tune(args) -> int:
     summary = run_tune(spec, args.out, workers=args.workers, scheduler=args.scheduler, run_timeout=args.run_timeout,
                        progress=Progress())
     best = f"trial {summary.best_trial}, {summary.best_value:.4g} rad" if summary.best_trial is not None else "none"
-    print(f"{summary.finished} trials finished ({summary.ran} this call, {summary.wall_s:.0f} s); best: {best}")
+    print(f"{summary.finished} trials finished ({summary.ran} this call, {summary.wall_s:.0f} s); best: {best}; "
+          f"the base scenario (trial 0): {summary.base_value:.4g} rad")
     print(f"wrote {args.out}/ ({TUNE_CSV}, {TUNE_BEST}, {REPORT_FILE})")
     return 0
 

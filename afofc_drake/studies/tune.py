@@ -93,6 +93,7 @@ class TuneSummary:
     best_trial: int | None
     wall_s: float
     trial_budget_s: float
+    base_value: float = math.nan  # [rad] the base trial's objective (inf when it failed or was infeasible)
 
 
 def load_tune_spec(path=None, text: str | None = None) -> TuneSpec:
@@ -176,6 +177,22 @@ def spec_hash(spec: TuneSpec, base: Scenario) -> str:
     """What the trials compute: the spec (less its trial count, which a resumed tune may raise) and the
     expanded base scenario (so an edited preset counts as another spec)."""
     return content_hash([yaml_dump_typed(dataclasses.replace(spec, trials=0)), dump_scenario(base)])
+
+
+BASE_ATTR = "base"  # user attribute of the trial that runs the base scenario itself (the first one)
+
+
+def base_params(base: Scenario, spec: TuneSpec) -> dict[str, float]:
+    """The base's own value of every searched field (a list field's first searched entry), for its trial."""
+    params = {}
+    for key, r in spec.space.items():
+        value = _field_value(base, key)
+        params[key] = float(value[(r.entries or [0])[0]] if isinstance(value, list) else value)
+    return params
+
+
+def _base_trial(study):
+    return next((t for t in study.trials if t.user_attrs.get(BASE_ATTR)), None)
 
 
 def _distributions(spec: TuneSpec) -> dict:
@@ -297,16 +314,27 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     with engine(client, workers, scheduler, needed=todo > 0) as running:
         if todo > 0:
             prepare_workers(running, [base])
-        if todo > 0 and budget is None:
-            # The base run's wall time sets each trial's budget: gains that track badly are also the stiff ones.
-            base_out = outcome_of(submit(running, base))
-            budget = max(spec.min_wall_budget, spec.wall_budget_factor * base_out["task_wall_s"])
-            if progress:
-                progress.say(f"base run: {base_out['metrics'].get('status')} in {base_out['task_wall_s']:.1f} s; "
-                             f"trial wall budget {budget:.0f} s")
-        slots = max(1, len(running.scheduler_info().get("workers", {}))) if todo > 0 else 1
         if progress and todo > 0:
             progress.start(spec.trials, spec.trials - todo)
+        if todo > 0 and _base_trial(study) is None:
+            # The base scenario is the first trial, so that best.yaml is never worse than where the user started;
+            # its wall time sets each trial's budget (gains that track badly are also the stiff ones).
+            study.enqueue_trial(base_params(base, spec), user_attrs={BASE_ATTR: True})
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", "Fixed parameter")  # the base's own value may lie outside the space
+                trial = study.ask(distributions)
+            status = _tell(study, trial, outcome_of(submit(running, base)), spec, n)
+            todo, ran = todo - 1, ran + 1
+            if progress:
+                progress.update(f"trial {trial.number} (the base)", status)
+            write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
+        base_trial = _base_trial(study)
+        if todo > 0 and budget is None:
+            budget = max(spec.min_wall_budget, spec.wall_budget_factor * base_trial.user_attrs["wall_time_s"])
+            if progress:
+                progress.say(f"base trial: {base_trial.user_attrs.get('status')} in "
+                             f"{base_trial.user_attrs['wall_time_s']:.1f} s; trial wall budget {budget:.0f} s")
+        slots = max(1, len(running.scheduler_info().get("workers", {}))) if todo > 0 else 1
         in_flight = {}
         while todo > 0 or in_flight:  # as many trials in flight as workers: Optuna asks with what it was told
             while todo > 0 and len(in_flight) < slots:
@@ -327,7 +355,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     best = _best(study)
     write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
     if best is not None:
-        scenario = apply_overrides(base, overrides_for(base, spec, best.params))
+        scenario = base if best.user_attrs.get(BASE_ATTR) else apply_overrides(base, overrides_for(base, spec, best.params))
         scenario = dataclasses.replace(scenario, description=f"{scenario.description} (afofc tune: trial "
                                                              f"{best.number}, {best.value:.4g} rad)")
         write_text_atomic(folder / TUNE_BEST, dump_scenario(scenario))
@@ -337,7 +365,17 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
                   "trial_budget_s": budget, "finished_after": len(_counted(study))})
     write_text_atomic(folder / TUNE_CALLS, json.dumps(calls, indent=2) + "\n")  # how long each call took
     return TuneSummary(folder, len(_counted(study)), ran, best.value if best else math.inf,
-                       best.number if best else None, time.perf_counter() - start, budget or float("nan"))
+                       best.number if best else None, time.perf_counter() - start, budget or float("nan"),
+                       _objective_of(_base_trial(study)))
+
+
+def _objective_of(trial) -> float:
+    """A trial's objective where it is feasible, inf otherwise (failed, infeasible), NaN for no trial."""
+    if trial is None:
+        return math.nan
+    if trial.value is None or trial.user_attrs.get("constraint", 0.0) > 0:
+        return math.inf
+    return float(trial.value)
 
 
 def _tell(study, trial, outcome: dict, spec: TuneSpec, n: int) -> str:
@@ -376,7 +414,11 @@ def write_tune_page(study, spec: TuneSpec, folder: Path, best) -> Path:
     if completed:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # Optuna's matplotlib plots are marked experimental
-            ovm.plot_optimization_history(study)
+            ax = ovm.plot_optimization_history(study)
+            base_value = _objective_of(_base_trial(study))
+            if math.isfinite(base_value):
+                ax.axhline(base_value, color="0.3", linestyle="--", label=f"the base (trial 0): {base_value:.3g}")
+                ax.legend()
             plt.gcf().set_size_inches(8, 4.5)
             plt.tight_layout()
             plt.savefig(folder / TUNE_HISTORY, dpi=110)
@@ -389,7 +431,9 @@ def write_tune_page(study, spec: TuneSpec, folder: Path, best) -> Path:
         figures = [TUNE_HISTORY, TUNE_SLICE]
     summary = (f"best: trial {best.number}, worst joint's steady RMS error {best.value:.4g} rad; its scenario: "
                f"<a href=\"{TUNE_BEST}\">{TUNE_BEST}</a>") if best else "no feasible trial yet"
-    intro = (f"{summary}. Objective: the worst joint's steady RMS error, minimised; failed and infeasible trials are "
+    base_value = _objective_of(_base_trial(study))
+    intro = (f"{summary}; the base scenario, trial 0 (dashed in the history): {base_value:.4g} rad. "
+             "Objective: the worst joint's steady RMS error, minimised; failed and infeasible trials are "
              f"rows with their reason. The spec: <a href=\"{TUNE_SPEC}\">{TUNE_SPEC}</a>; the rows: "
              f"<a href=\"{TUNE_CSV}\">{TUNE_CSV}</a>.")
     return write_page(folder / REPORT_FILE, csv_page(f"afofc tune: {folder.name}", intro,

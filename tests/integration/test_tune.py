@@ -91,3 +91,27 @@ def test_the_torque_constraint_reads_the_effort_limits_and_the_spec_limit():
     assert torque_violation(metrics, None) == pytest.approx(100 / 150 - 1)
     assert torque_violation(metrics, 50.0) == pytest.approx(1.0)
     assert torque_violation({"peak_applied_torque": [1.0], "effort_limits": [float("inf")]}, None) < 0
+
+
+def test_the_base_is_the_first_trial_so_the_best_is_never_worse_than_the_start(tmp_path, capsys):
+    """A space of hopeless gains: every searched trial is worse than the base, and best.yaml is the base itself."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("""
+base: tuned-output-feedback
+set: ["duration=2", "steady_start=1"]
+space:
+  controller.fuzzy.gamma: {low: 1.0, high: 10.0, log: true}
+trials: 3
+seed: 0
+""")
+    out = tmp_path / "tune"
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    rows = _rows(out)
+    assert [r["trial"] for r in rows][0] == "0" and float(rows[0]["controller.fuzzy.gamma"]) == 1.93e7
+    base = float(rows[0]["objective"])
+    assert all(float(r["objective"]) > base for r in rows[1:]), rows
+    printed = capsys.readouterr().out
+    assert f"best: trial 0, {base:.4g} rad; the base scenario (trial 0): {base:.4g} rad" in printed, printed
+    assert main(["run", str(out / TUNE_BEST), "--out", str(tmp_path / "best")]) == 0
+    metrics = json.loads((tmp_path / "best" / "metrics.json").read_text())
+    assert repr(max(metrics["steady_rms_error"])) == rows[0]["objective"]
