@@ -176,7 +176,7 @@ def _cmd_compare(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.studies.compare import BASE, default_spec, load_compare_spec, run_compare, save_compare
+    from afofc_drake.studies.compare import BASE, default_spec, load_compare_spec, run_compare
     from afofc_drake.studies.engine import Progress
 
     if args.spec is not None:  # the spec's own base, unless --base is given
@@ -186,9 +186,9 @@ def _cmd_compare(args) -> int:
         base = load_scenario(args.base or BASE, args.set or [])
         spec = load_compare_spec(default_spec(base))
     require_writable(args.out)
-    rows, traces = run_compare(base, spec, workers=args.workers, scheduler=args.scheduler, progress=Progress(),
-                               run_timeout=args.run_timeout)
-    folder = save_compare(rows, traces, args.out)
+    run_compare(base, spec, args.out, workers=args.workers, scheduler=args.scheduler, progress=Progress(),
+                run_timeout=args.run_timeout)
+    folder = Path(args.out)
     print((folder / COMPARE_TABLE).read_text(), end="")
     print(f"wrote {folder}/ ({COMPARE_CSV}, {COMPARE_TABLE}, {COMPARE_CHART}, {COMPARE_TRACES})")
     return 0
@@ -307,7 +307,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--base", help="base scenario (default: the spec's base; tuned-output-feedback without --spec)")
     p.add_argument("--spec", help="controllers x conditions YAML (default: the two-link spec for the paper's arms, "
                                   "the any-arm spec otherwise; both in afofc_drake/studies/specs/)")
-    p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
+    p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout; "
+                                                               "default: derived from the base run's wall time)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     _add_engine_options(p)
     p.set_defaults(func=_cmd_compare)

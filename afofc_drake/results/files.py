@@ -15,7 +15,7 @@ RUNS_DIR = "runs"  # one run folder per case (sweep --keep-logs, reproduce)
 SWEEP_CSV, SWEEP_SPEC, SWEEP_FIGURE = "sweep.csv", "sweep.yaml", "summary.png"
 COMPARE_CSV, COMPARE_TABLE, COMPARE_CHART, COMPARE_TRACES = "compare.csv", "compare.md", "compare.png", \
     "nominal_errors.png"
-COMPARE_PAYLOAD = "payload_errors.png"
+COMPARE_PAYLOAD, COMPARE_SPEC = "payload_errors.png", "compare.yaml"
 RECOVERY_CSV, RECOVERY_FIGURE = "recovery.csv", "recovery.png"
 RECOVERY_DIR, INDEX_FILE = "recovery", "index.html"  # reproduce
 TUNE_SPEC, TUNE_STUDY, TUNE_CSV, TUNE_BEST = "tune.yaml", "study.journal", "trials.csv", "best.yaml"

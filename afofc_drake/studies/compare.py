@@ -1,6 +1,11 @@
 """Side by side: the fuzzy controller against computed torque, PD and Slotine-Li, under one set of
-conditions, on the sweep engine. Every controller runs the same plant, reference, sensing, logs
-and metrics: a controller and a condition are each a list of scenario overrides on one base.
+conditions, on the study engine. Every controller runs the same plant, reference, sensing, logs and metrics:
+a controller and a condition are each a list of scenario overrides on one base.
+
+spec -> cases (one a controller and condition) -> rows (compare.csv, appended as runs finish, so a killed
+comparison resumes without running a finished pair again; a folder of another spec is refused) -> page
+(compare.md, the figures, report.html). Each run has a wall budget, derived from the base run's wall time
+unless given, so that the comparison always ends.
 """
 
 import csv
@@ -9,32 +14,54 @@ import io
 import itertools
 import math
 import re
+import typing
 from pathlib import Path
 
 import numpy as np
+import yaml
+from pydrake.common.yaml import yaml_dump_typed
 
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits, two_link_arm_of
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors, plot_payload_errors
 from afofc_drake.pages.report import csv_page
-from afofc_drake.results.atomic import AtomicFolder
+from afofc_drake.results import load_result, save_result
+from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import (
     COMPARE_CHART,
     COMPARE_CSV,
     COMPARE_PAYLOAD,
+    COMPARE_SPEC,
     COMPARE_TABLE,
     COMPARE_TRACES,
     REPORT_FILE,
+    RUNS_DIR,
 )
-from afofc_drake.scenario import Scenario, apply_overrides, load_scenario, validate_scenario
-from afofc_drake.studies.engine import Case, Progress, engine, joint_values, load_spec, run_cases
+from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.scenario.loading import TAG, _TaggedLoader, explain
+from afofc_drake.studies.engine import (
+    Case,
+    Progress,
+    RowFile,
+    claim_folder,
+    content_hash,
+    engine,
+    joint_values,
+    load_spec,
+    outcome_of,
+    run_cases,
+    submit,
+)
 from afofc_drake.validation import InputError
 
 SPEC_DIR = Path(__file__).parent / "specs"
 TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
 BASE = "tuned-output-feedback"
 NOT_APPLICABLE = "n/a"  # a row's status where the controller or the condition cannot apply to the arm
-SIZED = re.compile(r"^([\w.]+)=(effort|inertia)\*([-+0-9.eE]+)$")  # field=effort*F, field=inertia*F
+# field=effort*F (per joint, F x its effort limit [N m]), field=inertia*F (per joint, F x its M_jj at home
+# [kg m^2]), field=mass*F (one value, F x the arm's moving mass [kg])
+SIZED = re.compile(r"^([\w.]+)=(effort|inertia|mass)\*([-+0-9.eE]+)$")
+TRACKS = 0.5  # [-] a cell tracks when its worst steady RMS error is below this x the smallest amplitude
 
 
 @dataclasses.dataclass
@@ -45,6 +72,53 @@ class CompareSpec:
     set: list[str] = dataclasses.field(default_factory=list)  # overrides for every run
     controllers: dict[str, list[str]] = dataclasses.field(default_factory=dict)
     conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
+    wall_budget_factor: float = 8.0  # [-] a run's wall budget = this x the base run's wall time
+    min_wall_budget: float = 20.0  # [s] ... and at least this
+
+
+def _field_exists(schema, parts: list[str]) -> bool:
+    """Whether some variant of ``schema`` has the dotted field ``parts`` (a union's every variant is tried)."""
+    if not parts:
+        return True
+    hint = typing.get_type_hints(schema).get(parts[0]) if dataclasses.is_dataclass(schema) else None
+    if hint is None:
+        return False
+    if typing.get_origin(hint) is dict:
+        return len(parts) <= 2
+    if hasattr(hint, "__fields__"):  # a C++ struct of Drake's (SimulatorConfig)
+        return len(parts) == 1 or (len(parts) == 2 and parts[1] in {f.name for f in hint.__fields__})
+    variants = [a for a in typing.get_args(hint) if dataclasses.is_dataclass(a)] \
+        if typing.get_origin(hint) is typing.Union else ([hint] if dataclasses.is_dataclass(hint) else [])
+    if not variants:
+        return len(parts) == 1
+    return any(_field_exists(v, parts[1:]) for v in variants)
+
+
+def check_override(item: str, where: str) -> None:
+    """InputError naming ``where`` when an override names a field no scenario has, or a tag no variant has (a
+    typo); a field that some variant has but this arm's does not is left for the case (a row ``n/a``)."""
+    key, sep, value = item.partition("=")
+    parts = key.strip().split(".")
+    if not sep or not _field_exists(Scenario, parts):
+        raise InputError(f"{where}: {item!r} names no scenario field ({'.'.join(parts)}); see docs/scenario.md")
+    if SIZED.match(item.replace(" ", "")):
+        return
+    try:
+        raw = yaml.load(value, Loader=_TaggedLoader)
+    except yaml.YAMLError as err:
+        raise InputError(f"{where}: {item!r} is not YAML: {' '.join(str(err).split())}") from err
+    if isinstance(raw, dict) and TAG in raw:
+        node = Scenario
+        for part in parts[:-1]:
+            node = typing.get_type_hints(node)[part]
+        hint = typing.get_type_hints(node)[parts[-1]] if dataclasses.is_dataclass(node) else None
+        variants = {a.__name__: a for a in typing.get_args(hint) if dataclasses.is_dataclass(a)}
+        if raw[TAG] not in variants:
+            raise InputError(f"{where}: {item!r}: unknown tag !{raw[TAG]}; one of "
+                             f"{', '.join('!' + v for v in variants)}")
+        found = explain(raw, variants[raw[TAG]], f"{key.strip()}.")
+        if found:
+            raise InputError(f"{where}: {found}")
 
 
 def load_compare_spec(path=None, text: str | None = None) -> CompareSpec:
@@ -55,6 +129,13 @@ def load_compare_spec(path=None, text: str | None = None) -> CompareSpec:
         raise InputError(f"{where}: name at least one controller and one condition")
     if "nominal" not in spec.conditions:
         raise InputError(f"{where}: conditions must include nominal (the traces figure and the reading use it)")
+    if not (spec.wall_budget_factor > 0 and spec.min_wall_budget > 0):
+        raise InputError(f"{where}: wall_budget_factor and min_wall_budget must be > 0")
+    for section in ("set", "controllers", "conditions"):
+        groups = {"": getattr(spec, section)} if section == "set" else getattr(spec, section)
+        for name, overrides in groups.items():
+            for item in overrides:
+                check_override(item, f"{where}: {section}{'.' + name if name else ''}")
     return spec
 
 
@@ -63,8 +144,16 @@ def default_spec(base: Scenario) -> Path:
     return TWO_LINK_SPEC if two_link_arm_of(base.plant) is not None else ANY_ARM_SPEC
 
 
+def moving_mass(plant) -> float:
+    """[kg] the mass of every body the arm's joints move."""
+    context = plant.CreateDefaultContext()
+    joints = [j for j in plant.GetJointIndices() if plant.get_joint(j).num_velocities() > 0]
+    return float(sum(plant.get_body(b).get_mass(context) for b in plant.GetBodiesKinematicallyAffectedBy(joints)))
+
+
 def sized_overrides(base: Scenario, overrides: list[str]) -> list[str]:
-    """``field=effort*F`` and ``field=inertia*F`` written out per joint for the base's arm; others unchanged.
+    """``field=effort*F`` and ``field=inertia*F`` written out per joint, ``field=mass*F`` as one value, for the
+    base's arm; others unchanged.
 
     InputError when the arm declares no effort limit on some joint."""
     out, robot = [], None
@@ -74,6 +163,10 @@ def sized_overrides(base: Scenario, overrides: list[str]) -> list[str]:
             out.append(item)
             continue
         field, source, factor = match.group(1), match.group(2), float(match.group(3))
+        if source == "mass":
+            robot = robot or make_loop_plant(base.plant)
+            out.append(f"{field}={factor * moving_mass(robot)!r}")
+            continue
         if source == "effort":
             values = plant_effort_limits(base.plant)
             if not np.all(np.isfinite(values)):
@@ -116,58 +209,127 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
     return cases, rows
 
 
-def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, workers=None, scheduler=None,
-                client=None, progress: Progress | None = None,
-                run_timeout: float | None = None) -> tuple[list[CompareRow], CompareTraces]:
-    """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with
-    its ``set``); returns the rows and the runs the figures need whole. A run past ``run_timeout`` [s] of wall
-    time is a row with status timeout."""
+KEYS = (("steady_rms", "steady_rms_error"), ("steady_max", "steady_max_error"), ("peak_torque", "peak_torque"),
+        ("peak_applied_torque", "peak_applied_torque"), ("torque_tv_per_s", "torque_tv_per_s"))
+
+
+SCALARS = ("theta_min", "theta_max")  # [N m] the fuzzy controller's parameters (NaN for the others)
+
+
+def csv_columns(num_joints: int) -> list[str]:
+    return ["run", "controller", "condition", "status", *[f"{name}_q{j + 1}" for name, _ in KEYS
+                                                           for j in range(num_joints)], *SCALARS, "wall_time_s",
+            "message"]
+
+
+def make_row(run: str, controller: str, condition: str, metrics: dict, num_joints: int) -> dict:
+    row = {"run": run, "controller": controller, "condition": condition, "status": metrics.get("status", "failed")}
+    for name, key in KEYS:
+        for j, value in enumerate(joint_values(metrics, key, num_joints)):
+            row[f"{name}_q{j + 1}"] = f"{value:.6g}"
+    for key in SCALARS:
+        row[key] = repr(float(metrics.get(key, float("nan"))))
+    row["wall_time_s"] = f"{float(metrics.get('wall_time_s', float('nan'))):.3g}"
+    row["message"] = metrics.get("message", "")
+    return row
+
+
+def row_metrics(row: dict, num_joints: int) -> dict:
+    """The metrics a row of compare.csv holds (what the table and the chart read)."""
+    metrics = {"status": row["status"], "message": row.get("message", ""), "wall_time_s": float(row["wall_time_s"])}
+    for name, key in KEYS:
+        metrics[key] = [float(row[f"{name}_q{j + 1}"]) for j in range(num_joints)]
+    metrics.update({key: float(row[key]) for key in SCALARS if math.isfinite(float(row.get(key) or "nan"))})
+    return metrics
+
+
+def _traced(case: Case) -> bool:
+    """The nominal and payload runs come back whole: the traces figures need their logs."""
+    return case.values["condition"] == "nominal" or case.scenario.payload.mass > 0
+
+
+def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, folder=None, workers=None,
+                scheduler=None, client=None, progress: Progress | None = None,
+                run_timeout: float | None = None) -> tuple[list["CompareRow"], CompareTraces]:
+    """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with its
+    ``set``) not yet in ``folder``'s compare.csv, appending each row as it finishes; then write the page. A run
+    past its wall budget (``run_timeout`` [s], else ``spec.wall_budget_factor`` x the base run's wall time, at
+    least ``spec.min_wall_budget``) is a row with status timeout. Returns every row and the traced runs."""
     if spec is None:
         spec = load_compare_spec(default_spec(base or load_scenario(BASE)))
     base = base if base is not None else load_scenario(spec.base)
     base = apply_overrides(base, spec.set)
-    cases, rows = compare_cases(base, spec)
-    traces = CompareTraces()
+    cases, not_applicable = compare_cases(base, spec)
+    folder = Path(folder)
+    n = base.num_joints
+    order = list(itertools.product(spec.controllers, spec.conditions))
+    slug = {f"{a} | {b}": f"{i:03d}" for i, (a, b) in enumerate(order)}
+    digest = content_hash([dump_scenario(base)] + [part for case in cases for part in (case.run, dump_scenario(
+        case.scenario))] + [f"{r.controller} | {r.condition}: {r.metrics['message']}" for r in not_applicable])
+    claim_folder(folder, COMPARE_SPEC, digest, yaml_dump_typed(spec), "comparison")
+    rows = RowFile(folder / COMPARE_CSV, csv_columns(n))
+    for r in not_applicable:
+        if f"{r.controller} | {r.condition}" not in rows.done:
+            rows.append(make_row(f"{r.controller} | {r.condition}", r.controller, r.condition, r.metrics, n))
+    todo = [case for case in cases if case.run not in rows.done]
     if progress:
-        progress.start(len(cases))
+        progress.start(len(cases), len(cases) - len(todo))
 
     def on_done(case, outcome):
-        rows.append(CompareRow(case.values["controller"], case.values["condition"], outcome["metrics"]))
         if outcome["result"] is not None:
-            kept = traces.nominal if case.values["condition"] == "nominal" else traces.payload
-            kept[case.values["controller"]] = outcome["result"]
+            save_result(outcome["result"], folder / RUNS_DIR / slug[case.run])
+        rows.append(make_row(case.run, case.values["controller"], case.values["condition"], outcome["metrics"], n))
         if progress:
             progress.update(case.run, outcome["metrics"].get("status", "failed"))
 
-    with engine(client, workers, scheduler) as running:
-        # The nominal and payload runs come back whole: the traces figures need their logs.
-        traced = [c for c in cases if c.values["condition"] == "nominal" or c.scenario.payload.mass > 0]
-        run_cases(traced, on_done, running, run_timeout, keep_result=True)
-        run_cases([c for c in cases if c not in traced], on_done, running, run_timeout)
-    order = {(a, b): i for i, (a, b) in enumerate(itertools.product(spec.controllers, spec.conditions))}
-    rows.sort(key=lambda r: order[(r.controller, r.condition)])
-    return rows, traces
+    with engine(client, workers, scheduler, needed=bool(todo)) as running:
+        budget = run_timeout
+        if todo and budget is None:
+            budget = _budget(spec, base, todo, rows, running, on_done)
+            if progress:
+                progress.say(f"run wall budget {budget:.0f} s ({spec.wall_budget_factor:g} x the base run's)")
+            todo = [case for case in todo if case.run not in rows.done]
+        run_cases([c for c in todo if _traced(c)], on_done, running, budget, keep_result=True)
+        run_cases([c for c in todo if not _traced(c)], on_done, running, budget)
+    by_pair = {(r["controller"], r["condition"]): r for r in rows.rows}
+    all_rows = [CompareRow(a, b, row_metrics(by_pair[(a, b)], n)) for a, b in order]
+    traces = CompareTraces()
+    for case in cases:
+        if _traced(case) and (folder / RUNS_DIR / slug[case.run]).is_dir():
+            kept = traces.nominal if case.values["condition"] == "nominal" else traces.payload
+            kept[case.values["controller"]] = load_result(folder / RUNS_DIR / slug[case.run])
+    save_compare(all_rows, traces, folder, track_limit=TRACKS * float(np.min(base.reference.amplitude)))
+    return all_rows, traces
 
 
-def _num_joints(rows: list[CompareRow]) -> int:
-    return max((len(r.metrics.get("steady_rms_error", [])) for r in rows), default=0) or 1
+def _budget(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile, client, on_done) -> float:
+    """A run's wall budget from the base run's wall time: the case that is the base itself when the spec has one
+    (run first, as a row, unless done), else the base alone."""
+    text = dump_scenario(base)
+    same = next((case for case in todo if dump_scenario(case.scenario) == text), None)
+    if same is not None:
+        outcome = outcome_of(submit(client, same.scenario, None, _traced(same)))
+        on_done(same, outcome)
+        wall = outcome["task_wall_s"]
+    else:
+        done = [r for r in rows.rows if r["status"] == "ok" and r["condition"] == "nominal"]
+        wall = outcome_of(submit(client, base))["task_wall_s"] if not done else min(float(r["wall_time_s"]) for r in done)
+    return max(spec.min_wall_budget, spec.wall_budget_factor * wall)
 
 
-def compare_csv(rows: list[CompareRow]) -> str:
+def compare_csv(rows: list["CompareRow"]) -> str:
+    """Every row as CSV text, in the spec's order (compare.csv holds them in the order they finished)."""
     n = _num_joints(rows)
-    keys = (("steady_rms", "steady_rms_error"), ("steady_max", "steady_max_error"), ("peak_torque", "peak_torque"),
-            ("peak_applied_torque", "peak_applied_torque"), ("torque_tv_per_s", "torque_tv_per_s"))
-    head = ["controller", "condition", "status"] + [f"{name}_q{j + 1}" for name, _ in keys for j in range(n)] + \
-        ["wall_time_s", "message"]
     buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(head)
+    writer = csv.DictWriter(buffer, csv_columns(n), lineterminator="\n")
+    writer.writeheader()
     for r in rows:
-        cells = [r.controller, r.condition, r.metrics.get("status", "failed")]
-        cells += [f"{v:.6g}" for _, key in keys for v in joint_values(r.metrics, key, n)]
-        cells += [f"{r.metrics.get('wall_time_s', float('nan')):.3g}", r.metrics.get("message", "")]
-        writer.writerow(cells)
+        writer.writerow(make_row(f"{r.controller} | {r.condition}", r.controller, r.condition, r.metrics, n))
     return buffer.getvalue()
+
+
+def _num_joints(rows: list["CompareRow"]) -> int:
+    return max((len(r.metrics.get("steady_rms_error", [])) for r in rows), default=0) or 1
 
 
 def _worst(metrics: dict) -> float:
@@ -175,16 +337,18 @@ def _worst(metrics: dict) -> float:
     return max(values) if metrics.get("status") == "ok" and all(np.isfinite(values)) else float("inf")
 
 
-def compare_table(rows: list[CompareRow]) -> str:
-    """Markdown: worst-joint steady RMS error [rad] per controller and condition, the best per condition bold."""
+def compare_table(rows: list[CompareRow], track_limit: float = math.inf) -> str:
+    """Markdown: worst-joint steady RMS error [rad] per controller and condition, the best per condition bold,
+    among the cells that track (worst error below ``track_limit`` [rad]): where none does, none is bold."""
     controllers = list(dict.fromkeys(r.controller for r in rows))
     conditions = list(dict.fromkeys(r.condition for r in rows))
     cell = {(r.controller, r.condition): r.metrics for r in rows}
     best = {c: min(controllers, key=lambda k: _worst(cell[(k, c)])) for c in conditions}
-    best = {c: k for c, k in best.items() if math.isfinite(_worst(cell[(k, c)]))}
+    best = {c: k for c, k in best.items() if _worst(cell[(k, c)]) < track_limit}
+    limit = f" (among the cells that track, below {track_limit:.3g} rad)" if math.isfinite(track_limit) else ""
     lines = [("Steady RMS tracking error [rad], worst joint (t >= steady_start); in brackets the peak |tau| the "
-             f"plant receives [N m]; **best** per condition; {NOT_APPLICABLE}: cannot apply to this arm (see "
-             f"{COMPARE_CSV})."), "",
+             f"plant receives [N m]; **best** per condition{limit}; {NOT_APPLICABLE}: cannot apply to this arm "
+             f"(see {COMPARE_CSV})."), "",
              "| controller | " + " | ".join(conditions) + " |", "|---" * (len(conditions) + 1) + "|"]
     for k in controllers:
         cells = []
@@ -199,20 +363,23 @@ def compare_table(rows: list[CompareRow]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def save_compare(rows: list[CompareRow], traces: CompareTraces, folder) -> Path:
+def save_compare(rows: list[CompareRow], traces: CompareTraces, folder, track_limit: float = math.inf) -> Path:
+    """The comparison's page into ``folder``, file by file (each written whole): compare.csv in the spec's
+    order, compare.md, the chart, the traces figures and report.html."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
     figures = [COMPARE_CHART, COMPARE_TRACES]
-    with AtomicFolder(folder) as tmp:
-        (tmp / COMPARE_CSV).write_text(compare_csv(rows))
-        (tmp / COMPARE_TABLE).write_text(compare_table(rows))
-        plot_compare_chart(rows, tmp / COMPARE_CHART)
-        plot_nominal_errors(traces.nominal, tmp / COMPARE_TRACES)
-        if traces.payload:
-            at_time = next(iter(traces.payload.values())).scenario.payload.at_time
-            plot_payload_errors(traces.payload, at_time, tmp / COMPARE_PAYLOAD)
-            figures.append(COMPARE_PAYLOAD)
-        (tmp / REPORT_FILE).write_text(csv_page(
-            "afofc compare: controllers side by side",
-            f"Every controller on the same plant, reference, sensing and metrics, under every condition. "
-            f"Data: <a href=\"{COMPARE_CSV}\">{COMPARE_CSV}</a>, table: <a href=\"{COMPARE_TABLE}\">{COMPARE_TABLE}</a>.",
-            compare_csv(rows), figures))
-    return Path(folder)
+    write_text_atomic(folder / COMPARE_CSV, compare_csv(rows))
+    write_text_atomic(folder / COMPARE_TABLE, compare_table(rows, track_limit))
+    plot_compare_chart(rows, folder / COMPARE_CHART)
+    plot_nominal_errors(traces.nominal, folder / COMPARE_TRACES)
+    if traces.payload:
+        at_time = next(iter(traces.payload.values())).scenario.payload.at_time
+        plot_payload_errors(traces.payload, at_time, folder / COMPARE_PAYLOAD)
+        figures.append(COMPARE_PAYLOAD)
+    write_text_atomic(folder / REPORT_FILE, csv_page(
+        "afofc compare: controllers side by side",
+        f"Every controller on the same plant, reference, sensing and metrics, under every condition. "
+        f"Data: <a href=\"{COMPARE_CSV}\">{COMPARE_CSV}</a>, table: <a href=\"{COMPARE_TABLE}\">{COMPARE_TABLE}</a>; "
+        f"the spec as run: <a href=\"{COMPARE_SPEC}\">{COMPARE_SPEC}</a>.", compare_csv(rows), figures))
+    return folder

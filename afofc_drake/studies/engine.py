@@ -13,8 +13,10 @@ Every study reads as spec -> cases -> rows -> page on this one engine:
 """
 
 import contextlib
+import csv
 import dataclasses
 import hashlib
+import io
 import os
 import sys
 import time
@@ -23,6 +25,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
 
+from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import Scenario, dump_scenario, validate_scenario
 from afofc_drake.scenario.loading import explain
 from afofc_drake.validation import InputError, yaml_syntax_error
@@ -114,6 +117,61 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool) -
         out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
     out["task_wall_s"] = time.perf_counter() - start
     return out
+
+
+def _csv_line(columns: list[str], row: dict) -> str:
+    buffer = io.StringIO()
+    csv.DictWriter(buffer, columns, lineterminator="\n").writerow(row)
+    return buffer.getvalue()
+
+
+def read_rows(path) -> list[dict]:
+    """The complete rows of a study's CSV (a line cut off by a kill is dropped)."""
+    path = Path(path)
+    if not path.is_file():
+        return []
+    text = path.read_text()
+    lines = text.splitlines(keepends=True)
+    if lines and not lines[-1].endswith("\n"):
+        lines = lines[:-1]
+    reader = csv.DictReader(io.StringIO("".join(lines)))
+    return [row for row in reader if row.get("wall_time_s") not in (None, "")]
+
+
+class RowFile:
+    """A study's CSV, appended a row at a time (flushed and fsynced) as runs finish, repaired of a cut-off last
+    line: a study killed half way keeps every finished row, and ``done`` says which runs to skip."""
+
+    def __init__(self, path: Path, columns: list[str], key: str = "run"):
+        self.path, self.columns, self.key = path, columns, key
+        self.rows = read_rows(path)
+        # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
+        header = ",".join(columns) + "\n"  # column names are dotted fields and plain words: no quoting
+        write_text_atomic(path, header + "".join(_csv_line(columns, r) for r in self.rows))
+        self.done = {r[key] for r in self.rows}
+
+    def append(self, row: dict) -> None:
+        with open(self.path, "a") as f:
+            f.write(_csv_line(self.columns, row))
+            f.flush()
+            os.fsync(f.fileno())
+        self.rows.append(row)
+        self.done.add(row[self.key])
+
+
+def claim_folder(folder: Path, spec_file: str, digest: str, spec_text: str, kind: str) -> None:
+    """Make ``folder`` a study's, writing its spec as ``spec_file`` under a first line ``# spec hash DIGEST``;
+    InputError when it holds another study's (another hash), so that rows of two specs never mix."""
+    existing = Path(folder) / spec_file
+    if existing.is_file():
+        text = existing.read_text()
+        first = text.splitlines()[0] if text else ""
+        if first != f"# spec hash {digest}":
+            raise InputError(f"{folder} holds another {kind} ({first.removeprefix('# ').strip() or 'no hash'}); "
+                             f"this spec has hash {digest}: use another --out")
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    write_text_atomic(existing, f"# spec hash {digest}\n" + spec_text)
+
 
 
 # What a client needs to reach a tls:// scheduler (dask's config, e.g. ~/.config/dask/*.yaml or DASK_* variables).

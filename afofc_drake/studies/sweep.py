@@ -13,11 +13,8 @@ its scenario and metrics.
 
 # No `from __future__ import annotations`: pydrake's YAML reader needs real types in SweepSpec.
 
-import csv
 import dataclasses
-import io
 import itertools
-import os
 import time
 from pathlib import Path
 
@@ -27,17 +24,19 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed
 from afofc_drake.pages import save_run_with_pages
 from afofc_drake.pages.plots import plot_sweep
 from afofc_drake.pages.report import csv_page, write_page
-from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
 from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario
 from afofc_drake.studies.engine import (
     Case,
     Progress,
+    RowFile,
     check_case,
+    claim_folder,
     content_hash,
     engine,
     joint_values,
     load_spec,
+    read_rows,
     run_cases,
 )
 from afofc_drake.validation import InputError
@@ -167,44 +166,6 @@ def make_row(case: Case, metrics: dict, num_joints: int) -> dict:
     return row
 
 
-def _csv_line(columns: list[str], row: dict) -> str:
-    buffer = io.StringIO()
-    csv.DictWriter(buffer, columns, lineterminator="\n").writerow(row)
-    return buffer.getvalue()
-
-
-def read_rows(path) -> list[dict]:
-    """The complete rows of a sweep.csv (a line cut off by a kill is dropped)."""
-    path = Path(path)
-    if not path.is_file():
-        return []
-    text = path.read_text()
-    lines = text.splitlines(keepends=True)
-    if lines and not lines[-1].endswith("\n"):
-        lines = lines[:-1]
-    reader = csv.DictReader(io.StringIO("".join(lines)))
-    return [row for row in reader if row.get("wall_time_s") not in (None, "")]
-
-
-class RowFile:
-    """sweep.csv, appended a row at a time (flushed and fsynced), repaired of a cut-off last line."""
-
-    def __init__(self, path: Path, columns: list[str]):
-        self.path, self.columns = path, columns
-        rows = read_rows(path)
-        # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
-        header = ",".join(columns) + "\n"  # column names are dotted fields and plain words: no quoting
-        write_text_atomic(path, header + "".join(_csv_line(columns, r) for r in rows))
-        self.done = {r["run"] for r in rows}
-
-    def append(self, row: dict) -> None:
-        with open(self.path, "a") as f:
-            f.write(_csv_line(self.columns, row))
-            f.flush()
-            os.fsync(f.fileno())
-        self.done.add(row["run"])
-
-
 # ---- the sweep ----------------------------------------------------------------------------------
 
 def write_sweep_page(folder: Path) -> Path:
@@ -233,15 +194,7 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
     cases = expand(spec)  # validates every scenario first
     folder = Path(folder)
     digest = spec_hash(cases)
-    spec_text = f"# spec hash {digest}\n" + dump_sweep_spec(spec)
-    existing = folder / SWEEP_SPEC
-    if existing.is_file():
-        first = existing.read_text().splitlines()[0] if existing.read_text() else ""
-        if first != f"# spec hash {digest}":
-            raise InputError(f"{folder} holds another sweep ({first.removeprefix('# ').strip() or 'no hash'}); "
-                             f"this spec has hash {digest}: use another --out")
-    folder.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(existing, spec_text)
+    claim_folder(folder, SWEEP_SPEC, digest, dump_sweep_spec(spec), "sweep")
     n = max(case.scenario.num_joints for case in cases)
     rows = RowFile(folder / SWEEP_CSV, csv_columns(list(spec.grid) + list(spec.random.fields), n))
     todo = [case for case in cases if case.run not in rows.done]

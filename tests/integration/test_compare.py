@@ -6,7 +6,7 @@ import io
 import numpy as np
 import pytest
 
-from afofc_drake.models import TwoLinkArm
+from afofc_drake.models import TwoLinkArm, make_loop_plant
 from afofc_drake.models.regressors import christoffel_coriolis, two_link_regressor
 from afofc_drake.scenario import apply_overrides, load_scenario
 from afofc_drake.simulation import simulate
@@ -18,7 +18,6 @@ from afofc_drake.studies.compare import (
     compare_table,
     load_compare_spec,
     run_compare,
-    save_compare,
 )
 from afofc_drake.systems.slotine_li_controller import SlotineLiController
 from afofc_drake.validation import InputError
@@ -97,7 +96,8 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     assert set(spec.conditions) >= {"nominal", "actuator limit 150 N m"}
     spec.conditions = {k: spec.conditions[k] for k in ("nominal", "actuator limit 150 N m")}
     CONTROLLERS = spec.controllers
-    rows, traces = run_compare(base, spec, workers=2)
+    folder = tmp_path / "compare"
+    rows, traces = run_compare(base, spec, folder, workers=2)
     assert len(rows) == 2 * len(CONTROLLERS) and set(traces.nominal) == set(CONTROLLERS) and not traces.payload
     for r in rows:
         m = r.metrics
@@ -111,7 +111,6 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
             assert f.lo - f.delta - 1e-9 <= m["theta_min"] and m["theta_max"] <= f.hi + f.delta + 1e-9
     for result in traces.nominal.values():
         assert all(np.all(np.isfinite(v)) for v in result.arrays.values())
-    folder = save_compare(rows, traces, tmp_path / "compare")
     table = (folder / "compare.md").read_text()
     body = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith("| controller")]
     assert len(body) == len(CONTROLLERS) and sum(line.count("**") for line in body) == 2 * 2  # one best a condition
@@ -154,3 +153,96 @@ def test_the_shipped_specs_apply_whole_to_their_arms(spec_path, base, shape):
     cases, na = compare_cases(load_scenario(base), spec)
     assert (len(spec.controllers), len(spec.conditions)) == shape and not na, [r.metrics["message"] for r in na]
     assert len(cases) == shape[0] * shape[1]
+
+
+def test_the_payload_is_sized_by_the_arms_moving_mass():
+    from afofc_drake.studies.compare import moving_mass
+
+    ur5 = load_scenario("arm-output-feedback", ["plant=!LibraryRobot {name: ur5}"])
+    cases, _ = compare_cases(ur5, load_compare_spec(ANY_ARM_SPEC))
+    payload = next(c.scenario.payload.mass for c in cases if c.values["condition"].startswith("payload"))
+    mass = moving_mass(make_loop_plant(ur5.plant))
+    assert 15.0 < mass < 20.0 and payload == pytest.approx(0.12 * mass, rel=1e-12), (mass, payload)
+
+
+@pytest.mark.parametrize("entry,message", [
+    ("controllers: {pd: ['controller=!Pd {}', controller.kpp=1]}", r"controllers.pd: 'controller.kpp=1' names no "),
+    ("controllers: {pd: ['controller=!Pdd {}']}", r"controllers.pd: 'controller=!Pdd \{\}': unknown tag !Pdd"),
+    ("controllers: {pd: ['controller=!Pd {kq: [1]}']}", r"controller.kq: unknown field \(did you mean kd\?\)"),
+    ("conditions: {nominal: [], noisy: [encoder.noise=0.1]}", r"conditions.noisy: 'encoder.noise=0.1' names no"),
+])
+def test_a_typo_in_a_compare_spec_is_one_line_before_any_run(entry, message):
+    base = {"controllers": "controllers: {pd: ['controller=!Pd {}']}", "conditions": "conditions: {nominal: []}"}
+    base[entry.split(":")[0]] = entry
+    with pytest.raises(InputError, match=message):
+        load_compare_spec(text="base: tuned-output-feedback\n" + "\n".join(base.values()) + "\n")
+
+
+def test_a_field_of_another_variant_is_not_a_typo_but_a_row_that_cannot_apply():
+    spec = load_compare_spec(text="base: tuned-output-feedback\ncontrollers: {pd: ['controller=!Pd {kp: [150], kd: [120]}']}\n"
+                                  "conditions: {nominal: [], heavy: [plant.m1=5.2]}\n")
+    _, na = compare_cases(load_scenario("ur5-output-feedback"), spec)
+    assert [(r.condition, r.metrics["status"]) for r in na] == [("heavy", NOT_APPLICABLE)]
+
+
+def test_no_best_is_marked_among_cells_that_all_fail_to_track():
+    from afofc_drake.studies.compare import CompareRow
+
+    ok = {"status": "ok", "peak_applied_torque": [1.0], "steady_rms_error": [1.1]}
+    rows = [CompareRow("a", "payload", ok), CompareRow("b", "payload", dict(ok, steady_rms_error=[1.3]))]
+    def bold_cells(table):
+        return sum(line.count("**") for line in table.splitlines() if line.startswith("| ") and "controller" not in line)
+
+    assert bold_cells(compare_table(rows)) == 2 and bold_cells(compare_table(rows, track_limit=0.25)) == 0
+
+
+SMALL_SPEC = """
+base: tuned-output-feedback
+set: [duration=1, steady_start=0.5]
+controllers:
+  fuzzy: []
+  pd: ["controller=!Pd {kp: [150], kd: [120]}", feedback=state]
+  ct: ["controller=!ComputedTorque {}", feedback=state]
+conditions:
+  nominal: []
+  noise: [encoder.noise_std=0.001]
+  delay: [encoder.delay_samples=1]
+"""
+
+
+@pytest.mark.slow
+def test_a_killed_comparison_resumes_without_running_a_finished_pair_again(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from afofc_drake.studies.engine import read_rows
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SMALL_SPEC)
+    out = tmp_path / "compare"
+    command = [sys.executable, "-m", "afofc_drake.cli", "compare", "--spec", str(spec), "--out", str(out),
+               "--workers", "1"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 180
+    while len(read_rows(out / "compare.csv")) < 3 and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    before = read_rows(out / "compare.csv")
+    assert 3 <= len(before) < 9, f"the kill should land mid-comparison, found {len(before)} rows"
+    from afofc_drake.cli import main
+
+    assert main(["compare", "--spec", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    after = read_rows(out / "compare.csv")
+    assert len(after) == 9 and len({r["run"] for r in after}) == 9, [r["run"] for r in after]
+    by_run = {r["run"]: r for r in after}
+    for row in before:  # a finished pair was kept as it was, not run again (its wall time is the first run's)
+        assert by_run[row["run"]] == row
+    assert (out / "compare.md").is_file() and (out / "nominal_errors.png").stat().st_size > 10_000
+    other = tmp_path / "other.yaml"
+    other.write_text(SMALL_SPEC.replace("duration=1", "duration=2"))
+    with pytest.raises(InputError, match="holds another comparison"):
+        run_compare(load_scenario("tuned-output-feedback"), load_compare_spec(other), out, workers=1)

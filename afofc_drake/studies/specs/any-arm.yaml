@@ -1,7 +1,8 @@
 # The comparison on any serial arm: the generic preset's fuzzy controller against computed torque, PD and
-# Slotine-Li. Values sized by the arm: `field=effort*F` is F x each joint's effort limit [N m], and
+# Slotine-Li. Values sized by the arm: `field=effort*F` is F x each joint's effort limit [N m],
 # `field=inertia*F` is F x each joint's M_jj at the home posture (gains per unit of inertia, as the fuzzy
-# controller's). A condition or controller that cannot apply to the arm is a row with its reason.
+# controller's), and `field=mass*F` is F x the arm's moving mass [kg] (the payload: 2 kg on the UR5). A condition
+# or controller that cannot apply to the arm is a row with its reason.
 base: arm-output-feedback
 controllers:
   fuzzy-output-feedback: [feedback=output]
@@ -24,5 +25,5 @@ conditions:
   noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
   actuator limit 50% of effort: [actuation.limit=listed, actuation.values=effort*0.5]
   friction 2% of effort: [friction.viscous=effort*0.02, friction.coulomb=effort*0.02]
-  payload 2 kg, t = 4 s: [payload.mass=2.0, payload.at_time=4.0]
+  payload 12% of the arm's mass, t = 4 s: [payload.mass=mass*0.12, payload.at_time=4.0]
   delay 1 ms: [encoder.delay_samples=1, encoder.sample_period=0.001]
