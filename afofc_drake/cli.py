@@ -324,6 +324,9 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as they finish
+
+
 def main(argv: list[str] | None = None) -> int:
     from afofc_drake.validation import InputError
 
@@ -334,6 +337,12 @@ def main(argv: list[str] | None = None) -> int:
         # Bad input is a one-line message; anything else is a bug, and keeps its traceback.
         print(f"afofc: error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        out = getattr(args, "out", None)
+        kept = (f"every finished row is kept in {out}/: the same command resumes" if args.command in RESUMABLE
+                else f"nothing was written{f' to {out}/' if out else ''}")
+        print(f"\nafofc: interrupted; {kept}", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -296,8 +296,6 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
              run_timeout: float | None = None, client=None, progress: Progress | None = None) -> TuneSummary:
     """Run the spec's trials not yet in ``folder``'s study, on the engine; write trials.csv, best.yaml and
     report.html."""
-    from distributed import wait
-
     base = check_spec(spec)  # every key checked before any trial starts
     folder = Path(folder)
     digest = spec_hash(spec, base)
@@ -343,7 +341,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
                 future = submit(running, scenario, budget)
                 in_flight[future.key] = (future, trial)
                 todo -= 1
-            done, _ = wait([f for f, _ in in_flight.values()], return_when="FIRST_COMPLETED")
+            done = _first_done([f for f, _ in in_flight.values()])
             for future in done:
                 _, trial = in_flight.pop(future.key)
                 status = _tell(study, trial, outcome_of(future), spec, n)
@@ -376,6 +374,17 @@ def _objective_of(trial) -> float:
     if trial.value is None or trial.user_attrs.get("constraint", 0.0) > 0:
         return math.inf
     return float(trial.value)
+
+
+def _first_done(futures: list) -> set:
+    """The futures done once the first one is, waiting in short slices so that Ctrl-C reaches this thread."""
+    from distributed import wait
+
+    while True:
+        try:
+            return wait(futures, timeout=0.5, return_when="FIRST_COMPLETED").done
+        except TimeoutError:
+            continue
 
 
 def _tell(study, trial, outcome: dict, spec: TuneSpec, n: int) -> str:

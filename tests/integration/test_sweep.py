@@ -183,3 +183,27 @@ def test_a_python_factory_that_fails_is_one_line_before_any_run(tmp_path):
         spec = sweep_spec_from_text(f"base: paper-state-feedback\nset: [\"controller={controller}\"]\n")
         with pytest.raises(InputError, match=message):
             expand(spec)
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_study_within_seconds_with_one_line_and_it_resumes(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: paper-state-feedback\nset: [duration=3, steady_start=1.5]\n"
+                    "grid: {observer.eps: [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08]}\n")
+    out = tmp_path / "sweep"
+    command = [sys.executable, "-m", "afofc_drake.cli", "sweep", str(spec), "--out", str(out), "--workers", "2"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               start_new_session=True)
+    deadline = time.monotonic() + 120
+    while len(read_rows(out / SWEEP_CSV)) < 2 and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
+    interrupted = time.monotonic()
+    _, err = process.communicate(timeout=30)
+    assert time.monotonic() - interrupted < 10 and process.returncode == 130, (process.returncode, err[-500:])
+    assert err.strip().splitlines()[-1] == (f"afofc: interrupted; every finished row is kept in {out}/: the same "
+                                            "command resumes")
+    kept = read_rows(out / SWEEP_CSV)
+    assert 2 <= len(kept) < 8
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    assert len(read_rows(out / SWEEP_CSV)) == 8
