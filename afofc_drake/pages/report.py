@@ -13,7 +13,8 @@ from afofc_drake.scenario import dump_scenario
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
-table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.92em; }
+table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.92em; display: block; max-width: 100%;
+        overflow-x: auto; }
 th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }
 td.num { text-align: right; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.4em 0; }

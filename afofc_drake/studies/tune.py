@@ -446,4 +446,34 @@ def write_tune_page(study, spec: TuneSpec, folder: Path, best) -> Path:
              f"rows with their reason. The spec: <a href=\"{TUNE_SPEC}\">{TUNE_SPEC}</a>; the rows: "
              f"<a href=\"{TUNE_CSV}\">{TUNE_CSV}</a>.")
     return write_page(folder / REPORT_FILE, csv_page(f"afofc tune: {folder.name}", intro,
-                                                     (folder / TUNE_CSV).read_text(), figures))
+                                                     trials_page_csv((folder / TUNE_CSV).read_text()), figures))
+
+
+def trials_page_csv(text: str, reason_chars: int = 60) -> str:
+    """trials.csv as the report shows it: the best trials first (feasible, by objective), then the rest by
+    number; numbers to 3 significant digits, reasons cut to ``reason_chars``, peak torques left to the file."""
+    rows = list(csv.DictReader(io.StringIO(text)))
+    if not rows:
+        return text
+    columns = [c for c in rows[0] if not c.startswith("peak_torque_q")]
+
+    def rank(row):
+        ok = row["status"] == "ok" and row["objective"] not in ("", "nan")
+        return (0, float(row["objective"]), int(row["trial"])) if ok else (1, 0.0, int(row["trial"]))
+
+    def shown(column, value):
+        if column in ("trial", "status"):
+            return value
+        if column == "reason":
+            return value if len(value) <= reason_chars else value[: reason_chars - 3] + "..."
+        try:
+            return f"{float(value):.3g}"
+        except ValueError:
+            return value
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
+    for row in sorted(rows, key=rank):
+        writer.writerow([shown(c, row[c]) for c in columns])
+    return buffer.getvalue()

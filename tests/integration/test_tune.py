@@ -115,3 +115,15 @@ seed: 0
     assert main(["run", str(out / TUNE_BEST), "--out", str(tmp_path / "best")]) == 0
     metrics = json.loads((tmp_path / "best" / "metrics.json").read_text())
     assert repr(max(metrics["steady_rms_error"])) == rows[0]["objective"]
+    # The study's journal opens from another process with Optuna's own storage (as optuna-dashboard opens it).
+    read = ("import optuna; from optuna.storages import JournalStorage; from optuna.storages.journal import "
+            "JournalFileBackend; s = optuna.load_study(study_name='afofc-tune', storage=JournalStorage("
+            f"JournalFileBackend({str(out / 'study.journal')!r}))); print(sorted(t.number for t in s.trials))")
+    found = subprocess.run([sys.executable, "-c", read], capture_output=True, text=True, check=True).stdout
+    assert found.strip() == str(sorted(int(r["trial"]) for r in rows)), found
+    # The report's table: the best trial first, numbers to three significant digits.
+    page = (out / "report.html").read_text()
+    table = page[page.index("<table>"):]
+    first = table.split("<tr>")[2]
+    assert first.startswith("<td>0</td>") and f"{base:.3g}" in first, first
+    assert repr(base) not in table  # not the 16 digits of trials.csv
