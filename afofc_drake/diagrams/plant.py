@@ -1,4 +1,5 @@
-"""The plant slot: the scenario's arm as a continuous MultibodyPlant, at rest at the home posture.
+"""The plant slot: the scenario's arm as a MultibodyPlant (continuous, or discrete on the controller's clock), at
+rest at the home posture.
 
 Contract: ``AddedPlant.plant.get_state_output_port()`` gives (q [rad], q' [rad/s]) (2n), and
 ``AddedPlant.torque_input`` takes the applied torque (n) [N m] in velocity order. A file whose actuators are
@@ -35,10 +36,12 @@ def actuator_order(plant: MultibodyPlant, where: str = "plant") -> np.ndarray | 
     return None if np.array_equal(B, np.eye(n)) else B.T
 
 
-def add_plant(builder: DiagramBuilder, config: PlantConfig, home) -> AddedPlant:
+def add_plant(builder: DiagramBuilder, config: PlantConfig, home, time_step: float = 0.0,
+              approximation: str = "lagged") -> AddedPlant:
     """Add the block ``plant`` [and ``actuator_order``]; its default state is (``home`` [rad], 0), where the
-    reference starts too."""
-    plant = builder.AddNamedSystem("plant", make_loop_plant(config))
+    reference starts too. ``time_step`` > 0 [s]: a discrete plant (``approximation``: ``lagged`` or ``sap``, both
+    implicit in joint damping), whose joint limits act."""
+    plant = builder.AddNamedSystem("plant", make_loop_plant(config, time_step, approximation))
     plant.SetDefaultPositions(home)
     order = actuator_order(plant, f"plant ({config})")
     if order is None:

@@ -86,7 +86,10 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         scenario = dataclasses.replace(scenario, feedback=feedback)
     validate_scenario(scenario)
     builder = DiagramBuilder()
-    added = add_plant(builder, scenario.plant, home=scenario.home)
+    clock = scenario.sampling
+    added = add_plant(builder, scenario.plant, home=scenario.home,
+                      time_step=clock.period if clock.plant == "discrete" else 0.0,
+                      approximation=clock.discrete_approximation)
     plant = added.plant
     n = plant.num_velocities()
     h = scenario.sampling.period

@@ -43,14 +43,15 @@ class LibraryRobot:
 PlantConfig = typing.Union[TwoLinkArm, LibraryRobot, UrdfArm]  # noqa: UP007 (pydrake's YAML reads typing.Union)
 
 
-def make_loop_plant(config: PlantConfig, time_step: float = 0.0) -> MultibodyPlant:
-    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm``, a named robot or a ``UrdfArm``."""
+def make_loop_plant(config: PlantConfig, time_step: float = 0.0, approximation: str = "lagged") -> MultibodyPlant:
+    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm``, a named robot or a ``UrdfArm``;
+    continuous when ``time_step`` = 0, else discrete with ``approximation`` (``robots.DISCRETE_APPROXIMATIONS``)."""
     if isinstance(config, TwoLinkArm):
-        return make_plant(config, time_step)
+        return make_plant(config, time_step, approximation)
     config.validate()
     if isinstance(config, UrdfArm):
-        return load_urdf_arm(config, time_step).plant
-    return load_robot(config.name, time_step).plant
+        return load_urdf_arm(config, time_step, approximation).plant
+    return load_robot(config.name, time_step, approximation).plant
 
 
 @cache

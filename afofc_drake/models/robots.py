@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.multibody.tree import JointIndex
 
 from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
@@ -54,11 +54,18 @@ def weld_root(plant: MultibodyPlant, model_instance) -> None:
             plant.WeldFrames(plant.world_frame(), plant.get_body(b).body_frame())
 
 
+# Discrete approximations that treat joint damping implicitly (tamsi does not: stiff damping on a light joint
+# then needs a tiny step).
+DISCRETE_APPROXIMATIONS = {"lagged": DiscreteContactApproximation.kLagged, "sap": DiscreteContactApproximation.kSap}
+
+
 def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, time_step: float,
-                 effort_limits: dict | None = None):
+                 effort_limits: dict | None = None, approximation: str = "lagged"):
     if not (np.isfinite(time_step) and time_step >= 0):
         raise InputError(f"time_step must be >= 0 [s], got {time_step!r}")
     plant = MultibodyPlant(time_step=time_step)
+    if time_step > 0:
+        plant.set_discrete_contact_approximation(DISCRETE_APPROXIMATIONS[approximation])
     parser = Parser(plant)
     if urdf_path is not None:
         parser.package_map().Add(ERD_PACKAGE, str(erd_share_dir()))
@@ -72,10 +79,11 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
     return plant
 
 
-def make_plant(arm: TwoLinkArm = PAPER_ARM, time_step: float = 0.0) -> MultibodyPlant:
-    """A finalized MultibodyPlant of ``arm`` (continuous when time_step = 0), one actuator per joint."""
+def make_plant(arm: TwoLinkArm = PAPER_ARM, time_step: float = 0.0, approximation: str = "lagged") -> MultibodyPlant:
+    """A finalized MultibodyPlant of ``arm`` (continuous when time_step = 0, else discrete with the
+    ``approximation`` of ``DISCRETE_APPROXIMATIONS``), one actuator per joint."""
     arm.validate()
-    return _drake_plant(two_link_urdf(arm), None, arm.g, time_step)
+    return _drake_plant(two_link_urdf(arm), None, arm.g, time_step, approximation=approximation)
 
 
 def _pinocchio_from_xml(urdf: str, gravity: float) -> pin.Model:
@@ -129,16 +137,16 @@ def erd_urdf_path(name: str) -> Path:
 
 
 def load_two_link_robot(arm: TwoLinkArm, name: str = "two-link", urdf: str | None = None,
-                        time_step: float = 0.0) -> Robot:
+                        time_step: float = 0.0, approximation: str = "lagged") -> Robot:
     """A ``TwoLinkArm`` in both libraries, from ``urdf`` (default: ``two_link_urdf(arm)``)."""
     arm.validate()
     urdf = urdf if urdf is not None else two_link_urdf(arm)
-    plant = _drake_plant(urdf, None, arm.g, time_step)
+    plant = _drake_plant(urdf, None, arm.g, time_step, approximation=approximation)
     model = _pinocchio_from_xml(urdf, arm.g)
     return Robot(name, plant, model, arm, _joint_map(plant, model))
 
 
-def load_robot(name: str, time_step: float = 0.0) -> Robot:
+def load_robot(name: str, time_step: float = 0.0, approximation: str = "lagged") -> Robot:
     """Load a known arm (see KNOWN_ROBOTS) into Drake and Pinocchio."""
     if name in TWO_LINK_ROBOTS:
         arm = TWO_LINK_ROBOTS[name]
@@ -148,21 +156,21 @@ def load_robot(name: str, time_step: float = 0.0) -> Robot:
             if not PAPER_ARM_URDF.is_file():
                 raise FileNotFoundError(f"model file for {name!r} not found: {PAPER_ARM_URDF}")
             urdf = PAPER_ARM_URDF.read_text()
-        return load_two_link_robot(arm, name, urdf, time_step)
+        return load_two_link_robot(arm, name, urdf, time_step, approximation)
     if name not in ERD_ROBOTS:
         raise InputError(f"unknown robot {name!r}; known robots: {', '.join(KNOWN_ROBOTS)}; or a URDF file "
                          "(`afofc list` shows the library's)")
     path = erd_urdf_path(name)
-    plant = _drake_plant(None, path, 9.81, time_step)
+    plant = _drake_plant(None, path, 9.81, time_step, approximation=approximation)
     model = pin.buildModelFromUrdf(str(path))
     model.gravity.linear = np.array([0.0, 0.0, -9.81])
     return Robot(name, plant, model, None, _joint_map(plant, model))
 
 
-def load_urdf_arm(config: UrdfArm, time_step: float = 0.0) -> Robot:
+def load_urdf_arm(config: UrdfArm, time_step: float = 0.0, approximation: str = "lagged") -> Robot:
     """Load a ``UrdfArm`` (see ``models.urdf_arm``) into Drake and Pinocchio from the same prepared text."""
     prepared = prepare_urdf(config.file, tuple(config.joints))
-    plant = _drake_plant(prepared.text, None, config.gravity, time_step, prepared.effort_limits)
+    plant = _drake_plant(prepared.text, None, config.gravity, time_step, prepared.effort_limits, approximation)
     model = _pinocchio_from_xml(prepared.text, config.gravity)
     return Robot(prepared.path.stem, plant, model, None, _joint_map(plant, model))
 

@@ -25,9 +25,13 @@ class PayloadConfig:
 class SamplingConfig:
     """The controller as a sampled-data system: every ``period`` the encoder samples q (under state
     feedback q' too), the reference, the observer (both exact ZOH steps), Theta and theta_s take one
-    discrete step, and the torque is held until the next tick. The plant stays continuous."""
+    discrete step, and the torque is held until the next tick. The plant stays continuous, or with ``plant:
+    discrete`` it is a discrete MultibodyPlant stepping on the same clock, as hardware runs an arm
+    (docs: sampled-data form, the tick's order)."""
 
     period: float = 0.0  # [s] 0 = the continuous controller
+    plant: str = "continuous"  # "continuous" (error-controlled integration) or "discrete" (time_step = period)
+    discrete_approximation: str = "lagged"  # the discrete plant's: "lagged" or "sap" (joint damping implicit)
 
 
 def default_simulator_config() -> SimulatorConfig:

@@ -18,6 +18,7 @@ from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ControllerConfig, Fuzzy
 from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
+from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, default_simulator_config
 from afofc_drake.systems.closed_form_reference import ReferenceConfig
@@ -33,6 +34,7 @@ from afofc_drake.validation import (
 )
 
 FEEDBACK_KINDS = ("state", "output")
+PLANT_CLOCKS = ("continuous", "discrete")
 DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
 ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "declared", "listed")
 INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
@@ -143,6 +145,14 @@ def _check(s: Scenario) -> None:
         raise InputError(f"sampling.period must be in [0, duration] = [0, {s.duration}], got {s.sampling.period!r}")
     if s.sampling.period > 0:
         require_divides("sampling.period", s.sampling.period, s.reference.period / 2, "reference.period / 2")
+    if s.sampling.plant not in PLANT_CLOCKS:
+        raise InputError(f"sampling.plant must be one of {PLANT_CLOCKS}, got {s.sampling.plant!r}")
+    if s.sampling.plant == "discrete" and s.sampling.period == 0:
+        raise InputError("sampling.plant: discrete steps the plant on the controller's clock, so it needs "
+                         "sampling.period > 0 (e.g. 0.001)")
+    if s.sampling.discrete_approximation not in DISCRETE_APPROXIMATIONS:
+        raise InputError(f"sampling.discrete_approximation must be one of {tuple(DISCRETE_APPROXIMATIONS)} (they "
+                         f"treat joint damping implicitly), got {s.sampling.discrete_approximation!r}")
     d = s.disturbance
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")

@@ -17,6 +17,7 @@ from afofc_drake.systems import (
     HighGainObserver,
     RobustAdaptiveTerm,
 )
+from afofc_drake.validation import InputError
 
 
 def _tick(system, context):
@@ -193,3 +194,54 @@ def test_sampled_reference_is_exact_at_every_tick():
 
     with pytest.raises(InputError, match="sampling.period must divide"):
         load_scenario("tuned-output-feedback", ["sampling.period=0.006"])
+
+
+def _plant_under_held_torque(h: float, discrete: bool, approximation: str = "lagged", duration: float = 1.0):
+    """q(duration) of the vertical two-link arm under a 3-5 Hz torque held every h: on a discrete plant of step
+    h, or on the continuous plant integrated to 1e-10."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import Sine, ZeroOrderHold
+
+    from afofc_drake.diagrams.plant import add_plant
+    from afofc_drake.models.two_link import TwoLinkArm
+
+    builder = DiagramBuilder()
+    added = add_plant(builder, TwoLinkArm(vertical=True), home=[0.3, -0.2], time_step=h if discrete else 0.0,
+                      approximation=approximation)
+    source = builder.AddSystem(Sine(np.array([20.0, 8.0]), np.array([3.0, 5.0]), np.zeros(2)))
+    hold = builder.AddSystem(ZeroOrderHold(h, 2))
+    builder.Connect(source.get_output_port(0), hold.get_input_port())
+    builder.Connect(hold.get_output_port(), added.torque_input)
+    simulator = Simulator(builder.Build())
+    if not discrete:
+        simulator.get_mutable_integrator().set_target_accuracy(1e-10)
+        simulator.get_mutable_integrator().set_maximum_step_size(h)
+    simulator.AdvanceTo(duration)
+    return added.plant.GetPositions(added.plant.GetMyContextFromRoot(simulator.get_context()))
+
+
+@pytest.mark.parametrize("approximation", ["lagged", "sap"])
+def test_the_discrete_plant_approaches_the_continuous_one_at_first_order(approximation):
+    """Measured: halving the step halves the difference (first order), 4.2e-3 rad after 1 s at 1 ms."""
+    errors = [np.max(np.abs(_plant_under_held_torque(h, True, approximation) - _plant_under_held_torque(h, False)))
+              for h in (4e-3, 2e-3, 1e-3)]
+    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
+    assert all(1.9 < r < 2.1 for r in ratios), (errors, ratios)
+    assert errors[2] < 5e-3, errors
+
+
+def test_the_discrete_loop_ticks_in_the_documented_order():
+    """At a tick every discrete state updates from the values before it: the reference moves at t = h, the
+    controller's torque answers it at 2h, and the plant moves at 3h (one tick a stage)."""
+    h = 0.001
+    scenario = load_scenario("paper-state-feedback", [f"sampling.period={h}", "sampling.plant=discrete",
+                                                      f"log_period={h}", "duration=0.01", "steady_start=0.005",
+                                                      "controller=!Pd {kp: [100], kd: [10]}"])
+    a = simulate(scenario).arrays
+    first = {key: a["t"][np.argmax(np.any(np.abs(a[key] - a[key][0]) > 0, axis=1))] for key in ("q_desired", "tau", "q")}
+    np.testing.assert_allclose([first["q_desired"], first["tau"], first["q"]], [h, 2 * h, 3 * h], rtol=1e-9)
+    with pytest.raises(InputError, match="sampling.plant: discrete steps the plant on the controller's clock"):
+        load_scenario("paper-state-feedback", ["sampling.plant=discrete"])
+    with pytest.raises(InputError, match="sampling.discrete_approximation must be one of"):
+        load_scenario("paper-state-feedback", ["sampling.period=0.001", "sampling.discrete_approximation=tamsi"])
