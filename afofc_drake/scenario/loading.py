@@ -41,7 +41,7 @@ def preset_names() -> list[str]:
 TAG = "__tag__"
 
 
-class _TaggedLoader(yaml.SafeLoader):
+class TaggedLoader(yaml.SafeLoader):
     """Reads ``!Tag {...}`` as a mapping with its tag under ``TAG`` (PyYAML drops nothing, pydrake reads it)."""
 
 
@@ -51,13 +51,13 @@ def _tagged(loader, suffix, node):
     return {TAG: suffix}
 
 
-_TaggedLoader.add_multi_constructor("!", _tagged)
+TaggedLoader.add_multi_constructor("!", _tagged)
 
 
 def _raw_yaml(data: str | None, filename: str | None):
     try:
         text = data if data is not None else Path(filename).read_text()
-        return yaml.load(text, Loader=_TaggedLoader)  # a SafeLoader with one constructor added
+        return yaml.load(text, Loader=TaggedLoader)  # a SafeLoader with one constructor added
     except Exception:  # noqa: BLE001 (only to improve a message; the typed loader's error stands)
         return None
 

@@ -13,16 +13,12 @@ import dataclasses
 import io
 import itertools
 import math
-import re
-import typing
 from pathlib import Path
 
 import numpy as np
-import yaml
 from pydrake.common.yaml import yaml_dump_typed
 
-from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits, two_link_arm_of
-from afofc_drake.models.robots import mass_matrix_at
+from afofc_drake.models.plant_config import two_link_arm_of
 from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors, plot_payload_errors
 from afofc_drake.pages.report import csv_page
 from afofc_drake.results import load_result, save_result
@@ -38,7 +34,7 @@ from afofc_drake.results.files import (
     RUNS_DIR,
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
-from afofc_drake.scenario.loading import TAG, _TaggedLoader, explain
+from afofc_drake.studies.conditions import check_conditions, check_override, sized_overrides
 from afofc_drake.studies.engine import (
     Case,
     Progress,
@@ -58,9 +54,6 @@ SPEC_DIR = Path(__file__).parent / "specs"
 TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
 BASE = "tuned-output-feedback"
 NOT_APPLICABLE = "n/a"  # a row's status where the controller or the condition cannot apply to the arm
-# field=effort*F (per joint, F x its effort limit [N m]), field=inertia*F (per joint, F x its M_jj at home
-# [kg m^2]), field=mass*F (one value, F x the arm's moving mass [kg])
-SIZED = re.compile(r"^([\w.]+)=(effort|inertia|mass)\*([-+0-9.eE]+)$")
 TRACKS = 0.5  # [-] a cell tracks when its worst steady RMS error is below this x the smallest amplitude
 
 
@@ -76,51 +69,6 @@ class CompareSpec:
     min_wall_budget: float = 20.0  # [s] ... and at least this
 
 
-def _field_exists(schema, parts: list[str]) -> bool:
-    """Whether some variant of ``schema`` has the dotted field ``parts`` (a union's every variant is tried)."""
-    if not parts:
-        return True
-    hint = typing.get_type_hints(schema).get(parts[0]) if dataclasses.is_dataclass(schema) else None
-    if hint is None:
-        return False
-    if typing.get_origin(hint) is dict:
-        return len(parts) <= 2
-    if hasattr(hint, "__fields__"):  # a C++ struct of Drake's (SimulatorConfig)
-        return len(parts) == 1 or (len(parts) == 2 and parts[1] in {f.name for f in hint.__fields__})
-    variants = [a for a in typing.get_args(hint) if dataclasses.is_dataclass(a)] \
-        if typing.get_origin(hint) is typing.Union else ([hint] if dataclasses.is_dataclass(hint) else [])
-    if not variants:
-        return len(parts) == 1
-    return any(_field_exists(v, parts[1:]) for v in variants)
-
-
-def check_override(item: str, where: str) -> None:
-    """InputError naming ``where`` when an override names a field no scenario has, or a tag no variant has (a
-    typo); a field that some variant has but this arm's does not is left for the case (a row ``n/a``)."""
-    key, sep, value = item.partition("=")
-    parts = key.strip().split(".")
-    if not sep or not _field_exists(Scenario, parts):
-        raise InputError(f"{where}: {item!r} names no scenario field ({'.'.join(parts)}); see docs/scenario.md")
-    if SIZED.match(item.replace(" ", "")):
-        return
-    try:
-        raw = yaml.load(value, Loader=_TaggedLoader)
-    except yaml.YAMLError as err:
-        raise InputError(f"{where}: {item!r} is not YAML: {' '.join(str(err).split())}") from err
-    if isinstance(raw, dict) and TAG in raw:
-        node = Scenario
-        for part in parts[:-1]:
-            node = typing.get_type_hints(node)[part]
-        hint = typing.get_type_hints(node)[parts[-1]] if dataclasses.is_dataclass(node) else None
-        variants = {a.__name__: a for a in typing.get_args(hint) if dataclasses.is_dataclass(a)}
-        if raw[TAG] not in variants:
-            raise InputError(f"{where}: {item!r}: unknown tag !{raw[TAG]}; one of "
-                             f"{', '.join('!' + v for v in variants)}")
-        found = explain(raw, variants[raw[TAG]], f"{key.strip()}.")
-        if found:
-            raise InputError(f"{where}: {found}")
-
-
 def load_compare_spec(path=None, text: str | None = None) -> CompareSpec:
     """A compare spec file (or its ``text``): controllers x conditions, each a list of overrides."""
     spec = load_spec(CompareSpec, "compare spec", path, text)
@@ -131,51 +79,16 @@ def load_compare_spec(path=None, text: str | None = None) -> CompareSpec:
         raise InputError(f"{where}: conditions must include nominal (the traces figure and the reading use it)")
     if not (spec.wall_budget_factor > 0 and spec.min_wall_budget > 0):
         raise InputError(f"{where}: wall_budget_factor and min_wall_budget must be > 0")
-    for section in ("set", "controllers", "conditions"):
-        groups = {"": getattr(spec, section)} if section == "set" else getattr(spec, section)
-        for name, overrides in groups.items():
-            for item in overrides:
-                check_override(item, f"{where}: {section}{'.' + name if name else ''}")
+    for item in spec.set:
+        check_override(item, f"{where}: set")
+    check_conditions(spec.controllers, f"{where}: controllers")
+    check_conditions(spec.conditions, f"{where}: conditions")
     return spec
 
 
 def default_spec(base: Scenario) -> Path:
     """The two-link spec for the paper's arms, the any-arm spec otherwise."""
     return TWO_LINK_SPEC if two_link_arm_of(base.plant) is not None else ANY_ARM_SPEC
-
-
-def moving_mass(plant) -> float:
-    """[kg] the mass of every body the arm's joints move."""
-    context = plant.CreateDefaultContext()
-    joints = [j for j in plant.GetJointIndices() if plant.get_joint(j).num_velocities() > 0]
-    return float(sum(plant.get_body(b).get_mass(context) for b in plant.GetBodiesKinematicallyAffectedBy(joints)))
-
-
-def sized_overrides(base: Scenario, overrides: list[str]) -> list[str]:
-    """``field=effort*F`` and ``field=inertia*F`` written out per joint, ``field=mass*F`` as one value, for the
-    base's arm; others unchanged.
-
-    InputError when the arm declares no effort limit on some joint."""
-    out, robot = [], None
-    for item in overrides:
-        match = SIZED.match(item.replace(" ", ""))
-        if match is None:
-            out.append(item)
-            continue
-        field, source, factor = match.group(1), match.group(2), float(match.group(3))
-        if source == "mass":
-            robot = robot or make_loop_plant(base.plant)
-            out.append(f"{field}={factor * moving_mass(robot)!r}")
-            continue
-        if source == "effort":
-            values = plant_effort_limits(base.plant)
-            if not np.all(np.isfinite(values)):
-                raise InputError(f"{item}: the arm declares no effort limit on some joint")
-        else:
-            robot = robot or make_loop_plant(base.plant)
-            values = np.diag(mass_matrix_at(robot, base.home))
-        out.append(f"{field}={[float(v) for v in factor * values]!r}")
-    return out
 
 
 @dataclasses.dataclass

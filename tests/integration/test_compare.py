@@ -156,7 +156,7 @@ def test_the_shipped_specs_apply_whole_to_their_arms(spec_path, base, shape):
 
 
 def test_the_payload_is_sized_by_the_arms_moving_mass():
-    from afofc_drake.studies.compare import moving_mass
+    from afofc_drake.studies.conditions import moving_mass
 
     ur5 = load_scenario("arm-output-feedback", ["plant=!LibraryRobot {name: ur5}"])
     cases, _ = compare_cases(ur5, load_compare_spec(ANY_ARM_SPEC))
@@ -168,7 +168,7 @@ def test_the_payload_is_sized_by_the_arms_moving_mass():
 @pytest.mark.parametrize("entry,message", [
     ("controllers: {pd: ['controller=!Pd {}', controller.kpp=1]}", r"controllers.pd: 'controller.kpp=1' names no "),
     ("controllers: {pd: ['controller=!Pdd {}']}", r"controllers.pd: 'controller=!Pdd \{\}': unknown tag !Pdd"),
-    ("controllers: {pd: ['controller=!Pd {kq: [1]}']}", r"controller.kq: unknown field \(did you mean kd\?\)"),
+    ("controllers: {pd: ['controller=!Pd {kdd: [1]}']}", r"controller.kdd: unknown field \(did you mean kd\?\)"),
     ("conditions: {nominal: [], noisy: [encoder.noise=0.1]}", r"conditions.noisy: 'encoder.noise=0.1' names no"),
 ])
 def test_a_typo_in_a_compare_spec_is_one_line_before_any_run(entry, message):
