@@ -23,7 +23,8 @@ import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
+import yaml
+from pydrake.common.yaml import yaml_load, yaml_load_typed
 
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import Scenario, dump_scenario, validate_scenario
@@ -73,7 +74,8 @@ def load_spec(schema, kind: str, path=None, text: str | None = None, prepare: Ca
     if prepare is not None:
         raw = prepare(raw)
     try:
-        spec = yaml_load_typed(schema=schema, data=yaml_dump(raw) if raw else "{}")
+        # PyYAML's dump keeps the mapping's order (a compare spec's controllers and conditions are its table's).
+        spec = yaml_load_typed(schema=schema, data=yaml.safe_dump(raw, sort_keys=False) if raw else "{}")
     except (RuntimeError, ValueError, TypeError) as err:
         raise InputError(f"{where}: {explain(raw, schema) or ' '.join(str(err).split())}") from err
     base = getattr(spec, "base", None)

@@ -246,3 +246,13 @@ def test_a_killed_comparison_resumes_without_running_a_finished_pair_again(tmp_p
     other.write_text(SMALL_SPEC.replace("duration=1", "duration=2"))
     with pytest.raises(InputError, match="holds another comparison"):
         run_compare(load_scenario("tuned-output-feedback"), load_compare_spec(other), out, workers=1)
+
+
+def test_a_spec_keeps_the_order_of_its_controllers_and_conditions():
+    """The table's rows and columns are in the spec's order, as written (not sorted)."""
+    import yaml
+
+    written = yaml.safe_load(TWO_LINK_SPEC.read_text())
+    spec = load_compare_spec(TWO_LINK_SPEC)
+    assert list(spec.controllers) == list(written["controllers"]) and list(spec.conditions) == list(written["conditions"])
+    assert list(spec.conditions) != sorted(spec.conditions)  # the check can fail: this spec is not in sorted order

@@ -5,52 +5,45 @@ steady_start: 8.0
 log_period: 0.01
 plant: !LibraryRobot
   name: double_pendulum_simple
-controller: fuzzy
+controller:
+  gains:
+    KP: [150.0, 150.0]
+    KD: [120.0, 120.0]
+    Q: [30.0, 30.0, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 9000.0
+    lo: -0.4
+    hi: 0.4
+    delta: 0.02
+    theta0: 0.0
+    rule_base: full
+  robust:
+    gamma: 2700.0
+    eps0: 0.002
+    lo: -0.1
+    hi: 0.1
+    delta: 0.02
+    theta_s0: 0.0
+  joint_scale:
+    source: listed
+    values: [1.0, 0.6]
+    reference_inertia: 2.62
+    load_margin: 2.0
 reference:
   period: 8.0
   amplitude: [0.5, 0.5]
   offset: [3.141592653589793, 0.0]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0]
-  KD: [120.0, 120.0]
-  Q: [30.0, 30.0, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy:
-  gamma: 9000.0
-  lo: -0.4
-  hi: 0.4
-  delta: 0.02
-  theta0: 0.0
-  rule_base: full
-robust:
-  gamma: 2700.0
-  eps0: 0.002
-  lo: -0.1
-  hi: 0.1
-  delta: 0.02
-  theta_s0: 0.0
 observer:
   eps: 0.001
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
-joint_scale:
-  source: listed
-  values: [1.0, 0.6]
-  reference_inertia: 2.62
-  load_margin: 2.0
 actuation:
   limit: none
   values: []
 sampling:
   period: 0.0
-computed_torque:
-  model_mass_scale: 1.0
-slotine_li:
-  Lambda: [10.0, 10.0]
-  K: [400.0, 400.0]
-  gamma: [50.0, 50.0]
-  model_mass_scale: 1.0
 disturbance:
   kind: none
   amplitude: [0.0, 0.0]

@@ -5,52 +5,45 @@ steady_start: 8.0
 log_period: 0.01
 plant: !LibraryRobot
   name: ur3
-controller: fuzzy
+controller:
+  gains:
+    KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
+    KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
+    Q: [30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 1000000.0
+    lo: -95.0
+    hi: 95.0
+    delta: 5.0
+    theta0: 0.0
+    rule_base: per_joint
+  robust:
+    gamma: 300000.0
+    eps0: 0.002
+    lo: -45.0
+    hi: 45.0
+    delta: 5.0
+    theta_s0: 0.0
+  joint_scale:
+    source: per_unit_inertia
+    values: []
+    reference_inertia: 2.62
+    load_margin: 2.0
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.432, -0.049, 1.571, 0.867, 1.064, -1.571]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
-  KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-  Q: [30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy:
-  gamma: 1000000.0
-  lo: -95.0
-  hi: 95.0
-  delta: 5.0
-  theta0: 0.0
-  rule_base: per_joint
-robust:
-  gamma: 300000.0
-  eps0: 0.002
-  lo: -45.0
-  hi: 45.0
-  delta: 5.0
-  theta_s0: 0.0
 observer:
   eps: 0.0025
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-joint_scale:
-  source: per_unit_inertia
-  values: []
-  reference_inertia: 2.62
-  load_margin: 2.0
 actuation:
   limit: declared
   values: []
 sampling:
   period: 0.0
-computed_torque:
-  model_mass_scale: 1.0
-slotine_li:
-  Lambda: [10.0, 10.0]
-  K: [400.0, 400.0]
-  gamma: [50.0, 50.0]
-  model_mass_scale: 1.0
 disturbance:
   kind: none
   amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]

@@ -10,52 +10,45 @@ plant:
   m2: 4.0
   vertical: false
   g: 9.81
-controller: fuzzy
+controller:
+  gains:
+    KP: [150.0, 150.0]
+    KD: [120.0, 120.0]
+    Q: [58.7, 58.7, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 19300000.0
+    lo: -145.0
+    hi: 145.0
+    delta: 5.0
+    theta0: 0.0
+    rule_base: full
+  robust:
+    gamma: 369000.0
+    eps0: 0.000963
+    lo: -95.0
+    hi: 95.0
+    delta: 5.0
+    theta_s0: 0.0
+  joint_scale:
+    source: none
+    values: []
+    reference_inertia: 2.62
+    load_margin: 2.0
 reference:
   period: 8.0
   amplitude: [1.0, 1.0]
   offset: [0.0, 0.0]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0]
-  KD: [120.0, 120.0]
-  Q: [58.7, 58.7, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy:
-  gamma: 19300000.0
-  lo: -145.0
-  hi: 145.0
-  delta: 5.0
-  theta0: 0.0
-  rule_base: full
-robust:
-  gamma: 369000.0
-  eps0: 0.000963
-  lo: -95.0
-  hi: 95.0
-  delta: 5.0
-  theta_s0: 0.0
 observer:
   eps: 0.00119
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
-joint_scale:
-  source: none
-  values: []
-  reference_inertia: 2.62
-  load_margin: 2.0
 actuation:
   limit: none
   values: []
 sampling:
   period: 0.0
-computed_torque:
-  model_mass_scale: 1.0
-slotine_li:
-  Lambda: [10.0, 10.0]
-  K: [400.0, 400.0]
-  gamma: [50.0, 50.0]
-  model_mass_scale: 1.0
 disturbance:
   kind: none
   amplitude: [0.0, 0.0]
