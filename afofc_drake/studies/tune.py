@@ -43,6 +43,7 @@ from afofc_drake.results.files import (
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
 from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
+from afofc_drake.studies.conditions import check_conditions, sized_overrides
 from afofc_drake.studies.engine import (
     Progress,
     content_hash,
@@ -82,6 +83,10 @@ class TuneSpec:
     wall_budget_factor: float = 8.0  # [-] a trial's wall budget = this x the base run's wall time
     min_wall_budget: float = 20.0  # [s] ... and at least this
     peak_torque_limit: typing.Optional[float] = None  # noqa: UP045 ([N m] on every joint; None: effort limits only)
+    # name -> overrides on top of a trial's scenario, as a compare spec's (effort*F, inertia*F, mass*F sizing);
+    # empty: the nominal case alone. Each condition of a trial is a task of its own.
+    conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
+    aggregate: str = "worst"  # the trial's objective over its conditions: "worst" (max) or "mean"
 
 
 @dataclasses.dataclass
@@ -98,9 +103,16 @@ class TuneSummary:
 
 def load_tune_spec(path=None, text: str | None = None) -> TuneSpec:
     """A tune spec file (or its ``text``), every key checked (``check_spec``)."""
-    spec = load_spec(TuneSpec, "tune spec", path, text)
+    spec = load_spec(TuneSpec, "tune spec", path, text, prepare=_no_empty_conditions)
     check_spec(spec)
     return spec
+
+
+def _no_empty_conditions(raw: dict) -> dict:
+    if "conditions" in raw and not raw["conditions"]:
+        raise InputError("conditions is empty: name at least one (nominal: [] is the trial's scenario itself), "
+                         "or leave the key out to tune for the nominal case alone")
+    return raw
 
 
 def tune_spec_from_text(text: str) -> TuneSpec:
@@ -128,7 +140,15 @@ def check_spec(spec: TuneSpec) -> Scenario:
         raise InputError("space is empty: name at least one field to search")
     if not (spec.wall_budget_factor > 0 and spec.min_wall_budget > 0):
         raise InputError("wall_budget_factor and min_wall_budget must be > 0")
+    if spec.aggregate not in AGGREGATES:
+        raise InputError(f"aggregate must be one of {tuple(AGGREGATES)}, got {spec.aggregate!r}")
+    check_conditions(spec.conditions, "conditions")
     base = load_scenario(spec.base, spec.set)
+    for name in spec.conditions:
+        try:
+            condition_scenario(base, spec, name)
+        except InputError as err:
+            raise InputError(f"conditions.{name}: {err}") from err
     for key, r in spec.space.items():
         if r.choices:
             if r.low is not None or r.high is not None or r.log:
@@ -155,6 +175,21 @@ def check_spec(spec: TuneSpec) -> Scenario:
             except InputError as err:
                 raise InputError(f"space.{key} = {probe}: {err}") from err
     return base
+
+
+AGGREGATES = {"worst": max, "mean": lambda values: sum(values) / len(values)}
+NOMINAL = "nominal"  # the condition name of a spec without conditions: the trial's scenario itself
+
+
+def condition_names(spec: TuneSpec) -> list[str]:
+    return list(spec.conditions) or [NOMINAL]
+
+
+def condition_scenario(scenario: Scenario, spec: TuneSpec, name: str) -> Scenario:
+    """A trial's scenario under the named condition (its arm-sized overrides on top), checked."""
+    if not spec.conditions:
+        return scenario
+    return validate_scenario(apply_overrides(scenario, sized_overrides(scenario, spec.conditions[name])))
 
 
 def overrides_for(base: Scenario, spec: TuneSpec, params: dict[str, float]) -> list[str]:
@@ -275,8 +310,8 @@ def _best(study):
 
 
 def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
-    keys = list(spec.space)
-    head = ["trial", *keys, "status", "reason", "objective",
+    keys, conditions = list(spec.space), list(spec.conditions)
+    head = ["trial", *keys, "status", "reason", "objective", *[f"objective[{c}]" for c in conditions],
             *[f"steady_rms_q{j + 1}" for j in range(num_joints)], *[f"peak_torque_q{j + 1}" for j in range(num_joints)],
             "wall_time_s"]
     buffer = io.StringIO()
@@ -284,8 +319,10 @@ def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
     writer.writerow(head)
     for t in _counted(study):
         a = t.user_attrs
+        per_condition = a.get("conditions", {})
         writer.writerow([t.number, *[repr(t.params.get(k, float("nan"))) for k in keys], a.get("status", t.state.name),
                          a.get("reason", ""), repr(t.value) if t.value is not None else "",
+                         *[repr(per_condition[c]) if per_condition.get(c) is not None else "" for c in conditions],
                          *[repr(v) for v in a.get("steady_rms", [float("nan")] * num_joints)],
                          *[repr(v) for v in a.get("peak_torque", [float("nan")] * num_joints)],
                          repr(a.get("wall_time_s", float("nan")))])
@@ -321,30 +358,39 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
             with warnings.catch_warnings():
                 warnings.filterwarnings("ignore", "Fixed parameter")  # the base's own value may lie outside the space
                 trial = study.ask(distributions)
-            status = _tell(study, trial, outcome_of(submit(running, base)), spec, n)
+            futures = {name: submit(running, condition_scenario(base, spec, name)) for name in condition_names(spec)}
+            status = _tell(study, trial, {name: outcome_of(f) for name, f in futures.items()}, spec, n)
             todo, ran = todo - 1, ran + 1
             if progress:
                 progress.update(f"trial {trial.number} (the base)", status)
             write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
         base_trial = _base_trial(study)
         if todo > 0 and budget is None:
-            budget = max(spec.min_wall_budget, spec.wall_budget_factor * base_trial.user_attrs["wall_time_s"])
+            wall = base_trial.user_attrs.get("task_wall_s", base_trial.user_attrs["wall_time_s"])
+            budget = max(spec.min_wall_budget, spec.wall_budget_factor * wall)
             if progress:
-                progress.say(f"base trial: {base_trial.user_attrs.get('status')} in "
-                             f"{base_trial.user_attrs['wall_time_s']:.1f} s; trial wall budget {budget:.0f} s")
+                progress.say(f"base trial: {base_trial.user_attrs.get('status')}, its longest run {wall:.1f} s; run "
+                             f"wall budget {budget:.0f} s")
         slots = max(1, len(running.scheduler_info().get("workers", {}))) if todo > 0 else 1
-        in_flight = {}
-        while todo > 0 or in_flight:  # as many trials in flight as workers: Optuna asks with what it was told
+        in_flight, pending = {}, {}  # future key -> (future, trial number, condition); trial number -> its state
+        names = condition_names(spec)
+        while todo > 0 or in_flight:  # as many runs in flight as workers: Optuna asks with what it was told
             while todo > 0 and len(in_flight) < slots:
                 trial = study.ask(distributions)
                 scenario = validate_scenario(apply_overrides(base, overrides_for(base, spec, trial.params)))
-                future = submit(running, scenario, budget)
-                in_flight[future.key] = (future, trial)
+                pending[trial.number] = {"trial": trial, "outcomes": {}}
+                for name in names:  # each condition a task of its own
+                    future = submit(running, condition_scenario(scenario, spec, name), budget)
+                    in_flight[future.key] = (future, trial.number, name)
                 todo -= 1
-            done = _first_done([f for f, _ in in_flight.values()])
-            for future in done:
-                _, trial = in_flight.pop(future.key)
-                status = _tell(study, trial, outcome_of(future), spec, n)
+            for future in _first_done([f for f, _, _ in in_flight.values()]):
+                _, number, name = in_flight.pop(future.key)
+                pending[number]["outcomes"][name] = outcome_of(future)
+                if len(pending[number]["outcomes"]) < len(names):
+                    continue
+                done = pending.pop(number)
+                trial = done["trial"]
+                status = _tell(study, trial, done["outcomes"], spec, n)
                 ran += 1
                 best = _best(study)
                 if progress:
@@ -387,27 +433,45 @@ def _first_done(futures: list) -> set:
             continue
 
 
-def _tell(study, trial, outcome: dict, spec: TuneSpec, n: int) -> str:
+def _tell(study, trial, outcomes: dict[str, dict], spec: TuneSpec, n: int) -> str:
+    """Tell Optuna a trial's result from the outcome of each of its conditions (name -> outcome)."""
     from optuna.trial import TrialState
 
-    m = outcome["metrics"]
-    status = m.get("status", "failed")
-    trial.set_user_attr("status", status)
-    trial.set_user_attr("wall_time_s", float(outcome.get("task_wall_s", float("nan"))))
-    trial.set_user_attr("steady_rms", joint_values(m, "steady_rms_error", n))
-    trial.set_user_attr("peak_torque", joint_values(m, "peak_applied_torque", n))
-    objective = max(joint_values(m, "steady_rms_error", n))
-    if status != "ok" or not math.isfinite(objective):
-        trial.set_user_attr("reason", m.get("message", "") or status)
+    names = condition_names(spec)
+    first = outcomes[names[0]]["metrics"]
+    trial.set_user_attr("wall_time_s", float(sum(o.get("task_wall_s", float("nan")) for o in outcomes.values())))
+    trial.set_user_attr("task_wall_s", max(float(o.get("task_wall_s", float("nan"))) for o in outcomes.values()))
+    trial.set_user_attr("steady_rms", joint_values(first, "steady_rms_error", n))
+    trial.set_user_attr("peak_torque", joint_values(first, "peak_applied_torque", n))
+    objectives, broken = {}, []
+    for name in names:
+        m = outcomes[name]["metrics"]
+        status = m.get("status", "failed")
+        objectives[name] = max(joint_values(m, "steady_rms_error", n))
+        if status != "ok" or not math.isfinite(objectives[name]):
+            broken.append(f"{name}: {status} ({m.get('message', '')})" if spec.conditions else
+                          (m.get("message", "") or status))
+    trial.set_user_attr("conditions", {k: v if math.isfinite(v) else None for k, v in objectives.items()})
+    finished = [v for v in objectives.values() if math.isfinite(v)]
+    if broken and (not spec.conditions or not finished):
+        trial.set_user_attr("status", first.get("status", "failed") if not spec.conditions else "failed")
+        trial.set_user_attr("reason", "; ".join(broken))
         study.tell(trial, state=TrialState.FAIL)
-        return status
-    violation = torque_violation(m, spec.peak_torque_limit)
+        return trial.user_attrs["status"]
+    violation = max(torque_violation(outcomes[name]["metrics"], spec.peak_torque_limit) for name in names)
+    status, reasons = "ok", []
+    if broken:  # a condition that did not finish makes the trial infeasible, the condition named
+        violation, status = max(violation, 1.0), "infeasible"
+        reasons += broken
+    if violation > 0 and not broken:
+        status = "infeasible"
+        reasons.append(f"applied torque {100 * violation:.0f} % over a joint's limit")
+    trial.set_user_attr("status", status)
+    if reasons:
+        trial.set_user_attr("reason", "; ".join(reasons))
     trial.set_user_attr("constraint", violation)
     trial.set_constraint("torque", violation)
-    if violation > 0:
-        trial.set_user_attr("reason", f"applied torque {100 * violation:.0f} % over a joint's limit")
-        status = "infeasible"
-    study.tell(trial, objective)
+    study.tell(trial, AGGREGATES[spec.aggregate](finished))
     return status
 
 

@@ -127,3 +127,49 @@ seed: 0
     first = table.split("<tr>")[2]
     assert first.startswith("<td>0</td>") and f"{base:.3g}" in first, first
     assert repr(base) not in table  # not the 16 digits of trials.csv
+
+
+CONDITIONS = """
+base: tuned-output-feedback
+set: ["duration=1", "steady_start=0.5"]
+space:
+  controller.fuzzy.gamma: {low: 1.0e6, high: 3.0e7, log: true}
+conditions:
+  nominal: []
+  encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
+  noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
+trials: 2
+seed: 0
+"""
+
+
+def test_a_tune_over_conditions_runs_each_as_a_task_and_aggregates_the_worst(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(CONDITIONS)
+    out = tmp_path / "tune"
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    rows = _rows(out)
+    names = ["nominal", "encoder 4096 counts/rev", "noise 1e-3 rad"]
+    assert len(rows) == 2 and all(f"objective[{n}]" in rows[0] for n in names), list(rows[0])
+    for row in rows:
+        if row["status"] == "ok":
+            assert float(row["objective"]) == max(float(row[f"objective[{n}]"]) for n in names), row
+    best = min((r for r in rows if r["status"] == "ok"), key=lambda r: float(r["objective"]))
+    assert main(["run", str(out / TUNE_BEST), "--out", str(tmp_path / "best")]) == 0  # the nominal condition
+    metrics = json.loads((tmp_path / "best" / "metrics.json").read_text())
+    assert repr(max(metrics["steady_rms_error"])) == best["objective[nominal]"]
+
+
+@pytest.mark.parametrize("change,message", [
+    (("  nominal: []\n", "  nominal: [encoder.noise=1]\n"), r"conditions.nominal: 'encoder.noise=1' names no scenario"),
+    (("trials: 2\n", "trials: 2\naggregate: median\n"), r"aggregate must be one of \('worst', 'mean'\)"),
+])
+def test_a_bad_condition_or_aggregate_is_one_line_naming_the_key(change, message):
+    with pytest.raises(InputError, match=message):
+        tune_spec_from_text(CONDITIONS.replace(*change))
+
+
+def test_an_empty_condition_list_is_refused():
+    text = CONDITIONS[: CONDITIONS.index("conditions:")] + "conditions: {}\ntrials: 2\n"
+    with pytest.raises(InputError, match="conditions is empty"):
+        tune_spec_from_text(text)
