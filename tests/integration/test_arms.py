@@ -276,7 +276,10 @@ def _reordered_arm(tmp_path, transmissions: bool) -> Path:
 def test_an_arm_whose_actuators_are_out_of_joint_order_runs_as_the_same_arm_in_order(tmp_path):
     """Each actuator is mapped to its joint: the loop on the reordered file equals the loop on the example."""
     example = Path(__file__).resolve().parents[2] / "examples" / "three_link_arm.urdf"
-    short = ["duration=0.5", "steady_start=0.25", "controller=!Pd {kp: [400], kd: [40]}", "feedback=state"]
+    # The continuous plant: the same arithmetic whatever the order (the discrete plant's iterative solver
+    # converges to its tolerance from either order: 1e-5 rad apart here).
+    short = ["duration=0.5", "steady_start=0.25", "controller=!Pd {kp: [400], kd: [40]}", "feedback=state",
+             "sampling.period=0", "sampling.plant=continuous"]
     scenarios = [load_scenario("arm-output-feedback", [f"plant=!UrdfArm {{file: {path}}}", *short])
                  for path in (example, _reordered_arm(tmp_path, transmissions=False))]
     loops = [make_state_feedback_diagram(s) for s in scenarios]

@@ -7,8 +7,10 @@
 # - k_j = M_jj(q_home) / 2.62 kg m^2 (the UR5's largest home inertia, which the gains were tuned for), and each
 #   joint's budget k_j S is capped by the file's effort limit; where a joint's load (gravity, damping, the
 #   reference's acceleration) needs more, its fuzzy box widens (load_margin: the budget covers twice the load).
-# - Error-controlled steps: the stable step follows the arm (the UR3 needs about 1 ms where the UR5 takes 5 ms).
-description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback
+# - The discrete form, as hardware runs an arm: the controller and a discrete MultibodyPlant (lagged, joint damping
+#   implicit) tick together at 1 kHz, so a file's stiff damping on a light joint costs no tiny steps, and the
+#   file's joint limits act.
+description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -23,4 +25,5 @@ controller: !Fuzzy
 observer: {eps: 0.0025, H1: [1.0], H2: [1.0]}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}
+sampling: {period: 0.001, plant: discrete, discrete_approximation: lagged}
 simulator: {integration_scheme: runge_kutta3, max_step_size: 0.005, accuracy: 1.0e-4, use_error_control: true}
