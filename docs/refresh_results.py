@@ -29,6 +29,7 @@ GENERIC_ARMS = {
     "xarm7": "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}",
     "panda": "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}",
     "z1": "plant=!UrdfArm {file: z1_description/urdf/z1.urdf}",
+    "so100": "plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}",
     "three-link-example": "plant=!UrdfArm {file: examples/three_link_arm.urdf}",
 }
 FIGURES = {"compare/compare.png": "compare.png", "compare/payload_errors.png": "payload_errors.png",
