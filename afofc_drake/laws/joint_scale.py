@@ -30,13 +30,17 @@ def per_unit_inertia_scale(inertia, reference_inertia: float) -> np.ndarray:
     return np.asarray(inertia, dtype=float) / reference_inertia
 
 
-def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin: float) -> np.ndarray:
+def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin: float, effort=None,
+                  effort_margin: float = 0.0) -> np.ndarray:
     """b_j >= 1, the factor on joint j's fuzzy box such that its budget k_j (b_j S1 + S2) covers
-    ``load_margin`` x its load [N m] (``joint_load``).
+    ``load_margin`` x its load [N m] (``joint_load``), plus ``effort_margin`` x its effort limit ``effort`` [N m]
+    (a share kept for what no model gives: disturbance, payload; none where the limit is inf).
 
     Scaling joint j's fuzzy output by b_j and its adaptation gain by 1 / b_j is the same loop as widening its
     consequent box b_j times (Psi_j = b_j Theta_j obeys Psi_j' = Gd xi s_j, box b_j [lo, hi]): the budget grows,
     the adaptation's speed does not. A joint whose load per unit of inertia is large (gravity, damping) so
     keeps the budget it needs without stiffer gains. S1, S2 [N m] are the fuzzy and robust bounds."""
-    need = load_margin * np.asarray(load, dtype=float) / np.asarray(k, dtype=float)
+    load = np.asarray(load, dtype=float)
+    spare = np.zeros_like(load) if effort is None else np.where(np.isfinite(effort), effort, 0.0) * effort_margin
+    need = (load_margin * load + spare) / np.asarray(k, dtype=float)
     return np.maximum(1.0, (need - robust_bound) / fuzzy_bound)

@@ -79,6 +79,7 @@ class JointScaleConfig:
     values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
     reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia"
     load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for "per_unit_inertia"
+    effort_margin: float = 0.0  # [-] ... plus this share of its effort limit (unmodelled disturbance), likewise
 
 
 @dataclasses.dataclass
@@ -121,6 +122,10 @@ class Fuzzy:
                              f"with {j.source!r}")
         require_positive(f"{prefix}.joint_scale.reference_inertia", j.reference_inertia)
         require_nonnegative(f"{prefix}.joint_scale.load_margin", j.load_margin)
+        require_nonnegative(f"{prefix}.joint_scale.effort_margin", j.effort_margin)
+        if j.effort_margin >= 1:
+            raise InputError(f"{prefix}.joint_scale.effort_margin is a share of the effort limit, in [0, 1), got "
+                             f"{j.effort_margin!r}")
 
 
 def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarray:
@@ -140,7 +145,7 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
     """b (n) >= 1 under ``per_unit_inertia`` (``laws.joint_scale.budget_factor``, the load from the URDF along
     the reference); ones otherwise."""
     scale = config.joint_scale
-    if scale.source != "per_unit_inertia" or scale.load_margin == 0:
+    if scale.source != "per_unit_inertia" or (scale.load_margin == 0 and scale.effort_margin == 0):
         return np.ones(inputs.num_joints)
     a = np.asarray(inputs.reference.amplitude, dtype=float)
     corners = (inputs.home - a, inputs.home, inputs.home + a)  # the reference's range, every joint at once
@@ -149,7 +154,8 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
     inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
     load = joint_load(inertia, gravity, joint_damping(inputs.plant), square_wave_peak_velocity(a, wn),
                       square_wave_peak_acceleration(a, wn))
-    return budget_factor(load, k, config.fuzzy.torque_bound(), config.robust.torque_bound(), scale.load_margin)
+    return budget_factor(load, k, config.fuzzy.torque_bound(), config.robust.torque_bound(), scale.load_margin,
+                         inputs.effort_limits, scale.effort_margin)
 
 
 def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: ControllerInputs) -> ControllerOutputs:

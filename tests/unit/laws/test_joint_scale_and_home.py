@@ -40,6 +40,11 @@ def test_the_load_and_the_budget_factor_in_closed_form():
     # joint 1: 2 x 20.48 / 1 = 41 N m < S2 + S1: no widening; joint 2: (2 x 62 / k2 - 50) / 100; joint 3 likewise
     np.testing.assert_allclose(b, [1.0, (2 * 62 / k[1] - 50) / 100, (2 * 1.004 / k[2] - 50) / 100])
     assert np.all(k * (b * 100.0 + 50.0) >= 2.0 * load - 1e-9)  # every budget covers twice its load
+    # A share of each effort limit on top (none where a joint declares no limit): joint 1 now needs widening too.
+    effort = np.array([300.0, 100.0, np.inf])
+    b2 = budget_factor(load, k, 100.0, 50.0, 2.0, effort=effort, effort_margin=0.5)
+    np.testing.assert_allclose(b2, [(2 * 20.48 + 150.0 - 50) / 100, (2 * 62 + 50.0) / k[1] / 100 - 0.5, b[2]])
+    assert np.all(k * (b2 * 100.0 + 50.0) >= 2.0 * load + 0.5 * np.where(np.isfinite(effort), effort, 0) - 1e-9)
 
 
 def test_cross_coupling_is_zero_for_a_decoupled_arm_and_the_off_diagonal_share_otherwise():
