@@ -1,4 +1,5 @@
-description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback
+description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback,
+  discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -45,7 +46,9 @@ actuation:
   limit: declared
   values: []
 sampling:
-  period: 0.0
+  period: 0.001
+  plant: discrete
+  discrete_approximation: lagged
 disturbance:
   kind: none
   amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]

@@ -49,6 +49,8 @@ actuation:
   values: []
 sampling:
   period: 0.0
+  plant: continuous
+  discrete_approximation: lagged
 disturbance:
   kind: none
   amplitude: [0.0, 0.0]

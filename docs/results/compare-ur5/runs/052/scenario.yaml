@@ -1,0 +1,55 @@
+description: UR5 with gravity, per-joint rule base, output feedback
+feedback: output
+duration: 16.0
+steady_start: 8.0
+log_period: 0.01
+plant: !LibraryRobot
+  name: ur5
+controller: !Pd
+  kp: [59.63338039119225, 149.45277359661884, 48.49385473031665, 13.746422634383551,
+    14.434793999999995, 0.9767789692878001]
+  kd: [48.125184175348124, 120.61101027095555, 39.13539153674677, 11.0936042312569,
+    11.649131999999996, 0.7882777646884]
+reference:
+  period: 8.0
+  amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
+  offset: [0.0, -1.57, 1.57, -1.57, -1.57, 0.0]
+  wn: 2.0
+observer:
+  eps: 0.0025
+  H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+actuation:
+  limit: urdf
+  values: []
+sampling:
+  period: 0.0
+  plant: continuous
+  discrete_approximation: lagged
+disturbance:
+  kind: none
+  amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  frequency: 1.0
+  phase: 0.0
+encoder:
+  counts_per_rev: 0
+  noise_std: 0.0
+  seed: 0
+  sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 2.039268
+  at_time: 4.0
+  offset: [0.0, 0.0, 0.0]
+simulator:
+  integration_scheme: runge_kutta3
+  max_step_size: 0.005
+  accuracy: 0.0001
+  use_error_control: false
+  start_time: 0.0
+  target_realtime_rate: 0.0
+  publish_every_time_step: false

@@ -1,0 +1,56 @@
+description: UR5 with gravity, per-joint rule base, output feedback
+feedback: state
+duration: 16.0
+steady_start: 8.0
+log_period: 0.01
+plant: !LibraryRobot
+  name: ur5
+controller: !SlotineLi
+  Lambda: [10.0, 10.0, 10.0, 10.0, 10.0, 10.0]
+  K: [156.92994839787434, 393.29677262268115, 127.61540718504382, 36.174796406272506,
+    37.986299999999986, 2.57047097181]
+  gamma: [50.0, 50.0, 50.0, 50.0, 50.0, 50.0]
+  model_mass_scale: 1.3
+reference:
+  period: 8.0
+  amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
+  offset: [0.0, -1.57, 1.57, -1.57, -1.57, 0.0]
+  wn: 2.0
+observer:
+  eps: 0.0025
+  H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+actuation:
+  limit: urdf
+  values: []
+sampling:
+  period: 0.0
+  plant: continuous
+  discrete_approximation: lagged
+disturbance:
+  kind: none
+  amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  frequency: 1.0
+  phase: 0.0
+encoder:
+  counts_per_rev: 0
+  noise_std: 0.0
+  seed: 0
+  sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 2.039268
+  at_time: 4.0
+  offset: [0.0, 0.0, 0.0]
+simulator:
+  integration_scheme: runge_kutta3
+  max_step_size: 0.005
+  accuracy: 0.0001
+  use_error_control: true
+  start_time: 0.0
+  target_realtime_rate: 0.0
+  publish_every_time_step: false

@@ -1,0 +1,59 @@
+description: tuned preset (same structure, model-free)
+feedback: state
+duration: 16.0
+steady_start: 8.0
+log_period: 0.01
+plant:
+  l1: 1.0
+  l2: 1.0
+  m1: 4.0
+  m2: 4.0
+  vertical: false
+  g: 9.81
+controller: !ComputedTorque
+  kp: [150.0, 150.0]
+  kd: [120.0, 120.0]
+  model_mass_scale: 1.0
+reference:
+  period: 8.0
+  amplitude: [1.0, 1.0]
+  offset: [0.0, 0.0]
+  wn: 2.0
+observer:
+  eps: 0.00119
+  H1: [1.0, 1.0]
+  H2: [1.0, 1.0]
+actuation:
+  limit: none
+  values: []
+sampling:
+  period: 0.0
+  plant: continuous
+  discrete_approximation: lagged
+disturbance:
+  kind: none
+  amplitude: [0.0, 0.0]
+  frequency: 1.0
+  phase: 0.0
+encoder:
+  counts_per_rev: 0
+  noise_std: 0.0
+  seed: 0
+  sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 1.0
+  at_time: 4.0
+  offset: [1.0, 0.0, 0.0]
+simulator:
+  integration_scheme: runge_kutta3
+  max_step_size: 0.01
+  accuracy: 0.0001
+  use_error_control: true
+  start_time: 0.0
+  target_realtime_rate: 0.0
+  publish_every_time_step: false
