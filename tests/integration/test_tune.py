@@ -130,10 +130,10 @@ seed: 0
 
 
 CONDITIONS = """
-base: tuned-output-feedback
+base: paper-output-feedback
 set: ["duration=1", "steady_start=0.5"]
 space:
-  controller.fuzzy.gamma: {low: 1.0e6, high: 3.0e7, log: true}
+  controller.fuzzy.gamma: {low: 1000.0, high: 1.0e5, log: true}
 conditions:
   nominal: []
   encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
