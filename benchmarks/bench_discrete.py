@@ -1,6 +1,6 @@
 """The discrete plant against the continuous one: wall time and tracking of the same loop, in one run.
 
-Run: .venv/bin/python benchmarks/bench_discrete.py [--repeat N] [--arms]   (best of N, default 3)
+Run: .venv/bin/python benchmarks/bench_discrete.py [--repeat N] [--arms [--set FIELD=VALUE ...]]   (best of N, default 3)
 
 For paper-output-feedback and ur5-output-feedback (16 s each): the continuous loop, the controller sampled at
 1 kHz on the continuous plant, and the whole loop discrete at 1 kHz (lagged and sap). With --arms, the
@@ -32,6 +32,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--arms", action="store_true")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="an override for the arms' runs, e.g. controller.joint_scale.effort_margin=0.1")
     args = parser.parse_args()
     for preset in ("paper-output-feedback", "ur5-output-feedback"):
         print(f"{preset}:")
@@ -45,7 +47,8 @@ def main() -> None:
     if args.arms:
         print("arm-output-feedback, discrete at 1 kHz (lagged), one run each:")
         for name, plant in ARMS.items():
-            m = simulate(load_scenario("arm-output-feedback", [f"plant={plant}", *FORMS["discrete (lagged)"]])).metrics
+            m = simulate(load_scenario("arm-output-feedback", [f"plant={plant}", *FORMS["discrete (lagged)"],
+                                                               *args.set])).metrics
             print(f"  {name:<6} worst steady RMS {max(m['steady_rms_error']):.3g} rad, real-time factor "
                   f"{m['real_time_factor']:.2f}, status {m['status']}, {len(m['warnings'])} warning(s)")
 
