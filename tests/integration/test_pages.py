@@ -21,16 +21,22 @@ FLAGS = ["--headless", "--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-
          "--enable-logging=stderr", "--v=0", "--window-size=900,700"]
 
 
+ATTEMPTS = 4  # starts of headless chromium before a page counts as never loading
+
+
 def open_page(path: Path, screenshot: Path | None = None, budget_ms: int = 6000) -> list[str]:
     """Load ``path`` headless; returns the page's console lines (a screenshot is saved if asked)."""
     extra = [f"--screenshot={screenshot}"] if screenshot else ["--dump-dom"]
     command = [CHROMIUM, *FLAGS, f"--virtual-time-budget={budget_ms}", *extra, path.resolve().as_uri()]
-    try:
-        out = subprocess.run(command, check=False, capture_output=True, text=True, timeout=120)
-    except subprocess.TimeoutExpired:
-        # Headless chromium on a loaded shared machine now and then never exits (seen in CI on a page that loads
-        # in seconds otherwise); a second start is a fresh browser, and the page is judged all the same.
-        out = subprocess.run(command, check=False, capture_output=True, text=True, timeout=120)
+    # Headless chromium now and then never exits (seen in CI, twice in a row, on a page that loads in seconds
+    # otherwise): each start is a fresh browser with a short limit, and the page is judged all the same.
+    for attempt in range(ATTEMPTS):
+        try:
+            out = subprocess.run(command, check=False, capture_output=True, text=True, timeout=60)
+            break
+        except subprocess.TimeoutExpired:
+            if attempt == ATTEMPTS - 1:
+                raise
     return [line for line in out.stderr.splitlines() if "CONSOLE" in line]
 
 
