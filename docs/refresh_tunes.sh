@@ -3,7 +3,10 @@
 # tune table is made from them). Takes tens of minutes: .venv/bin/... must exist (the README's install).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for name in two-link-output-feedback ur3 ur10; do
+# With names (e.g. `docs/refresh_tunes.sh panda xarm7`), only those specs.
+names=("$@")
+[ ${#names[@]} -gt 0 ] || names=(two-link-output-feedback ur3 ur10 panda xarm7)
+for name in "${names[@]}"; do
   out="results/tune-$name"
   rm -rf "$out"
   command=".venv/bin/afofc tune specs/tune/$name.yaml --out $out --workers 2"

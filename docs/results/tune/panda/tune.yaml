@@ -1,0 +1,41 @@
+# spec hash 01e6aa14892382af
+base: arm-output-feedback
+set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
+space:
+  controller.fuzzy.gamma:
+    low: 100000.0
+    high: 5000000.0
+    log: true
+    choices: []
+    entries: []
+  controller.gains.Q:
+    low: 10.0
+    high: 80.0
+    log: false
+    choices: []
+    entries: [0, 1, 2, 3, 4, 5, 6]
+  controller.robust.eps0:
+    low: 0.0005
+    high: 0.005
+    log: true
+    choices: []
+    entries: []
+  controller.robust.gamma:
+    low: 30000.0
+    high: 1000000.0
+    log: true
+    choices: []
+    entries: []
+  observer.eps:
+    low: 0.0015
+    high: 0.005
+    log: true
+    choices: []
+    entries: []
+trials: 40
+seed: 0
+sampler: tpe
+wall_budget_factor: 8.0
+min_wall_budget: 20.0
+conditions: {}
+aggregate: worst

@@ -1,0 +1,13 @@
+# The generic preset on the xArm7 (discrete at 1 kHz), its gains searched.
+# afofc tune specs/tune/xarm7.yaml --out results/tune-xarm7
+base: arm-output-feedback
+set: ["plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"]
+space:
+  controller.fuzzy.gamma: {low: 1.0e5, high: 5.0e6, log: true}
+  controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}
+  observer.eps: {low: 1.5e-3, high: 5.0e-3, log: true}
+  controller.robust.eps0: {low: 5.0e-4, high: 5.0e-3, log: true}
+  controller.gains.Q: {low: 10.0, high: 80.0, entries: [0, 1, 2, 3, 4, 5, 6]}  # the position weights of Q
+trials: 40
+seed: 0
+sampler: tpe
