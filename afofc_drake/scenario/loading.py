@@ -62,7 +62,8 @@ def _raw_yaml(data: str | None, filename: str | None):
         return None
 
 
-def _variants(hint) -> tuple[type, ...]:
+def variants_of(hint) -> tuple[type, ...]:
+    """The dataclasses a field of type ``hint`` may hold: a Union's variants, or the dataclass itself."""
     if typing.get_origin(hint) is typing.Union:
         return tuple(a for a in typing.get_args(hint) if dataclasses.is_dataclass(a))
     return (hint,) if dataclasses.is_dataclass(hint) else ()
@@ -91,7 +92,7 @@ def explain(raw, schema, prefix: str = "") -> str | None:
         hint = hints[key]
         if typing.get_origin(hint) is list and not isinstance(value, list):
             return f"{prefix}{key} must be a list (e.g. [{value}, {value}]), got the single value {value!r}"
-        variants = _variants(hint)
+        variants = variants_of(hint)
         if not variants:
             if typing.get_origin(hint) is dict and isinstance(value, dict):
                 inner = typing.get_args(hint)[1]

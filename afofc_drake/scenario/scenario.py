@@ -76,8 +76,6 @@ class Scenario:
         return np.asarray(self.reference.offset, dtype=float)
 
 
-_require_len = require_per_joint
-
 # The YAML text of every scenario checked in this process (bounded): a scenario is checked once on its way in
 # (loading, or building a loop from Python), and a second check of the same text returns at once.
 _CHECKED: dict[str, None] = {}
@@ -88,12 +86,12 @@ def _fingerprint(s: Scenario) -> str:
     return hashlib.sha256(yaml_dump_typed(s).encode()).hexdigest()
 
 
-def trust_scenario(s: Scenario) -> Scenario:
+def trust_scenario(s: Scenario, fingerprint: str | None = None) -> Scenario:
     """Mark ``s`` as checked, without checking it: a scenario read back from a result folder or handed to a worker
     by a study that checked it already. Returns ``s``."""
     if len(_CHECKED) >= _CHECKED_LIMIT:
         _CHECKED.pop(next(iter(_CHECKED)))
-    _CHECKED[_fingerprint(s)] = None
+    _CHECKED[fingerprint or _fingerprint(s)] = None
     return s
 
 
@@ -103,10 +101,11 @@ def validate_scenario(s: Scenario) -> Scenario:
     A scenario whose YAML text was checked (or trusted) before in this process is not checked again."""
     if not isinstance(s, Scenario):
         raise InputError(f"expected a Scenario, got {type(s).__name__}")
-    if _fingerprint(s) in _CHECKED:
+    fingerprint = _fingerprint(s)
+    if fingerprint in _CHECKED:
         return s
     _check(s)
-    return trust_scenario(s)
+    return trust_scenario(s, fingerprint)
 
 
 def _check(s: Scenario) -> None:
@@ -133,7 +132,7 @@ def _check(s: Scenario) -> None:
     if a.limit not in ACTUATOR_LIMIT_SOURCES:
         raise InputError(f"actuation.limit must be one of {ACTUATOR_LIMIT_SOURCES}, got {a.limit!r}")
     if a.limit == "listed":
-        _require_len("actuation.values", a.values, n)
+        require_per_joint("actuation.values", a.values, n)
         require_positive("actuation.values", a.values)
     elif a.values:
         raise InputError(f"actuation.values is only read with limit: listed, got {a.values!r} with {a.limit!r}")
@@ -157,7 +156,7 @@ def _check(s: Scenario) -> None:
     if d.kind not in DISTURBANCE_KINDS:
         raise InputError(f"disturbance.kind must be one of {DISTURBANCE_KINDS}, got {d.kind!r}")
     if d.kind != "none":  # with no disturbance its amplitude is not read
-        _require_len("disturbance.amplitude", d.amplitude, n)
+        require_per_joint("disturbance.amplitude", d.amplitude, n)
     require_finite("disturbance.amplitude", d.amplitude)
     require_nonnegative("disturbance.frequency", d.frequency)
     require_finite("disturbance.phase", d.phase)
@@ -171,7 +170,7 @@ def _check(s: Scenario) -> None:
     f = s.friction
     for name in ("viscous", "coulomb"):
         if getattr(f, name):
-            _require_len(f"friction.{name}", getattr(f, name), n)
+            require_per_joint(f"friction.{name}", getattr(f, name), n)
             require_nonnegative(f"friction.{name}", getattr(f, name))
     require_positive("friction.velocity_scale", f.velocity_scale)
     require_nonnegative("payload.mass", s.payload.mass)

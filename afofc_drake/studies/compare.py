@@ -282,7 +282,8 @@ def save_compare(rows: list[CompareRow], traces: CompareTraces, folder, track_li
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     figures = [COMPARE_CHART, COMPARE_TRACES]
-    write_text_atomic(folder / COMPARE_CSV, compare_csv(rows))
+    text = compare_csv(rows)
+    write_text_atomic(folder / COMPARE_CSV, text)
     write_text_atomic(folder / COMPARE_TABLE, compare_table(rows, track_limit))
     plot_compare_chart(rows, folder / COMPARE_CHART)
     plot_nominal_errors(traces.nominal, folder / COMPARE_TRACES)
@@ -294,5 +295,5 @@ def save_compare(rows: list[CompareRow], traces: CompareTraces, folder, track_li
         "afofc compare: controllers side by side",
         f"Every controller on the same plant, reference, sensing and metrics, under every condition. "
         f"Data: <a href=\"{COMPARE_CSV}\">{COMPARE_CSV}</a>, table: <a href=\"{COMPARE_TABLE}\">{COMPARE_TABLE}</a>; "
-        f"the spec as run: <a href=\"{COMPARE_SPEC}\">{COMPARE_SPEC}</a>.", compare_csv(rows), figures))
+        f"the spec as run: <a href=\"{COMPARE_SPEC}\">{COMPARE_SPEC}</a>.", text, figures))
     return folder

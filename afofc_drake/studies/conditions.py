@@ -17,7 +17,7 @@ import yaml
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
 from afofc_drake.models.robots import mass_matrix_at
 from afofc_drake.scenario import Scenario
-from afofc_drake.scenario.loading import TAG, TaggedLoader, explain
+from afofc_drake.scenario.loading import TAG, TaggedLoader, explain, variants_of
 from afofc_drake.validation import InputError
 
 # field=effort*F (per joint, F x its effort limit [N m]), field=inertia*F (per joint, F x its M_jj at home
@@ -36,8 +36,7 @@ def _field_exists(schema, parts: list[str]) -> bool:
         return len(parts) <= 2
     if hasattr(hint, "__fields__"):  # a C++ struct of Drake's (SimulatorConfig)
         return len(parts) == 1 or (len(parts) == 2 and parts[1] in {f.name for f in hint.__fields__})
-    variants = [a for a in typing.get_args(hint) if dataclasses.is_dataclass(a)] \
-        if typing.get_origin(hint) is typing.Union else ([hint] if dataclasses.is_dataclass(hint) else [])
+    variants = variants_of(hint)
     if not variants:
         return len(parts) == 1
     return any(_field_exists(v, parts[1:]) for v in variants)

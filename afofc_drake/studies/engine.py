@@ -27,7 +27,7 @@ import yaml
 from pydrake.common.yaml import yaml_load, yaml_load_typed
 
 from afofc_drake.results.atomic import write_text_atomic
-from afofc_drake.scenario import Scenario, dump_scenario, validate_scenario
+from afofc_drake.scenario import Scenario, dump_scenario
 from afofc_drake.scenario.loading import explain
 from afofc_drake.validation import InputError, yaml_syntax_error
 
@@ -93,12 +93,6 @@ def content_hash(parts: Iterable[str]) -> str:
     return digest.hexdigest()[:16]
 
 
-def check_case(scenario: Scenario) -> Scenario:
-    """Everything a run checks before it is built (the scenario, and its controller's own sections), so that
-    a study rejects a bad case before any worker starts."""
-    return validate_scenario(scenario)
-
-
 def one_line(err: BaseException, limit: int = 300) -> str:
     """An exception as one line of at most ``limit`` characters (a row's message, not a traceback)."""
     text = f"{type(err).__name__}: {' '.join(str(err).split())}"
@@ -142,15 +136,16 @@ def read_rows(path) -> list[dict]:
 
 class RowFile:
     """A study's CSV, appended a row at a time (flushed and fsynced) as runs finish, repaired of a cut-off last
-    line: a study killed half way keeps every finished row, and ``done`` says which runs to skip."""
+    line: a study killed half way keeps every finished row, and ``done`` says which runs (its "run" column) to
+    skip."""
 
-    def __init__(self, path: Path, columns: list[str], key: str = "run"):
-        self.path, self.columns, self.key = path, columns, key
+    def __init__(self, path: Path, columns: list[str]):
+        self.path, self.columns = path, columns
         self.rows = read_rows(path)
         # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
         header = ",".join(columns) + "\n"  # column names are dotted fields and plain words: no quoting
         write_text_atomic(path, header + "".join(_csv_line(columns, r) for r in self.rows))
-        self.done = {r[key] for r in self.rows}
+        self.done = {r["run"] for r in self.rows}
 
     def append(self, row: dict) -> None:
         with open(self.path, "a") as f:
@@ -158,7 +153,7 @@ class RowFile:
             f.flush()
             os.fsync(f.fileno())
         self.rows.append(row)
-        self.done.add(row[self.key])
+        self.done.add(row["run"])
 
 
 def claim_folder(folder: Path, spec_file: str, digest: str, spec_text: str, kind: str) -> None:

@@ -25,12 +25,11 @@ from afofc_drake.pages import save_run_with_pages
 from afofc_drake.pages.plots import plot_sweep
 from afofc_drake.pages.report import csv_page, write_page
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
-from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario
+from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario, validate_scenario
 from afofc_drake.studies.engine import (
     Case,
     Progress,
     RowFile,
-    check_case,
     claim_folder,
     content_hash,
     engine,
@@ -136,7 +135,7 @@ def expand(spec: SweepSpec) -> list[Case]:
         values = dict(zip(keys, combo)) | draw
         run = f"run-{i:04d}"
         try:
-            scenario = check_case(apply_overrides(base, [f"{k}={v}" for k, v in values.items()]))
+            scenario = validate_scenario(apply_overrides(base, [f"{k}={v}" for k, v in values.items()]))
         except InputError as err:
             described = ", ".join(f"{k}={v}" for k, v in values.items())
             raise InputError(f"{run} ({described}): {err}") from err

@@ -366,7 +366,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
             write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
         base_trial = _base_trial(study)
         if todo > 0 and budget is None:
-            wall = base_trial.user_attrs.get("task_wall_s", base_trial.user_attrs["wall_time_s"])
+            wall = base_trial.user_attrs["task_wall_s"]
             budget = max(spec.min_wall_budget, spec.wall_budget_factor * wall)
             if progress:
                 progress.say(f"base trial: {base_trial.user_attrs.get('status')}, its longest run {wall:.1f} s; run "
@@ -459,13 +459,11 @@ def _tell(study, trial, outcomes: dict[str, dict], spec: TuneSpec, n: int) -> st
         study.tell(trial, state=TrialState.FAIL)
         return trial.user_attrs["status"]
     violation = max(torque_violation(outcomes[name]["metrics"], spec.peak_torque_limit) for name in names)
-    status, reasons = "ok", []
     if broken:  # a condition that did not finish makes the trial infeasible, the condition named
-        violation, status = max(violation, 1.0), "infeasible"
-        reasons += broken
-    if violation > 0 and not broken:
-        status = "infeasible"
-        reasons.append(f"applied torque {100 * violation:.0f} % over a joint's limit")
+        violation, reasons = max(violation, 1.0), broken
+    else:
+        reasons = [f"applied torque {100 * violation:.0f} % over a joint's limit"] if violation > 0 else []
+    status = "infeasible" if violation > 0 else "ok"
     trial.set_user_attr("status", status)
     if reasons:
         trial.set_user_attr("reason", "; ".join(reasons))

@@ -212,25 +212,17 @@ conditions:
 
 @pytest.mark.slow
 def test_a_killed_comparison_resumes_without_running_a_finished_pair_again(tmp_path):
-    import os
     import signal
-    import subprocess
-    import sys
-    import time
+
+    from study_process import signal_after_rows
 
     from afofc_drake.studies.engine import read_rows
 
     spec = tmp_path / "spec.yaml"
     spec.write_text(SMALL_SPEC)
     out = tmp_path / "compare"
-    command = [sys.executable, "-m", "afofc_drake.cli", "compare", "--spec", str(spec), "--out", str(out),
-               "--workers", "1"]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 180
-    while len(read_rows(out / "compare.csv")) < 3 and time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    signal_after_rows(["compare", "--spec", str(spec), "--out", str(out), "--workers", "1"], out / "compare.csv", 3,
+                      signal.SIGKILL).wait()
     before = read_rows(out / "compare.csv")
     assert 3 <= len(before) < 9, f"the kill should land mid-comparison, found {len(before)} rows"
     from afofc_drake.cli import main

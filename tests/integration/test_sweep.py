@@ -2,16 +2,14 @@
 losing or duplicating a row, and a sweep's rows equal single runs. Plus failing runs in `afofc run`."""
 
 import json
-import os
 import pickle
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from study_process import signal_after_rows
 
 from afofc_drake.cli import main
 from afofc_drake.results import load_result
@@ -102,13 +100,9 @@ def test_killed_sweep_keeps_its_rows_and_resumes_only_what_is_missing(tmp_path):
     spec.write_text("base: paper-state-feedback\nset: [duration=8, steady_start=4]\n"
                     "grid: {controller.fuzzy.gamma: [1000, 2000, 3000, 4000, 5000, 6000]}\n")
     out = tmp_path / "sweep"
-    command = [sys.executable, "-m", "afofc_drake.cli", "sweep", str(spec), "--out", str(out), "--workers", "1"]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    while not read_rows(out / SWEEP_CSV) and time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGKILL)  # the client and its worker processes, mid-sweep
-    process.wait()
+    # SIGKILL: the client and its worker processes, mid-sweep
+    signal_after_rows(["sweep", str(spec), "--out", str(out), "--workers", "1"], out / SWEEP_CSV, 1, signal.SIGKILL,
+                      timeout=120).wait()
     before = {r["run"]: r for r in read_rows(out / SWEEP_CSV)}
     assert 1 <= len(before) < 6, f"the kill should land mid-sweep, found {len(before)} rows"
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "2"]) == 0
@@ -191,13 +185,9 @@ def test_ctrl_c_stops_a_study_within_seconds_with_one_line_and_it_resumes(tmp_pa
     spec.write_text("base: paper-state-feedback\nset: [duration=3, steady_start=1.5]\n"
                     "grid: {observer.eps: [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08]}\n")
     out = tmp_path / "sweep"
-    command = [sys.executable, "-m", "afofc_drake.cli", "sweep", str(spec), "--out", str(out), "--workers", "2"]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               start_new_session=True)
-    deadline = time.monotonic() + 120
-    while len(read_rows(out / SWEEP_CSV)) < 2 and time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
+    # SIGINT to the whole process group, as a terminal's Ctrl-C
+    process = signal_after_rows(["sweep", str(spec), "--out", str(out), "--workers", "2"], out / SWEEP_CSV, 2,
+                                signal.SIGINT, timeout=120, capture=True)
     interrupted = time.monotonic()
     _, err = process.communicate(timeout=30)
     assert time.monotonic() - interrupted < 10 and process.returncode == 130, (process.returncode, err[-500:])

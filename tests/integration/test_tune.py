@@ -2,13 +2,12 @@
 
 import csv
 import json
-import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
+from study_process import signal_after_rows
 
 from afofc_drake.cli import main
 from afofc_drake.results.files import TUNE_BEST, TUNE_CSV
@@ -38,13 +37,9 @@ def test_a_killed_tune_keeps_its_trials_resumes_and_its_best_yaml_runs_to_the_sa
     spec = tmp_path / "spec.yaml"
     spec.write_text(SHORT.replace("TRIALS", "6"))
     out = tmp_path / "tune"
-    command = [sys.executable, "-m", "afofc_drake.cli", "tune", str(spec), "--out", str(out), "--workers", "1"]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 180
-    while len(_rows(out)) < 2 and time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.05)
-    os.killpg(process.pid, signal.SIGKILL)  # the client and its worker, mid-tune
-    process.wait()
+    # SIGKILL: the client and its worker, mid-tune
+    signal_after_rows(["tune", str(spec), "--out", str(out), "--workers", "1"], out / TUNE_CSV, 2,
+                      signal.SIGKILL).wait()
     before = _rows(out)
     assert 2 <= len(before) < 6, f"the kill should land mid-tune, found {len(before)} trials"
     assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
