@@ -4,10 +4,17 @@
 
 from afofc_drake.simulation.logs import ARRAY_DOC, collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics
-from afofc_drake.simulation.monitor import DIVERGENCE_BOUND_Q, DIVERGENCE_BOUND_V, ProgressReport, RunMonitor
+from afofc_drake.simulation.monitor import (
+           DIVERGENCE_BOUND_Q,
+           DIVERGENCE_BOUND_V,
+           PeriodCheck,
+           ProgressReport,
+           RunMonitor,
+)
 from afofc_drake.simulation.run import RunResult, simulate
 from afofc_drake.simulation.simulator import apply_simulator_config, integrator_statistics, make_simulator
 
-__all__ = ["ARRAY_DOC", "DIVERGENCE_BOUND_Q", "DIVERGENCE_BOUND_V", "ProgressReport", "RunMonitor", "RunResult",
+__all__ = ["ARRAY_DOC", "DIVERGENCE_BOUND_Q", "DIVERGENCE_BOUND_V", "PeriodCheck", "ProgressReport", "RunMonitor",
+           "RunResult",
            "apply_simulator_config", "collect_arrays", "compute_metrics", "integrator_statistics",
            "make_simulator", "simulate"]

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import dataclasses
 import time
+import typing
 
 import numpy as np
 from pydrake.systems.framework import EventStatus
 
 from afofc_drake.loop import ClosedLoop
+from afofc_drake.simulation.metrics import window_worst_rms
 
 # A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
 DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
@@ -45,17 +47,29 @@ def _state_is_finite(context) -> bool:
     return all(np.isfinite(discrete.get_vector(i).get_value().sum()) for i in range(discrete.num_groups()))
 
 
+@dataclasses.dataclass
+class PeriodCheck:
+    """A study's look at a run at the end of each reference period (t = p ``period``, p = 1, 2, ... before the
+    run's end): ``decide(p, value)`` gets the worst joint's RMS tracking error [rad] over that period and returns
+    True to stop the run there (status "pruned")."""
+
+    period: float  # [s] the reference's period
+    decide: typing.Callable[[int, float], bool]
+
+
 class RunMonitor:
     """Called by the Simulator after every integrator step; adds no step boundaries, so a run's numbers do not
     change. Stops a run whose state is not finite or leaves the divergence bounds ("failed"), or that exceeds
-    ``wall_budget`` [s] ("timeout"); calls ``progress(ProgressReport)`` every ``progress_every`` s of wall time.
+    ``wall_budget`` [s] ("timeout"); calls ``progress(ProgressReport)`` every ``progress_every`` s of wall time,
+    and ``period_check`` (a ``PeriodCheck``) once a reference period has been logged.
     """
 
     CHECK_EVERY = 16  # [steps]
     SUCCEEDED = EventStatus.Succeeded()
 
     def __init__(self, loop: ClosedLoop, duration: float, max_step: float, wall_budget: float | None, progress,
-                 progress_every: float, likely_cause: str = ""):
+                 progress_every: float, likely_cause: str = "", period_check: PeriodCheck | None = None):
+        self.loop = loop
         self.plant = loop.subsystem("plant")
         self.diagram = loop.diagram
         self.duration, self.max_step, self.wall_budget = duration, max_step, wall_budget
@@ -65,6 +79,7 @@ class RunMonitor:
         self.status, self.message = "ok", ""
         self.steps = 0
         self.last_report_t, self.last_report_steps = 0.0, 0
+        self.period_check, self.periods_checked = period_check, 0
 
     def stop(self, status: str, message: str):
         self.status, self.message = status, message
@@ -94,4 +109,20 @@ class RunMonitor:
                                          mean_step < COLLAPSED_STEP_FRACTION * self.max_step, self.likely_cause))
             self.next_report = now + self.progress_every
             self.last_report_t, self.last_report_steps = t, self.steps
+        check = self.period_check
+        if check is not None and t >= (self.periods_checked + 1) * check.period and t < self.duration:
+            self.periods_checked += 1
+            p = self.periods_checked
+            start, end = (p - 1) * check.period, p * check.period
+            value = window_worst_rms(*logged_error(self.loop, context), start, end)
+            if check.decide(p, value):
+                return self.stop("pruned", f"pruned at the end of reference period {p} (t = {end:g} s): the worst "
+                                           f"joint's RMS error over that period was {value:.3g} rad")
         return self.SUCCEEDED
+
+
+def logged_error(loop: ClosedLoop, context) -> tuple[np.ndarray, np.ndarray]:
+    """(t, q_d - q) as logged so far."""
+    state = loop.loggers["state"].FindLog(context)
+    q = state.data()[: loop.num_joints].T
+    return state.sample_times(), loop.loggers["q_desired"].FindLog(context).data().T - q

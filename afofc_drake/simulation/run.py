@@ -17,7 +17,7 @@ from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags
-from afofc_drake.simulation.monitor import RunMonitor
+from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
 
 
@@ -56,7 +56,7 @@ def add_payload(loop, context, payload) -> None:
 
 
 def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None = None, progress=None,
-             progress_every: float = 2.0) -> RunResult:
+             progress_every: float = 2.0, period_check: PeriodCheck | None = None) -> RunResult:
     """Run a loop for its scenario's ``duration`` and return logged arrays plus metrics.
 
     ``scenario_or_loop`` is a scenario (its loop is built here, ``loop.make_closed_loop_diagram``, which checks
@@ -69,6 +69,8 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     wall-clock exceeded), ``metrics["message"]`` says when and why, and the arrays hold the logs up
     to the time reached. ``progress(report)`` is called with a ``ProgressReport`` (time reached, wall
     time, mean step, and whether the step has collapsed) every ``progress_every`` s of wall time.
+    ``period_check`` (``monitor.PeriodCheck``) looks at the run after each reference period and may stop it
+    ("pruned": a tuner's hopeless trial); like the rest of the monitor it adds no step boundary.
     Bad input still raises InputError, before anything is built.
     """
     if isinstance(scenario_or_loop, ClosedLoop):
@@ -80,7 +82,7 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     scenario = loop.scenario
     simulator = make_simulator(loop, scenario)
     watch = RunMonitor(loop, scenario.duration, scenario.simulator.max_step_size, wall_budget, progress,
-                       progress_every, likely_causes(scenario))
+                       progress_every, likely_causes(scenario), period_check)
     simulator.set_monitor(watch)
     start = time.perf_counter()
     # A diverging run overflows on its way out; the monitor's message says what happened instead.

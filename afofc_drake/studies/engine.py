@@ -99,15 +99,41 @@ def one_line(err: BaseException, limit: int = 300) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool) -> dict:
-    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status."""
+# [s] how long a run waits for the study's answer to a period's report before it goes on unpruned (the study
+# answers within its polling slice; no answer means it is gone)
+REPORT_REPLY_TIMEOUT = 60.0
+
+
+def ask_study(queue_name: str, tag: str):
+    """On a worker: a ``PeriodCheck.decide`` that sends (tag, period, value) to the study's ``distributed.Queue``
+    and waits for its answer, the ``distributed.Event`` ``TAG/PERIOD``; the run stops where the study has set
+    ``TAG/stop``. Both live on the scheduler, so a worker needs no access to the study's storage."""
+    from distributed import Event, Queue
+
+    queue = Queue(queue_name)
+
+    def decide(period: int, value: float) -> bool:
+        queue.put((tag, period, value))
+        if not Event(f"{tag}/{period}").wait(timeout=REPORT_REPLY_TIMEOUT):
+            return False
+        return Event(f"{tag}/stop").is_set()
+
+    return decide
+
+
+def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
+             report_to: tuple[str, str] | None = None) -> dict:
+    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status. With ``report_to``
+    (queue name, tag) the run reports its running objective after each reference period (``ask_study``)."""
     from afofc_drake.scenario import scenario_from_yaml_text
-    from afofc_drake.simulation import simulate
+    from afofc_drake.simulation import PeriodCheck, simulate
 
     start = time.perf_counter()
     try:
         # The study checked the case before submitting it: the worker trusts it.
-        result = simulate(scenario_from_yaml_text(scenario_yaml, trusted=True), wall_budget=run_timeout)
+        scenario = scenario_from_yaml_text(scenario_yaml, trusted=True)
+        check = None if report_to is None else PeriodCheck(scenario.reference.period, ask_study(*report_to))
+        result = simulate(scenario, wall_budget=run_timeout, period_check=check)
         out = {"metrics": result.metrics, "result": result if keep_result else None}
     except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
         out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
@@ -255,9 +281,11 @@ def prepare_workers(client, scenarios: list[Scenario]) -> None:
             raise InputError(f"worker {worker} ({len(failed)} of {len(client.scheduler_info()['workers'])}): {why}")
 
 
-def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False):
-    """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it."""
-    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, pure=False)
+def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False,
+           report_to: tuple[str, str] | None = None):
+    """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it. ``report_to``: see
+    ``run_task``."""
+    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, pure=False)
 
 
 def outcome_of(future) -> dict:

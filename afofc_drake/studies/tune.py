@@ -8,6 +8,8 @@ dotted scenario fields. Trials run as tasks on the study engine, as many in flig
 - A trial that fails or times out is recorded as failed, with its reason. A trial whose applied torque
   exceeds a joint's effort limit (or the spec's ``peak_torque_limit``) is completed but infeasible
   (Optuna's constraints: the samplers prefer feasible trials). Neither stops the tune.
+- With a ``pruner``, each run reports its running objective after each reference period and a hopeless trial
+  stops mid-run (``TrialRuns``: the pruner runs here, the workers report through the scheduler).
 - The study lives in ``FOLDER/study.journal`` (Optuna's journal storage). A killed tune keeps every finished
   trial; the same command resumes up to ``trials``; a different spec into the same folder is refused.
 - Outputs: ``trials.csv``, ``best.yaml`` (the best feasible trial's complete scenario: ``afofc run best.yaml``
@@ -24,6 +26,7 @@ import json
 import math
 import time
 import typing
+import uuid
 import warnings
 from pathlib import Path
 
@@ -72,6 +75,36 @@ class SearchRange:
     entries: list[int] = dataclasses.field(default_factory=list)
 
 
+PRUNERS = ("none", "median", "percentile")
+
+
+@dataclasses.dataclass
+class PrunerConfig:
+    """Optuna's pruner on the reference periods: after each period a run reports the worst joint's RMS error over
+    it, and a trial whose report is worse than the completed trials' at the same condition and period (their
+    median, or ``percentile``) stops there, as ``pruned``."""
+
+    kind: str = "none"  # "none", "median" (Optuna's MedianPruner) or "percentile" (PercentilePruner)
+    percentile: float = 50.0  # [%] for "percentile", in (0, 100): lower prunes more
+    warmup_trials: int = 5  # completed trials (the base is the first) before any trial may be pruned
+
+    def validate(self, prefix: str = "pruner") -> None:
+        if self.kind not in PRUNERS:
+            raise InputError(f"{prefix}.kind must be one of {PRUNERS}, got {self.kind!r}")
+        if not 0.0 < self.percentile < 100.0:
+            raise InputError(f"{prefix}.percentile must be in (0, 100), got {self.percentile!r}")
+        if self.warmup_trials < 1:
+            raise InputError(f"{prefix}.warmup_trials must be >= 1 (a trial is compared with completed ones), got "
+                             f"{self.warmup_trials!r}")
+
+    def make(self):
+        import optuna
+
+        if self.kind == "median":
+            return optuna.pruners.MedianPruner(n_startup_trials=self.warmup_trials)
+        return optuna.pruners.PercentilePruner(self.percentile, n_startup_trials=self.warmup_trials)
+
+
 @dataclasses.dataclass
 class TuneSpec:
     base: str = "arm-output-feedback"  # a preset name or a scenario YAML path (relative to the spec)
@@ -87,6 +120,7 @@ class TuneSpec:
     # empty: the nominal case alone. Each condition of a trial is a task of its own.
     conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
     aggregate: str = "worst"  # the trial's objective over its conditions: "worst" (max) or "mean"
+    pruner: PrunerConfig = dataclasses.field(default_factory=PrunerConfig)  # stops hopeless trials mid-run
 
 
 @dataclasses.dataclass
@@ -143,6 +177,7 @@ def check_spec(spec: TuneSpec) -> Scenario:
     if spec.aggregate not in AGGREGATES:
         raise InputError(f"aggregate must be one of {tuple(AGGREGATES)}, got {spec.aggregate!r}")
     check_conditions(spec.conditions, "conditions")
+    spec.pruner.validate()
     base = load_scenario(spec.base, spec.set)
     for name in spec.conditions:
         try:
@@ -297,7 +332,8 @@ def _close_interrupted(study) -> None:
 def _counted(study) -> list:
     from optuna.trial import TrialState
 
-    return [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.FAIL))
+    return [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.FAIL,
+                                                                TrialState.PRUNED))
             if t.user_attrs.get("counted", True)]
 
 
@@ -311,7 +347,7 @@ def _best(study):
 
 def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
     keys, conditions = list(spec.space), list(spec.conditions)
-    head = ["trial", *keys, "status", "reason", "objective", *[f"objective[{c}]" for c in conditions],
+    head = ["trial", *keys, "status", "reason", "pruned_at_period", "objective", *[f"objective[{c}]" for c in conditions],
             *[f"steady_rms_q{j + 1}" for j in range(num_joints)], *[f"peak_torque_q{j + 1}" for j in range(num_joints)],
             "wall_time_s"]
     buffer = io.StringIO()
@@ -321,7 +357,8 @@ def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
         a = t.user_attrs
         per_condition = a.get("conditions", {})
         writer.writerow([t.number, *[repr(t.params.get(k, float("nan"))) for k in keys], a.get("status", t.state.name),
-                         a.get("reason", ""), repr(t.value) if t.value is not None else "",
+                         a.get("reason", ""), a.get("pruned_at_period", ""),
+                         repr(t.value) if t.value is not None and a.get("status") != "pruned" else "",
                          *[repr(per_condition[c]) if per_condition.get(c) is not None else "" for c in conditions],
                          *[repr(v) for v in a.get("steady_rms", [float("nan")] * num_joints)],
                          *[repr(v) for v in a.get("peak_torque", [float("nan")] * num_joints)],
@@ -351,6 +388,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
             prepare_workers(running, [base])
         if progress and todo > 0:
             progress.start(spec.trials, spec.trials - todo)
+        runs = TrialRuns(running, study, spec, base) if todo > 0 else None
         if todo > 0 and _base_trial(study) is None:
             # The base scenario is the first trial, so that best.yaml is never worse than where the user started;
             # its wall time sets each trial's budget (gains that track badly are also the stiff ones).
@@ -358,11 +396,13 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
             with warnings.catch_warnings():
                 warnings.filterwarnings("ignore", "Fixed parameter")  # the base's own value may lie outside the space
                 trial = study.ask(distributions)
-            futures = {name: submit(running, condition_scenario(base, spec, name)) for name in condition_names(spec)}
-            status = _tell(study, trial, {name: outcome_of(f) for name, f in futures.items()}, spec, n)
+            runs.submit(trial, base, run_timeout)
+            while runs.in_flight:
+                for done in runs.finished():
+                    status = _tell(study, done, spec, n)
+                    if progress:
+                        progress.update(f"trial {trial.number} (the base)", status)
             todo, ran = todo - 1, ran + 1
-            if progress:
-                progress.update(f"trial {trial.number} (the base)", status)
             write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
         base_trial = _base_trial(study)
         if todo > 0 and budget is None:
@@ -372,29 +412,19 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
                 progress.say(f"base trial: {base_trial.user_attrs.get('status')}, its longest run {wall:.1f} s; run "
                              f"wall budget {budget:.0f} s")
         slots = max(1, len(running.scheduler_info().get("workers", {}))) if todo > 0 else 1
-        in_flight, pending = {}, {}  # future key -> (future, trial number, condition); trial number -> its state
-        names = condition_names(spec)
-        while todo > 0 or in_flight:  # as many runs in flight as workers: Optuna asks with what it was told
-            while todo > 0 and len(in_flight) < slots:
+        while todo > 0 or (runs is not None and runs.in_flight):  # as many runs in flight as workers
+            while todo > 0 and len(runs.in_flight) < slots:  # Optuna asks with what it was told
                 trial = study.ask(distributions)
-                scenario = validate_scenario(apply_overrides(base, overrides_for(base, spec, trial.params)))
-                pending[trial.number] = {"trial": trial, "outcomes": {}}
-                for name in names:  # each condition a task of its own
-                    future = submit(running, condition_scenario(scenario, spec, name), budget)
-                    in_flight[future.key] = (future, trial.number, name)
+                runs.submit(trial, validate_scenario(apply_overrides(base, overrides_for(base, spec, trial.params))),
+                            budget)
                 todo -= 1
-            for future in _first_done([f for f, _, _ in in_flight.values()]):
-                _, number, name = in_flight.pop(future.key)
-                pending[number]["outcomes"][name] = outcome_of(future)
-                if len(pending[number]["outcomes"]) < len(names):
-                    continue
-                done = pending.pop(number)
-                trial = done["trial"]
-                status = _tell(study, trial, done["outcomes"], spec, n)
+            for done in runs.finished():
+                status = _tell(study, done, spec, n)
                 ran += 1
                 best = _best(study)
                 if progress:
-                    progress.update(f"trial {trial.number}", status, f"best {best.value if best else math.inf:.3g} rad")
+                    progress.update(f"trial {done.trial.number}", status,
+                                    f"best {best.value if best else math.inf:.3g} rad")
                 write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
     best = _best(study)
     write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
@@ -422,22 +452,120 @@ def _objective_of(trial) -> float:
     return float(trial.value)
 
 
-def _first_done(futures: list) -> set:
-    """The futures done once the first one is, waiting in short slices so that Ctrl-C reaches this thread."""
-    from distributed import wait
-
-    while True:
-        try:
-            return wait(futures, timeout=0.5, return_when="FIRST_COMPLETED").done
-        except TimeoutError:
-            continue
+@dataclasses.dataclass
+class TrialInFlight:
+    trial: typing.Any  # optuna.Trial
+    futures: dict  # condition name -> its task's future
+    outcomes: dict = dataclasses.field(default_factory=dict)  # condition name -> its outcome, as they finish
+    pruned: tuple | None = None  # (condition, period, running objective [rad]) where the pruner stopped it
 
 
-def _tell(study, trial, outcomes: dict[str, dict], spec: TuneSpec, n: int) -> str:
-    """Tell Optuna a trial's result from the outcome of each of its conditions (name -> outcome)."""
+class TrialRuns:
+    """The tasks of the trials in flight, a task per condition, and, with a pruner, the study's end of their
+    reports: each run sends its running objective after each reference period through the scheduler
+    (``engine.ask_study``), and waits for the answer. The study alone reads and writes its storage: it reports
+    the value to the trial (step = condition index x periods a run + period) and asks the pruner, which compares
+    it with the completed trials' at the same step."""
+
+    POLL = 0.1  # [s] the answer's latency; also how soon Ctrl-C reaches this thread
+
+    def __init__(self, client, study, spec: TuneSpec, base: Scenario):
+        self.client, self.study, self.spec = client, study, spec
+        self.names = condition_names(spec)
+        self.periods = math.ceil(base.duration / base.reference.period)  # reports a run makes, at most, plus one
+        self.in_flight: dict = {}  # future key -> (future, trial number, condition)
+        self.trials: dict[int, TrialInFlight] = {}
+        self.pruner, self.queue = None, None
+        if spec.pruner.kind != "none":
+            from distributed import Queue
+
+            self.pruner = spec.pruner.make()
+            self.channel = f"afofc-tune-{uuid.uuid4().hex}"
+            self.queue = Queue(self.channel, client=client)
+
+    def submit(self, trial, scenario: Scenario, budget: float | None) -> None:
+        futures = {}
+        for c, name in enumerate(self.names):
+            report_to = None if self.queue is None else (self.channel, f"{self.channel}/{trial.number}/{c}")
+            futures[name] = submit(self.client, condition_scenario(scenario, self.spec, name), budget,
+                                   report_to=report_to)
+            self.in_flight[futures[name].key] = (futures[name], trial.number, name)
+        self.trials[trial.number] = TrialInFlight(trial, futures)
+
+    def finished(self) -> list[TrialInFlight]:
+        """Waits for tasks to finish (answering reports meanwhile); the trials whose every task is done."""
+        from distributed import wait
+
+        done = set()
+        while not done:
+            try:
+                done = wait([f for f, _, _ in self.in_flight.values()], timeout=self.POLL,
+                            return_when="FIRST_COMPLETED").done
+            except TimeoutError:
+                pass
+            if self.queue is not None:
+                self._answer(self.queue.get(batch=True))
+        complete = []
+        for future in done:
+            _, number, name = self.in_flight.pop(future.key)
+            entry = self.trials[number]
+            entry.outcomes[name] = outcome_of(future)
+            if len(entry.outcomes) == len(self.names):
+                complete.append(self.trials.pop(number))
+        return complete
+
+    def _answer(self, reports) -> None:
+        from distributed import Event
+
+        for tag, period, value in reports:
+            number, c = (int(part) for part in tag.rsplit("/", 2)[1:])
+            entry = self.trials.get(number)
+            stop = entry is None or entry.pruned is not None
+            if not stop and math.isfinite(value):
+                step = c * self.periods + period
+                entry.trial.report(value, step)
+                if self.pruner.prune(self.study, _reported_at(number, step, value)):
+                    entry.pruned, stop = (self.names[c], period, value), True
+                    for other, future in entry.futures.items():
+                        Event(f"{self.channel}/{number}/{self.names.index(other)}/stop", client=self.client).set()
+                        if other != self.names[c]:
+                            future.cancel()  # a queued condition never starts; a running one stops at its report
+            if stop:
+                Event(f"{tag}/stop", client=self.client).set()
+            Event(f"{tag}/{period}", client=self.client).set()
+
+
+def _pruner_rule(config: PrunerConfig) -> str:
+    return "median" if config.kind == "median" else f"{config.percentile:g}th percentile"
+
+
+def _reported_at(number: int, step: int, value: float):
+    """A trial as the pruner reads it: this one report alone (Optuna's pruners judge a trial by its best report
+    over all steps, and steps of different conditions are not comparable)."""
+    from optuna.trial import FrozenTrial, TrialState
+
+    return FrozenTrial(number=number, state=TrialState.RUNNING, value=None, datetime_start=None,
+                       datetime_complete=None, params={}, distributions={}, user_attrs={}, system_attrs={},
+                       intermediate_values={step: value}, trial_id=-1)
+
+
+def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
+    """Tell Optuna a trial's result from the outcome of each of its conditions."""
     from optuna.trial import TrialState
 
+    trial, outcomes = done.trial, done.outcomes
     names = condition_names(spec)
+    if done.pruned is not None:
+        name, period, value = done.pruned
+        where = f" of {name}" if spec.conditions else ""
+        trial.set_user_attr("status", "pruned")
+        trial.set_user_attr("pruned_at_period", period)
+        trial.set_user_attr("reason", f"pruned at the end of reference period {period}{where}: {value:.3g} rad over "
+                                      f"that period, worse than the {_pruner_rule(spec.pruner)} of the completed trials at that period")
+        walls = [o.get("task_wall_s", math.nan) for o in outcomes.values()]
+        trial.set_user_attr("wall_time_s", float(sum(w for w in walls if math.isfinite(w))))
+        study.tell(trial, state=TrialState.PRUNED)
+        return "pruned"
     first = outcomes[names[0]]["metrics"]
     trial.set_user_attr("wall_time_s", float(sum(o.get("task_wall_s", float("nan")) for o in outcomes.values())))
     trial.set_user_attr("task_wall_s", max(float(o.get("task_wall_s", float("nan"))) for o in outcomes.values()))
@@ -524,7 +652,7 @@ def trials_page_csv(text: str, reason_chars: int = 60) -> str:
         return (0, float(row["objective"]), int(row["trial"])) if ok else (1, 0.0, int(row["trial"]))
 
     def shown(column, value):
-        if column in ("trial", "status"):
+        if column in ("trial", "status", "pruned_at_period"):
             return value
         if column == "reason":
             return value if len(value) <= reason_chars else value[: reason_chars - 3] + "..."

@@ -168,3 +168,59 @@ def test_an_empty_condition_list_is_refused():
     text = CONDITIONS[: CONDITIONS.index("conditions:")] + "conditions: {}\ntrials: 2\n"
     with pytest.raises(InputError, match="conditions is empty"):
         tune_spec_from_text(text)
+
+
+PRUNED = """
+base: paper-output-feedback
+set: ["duration=4", "steady_start=3", "reference.period=1"]
+space:
+  controller.fuzzy.gamma: {low: 1.0, high: 1.0e5, log: true}
+trials: 8
+seed: 0
+pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2}
+"""
+
+
+@pytest.mark.slow
+def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_and_a_resume_keeps_it(tmp_path):
+    import numpy as np
+    import optuna
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PRUNED)
+    out = tmp_path / "tune"
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    rows = _rows(out)
+    pruned = [r for r in rows if r["status"] == "pruned"]
+    assert len(rows) == 8 and pruned, [(r["trial"], r["status"]) for r in rows]
+    study = optuna.load_study(study_name="afofc-tune", storage=JournalStorage(JournalFileBackend(str(out / "study.journal"))))
+    trials = {t.number: t for t in study.trials}
+    for row in pruned:
+        period = int(row["pruned_at_period"])
+        assert 1 <= period <= 3 and f"period {period}" in row["reason"] and row["objective"] == "", row
+        trial = trials[int(row["trial"])]
+        value = trial.intermediate_values[period]
+        # Independently: the completed trials that had finished when it was pruned, at the same period.
+        earlier = [t.intermediate_values[period] for t in study.trials if t.state.name == "COMPLETE"
+                   and t.datetime_complete < trial.datetime_complete and period in t.intermediate_values]
+        assert len(earlier) >= 2 and value > np.percentile(earlier, 40.0), (value, earlier)
+    complete = [t for t in study.trials if t.state.name == "COMPLETE"]
+    assert all(sorted(t.intermediate_values) == [1, 2, 3] for t in complete), "every finished run reports each period"
+    # A resumed tune keeps the pruned rows, and runs nothing more.
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    assert _rows(out) == rows
+
+
+@pytest.mark.parametrize("pruner,message", [
+    ("{kind: hyperband}", r"pruner.kind must be one of \('none', 'median', 'percentile'\)"),
+    ("{kind: percentile, percentile: 100.0}", r"pruner.percentile must be in \(0, 100\)"),
+    ("{kind: median, warmup_trials: 0}", r"pruner.warmup_trials must be >= 1"),
+    ("{kind: median, patience: 3}", r"pruner.*patience"),
+])
+def test_a_bad_pruner_is_one_line_naming_the_key(pruner, message, no_diagram_build):
+    text = PRUNED.replace("pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2}", f"pruner: {pruner}")
+    with pytest.raises(InputError, match=message) as caught:
+        tune_spec_from_text(text)
+    assert "\n" not in str(caught.value)

@@ -41,3 +41,22 @@ def test_limit_flags_measure_the_share_at_the_budget_and_a_reference_beyond_the_
     calm = limit_flags({"t": t, "tau": 0.5 * tau, "q_desired": 0.5 * q_desired}, 1.0, [10.0, np.inf, 7.0],
                        lower=[-1.0] * 3, upper=[1.0] * 3)
     assert calm["warnings"] == [] and calm["time_at_bound"][0] == 0.0
+
+
+def test_a_period_check_reads_each_period_s_worst_rms_changes_no_number_and_can_stop_the_run():
+    from afofc_drake.simulation import PeriodCheck
+    from afofc_drake.simulation.metrics import window_worst_rms
+
+    scenario = load_scenario("paper-output-feedback", ["duration=3", "steady_start=2", "reference.period=1"])
+    plain = simulate(scenario)
+    seen = []
+    watched = simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: seen.append((p, v)) or False))
+    assert watched.metrics["steady_rms_error"] == plain.metrics["steady_rms_error"], "the check added a step boundary"
+    err = plain.arrays["q_desired"] - plain.arrays["q"]
+    t = plain.arrays["t"]
+    expected = [(p, float(np.max(np.sqrt(np.mean(err[(t >= p - 1) & (t <= p)] ** 2, axis=0))))) for p in (1, 2)]
+    assert seen == expected, (seen, expected)  # the periods before the end; the last is the run's own metric
+    assert window_worst_rms(t, err, 5.0, 6.0) != window_worst_rms(t, err, 5.0, 6.0)  # no sample: NaN, not 0
+    stopped = simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: p == 1))
+    assert stopped.metrics["status"] == "pruned" and "period 1" in stopped.metrics["message"]
+    assert 1.0 <= stopped.metrics["t_end"] < 1.2, stopped.metrics["t_end"]
