@@ -5,7 +5,7 @@ Tick cost: at the state a run reaches at t = 8 s, the periodic discrete update o
 blocks (observer, fuzzy controller, robust term) plus the outputs the plant's torque needs
 (tau_d, tau_s), each block alone with its inputs fixed to their values in the loop, the
 state re-set before each tick, so the controller's law is computed afresh as at a real tick. Then the real-time factor of
-the 16 s runs of paper-output-feedback and tuned-output-feedback sampled at H, with the
+the 16 s runs of paper-output-feedback and tuned-nominal-output-feedback sampled at H, with the
 continuous runs beside them, and last the continuous paper-output-feedback against the scipy
 version of the same loop at equal accuracy (as in bench_closed_loop.py), and the sampled run once
 more with xi and the projections replaced by constants: a wrong controller, timed only to show what
@@ -65,14 +65,14 @@ def main(argv: list[str]) -> int:
     period = float(argv[argv.index("--period") + 1]) if "--period" in argv else 0.001
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
     print(f"controller tick at period {period * 1e3:g} ms (microseconds; the budget of 10 % is {period * 1e5:.0f} us)")
-    for name in ("paper-output-feedback", "tuned-output-feedback"):
+    for name in ("paper-output-feedback", "tuned-nominal-output-feedback"):
         costs = tick_cost(name, period)
         cells = "  ".join(f"{k} {v:6.1f}" for k, v in costs.items())
         print(f"  {name:<24} {cells}  all three {sum(costs.values()):6.1f} us "
               f"({sum(costs.values()) / (period * 1e6):.1%} of the period)")
     print(f"16 s runs (build excluded, best of {repeat}):")
     runs = {}
-    for name in ("paper-output-feedback", "tuned-output-feedback"):
+    for name in ("paper-output-feedback", "tuned-nominal-output-feedback"):
         for h in (0.0, period):
             runs[name, h] = best_run(name, repeat, [f"sampling.period={h}"])
             m = runs[name, h].metrics

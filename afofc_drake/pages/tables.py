@@ -112,6 +112,26 @@ def tunes_markdown(tunes_dir) -> str:
     return "\n".join(rows) + "\n"
 
 
+def tune_conditions_markdown(folder) -> str:
+    """A tune over conditions: its base trial (0) and its best feasible trial, each condition's worst-joint steady
+    RMS [rad] and the nominal run's per-joint figures, from the folder's trials.csv."""
+    with open(Path(folder) / TUNE_CSV) as f:
+        trials = list(csv.DictReader(f))
+    conditions = [c[len("objective["):-1] for c in trials[0] if c.startswith("objective[")]
+    joints = [c for c in trials[0] if c.startswith("steady_rms_q")]
+    ok = [t for t in trials if t["status"] == "ok"]
+    best = min(ok, key=lambda t: float(t["objective"]))
+    rows = [f"| trial | {' | '.join(conditions)} | worst | {conditions[0]}, per joint | peak torque [N m] |",
+            "|---|" + "---|" * (len(conditions) + 3)]
+    peaks = [c for c in trials[0] if c.startswith("peak_torque_q")]
+    for label, t in (("0 (the base)", trials[0]), (f"{best['trial']} (the best)", best)):
+        cells = [f"{float(t[f'objective[{c}]']):.3g}" if t[f"objective[{c}]"] else "-" for c in conditions]
+        per_joint = ", ".join(f"{float(t[j]):.3g}" for j in joints)
+        peak = max(float(t[c]) for c in peaks)
+        rows.append(f"| {label} | {' | '.join(cells)} | {float(t['objective']):.3g} | {per_joint} | {peak:.4g} |")
+    return "\n".join(rows) + "\n"
+
+
 def _field_comments(cls) -> dict[str, str]:
     """field name -> the comment on its line in ``cls``'s source (units first, in brackets)."""
     import inspect

@@ -22,10 +22,6 @@ from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 
 PRESETS = ("paper-state-feedback", "paper-output-feedback", "tuned-state-feedback", "tuned-output-feedback")
-TARGET_STEADY_RMS = 0.002  # [rad] the tuned preset's target on both joints (a design target, not a measurement)
-
-# Every change of the tuned preset from the paper's: (field, the paper's value, the tuned value read from the
-# preset itself, the reason). The docs' presets page has the long form.
 # Every change of the tuned preset from the paper's: (field, its value in a scenario, the reason). Both columns
 # are read from the presets themselves. The docs' presets page has the long form.
 TUNED_CHANGES = [
@@ -42,6 +38,8 @@ TUNED_CHANGES = [
     ("controller.robust.eps0", lambda s: f"{s.controller.robust.eps0:.3g}",
      "the robust term's boundary layer (not in the paper)"),
     ("observer.eps", lambda s: f"{s.observer.eps:.3g}", "observer poles at 1/eps, well above the loop's"),
+    ("sampling", lambda s: f"{1 / s.sampling.period:g} Hz, {s.sampling.plant} plant" if s.sampling.period else
+     "continuous", "a sensor is sampled: the controller and the arm on one clock, as hardware runs them"),
 ]
 
 
@@ -116,8 +114,11 @@ def index_page(results: dict, recovery, wall: float) -> str:
         _figure("tuned-state-feedback", "tuned preset, state feedback"),
         _figure("tuned-output-feedback", "tuned preset, output feedback"), metrics_table(tof),
         (f"<p>Under output feedback the tuned preset tracks to {max(tof['steady_rms_error']):.4f} rad steady RMS "
-         f"with |tau| &le; {max(tof['peak_torque']):.0f} N m (target: {TARGET_STEADY_RMS:g} rad within its budget "
-         f"S = {budget(tuned):.0f} N m; the gains found by <code>afofc tune</code>).</p>"),
+         f"with |tau| &le; {max(tof['peak_torque']):.0f} N m, within its budget S = {budget(tuned):.0f} N m. Its gains "
+         "were found by <code>afofc tune specs/tune/two-link-robust.yaml</code> for the worst of the nominal case and "
+         "three sensor errors (a 4096-count encoder, 1e-3 rad noise, a 1 ms delay), on the controller's 1 kHz clock. "
+         "<code>tuned-nominal-output-feedback</code>, tuned for the nominal case alone, tracks it closer and "
+         "amplifies sensor error (docs: presets).</p>"),
         "<h2>Theorem 2, measured: output feedback recovers state feedback as eps &rarr; 0</h2>",
         table(["eps [s]", *[f"max |q{j + 1}_OF - q{j + 1}_SF| [rad]" for j in range(recovery.max_deviation.shape[1])]],
               rec_rows),

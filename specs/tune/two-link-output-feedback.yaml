@@ -1,6 +1,6 @@
 # The paper's arm under output feedback: the tuned preset's structure, its gains searched.
 # afofc tune specs/tune/two-link-output-feedback.yaml --out results/tune-two-link
-base: tuned-output-feedback
+base: tuned-nominal-output-feedback
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 2.0e7, log: true}     # Gd
   controller.robust.gamma: {low: 1.0e5, high: 2.0e6, log: true}    # Gs

@@ -1,8 +1,8 @@
-# The paper's arm under output feedback, tuned for real sensors: the tuned preset's structure on the
+# The paper's arm under output feedback, tuned for real sensors: the nominal tuned preset's structure on the
 # controller's 1 kHz clock (a discrete plant, as hardware runs it), its gains searched for the worst of the
 # nominal case and three sensor errors. The result is the tuned-output-feedback preset.
 # afofc tune specs/tune/two-link-robust.yaml --out results/tune-two-link-robust
-base: tuned-output-feedback
+base: tuned-nominal-output-feedback
 set: [sampling.period=0.001, sampling.plant=discrete]
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 5.0e7, log: true}     # Gd

@@ -21,7 +21,7 @@ from afofc_drake.loop import make_output_feedback_diagram, make_state_feedback_d
 from afofc_drake.models import LibraryRobot, Robot, TwoLinkArm, load_robot, make_pinocchio_model, make_plant
 from afofc_drake.models.crosscheck import _Evaluators
 from afofc_drake.results import load_result
-from afofc_drake.scenario import FuzzyConfig, apply_overrides, load_scenario, validate_scenario
+from afofc_drake.scenario import FuzzyConfig, JointScaleConfig, apply_overrides, load_scenario, validate_scenario
 from afofc_drake.simulation import simulate
 from afofc_drake.systems import AdaptiveFuzzyController
 from afofc_drake.validation import InputError
@@ -108,8 +108,9 @@ def test_library_robot_in_the_plant_slot_starts_at_home_with_the_urdf_limits(ur5
 
 
 def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
-    loop = make_state_feedback_diagram(dataclasses.replace(ur5, actuation=dataclasses.replace(ur5.actuation,
-                                                                                              limit="none")))
+    home_inertia = dataclasses.replace(ur5.controller, joint_scale=JointScaleConfig(source="home_inertia"))
+    loop = make_state_feedback_diagram(dataclasses.replace(
+        ur5, controller=home_inertia, actuation=dataclasses.replace(ur5.actuation, limit="none")))
     robot = load_robot("ur5")
     context = robot.plant.CreateDefaultContext()
     robot.plant.SetPositions(context, UR5_HOME)
@@ -123,6 +124,28 @@ def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
     tau = plant.get_actuation_input_port().Eval(plant.GetMyContextFromRoot(context))
     np.testing.assert_allclose(tau, S * inertia / inertia.max(), rtol=1e-12)
     assert max(loop.joint_torque_bound) <= min(UR5_EFFORT[:3]) and np.all(np.array(loop.joint_torque_bound) <= UR5_EFFORT)
+
+
+def test_the_ur5_budgets_cover_twice_the_load_from_pinocchio_plus_a_tenth_of_the_effort(ur5):
+    """The budget rule, against the load recomputed with Pinocchio: B_j = min(max(k_j S, 2 load_j + 0.1 limit_j),
+    limit_j), load_j = max |g_j| over the reference's corners + M_jj x its peak acceleration (no damping here)."""
+    import pinocchio as pin
+
+    model = load_robot("ur5").pin_model
+    data = model.createData()
+    home, a, wn = np.array(UR5_HOME), np.array(ur5.reference.amplitude), ur5.reference.wn
+    gravity = np.max([np.abs(pin.computeGeneralizedGravity(model, data, q)) for q in (home - a, home, home + a)],
+                     axis=0)
+    inertia = np.diag(pin.crba(model, data, home))
+    load = gravity + inertia * 2 * a * wn**2
+    k = inertia / 2.62
+    S = ur5.controller.fuzzy.torque_bound() + ur5.controller.robust.torque_bound()
+    expected = np.minimum(np.maximum(k * S, 2 * load + 0.1 * np.array(UR5_EFFORT)), UR5_EFFORT)
+    loop = make_output_feedback_diagram(ur5)
+    np.testing.assert_allclose(loop.joint_torque_bound, expected, rtol=1e-6,
+                               err_msg="the budget is not 2 x load + 10 % of the effort limit, capped by it")
+    # The comparison's disturbance (5 % of each effort limit) is within every joint's budget, the wrist's too.
+    assert np.all(np.array(loop.joint_torque_bound) > 2 * 0.05 * np.array(UR5_EFFORT))
 
 
 def test_a_python_controller_fills_the_slot_without_touching_the_fuzzy_builder(tmp_path):

@@ -25,7 +25,7 @@ def paper_runs():
 
 @pytest.fixture(scope="module")
 def tuned_output():
-    return simulate(load_scenario("tuned-output-feedback"))
+    return simulate(load_scenario("tuned-nominal-output-feedback"))
 
 
 @pytest.mark.parametrize("feedback", ["state", "output"])
@@ -75,11 +75,22 @@ def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_outpu
     assert paper_runs["output"].arrays["theta_min"].min() < paper_runs["output"].scenario.controller.fuzzy.lo
 
 
-def test_tuned_output_feedback_meets_its_target(tuned_output):
-    """The target afofc tune met (issue 17): <= 0.002 rad on both joints within the 250 N m budget."""
+def test_the_nominal_tuned_preset_meets_its_target(tuned_output):
+    """The target afofc tune met for the nominal case (issue 17): <= 0.002 rad on both joints within 250 N m."""
     m = tuned_output.metrics
     assert tuned_output.scenario.controller.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
     assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
+    assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("condition", [[], ["encoder.counts_per_rev=4096"], ["encoder.noise_std=0.001", "encoder.seed=1"],
+                                       ["encoder.delay_samples=1", "encoder.sample_period=0.001"]])
+def test_the_tuned_preset_tracks_under_each_sensor_error_within_its_budget(condition):
+    """The targets afofc tune met over sensor error (issue 25): <= 0.005 rad under each of the three sensor
+    errors and the nominal case, |tau| <= 250 N m, on its 1 kHz clock."""
+    m = simulate(load_scenario("tuned-output-feedback", condition)).metrics
+    assert m["status"] == "ok" and max(m["steady_rms_error"]) <= 0.005, (condition, m["steady_rms_error"])
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
 
 

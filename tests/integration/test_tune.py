@@ -92,7 +92,7 @@ def test_the_base_is_the_first_trial_so_the_best_is_never_worse_than_the_start(t
     """A space of hopeless gains: every searched trial is worse than the base, and best.yaml is the base itself."""
     spec = tmp_path / "spec.yaml"
     spec.write_text("""
-base: tuned-output-feedback
+base: tuned-nominal-output-feedback
 set: ["duration=2", "steady_start=1"]
 space:
   controller.fuzzy.gamma: {low: 1.0, high: 10.0, log: true}

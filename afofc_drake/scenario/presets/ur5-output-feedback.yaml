@@ -1,6 +1,8 @@
 # UR5 (example-robot-data 6), gravity on, 6 joints, output feedback: the fuzzy controller learns
 # gravity and the coupled dynamics; nothing of the plant's dynamics is in the control law except
-# the per-joint scale k_j = M_jj(q_home) / max_i M_ii(q_home) (model knowledge, from the URDF).
+# the per-joint scale k_j = M_jj(q_home) / 2.62 kg m^2 (the UR5's largest, so k_j = M_jj / max_i M_ii) and each
+# joint's budget, both model knowledge from the URDF: the budget covers twice the joint's load along the
+# reference plus 10 % of its effort limit (unmodelled disturbance), capped by that limit.
 description: UR5 with gravity, per-joint rule base, output feedback
 feedback: output
 duration: 16.0
@@ -20,7 +22,7 @@ controller: !Fuzzy
     phi_g0: 1.0
   fuzzy: {gamma: 1.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
   robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: home_inertia}
+  joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0, effort_margin: 0.1}
 observer: {eps: 0.0025, H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0], H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]}
 actuation: {limit: urdf}
 disturbance: {kind: none, amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
