@@ -135,7 +135,10 @@ def expand(spec: SweepSpec) -> list[Case]:
         values = dict(zip(keys, combo)) | draw
         run = f"run-{i:04d}"
         try:
-            scenario = validate_scenario(apply_overrides(base, [f"{k}={v}" for k, v in values.items()]))
+            overrides = [f"{k}={v}" for k, v in values.items()]
+            # Another arm is loaded as --set loads it, so that the one-entry lists are sized by its joints.
+            scenario = validate_scenario(load_scenario(spec.base, [*spec.set, *overrides]) if "plant" in values
+                                         else apply_overrides(base, overrides))
         except InputError as err:
             described = ", ".join(f"{k}={v}" for k, v in values.items())
             raise InputError(f"{run} ({described}): {err}") from err

@@ -475,6 +475,7 @@ class TrialRuns:
         self.periods = math.ceil(base.duration / base.reference.period)  # reports a run makes, at most, plus one
         self.in_flight: dict = {}  # future key -> (future, trial number, condition)
         self.trials: dict[int, TrialInFlight] = {}
+        self.complete: list[TrialInFlight] = []  # trials done but not yet handed out (a pruned one's last tasks)
         self.pruner, self.queue = None, None
         if spec.pruner.kind != "none":
             from distributed import Queue
@@ -497,7 +498,7 @@ class TrialRuns:
         from distributed import wait
 
         done = set()
-        while not done:
+        while not done and not self.complete and self.in_flight:
             try:
                 done = wait([f for f, _, _ in self.in_flight.values()], timeout=self.POLL,
                             return_when="FIRST_COMPLETED").done
@@ -505,14 +506,18 @@ class TrialRuns:
                 pass
             if self.queue is not None:
                 self._answer(self.queue.get(batch=True))
-        complete = []
         for future in done:
-            _, number, name = self.in_flight.pop(future.key)
-            entry = self.trials[number]
-            entry.outcomes[name] = outcome_of(future)
-            if len(entry.outcomes) == len(self.names):
-                complete.append(self.trials.pop(number))
+            if future.key in self.in_flight:  # not cancelled meanwhile
+                self._finish(future, outcome_of(future))
+        complete, self.complete = self.complete, []
         return complete
+
+    def _finish(self, future, outcome: dict) -> None:
+        _, number, name = self.in_flight.pop(future.key)
+        entry = self.trials[number]
+        entry.outcomes[name] = outcome
+        if len(entry.outcomes) == len(self.names):
+            self.complete.append(self.trials.pop(number))
 
     def _answer(self, reports) -> None:
         from distributed import Event
@@ -528,8 +533,10 @@ class TrialRuns:
                     entry.pruned, stop = (self.names[c], period, value), True
                     for other, future in entry.futures.items():
                         Event(f"{self.channel}/{number}/{self.names.index(other)}/stop", client=self.client).set()
-                        if other != self.names[c]:
-                            future.cancel()  # a queued condition never starts; a running one stops at its report
+                        if other != self.names[c] and future.key in self.in_flight:
+                            # A queued condition never starts; a running one stops at its next report.
+                            future.cancel()
+                            self._finish(future, {"metrics": {"status": "cancelled"}, "task_wall_s": math.nan})
             if stop:
                 Event(f"{tag}/stop", client=self.client).set()
             Event(f"{tag}/{period}", client=self.client).set()

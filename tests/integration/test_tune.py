@@ -175,10 +175,16 @@ base: paper-output-feedback
 set: ["duration=4", "steady_start=3", "reference.period=1"]
 space:
   controller.fuzzy.gamma: {low: 1.0, high: 1.0e5, log: true}
+conditions:
+  nominal: []
+  noise: [encoder.noise_std=0.001, encoder.seed=1]
+  encoder: [encoder.counts_per_rev=4096]
 trials: 8
 seed: 0
 pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2}
 """
+CONDITION_NAMES = ["nominal", "noise", "encoder"]
+PERIODS = 4  # reports a run makes at most, plus one: duration / reference.period
 
 
 @pytest.mark.slow
@@ -199,15 +205,18 @@ def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_
     trials = {t.number: t for t in study.trials}
     for row in pruned:
         period = int(row["pruned_at_period"])
-        assert 1 <= period <= 3 and f"period {period}" in row["reason"] and row["objective"] == "", row
+        assert 1 <= period <= 3 and f"period {period} of " in row["reason"] and row["objective"] == "", row
+        condition = next(c for c in CONDITION_NAMES if f"period {period} of {c}:" in row["reason"])
+        step = CONDITION_NAMES.index(condition) * PERIODS + period
         trial = trials[int(row["trial"])]
-        value = trial.intermediate_values[period]
-        # Independently: the completed trials that had finished when it was pruned, at the same period.
-        earlier = [t.intermediate_values[period] for t in study.trials if t.state.name == "COMPLETE"
-                   and t.datetime_complete < trial.datetime_complete and period in t.intermediate_values]
+        value = trial.intermediate_values[step]
+        # Independently: the completed trials that had finished when it was pruned, same condition and period.
+        earlier = [t.intermediate_values[step] for t in study.trials if t.state.name == "COMPLETE"
+                   and t.datetime_complete < trial.datetime_complete and step in t.intermediate_values]
         assert len(earlier) >= 2 and value > np.percentile(earlier, 40.0), (value, earlier)
     complete = [t for t in study.trials if t.state.name == "COMPLETE"]
-    assert all(sorted(t.intermediate_values) == [1, 2, 3] for t in complete), "every finished run reports each period"
+    every = sorted(c * PERIODS + p for c in range(3) for p in (1, 2, 3))
+    assert all(sorted(t.intermediate_values) == every for t in complete), "every finished run reports each period"
     # A resumed tune keeps the pruned rows, and runs nothing more.
     assert main(["tune", str(spec), "--out", str(out), "--workers", "1"]) == 0
     assert _rows(out) == rows

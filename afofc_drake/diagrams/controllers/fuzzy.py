@@ -35,7 +35,9 @@ from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 from afofc_drake.validation import InputError, require_nonnegative, require_per_joint, require_positive
 
-JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "listed")
+JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "per_unit_inverse_inertia", "per_unit_effort",
+                       "listed")
+UR5_REFERENCE_EFFORT = 150.0  # [N m] the effort limit of the UR5's joint with k = 1 (shoulder lift)
 
 
 @dataclasses.dataclass
@@ -68,6 +70,10 @@ class JointScaleConfig:
       acceleration) is large per unit of inertia gets a fuzzy box b_j >= 1 times wider, with its adaptation
       gain / b_j, so that its budget covers ``load_margin`` x that load without stiffer adaptation
       (``laws.joint_scale.budget_factor``);
+    - ``per_unit_inverse_inertia``: k_j = 1 / (M(q_home)^-1)_jj / ``reference_inertia``, the inertia joint j
+      meets when the other joints are free to move (below M_jj on a coupled arm), with the same budget rule;
+    - ``per_unit_effort``: k_j = effort_limit_j / ``reference_effort``, with the same budget rule (a joint with
+      no effort limit is refused);
     - ``listed``: ``values``.
 
     In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0 bounds that instead
@@ -77,8 +83,9 @@ class JointScaleConfig:
 
     source: str = "none"  # "none" (k = 1), "home_inertia", "per_unit_inertia" or "listed"
     values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
-    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia"
-    load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for "per_unit_inertia"
+    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia" and "..._inverse_inertia"
+    reference_effort: float = UR5_REFERENCE_EFFORT  # [N m] for "per_unit_effort"
+    load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for the "per_unit_*" scales
     effort_margin: float = 0.0  # [-] ... plus this share of its effort limit (unmodelled disturbance), likewise
 
 
@@ -121,6 +128,7 @@ class Fuzzy:
             raise InputError(f"{prefix}.joint_scale.values is only read with source: listed, got {j.values!r} "
                              f"with {j.source!r}")
         require_positive(f"{prefix}.joint_scale.reference_inertia", j.reference_inertia)
+        require_positive(f"{prefix}.joint_scale.reference_effort", j.reference_effort)
         require_nonnegative(f"{prefix}.joint_scale.load_margin", j.load_margin)
         require_nonnegative(f"{prefix}.joint_scale.effort_margin", j.effort_margin)
         if j.effort_margin >= 1:
@@ -135,17 +143,25 @@ def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarra
         return np.asarray(config.values, dtype=float)
     if config.source == "none":
         return np.ones(inputs.num_joints)
-    inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
+    if config.source == "per_unit_effort":
+        if not np.all(np.isfinite(inputs.effort_limits)):
+            raise InputError("controller.joint_scale.source: per_unit_effort needs every joint's effort limit, and "
+                             f"the arm declares {inputs.effort_limits.tolist()}")
+        return np.asarray(inputs.effort_limits, dtype=float) / config.reference_effort
+    mass = mass_matrix_at(inputs.plant, inputs.home)
+    if config.source == "per_unit_inverse_inertia":
+        return per_unit_inertia_scale(1.0 / np.diag(np.linalg.inv(mass)), config.reference_inertia)
+    inertia = np.diag(mass)
     if config.source == "home_inertia":
         return inertia / inertia.max()
     return per_unit_inertia_scale(inertia, config.reference_inertia)
 
 
 def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) -> np.ndarray:
-    """b (n) >= 1 under ``per_unit_inertia`` (``laws.joint_scale.budget_factor``, the load from the URDF along
+    """b (n) >= 1 under the ``per_unit_*`` scales (``laws.joint_scale.budget_factor``, the load from the URDF along
     the reference); ones otherwise."""
     scale = config.joint_scale
-    if scale.source != "per_unit_inertia" or (scale.load_margin == 0 and scale.effort_margin == 0):
+    if not scale.source.startswith("per_unit") or (scale.load_margin == 0 and scale.effort_margin == 0):
         return np.ones(inputs.num_joints)
     a = np.asarray(inputs.reference.amplitude, dtype=float)
     corners = (inputs.home - a, inputs.home, inputs.home + a)  # the reference's range, every joint at once

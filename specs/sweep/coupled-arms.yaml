@@ -1,0 +1,11 @@
+# What carries the generic preset to strongly coupled 7-joint arms: the joint scale, on each arm at its searched
+# home posture, in the preset's discrete form. Every scale keeps the preset's budget rule (twice the load).
+# afofc sweep specs/sweep/coupled-arms.yaml --out results/coupled-arms
+base: arm-output-feedback
+grid:
+  plant:
+    - "!UrdfArm {file: panda_description/urdf/panda.urdf}"
+    - "!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
+    - "!UrdfArm {file: z1_description/urdf/z1.urdf}"
+    - "!UrdfArm {file: so_arm_description/urdf/so100.urdf}"
+  controller.joint_scale.source: [per_unit_inertia, per_unit_inverse_inertia, per_unit_effort]
