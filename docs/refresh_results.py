@@ -4,7 +4,8 @@ docs/results/. Run it after a change that moves a figure:
 
     .venv/bin/python docs/refresh_results.py [--workers N]
 
-The tunes (docs/results/tune/) take longer and are rewritten by ``docs/refresh_tunes.sh``.
+Run it from the repository's root (the sweeps' specs are read from specs/sweep/). The tunes (docs/results/tune/)
+take longer and are rewritten by ``docs/refresh_tunes.sh``.
 """
 
 import argparse
@@ -36,7 +37,9 @@ FIGURES = {"compare/compare.png": "compare.png", "compare/payload_errors.png": "
            "reproduce/recovery/recovery.png": "recovery.png",
            "reproduce/runs/paper-output-feedback/tracking.png": "paper-output-feedback.png",
            "reproduce/runs/tuned-output-feedback/tracking.png": "tuned-output-feedback.png"}
-KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", COMMAND_FILE, WALL_FILE)
+SWEEPS = ("specs/sweep/coupled-arms.yaml", "specs/sweep/panda-home.yaml")  # the coupled-arm study (docs: arms)
+KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", "sweep.csv", COMMAND_FILE,
+        WALL_FILE)
 
 
 def main() -> int:
@@ -45,10 +48,9 @@ def main() -> int:
     args = parser.parse_args()
     afofc = [sys.executable, "-m", "afofc_drake.cli"]
     with tempfile.TemporaryDirectory() as tmp:
-        # The two-link comparison runs error-controlled steps, where a chattering loop (encoder effects under
-        # output feedback) can take many minutes: past 300 s a run is a timeout row.
+        # Each comparison as a user runs it: its default per-run budget, derived from the base run's wall time.
         for command in (["reproduce", "--out", f"{tmp}/reproduce"],
-                        ["compare", "--out", f"{tmp}/compare", "--run-timeout", "300"],
+                        ["compare", "--out", f"{tmp}/compare"],
                         ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"]):
             start = time.perf_counter()
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
@@ -63,6 +65,10 @@ def main() -> int:
             # A run that fails is a row with its status (exit 1), not the end of the refresh.
             subprocess.run([*afofc, "run", "arm-output-feedback", "--set", plant, "--out", str(out)], check=False)
             (out / COMMAND_FILE).write_text(f"afofc run arm-output-feedback --set '{plant}' --out F\n")
+        for spec in SWEEPS:
+            out = Path(tmp) / "sweeps" / Path(spec).stem
+            subprocess.run([*afofc, "sweep", spec, "--out", str(out), "--workers", args.workers], check=True)
+            (out / COMMAND_FILE).write_text(f"afofc sweep {spec} --out F --workers {args.workers}\n")
         for written in Path(tmp).iterdir():  # the folders this script makes; docs/results/tune/ is kept
             shutil.rmtree(DOCS_RESULTS / written.name, ignore_errors=True)
         for path in Path(tmp).rglob("*"):

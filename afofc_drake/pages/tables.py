@@ -9,7 +9,7 @@ import json
 import re
 from pathlib import Path
 
-from afofc_drake.results.files import METRICS_FILE, TUNE_CALLS, TUNE_CSV
+from afofc_drake.results.files import METRICS_FILE, SWEEP_CSV, TUNE_CALLS, TUNE_CSV
 
 
 def _folders(parent, marker: str, kind: str = "run") -> list[Path]:
@@ -110,6 +110,31 @@ def tunes_markdown(tunes_dir) -> str:
         workers = ", ".join(sorted({str(c["workers"]) for c in calls if c["trials_run"]}))
         rows.append(f"| `{command}` | {len(trials)} | {len(trials) - len(ok)} | {best_cells} | {walls} | {workers} |")
     return "\n".join(rows) + "\n"
+
+
+def sweep_markdown(folder) -> str:
+    """A sweep's rows (sweep.csv, in run order): the swept values (a plant by its file's name), the status, the
+    worst joint's steady RMS error [rad] and which joint, and the run's wall time [s]; its command on top."""
+    folder = Path(folder)
+    with open(folder / SWEEP_CSV) as f:
+        rows = sorted(csv.DictReader(f), key=lambda r: r["run"])
+    fields = [c for c in rows[0] if c not in ("run", "status", "message") and not re.match(r"\w+_q\d+$", c)
+              and c != "wall_time_s"]
+    joints = [c for c in rows[0] if c.startswith("steady_rms_q")]
+
+    def shown(value: str) -> str:
+        found = re.search(r"file: ([^,}]+)", value)
+        return Path(found.group(1).strip()).stem if found else value
+
+    out = [f"`{(folder / COMMAND_FILE).read_text().strip()}`", "",
+           f"| {' | '.join(fields)} | status | worst steady RMS [rad] | worst joint | wall time [s] |",
+           "|" + "---|" * (len(fields) + 4)]
+    for r in rows:
+        values = [float(r[j]) for j in joints]
+        worst = max(range(len(values)), key=lambda j: values[j])
+        out.append(f"| {' | '.join(shown(r[c]) for c in fields)} | {r['status']} | {values[worst]:.2g} | "
+                   f"{worst + 1} | {float(r['wall_time_s']):.1f} |")
+    return "\n".join(out) + "\n"
 
 
 def tune_conditions_markdown(folder) -> str:

@@ -58,3 +58,31 @@ def test_a_compare_cell_reads_the_worst_joint_or_the_status(tmp_path):
     assert compare_cell(path, "fuzzy", "noise") == "timeout"
     with pytest.raises(KeyError, match="'pd' \\| 'nominal'"):
         compare_cell(path, "pd", "nominal")
+
+
+def test_a_sweep_table_names_the_arm_by_its_file_and_the_worst_joint(tmp_path):
+    from afofc_drake.pages.tables import sweep_markdown
+
+    (tmp_path / COMMAND_FILE).write_text("afofc sweep s.yaml --out F\n")
+    (tmp_path / "sweep.csv").write_text(
+        "run,plant,controller.joint_scale.source,status,message,steady_rms_q1,steady_rms_q2,peak_torque_q1,"
+        "peak_torque_q2,wall_time_s\n"
+        "run-0001,!UrdfArm {file: b/urdf/z1.urdf},per_unit_effort,ok,,0.5,0.25,1,2,3.0\n"
+        "run-0000,!UrdfArm {file: a/urdf/panda.urdf},per_unit_inertia,ok,,0.01,0.03,1,2,4.5\n")
+    lines = sweep_markdown(tmp_path).splitlines()
+    assert lines[0] == "`afofc sweep s.yaml --out F`"
+    assert lines[2] == "| plant | controller.joint_scale.source | status | worst steady RMS [rad] | worst joint | wall time [s] |"
+    assert lines[4:] == ["| panda | per_unit_inertia | ok | 0.03 | 2 | 4.5 |", "| z1 | per_unit_effort | ok | 0.5 | 1 | 3.0 |"]
+
+
+def test_a_tune_over_conditions_shows_its_base_and_its_best_trial(tmp_path):
+    from afofc_drake.pages.tables import tune_conditions_markdown
+
+    (tmp_path / "trials.csv").write_text(
+        "trial,x,status,reason,objective,objective[nominal],objective[noise],steady_rms_q1,steady_rms_q2,"
+        "peak_torque_q1,peak_torque_q2,wall_time_s\n"
+        "0,1,ok,,0.011,0.002,0.011,0.001,0.002,200,240,5\n1,2,ok,,0.004,0.003,0.004,0.002,0.003,249,230,5\n"
+        "2,3,failed,diverged,,,,nan,nan,nan,nan,1\n")
+    lines = tune_conditions_markdown(tmp_path).splitlines()
+    assert lines[2] == "| 0 (the base) | 0.002 | 0.011 | 0.011 | 0.001, 0.002 | 240 |"
+    assert lines[3] == "| 1 (the best) | 0.003 | 0.004 | 0.004 | 0.002, 0.003 | 249 |" and len(lines) == 4
