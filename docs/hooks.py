@@ -2,7 +2,7 @@
 ``docs/results/`` by ``afofc_drake.pages.tables`` (``docs/refresh_results.py`` rewrites those files).
 
 KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each),
-``tunes`` (tune folders), ``conditions`` (a tune over conditions: its base and best trials), ``sweep`` (a sweep's rows), ``timings`` (the wall times of the studies below PATH), ``recovery`` (a
+``tunes`` (tune folders), ``conditions`` (a tune over conditions: its base and best trials), ``sweep`` (a sweep's rows), ``pruning`` (bench_pruning.py's results), ``timings`` (the wall times of the studies below PATH), ``recovery`` (a
 recovery.csv) or ``include`` (a generated
 markdown file, such as compare.md, put in as it is). A missing file fails the build.
 
@@ -15,6 +15,7 @@ from pathlib import Path
 from afofc_drake.pages.tables import (
     arms_markdown,
     compare_cell,
+    pruning_markdown,
     recovery_markdown,
     runs_markdown,
     scenario_fields_markdown,
@@ -37,6 +38,8 @@ def _table(match: re.Match) -> str:
         return arms_markdown(path)
     if kind == "tunes":
         return tunes_markdown(path)
+    if kind == "pruning":
+        return pruning_markdown(path)
     if kind == "sweep":
         return sweep_markdown(path)
     if kind == "conditions":

@@ -137,6 +137,24 @@ def sweep_markdown(folder) -> str:
     return "\n".join(out) + "\n"
 
 
+def pruning_markdown(folder) -> str:
+    """One row per ``benchmarks/bench_pruning.py`` result (*.json) under ``folder``: the pruner, the trials and how
+    many were pruned, both wall times [s] and their ratio, both best objectives [rad] and their ratio."""
+    rows = [("| spec | pruner | trials | pruned | wall time, pruned / unpruned [s] | speedup | best, pruned / unpruned "
+            "[rad] | best ratio |"), "|---|---|---|---|---|---|---|---|"]
+    files = sorted(Path(folder).glob("*.json"))
+    if not files:
+        raise FileNotFoundError(f"no bench_pruning results under {folder}")
+    for path in files:
+        r = json.loads(path.read_text())
+        p, u, pruner = r["pruned"], r["unpruned"], r["pruner"]
+        rule = "median" if pruner["kind"] == "median" else f"{pruner['percentile']:g}th percentile"
+        rows.append(f"| `{r['spec']}` | {rule}, {pruner['warmup_trials']} warm-up trials | {p['trials']} | "
+                    f"{p['pruned']} | {p['wall_s']:.0f} / {u['wall_s']:.0f} | {r['speedup']:.2f}x | "
+                    f"{p['best']:.3g} / {u['best']:.3g} | {r['best_ratio']:.2f} |")
+    return "\n".join(rows) + "\n"
+
+
 def tune_conditions_markdown(folder) -> str:
     """A tune over conditions: its base trial (0) and its best feasible trial, each condition's worst-joint steady
     RMS [rad] and the nominal run's per-joint figures, from the folder's trials.csv."""

@@ -86,3 +86,16 @@ def test_a_tune_over_conditions_shows_its_base_and_its_best_trial(tmp_path):
     lines = tune_conditions_markdown(tmp_path).splitlines()
     assert lines[2] == "| 0 (the base) | 0.002 | 0.011 | 0.011 | 0.001, 0.002 | 240 |"
     assert lines[3] == "| 1 (the best) | 0.003 | 0.004 | 0.004 | 0.002, 0.003 | 249 |" and len(lines) == 4
+
+
+def test_the_pruning_table_reads_each_bench_result(tmp_path):
+    from afofc_drake.pages.tables import pruning_markdown
+
+    (tmp_path / "a.json").write_text(json.dumps({
+        "spec": "s.yaml", "pruner": {"kind": "percentile", "percentile": 25.0, "warmup_trials": 5},
+        "pruned": {"wall_s": 400.4, "best": 0.0037, "pruned": 20, "trials": 40},
+        "unpruned": {"wall_s": 800.0, "best": 0.004, "pruned": 0, "trials": 40}, "speedup": 1.998, "best_ratio": 0.925}))
+    assert pruning_markdown(tmp_path).splitlines()[2] == (
+        "| `s.yaml` | 25th percentile, 5 warm-up trials | 40 | 20 | 400 / 800 | 2.00x | 0.0037 / 0.004 | 0.93 |")
+    with pytest.raises(FileNotFoundError):
+        pruning_markdown(tmp_path / "none")
