@@ -32,7 +32,9 @@ controller:
     source: per_unit_inertia
     values: []
     reference_inertia: 2.62
+    reference_effort: 150.0
     load_margin: 2.0
+    effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]

@@ -26,10 +26,12 @@ controller:
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: home_inertia
+    source: per_unit_inertia
     values: []
     reference_inertia: 2.62
+    reference_effort: 150.0
     load_margin: 2.0
+    effort_margin: 0.1
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]

@@ -1,4 +1,4 @@
-description: tuned preset (same structure, model-free)
+description: tuned preset for real sensors (same structure, model-free, 1 kHz)
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -14,18 +14,18 @@ controller:
   gains:
     KP: [150.0, 150.0]
     KD: [120.0, 120.0]
-    Q: [58.7, 58.7, 1.0, 1.0]
+    Q: [67.9, 67.9, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 19300000.0
+    gamma: 43300000.0
     lo: -145.0
     hi: 145.0
     delta: 5.0
     theta0: 0.0
     rule_base: full
   robust:
-    gamma: 369000.0
-    eps0: 0.000963
+    gamma: 1800000.0
+    eps0: 0.00045
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -34,22 +34,24 @@ controller:
     source: none
     values: []
     reference_inertia: 2.62
+    reference_effort: 150.0
     load_margin: 2.0
+    effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [1.0, 1.0]
   offset: [0.0, 0.0]
   wn: 2.0
 observer:
-  eps: 0.00119
+  eps: 0.00178
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
 actuation:
   limit: none
   values: []
 sampling:
-  period: 0.0
-  plant: continuous
+  period: 0.001
+  plant: discrete
   discrete_approximation: lagged
 disturbance:
   kind: none

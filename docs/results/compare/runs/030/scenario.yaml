@@ -1,4 +1,4 @@
-description: tuned preset (same structure, model-free)
+description: tuned preset for real sensors (same structure, model-free, 1 kHz)
 feedback: state
 duration: 16.0
 steady_start: 8.0
@@ -20,15 +20,15 @@ reference:
   offset: [0.0, 0.0]
   wn: 2.0
 observer:
-  eps: 0.00119
+  eps: 0.00178
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
 actuation:
   limit: none
   values: []
 sampling:
-  period: 0.0
-  plant: continuous
+  period: 0.001
+  plant: discrete
   discrete_approximation: lagged
 disturbance:
   kind: none

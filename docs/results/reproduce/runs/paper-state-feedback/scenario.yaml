@@ -34,7 +34,9 @@ controller:
     source: none
     values: []
     reference_inertia: 2.62
+    reference_effort: 150.0
     load_margin: 2.0
+    effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [1.0, 1.0]
