@@ -23,7 +23,7 @@ from afofc_drake.validation import InputError
 # eps = 1e-4 with fixed 1 ms steps and the tuned gains diverges within 0.1 s (the observer's poles at
 # 1e4 rad/s are far outside RK3's stability region at that step); eps = 0.0025 runs.
 DIVERGING_SPEC = """
-base: tuned-output-feedback
+base: tuned-nominal-output-feedback
 set: [duration=1, steady_start=0.5, simulator.use_error_control=false, simulator.max_step_size=0.001]
 grid:
   observer.eps: [0.0025, 1.0e-4]
@@ -125,7 +125,7 @@ def test_a_folder_of_another_sweep_is_refused(tmp_path):
 
 @pytest.mark.slow
 def test_cli_run_that_diverges_exits_1_with_one_line_and_a_partial_log(tmp_path, capsys):
-    args = ["run", "tuned-output-feedback", "--out", str(tmp_path / "bad")]
+    args = ["run", "tuned-nominal-output-feedback", "--out", str(tmp_path / "bad")]
     for item in ("observer.eps=1e-4", "duration=1", "steady_start=0.5", "simulator.use_error_control=false",
                  "simulator.max_step_size=0.001"):
         args += ["--set", item]
