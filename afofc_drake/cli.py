@@ -292,7 +292,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("tune", help="tune a scenario's gains with Optuna on the Dask engine, resumable; writes "
                                     "trials.csv, best.yaml and report.html")
-    p.add_argument("spec", help="tune spec YAML (base, set, space, trials, seed, sampler, conditions, aggregate, pruner)")
+    p.add_argument("spec", help="tune spec YAML (base, set, space, trials, seed, sampler, conditions, aggregate, "
+                                "pruner)")
     p.add_argument("--out", required=True, help="tune folder: the study, trials.csv, best.yaml, report.html")
     p.add_argument("--trials", type=_positive_int, help="finished trials to reach (default: the spec's)")
     _add_engine_options(p)

@@ -43,8 +43,7 @@ def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
 def window_worst_rms(t: np.ndarray, err: np.ndarray, start: float, end: float) -> float:
     """[rad] the worst joint's RMS of ``err`` (samples x joints) over the samples with start <= t <= end (a
     study's running objective, reference period by reference period); NaN where the window holds none."""
-    inside = (t >= start) & (t <= end)
-    return float(np.max(np.sqrt(np.mean(err[inside] ** 2, axis=0)))) if inside.any() else float("nan")
+    return float(max(_per_joint_rms(err[(t >= start) & (t <= end)])))
 
 
 AT_BOUND_SHARE = 0.2  # [-] a joint whose |tau| sits at its budget this share of the steady window is flagged

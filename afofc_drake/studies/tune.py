@@ -347,7 +347,8 @@ def _best(study):
 
 def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
     keys, conditions = list(spec.space), list(spec.conditions)
-    head = ["trial", *keys, "status", "reason", "pruned_at_period", "objective", *[f"objective[{c}]" for c in conditions],
+    head = ["trial", *keys, "status", "reason", "pruned_at_period", "objective",
+            *[f"objective[{c}]" for c in conditions],
             *[f"steady_rms_q{j + 1}" for j in range(num_joints)], *[f"peak_torque_q{j + 1}" for j in range(num_joints)],
             "wall_time_s"]
     buffer = io.StringIO()
@@ -467,7 +468,9 @@ class TrialRuns:
     the value to the trial (step = condition index x periods a run + period) and asks the pruner, which compares
     it with the completed trials' at the same step."""
 
-    POLL = 0.1  # [s] the answer's latency; also how soon Ctrl-C reaches this thread
+    # [s] how long the study waits for a task between looks at the reports (their answer's latency) and how soon
+    # Ctrl-C reaches this thread; without a pruner nothing needs answering
+    POLL, POLL_UNPRUNED = 0.1, 0.5
 
     def __init__(self, client, study, spec: TuneSpec, base: Scenario):
         self.client, self.study, self.spec = client, study, spec
@@ -476,8 +479,9 @@ class TrialRuns:
         self.in_flight: dict = {}  # future key -> (future, trial number, condition)
         self.trials: dict[int, TrialInFlight] = {}
         self.complete: list[TrialInFlight] = []  # trials done but not yet handed out (a pruned one's last tasks)
-        self.pruner, self.queue = None, None
+        self.pruner, self.queue, self.poll = None, None, self.POLL_UNPRUNED
         if spec.pruner.kind != "none":
+            self.poll = self.POLL
             from distributed import Queue
 
             self.pruner = spec.pruner.make()
@@ -500,7 +504,7 @@ class TrialRuns:
         done = set()
         while not done and not self.complete and self.in_flight:
             try:
-                done = wait([f for f, _, _ in self.in_flight.values()], timeout=self.POLL,
+                done = wait([f for f, _, _ in self.in_flight.values()], timeout=self.poll,
                             return_when="FIRST_COMPLETED").done
             except TimeoutError:
                 pass
@@ -568,7 +572,8 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
         trial.set_user_attr("status", "pruned")
         trial.set_user_attr("pruned_at_period", period)
         trial.set_user_attr("reason", f"pruned at the end of reference period {period}{where}: {value:.3g} rad over "
-                                      f"that period, worse than the {_pruner_rule(spec.pruner)} of the completed trials at that period")
+                                      f"that period, worse than the {_pruner_rule(spec.pruner)} of the completed "
+                                      "trials at that period")
         walls = [o.get("task_wall_s", math.nan) for o in outcomes.values()]
         trial.set_user_attr("wall_time_s", float(sum(w for w in walls if math.isfinite(w))))
         study.tell(trial, state=TrialState.PRUNED)

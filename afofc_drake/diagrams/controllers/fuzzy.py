@@ -81,9 +81,9 @@ class JointScaleConfig:
     which is what the scalar phi_g0 assumes.
     """
 
-    source: str = "none"  # "none" (k = 1), "home_inertia", "per_unit_inertia" or "listed"
+    source: str = "none"  # one of JOINT_SCALE_SOURCES: "none" (k = 1), "home_inertia", "per_unit_*" or "listed"
     values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
-    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for "per_unit_inertia" and "..._inverse_inertia"
+    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for the per_unit_*inertia scales
     reference_effort: float = UR5_REFERENCE_EFFORT  # [N m] for "per_unit_effort"
     load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for the "per_unit_*" scales
     effort_margin: float = 0.0  # [-] ... plus this share of its effort limit (unmodelled disturbance), likewise
