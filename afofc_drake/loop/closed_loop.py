@@ -93,8 +93,12 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     plant = added.plant
     n = plant.num_velocities()
     h = scenario.sampling.period
+    # A discrete plant reads its torque before the tick's updates, so what feeds it gives this tick's values then
+    # (docs: the tick's order).
+    discrete = h > 0 and clock.plant == "discrete"
     # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
-    reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n, sample_period=h))
+    reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n, sample_period=h,
+                                                                          read_before_update=discrete))
     state = plant.get_state_output_port()
     q_port, held_initial_values = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
     v_port = None

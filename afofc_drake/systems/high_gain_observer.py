@@ -41,11 +41,17 @@ class HighGainObserver(Diagram):
         e2_hat' = (H2 / eps^2) (e1 - e1_hat)
 
     Input ``e1`` (n) [rad]. Continuous state e_hat = (e1_hat [rad], e2_hat [rad/s]) (2n), from ``e_hat0``
-    (default zero). Output ``e_hat`` (2n), the state (no direct feedthrough).
+    (default zero). Output ``e_hat`` (2n), the state (no direct feedthrough; sampled, below).
 
-    With ``sample_period`` h > 0 the state is discrete instead, updated every h by the exact
-    zero-order-hold discretisation of eq. (13) (Drake's ``DiscreteTimeApproximation``):
-    e_hat[k+1] = Ad e_hat[k] + Bd e1[k], Ad = exp(A h), Bd = int_0^h exp(A s) ds B.
+    With ``sample_period`` h > 0 the state is discrete instead, stepped every h by the exact
+    zero-order-hold discretisation of eq. (13) (Drake's ``DiscreteTimeApproximation``), Ad = exp(A h),
+    Bd = int_0^h exp(A s) ds B, with the reading of this tick held over the tick that ends now:
+
+        e_hat[k] = Ad e_hat[k-1] + Bd e1[k]
+
+    The output is e_hat[k], through the input (direct feedthrough), and the state is e_hat[k-1] until the
+    tick's update makes it e_hat[k]: the controller reads the sample, updates its estimate with it and computes
+    its torque from the update, within the tick, as one at 1 kHz on hardware does (docs: the tick's order).
 
     Eq. (13) is linear, so the block is Drake's ``LinearSystem`` (named ``eq13`` inside): no Python runs
     while the loop is simulated.
@@ -68,7 +74,8 @@ class HighGainObserver(Diagram):
         if self.sample_period > 0:
             exact = DiscreteTimeApproximation(continuous, self.sample_period)
             self.Ad, self.Bd = exact.A(), exact.B()
-            linear = LinearSystem(self.Ad, self.Bd, C, D, time_period=self.sample_period)
+            # y = e_hat[k] = Ad e_hat[k-1] + Bd e1[k], the step this tick's update takes.
+            linear = LinearSystem(self.Ad, self.Bd, self.Ad, self.Bd, time_period=self.sample_period)
         else:
             linear = continuous
         linear.configure_default_state(x0)

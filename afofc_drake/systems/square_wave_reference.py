@@ -29,11 +29,16 @@ class SquareWaveReference(Diagram):
     ``x_desired`` and ``a_desired`` (read by the controller) are then the held reference; ``q_desired`` and
     ``v_desired`` (read by the loggers) are the closed form at the current time (``closed_form``, a
     ``ClosedFormReference``, evaluated only when a logger publishes).
+    With ``read_before_update`` as well (for a discrete plant, which reads its input before the tick's updates),
+    ``x_desired`` and ``a_desired`` give this tick's reference already before the tick: the filter's output is
+    the step it takes now, x_d[k] = Ad x_d[k-1] + Bd r (through the level: direct feedthrough), so a controller
+    feeding a discrete plant reads x_d(t_k) at t_k. At a jump tick ``a_desired`` is then the left limit.
     The level before t = 0 is +amplitude for the continuous filter (its derivatives at t = 0 see the first
     level, the jump's right limit) and 0 for the sampled one (its first tick keeps the rest state).
     """
 
-    def __init__(self, params: ReferenceConfig, num_joints: int = 2, *, sample_period: float = 0.0):
+    def __init__(self, params: ReferenceConfig, num_joints: int = 2, *, sample_period: float = 0.0,
+                 read_before_update: bool = False):
         super().__init__()
         params.validate(num_joints)
         self.params, self.n = params, num_joints
@@ -61,6 +66,8 @@ class SquareWaveReference(Diagram):
             exact = DiscreteTimeApproximation(LinearSystem(self.A_ref, self.B_ref, np.eye(2 * n), np.zeros((2 * n, n))),
                                               h)
             self.Ad, self.Bd = exact.A(), exact.B()
+            if read_before_update:  # y = C x_d[k] + D r, x_d[k] = Ad x_d[k-1] + Bd r
+                C, D = C @ self.Ad, C @ self.Bd + D
             linear = LinearSystem(self.Ad, self.Bd, C, D, time_period=h)
         else:
             linear = LinearSystem(self.A_ref, self.B_ref, C, D)

@@ -38,8 +38,11 @@ def test_sampled_observer_is_the_exact_zoh_of_eq_13():
     x, e1 = np.array([0.1, -0.2, 0.5, 0.3]), np.array([0.05, -0.02])
     context.SetDiscreteState(x)
     dut.get_input_port(0).FixValue(context, e1)
-    np.testing.assert_allclose(_tick(dut, context), E[:2 * n, :2 * n] @ x + E[:2 * n, 2 * n:] @ e1, rtol=1e-10)
-    assert dut.num_continuous_states() == 0 and not dut.HasDirectFeedthrough(0, 0)
+    step = E[:2 * n, :2 * n] @ x + E[:2 * n, 2 * n:] @ e1
+    np.testing.assert_allclose(_tick(dut, context), step, rtol=1e-10)
+    # the output is the estimate this tick's update makes, already at the tick (the current form)
+    np.testing.assert_allclose(dut.get_output_port(0).Eval(context), step, rtol=1e-10)
+    assert dut.num_continuous_states() == 0 and dut.HasDirectFeedthrough(0, 0)
 
 
 def test_sampled_fuzzy_and_robust_steps_are_the_projected_law_and_stay_in_the_box():
@@ -185,6 +188,17 @@ def test_sampled_reference_is_exact_at_every_tick():
     expected = np.hstack([filtered_square_wave(t_prev, params), filtered_square_wave(t_prev, params, derivative=True)])
     err = np.max(np.abs(data.data().T - expected))
     assert ref.num_continuous_states() == 0 and err < 1e-12, f"max |x_d - closed form| at the ticks = {err:.2e}"
+    # read before its update (for a discrete plant), the reference gives this tick's value at the tick
+    builder = DiagramBuilder()
+    ahead = builder.AddSystem(SquareWaveReference(params, 2, sample_period=h, read_before_update=True))
+    log_ahead = LogVectorOutput(ahead.GetOutputPort("x_desired"), builder, publish_period=h)
+    simulator_ahead = Simulator(builder.Build())
+    simulator_ahead.AdvanceTo(4.0)
+    data = log_ahead.FindLog(simulator_ahead.get_context())
+    t = data.sample_times()
+    expected = np.hstack([filtered_square_wave(t, params), filtered_square_wave(t, params, derivative=True)])
+    err = np.max(np.abs(data.data().T - expected))
+    assert err < 1e-12, f"max |x_d - closed form| at the ticks, read before the update = {err:.2e}"
     v = now.FindLog(simulator.get_context())
     v_err = np.max(np.abs(v.data().T - filtered_square_wave(v.sample_times(), params, derivative=True)))
     assert v_err < 1e-12
@@ -232,16 +246,36 @@ def test_the_discrete_plant_approaches_the_continuous_one_at_first_order(approxi
 
 
 def test_the_discrete_loop_ticks_in_the_documented_order():
-    """At a tick every discrete state updates from the values before it: the reference moves at t = h, the
-    controller's torque answers it at 2h, and the plant moves at 3h (one tick a stage)."""
+    """A discrete plant reads its torque before the tick's updates, and the controller computes that torque from
+    this tick's q and reference: the reference moves at t = h, the torque answers it at the same tick, and the
+    plant moves at the next. On a continuous plant the sampled controller reads the samples the encoder took at
+    the tick, so its torque answers at the same tick too."""
     h = 0.001
-    scenario = load_scenario("paper-state-feedback", [f"sampling.period={h}", "sampling.plant=discrete",
-                                                      f"log_period={h}", "duration=0.01", "steady_start=0.005",
-                                                      "controller=!Pd {kp: [100], kd: [10]}"])
-    a = simulate(scenario).arrays
-    first = {key: a["t"][np.argmax(np.any(np.abs(a[key] - a[key][0]) > 0, axis=1))] for key in ("q_desired", "tau", "q")}
-    np.testing.assert_allclose([first["q_desired"], first["tau"], first["q"]], [h, 2 * h, 3 * h], rtol=1e-9)
+    common = [f"sampling.period={h}", f"log_period={h}", "duration=0.01", "steady_start=0.005",
+              "controller=!Pd {kp: [100], kd: [10]}"]
+    for plant, expected in (("discrete", [h, h, 2 * h]), ("continuous", [h, 2 * h, 2 * h])):
+        a = simulate(load_scenario("paper-state-feedback", [*common, f"sampling.plant={plant}"])).arrays
+        first = {key: a["t"][np.argmax(np.any(np.abs(a[key] - a[key][0]) > 0, axis=1))]
+                 for key in ("q_desired", "tau", "q")}
+        np.testing.assert_allclose([first["q_desired"], first["tau"], first["q"]], expected, rtol=1e-9,
+                                   err_msg=f"{plant} plant: the first moves of q_d, tau and q")
     with pytest.raises(InputError, match="sampling.plant: discrete steps the plant on the controller's clock"):
         load_scenario("paper-state-feedback", ["sampling.plant=discrete"])
     with pytest.raises(InputError, match="sampling.discrete_approximation must be one of"):
         load_scenario("paper-state-feedback", ["sampling.period=0.001", "sampling.discrete_approximation=tamsi"])
+
+
+@pytest.mark.parametrize("delay", [0, 1, 3])
+def test_on_the_discrete_plant_the_controller_reads_this_ticks_q_or_the_encoders_delay(delay):
+    """q as the controller reads it, against the plant's own q at every tick: equal, or delay_samples ticks late
+    (the encoder rounding to 2^20 counts, so its Python form runs)."""
+    h = 0.001
+    scenario = load_scenario("tuned-output-feedback", [f"log_period={h}", "duration=0.3", "steady_start=0.1",
+                                                       "encoder.counts_per_rev=1048576",
+                                                       f"encoder.delay_samples={delay}"])
+    a = simulate(scenario).arrays
+    step = 2 * np.pi / 1048576
+    true_q = np.round(a["q"] / step) * step
+    late = np.vstack([np.repeat(true_q[:1], delay, axis=0), true_q[:len(true_q) - delay]])
+    np.testing.assert_allclose(a["q_measured"], late, atol=1e-12, err_msg=f"delay {delay}")
+    assert np.ptp(a["q"][:, 0]) > 100 * step  # the arm moved: the comparison is not of constants
