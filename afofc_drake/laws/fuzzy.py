@@ -197,7 +197,32 @@ class PerJointBasis:
         return (rows[:n, :, None] * rows[n:, None, :]).reshape(n, self.num_rules)
 
 
-RULE_BASES = ("full", "per_joint")
+class AdditiveBasis:
+    """Every joint reads every joint: one xi shared by all joints, the per-joint blocks side by side, over n.
+
+    Input x as for ``paper_basis``. ``__call__`` returns xi (R,), R = 25 n: block i (entries 25 i ... 25 i + 24)
+    is ``PerJointBasis`` row i, joint i's own (q_i, q_i') basis, divided by n. Joint j's output is then
+    tau_d,j = Theta[:, j]^T xi = (1/n) sum_i Theta_ij^T xi_i: a sum over all joints of 25-rule blocks, 25 n^2
+    parameters in all (1225 on 7 joints).
+
+    Effect on the Lyapunov argument: xi is one vector shared by every joint and sums to one, as the paper's
+    full grid, so its argument and the bound |tau_d| <= max |Theta| hold as they are. The approximators are the
+    additive models, sums of functions of each joint's own (q_i, q_i'): a joint's torque now follows the other
+    joints' states, but not their products (the full grid's), which stay in the approximation error w_e.
+    """
+
+    def __init__(self, num_joints: int, home=None):
+        self.n = num_joints
+        self._per_joint = PerJointBasis(num_joints, home)
+        self._grid = self._per_joint._grid
+        self.num_inputs = 2 * num_joints
+        self.num_rules = self._per_joint.num_rules * num_joints  # shared by every joint
+
+    def __call__(self, x) -> np.ndarray:
+        return self._per_joint(x).reshape(-1) / self.n
+
+
+RULE_BASES = ("full", "per_joint", "additive")
 MAX_FULL_GRID_RULES = 5**6  # 15625 rules (3 joints); 5^(2n) beyond that is too many to integrate
 
 
@@ -216,7 +241,10 @@ def check_rule_base(kind: str, num_joints: int, name: str = "fuzzy.rule_base") -
                          "use rule_base: per_joint")
 
 
-def make_rule_base(kind: str, num_joints: int, home=None) -> FuzzyBasis | PerJointBasis:
-    """``full``: the paper's grid (one xi shared by every joint); ``per_joint``: ``PerJointBasis``."""
+def make_rule_base(kind: str, num_joints: int, home=None) -> FuzzyBasis | PerJointBasis | AdditiveBasis:
+    """``full``: the paper's grid (one xi shared by every joint); ``per_joint``: ``PerJointBasis``; ``additive``:
+    ``AdditiveBasis``."""
     check_rule_base(kind, num_joints)
-    return paper_basis(num_joints, home) if kind == "full" else PerJointBasis(num_joints, home)
+    if kind == "full":
+        return paper_basis(num_joints, home)
+    return PerJointBasis(num_joints, home) if kind == "per_joint" else AdditiveBasis(num_joints, home)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from afofc_drake.laws.fuzzy import _TINY, FuzzyBasis, PerJointBasis
+from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
 
 _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there, as in laws.fuzzy
 
@@ -176,14 +176,16 @@ def robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, h):
 
 
 class CompiledBasis:
-    """A ``FuzzyBasis`` or ``PerJointBasis`` evaluated by the kernels: ``__call__(x)`` gives xi as (1, R) for
-    a full grid, (n, R) per joint, the same numbers as the numpy basis (to rounding)."""
+    """A ``FuzzyBasis``, ``PerJointBasis`` or ``AdditiveBasis`` evaluated by the kernels: ``__call__(x)`` gives xi
+    as (1, R) for a full grid or the additive basis (shared by every joint), (n, R) per joint, the same numbers
+    as the numpy basis (to rounding)."""
 
-    def __init__(self, basis: FuzzyBasis | PerJointBasis):
-        grid = basis._grid if isinstance(basis, PerJointBasis) else basis
+    def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis):
+        grid = basis if isinstance(basis, FuzzyBasis) else basis._grid
         self.basis, self.num_rules, self.num_inputs = basis, basis.num_rules, basis.num_inputs
         self.per_joint = isinstance(basis, PerJointBasis)
-        self.num_joints = basis.n if self.per_joint else 0
+        self.additive = isinstance(basis, AdditiveBasis)
+        self.num_joints = basis.n if self.per_joint or self.additive else 0
         self._args = (grid._input_of.astype(np.int64), grid._c.astype(float), grid._inv_w.astype(float),
                       grid._is_gauss.astype(np.bool_), np.asarray(grid._bounds, dtype=np.int64))
 
@@ -191,6 +193,8 @@ class CompiledBasis:
         x = np.asarray(x, dtype=float)
         if self.per_joint:
             return per_joint_basis(x, *self._args, self.num_joints)
+        if self.additive:
+            return per_joint_basis(x, *self._args, self.num_joints).reshape(1, -1) / self.num_joints
         return grid_basis(x, *self._args)
 
 

@@ -4,20 +4,20 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from afofc_drake.laws.adaptation import check_box
-from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis
+from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
 from afofc_drake.systems.fuzzy_law import FuzzyConfig, FuzzyLaw
 from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.validation import InputError
 
 
-def _checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int, theta0,
-                        gain_scale) -> tuple[np.ndarray, np.ndarray]:
+def _checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
+                        theta0, gain_scale) -> tuple[np.ndarray, np.ndarray]:
     """(theta0 (R n), the per-joint gains Gd c_j (n)), checked: the basis fits the joints, theta0 has R n
     entries inside its box, gain_scale has n entries."""
     params.validate(num_joints)
     R, n = basis.num_rules, num_joints
-    if isinstance(basis, PerJointBasis) and basis.n != n:
-        raise InputError(f"fuzzy: a per-joint basis for {basis.n} joints cannot drive {n} joints")
+    if isinstance(basis, PerJointBasis | AdditiveBasis) and basis.n != n:
+        raise InputError(f"fuzzy: a {type(basis).__name__} for {basis.n} joints cannot drive {n} joints")
     theta0 = np.full(R * n, params.theta0) if theta0 is None else np.asarray(theta0, dtype=float).reshape(-1)
     if theta0.size != R * n:
         raise InputError(f"fuzzy theta0 must have R n = {R * n} entries, got {theta0.size}")
@@ -37,7 +37,7 @@ class AdaptiveFuzzyController(Diagram):
     Theta[:, j] at j * R ... j * R + R - 1), i.e. Theta flattened in Fortran order, from ``theta0``.
     With a full grid (``FuzzyBasis``) every column multiplies the same xi (R); with a
     ``PerJointBasis`` column j multiplies joint j's own xi_j (R = 25): tau_d,j = Theta[:, j]^T xi_j and
-    Theta[:, j]' = Proj(Gd xi_j s_j).
+    Theta[:, j]' = Proj(Gd xi_j s_j); an ``AdditiveBasis`` is one xi (R = 25 n) shared, as a full grid.
     Outputs: ``tau_d`` (n) [N m], eq. (3); ``theta`` (R n) [N m], the state (no feedthrough).
     ``gain_scale`` (n, optional) multiplies joint j's adaptation gain: Gd c_j (the joint budget factor of
     ``laws.joint_scale.budget_factor`` sets c_j = 1 / b_j).
@@ -55,7 +55,8 @@ class AdaptiveFuzzyController(Diagram):
     tau_d itself reads only x and Theta.
     """
 
-    def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int = 2,
+    def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig,
+                 num_joints: int = 2,
                  theta0=None, *, sample_period: float = 0.0, gain_scale=None):
         super().__init__()
         theta0, gamma = _checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)

@@ -7,7 +7,7 @@ from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
-from afofc_drake.laws.fuzzy import FuzzyBasis, PerJointBasis, check_rule_base
+from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis, check_rule_base
 from afofc_drake.validation import require_positive
 
 
@@ -20,7 +20,9 @@ class FuzzyConfig:
     hi: float = 10.0  # [N m] upper bound of every consequent
     delta: float = 0.1  # [N m] projection boundary width
     theta0: float = 0.0  # [N m] initial value of every consequent
-    rule_base: str = "full"  # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (see PerJointBasis)
+    # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (PerJointBasis); "additive": every joint
+    # reads every joint's 25-rule block (AdditiveBasis, 25 n rules shared)
+    rule_base: str = "full"
 
     def validate(self, num_joints: int, prefix: str = "fuzzy") -> None:
         require_positive(f"{prefix}.gamma", self.gamma)
@@ -44,7 +46,8 @@ class FuzzyLaw(LeafSystem):
     ``fuzzy_tick`` computes both parts in one pass. ``gamma`` (n): the per-joint gains Gd c_j.
     """
 
-    def __init__(self, basis: FuzzyBasis | PerJointBasis, params: FuzzyConfig, num_joints: int, gamma,
+    def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
+                 gamma,
                  sample_period: float = 0.0):
         super().__init__()
         self.params, self.h, self._gamma = params, float(sample_period), np.asarray(gamma, dtype=float)

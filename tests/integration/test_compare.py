@@ -80,7 +80,7 @@ def test_slotine_li_takes_any_arm_and_names_a_wrong_length():
 
 @pytest.mark.slow
 def test_computed_torque_cancels_the_dynamics_and_a_wrong_model_shows():
-    # The continuous loop: on a 1 kHz clock the two ticks from a sample to its torque cost exact cancellation.
+    # The continuous loop: on a 1 kHz clock the torque held over each tick costs exact cancellation (about 2e-4 rad).
     base = load_scenario("tuned-nominal-output-feedback", ["duration=8", "steady_start=4"])
     controllers = load_compare_spec(TWO_LINK_SPEC).controllers
     exact = simulate(apply_overrides(base, controllers["computed-torque"]))

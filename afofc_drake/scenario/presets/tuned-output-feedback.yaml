@@ -14,9 +14,9 @@ controller: !Fuzzy
   gains:
     KP: [150.0, 150.0]
     KD: [120.0, 120.0]
-    Q: [67.9, 67.9, 1.0, 1.0]     # paper: I
+    Q: [117.0, 117.0, 1.0, 1.0]   # paper: I
     phi_g0: 1.0
-  fuzzy: {gamma: 4.33e7, lo: -145.0, hi: 145.0, delta: 5.0, theta0: 0.0}      # paper: 3000, [-10, 10], 0.1
-  robust: {gamma: 1.8e6, eps0: 0.00045, lo: -95.0, hi: 95.0, delta: 5.0, theta_s0: 0.0}  # paper: 3000, 0.001, [-10, 10], 0.1
-observer: {eps: 0.00178, H1: [1.0, 1.0], H2: [1.0, 1.0]}                     # paper: eps = 0.01
+  fuzzy: {gamma: 4.93e7, lo: -145.0, hi: 145.0, delta: 5.0, theta0: 0.0}      # paper: 3000, [-10, 10], 0.1
+  robust: {gamma: 8.87e5, eps0: 0.00133, lo: -95.0, hi: 95.0, delta: 5.0, theta_s0: 0.0}  # paper: 3000, 0.001, [-10, 10], 0.1
+observer: {eps: 0.00199, H1: [1.0, 1.0], H2: [1.0, 1.0]}                     # paper: eps = 0.01
 sampling: {period: 0.001, plant: discrete, discrete_approximation: lagged}

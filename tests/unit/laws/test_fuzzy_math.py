@@ -146,3 +146,22 @@ def test_lyapunov_rejects_non_hurwitz():
         lyapunov_P(np.diag([150.0, -1.0]), np.diag([120.0, 120.0]), np.eye(4))
     with pytest.raises(InputError, match="Q"):
         lyapunov_P(np.eye(2), np.eye(2), -np.eye(4))
+
+
+def test_the_additive_basis_is_every_joints_own_basis_side_by_side_over_n_and_a_partition_of_unity():
+    from afofc_drake.laws.fuzzy import AdditiveBasis, PerJointBasis
+
+    n, home = 3, np.array([0.2, -1.0, 0.5])
+    additive, per_joint = AdditiveBasis(n, home), PerJointBasis(n, home)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        x = rng.uniform(-3, 3, 2 * n)
+        xi = additive(x)
+        assert xi.shape == (25 * n,) and additive.num_rules == 25 * n
+        np.testing.assert_allclose(xi.reshape(n, 25), per_joint(x) / n, rtol=1e-14)
+        assert abs(xi.sum() - 1.0) < 1e-12  # so |Theta^T xi| <= max |Theta|, the paper's S1 bound
+        # joint 0's block moves with joint 0's state alone
+        moved = x.copy()
+        moved[1], moved[n + 1] = moved[1] + 0.7, moved[n + 1] - 0.4
+        np.testing.assert_array_equal(additive(moved)[:25], xi[:25])
+        assert not np.allclose(additive(moved)[25:50], xi[25:50])

@@ -5,7 +5,15 @@ import pytest
 
 from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import project, project_scalar, projected_step, projected_step_scalar
-from afofc_drake.laws.fuzzy import GAUSS, SIG, FuzzyBasis, MembershipFunction, PerJointBasis, paper_basis
+from afofc_drake.laws.fuzzy import (
+    GAUSS,
+    SIG,
+    AdditiveBasis,
+    FuzzyBasis,
+    MembershipFunction,
+    PerJointBasis,
+    paper_basis,
+)
 from afofc_drake.laws.robust import robust_torque
 
 TOL = 1e-12
@@ -44,6 +52,18 @@ def test_compiled_per_joint_basis_equals_the_numpy_basis(n):
     for x in _inputs(2 * n):
         worst = max(worst, np.max(np.abs(compiled(x) - basis(x))))
     assert worst < TOL, f"max |Xi_compiled - Xi_numpy| = {worst:.2e}"
+
+
+@pytest.mark.parametrize("n", [1, 7])
+def test_compiled_additive_basis_equals_the_numpy_basis(n):
+    basis = AdditiveBasis(n, home=RNG.uniform(-1.5, 1.5, n))
+    compiled = kernels.CompiledBasis(basis)
+    worst = 0.0
+    for x in _inputs(2 * n):
+        xi = compiled(x)
+        assert xi.shape == (1, 25 * n)
+        worst = max(worst, np.max(np.abs(xi[0] - basis(x))))
+    assert worst < TOL, f"max |xi_compiled - xi_numpy| = {worst:.2e}"
 
 
 def test_far_outside_inputs_still_give_a_normalised_basis():

@@ -1,5 +1,5 @@
-description: 'tuned preset (same structure, model-free) (afofc tune: trial 36, 0.003961
-  rad)'
+description: 'tuned for the nominal case alone (same structure, model-free, continuous)
+  (afofc tune: trial 44, 0.002616 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -15,18 +15,18 @@ controller:
   gains:
     KP: [150.0, 150.0]
     KD: [120.0, 120.0]
-    Q: [67.9382601399477, 67.9382601399477, 1.0, 1.0]
+    Q: [117.45745893146864, 117.45745893146864, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 43300268.33225214
+    gamma: 49318020.77511979
     lo: -145.0
     hi: 145.0
     delta: 5.0
     theta0: 0.0
     rule_base: full
   robust:
-    gamma: 1796339.1663087162
-    eps0: 0.0004504702530033524
+    gamma: 886633.5032657463
+    eps0: 0.0013327589217175075
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -35,6 +35,7 @@ controller:
     source: none
     values: []
     reference_inertia: 2.62
+    reference_effort: 150.0
     load_margin: 2.0
     effort_margin: 0.0
 reference:
@@ -43,7 +44,7 @@ reference:
   offset: [0.0, 0.0]
   wn: 2.0
 observer:
-  eps: 0.00178367266171225
+  eps: 0.001989131043882551
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
 actuation:

@@ -1,5 +1,5 @@
-# spec hash dfbfdb7b659cb08b
-base: tuned-output-feedback
+# spec hash 7783b8148e408a83
+base: tuned-nominal-output-feedback
 set: [sampling.period=0.001, sampling.plant=discrete]
 space:
   controller.fuzzy.gamma:
@@ -44,3 +44,7 @@ conditions:
   noise 1e-3 rad: [encoder.noise_std=0.001, encoder.seed=1]
   nominal: []
 aggregate: worst
+pruner:
+  kind: none
+  percentile: 50.0
+  warmup_trials: 5

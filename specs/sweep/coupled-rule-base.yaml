@@ -1,0 +1,11 @@
+# A rule base in which each joint reads every joint: the generic preset's per-joint rules against the additive
+# rule base (25 n^2 consequents), on each coupled arm at its searched home posture, in the preset's discrete form.
+# afofc sweep specs/sweep/coupled-rule-base.yaml --out results/coupled-rule-base
+base: arm-output-feedback
+grid:
+  plant:
+    - "!UrdfArm {file: panda_description/urdf/panda.urdf}"
+    - "!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
+    - "!UrdfArm {file: z1_description/urdf/z1.urdf}"
+    - "!UrdfArm {file: so_arm_description/urdf/so100.urdf}"
+  controller.fuzzy.rule_base: [per_joint, additive]
