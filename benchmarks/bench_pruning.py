@@ -1,9 +1,10 @@
 """Pruning against none: the same tune spec run twice in one run, with its pruner and without, on the engine.
 
-Run: .venv/bin/python benchmarks/bench_pruning.py SPEC [--pruner KIND:PERCENTILE:WARMUP] [--trials N] [--workers W]
-        [--out FOLDER]
+Run: .venv/bin/python benchmarks/bench_pruning.py SPEC [--pruner KIND:PERCENTILE:WARMUP[:WINDOW]] [--trials N]
+        [--workers W] [--out FOLDER]
 
-The pruner is the spec's, or ``--pruner`` (e.g. ``percentile:50:5``); the second run is the same spec with
+The pruner is the spec's, or ``--pruner`` (e.g. ``percentile:50:5``, or ``percentile:40:5:0.5`` for reports over
+each period's second half); the second run is the same spec with
 ``pruner: {kind: none}``. Prints each run's wall time, its best objective and its pruned trials, and the
 ratios: machines here are shared, so compare the ratios of one run. The two tune folders are kept under
 FOLDER (default: a temporary folder) with their trials.csv and report.html.
@@ -23,15 +24,17 @@ from afofc_drake.studies.tune import PrunerConfig, load_tune_spec, run_tune
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("spec")
-    parser.add_argument("--pruner", default=None, help="KIND:PERCENTILE:WARMUP, e.g. percentile:50:5")
+    parser.add_argument("--pruner", default=None, help="KIND:PERCENTILE:WARMUP[:WINDOW], e.g. percentile:50:5")
     parser.add_argument("--trials", type=int, default=None)
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
     spec = load_tune_spec(args.spec)
     if args.pruner:
-        kind, percentile, warmup = (args.pruner.split(":") + ["50", "5"])[:3]
-        spec.pruner = PrunerConfig(kind=kind, percentile=float(percentile), warmup_trials=int(warmup))
+        given = args.pruner.split(":")
+        kind, percentile, warmup, window = given + ["50", "5", "1"][len(given) - 1:]  # the defaults of what is left
+        spec.pruner = PrunerConfig(kind=kind, percentile=float(percentile), warmup_trials=int(warmup),
+                                   window=float(window))
         spec.pruner.validate("--pruner")
     if spec.pruner.kind == "none":
         raise SystemExit(f"{args.spec}: give the spec a pruner (pruner: {{kind: percentile, ...}}) or --pruner")

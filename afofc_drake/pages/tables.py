@@ -149,6 +149,8 @@ def pruning_markdown(folder) -> str:
         r = json.loads(path.read_text())
         p, u, pruner = r["pruned"], r["unpruned"], r["pruner"]
         rule = "median" if pruner["kind"] == "median" else f"{pruner['percentile']:g}th percentile"
+        window = pruner.get("window", 1.0)  # the share of each period a report covers (1 before it was a choice)
+        rule += ", the whole period" if window == 1.0 else f", the last {window:g} of each period"
         rows.append(f"| `{r['spec']}` | {rule}, {pruner['warmup_trials']} warm-up trials | {p['trials']} | "
                     f"{p['pruned']} | {p['wall_s']:.0f} / {u['wall_s']:.0f} | {r['speedup']:.2f}x | "
                     f"{p['best']:.3g} / {u['best']:.3g} | {r['best_ratio']:.2f} |")

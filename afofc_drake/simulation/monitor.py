@@ -50,11 +50,12 @@ def _state_is_finite(context) -> bool:
 @dataclasses.dataclass
 class PeriodCheck:
     """A study's look at a run at the end of each reference period (t = p ``period``, p = 1, 2, ... before the
-    run's end): ``decide(p, value)`` gets the worst joint's RMS tracking error [rad] over that period and returns
-    True to stop the run there (status "pruned")."""
+    run's end): ``decide(p, value)`` gets the worst joint's RMS tracking error [rad] over the last ``window``
+    share of that period and returns True to stop the run there (status "pruned")."""
 
     period: float  # [s] the reference's period
     decide: typing.Callable[[int, float], bool]
+    window: float = 1.0  # [-] in (0, 1]: the share of the period, up to its end, that the value covers
 
 
 class RunMonitor:
@@ -113,11 +114,12 @@ class RunMonitor:
         if check is not None and t >= (self.periods_checked + 1) * check.period and t < self.duration:
             self.periods_checked += 1
             p = self.periods_checked
-            start, end = (p - 1) * check.period, p * check.period
+            end = p * check.period
+            start = end - check.window * check.period
             value = window_worst_rms(*logged_error(self.loop, context), start, end)
             if check.decide(p, value):
                 return self.stop("pruned", f"pruned at the end of reference period {p} (t = {end:g} s): the worst "
-                                           f"joint's RMS error over that period was {value:.3g} rad")
+                                           f"joint's RMS error over t in [{start:g}, {end:g}] s was {value:.3g} rad")
         return self.SUCCEEDED
 
 

@@ -122,9 +122,10 @@ def ask_study(queue_name: str, tag: str):
 
 
 def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
-             report_to: tuple[str, str] | None = None) -> dict:
+             report_to: tuple[str, str, float] | None = None) -> dict:
     """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status. With ``report_to``
-    (queue name, tag) the run reports its running objective after each reference period (``ask_study``)."""
+    (queue name, tag, window share) the run reports its running objective after each reference period, over that
+    share of the period (``ask_study``, ``PeriodCheck``)."""
     from afofc_drake.scenario import scenario_from_yaml_text
     from afofc_drake.simulation import PeriodCheck, simulate
 
@@ -132,7 +133,10 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
     try:
         # The study checked the case before submitting it: the worker trusts it.
         scenario = scenario_from_yaml_text(scenario_yaml, trusted=True)
-        check = None if report_to is None else PeriodCheck(scenario.reference.period, ask_study(*report_to))
+        check = None
+        if report_to is not None:
+            queue_name, tag, window = report_to
+            check = PeriodCheck(scenario.reference.period, ask_study(queue_name, tag), window)
         result = simulate(scenario, wall_budget=run_timeout, period_check=check)
         out = {"metrics": result.metrics, "result": result if keep_result else None}
     except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
@@ -282,7 +286,7 @@ def prepare_workers(client, scenarios: list[Scenario]) -> None:
 
 
 def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False,
-           report_to: tuple[str, str] | None = None):
+           report_to: tuple[str, str, float] | None = None):
     """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it. ``report_to``: see
     ``run_task``."""
     return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, pure=False)

@@ -81,18 +81,24 @@ PRUNERS = ("none", "median", "percentile")
 @dataclasses.dataclass
 class PrunerConfig:
     """Optuna's pruner on the reference periods: after each period a run reports the worst joint's RMS error over
-    it, and a trial whose report is worse than the completed trials' at the same condition and period (their
-    median, or ``percentile``) stops there, as ``pruned``."""
+    the period's last ``window`` share, and a trial whose report is worse than the completed trials' at the same
+    condition and period (their median, or ``percentile``) stops there, as ``pruned``."""
 
     kind: str = "none"  # "none", "median" (Optuna's MedianPruner) or "percentile" (PercentilePruner)
     percentile: float = 50.0  # [%] for "percentile", in (0, 100): lower prunes more
     warmup_trials: int = 5  # completed trials (the base is the first) before any trial may be pruned
+    # [-] in (0, 1]: the share of each period, up to its end, that a report covers. 1 is the whole period, whose
+    # first half holds the start from rest; 0.5 its second half, which begins at a jump of the reference as each
+    # half of the steady window does.
+    window: float = 1.0
 
     def validate(self, prefix: str = "pruner") -> None:
         if self.kind not in PRUNERS:
             raise InputError(f"{prefix}.kind must be one of {PRUNERS}, got {self.kind!r}")
         if not 0.0 < self.percentile < 100.0:
             raise InputError(f"{prefix}.percentile must be in (0, 100), got {self.percentile!r}")
+        if not 0.0 < self.window <= 1.0:
+            raise InputError(f"{prefix}.window is a share of the reference period, in (0, 1], got {self.window!r}")
         if self.warmup_trials < 1:
             raise InputError(f"{prefix}.warmup_trials must be >= 1 (a trial is compared with completed ones), got "
                              f"{self.warmup_trials!r}")
@@ -491,7 +497,8 @@ class TrialRuns:
     def submit(self, trial, scenario: Scenario, budget: float | None) -> None:
         futures = {}
         for c, name in enumerate(self.names):
-            report_to = None if self.queue is None else (self.channel, f"{self.channel}/{trial.number}/{c}")
+            report_to = None if self.queue is None else (self.channel, f"{self.channel}/{trial.number}/{c}",
+                                                         self.spec.pruner.window)
             futures[name] = submit(self.client, condition_scenario(scenario, self.spec, name), budget,
                                    report_to=report_to)
             self.in_flight[futures[name].key] = (futures[name], trial.number, name)
@@ -571,8 +578,9 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
         where = f" of {name}" if spec.conditions else ""
         trial.set_user_attr("status", "pruned")
         trial.set_user_attr("pruned_at_period", period)
+        share = "that period" if spec.pruner.window == 1.0 else f"the last {spec.pruner.window:g} of that period"
         trial.set_user_attr("reason", f"pruned at the end of reference period {period}{where}: {value:.3g} rad over "
-                                      f"that period, worse than the {_pruner_rule(spec.pruner)} of the completed "
+                                      f"{share}, worse than the {_pruner_rule(spec.pruner)} of the completed "
                                       "trials at that period")
         walls = [o.get("task_wall_s", math.nan) for o in outcomes.values()]
         trial.set_user_attr("wall_time_s", float(sum(w for w in walls if math.isfinite(w))))

@@ -227,6 +227,7 @@ def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_
     ("{kind: percentile, percentile: 100.0}", r"pruner.percentile must be in \(0, 100\)"),
     ("{kind: median, warmup_trials: 0}", r"pruner.warmup_trials must be >= 1"),
     ("{kind: median, patience: 3}", r"pruner.*patience"),
+    ("{kind: median, window: 0.0}", r"pruner.window is a share of the reference period, in \(0, 1\]"),
 ])
 def test_a_bad_pruner_is_one_line_naming_the_key(pruner, message, no_diagram_build):
     text = PRUNED.replace("pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2}", f"pruner: {pruner}")

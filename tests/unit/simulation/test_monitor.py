@@ -57,6 +57,10 @@ def test_a_period_check_reads_each_period_s_worst_rms_changes_no_number_and_can_
     expected = [(p, float(np.max(np.sqrt(np.mean(err[(t >= p - 1) & (t <= p)] ** 2, axis=0))))) for p in (1, 2)]
     assert seen == expected, (seen, expected)  # the periods before the end; the last is the run's own metric
     assert window_worst_rms(t, err, 5.0, 6.0) != window_worst_rms(t, err, 5.0, 6.0)  # no sample: NaN, not 0
+    halves = []
+    simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: halves.append((p, v)) or False, window=0.5))
+    expected = [(p, float(np.max(np.sqrt(np.mean(err[(t >= p - 0.5) & (t <= p)] ** 2, axis=0))))) for p in (1, 2)]
+    assert halves == expected and halves != seen, (halves, expected)  # the second half of each period
     stopped = simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: p == 1))
     assert stopped.metrics["status"] == "pruned" and "period 1" in stopped.metrics["message"]
     assert 1.0 <= stopped.metrics["t_end"] < 1.2, stopped.metrics["t_end"]
