@@ -1,7 +1,9 @@
-# The generic preset on the Franka Panda (discrete at 1 kHz), its gains searched.
+# The generic preset on the Franka Panda (discrete at 1 kHz), its gains searched, from where the coupled-arm
+# sweeps (docs: arms) found it tracks best: the Panda's usual ready posture and the additive rule base.
 # afofc tune specs/tune/panda.yaml --out results/tune-panda
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"]
+set: ["plant=!UrdfArm {file: panda_description/urdf/panda.urdf}",
+      "reference.offset=[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]", controller.fuzzy.rule_base=additive]
 space:
   controller.fuzzy.gamma: {low: 1.0e5, high: 5.0e6, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

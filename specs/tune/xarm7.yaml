@@ -1,7 +1,8 @@
-# The generic preset on the xArm7 (discrete at 1 kHz), its gains searched.
+# The generic preset on the xArm7 (discrete at 1 kHz), its gains searched, with the joint scale the coupled-arm
+# sweeps (docs: arms) found best on it: per unit of effort.
 # afofc tune specs/tune/xarm7.yaml --out results/tune-xarm7
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"]
+set: ["plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}", controller.joint_scale.source=per_unit_effort]
 space:
   controller.fuzzy.gamma: {low: 1.0e5, high: 5.0e6, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

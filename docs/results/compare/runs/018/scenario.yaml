@@ -14,18 +14,18 @@ controller:
   gains:
     KP: [150.0, 150.0]
     KD: [120.0, 120.0]
-    Q: [67.9, 67.9, 1.0, 1.0]
+    Q: [117.0, 117.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 43300000.0
+    gamma: 49300000.0
     lo: -145.0
     hi: 145.0
     delta: 5.0
     theta0: 0.0
     rule_base: full
   robust:
-    gamma: 1800000.0
-    eps0: 0.00045
+    gamma: 887000.0
+    eps0: 0.00133
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -43,7 +43,7 @@ reference:
   offset: [0.0, 0.0]
   wn: 2.0
 observer:
-  eps: 0.00178
+  eps: 0.00199
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
 actuation:

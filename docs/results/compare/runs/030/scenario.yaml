@@ -20,7 +20,7 @@ reference:
   offset: [0.0, 0.0]
   wn: 2.0
 observer:
-  eps: 0.00178
+  eps: 0.00199
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
 actuation:
