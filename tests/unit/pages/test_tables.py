@@ -95,7 +95,15 @@ def test_the_pruning_table_reads_each_bench_result(tmp_path):
         "spec": "s.yaml", "pruner": {"kind": "percentile", "percentile": 25.0, "warmup_trials": 5},
         "pruned": {"wall_s": 400.4, "best": 0.0037, "pruned": 20, "trials": 40},
         "unpruned": {"wall_s": 800.0, "best": 0.004, "pruned": 0, "trials": 40}, "speedup": 1.998, "best_ratio": 0.925}))
-    assert pruning_markdown(tmp_path).splitlines()[2] == (
-        "| `s.yaml` | 25th percentile, 5 warm-up trials | 40 | 20 | 400 / 800 | 2.00x | 0.0037 / 0.004 | 0.93 |")
+    (tmp_path / "b.json").write_text(json.dumps({
+        "spec": "s.yaml", "pruner": {"kind": "median", "percentile": 50.0, "warmup_trials": 3, "window": 0.5},
+        "pruned": {"wall_s": 500.0, "best": 0.005, "pruned": 10, "trials": 40},
+        "unpruned": {"wall_s": 800.0, "best": 0.004, "pruned": 0, "trials": 40}, "speedup": 1.6, "best_ratio": 1.25}))
+    lines = pruning_markdown(tmp_path).splitlines()
+    # a result from before the window was a choice reads as the whole period
+    assert lines[2] == ("| `s.yaml` | 25th percentile, the whole period, 5 warm-up trials | 40 | 20 | 400 / 800 | "
+                        "2.00x | 0.0037 / 0.004 | 0.93 |")
+    assert lines[3] == ("| `s.yaml` | median, the last 0.5 of each period, 3 warm-up trials | 40 | 10 | 500 / 800 | "
+                        "1.60x | 0.005 / 0.004 | 1.25 |")
     with pytest.raises(FileNotFoundError):
         pruning_markdown(tmp_path / "none")
