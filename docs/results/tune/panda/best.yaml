@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 36, 0.04861 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 21, 0.001494 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -12,20 +12,20 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [63.46126073612372, 63.46126073612372, 63.46126073612372, 63.46126073612372,
-      63.46126073612372, 63.46126073612372, 63.46126073612372, 1.0, 1.0, 1.0, 1.0,
+    Q: [35.369724066919275, 35.369724066919275, 35.369724066919275, 35.369724066919275,
+      35.369724066919275, 35.369724066919275, 35.369724066919275, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 160990.87358364183
+    gamma: 3885658.0789879165
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
-    rule_base: per_joint
+    rule_base: additive
   robust:
-    gamma: 50215.38305927304
-    eps0: 0.0006782471993488549
+    gamma: 996312.174360955
+    eps0: 0.0012917751521890673
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -34,15 +34,16 @@ controller:
     source: per_unit_inertia
     values: []
     reference_inertia: 2.62
+    reference_effort: 150.0
     load_margin: 2.0
     effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
-  offset: [-1.571, -0.54, -1.413, -1.571, 0.166, 0.733, -0.988]
+  offset: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
   wn: 2.0
 observer:
-  eps: 0.0015084369623588468
+  eps: 0.0015274722559893087
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 actuation:

@@ -1,6 +1,7 @@
-# spec hash 01e6aa14892382af
+# spec hash 51e69fb5f59221a0
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
+set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}', 'reference.offset=[0.0,
+    -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]', controller.fuzzy.rule_base=additive]
 space:
   controller.fuzzy.gamma:
     low: 100000.0
@@ -39,3 +40,8 @@ wall_budget_factor: 8.0
 min_wall_budget: 20.0
 conditions: {}
 aggregate: worst
+pruner:
+  kind: none
+  percentile: 50.0
+  warmup_trials: 5
+  window: 1.0

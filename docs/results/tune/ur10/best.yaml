@@ -1,58 +1,55 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback (afofc tune: trial 34, 0.0001511 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 47, 0.0001477 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
 plant: !LibraryRobot
   name: ur10
-controller: fuzzy
+controller:
+  gains:
+    KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
+    KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
+    Q: [74.38977655575144, 74.38977655575144, 74.38977655575144, 74.38977655575144,
+      74.38977655575144, 74.38977655575144, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 4725532.992668538
+    lo: -95.0
+    hi: 95.0
+    delta: 5.0
+    theta0: 0.0
+    rule_base: per_joint
+  robust:
+    gamma: 296655.9369975336
+    eps0: 0.0007442469536070355
+    lo: -45.0
+    hi: 45.0
+    delta: 5.0
+    theta_s0: 0.0
+  joint_scale:
+    source: per_unit_inertia
+    values: []
+    reference_inertia: 2.62
+    reference_effort: 150.0
+    load_margin: 2.0
+    effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.185, -0.547, -1.514, 1.487, 1.078, -1.571]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
-  KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-  Q: [74.2905697780703, 74.2905697780703, 74.2905697780703, 74.2905697780703, 74.2905697780703,
-    74.2905697780703, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy:
-  gamma: 4810348.6075316025
-  lo: -95.0
-  hi: 95.0
-  delta: 5.0
-  theta0: 0.0
-  rule_base: per_joint
-robust:
-  gamma: 216757.72983136098
-  eps0: 0.0007692354080521246
-  lo: -45.0
-  hi: 45.0
-  delta: 5.0
-  theta_s0: 0.0
 observer:
-  eps: 0.001691648837978204
+  eps: 0.0016594784004763312
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-joint_scale:
-  source: per_unit_inertia
-  values: []
-  reference_inertia: 2.62
-  load_margin: 2.0
 actuation:
   limit: declared
   values: []
 sampling:
-  period: 0.0
-computed_torque:
-  model_mass_scale: 1.0
-slotine_li:
-  Lambda: [10.0, 10.0]
-  K: [400.0, 400.0]
-  gamma: [50.0, 50.0]
-  model_mass_scale: 1.0
+  period: 0.001
+  plant: discrete
+  discrete_approximation: lagged
 disturbance:
   kind: none
   amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]

@@ -1,34 +1,34 @@
-# spec hash a47a6de57f470386
+# spec hash de212d48b81bed1d
 base: arm-output-feedback
 set: ['plant=!LibraryRobot {name: ur10}']
 space:
-  fuzzy.gamma:
+  controller.fuzzy.gamma:
     low: 200000.0
     high: 5000000.0
     log: true
     choices: []
     entries: []
-  gains.Q:
+  controller.gains.Q:
     low: 10.0
     high: 80.0
     log: false
     choices: []
     entries: [0, 1, 2, 3, 4, 5]
-  observer.eps:
-    low: 0.0015
-    high: 0.005
-    log: true
-    choices: []
-    entries: []
-  robust.eps0:
+  controller.robust.eps0:
     low: 0.0005
     high: 0.005
     log: true
     choices: []
     entries: []
-  robust.gamma:
+  controller.robust.gamma:
     low: 30000.0
     high: 1000000.0
+    log: true
+    choices: []
+    entries: []
+  observer.eps:
+    low: 0.0015
+    high: 0.005
     log: true
     choices: []
     entries: []
@@ -37,3 +37,10 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+conditions: {}
+aggregate: worst
+pruner:
+  kind: none
+  percentile: 50.0
+  warmup_trials: 5
+  window: 1.0

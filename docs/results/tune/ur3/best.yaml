@@ -1,58 +1,55 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback (afofc tune: trial 45, 0.0003571 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 56, 0.0002885 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
 plant: !LibraryRobot
   name: ur3
-controller: fuzzy
+controller:
+  gains:
+    KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
+    KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
+    Q: [72.69839153758709, 72.69839153758709, 72.69839153758709, 72.69839153758709,
+      72.69839153758709, 72.69839153758709, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 4738942.89129912
+    lo: -95.0
+    hi: 95.0
+    delta: 5.0
+    theta0: 0.0
+    rule_base: per_joint
+  robust:
+    gamma: 416095.8652150288
+    eps0: 0.0006613080259808535
+    lo: -45.0
+    hi: 45.0
+    delta: 5.0
+    theta_s0: 0.0
+  joint_scale:
+    source: per_unit_inertia
+    values: []
+    reference_inertia: 2.62
+    reference_effort: 150.0
+    load_margin: 2.0
+    effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.432, -0.049, 1.571, 0.867, 1.064, -1.571]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
-  KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-  Q: [69.35794104022713, 69.35794104022713, 69.35794104022713, 69.35794104022713,
-    69.35794104022713, 69.35794104022713, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy:
-  gamma: 4190021.935401119
-  lo: -95.0
-  hi: 95.0
-  delta: 5.0
-  theta0: 0.0
-  rule_base: per_joint
-robust:
-  gamma: 58992.74970662118
-  eps0: 0.0009021843037559846
-  lo: -45.0
-  hi: 45.0
-  delta: 5.0
-  theta_s0: 0.0
 observer:
-  eps: 0.0015770131311389714
+  eps: 0.0017006960511654781
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
-joint_scale:
-  source: per_unit_inertia
-  values: []
-  reference_inertia: 2.62
-  load_margin: 2.0
 actuation:
-  limit: urdf
+  limit: declared
   values: []
 sampling:
-  period: 0.0
-computed_torque:
-  model_mass_scale: 1.0
-slotine_li:
-  Lambda: [10.0, 10.0]
-  K: [400.0, 400.0]
-  gamma: [50.0, 50.0]
-  model_mass_scale: 1.0
+  period: 0.001
+  plant: discrete
+  discrete_approximation: lagged
 disturbance:
   kind: none
   amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
