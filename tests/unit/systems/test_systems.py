@@ -7,7 +7,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain
 
 from afofc_drake.laws.adaptation import project
-from afofc_drake.laws.fuzzy import paper_basis
+from afofc_drake.laws.fuzzy import AdditiveBasis, paper_basis
 from afofc_drake.laws.reference import filtered_square_wave
 from afofc_drake.scenario import FuzzyConfig, ObserverConfig, ReferenceConfig, RobustConfig
 from afofc_drake.systems import (
@@ -71,22 +71,25 @@ def test_observer_converges_and_error_scales_with_eps():
     assert e1_err_b < e2_err_b  # position estimate error is O(eps^2), smaller still
 
 
-def test_fuzzy_controller_ports_outputs_and_derivatives():
-    basis = paper_basis()
+@pytest.mark.parametrize("basis,n", [(paper_basis(), 2), (AdditiveBasis(3, home=[0.2, -1.0, 0.5]), 3)])
+def test_fuzzy_controller_ports_outputs_and_derivatives(basis, n):
+    """The paper's grid and the additive rule base alike: one xi shared by every joint, tau_d = Theta^T xi."""
     params = FuzzyConfig(gamma=50.0, lo=-2.0, hi=3.0, delta=0.2)
-    dut = AdaptiveFuzzyController(basis, params)
-    assert ports(dut) == ({"x": 4, "s": 2}, {"tau_d": 2, "theta": 1250})
+    dut = AdaptiveFuzzyController(basis, params, n)
+    R = basis.num_rules
+    assert ports(dut) == ({"x": 2 * n, "s": n}, {"tau_d": n, "theta": R * n})  # 25 n^2 for the additive base
     assert dut.HasDirectFeedthrough(0, 0) and not dut.HasDirectFeedthrough(0, 1)  # x -> tau_d, nothing -> theta
     rng = np.random.default_rng(1)
     context = dut.CreateDefaultContext()
     for _ in range(5):
-        theta = rng.uniform(-2.2, 3.2, 1250)  # also inside the boundary layer
-        x, s = rng.normal(size=4), rng.normal(size=2)
+        theta = rng.uniform(-2.2, 3.2, R * n)  # also inside the boundary layer
+        x, s = rng.normal(size=2 * n), rng.normal(size=n)
         context.SetContinuousState(theta)
         dut.GetInputPort("x").FixValue(context, x)
         dut.GetInputPort("s").FixValue(context, s)
         xi = basis(x)
-        np.testing.assert_allclose(dut.GetOutputPort("tau_d").Eval(context), theta.reshape(625, 2, order="F").T @ xi, rtol=1e-12)
+        np.testing.assert_allclose(dut.GetOutputPort("tau_d").Eval(context), theta.reshape(R, n, order="F").T @ xi,
+                                   rtol=1e-12)
         np.testing.assert_array_equal(dut.GetOutputPort("theta").Eval(context), theta)
         expected = project(theta, 50.0 * np.outer(xi, s).reshape(-1, order="F"), -2.0, 3.0, 0.2)
         np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), expected, rtol=1e-12)
