@@ -43,8 +43,9 @@ class AdaptiveFuzzyController(Diagram):
     ``laws.joint_scale.budget_factor`` sets c_j = 1 / b_j).
 
     With ``sample_period`` h > 0, Theta is discrete state instead, one step of the same law a tick:
-    Theta[k+1] = clip(Theta[k] + h Proj(...), lo - delta, hi + delta) with x and s as held before the tick
-    (``adaptation.projected_step``); after the tick tau_d = Theta[k+1]^T xi(x) at the new x, held.
+    Theta[k+1] = clip(Theta[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step``), the step
+    taken at tick k with the x_k and s_k that tick k's torque tau_d = Theta[k]^T xi(x_k) is computed from
+    (docs: the tick's order).
 
     Inside: ``law`` (``FuzzyLaw``, the one Python block: tau_d and Theta' (or Theta_next) in one call, so a
     derivative evaluation or a tick enters Python once), ``split`` (Demultiplexer) and ``theta_state``:
