@@ -1,0 +1,46 @@
+# spec hash ec6cbff2578a8739
+base: arm-output-feedback
+set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
+space:
+  controller.fuzzy.gamma:
+    low: 100000.0
+    high: 50000000.0
+    log: true
+    choices: []
+    entries: []
+  controller.gains.Q:
+    low: 10.0
+    high: 300.0
+    log: false
+    choices: []
+    entries: [0, 1, 2, 3, 4, 5]
+  controller.robust.eps0:
+    low: 0.0005
+    high: 0.02
+    log: true
+    choices: []
+    entries: []
+  controller.robust.gamma:
+    low: 30000.0
+    high: 1000000.0
+    log: true
+    choices: []
+    entries: []
+  observer.eps:
+    low: 0.0015
+    high: 0.005
+    log: true
+    choices: []
+    entries: []
+trials: 60
+seed: 0
+sampler: tpe
+wall_budget_factor: 8.0
+min_wall_budget: 20.0
+conditions: {}
+aggregate: worst
+pruner:
+  kind: none
+  percentile: 50.0
+  warmup_trials: 5
+  window: 1.0
