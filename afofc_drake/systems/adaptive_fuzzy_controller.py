@@ -57,8 +57,7 @@ class AdaptiveFuzzyController(Diagram):
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig,
-                 num_joints: int = 2,
-                 theta0=None, *, sample_period: float = 0.0, gain_scale=None):
+                 num_joints: int = 2, theta0=None, *, sample_period: float = 0.0, gain_scale=None):
         super().__init__()
         theta0, gamma = _checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
         self.basis, self.params, self.n, self.sample_period = basis, params, num_joints, float(sample_period)

@@ -47,8 +47,7 @@ class FuzzyLaw(LeafSystem):
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
-                 gamma,
-                 sample_period: float = 0.0):
+                 gamma, sample_period: float = 0.0):
         super().__init__()
         self.params, self.h, self._gamma = params, float(sample_period), np.asarray(gamma, dtype=float)
         self._compiled = kernels.CompiledBasis(basis)
