@@ -139,9 +139,10 @@ def sweep_markdown(folder) -> str:
 
 def pruning_markdown(folder) -> str:
     """One row per ``benchmarks/bench_pruning.py`` result (*.json) under ``folder``: the pruner, the trials and how
-    many were pruned, both wall times [s] and their ratio, both best objectives [rad] and their ratio."""
-    rows = [("| spec | pruner | trials | pruned | wall time, pruned / unpruned [s] | speedup | best, pruned / unpruned "
-            "[rad] | best ratio |"), "|---|---|---|---|---|---|---|---|"]
+    many were pruned, both wall times [s] and their ratio, both best objectives [rad] and their ratio, and how the
+    two tunes ran (one after the other, or side by side)."""
+    rows = [("| spec | pruner | the two tunes ran | trials | pruned | wall time, pruned / unpruned [s] | speedup | best, "
+             "pruned / unpruned [rad] | best ratio |"), "|---|---|---|---|---|---|---|---|---|"]
     files = sorted(Path(folder).glob("*.json"))
     if not files:
         raise FileNotFoundError(f"no bench_pruning results under {folder}")
@@ -150,8 +151,13 @@ def pruning_markdown(folder) -> str:
         p, u, pruner = r["pruned"], r["unpruned"], r["pruner"]
         rule = "median" if pruner["kind"] == "median" else f"{pruner['percentile']:g}th percentile"
         window = pruner.get("window", 1.0)  # the share of each period a report covers (1 before it was a choice)
-        rule += ", the whole period" if window == 1.0 else f", the last {window:g} of each period"
-        rows.append(f"| `{r['spec']}` | {rule}, {pruner['warmup_trials']} warm-up trials | {p['trials']} | "
+        # Results from before the rules were choices had the mid-run reports alone.
+        rules = [("reports over the whole period" if window == 1.0 else f"reports over the last {window:g} of each "
+                  "period")] if pruner.get("mid_run", True) else []
+        rules += ["the finished conditions' bound"] if pruner.get("bound", False) else []
+        rule += f" on {' and '.join(rules)}"
+        rows.append(f"| `{r['spec']}` | {rule}, {pruner['warmup_trials']} warm-up trials | "
+                    f"{r.get('mode', 'one after the other')} | {p['trials']} | "
                     f"{p['pruned']} | {p['wall_s']:.0f} / {u['wall_s']:.0f} | {r['speedup']:.2f}x | "
                     f"{p['best']:.3g} / {u['best']:.3g} | {r['best_ratio']:.2f} |")
     return "\n".join(rows) + "\n"

@@ -286,10 +286,11 @@ def prepare_workers(client, scenarios: list[Scenario]) -> None:
 
 
 def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False,
-           report_to: tuple[str, str, float] | None = None):
+           report_to: tuple[str, str, float] | None = None, priority: int = 0):
     """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it. ``report_to``: see
-    ``run_task``."""
-    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, pure=False)
+    ``run_task``; ``priority``: Dask's (higher runs first)."""
+    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, pure=False,
+                         priority=priority)
 
 
 def outcome_of(future) -> dict:

@@ -9,7 +9,8 @@ dotted scenario fields. Trials run as tasks on the study engine, as many in flig
   exceeds a joint's effort limit (or the spec's ``peak_torque_limit``) is completed but infeasible
   (Optuna's constraints: the samplers prefer feasible trials). Neither stops the tune.
 - With a ``pruner``, each run reports its running objective after each reference period and a hopeless trial
-  stops mid-run (``TrialRuns``: the pruner runs here, the workers report through the scheduler).
+  stops mid-run (``TrialRuns``: the pruner runs here, the workers report through the scheduler); a trial also
+  stops once its finished conditions bound its objective above the completed trials' (``pruner.bound``).
 - The study lives in ``FOLDER/study.journal`` (Optuna's journal storage). A killed tune keeps every finished
   trial; the same command resumes up to ``trials``; a different spec into the same folder is refused.
 - Outputs: ``trials.csv``, ``best.yaml`` (the best feasible trial's complete scenario: ``afofc run best.yaml``
@@ -82,7 +83,9 @@ PRUNERS = ("none", "median", "percentile")
 class PrunerConfig:
     """Optuna's pruner on the reference periods: after each period a run reports the worst joint's RMS error over
     the period's last ``window`` share, and a trial whose report is worse than the completed trials' at the same
-    condition and period (their median, or ``percentile``) stops there, as ``pruned``."""
+    condition and period (their median, or ``percentile``) stops there, as ``pruned``. With more than one
+    condition, ``bound`` stops a trial whose finished conditions already put it above that share of the completed
+    trials' objectives."""
 
     kind: str = "none"  # "none", "median" (Optuna's MedianPruner) or "percentile" (PercentilePruner)
     percentile: float = 50.0  # [%] for "percentile", in (0, 100): lower prunes more
@@ -91,6 +94,11 @@ class PrunerConfig:
     # first half holds the start from rest; 0.5 its second half, which begins at a jump of the reference as each
     # half of the steady window does.
     window: float = 1.0
+    mid_run: bool = True  # ask Optuna's pruner at each period's report; False: the bound below alone
+    # Also stop a trial once the conditions it has finished put its objective (the aggregate, whatever the others
+    # give) above the same median or percentile of the completed trials' objectives. Exact: such a trial cannot end
+    # better than that share of the trials, so it never loses a best. Its conditions run the hardest first.
+    bound: bool = True
 
     def validate(self, prefix: str = "pruner") -> None:
         if self.kind not in PRUNERS:
@@ -219,6 +227,14 @@ def check_spec(spec: TuneSpec) -> Scenario:
 
 
 AGGREGATES = {"worst": max, "mean": lambda values: sum(values) / len(values)}
+
+
+def aggregate_lower_bound(aggregate: str, finished: list[float], total: int) -> float:
+    """The least the aggregate over ``total`` conditions can be once ``finished`` of them are known: each
+    condition still to run gives an RMS error >= 0."""
+    if aggregate == "worst":
+        return max(finished)
+    return sum(finished) / total
 NOMINAL = "nominal"  # the condition name of a spec without conditions: the trial's scenario itself
 
 
@@ -459,12 +475,31 @@ def _objective_of(trial) -> float:
     return float(trial.value)
 
 
+def hardest_first(study, names: list[str]) -> list[str]:
+    """The conditions in the order that bounds a trial soonest: by how often each was the worst among the better
+    half of the completed trials (the ones a new trial competes with; a bad trial's conditions are all alike),
+    then by its share of their objectives, summed. The given order before any trial has completed, and between
+    ties."""
+    from optuna.trial import TrialState
+
+    complete = [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+                if t.value and all(t.user_attrs.get("conditions", {}).get(c) is not None for c in names)]
+    better = sorted(complete, key=lambda t: t.value)[: math.ceil(len(complete) / 2)]
+    worst_count, share = dict.fromkeys(names, 0), dict.fromkeys(names, 0.0)
+    for t in better:
+        values = t.user_attrs["conditions"]
+        worst_count[max(names, key=lambda c: values[c])] += 1
+        for c in names:
+            share[c] += values[c] / t.value
+    return sorted(names, key=lambda c: (-worst_count[c], -share[c]))  # a stable sort
+
+
 @dataclasses.dataclass
 class TrialInFlight:
     trial: typing.Any  # optuna.Trial
     futures: dict  # condition name -> its task's future
     outcomes: dict = dataclasses.field(default_factory=dict)  # condition name -> its outcome, as they finish
-    pruned: tuple | None = None  # (condition, period, running objective [rad]) where the pruner stopped it
+    pruned: tuple | None = None  # (the period it stopped at, or None after whole conditions; the reason)
 
 
 class TrialRuns:
@@ -472,7 +507,9 @@ class TrialRuns:
     reports: each run sends its running objective after each reference period through the scheduler
     (``engine.ask_study``), and waits for the answer. The study alone reads and writes its storage: it reports
     the value to the trial (step = condition index x periods a run + period) and asks the pruner, which compares
-    it with the completed trials' at the same step."""
+    it with the completed trials' at the same step. With ``pruner.bound``, a trial also stops once its finished
+    conditions bound its objective above the completed trials' (``_check_bound``); its conditions are queued the
+    hardest first so that the bound comes early."""
 
     # [s] how long the study waits for a task between looks at the reports (their answer's latency) and how soon
     # Ctrl-C reaches this thread; without a pruner nothing needs answering
@@ -481,26 +518,31 @@ class TrialRuns:
     def __init__(self, client, study, spec: TuneSpec, base: Scenario):
         self.client, self.study, self.spec = client, study, spec
         self.names = condition_names(spec)
+        self.num_joints = base.num_joints
         self.periods = math.ceil(base.duration / base.reference.period)  # reports a run makes, at most, plus one
         self.in_flight: dict = {}  # future key -> (future, trial number, condition)
         self.trials: dict[int, TrialInFlight] = {}
         self.complete: list[TrialInFlight] = []  # trials done but not yet handed out (a pruned one's last tasks)
         self.pruner, self.queue, self.poll = None, None, self.POLL_UNPRUNED
+        self.bound = spec.pruner.kind != "none" and spec.pruner.bound and len(self.names) > 1
         if spec.pruner.kind != "none":
             self.poll = self.POLL
             from distributed import Queue
 
-            self.pruner = spec.pruner.make()
+            # The runs report even without mid-run pruning: a report is where a running condition learns to stop.
+            self.pruner = spec.pruner.make() if spec.pruner.mid_run else None
             self.channel = f"afofc-tune-{uuid.uuid4().hex}"
             self.queue = Queue(self.channel, client=client)
 
     def submit(self, trial, scenario: Scenario, budget: float | None) -> None:
         futures = {}
+        order = hardest_first(self.study, self.names) if self.bound else self.names
         for c, name in enumerate(self.names):
             report_to = None if self.queue is None else (self.channel, f"{self.channel}/{trial.number}/{c}",
                                                          self.spec.pruner.window)
+            # Dask runs higher priorities first, across the trials in flight too; ties in submission order.
             futures[name] = submit(self.client, condition_scenario(scenario, self.spec, name), budget,
-                                   report_to=report_to)
+                                   report_to=report_to, priority=len(order) - order.index(name))
             self.in_flight[futures[name].key] = (futures[name], trial.number, name)
         self.trials[trial.number] = TrialInFlight(trial, futures)
 
@@ -529,6 +571,51 @@ class TrialRuns:
         entry.outcomes[name] = outcome
         if len(entry.outcomes) == len(self.names):
             self.complete.append(self.trials.pop(number))
+        elif self.bound and entry.pruned is None:
+            self._check_bound(number, entry)
+
+    def _stop(self, number: int, entry: TrialInFlight, running: str | None = None) -> None:
+        """Stop a pruned trial's conditions: a queued one never starts, a running one stops at its next report
+        (``running``, the one reporting now, stops with its answer)."""
+        from distributed import Event
+
+        for other, future in entry.futures.items():
+            Event(f"{self.channel}/{number}/{self.names.index(other)}/stop", client=self.client).set()
+            if other != running and future.key in self.in_flight:
+                future.cancel()
+                self._finish(future, {"metrics": {"status": "cancelled"}, "task_wall_s": math.nan})
+
+    def _check_bound(self, number: int, entry: TrialInFlight) -> None:
+        """Prune the trial if its finished conditions already put its objective above the pruner's median or
+        percentile of the completed trials' feasible objectives (after ``warmup_trials`` completed trials). A
+        condition that did not end ok leaves the trial to end infeasible, as it would without the bound."""
+        from optuna.trial import TrialState
+
+        values = []
+        for outcome in entry.outcomes.values():
+            metrics = outcome["metrics"]
+            value = max(joint_values(metrics, "steady_rms_error", self.num_joints))
+            if metrics.get("status") != "ok" or not math.isfinite(value):
+                return
+            values.append(value)
+        completed = self.study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+        feasible = [t for t in completed if t.value is not None and t.user_attrs.get("constraint", 0.0) <= 0]
+        if len(completed) < self.spec.pruner.warmup_trials or not feasible:
+            return
+        rule = _pruner_rule(self.spec.pruner)
+        threshold = float(np.percentile([t.value for t in feasible], 50.0 if self.spec.pruner.kind == "median"
+                                        else self.spec.pruner.percentile))
+        bound = aggregate_lower_bound(self.spec.aggregate, values, len(self.names))
+        if bound <= threshold:
+            return
+        finished = [c for c in self.names if c in entry.outcomes]
+        entry.trial.set_user_attr("pruned_against", sorted(t.number for t in feasible))
+        entry.trial.report(bound, len(self.names) * self.periods)  # past every period's step
+        reason = (f"pruned after {', '.join(finished)}: its {self.spec.aggregate} already at least {bound:.3g} rad, "
+                  f"worse than the {rule} of the completed trials' objectives ({threshold:.3g} rad) whatever the "
+                  "other conditions give")
+        entry.pruned = (None, reason)
+        self._stop(number, entry)
 
     def _answer(self, reports) -> None:
         from distributed import Event
@@ -537,17 +624,19 @@ class TrialRuns:
             number, c = (int(part) for part in tag.rsplit("/", 2)[1:])
             entry = self.trials.get(number)
             stop = entry is None or entry.pruned is not None
-            if not stop and math.isfinite(value):
+            if not stop and self.pruner is not None and math.isfinite(value):
                 step = c * self.periods + period
                 entry.trial.report(value, step)
                 if self.pruner.prune(self.study, _reported_at(number, step, value)):
-                    entry.pruned, stop = (self.names[c], period, value), True
-                    for other, future in entry.futures.items():
-                        Event(f"{self.channel}/{number}/{self.names.index(other)}/stop", client=self.client).set()
-                        if other != self.names[c] and future.key in self.in_flight:
-                            # A queued condition never starts; a running one stops at its next report.
-                            future.cancel()
-                            self._finish(future, {"metrics": {"status": "cancelled"}, "task_wall_s": math.nan})
+                    where = f" of {self.names[c]}" if self.spec.conditions else ""
+                    share = ("that period" if self.spec.pruner.window == 1.0
+                             else f"the last {self.spec.pruner.window:g} of that period")
+                    reason = (f"pruned at the end of reference period {period}{where}: {value:.3g} rad over "
+                              f"{share}, worse than the {_pruner_rule(self.spec.pruner)} of the completed trials at "
+                              "that period")
+                    entry.pruned = (period, reason)
+                    stop = True
+                    self._stop(number, entry, running=self.names[c])
             if stop:
                 Event(f"{tag}/stop", client=self.client).set()
             Event(f"{tag}/{period}", client=self.client).set()
@@ -574,14 +663,14 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
     trial, outcomes = done.trial, done.outcomes
     names = condition_names(spec)
     if done.pruned is not None:
-        name, period, value = done.pruned
-        where = f" of {name}" if spec.conditions else ""
+        period, reason = done.pruned
         trial.set_user_attr("status", "pruned")
-        trial.set_user_attr("pruned_at_period", period)
-        share = "that period" if spec.pruner.window == 1.0 else f"the last {spec.pruner.window:g} of that period"
-        trial.set_user_attr("reason", f"pruned at the end of reference period {period}{where}: {value:.3g} rad over "
-                                      f"{share}, worse than the {_pruner_rule(spec.pruner)} of the completed "
-                                      "trials at that period")
+        if period is not None:
+            trial.set_user_attr("pruned_at_period", period)
+        trial.set_user_attr("reason", reason)
+        finished = {name: max(joint_values(o["metrics"], "steady_rms_error", n)) for name, o in outcomes.items()
+                    if o["metrics"].get("status") == "ok"}
+        trial.set_user_attr("conditions", {k: v for k, v in finished.items() if math.isfinite(v)})
         walls = [o.get("task_wall_s", math.nan) for o in outcomes.values()]
         trial.set_user_attr("wall_time_s", float(sum(w for w in walls if math.isfinite(w))))
         study.tell(trial, state=TrialState.PRUNED)

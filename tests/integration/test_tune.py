@@ -181,27 +181,34 @@ conditions:
   encoder: [encoder.counts_per_rev=4096]
 trials: 8
 seed: 0
-pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2}
+pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2, bound: false}  # the mid-run reports alone
 """
 CONDITION_NAMES = ["nominal", "noise", "encoder"]
 PERIODS = 4  # reports a run makes at most, plus one: duration / reference.period
 
 
-@pytest.mark.slow
-def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_and_a_resume_keeps_it(tmp_path):
-    import numpy as np
+def _pruned_tune(tmp_path, text: str):
+    """The 8-trial tune of ``text`` on 2 workers: (spec path, folder, rows, pruned rows, the study read back)."""
     import optuna
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
 
     spec = tmp_path / "spec.yaml"
-    spec.write_text(PRUNED)
+    spec.write_text(text)
     out = tmp_path / "tune"
     assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
     rows = _rows(out)
     pruned = [r for r in rows if r["status"] == "pruned"]
     assert len(rows) == 8 and pruned, [(r["trial"], r["status"]) for r in rows]
-    study = optuna.load_study(study_name="afofc-tune", storage=JournalStorage(JournalFileBackend(str(out / "study.journal"))))
+    storage = JournalStorage(JournalFileBackend(str(out / "study.journal")))
+    return spec, out, rows, pruned, optuna.load_study(study_name="afofc-tune", storage=storage)
+
+
+@pytest.mark.slow
+def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_and_a_resume_keeps_it(tmp_path):
+    import numpy as np
+
+    spec, out, rows, pruned, study = _pruned_tune(tmp_path, PRUNED)
     trials = {t.number: t for t in study.trials}
     for row in pruned:
         period = int(row["pruned_at_period"])
@@ -222,6 +229,27 @@ def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_
     assert _rows(out) == rows
 
 
+@pytest.mark.slow
+def test_a_trial_whose_finished_conditions_bound_it_above_the_percentile_stops_there(tmp_path):
+    import numpy as np
+
+    _, _, rows, pruned, study = _pruned_tune(tmp_path, PRUNED.replace("bound: false}", "mid_run: false}"))  # bound alone
+    trials = {t.number: t for t in study.trials}
+    for row in pruned:
+        finished = [float(row[f"objective[{c}]"]) for c in CONDITION_NAMES if row[f"objective[{c}]"]]
+        assert row["reason"].startswith("pruned after") and row["pruned_at_period"] == "" and row["objective"] == ""
+        assert 1 <= len(finished) < len(CONDITION_NAMES), row  # stopped before its last condition ran
+        trial = trials[int(row["trial"])]
+        against = [trials[k] for k in trial.user_attrs["pruned_against"]]
+        assert len(against) >= 2 and all(t.state.name == "COMPLETE" and t.datetime_complete < trial.datetime_complete
+                                         for t in against), row
+        # The worst of its finished conditions (so at least its objective) is above the 40th percentile of theirs.
+        assert max(finished) > np.percentile([t.value for t in against], 40.0), (finished, [t.value for t in against])
+    for row in rows:
+        if row["status"] == "ok":
+            assert float(row["objective"]) == max(float(row[f"objective[{c}]"]) for c in CONDITION_NAMES), row
+
+
 @pytest.mark.parametrize("pruner,message", [
     ("{kind: hyperband}", r"pruner.kind must be one of \('none', 'median', 'percentile'\)"),
     ("{kind: percentile, percentile: 100.0}", r"pruner.percentile must be in \(0, 100\)"),
@@ -230,7 +258,8 @@ def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_
     ("{kind: median, window: 0.0}", r"pruner.window is a share of the reference period, in \(0, 1\]"),
 ])
 def test_a_bad_pruner_is_one_line_naming_the_key(pruner, message, no_diagram_build):
-    text = PRUNED.replace("pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2}", f"pruner: {pruner}")
+    text = PRUNED.replace("pruner: {kind: percentile, percentile: 40.0, warmup_trials: 2, bound: false}",
+                          f"pruner: {pruner}")
     with pytest.raises(InputError, match=message) as caught:
         tune_spec_from_text(text)
     assert "\n" not in str(caught.value)
