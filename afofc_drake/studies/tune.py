@@ -537,10 +537,12 @@ class TrialRuns:
     def submit(self, trial, scenario: Scenario, budget: float | None) -> None:
         futures = {}
         order = hardest_first(self.study, self.names) if self.bound else self.names
-        for c, name in enumerate(self.names):
+        # Submitted in that order too: Dask hands the first tasks to an idle worker as they arrive, before their
+        # priorities can order them; the priorities order the rest, across the trials in flight too.
+        for name in order:
+            c = self.names.index(name)
             report_to = None if self.queue is None else (self.channel, f"{self.channel}/{trial.number}/{c}",
                                                          self.spec.pruner.window)
-            # Dask runs higher priorities first, across the trials in flight too; ties in submission order.
             futures[name] = submit(self.client, condition_scenario(scenario, self.spec, name), budget,
                                    report_to=report_to, priority=len(order) - order.index(name))
             self.in_flight[futures[name].key] = (futures[name], trial.number, name)
