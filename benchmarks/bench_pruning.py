@@ -15,6 +15,7 @@ FOLDER (default: a temporary folder) with their trials.csv and report.html.
 import argparse
 import dataclasses
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -39,6 +40,18 @@ def run_one(spec, name: str, out: Path, workers: int | None) -> dict:
           f"{summary.best_value:.4g} rad", flush=True)
     (out / f"{name}.json").write_text(json.dumps(result, indent=2) + "\n")
     return result
+
+
+def same_draws(spec, out: Path) -> int:
+    """How many trials, from the first, drew the same parameters in both tunes: how long pruning left the
+    sampler's path unchanged."""
+    pruned, unpruned = (read_rows(out / name / "trials.csv") for name in RUNS)
+    count = 0
+    for a, b in zip(pruned, unpruned):
+        if any(a[key] != b[key] for key in spec.space):
+            break
+        count += 1
+    return count
 
 
 RULES = {"both": (True, True), "mid-run": (True, False), "bound": (False, True)}  # -> (mid_run, bound)
@@ -77,16 +90,19 @@ def main() -> None:
         if any(child.wait() for child in children):
             raise SystemExit("a side of the benchmark failed (its output is above)")
         results = {name: json.loads((out / f"{name}.json").read_text()) for name in RUNS}
-        mode = f"side by side, {workers} worker(s) each"
+        mode = f"side by side, {workers} worker{'s' if workers > 1 else ''} each"
     else:
         results = {name: run_one(spec, name, out, args.workers) for name in ((args.only,) if args.only else RUNS)}
         if args.only:
             return
-        mode = "one after the other"
+        workers = args.workers or os.cpu_count()
+        mode = f"one after the other, {workers} worker{'s' if workers > 1 else ''}"
     p, u = results["pruned"], results["unpruned"]
+    results["same_draws"] = same_draws(spec, out)
     results["speedup"] = u["wall_s"] / p["wall_s"]
     results["best_ratio"] = p["best"] / u["best"]
-    print(f"pruning: {results['speedup']:.2f}x faster, best {results['best_ratio']:.3f} x the unpruned best")
+    print(f"pruning: {results['speedup']:.2f}x faster, best {results['best_ratio']:.3f} x the unpruned best; the first "
+          f"{results['same_draws']} trials drew the same parameters in both")
     (out / "bench_pruning.json").write_text(json.dumps({"spec": args.spec, "pruner": dataclasses.asdict(spec.pruner),
                                                         "mode": mode, **results}, indent=2) + "\n")
     print(f"wrote {out}/bench_pruning.json")

@@ -140,9 +140,10 @@ def sweep_markdown(folder) -> str:
 def pruning_markdown(folder) -> str:
     """One row per ``benchmarks/bench_pruning.py`` result (*.json) under ``folder``: the pruner, the trials and how
     many were pruned, both wall times [s] and their ratio, both best objectives [rad] and their ratio, and how the
-    two tunes ran (one after the other, or side by side)."""
+    two tunes ran (one after the other, or side by side; results from before it was recorded ran one after the
+    other on 2 workers), and how many trials, from the first, drew the same parameters in both tunes."""
     rows = [("| spec | pruner | the two tunes ran | trials | pruned | wall time, pruned / unpruned [s] | speedup | best, "
-             "pruned / unpruned [rad] | best ratio |"), "|---|---|---|---|---|---|---|---|---|"]
+             "pruned / unpruned [rad] | best ratio | same draws |"), "|---|---|---|---|---|---|---|---|---|---|"]
     files = sorted(Path(folder).glob("*.json"))
     if not files:
         raise FileNotFoundError(f"no bench_pruning results under {folder}")
@@ -157,9 +158,9 @@ def pruning_markdown(folder) -> str:
         rules += ["the finished conditions' bound"] if pruner.get("bound", False) else []
         rule += f" on {' and '.join(rules)}"
         rows.append(f"| `{r['spec']}` | {rule}, {pruner['warmup_trials']} warm-up trials | "
-                    f"{r.get('mode', 'one after the other')} | {p['trials']} | "
+                    f"{r.get('mode', 'one after the other, 2 workers')} | {p['trials']} | "
                     f"{p['pruned']} | {p['wall_s']:.0f} / {u['wall_s']:.0f} | {r['speedup']:.2f}x | "
-                    f"{p['best']:.3g} / {u['best']:.3g} | {r['best_ratio']:.2f} |")
+                    f"{p['best']:.3g} / {u['best']:.3g} | {r['best_ratio']:.2f} | {r.get('same_draws', 'not kept')} |")
     return "\n".join(rows) + "\n"
 
 

@@ -101,16 +101,17 @@ def test_the_pruning_table_reads_each_bench_result(tmp_path):
         "unpruned": {"wall_s": 800.0, "best": 0.004, "pruned": 0, "trials": 40}, "speedup": 1.6, "best_ratio": 1.25}))
     (tmp_path / "c.json").write_text(json.dumps({
         "spec": "s.yaml", "pruner": {"kind": "percentile", "percentile": 40.0, "warmup_trials": 5, "window": 1.0,
-                                     "mid_run": False, "bound": True}, "mode": "side by side, 1 worker(s) each",
+                                     "mid_run": False, "bound": True},
+        "mode": "side by side, 1 worker each", "same_draws": 22,
         "pruned": {"wall_s": 500.0, "best": 0.004, "pruned": 10, "trials": 40},
         "unpruned": {"wall_s": 800.0, "best": 0.004, "pruned": 0, "trials": 40}, "speedup": 1.6, "best_ratio": 1.0}))
     lines = pruning_markdown(tmp_path).splitlines()
     # a result from before the window and the rules were choices reads as period reports over the whole period
-    assert lines[2] == ("| `s.yaml` | 25th percentile on reports over the whole period, 5 warm-up trials | one after the other | "
-                        "40 | 20 | 400 / 800 | 2.00x | 0.0037 / 0.004 | 0.93 |")
+    assert lines[2] == ("| `s.yaml` | 25th percentile on reports over the whole period, 5 warm-up trials | one after "
+                        "the other, 2 workers | 40 | 20 | 400 / 800 | 2.00x | 0.0037 / 0.004 | 0.93 | not kept |")
     assert lines[3] == ("| `s.yaml` | median on reports over the last 0.5 of each period, 3 warm-up trials | one after the "
-                        "other | 40 | 10 | 500 / 800 | 1.60x | 0.005 / 0.004 | 1.25 |")
+                        "other, 2 workers | 40 | 10 | 500 / 800 | 1.60x | 0.005 / 0.004 | 1.25 | not kept |")
     assert lines[4] == ("| `s.yaml` | 40th percentile on the finished conditions' bound, 5 warm-up trials | side by side, "
-                        "1 worker(s) each | 40 | 10 | 500 / 800 | 1.60x | 0.004 / 0.004 | 1.00 |")
+                        "1 worker each | 40 | 10 | 500 / 800 | 1.60x | 0.004 / 0.004 | 1.00 | 22 |")
     with pytest.raises(FileNotFoundError):
         pruning_markdown(tmp_path / "none")
