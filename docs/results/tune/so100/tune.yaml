@@ -1,4 +1,4 @@
-# spec hash ec6cbff2578a8739
+# spec hash bea45aa00ba4cd92
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
 space:
@@ -15,7 +15,7 @@ space:
     choices: []
     entries: [0, 1, 2, 3, 4, 5]
   controller.robust.eps0:
-    low: 0.0005
+    low: 0.00015
     high: 0.02
     log: true
     choices: []
@@ -27,7 +27,7 @@ space:
     choices: []
     entries: []
   observer.eps:
-    low: 0.0015
+    low: 0.001
     high: 0.005
     log: true
     choices: []
@@ -44,3 +44,5 @@ pruner:
   percentile: 50.0
   warmup_trials: 5
   window: 1.0
+  mid_run: true
+  bound: true
