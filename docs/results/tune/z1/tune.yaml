@@ -1,4 +1,4 @@
-# spec hash 14326f697addba26
+# spec hash 037c356bfae3fb9e
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}', controller.joint_scale.source=per_unit_effort]
 space:
@@ -16,7 +16,7 @@ space:
     entries: [0, 1, 2, 3, 4, 5, 6]
   controller.robust.eps0:
     low: 0.0005
-    high: 0.02
+    high: 0.06
     log: true
     choices: []
     entries: []
@@ -27,7 +27,7 @@ space:
     choices: []
     entries: []
   observer.eps:
-    low: 0.0015
+    low: 0.001
     high: 0.005
     log: true
     choices: []
@@ -44,3 +44,5 @@ pruner:
   percentile: 50.0
   warmup_trials: 5
   window: 1.0
+  mid_run: true
+  bound: true
