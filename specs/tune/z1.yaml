@@ -9,7 +9,7 @@ space:
   controller.fuzzy.gamma: {low: 1.0e5, high: 5.0e7, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}
   observer.eps: {low: 1.0e-3, high: 5.0e-3, log: true}
-  controller.robust.eps0: {low: 5.0e-4, high: 6.0e-2, log: true}
+  controller.robust.eps0: {low: 1.0e-3, high: 2.0e-1, log: true}
   controller.gains.Q: {low: 10.0, high: 300.0, entries: [0, 1, 2, 3, 4, 5, 6]}  # the position weights of Q
 trials: 60
 seed: 0

@@ -1,4 +1,4 @@
-# spec hash 037c356bfae3fb9e
+# spec hash 4b4c670fffe75628
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}', controller.joint_scale.source=per_unit_effort]
 space:
@@ -15,8 +15,8 @@ space:
     choices: []
     entries: [0, 1, 2, 3, 4, 5, 6]
   controller.robust.eps0:
-    low: 0.0005
-    high: 0.06
+    low: 0.001
+    high: 0.2
     log: true
     choices: []
     entries: []
