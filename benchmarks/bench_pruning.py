@@ -7,8 +7,9 @@ The pruner is the spec's, or ``--pruner`` (e.g. ``percentile:50:5``, or ``percen
 each period's second half). RULES is ``both`` (the default: mid-run reports and the bound of finished conditions),
 ``mid-run`` or ``bound``. The second run is the same spec with ``pruner: {kind: none}``. With
 ``--side-by-side`` the two tunes run at the same time, each in its own process on W workers (``--workers``,
-default 1), so that a shared machine's load, which drifts over a tune's minutes, weighs on both alike. Prints each run's wall time, its best objective and its pruned trials, and the
-ratios: machines here are shared, so compare the ratios of one run. The two tune folders are kept under
+default 1), so that a shared machine's load, which drifts over a tune's minutes, weighs on both alike. Prints
+each run's wall time, its best objective and its pruned trials, and the ratios: machines here are shared, so
+compare the ratios of one run. The two tune folders are kept under
 FOLDER (default: a temporary folder) with their trials.csv and report.html.
 """
 

@@ -227,15 +227,20 @@ def check_spec(spec: TuneSpec) -> Scenario:
 
 
 AGGREGATES = {"worst": max, "mean": lambda values: sum(values) / len(values)}
+NOMINAL = "nominal"  # the condition name of a spec without conditions: the trial's scenario itself
 
 
 def aggregate_lower_bound(aggregate: str, finished: list[float], total: int) -> float:
     """The least the aggregate over ``total`` conditions can be once ``finished`` of them are known: each
-    condition still to run gives an RMS error >= 0."""
-    if aggregate == "worst":
-        return max(finished)
-    return sum(finished) / total
-NOMINAL = "nominal"  # the condition name of a spec without conditions: the trial's scenario itself
+    condition still to run gives an RMS error >= 0, and every aggregate grows with each condition's value."""
+    return AGGREGATES[aggregate]([*finished, *[0.0] * (total - len(finished))])
+
+
+def condition_objective(metrics: dict, num_joints: int) -> float | None:
+    """A finished condition's objective, its worst joint's steady RMS error [rad]; None unless it ended ok with a
+    finite one."""
+    value = max(joint_values(metrics, "steady_rms_error", num_joints))
+    return value if metrics.get("status") == "ok" and math.isfinite(value) else None
 
 
 def condition_names(spec: TuneSpec) -> list[str]:
@@ -593,13 +598,9 @@ class TrialRuns:
         condition that did not end ok leaves the trial to end infeasible, as it would without the bound."""
         from optuna.trial import TrialState
 
-        values = []
-        for outcome in entry.outcomes.values():
-            metrics = outcome["metrics"]
-            value = max(joint_values(metrics, "steady_rms_error", self.num_joints))
-            if metrics.get("status") != "ok" or not math.isfinite(value):
-                return
-            values.append(value)
+        values = [condition_objective(outcome["metrics"], self.num_joints) for outcome in entry.outcomes.values()]
+        if None in values:
+            return
         completed = self.study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
         feasible = [t for t in completed if t.value is not None and t.user_attrs.get("constraint", 0.0) <= 0]
         if len(completed) < self.spec.pruner.warmup_trials or not feasible:
@@ -670,9 +671,8 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
         if period is not None:
             trial.set_user_attr("pruned_at_period", period)
         trial.set_user_attr("reason", reason)
-        finished = {name: max(joint_values(o["metrics"], "steady_rms_error", n)) for name, o in outcomes.items()
-                    if o["metrics"].get("status") == "ok"}
-        trial.set_user_attr("conditions", {k: v for k, v in finished.items() if math.isfinite(v)})
+        finished = {name: condition_objective(o["metrics"], n) for name, o in outcomes.items()}
+        trial.set_user_attr("conditions", {k: v for k, v in finished.items() if v is not None})
         walls = [o.get("task_wall_s", math.nan) for o in outcomes.values()]
         trial.set_user_attr("wall_time_s", float(sum(w for w in walls if math.isfinite(w))))
         study.tell(trial, state=TrialState.PRUNED)
