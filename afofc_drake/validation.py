@@ -45,10 +45,15 @@ def require_positive_definite(name: str, matrix) -> np.ndarray:
     return m
 
 
-def require_divides(name: str, period: float, span: float, span_name: str) -> None:
-    """``period`` > 0 divides ``span`` (to 1e-9 relative), so that ticks land on the span's ends."""
+def divides(period: float, span: float) -> bool:
+    """``period`` > 0 divides ``span`` (to 1e-9 relative): ticks every ``period`` land on the span's ends."""
     ticks = span / period
-    if abs(ticks - round(ticks)) > 1e-9 * ticks:
+    return abs(ticks - round(ticks)) <= 1e-9 * ticks
+
+
+def require_divides(name: str, period: float, span: float, span_name: str) -> None:
+    """``period`` > 0 divides ``span`` (``divides``), so that ticks land on the span's ends."""
+    if not divides(period, span):
         raise InputError(f"{name} must divide {span_name} = {span:g} s (no square-wave jump inside a tick), "
                          f"got {period!r}")
 

@@ -21,7 +21,6 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import ContinuousStateIndex, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Integrator, LogVectorOutput
 
-from afofc_drake.loop.closed_loop import LOGGED_SIGNALS
 from afofc_drake.models.robots import make_plant
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import apply_simulator_config, simulate
@@ -57,8 +56,7 @@ STATE_SIZES = {"reference": 4, "observer": 4, "fuzzy_controller": 1250, "robust_
 
 
 def _timed_run(builder, plant, run):
-    for _ in range(len(LOGGED_SIGNALS)):
-        LogVectorOutput(plant.get_state_output_port(), builder, publish_period=run.scenario.log_period)
+    LogVectorOutput(plant.get_state_output_port(), builder, publish_period=run.scenario.log_period)  # the loop's one
     simulator = Simulator(builder.Build())
     apply_simulator_config(run.scenario.simulator, simulator)
     simulator.Initialize()

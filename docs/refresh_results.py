@@ -2,7 +2,7 @@
 presets and the generic preset on several arms, then copy their data files (not the pages) under
 docs/results/. Run it after a change that moves a figure:
 
-    .venv/bin/python docs/refresh_results.py [--workers N]
+    .venv/bin/python docs/refresh_results.py [--workers N] [--only PART ...]
 
 Run it from the repository's root (the sweeps' specs are read from specs/sweep/). The tunes (docs/results/tune/)
 take longer and are rewritten by ``docs/refresh_tunes.sh``.
@@ -42,30 +42,37 @@ KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare
         WALL_FILE)
 
 
+# What --only may name: the reproduction and the comparisons, the arm presets, the generic preset's arms, the sweeps.
+PARTS = ("studies", "arms", "generic", "sweeps")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--workers", default="2")
+    parser.add_argument("--only", nargs="+", choices=PARTS, default=list(PARTS),
+                        help="rewrite these parts alone (default: all); the others' files are kept")
     args = parser.parse_args()
     afofc = [sys.executable, "-m", "afofc_drake.cli"]
     with tempfile.TemporaryDirectory() as tmp:
         # Each comparison as a user runs it: its default per-run budget, derived from the base run's wall time.
-        for command in (["reproduce", "--out", f"{tmp}/reproduce"],
-                        ["compare", "--out", f"{tmp}/compare"],
-                        ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"]):
+        studies = (["reproduce", "--out", f"{tmp}/reproduce"],
+                   ["compare", "--out", f"{tmp}/compare"],
+                   ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"])
+        for command in studies if "studies" in args.only else ():
             start = time.perf_counter()
             subprocess.run([*afofc, *command, "--workers", args.workers], check=True)
             shown = " ".join(word if not word.startswith(tmp) else "F" for word in ["afofc", *command])
             (Path(command[command.index("--out") + 1]) / WALL_FILE).write_text(json.dumps(
                 {"command": f"{shown} --workers {args.workers}", "wall_s": time.perf_counter() - start,
                  "workers": int(args.workers), "cores": os.cpu_count()}) + "\n")
-        for preset in ARM_PRESETS:
+        for preset in ARM_PRESETS if "arms" in args.only else ():
             subprocess.run([*afofc, "run", preset, "--out", f"{tmp}/arms/{preset}"], check=True)
-        for name, plant in GENERIC_ARMS.items():
+        for name, plant in GENERIC_ARMS.items() if "generic" in args.only else ():
             out = Path(tmp) / "generic" / name
             # A run that fails is a row with its status (exit 1), not the end of the refresh.
             subprocess.run([*afofc, "run", "arm-output-feedback", "--set", plant, "--out", str(out)], check=False)
             (out / COMMAND_FILE).write_text(f"afofc run arm-output-feedback --set '{plant}' --out F\n")
-        for spec in SWEEPS:
+        for spec in SWEEPS if "sweeps" in args.only else ():
             out = Path(tmp) / "sweeps" / Path(spec).stem
             subprocess.run([*afofc, "sweep", spec, "--out", str(out), "--workers", args.workers], check=True)
             (out / COMMAND_FILE).write_text(f"afofc sweep {spec} --out F --workers {args.workers}\n")
@@ -76,7 +83,7 @@ def main() -> int:
                 target = DOCS_RESULTS / path.relative_to(tmp)
                 target.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copy2(path, target)
-        for source, name in FIGURES.items():  # the pages' figures, from the same runs
+        for source, name in FIGURES.items() if "studies" in args.only else ():  # the pages' figures, same runs
             shutil.copy2(Path(tmp) / source, DOCS_RESULTS.parent / name)
     print(f"wrote {DOCS_RESULTS}/")
     return 0

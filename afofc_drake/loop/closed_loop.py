@@ -23,7 +23,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, MatrixGain, VectorLogSink, ZeroOrderHold
+from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Multiplexer, VectorLogSink, ZeroOrderHold
 
 from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, add_controller
@@ -33,9 +33,11 @@ from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
+from afofc_drake.systems.closed_form_reference import ClosedFormReference
 from afofc_drake.systems.law_with_state import set_held_values
+from afofc_drake.validation import divides
 
-# Logger name -> what it records (all at scenario.log_period). The first five exist in every loop;
+# Signal name -> what it records (all at scenario.log_period, by one logger). The first five exist in every loop;
 # the rest are the fuzzy controller's (another occupant logs what it names).
 LOGGED_SIGNALS = {
     "state": "plant state (q [rad], q' [rad/s])",
@@ -53,10 +55,11 @@ LOGGED_SIGNALS = {
 
 @dataclasses.dataclass
 class ClosedLoop:
-    """A built loop: the diagram, its logger per signal name, and the blocks a caller may need."""
+    """A built loop: the diagram, its logger and where each signal sits in it, and the blocks a caller may need."""
 
     diagram: Diagram
-    loggers: dict[str, VectorLogSink]  # signal name -> logger (see LOGGED_SIGNALS)
+    logger: VectorLogSink  # "log": every signal of LOGGED_SIGNALS the loop has, stacked (``logged_rows``)
+    logged_rows: dict[str, slice]  # signal name -> its rows in the logger's data
     feedback: str  # "state" or "output"
     torque_bound: float  # [N m] the largest per-joint bound the controller keeps (S = S1 + S2 for fuzzy)
     num_joints: int
@@ -67,6 +70,12 @@ class ClosedLoop:
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
+
+    def signal_logs(self, root_context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """(sample times (T) [s], signal name -> its samples (T, size)), as logged so far in ``root_context``."""
+        log = self.logger.FindLog(root_context)
+        data = log.data()
+        return log.sample_times(), {name: data[rows].T for name, rows in self.logged_rows.items()}
 
     def set_initial_values(self, root_context) -> None:
         """Give every hold its initial value in ``root_context`` (a ZeroOrderHold takes it from the context, not
@@ -116,11 +125,15 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
                             added.torque_input, scenario.friction)
 
+    logged_reference = reference
+    if h > 0 and not divides(h, scenario.log_period):
+        # Logs between ticks: the sampled reference is exact only at the ticks, the closed form at any time.
+        logged_reference = builder.AddNamedSystem("reference_closed_form", ClosedFormReference(scenario.reference, n))
     sources = {
         "state": state,
         "q_measured": q_port,
-        "q_desired": reference.GetOutputPort("q_desired"),
-        "v_desired": reference.GetOutputPort("v_desired"),
+        "q_desired": logged_reference.GetOutputPort("q_desired"),
+        "v_desired": logged_reference.GetOutputPort("v_desired"),
         "tau": controller.tau,
         **controller.signals,
     }
@@ -128,16 +141,25 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         sources["tau_applied"] = applied
     unknown = set(sources) - set(LOGGED_SIGNALS)
     assert not unknown, f"signals without a LOGGED_SIGNALS entry: {unknown}"
-    loggers = {}
-    for name, port in sources.items():
-        logger = LogVectorOutput(port, builder, publish_period=scenario.log_period)
-        logger.set_name(f"log_{name}")
-        loggers[name] = logger
+    logger, logged_rows = _log(builder, sources, scenario.log_period)
     diagram = builder.Build()
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
-    return ClosedLoop(diagram, loggers, scenario.feedback, float(bounds.max()), n, bounds.tolist(), held_initial_values,
-                      scenario)
+    return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
+                      held_initial_values, scenario)
+
+
+def _log(builder: DiagramBuilder, sources: dict, period: float) -> tuple[VectorLogSink, dict[str, slice]]:
+    """One logger ("log") of every source port, stacked by a Multiplexer ("logged_signals"): one periodic event a
+    publish instead of one a signal (each leaf's events cost a little at every tick of a discrete loop)."""
+    sizes = [port.size() for port in sources.values()]
+    stack = builder.AddNamedSystem("logged_signals", Multiplexer(sizes))
+    for i, port in enumerate(sources.values()):
+        builder.Connect(port, stack.get_input_port(i))
+    logger = LogVectorOutput(stack.get_output_port(), builder, publish_period=period)
+    logger.set_name("log")
+    ends = np.cumsum(sizes)
+    return logger, {name: slice(end - size, end) for name, size, end in zip(sources, sizes, ends)}
 
 
 def _held(builder: DiagramBuilder, name: str, port, period: float):

@@ -22,11 +22,11 @@ from afofc_drake.scenario.loading import (
     scenario_from_yaml_text,
 )
 from afofc_drake.scenario.scenario import Scenario, likely_causes, trust_scenario, validate_scenario
-from afofc_drake.systems.closed_form_reference import ReferenceConfig
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
 from afofc_drake.systems.robust_law import RobustConfig
+from afofc_drake.systems.square_wave_reference import ReferenceConfig
 
 __all__ = [
     "PRESET_DIR",

@@ -21,9 +21,9 @@ from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, pl
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, default_simulator_config
-from afofc_drake.systems.closed_form_reference import ReferenceConfig
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
+from afofc_drake.systems.square_wave_reference import ReferenceConfig
 from afofc_drake.validation import (
     InputError,
     require_divides,

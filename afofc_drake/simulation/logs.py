@@ -1,4 +1,4 @@
-"""The loop's loggers as arrays: ``collect_arrays`` reads the loggers that the diagram builder returns."""
+"""The loop's log as arrays: ``collect_arrays`` reads the logger that the diagram builder returns."""
 
 import numpy as np
 
@@ -22,10 +22,9 @@ ARRAY_DOC = {
 
 def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
     n = loop.num_joints
-    logs = {name: logger.FindLog(context) for name, logger in loop.loggers.items()}
-    data = {name: log.data().T for name, log in logs.items()}
+    t, data = loop.signal_logs(context)
     arrays = {
-        "t": logs["state"].sample_times().copy(),
+        "t": t.copy(),
         "q": data["state"][:, :n], "v": data["state"][:, n:],
         "q_desired": data["q_desired"], "v_desired": data["v_desired"],
         "q_measured": data["q_measured"], "tau": data["tau"],

@@ -125,6 +125,5 @@ class RunMonitor:
 
 def logged_error(loop: ClosedLoop, context) -> tuple[np.ndarray, np.ndarray]:
     """(t, q_d - q) as logged so far."""
-    state = loop.loggers["state"].FindLog(context)
-    q = state.data()[: loop.num_joints].T
-    return state.sample_times(), loop.loggers["q_desired"].FindLog(context).data().T - q
+    t, data = loop.signal_logs(context)
+    return t, data["q_desired"] - data["state"][:, : loop.num_joints]

@@ -1,32 +1,10 @@
-"""The reference's closed form as a block: what the sampled loop's loggers read."""
-
-import dataclasses
+"""The reference's closed form as a block: what a sampled loop logs when its log period is not a multiple of its
+tick (at a tick, the sampled reference's own outputs are exact)."""
 
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws.reference import filtered_square_wave
-from afofc_drake.validation import InputError, require_finite, require_positive
-
-
-@dataclasses.dataclass
-class ReferenceConfig:
-    """The reference: a square wave about the home posture through a critically damped filter."""
-
-    period: float = 8.0  # [s] square-wave period: offset + amplitude on [0, T/2), offset - amplitude on [T/2, T)
-    amplitude: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [rad] per joint
-    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [rad] home posture, per joint
-    wn: float = 2.0  # [rad/s] natural frequency of the critically damped filter
-
-    def validate(self, num_joints: int | None = None) -> None:
-        require_positive("reference.period", self.period)
-        require_positive("reference.wn", self.wn)
-        require_positive("reference.amplitude", self.amplitude)
-        require_finite("reference.offset", self.offset)
-        if num_joints is not None:
-            for name in ("amplitude", "offset"):
-                size = len(getattr(self, name))
-                if size != num_joints:
-                    raise InputError(f"reference.{name} must have {num_joints} entries (one per joint) or 1, got {size}")
+from afofc_drake.systems.square_wave_reference import ReferenceConfig
 
 
 class ClosedFormReference(LeafSystem):

@@ -1,12 +1,34 @@
 """Square-wave reference through a critically damped second-order filter (Section V), from Drake primitives."""
 
+import dataclasses
+
 import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, LinearSystem, MatrixGain
 
-from afofc_drake.systems.closed_form_reference import ClosedFormReference, ReferenceConfig
-from afofc_drake.validation import require_divides
+from afofc_drake.validation import InputError, require_divides, require_finite, require_positive
+
+
+@dataclasses.dataclass
+class ReferenceConfig:
+    """The reference: a square wave about the home posture through a critically damped filter."""
+
+    period: float = 8.0  # [s] square-wave period: offset + amplitude on [0, T/2), offset - amplitude on [T/2, T)
+    amplitude: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [rad] per joint
+    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [rad] home posture, per joint
+    wn: float = 2.0  # [rad/s] natural frequency of the critically damped filter
+
+    def validate(self, num_joints: int | None = None) -> None:
+        require_positive("reference.period", self.period)
+        require_positive("reference.wn", self.wn)
+        require_positive("reference.amplitude", self.amplitude)
+        require_finite("reference.offset", self.offset)
+        if num_joints is not None:
+            for name in ("amplitude", "offset"):
+                size = len(getattr(self, name))
+                if size != num_joints:
+                    raise InputError(f"reference.{name} must have {num_joints} entries (one per joint) or 1, got {size}")
 
 
 class SquareWaveReference(Diagram):
@@ -27,8 +49,8 @@ class SquareWaveReference(Diagram):
     exact zero-order-hold step over the last tick, whose level is constant (no jump falls inside a tick),
     so its state is the continuous reference at every tick, held in between; nothing is integrated.
     ``x_desired`` and ``a_desired`` (read by the controller) are then the held reference; ``q_desired`` and
-    ``v_desired`` (read by the loggers) are the closed form at the current time (``closed_form``, a
-    ``ClosedFormReference``, evaluated only when a logger publishes).
+    ``v_desired`` (read by the loggers, which publish before the tick's updates) are the step the filter takes at
+    this tick, Ad x_d[k-1] + Bd r: the continuous reference at the tick itself.
     With ``read_before_update`` as well (for a discrete plant, which reads its input before the tick's updates),
     ``x_desired`` and ``a_desired`` give this tick's reference already before the tick: the filter's output is
     the step it takes now, x_d[k] = Ad x_d[k-1] + Bd r (through the level: direct feedthrough), so a controller
@@ -61,6 +83,7 @@ class SquareWaveReference(Diagram):
 
         C = np.vstack([np.eye(2 * n), self.A_ref[n:]])  # (q_d, q_d', q_d'' - wn^2 r)
         D = np.vstack([np.zeros((2 * n, n)), wn**2 * identity])
+        logged = 0  # where the loggers' (q_d, q_d') start in the filter's output
         if h > 0:
             require_divides("sampling.period", h, half, "reference.period / 2")
             exact = DiscreteTimeApproximation(LinearSystem(self.A_ref, self.B_ref, np.eye(2 * n), np.zeros((2 * n, n))),
@@ -68,6 +91,8 @@ class SquareWaveReference(Diagram):
             self.Ad, self.Bd = exact.A(), exact.B()
             if read_before_update:  # y = C x_d[k] + D r, x_d[k] = Ad x_d[k-1] + Bd r
                 C, D = C @ self.Ad, C @ self.Bd + D
+            else:  # the loggers' rows: x_d[k] = Ad x_d[k-1] + Bd r, appended
+                C, D, logged = np.vstack([C, self.Ad]), np.vstack([D, self.Bd]), 3 * n
             linear = LinearSystem(self.Ad, self.Bd, C, D, time_period=h)
         else:
             linear = LinearSystem(self.A_ref, self.B_ref, C, D)
@@ -76,18 +101,14 @@ class SquareWaveReference(Diagram):
         builder.Connect(square_wave.get_output_port(), filter_.get_input_port())
 
         def pick(name, first, size):
-            selector = np.zeros((size, 3 * n))
+            selector = np.zeros((size, filter_.get_output_port().size()))
             selector[:, first:first + size] = np.eye(size)
             gain = builder.AddNamedSystem(name, MatrixGain(selector))
             builder.Connect(filter_.get_output_port(), gain.get_input_port())
             return gain.get_output_port()
 
-        ports = {"x_desired": pick("x_desired", 0, 2 * n), "a_desired": pick("a_desired", 2 * n, n)}
-        if h > 0:
-            closed_form = builder.AddNamedSystem("closed_form", ClosedFormReference(params, n))
-            ports.update(q_desired=closed_form.GetOutputPort("q_desired"), v_desired=closed_form.GetOutputPort("v_desired"))
-        else:
-            ports.update(q_desired=pick("q_desired", 0, n), v_desired=pick("v_desired", n, n))
+        ports = {"x_desired": pick("x_desired", 0, 2 * n), "a_desired": pick("a_desired", 2 * n, n),
+                 "q_desired": pick("q_desired", logged, n), "v_desired": pick("v_desired", logged + n, n)}
         for name in ("q_desired", "v_desired", "x_desired", "a_desired"):
             builder.ExportOutput(ports[name], name)
         builder.BuildInto(self)

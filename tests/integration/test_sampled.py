@@ -105,8 +105,7 @@ def test_the_loop_enters_python_once_per_block_per_evaluation_or_tick(monkeypatc
     duration = 0.1
     scenario = load_scenario(preset, [f"sampling.period={period}", f"duration={duration}", "steady_start=0.05"])
     loop = make_closed_loop_diagram(scenario)
-    expected = {"fuzzy_controller/law", "robust_term/law", "theta_monitor"} | (
-        {"reference/closed_form"} if period else set())
+    expected = {"fuzzy_controller/law", "robust_term/law", "theta_monitor"}
     assert set(_python_leaves(loop.diagram)) == expected  # the rest is C++
     simulator = make_simulator(loop, scenario)
     simulator.AdvanceTo(duration)
@@ -121,14 +120,13 @@ def test_the_loop_enters_python_once_per_block_per_evaluation_or_tick(monkeypatc
 
 @pytest.mark.parametrize("period", [0.0, 0.001])
 def test_observer_reference_and_ideal_encoder_are_drake_primitives(period):
-    """No Python LeafSystem inside the observer and the reference (but the sampled reference's closed form,
-    read by the loggers alone), and the sampled loop's ideal encoder is Drake's ZeroOrderHold holding the
-    home posture until its first sample."""
+    """No Python LeafSystem inside the observer and the reference, in either form, and the sampled loop's ideal
+    encoder is Drake's ZeroOrderHold holding the home posture until its first sample."""
     scenario = load_scenario("ur5-output-feedback", [f"sampling.period={period}", "duration=0.02", "steady_start=0.01"])
     loop = make_output_feedback_diagram(scenario)
     for name in ("observer", "reference"):
         python = _python_leaves(loop.subsystem(name))
-        assert python == ([] if period == 0 or name == "observer" else ["closed_form"]), (name, python)
+        assert python == [], (name, python)
     if period:
         from pydrake.systems.primitives import ZeroOrderHold
 
@@ -140,13 +138,18 @@ def test_observer_reference_and_ideal_encoder_are_drake_primitives(period):
 
 
 def test_sampled_loop_holds_the_torque_between_ticks():
-    scenario = load_scenario("paper-output-feedback", ["sampling.period=0.004", "duration=0.1", "steady_start=0.05",
-                                                       "log_period=0.001"])
-    names = {s.get_name() for s in make_output_feedback_diagram(scenario).diagram.GetSystems()}
+    """Read every 1 ms with ticks every 4 ms, the torque moves once a tick, always at the same place in the tick."""
+    scenario = load_scenario("paper-output-feedback", ["sampling.period=0.004", "duration=0.1", "steady_start=0.05"])
+    loop = make_output_feedback_diagram(scenario)
+    names = {s.get_name() for s in loop.diagram.GetSystems()}
     assert {"encoder", "reference", "observer", "fuzzy_controller", "robust_term"} <= names
-    tau = simulate(scenario).arrays["tau"]
-    changes = np.flatnonzero(np.any(np.abs(np.diff(tau, axis=0)) > 0, axis=1)) + 1  # log samples where tau moves
-    # logs every 1 ms, ticks every 4 ms: tau moves once a tick, always at the same place in the tick
+    simulator = make_simulator(loop, scenario)
+    saturation = loop.subsystem("saturation")
+    tau = []
+    for t in np.arange(1, 101) * 1e-3:
+        simulator.AdvanceTo(t)
+        tau.append(saturation.get_output_port().Eval(saturation.GetMyContextFromRoot(simulator.get_context())))
+    changes = np.flatnonzero(np.any(np.abs(np.diff(tau, axis=0)) > 0, axis=1)) + 1  # samples where tau moves
     assert len(changes) > 5 and len(set(changes % 4)) == 1 and np.all(np.diff(changes) == 4), changes
 
 
@@ -180,6 +183,7 @@ def test_sampled_reference_is_exact_at_every_tick():
     ref = builder.AddSystem(SquareWaveReference(params, 2, sample_period=h))
     held = LogVectorOutput(ref.GetOutputPort("x_desired"), builder, publish_period=h)
     now = LogVectorOutput(ref.GetOutputPort("v_desired"), builder, publish_period=0.02)
+    now_q = LogVectorOutput(ref.GetOutputPort("q_desired"), builder, publish_period=0.02)
     simulator = Simulator(builder.Build())
     simulator.AdvanceTo(4.0)
     data = held.FindLog(simulator.get_context())
@@ -192,6 +196,8 @@ def test_sampled_reference_is_exact_at_every_tick():
     builder = DiagramBuilder()
     ahead = builder.AddSystem(SquareWaveReference(params, 2, sample_period=h, read_before_update=True))
     log_ahead = LogVectorOutput(ahead.GetOutputPort("x_desired"), builder, publish_period=h)
+    logged_ahead = {name: LogVectorOutput(ahead.GetOutputPort(name), builder, publish_period=0.02)
+                    for name in ("q_desired", "v_desired")}
     simulator_ahead = Simulator(builder.Build())
     simulator_ahead.AdvanceTo(4.0)
     data = log_ahead.FindLog(simulator_ahead.get_context())
@@ -199,9 +205,14 @@ def test_sampled_reference_is_exact_at_every_tick():
     expected = np.hstack([filtered_square_wave(t, params), filtered_square_wave(t, params, derivative=True)])
     err = np.max(np.abs(data.data().T - expected))
     assert err < 1e-12, f"max |x_d - closed form| at the ticks, read before the update = {err:.2e}"
-    v = now.FindLog(simulator.get_context())
-    v_err = np.max(np.abs(v.data().T - filtered_square_wave(v.sample_times(), params, derivative=True)))
-    assert v_err < 1e-12
+    # what the loggers read (q_desired, v_desired) is the reference at the tick itself, in both forms
+    for log, context in [(now_q, simulator.get_context()), (now, simulator.get_context()),
+                         (logged_ahead["q_desired"], simulator_ahead.get_context()),
+                         (logged_ahead["v_desired"], simulator_ahead.get_context())]:
+        data = log.FindLog(context)
+        derivative = log in (now, logged_ahead["v_desired"])
+        logged_err = np.max(np.abs(data.data().T - filtered_square_wave(data.sample_times(), params, derivative)))
+        assert data.sample_times()[-1] == pytest.approx(4.0) and logged_err < 1e-12, logged_err
     with pytest.raises(Exception, match="must divide"):
         SquareWaveReference(params, 2, sample_period=0.003)
     from afofc_drake.validation import InputError
@@ -279,3 +290,18 @@ def test_on_the_discrete_plant_the_controller_reads_this_ticks_q_or_the_encoders
     late = np.vstack([np.repeat(true_q[:1], delay, axis=0), true_q[:len(true_q) - delay]])
     np.testing.assert_allclose(a["q_measured"], late, atol=1e-12, err_msg=f"delay {delay}")
     assert np.ptp(a["q"][:, 0]) > 100 * step  # the arm moved: the comparison is not of constants
+
+
+@pytest.mark.parametrize("log_period, closed_form", [(0.008, False), (0.01, True)])
+def test_a_log_between_ticks_reads_the_closed_form_and_a_log_at_ticks_the_reference_itself(log_period, closed_form):
+    from afofc_drake.laws.reference import filtered_square_wave
+
+    scenario = load_scenario("paper-output-feedback", ["sampling.period=0.004", "duration=4.4", "steady_start=4",
+                                                       f"log_period={log_period}"])
+    loop = make_output_feedback_diagram(scenario)
+    names = {s.get_name() for s in loop.diagram.GetSystems()}
+    assert ("reference_closed_form" in names) == closed_form, names
+    arrays = simulate(loop).arrays
+    for key, derivative in (("q_desired", False), ("v_desired", True)):
+        err = np.max(np.abs(arrays[key] - filtered_square_wave(arrays["t"], scenario.reference, derivative)))
+        assert err < 1e-12, f"{key}: max |logged - closed form| = {err:.2e} with log_period {log_period}"

@@ -23,8 +23,8 @@ from pydrake.systems.primitives import MatrixGain
 
 from afofc_drake.diagrams.concatenation import add_concatenation
 from afofc_drake.systems import HighGainObserver
-from afofc_drake.systems.closed_form_reference import ReferenceConfig
 from afofc_drake.systems.high_gain_observer import ObserverConfig
+from afofc_drake.systems.square_wave_reference import ReferenceConfig
 
 
 @dataclasses.dataclass
