@@ -37,7 +37,8 @@ FIGURES = {"compare/compare.png": "compare.png", "compare/payload_errors.png": "
            "reproduce/recovery/recovery.png": "recovery.png",
            "reproduce/runs/paper-output-feedback/tracking.png": "paper-output-feedback.png",
            "reproduce/runs/tuned-output-feedback/tracking.png": "tuned-output-feedback.png"}
-SWEEPS = ("specs/sweep/coupled-arms.yaml", "specs/sweep/coupled-rule-base.yaml", "specs/sweep/panda-home.yaml")  # the coupled-arm study (docs: arms)
+SWEEPS = ("specs/sweep/generic-gains.yaml", "specs/sweep/coupled-arms.yaml", "specs/sweep/coupled-rule-base.yaml",
+          "specs/sweep/panda-home.yaml")  # the coupled-arm study (docs: arms)
 KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", "sweep.csv", COMMAND_FILE,
         WALL_FILE)
 

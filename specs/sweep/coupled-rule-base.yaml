@@ -1,7 +1,9 @@
 # A rule base in which each joint reads every joint: the generic preset's per-joint rules against the additive
 # rule base (25 n^2 consequents), on each coupled arm at its searched home posture, in the preset's discrete form.
 # afofc sweep specs/sweep/coupled-rule-base.yaml --out results/coupled-rule-base
+# Measured at the generic preset's previous gains (set below), before specs/sweep/generic-gains.yaml raised them.
 base: arm-output-feedback
+set: ["observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6"]
 grid:
   plant:
     - "!UrdfArm {file: panda_description/urdf/panda.urdf}"

@@ -364,3 +364,24 @@ def test_check_model_draws_torques_within_each_joints_effort_limit(tmp_path):
     path.write_text(text.replace('effort="20"', 'effort="8"'))
     report = check_model(load_urdf_arm(UrdfArm(file=str(path))), samples=30)
     assert report.ok, report.table()
+
+
+# The arms researchers bring, as files of example-robot-data (the docs' arms table).
+ARMS_RESEARCHERS_USE = {"panda": "panda_description/urdf/panda.urdf", "xarm7": "xarm_description/urdf/xarm7.urdf",
+                        "z1": "z1_description/urdf/z1.urdf", "so100": "so_arm_description/urdf/so100.urdf"}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(ARMS_RESEARCHERS_USE))
+def test_the_generic_preset_tracks_each_arm_out_of_the_box_within_its_effort_limits(name):
+    """The generic preset with only the plant set: every joint's steady RMS error <= 0.01 rad, and the torque the
+    plant receives never above the file's effort limit."""
+    from afofc_drake.models.plant_config import plant_effort_limits
+
+    scenario = load_scenario("arm-output-feedback", [f"plant=!UrdfArm {{file: {ARMS_RESEARCHERS_USE[name]}}}"])
+    run = simulate(scenario)
+    worst = max(run.metrics["steady_rms_error"])
+    assert run.metrics["status"] == "ok" and worst <= 0.01, f"{name}: {run.metrics['status']}, worst {worst:.4g} rad"
+    limits = plant_effort_limits(scenario.plant)
+    peak = np.max(np.abs(run.arrays["tau_applied"]), axis=0)
+    assert np.all(peak <= limits * (1 + 1e-12)), f"{name}: peak |tau| {peak} above the effort limits {limits}"

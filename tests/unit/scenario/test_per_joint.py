@@ -13,7 +13,7 @@ UR3 = "plant=!LibraryRobot {name: ur3}"
 
 
 def test_one_entry_applies_to_every_joint_and_q_takes_positions_then_velocities():
-    s = load_scenario("arm-output-feedback", [UR3])
+    s = load_scenario("arm-output-feedback", [UR3, "controller.gains.Q=[30.0, 1.0]"])
     assert s.num_joints == 6
     assert s.controller.gains.KP == [150.0] * 6 and s.observer.H1 == [1.0] * 6 and s.reference.amplitude == [0.5] * 6
     assert s.controller.gains.Q == [30.0] * 6 + [1.0] * 6
