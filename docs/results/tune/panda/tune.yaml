@@ -1,23 +1,22 @@
-# spec hash 51e69fb5f59221a0
+# spec hash a33c7e83ed2c806f
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}', 'reference.offset=[0.0,
-    -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]', controller.fuzzy.rule_base=additive]
+set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
 space:
   controller.fuzzy.gamma:
-    low: 100000.0
-    high: 5000000.0
+    low: 1000000.0
+    high: 1000000000.0
     log: true
     choices: []
     entries: []
   controller.gains.Q:
-    low: 10.0
-    high: 80.0
+    low: 100.0
+    high: 3000.0
     log: false
     choices: []
     entries: [0, 1, 2, 3, 4, 5, 6]
   controller.robust.eps0:
     low: 0.0005
-    high: 0.005
+    high: 0.2
     log: true
     choices: []
     entries: []
@@ -28,12 +27,12 @@ space:
     choices: []
     entries: []
   observer.eps:
-    low: 0.0015
-    high: 0.005
+    low: 0.0005
+    high: 0.003
     log: true
     choices: []
     entries: []
-trials: 40
+trials: 60
 seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
@@ -45,3 +44,5 @@ pruner:
   percentile: 50.0
   warmup_trials: 5
   window: 1.0
+  mid_run: true
+  bound: true

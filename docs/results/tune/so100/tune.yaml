@@ -1,22 +1,22 @@
-# spec hash bea45aa00ba4cd92
+# spec hash f2686c01df44cbe9
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
 space:
   controller.fuzzy.gamma:
-    low: 100000.0
-    high: 50000000.0
+    low: 1000000.0
+    high: 1000000000.0
     log: true
     choices: []
     entries: []
   controller.gains.Q:
-    low: 10.0
-    high: 300.0
+    low: 100.0
+    high: 3000.0
     log: false
     choices: []
     entries: [0, 1, 2, 3, 4, 5]
   controller.robust.eps0:
-    low: 0.00015
-    high: 0.02
+    low: 0.0005
+    high: 0.2
     log: true
     choices: []
     entries: []
@@ -27,8 +27,8 @@ space:
     choices: []
     entries: []
   observer.eps:
-    low: 0.001
-    high: 0.005
+    low: 0.0005
+    high: 0.003
     log: true
     choices: []
     entries: []

@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 40, 0.001038 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 57, 0.0009361 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -12,26 +12,26 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [147.09960630834604, 147.09960630834604, 147.09960630834604, 147.09960630834604,
-      147.09960630834604, 147.09960630834604, 147.09960630834604, 1.0, 1.0, 1.0, 1.0,
+    Q: [2351.548761700498, 2351.548761700498, 2351.548761700498, 2351.548761700498,
+      2351.548761700498, 2351.548761700498, 2351.548761700498, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 263821.7931257059
+    gamma: 87003754.6257286
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 286405.2406659869
-    eps0: 0.007276743620595606
+    gamma: 30982.815118131486
+    eps0: 0.008620499372869373
     lo: -45.0
     hi: 45.0
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: per_unit_effort
+    source: per_unit_inertia
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
@@ -43,7 +43,7 @@ reference:
   offset: [-0.627, -0.458, -0.749, 0.419, -1.271, -0.502, -1.571]
   wn: 2.0
 observer:
-  eps: 0.0018674008060703584
+  eps: 0.0005965439402436348
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 actuation:

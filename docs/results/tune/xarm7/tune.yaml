@@ -1,22 +1,22 @@
-# spec hash 7b32fa7545b4f730
+# spec hash e1625e99f6fdd478
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}', controller.joint_scale.source=per_unit_effort]
+set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}']
 space:
   controller.fuzzy.gamma:
-    low: 100000.0
-    high: 50000000.0
+    low: 1000000.0
+    high: 1000000000.0
     log: true
     choices: []
     entries: []
   controller.gains.Q:
-    low: 10.0
-    high: 300.0
+    low: 100.0
+    high: 3000.0
     log: false
     choices: []
     entries: [0, 1, 2, 3, 4, 5, 6]
   controller.robust.eps0:
     low: 0.0005
-    high: 0.02
+    high: 0.2
     log: true
     choices: []
     entries: []
@@ -27,8 +27,8 @@ space:
     choices: []
     entries: []
   observer.eps:
-    low: 0.0015
-    high: 0.005
+    low: 0.0005
+    high: 0.003
     log: true
     choices: []
     entries: []
@@ -44,3 +44,5 @@ pruner:
   percentile: 50.0
   warmup_trials: 5
   window: 1.0
+  mid_run: true
+  bound: true

@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 46, 0.008494 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 49, 0.0007647 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -12,26 +12,26 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [265.84496303157056, 265.84496303157056, 265.84496303157056, 265.84496303157056,
-      265.84496303157056, 265.84496303157056, 265.84496303157056, 1.0, 1.0, 1.0, 1.0,
+    Q: [784.4042656218611, 784.4042656218611, 784.4042656218611, 784.4042656218611,
+      784.4042656218611, 784.4042656218611, 784.4042656218611, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 28430518.377650727
+    gamma: 73528443.26100011
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 121314.98287312349
-    eps0: 0.13041111111964923
+    gamma: 35826.14572683783
+    eps0: 0.06410678765138686
     lo: -45.0
     hi: 45.0
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: per_unit_effort
+    source: per_unit_inertia
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
@@ -43,7 +43,7 @@ reference:
   offset: [0.616, 0.707, -0.639, 0.011, 0.77, 1.124, -0.73]
   wn: 2.0
 observer:
-  eps: 0.0014010872911725879
+  eps: 0.0005631760662454467
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 actuation:

@@ -1,21 +1,21 @@
-# spec hash 4b4c670fffe75628
+# spec hash 2640b5cab3352539
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}', controller.joint_scale.source=per_unit_effort]
+set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}']
 space:
   controller.fuzzy.gamma:
-    low: 100000.0
-    high: 50000000.0
+    low: 1000000.0
+    high: 1000000000.0
     log: true
     choices: []
     entries: []
   controller.gains.Q:
-    low: 10.0
-    high: 300.0
+    low: 100.0
+    high: 3000.0
     log: false
     choices: []
     entries: [0, 1, 2, 3, 4, 5, 6]
   controller.robust.eps0:
-    low: 0.001
+    low: 0.0005
     high: 0.2
     log: true
     choices: []
@@ -27,8 +27,8 @@ space:
     choices: []
     entries: []
   observer.eps:
-    low: 0.001
-    high: 0.005
+    low: 0.0005
+    high: 0.003
     log: true
     choices: []
     entries: []
