@@ -233,7 +233,10 @@ def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_
 def test_a_trial_whose_finished_conditions_bound_it_above_the_percentile_stops_there(tmp_path):
     import numpy as np
 
-    _, _, rows, pruned, study = _pruned_tune(tmp_path, PRUNED.replace("bound: false}", "mid_run: false}"))  # bound alone
+    # The bound alone, on runs of two periods (the bound needs no period's report, so a shorter run tests it as well).
+    text = PRUNED.replace("bound: false}", "mid_run: false}").replace('"duration=4", "steady_start=3"',
+                                                                    '"duration=2", "steady_start=1"')
+    _, _, rows, pruned, study = _pruned_tune(tmp_path, text)
     trials = {t.number: t for t in study.trials}
     for row in pruned:
         finished = [float(row[f"objective[{c}]"]) for c in CONDITION_NAMES if row[f"objective[{c}]"]]
