@@ -182,10 +182,8 @@ def test_a_python_factory_that_fails_is_one_line_before_any_run(tmp_path):
 @pytest.mark.slow
 def test_ctrl_c_stops_a_study_within_seconds_with_one_line_and_it_resumes(tmp_path):
     spec = tmp_path / "spec.yaml"
-    # Half the runs four times as long, so that the study is still running after its second row however fast the
-    # machine is (with eight short runs, a fast machine finished them all before the signal).
-    spec.write_text("base: paper-state-feedback\nset: [steady_start=1.5]\n"
-                    "grid: {observer.eps: [0.01, 0.02, 0.03, 0.04], duration: [3.0, 12.0]}\n")
+    spec.write_text("base: paper-state-feedback\nset: [duration=3, steady_start=1.5]\n"
+                    "grid: {observer.eps: [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08]}\n")
     out = tmp_path / "sweep"
     # SIGINT to the whole process group, as a terminal's Ctrl-C
     process = signal_after_rows(["sweep", str(spec), "--out", str(out), "--workers", "2"], out / SWEEP_CSV, 2,
