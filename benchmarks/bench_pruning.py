@@ -55,6 +55,10 @@ def same_draws(spec, out: Path) -> int:
     return count
 
 
+def _workers(count: int) -> str:
+    return f"{count} worker{'s' if count > 1 else ''}"
+
+
 RULES = {"both": (True, True), "mid-run": (True, False), "bound": (False, True)}  # -> (mid_run, bound)
 
 
@@ -91,13 +95,12 @@ def main() -> None:
         if any(child.wait() for child in children):
             raise SystemExit("a side of the benchmark failed (its output is above)")
         results = {name: json.loads((out / f"{name}.json").read_text()) for name in RUNS}
-        mode = f"side by side, {workers} worker{'s' if workers > 1 else ''} each"
+        mode = f"side by side, {_workers(workers)} each"
     else:
         results = {name: run_one(spec, name, out, args.workers) for name in ((args.only,) if args.only else RUNS)}
         if args.only:
             return
-        workers = args.workers or os.cpu_count()
-        mode = f"one after the other, {workers} worker{'s' if workers > 1 else ''}"
+        mode = f"one after the other, {_workers(args.workers or os.cpu_count())}"
     p, u = results["pruned"], results["unpruned"]
     results["same_draws"] = same_draws(spec, out)
     results["speedup"] = u["wall_s"] / p["wall_s"]

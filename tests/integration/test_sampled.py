@@ -206,11 +206,10 @@ def test_sampled_reference_is_exact_at_every_tick():
     err = np.max(np.abs(data.data().T - expected))
     assert err < 1e-12, f"max |x_d - closed form| at the ticks, read before the update = {err:.2e}"
     # what the loggers read (q_desired, v_desired) is the reference at the tick itself, in both forms
-    for log, context in [(now_q, simulator.get_context()), (now, simulator.get_context()),
-                         (logged_ahead["q_desired"], simulator_ahead.get_context()),
-                         (logged_ahead["v_desired"], simulator_ahead.get_context())]:
+    for log, context, derivative in [(now_q, simulator.get_context(), False), (now, simulator.get_context(), True),
+                                     (logged_ahead["q_desired"], simulator_ahead.get_context(), False),
+                                     (logged_ahead["v_desired"], simulator_ahead.get_context(), True)]:
         data = log.FindLog(context)
-        derivative = log in (now, logged_ahead["v_desired"])
         logged_err = np.max(np.abs(data.data().T - filtered_square_wave(data.sample_times(), params, derivative)))
         assert data.sample_times()[-1] == pytest.approx(4.0) and logged_err < 1e-12, logged_err
     with pytest.raises(Exception, match="must divide"):
