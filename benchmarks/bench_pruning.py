@@ -108,7 +108,8 @@ def main() -> None:
     print(f"pruning: {results['speedup']:.2f}x faster, best {results['best_ratio']:.3f} x the unpruned best; the first "
           f"{results['same_draws']} trials drew the same parameters in both")
     (out / "bench_pruning.json").write_text(json.dumps({"spec": args.spec, "pruner": dataclasses.asdict(spec.pruner),
-                                                        "mode": mode, **results}, indent=2) + "\n")
+                                                        "mode": mode, "steady_bound": True,  # the bound covers the running steady window
+                                                        **results}, indent=2) + "\n")
     print(f"wrote {out}/bench_pruning.json")
 
 

@@ -135,6 +135,23 @@ def fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, h):
 
 
 @njit(cache=True)
+def grid_fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, theta, s, gamma, lo, hi, delta, h):
+    """``_fuzzy_pass`` at xi = ``grid_basis(x)``: the basis and the law in one call from Python."""
+    return _fuzzy_pass(theta, s, gamma, grid_basis(x, input_of, c, inv_w, is_gauss, bounds), lo, hi, delta, h)
+
+
+@njit(cache=True)
+def per_joint_fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, num_joints, additive, theta, s, gamma, lo, hi,
+                         delta, h):
+    """``_fuzzy_pass`` at xi = ``per_joint_basis(x)``, or, ``additive``, at that basis as one row shared by every
+    joint over n (``AdditiveBasis``)."""
+    xi = per_joint_basis(x, input_of, c, inv_w, is_gauss, bounds, num_joints)
+    if additive:
+        xi = xi.reshape(1, -1) / num_joints
+    return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
+
+
+@njit(cache=True)
 def robust_term(theta_s, s, eps0, gamma, lo, hi, delta):
     """(tau_s = theta_s tanh(s / eps0) (n), theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0))), as
     ``robust.robust_torque`` and ``adaptation.project_scalar``."""
@@ -197,6 +214,14 @@ class CompiledBasis:
             return per_joint_basis(x, *self._args, self.num_joints).reshape(1, -1) / self.num_joints
         return grid_basis(x, *self._args)
 
+    def law(self, x, theta, s, gamma, lo: float, hi: float, delta: float, h: float) -> np.ndarray:
+        """(tau_d (n), Theta' (R n)) at h = 0, (tau_d, Theta_next) at a tick of h > 0 [s], as ``fuzzy_rates`` and
+        ``fuzzy_tick`` at xi = ``self(x)``: basis and law in one compiled call (a tick of the loop makes one)."""
+        if self.per_joint or self.additive:
+            return per_joint_fuzzy_pass(x, *self._args, self.num_joints, self.additive, theta, s, gamma, lo, hi, delta,
+                                        h)
+        return grid_fuzzy_pass(x, *self._args, theta, s, gamma, lo, hi, delta, h)
 
-KERNELS = (normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, robust_term, robust_rates,
-           robust_tick)
+
+KERNELS = (normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, grid_fuzzy_pass,
+           per_joint_fuzzy_pass, robust_term, robust_rates, robust_tick)

@@ -155,7 +155,9 @@ def pruning_markdown(folder) -> str:
         # Results from before the rules were choices had the mid-run reports alone.
         rules = [("reports over the whole period" if window == 1.0 else f"reports over the last {window:g} of each "
                   "period")] if pruner.get("mid_run", True) else []
-        rules += ["the finished conditions' bound"] if pruner.get("bound", False) else []
+        if pruner.get("bound", False):  # results from before the steady window's bound had the conditions' alone
+            rules += ["the bound of finished conditions and of the running steady window" if r.get("steady_bound")
+                      else "the finished conditions' bound"]
         rule += f" on {' and '.join(rules)}"
         rows.append(f"| `{r['spec']}` | {rule}, {pruner['warmup_trials']} warm-up trials | "
                     f"{r.get('mode', 'one after the other, 2 workers')} | {p['trials']} | "

@@ -10,11 +10,12 @@ from afofc_drake.simulation.monitor import (
            PeriodCheck,
            ProgressReport,
            RunMonitor,
+           SteadyBound,
 )
 from afofc_drake.simulation.run import RunResult, simulate
 from afofc_drake.simulation.simulator import apply_simulator_config, integrator_statistics, make_simulator
 
 __all__ = ["ARRAY_DOC", "DIVERGENCE_BOUND_Q", "DIVERGENCE_BOUND_V", "PeriodCheck", "ProgressReport", "RunMonitor",
-           "RunResult",
+           "RunResult", "SteadyBound",
            "apply_simulator_config", "collect_arrays", "compute_metrics", "integrator_statistics",
            "make_simulator", "simulate"]

@@ -1,5 +1,7 @@
 """Tracking and torque metrics of a run's arrays, per joint."""
 
+import math
+
 import numpy as np
 
 
@@ -44,6 +46,23 @@ def window_worst_rms(t: np.ndarray, err: np.ndarray, start: float, end: float) -
     """[rad] the worst joint's RMS of ``err`` (samples x joints) over the samples with start <= t <= end (a
     study's running objective, reference period by reference period); NaN where the window holds none."""
     return float(max(_per_joint_rms(err[(t >= start) & (t <= end)])))
+
+
+def steady_samples_at_most(steady_start: float, duration: float, log_period: float) -> int:
+    """An upper bound on how many logged samples fall in the steady window [steady_start, duration] (one a
+    ``log_period``, with one to spare at each end for rounding)."""
+    return math.floor((duration - steady_start) / log_period) + 3
+
+
+def steady_rms_lower_bound(t: np.ndarray, err: np.ndarray, steady_start: float, most_samples: int) -> float:
+    """[rad] the least the worst joint's steady RMS error (``compute_metrics``) can end at, from the samples logged
+    so far (``err``: samples x joints): the samples still to come add squares >= 0 and the window holds at most
+    ``most_samples`` (``steady_samples_at_most``), so max_j sqrt(sum of e_j^2 so far / most_samples) <= the final
+    figure, at every time of the run. 0 before the window starts."""
+    steady = err[t >= steady_start]
+    if steady.shape[0] == 0:
+        return 0.0
+    return float(np.sqrt(np.max(np.sum(steady**2, axis=0)) / most_samples))
 
 
 AT_BOUND_SHARE = 0.2  # [-] a joint whose |tau| sits at its budget this share of the steady window is flagged

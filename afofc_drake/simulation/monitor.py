@@ -10,7 +10,7 @@ import numpy as np
 from pydrake.systems.framework import EventStatus
 
 from afofc_drake.loop import ClosedLoop
-from afofc_drake.simulation.metrics import window_worst_rms
+from afofc_drake.simulation.metrics import steady_rms_lower_bound, steady_samples_at_most, window_worst_rms
 
 # A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
 DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
@@ -58,18 +58,33 @@ class PeriodCheck:
     window: float = 1.0  # [-] in (0, 1]: the share of the period, up to its end, that the value covers
 
 
+@dataclasses.dataclass
+class SteadyBound:
+    """A study's exact stop: end a run ("pruned") once its worst joint's steady RMS error is sure to end above
+    ``stop_above`` (``metrics.steady_rms_lower_bound``), looked at every ``every`` of simulated time in the steady
+    window. Unlike a ``PeriodCheck``'s pruner it predicts nothing: the run it stops could not have ended at or
+    below ``stop_above``."""
+
+    stop_above: float  # [rad]
+    every: float = 0.25  # [s] simulated time between looks
+
+
 class RunMonitor:
-    """Called by the Simulator after every integrator step; adds no step boundaries, so a run's numbers do not
-    change. Stops a run whose state is not finite or leaves the divergence bounds ("failed"), or that exceeds
+    """Called by the Simulator after every integrator step (``__call__``), or, for a loop with nothing continuous,
+    between the pieces a run advances by (``look``, see ``chunk``); adds no step boundaries, so a run's numbers do
+    not change. Stops a run whose state is not finite or leaves the divergence bounds ("failed"), or that exceeds
     ``wall_budget`` [s] ("timeout"); calls ``progress(ProgressReport)`` every ``progress_every`` s of wall time,
-    and ``period_check`` (a ``PeriodCheck``) once a reference period has been logged.
+    and ``period_check`` (a ``PeriodCheck``) once a reference period has been logged; with ``steady_bound`` (a
+    ``SteadyBound``) it stops a run that can no longer end at or below its ``stop_above``.
     """
 
     CHECK_EVERY = 16  # [steps]
+    LOOK_EVERY = 0.05  # [s] simulated, about: the piece a loop with nothing continuous advances by between looks
     SUCCEEDED = EventStatus.Succeeded()
 
     def __init__(self, loop: ClosedLoop, duration: float, max_step: float, wall_budget: float | None, progress,
-                 progress_every: float, likely_cause: str = "", period_check: PeriodCheck | None = None):
+                 progress_every: float, likely_cause: str = "", period_check: PeriodCheck | None = None,
+                 steady_bound: SteadyBound | None = None):
         self.loop = loop
         self.plant = loop.subsystem("plant")
         self.diagram = loop.diagram
@@ -81,10 +96,24 @@ class RunMonitor:
         self.steps = 0
         self.last_report_t, self.last_report_steps = 0.0, 0
         self.period_check, self.periods_checked = period_check, 0
+        self.steady_bound, self.lower_bound = steady_bound, None  # the bound that stopped the run [rad]
+        scenario = loop.scenario
+        if steady_bound is not None:
+            self.steady_start, self.next_bound_look = scenario.steady_start, scenario.steady_start + steady_bound.every
+            self.most_samples = steady_samples_at_most(scenario.steady_start, duration, scenario.log_period)
 
     def stop(self, status: str, message: str):
         self.status, self.message = status, message
         return EventStatus.ReachedTermination(self.diagram, message)
+
+    def chunk(self, tick: float) -> float | None:
+        """[s] What ``simulate`` advances by between ``look``s for a loop with nothing continuous, whose every state
+        changes only at its ticks (``tick`` [s]), so that stopping between ticks changes no number: a whole number
+        of ticks near LOOK_EVERY. None for a loop with continuous state, which the Simulator calls after every step
+        instead (a stop there would add a step boundary)."""
+        if self.diagram.num_continuous_states() > 0 or tick <= 0:
+            return None
+        return max(1, round(self.LOOK_EVERY / tick)) * tick
 
     def __call__(self, context):
         # Called after every step, so it must cost next to nothing: the checks run every CHECK_EVERY steps
@@ -92,6 +121,10 @@ class RunMonitor:
         self.steps += 1
         if self.steps % self.CHECK_EVERY:
             return self.SUCCEEDED
+        return self.look(context)
+
+    def look(self, context):
+        """The checks, at the context's time: EventStatus.Succeeded(), or a termination with ``status`` set."""
         t = context.get_time()
         if not _state_is_finite(context):
             return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
@@ -120,6 +153,15 @@ class RunMonitor:
             if check.decide(p, value):
                 return self.stop("pruned", f"pruned at the end of reference period {p} (t = {end:g} s): the worst "
                                            f"joint's RMS error over t in [{start:g}, {end:g}] s was {value:.3g} rad")
+        bound = self.steady_bound
+        if bound is not None and self.next_bound_look <= t < self.duration:
+            self.next_bound_look = t + bound.every
+            value = steady_rms_lower_bound(*logged_error(self.loop, context), self.steady_start, self.most_samples)
+            if value > bound.stop_above:
+                self.lower_bound = value
+                return self.stop("pruned", f"pruned at t = {t:.4g} s: its worst joint's steady RMS error will be at "
+                                           f"least {value:.3g} rad, above {bound.stop_above:.3g} rad, whatever the "
+                                           "rest of the run gives")
         return self.SUCCEEDED
 
 

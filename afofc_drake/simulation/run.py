@@ -11,13 +11,14 @@ import time
 
 import numpy as np
 from pydrake.multibody.tree import RotationalInertia, SpatialInertia
+from pydrake.systems.analysis import Simulator
 
 from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags
-from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor
+from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
 
 
@@ -56,7 +57,8 @@ def add_payload(loop, context, payload) -> None:
 
 
 def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None = None, progress=None,
-             progress_every: float = 2.0, period_check: PeriodCheck | None = None) -> RunResult:
+             progress_every: float = 2.0, period_check: PeriodCheck | None = None,
+             steady_bound: SteadyBound | None = None) -> RunResult:
     """Run a loop for its scenario's ``duration`` and return logged arrays plus metrics.
 
     ``scenario_or_loop`` is a scenario (its loop is built here, ``loop.make_closed_loop_diagram``, which checks
@@ -70,7 +72,9 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     to the time reached. ``progress(report)`` is called with a ``ProgressReport`` (time reached, wall
     time, mean step, and whether the step has collapsed) every ``progress_every`` s of wall time.
     ``period_check`` (``monitor.PeriodCheck``) looks at the run after each reference period and may stop it
-    ("pruned": a tuner's hopeless trial); like the rest of the monitor it adds no step boundary.
+    ("pruned": a tuner's hopeless trial), and ``steady_bound`` (``monitor.SteadyBound``) stops it ("pruned") once its
+    steady RMS error is sure to end above a threshold, with that bound in ``metrics["steady_rms_lower_bound"]``;
+    like the rest of the monitor they add no step boundary.
     Bad input still raises InputError, before anything is built.
     """
     if isinstance(scenario_or_loop, ClosedLoop):
@@ -82,19 +86,21 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     scenario = loop.scenario
     simulator = make_simulator(loop, scenario)
     watch = RunMonitor(loop, scenario.duration, scenario.simulator.max_step_size, wall_budget, progress,
-                       progress_every, likely_causes(scenario), period_check)
-    simulator.set_monitor(watch)
+                       progress_every, likely_causes(scenario), period_check, steady_bound)
+    chunk = watch.chunk(scenario.sampling.period)
+    if chunk is None:
+        simulator.set_monitor(watch)
     start = time.perf_counter()
     # A diverging run overflows on its way out; the monitor's message says what happened instead.
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         try:
             simulator.Initialize()
             if scenario.payload.mass > 0:  # the plant changes while the arm moves; no controller is told
-                simulator.AdvanceTo(scenario.payload.at_time)
+                _advance(simulator, watch, scenario.payload.at_time, chunk, scenario.sampling.period)
                 if watch.status == "ok":
                     add_payload(loop, simulator.get_mutable_context(), scenario.payload)
             if watch.status == "ok":
-                simulator.AdvanceTo(scenario.duration)
+                _advance(simulator, watch, scenario.duration, chunk, scenario.sampling.period)
         except Exception as err:  # noqa: BLE001 (Drake raises RuntimeError, a Python block anything: a failed run is data)
             t = simulator.get_context().get_time()
             watch.status, watch.message = "failed", f"at t = {t:.4g} s: {' '.join(str(err).split())}"
@@ -113,7 +119,24 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
         "real_time_factor": simulator.get_context().get_time() / wall,
         "integrator": integrator_statistics(simulator),
     })
+    if watch.lower_bound is not None:
+        metrics["steady_rms_lower_bound"] = watch.lower_bound
     plant = loop.subsystem("plant")
     metrics.update(limit_flags(arrays, scenario.steady_start, loop.joint_torque_bound,
                                plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
     return RunResult(scenario, arrays, metrics)
+
+
+def _advance(simulator: Simulator, watch: RunMonitor, to: float, chunk: float | None, tick: float) -> None:
+    """Advance to ``to`` [s]: at once, the Simulator calling ``watch`` after every step (``chunk`` None), or ``chunk``
+    [s] at a time with a ``watch.look`` after each, until ``to`` or a stop: a loop with nothing continuous changes
+    only at its ticks, so its numbers are the same, and Python is not entered at every tick to be told so."""
+    if chunk is None:
+        simulator.AdvanceTo(to)
+        return
+    context = simulator.get_context()
+    while watch.status == "ok" and context.get_time() < to:
+        t = context.get_time()
+        simulator.AdvanceTo(min(t + chunk, to))
+        watch.steps += round((context.get_time() - t) / tick)  # the ticks: a discrete loop's steps
+        watch.look(context)

@@ -122,12 +122,13 @@ def ask_study(queue_name: str, tag: str):
 
 
 def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
-             report_to: tuple[str, str, float] | None = None) -> dict:
+             report_to: tuple[str, str, float] | None = None, stop_above: float | None = None) -> dict:
     """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status. With ``report_to``
     (queue name, tag, window share) the run reports its running objective after each reference period, over that
-    share of the period (``ask_study``, ``PeriodCheck``)."""
+    share of the period (``ask_study``, ``PeriodCheck``). With ``stop_above`` [rad] the run stops ("pruned") once its
+    worst joint's steady RMS error is sure to end above it (``SteadyBound``)."""
     from afofc_drake.scenario import scenario_from_yaml_text
-    from afofc_drake.simulation import PeriodCheck, simulate
+    from afofc_drake.simulation import PeriodCheck, SteadyBound, simulate
 
     start = time.perf_counter()
     try:
@@ -137,7 +138,8 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
         if report_to is not None:
             queue_name, tag, window = report_to
             check = PeriodCheck(scenario.reference.period, ask_study(queue_name, tag), window)
-        result = simulate(scenario, wall_budget=run_timeout, period_check=check)
+        bound = None if stop_above is None else SteadyBound(stop_above)
+        result = simulate(scenario, wall_budget=run_timeout, period_check=check, steady_bound=bound)
         out = {"metrics": result.metrics, "result": result if keep_result else None}
     except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
         out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
@@ -286,11 +288,11 @@ def prepare_workers(client, scenarios: list[Scenario]) -> None:
 
 
 def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False,
-           report_to: tuple[str, str, float] | None = None, priority: int = 0):
-    """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it. ``report_to``: see
-    ``run_task``; ``priority``: Dask's (higher runs first)."""
-    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, pure=False,
-                         priority=priority)
+           report_to: tuple[str, str, float] | None = None, priority: int = 0, stop_above: float | None = None):
+    """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it. ``report_to`` and
+    ``stop_above``: see ``run_task``; ``priority``: Dask's (higher runs first)."""
+    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, stop_above,
+                         pure=False, priority=priority)
 
 
 def outcome_of(future) -> dict:

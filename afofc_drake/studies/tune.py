@@ -83,9 +83,9 @@ PRUNERS = ("none", "median", "percentile")
 class PrunerConfig:
     """Optuna's pruner on the reference periods: after each period a run reports the worst joint's RMS error over
     the period's last ``window`` share, and a trial whose report is worse than the completed trials' at the same
-    condition and period (their median, or ``percentile``) stops there, as ``pruned``. With more than one
-    condition, ``bound`` stops a trial whose finished conditions already put it above that share of the completed
-    trials' objectives."""
+    condition and period (their median, or ``percentile``) stops there, as ``pruned``. ``bound`` stops a trial whose
+    finished conditions, or the steady window of the one running so far, already put it above that share of the
+    completed trials' objectives."""
 
     kind: str = "none"  # "none", "median" (Optuna's MedianPruner) or "percentile" (PercentilePruner)
     percentile: float = 50.0  # [%] for "percentile", in (0, 100): lower prunes more
@@ -95,9 +95,10 @@ class PrunerConfig:
     # half of the steady window does.
     window: float = 1.0
     mid_run: bool = True  # ask Optuna's pruner at each period's report; False: the bound below alone
-    # Also stop a trial once the conditions it has finished put its objective (the aggregate, whatever the others
-    # give) above the same median or percentile of the completed trials' objectives. Exact: such a trial cannot end
-    # better than that share of the trials, so it never loses a best. Its conditions run the hardest first.
+    # Also stop a trial once the conditions it has finished, or the steady window a running one has logged so far,
+    # put its objective (the aggregate, whatever the rest gives) above the same median or percentile of the completed
+    # trials' objectives. Exact: such a trial cannot end better than that share of the trials, so it never loses a
+    # best. Its conditions run the hardest first.
     bound: bool = True
 
     def validate(self, prefix: str = "pruner") -> None:
@@ -234,6 +235,12 @@ def aggregate_lower_bound(aggregate: str, finished: list[float], total: int) -> 
     """The least the aggregate over ``total`` conditions can be once ``finished`` of them are known: each
     condition still to run gives an RMS error >= 0, and every aggregate grows with each condition's value."""
     return AGGREGATES[aggregate]([*finished, *[0.0] * (total - len(finished))])
+
+
+def condition_stop_above(aggregate: str, threshold: float, total: int) -> float:
+    """The value of one condition above which the aggregate over ``total`` conditions exceeds ``threshold`` whatever
+    the others give (each >= 0): the threshold itself for the worst, ``total`` times it for the mean."""
+    return threshold if aggregate == "worst" else threshold * total
 
 
 def condition_objective(metrics: dict, num_joints: int) -> float | None:
@@ -504,7 +511,8 @@ class TrialInFlight:
     trial: typing.Any  # optuna.Trial
     futures: dict  # condition name -> its task's future
     outcomes: dict = dataclasses.field(default_factory=dict)  # condition name -> its outcome, as they finish
-    pruned: tuple | None = None  # (the period it stopped at, or None after whole conditions; the reason)
+    pruned: tuple | None = None  # (the period it stopped at, or None for the bound; the reason)
+    against: list = dataclasses.field(default_factory=list)  # the completed trials its bound was compared with
 
 
 class TrialRuns:
@@ -529,7 +537,7 @@ class TrialRuns:
         self.trials: dict[int, TrialInFlight] = {}
         self.complete: list[TrialInFlight] = []  # trials done but not yet handed out (a pruned one's last tasks)
         self.pruner, self.queue, self.poll = None, None, self.POLL_UNPRUNED
-        self.bound = spec.pruner.kind != "none" and spec.pruner.bound and len(self.names) > 1
+        self.bound = spec.pruner.kind != "none" and spec.pruner.bound
         if spec.pruner.kind != "none":
             self.poll = self.POLL
             from distributed import Queue
@@ -542,6 +550,10 @@ class TrialRuns:
     def submit(self, trial, scenario: Scenario, budget: float | None) -> None:
         futures = {}
         order = hardest_first(self.study, self.names) if self.bound else self.names
+        # A run that can no longer end at or below the completed trials' threshold (as it stands now) stops itself.
+        against = self._threshold() if self.bound else None
+        stop_above = None if against is None else condition_stop_above(self.spec.aggregate, against[0],
+                                                                        len(self.names))
         # Submitted in that order too: Dask hands the first tasks to an idle worker as they arrive, before their
         # priorities can order them; the priorities order the rest, across the trials in flight too.
         for name in order:
@@ -549,9 +561,10 @@ class TrialRuns:
             report_to = None if self.queue is None else (self.channel, f"{self.channel}/{trial.number}/{c}",
                                                          self.spec.pruner.window)
             futures[name] = submit(self.client, condition_scenario(scenario, self.spec, name), budget,
-                                   report_to=report_to, priority=len(order) - order.index(name))
+                                   report_to=report_to, priority=len(order) - order.index(name),
+                                   stop_above=stop_above)
             self.in_flight[futures[name].key] = (futures[name], trial.number, name)
-        self.trials[trial.number] = TrialInFlight(trial, futures)
+        self.trials[trial.number] = TrialInFlight(trial, futures, against=[] if against is None else against[1])
 
     def finished(self) -> list[TrialInFlight]:
         """Waits for tasks to finish (answering reports meanwhile); the trials whose every task is done."""
@@ -576,6 +589,17 @@ class TrialRuns:
         _, number, name = self.in_flight.pop(future.key)
         entry = self.trials[number]
         entry.outcomes[name] = outcome
+        bound = outcome["metrics"].get("steady_rms_lower_bound")
+        if bound is not None and entry.pruned is None:  # the run stopped itself (SteadyBound)
+            entry.trial.report(aggregate_lower_bound(self.spec.aggregate, [bound], len(self.names)),
+                               len(self.names) * self.periods)
+            entry.trial.set_user_attr("pruned_against", entry.against)
+            reason = (f"{name}: {outcome['metrics']['message']} (the {_pruner_rule(self.spec.pruner)} of the completed "
+                      "trials' objectives when it started)")
+            entry.pruned = (None, reason)
+            if len(entry.outcomes) < len(self.names):
+                self._stop(number, entry)  # which finishes the trial's other conditions, so the trial too
+                return
         if len(entry.outcomes) == len(self.names):
             self.complete.append(self.trials.pop(number))
         elif self.bound and entry.pruned is None:
@@ -592,27 +616,33 @@ class TrialRuns:
                 future.cancel()
                 self._finish(future, {"metrics": {"status": "cancelled"}, "task_wall_s": math.nan})
 
+    def _threshold(self) -> tuple[float, list[int]] | None:
+        """The pruner's median or percentile of the completed trials' feasible objectives [rad], and those trials'
+        numbers; None before ``warmup_trials`` trials have completed."""
+        from optuna.trial import TrialState
+
+        completed = self.study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+        feasible = [t for t in completed if t.value is not None and t.user_attrs.get("constraint", 0.0) <= 0]
+        if len(completed) < self.spec.pruner.warmup_trials or not feasible:
+            return None
+        share = 50.0 if self.spec.pruner.kind == "median" else self.spec.pruner.percentile
+        return float(np.percentile([t.value for t in feasible], share)), sorted(t.number for t in feasible)
+
     def _check_bound(self, number: int, entry: TrialInFlight) -> None:
         """Prune the trial if its finished conditions already put its objective above the pruner's median or
         percentile of the completed trials' feasible objectives (after ``warmup_trials`` completed trials). A
         condition that did not end ok leaves the trial to end infeasible, as it would without the bound."""
-        from optuna.trial import TrialState
-
         values = [condition_objective(outcome["metrics"], self.num_joints) for outcome in entry.outcomes.values()]
-        if None in values:
+        against = self._threshold()
+        if None in values or against is None:
             return
-        completed = self.study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
-        feasible = [t for t in completed if t.value is not None and t.user_attrs.get("constraint", 0.0) <= 0]
-        if len(completed) < self.spec.pruner.warmup_trials or not feasible:
-            return
+        threshold, entry.against = against
         rule = _pruner_rule(self.spec.pruner)
-        threshold = float(np.percentile([t.value for t in feasible], 50.0 if self.spec.pruner.kind == "median"
-                                        else self.spec.pruner.percentile))
         bound = aggregate_lower_bound(self.spec.aggregate, values, len(self.names))
         if bound <= threshold:
             return
         finished = [c for c in self.names if c in entry.outcomes]
-        entry.trial.set_user_attr("pruned_against", sorted(t.number for t in feasible))
+        entry.trial.set_user_attr("pruned_against", entry.against)
         entry.trial.report(bound, len(self.names) * self.periods)  # past every period's step
         reason = (f"pruned after {', '.join(finished)}: its {self.spec.aggregate} already at least {bound:.3g} rad, "
                   f"worse than the {rule} of the completed trials' objectives ({threshold:.3g} rad) whatever the "

@@ -42,8 +42,8 @@ class FuzzyLaw(LeafSystem):
     - ``sample_period`` = 0: Theta' = Proj(Theta, Gd_j xi s_j) column by column [N m / s];
     - ``sample_period`` h > 0: Theta_next = clip(Theta + h Proj(...), lo - delta, hi + delta) [N m]
       (``adaptation.projected_step``).
-    One output, so that a derivative evaluation (or a tick) enters Python once: ``laws.kernels.fuzzy_rates`` or
-    ``fuzzy_tick`` computes both parts in one pass. ``gamma`` (n): the per-joint gains Gd c_j.
+    One output, so that a derivative evaluation (or a tick) enters Python once, and one compiled call
+    (``laws.kernels.CompiledBasis.law``) computes the basis and both parts. ``gamma`` (n): the per-joint gains Gd c_j.
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
@@ -60,9 +60,5 @@ class FuzzyLaw(LeafSystem):
 
     def _calc(self, context, output):
         p = self.params
-        xi = self._compiled(self.x_port.Eval(context))
-        theta, s = self.theta_port.Eval(context), self.s_port.Eval(context)
-        if self.h > 0:
-            output.SetFromVector(kernels.fuzzy_tick(theta, s, self._gamma, xi, p.lo, p.hi, p.delta, self.h))
-        else:
-            output.SetFromVector(kernels.fuzzy_rates(theta, s, self._gamma, xi, p.lo, p.hi, p.delta))
+        output.SetFromVector(self._compiled.law(self.x_port.Eval(context), self.theta_port.Eval(context),
+                                                self.s_port.Eval(context), self._gamma, p.lo, p.hi, p.delta, self.h))

@@ -304,3 +304,21 @@ def test_a_log_between_ticks_reads_the_closed_form_and_a_log_at_ticks_the_refere
     for key, derivative in (("q_desired", False), ("v_desired", True)):
         err = np.max(np.abs(arrays[key] - filtered_square_wave(arrays["t"], scenario.reference, derivative)))
         assert err < 1e-12, f"{key}: max |logged - closed form| = {err:.2e} with log_period {log_period}"
+
+
+def test_a_discrete_loop_advanced_in_pieces_between_looks_logs_what_one_advance_logs():
+    from afofc_drake.simulation import collect_arrays
+
+    scenario = load_scenario("paper-output-feedback", ["duration=1.2", "steady_start=0.6", "sampling.period=0.001",
+                                                       "sampling.plant=discrete", "encoder.noise_std=0.001"])
+    run = simulate(scenario)
+    loop = make_closed_loop_diagram(scenario)
+    assert loop.diagram.num_continuous_states() == 0, "simulate advances such a loop in pieces"
+    simulator = make_simulator(loop, scenario)
+    simulator.Initialize()
+    simulator.AdvanceTo(scenario.duration)  # at once, no monitor
+    plain = collect_arrays(loop, simulator.get_context())
+    assert run.metrics["status"] == "ok" and run.metrics["t_end"] == scenario.duration
+    assert set(run.arrays) == set(plain)
+    for name, values in plain.items():
+        np.testing.assert_array_equal(run.arrays[name], values, err_msg=name)

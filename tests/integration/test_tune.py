@@ -230,24 +230,43 @@ def test_a_pruned_trial_stops_at_a_period_worse_than_the_completed_trials_there_
 
 
 @pytest.mark.slow
-def test_a_trial_whose_finished_conditions_bound_it_above_the_percentile_stops_there(tmp_path):
+def test_the_bound_stops_a_trial_only_where_it_cannot_end_below_the_percentile(tmp_path):
     import numpy as np
 
-    # The bound alone, on runs of two periods (the bound needs no period's report, so a shorter run tests it as well).
+    from afofc_drake.scenario import apply_overrides
+    from afofc_drake.simulation import simulate
+    from afofc_drake.studies.tune import check_spec, condition_scenario, load_tune_spec, overrides_for
+
+    # The bound alone, on runs of two periods (it needs no period's report, so a shorter run tests it as well).
     text = PRUNED.replace("bound: false}", "mid_run: false}").replace('"duration=4", "steady_start=3"',
                                                                     '"duration=2", "steady_start=1"')
-    _, _, rows, pruned, study = _pruned_tune(tmp_path, text)
+    spec_path, _, rows, pruned, study = _pruned_tune(tmp_path, text)
+    spec = load_tune_spec(spec_path)
+    base = check_spec(spec)
     trials = {t.number: t for t in study.trials}
+    kinds = set()
     for row in pruned:
         finished = [float(row[f"objective[{c}]"]) for c in CONDITION_NAMES if row[f"objective[{c}]"]]
-        assert row["reason"].startswith("pruned after") and row["pruned_at_period"] == "" and row["objective"] == ""
-        assert 1 <= len(finished) < len(CONDITION_NAMES), row  # stopped before its last condition ran
+        assert row["pruned_at_period"] == "" and row["objective"] == "", row
         trial = trials[int(row["trial"])]
         against = [trials[k] for k in trial.user_attrs["pruned_against"]]
         assert len(against) >= 2 and all(t.state.name == "COMPLETE" and t.datetime_complete < trial.datetime_complete
                                          for t in against), row
-        # The worst of its finished conditions (so at least its objective) is above the 40th percentile of theirs.
-        assert max(finished) > np.percentile([t.value for t in against], 40.0), (finished, [t.value for t in against])
+        threshold = np.percentile([t.value for t in against], 40.0)
+        if row["reason"].startswith("pruned after"):  # its finished conditions: the worst of them is above
+            kinds.add("finished")
+            assert 1 <= len(finished) < len(CONDITION_NAMES), row
+            assert max(finished) > threshold, (finished, threshold)
+            continue
+        # Stopped while running: that condition, run to its end, ends above the bound it stated, and so above the
+        # threshold: the bound predicted nothing.
+        kinds.add("running")
+        name, _, message = row["reason"].partition(": ")
+        stated = float(message.split("at least ")[1].split(" rad")[0])
+        scenario = condition_scenario(apply_overrides(base, overrides_for(base, spec, trial.params)), spec, name)
+        final = max(simulate(scenario).metrics["steady_rms_error"])
+        assert final >= stated > threshold, (row["reason"], final, threshold)
+    assert kinds == {"finished", "running"}, [r["reason"] for r in pruned]
     for row in rows:
         if row["status"] == "ok":
             assert float(row["objective"]) == max(float(row[f"objective[{c}]"]) for c in CONDITION_NAMES), row

@@ -99,3 +99,19 @@ def test_compiled_robust_term_equals_numpy():
             tick = kernels.robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
             assert np.max(np.abs(tick[:-1] - tau)) == 0.0
             assert abs(tick[-1] - projected_step_scalar(theta_s, expected, 1e-3, lo, hi, delta)) <= TOL * max(1.0, abs(expected))
+
+
+@pytest.mark.parametrize("basis", [paper_basis(2), PerJointBasis(3, home=[0.1, -0.2, 0.3]),
+                                   AdditiveBasis(3, home=[0.1, -0.2, 0.3])], ids=["grid", "per-joint", "additive"])
+def test_the_law_in_one_call_is_the_basis_then_the_law_to_the_last_bit(basis):
+    compiled = kernels.CompiledBasis(basis)
+    n = basis.n if hasattr(basis, "n") else 2
+    lo, hi, delta = -2.0, 2.0, 0.5
+    for x in _inputs(basis.num_inputs):
+        theta = RNG.uniform(lo - delta, hi + delta, n * basis.num_rules)
+        s, gamma = RNG.normal(size=n), RNG.uniform(1e3, 1e6, n)
+        xi = compiled(x)
+        np.testing.assert_array_equal(compiled.law(x, theta, s, gamma, lo, hi, delta, 0.0),
+                                      kernels.fuzzy_rates(theta, s, gamma, xi, lo, hi, delta))
+        np.testing.assert_array_equal(compiled.law(x, theta, s, gamma, lo, hi, delta, 1e-3),
+                                      kernels.fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, 1e-3))

@@ -64,3 +64,27 @@ def test_a_period_check_reads_each_period_s_worst_rms_changes_no_number_and_can_
     stopped = simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: p == 1))
     assert stopped.metrics["status"] == "pruned" and "period 1" in stopped.metrics["message"]
     assert 1.0 <= stopped.metrics["t_end"] < 1.2, stopped.metrics["t_end"]
+
+
+def test_the_steady_bound_is_below_the_final_figure_at_every_time_and_stops_a_run_only_above_it():
+    from afofc_drake.simulation import SteadyBound
+    from afofc_drake.simulation.metrics import steady_rms_lower_bound, steady_samples_at_most
+
+    scenario = load_scenario("paper-output-feedback", ["duration=3", "steady_start=1.5"])
+    plain = simulate(scenario)
+    t, err = plain.arrays["t"], plain.arrays["q_desired"] - plain.arrays["q"]
+    final = max(plain.metrics["steady_rms_error"])
+    most = steady_samples_at_most(1.5, 3.0, scenario.log_period)
+    count = int(np.count_nonzero(t >= 1.5))
+    assert count <= most <= count + 3, (count, most)
+    prefixes = [steady_rms_lower_bound(t[:k], err[:k], 1.5, most) for k in range(1, t.size + 1)]
+    assert prefixes[0] == 0.0 and np.all(np.diff(prefixes) >= 0), "the bound only grows as samples come"
+    assert max(prefixes) <= final, (max(prefixes), final)
+    # At the end only the spare samples separate the bound from the figure: sqrt(count / most) of it.
+    assert prefixes[-1] == pytest.approx(final * np.sqrt(count / most), rel=1e-12)
+    # Above the final figure the run is never stopped and its numbers do not change; below it, it stops early.
+    kept = simulate(scenario, steady_bound=SteadyBound(final * 1.0001, every=0.05))
+    assert kept.metrics["status"] == "ok" and kept.metrics["steady_rms_error"] == plain.metrics["steady_rms_error"]
+    stopped = simulate(scenario, steady_bound=SteadyBound(final / 4, every=0.05))
+    assert stopped.metrics["status"] == "pruned" and stopped.metrics["t_end"] < 3.0, stopped.metrics["message"]
+    assert final / 4 < stopped.metrics["steady_rms_lower_bound"] <= final, stopped.metrics
