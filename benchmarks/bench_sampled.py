@@ -54,9 +54,10 @@ def tick_cost(name: str, period: float) -> dict:
 def without_the_heavy_maths(name: str, period: float, repeat: int) -> float:
     """Best wall time [s] of the sampled run with xi and the projections replaced by constants (a wrong
     controller, kept only to time the rest): what the loop's structure costs, Python traffic included."""
-    xi = np.full((1, 625), 1 / 625)
-    with mock.patch.object(kernels.CompiledBasis, "__call__", lambda self, x: xi[:, : self.num_rules]), \
-            mock.patch.object(kernels, "fuzzy_tick", lambda theta, s, *_: np.concatenate([np.zeros(s.size), theta])), \
+    def fuzzy_law(self, x, theta, s, *_):
+        return np.concatenate([np.zeros(s.size), theta])
+
+    with mock.patch.object(kernels.CompiledBasis, "law", fuzzy_law), \
             mock.patch.object(kernels, "robust_tick", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)):
         return best_run(name, repeat, [f"sampling.period={period}"]).metrics["wall_time_s"]
 

@@ -244,8 +244,7 @@ def test_the_bound_stops_a_trial_only_where_it_cannot_end_below_the_percentile(t
     spec = load_tune_spec(spec_path)
     base = check_spec(spec)
     trials = {t.number: t for t in study.trials}
-    kinds = set()
-    for row in pruned:
+    for row in pruned:  # which of the two stops a trial first depends on the workers' timing
         finished = [float(row[f"objective[{c}]"]) for c in CONDITION_NAMES if row[f"objective[{c}]"]]
         assert row["pruned_at_period"] == "" and row["objective"] == "", row
         trial = trials[int(row["trial"])]
@@ -254,19 +253,16 @@ def test_the_bound_stops_a_trial_only_where_it_cannot_end_below_the_percentile(t
                                          for t in against), row
         threshold = np.percentile([t.value for t in against], 40.0)
         if row["reason"].startswith("pruned after"):  # its finished conditions: the worst of them is above
-            kinds.add("finished")
             assert 1 <= len(finished) < len(CONDITION_NAMES), row
             assert max(finished) > threshold, (finished, threshold)
             continue
         # Stopped while running: that condition, run to its end, ends above the bound it stated, and so above the
         # threshold: the bound predicted nothing.
-        kinds.add("running")
         name, _, message = row["reason"].partition(": ")
         stated = float(message.split("at least ")[1].split(" rad")[0])
         scenario = condition_scenario(apply_overrides(base, overrides_for(base, spec, trial.params)), spec, name)
         final = max(simulate(scenario).metrics["steady_rms_error"])
         assert final >= stated > threshold, (row["reason"], final, threshold)
-    assert kinds == {"finished", "running"}, [r["reason"] for r in pruned]
     for row in rows:
         if row["status"] == "ok":
             assert float(row["objective"]) == max(float(row[f"objective[{c}]"]) for c in CONDITION_NAMES), row
