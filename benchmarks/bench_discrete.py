@@ -17,9 +17,9 @@ import argparse
 import time
 
 import numpy as np
-from bench_closed_loop import best_run
+from bench_closed_loop import _Idle, best_run
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from afofc_drake.loop import make_closed_loop_diagram
@@ -39,19 +39,6 @@ ARMS = {"ur3": "!LibraryRobot {name: ur3}", "ur5": "!LibraryRobot {name: ur5}", 
         "xarm7": "!UrdfArm {file: xarm_description/urdf/xarm7.urdf}",
         "z1": "!UrdfArm {file: z1_description/urdf/z1.urdf}",
         "so100": "!UrdfArm {file: so_arm_description/urdf/so100.urdf}"}
-
-
-class _Nothing(LeafSystem):
-    """A Python block that reads its input and outputs zeros: a law's callback with no arithmetic."""
-
-    def __init__(self, num_inputs: int, num_outputs: int):
-        super().__init__()
-        self.u, self.zeros = self.DeclareVectorInputPort("u", num_inputs), np.zeros(num_outputs)
-        self.DeclareVectorOutputPort("y", num_outputs, self._calc)
-
-    def _calc(self, context, output):
-        self.u.Eval(context)
-        output.SetFromVector(self.zeros)
 
 
 def _timed(simulator: Simulator, duration: float) -> float:
@@ -87,7 +74,7 @@ def plant_with_two_python_blocks(preset: str, repeat: int) -> float:
         n = plant.num_velocities()
         total = builder.AddSystem(Adder(2, n))
         for i in range(2):
-            block = builder.AddSystem(_Nothing(2 * n, n))
+            block = builder.AddSystem(_Idle(0, 2 * n, n))  # no state: a callback that reads u, outputs zeros
             builder.Connect(plant.get_state_output_port(), block.get_input_port())
             builder.Connect(block.get_output_port(), total.get_input_port(i))
         builder.Connect(total.get_output_port(), plant.get_actuation_input_port())

@@ -97,8 +97,8 @@ class RunMonitor:
         self.last_report_t, self.last_report_steps = 0.0, 0
         self.period_check, self.periods_checked = period_check, 0
         self.steady_bound, self.lower_bound = steady_bound, None  # the bound that stopped the run [rad]
-        scenario = loop.scenario
         if steady_bound is not None:
+            scenario = loop.scenario
             self.steady_start, self.next_bound_look = scenario.steady_start, scenario.steady_start + steady_bound.every
             self.most_samples = steady_samples_at_most(scenario.steady_start, duration, scenario.log_period)
 

@@ -240,7 +240,7 @@ def aggregate_lower_bound(aggregate: str, finished: list[float], total: int) -> 
 def condition_stop_above(aggregate: str, threshold: float, total: int) -> float:
     """The value of one condition above which the aggregate over ``total`` conditions exceeds ``threshold`` whatever
     the others give (each >= 0): the threshold itself for the worst, ``total`` times it for the mean."""
-    return threshold if aggregate == "worst" else threshold * total
+    return {"worst": threshold, "mean": threshold * total}[aggregate]
 
 
 def condition_objective(metrics: dict, num_joints: int) -> float | None:
@@ -512,7 +512,7 @@ class TrialInFlight:
     futures: dict  # condition name -> its task's future
     outcomes: dict = dataclasses.field(default_factory=dict)  # condition name -> its outcome, as they finish
     pruned: tuple | None = None  # (the period it stopped at, or None for the bound; the reason)
-    against: list = dataclasses.field(default_factory=list)  # the completed trials its bound was compared with
+    against: list = dataclasses.field(default_factory=list)  # the completed trials its steady bound was set from
 
 
 class TrialRuns:
@@ -591,14 +591,11 @@ class TrialRuns:
         entry.outcomes[name] = outcome
         bound = outcome["metrics"].get("steady_rms_lower_bound")
         if bound is not None and entry.pruned is None:  # the run stopped itself (SteadyBound)
-            entry.trial.report(aggregate_lower_bound(self.spec.aggregate, [bound], len(self.names)),
-                               len(self.names) * self.periods)
-            entry.trial.set_user_attr("pruned_against", entry.against)
             reason = (f"{name}: {outcome['metrics']['message']} (the {_pruner_rule(self.spec.pruner)} of the completed "
                       "trials' objectives when it started)")
-            entry.pruned = (None, reason)
-            if len(entry.outcomes) < len(self.names):
-                self._stop(number, entry)  # which finishes the trial's other conditions, so the trial too
+            self._prune_by_bound(number, entry, aggregate_lower_bound(self.spec.aggregate, [bound], len(self.names)),
+                                 entry.against, reason)
+            if number not in self.trials:  # stopping the other conditions finished the trial
                 return
         if len(entry.outcomes) == len(self.names):
             self.complete.append(self.trials.pop(number))
@@ -636,19 +633,24 @@ class TrialRuns:
         against = self._threshold()
         if None in values or against is None:
             return
-        threshold, entry.against = against
-        rule = _pruner_rule(self.spec.pruner)
+        threshold, numbers = against
         bound = aggregate_lower_bound(self.spec.aggregate, values, len(self.names))
         if bound <= threshold:
             return
         finished = [c for c in self.names if c in entry.outcomes]
-        entry.trial.set_user_attr("pruned_against", entry.against)
-        entry.trial.report(bound, len(self.names) * self.periods)  # past every period's step
         reason = (f"pruned after {', '.join(finished)}: its {self.spec.aggregate} already at least {bound:.3g} rad, "
-                  f"worse than the {rule} of the completed trials' objectives ({threshold:.3g} rad) whatever the "
-                  "other conditions give")
+                  f"worse than the {_pruner_rule(self.spec.pruner)} of the completed trials' objectives "
+                  f"({threshold:.3g} rad) whatever the other conditions give")
+        self._prune_by_bound(number, entry, bound, numbers, reason)
+
+    def _prune_by_bound(self, number: int, entry: TrialInFlight, bound: float, against: list[int], reason: str) -> None:
+        """Prune the trial by the bound: report it past every period's step, record the completed trials it was
+        compared with, and stop its conditions still to finish (``_stop``, which finishes the trial)."""
+        entry.trial.set_user_attr("pruned_against", against)
+        entry.trial.report(bound, len(self.names) * self.periods)
         entry.pruned = (None, reason)
-        self._stop(number, entry)
+        if len(entry.outcomes) < len(self.names):
+            self._stop(number, entry)
 
     def _answer(self, reports) -> None:
         from distributed import Event
