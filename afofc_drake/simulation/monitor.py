@@ -15,9 +15,13 @@ from afofc_drake.simulation.metrics import steady_rms_lower_bound, steady_sample
 # A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
 DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
 DIVERGENCE_BOUND_V = 1e4  # [rad/s] |q_j'|
-# A mean step below this fraction of the maximum step, over a progress interval, is a collapsed step:
-# the loop has gone stiff (a tiny observer eps, huge gains) and the run will take far longer than usual.
+# A mean step below this fraction of the maximum step is a collapsed step: the loop has gone stiff (a tiny observer
+# eps, huge gains) and the run would take far longer than usual. Reported by the progress line over a progress
+# interval; over COLLAPSE_WINDOW consecutive steps it stops the run ("failed"). Counted in steps, not wall time, so
+# that where a run stops does not depend on the machine: below the floor, 2048 steps advance less than 0.2 max_step
+# of simulated time (10^4 steps per max_step; the paper preset takes 1818 steps for all of its 16 s).
 COLLAPSED_STEP_FRACTION = 1e-4
+COLLAPSE_WINDOW = 2048  # [steps] a multiple of RunMonitor.CHECK_EVERY
 
 
 @dataclasses.dataclass
@@ -95,6 +99,7 @@ class RunMonitor:
         self.status, self.message = "ok", ""
         self.steps = 0
         self.last_report_t, self.last_report_steps = 0.0, 0
+        self.window_t, self.window_steps = 0.0, 0  # where the current COLLAPSE_WINDOW of steps began
         self.period_check, self.periods_checked = period_check, 0
         self.steady_bound, self.lower_bound = steady_bound, None  # the bound that stopped the run [rad]
         if steady_bound is not None:
@@ -133,6 +138,13 @@ class RunMonitor:
         if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
             return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= "
                                        f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
+        if self.steps - self.window_steps >= COLLAPSE_WINDOW:
+            mean_step = (t - self.window_t) / (self.steps - self.window_steps)
+            if mean_step < COLLAPSED_STEP_FRACTION * self.max_step:
+                return self.stop("failed", f"the step collapsed at t = {t:.4g} s: its mean over the last "
+                                           f"{self.steps - self.window_steps} steps was {mean_step:.2g} s, below "
+                                           f"{COLLAPSED_STEP_FRACTION:g} x the maximum step of {self.max_step:g} s")
+            self.window_t, self.window_steps = t, self.steps
         now = time.perf_counter()
         if self.wall_budget is not None and now - self.start > self.wall_budget:
             return self.stop("timeout", f"wall-clock budget of {self.wall_budget:g} s exceeded at t = {t:.4g} s "

@@ -1,4 +1,5 @@
-"""The progress line says when the integrator's step has collapsed, and names the likely cause."""
+"""The progress line says when the integrator's step has collapsed, and names the likely cause; a run whose step
+stays collapsed stops itself."""
 
 import numpy as np
 import pytest
@@ -7,14 +8,22 @@ from afofc_drake.scenario import likely_causes, load_scenario
 from afofc_drake.simulation import ProgressReport, simulate
 
 
-def test_a_collapsed_step_is_reported_with_the_likely_cause():
+def test_a_collapsed_step_is_reported_with_the_likely_cause_and_stops_the_run():
+    from afofc_drake.simulation.monitor import COLLAPSE_WINDOW, COLLAPSED_STEP_FRACTION
+
     scenario = load_scenario("paper-output-feedback", ["observer.eps=1e-7", "duration=2", "steady_start=1"])
     reports = []
-    result = simulate(scenario, wall_budget=3.0, progress=reports.append, progress_every=0.5)
-    assert result.metrics["status"] == "timeout", result.metrics
-    assert reports, "no progress report in 3 s of wall time"
+    result = simulate(scenario, progress=reports.append, progress_every=1e-3)  # no wall budget: it must end itself
+    m = result.metrics
+    assert m["status"] == "failed" and m["message"].startswith("the step collapsed at t = "), m["message"]
+    steps = m["integrator"]["num_steps_taken"]
+    # The first window below the floor stops it (the monitor also sees the initial context: one look more than steps).
+    assert f"over the last {COLLAPSE_WINDOW} steps" in m["message"] and steps < 2 * COLLAPSE_WINDOW, steps
+    floor = COLLAPSED_STEP_FRACTION * scenario.simulator.max_step_size
+    assert m["t_end"] < steps * floor, (m["t_end"], steps * floor)
+    assert reports, "no progress report"
     last = reports[-1]
-    assert last.collapsed and last.mean_step < 1e-4 * scenario.simulator.max_step_size, last
+    assert last.collapsed and last.mean_step < floor, last
     line = last.line()
     assert "the step has collapsed" in line and "observer.eps = 1e-07" in line, line
     assert last.likely_cause == likely_causes(scenario)
