@@ -221,14 +221,22 @@ def check_tls_config(scheduler: str) -> None:
                          "(see docs/sweeps.md, On a cluster)")
 
 
+SCHEDULER_CONNECT_TIMEOUT = 5.0  # [s] how long a client tries to reach an existing scheduler
+
+
 def make_client(workers: int | None = None, scheduler: str | None = None):
-    """A dask.distributed Client: an existing scheduler at ``scheduler``, else a LocalCluster of
-    ``workers`` single-threaded worker processes (default: the machine's cores) on localhost only."""
+    """A dask.distributed Client: an existing scheduler at ``scheduler`` (InputError naming it when none answers
+    within SCHEDULER_CONNECT_TIMEOUT), else a LocalCluster of ``workers`` single-threaded worker processes (default:
+    the machine's cores) on localhost only."""
     from distributed import Client, LocalCluster
 
     if scheduler:
         check_tls_config(scheduler)
-        return Client(scheduler)
+        try:
+            return Client(scheduler, timeout=SCHEDULER_CONNECT_TIMEOUT)
+        except (OSError, TimeoutError):  # dask retries a refused connection until its timeout
+            raise InputError(f"--scheduler {scheduler}: no dask scheduler answered within "
+                             f"{SCHEDULER_CONNECT_TIMEOUT:g} s (is one running there, and reachable from here?)") from None
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=40)

@@ -1,4 +1,5 @@
-"""The engine's client: a tls:// scheduler without dask's TLS config is one line naming the missing keys."""
+"""The engine's client: a tls:// scheduler without dask's TLS config is one line naming the missing keys, and so is
+a scheduler that does not answer."""
 
 import dask.config
 import distributed  # noqa: F401 (its config defaults loaded first, so that dask.config.set restores them)
@@ -25,3 +26,15 @@ def test_a_partly_set_tls_config_names_only_what_is_missing(tmp_path):
 
 def test_tcp_needs_no_tls_config():
     check_tls_config("tcp://127.0.0.1:8786")  # returns without a word: nothing to check for tcp
+
+
+def test_an_unreachable_scheduler_is_one_line_naming_its_address(tmp_path, capsys):
+    from afofc_drake.cli import main
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: paper-state-feedback\nset: [duration=1, steady_start=0.5]\ngrid: {observer.eps: [0.01]}\n")
+    # Port 9 (discard) has no listener here: dask retries the refused connection until the client's timeout.
+    assert main(["sweep", str(spec), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [("afofc: error: --scheduler tcp://127.0.0.1:9: no dask scheduler answered within 5 s (is one "
+                    "running there, and reachable from here?)")], err
