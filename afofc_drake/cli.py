@@ -328,22 +328,40 @@ def build_parser() -> argparse.ArgumentParser:
 RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as they finish
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (a kill, a batch system ending a job), raised where Python is, so that it unwinds as Ctrl-C does:
+    the cluster is closed, and the user told what is kept."""
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
+    import signal
+    import threading
+
     from afofc_drake.validation import InputError
 
     args = build_parser().parse_args(argv)
+    in_main_thread = threading.current_thread() is threading.main_thread()  # only it may set a handler
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
         return args.func(args)
     except InputError as err:
         # Bad input is a one-line message; anything else is a bug, and keeps its traceback.
         print(f"afofc: error: {err}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as stop:
         out = getattr(args, "out", None)
         kept = (f"every finished row is kept in {out}/: the same command resumes" if args.command in RESUMABLE
                 else f"nothing was written{f' to {out}/' if out else ''}")
-        print(f"\nafofc: interrupted; {kept}", file=sys.stderr)
-        return 130
+        terminated = isinstance(stop, Terminated)
+        print(f"\nafofc: {'terminated (SIGTERM)' if terminated else 'interrupted'}; {kept}", file=sys.stderr)
+        return 128 + (signal.SIGTERM if terminated else signal.SIGINT)
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -180,19 +180,23 @@ def test_a_python_factory_that_fails_is_one_line_before_any_run(tmp_path):
 
 
 @pytest.mark.slow
-def test_ctrl_c_stops_a_study_within_seconds_with_one_line_and_it_resumes(tmp_path):
+@pytest.mark.parametrize("sig, said, code", [(signal.SIGINT, "interrupted", 130),
+                                             (signal.SIGTERM, "terminated (SIGTERM)", 143)])
+def test_ctrl_c_or_sigterm_stops_a_study_within_seconds_with_one_line_and_it_resumes(tmp_path, sig, said, code):
     spec = tmp_path / "spec.yaml"
     spec.write_text("base: paper-state-feedback\nset: [duration=3, steady_start=1.5]\n"
                     "grid: {observer.eps: [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08]}\n")
     out = tmp_path / "sweep"
-    # SIGINT to the whole process group, as a terminal's Ctrl-C
+    # The signal to the whole process group, as a terminal's Ctrl-C or a batch system's kill
     process = signal_after_rows(["sweep", str(spec), "--out", str(out), "--workers", "2"], out / SWEEP_CSV, 2,
-                                signal.SIGINT, timeout=120, capture=True)
+                                sig, timeout=120, capture=True)
     interrupted = time.monotonic()
     _, err = process.communicate(timeout=30)
-    assert time.monotonic() - interrupted < 10 and process.returncode == 130, (process.returncode, err[-500:])
-    assert err.strip().splitlines()[-1] == (f"afofc: interrupted; every finished row is kept in {out}/: the same "
+    assert time.monotonic() - interrupted < 10 and process.returncode == code, (process.returncode, err[-500:])
+    assert err.strip().splitlines()[-1] == (f"afofc: {said}; every finished row is kept in {out}/: the same "
                                             "command resumes")
+    if sig == signal.SIGTERM:  # (Ctrl-C also reaches the workers, whose own handlers print their tracebacks)
+        assert "leaked semaphore" not in err and "Traceback" not in err, err[-1000:]
     kept = read_rows(out / SWEEP_CSV)
     assert 2 <= len(kept) < 8
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "2"]) == 0
