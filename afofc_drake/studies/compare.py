@@ -4,8 +4,9 @@ a controller and a condition are each a list of scenario overrides on one base.
 
 spec -> cases (one a controller and condition) -> rows (compare.csv, appended as runs finish, so a killed
 comparison resumes without running a finished pair again; a folder of another spec is refused) -> page
-(compare.md, the figures, report.html). Each run has a wall budget, derived from the base run's wall time
-unless given, so that the comparison always ends.
+(compare.md, the figures, report.html). Each run has a wall budget, derived from its controller's nominal run
+unless given (``engine.wall_budget``), so that the comparison always ends, and a controller that is slow
+everywhere is not cut short for it; a run stopped at its budget reads "over budget" in the table, not a failure.
 """
 
 import csv
@@ -47,6 +48,7 @@ from afofc_drake.studies.engine import (
     outcome_of,
     run_cases,
     submit,
+    wall_budget,
 )
 from afofc_drake.validation import InputError
 
@@ -54,6 +56,7 @@ SPEC_DIR = Path(__file__).parent / "specs"
 TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
 BASE = "tuned-output-feedback"
 NOT_APPLICABLE = "n/a"  # a row's status where the controller or the condition cannot apply to the arm
+OVER_BUDGET = "over budget"  # the table's word for a run stopped at its wall budget (status timeout): no failure
 TRACKS = 0.5  # [-] a cell tracks when its worst steady RMS error is below this x the smallest amplitude
 
 
@@ -65,7 +68,7 @@ class CompareSpec:
     set: list[str] = dataclasses.field(default_factory=list)  # overrides for every run
     controllers: dict[str, list[str]] = dataclasses.field(default_factory=dict)
     conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
-    wall_budget_factor: float = 8.0  # [-] a run's wall budget = this x the base run's wall time
+    wall_budget_factor: float = 8.0  # [-] a run's wall budget = this x its controller's nominal run's wall time
     min_wall_budget: float = 20.0  # [s] ... and at least this
 
 
@@ -196,14 +199,19 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
             progress.update(case.run, outcome["metrics"].get("status", "failed"))
 
     with engine(client, workers, scheduler, needed=bool(todo)) as running:
-        budget = run_timeout
-        if todo and budget is None:
-            budget = _budget(spec, base, todo, rows, running, on_done)
+        budgets = {controller: run_timeout for controller in spec.controllers}
+        if todo and run_timeout is None:
+            budgets = _budgets(spec, base, todo, rows, running, on_done)
             if progress:
-                progress.say(f"run wall budget {budget:.0f} s ({spec.wall_budget_factor:g} x the base run's)")
+                progress.say("run wall budgets (" + f"{spec.wall_budget_factor:g} x each controller's nominal run): "
+                             + ", ".join(f"{k} {v:.3g} s" for k, v in budgets.items()))
             todo = [case for case in todo if case.run not in rows.done]
-        run_cases([c for c in todo if _traced(c)], on_done, running, budget, keep_result=True)
-        run_cases([c for c in todo if not _traced(c)], on_done, running, budget)
+
+        def budget_of(case):
+            return budgets[case.values["controller"]]
+
+        run_cases([c for c in todo if _traced(c)], on_done, running, budget_of, keep_result=True)
+        run_cases([c for c in todo if not _traced(c)], on_done, running, budget_of)
     by_pair = {(r["controller"], r["condition"]): r for r in rows.rows}
     all_rows = [CompareRow(a, b, row_metrics(by_pair[(a, b)], n)) for a, b in order]
     traces = CompareTraces()
@@ -215,9 +223,11 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
     return all_rows, traces
 
 
-def _budget(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile, client, on_done) -> float:
-    """A run's wall budget from the base run's wall time: the case that is the base itself when the spec has one
-    (run first, as a row, unless done), else the base alone."""
+def _budgets(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile, client, on_done) -> dict[str, float]:
+    """controller -> its runs' wall budget, from the wall time of its own nominal run (``wall_budget``): a
+    controller slow under every condition is not cut short for it. The nominal runs come first (rows, unless done),
+    the case that is the base itself (when the spec has one) with no budget, the other nominals with the budget of
+    the base's wall time; a controller whose nominal did not finish gets that budget too."""
     text = dump_scenario(base)
     same = next((case for case in todo if dump_scenario(case.scenario) == text), None)
     if same is not None:
@@ -227,7 +237,13 @@ def _budget(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile, 
     else:
         done = [r for r in rows.rows if r["status"] == "ok" and r["condition"] == "nominal"]
         wall = outcome_of(submit(client, base))["task_wall_s"] if not done else min(float(r["wall_time_s"]) for r in done)
-    return max(spec.min_wall_budget, spec.wall_budget_factor * wall)
+    base_budget = wall_budget(wall, spec.wall_budget_factor, spec.min_wall_budget)
+    nominals = [case for case in todo if case.values["condition"] == "nominal" and case.run not in rows.done]
+    run_cases(nominals, on_done, client, base_budget, keep_result=True)
+    walls = {r["controller"]: float(r["wall_time_s"]) for r in rows.rows
+             if r["condition"] == "nominal" and r["status"] == "ok"}
+    return {k: wall_budget(walls[k], spec.wall_budget_factor, spec.min_wall_budget) if k in walls else base_budget
+            for k in spec.controllers}
 
 
 def compare_csv(rows: list["CompareRow"]) -> str:
@@ -260,15 +276,16 @@ def compare_table(rows: list[CompareRow], track_limit: float = math.inf) -> str:
     best = {c: k for c, k in best.items() if _worst(cell[(k, c)]) < track_limit}
     limit = f" (among the cells that track, below {track_limit:.3g} rad)" if math.isfinite(track_limit) else ""
     lines = [("Steady RMS tracking error [rad], worst joint (t >= steady_start); in brackets the peak |tau| the "
-             f"plant receives [N m]; **best** per condition{limit}; {NOT_APPLICABLE}: cannot apply to this arm "
-             f"(see {COMPARE_CSV})."), "",
+             f"plant receives [N m]; **best** per condition{limit}; {NOT_APPLICABLE}: cannot apply to this arm; "
+             f"{OVER_BUDGET}: stopped at its wall budget (status timeout), no failure (see {COMPARE_CSV})."), "",
              "| controller | " + " | ".join(conditions) + " |", "|---" * (len(conditions) + 1) + "|"]
     for k in controllers:
         cells = []
         for c in conditions:
             m = cell[(k, c)]
             if m.get("status") != "ok":
-                cells.append(m.get("status", "failed"))
+                status = m.get("status", "failed")
+                cells.append(OVER_BUDGET if status == "timeout" else status)
                 continue
             text = f"{_worst(m):.2g} ({max(m['peak_applied_torque']):.3g})"
             cells.append(f"**{text}**" if best.get(c) == k else text)

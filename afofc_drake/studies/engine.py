@@ -147,6 +147,12 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
     return out
 
 
+def wall_budget(wall: float, factor: float, minimum: float) -> float:
+    """[s] The one rule for a study's run wall budget: ``factor`` x the wall time [s] of the run it derives from
+    (the same loop's nominal run: a compare's controller, a tune's base trial), at least ``minimum`` [s]."""
+    return max(minimum, factor * wall)
+
+
 def _csv_line(columns: list[str], row: dict) -> str:
     buffer = io.StringIO()
     csv.DictWriter(buffer, columns, lineterminator="\n").writerow(row)
@@ -315,9 +321,10 @@ def outcome_of(future) -> dict:
     return outcome
 
 
-def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, run_timeout: float | None = None,
-              keep_result: bool = False) -> None:
-    """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish.
+def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client,
+              run_timeout: float | None | Callable[[Case], float | None] = None, keep_result: bool = False) -> None:
+    """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish. ``run_timeout``
+    [s]: every run's wall budget, or a function giving each case's.
 
     A ``!Python`` controller is made importable on every worker first (``prepare_workers``).
     """
@@ -326,7 +333,8 @@ def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client, 
     if not cases:
         return
     prepare_workers(client, [case.scenario for case in cases])
-    futures = [submit(client, case.scenario, run_timeout, keep_result) for case in cases]
+    budget_of = run_timeout if callable(run_timeout) else lambda case: run_timeout
+    futures = [submit(client, case.scenario, budget_of(case), keep_result) for case in cases]
     case_of = {future.key: case for future, case in zip(futures, cases)}
     for future in as_completed(futures):
         on_done(case_of[future.key], outcome_of(future))

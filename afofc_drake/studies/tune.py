@@ -57,6 +57,7 @@ from afofc_drake.studies.engine import (
     outcome_of,
     prepare_workers,
     submit,
+    wall_budget,
 )
 from afofc_drake.validation import InputError
 
@@ -442,7 +443,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
         base_trial = _base_trial(study)
         if todo > 0 and budget is None:
             wall = base_trial.user_attrs["task_wall_s"]
-            budget = max(spec.min_wall_budget, spec.wall_budget_factor * wall)
+            budget = wall_budget(wall, spec.wall_budget_factor, spec.min_wall_budget)
             if progress:
                 progress.say(f"base trial: {base_trial.user_attrs.get('status')}, its longest run {wall:.1f} s; run "
                              f"wall budget {budget:.0f} s")

@@ -249,3 +249,36 @@ def test_a_spec_keeps_the_order_of_its_controllers_and_conditions():
     spec = load_compare_spec(TWO_LINK_SPEC)
     assert list(spec.controllers) == list(written["controllers"]) and list(spec.conditions) == list(written["conditions"])
     assert list(spec.conditions) != sorted(spec.conditions)  # the check can fail: this spec is not in sorted order
+
+
+def test_a_run_stopped_at_its_budget_reads_over_budget_not_as_a_failure():
+    from afofc_drake.studies.compare import OVER_BUDGET, CompareRow
+
+    ok = {"status": "ok", "peak_applied_torque": [1.0], "steady_rms_error": [0.1]}
+    rows = [CompareRow("a", "nominal", ok), CompareRow("a", "noise", {"status": "timeout", "message": "x"}),
+            CompareRow("b", "nominal", ok), CompareRow("b", "noise", {"status": "failed", "message": "y"})]
+    body = {line.split(" | ")[0]: line for line in compare_table(rows).splitlines() if line.startswith("| ")}
+    assert body["| a"].endswith(f"| {OVER_BUDGET} |") and body["| b"].endswith("| failed |"), body
+
+
+@pytest.mark.slow
+def test_each_controller_s_budget_comes_from_its_own_nominal_run(tmp_path):
+    from afofc_drake.studies.compare import _budgets, csv_columns, make_row
+    from afofc_drake.studies.engine import RowFile, engine, wall_budget
+
+    spec = load_compare_spec(text=SMALL_SPEC.replace("  ct: [\"controller=!ComputedTorque {}\", feedback=state]\n", "")
+                             + "wall_budget_factor: 3\nmin_wall_budget: 0.001\n")
+    base = apply_overrides(load_scenario(spec.base), spec.set)
+    cases, _ = compare_cases(base, spec)
+    rows = RowFile(tmp_path / "compare.csv", csv_columns(2))
+
+    def on_done(case, outcome):
+        rows.append(make_row(case.run, case.values["controller"], case.values["condition"], outcome["metrics"], 2))
+
+    with engine(workers=1) as client:
+        budgets = _budgets(spec, base, cases, rows, client, on_done)
+    nominal = {r["controller"]: r for r in rows.rows}
+    assert set(nominal) == {"fuzzy", "pd"} and {r["condition"] for r in rows.rows} == {"nominal"}, rows.rows
+    assert all(r["status"] == "ok" for r in rows.rows), rows.rows
+    # Each from its own row's wall time (as written, 3 digits), not the base's alone
+    assert budgets == {k: wall_budget(float(nominal[k]["wall_time_s"]), 3.0, 0.001) for k in ("fuzzy", "pd")}
