@@ -241,7 +241,7 @@ def _add_engine_options(p) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from afofc_drake.models.robots import KNOWN_ROBOTS
 
-    parser = argparse.ArgumentParser(prog="afofc", description=__doc__,
+    parser = argparse.ArgumentParser(prog="afofc", description=__doc__, epilog=EXIT_CODES,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -328,6 +328,15 @@ def build_parser() -> argparse.ArgumentParser:
 RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as they finish
 
 
+EXIT_CODES = """exit codes:
+  0    done (a sweep's, tune's or compare's failed runs are rows of its table, not an error)
+  1    afofc run: the run did not finish (failed or timeout; its partial log is written); check-model: FAIL
+  2    bad input: one line naming the field, the file or the key (nothing ran); or a command line argparse refused
+  3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each
+  130  interrupted (Ctrl-C); 143 terminated (SIGTERM): what is kept is said, a resumable study resumes
+"""
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM (a kill, a batch system ending a job), raised where Python is, so that it unwinds as Ctrl-C does:
     the cluster is closed, and the user told what is kept."""
@@ -341,6 +350,7 @@ def main(argv: list[str] | None = None) -> int:
     import signal
     import threading
 
+    from afofc_drake.studies.engine import RunsNotFinished
     from afofc_drake.validation import InputError
 
     args = build_parser().parse_args(argv)
@@ -352,6 +362,9 @@ def main(argv: list[str] | None = None) -> int:
         # Bad input is a one-line message; anything else is a bug, and keeps its traceback.
         print(f"afofc: error: {err}", file=sys.stderr)
         return 2
+    except RunsNotFinished as err:
+        print(f"afofc: error: {err}", file=sys.stderr)
+        return 3
     except KeyboardInterrupt as stop:
         out = getattr(args, "out", None)
         kept = (f"every finished row is kept in {out}/: the same command resumes" if args.command in RESUMABLE

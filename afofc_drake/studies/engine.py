@@ -32,6 +32,12 @@ from afofc_drake.scenario.loading import explain
 from afofc_drake.validation import InputError, yaml_syntax_error
 
 
+class RunsNotFinished(RuntimeError):
+    """A study that needs every one of its runs (the recovery, reproduce) had one that did not finish: one line
+    naming each, its status and why. Not bad input (the input was read and checked), not a bug: ``afofc`` exits
+    with its own code (cli.EXIT_CODES)."""
+
+
 @dataclasses.dataclass
 class Case:
     run: str  # stable name, e.g. "run-0003"

@@ -13,13 +13,12 @@ from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.simulation import RunResult
-from afofc_drake.studies.engine import Case, Progress, engine, run_cases
-from afofc_drake.validation import InputError
+from afofc_drake.studies.engine import Case, Progress, RunsNotFinished, engine, run_cases
 
 
-class RecoveryFailed(InputError):
+class RecoveryFailed(RunsNotFinished):
     """A run of the recovery did not finish: one line naming it, its status and why (the scenario's settings are
-    what to change, so it is reported as bad input, exit 2, not as a bug)."""
+    what to change)."""
 
 DEFAULT_EPS = (0.04, 0.02, 0.01, 0.005, 0.0025)
 

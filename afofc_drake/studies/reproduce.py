@@ -17,7 +17,7 @@ from afofc_drake.pages.report import metrics_table, page, table
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import INDEX_FILE, RECOVERY_DIR, REPORT_FILE, RUNS_DIR, TRACKING_FIGURE
 from afofc_drake.scenario import Scenario, load_scenario
-from afofc_drake.studies.engine import Case, Progress, engine, run_cases
+from afofc_drake.studies.engine import Case, Progress, RunsNotFinished, engine, run_cases
 from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 
@@ -143,7 +143,7 @@ def run_reproduce(folder, workers: int | None = None, scheduler: str | None = No
         def on_done(case, outcome):
             result = outcome["result"]
             if result is None:
-                raise RuntimeError(f"reproduce: {case.run} failed: {outcome['metrics'].get('message')}")
+                raise RunsNotFinished(f"reproduce: {case.run} failed: {outcome['metrics'].get('message')}")
             save_run_with_pages(result, tmp / RUNS_DIR / case.run)
             results[case.run] = result
             if progress:

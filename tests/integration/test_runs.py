@@ -229,6 +229,6 @@ def test_a_recovery_whose_runs_fail_is_one_line_not_a_traceback(tmp_path, capsys
                  "--set", "controller.fuzzy.gamma=1e30", "--set", "duration=1", "--set", "steady_start=0.5"])
     lines = capsys.readouterr().err.strip().splitlines()
     err = lines[-1]  # the lines before it are the progress, one a run
-    assert code == 2 and not any("Traceback" in line for line in lines), lines
+    assert code == 3 and not any("Traceback" in line for line in lines), lines  # not bad input (2)
     assert err.startswith("afofc: error: recovery: 2 of 2 runs did not finish: state feedback failed"), err
     assert not (tmp_path / "rec").exists()
