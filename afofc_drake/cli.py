@@ -61,6 +61,15 @@ def _print_progress(report) -> None:
     print(f"  {report.line()}", end=end, file=sys.stderr, flush=True)
 
 
+def _would_run(what: str, names: list[str]) -> int:
+    """--check's answer: what the command would run, one name a line; nothing runs and --out is not touched."""
+    print(f"--check: everything loads and checks; would run {what}:")
+    for name in names:
+        print(f"  {name}")
+    print("(nothing ran)")
+    return 0
+
+
 def _cmd_run(args) -> int:
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
@@ -68,6 +77,9 @@ def _cmd_run(args) -> int:
     from afofc_drake.simulation import simulate
 
     scenario = load_scenario(args.scenario, args.set or [])  # every field checked before running
+    if args.check:
+        what = f"{scenario.feedback} feedback, {scenario.duration:g} s, {scenario.num_joints} joints"
+        return _would_run("1 run", [f"{args.scenario} ({what}) into {args.out}/"])
     require_writable(args.out)
     print(f"running {args.scenario} ({scenario.feedback} feedback, {scenario.duration:g} s) ...", flush=True)
     result = simulate(scenario, wall_budget=args.timeout, progress=_print_progress, progress_every=3.0)
@@ -135,7 +147,11 @@ def _cmd_sweep(args) -> int:
     from afofc_drake.studies.sweep import expand, load_sweep_spec, run_sweep
 
     spec = load_sweep_spec(args.spec)
-    total = len(expand(spec))  # every case validated before a worker starts
+    cases = expand(spec)  # every case validated before a worker starts
+    total = len(cases)
+    if args.check:
+        return _would_run(f"{total} runs into {args.out}/", [
+            f"{case.run} ({', '.join(f'{k}={v}' for k, v in case.values.items()) or 'the base'})" for case in cases])
     require_writable(args.out)
     where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
     print(f"sweep of {total} runs on {where} into {args.out}/", flush=True)
@@ -159,6 +175,16 @@ def _cmd_tune(args) -> int:
     spec = load_tune_spec(args.spec)  # every key checked before any trial starts
     if args.trials is not None:
         spec = dataclasses.replace(spec, trials=args.trials)
+    if args.check:
+        from afofc_drake.studies.tune import check_spec, condition_names
+
+        check_spec(spec)  # the base, each condition and each end of each range, as run_tune checks them
+        conditions = condition_names(spec)
+        return _would_run(f"up to {spec.trials} trials x {len(conditions)} conditions = "
+                          f"{spec.trials * len(conditions)} runs into {args.out}/ ({spec.sampler}, "
+                          f"parameters {', '.join(spec.space)})",
+                          [f"trial 0 (the base) and trials 1 .. {spec.trials - 1}, each under: {', '.join(conditions)}"
+                           if spec.trials > 1 else f"trial 0 (the base), under: {', '.join(conditions)}"])
     require_writable(args.out)
     where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
     print(f"tune of {spec.trials} trials ({spec.sampler}, {len(spec.space)} parameters) on {where} into {args.out}/",
@@ -185,6 +211,14 @@ def _cmd_compare(args) -> int:
     else:
         base = load_scenario(args.base or BASE, args.set or [])
         spec = load_compare_spec(default_spec(base))
+    if args.check:
+        from afofc_drake.scenario import apply_overrides
+        from afofc_drake.studies.compare import compare_cases
+
+        cases, not_applicable = compare_cases(apply_overrides(base, spec.set), spec)  # each case checked
+        return _would_run(f"{len(cases)} runs into {args.out}/ ({len(not_applicable)} pairs cannot apply: rows n/a)",
+                          [case.run for case in cases]
+                          + [f"n/a: {r.controller} | {r.condition}: {r.metrics['message']}" for r in not_applicable])
     require_writable(args.out)
     run_compare(base, spec, args.out, workers=args.workers, scheduler=args.scheduler, progress=Progress(),
                 run_timeout=args.run_timeout)
@@ -258,12 +292,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", help="also write the report as JSON to this file")
     p.set_defaults(func=_cmd_check_model)
 
+    check_help = "load and check everything, print what would run, and run nothing (--out is not touched)"
     set_help = "override one scenario value, e.g. --set observer.eps=0.005 (repeatable; YAML syntax)"
     p = sub.add_parser("run", help="simulate a scenario, print its metrics, save log, metrics, config and figure")
     p.add_argument("scenario", help="a preset name (see `afofc list`) or a YAML file")
     p.add_argument("--out", required=True, help="result folder (written atomically)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.add_argument("--timeout", type=_positive_float, help="wall-clock budget [s]; the run stops as 'timeout' past it")
+    p.add_argument("--check", action="store_true", help=check_help)
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("list", help="list the scenario presets and robots")
@@ -288,6 +324,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_engine_options(p)
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
     p.add_argument("--keep-logs", action="store_true", help="also save each run's folder under FOLDER/runs/")
+    p.add_argument("--check", action="store_true", help=check_help)
     p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("tune", help="tune a scenario's gains with Optuna on the Dask engine, resumable; writes "
@@ -299,6 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_engine_options(p)
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one trial [s] (default: "
                                                                "derived from the base run's wall time)")
+    p.add_argument("--check", action="store_true", help=check_help)
     p.set_defaults(func=_cmd_tune)
 
     p = sub.add_parser("compare", help="the fuzzy controller against computed torque, PD and Slotine-Li under a "
@@ -309,8 +347,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--spec", help="controllers x conditions YAML (default: the two-link spec for the paper's arms, "
                                   "the any-arm spec otherwise; both in afofc_drake/studies/specs/)")
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout; "
-                                                               "default: derived from the base run's wall time)")
+                                                               "default: from each controller's nominal run)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    p.add_argument("--check", action="store_true", help=check_help)
     _add_engine_options(p)
     p.set_defaults(func=_cmd_compare)
 

@@ -11,52 +11,49 @@ plant:
   m2: 4.0
   vertical: false
   g: 9.81
-controller: fuzzy
+controller:
+  gains:
+    KP: [150.0, 150.0]
+    KD: [120.0, 120.0]
+    Q: [58.71659801404075, 58.71659801404075, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 19305350.180212207
+    lo: -145.0
+    hi: 145.0
+    delta: 5.0
+    theta0: 0.0
+    rule_base: full
+  robust:
+    gamma: 368513.4452345739
+    eps0: 0.000962872789894633
+    lo: -95.0
+    hi: 95.0
+    delta: 5.0
+    theta_s0: 0.0
+  joint_scale:
+    source: none
+    values: []
+    reference_inertia: 2.62
+    reference_effort: 150.0
+    load_margin: 2.0
+    effort_margin: 0.0
 reference:
   period: 8.0
   amplitude: [1.0, 1.0]
   offset: [0.0, 0.0]
   wn: 2.0
-gains:
-  KP: [150.0, 150.0]
-  KD: [120.0, 120.0]
-  Q: [58.71659801404075, 58.71659801404075, 1.0, 1.0]
-  phi_g0: 1.0
-fuzzy:
-  gamma: 19305350.180212207
-  lo: -145.0
-  hi: 145.0
-  delta: 5.0
-  theta0: 0.0
-  rule_base: full
-robust:
-  gamma: 368513.4452345739
-  eps0: 0.000962872789894633
-  lo: -95.0
-  hi: 95.0
-  delta: 5.0
-  theta_s0: 0.0
 observer:
   eps: 0.0011875747686563721
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
-joint_scale:
-  source: none
-  values: []
-  reference_inertia: 2.62
-  load_margin: 2.0
 actuation:
   limit: none
   values: []
 sampling:
   period: 0.0
-computed_torque:
-  model_mass_scale: 1.0
-slotine_li:
-  Lambda: [10.0, 10.0]
-  K: [400.0, 400.0]
-  gamma: [50.0, 50.0]
-  model_mass_scale: 1.0
+  plant: continuous
+  discrete_approximation: lagged
 disturbance:
   kind: none
   amplitude: [0.0, 0.0]
@@ -67,6 +64,15 @@ encoder:
   noise_std: 0.0
   seed: 0
   sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 0.0
+  at_time: 4.0
+  offset: [0.0, 0.0, 0.0]
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.01

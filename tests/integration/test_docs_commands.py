@@ -1,0 +1,136 @@
+"""The docs hold to the code: every ``afofc ...`` command of the README and docs/*.md passes ``--check`` (or parses,
+for a command without one), every ``--set`` key names a scenario field, every spec example loads and expands,
+and every scenario and best.yaml under docs/results/ loads."""
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from afofc_drake.cli import build_parser, main
+
+ROOT = Path(__file__).resolve().parents[2]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+WITH_CHECK = ("run", "sweep", "tune", "compare")
+# A synopsis, not a command: a placeholder (SPEC, F, FOLDER, ...), an optional part ([...]) or an ellipsis.
+PLACEHOLDER = re.compile(r"\[|\.\.\.|(?<![\w.=-])(?:[A-Z][A-Z_0-9]*|F)(?![\w.])")
+INLINE = re.compile(r"`([^`\n]*\bafofc [^`\n]*)`")
+FENCE = re.compile(r"^```[^\n]*\n(.*?)^```", re.DOTALL | re.MULTILINE)
+
+
+def _commands() -> list[tuple[str, str]]:
+    """(where, command text from ``afofc`` on) for every command of the pages, once each."""
+    found = {}
+    for page in PAGES:
+        text = page.read_text()
+        blocks = FENCE.findall(text)
+        candidates = INLINE.findall(FENCE.sub("", text)) + [line for block in blocks for line in block.splitlines()]
+        for candidate in candidates:
+            match = re.search(r"(?:^|[\s/])(afofc (?:[a-z-]+|--help).*)", candidate)
+            if match:
+                command = match.group(1).split("&&")[0].split(" # ")[0].strip()
+                found.setdefault(command, f"{page.name}: {command}")
+    return sorted((where, command) for command, where in found.items())
+
+
+COMMANDS = _commands()
+
+
+def _options(subcommand: str) -> set[str]:
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command").choices[subcommand]
+    return {option for action in sub._actions for option in action.option_strings}
+
+
+@pytest.mark.parametrize("where, command", COMMANDS, ids=[c for _, c in COMMANDS])
+def test_every_documented_command_checks(where, command, monkeypatch, tmp_path, capsys):
+    monkeypatch.chdir(ROOT)  # the docs' paths (specs/, examples/) are the repository's
+    words = shlex.split(command)[1:]
+    subcommand = words[0]
+    if subcommand == "--help":
+        with pytest.raises(SystemExit) as stop:
+            main(["--help"])
+        assert stop.value.code == 0
+        return
+    known = _options(subcommand)  # a KeyError here: no such subcommand
+    unknown = [w.split("=")[0] for w in words if w.startswith("--") and w.split("=")[0] not in known]
+    assert not unknown, f"{where}: {subcommand} has no option {unknown}"
+    # The folder a command writes is the reader's to choose: --out F runs as --out TMP.
+    out = [i + 1 for i, w in enumerate(words) if w == "--out" and i + 1 < len(words)]
+    words = [str(tmp_path / "out") if i in out else w for i, w in enumerate(words)]
+    given = [w for i, w in enumerate(words[1:], 1) if not w.startswith("--") and not words[i - 1].startswith("--")]
+    mention = (subcommand in ("run", "sweep", "tune") and not given) or (len(words) == 1 and subcommand != "list")
+    if mention or PLACEHOLDER.search(" ".join(words)):
+        return  # a synopsis, or a mention in prose: its subcommand and option names are what it claims
+    if subcommand in WITH_CHECK:
+        if "--out" not in words:
+            words += ["--out", str(tmp_path / "out")]
+        code = main(words + ["--check"])
+        assert code == 0, f"{where}: {capsys.readouterr().err.strip()}"
+        assert not (tmp_path / "out").exists(), "--check wrote its --out"
+    else:  # reproduce, list, check-model, animate, plot, recovery: no --check; the arguments parse
+        build_parser().parse_args(words)
+
+
+def _set_items() -> list[tuple[str, str]]:
+    items = {}
+    for page in PAGES:
+        for match in re.finditer(r"--set[ =]+('[^']*'|\"[^\"]*\"|[^\s`]+)", page.read_text()):
+            item = match.group(1).strip("'\"")
+            if "=" in item and not PLACEHOLDER.match(item):
+                items.setdefault(item, page.name)
+    return sorted((where, item) for item, where in items.items())
+
+
+@pytest.mark.parametrize("where, item", _set_items(), ids=[i for _, i in _set_items()])
+def test_every_documented_set_names_a_scenario_field(where, item):
+    from afofc_drake.studies.conditions import check_override
+
+    key, _, value = item.partition("=")
+    if key in ("field", "field.sub") or value == "...":  # the option's own synopsis
+        return
+    check_override(item, where)  # InputError naming a field no scenario has, or a tag no variant has
+
+
+def _spec_examples() -> list[tuple[str, str]]:
+    """(where, text) of every YAML block of the pages that is a study's spec (it has a base)."""
+    found = []
+    for page in PAGES:
+        for block in FENCE.findall(page.read_text()):
+            if re.search(r"^base:", block, re.MULTILINE):
+                found.append((f"{page.name}: spec {len(found)}", block))
+    return found
+
+
+@pytest.mark.parametrize("where, text", _spec_examples(), ids=[w for w, _ in _spec_examples()])
+def test_every_documented_spec_loads_and_checks(where, text, monkeypatch):
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.studies.compare import compare_cases, load_compare_spec
+    from afofc_drake.studies.sweep import expand, sweep_spec_from_text
+    from afofc_drake.studies.tune import check_spec, load_tune_spec
+
+    monkeypatch.chdir(ROOT)
+    if re.search(r"^space:", text, re.MULTILINE):
+        check_spec(load_tune_spec(text=text))
+    elif re.search(r"^controllers:", text, re.MULTILINE):
+        spec = load_compare_spec(text=text)
+        cases, not_applicable = compare_cases(load_scenario(spec.base, spec.set), spec)
+        assert cases and not not_applicable, [r.metrics["message"] for r in not_applicable]
+    else:
+        assert expand(sweep_spec_from_text(text))
+
+
+RESULT_SCENARIOS = sorted(p.relative_to(ROOT) for name in ("scenario.yaml", "best.yaml")
+                          for p in (ROOT / "docs" / "results").rglob(name))
+
+
+def test_the_pages_hold_commands_and_results_to_check():
+    assert len(COMMANDS) > 30 and len(RESULT_SCENARIOS) > 20, (len(COMMANDS), len(RESULT_SCENARIOS))
+
+
+@pytest.mark.parametrize("path", RESULT_SCENARIOS, ids=str)
+def test_every_result_scenario_loads(path):
+    from afofc_drake.scenario import load_scenario
+
+    load_scenario(str(ROOT / path))
