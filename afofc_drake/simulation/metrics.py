@@ -73,7 +73,9 @@ def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound,
     """Where a run sits at its limits: per joint, the share of the steady window (t >= steady_start) that |tau_j|
     spends at the controller's own bound ``joint_bound`` [N m] (NaN where it keeps none), and the warnings: a
     joint at its bound for more than ``AT_BOUND_SHARE`` of that window, and a reference that reaches a joint's
-    position limit (``lower``, ``upper`` [rad]). A run with warnings can still read "ok"."""
+    position limit (``lower``, ``upper`` [rad]; a joint with lower >= upper has none: an exporter's ``<limit
+    lower="0" upper="0">``, as in double_pendulum_simple, reads as [0, 0]). A run with warnings can still read
+    "ok"."""
     bound = np.asarray(joint_bound, dtype=float)
     steady = arrays["t"] >= steady_start
     tau = np.abs(arrays["tau"][steady])
@@ -88,7 +90,7 @@ def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound,
     if q_desired.shape[0]:
         reach_low, reach_high = q_desired.min(axis=0), q_desired.max(axis=0)
         for j in range(q_desired.shape[1]):
-            if reach_low[j] < lower[j] or reach_high[j] > upper[j]:
+            if lower[j] < upper[j] and (reach_low[j] < lower[j] or reach_high[j] > upper[j]):
                 warnings.append(f"the reference takes joint {j + 1} over its position limits: it swings over "
                                 f"[{reach_low[j]:.3g}, {reach_high[j]:.3g}] rad, the joint's range is "
                                 f"[{lower[j]:.3g}, {upper[j]:.3g}] rad")
