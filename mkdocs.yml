@@ -3,6 +3,7 @@ site_description: Adaptive fuzzy output-feedback control of robot manipulators a
 repo_name: afofc_drake
 docs_dir: docs
 strict: true
+use_directory_urls: false  # the built site opens from the file system (site/index.html), not only from a server
 theme:
   name: material
   features: [navigation.sections, content.code.copy]

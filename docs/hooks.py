@@ -6,7 +6,8 @@ KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the comma
 recovery.csv) or ``include`` (a generated
 markdown file, such as compare.md, put in as it is). A missing file fails the build.
 
-``<!-- fields: scenario -->`` is the table of every scenario field, read from the dataclasses themselves, and
+``<!-- fields: scenario -->`` is the table of every scenario field, read from the dataclasses themselves,
+``<!-- fields: log -->`` the arrays of a run's log.npz with their units (``simulation.ARRAY_DOC``), and
 ``<!-- cell: FILE | CONTROLLER | CONDITION -->`` one cell of a compare.csv, for a figure quoted in prose."""
 
 import re
@@ -53,7 +54,15 @@ def _table(match: re.Match) -> str:
     raise ValueError(f"unknown results marker kind {kind!r} (runs, recovery, include)")
 
 
+def _log_arrays_markdown() -> str:
+    from afofc_drake.simulation import ARRAY_DOC
+
+    rows = ["| array | [unit] what |", "|---|---|"] + [f"| `{k}` | {v} |" for k, v in ARRAY_DOC.items()]
+    return "\n".join(rows) + "\n"
+
+
 def on_page_markdown(markdown, page, config, files):
     markdown = markdown.replace("<!-- fields: scenario -->", scenario_fields_markdown())
+    markdown = markdown.replace("<!-- fields: log -->", _log_arrays_markdown())
     markdown = CELL.sub(lambda m: compare_cell(RESULTS / m.group(1), m.group(2).strip(), m.group(3).strip()), markdown)
     return MARKER.sub(_table, markdown)

@@ -4,6 +4,12 @@
     .venv/bin/afofc run paper-state-feedback --out F \\
         --set 'controller=!Python {factory: examples/custom_controller.py:my_pd, params: {kp: [4000], kd: [400]}}'
 
+``error_pd`` is the same law on the slot's error port, which under ``feedback: output`` is the observer's e_hat
+(with gains this high the observer must be faster than the paper's eps = 0.01, which peaks the loop to divergence):
+
+    .venv/bin/afofc run paper-output-feedback --out F --set observer.eps=0.002 \\
+        --set 'controller=!Python {factory: examples/custom_controller.py:error_pd, params: {kp: [4000], kd: [400]}}'
+
 ``my_pd(**params)`` is the factory: it checks its parameters and returns a builder ``add(builder, inputs)``
 that reads the slot's ports (``ControllerInputs``: q, x_desired, and v under state feedback) and returns its
 torque port (``ControllerOutputs``). The same scenario runs from ``afofc run``, ``sweep``, ``tune`` and
@@ -37,6 +43,23 @@ def my_pd(kp: list[float], kd: list[float]):
         builder.Connect(inputs.v, signals.get_input_port(2))
         pd = builder.AddNamedSystem("my_pd", MatrixGain(np.hstack([KP, KD, -KP, -KD])))  # (q_d, q_d', q, q') -> tau
         builder.Connect(signals.get_output_port(), pd.get_input_port())
+        return ControllerOutputs(pd.get_output_port(), np.full(n, np.inf))
+
+    return add
+
+
+def error_pd(kp: list[float], kd: list[float]):
+    """tau = kp e1 + kd e2 on the slot's error e: the measured error under state feedback, the observer's e_hat
+    under output feedback (the slot gives no v then), so the same factory runs under both."""
+    if len(kp) != len(kd):
+        raise InputError(f"kp and kd must have as many entries, got {len(kp)} and {len(kd)}")
+
+    def add(builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
+        """Block error_pd."""
+        n = inputs.num_joints
+        KP, KD = (np.diag(np.broadcast_to(np.asarray(g, dtype=float), (n,))) for g in (kp, kd))
+        pd = builder.AddNamedSystem("error_pd", MatrixGain(np.hstack([KP, KD])))  # (e1, e2) -> tau
+        builder.Connect(inputs.e, pd.get_input_port())
         return ControllerOutputs(pd.get_output_port(), np.full(n, np.inf))
 
     return add

@@ -33,3 +33,17 @@ def test_a_sweep_from_python_writes_its_rows(tmp_path):
     rows = _load("sweep_from_python").main(["--out", str(tmp_path / "sweep"), "--duration", "1", "--workers", "2"])
     assert sorted(r["observer.eps"] for r in rows) == ["0.005", "0.01", "0.02"]
     assert all(r["status"] == "ok" for r in rows), rows
+
+
+def test_a_controller_of_your_own_on_the_error_port_runs_under_output_feedback():
+    from afofc_drake.loop import make_closed_loop_diagram
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation import simulate
+
+    factory = f"{Path(EXAMPLES / 'custom_controller.py')}:error_pd"
+    controller = f"controller=!Python {{factory: '{factory}', params: {{kp: [4000], kd: [400]}}}}"
+    scenario = load_scenario("paper-output-feedback", [controller, "observer.eps=0.002", "duration=2", "steady_start=1"])
+    loop = make_closed_loop_diagram(scenario)
+    assert loop.subsystem("observer") is not None and loop.subsystem("error_pd") is not None  # it reads e_hat
+    result = simulate(loop)
+    assert result.metrics["status"] == "ok" and max(result.metrics["steady_rms_error"]) < 0.005, result.metrics
