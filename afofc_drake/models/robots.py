@@ -73,10 +73,21 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
     else:
         (model,) = parser.AddModelsFromString(urdf_text, "urdf")
     weld_root(plant, model)
+    _free_empty_limits(plant)
     _add_missing_actuators(plant, effort_limits)
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -gravity])
     plant.Finalize()
     return plant
+
+
+def _free_empty_limits(plant: MultibodyPlant) -> None:
+    """A joint whose position range is empty (lower >= upper) has no limits: an exporter's ``<limit lower="0"
+    upper="0">`` (example-robot-data's double pendulums) means none, where Drake would hold the joint at 0 on a
+    discrete plant (a continuous plant ignores limits)."""
+    for index in plant.GetJointIndices():
+        joint = plant.get_mutable_joint(index)
+        if joint.num_positions() == 1 and not joint.position_lower_limits()[0] < joint.position_upper_limits()[0]:
+            joint.set_position_limits([-np.inf], [np.inf])
 
 
 def make_plant(arm: TwoLinkArm = PAPER_ARM, time_step: float = 0.0, approximation: str = "lagged") -> MultibodyPlant:

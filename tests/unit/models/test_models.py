@@ -134,3 +134,14 @@ def test_cli_check_model_exit_codes_and_json(tmp_path, capsys):
     assert main(["check-model", "nope"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "unknown robot 'nope'" in err and "Traceback" not in err
+
+
+def test_a_joint_with_an_empty_range_has_no_limits_and_a_real_range_is_kept():
+    """double_pendulum_simple's URDF writes lower = upper = 0 (no limits): Drake would hold such a joint at 0 on a
+    discrete plant. The UR5's ranges are kept as the file gives them."""
+    from afofc_drake.models.plant_config import LibraryRobot, make_loop_plant
+
+    free = make_loop_plant(LibraryRobot(name="double_pendulum_simple"), time_step=0.001)
+    assert np.all(free.GetPositionLowerLimits() == -np.inf) and np.all(free.GetPositionUpperLimits() == np.inf)
+    ur5 = make_loop_plant(LibraryRobot(name="ur5"))
+    assert np.allclose(ur5.GetPositionUpperLimits(), [6.28, 6.28, 3.14, 6.28, 6.28, 6.28], atol=0.01)
