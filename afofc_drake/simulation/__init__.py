@@ -14,8 +14,9 @@ from afofc_drake.simulation.monitor import (
 )
 from afofc_drake.simulation.run import RunResult, simulate
 from afofc_drake.simulation.simulator import apply_simulator_config, integrator_statistics, make_simulator
+from afofc_drake.simulation.status import RunStatus
 
 __all__ = ["ARRAY_DOC", "DIVERGENCE_BOUND_Q", "DIVERGENCE_BOUND_V", "PeriodCheck", "ProgressReport", "RunMonitor",
-           "RunResult", "SteadyBound",
+           "RunResult", "RunStatus", "SteadyBound",
            "apply_simulator_config", "collect_arrays", "compute_metrics", "integrator_statistics",
            "make_simulator", "simulate"]

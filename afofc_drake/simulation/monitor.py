@@ -11,6 +11,7 @@ from pydrake.systems.framework import EventStatus
 
 from afofc_drake.loop import ClosedLoop
 from afofc_drake.simulation.metrics import steady_rms_lower_bound, steady_samples_at_most, window_worst_rms
+from afofc_drake.simulation.status import RunStatus
 
 # A plant state beyond these is a diverged run (no arm of this project gets near them when it tracks).
 DIVERGENCE_BOUND_Q = 1e3  # [rad] |q_j|
@@ -96,7 +97,7 @@ class RunMonitor:
         self.progress, self.progress_every, self.likely_cause = progress, progress_every, likely_cause
         self.start = time.perf_counter()
         self.next_report = self.start + progress_every
-        self.status, self.message = "ok", ""
+        self.status, self.message = RunStatus.OK, ""
         self.steps = 0
         self.last_report_t, self.last_report_steps = 0.0, 0
         self.window_t, self.window_steps = 0.0, 0  # where the current COLLAPSE_WINDOW of steps began
@@ -107,7 +108,7 @@ class RunMonitor:
             self.steady_start, self.next_bound_look = scenario.steady_start, scenario.steady_start + steady_bound.every
             self.most_samples = steady_samples_at_most(scenario.steady_start, duration, scenario.log_period)
 
-    def stop(self, status: str, message: str):
+    def stop(self, status: RunStatus, message: str):
         self.status, self.message = status, message
         return EventStatus.ReachedTermination(self.diagram, message)
 
@@ -132,23 +133,24 @@ class RunMonitor:
         """The checks, at the context's time: EventStatus.Succeeded(), or a termination with ``status`` set."""
         t = context.get_time()
         if not _state_is_finite(context):
-            return self.stop("failed", f"diverged at t = {t:.4g} s: a state of the loop is not finite")
+            return self.stop(RunStatus.FAILED, f"diverged at t = {t:.4g} s: a state of the loop is not finite")
         x = self.plant.GetPositionsAndVelocities(self.plant.GetMyContextFromRoot(context))
         nq = self.plant.num_positions()
         if np.max(np.abs(x[:nq])) > DIVERGENCE_BOUND_Q or np.max(np.abs(x[nq:])) > DIVERGENCE_BOUND_V:
-            return self.stop("failed", f"diverged at t = {t:.4g} s: the plant state left |q| <= "
-                                       f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
+            return self.stop(RunStatus.FAILED, f"diverged at t = {t:.4g} s: the plant state left |q| <= "
+                                               f"{DIVERGENCE_BOUND_Q:g} rad, |q'| <= {DIVERGENCE_BOUND_V:g} rad/s")
         if self.steps - self.window_steps >= COLLAPSE_WINDOW:
             mean_step = (t - self.window_t) / (self.steps - self.window_steps)
             if mean_step < COLLAPSED_STEP_FRACTION * self.max_step:
-                return self.stop("failed", f"the step collapsed at t = {t:.4g} s: its mean over the last "
-                                           f"{self.steps - self.window_steps} steps was {mean_step:.2g} s, below "
-                                           f"{COLLAPSED_STEP_FRACTION:g} x the maximum step of {self.max_step:g} s")
+                return self.stop(RunStatus.FAILED, f"the step collapsed at t = {t:.4g} s: its mean over the last "
+                                                   f"{self.steps - self.window_steps} steps was {mean_step:.2g} s, "
+                                                   f"below {COLLAPSED_STEP_FRACTION:g} x the maximum step of "
+                                                   f"{self.max_step:g} s")
             self.window_t, self.window_steps = t, self.steps
         now = time.perf_counter()
         if self.wall_budget is not None and now - self.start > self.wall_budget:
-            return self.stop("timeout", f"wall-clock budget of {self.wall_budget:g} s exceeded at t = {t:.4g} s "
-                                        f"of {self.duration:g} s")
+            return self.stop(RunStatus.TIMEOUT, f"wall-clock budget of {self.wall_budget:g} s exceeded at "
+                                                f"t = {t:.4g} s of {self.duration:g} s")
         if self.progress is not None and now >= self.next_report:
             mean_step = (t - self.last_report_t) / max(self.steps - self.last_report_steps, 1)
             self.progress(ProgressReport(t, self.duration, now - self.start, mean_step,
@@ -163,7 +165,7 @@ class RunMonitor:
             start = end - check.window * check.period
             value = window_worst_rms(*logged_error(self.loop, context), start, end)
             if check.decide(p, value):
-                return self.stop("pruned", f"pruned at the end of reference period {p} (t = {end:g} s): the worst "
+                return self.stop(RunStatus.PRUNED, f"pruned at the end of reference period {p} (t = {end:g} s): the worst "
                                            f"joint's RMS error over t in [{start:g}, {end:g}] s was {value:.3g} rad")
         bound = self.steady_bound
         if bound is not None and self.next_bound_look <= t < self.duration:
@@ -171,7 +173,7 @@ class RunMonitor:
             value = steady_rms_lower_bound(*logged_error(self.loop, context), self.steady_start, self.most_samples)
             if value > bound.stop_above:
                 self.lower_bound = value
-                return self.stop("pruned", f"pruned at t = {t:.4g} s: its worst joint's steady RMS error will be at "
+                return self.stop(RunStatus.PRUNED, f"pruned at t = {t:.4g} s: its worst joint's steady RMS error will be at "
                                            f"least {value:.3g} rad, above {bound.stop_above:.3g} rad, whatever the "
                                            "rest of the run gives")
         return self.SUCCEEDED

@@ -20,6 +20,7 @@ from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
+from afofc_drake.simulation.status import RunStatus
 
 
 @dataclasses.dataclass
@@ -30,7 +31,7 @@ class RunResult:
 
     @property
     def ok(self) -> bool:
-        return self.metrics.get("status") == "ok"  # a result without a status is no finished run
+        return self.metrics.get("status") == RunStatus.OK  # a result without a status is no finished run
 
     # Pickled through the scenario's YAML (Drake's SimulatorConfig does not pickle), so a result can
     # travel from a sweep worker to the client.
@@ -97,13 +98,13 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
             simulator.Initialize()
             if scenario.payload.mass > 0:  # the plant changes while the arm moves; no controller is told
                 _advance(simulator, watch, scenario.payload.at_time, chunk, scenario.sampling.period)
-                if watch.status == "ok":
+                if watch.status == RunStatus.OK:
                     add_payload(loop, simulator.get_mutable_context(), scenario.payload)
-            if watch.status == "ok":
+            if watch.status == RunStatus.OK:
                 _advance(simulator, watch, scenario.duration, chunk, scenario.sampling.period)
         except Exception as err:  # noqa: BLE001 (Drake raises RuntimeError, a Python block anything: a failed run is data)
             t = simulator.get_context().get_time()
-            watch.status, watch.message = "failed", f"at t = {t:.4g} s: {' '.join(str(err).split())}"
+            watch.status, watch.message = RunStatus.FAILED, f"at t = {t:.4g} s: {' '.join(str(err).split())}"
     wall = time.perf_counter() - start
     arrays = collect_arrays(loop, simulator.get_context())
     metrics = compute_metrics(arrays, scenario.steady_start)
@@ -135,7 +136,7 @@ def _advance(simulator: Simulator, watch: RunMonitor, to: float, chunk: float | 
         simulator.AdvanceTo(to)
         return
     context = simulator.get_context()
-    while watch.status == "ok" and context.get_time() < to:
+    while watch.status == RunStatus.OK and context.get_time() < to:
         t = context.get_time()
         simulator.AdvanceTo(min(t + chunk, to))
         watch.steps += round((context.get_time() - t) / tick)  # the ticks: a discrete loop's steps

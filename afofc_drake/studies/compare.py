@@ -35,6 +35,7 @@ from afofc_drake.results.files import (
     RUNS_DIR,
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.conditions import check_conditions, check_override, sized_overrides
 from afofc_drake.studies.engine import (
     Case,
@@ -55,7 +56,7 @@ from afofc_drake.validation import InputError
 SPEC_DIR = Path(__file__).parent / "specs"
 TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
 BASE = "tuned-output-feedback"
-NOT_APPLICABLE = "n/a"  # a row's status where the controller or the condition cannot apply to the arm
+NOT_APPLICABLE = RunStatus.NOT_APPLICABLE  # a row's status where the controller or the condition cannot apply
 OVER_BUDGET = "over budget"  # the table's word for a run stopped at its wall budget (status timeout): no failure
 TRACKS = 0.5  # [-] a cell tracks when its worst steady RMS error is below this x the smallest amplitude
 
@@ -139,7 +140,7 @@ def csv_columns(num_joints: int) -> list[str]:
 
 
 def make_row(run: str, controller: str, condition: str, metrics: dict, num_joints: int) -> dict:
-    row = {"run": run, "controller": controller, "condition": condition, "status": metrics.get("status", "failed")}
+    row = {"run": run, "controller": controller, "condition": condition, "status": metrics.get("status", RunStatus.FAILED)}
     for name, key in KEYS:
         for j, value in enumerate(joint_values(metrics, key, num_joints)):
             row[f"{name}_q{j + 1}"] = f"{value:.6g}"
@@ -196,7 +197,7 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
             save_result(outcome["result"], folder / RUNS_DIR / slug[case.run])
         rows.append(make_row(case.run, case.values["controller"], case.values["condition"], outcome["metrics"], n))
         if progress:
-            progress.update(case.run, outcome["metrics"].get("status", "failed"))
+            progress.update(case.run, outcome["metrics"].get("status", RunStatus.FAILED))
 
     with engine(client, workers, scheduler, needed=bool(todo)) as running:
         budgets = {controller: run_timeout for controller in spec.controllers}
@@ -235,13 +236,13 @@ def _budgets(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile,
         on_done(same, outcome)
         wall = outcome["task_wall_s"]
     else:
-        done = [r for r in rows.rows if r["status"] == "ok" and r["condition"] == "nominal"]
+        done = [r for r in rows.rows if r["status"] == RunStatus.OK and r["condition"] == "nominal"]
         wall = outcome_of(submit(client, base))["task_wall_s"] if not done else min(float(r["wall_time_s"]) for r in done)
     base_budget = wall_budget(wall, spec.wall_budget_factor, spec.min_wall_budget)
     nominals = [case for case in todo if case.values["condition"] == "nominal" and case.run not in rows.done]
     run_cases(nominals, on_done, client, base_budget, keep_result=True)
     walls = {r["controller"]: float(r["wall_time_s"]) for r in rows.rows
-             if r["condition"] == "nominal" and r["status"] == "ok"}
+             if r["condition"] == "nominal" and r["status"] == RunStatus.OK}
     return {k: wall_budget(walls[k], spec.wall_budget_factor, spec.min_wall_budget) if k in walls else base_budget
             for k in spec.controllers}
 
@@ -263,7 +264,7 @@ def _num_joints(rows: list["CompareRow"]) -> int:
 
 def _worst(metrics: dict) -> float:
     values = list(metrics.get("steady_rms_error", [float("nan")]))
-    return max(values) if metrics.get("status") == "ok" and all(np.isfinite(values)) else float("inf")
+    return max(values) if metrics.get("status") == RunStatus.OK and all(np.isfinite(values)) else float("inf")
 
 
 def compare_table(rows: list[CompareRow], track_limit: float = math.inf) -> str:
@@ -283,9 +284,9 @@ def compare_table(rows: list[CompareRow], track_limit: float = math.inf) -> str:
         cells = []
         for c in conditions:
             m = cell[(k, c)]
-            if m.get("status") != "ok":
-                status = m.get("status", "failed")
-                cells.append(OVER_BUDGET if status == "timeout" else status)
+            if m.get("status") != RunStatus.OK:
+                status = m.get("status", RunStatus.FAILED)
+                cells.append(OVER_BUDGET if status == RunStatus.TIMEOUT else str(status))
                 continue
             text = f"{_worst(m):.2g} ({max(m['peak_applied_torque']):.3g})"
             cells.append(f"**{text}**" if best.get(c) == k else text)

@@ -29,6 +29,7 @@ from pydrake.common.yaml import yaml_load, yaml_load_typed
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import Scenario, dump_scenario
 from afofc_drake.scenario.loading import explain
+from afofc_drake.simulation.status import RunStatus
 from afofc_drake.validation import InputError, yaml_syntax_error
 
 
@@ -148,7 +149,7 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
         result = simulate(scenario, wall_budget=run_timeout, period_check=check, steady_bound=bound)
         out = {"metrics": result.metrics, "result": result if keep_result else None}
     except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
-        out = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None}
+        out = {"metrics": {"status": RunStatus.FAILED, "message": one_line(err)}, "result": None}
     out["task_wall_s"] = time.perf_counter() - start
     return out
 
@@ -321,7 +322,7 @@ def outcome_of(future) -> dict:
     try:
         outcome = future.result()
     except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
-        outcome = {"metrics": {"status": "failed", "message": one_line(err)}, "result": None,
+        outcome = {"metrics": {"status": RunStatus.FAILED, "message": one_line(err)}, "result": None,
                    "task_wall_s": float("nan")}
     future.release()
     return outcome

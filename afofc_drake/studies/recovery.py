@@ -12,7 +12,7 @@ from afofc_drake.pages.report import csv_page
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.simulation import RunResult
+from afofc_drake.simulation import RunResult, RunStatus
 from afofc_drake.studies.engine import Case, Progress, RunsNotFinished, engine, run_cases
 
 
@@ -80,7 +80,7 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
 
     def on_done(case, outcome):
         result, m = outcome["result"], outcome["metrics"]
-        status = m.get("status", "failed")
+        status = m.get("status", RunStatus.FAILED)
         if result is None or not result.ok:
             failed.append(f"{case.run} {status} ({m.get('message', '')})")
         else:

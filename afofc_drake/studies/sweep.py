@@ -26,6 +26,7 @@ from afofc_drake.pages.plots import plot_sweep
 from afofc_drake.pages.report import csv_page, write_page
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
 from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.engine import (
     Case,
     Progress,
@@ -159,7 +160,7 @@ def csv_columns(fields: list[str], num_joints: int) -> list[str]:
 
 
 def make_row(case: Case, metrics: dict, num_joints: int) -> dict:
-    row = {"run": case.run, **case.values, "status": metrics.get("status", "failed"),
+    row = {"run": case.run, **case.values, "status": metrics.get("status", RunStatus.FAILED),
            "message": metrics.get("message", "")}
     for name, key in (("steady_rms", "steady_rms_error"), ("max_error", "max_error"), ("peak_torque", "peak_torque")):
         for j, value in enumerate(joint_values(metrics, key, num_joints)):

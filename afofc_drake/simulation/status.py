@@ -1,0 +1,18 @@
+"""The status words of a run and of a study's row, defined once. A ``RunStatus`` is a ``str`` (its value), so
+that metrics.json, the CSVs and Optuna's user attributes hold the same words as before, and a status read back
+from a file compares equal to its member (``RunStatus.OK == "ok"``)."""
+
+import enum
+
+
+class RunStatus(str, enum.Enum):
+    OK = "ok"  # the run reached its duration
+    FAILED = "failed"  # diverged, its step collapsed, Drake's integrator gave up, or an exception (its message says)
+    TIMEOUT = "timeout"  # stopped at its wall-clock budget: slow, not wrong
+    PRUNED = "pruned"  # stopped by a study that found it hopeless (a tune's pruner or bound)
+    CANCELLED = "cancelled"  # a tune's run never finished: its trial was pruned or stopped first
+    INFEASIBLE = "infeasible"  # a tune's trial that finished over an effort or torque limit
+    NOT_APPLICABLE = "n/a"  # a compare row whose controller or condition cannot apply to the arm
+
+    def __str__(self) -> str:  # the word itself in f-strings and CSV cells, on every Python version
+        return self.value
