@@ -201,3 +201,18 @@ def test_ctrl_c_or_sigterm_stops_a_study_within_seconds_with_one_line_and_it_res
     assert 2 <= len(kept) < 8
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "2"]) == 0
     assert len(read_rows(out / SWEEP_CSV)) == 8
+
+
+def test_check_lists_every_run_and_runs_nothing(tmp_path, capsys):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: paper-state-feedback\nset: [duration=1, steady_start=0.5]\n"
+                    "grid: {observer.eps: [0.01, 0.02]}\nrandom: {samples: 2, seed: 0, fields: "
+                    "{plant.m2: {uniform: [3.0, 5.0]}}}\n")
+    out = tmp_path / "sweep"
+    assert main(["sweep", str(spec), "--out", str(out), "--check"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith(f"--check: everything loads and checks; would run 4 runs into {out}/")
+    assert [line.split()[0] for line in lines[1:5]] == ["run-0000", "run-0001", "run-0002", "run-0003"], lines
+    assert "observer.eps=0.01, plant.m2=" in lines[1] and lines[-1] == "(nothing ran)" and not out.exists()
+    spec.write_text("base: paper-state-feedback\ngrid: {observer.eps: [0.01, -1]}\n")
+    assert main(["sweep", str(spec), "--out", str(out), "--check"]) == 2  # a bad case is bad input, as without
