@@ -55,7 +55,7 @@ def main() -> int:
     args = parser.parse_args()
     afofc = [sys.executable, "-m", "afofc_drake.cli"]
     with tempfile.TemporaryDirectory() as tmp:
-        # Each comparison as a user runs it: its default per-run budget, derived from the base run's wall time.
+        # Each comparison as a user runs it: its default per-run budgets, from each controller's nominal run.
         studies = (["reproduce", "--out", f"{tmp}/reproduce"],
                    ["compare", "--out", f"{tmp}/compare"],
                    ["compare", "--base", "ur5-output-feedback", "--out", f"{tmp}/compare-ur5"])

@@ -170,8 +170,8 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
                 run_timeout: float | None = None) -> tuple[list["CompareRow"], CompareTraces]:
     """Run every case of ``spec`` (default: ``default_spec(base)``) on ``base`` (default: the spec's base, with its
     ``set``) not yet in ``folder``'s compare.csv, appending each row as it finishes; then write the page. A run
-    past its wall budget (``run_timeout`` [s], else ``spec.wall_budget_factor`` x the base run's wall time, at
-    least ``spec.min_wall_budget``) is a row with status timeout. Returns every row and the traced runs."""
+    past its wall budget (``run_timeout`` [s], else its controller's, ``_budgets``) is a row with status timeout.
+    Returns every row and the traced runs."""
     if spec is None:
         spec = load_compare_spec(default_spec(base or load_scenario(BASE)))
     base = base if base is not None else load_scenario(spec.base)
