@@ -22,11 +22,11 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort, TriggerType
 from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Multiplexer, VectorLogSink, ZeroOrderHold
 
 from afofc_drake.diagrams.actuation import add_actuation
-from afofc_drake.diagrams.controllers import ControllerInputs, add_controller
+from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
 from afofc_drake.diagrams.controllers.slot import add_error_source
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.sensing import add_sensing
@@ -87,6 +87,73 @@ class ClosedLoop:
                 system.set_initial_values(root_context)
 
 
+@dataclasses.dataclass
+class ArmParts:
+    """The arm's side of a loop: the plant, its sensing and (state feedback) its sampled velocity."""
+
+    plant: object  # MultibodyPlant
+    torque_input: object  # InputPort (n) [N m]: the torque the plant receives, in velocity order
+    state: OutputPort  # (2n) the plant's (q, q')
+    q: OutputPort  # (n) [rad] measured q
+    v: OutputPort | None  # (n) [rad/s] the plant's q', sampled: state feedback only
+    held_initial_values: dict[str, np.ndarray]
+
+
+def add_arm_parts(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
+    """The plant (continuous, or discrete on the controller's clock), its sensing and, under state feedback, its
+    sampled velocity: the blocks a controller reads from, shared by the in-process loop and the arm process."""
+    clock = scenario.sampling
+    added = add_plant(builder, scenario.plant, home=scenario.home,
+                      time_step=clock.period if clock.plant == "discrete" else 0.0,
+                      approximation=clock.discrete_approximation)
+    plant = added.plant
+    n = plant.num_velocities()
+    h = clock.period
+    state = plant.get_state_output_port()
+    q_port, held_initial_values = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
+    v_port = None
+    if scenario.feedback == "state":
+        velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
+        builder.Connect(state, velocity_sensor.get_input_port())
+        v_port = held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
+    return ArmParts(plant, added.torque_input, state, q_port, v_port, held_initial_values)
+
+
+def add_loop_reference(builder: DiagramBuilder, scenario: Scenario, num_joints: int):
+    """The reference block ``reference`` (the one place a loop builds it; its ports x_desired, a_desired,
+    q_desired, v_desired). Sampled, it is exact at every tick and held, so the controller reads it directly."""
+    h = scenario.sampling.period
+    # A discrete plant reads its torque before the tick's updates, so what feeds it gives this tick's values then
+    # (docs: the tick's order).
+    discrete = h > 0 and scenario.sampling.plant == "discrete"
+    return builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, num_joints, sample_period=h,
+                                                                     read_before_update=discrete))
+
+
+def add_controller_parts(builder: DiagramBuilder, scenario: Scenario, plant, q_port: OutputPort,
+                         v_port: OutputPort | None, reference) -> ControllerOutputs:
+    """The error source (measured e, or the observer's e_hat) and the controller slot's occupant, reading the
+    measured q (and v), and the reference's x_desired, a C++ port. ``plant`` is the model the controller may use
+    for its sizing; it need not be in ``builder`` (the controller process has no plant)."""
+    n = plant.num_velocities()
+    h = scenario.sampling.period
+    x_desired = reference.GetOutputPort("x_desired")
+    e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
+    inputs = ControllerInputs(q_port, x_desired, reference.GetOutputPort("a_desired"), e_port, v_port,
+                              scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
+                              plant_effort_limits(scenario.plant), h, n)
+    return add_controller(builder, scenario.controller, inputs)
+
+
+def add_logged_reference(builder: DiagramBuilder, scenario: Scenario, reference, num_joints: int):
+    """The block whose q_desired, v_desired the loggers record: ``reference`` itself, or, when the logs fall
+    between ticks (where the sampled reference is exact only at the ticks), its closed form."""
+    h = scenario.sampling.period
+    if h > 0 and not divides(h, scenario.log_period):
+        return builder.AddNamedSystem("reference_closed_form", ClosedFormReference(scenario.reference, num_joints))
+    return reference
+
+
 def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:
     """Build the loop of ``scenario`` (``feedback`` overrides ``scenario.feedback``), checked first (once: a
     loaded scenario was checked on its way in) so that a bad field is an InputError before any block is added.
@@ -95,43 +162,17 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         scenario = dataclasses.replace(scenario, feedback=feedback)
     validate_scenario(scenario)
     builder = DiagramBuilder()
-    clock = scenario.sampling
-    added = add_plant(builder, scenario.plant, home=scenario.home,
-                      time_step=clock.period if clock.plant == "discrete" else 0.0,
-                      approximation=clock.discrete_approximation)
-    plant = added.plant
-    n = plant.num_velocities()
-    h = scenario.sampling.period
-    # A discrete plant reads its torque before the tick's updates, so what feeds it gives this tick's values then
-    # (docs: the tick's order).
-    discrete = h > 0 and clock.plant == "discrete"
-    # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
-    reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n, sample_period=h,
-                                                                          read_before_update=discrete))
-    state = plant.get_state_output_port()
-    q_port, held_initial_values = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
-    v_port = None
-    if scenario.feedback == "state":
-        velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
-        builder.Connect(state, velocity_sensor.get_input_port())
-        v_port = _held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
-    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
-    x_desired = reference.GetOutputPort("x_desired")
-    e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
-    inputs = ControllerInputs(q_port, x_desired, reference.GetOutputPort("a_desired"), e_port, v_port,
-                              scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
-                              plant_effort_limits(scenario.plant), h, n)
-    controller = add_controller(builder, scenario.controller, inputs)
+    arm = add_arm_parts(builder, scenario)
+    plant, n = arm.plant, arm.plant.num_velocities()
+    reference = add_loop_reference(builder, scenario, n)
+    controller = add_controller_parts(builder, scenario, plant, arm.q, arm.v, reference)
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
-                            added.torque_input, scenario.friction)
+                            arm.torque_input, scenario.friction)
 
-    logged_reference = reference
-    if h > 0 and not divides(h, scenario.log_period):
-        # Logs between ticks: the sampled reference is exact only at the ticks, the closed form at any time.
-        logged_reference = builder.AddNamedSystem("reference_closed_form", ClosedFormReference(scenario.reference, n))
+    logged_reference = add_logged_reference(builder, scenario, reference, n)
     sources = {
-        "state": state,
-        "q_measured": q_port,
+        "state": arm.state,
+        "q_measured": arm.q,
         "q_desired": logged_reference.GetOutputPort("q_desired"),
         "v_desired": logged_reference.GetOutputPort("v_desired"),
         "tau": controller.tau,
@@ -139,30 +180,35 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     }
     if applied is not controller.tau:  # an actuator limit or a disturbance sits between
         sources["tau_applied"] = applied
-    unknown = set(sources) - set(LOGGED_SIGNALS)
-    assert not unknown, f"signals without a LOGGED_SIGNALS entry: {unknown}"
-    logger, logged_rows = _log(builder, sources, scenario.log_period)
+    logger, logged_rows = log_signals(builder, sources, scenario.log_period)
     diagram = builder.Build()
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
-                      held_initial_values, scenario)
+                      arm.held_initial_values, scenario)
 
 
-def _log(builder: DiagramBuilder, sources: dict, period: float) -> tuple[VectorLogSink, dict[str, slice]]:
+def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:
     """One logger ("log") of every source port, stacked by a Multiplexer ("logged_signals"): one periodic event a
-    publish instead of one a signal (each leaf's events cost a little at every tick of a discrete loop)."""
+    publish instead of one a signal (each leaf's events cost a little at every tick of a discrete loop).
+    ``period`` None: a logger that records only when forced (``ForcedPublish``), as a process whose inputs arrive
+    between its steps calls it once they have."""
+    unknown = set(sources) - set(LOGGED_SIGNALS)
+    assert not unknown, f"signals without a LOGGED_SIGNALS entry: {unknown}"
     sizes = [port.size() for port in sources.values()]
     stack = builder.AddNamedSystem("logged_signals", Multiplexer(sizes))
     for i, port in enumerate(sources.values()):
         builder.Connect(port, stack.get_input_port(i))
-    logger = LogVectorOutput(stack.get_output_port(), builder, publish_period=period)
+    if period is None:
+        logger = LogVectorOutput(stack.get_output_port(), builder, publish_triggers={TriggerType.kForced})
+    else:
+        logger = LogVectorOutput(stack.get_output_port(), builder, publish_period=period)
     logger.set_name("log")
     ends = np.cumsum(sizes)
     return logger, {name: slice(end - size, end) for name, size, end in zip(sources, sizes, ends)}
 
 
-def _held(builder: DiagramBuilder, name: str, port, period: float):
+def held(builder: DiagramBuilder, name: str, port, period: float):
     """``port`` itself for a continuous controller; sampled every ``period`` and held (ZeroOrderHold) otherwise."""
     if period == 0:
         return port

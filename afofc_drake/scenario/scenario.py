@@ -16,6 +16,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ControllerConfig, Fuzzy
+from afofc_drake.diagrams.drivers import DriverConfig, Iiwa
 from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
@@ -65,6 +66,9 @@ class Scenario:
     friction: FrictionConfig = dataclasses.field(default_factory=FrictionConfig)
     payload: PayloadConfig = dataclasses.field(default_factory=PayloadConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
+    # !Iiwa {...} (the default type) or !Panda {...}: the messages `afofc arm` and `afofc control` exchange, and
+    # what the simulated arm's driver adds (diagrams.drivers); the in-process loop does not read it
+    driver: DriverConfig = dataclasses.field(default_factory=Iiwa)
 
     @property
     def num_joints(self) -> int:
@@ -180,6 +184,9 @@ def _check(s: Scenario) -> None:
         raise InputError(f"payload.offset must have 3 entries (x, y, z in the last link's frame), got "
                          f"{len(s.payload.offset)}")
     require_finite("payload.offset", s.payload.offset)
+    if not isinstance(s.driver, typing.get_args(DriverConfig)):
+        raise InputError(f"driver must be an !Iiwa or a !Panda, got {type(s.driver).__name__}")
+    s.driver.validate(n, "driver")
     c = s.simulator
     if c.integration_scheme not in INTEGRATION_SCHEMES:
         raise InputError(f"simulator.integration_scheme must be one of {INTEGRATION_SCHEMES}, got {c.integration_scheme!r}")

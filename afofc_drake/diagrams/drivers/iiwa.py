@@ -1,0 +1,80 @@
+"""``driver: !Iiwa {...}``: the KUKA iiwa's LCM messages (lcmt_iiwa_status / lcmt_iiwa_command), torque mode.
+
+As drake-iiwa-driver and Drake's ``SimIiwaDriver`` in torque mode: the arm publishes lcmt_iiwa_status every tick
+(``IiwaStatusSender``) and applies lcmt_iiwa_command's ``joint_torque`` (``IiwaCommandReceiver``, kTorqueOnly), to
+which it adds gravity compensation. The command's ``joint_position`` is read by the real driver (it must be the
+measured q in torque mode); the simulated arm checks only its size.
+"""
+
+
+import dataclasses
+
+import numpy as np
+from drake import lcmt_iiwa_command, lcmt_iiwa_status
+from pydrake.lcm import DrakeLcmInterface
+from pydrake.manipulation import IiwaCommandReceiver, IiwaControlMode, IiwaStatusSender
+from pydrake.systems.framework import DiagramBuilder, TriggerType
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+
+from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings
+
+
+@dataclasses.dataclass
+class Iiwa(DriverSettings):
+    """The iiwa's messages (any num_joints: the messages carry it)."""
+
+    status_channel: str = "IIWA_STATUS"
+    command_channel: str = "IIWA_COMMAND"
+
+    STATUS_TYPE = lcmt_iiwa_status
+    COMMAND_TYPE = lcmt_iiwa_command
+    torque_rate_limit = float("inf")  # [N m/s] none
+
+    def validate(self, num_joints: int, prefix: str = "driver") -> None:
+        self.validate_common(prefix)
+
+    @staticmethod
+    def status_fields(message) -> tuple[np.ndarray, np.ndarray, int]:
+        """(q measured [rad], q' [rad/s], num_joints) of a decoded status."""
+        return np.asarray(message.joint_position_measured), np.asarray(message.joint_velocity_estimated), \
+            message.num_joints
+
+    @staticmethod
+    def command(utime: int, q: np.ndarray, tau: np.ndarray):
+        """The command answering the status of ``utime``: its utime echoed, the measured q, the torque."""
+        message = lcmt_iiwa_command()
+        message.utime = utime
+        message.num_joints = len(q)
+        message.joint_position = list(q)
+        message.num_torques = len(tau)
+        message.joint_torque = list(tau)
+        return message
+
+    @staticmethod
+    def command_fields(message) -> tuple[int, np.ndarray, list[int]]:
+        """(utime, torque, the sizes it declares) of a decoded command."""
+        return message.utime, np.asarray(message.joint_torque, dtype=float), \
+            [message.num_torques, message.num_joints, len(message.joint_position)]
+
+
+def add_iiwa_driver(config: Iiwa, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
+                    num_joints: int) -> DriverPorts:
+    """Blocks ``command_subscriber`` (on ``lcm``, the arm's validated commands), ``command_receiver``,
+    ``status_sender`` and ``status_publisher`` (on ``status_lcm``)."""
+    add = builder.AddNamedSystem
+    subscriber = add("command_subscriber", LcmSubscriberSystem.Make(
+        channel=config.command_channel, lcm_type=lcmt_iiwa_command, lcm=lcm, use_cpp_serializer=True))
+    receiver = add("command_receiver", IiwaCommandReceiver(num_joints=num_joints,
+                                                          control_mode=IiwaControlMode.kTorqueOnly))
+    builder.Connect(subscriber.get_output_port(), receiver.get_input_port(0))
+    sender = add("status_sender", IiwaStatusSender(num_joints=num_joints))
+    publisher = add("status_publisher", LcmPublisherSystem.Make(
+        channel=config.status_channel, lcm_type=lcmt_iiwa_status, lcm=status_lcm,
+        publish_triggers={TriggerType.kForced}, use_cpp_serializer=True))  # the arm publishes at its ticks
+    builder.Connect(sender.get_output_port(), publisher.get_input_port())
+    inputs = {"position_measured": [sender.GetInputPort("position_measured"), sender.GetInputPort("position_commanded"),
+                                    receiver.GetInputPort("position_measured")],
+              "velocity": [sender.GetInputPort("velocity_estimated")],
+              "torque_commanded": [sender.GetInputPort("torque_commanded")],
+              "torque_measured": [sender.GetInputPort("torque_measured")]}
+    return DriverPorts(receiver.GetOutputPort("torque"), inputs, subscriber, publisher)

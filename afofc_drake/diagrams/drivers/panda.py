@@ -1,0 +1,81 @@
+"""``driver: !Panda {...}``: the Franka Panda's LCM messages (lcmt_panda_status / lcmt_panda_command), torque mode.
+
+As drake-franka-driver in torque mode: the arm publishes lcmt_panda_status every tick (``PandaStatusSender``) and
+applies lcmt_panda_command's ``joint_torque`` (``PandaCommandReceiver``, kTorque), limiting its rate of change as
+libfranka does (``torque_rate_limit``, on the command before the gravity compensation the arm adds, as libfranka's
+tau_J_d excludes gravity).
+"""
+
+
+import dataclasses
+
+import numpy as np
+from drake import lcmt_panda_command, lcmt_panda_status
+from pydrake.lcm import DrakeLcmInterface
+from pydrake.manipulation import PandaCommandReceiver, PandaControlMode, PandaStatusSender
+from pydrake.systems.framework import DiagramBuilder, TriggerType
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+
+from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings
+from afofc_drake.validation import require_positive
+
+
+@dataclasses.dataclass
+class Panda(DriverSettings):
+    """The Panda's messages (any num_joints: the messages carry it)."""
+
+    status_channel: str = "PANDA_STATUS"
+    command_channel: str = "PANDA_COMMAND"
+    torque_rate_limit: float = 1000.0  # [N m/s] the largest change of the commanded torque a second (libfranka's)
+
+    STATUS_TYPE = lcmt_panda_status
+    COMMAND_TYPE = lcmt_panda_command
+
+    def validate(self, num_joints: int, prefix: str = "driver") -> None:
+        self.validate_common(prefix)
+        require_positive(f"{prefix}.torque_rate_limit", self.torque_rate_limit)
+
+    @staticmethod
+    def status_fields(message) -> tuple[np.ndarray, np.ndarray, int]:
+        return np.asarray(message.joint_position), np.asarray(message.joint_velocity), message.num_joints
+
+    @staticmethod
+    def command(utime: int, q: np.ndarray, tau: np.ndarray):
+        message = lcmt_panda_command()
+        message.utime = utime
+        message.num_joint_position = 0
+        message.joint_position = []
+        message.num_joint_velocity = 0
+        message.joint_velocity = []
+        message.num_joint_torque = len(tau)
+        message.joint_torque = list(tau)
+        message.control_mode_expected = int(PandaControlMode.kTorque)
+        return message
+
+    @staticmethod
+    def command_fields(message) -> tuple[int, np.ndarray, list[int]]:
+        return message.utime, np.asarray(message.joint_torque, dtype=float), \
+            [message.num_joint_torque, len(message.joint_torque)]
+
+
+def add_panda_driver(config: Panda, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
+                     num_joints: int) -> DriverPorts:
+    """Blocks ``command_subscriber`` (on ``lcm``, the arm's validated commands), ``command_receiver``,
+    ``status_sender`` and ``status_publisher`` (on ``status_lcm``)."""
+    add = builder.AddNamedSystem
+    subscriber = add("command_subscriber", LcmSubscriberSystem.Make(
+        channel=config.command_channel, lcm_type=lcmt_panda_command, lcm=lcm, use_cpp_serializer=True))
+    receiver = add("command_receiver", PandaCommandReceiver(num_joints=num_joints,
+                                                           control_mode=PandaControlMode.kTorque))
+    builder.Connect(subscriber.get_output_port(), receiver.get_input_port(0))
+    sender = add("status_sender", PandaStatusSender(num_joints=num_joints))
+    publisher = add("status_publisher", LcmPublisherSystem.Make(
+        channel=config.status_channel, lcm_type=lcmt_panda_status, lcm=status_lcm,
+        publish_triggers={TriggerType.kForced}, use_cpp_serializer=True))  # the arm publishes at its ticks
+    builder.Connect(sender.get_output_port(), publisher.get_input_port())
+    inputs = {"position_measured": [sender.GetInputPort("position_measured"),
+                                    receiver.GetInputPort("position_measured")],
+              "velocity": [sender.GetInputPort("velocity_measured")],
+              "torque_commanded": [sender.GetInputPort("torque_commanded")],
+              "torque_measured": [sender.GetInputPort("torque_measured")]}
+    return DriverPorts(receiver.GetOutputPort("torque"), inputs, subscriber, publisher)

@@ -1,0 +1,134 @@
+"""The loop split at the process boundary, the arm's side: the simulated arm as hardware.
+
+    LCM command ─► [the arm process validates it] ─► command_subscriber ─► command_receiver ─► guard ─┐
+    LCM status  ◄── status_publisher ◄── status_sender ◄── encoder q, q', torques                     │
+                                                                                                    ▼
+        plant (discrete, on the controller's clock) ◄── actuation (limit, disturbance, friction) ◄──┘
+
+The plant, its sensing and its actuation are the in-process loop's own parts (``closed_loop.add_arm_parts``,
+``diagrams.actuation``); the driver (``diagrams.drivers``) replaces the controller: the command's torque, rate
+limited (``!Panda``), plus gravity compensation (``driver.gravity_compensation``), or the fault brake. The arm
+never runs the controller. It logs the reference only for its folder's metrics (the same block the controller
+runs, so that its tracking error is the in-process loop's).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.lcm import DrakeLcmInterface
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import VectorLogSink
+
+from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
+from afofc_drake.diagrams.drivers import DriverConfig, add_driver
+from afofc_drake.loop.closed_loop import (
+    add_arm_parts,
+    add_logged_reference,
+    add_loop_reference,
+    log_signals,
+)
+from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
+from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.systems.driver_guard import DriverGuard
+from afofc_drake.systems.law_with_state import set_held_values
+from afofc_drake.validation import InputError
+
+
+@dataclasses.dataclass
+class ArmLoop:
+    """A built arm: its diagram, the blocks its process drives, its logger (forced publish only)."""
+
+    diagram: Diagram
+    logger: VectorLogSink
+    logged_rows: dict[str, slice]
+    scenario: Scenario
+    driver: DriverConfig
+    num_joints: int
+    effort_limits: np.ndarray  # (n) [N m] the clamp of every command (inf: none)
+    held_initial_values: dict[str, np.ndarray]
+    gravity_model: MultibodyPlant | None = None  # kept alive for the gravity compensation
+
+    @property
+    def feedback(self) -> str:
+        return self.scenario.feedback
+
+    def subsystem(self, name: str):
+        return self.diagram.GetSubsystemByName(name)
+
+    def signal_logs(self, root_context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """(sample times (T) [s], signal name -> its samples (T, size)), as ``ClosedLoop.signal_logs``."""
+        log = self.logger.FindLog(root_context)
+        data = log.data()
+        return log.sample_times(), {name: data[rows].T for name, rows in self.logged_rows.items()}
+
+    def set_initial_values(self, root_context) -> None:
+        set_held_values(self.diagram, self.held_initial_values, root_context)
+        for system in self.diagram.GetSystems():
+            if hasattr(system, "set_initial_values"):
+                system.set_initial_values(root_context)
+
+
+def require_discrete(scenario: Scenario, who: str) -> None:
+    s = scenario.sampling
+    if not (s.period > 0 and s.plant == "discrete"):
+        raise InputError(f"{who} runs the discrete form: set sampling.period (e.g. 0.001) and sampling.plant=discrete "
+                         f"(got period {s.period:g}, plant {s.plant})")
+
+
+def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface) -> ArmLoop:
+    """The arm of ``scenario`` (its discrete form). ``lcm``: the bus of the validated commands (the arm process
+    republishes on it each command it accepts); ``status_lcm``: where the status goes (the controller's bus)."""
+    validate_scenario(scenario)
+    require_discrete(scenario, "the arm")
+    h = scenario.sampling.period
+    builder = DiagramBuilder()
+    arm = add_arm_parts(builder, scenario)
+    plant, n = arm.plant, arm.plant.num_velocities()
+    config = scenario.driver
+    driver = add_driver(config, builder, lcm, status_lcm, n)
+    guard = builder.AddNamedSystem("driver_guard", DriverGuard(n, h, config.torque_rate_limit,
+                                                               config.gravity_compensation, config.brake_damping))
+    builder.Connect(driver.commanded_torque, guard.command_port)
+    builder.Connect(arm.state, guard.state_port)
+    builder.ExportInput(guard.fault_port, "fault")
+    gravity_model = None
+    if config.gravity_compensation:  # as SimIiwaDriver: InverseDynamics in gravity-compensation mode on a model
+        gravity_model = make_loop_plant(scenario.plant)
+        gravity = builder.AddNamedSystem("gravity_compensation", InverseDynamics(
+            plant=gravity_model, mode=InverseDynamics.InverseDynamicsMode.kGravityCompensation))
+        builder.Connect(arm.state, gravity.get_input_port_estimated_state())
+        builder.Connect(gravity.get_output_port_generalized_force(), guard.gravity_port)
+    tau = guard.get_output_port()
+    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, tau, plant,
+                            arm.torque_input, scenario.friction)
+    signals = {"position_measured": arm.q, "torque_commanded": driver.commanded_torque, "torque_measured": applied,
+               "velocity": arm.v if arm.v is not None else _velocity(builder, arm.state, n)}
+    for name, port in signals.items():
+        for status_input in driver.status_inputs[name]:
+            builder.Connect(port, status_input)
+    reference = add_loop_reference(builder, scenario, n)
+    logged_reference = add_logged_reference(builder, scenario, reference, n)
+    sources = {"state": arm.state, "q_measured": arm.q, "q_desired": logged_reference.GetOutputPort("q_desired"),
+               "v_desired": logged_reference.GetOutputPort("v_desired"), "tau": driver.commanded_torque,
+               "tau_applied": applied}
+    logger, logged_rows = log_signals(builder, sources, None)
+    diagram = builder.Build()
+    diagram.set_name("afofc_arm")
+    limits = actuator_limits(scenario.actuation, scenario.plant)
+    effort = plant_effort_limits(scenario.plant) if limits is None else np.minimum(limits,
+                                                                                   plant_effort_limits(scenario.plant))
+    return ArmLoop(diagram, logger, logged_rows, scenario, config, n, np.asarray(effort, dtype=float),
+                   arm.held_initial_values, gravity_model)
+
+
+def _velocity(builder: DiagramBuilder, state, n: int):
+    """The plant's q' (the status' velocity under output feedback, where no controller block reads it)."""
+    from pydrake.systems.primitives import MatrixGain
+
+    gain = builder.AddNamedSystem("status_velocity", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
+    builder.Connect(state, gain.get_input_port())
+    return gain.get_output_port()

@@ -1,0 +1,262 @@
+"""``afofc arm``: the simulated arm as hardware, paced by the wall clock or in lock-step with its controller.
+
+Every tick k (t_k = k h): publish the status (the encoder's q at t_k, q', the torques), take the latest valid
+command, check its age (the watchdog), and step the arm to t_k+1 with it. A command is accepted only if it decodes,
+has num_joints torques, all finite, and names a tick that has come and is newer than the last one accepted; a torque
+beyond the effort limit is clamped. Each rejection is counted by its reason, and never reaches the plant: the
+accepted command is republished on the arm's own in-process bus, which is all the diagram's subscriber hears.
+
+Before its first command the arm holds t = 0 and republishes that status (the start guard, as the iiwa driver
+waits for its controller). A fault (watchdog: the latest command is older than ``driver.watchdog_age``) zeroes the
+command and brakes the joints (``DriverGuard``) for ``driver.brake_time``, then the arm stops with the fault's exit
+code (``FAULT_EXIT_CODES``).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+from pydrake.lcm import DrakeLcm
+
+from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
+from afofc_drake.scenario import Scenario
+from afofc_drake.simulation.lcm_common import tick_of
+from afofc_drake.simulation.logs import collect_arrays
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags
+from afofc_drake.simulation.run import RunResult
+from afofc_drake.simulation.simulator import make_simulator
+
+FAULT_EXIT_CODES = {"watchdog": 3, "no_controller": 4}  # the arm's exit code names its fault
+REJECTIONS = ("undecodable", "wrong_num_joints", "not_finite", "future_tick", "stale")
+PACES = ("lockstep", "realtime")
+
+
+class ArmProcess:
+    """One arm: its diagram, simulator and the command bookkeeping; the pacing loops (``run_arm``) drive it."""
+
+    def __init__(self, scenario: Scenario, lcm, log=None):
+        self.scenario, self.lcm = scenario, lcm
+        self.log = log or (lambda line: print(line, file=sys.stderr, flush=True))
+        self.internal = DrakeLcm("memq://")  # the validated commands only
+        self.loop: ArmLoop = make_arm_diagram(scenario, self.internal, lcm)
+        self.h = scenario.sampling.period
+        self.last_tick = round(scenario.duration / self.h)
+        self.log_every = max(1, round(scenario.log_period / self.h))
+        self.simulator = make_simulator(self.loop, scenario)
+        self.context = self.simulator.get_mutable_context()
+        self.fault_port = self.loop.diagram.GetInputPort("fault")
+        self.fault_port.FixValue(self.context, [0.0])
+        self.simulator.Initialize()
+        loop = self.loop
+        self.publisher = loop.subsystem("status_publisher")
+        self.publisher_context = self.publisher.GetMyContextFromRoot(self.context)
+        self.subscriber = loop.subsystem("command_subscriber")
+        self.subscriber_context = self.subscriber.GetMyMutableContextFromRoot(self.context)
+        self.logger_context = loop.logger.GetMyContextFromRoot(self.context)
+        self.driver = scenario.driver
+        lcm.Subscribe(self.driver.command_channel, self._on_command)
+        self.k = 0
+        self.accepted: tuple[int, bytes] | None = None  # (tick, message) the latest valid command, not yet fed
+        self.applied_tick: int | None = None  # the tick of the command acting now
+        self.rejected = dict.fromkeys(REJECTIONS, 0)
+        self.late = 0  # valid commands that came after their own tick had passed
+        self.clamped = 0  # commands with a torque beyond the effort limit (clamped)
+        self.missed = 0  # ticks whose own command had not come when the tick was applied
+        self.ages: list[int] = []  # [ticks] the applied command's age at each tick
+        self.overruns = 0  # realtime: ticks whose work ended after the next tick's time
+        self.fault: str | None = None
+        self.message = ""
+        self.wall = 0.0
+
+    # The message side.
+    def _on_command(self, data: bytes) -> None:
+        try:
+            message = self.driver.COMMAND_TYPE.decode(data)
+        except Exception:  # noqa: BLE001 (any bytes may arrive: a bad message is counted, never raised)
+            self.rejected["undecodable"] += 1
+            return
+        utime, tau, sizes = self.driver.command_fields(message)
+        n = self.loop.num_joints
+        if any(size != n for size in sizes):
+            self.rejected["wrong_num_joints"] += 1
+            return
+        if not np.all(np.isfinite(tau)):
+            self.rejected["not_finite"] += 1
+            return
+        tick = tick_of(utime, self.h)
+        newest = self.accepted[0] if self.accepted is not None else self.applied_tick
+        if tick > self.k:
+            self.rejected["future_tick"] += 1
+            return
+        if newest is not None and tick <= newest:
+            self.rejected["stale"] += 1
+            return
+        if tick < self.k:
+            self.late += 1
+        limit = self.loop.effort_limits
+        clamped = np.clip(tau, -limit, limit)
+        if np.any(clamped != tau):
+            self.clamped += 1
+            message = self._with_torque(message, clamped)
+            data = message.encode()
+        self.accepted = (tick, data)
+
+    def _with_torque(self, message, tau: np.ndarray):
+        message.joint_torque = list(tau)
+        return message
+
+    def has_own_command(self) -> bool:
+        return self.accepted is not None and self.accepted[0] == self.k
+
+    def wait_for_command(self, seconds: float, any_tick: bool = False) -> bool:
+        """Handle messages until this tick's command (``any_tick``: any valid one) has come, or ``seconds``."""
+        end = time.perf_counter() + seconds
+        while True:
+            self.lcm.HandleSubscriptions(0)
+            if self.has_own_command() or (any_tick and self.accepted is not None):
+                return True
+            remaining = end - time.perf_counter()
+            if remaining <= 0:
+                return False
+            if remaining > 0.002:
+                self.lcm.HandleSubscriptions(1)
+            else:
+                time.sleep(min(remaining, 1e-4))
+
+    # The tick.
+    def publish_status(self) -> None:
+        self.publisher.ForcedPublish(self.publisher_context)
+
+    def apply(self) -> None:
+        """Feed the latest valid command to the diagram, check its age, log the tick."""
+        if self.accepted is not None:
+            tick, data = self.accepted
+            self.internal.Publish(self.driver.command_channel, data)
+            self.internal.HandleSubscriptions(0)
+            # The subscriber takes the message into its state now, not at the next step's events (which would
+            # hide a tick of delay).
+            self.subscriber.ExecuteForcedEvents(self.subscriber_context, publish=False)
+            self.applied_tick, self.accepted = tick, None
+        age = self.k - self.applied_tick
+        self.ages.append(age)
+        if age > 0:
+            self.missed += 1
+        if self.fault is None and age * self.h > self.driver.watchdog_age * (1 + 1e-9):
+            self.latch("watchdog", f"the latest command is for tick {self.applied_tick} (t = "
+                                   f"{self.applied_tick * self.h:.4g} s), {age} ticks = {age * self.h * 1e3:.4g} ms "
+                                   f"old > driver.watchdog_age = {self.driver.watchdog_age * 1e3:g} ms")
+        self.record()
+
+    def record(self) -> None:
+        if self.k % self.log_every == 0:
+            self.loop.logger.ForcedPublish(self.logger_context)
+
+    def latch(self, fault: str, why: str) -> None:
+        self.fault = fault
+        self.fault_port.FixValue(self.context, [1.0])
+        self.message = f"fault at t = {self.k * self.h:.4g} s (tick {self.k}): {fault}: {why}"
+        self.log(f"arm: {self.message}; zero torque and the brake for {self.driver.brake_time:g} s")
+
+    def advance(self) -> None:
+        self.k += 1
+        self.simulator.AdvanceTo(self.k * self.h)
+
+    def brake(self, realtime: bool) -> None:
+        """Hold the brake for ``driver.brake_time``, still publishing the status every tick."""
+        start = time.perf_counter()
+        for i in range(round(self.driver.brake_time / self.h)):
+            if self.k >= self.last_tick:
+                return
+            self.advance()
+            self.publish_status()
+            self.lcm.HandleSubscriptions(0)  # commands still come, and are still never applied
+            self.accepted = None
+            self.record()
+            if realtime:
+                _sleep_until(start + (i + 1) * self.h)
+
+    # The result.
+    def timing(self) -> dict:
+        ages = np.asarray(self.ages, dtype=int)
+        ticks = int(ages.size)
+        return {
+            "ticks": ticks,
+            "command_age_ticks": {str(a): int(c) for a, c in zip(*np.unique(ages, return_counts=True))},
+            "command_age_max_ticks": int(ages.max()) if ticks else None,
+            "missed_commands": self.missed, "missed_share": self.missed / ticks if ticks else 0.0,
+            "late_commands": self.late, "rejected_commands": dict(self.rejected),
+            "clamped_commands": self.clamped,
+            "rate_limited_ticks": self.loop.subsystem("driver_guard").rate_limited_ticks(
+                self.loop.subsystem("driver_guard").GetMyContextFromRoot(self.context)),
+            "tick_overruns": self.overruns,
+        }
+
+    def result(self, pace: str) -> RunResult:
+        arrays = collect_arrays(self.loop, self.context)
+        metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
+        t_end = self.k * self.h
+        metrics.update({
+            "status": "ok" if self.fault is None else "fault", "message": self.message, "fault": self.fault,
+            "t_end": t_end, "feedback": self.scenario.feedback, "process": "arm", "pace": pace,
+            "wall_time_s": self.wall, "real_time_factor": t_end / self.wall if self.wall else float("nan"),
+            "integrator": {"num_steps_taken": self.k}, "timing": self.timing(),
+            "joint_torque_bound": self.loop.effort_limits.tolist(),
+        })
+        if arrays["t"].size:
+            plant = self.loop.subsystem("plant")
+            metrics.update(limit_flags(arrays, self.scenario.steady_start, self.loop.effort_limits,
+                                       plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
+        return RunResult(self.scenario, arrays, metrics)
+
+
+def _sleep_until(wall: float) -> None:
+    remaining = wall - time.perf_counter()
+    if remaining > 0:
+        time.sleep(remaining)
+
+
+def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: float = 30.0,
+            lockstep_wait: float = 1.0, log=None) -> RunResult:
+    """Run the arm to ``scenario.duration`` (or a fault). ``lockstep``: each tick waits for its own command (up to
+    ``lockstep_wait`` [s] of wall time, after which it goes on with the latest, and the watchdog counts); ``realtime``:
+    tick k starts at wall time k h, and its command must come within the tick."""
+    arm = ArmProcess(scenario, lcm, log)
+    realtime = pace == "realtime"
+    arm.log(f"arm: {scenario.driver.status_channel} -> / <- {scenario.driver.command_channel}, "
+            f"{arm.loop.num_joints} joints, {pace}; waiting for the first command ...")
+    # The start guard: the status of t = 0 until a controller answers.
+    start = time.perf_counter()
+    while not arm.has_own_command():
+        arm.publish_status()
+        if arm.wait_for_command(0.05 if not realtime else arm.h):
+            break
+        if time.perf_counter() - start > start_timeout:
+            arm.fault, arm.message = "no_controller", (f"no valid command on {scenario.driver.command_channel} "
+                                                       f"within {start_timeout:g} s")
+            arm.log(f"arm: {arm.message}")
+            arm.record()
+            return arm.result(pace)
+    begin = time.perf_counter()
+    try:
+        while True:
+            if realtime:
+                due = begin + arm.k * arm.h
+                arm.wait_for_command(max(0.0, due + 0.9 * arm.h - time.perf_counter()))
+            elif not arm.has_own_command():
+                arm.wait_for_command(lockstep_wait)
+            arm.apply()
+            if arm.fault is not None or arm.k >= arm.last_tick:
+                break
+            arm.advance()
+            if realtime:
+                if time.perf_counter() > begin + arm.k * arm.h + 0.5 * arm.h:
+                    arm.overruns += 1
+                _sleep_until(begin + arm.k * arm.h)
+            arm.publish_status()
+        if arm.fault is not None:
+            arm.brake(realtime)
+    finally:
+        arm.wall = time.perf_counter() - begin
+    return arm.result(pace)

@@ -1,0 +1,32 @@
+"""The arm and its controller in one process on one ``memq://`` bus, in lock-step: the test form of the two
+processes (same classes, same messages, no sockets)."""
+
+from __future__ import annotations
+
+from pydrake.lcm import DrakeLcm
+
+from afofc_drake.scenario import Scenario
+from afofc_drake.simulation.arm_process import ArmProcess
+from afofc_drake.simulation.control_process import ControllerProcess
+from afofc_drake.simulation.run import RunResult
+
+
+def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[RunResult, RunResult]:
+    """(the arm's result, the controller's result) of ``scenario`` run to its end, tick by tick: the arm publishes
+    its status, the controller answers, the arm applies the answer and steps."""
+    lcm = DrakeLcm("memq://")
+    log = (lambda line: None) if quiet else None
+    arm = ArmProcess(scenario, lcm, log)
+    control = ControllerProcess(scenario, lcm, log)
+    while True:
+        arm.publish_status()
+        for _ in range(4):  # memq delivers at the next handling: the status, then the command
+            lcm.HandleSubscriptions(0)
+            if arm.has_own_command():
+                break
+        arm.apply()
+        if arm.fault is not None or arm.k >= arm.last_tick:
+            break
+        arm.advance()
+    control.handle(0)
+    return arm.result("lockstep"), control.result("ok", "", 0.0)
