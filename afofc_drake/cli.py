@@ -219,6 +219,107 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+def _timing_lines(metrics: dict) -> list[str]:
+    """The timing of `afofc arm` / `afofc control`, as the terminal summary prints it."""
+    timing = metrics.get("timing", {})
+    if "compute" in timing:  # the controller's
+        c = timing["compute"]
+        if not c["count"]:
+            return ["timing: no status answered"]
+        return [(f"controller compute per tick [us]: p50 {c['p50_us']:.0f}, p99 {c['p99_us']:.0f}, max "
+                f"{c['max_us']:.0f} ({c['count']} ticks); statuses missed {timing['statuses_missed']} "
+                f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}")]
+    if "command_age_ticks" in timing:  # the arm's
+        rejected = timing["rejected_commands"]
+        return [f"command age at the arm [ticks]: {timing['command_age_ticks']} (max {timing['command_age_max_ticks']})",
+                (f"missed commands {timing['missed_commands']} of {timing['ticks']} ticks "
+                f"({100 * timing['missed_share']:.2f} %), late {timing['late_commands']}, tick overruns "
+                f"{timing['tick_overruns']}; rejected {sum(rejected.values())} {rejected}; clamped "
+                f"{timing['clamped_commands']}; rate-limited ticks {timing['rate_limited_ticks']}")]
+    return []
+
+
+def _lcm_summary(result, folder, who: str) -> None:
+    m = result.metrics
+    if result.arrays["t"].size > 1:
+        print(_metrics_table(m))
+    else:
+        print(f"status: {m['status']}")
+    for line in _timing_lines(m):
+        print(line)
+    if m.get("message"):
+        print(f"{who}: {m['message']}")
+    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json with its timing, scenario.yaml)")
+
+
+def _cmd_arm(args) -> int:
+    from afofc_drake.pages import save_run_with_pages
+    from afofc_drake.results import require_writable
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, run_arm
+    from afofc_drake.simulation.lcm_common import open_lcm
+
+    scenario = load_scenario(args.scenario, args.set or [])
+    require_writable(args.out)
+    lcm = open_lcm(args.lcm)
+    result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout)
+    folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
+    _lcm_summary(result, folder, "arm")
+    fault = result.metrics.get("fault")
+    return FAULT_EXIT_CODES[fault] if fault else 0
+
+
+def _cmd_control(args) -> int:
+    from afofc_drake.pages import save_run_with_pages
+    from afofc_drake.results import require_writable
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation.control_process import run_control
+    from afofc_drake.simulation.lcm_common import open_lcm
+
+    scenario = load_scenario(args.scenario, args.set or [])
+    require_writable(args.out)
+    lcm = open_lcm(args.lcm)
+    result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
+                         status_timeout=args.status_timeout)
+    status = result.metrics["status"]
+    if status != "ok":
+        print(f"afofc control: {result.metrics['message']}", file=sys.stderr)
+    folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
+    _lcm_summary(result, folder, "control")
+    return {"ok": 0, "stopped": 1, "interrupted": 130}[status]
+
+
+def _add_lcm_commands(sub, set_help: str) -> None:
+    """`afofc arm` and `afofc control`: the two processes of an arm driven over LCM (docs: On an arm)."""
+    from afofc_drake.simulation.lcm_common import DEFAULT_URL
+
+    lcm_help = (f"LCM URL (default {DEFAULT_URL}: ttl=0 keeps the traffic on this host; ttl>0 reaches the LAN, "
+                "where anyone can command the arm)")
+    p = sub.add_parser("arm", help="the simulated arm as hardware: publish its status every tick, apply the latest "
+                                   "valid command's torque (with the driver's gravity compensation and watchdog)")
+    p.add_argument("scenario", help="a preset name or a YAML file (its discrete form: sampling.plant=discrete)")
+    p.add_argument("--lcm", default=DEFAULT_URL, help=lcm_help)
+    p.add_argument("--out", required=True, help="result folder (written atomically, also after a fault)")
+    p.add_argument("--pace", choices=("lockstep", "realtime"), default="lockstep",
+                   help="lockstep: a tick waits for its command (deterministic); realtime: the wall clock")
+    p.add_argument("--start-timeout", type=_positive_float, default=30.0,
+                   help="wall time [s] to wait for the first command (default 30)")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    p.set_defaults(func=_cmd_arm)
+
+    p = sub.add_parser("control", help="the controller as its own process: read the arm's status, publish the "
+                                       "command at every status")
+    p.add_argument("scenario", help="a preset name or a YAML file (the same as the arm's)")
+    p.add_argument("--lcm", default=DEFAULT_URL, help=lcm_help)
+    p.add_argument("--out", required=True, help="result folder (written atomically)")
+    p.add_argument("--first-status-timeout", type=_positive_float, default=10.0,
+                   help="wall time [s] to wait for the first status (default 10)")
+    p.add_argument("--status-timeout", type=_positive_float, default=0.5,
+                   help="stop when the status stops for this long [s] (default 0.5)")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
+    p.set_defaults(func=_cmd_control)
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -322,6 +423,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--run-timeout", type=_positive_float, help="wall-clock budget of one run [s] (status timeout)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.set_defaults(func=_cmd_recovery)
+
+    _add_lcm_commands(sub, set_help)
     return parser
 
 

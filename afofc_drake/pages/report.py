@@ -73,6 +73,8 @@ def run_report(result, figures: list[str], replay: str | None) -> str:
     parts.append(table(["quantity", "value"], [[k, float(v)] for k, v in extra]))
     if "integrator" in m:
         parts.append(f"<pre>integrator: {html.escape(json.dumps(m['integrator']))}</pre>")
+    if "timing" in m:  # afofc arm / afofc control: the loop over LCM
+        parts.append(f"<h3>Timing</h3><pre>{html.escape(json.dumps(m['timing'], indent=1))}</pre>")
     parts.append("<h2>Figures</h2>")
     parts += [f"<img src=\"{html.escape(f)}\" alt=\"{html.escape(f)}\">" for f in figures]
     if replay:

@@ -67,6 +67,7 @@ class ArmProcess:
         self.ages: list[int] = []  # [ticks] the applied command's age at each tick
         self.overruns = 0  # realtime: ticks whose work ended after the next tick's time
         self.fault: str | None = None
+        self.fault_tick: int | None = None  # the tick at which the fault latched
         self.message = ""
         self.wall = 0.0
 
@@ -154,7 +155,7 @@ class ArmProcess:
             self.loop.logger.ForcedPublish(self.logger_context)
 
     def latch(self, fault: str, why: str) -> None:
-        self.fault = fault
+        self.fault, self.fault_tick = fault, self.k
         self.fault_port.FixValue(self.context, [1.0])
         self.message = f"fault at t = {self.k * self.h:.4g} s (tick {self.k}): {fault}: {why}"
         self.log(f"arm: {self.message}; zero torque and the brake for {self.driver.brake_time:g} s")
@@ -199,6 +200,7 @@ class ArmProcess:
         t_end = self.k * self.h
         metrics.update({
             "status": "ok" if self.fault is None else "fault", "message": self.message, "fault": self.fault,
+            "fault_tick": self.fault_tick, "last_command_tick": self.applied_tick,
             "t_end": t_end, "feedback": self.scenario.feedback, "process": "arm", "pace": pace,
             "wall_time_s": self.wall, "real_time_factor": t_end / self.wall if self.wall else float("nan"),
             "integrator": {"num_steps_taken": self.k}, "timing": self.timing(),
