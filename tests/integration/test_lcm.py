@@ -1,0 +1,233 @@
+"""The loop split at the process boundary (docs: On an arm): the arm and the controller over LCM equal the
+in-process discrete loop to the last bit, in one process on memq:// and as two processes on udpm:// inside a private
+network namespace; the watchdog brakes when the controller dies; the controller stops when the arm dies; no bad
+command ever reaches the plant."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.lcm import DrakeLcm
+
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import simulate
+from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, ArmProcess
+from afofc_drake.simulation.control_process import ControllerProcess
+from afofc_drake.simulation.lcm_common import utime_of
+from afofc_drake.simulation.lcm_pair import run_lockstep_pair
+
+ROOT = Path(__file__).resolve().parents[2]
+DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
+SHORT = ["duration=0.5", "steady_start=0.25"]
+# Gravity compensation off: the in-process loop has none (the real drivers' addition; docs: On an arm).
+NO_GRAVITY = "driver=!Iiwa {gravity_compensation: false}"
+PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
+# The three scenarios of the issue: the paper's in its discrete form, the UR5's, the generic preset on the Panda
+# (its !Panda driver with the rate limit out of the way, which the in-process loop does not have).
+SCENARIOS = {
+    "paper-output-feedback": ("paper-output-feedback", [*DISCRETE, *SHORT, NO_GRAVITY]),
+    "ur5-output-feedback": ("ur5-output-feedback", [*DISCRETE, *SHORT, NO_GRAVITY]),
+    "arm-output-feedback on the Panda": ("arm-output-feedback", [
+        PANDA, *SHORT, "driver=!Panda {gravity_compensation: false, torque_rate_limit: 1.0e+12}"]),
+}
+ARM_ARRAYS = ("t", "q", "v", "q_measured", "q_desired", "v_desired", "tau", "tau_applied")
+CONTROLLER_ARRAYS = ("t", "q_measured", "q_desired", "tau", "e_hat", "theta_norm", "tau_d", "tau_s")
+
+
+def _assert_bit_equal(reference: dict, arm: dict, controller: dict) -> None:
+    for name in ARM_ARRAYS:
+        assert np.array_equal(reference[name], arm[name]), f"arm {name}: max |diff| " \
+            f"{np.max(np.abs(reference[name] - arm[name])) if reference[name].shape == arm[name].shape else 'shape'}"
+    for name in CONTROLLER_ARRAYS:
+        if name in reference:
+            assert np.array_equal(reference[name], controller[name]), f"controller {name}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", list(SCENARIOS))
+def test_the_lockstep_pair_on_memq_equals_the_in_process_discrete_loop_to_the_last_bit(case):
+    name, sets = SCENARIOS[case]
+    scenario = load_scenario(name, sets)
+    in_process = simulate(scenario)
+    arm, controller = run_lockstep_pair(scenario)
+    assert arm.ok and controller.ok, arm.metrics["message"]
+    _assert_bit_equal(in_process.arrays, arm.arrays, controller.arrays)
+    timing = arm.metrics["timing"]
+    assert timing["command_age_ticks"] == {"0": 501} and timing["missed_commands"] == 0
+    assert controller.metrics["timing"]["statuses_answered"] == 501
+
+
+def test_gravity_compensation_adds_g_of_q_to_the_command():
+    """With it on, the torque the plant receives is the command plus g(q), as the real drivers add."""
+    from pydrake.multibody.plant import MultibodyPlant  # noqa: F401 (the model's type)
+
+    from afofc_drake.models.plant_config import make_loop_plant
+
+    scenario = load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.02", "steady_start=0.01",
+                                                      "log_period=0.001"])
+    arm, _ = run_lockstep_pair(scenario)
+    model = make_loop_plant(scenario.plant)
+    context = model.CreateDefaultContext()
+    for q, tau, applied in zip(arm.arrays["q"], arm.arrays["tau"], arm.arrays["tau_applied"]):
+        model.SetPositions(context, q)
+        gravity = -model.CalcGravityGeneralizedForces(context)
+        np.testing.assert_allclose(applied, tau + gravity, rtol=0, atol=1e-9)
+
+
+def test_no_bad_command_is_ever_applied_and_each_is_counted():
+    """Garbage bytes, a wrong num_joints, a NaN or infinite torque, a command for a tick not yet come and a stale
+    repeat, published at every tick before the controller's answer: the run equals the clean one, all counted."""
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05", NO_GRAVITY])
+    clean, _ = run_lockstep_pair(scenario)
+    lcm = DrakeLcm("memq://")
+    arm = ArmProcess(scenario, lcm, log=lambda line: None)
+    ControllerProcess(scenario, lcm, log=lambda line: None)
+    driver, n = scenario.driver, 2
+    rng = np.random.default_rng(0)
+    published = 0
+    while True:
+        bad = [rng.bytes(int(rng.integers(1, 60))),
+               driver.command(utime_of(arm.k, 0.001), np.zeros(3), np.zeros(3)).encode(),
+               driver.command(utime_of(arm.k, 0.001), np.zeros(n), np.array([np.nan, 0.0])).encode(),
+               driver.command(utime_of(arm.k, 0.001), np.zeros(n), np.array([0.0, np.inf])).encode(),
+               driver.command(utime_of(arm.k + 1, 0.001), np.zeros(n), np.full(n, 50.0)).encode()]
+        if arm.k > 0:
+            bad.append(driver.command(utime_of(arm.k - 1, 0.001), np.zeros(n), np.full(n, 50.0)).encode())
+        for data in bad:
+            lcm.Publish(driver.command_channel, data)
+        published += len(bad)
+        lcm.HandleSubscriptions(0)  # the garbage first
+        arm.publish_status()
+        for _ in range(4):
+            lcm.HandleSubscriptions(0)
+            if arm.has_own_command():
+                break
+        arm.apply()
+        if arm.k >= arm.last_tick:
+            break
+        arm.advance()
+    result = arm.result("lockstep")
+    for name in ARM_ARRAYS:
+        assert np.array_equal(result.arrays[name], clean.arrays[name]), name
+    ticks = arm.last_tick + 1
+    assert arm.rejected == {"undecodable": ticks, "wrong_num_joints": ticks, "not_finite": 2 * ticks,
+                            "future_tick": ticks, "stale": ticks - 1}
+    assert sum(arm.rejected.values()) == published
+
+
+def test_a_torque_beyond_the_effort_limit_is_clamped_and_counted():
+    scenario = load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"])
+    arm = ArmProcess(scenario, DrakeLcm("memq://"), log=lambda line: None)
+    limit = arm.loop.effort_limits
+    arm._on_command(scenario.driver.command(0, np.zeros(6), 2 * limit).encode())
+    assert arm.clamped == 1
+    arm.apply()
+    np.testing.assert_array_equal(arm.loop.subsystem("command_receiver").GetOutputPort("torque").Eval(
+        arm.loop.subsystem("command_receiver").GetMyContextFromRoot(arm.context)), limit)
+
+
+# Two processes on udpm, inside a network namespace of their own: no packet reaches the host's network.
+NAMESPACE = ("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec \"$@\"")
+URL = "udpm://239.255.76.67:7667?ttl=0"
+
+
+def _namespaces_allowed() -> str | None:
+    try:
+        done = subprocess.run(["unshare", "-rn", "sh", "-c", NAMESPACE, "sh", "true"], capture_output=True, timeout=20,
+                              check=False)
+    except (OSError, subprocess.TimeoutExpired) as err:
+        return f"unshare: {err}"
+    return None if done.returncode == 0 else f"no private network namespace here: {done.stderr.decode().strip()}"
+
+
+SKIP = _namespaces_allowed()
+needs_namespace = pytest.mark.skipif(SKIP is not None, reason=SKIP or "")
+
+
+def _in_namespace(script: str, env: dict) -> subprocess.Popen:
+    """``script`` (bash) in a new user and network namespace with multicast on its loopback only."""
+    return subprocess.Popen(["unshare", "-rn", "bash", "-c", NAMESPACE, "bash", "bash", "-c", script],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True,
+                            start_new_session=True)
+
+
+def _env() -> dict:
+    return {**os.environ, "PYTHONPATH": str(ROOT)}
+
+
+def _cli(command: str, scenario: str, out: Path, sets: list[str], *extra: str) -> str:
+    args = " ".join(f"--set '{s}'" for s in sets)
+    return (f"{sys.executable} -m afofc_drake.cli {command} {scenario} --lcm '{URL}' --out {out} {args} "
+            + " ".join(extra))
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_two_processes_on_udpm_in_lockstep_equal_the_in_process_loop(tmp_path):
+    name, sets = SCENARIOS["paper-output-feedback"]
+    script = (f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace lockstep')} > {tmp_path}/arm.txt 2>&1 & "
+              f"{_cli('control', name, tmp_path / 'control', sets)} > {tmp_path}/control.txt 2>&1; c=$?; wait $!; "
+              "a=$?; echo rc $a $c")
+    process = _in_namespace(script, _env())
+    out, _ = process.communicate(timeout=300)
+    assert "rc 0 0" in out, out + (tmp_path / "arm.txt").read_text()[-2000:] + (tmp_path / "control.txt").read_text()
+    in_process = simulate(load_scenario(name, sets))
+    with np.load(tmp_path / "arm" / "log.npz") as arm, np.load(tmp_path / "control" / "log.npz") as control:
+        _assert_bit_equal(in_process.arrays, dict(arm), dict(control))
+    assert "command age at the arm [ticks]: {'0': 501}" in (tmp_path / "arm.txt").read_text()
+
+
+def _wait_for(path: Path, text: str, seconds: float) -> None:
+    end = time.time() + seconds
+    while time.time() < end:
+        if path.exists() and text in path.read_text():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"{text!r} not in {path} after {seconds} s: {path.read_text() if path.exists() else ''}")
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_the_controller_killed_mid_run_the_arm_brakes_within_two_ticks_of_its_watchdog_age(tmp_path):
+    name, sets = "paper-output-feedback", [*DISCRETE, "duration=30", NO_GRAVITY]
+    script = (f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace realtime')} > {tmp_path}/arm.txt 2>&1 & "
+              f"{_cli('control', name, tmp_path / 'control', sets)} > {tmp_path}/control.txt 2>&1 & c=$!; "
+              f"while ! grep -q warmed {tmp_path}/control.txt 2>/dev/null; do sleep 0.05; done; sleep 1.5; "
+              "kill -9 $c; wait %1; echo arm rc $?")
+    process = _in_namespace(script, _env())
+    out, _ = process.communicate(timeout=120)
+    assert f"arm rc {FAULT_EXIT_CODES['watchdog']}" in out, out + (tmp_path / "arm.txt").read_text()[-3000:]
+    metrics = json.loads((tmp_path / "arm" / "metrics.json").read_text())
+    assert metrics["fault"] == "watchdog" and "watchdog" in (tmp_path / "arm.txt").read_text()
+    age_ticks = round(0.01 / 0.001)
+    assert age_ticks < metrics["fault_tick"] - metrics["last_command_tick"] <= age_ticks + 2, metrics["message"]
+    # The brake: zero command, -D q' on the plant, from the fault on (in the logs after it).
+    with np.load(tmp_path / "arm" / "log.npz") as log:
+        after = log["t"] > metrics["fault_tick"] * 0.001
+        np.testing.assert_allclose(log["tau_applied"][after], -10.0 * log["v"][after], rtol=0, atol=1e-12)
+        assert after.sum() >= 99  # held for the brake time (1 s at the 10 ms log)
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_the_arm_killed_the_controller_stops_with_one_line(tmp_path):
+    name, sets = "paper-output-feedback", [*DISCRETE, "duration=30", NO_GRAVITY]
+    script = (f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace realtime')} > {tmp_path}/arm.txt 2>&1 & a=$!; "
+              f"{_cli('control', name, tmp_path / 'control', sets)} > {tmp_path}/control.txt 2>&1 & "
+              f"while ! grep -q warmed {tmp_path}/control.txt 2>/dev/null; do sleep 0.05; done; sleep 1.5; "
+              "kill -9 $a; wait %2; echo control rc $?")
+    process = _in_namespace(script, _env())
+    out, _ = process.communicate(timeout=120)
+    text = (tmp_path / "control.txt").read_text()
+    assert "control rc 1" in out, out + text[-3000:]
+    lines = [line for line in text.splitlines() if line.startswith("afofc control:")]
+    assert len(lines) == 1 and "the status stopped" in lines[0], text[-3000:]
+    assert "Traceback" not in text
+    assert json.loads((tmp_path / "control" / "metrics.json").read_text())["status"] == "stopped"
+    os.killpg(process.pid, signal.SIGKILL) if process.poll() is None else None
