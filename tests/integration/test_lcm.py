@@ -205,6 +205,7 @@ def test_the_controller_killed_mid_run_the_arm_brakes_within_two_ticks_of_its_wa
     assert f"arm rc {FAULT_EXIT_CODES['watchdog']}" in out, out + (tmp_path / "arm.txt").read_text()[-3000:]
     metrics = json.loads((tmp_path / "arm" / "metrics.json").read_text())
     assert metrics["fault"] == "watchdog" and "watchdog" in (tmp_path / "arm.txt").read_text()
+    assert metrics["fault_tick"] > 500, metrics["message"]  # mid-run: the kill came 1.5 s after the start
     age_ticks = round(0.01 / 0.001)
     assert age_ticks < metrics["fault_tick"] - metrics["last_command_tick"] <= age_ticks + 2, metrics["message"]
     # The brake: zero command, -D q' on the plant, from the fault on (in the logs after it).

@@ -1,0 +1,148 @@
+"""The arm and its controller as two processes over LCM (docs: On an arm): lock-step equality and realtime timing.
+
+Run: .venv/bin/python benchmarks/bench_lcm.py [--duration S] [--only equality|realtime]
+
+Both run `afofc arm` and `afofc control` on udpm://239.255.76.67:7667?ttl=0 inside a private network namespace
+(`unshare -rn`, multicast routed on its loopback only: no packet reaches the host's network).
+- equality: the three scenarios of the issue in lock-step, each compared with the in-process discrete run of the
+  same scenario (max |diff| of every logged array; 0 is bit-equal);
+- realtime: the generic preset on the Panda (its !Panda driver as shipped: gravity compensation, 1000 N m/s), arm
+  paced by the wall clock, against the same scenario in lock-step: the controller's compute time, the arm's
+  command ages, missed and late commands, overruns, and the steady tracking of both.
+Writes docs/results/lcm/{equality,realtime}.json and measurements.md (the page includes it), with the machine's
+load average at the start and the end of each run: the figures depend on what else the machine runs.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import simulate
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "results" / "lcm"
+URL = "udpm://239.255.76.67:7667?ttl=0"
+NAMESPACE = "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec \"$@\""
+DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
+NO_GRAVITY = "driver=!Iiwa {gravity_compensation: false}"
+PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
+EQUALITY = {
+    "paper-output-feedback (discrete)": ("paper-output-feedback", [*DISCRETE, NO_GRAVITY]),
+    "ur5-output-feedback (discrete)": ("ur5-output-feedback", [*DISCRETE, NO_GRAVITY]),
+    "arm-output-feedback on the Panda": ("arm-output-feedback", [
+        PANDA, "driver=!Panda {gravity_compensation: false, torque_rate_limit: 1.0e+12}"]),
+}
+ARRAYS = ("q", "v", "q_measured", "tau", "tau_applied")
+
+
+def two_processes(name: str, sets: list[str], folder: Path, pace: str) -> dict:
+    """Run the pair in a namespace; the two folders' metrics, and the wall time and load averages."""
+    args = " ".join(f"--set '{s}'" for s in sets)
+    cli = f"{sys.executable} -m afofc_drake.cli"
+    script = (f"{cli} arm {name} --lcm '{URL}' --out {folder}/arm --pace {pace} {args} > {folder}/arm.txt 2>&1 & "
+              f"{cli} control {name} --lcm '{URL}' --out {folder}/control {args} > {folder}/control.txt 2>&1; "
+              "c=$?; wait $!; echo rc $? $c")
+    load_start, start = os.getloadavg(), time.perf_counter()
+    done = subprocess.run(["unshare", "-rn", "bash", "-c", NAMESPACE, "bash", "bash", "-c", script], check=False,
+                          capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    wall, load_end = time.perf_counter() - start, os.getloadavg()
+    if "rc 0 0" not in done.stdout:
+        raise RuntimeError(done.stdout + done.stderr + (folder / "arm.txt").read_text()[-3000:]
+                           + (folder / "control.txt").read_text()[-3000:])
+    arm = json.loads((folder / "arm" / "metrics.json").read_text())
+    control = json.loads((folder / "control" / "metrics.json").read_text())
+    return {"arm": arm, "control": control, "wall_s": wall, "load_start": load_start, "load_end": load_end}
+
+
+def equality(duration: float) -> dict:
+    rows = {}
+    for label, (name, sets) in EQUALITY.items():
+        sets = [*sets, f"duration={duration:g}", f"steady_start={duration / 2:g}"]
+        in_process = simulate(load_scenario(name, sets))
+        with tempfile.TemporaryDirectory() as tmp:
+            run = two_processes(name, sets, Path(tmp), "lockstep")
+            with np.load(Path(tmp) / "arm" / "log.npz") as arm, np.load(Path(tmp) / "control" / "log.npz") as ctl:
+                diff = {k: float(np.max(np.abs(in_process.arrays[k] - arm[k]))) for k in ARRAYS}
+                diff["controller tau"] = float(np.max(np.abs(in_process.arrays["tau"] - ctl["tau"])))
+                equal = all(np.array_equal(in_process.arrays[k], arm[k]) for k in ARRAYS) and \
+                    np.array_equal(in_process.arrays["tau"], ctl["tau"])
+        rows[label] = {"command": f"afofc arm/control {name} " + " ".join(f"--set '{s}'" for s in sets),
+                       "bit_equal": bool(equal), "max_abs_diff": diff, "ticks": run["arm"]["timing"]["ticks"],
+                       "wall_s": run["wall_s"], "load_start": run["load_start"], "load_end": run["load_end"],
+                       "compute": run["control"]["timing"]["compute"]}
+        print(label, json.dumps(rows[label]), flush=True)
+    return rows
+
+
+def realtime(duration: float) -> dict:
+    name, sets = "arm-output-feedback", [PANDA, f"duration={duration:g}", f"steady_start={duration / 2:g}"]
+    result = {"command": f"afofc arm {name} --pace realtime / afofc control {name} "
+                         + " ".join(f"--set '{s}'" for s in sets)}
+    with tempfile.TemporaryDirectory() as tmp:
+        result["lockstep"] = _summary(two_processes(name, sets, Path(tmp), "lockstep"))
+    with tempfile.TemporaryDirectory() as tmp:
+        result["realtime"] = _summary(two_processes(name, sets, Path(tmp), "realtime"))
+    print(json.dumps(result), flush=True)
+    return result
+
+
+def _summary(run: dict) -> dict:
+    arm, control = run["arm"], run["control"]
+    return {"steady_rms_error_worst": max(arm["steady_rms_error"]), "arm_timing": arm["timing"],
+            "controller_timing": control["timing"], "wall_s": run["wall_s"], "load_start": run["load_start"],
+            "load_end": run["load_end"]}
+
+
+def markdown(equal: dict | None, rt: dict | None) -> str:
+    lines = []
+    if equal:
+        lines += [("| scenario (lock-step, two processes on udpm) | ticks | bit-equal | max abs diff, any array | "
+                  "controller compute p50 / p99 [us] | load average (1 min) |"), "|---|---|---|---|---|---|"]
+        for label, row in equal.items():
+            c = row["compute"]
+            lines.append(f"| {label} | {row['ticks']} | {'yes' if row['bit_equal'] else 'no'} | "
+                         f"{max(row['max_abs_diff'].values()):.3g} | {c['p50_us']:.0f} / {c['p99_us']:.0f} | "
+                         f"{row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
+        lines.append("")
+    if rt:
+        lines += [("| the Panda, 16 s | steady RMS, worst joint [rad] | controller compute p50 / p99 / max [us] | "
+                  "missed commands | command age [ticks]: count | tick overruns | load average (1 min) |"),
+                  "|---|---|---|---|---|---|---|"]
+        for pace in ("lockstep", "realtime"):
+            row = rt[pace]
+            a, c = row["arm_timing"], row["controller_timing"]["compute"]
+            ages = ", ".join(f"{k}: {v}" for k, v in a["command_age_ticks"].items())
+            lines.append(f"| {pace} | {row['steady_rms_error_worst']:.4g} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / "
+                         f"{c['max_us']:.0f} | {a['missed_commands']} of {a['ticks']} ({100 * a['missed_share']:.2f} "
+                         f"%) | {ages} | {a['tick_overruns']} | {row['load_start'][0]:.1f} to "
+                         f"{row['load_end'][0]:.1f} |")
+        ratio = rt["realtime"]["steady_rms_error_worst"] / rt["lockstep"]["steady_rms_error_worst"]
+        lines += ["", f"Realtime tracking / lock-step tracking (worst joint's steady RMS): {ratio:.3g}."]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=16.0)
+    parser.add_argument("--only", choices=("equality", "realtime"))
+    args = parser.parse_args()
+    OUT.mkdir(parents=True, exist_ok=True)
+    if args.only in (None, "equality"):
+        (OUT / "equality.json").write_text(json.dumps(equality(args.duration), indent=1) + "\n")
+    if args.only in (None, "realtime"):
+        (OUT / "realtime.json").write_text(json.dumps(realtime(args.duration), indent=1) + "\n")
+    read = {name: json.loads((OUT / f"{name}.json").read_text()) if (OUT / f"{name}.json").exists() else None
+            for name in ("equality", "realtime")}
+    (OUT / "measurements.md").write_text(markdown(read["equality"], read["realtime"]))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+"""The LCM processes' small pieces: ticks from utime, the ttl warning, the driver's rate limit."""
+
+import numpy as np
+import pytest
+
+from afofc_drake.simulation.lcm_common import open_lcm, tick_of, url_ttl, utime_of
+from afofc_drake.systems.driver_guard import rate_limited
+from afofc_drake.validation import InputError
+
+
+def test_a_utime_names_its_tick_by_rounding():
+    """int(t 1e6) lands 1 us short on some ticks (k = 1025: 1025 * 0.001 * 1e6 = 1024999.9999999999)."""
+    assert utime_of(1025, 0.001) == 1024999
+    assert [tick_of(utime_of(k, 0.001), 0.001) for k in range(20000)] == list(range(20000))
+
+
+def test_the_ttl_of_a_url_and_the_warning_for_a_lan(capsys):
+    assert url_ttl("udpm://239.255.76.67:7667?ttl=0") == 0
+    assert url_ttl("udpm://239.255.76.67:7667") == 0
+    assert url_ttl("udpm://239.255.76.67:7667?ttl=1") == 1
+    open_lcm("memq://")
+    assert capsys.readouterr().err == ""
+    with pytest.raises(InputError, match="expected udpm"):
+        open_lcm("tcp://1.2.3.4")
+
+
+def test_the_warning_names_the_lan_when_ttl_is_positive(capsys, monkeypatch):
+    import afofc_drake.simulation.lcm_common as common
+
+    monkeypatch.setattr(common, "DrakeLcm", lambda url: url)  # no socket: the warning is printed before it opens
+    open_lcm("udpm://239.255.76.67:7667?ttl=1")
+    err = capsys.readouterr().err
+    assert "warning" in err and "ttl=1" in err and "anyone on the LAN" in err
+
+
+def test_the_rate_limit_moves_at_most_its_step_and_keeps_a_command_within_it_bit_for_bit():
+    previous = np.array([0.0, 1.0, -1.0, 0.1])
+    command = np.array([5.0, 0.3, -3.0, 0.1 + 1e-17 + 0.7])
+    out = rate_limited(command, previous, 1.0)
+    np.testing.assert_array_equal(out, [1.0, 0.3, -2.0, command[3]])
+    assert out[3] == command[3]  # not previous + (command - previous)
