@@ -280,7 +280,7 @@ def _cmd_control(args) -> int:
     require_writable(args.out)
     lcm = open_lcm(args.lcm)
     result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
-                         status_timeout=args.status_timeout)
+                         status_timeout=args.status_timeout, hold_off=args.hold_off)
     status = result.metrics["status"]
     if status != "ok":
         print(f"afofc control: {result.metrics['message']}", file=sys.stderr)
@@ -316,6 +316,9 @@ def _add_lcm_commands(sub, set_help: str) -> None:
                    help="wall time [s] to wait for the first status (default 10)")
     p.add_argument("--status-timeout", type=_positive_float, default=0.5,
                    help="stop when the status stops for this long [s] (default 0.5)")
+    p.add_argument("--hold-off", type=float, default=0.0,
+                   help="answer no status for this long [s] after the first (a real iiwa driver aborts on a command "
+                        "within 0.25 s of its first status: give 0.3 there; default 0)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.set_defaults(func=_cmd_control)
 

@@ -78,9 +78,8 @@ class ArmProcess:
         except Exception:  # noqa: BLE001 (any bytes may arrive: a bad message is counted, never raised)
             self.rejected["undecodable"] += 1
             return
-        utime, tau, sizes = self.driver.command_fields(message)
-        n = self.loop.num_joints
-        if any(size != n for size in sizes):
+        utime, tau, sizes_ok = self.driver.command_fields(message, self.loop.num_joints)
+        if not sizes_ok:
             self.rejected["wrong_num_joints"] += 1
             return
         if not np.all(np.isfinite(tau)):

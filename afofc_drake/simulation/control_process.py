@@ -2,7 +2,8 @@
 controller's diagram, steps it to the status' tick, and publishes the command: the status' utime echoed, the
 measured q in joint_position (the real iiwa driver reads it in torque mode), the torque.
 
-It warms its compiled kernels (one evaluation at the home posture) before it waits for the first status, and stops
+Its tick 0 is the first status it answers (a real driver stamps its status with the host's clock; the simulated
+arm with its own time from 0). It warms its compiled kernels (one evaluation at the home posture) before it waits for the first status, and stops
 at the scenario's end, when the status stops for ``status_timeout``, or on Ctrl-C (``KeyboardInterrupt``: the caller
 prints one line and still saves the folder).
 """
@@ -28,8 +29,11 @@ class NoStatus(InputError):
 
 
 class ControllerProcess:
-    def __init__(self, scenario: Scenario, lcm, log=None):
+    def __init__(self, scenario: Scenario, lcm, log=None, hold_off: float = 0.0):
         self.scenario, self.lcm = scenario, lcm
+        self.hold_off = hold_off  # [s] statuses are not answered for this long after the first (a driver's guard)
+        self.first_status_wall: float | None = None
+        self.utime0: int | None = None  # the first answered status' utime: tick 0 (a real driver stamps host time)
         self.log = log or (lambda line: print(line, file=sys.stderr, flush=True))
         self.loop: ControllerLoop = make_controller_diagram(scenario)
         self.h = scenario.sampling.period
@@ -76,7 +80,13 @@ class ControllerProcess:
         if num_joints != n or q.size != n:
             self.ignored["wrong_num_joints"] += 1
             return
-        tick = tick_of(message.utime, self.h)
+        if self.first_status_wall is None:
+            self.first_status_wall = start
+        if start - self.first_status_wall < self.hold_off:
+            return
+        if self.utime0 is None:
+            self.utime0 = message.utime
+        tick = tick_of(message.utime - self.utime0, self.h)
         if self.tick is not None and tick < self.tick:
             self.ignored["stale"] += 1
             return
@@ -153,17 +163,18 @@ class ControllerProcess:
 
 
 def run_control(scenario: Scenario, lcm, url: str = "", first_status_timeout: float = 10.0,
-                status_timeout: float = 0.5, log=None) -> RunResult:
+                status_timeout: float = 0.5, hold_off: float = 0.0, log=None) -> RunResult:
     """Answer statuses until the scenario's end. No first status within ``first_status_timeout`` [s]: ``NoStatus``
     (what to check); the status stopping for ``status_timeout`` [s]: a result with status "stopped". Ctrl-C: a
-    result with status "interrupted"."""
-    control = ControllerProcess(scenario, lcm, log)
+    result with status "interrupted". ``hold_off`` [s]: answer no status for this long after the first (the iiwa
+    driver aborts on a command within 0.25 s of its first status)."""
+    control = ControllerProcess(scenario, lcm, log, hold_off)
     channel = scenario.driver.status_channel
     control.log(f"control: warmed; waiting for {channel} on {url or 'the bus'} ...")
     start = time.perf_counter()
     while control.tick is None:
         control.handle(0.05)
-        if control.tick is None and time.perf_counter() - start > first_status_timeout:
+        if control.first_status_wall is None and time.perf_counter() - start > first_status_timeout:
             raise NoStatus(f"no status on {channel} at {url} within {first_status_timeout:g} s: is `afofc arm` "
                            "running on the same --lcm URL and the same driver? For udpm, the multicast route: `ip "
                            "route get 239.255.76.67` must name an interface (on one host: `sudo ip route add "

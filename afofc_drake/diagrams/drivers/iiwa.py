@@ -51,10 +51,10 @@ class Iiwa(DriverSettings):
         return message
 
     @staticmethod
-    def command_fields(message) -> tuple[int, np.ndarray, list[int]]:
-        """(utime, torque, the sizes it declares) of a decoded command."""
-        return message.utime, np.asarray(message.joint_torque, dtype=float), \
-            [message.num_torques, message.num_joints, len(message.joint_position)]
+    def command_fields(message, num_joints: int) -> tuple[int, np.ndarray, bool]:
+        """(utime, torque, whether every size it declares is ``num_joints``) of a decoded command."""
+        sizes = (message.num_torques, len(message.joint_torque), message.num_joints, len(message.joint_position))
+        return message.utime, np.asarray(message.joint_torque, dtype=float), all(k == num_joints for k in sizes)
 
 
 def add_iiwa_driver(config: Iiwa, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,

@@ -53,9 +53,13 @@ class Panda(DriverSettings):
         return message
 
     @staticmethod
-    def command_fields(message) -> tuple[int, np.ndarray, list[int]]:
-        return message.utime, np.asarray(message.joint_torque, dtype=float), \
-            [message.num_joint_torque, len(message.joint_torque)]
+    def command_fields(message, num_joints: int) -> tuple[int, np.ndarray, bool]:
+        """(utime, torque, whether its sizes fit torque mode: num_joints torques, no positions nor velocities, as
+        ``PandaCommandReceiver`` requires)."""
+        ok = message.num_joint_torque == len(message.joint_torque) == num_joints and \
+            message.num_joint_position == len(message.joint_position) == 0 and \
+            message.num_joint_velocity == len(message.joint_velocity) == 0
+        return message.utime, np.asarray(message.joint_torque, dtype=float), ok
 
 
 def add_panda_driver(config: Panda, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
