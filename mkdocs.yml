@@ -42,6 +42,7 @@ nav:
   - Tuning with Optuna: tune.md
   - Baselines: baselines.md
   - Sampled-data form: sampled.md
+  - On an arm: arm.md
   - Pages and replays: pages.md
   - Benchmarks: benchmarks.md
   - Caveats: caveats.md

@@ -39,3 +39,25 @@ def test_the_rate_limit_moves_at_most_its_step_and_keeps_a_command_within_it_bit
     out = rate_limited(command, previous, 1.0)
     np.testing.assert_array_equal(out, [1.0, 0.3, -2.0, command[3]])
     assert out[3] == command[3]  # not previous + (command - previous)
+
+
+def test_each_driver_checks_the_sizes_its_receiver_needs():
+    from afofc_drake.diagrams.drivers import Iiwa, Panda
+
+    command = Panda.command(5, np.zeros(7), np.ones(7))
+    assert Panda.command_fields(command, 7)[2] and not Panda.command_fields(command, 6)[2]
+    command.num_joint_position, command.joint_position = 7, [0.0] * 7  # PandaCommandReceiver would throw on it
+    assert not Panda.command_fields(command, 7)[2]
+    command = Iiwa.command(5, np.zeros(3), np.ones(3))
+    assert Iiwa.command_fields(command, 3)[0] == 5 and Iiwa.command_fields(command, 3)[2]
+    command.num_joints, command.joint_position = 2, [0.0, 0.0]
+    assert not Iiwa.command_fields(command, 3)[2]
+
+
+def test_a_bad_driver_field_is_one_line_naming_it():
+    from afofc_drake.scenario import load_scenario
+
+    with pytest.raises(InputError, match="driver.watchdog_age must be > 0"):
+        load_scenario("paper-output-feedback", ["driver.watchdog_age=-1"])
+    with pytest.raises(InputError, match="driver.torque_rate_limit must be > 0"):
+        load_scenario("paper-output-feedback", ["driver=!Panda {torque_rate_limit: 0.0}"])
