@@ -262,7 +262,14 @@ def _cmd_arm(args) -> int:
     scenario = load_scenario(args.scenario, args.set or [])
     require_writable(args.out)
     lcm = open_lcm(args.lcm)
-    result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout)
+    watch = None
+    if args.meshcat:
+        from afofc_drake.pages.live import LiveView
+
+        view = LiveView(scenario.plant, scenario.home)
+        print(f"arm: watch it move at {view.url}", flush=True)
+        watch = view.show
+    result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout, watch=watch)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "arm")
     fault = result.metrics.get("fault")
@@ -304,6 +311,8 @@ def _add_lcm_commands(sub, set_help: str) -> None:
                    help="lockstep: a tick waits for its command (deterministic); realtime: the wall clock")
     p.add_argument("--start-timeout", type=_positive_float, default=30.0,
                    help="wall time [s] to wait for the first command (default 30)")
+    p.add_argument("--meshcat", action="store_true", help="show the arm live in Meshcat (localhost), beside a ghost "
+                                                           "at q_desired, 25 frames a second of the arm's time")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=set_help)
     p.set_defaults(func=_cmd_arm)
 

@@ -177,6 +177,12 @@ class ArmProcess:
             if realtime:
                 _sleep_until(start + (i + 1) * self.h)
 
+    def show(self, watch) -> None:
+        """Hand the plant's q and the reference's q_desired at this tick to ``watch``."""
+        plant, reference = self.loop.subsystem("plant"), self.loop.subsystem("reference")
+        watch(plant.GetPositions(plant.GetMyContextFromRoot(self.context)),
+              reference.GetOutputPort("q_desired").Eval(reference.GetMyContextFromRoot(self.context)))
+
     # The result.
     def timing(self) -> dict:
         ages = np.asarray(self.ages, dtype=int)
@@ -219,10 +225,11 @@ def _sleep_until(wall: float) -> None:
 
 
 def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: float = 30.0,
-            lockstep_wait: float = 1.0, log=None) -> RunResult:
+            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04) -> RunResult:
     """Run the arm to ``scenario.duration`` (or a fault). ``lockstep``: each tick waits for its own command (up to
     ``lockstep_wait`` [s] of wall time, after which it goes on with the latest, and the watchdog counts); ``realtime``:
-    tick k starts at wall time k h, and its command must come within the tick."""
+    tick k starts at wall time k h, and its command must come within the tick. ``watch(q, q_desired)`` (a live view)
+    is called every ``watch_period`` [s] of the arm's time."""
     arm = ArmProcess(scenario, lcm, log)
     realtime = pace == "realtime"
     arm.log(f"arm: {scenario.driver.status_channel} -> / <- {scenario.driver.command_channel}, "
@@ -239,6 +246,7 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
             arm.log(f"arm: {arm.message}")
             arm.record()
             return arm.result(pace)
+    watch_every = max(1, round(watch_period / arm.h))
     begin = time.perf_counter()
     try:
         while True:
@@ -248,6 +256,8 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
             elif not arm.has_own_command():
                 arm.wait_for_command(lockstep_wait)
             arm.apply()
+            if watch is not None and arm.k % watch_every == 0:
+                arm.show(watch)
             if arm.fault is not None or arm.k >= arm.last_tick:
                 break
             arm.advance()
