@@ -111,19 +111,21 @@ class ArmProcess:
         return self.accepted is not None and self.accepted[0] == self.k
 
     def wait_for_command(self, seconds: float, any_tick: bool = False) -> bool:
-        """Handle messages until this tick's command (``any_tick``: any valid one) has come, or ``seconds``."""
+        """Handle messages until this tick's command (``any_tick``: any valid one) has come, or ``seconds``. It
+        blocks in LCM's wait (woken by a message) rather than polling: the controller may need the core."""
         end = time.perf_counter() + seconds
         while True:
-            self.lcm.HandleSubscriptions(0)
             if self.has_own_command() or (any_tick and self.accepted is not None):
                 return True
             remaining = end - time.perf_counter()
             if remaining <= 0:
-                return False
-            if remaining > 0.002:
-                self.lcm.HandleSubscriptions(1)
+                self.lcm.HandleSubscriptions(0)
+                return self.has_own_command() or (any_tick and self.accepted is not None)
+            if remaining >= 1e-3:
+                self.lcm.HandleSubscriptions(int(remaining * 1e3))
             else:
-                time.sleep(min(remaining, 1e-4))
+                self.lcm.HandleSubscriptions(0)
+                time.sleep(min(remaining, 2e-4))
 
     # The tick.
     def publish_status(self) -> None:

@@ -21,8 +21,8 @@ class DriverGuard(LeafSystem):
     gravity compensation].
     Discrete state (with a rate limit, every ``period``): the last applied command (n) [N m] and the count of
     ticks at which the limit acted.
-    Output ``torque`` (n) [N m]: -brake_damping q' when faulted, else the command (rate limited: at most
-    ``torque_rate_limit`` ``period`` per tick) plus g(q).
+    Output ``torque`` (n) [N m]: the command (rate limited: at most ``torque_rate_limit`` ``period`` per tick), or
+    -brake_damping q' when faulted, plus g(q) with gravity compensation.
     """
 
     def __init__(self, num_joints: int, period: float, torque_rate_limit: float = np.inf,
@@ -49,10 +49,10 @@ class DriverGuard(LeafSystem):
         return limited, bool(np.any(limited != command))
 
     def _torque(self, context, output) -> None:
-        if self.fault_port.Eval(context)[0] > 0:
-            output.SetFromVector(-self.damping * self.state_port.Eval(context)[self.n:])
-            return
-        command, _ = self._command(context)
+        if self.fault_port.Eval(context)[0] > 0:  # the command is gone; the driver still compensates gravity
+            command = -self.damping * self.state_port.Eval(context)[self.n:]
+        else:
+            command, _ = self._command(context)
         if self.gravity_port is not None:
             command = command + self.gravity_port.Eval(context)
         output.SetFromVector(command)
