@@ -187,6 +187,18 @@ def tune_conditions_markdown(folder) -> str:
 
 
 def _field_comments(cls) -> dict[str, str]:
+    """field name -> the comment on its line in the source of ``cls`` or of the dataclass it inherits it from."""
+    import dataclasses
+
+    comments = {}
+    for klass in cls.__mro__:
+        if dataclasses.is_dataclass(klass):
+            for name, comment in _own_field_comments(klass).items():
+                comments.setdefault(name, comment)
+    return comments
+
+
+def _own_field_comments(cls) -> dict[str, str]:
     """field name -> the comment on its line in ``cls``'s source (units first, in brackets)."""
     import inspect
     import io

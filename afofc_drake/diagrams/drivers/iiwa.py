@@ -23,8 +23,8 @@ from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings
 class Iiwa(DriverSettings):
     """The iiwa's messages (any num_joints: the messages carry it)."""
 
-    status_channel: str = "IIWA_STATUS"
-    command_channel: str = "IIWA_COMMAND"
+    status_channel: str = "IIWA_STATUS"  # the LCM channel of lcmt_iiwa_status (the arm publishes)
+    command_channel: str = "IIWA_COMMAND"  # the LCM channel of lcmt_iiwa_command (the controller publishes)
 
     STATUS_TYPE = lcmt_iiwa_status
     COMMAND_TYPE = lcmt_iiwa_command

@@ -24,8 +24,8 @@ from afofc_drake.validation import require_positive
 class Panda(DriverSettings):
     """The Panda's messages (any num_joints: the messages carry it)."""
 
-    status_channel: str = "PANDA_STATUS"
-    command_channel: str = "PANDA_COMMAND"
+    status_channel: str = "PANDA_STATUS"  # the LCM channel of lcmt_panda_status (the arm publishes)
+    command_channel: str = "PANDA_COMMAND"  # the LCM channel of lcmt_panda_command (the controller publishes)
     torque_rate_limit: float = 1000.0  # [N m/s] the largest change of the commanded torque a second (libfranka's)
 
     STATUS_TYPE = lcmt_panda_status
