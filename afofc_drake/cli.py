@@ -256,10 +256,12 @@ def _cmd_arm(args) -> int:
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
+    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, run_arm
     from afofc_drake.simulation.lcm_common import open_lcm
 
     scenario = load_scenario(args.scenario, args.set or [])
+    require_discrete(scenario, "the arm")  # before any socket opens
     require_writable(args.out)
     lcm = open_lcm(args.lcm)
     watch = None
@@ -280,10 +282,12 @@ def _cmd_control(args) -> int:
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
+    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.simulation.control_process import run_control
     from afofc_drake.simulation.lcm_common import open_lcm
 
     scenario = load_scenario(args.scenario, args.set or [])
+    require_discrete(scenario, "the controller process")  # before any socket opens
     require_writable(args.out)
     lcm = open_lcm(args.lcm)
     result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
