@@ -253,10 +253,10 @@ def _lcm_summary(result, folder, who: str) -> None:
 
 
 def _cmd_arm(args) -> int:
+    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, run_arm
     from afofc_drake.simulation.lcm_common import open_lcm
 
@@ -279,10 +279,10 @@ def _cmd_arm(args) -> int:
 
 
 def _cmd_control(args) -> int:
+    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.simulation.control_process import run_control
     from afofc_drake.simulation.lcm_common import open_lcm
 
