@@ -43,8 +43,9 @@ EQUALITY = {
 ARRAYS = ("q", "v", "q_measured", "tau", "tau_applied")
 
 
-def two_processes(name: str, sets: list[str], folder: Path, pace: str) -> dict:
-    """Run the pair in a namespace; the two folders' metrics, and the wall time and load averages."""
+def two_processes(name: str, sets: list[str], folder: Path, pace: str, require_ok: bool = True) -> dict:
+    """Run the pair in a namespace; the two folders' metrics, their exit codes, the wall time and load averages.
+    ``require_ok``: raise unless both exit 0 (a realtime run may fault: its folders are kept as data)."""
     args = " ".join(f"--set '{s}'" for s in sets)
     cli = f"{sys.executable} -m afofc_drake.cli"
     script = (f"{cli} arm {name} --lcm '{URL}' --out {folder}/arm --pace {pace} {args} > {folder}/arm.txt 2>&1 & "
@@ -54,12 +55,14 @@ def two_processes(name: str, sets: list[str], folder: Path, pace: str) -> dict:
     done = subprocess.run(["unshare", "-rn", "bash", "-c", NAMESPACE, "bash", "bash", "-c", script], check=False,
                           capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     wall, load_end = time.perf_counter() - start, os.getloadavg()
-    if "rc 0 0" not in done.stdout:
+    codes = done.stdout.split("rc ")[-1].split()[:2] if "rc " in done.stdout else []
+    if (require_ok and "rc 0 0" not in done.stdout) or not (folder / "arm" / "metrics.json").exists():
         raise RuntimeError(done.stdout + done.stderr + (folder / "arm.txt").read_text()[-3000:]
                            + (folder / "control.txt").read_text()[-3000:])
     arm = json.loads((folder / "arm" / "metrics.json").read_text())
     control = json.loads((folder / "control" / "metrics.json").read_text())
-    return {"arm": arm, "control": control, "wall_s": wall, "load_start": load_start, "load_end": load_end}
+    return {"arm": arm, "control": control, "wall_s": wall, "load_start": load_start, "load_end": load_end,
+            "exit_codes": {"arm": codes[0] if codes else None, "control": codes[1] if len(codes) > 1 else None}}
 
 
 def equality(duration: float) -> dict:
@@ -83,22 +86,29 @@ def equality(duration: float) -> dict:
 
 
 def realtime(duration: float) -> dict:
-    name, sets = "arm-output-feedback", [PANDA, f"duration={duration:g}", f"steady_start={duration / 2:g}"]
+    name, sets = "arm-output-feedback", [PANDA, "driver=!Panda {}", f"duration={duration:g}",
+                                         f"steady_start={duration / 2:g}"]
     result = {"command": f"afofc arm {name} --pace realtime / afofc control {name} "
                          + " ".join(f"--set '{s}'" for s in sets)}
     with tempfile.TemporaryDirectory() as tmp:
         result["lockstep"] = _summary(two_processes(name, sets, Path(tmp), "lockstep"))
     with tempfile.TemporaryDirectory() as tmp:
-        result["realtime"] = _summary(two_processes(name, sets, Path(tmp), "realtime"))
+        result["realtime"] = _summary(two_processes(name, sets, Path(tmp), "realtime", require_ok=False))
+    if result["realtime"]["fault"]:  # the same with a watchdog that lets the run finish, to measure it whole
+        with tempfile.TemporaryDirectory() as tmp:
+            result["realtime, watchdog 1 s"] = _summary(two_processes(
+                name, [*sets, "driver=!Panda {watchdog_age: 1.0}"], Path(tmp), "realtime", require_ok=False))
     print(json.dumps(result), flush=True)
     return result
 
 
 def _summary(run: dict) -> dict:
     arm, control = run["arm"], run["control"]
-    return {"steady_rms_error_worst": max(arm["steady_rms_error"]), "arm_timing": arm["timing"],
+    steady = arm.get("steady_rms_error", [float("nan")])
+    return {"steady_rms_error_worst": max(steady) if arm["fault"] is None else None, "arm_timing": arm["timing"],
             "controller_timing": control["timing"], "wall_s": run["wall_s"], "load_start": run["load_start"],
-            "load_end": run["load_end"]}
+            "load_end": run["load_end"], "fault": arm["fault"], "message": arm["message"],
+            "exit_codes": run["exit_codes"]}
 
 
 def markdown(equal: dict | None, rt: dict | None) -> str:
@@ -116,16 +126,20 @@ def markdown(equal: dict | None, rt: dict | None) -> str:
         lines += [("| the Panda, 16 s | steady RMS, worst joint [rad] | controller compute p50 / p99 / max [us] | "
                   "missed commands | command age [ticks]: count | tick overruns | load average (1 min) |"),
                   "|---|---|---|---|---|---|---|"]
-        for pace in ("lockstep", "realtime"):
+        for pace in [k for k in rt if k != "command"]:
             row = rt[pace]
             a, c = row["arm_timing"], row["controller_timing"]["compute"]
             ages = ", ".join(f"{k}: {v}" for k, v in a["command_age_ticks"].items())
-            lines.append(f"| {pace} | {row['steady_rms_error_worst']:.4g} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / "
+            tracking = f"{row['steady_rms_error_worst']:.4g}" if row["steady_rms_error_worst"] is not None \
+                else f"fault: {row['message']}"
+            lines.append(f"| {pace} | {tracking} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / "
                          f"{c['max_us']:.0f} | {a['missed_commands']} of {a['ticks']} ({100 * a['missed_share']:.2f} "
                          f"%) | {ages} | {a['tick_overruns']} | {row['load_start'][0]:.1f} to "
                          f"{row['load_end'][0]:.1f} |")
-        ratio = rt["realtime"]["steady_rms_error_worst"] / rt["lockstep"]["steady_rms_error_worst"]
-        lines += ["", f"Realtime tracking / lock-step tracking (worst joint's steady RMS): {ratio:.3g}."]
+        for pace in [k for k in rt if k.startswith("realtime")]:
+            if rt[pace]["steady_rms_error_worst"] is not None:
+                ratio = rt[pace]["steady_rms_error_worst"] / rt["lockstep"]["steady_rms_error_worst"]
+                lines += ["", f"{pace}: tracking / lock-step tracking (worst joint's steady RMS): {ratio:.3g}."]
     return "\n".join(lines) + "\n"
 
 
