@@ -226,9 +226,11 @@ def _timing_lines(metrics: dict) -> list[str]:
         c = timing["compute"]
         if not c["count"]:
             return ["timing: no status answered"]
+        cpu = timing["compute_cpu"]
         return [(f"controller compute per tick [us]: p50 {c['p50_us']:.0f}, p99 {c['p99_us']:.0f}, max "
-                f"{c['max_us']:.0f} ({c['count']} ticks); statuses missed {timing['statuses_missed']} "
-                f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}")]
+                 f"{c['max_us']:.0f} ({c['count']} ticks; its CPU time: p50 {cpu['p50_us']:.0f}, p99 "
+                 f"{cpu['p99_us']:.0f}); statuses missed {timing['statuses_missed']} "
+                 f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}")]
     if "command_age_ticks" in timing:  # the arm's
         rejected = timing["rejected_commands"]
         return [f"command age at the arm [ticks]: {timing['command_age_ticks']} (max {timing['command_age_max_ticks']})",

@@ -123,7 +123,7 @@ def markdown(equal: dict | None, rt: dict | None) -> str:
                          f"{row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
         lines.append("")
     if rt:
-        lines += [("| the Panda, 16 s | steady RMS, worst joint [rad] | controller compute p50 / p99 / max [us] | "
+        lines += [("| the Panda, 16 s | steady RMS, worst joint [rad] | controller compute, wall (CPU) p50 / p99 / max [us] | "
                   "missed commands | command age [ticks]: count | tick overruns | load average (1 min) |"),
                   "|---|---|---|---|---|---|---|"]
         for pace in [k for k in rt if k != "command"]:
@@ -132,9 +132,13 @@ def markdown(equal: dict | None, rt: dict | None) -> str:
             ages = ", ".join(f"{k}: {v}" for k, v in a["command_age_ticks"].items())
             tracking = f"{row['steady_rms_error_worst']:.4g}" if row["steady_rms_error_worst"] is not None \
                 else f"fault: {row['message']}"
+            cpu = row["controller_timing"].get("compute_cpu")
+            cpu_text = ""
+            if cpu and cpu["count"]:
+                cpu_text = f" (CPU time {cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} / {cpu['max_us']:.0f})"
             lines.append(f"| {pace} | {tracking} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / "
-                         f"{c['max_us']:.0f} | {a['missed_commands']} of {a['ticks']} ({100 * a['missed_share']:.2f} "
-                         f"%) | {ages} | {a['tick_overruns']} | {row['load_start'][0]:.1f} to "
+                         f"{c['max_us']:.0f}{cpu_text} | {a['missed_commands']} of {a['ticks']} "
+                         f"({100 * a['missed_share']:.2f} %) | {ages} | {a['tick_overruns']} | {row['load_start'][0]:.1f} to "
                          f"{row['load_end'][0]:.1f} |")
         for pace in [k for k in rt if k.startswith("realtime")]:
             if rt[pace]["steady_rms_error_worst"] is not None:
@@ -146,7 +150,7 @@ def markdown(equal: dict | None, rt: dict | None) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=16.0)
-    parser.add_argument("--only", choices=("equality", "realtime"))
+    parser.add_argument("--only", choices=("equality", "realtime", "markdown"))
     args = parser.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     if args.only in (None, "equality"):

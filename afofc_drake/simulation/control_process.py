@@ -54,6 +54,7 @@ class ControllerProcess:
         self.tick: int | None = None  # the tick of the last status answered
         self.last_status_wall: float | None = None
         self.compute: list[float] = []  # [s] status received -> command published, per status answered
+        self.compute_cpu: list[float] = []  # [s] the CPU time of the same (without the waits a loaded machine adds)
         self.skipped = 0  # ticks whose status never came (the gaps between answered statuses' ticks)
         self.ignored = {"undecodable": 0, "wrong_num_joints": 0, "stale": 0}
         self.error: Exception | None = None
@@ -69,7 +70,7 @@ class ControllerProcess:
         self.loop.tau.Eval(context)
 
     def _on_status(self, data: bytes) -> None:
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         try:
             message = self.driver.STATUS_TYPE.decode(data)
         except Exception:  # noqa: BLE001 (a bad message is counted, never raised)
@@ -108,13 +109,15 @@ class ControllerProcess:
         self.last_status_wall = time.perf_counter()
         if new:
             self.compute.append(self.last_status_wall - start)
+            self.compute_cpu.append(time.thread_time() - start_cpu)
             self.tick = tick
             if tick % self.log_every == 0:
                 self.loop.logger.ForcedPublish(self.logger_context)
 
     def timing(self) -> dict:
         answered = len(self.compute)
-        return {"compute": percentiles_us(self.compute), "statuses_answered": answered,
+        return {"compute": percentiles_us(self.compute), "compute_cpu": percentiles_us(self.compute_cpu),
+                "statuses_answered": answered,
                 "statuses_missed": self.skipped,
                 "missed_share": self.skipped / (answered + self.skipped) if answered else 0.0,
                 "ignored_statuses": dict(self.ignored)}
