@@ -6,8 +6,8 @@ Both run `afofc arm` and `afofc control` on udpm://239.255.76.67:7667?ttl=0 insi
 (`unshare -rn`, multicast routed on its loopback only: no packet reaches the host's network).
 - equality: the three scenarios of the issue in lock-step, each compared with the in-process discrete run of the
   same scenario (max |diff| of every logged array; 0 is bit-equal);
-- realtime: the generic preset on the Panda (its !Panda driver as shipped: gravity compensation, 1000 N m/s), arm
-  paced by the wall clock, against the same scenario in lock-step: the controller's compute time, the arm's
+- realtime: the generic preset on the Panda (``--driver``, default its !Panda driver as shipped: gravity compensation,
+  1000 N m/s), arm paced by the wall clock, against the same scenario in lock-step: the controller's compute time, the arm's
   command ages, missed and late commands, overruns, and the steady tracking of both.
 Writes docs/results/lcm/{equality,realtime}.json and measurements.md (the page includes it), with the machine's
 load average at the start and the end of each run: the figures depend on what else the machine runs.
@@ -85,8 +85,8 @@ def equality(duration: float) -> dict:
     return rows
 
 
-def realtime(duration: float) -> dict:
-    name, sets = "arm-output-feedback", [PANDA, "driver=!Panda {}", f"duration={duration:g}",
+def realtime(duration: float, driver: str) -> dict:
+    name, sets = "arm-output-feedback", [PANDA, f"driver={driver}", f"duration={duration:g}",
                                          f"steady_start={duration / 2:g}"]
     result = {"command": f"afofc arm {name} --pace realtime / afofc control {name} "
                          + " ".join(f"--set '{s}'" for s in sets)}
@@ -97,7 +97,7 @@ def realtime(duration: float) -> dict:
     if result["realtime"]["fault"]:  # the same with a watchdog that lets the run finish, to measure it whole
         with tempfile.TemporaryDirectory() as tmp:
             result["realtime, watchdog 1 s"] = _summary(two_processes(
-                name, [*sets, "driver=!Panda {watchdog_age: 1.0}"], Path(tmp), "realtime", require_ok=False))
+                name, [*sets, "driver.watchdog_age=1.0"], Path(tmp), "realtime", require_ok=False))
     print(json.dumps(result), flush=True)
     return result
 
@@ -123,9 +123,10 @@ def markdown(equal: dict | None, rt: dict | None) -> str:
                          f"{row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
         lines.append("")
     if rt:
-        lines += [("| the Panda, 16 s | steady RMS, worst joint [rad] | controller compute, wall (CPU) p50 / p99 / max [us] | "
-                  "missed commands | command age [ticks]: count | tick overruns | load average (1 min) |"),
-                  "|---|---|---|---|---|---|---|"]
+        lines += [f"Driver: `{rt['command'].split('driver=')[1].split(chr(39))[0]}`.", "",
+                  ("| the Panda, 16 s | steady RMS, worst joint [rad] | controller compute, wall (CPU) p50 / p99 / max [us] | "
+                  "missed commands | command age [ticks]: count | tick overruns | rate-limited ticks | load average (1 min) |"),
+                  "|---|---|---|---|---|---|---|---|"]
         for pace in [k for k in rt if k != "command"]:
             row = rt[pace]
             a, c = row["arm_timing"], row["controller_timing"]["compute"]
@@ -138,7 +139,8 @@ def markdown(equal: dict | None, rt: dict | None) -> str:
                 cpu_text = f" (CPU time {cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} / {cpu['max_us']:.0f})"
             lines.append(f"| {pace} | {tracking} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / "
                          f"{c['max_us']:.0f}{cpu_text} | {a['missed_commands']} of {a['ticks']} "
-                         f"({100 * a['missed_share']:.2f} %) | {ages} | {a['tick_overruns']} | {row['load_start'][0]:.1f} to "
+                         f"({100 * a['missed_share']:.2f} %) | {ages} | {a['tick_overruns']} | {a['rate_limited_ticks']} | "
+                         f"{row['load_start'][0]:.1f} to "
                          f"{row['load_end'][0]:.1f} |")
         for pace in [k for k in rt if k.startswith("realtime")]:
             if rt[pace]["steady_rms_error_worst"] is not None:
@@ -151,15 +153,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=16.0)
     parser.add_argument("--only", choices=("equality", "realtime", "markdown"))
+    parser.add_argument("--name", default="realtime", help="the realtime rows' file: docs/results/lcm/NAME.json")
+    parser.add_argument("--driver", default="!Panda {}", help="the realtime runs' driver (default: the Panda's, "
+                                                              "as shipped)")
     args = parser.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     if args.only in (None, "equality"):
         (OUT / "equality.json").write_text(json.dumps(equality(args.duration), indent=1) + "\n")
     if args.only in (None, "realtime"):
-        (OUT / "realtime.json").write_text(json.dumps(realtime(args.duration), indent=1) + "\n")
-    read = {name: json.loads((OUT / f"{name}.json").read_text()) if (OUT / f"{name}.json").exists() else None
-            for name in ("equality", "realtime")}
-    (OUT / "measurements.md").write_text(markdown(read["equality"], read["realtime"]))
+        (OUT / f"{args.name}.json").write_text(json.dumps(realtime(args.duration, args.driver), indent=1) + "\n")
+    equal = json.loads((OUT / "equality.json").read_text()) if (OUT / "equality.json").exists() else None
+    rows = [json.loads(path.read_text()) for path in sorted(OUT.glob("realtime*.json"))]
+    (OUT / "measurements.md").write_text("\n".join(markdown(equal if i == 0 else None, rt)
+                                                   for i, rt in enumerate(rows or [None])))
 
 
 if __name__ == "__main__":
