@@ -251,7 +251,8 @@ def _lcm_summary(result, folder, who: str) -> None:
         print(line)
     if m.get("message"):
         print(f"{who}: {m['message']}")
-    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json with its timing, scenario.yaml)")
+    replay = ", replay.html" if result.arrays["t"].size > 1 else ""
+    print(f"wrote {folder}/ (report.html{replay}, log.npz, metrics.json with its timing, scenario.yaml)")
 
 
 def _cmd_arm(args) -> int:
