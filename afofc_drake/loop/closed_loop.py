@@ -4,7 +4,7 @@
         ▲              ▲                                                                    │
         └──────────────┴──────────── measured q (and the plant's v for state feedback) ◄────┘
 
-    reference   SquareWaveReference, x_d = (q_d, q_d') from its state port   (this module)
+    reference   diagrams/references/: scenario.reference's variant, x_d = (q_d, q_d') and q_d''
     plant       diagrams/plant.py: the scenario's arm, at rest at the home posture
     sensing     diagrams/sensing.py: position_sensor [, encoder (+ noise)] -> q
     error       diagrams/controllers/slot.py: e measured (state feedback) or e_hat of the observer (output)
@@ -29,13 +29,11 @@ from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, add_controller
 from afofc_drake.diagrams.controllers.slot import add_error_source
 from afofc_drake.diagrams.plant import add_plant
+from afofc_drake.diagrams.references import add_reference
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.systems import SquareWaveReference
-from afofc_drake.systems.closed_form_reference import ClosedFormReference
 from afofc_drake.systems.law_with_state import set_held_values
-from afofc_drake.validation import divides
 
 # Signal name -> what it records (all at scenario.log_period, by one logger). The first five exist in every loop;
 # the rest are the fuzzy controller's (another occupant logs what it names).
@@ -105,9 +103,9 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     # A discrete plant reads its torque before the tick's updates, so what feeds it gives this tick's values then
     # (docs: the tick's order).
     discrete = h > 0 and clock.plant == "discrete"
-    # Sampled: the reference is itself exact at every tick and held, so the controller reads it directly.
-    reference = builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, n, sample_period=h,
-                                                                          read_before_update=discrete))
+    # Sampled: the reference is exact at every tick and held (diagrams.references), so the controller reads it.
+    reference = add_reference(config=scenario.reference, builder=builder, num_joints=n, sample_period=h,
+                              read_before_update=discrete, log_period=scenario.log_period, plant_config=scenario.plant)
     state = plant.get_state_output_port()
     q_port, held_initial_values = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
     v_port = None
@@ -115,25 +113,21 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = _held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
-    # The controller reads the reference's state port x_d = (q_d, q_d'), a C++ port.
-    x_desired = reference.GetOutputPort("x_desired")
+    # The controller reads the reference's x_d = (q_d, q_d'), a C++ port.
+    x_desired = reference.x_desired
     e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
-    inputs = ControllerInputs(q_port, x_desired, reference.GetOutputPort("a_desired"), e_port, v_port,
+    inputs = ControllerInputs(q_port, x_desired, reference.a_desired, e_port, v_port,
                               scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
                               plant_effort_limits(scenario.plant), h, n)
     controller = add_controller(builder, scenario.controller, inputs)
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
                             added.torque_input, scenario.friction)
 
-    logged_reference = reference
-    if h > 0 and not divides(h, scenario.log_period):
-        # Logs between ticks: the sampled reference is exact only at the ticks, the closed form at any time.
-        logged_reference = builder.AddNamedSystem("reference_closed_form", ClosedFormReference(scenario.reference, n))
     sources = {
         "state": state,
         "q_measured": q_port,
-        "q_desired": logged_reference.GetOutputPort("q_desired"),
-        "v_desired": logged_reference.GetOutputPort("v_desired"),
+        "q_desired": reference.q_desired,
+        "v_desired": reference.v_desired,
         "tau": controller.tau,
         **controller.signals,
     }
@@ -146,7 +140,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
-                      held_initial_values, scenario)
+                      {**held_initial_values, **reference.held_initial_values}, scenario)
 
 
 def _log(builder: DiagramBuilder, sources: dict, period: float) -> tuple[VectorLogSink, dict[str, slice]]:

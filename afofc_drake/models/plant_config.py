@@ -109,7 +109,7 @@ def scaled_mass_context(plant: MultibodyPlant, scale: float):
 
 
 @cache
-def _home_of(kind: str, key: tuple, amplitude: tuple[float, ...], wn: float) -> tuple[float, ...]:
+def _home_of(kind: str, key: tuple, amplitude: tuple[float, ...], acceleration: tuple[float, ...]) -> tuple[float, ...]:
     config = LibraryRobot(*key) if kind == "LibraryRobot" else UrdfArm(key[0], list(key[1]), key[2])
     plant = make_loop_plant(config)
     context = plant.CreateDefaultContext()
@@ -125,21 +125,26 @@ def _home_of(kind: str, key: tuple, amplitude: tuple[float, ...], wn: float) -> 
     limits = effort_limits(plant)
     effort = np.where(np.isfinite(limits), limits, 1e3)  # [N m] a joint with no limit: its gravity barely counts
     home = least_coupled_home(mass_matrix, gravity, plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits(),
-                              np.asarray(amplitude), square_wave_peak_acceleration(amplitude, wn), effort)
+                              np.asarray(amplitude), np.asarray(acceleration), effort)
     return tuple(float(round(v, 3)) for v in home)
 
 
-def plant_home(config: PlantConfig, amplitude, wn: float) -> np.ndarray:
-    """[rad] the arm's own home posture for a filtered square-wave reference of ``amplitude`` [rad] per joint
-    and ``wn`` [rad/s]: zero for a ``TwoLinkArm``; else the least-coupled posture
-    (``laws.home.least_coupled_home``), rounded to 1 mrad."""
+def plant_home(config: PlantConfig, amplitude, wn: float | None = None, peak_acceleration=None) -> np.ndarray:
+    """[rad] the arm's own home posture for a reference of ``amplitude`` [rad] per joint about it, whose peak
+    acceleration is ``peak_acceleration`` [rad/s^2] per joint, or a filtered square wave's of natural frequency
+    ``wn`` [rad/s]: zero for a ``TwoLinkArm``; else the least-coupled posture (``laws.home.least_coupled_home``),
+    rounded to 1 mrad."""
     if isinstance(config, TwoLinkArm):
         return np.zeros(config.num_joints)
     config.validate()
+    if peak_acceleration is None:
+        peak_acceleration = square_wave_peak_acceleration(amplitude, wn)
     amplitude = tuple(float(a) for a in amplitude)
+    acceleration = tuple(float(a) for a in peak_acceleration)
     if isinstance(config, UrdfArm):
-        return np.array(_home_of("UrdfArm", (config.file, tuple(config.joints), config.gravity), amplitude, wn))
-    return np.array(_home_of("LibraryRobot", (config.name,), amplitude, wn))
+        return np.array(_home_of("UrdfArm", (config.file, tuple(config.joints), config.gravity), amplitude,
+                                 acceleration))
+    return np.array(_home_of("LibraryRobot", (config.name,), amplitude, acceleration))
 
 
 def load_plant_robot(config: PlantConfig) -> Robot:

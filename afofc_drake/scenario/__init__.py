@@ -8,6 +8,15 @@ The presets live in ``afofc_drake/scenario/presets/*.yaml``.
 from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ComputedTorque, ControllerConfig, Fuzzy, Pd, Python, SlotineLi
 from afofc_drake.diagrams.controllers.fuzzy import GainsConfig, JointScaleConfig
+from afofc_drake.diagrams.references import (
+    JointTrajectory,
+    ReferenceConfig,
+    SineComponent,
+    Sines,
+    SquareWave,
+    TaskSpace,
+    Waypoints,
+)
 from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import LibraryRobot, PlantConfig
 from afofc_drake.models.two_link import TwoLinkArm
@@ -26,7 +35,6 @@ from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
 from afofc_drake.systems.robust_law import RobustConfig
-from afofc_drake.systems.square_wave_reference import ReferenceConfig
 
 __all__ = [
     "PRESET_DIR",
@@ -40,6 +48,7 @@ __all__ = [
     "FuzzyConfig",
     "GainsConfig",
     "JointScaleConfig",
+    "JointTrajectory",
     "LibraryRobot",
     "ObserverConfig",
     "PayloadConfig",
@@ -50,9 +59,14 @@ __all__ = [
     "RobustConfig",
     "SamplingConfig",
     "Scenario",
+    "SineComponent",
+    "Sines",
     "SlotineLi",
+    "SquareWave",
+    "TaskSpace",
     "TwoLinkArm",
     "UrdfArm",
+    "Waypoints",
     "apply_overrides",
     "dump_scenario",
     "likely_causes",

@@ -13,6 +13,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from afofc_drake.diagrams.references import Sines, SquareWave, reference_envelope
 from afofc_drake.models.plant_config import plant_home
 from afofc_drake.scenario.scenario import Scenario, trust_scenario, validate_scenario
 from afofc_drake.validation import InputError, yaml_syntax_error
@@ -214,8 +215,9 @@ def scenario_from_yaml_text(text: str, trusted: bool = False) -> Scenario:
 # Per-joint list fields (dotted): one entry applies to every joint. The controller's come from its variant
 # (its PER_JOINT); the fuzzy controller's gains.Q has 2n entries: one entry applies to all, two entries are
 # (every position weight, every velocity weight).
-PER_JOINT_FIELDS = ("observer.H1", "observer.H2", "reference.amplitude", "reference.offset", "disturbance.amplitude",
-                    "friction.viscous", "friction.coulomb", "actuation.values")
+# The reference's come from its variant (its PER_JOINT; a ``sized`` method sizes nested lists).
+PER_JOINT_FIELDS = ("observer.H1", "observer.H2", "disturbance.amplitude", "friction.viscous", "friction.coulomb",
+                    "actuation.values")
 
 
 def _get(node, dotted: str):
@@ -233,11 +235,15 @@ def _replace(node, dotted: str, value):
 
 def resolve_per_joint(scenario: Scenario) -> Scenario:
     """The scenario with its per-joint lists sized by the arm: a one-entry list becomes one entry per joint,
-    the fuzzy controller's gains.Q of one or two entries becomes 2n, and an empty reference.offset becomes the
-    arm's own home posture (``models.plant_config.plant_home``: the least-coupled posture over the reference's
-    range). Lists of any other length are left for ``validate_scenario`` to judge. Returns a new scenario."""
+    the fuzzy controller's gains.Q of one or two entries becomes 2n, and an empty offset of a square wave or of
+    sines becomes the arm's own home posture (``models.plant_config.plant_home``: the least-coupled posture over
+    the reference's range). Lists of any other length are left for ``validate_scenario`` to judge. Returns a new
+    scenario."""
     n = scenario.num_joints
-    fields = PER_JOINT_FIELDS + tuple(f"controller.{f}" for f in type(scenario.controller).PER_JOINT)
+    if hasattr(scenario.reference, "sized"):
+        scenario = dataclasses.replace(scenario, reference=scenario.reference.sized(n))
+    fields = PER_JOINT_FIELDS + tuple(f"controller.{f}" for f in type(scenario.controller).PER_JOINT) + \
+        tuple(f"reference.{f}" for f in type(scenario.reference).PER_JOINT)
     for dotted in fields:
         value = _get(scenario, dotted)
         if len(value) == 1 and n != 1 and not isinstance(value[0], list):
@@ -245,9 +251,23 @@ def resolve_per_joint(scenario: Scenario) -> Scenario:
     gains = getattr(scenario.controller, "gains", None)
     if gains is not None and (len(gains.Q) == 1 or (n != 1 and len(gains.Q) == 2)):
         scenario = _replace(scenario, "controller.gains.Q", [gains.Q[0]] * n + [gains.Q[-1]] * n)
-    if not scenario.reference.offset and len(scenario.reference.amplitude) == n:  # else the check names the length
-        home = plant_home(scenario.plant, scenario.reference.amplitude, scenario.reference.wn).tolist()
-        scenario = _replace(scenario, "reference.offset", home)
+    return _with_home(scenario, n)
+
+
+def _with_home(scenario: Scenario, n: int) -> Scenario:
+    """An empty offset of a square wave or of sines: the arm's own home posture for the reference's range."""
+    reference = scenario.reference
+    if isinstance(reference, SquareWave):
+        if not reference.offset and len(reference.amplitude) == n:  # else the check names the length
+            home = plant_home(scenario.plant, reference.amplitude, reference.wn).tolist()
+            scenario = _replace(scenario, "reference.offset", home)
+    elif isinstance(reference, Sines) and not reference.offset:
+        amplitudes = [c.amplitude for c in reference.components]
+        if amplitudes and all(len(a) == n for a in amplitudes):
+            zero = dataclasses.replace(reference, offset=[0.0] * n)
+            envelope = reference_envelope(zero)
+            home = plant_home(scenario.plant, envelope.q_max, peak_acceleration=envelope.peak_acceleration).tolist()
+            scenario = _replace(scenario, "reference.offset", home)
     return scenario
 
 

@@ -16,6 +16,13 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ControllerConfig, Fuzzy
+from afofc_drake.diagrams.references import (
+    ReferenceConfig,
+    SquareWave,
+    reference_period,
+    reference_start,
+    validate_reference,
+)
 from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
@@ -23,10 +30,8 @@ from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, default_simulator_config
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
-from afofc_drake.systems.square_wave_reference import ReferenceConfig
 from afofc_drake.validation import (
     InputError,
-    require_divides,
     require_finite,
     require_nonnegative,
     require_per_joint,
@@ -54,7 +59,9 @@ class Scenario:
     # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:
     # the controller that runs, with its own settings only (diagrams.controllers)
     controller: ControllerConfig = dataclasses.field(default_factory=Fuzzy)
-    reference: ReferenceConfig = dataclasses.field(default_factory=ReferenceConfig)
+    # !SquareWave {...} (the default type, so an untagged mapping is a square wave), !Sines {...}, !Waypoints {...},
+    # !JointTrajectory {file: ...} or !TaskSpace {...}: the task the arm tracks (diagrams.references)
+    reference: ReferenceConfig = dataclasses.field(default_factory=SquareWave)
     # The high-gain observer of the output-feedback loop (read only under feedback: output). It belongs to the
     # loop, not to one controller: every controller of an output-feedback loop reads the same e_hat, v_hat.
     observer: ObserverConfig = dataclasses.field(default_factory=ObserverConfig)
@@ -72,8 +79,14 @@ class Scenario:
 
     @property
     def home(self) -> np.ndarray:
-        """[rad] the home posture: the reference's offset, where the plant and the reference start at rest."""
-        return np.asarray(self.reference.offset, dtype=float)
+        """[rad] the home posture: the reference at t = 0 (the square wave's offset), where the plant starts at rest."""
+        return reference_start(self.reference, self.plant)
+
+    @property
+    def reference_period(self) -> float:
+        """[s] the reference's natural period (the studies' per-period checks): the square wave's period, the
+        slowest sine's, or a task's duration (``diagrams.references.reference_period``)."""
+        return reference_period(self.reference, self.plant)
 
 
 # The YAML text of every scenario checked in this process (bounded): a scenario is checked once on its way in
@@ -122,7 +135,7 @@ def _check(s: Scenario) -> None:
     if s.log_period > s.duration - s.steady_start:
         raise InputError(f"log_period must be in (0, duration - steady_start] = (0, {s.duration - s.steady_start}] "
                          f"so that the steady window has samples, got {s.log_period!r}")
-    s.reference.validate(n)
+    validate_reference(s.reference, n, s.plant)
     if not isinstance(s.controller, typing.get_args(ControllerConfig)):
         raise InputError(f"controller must be a !Fuzzy, !Pd, !ComputedTorque, !SlotineLi or !Python, got "
                          f"{type(s.controller).__name__}")
@@ -142,8 +155,8 @@ def _check(s: Scenario) -> None:
     require_nonnegative("sampling.period", s.sampling.period)
     if s.sampling.period > s.duration:
         raise InputError(f"sampling.period must be in [0, duration] = [0, {s.duration}], got {s.sampling.period!r}")
-    if s.sampling.period > 0:
-        require_divides("sampling.period", s.sampling.period, s.reference.period / 2, "reference.period / 2")
+    if s.sampling.period > 0 and isinstance(s.reference, SquareWave):
+        s.reference.check_sampling(s.sampling.period)
     if s.sampling.plant not in PLANT_CLOCKS:
         raise InputError(f"sampling.plant must be one of {PLANT_CLOCKS}, got {s.sampling.plant!r}")
     if s.sampling.plant == "discrete" and s.sampling.period == 0:

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
 
+from afofc_drake.diagrams.references import reference_envelope
 from afofc_drake.models.plant_config import two_link_arm_of
 from afofc_drake.pages.plots import plot_compare_chart, plot_nominal_errors, plot_payload_errors
 from afofc_drake.pages.report import csv_page
@@ -161,6 +162,12 @@ def _traced(case: Case) -> bool:
     return case.values["condition"] == "nominal" or case.scenario.payload.mass > 0
 
 
+def _reach(s: Scenario) -> float:
+    """[rad] the least joint's half range of the reference (the square wave's amplitude)."""
+    envelope = reference_envelope(s.reference, s.plant)
+    return float(np.min((envelope.q_max - envelope.q_min) / 2))
+
+
 def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, folder=None, workers=None,
                 scheduler=None, client=None, progress: Progress | None = None,
                 run_timeout: float | None = None) -> tuple[list["CompareRow"], CompareTraces]:
@@ -211,7 +218,7 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
         if _traced(case) and (folder / RUNS_DIR / slug[case.run]).is_dir():
             kept = traces.nominal if case.values["condition"] == "nominal" else traces.payload
             kept[case.values["controller"]] = load_result(folder / RUNS_DIR / slug[case.run])
-    save_compare(all_rows, traces, folder, track_limit=TRACKS * float(np.min(base.reference.amplitude)))
+    save_compare(all_rows, traces, folder, track_limit=TRACKS * _reach(base))
     return all_rows, traces
 
 

@@ -137,7 +137,7 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
         check = None
         if report_to is not None:
             queue_name, tag, window = report_to
-            check = PeriodCheck(scenario.reference.period, ask_study(queue_name, tag), window)
+            check = PeriodCheck(scenario.reference_period, ask_study(queue_name, tag), window)
         bound = None if stop_above is None else SteadyBound(stop_above)
         result = simulate(scenario, wall_budget=run_timeout, period_check=check, steady_bound=bound)
         out = {"metrics": result.metrics, "result": result if keep_result else None}

@@ -532,7 +532,7 @@ class TrialRuns:
         self.client, self.study, self.spec = client, study, spec
         self.names = condition_names(spec)
         self.num_joints = base.num_joints
-        self.periods = math.ceil(base.duration / base.reference.period)  # reports a run makes, at most, plus one
+        self.periods = math.ceil(base.duration / base.reference_period)  # reports a run makes, at most, plus one
         self.in_flight: dict = {}  # future key -> (future, trial number, condition)
         self.trials: dict[int, TrialInFlight] = {}
         self.complete: list[TrialInFlight] = []  # trials done but not yet handed out (a pruned one's last tasks)

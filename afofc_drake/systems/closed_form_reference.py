@@ -4,7 +4,6 @@ tick (at a tick, the sampled reference's own outputs are exact)."""
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws.reference import filtered_square_wave
-from afofc_drake.systems.square_wave_reference import ReferenceConfig
 
 
 class ClosedFormReference(LeafSystem):
@@ -14,7 +13,7 @@ class ClosedFormReference(LeafSystem):
     only: computed when read (by a logger's publish), never by the integrator.
     """
 
-    def __init__(self, params: ReferenceConfig, num_joints: int = 2):
+    def __init__(self, params, num_joints: int = 2):
         super().__init__()
         params.validate(num_joints)
         self.params = params

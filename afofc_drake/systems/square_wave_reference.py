@@ -1,34 +1,12 @@
-"""Square-wave reference through a critically damped second-order filter (Section V), from Drake primitives."""
-
-import dataclasses
+"""Square-wave reference through a critically damped second-order filter (Section V), from Drake primitives; its
+config is ``diagrams.references.SquareWave``."""
 
 import numpy as np
 from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, LinearSystem, MatrixGain
 
-from afofc_drake.validation import InputError, require_divides, require_finite, require_positive
-
-
-@dataclasses.dataclass
-class ReferenceConfig:
-    """The reference: a square wave about the home posture through a critically damped filter."""
-
-    period: float = 8.0  # [s] square-wave period: offset + amplitude on [0, T/2), offset - amplitude on [T/2, T)
-    amplitude: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [rad] per joint
-    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [rad] home posture, per joint
-    wn: float = 2.0  # [rad/s] natural frequency of the critically damped filter
-
-    def validate(self, num_joints: int | None = None) -> None:
-        require_positive("reference.period", self.period)
-        require_positive("reference.wn", self.wn)
-        require_positive("reference.amplitude", self.amplitude)
-        require_finite("reference.offset", self.offset)
-        if num_joints is not None:
-            for name in ("amplitude", "offset"):
-                size = len(getattr(self, name))
-                if size != num_joints:
-                    raise InputError(f"reference.{name} must have {num_joints} entries (one per joint) or 1, got {size}")
+from afofc_drake.validation import require_divides
 
 
 class SquareWaveReference(Diagram):
@@ -59,7 +37,7 @@ class SquareWaveReference(Diagram):
     level, the jump's right limit) and 0 for the sampled one (its first tick keeps the rest state).
     """
 
-    def __init__(self, params: ReferenceConfig, num_joints: int = 2, *, sample_period: float = 0.0,
+    def __init__(self, params, num_joints: int = 2, *, sample_period: float = 0.0,
                  read_before_update: bool = False):
         super().__init__()
         params.validate(num_joints)

@@ -174,10 +174,10 @@ def test_sampled_reference_is_exact_at_every_tick():
     from pydrake.systems.primitives import LogVectorOutput
 
     from afofc_drake.laws.reference import filtered_square_wave
-    from afofc_drake.scenario import ReferenceConfig
+    from afofc_drake.scenario import SquareWave
     from afofc_drake.systems import SquareWaveReference
 
-    params = ReferenceConfig(period=2.0, amplitude=[0.5, 0.2], offset=[0.3, -1.0], wn=3.0)
+    params = SquareWave(period=2.0, amplitude=[0.5, 0.2], offset=[0.3, -1.0], wn=3.0)
     builder = DiagramBuilder()
     h = 0.004
     ref = builder.AddSystem(SquareWaveReference(params, 2, sample_period=h))

@@ -18,14 +18,13 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
+from afofc_drake.diagrams.references import reference_envelope
 from afofc_drake.laws.adaptation import lyapunov_P
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
     joint_load,
     per_unit_inertia_scale,
-    square_wave_peak_acceleration,
-    square_wave_peak_velocity,
 )
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
@@ -163,13 +162,12 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
     scale = config.joint_scale
     if not scale.source.startswith("per_unit") or (scale.load_margin == 0 and scale.effort_margin == 0):
         return np.ones(inputs.num_joints)
-    a = np.asarray(inputs.reference.amplitude, dtype=float)
-    corners = (inputs.home - a, inputs.home, inputs.home + a)  # the reference's range, every joint at once
+    envelope = reference_envelope(inputs.reference, inputs.plant_config)
+    corners = (envelope.q_min, inputs.home, envelope.q_max)  # the reference's range, every joint at once
     gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
-    wn = inputs.reference.wn
     inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
-    load = joint_load(inertia, gravity, joint_damping(inputs.plant), square_wave_peak_velocity(a, wn),
-                      square_wave_peak_acceleration(a, wn))
+    load = joint_load(inertia, gravity, joint_damping(inputs.plant), envelope.peak_velocity,
+                      envelope.peak_acceleration)
     return budget_factor(load, k, config.fuzzy.torque_bound(), config.robust.torque_bound(), scale.load_margin,
                          inputs.effort_limits, scale.effort_margin)
 

@@ -22,9 +22,9 @@ from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import MatrixGain
 
 from afofc_drake.diagrams.concatenation import add_concatenation
+from afofc_drake.diagrams.references import ReferenceConfig
 from afofc_drake.systems import HighGainObserver
 from afofc_drake.systems.high_gain_observer import ObserverConfig
-from afofc_drake.systems.square_wave_reference import ReferenceConfig
 
 
 @dataclasses.dataclass
@@ -38,7 +38,7 @@ class ControllerInputs:
     plant: MultibodyPlant  # for controllers that use model knowledge (stated in their docstrings)
     plant_config: object  # the scenario's plant: slot (models.plant_config.PlantConfig), for a model of one's own
     home: np.ndarray  # (n) [rad] the home posture, where the plant and the reference start at rest
-    reference: ReferenceConfig  # the reference the loop tracks (its range and filter), for sizing
+    reference: ReferenceConfig  # the reference the loop tracks, for sizing (``references.reference_envelope``)
     effort_limits: np.ndarray  # (n) [N m] the model file's effort limits (inf where none)
     sample_period: float  # [s] the controller's tick; 0 = continuous
     num_joints: int

@@ -12,11 +12,11 @@ from afofc_drake.laws.joint_scale import (
     square_wave_peak_velocity,
 )
 from afofc_drake.laws.reference import filtered_square_wave
-from afofc_drake.scenario import ReferenceConfig
+from afofc_drake.scenario import SquareWave
 
 
 def test_the_reference_peaks_match_the_closed_form_sampled_finely():
-    params = ReferenceConfig(period=8.0, amplitude=[0.5, 0.2], offset=[0.0, 0.0], wn=2.0)
+    params = SquareWave(period=8.0, amplitude=[0.5, 0.2], offset=[0.0, 0.0], wn=2.0)
     t = np.linspace(0.0, 16.0, 160001)
     v = filtered_square_wave(t, params, derivative=True)
     a = np.gradient(v, t, axis=0)

@@ -9,7 +9,7 @@ from pydrake.systems.primitives import LogVectorOutput, MatrixGain
 from afofc_drake.laws.adaptation import project
 from afofc_drake.laws.fuzzy import AdditiveBasis, paper_basis
 from afofc_drake.laws.reference import filtered_square_wave
-from afofc_drake.scenario import FuzzyConfig, ObserverConfig, ReferenceConfig, RobustConfig
+from afofc_drake.scenario import FuzzyConfig, ObserverConfig, RobustConfig, SquareWave
 from afofc_drake.systems import (
     AdaptiveFuzzyController,
     HighGainObserver,
@@ -114,7 +114,7 @@ def test_robust_term_ports_outputs_and_derivatives():
 
 
 def test_reference_matches_closed_form_over_two_periods():
-    params = ReferenceConfig(period=8.0, amplitude=[1.0, 1.0], wn=2.0)
+    params = SquareWave(period=8.0, amplitude=[1.0, 1.0], wn=2.0)
     builder = DiagramBuilder()
     ref = builder.AddSystem(SquareWaveReference(params))
     assert ports(ref) == ({}, {"q_desired": 2, "v_desired": 2, "x_desired": 4, "a_desired": 2})
@@ -145,14 +145,14 @@ def test_reference_matches_closed_form_over_two_periods():
 
 
 def test_filtered_square_wave_closed_form_basics():
-    params = ReferenceConfig()
+    params = SquareWave()
     assert filtered_square_wave(np.array([0.0]), params)[0, 0] == 0.0
     # end of the first half period: 1 - (1 + 8) e^-8
     assert filtered_square_wave(np.array([4.0 - 1e-12]), params)[0, 1] == pytest.approx(1 - 9 * np.exp(-8), abs=1e-9)
 
 
 def test_reference_with_per_joint_amplitude_and_home_offset_matches_closed_form():
-    params = ReferenceConfig(period=2.0, amplitude=[0.5, 0.2, 0.1], offset=[0.3, -1.57, 1.0], wn=3.0)
+    params = SquareWave(period=2.0, amplitude=[0.5, 0.2, 0.1], offset=[0.3, -1.57, 1.0], wn=3.0)
     builder = DiagramBuilder()
     ref = builder.AddSystem(SquareWaveReference(params, 3))
     log = LogVectorOutput(ref.GetOutputPort("q_desired"), builder, publish_period=0.01)
@@ -165,7 +165,7 @@ def test_reference_with_per_joint_amplitude_and_home_offset_matches_closed_form(
     err = np.max(np.abs(data.data().T - filtered_square_wave(data.sample_times(), params)))
     assert err < 1e-6, f"max |q_d - closed form| = {err:.2e}"
     with pytest.raises(InputError, match="reference.offset must have 2 entries"):
-        SquareWaveReference(ReferenceConfig(offset=[0.0]), 2)
+        SquareWaveReference(SquareWave(offset=[0.0]), 2)
 
 
 def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
@@ -192,7 +192,7 @@ def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
     (lambda: RobustAdaptiveTerm(RobustConfig(eps0=-1.0)), "eps0"),
     (lambda: RobustAdaptiveTerm(RobustConfig(gamma=-3.0)), "gamma"),
     (lambda: RobustAdaptiveTerm(RobustConfig(theta_s0=11.0)), "theta_s0"),
-    (lambda: SquareWaveReference(ReferenceConfig(wn=0.0)), "wn"),
+    (lambda: SquareWaveReference(SquareWave(wn=0.0)), "wn"),
     (lambda: sliding_gain_matrix(np.eye(2), np.eye(2), np.eye(4), phi_g0=0.0), "phi_g0"),
 ])
 def test_bad_parameters_name_the_field(make, field):
