@@ -20,6 +20,7 @@ from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
+from afofc_drake.simulation.task_metrics import add_task_space_arrays, task_space_metrics
 
 
 @dataclasses.dataclass
@@ -106,7 +107,9 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
             watch.status, watch.message = "failed", f"at t = {t:.4g} s: {' '.join(str(err).split())}"
     wall = time.perf_counter() - start
     arrays = collect_arrays(loop, simulator.get_context())
+    add_task_space_arrays(scenario, arrays)
     metrics = compute_metrics(arrays, scenario.steady_start)
+    metrics.update(task_space_metrics(scenario, arrays))
     metrics.update({
         "status": watch.status,
         "message": watch.message,

@@ -74,9 +74,8 @@ def with_rest_after(trajectory: PiecewisePolynomial) -> PiecewisePolynomial:
     end = trajectory.end_time()
     last = trajectory.value(end)
     rest = PiecewisePolynomial.ZeroOrderHold([end, end + HOLD_AFTER_END], np.hstack([last, last]))
-    out = PiecewisePolynomial(trajectory)
-    out.ConcatenateInTime(rest)
-    return out
+    trajectory.ConcatenateInTime(rest)  # in place: every caller's trajectory is its own
+    return trajectory
 
 
 def spline_envelope(trajectory: PiecewisePolynomial, end: float) -> Envelope:

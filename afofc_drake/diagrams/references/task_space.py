@@ -14,6 +14,7 @@ import dataclasses
 from pathlib import Path
 
 import numpy as np
+from pydrake.multibody.tree import FrameIndex
 from pydrake.trajectories import PiecewisePolynomial
 
 from afofc_drake.diagrams.references.common import (
@@ -106,7 +107,7 @@ def _solve(config: TaskSpace, plant_config, prefix: str) -> TaskSolution:
     t, points = task_points(config, prefix)
     plant = loop_plant(plant_config)
     if not plant.HasFrameNamed(config.frame):
-        frames = sorted({plant.get_frame(i).name() for i in range(plant.num_frames())} - {"world", "__model__"})
+        frames = sorted({plant.get_frame(FrameIndex(i)).name() for i in range(plant.num_frames())} - {"world"})
         raise InputError(f"{prefix}.frame: the arm has no frame {config.frame!r}; its frames: {', '.join(frames)}")
     posture = task_posture(config, plant_config)
     solved = solve_path(plant, config.frame, points, posture, hold_orientation=config.orientation == "hold")
