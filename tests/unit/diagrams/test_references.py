@@ -204,11 +204,11 @@ def test_a_sampled_loop_reads_a_time_based_reference_at_its_ticks(discrete):
     times = np.array([0.0, 0.5, 1.23])
     exact = sines_value(SINES, times)
     q, v, x, a = _outputs(SINES, 2, times, sample_period=h, read_before_update=discrete)
-    np.testing.assert_allclose(q, exact[0], atol=1e-12)  # the loggers: the reference at the time
+    np.testing.assert_allclose(np.hstack([q, v]), np.hstack(exact[:2]), atol=1e-12)  # the loggers: at the time
     if discrete:  # before a discrete plant: the value at the tick, before the tick's updates
-        np.testing.assert_allclose(x, np.hstack(exact[:2]), atol=1e-12)
-    else:  # the holds give the controller x_d(0) until their first sample
-        np.testing.assert_allclose(x[0], np.hstack([exact[0][0], exact[1][0]]), atol=1e-12)
+        np.testing.assert_allclose(np.hstack([x, a]), np.hstack(exact), atol=1e-12)
+    else:  # the holds give the controller x_d(0), q_d''(0) until their first sample
+        np.testing.assert_allclose(np.hstack([x, a]), np.tile(np.hstack([e[0] for e in exact]), (3, 1)), atol=1e-12)
 
 
 def test_the_reference_loads_untagged_as_a_square_wave_and_tagged_through_set():
