@@ -202,3 +202,32 @@ def plot_errors(result, path) -> Path:
     title = "tracking error" + (" and the observer's velocity estimate" if observer else "")
     fig.suptitle(f"{result.scenario.description or 'afofc run'}: {title}", fontsize=10)
     return _save(fig, path)
+
+
+def plot_frame_path(result, path) -> Path:
+    """A task-space run: the frame's path against the target's, seen from above (x, y) and from the side (x, z)
+    [m], and the position error |p - p_target| [mm] against time."""
+    import numpy as np
+
+    a, m = result.arrays, result.metrics
+    fig, (top, side, error) = _subplots(1, 3, figsize=(15, 4.4))
+    for ax, (i, k) in ((top, (0, 1)), (side, (0, 2))):
+        ax.plot(a["frame_target"][:, i], a["frame_target"][:, k], "k--", lw=1.2, label="target")
+        ax.plot(a["frame_position"][:, i], a["frame_position"][:, k], "b-", lw=0.9, label="frame")
+        ax.set_xlabel("xyz"[i] + " [m]")
+        ax.set_ylabel("xyz"[k] + " [m]")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.legend(fontsize=8, loc="lower left")
+        ax.grid(alpha=0.3)
+    top.set_title("from above")
+    side.set_title("from the side")
+    error.plot(a["t"], 1e3 * np.linalg.norm(a["frame_position"] - a["frame_target"], axis=1), "b-", lw=0.9)
+    error.axvline(result.scenario.steady_start, color="k", lw=0.8, ls=":")
+    error.set_xlabel("t [s]")
+    error.set_ylabel("position error [mm]")
+    error.set_title(f"steady RMS {1e3 * m['frame_error_steady_rms']:.3g} mm, max "
+                    f"{1e3 * m['frame_error_steady_max']:.3g} mm", fontsize=9)
+    error.grid(alpha=0.3)
+    fig.suptitle(f"{result.scenario.description or 'afofc run'}: {m.get('frame', 'frame')} against its target path",
+                 fontsize=10)
+    return _save(fig, path)

@@ -15,7 +15,7 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-from pydrake.geometry import Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.geometry import Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Rgba, Role
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -98,10 +98,10 @@ def _reach(plant, q) -> float:
     return far
 
 
-def replay_html(plant_config, t, q, q_desired, saved_urdf: Path | None = None) -> str:
+def replay_html(plant_config, t, q, q_desired, saved_urdf: Path | None = None, target_path=None) -> str:
     """The replay page of logged q (len(t), n) and q_desired, as self-contained HTML text. A URDF arm whose file
     is absent here is drawn from ``saved_urdf`` (a result folder's arm.urdf; meshes it cannot find become
-    spheres)."""
+    spheres). ``target_path`` (K, 3) [m]: a task-space run's target, drawn as a line beside the arm."""
     meshcat = _meshcat()
     meshcat.Delete()
     meshcat.DeleteRecording()
@@ -120,6 +120,8 @@ def replay_html(plant_config, t, q, q_desired, saved_urdf: Path | None = None) -
     offset = 2.2 * reach
     meshcat.SetTransform("/drake/ghost", RigidTransform([0.0, offset, 0.0]))
     meshcat.SetProperty("/drake/ghost", "modulated_opacity", GHOST_OPACITY)
+    if target_path is not None and len(target_path) > 1:
+        meshcat.SetLine("/drake/target_path", np.asarray(target_path, dtype=float).T, 2.0, Rgba(0.9, 0.1, 0.1, 1.0))
     robot_context = robot.GetMyMutableContextFromRoot(context)
     ghost_context = ghost.GetMyMutableContextFromRoot(context)
     meshcat.StartRecording(frames_per_second=FRAME_RATE, set_visualizations_while_recording=False)
@@ -143,7 +145,8 @@ def write_replay(result, path, saved_urdf: Path | None = None) -> Path:
     """Write the replay page of a RunResult to ``path`` (atomically); ``saved_urdf``: see ``replay_html``."""
     a = result.arrays
     path = Path(path)
-    write_text_atomic(path, replay_html(result.scenario.plant, a["t"], a["q"], a["q_desired"], saved_urdf))
+    write_text_atomic(path, replay_html(result.scenario.plant, a["t"], a["q"], a["q_desired"], saved_urdf,
+                                        a.get("frame_target")))
     return path
 
 

@@ -69,7 +69,8 @@ def run_report(result, figures: list[str], replay: str | None) -> str:
             ["steady window at the budget [%]", *[100 * float(v) for v in m.get("time_at_bound", [])]],
             ["the file's effort limit [N m]", *[float(v) for v in m.get("effort_limits", [])]]])]
     extra = [(k, m[k]) for k in ("torque_bound", "theta_min", "theta_max", "theta_s_final", "wall_time_s",
-                                 "real_time_factor", "t_end") if k in m]
+                                 "real_time_factor", "t_end", "frame_error_rms", "frame_error_steady_rms",
+                                 "frame_error_steady_max", "ik_residual_max") if k in m]
     parts.append(table(["quantity", "value"], [[k, float(v)] for k, v in extra]))
     if "integrator" in m:
         parts.append(f"<pre>integrator: {html.escape(json.dumps(m['integrator']))}</pre>")

@@ -4,17 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from afofc_drake.pages.plots import plot_errors, plot_tracking
+from afofc_drake.pages.plots import plot_errors, plot_frame_path, plot_tracking
 from afofc_drake.pages.replay import write_replay
 from afofc_drake.pages.report import run_report, write_page
 from afofc_drake.results import AtomicFolder
-from afofc_drake.results.files import ERRORS_FIGURE, REPLAY_FILE, REPORT_FILE, TRACKING_FIGURE
+from afofc_drake.results.files import ERRORS_FIGURE, FRAME_FIGURE, REPLAY_FILE, REPORT_FILE, TRACKING_FIGURE
 from afofc_drake.results.folder import write_result_files
 from afofc_drake.simulation import RunResult
 
 
 def write_run_pages(result: RunResult, folder, replay: bool = True) -> Path:
-    """Write tracking.png, errors.png, (``replay``) replay.html and report.html into ``folder``, which
+    """Write tracking.png, errors.png, (a task-space run) frame_path.png, (``replay``) replay.html and report.html
+    into ``folder``, which
     ``results.save_result`` wrote. A run that failed at once has nothing to draw: its report alone."""
     folder = Path(folder)
     figures, replay_file = [], None
@@ -22,6 +23,8 @@ def write_run_pages(result: RunResult, folder, replay: bool = True) -> Path:
         plot_tracking(result, folder / TRACKING_FIGURE)
         plot_errors(result, folder / ERRORS_FIGURE)
         figures = [TRACKING_FIGURE, ERRORS_FIGURE]
+        if "frame_position" in result.arrays:  # a task-space run
+            figures.append(plot_frame_path(result, folder / FRAME_FIGURE).name)
         if replay:
             replay_file = write_replay(result, folder / REPLAY_FILE).name
     return write_page(folder / REPORT_FILE, run_report(result, figures, replay_file))

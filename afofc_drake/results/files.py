@@ -7,6 +7,8 @@ SCENARIO_FILE = "scenario.yaml"  # the scenario as run: ``afofc run scenario.yam
 ARM_FILE = "arm.urdf"  # a URDF arm's prepared text (visuals kept), so that the folder replays on any machine
 TRACKING_FIGURE = "tracking.png"
 ERRORS_FIGURE = "errors.png"
+FRAME_FIGURE = "frame_path.png"  # a task-space run: the frame's path against the target's
+REFERENCE_FILE = "reference.csv"  # a file-based reference's CSV (!JointTrajectory, !TaskSpace {file}), as run
 REPLAY_FILE = "replay.html"  # the Meshcat replay
 REPORT_FILE = "report.html"  # every study's page too
 

@@ -1,17 +1,20 @@
-"""A run's folder: ``save_result`` writes log.npz, metrics.json, scenario.yaml (and a URDF arm's text, arm.urdf)
+"""A run's folder: ``save_result`` writes log.npz, metrics.json, scenario.yaml (and a URDF arm's text, arm.urdf, and
+a file-based reference's CSV, reference.csv)
 atomically; ``load_result`` reads them back into the same ``RunResult``, on any machine that has the folder."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
 
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import AtomicFolder
-from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, SCENARIO_FILE
-from afofc_drake.scenario import dump_scenario, scenario_from_yaml_text
+from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, REFERENCE_FILE, SCENARIO_FILE
+from afofc_drake.scenario import dump_scenario, scenario_from_yaml_text, trust_scenario
 from afofc_drake.simulation import RunResult
 from afofc_drake.validation import InputError
 
@@ -20,7 +23,12 @@ def write_result_files(result: RunResult, folder: Path) -> None:
     """The data files into an existing (temporary) ``folder``; ``save_result`` is the atomic form."""
     np.savez(folder / LOG_FILE, **result.arrays)
     (folder / METRICS_FILE).write_text(json.dumps(result.metrics, indent=2) + "\n")
-    (folder / SCENARIO_FILE).write_text(dump_scenario(result.scenario))
+    scenario = result.scenario
+    reference_file = getattr(scenario.reference, "file", "")
+    if reference_file:  # the task's CSV as the run read it, named by the folder's scenario.yaml
+        shutil.copyfile(reference_file, folder / REFERENCE_FILE)
+        scenario = dataclasses.replace(scenario, reference=dataclasses.replace(scenario.reference, file=REFERENCE_FILE))
+    (folder / SCENARIO_FILE).write_text(dump_scenario(scenario))
     plant = result.scenario.plant
     if isinstance(plant, UrdfArm):  # the arm as the run read it, for a replay where the file is absent
         (folder / ARM_FILE).write_text(prepare_urdf(plant.file, tuple(plant.joints)).visual_text)
@@ -43,4 +51,8 @@ def load_result(folder) -> RunResult:
         arrays = {k: data[k] for k in data.files}
     metrics = json.loads((folder / METRICS_FILE).read_text())
     # The scenario as it ran, taken as it is: its arm's file may be absent on this machine (ARM_FILE has its text).
-    return RunResult(scenario_from_yaml_text((folder / SCENARIO_FILE).read_text(), trusted=True), arrays, metrics)
+    scenario = scenario_from_yaml_text((folder / SCENARIO_FILE).read_text(), trusted=True)
+    if getattr(scenario.reference, "file", "") == REFERENCE_FILE:  # the folder's copy, wherever the folder is
+        reference = dataclasses.replace(scenario.reference, file=str(folder / REFERENCE_FILE))
+        scenario = trust_scenario(dataclasses.replace(scenario, reference=reference))
+    return RunResult(scenario, arrays, metrics)

@@ -152,8 +152,18 @@ def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
         raise InputError(f"unknown scenario {name_or_path!r}{close}: not a preset ({', '.join(preset_names())}) "
                          "nor a YAML file")
     scenario = _load(str(path), schema=Scenario, filename=str(path))
+    scenario = _reference_file_beside(scenario, path.parent)
     scenario = apply_overrides(scenario, overrides)  # then the per-joint lists are sized by the arm
     return validate_scenario(scenario)
+
+
+def _reference_file_beside(scenario: Scenario, folder: Path) -> Scenario:
+    """A reference's relative file (a trajectory's CSV) read from the scenario file's folder where it is there (a
+    run folder's scenario.yaml names its reference.csv), else as given (from the working folder)."""
+    file = getattr(scenario.reference, "file", "")
+    if file and not Path(file).is_absolute() and (folder / file).is_file():
+        return _replace(scenario, "reference.file", str(folder / file))
+    return scenario
 
 
 def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
@@ -254,6 +264,9 @@ def resolve_per_joint(scenario: Scenario) -> Scenario:
     return _with_home(scenario, n)
 
 
+HOME_ROUNDING = 1e-3  # [rad] plant_home rounds the posture it finds to this
+
+
 def _with_home(scenario: Scenario, n: int) -> Scenario:
     """An empty offset of a square wave or of sines: the arm's own home posture for the reference's range."""
     reference = scenario.reference
@@ -266,7 +279,10 @@ def _with_home(scenario: Scenario, n: int) -> Scenario:
         if amplitudes and all(len(a) == n for a in amplitudes):
             zero = dataclasses.replace(reference, offset=[0.0] * n)
             envelope = reference_envelope(zero)
-            home = plant_home(scenario.plant, envelope.q_max, peak_acceleration=envelope.peak_acceleration).tolist()
+            # The search keeps the range inside the limits; the home it finds is rounded to 1 mrad, so the sines'
+            # range is widened by that much: the rounded home keeps them inside.
+            home = plant_home(scenario.plant, envelope.q_max + HOME_ROUNDING,
+                              peak_acceleration=envelope.peak_acceleration).tolist()
             scenario = _replace(scenario, "reference.offset", home)
     return scenario
 

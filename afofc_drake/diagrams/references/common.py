@@ -102,15 +102,17 @@ def check_knot_times(where: str, t) -> np.ndarray:
     return t
 
 
-def check_within_limits(where: str, plant_config, q_knots, envelope: Envelope) -> None:
-    """A knot beyond a joint's position limit, or a q_d' beyond its velocity limit (from the model file)."""
+def check_within_limits(where: str, plant_config, q_knots, envelope: Envelope, names=None) -> None:
+    """A knot beyond a joint's position limit, or a q_d' beyond its velocity limit (from the model file).
+    ``names``: what each row of ``q_knots`` is, for the message (default: knot 1, knot 2, ...)."""
     lower, upper, velocity = arm_limits(loop_plant(plant_config))
     q_knots = np.asarray(q_knots, dtype=float)
     for k, q in enumerate(q_knots):
         outside = np.flatnonzero((q < lower - 1e-9) | (q > upper + 1e-9))
         if outside.size:
             j = int(outside[0])
-            raise InputError(f"{where}: knot {k + 1} takes joint {j + 1} to {q[j]:.4g} rad, beyond its position "
+            name = names[k] if names is not None else f"knot {k + 1}"
+            raise InputError(f"{where}: {name} takes joint {j + 1} to {q[j]:.4g} rad, beyond its position "
                              f"limits [{lower[j]:.4g}, {upper[j]:.4g}] rad")
     fast = np.flatnonzero(envelope.peak_velocity > velocity)
     if fast.size:

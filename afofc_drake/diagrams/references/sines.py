@@ -69,7 +69,8 @@ class Sines:
                                  "starts at rest; give phases whose sines start at rest (pi/2: a cosine)")
 
     def check_plant(self, plant_config, prefix: str = "reference") -> None:
-        check_within_limits(prefix, plant_config, [sines_start(self), *_corners(self)], sines_envelope(self))
+        check_within_limits(prefix, plant_config, [sines_start(self), *_corners(self)], sines_envelope(self),
+                            names=["q_d(0)", "the lowest q_d (offset - sum |A_k|)", "the highest q_d (offset + sum |A_k|)"])
 
 
 def _stacked(config: Sines):
