@@ -33,3 +33,16 @@ def test_a_sweep_from_python_writes_its_rows(tmp_path):
     rows = _load("sweep_from_python").main(["--out", str(tmp_path / "sweep"), "--duration", "1", "--workers", "2"])
     assert sorted(r["observer.eps"] for r in rows) == ["0.005", "0.01", "0.02"]
     assert all(r["status"] == "ok" for r in rows), rows
+
+
+def test_the_panda_hand_draws_its_circle_through_inverse_kinematics():
+    metrics = _load("task_space").main(["--duration", "2"])
+    assert metrics["status"] == "ok", metrics["message"]
+    assert metrics["ik_residual_max"] < 1e-6 and len(metrics["ik_residual"]) == 161
+    assert metrics["frame_error_steady_rms"] < 0.005, metrics["frame_error_steady_rms"]
+
+
+def test_the_ur5_follows_its_trajectory_file():
+    metrics = _load("joint_trajectory").main(["--duration", "2"])
+    assert metrics["status"] == "ok", metrics["message"]
+    assert len(metrics["steady_rms_error"]) == 6 and max(metrics["steady_rms_error"]) < 0.01
