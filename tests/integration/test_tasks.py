@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from afofc_drake.cli import main
-from afofc_drake.diagrams.references import JointTrajectory, Sines, TaskSpace, Waypoints
+from afofc_drake.diagrams.references import JointTrajectory, Sines, TaskSpace
 from afofc_drake.results import load_result
 from afofc_drake.results.files import FRAME_FIGURE, REFERENCE_FILE
 from afofc_drake.scenario import load_scenario
@@ -122,7 +122,7 @@ def test_a_task_space_run_reports_the_frames_error_and_draws_its_path(tmp_path):
 
 def test_the_waypoints_check_names_a_velocity_beyond_the_limit():
     with pytest.raises(InputError, match=r"q_d' of joint 1 reaches .* beyond its velocity limit 3.15 rad/s"):
-        load_scenario("arm-output-feedback", ["plant=!LibraryRobot {name: ur5}",
-                                              "reference=!Waypoints {q: [[0, -1.5, 1.5, 0, 0, 0], [3, -1.5, 1.5, 0, "
-                                              "0, 0]], t: [0, 1]}"])
-    assert isinstance(Waypoints(), Waypoints)
+        load_scenario("arm-output-feedback", ["plant=!LibraryRobot {name: ur5}", FAST])
+
+
+FAST = "reference=!Waypoints {q: [[0, -1.5, 1.5, 0, 0, 0], [3, -1.5, 1.5, 0, 0, 0]], t: [0, 1]}"  # 5.6 rad/s
