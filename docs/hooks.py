@@ -1,7 +1,8 @@
 """mkdocs hook: fills ``<!-- results: KIND PATH -->`` markers with tables made from the result files under
 ``docs/results/`` by ``afofc_drake.pages.tables`` (``docs/refresh_results.py`` rewrites those files).
 
-KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each),
+KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each), ``tasks``
+(the same, with each run's reference and a task-space run's frame error),
 ``tunes`` (tune folders), ``conditions`` (a tune over conditions: its base and best trials), ``sweep`` (a sweep's rows), ``pruning`` (bench_pruning.py's results), ``timings`` (the wall times of the studies below PATH), ``recovery`` (a
 recovery.csv) or ``include`` (a generated
 markdown file, such as compare.md, put in as it is). A missing file fails the build.
@@ -20,6 +21,7 @@ from afofc_drake.pages.tables import (
     runs_markdown,
     scenario_fields_markdown,
     sweep_markdown,
+    tasks_markdown,
     timings_markdown,
     tune_conditions_markdown,
     tunes_markdown,
@@ -36,6 +38,8 @@ def _table(match: re.Match) -> str:
         return runs_markdown(path)
     if kind == "arms":
         return arms_markdown(path)
+    if kind == "tasks":
+        return tasks_markdown(path)
     if kind == "tunes":
         return tunes_markdown(path)
     if kind == "pruning":

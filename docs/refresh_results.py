@@ -1,5 +1,5 @@
 """Rewrite the result files the docs' tables are made from: ``afofc reproduce``, ``afofc compare``, the arm
-presets and the generic preset on several arms, then copy their data files (not the pages) under
+presets, the generic preset on several arms and on the tasks of docs/tasks.md, then copy their data files (not the pages) under
 docs/results/. Run it after a change that moves a figure:
 
     .venv/bin/python docs/refresh_results.py [--workers N] [--only PART ...]
@@ -37,14 +37,33 @@ FIGURES = {"compare/compare.png": "compare.png", "compare/payload_errors.png": "
            "reproduce/recovery/recovery.png": "recovery.png",
            "reproduce/runs/paper-output-feedback/tracking.png": "paper-output-feedback.png",
            "reproduce/runs/tuned-output-feedback/tracking.png": "tuned-output-feedback.png"}
+READY = "[0, -0.785, 0, -2.356, 0, 1.571, 0.785]"  # [rad] the Panda's ready posture
+PANDA, XARM7 = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}", \
+    "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
+# The tasks page (docs: tasks): name -> the command's words after ``afofc`` (or after python, for an example).
+TASKS = {
+    "square-wave-ur5": ["run", "arm-output-feedback"],
+    "sines-ur5": ["run", "arm-sines-output-feedback"],
+    "sines-panda": ["run", "arm-sines-output-feedback", "--set", PANDA],
+    "sines-panda-ready": ["run", "arm-sines-output-feedback", "--set", PANDA, "--set", f"reference.offset={READY}"],
+    "sines-xarm7": ["run", "arm-sines-output-feedback", "--set", XARM7],
+    "waypoints-panda": ["run", "arm-output-feedback", "--set", PANDA, "--set",
+                        ("reference=!Waypoints {q: [[0, -0.785, 0, -2.356, 0, 1.571, 0.785], [0.5, -0.4, 0.3, -2.0, "
+                         "0.2, 1.8, 0.9], [-0.4, -0.9, -0.2, -2.5, -0.2, 1.4, 0.6], [0, -0.785, 0, -2.356, 0, 1.571, "
+                         "0.785]], t: [0, 4, 9, 14], shape: minimum_jerk}")],
+    "ur5-pick-and-place": ["run", "arm-output-feedback", "--set", "plant=!LibraryRobot {name: ur5}", "--set",
+                           "reference=!JointTrajectory {file: examples/ur5_pick_and_place.csv}"],
+    "panda-circle": ["examples/task_space.py"],
+}
+TASK_FIGURES = {"tasks/panda-circle/frame_path.png": "panda-circle.png"}
 SWEEPS = ("specs/sweep/generic-gains.yaml", "specs/sweep/coupled-arms.yaml", "specs/sweep/coupled-rule-base.yaml",
           "specs/sweep/panda-home.yaml")  # the coupled-arm study (docs: arms)
 KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare.md", "sweep.csv", COMMAND_FILE,
-        WALL_FILE)
+        WALL_FILE, "reference.csv")
 
 
 # What --only may name: the reproduction and the comparisons, the arm presets, the generic preset's arms, the sweeps.
-PARTS = ("studies", "arms", "generic", "sweeps")
+PARTS = ("studies", "arms", "generic", "sweeps", "tasks")
 
 
 def main() -> int:
@@ -77,6 +96,13 @@ def main() -> int:
             out = Path(tmp) / "sweeps" / Path(spec).stem
             subprocess.run([*afofc, "sweep", spec, "--out", str(out), "--workers", args.workers], check=True)
             (out / COMMAND_FILE).write_text(f"afofc sweep {spec} --out F --workers {args.workers}\n")
+        for name, words in TASKS.items() if "tasks" in args.only else ():
+            out = Path(tmp) / "tasks" / name
+            example = words[0].endswith(".py")
+            command = [sys.executable, *words] if example else [*afofc, *words]
+            subprocess.run([*command, "--out", str(out)], check=False)  # a failed run is a row with its status
+            shown = " ".join(f"'{w}'" if " " in w else w for w in (["python"] if example else ["afofc"]) + words)
+            (out / COMMAND_FILE).write_text(f"{shown} --out F\n")
         for written in Path(tmp).iterdir():  # the folders this script makes; docs/results/tune/ is kept
             shutil.rmtree(DOCS_RESULTS / written.name, ignore_errors=True)
         for path in Path(tmp).rglob("*"):
@@ -85,6 +111,8 @@ def main() -> int:
                 target.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copy2(path, target)
         for source, name in FIGURES.items() if "studies" in args.only else ():  # the pages' figures, same runs
+            shutil.copy2(Path(tmp) / source, DOCS_RESULTS.parent / name)
+        for source, name in TASK_FIGURES.items() if "tasks" in args.only else ():
             shutil.copy2(Path(tmp) / source, DOCS_RESULTS.parent / name)
     print(f"wrote {DOCS_RESULTS}/")
     return 0

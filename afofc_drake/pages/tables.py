@@ -9,7 +9,7 @@ import json
 import re
 from pathlib import Path
 
-from afofc_drake.results.files import METRICS_FILE, SWEEP_CSV, TUNE_CALLS, TUNE_CSV
+from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE, SWEEP_CSV, TUNE_CALLS, TUNE_CSV
 
 
 def _folders(parent, marker: str, kind: str = "run") -> list[Path]:
@@ -90,6 +90,30 @@ def arms_markdown(runs_dir) -> str:
         rows.append(f"| `{command}` | {m['status']} | {max(m['steady_rms_error']):.2g} | "
                     f"{_joints(m['steady_rms_error'])} | {share:.2f} | {m['real_time_factor']:.1f} | "
                     f"{m['integrator']['num_steps_taken']} |")
+    return "\n".join(rows) + "\n"
+
+
+def tasks_markdown(runs_dir) -> str:
+    """One row per run folder under ``runs_dir`` that holds a command.txt: the command, the reference's kind, the
+    status, the worst joint's steady RMS error [rad], the largest |tau_j| over its effort limit, a task-space
+    run's frame position error over the steady window (RMS, max) [mm] and its IK's largest residual [m], the
+    real-time factor and the integrator steps."""
+    rows = [("| command | reference | status | worst steady RMS error [rad] | max \\|tau_j\\| / effort limit | "
+             "frame error, steady RMS / max [mm] | IK residual, max [m] | real-time factor | steps |"),
+            "|---|---|---|---|---|---|---|---|---|"]
+    for folder in _folders(runs_dir, COMMAND_FILE):
+        m = json.loads((folder / METRICS_FILE).read_text())
+        limits = m.get("effort_limits") or [float("inf")] * len(m["peak_torque"])
+        share = max(abs(t) / lim for t, lim in zip(m["peak_applied_torque"], limits))
+        command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
+        text = (folder / SCENARIO_FILE).read_text()
+        kind = next((f"`!{k}`" for k in ("Sines", "Waypoints", "JointTrajectory", "TaskSpace")
+                     if f"reference: !{k}" in text), "`!SquareWave`")
+        frame = (f"{1e3 * m['frame_error_steady_rms']:.2f} / {1e3 * m['frame_error_steady_max']:.2f}"
+                 if "frame_error_steady_rms" in m else "-")
+        ik = f"{m['ik_residual_max']:.1e}" if "ik_residual_max" in m else "-"
+        rows.append(f"| `{command}` | {kind} | {m['status']} | {max(m['steady_rms_error']):.2g} | {share:.2f} | "
+                    f"{frame} | {ik} | {m['real_time_factor']:.2f} | {m['integrator']['num_steps_taken']} |")
     return "\n".join(rows) + "\n"
 
 
