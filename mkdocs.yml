@@ -38,6 +38,7 @@ nav:
   - Scenario and spec reference: scenario.md
   - Presets and results: presets.md
   - Arms: arms.md
+  - Tasks: tasks.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
   - Baselines: baselines.md

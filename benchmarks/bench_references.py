@@ -55,6 +55,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--duration", type=float, default=4.0)
     parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--out", help="also write the table as markdown here (docs/results/tasks/bench.md)")
     args = parser.parse_args()
     load_scenario("arm-output-feedback", [PANDA])  # the arm's model and home, once
     with tempfile.TemporaryDirectory() as tmp:
@@ -75,6 +76,13 @@ def main() -> int:
     print(f"{'reference':32s} {'build [s]':>10s} {'real-time factor':>17s} {'/ square wave':>14s}")
     for name in overrides:
         print(f"{name:32s} {builds[name]:10.3f} {factors[name]:17.3f} {factors[name] / factors['square wave']:14.3f}")
+    if args.out:
+        rows = ["| reference (Panda, 16 s task) | build [s] | real-time factor | / the square wave's |", "|---|---|---|---|"]
+        rows += [f"| {name} | {builds[name]:.2f} | {factors[name]:.3f} | {factors[name] / factors['square wave']:.3f} |"
+                 for name in overrides]
+        command = f"python benchmarks/bench_references.py --duration {args.duration:g} --repeat {args.repeat}"
+        Path(args.out).write_text("\n".join(rows) + f"\n\n(`{command}`, best of {args.repeat}, "
+                                  f"{args.duration:g} s simulated per run)\n")
     return 0
 
 
