@@ -44,7 +44,7 @@ def variants(folder: Path) -> dict[str, str]:
         "square wave": f"reference=!SquareWave {{period: 8.0, amplitude: [0.5], offset: [{offset}], wn: 2.0}}",
         "sines": (f"reference=!Sines {{offset: [{offset}], components: [{{amplitude: [0.12], frequency: 0.25}}, "
                   "{amplitude: [0.05], frequency: 0.5}, {amplitude: [0.02], frequency: 1.0}]}"),
-        "waypoints": (f"reference=!Waypoints {{q: [{', '.join(str(list(np.round(k, 4))) for k in knots)}], "
+        "waypoints": (f"reference=!Waypoints {{q: [{', '.join(str(np.round(k, 4).tolist()) for k in knots)}], "
                       "t: [0, 4, 10, 16], shape: minimum_jerk}"),
         "joint trajectory (1601 rows)": f"reference=!JointTrajectory {{file: {csv}}}",
         "task space (161 points, IK)": task_space.task_reference(),

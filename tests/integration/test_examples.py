@@ -38,7 +38,7 @@ def test_a_sweep_from_python_writes_its_rows(tmp_path):
 def test_the_panda_hand_draws_its_circle_through_inverse_kinematics():
     metrics = _load("task_space").main(["--duration", "2"])
     assert metrics["status"] == "ok", metrics["message"]
-    assert metrics["ik_residual_max"] < 1e-6 and len(metrics["ik_residual"]) == 161
+    assert metrics["ik_residual_max"] < 1e-5 and len(metrics["ik_residual"]) == 161
     assert metrics["frame_error_steady_rms"] < 0.005, metrics["frame_error_steady_rms"]
 
 

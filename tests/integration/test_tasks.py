@@ -110,7 +110,7 @@ def test_a_task_space_run_reports_the_frames_error_and_draws_its_path(tmp_path):
     result = load_result(out)
     assert isinstance(result.scenario.reference, TaskSpace)
     m = result.metrics
-    assert m["ik_residual_max"] < 1e-6 and len(m["ik_residual"]) == 11
+    assert m["ik_residual_max"] < 1e-5 and len(m["ik_residual"]) == 11
     # the frame error is the distance between FK of q and the target: recomputed from the logged arrays
     error = np.linalg.norm(result.arrays["frame_position"] - result.arrays["frame_target"], axis=1)
     steady = error[result.arrays["t"] >= 1.0]

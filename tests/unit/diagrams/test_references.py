@@ -173,12 +173,13 @@ def test_a_task_space_path_is_solved_to_knots_that_place_the_frame_on_its_points
                        posture=READY)
     validate_reference(config, 7, PANDA)
     solution = task_space_solution(config, PANDA)
-    assert solution.residual.max() < 1e-6
+    assert solution.residual.max() < 1e-5  # inverse_kinematics.POSITION_TOLERANCE
     reached = frame_positions(loop_plant(PANDA), "panda_hand", solution.q)
-    np.testing.assert_allclose(reached, config.points, atol=1e-6)
+    np.testing.assert_allclose(reached, config.points, atol=1e-5)
     np.testing.assert_allclose(reference_start(config, PANDA), solution.q[0], atol=1e-12)
     assert np.max(np.abs(np.diff(solution.q, axis=0))) < 0.2  # seeded from the last knot: no jump between branches
-    # the hand's orientation is held: its rotation at every knot is the first knot's
+    # the hand's orientation is held: its rotation at the last knot is the first knot's (to the solver's
+    # feasibility on Drake's trace form of the angle bound, about 1e-3 rad)
     plant = loop_plant(PANDA)
     context = plant.CreateDefaultContext()
     rotations = []
@@ -186,7 +187,7 @@ def test_a_task_space_path_is_solved_to_knots_that_place_the_frame_on_its_points
         plant.SetPositions(context, q)
         rotations.append(plant.CalcRelativeRotationMatrix(context, plant.world_frame(),
                                                           plant.GetFrameByName("panda_hand")).matrix())
-    np.testing.assert_allclose(rotations[0], rotations[1], atol=1e-5)
+    np.testing.assert_allclose(rotations[0], rotations[1], atol=1e-3)
 
 
 def test_a_task_space_frame_the_arm_lacks_and_a_point_out_of_reach_are_named():

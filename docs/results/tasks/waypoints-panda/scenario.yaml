@@ -1,0 +1,84 @@
+description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback,
+  discrete at 1 kHz
+feedback: output
+duration: 16.0
+steady_start: 8.0
+log_period: 0.01
+plant: !UrdfArm
+  file: panda_description/urdf/panda.urdf
+  joints: []
+  gravity: 9.81
+controller:
+  gains:
+    KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
+    KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
+    Q: [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0, 1.0,
+      1.0, 1.0, 1.0]
+    phi_g0: 1.0
+  fuzzy:
+    gamma: 100000000.0
+    lo: -95.0
+    hi: 95.0
+    delta: 5.0
+    theta0: 0.0
+    rule_base: per_joint
+  robust:
+    gamma: 300000.0
+    eps0: 0.002
+    lo: -45.0
+    hi: 45.0
+    delta: 5.0
+    theta_s0: 0.0
+  joint_scale:
+    source: per_unit_inertia
+    values: []
+    reference_inertia: 2.62
+    reference_effort: 150.0
+    load_margin: 2.0
+    effort_margin: 0.0
+reference: !Waypoints
+  q:
+  - [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+  - [0.5, -0.4, 0.3, -2.0, 0.2, 1.8, 0.9]
+  - [-0.4, -0.9, -0.2, -2.5, -0.2, 1.4, 0.6]
+  - [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+  t: [0.0, 4.0, 9.0, 14.0]
+  shape: minimum_jerk
+observer:
+  eps: 0.001
+  H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+actuation:
+  limit: declared
+  values: []
+sampling:
+  period: 0.001
+  plant: discrete
+  discrete_approximation: lagged
+disturbance:
+  kind: none
+  amplitude: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  frequency: 1.0
+  phase: 0.0
+encoder:
+  counts_per_rev: 0
+  noise_std: 0.0
+  seed: 0
+  sample_period: 0.001
+  delay_samples: 0
+friction:
+  viscous: []
+  coulomb: []
+  velocity_scale: 0.01
+payload:
+  mass: 0.0
+  at_time: 4.0
+  offset: [0.0, 0.0, 0.0]
+simulator:
+  integration_scheme: runge_kutta3
+  max_step_size: 0.005
+  accuracy: 0.0001
+  use_error_control: true
+  start_time: 0.0
+  target_realtime_rate: 0.0
+  publish_every_time_step: false
