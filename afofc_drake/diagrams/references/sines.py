@@ -34,7 +34,7 @@ class Sines:
     offset: list[float] = dataclasses.field(default_factory=list)  # [rad] per joint; [] = the arm's home posture
     components: list[SineComponent] = dataclasses.field(default_factory=lambda: [SineComponent()])
 
-    PER_JOINT = ("offset",)  # and each component's amplitude and phase
+    PER_JOINT = ()  # its one-entry lists (the offset, each component's amplitude and phase) are ``sized``
 
     def sized(self, num_joints: int) -> "Sines":
         """One-entry lists (the offset, each component's amplitude and phase) repeated for every joint."""
@@ -69,7 +69,8 @@ class Sines:
                                  "starts at rest; give phases whose sines start at rest (pi/2: a cosine)")
 
     def check_plant(self, plant_config, prefix: str = "reference") -> None:
-        check_within_limits(prefix, plant_config, [sines_start(self), *_corners(self)], sines_envelope(self),
+        envelope = sines_envelope(self)
+        check_within_limits(prefix, plant_config, [sines_start(self), envelope.q_min, envelope.q_max], envelope,
                             names=["q_d(0)", "the lowest q_d (offset - sum |A_k|)", "the highest q_d (offset + sum |A_k|)"])
 
 
@@ -117,11 +118,6 @@ def sines_value(config: Sines, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def sines_start(config: Sines, plant_config=None) -> np.ndarray:
     return sines_value(config, [0.0])[0][0]
-
-
-def _corners(config: Sines):
-    env = sines_envelope(config)
-    return env.q_min, env.q_max
 
 
 def sines_envelope(config: Sines, plant_config=None) -> Envelope:
