@@ -3,7 +3,6 @@
 import numpy as np
 
 from afofc_drake.loop import ClosedLoop
-from afofc_drake.simulation.task_metrics import FRAME_ARRAYS
 
 # Arrays of log.npz, time along the first axis.
 ARRAY_DOC = {
@@ -18,7 +17,6 @@ ARRAY_DOC = {
     "tau_d": "[N m] fuzzy torque", "tau_s": "[N m] robust torque",
     "theta_s": "[N m] robust adaptive gain", "theta_norm": "[N m] Frobenius norm of Theta",
     "theta_min": "[N m] smallest entry of Theta", "theta_max": "[N m] largest entry of Theta",
-    **FRAME_ARRAYS,
 }
 
 

@@ -7,6 +7,7 @@ from afofc_drake.diagrams.references import TaskSpace, task_space_solution
 from afofc_drake.diagrams.references.common import loop_plant
 from afofc_drake.models.inverse_kinematics import frame_positions
 
+# The arrays a task-space run adds to those of ``logs.ARRAY_DOC`` (which every run has).
 FRAME_ARRAYS = {
     "frame_position": "[m] the task's frame in the world, from forward kinematics of q (task-space runs only)",
     "frame_target": "[m] the task's target path at the same times (task-space runs only)",
