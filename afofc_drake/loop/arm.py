@@ -20,14 +20,13 @@ import numpy as np
 from pydrake.lcm import DrakeLcmInterface
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.controllers import InverseDynamics
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
 from pydrake.systems.primitives import VectorLogSink
 
 from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
 from afofc_drake.diagrams.drivers import DriverConfig, add_driver
 from afofc_drake.loop.closed_loop import (
     add_arm_parts,
-    add_logged_reference,
     add_loop_reference,
     log_signals,
 )
@@ -51,6 +50,7 @@ class ArmLoop:
     effort_limits: np.ndarray  # (n) [N m] the clamp of every command (inf: none)
     held_initial_values: dict[str, np.ndarray]
     gravity_model: MultibodyPlant | None = None  # kept alive for the gravity compensation
+    q_desired: OutputPort | None = None  # (n) [rad] the reference's q_d, for a live view
 
     @property
     def feedback(self) -> str:
@@ -111,9 +111,8 @@ def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface, status_lcm: Dra
         for status_input in driver.status_inputs[name]:
             builder.Connect(port, status_input)
     reference = add_loop_reference(builder, scenario, n)
-    logged_reference = add_logged_reference(builder, scenario, reference, n)
-    sources = {"state": arm.state, "q_measured": arm.q, "q_desired": logged_reference.GetOutputPort("q_desired"),
-               "v_desired": logged_reference.GetOutputPort("v_desired"), "tau": driver.commanded_torque,
+    sources = {"state": arm.state, "q_measured": arm.q, "q_desired": reference.q_desired,
+               "v_desired": reference.v_desired, "tau": driver.commanded_torque,
                "tau_applied": applied}
     logger, logged_rows = log_signals(builder, sources, None)
     diagram = builder.Build()
@@ -122,7 +121,7 @@ def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface, status_lcm: Dra
     effort = plant_effort_limits(scenario.plant) if limits is None else np.minimum(limits,
                                                                                    plant_effort_limits(scenario.plant))
     return ArmLoop(diagram, logger, logged_rows, scenario, config, n, np.asarray(effort, dtype=float),
-                   arm.held_initial_values, gravity_model)
+                   {**arm.held_initial_values, **reference.held_initial_values}, gravity_model, reference.q_desired)
 
 
 def _velocity(builder: DiagramBuilder, state, n: int):

@@ -4,7 +4,7 @@
         ▲              ▲                                                                    │
         └──────────────┴──────────── measured q (and the plant's v for state feedback) ◄────┘
 
-    reference   SquareWaveReference, x_d = (q_d, q_d') from its state port   (this module)
+    reference   diagrams/references/: scenario.reference's variant, x_d = (q_d, q_d') and q_d''
     plant       diagrams/plant.py: the scenario's arm, at rest at the home posture
     sensing     diagrams/sensing.py: position_sensor [, encoder (+ noise)] -> q
     error       diagrams/controllers/slot.py: e measured (state feedback) or e_hat of the observer (output)
@@ -29,13 +29,11 @@ from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
 from afofc_drake.diagrams.controllers.slot import add_error_source
 from afofc_drake.diagrams.plant import add_plant
+from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.systems import SquareWaveReference
-from afofc_drake.systems.closed_form_reference import ClosedFormReference
 from afofc_drake.systems.law_with_state import set_held_values
-from afofc_drake.validation import divides
 
 # Signal name -> what it records (all at scenario.log_period, by one logger). The first five exist in every loop;
 # the rest are the fuzzy controller's (another occupant logs what it names).
@@ -119,15 +117,16 @@ def add_arm_parts(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
     return ArmParts(plant, added.torque_input, state, q_port, v_port, held_initial_values)
 
 
-def add_loop_reference(builder: DiagramBuilder, scenario: Scenario, num_joints: int):
-    """The reference block ``reference`` (the one place a loop builds it; its ports x_desired, a_desired,
-    q_desired, v_desired). Sampled, it is exact at every tick and held, so the controller reads it directly."""
+def add_loop_reference(builder: DiagramBuilder, scenario: Scenario, num_joints: int) -> ReferencePorts:
+    """The scenario's reference (``diagrams.references``: the one place a loop builds it), its ports x_desired,
+    a_desired (read by the controller) and q_desired, v_desired (read by the loggers). Sampled, it is exact at
+    every tick and held, so the controller reads it directly."""
     h = scenario.sampling.period
     # A discrete plant reads its torque before the tick's updates, so what feeds it gives this tick's values then
     # (docs: the tick's order).
     discrete = h > 0 and scenario.sampling.plant == "discrete"
-    return builder.AddNamedSystem("reference", SquareWaveReference(scenario.reference, num_joints, sample_period=h,
-                                                                     read_before_update=discrete))
+    return add_reference(config=scenario.reference, builder=builder, num_joints=num_joints, sample_period=h,
+                         read_before_update=discrete, log_period=scenario.log_period, plant_config=scenario.plant)
 
 
 def add_controller_parts(builder: DiagramBuilder, scenario: Scenario, plant, q_port: OutputPort,
@@ -137,21 +136,12 @@ def add_controller_parts(builder: DiagramBuilder, scenario: Scenario, plant, q_p
     for its sizing; it need not be in ``builder`` (the controller process has no plant)."""
     n = plant.num_velocities()
     h = scenario.sampling.period
-    x_desired = reference.GetOutputPort("x_desired")
+    x_desired = reference.x_desired
     e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
-    inputs = ControllerInputs(q_port, x_desired, reference.GetOutputPort("a_desired"), e_port, v_port,
+    inputs = ControllerInputs(q_port, x_desired, reference.a_desired, e_port, v_port,
                               scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
                               plant_effort_limits(scenario.plant), h, n)
     return add_controller(builder, scenario.controller, inputs)
-
-
-def add_logged_reference(builder: DiagramBuilder, scenario: Scenario, reference, num_joints: int):
-    """The block whose q_desired, v_desired the loggers record: ``reference`` itself, or, when the logs fall
-    between ticks (where the sampled reference is exact only at the ticks), its closed form."""
-    h = scenario.sampling.period
-    if h > 0 and not divides(h, scenario.log_period):
-        return builder.AddNamedSystem("reference_closed_form", ClosedFormReference(scenario.reference, num_joints))
-    return reference
 
 
 def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:
@@ -169,12 +159,11 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
                             arm.torque_input, scenario.friction)
 
-    logged_reference = add_logged_reference(builder, scenario, reference, n)
     sources = {
         "state": arm.state,
         "q_measured": arm.q,
-        "q_desired": logged_reference.GetOutputPort("q_desired"),
-        "v_desired": logged_reference.GetOutputPort("v_desired"),
+        "q_desired": reference.q_desired,
+        "v_desired": reference.v_desired,
         "tau": controller.tau,
         **controller.signals,
     }
@@ -185,7 +174,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
-                      arm.held_initial_values, scenario)
+                      {**arm.held_initial_values, **reference.held_initial_values}, scenario)
 
 
 def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:

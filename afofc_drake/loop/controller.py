@@ -16,9 +16,10 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, InputPort, Output
 from pydrake.systems.primitives import PassThrough, VectorLogSink
 
 from afofc_drake.loop.arm import require_discrete
-from afofc_drake.loop.closed_loop import add_controller_parts, add_logged_reference, add_loop_reference, log_signals
+from afofc_drake.loop.closed_loop import add_controller_parts, add_loop_reference, log_signals
 from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.systems.law_with_state import set_held_values
 
 
 @dataclasses.dataclass
@@ -34,8 +35,11 @@ class ControllerLoop:
     torque_bound: float
     joint_torque_bound: list[float]
     model: object  # the controller's own MultibodyPlant (kept alive: blocks may hold it)
+    # ZeroOrderHold name -> the value it holds before its first sample (a sampled time-based reference's)
+    held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
     def set_initial_values(self, root_context) -> None:
+        set_held_values(self.diagram, self.held_initial_values, root_context)
         for system in self.diagram.GetSystems():
             if hasattr(system, "set_initial_values"):
                 system.set_initial_values(root_context)
@@ -59,13 +63,12 @@ def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
     reference = add_loop_reference(builder, scenario, n)
     controller = add_controller_parts(builder, scenario, model, q_port, v_port, reference)
     tau = builder.ExportOutput(controller.tau, "tau")
-    logged_reference = add_logged_reference(builder, scenario, reference, n)
-    sources = {"q_measured": q_port, "q_desired": logged_reference.GetOutputPort("q_desired"),
-               "v_desired": logged_reference.GetOutputPort("v_desired"), "tau": controller.tau, **controller.signals}
+    sources = {"q_measured": q_port, "q_desired": reference.q_desired, "v_desired": reference.v_desired,
+               "tau": controller.tau, **controller.signals}
     logger, logged_rows = log_signals(builder, sources, None)
     diagram = builder.Build()
     diagram.set_name("afofc_controller")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ControllerLoop(diagram, logger, logged_rows, scenario, n, diagram.get_input_port(q_input),
                           None if v_input is None else diagram.get_input_port(v_input), diagram.get_output_port(tau),
-                          float(bounds.max()), bounds.tolist(), model)
+                          float(bounds.max()), bounds.tolist(), model, reference.held_initial_values)

@@ -181,9 +181,9 @@ class ArmProcess:
 
     def show(self, watch) -> None:
         """Hand the plant's q and the reference's q_desired at this tick to ``watch``."""
-        plant, reference = self.loop.subsystem("plant"), self.loop.subsystem("reference")
+        plant, q_desired = self.loop.subsystem("plant"), self.loop.q_desired
         watch(plant.GetPositions(plant.GetMyContextFromRoot(self.context)),
-              reference.GetOutputPort("q_desired").Eval(reference.GetMyContextFromRoot(self.context)))
+              q_desired.Eval(q_desired.get_system().GetMyContextFromRoot(self.context)))
 
     # The result.
     def timing(self) -> dict:

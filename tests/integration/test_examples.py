@@ -47,3 +47,16 @@ def test_a_controller_of_your_own_on_the_error_port_runs_under_output_feedback()
     assert loop.subsystem("observer") is not None and loop.subsystem("error_pd") is not None  # it reads e_hat
     result = simulate(loop)
     assert result.metrics["status"] == "ok" and max(result.metrics["steady_rms_error"]) < 0.005, result.metrics
+
+
+def test_the_panda_hand_draws_its_circle_through_inverse_kinematics():
+    metrics = _load("task_space").main(["--duration", "2"])
+    assert metrics["status"] == "ok", metrics["message"]
+    assert metrics["ik_residual_max"] < 1e-5 and len(metrics["ik_residual"]) == 161
+    assert metrics["frame_error_steady_rms"] < 0.005, metrics["frame_error_steady_rms"]
+
+
+def test_the_ur5_follows_its_trajectory_file():
+    metrics = _load("joint_trajectory").main(["--duration", "2"])
+    assert metrics["status"] == "ok", metrics["message"]
+    assert len(metrics["steady_rms_error"]) == 6 and max(metrics["steady_rms_error"]) < 0.01
