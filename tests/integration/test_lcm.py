@@ -195,10 +195,11 @@ def _wait_for(path: Path, text: str, seconds: float) -> None:
 @pytest.mark.slow
 @needs_namespace
 def test_the_controller_killed_mid_run_the_arm_brakes_within_two_ticks_of_its_watchdog_age(tmp_path):
-    # A 0.1 s watchdog: a loaded machine may hold the controller back for more than the default 10 ms, which would
-    # fault the arm before the kill; the brake's timing is counted in ticks either way.
+    # A 0.25 s watchdog: a loaded machine may hold the controller back for more than the default 10 ms (101 ms was
+    # seen with 6 test runs on 2 cores), which would fault the arm before the kill; the brake's timing is counted in
+    # ticks either way.
     name, sets = "paper-output-feedback", [*DISCRETE, "duration=30",
-                                           "driver=!Iiwa {gravity_compensation: false, watchdog_age: 0.1}"]
+                                           "driver=!Iiwa {gravity_compensation: false, watchdog_age: 0.25}"]
     script = (f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace realtime')} > {tmp_path}/arm.txt 2>&1 & "
               f"{_cli('control', name, tmp_path / 'control', sets)} > {tmp_path}/control.txt 2>&1 & c=$!; "
               f"while ! grep -q warmed {tmp_path}/control.txt 2>/dev/null; do sleep 0.05; done; sleep 1.5; "
@@ -209,7 +210,7 @@ def test_the_controller_killed_mid_run_the_arm_brakes_within_two_ticks_of_its_wa
     metrics = json.loads((tmp_path / "arm" / "metrics.json").read_text())
     assert metrics["fault"] == "watchdog" and "watchdog" in (tmp_path / "arm.txt").read_text()
     assert metrics["fault_tick"] > 500, metrics["message"]  # mid-run: the kill came 1.5 s after the start
-    age_ticks = round(0.1 / 0.001)
+    age_ticks = round(0.25 / 0.001)
     assert age_ticks < metrics["fault_tick"] - metrics["last_command_tick"] <= age_ticks + 2, metrics["message"]
     # The brake: zero command, -D q' on the plant, from the fault on (in the logs after it).
     with np.load(tmp_path / "arm" / "log.npz") as log:
