@@ -48,6 +48,11 @@ def _metrics_table(metrics: dict) -> str:
         lines.append(f"{'budget [N m]':<20}" + "".join(f"{v:12.4g}" for v in metrics["joint_torque_bound"]))
         lines.append(f"{'at budget [%]':<20}" + "".join(f"{100 * v:12.0f}" if math.isfinite(v) else f"{'-':>12}"
                                                         for v in metrics.get("time_at_bound", [])))
+    if "chatter_share" in metrics:  # the smoothness of the torque the plant receives, over the steady window
+        label = f"above {metrics['chatter_cutoff']:g} Hz [%]"
+        lines.append(f"{label:<20}" + "".join(f"{100 * v:12.1f}" for v in metrics["chatter_share"]))
+        for key, label in (("max_torque_rate", "max rate [N m/s]"), ("torque_tv_per_s", "TV [N m/s]")):
+            lines.append(f"{label:<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
     lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
                  f"{metrics['integrator']['num_steps_taken']} steps")
     warnings = metrics.get("warnings", [])
@@ -78,7 +83,7 @@ def _cmd_run(args) -> int:
               f"partial log in {folder}/", file=sys.stderr)
         return 1
     print(_metrics_table(result.metrics))
-    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png)")
+    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png, torque.png)")
     return 0
 
 

@@ -51,6 +51,10 @@ LOGGED_SIGNALS = {
     "tau_d": "fuzzy torque [N m] (before the joint scale)", "tau_s": "robust torque [N m] (before the joint scale)",
     "theta_s": "[N m]", "theta_summary": "(||Theta||, min Theta, max Theta) [N m]",
 }
+# A sampled loop (sampling.period h > 0) has a second logger, "torque_log": the torque the plant receives (tau_applied
+# where the loop has one, else tau) at every tick h, whatever log_period is, for the smoothness metrics (arrays
+# t_tick, tau_tick). Its publish events fall on the ticks the loop steps at already: no number changes. A continuous
+# loop has none (a periodic logger would add step boundaries): its metrics read the regular log.
 
 
 @dataclasses.dataclass
@@ -67,6 +71,7 @@ class ClosedLoop:
     # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
+    torque_logger: VectorLogSink | None = None  # "torque_log": the applied torque at every tick (sampled loops)
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
@@ -142,11 +147,15 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     unknown = set(sources) - set(LOGGED_SIGNALS)
     assert not unknown, f"signals without a LOGGED_SIGNALS entry: {unknown}"
     logger, logged_rows = _log(builder, sources, scenario.log_period)
+    torque_logger = None
+    if h > 0:
+        torque_logger = LogVectorOutput(applied, builder, publish_period=h)
+        torque_logger.set_name("torque_log")
     diagram = builder.Build()
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
-                      held_initial_values, scenario)
+                      held_initial_values, scenario, torque_logger)
 
 
 def _log(builder: DiagramBuilder, sources: dict, period: float) -> tuple[VectorLogSink, dict[str, slice]]:

@@ -24,13 +24,13 @@ def _save(fig, path) -> Path:
     return path
 
 
-def _joint_grid(n: int, panels: int, panel_height: float):
+def _joint_grid(n: int, panels: int, panel_height: float, sharex=True):
     """Joints in rows of three, each joint a column of ``panels`` axes, the last row's empty slots hidden.
 
     Returns the figure, per joint its axes from top to bottom, and the whole grid of axes (panels x rows, columns)."""
     cols = min(n, 3)
     rows = -(-n // cols)
-    fig, axes = _subplots(panels * rows, cols, figsize=(5.5 * cols, panel_height * panels * rows), sharex=True,
+    fig, axes = _subplots(panels * rows, cols, figsize=(5.5 * cols, panel_height * panels * rows), sharex=sharex,
                              squeeze=False)
     per_joint = []
     for j in range(rows * cols):
@@ -201,4 +201,39 @@ def plot_errors(result, path) -> Path:
         axes[-1, j % axes.shape[1]].set_xlabel("t [s]")
     title = "tracking error" + (" and the observer's velocity estimate" if observer else "")
     fig.suptitle(f"{result.scenario.description or 'afofc run'}: {title}", fontsize=10)
+    return _save(fig, path)
+
+
+def plot_torque_smoothness(result, path) -> Path:
+    """Per joint, the torque the plant receives as the smoothness metrics read it (every tick of a sampled loop):
+    the last second of the steady window, and the steady window's amplitude spectrum (log-log) with the chatter
+    cut-off dashed. Chatter is a band in the first and power right of the cut-off in the second."""
+    import numpy as np
+
+    from afofc_drake.simulation.run import torque_samples
+
+    t, tau, period = torque_samples(result.arrays, result.scenario)
+    steady = t >= result.scenario.steady_start
+    t, tau = t[steady], tau[steady]
+    n = tau.shape[1]
+    cutoff = result.scenario.smoothness.cutoff
+    share = result.metrics.get("chatter_share", [float("nan")] * n)
+    fig, joints, _ = _joint_grid(n, 2, 2.8, sharex="row")
+    zoom = t >= (t[-1] - 1.0 if t.size else 0.0)
+    f = np.fft.rfftfreq(t.size, period)[1:]
+    amplitude = 2 * np.abs(np.fft.rfft(tau - tau.mean(axis=0), axis=0))[1:] / max(t.size, 1)
+    for j, (ax, spectrum_ax) in enumerate(joints):
+        ax.plot(t[zoom], tau[zoom, j], "r-", lw=0.8)
+        ax.set_title(f"joint {j + 1}: {100 * share[j]:.1f} % of the power above {cutoff:g} Hz", fontsize=9)
+        ax.set_ylabel(f"tau{j + 1} [N m]")
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+        if f.size:
+            spectrum_ax.loglog(f, np.maximum(amplitude[:, j], 1e-12), "k-", lw=0.7)
+        spectrum_ax.axvline(cutoff, color="tab:red", ls="--", lw=1.0)
+        spectrum_ax.set_ylabel(f"|tau{j + 1}| [N m]")
+        spectrum_ax.set_xlabel("f [Hz]")
+        spectrum_ax.grid(which="both", alpha=0.3)
+    fig.suptitle(f"{result.scenario.description or 'afofc run'}: the torque the plant receives, sampled every "
+                 f"{1000 * period:g} ms: the steady window's last second, and its spectrum (floor 1e-12)", fontsize=10)
     return _save(fig, path)

@@ -44,8 +44,7 @@ def metrics_table(metrics: dict) -> str:
     n = len(metrics.get("max_error", []))
     rows = []
     for key, unit in (("rms_error", "rad"), ("max_error", "rad"), ("steady_rms_error", "rad"),
-                      ("steady_max_error", "rad"), ("peak_torque", "N m"), ("peak_applied_torque", "N m"),
-                      ("torque_tv_per_s", "N m/s")):
+                      ("steady_max_error", "rad"), ("peak_torque", "N m"), ("peak_applied_torque", "N m")):
         if key in metrics:
             rows.append([f"{key} [{unit}]", *[float(v) for v in metrics[key]]])
     return table(["metric", *[f"joint {j + 1}" for j in range(n)]], rows)
@@ -68,6 +67,17 @@ def run_report(result, figures: list[str], replay: str | None) -> str:
             ["peak |tau| [N m]", *[float(v) for v in m.get("peak_torque", [])]],
             ["steady window at the budget [%]", *[100 * float(v) for v in m.get("time_at_bound", [])]],
             ["the file's effort limit [N m]", *[float(v) for v in m.get("effort_limits", [])]]])]
+    if "chatter_share" in m:
+        n = len(m["chatter_share"])
+        parts += [("<h3>Smoothness of the torque the plant receives, per joint</h3>"
+                   f"<p>Over the steady window, sampled every {1000 * m['torque_sample_period']:g} ms (the control tick "
+                   "of a sampled loop, the log period of a continuous one); the mean removed. A share above "
+                   f"{100 * s.smoothness.warn_share:g} % is chatter (a warning above).</p>"),
+                  table(["metric", *[f"joint {j + 1}" for j in range(n)]], [
+                      [f"power above {m.get('chatter_cutoff', s.smoothness.cutoff):g} Hz [%]",
+                       *[100 * float(v) for v in m["chatter_share"]]],
+                      ["largest torque rate [N m/s]", *[float(v) for v in m["max_torque_rate"]]],
+                      ["total variation per second [N m/s]", *[float(v) for v in m["torque_tv_per_s"]]]])]
     extra = [(k, m[k]) for k in ("torque_bound", "theta_min", "theta_max", "theta_s_final", "wall_time_s",
                                  "real_time_factor", "t_end") if k in m]
     parts.append(table(["quantity", "value"], [[k, float(v)] for k, v in extra]))

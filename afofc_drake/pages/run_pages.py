@@ -4,24 +4,28 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from afofc_drake.pages.plots import plot_errors, plot_tracking
+from afofc_drake.pages.plots import plot_errors, plot_torque_smoothness, plot_tracking
 from afofc_drake.pages.replay import write_replay
 from afofc_drake.pages.report import run_report, write_page
 from afofc_drake.results import AtomicFolder
-from afofc_drake.results.files import ERRORS_FIGURE, REPLAY_FILE, REPORT_FILE, TRACKING_FIGURE
+from afofc_drake.results.files import ERRORS_FIGURE, REPLAY_FILE, REPORT_FILE, TORQUE_FIGURE, TRACKING_FIGURE
 from afofc_drake.results.folder import write_result_files
 from afofc_drake.simulation import RunResult
 
 
 def write_run_pages(result: RunResult, folder, replay: bool = True) -> Path:
-    """Write tracking.png, errors.png, (``replay``) replay.html and report.html into ``folder``, which
-    ``results.save_result`` wrote. A run that failed at once has nothing to draw: its report alone."""
+    """Write tracking.png, errors.png, torque.png (where the run reached its steady window), (``replay``)
+    replay.html and report.html into ``folder``, which ``results.save_result`` wrote. A run that failed at once has
+    nothing to draw: its report alone."""
     folder = Path(folder)
     figures, replay_file = [], None
     if result.arrays["t"].size > 1:
         plot_tracking(result, folder / TRACKING_FIGURE)
         plot_errors(result, folder / ERRORS_FIGURE)
         figures = [TRACKING_FIGURE, ERRORS_FIGURE]
+        if result.metrics.get("t_end", 0.0) > result.scenario.steady_start:  # a steady window to look at
+            plot_torque_smoothness(result, folder / TORQUE_FIGURE)
+            figures.append(TORQUE_FIGURE)
         if replay:
             replay_file = write_replay(result, folder / REPLAY_FILE).name
     return write_page(folder / REPORT_FILE, run_report(result, figures, replay_file))

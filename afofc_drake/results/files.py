@@ -7,6 +7,7 @@ SCENARIO_FILE = "scenario.yaml"  # the scenario as run: ``afofc run scenario.yam
 ARM_FILE = "arm.urdf"  # a URDF arm's prepared text (visuals kept), so that the folder replays on any machine
 TRACKING_FIGURE = "tracking.png"
 ERRORS_FIGURE = "errors.png"
+TORQUE_FIGURE = "torque.png"  # the torque's last steady second and its spectrum (chatter)
 REPLAY_FILE = "replay.html"  # the Meshcat replay
 REPORT_FILE = "report.html"  # every study's page too
 

@@ -12,7 +12,7 @@ from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import LibraryRobot, PlantConfig
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.models.urdf_arm import UrdfArm
-from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig
+from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, SmoothnessConfig
 from afofc_drake.scenario.loading import (
     PRESET_DIR,
     apply_overrides,
@@ -51,6 +51,7 @@ __all__ = [
     "SamplingConfig",
     "Scenario",
     "SlotineLi",
+    "SmoothnessConfig",
     "TwoLinkArm",
     "UrdfArm",
     "apply_overrides",

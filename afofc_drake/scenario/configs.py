@@ -1,4 +1,5 @@
-"""The scenario's own sections: the controller's clock, the payload event and the integrator's defaults.
+"""The scenario's own sections: the controller's clock, the payload event, the torque's smoothness measure and
+the integrator's defaults.
 
 Every part's config lives beside its builder, as in Drake's ``examples/hardware_sim``: the plant slot in
 ``models.plant_config``, sensing and actuation in ``diagrams.sensing`` and ``diagrams.actuation``, the controller
@@ -32,6 +33,15 @@ class SamplingConfig:
     period: float = 0.0  # [s] 0 = the continuous controller
     plant: str = "continuous"  # "continuous" (error-controlled integration) or "discrete" (time_step = period)
     discrete_approximation: str = "lagged"  # the discrete plant's: "lagged" or "sap" (joint damping implicit)
+
+
+@dataclasses.dataclass
+class SmoothnessConfig:
+    """How a run judges its torque's smoothness (``simulation.metrics.smoothness_metrics``): the share of each
+    joint's steady torque power above ``cutoff``, at the control tick (the log period for a continuous loop)."""
+
+    cutoff: float = 20.0  # [Hz] chatter = power above this (every shipped task lives below 2 Hz)
+    warn_share: float = 0.05  # [-] a joint whose share passes this gets a warning
 
 
 def default_simulator_config() -> SimulatorConfig:

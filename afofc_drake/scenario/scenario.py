@@ -20,7 +20,7 @@ from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
 from afofc_drake.models.two_link import TwoLinkArm
-from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, default_simulator_config
+from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, SmoothnessConfig, default_simulator_config
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
 from afofc_drake.systems.square_wave_reference import ReferenceConfig
@@ -64,6 +64,7 @@ class Scenario:
     encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
     friction: FrictionConfig = dataclasses.field(default_factory=FrictionConfig)
     payload: PayloadConfig = dataclasses.field(default_factory=PayloadConfig)
+    smoothness: SmoothnessConfig = dataclasses.field(default_factory=SmoothnessConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
 
     @property
@@ -180,6 +181,9 @@ def _check(s: Scenario) -> None:
         raise InputError(f"payload.offset must have 3 entries (x, y, z in the last link's frame), got "
                          f"{len(s.payload.offset)}")
     require_finite("payload.offset", s.payload.offset)
+    require_positive("smoothness.cutoff", s.smoothness.cutoff)
+    if not (0 <= s.smoothness.warn_share <= 1):
+        raise InputError(f"smoothness.warn_share must be in [0, 1], got {s.smoothness.warn_share!r}")
     c = s.simulator
     if c.integration_scheme not in INTEGRATION_SCHEMES:
         raise InputError(f"simulator.integration_scheme must be one of {INTEGRATION_SCHEMES}, got {c.integration_scheme!r}")

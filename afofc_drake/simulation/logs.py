@@ -17,6 +17,8 @@ ARRAY_DOC = {
     "tau_d": "[N m] fuzzy torque", "tau_s": "[N m] robust torque",
     "theta_s": "[N m] robust adaptive gain", "theta_norm": "[N m] Frobenius norm of Theta",
     "theta_min": "[N m] smallest entry of Theta", "theta_max": "[N m] largest entry of Theta",
+    "t_tick": "[s] every control tick (sampled loops only: sampling.period > 0)",
+    "tau_tick": "[N m] the torque the plant receives at every tick (sampled loops only)",
 }
 
 
@@ -40,4 +42,7 @@ def collect_arrays(loop: ClosedLoop, context) -> dict[str, np.ndarray]:
     if loop.feedback == "output" and "e_used" in data:
         arrays["e_hat"] = data["e_used"]
         arrays["v_hat"] = data["fuzzy_input"][:, n:]
+    if loop.torque_logger is not None:
+        log = loop.torque_logger.FindLog(context)
+        arrays["t_tick"], arrays["tau_tick"] = log.sample_times().copy(), log.data().T
     return {k: np.ascontiguousarray(v) for k, v in arrays.items()}

@@ -1,4 +1,4 @@
-"""Tracking and torque metrics of a run's arrays, per joint."""
+"""Tracking, torque and smoothness metrics of a run's arrays, per joint."""
 
 import math
 
@@ -28,10 +28,6 @@ def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
         "steady_max_error": _per_joint_max(err[steady]),
         "peak_torque": _per_joint_max(arrays["tau"]),
         "peak_applied_torque": _per_joint_max(arrays["tau_applied"]),
-        # sum_k |tau_k+1 - tau_k| / duration, at the log period: a chattering figure
-        "torque_tv_per_s": (np.sum(np.abs(np.diff(arrays["tau"], axis=0)), axis=0)
-                            / max(float(arrays["t"][-1] - arrays["t"][0]), 1e-12)).tolist()
-        if arrays["t"].size > 1 else [float("nan")] * arrays["tau"].shape[1],
     }
     if "theta_min" in arrays and arrays["t"].size:  # the fuzzy controller's parameters
         metrics.update({
@@ -93,3 +89,57 @@ def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound,
                                 f"[{reach_low[j]:.3g}, {reach_high[j]:.3g}] rad, the joint's range is "
                                 f"[{lower[j]:.3g}, {upper[j]:.3g}] rad")
     return {"time_at_bound": share.tolist(), "warnings": warnings}
+
+
+# Smoothness of the torque the plant receives, per joint, on uniform samples (the control tick of a sampled loop,
+# the log period of a continuous one) over the steady window: chatter shows as power far above the task's
+# frequencies, as a large rate and as a large total variation.
+
+
+def chatter_share(tau: np.ndarray, period: float, cutoff: float) -> list[float]:
+    """[-] per joint (columns of ``tau``, uniform samples ``period`` [s] apart): the share of the mean-removed
+    signal's power at frequencies above ``cutoff`` [Hz], sum |X_k|^2 over f_k > cutoff / sum over f_k > 0 (X the
+    real FFT). NaN with fewer than two samples, or where no frequency of the sampling lies above the cutoff (it
+    cannot be seen); 0 where the torque is constant."""
+    n_samples, n = tau.shape
+    if n_samples < 2:
+        return [float("nan")] * n
+    f = np.fft.rfftfreq(n_samples, period)
+    if not np.any(f > cutoff):
+        return [float("nan")] * n
+    power = np.abs(np.fft.rfft(tau - tau.mean(axis=0), axis=0)) ** 2
+    total = power[f > 0].sum(axis=0)
+    high = power[f > cutoff].sum(axis=0)
+    # Relative to the signal's own size: a constant torque leaves rounding noise only, which is no chatter.
+    scale = np.maximum(np.abs(tau).max(axis=0), 1e-300) ** 2 * n_samples**2
+    return [float(h / t) if t > 1e-24 * s else 0.0 for h, t, s in zip(high, total, scale)]
+
+
+def max_torque_rate(tau: np.ndarray, period: float) -> list[float]:
+    """[N m/s] per joint: max_k |tau_k+1 - tau_k| / ``period``; NaN with fewer than two samples."""
+    if tau.shape[0] < 2:
+        return [float("nan")] * tau.shape[1]
+    return (np.max(np.abs(np.diff(tau, axis=0)), axis=0) / period).tolist()
+
+
+def total_variation_per_s(tau: np.ndarray, period: float) -> list[float]:
+    """[N m/s] per joint: sum_k |tau_k+1 - tau_k| over the samples' span, (samples - 1) x ``period``; NaN with
+    fewer than two samples."""
+    if tau.shape[0] < 2:
+        return [float("nan")] * tau.shape[1]
+    return (np.sum(np.abs(np.diff(tau, axis=0)), axis=0) / ((tau.shape[0] - 1) * period)).tolist()
+
+
+def smoothness_metrics(t: np.ndarray, tau: np.ndarray, period: float, steady_start: float, cutoff: float,
+                       warn_share: float) -> dict:
+    """The torque's smoothness over the steady window (t >= ``steady_start``) of its samples ``tau`` (samples x
+    joints, at times ``t``, ``period`` [s] apart): per joint the chatter share above ``cutoff`` [Hz]
+    (``chatter_share``), the largest torque rate and the total variation per second [N m/s], the sample period
+    [s] and the cut-off [Hz] used, and a warning for each joint whose share passes ``warn_share``."""
+    window = tau[t >= steady_start]
+    share = chatter_share(window, period, cutoff)
+    warnings = [f"joint {j + 1} chatters: {100 * s:.0f} % of its steady torque's power lies above {cutoff:g} Hz "
+                f"(more than {100 * warn_share:g} %)" for j, s in enumerate(share) if s > warn_share]
+    return {"chatter_share": share, "max_torque_rate": max_torque_rate(window, period),
+            "torque_tv_per_s": total_variation_per_s(window, period), "torque_sample_period": float(period),
+            "chatter_cutoff": float(cutoff), "warnings": warnings}

@@ -17,7 +17,7 @@ from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import compute_metrics, limit_flags
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
 
@@ -124,7 +124,19 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     plant = loop.subsystem("plant")
     metrics.update(limit_flags(arrays, scenario.steady_start, loop.joint_torque_bound,
                                plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
+    smooth = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start,
+                                scenario.smoothness.cutoff, scenario.smoothness.warn_share)
+    metrics["warnings"] += smooth.pop("warnings")
+    metrics.update(smooth)
     return RunResult(scenario, arrays, metrics)
+
+
+def torque_samples(arrays: dict[str, np.ndarray], scenario: Scenario) -> tuple[np.ndarray, np.ndarray, float]:
+    """(t [s], the torque the plant receives [N m], their period [s]) as the smoothness metrics read them: at every
+    tick of a sampled loop, at the log period of a continuous one."""
+    if "tau_tick" in arrays:
+        return arrays["t_tick"], arrays["tau_tick"], scenario.sampling.period
+    return arrays["t"], arrays["tau_applied"], scenario.log_period
 
 
 def _advance(simulator: Simulator, watch: RunMonitor, to: float, chunk: float | None, tick: float) -> None:

@@ -116,9 +116,9 @@ def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_pat
     run = paper_runs["output"]
     folder = save_run_with_pages(run, tmp_path / "result")
     assert sorted(p.name for p in folder.iterdir()) == ["errors.png", "log.npz", "metrics.json", "replay.html",
-                                                        "report.html", "scenario.yaml", "tracking.png"]
+                                                        "report.html", "scenario.yaml", "torque.png", "tracking.png"]
     back = load_result(folder)
-    assert set(back.arrays) == set(ARRAY_DOC)
+    assert set(back.arrays) == set(ARRAY_DOC) - {"t_tick", "tau_tick"}  # a continuous loop has no tick
     for key, value in run.arrays.items():
         np.testing.assert_array_equal(back.arrays[key], value)
         assert value.shape[0] == run.arrays["t"].shape[0], key
@@ -154,6 +154,7 @@ def test_failed_save_leaves_no_folder_and_keeps_an_old_one(paper_runs, tmp_path,
     ("controller.fuzzy.theta0=11", "controller.fuzzy.theta0"), ("simulator.integration_scheme=rk99", "integration_scheme"),
     ("steady_start=20", "steady_start"), ("nonsense.x=1", "nonsense"), ("log_period=9", "log_period"),
     ("plant.m2=0", "plant.m2"), ("controller.gains.Q=[1, 1, 1, -1]", "controller.gains.Q"), ("disturbance.kind=gust", "disturbance.kind"),
+    ("smoothness.cutoff=0", "smoothness.cutoff"), ("smoothness.warn_share=1.5", "smoothness.warn_share"),
 ])
 @pytest.mark.usefixtures("no_diagram_build")
 def test_invalid_value_is_rejected_naming_the_field_before_any_simulation(override, field):

@@ -1,0 +1,54 @@
+"""Every run measures its torque's smoothness at the control tick: a chattering run is flagged per joint, a smooth
+one is not, and the tick's samples are the torque the plant receives (the regular log's, at the times both hold)."""
+
+import numpy as np
+import pytest
+
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import simulate
+
+SHORT = ["duration=3", "steady_start=1", "reference.period=2"]  # a reference jump in the steady window too
+
+
+@pytest.fixture(scope="module")
+def chattering():
+    """The generic arm preset on its UR5 (issue 33: 98 to 100 % of the power above 20 Hz)."""
+    return simulate(load_scenario("arm-output-feedback", SHORT))
+
+
+def test_a_chattering_run_is_flagged_on_every_joint(chattering):
+    m = chattering.metrics
+    assert m["status"] == "ok", m["message"]
+    assert m["torque_sample_period"] == 0.001 and m["chatter_cutoff"] == 20.0
+    assert min(m["chatter_share"]) > 0.5, m["chatter_share"]
+    flagged = [w for w in m["warnings"] if " chatters: " in w]
+    assert [w.split(" chatters")[0] for w in flagged] == [f"joint {j + 1}" for j in range(6)], m["warnings"]
+    # Bang-bang at 1 kHz: far above the 1000 N m/s a Franka's interface accepts, on the proximal joints
+    assert max(m["max_torque_rate"]) > 1e4 and max(m["torque_tv_per_s"]) > 1e3
+
+
+def test_the_tick_samples_are_the_applied_torque_at_every_tick(chattering):
+    a = chattering.arrays
+    np.testing.assert_allclose(np.diff(a["t_tick"]), 0.001, rtol=0, atol=1e-12)
+    assert a["tau_tick"].shape == (a["t_tick"].size, 6)
+    # Both loggers publish on the same ticks every log_period (10 ms): the same values there
+    every = round(chattering.scenario.log_period / 0.001)
+    common = min(a["t"].size, a["t_tick"][::every].size)
+    np.testing.assert_allclose(a["t_tick"][::every][:common], a["t"][:common], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(a["tau_tick"][::every][:common], a["tau_applied"][:common])
+
+
+def test_a_smooth_run_is_not_flagged_and_a_continuous_loop_reads_its_log():
+    result = simulate(load_scenario("ur5-output-feedback", ["duration=4", "steady_start=2", "reference.period=4"]))
+    m = result.metrics
+    assert m["status"] == "ok", m["message"]
+    assert "t_tick" not in result.arrays and m["torque_sample_period"] == result.scenario.log_period
+    assert max(m["chatter_share"]) < result.scenario.smoothness.warn_share, m["chatter_share"]
+    assert not [w for w in m["warnings"] if " chatters: " in w], m["warnings"]
+
+
+def test_the_warning_share_is_the_scenarios(chattering):
+    """The same run judged with warn_share 1 (the share cannot pass it) has no chatter warning."""
+    m = simulate(load_scenario("arm-output-feedback", [*SHORT, "smoothness.warn_share=1.0"])).metrics
+    assert not [w for w in m["warnings"] if " chatters: " in w]
+    assert m["chatter_share"] == chattering.metrics["chatter_share"]
