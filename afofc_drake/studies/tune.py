@@ -6,8 +6,9 @@ dotted scenario fields. Trials run as tasks on the study engine, as many in flig
 
 - Objective: the worst joint's steady RMS error [rad], minimised.
 - A trial that fails or times out is recorded as failed, with its reason. A trial whose applied torque
-  exceeds a joint's effort limit (or the spec's ``peak_torque_limit``) is completed but infeasible
-  (Optuna's constraints: the samplers prefer feasible trials). Neither stops the tune.
+  exceeds a joint's effort limit (or the spec's ``peak_torque_limit``), or that passes one of the spec's
+  ``constraints`` (the torque's chatter share, its largest rate), is completed but infeasible (Optuna's
+  constraints: the samplers prefer feasible trials). Neither stops the tune.
 - With a ``pruner``, each run reports its running objective after each reference period and a hopeless trial
   stops mid-run (``TrialRuns``: the pruner runs here, the workers report through the scheduler); a trial also
   stops once its finished conditions bound its objective above the completed trials' (``pruner.bound``).
@@ -121,6 +122,21 @@ class PrunerConfig:
 
 
 @dataclasses.dataclass
+class TuneConstraints:
+    """Smoothness a trial must keep to be feasible, over every joint and condition (each optional; the torque the
+    plant receives, as ``simulation.metrics.smoothness_metrics`` measures it over the steady window)."""
+
+    chatter: typing.Optional[float] = None  # noqa: UP045 ([-] the largest chatter_share; e.g. 0.05)
+    torque_rate: typing.Optional[float] = None  # noqa: UP045 ([N m/s] the largest max_torque_rate; e.g. 1000)
+
+    def validate(self, prefix: str = "constraints") -> None:
+        if self.chatter is not None and not (0 < self.chatter <= 1):
+            raise InputError(f"{prefix}.chatter must be a share in (0, 1], got {self.chatter!r}")
+        if self.torque_rate is not None and not (self.torque_rate > 0 and math.isfinite(self.torque_rate)):
+            raise InputError(f"{prefix}.torque_rate must be a rate > 0 [N m/s], got {self.torque_rate!r}")
+
+
+@dataclasses.dataclass
 class TuneSpec:
     base: str = "arm-output-feedback"  # a preset name or a scenario YAML path (relative to the spec)
     set: list[str] = dataclasses.field(default_factory=list)  # overrides for every trial, as --set
@@ -131,6 +147,7 @@ class TuneSpec:
     wall_budget_factor: float = 8.0  # [-] a trial's wall budget = this x the base run's wall time
     min_wall_budget: float = 20.0  # [s] ... and at least this
     peak_torque_limit: typing.Optional[float] = None  # noqa: UP045 ([N m] on every joint; None: effort limits only)
+    constraints: TuneConstraints = dataclasses.field(default_factory=TuneConstraints)  # smoothness, as the above
     # name -> overrides on top of a trial's scenario, as a compare spec's (effort*F, inertia*F, mass*F sizing);
     # empty: the nominal case alone. Each condition of a trial is a task of its own.
     conditions: dict[str, list[str]] = dataclasses.field(default_factory=dict)
@@ -193,6 +210,7 @@ def check_spec(spec: TuneSpec) -> Scenario:
         raise InputError(f"aggregate must be one of {tuple(AGGREGATES)}, got {spec.aggregate!r}")
     check_conditions(spec.conditions, "conditions")
     spec.pruner.validate()
+    spec.constraints.validate()
     base = load_scenario(spec.base, spec.set)
     for name in spec.conditions:
         try:
@@ -332,6 +350,24 @@ def torque_violation(metrics: dict, limit: float | None) -> float:
     return float(np.max(peaks[finite] / limits[finite]) - 1.0) if finite.any() else -1.0
 
 
+# constraint name -> (its limit in TuneConstraints, the per-joint metric it bounds, how a reason names it)
+SMOOTHNESS_CONSTRAINTS = {"chatter": ("chatter", "chatter_share", "chatter share"),
+                          "torque_rate": ("torque_rate", "max_torque_rate", "torque rate")}
+
+
+def smoothness_violations(metrics: dict, constraints: TuneConstraints) -> dict[str, float]:
+    """Constraint name -> max_j value_j / limit - 1 (<= 0: within it), for each constraint the spec sets; a
+    figure that could not be measured (NaN) counts as 1 (infeasible)."""
+    violations = {}
+    for name, (field, key, _) in SMOOTHNESS_CONSTRAINTS.items():
+        limit = getattr(constraints, field)
+        if limit is None:
+            continue
+        values = np.asarray(metrics.get(key, [math.nan]), dtype=float)
+        violations[name] = float(values.max() / limit - 1.0) if values.size and np.all(np.isfinite(values)) else 1.0
+    return violations
+
+
 def _open_study(folder: Path, spec: TuneSpec, digest: str):
     import optuna
     from optuna.storages import JournalStorage
@@ -384,7 +420,7 @@ def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
     head = ["trial", *keys, "status", "reason", "pruned_at_period", "objective",
             *[f"objective[{c}]" for c in conditions],
             *[f"steady_rms_q{j + 1}" for j in range(num_joints)], *[f"peak_torque_q{j + 1}" for j in range(num_joints)],
-            "wall_time_s"]
+            "chatter", "torque_rate", "wall_time_s"]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(head)
@@ -397,6 +433,7 @@ def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
                          *[repr(per_condition[c]) if per_condition.get(c) is not None else "" for c in conditions],
                          *[repr(v) for v in a.get("steady_rms", [float("nan")] * num_joints)],
                          *[repr(v) for v in a.get("peak_torque", [float("nan")] * num_joints)],
+                         repr(a.get("chatter", float("nan"))), repr(a.get("torque_rate", float("nan"))),
                          repr(a.get("wall_time_s", float("nan")))])
     return buffer.getvalue()
 
@@ -730,16 +767,26 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
         study.tell(trial, state=TrialState.FAIL)
         return trial.user_attrs["status"]
     violation = max(torque_violation(outcomes[name]["metrics"], spec.peak_torque_limit) for name in names)
+    per_condition = [smoothness_violations(outcomes[name]["metrics"], spec.constraints) for name in names]
+    smooth = {key: max(v[key] for v in per_condition) for key in per_condition[0]}  # the worst condition's
     if broken:  # a condition that did not finish makes the trial infeasible, the condition named
         violation, reasons = max(violation, 1.0), broken
     else:
         reasons = [f"applied torque {100 * violation:.0f} % over a joint's limit"] if violation > 0 else []
-    status = "infeasible" if violation > 0 else "ok"
+        reasons += [f"{SMOOTHNESS_CONSTRAINTS[key][2]} {100 * v:.0f} % over its limit "
+                    f"({getattr(spec.constraints, SMOOTHNESS_CONSTRAINTS[key][0]):g})" for key, v in smooth.items() if v > 0]
+    worst = max([violation, *smooth.values()])
+    status = "infeasible" if worst > 0 else "ok"
     trial.set_user_attr("status", status)
     if reasons:
         trial.set_user_attr("reason", "; ".join(reasons))
-    trial.set_user_attr("constraint", violation)
+    for attr, key in (("chatter", "chatter_share"), ("torque_rate", "max_torque_rate")):  # over joints, conditions
+        values = np.array([joint_values(outcomes[name]["metrics"], key, n) for name in names], dtype=float)
+        trial.set_user_attr(attr, float(np.nanmax(values)) if np.isfinite(values).any() else math.nan)
+    trial.set_user_attr("constraint", worst)
     trial.set_constraint("torque", violation)
+    for key, v in smooth.items():
+        trial.set_constraint(key, v)
     study.tell(trial, AGGREGATES[spec.aggregate](finished))
     return status
 

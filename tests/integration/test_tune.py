@@ -281,3 +281,50 @@ def test_a_bad_pruner_is_one_line_naming_the_key(pruner, message, no_diagram_bui
     with pytest.raises(InputError, match=message) as caught:
         tune_spec_from_text(text)
     assert "\n" not in str(caught.value)
+
+
+SMOOTH = """
+base: tuned-output-feedback
+set: ["duration=1", "steady_start=0.5", "reference.period=1"]
+space:
+  controller.gains.Q: {choices: [117.0, 1.0], entries: [0, 1]}
+constraints: {chatter: 0.05, torque_rate: 10000.0}
+trials: 4
+seed: 1
+"""
+
+
+def test_the_smoothness_constraints_make_a_chattering_trial_infeasible_and_the_best_a_smooth_one(tmp_path):
+    """The base, Q's position weight 117, tracks better but chatters (about 90 % of joint 2's power above 20 Hz,
+    3e5 N m/s on one tick); the paper's weight 1 does not (under 1 %, about 6000 N m/s)."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SMOOTH)
+    out = tmp_path / "tune"
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    rows = _rows(out)
+    base = rows[0]
+    assert base["trial"] == "0" and base["status"] == "infeasible", base
+    assert float(base["chatter"]) > 0.05 and float(base["torque_rate"]) > 1e4, base
+    assert "chatter share" in base["reason"] and "torque rate" in base["reason"], base["reason"]
+    for row in rows:  # feasible exactly where both figures keep their limits
+        within = float(row["chatter"]) <= 0.05 and float(row["torque_rate"]) <= 1e4
+        assert (row["status"] == "ok") == within, row
+    smooth = [r for r in rows if r["status"] == "ok"]
+    assert smooth and all(float(r["objective"]) > float(base["objective"]) for r in smooth), rows
+    assert main(["run", str(out / TUNE_BEST), "--out", str(tmp_path / "best")]) == 0
+    metrics = json.loads((tmp_path / "best" / "metrics.json").read_text())
+    assert repr(max(metrics["steady_rms_error"])) == min((r["objective"] for r in smooth), key=float)
+    assert max(metrics["chatter_share"]) <= 0.05
+
+
+@pytest.mark.parametrize("constraints,message", [
+    ("{chatter: 1.5}", "constraints.chatter must be a share in (0, 1]"),
+    ("{chatter: 0.0}", "constraints.chatter"),
+    ("{torque_rate: -1.0}", "constraints.torque_rate must be a rate > 0"),
+    ("{jerk: 3.0}", "jerk"),
+])
+def test_a_bad_constraint_is_one_line_naming_the_field(constraints, message):
+    text = SMOOTH.replace("{chatter: 0.05, torque_rate: 10000.0}", constraints)
+    with pytest.raises(InputError) as caught:
+        tune_spec_from_text(text)
+    assert message in str(caught.value) and "\n" not in str(caught.value), caught.value
