@@ -7,7 +7,9 @@ recovery.csv) or ``include`` (a generated
 markdown file, such as compare.md, put in as it is). A missing file fails the build.
 
 ``<!-- fields: scenario -->`` is the table of every scenario field, read from the dataclasses themselves, and
-``<!-- cell: FILE | CONTROLLER | CONDITION -->`` one cell of a compare.csv, for a figure quoted in prose."""
+``<!-- cell: FILE | CONTROLLER | CONDITION -->`` one cell of a compare.csv, for a figure quoted in prose (its worst
+joint's steady RMS error; ``<!-- cell: FILE | CONTROLLER | CONDITION | chatter -->``, ``| tv`` or ``| rate`` its
+chatter share, torque total variation per second or largest torque rate)."""
 
 import re
 from pathlib import Path
@@ -26,7 +28,7 @@ from afofc_drake.pages.tables import (
 )
 
 MARKER = re.compile(r"<!-- results: (\w+) (\S+) -->")
-CELL = re.compile(r"<!-- cell: (\S+) \| ([^|]+?) \| (.+?) -->")
+CELL = re.compile(r"<!-- cell: (\S+) \| ([^|]+?) \| ([^|]+?)(?: \| (\w+))? -->")
 RESULTS = Path(__file__).parent / "results"
 
 
@@ -55,5 +57,6 @@ def _table(match: re.Match) -> str:
 
 def on_page_markdown(markdown, page, config, files):
     markdown = markdown.replace("<!-- fields: scenario -->", scenario_fields_markdown())
-    markdown = CELL.sub(lambda m: compare_cell(RESULTS / m.group(1), m.group(2).strip(), m.group(3).strip()), markdown)
+    markdown = CELL.sub(lambda m: compare_cell(RESULTS / m.group(1), m.group(2).strip(), m.group(3).strip(),
+                                               m.group(4) or "rms"), markdown)
     return MARKER.sub(_table, markdown)

@@ -261,14 +261,29 @@ def scenario_fields_markdown() -> str:
     return "\n".join(rows) + "\n"
 
 
-def compare_cell(csv_path, controller: str, condition: str) -> str:
-    """One cell of a compare.csv for a page's prose: the worst joint's steady RMS error ("0.0051 rad"), or the
-    row's status when it did not finish ("timeout"). KeyError naming the pair when the file has no such row."""
+CELL_FIGURES = {  # what a compare cell may quote: the worst joint's figure, and how it reads
+    "rms": ("steady_rms_q", lambda v: f"{v:.2g} rad"),
+    "chatter": ("chatter_q", lambda v: f"{100 * v:.0f} %"),
+    "tv": ("torque_tv_per_s_q", lambda v: f"{v:.3g} N m/s"),
+    "rate": ("torque_rate_q", lambda v: f"{v:.3g} N m/s"),
+}
+
+
+def compare_cell(csv_path, controller: str, condition: str, figure: str = "rms") -> str:
+    """One cell of a compare.csv for a page's prose, its worst joint's figure: the steady RMS error ("0.0051 rad"),
+    the chatter share ("chatter": "95 %"), the torque's total variation per second ("tv") or largest rate ("rate"),
+    or the row's status when it did not finish ("timeout"). KeyError naming the pair when the file has no such row,
+    or the figure when it is unknown or the file lacks it."""
+    if figure not in CELL_FIGURES:
+        raise KeyError(f"unknown compare cell figure {figure!r}: one of {', '.join(CELL_FIGURES)}")
+    prefix, shown = CELL_FIGURES[figure]
     with open(csv_path) as f:
         for row in csv.DictReader(f):
             if row["controller"] == controller and row["condition"] == condition:
                 if row["status"] != "ok":
                     return row["status"]
-                worst = max(float(v) for k, v in row.items() if k.startswith("steady_rms_q"))
-                return f"{worst:.2g} rad"
+                values = [float(v) for k, v in row.items() if k.startswith(prefix) and k[len(prefix):].isdigit()]
+                if not values:
+                    raise KeyError(f"{csv_path} has no {prefix}N columns (figure {figure!r})")
+                return shown(max(values))
     raise KeyError(f"{csv_path} has no row {controller!r} | {condition!r}")

@@ -123,7 +123,8 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
 
 
 KEYS = (("steady_rms", "steady_rms_error"), ("steady_max", "steady_max_error"), ("peak_torque", "peak_torque"),
-        ("peak_applied_torque", "peak_applied_torque"), ("torque_tv_per_s", "torque_tv_per_s"))
+        ("peak_applied_torque", "peak_applied_torque"), ("torque_tv_per_s", "torque_tv_per_s"),
+        ("chatter", "chatter_share"), ("torque_rate", "max_torque_rate"))  # the torque's smoothness, steady window
 
 
 SCALARS = ("theta_min", "theta_max")  # [N m] the fuzzy controller's parameters (NaN for the others)
@@ -150,8 +151,8 @@ def make_row(run: str, controller: str, condition: str, metrics: dict, num_joint
 def row_metrics(row: dict, num_joints: int) -> dict:
     """The metrics a row of compare.csv holds (what the table and the chart read)."""
     metrics = {"status": row["status"], "message": row.get("message", ""), "wall_time_s": float(row["wall_time_s"])}
-    for name, key in KEYS:
-        metrics[key] = [float(row[f"{name}_q{j + 1}"]) for j in range(num_joints)]
+    for name, key in KEYS:  # a column a row of an older file lacks is no figure
+        metrics[key] = [float(row.get(f"{name}_q{j + 1}") or "nan") for j in range(num_joints)]
     metrics.update({key: float(row[key]) for key in SCALARS if math.isfinite(float(row.get(key) or "nan"))})
     return metrics
 
@@ -211,7 +212,8 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
         if _traced(case) and (folder / RUNS_DIR / slug[case.run]).is_dir():
             kept = traces.nominal if case.values["condition"] == "nominal" else traces.payload
             kept[case.values["controller"]] = load_result(folder / RUNS_DIR / slug[case.run])
-    save_compare(all_rows, traces, folder, track_limit=TRACKS * float(np.min(base.reference.amplitude)))
+    save_compare(all_rows, traces, folder, track_limit=TRACKS * float(np.min(base.reference.amplitude)),
+                 chatter_limit=base.smoothness.warn_share, cutoff=base.smoothness.cutoff)
     return all_rows, traces
 
 
@@ -250,18 +252,46 @@ def _worst(metrics: dict) -> float:
     return max(values) if metrics.get("status") == "ok" and all(np.isfinite(values)) else float("inf")
 
 
-def compare_table(rows: list[CompareRow], track_limit: float = math.inf) -> str:
-    """Markdown: worst-joint steady RMS error [rad] per controller and condition, the best per condition bold,
-    among the cells that track (worst error below ``track_limit`` [rad]): where none does, none is bold."""
+def _worst_of(metrics: dict, key: str) -> float:
+    """The worst joint's ``metrics[key]``; NaN where the row has no such figure."""
+    values = [v for v in metrics.get(key, []) if math.isfinite(v)]
+    return max(values) if values else math.nan
+
+
+def chatters(metrics: dict, chatter_limit: float) -> bool:
+    """Whether a cell's worst joint has more than ``chatter_limit`` of its steady torque power above the cut-off
+    (a cell without the figure does not)."""
+    return _worst_of(metrics, "chatter_share") > chatter_limit
+
+
+def _rate(value: float) -> str:
+    return f"{value:.0f}" if value >= 10 else f"{value:.2g}"
+
+
+def compare_table(rows: list[CompareRow], track_limit: float = math.inf, chatter_limit: float = math.inf,
+                  cutoff: float = 20.0) -> str:
+    """Markdown: worst-joint steady RMS error [rad] per controller and condition, with what the torque pays for it
+    (its peak, its worst joint's chatter share above ``cutoff`` [Hz] and total variation per second). The best per
+    condition is bold, among the cells that track (worst error below ``track_limit`` [rad]) and do not chatter
+    (worst share at most ``chatter_limit``, else italic): where none does, none is bold."""
     controllers = list(dict.fromkeys(r.controller for r in rows))
     conditions = list(dict.fromkeys(r.condition for r in rows))
     cell = {(r.controller, r.condition): r.metrics for r in rows}
-    best = {c: min(controllers, key=lambda k: _worst(cell[(k, c)])) for c in conditions}
-    best = {c: k for c, k in best.items() if _worst(cell[(k, c)]) < track_limit}
-    limit = f" (among the cells that track, below {track_limit:.3g} rad)" if math.isfinite(track_limit) else ""
-    lines = [("Steady RMS tracking error [rad], worst joint (t >= steady_start); in brackets the peak |tau| the "
-             f"plant receives [N m]; **best** per condition{limit}; {NOT_APPLICABLE}: cannot apply to this arm "
-             f"(see {COMPARE_CSV})."), "",
+
+    def rank(k, c):
+        m = cell[(k, c)]
+        return _worst(m) if not chatters(m, chatter_limit) else math.inf
+
+    best = {c: min(controllers, key=lambda k: rank(k, c)) for c in conditions}
+    best = {c: k for c, k in best.items() if rank(k, c) < track_limit}
+    among = ([f"track, below {track_limit:.3g} rad"] if math.isfinite(track_limit) else []) + \
+        ([f"do not chatter, at most {100 * chatter_limit:g} % above {cutoff:g} Hz"] if math.isfinite(chatter_limit)
+         else [])
+    limit = f" (among the cells that {' and '.join(among)})" if among else ""
+    lines = [("Steady RMS tracking error [rad], worst joint (t >= steady_start); in brackets what the torque the plant "
+              f"receives pays for it: its peak |tau| [N m]; the worst joint's share of its steady power above {cutoff:g} "
+              "Hz [%]; the worst joint's steady total variation per second [N m/s]; *italic*: chatters; "
+              f"**best** per condition{limit}; {NOT_APPLICABLE}: cannot apply to this arm (see {COMPARE_CSV})."), "",
              "| controller | " + " | ".join(conditions) + " |", "|---" * (len(conditions) + 1) + "|"]
     for k in controllers:
         cells = []
@@ -270,21 +300,30 @@ def compare_table(rows: list[CompareRow], track_limit: float = math.inf) -> str:
             if m.get("status") != "ok":
                 cells.append(m.get("status", "failed"))
                 continue
-            text = f"{_worst(m):.2g} ({max(m['peak_applied_torque']):.3g})"
-            cells.append(f"**{text}**" if best.get(c) == k else text)
+            share, tv = _worst_of(m, "chatter_share"), _worst_of(m, "torque_tv_per_s")
+            effort = f"{max(m['peak_applied_torque']):.3g}"
+            if math.isfinite(share):
+                effort += f"; {100 * share:.0f} %; {_rate(tv)}"
+            text = f"{_worst(m):.2g} ({effort})"
+            if best.get(c) == k:
+                text = f"**{text}**"
+            elif chatters(m, chatter_limit):
+                text = f"*{text}*"
+            cells.append(text)
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
-def save_compare(rows: list[CompareRow], traces: CompareTraces, folder, track_limit: float = math.inf) -> Path:
+def save_compare(rows: list[CompareRow], traces: CompareTraces, folder, track_limit: float = math.inf,
+                 chatter_limit: float = math.inf, cutoff: float = 20.0) -> Path:
     """The comparison's page into ``folder``, file by file (each written whole): compare.csv in the spec's
-    order, compare.md, the chart, the traces figures and report.html."""
+    order, compare.md (``compare_table``), the chart, the traces figures and report.html."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     figures = [COMPARE_CHART, COMPARE_TRACES]
     text = compare_csv(rows)
     write_text_atomic(folder / COMPARE_CSV, text)
-    write_text_atomic(folder / COMPARE_TABLE, compare_table(rows, track_limit))
+    write_text_atomic(folder / COMPARE_TABLE, compare_table(rows, track_limit, chatter_limit, cutoff))
     plot_compare_chart(rows, folder / COMPARE_CHART)
     plot_nominal_errors(traces.nominal, folder / COMPARE_TRACES)
     if traces.payload:

@@ -197,6 +197,28 @@ def test_no_best_is_marked_among_cells_that_all_fail_to_track():
     assert bold_cells(compare_table(rows)) == 2 and bold_cells(compare_table(rows, track_limit=0.25)) == 0
 
 
+def test_the_best_cell_is_marked_only_among_the_cells_that_do_not_chatter():
+    from afofc_drake.studies.compare import CompareRow
+
+    def cell(rms, share, tv):
+        return {"status": "ok", "peak_applied_torque": [100.0, 50.0], "steady_rms_error": [rms, rms / 2],
+                "chatter_share": [share, share / 10], "torque_tv_per_s": [tv, 1.0]}
+
+    rows = [CompareRow("chattering", "nominal", cell(0.001, 0.9, 13000.0)),  # best tracking, won by chatter
+            CompareRow("smooth", "nominal", cell(0.002, 0.01, 40.0)),
+            CompareRow("smooth", "noise", cell(0.003, 0.01, 40.0)),
+            CompareRow("chattering", "noise", cell(0.001, 0.06, 900.0))]  # just above 5 %
+    table = compare_table(rows, track_limit=0.5, chatter_limit=0.05, cutoff=20.0)
+    lines = {line.split(" | ")[0][2:]: line for line in table.splitlines() if line.startswith("| ")}
+    assert lines["smooth"] == "| smooth | **0.002 (100; 1 %; 40)** | **0.003 (100; 1 %; 40)** |", table
+    assert lines["chattering"] == "| chattering | *0.001 (100; 90 %; 13000)* | *0.001 (100; 6 %; 900)* |", table
+    assert "at most 5 % above 20 Hz" in table
+    # Judged on tracking alone (no chatter limit), the chattering cell wins.
+    assert "| chattering | **0.001 (100; 90 %; 13000)** |" in compare_table(rows[:2], track_limit=0.5)
+    # Where every cell chatters, none is best.
+    assert "**" not in compare_table(rows[:1], chatter_limit=0.05).split("\n", 2)[2]
+
+
 SMALL_SPEC = """
 base: tuned-output-feedback
 set: [duration=1, steady_start=0.5]

@@ -52,12 +52,19 @@ def test_a_compare_cell_reads_the_worst_joint_or_the_status(tmp_path):
     from afofc_drake.pages.tables import compare_cell
 
     path = tmp_path / "compare.csv"
-    path.write_text("controller,condition,status,steady_rms_q1,steady_rms_q2,message\n"
-                    "fuzzy,nominal,ok,0.00012,0.00051,\nfuzzy,noise,timeout,nan,nan,past 300 s\n")
+    path.write_text("controller,condition,status,steady_rms_q1,steady_rms_q2,chatter_q1,chatter_q2,"
+                    "torque_tv_per_s_q1,torque_tv_per_s_q2,torque_rate_q1,torque_rate_q2,message\n"
+                    "fuzzy,nominal,ok,0.00012,0.00051,0.95,0.5,12500,900,1.5e5,2e4,\n"
+                    "fuzzy,noise,timeout,nan,nan,nan,nan,nan,nan,nan,nan,past 300 s\n")
     assert compare_cell(path, "fuzzy", "nominal") == "0.00051 rad"
-    assert compare_cell(path, "fuzzy", "noise") == "timeout"
+    assert compare_cell(path, "fuzzy", "nominal", "chatter") == "95 %"
+    assert compare_cell(path, "fuzzy", "nominal", "tv") == "1.25e+04 N m/s"
+    assert compare_cell(path, "fuzzy", "nominal", "rate") == "1.5e+05 N m/s"
+    assert compare_cell(path, "fuzzy", "noise", "chatter") == "timeout"
     with pytest.raises(KeyError, match="'pd' \\| 'nominal'"):
         compare_cell(path, "pd", "nominal")
+    with pytest.raises(KeyError, match="unknown compare cell figure 'jerk'"):
+        compare_cell(path, "fuzzy", "nominal", "jerk")
 
 
 def test_a_sweep_table_names_the_arm_by_its_file_and_the_worst_joint(tmp_path):
