@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import math
 import re
 from pathlib import Path
 
@@ -76,20 +77,30 @@ def timings_markdown(results_dir) -> str:
     return "\n".join(rows) + "\n"
 
 
+def _worst_figure(metrics: dict, key: str, shown) -> str:
+    """The worst joint's ``metrics[key]`` through ``shown``; "-" where the run has no such figure (an older file)."""
+    values = [float(v) for v in metrics.get(key, []) if math.isfinite(float(v))]
+    return shown(max(values)) if values else "-"
+
+
 def arms_markdown(runs_dir) -> str:
     """One row per run folder under ``runs_dir`` that holds a command.txt: the command, the status, the worst
-    joint's steady RMS error [rad], the largest |tau_j| as a fraction of its effort limit, the real-time
-    factor and the integrator steps."""
+    joint's steady RMS error [rad], the largest |tau_j| as a fraction of its effort limit, the worst joint's chatter
+    share (its steady torque power above the cut-off) and the largest torque rate [N m/s], the real-time factor and
+    the integrator steps."""
     rows = [("| command | status | worst steady RMS error [rad] | steady RMS error per joint [rad] | "
-            "max \\|tau_j\\| / effort limit | real-time factor | steps |"), "|---|---|---|---|---|---|---|"]
+             "max \\|tau_j\\| / effort limit | chatter share, worst joint | largest torque rate [N m/s] | "
+             "real-time factor | steps |"), "|---|---|---|---|---|---|---|---|---|"]
     for folder in _folders(runs_dir, COMMAND_FILE):
         m = json.loads((folder / METRICS_FILE).read_text())
         limits = m.get("effort_limits") or [float("inf")] * len(m["peak_torque"])
         share = max(abs(t) / lim for t, lim in zip(m["peak_applied_torque"], limits))
         command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
+        chatter = _worst_figure(m, "chatter_share", lambda v: f"{100 * v:.0f} %")
+        rate = _worst_figure(m, "max_torque_rate", lambda v: f"{v:.3g}")
         rows.append(f"| `{command}` | {m['status']} | {max(m['steady_rms_error']):.2g} | "
-                    f"{_joints(m['steady_rms_error'])} | {share:.2f} | {m['real_time_factor']:.1f} | "
-                    f"{m['integrator']['num_steps_taken']} |")
+                    f"{_joints(m['steady_rms_error'])} | {share:.2f} | {chatter} | {rate} | "
+                    f"{m['real_time_factor']:.1f} | {m['integrator']['num_steps_taken']} |")
     return "\n".join(rows) + "\n"
 
 

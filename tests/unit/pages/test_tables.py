@@ -7,11 +7,12 @@ import pytest
 from afofc_drake.pages.tables import COMMAND_FILE, arms_markdown, recovery_markdown, runs_markdown
 
 
-def _run(folder, rms, steps=10, command=None):
+def _run(folder, rms, steps=10, command=None, **extra):
     folder.mkdir(parents=True)
     metrics = {"status": "ok", "steady_rms_error": rms, "steady_max_error": [2 * v for v in rms],
                "peak_torque": [5.0] * len(rms), "peak_applied_torque": [5.0] * len(rms),
-               "effort_limits": [10.0] * len(rms), "real_time_factor": 3.25, "integrator": {"num_steps_taken": steps}}
+               "effort_limits": [10.0] * len(rms), "real_time_factor": 3.25, "integrator": {"num_steps_taken": steps},
+               **extra}
     (folder / "metrics.json").write_text(json.dumps(metrics))
     if command:
         (folder / COMMAND_FILE).write_text(command + "\n")
@@ -23,7 +24,15 @@ def test_a_row_per_run_folder_with_its_figures(tmp_path):
     lines = runs_markdown(tmp_path).splitlines()
     assert lines[2].startswith("| `a-run` | ok | 0.125, 0.0625 | 0.25, 0.125 |") and lines[3].endswith("| 42 |")
     arms = arms_markdown(tmp_path).splitlines()  # only the folder with a command
-    assert len(arms) == 3 and arms[2] == "| `afofc run b` | ok | 0.5 | 0.25, 0.5 | 0.50 | 3.2 | 42 |"
+    # A run from before the smoothness metrics: its cells say so ("-")
+    assert len(arms) == 3 and arms[2] == "| `afofc run b` | ok | 0.5 | 0.25, 0.5 | 0.50 | - | - | 3.2 | 42 |"
+
+
+def test_the_arms_table_gives_the_worst_joints_chatter_share_and_torque_rate(tmp_path):
+    _run(tmp_path / "panda", [0.002, 0.001], command="afofc run arm", chatter_share=[0.77, 0.99],
+         max_torque_rate=[1.5e5, 2.0e3])
+    assert arms_markdown(tmp_path).splitlines()[2] == ("| `afofc run arm` | ok | 0.002 | 0.002, 0.001 | 0.50 | 99 % "
+                                                       "| 1.5e+05 | 3.2 | 10 |")
 
 
 def test_the_recovery_table_reads_the_csv(tmp_path):
