@@ -68,6 +68,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005

@@ -72,6 +72,9 @@ payload:
   mass: 1.0
   at_time: 4.0
   offset: [1.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.01
