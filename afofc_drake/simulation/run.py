@@ -75,6 +75,8 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     ("pruned": a tuner's hopeless trial), and ``steady_bound`` (``monitor.SteadyBound``) stops it ("pruned") once its
     steady RMS error is sure to end above a threshold, with that bound in ``metrics["steady_rms_lower_bound"]``;
     like the rest of the monitor they add no step boundary.
+    The metrics include the torque's smoothness (``metrics.smoothness_metrics`` on ``torque_samples``: every tick
+    of a sampled loop), and ``metrics["warnings"]`` names each joint that chatters.
     Bad input still raises InputError, before anything is built.
     """
     if isinstance(scenario_or_loop, ClosedLoop):
