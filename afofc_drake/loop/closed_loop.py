@@ -49,6 +49,10 @@ LOGGED_SIGNALS = {
     "tau_d": "fuzzy torque [N m] (before the joint scale)", "tau_s": "robust torque [N m] (before the joint scale)",
     "theta_s": "[N m]", "theta_summary": "(||Theta||, min Theta, max Theta) [N m]",
 }
+# A sampled loop (sampling.period h > 0) has a second logger, "torque_log": the torque the plant receives (tau_applied
+# where the loop has one, else tau) at every tick h, whatever log_period is, for the smoothness metrics (arrays
+# t_tick, tau_tick). Its publish events fall on the ticks the loop steps at already: no number changes. A continuous
+# loop has none (a periodic logger would add step boundaries): its metrics read the regular log.
 
 
 @dataclasses.dataclass
@@ -65,6 +69,7 @@ class ClosedLoop:
     # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
+    torque_logger: VectorLogSink | None = None  # "torque_log": the applied torque at every tick (sampled loops)
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
@@ -170,11 +175,15 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     if applied is not controller.tau:  # an actuator limit or a disturbance sits between
         sources["tau_applied"] = applied
     logger, logged_rows = log_signals(builder, sources, scenario.log_period)
+    torque_logger = None
+    if scenario.sampling.period > 0:  # the torque at every tick, whatever the log period (the smoothness metrics)
+        torque_logger = LogVectorOutput(applied, builder, publish_period=scenario.sampling.period)
+        torque_logger.set_name("torque_log")
     diagram = builder.Build()
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
-                      {**arm.held_initial_values, **reference.held_initial_values}, scenario)
+                      {**arm.held_initial_values, **reference.held_initial_values}, scenario, torque_logger)
 
 
 def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:

@@ -28,7 +28,7 @@ from afofc_drake.diagrams.sensing import EncoderConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
 from afofc_drake.models.two_link import TwoLinkArm
-from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, default_simulator_config
+from afofc_drake.scenario.configs import PayloadConfig, SamplingConfig, SmoothnessConfig, default_simulator_config
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
 from afofc_drake.validation import (
@@ -72,6 +72,7 @@ class Scenario:
     encoder: EncoderConfig = dataclasses.field(default_factory=EncoderConfig)
     friction: FrictionConfig = dataclasses.field(default_factory=FrictionConfig)
     payload: PayloadConfig = dataclasses.field(default_factory=PayloadConfig)
+    smoothness: SmoothnessConfig = dataclasses.field(default_factory=SmoothnessConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
     # !Iiwa {...} (the default type) or !Panda {...}: the messages `afofc arm` and `afofc control` exchange, and
     # what the simulated arm's driver adds (diagrams.drivers); the in-process loop does not read it
@@ -200,6 +201,9 @@ def _check(s: Scenario) -> None:
     if not isinstance(s.driver, typing.get_args(DriverConfig)):
         raise InputError(f"driver must be an !Iiwa or a !Panda, got {type(s.driver).__name__}")
     s.driver.validate(n, "driver")
+    require_positive("smoothness.cutoff", s.smoothness.cutoff)
+    if not (0 <= s.smoothness.warn_share <= 1):
+        raise InputError(f"smoothness.warn_share must be in [0, 1], got {s.smoothness.warn_share!r}")
     c = s.simulator
     if c.integration_scheme not in INTEGRATION_SCHEMES:
         raise InputError(f"simulator.integration_scheme must be one of {INTEGRATION_SCHEMES}, got {c.integration_scheme!r}")

@@ -24,7 +24,7 @@ from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.lcm_common import tick_of
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import compute_metrics, limit_flags
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.run import RunResult
 from afofc_drake.simulation.simulator import make_simulator
 
@@ -217,6 +217,11 @@ class ArmProcess:
             plant = self.loop.subsystem("plant")
             metrics.update(limit_flags(arrays, self.scenario.steady_start, self.loop.effort_limits,
                                        plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
+            # The arm logs every tick: the torque it applied, as the in-process loop's tick logger reads it.
+            smooth = smoothness_metrics(arrays["t"], arrays["tau_applied"], self.h, self.scenario.steady_start,
+                                        self.scenario.smoothness.cutoff, self.scenario.smoothness.warn_share)
+            metrics["warnings"] += smooth.pop("warnings")
+            metrics.update(smooth)
         return RunResult(self.scenario, arrays, metrics)
 
 
