@@ -30,6 +30,7 @@ from afofc_drake.diagrams.controllers import ControllerInputs, add_controller
 from afofc_drake.diagrams.controllers.slot import add_error_source
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.sensing import add_sensing
+from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems import SquareWaveReference
@@ -122,7 +123,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
                               scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
                               plant_effort_limits(scenario.plant), h, n)
     controller = add_controller(builder, scenario.controller, inputs)
-    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
+    commanded = add_torque_filter(scenario.torque_filter, builder, controller.tau, n, h)  # the tau itself when off
+    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, commanded, plant,
                             added.torque_input, scenario.friction)
 
     logged_reference = reference

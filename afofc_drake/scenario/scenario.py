@@ -17,6 +17,7 @@ from pydrake.systems.analysis import SimulatorConfig
 from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ControllerConfig, Fuzzy
 from afofc_drake.diagrams.sensing import EncoderConfig
+from afofc_drake.diagrams.torque_filter import TorqueFilterConfig
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits, plant_num_joints
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
 from afofc_drake.models.two_link import TwoLinkArm
@@ -58,6 +59,8 @@ class Scenario:
     # The high-gain observer of the output-feedback loop (read only under feedback: output). It belongs to the
     # loop, not to one controller: every controller of an output-feedback loop reads the same e_hat, v_hat.
     observer: ObserverConfig = dataclasses.field(default_factory=ObserverConfig)
+    # An optional first-order low-pass on the controller's torque, before the actuation (off by default)
+    torque_filter: TorqueFilterConfig = dataclasses.field(default_factory=TorqueFilterConfig)
     actuation: ActuationConfig = dataclasses.field(default_factory=ActuationConfig)
     sampling: SamplingConfig = dataclasses.field(default_factory=SamplingConfig)
     disturbance: DisturbanceConfig = dataclasses.field(default_factory=DisturbanceConfig)
@@ -139,6 +142,7 @@ def _check(s: Scenario) -> None:
     if s.actuation.limit == "urdf" and not np.all(np.isfinite(plant_effort_limits(s.plant))):
         raise InputError(f"actuation.limit: urdf, but the model file of {s.plant} declares no effort limit on "
                          "some joints; use limit: listed with values")
+    s.torque_filter.validate()
     require_nonnegative("sampling.period", s.sampling.period)
     if s.sampling.period > s.duration:
         raise InputError(f"sampling.period must be in [0, duration] = [0, {s.duration}], got {s.sampling.period!r}")
