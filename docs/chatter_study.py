@@ -66,6 +66,17 @@ CANDIDATES = {
     "Gd / 100, Q 30, eps0 x 10": ["controller.fuzzy.gamma=__GD100__", "controller.gains.Q=__Q30__",
                                   "controller.robust.eps0=__EPS0X10__"],
 }
+# The presets as they were before this study (the groups below start from them, so that a rerun gives the same
+# rows after the presets changed): the generic preset's Gd, Q and joint scale, the tuned 2-DOF preset's Gd and Q.
+BEFORE = {"arm-output-feedback": ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
+                                  "controller.joint_scale.source=per_unit_inertia"],
+          "tuned-output-feedback": ["controller.fuzzy.gamma=4.93e7", "controller.gains.Q=[117.0, 117.0, 1.0, 1.0]"]}
+
+
+def _before(rows: list[dict]) -> list[dict]:
+    return [{**r, "set": [*BEFORE[r["preset"]], *r["set"]]} for r in rows]
+
+
 CAUSE_BASES = {  # name -> (preset, overrides, values the placeholders take)
     "Panda, arm-output-feedback": ("arm-output-feedback", [ARMS["Panda"]],
                                    {"GD": 1e8, "GS": 3e5, "Q": None, "EPS0": 0.002, "LO": -95.0, "HI": 95.0}),
@@ -100,21 +111,41 @@ def cause_rows() -> list[dict]:
 # The generic preset's gains on every arm (the front: tracking against smoothness). Each row of GAINS is one
 # setting of (Gd, Gs, Q's position weight, eps0, observer eps), full runs.
 FRONT_GAINS = {
-    "shipped before (Gd 1e8, Q 1000, eps0 0.002, eps 0.001)": [],
+    "inverse inertia, Gd 3e6, Q 100": ["controller.joint_scale.source=per_unit_inverse_inertia",
+                                       "controller.fuzzy.gamma=3e6", "controller.gains.Q=[100.0, 1.0]"],
+    "inverse inertia, Gd 3e6, Q 100, eps0 0.02, robust box 10": [
+        "controller.joint_scale.source=per_unit_inverse_inertia", "controller.fuzzy.gamma=3e6",
+        "controller.gains.Q=[100.0, 1.0]", "controller.robust.eps0=0.02", "controller.robust.lo=-10",
+        "controller.robust.hi=10"],
+    "inverse inertia, Gd 1e7, Q 100, eps0 0.02, robust box 10": [
+        "controller.joint_scale.source=per_unit_inverse_inertia", "controller.fuzzy.gamma=1e7",
+        "controller.gains.Q=[100.0, 1.0]", "controller.robust.eps0=0.02", "controller.robust.lo=-10",
+        "controller.robust.hi=10"],
+    "inverse inertia, Gd 3e7, Q 100, eps0 0.02, robust box 10": [
+        "controller.joint_scale.source=per_unit_inverse_inertia", "controller.fuzzy.gamma=3e7",
+        "controller.gains.Q=[100.0, 1.0]", "controller.robust.eps0=0.02", "controller.robust.lo=-10",
+        "controller.robust.hi=10"],
 }
+CONDITIONS = {"nominal": [], "encoder 4096 counts/rev": ["encoder.counts_per_rev=4096"],
+              "noise 1e-3 rad": ["encoder.noise_std=0.001", "encoder.seed=1"],
+              "delay 1 ms": ["encoder.delay_samples=1", "encoder.sample_period=0.001"]}  # the compare spec's
+TWO_LINK_FRONT = {"Gd 5e6, Q 30": ["controller.fuzzy.gamma=5e6", "controller.gains.Q=[30.0, 30.0, 1.0, 1.0]"],
+                  "Gd 1e7, Q 30": ["controller.fuzzy.gamma=1e7", "controller.gains.Q=[30.0, 30.0, 1.0, 1.0]"]}
 
 
 def front_rows() -> list[dict]:
-    return [{"base": arm, "case": case, "preset": "arm-output-feedback", "set": [plant, *overrides]}
+    rows = [{"base": arm, "case": case, "preset": "arm-output-feedback", "set": [plant, *overrides]}
             for case, overrides in FRONT_GAINS.items() for arm, plant in ARMS.items()]
+    rows += [{"base": "2-DOF", "case": f"tuned-output-feedback, {case}, {name}", "preset": "tuned-output-feedback",
+              "set": [*overrides, *condition]}
+             for case, overrides in TWO_LINK_FRONT.items() for name, condition in CONDITIONS.items()]
+    return rows
 
 
 def shipped_rows() -> list[dict]:
     rows = [{"base": arm, "case": "arm-output-feedback", "preset": "arm-output-feedback", "set": [plant]}
             for arm, plant in ARMS.items()]
-    conditions = {"nominal": [], "encoder 4096 counts/rev": ["encoder.counts_per_rev=4096"],
-                  "noise 1e-3 rad": ["encoder.noise_std=0.001", "encoder.seed=1"],
-                  "delay 1 ms": ["encoder.delay_samples=1", "encoder.sample_period=0.001"]}
+    conditions = CONDITIONS
     for preset in ("tuned-output-feedback", "tuned-state-feedback"):
         rows += [{"base": "2-DOF", "case": f"{preset}, {name}", "preset": preset, "set": overrides}
                  for name, overrides in conditions.items()]
@@ -123,7 +154,78 @@ def shipped_rows() -> list[dict]:
     return rows
 
 
-GROUPS = {"cause": cause_rows, "front": front_rows, "shipped": shipped_rows}
+# The cure on the Panda, the hardest arm (short runs): the adaptation rate and Q's position weight under the two
+# joint scales. per_unit_inverse_inertia gives joint j the inertia it meets when the others move freely, 1 / (M^-1)_jj,
+# so its loop gain (M^-1 diag(k))_jj is 1 / 2.62 kg m^2 on every joint; per_unit_inertia's is (M^-1)_jj M_jj / 2.62,
+# up to 5.7 times that on the Panda's joints 1 and 3 (docs: smooth torque).
+PANDA_GRID = {
+    "joint_scale.source": ["per_unit_inertia", "per_unit_inverse_inertia"],
+    "fuzzy.gamma": [1.0e6, 3.0e6, 1.0e7],
+    "gains.Q": [[100.0, 1.0], [1000.0, 1.0]],
+}
+# Then, at the per-unit-inertia scale and Q 100, the robust term's boundary layer and the observer against the tick.
+PANDA_SOFT = {
+    "fuzzy.gamma": [3.0e6, 1.0e7],
+    "robust.eps0": [0.02, 0.05],
+    "observer.eps": [0.001, 0.0005],
+}
+
+# And the robust term's amplitude: theta_s only grows (its rate Gs s tanh(s / eps0) >= 0), to its box's edge, so the
+# box sets the amplitude of the term's switching: (Gd, the box's hi).
+PANDA_ROBUST = [(1.0e7, 10.0), (1.0e7, 3.0), (3.0e7, 10.0)]
+
+
+def panda_rows() -> list[dict]:
+    rows = []
+    for source in PANDA_GRID["joint_scale.source"]:
+        for gamma in PANDA_GRID["fuzzy.gamma"]:
+            for q in PANDA_GRID["gains.Q"]:
+                rows.append({"base": "Panda", "case": f"{source}, Gd {gamma:g}, Q {q[0]:g}",
+                             "preset": "arm-output-feedback",
+                             "set": [ARMS["Panda"], *SHORT, f"controller.joint_scale.source={source}",
+                                     f"controller.fuzzy.gamma={gamma:g}", f"controller.gains.Q={q}"]})
+    for gamma in PANDA_SOFT["fuzzy.gamma"]:
+        for eps0 in PANDA_SOFT["robust.eps0"]:
+            for eps in PANDA_SOFT["observer.eps"]:
+                rows.append({"base": "Panda", "case": f"per_unit_inertia, Gd {gamma:g}, Q 100, eps0 {eps0:g}, eps {eps:g}",
+                             "preset": "arm-output-feedback",
+                             "set": [ARMS["Panda"], *SHORT, f"controller.fuzzy.gamma={gamma:g}",
+                                     "controller.gains.Q=[100.0, 1.0]", f"controller.robust.eps0={eps0:g}",
+                                     f"observer.eps={eps:g}"]})
+    for source in ("per_unit_inertia", "per_unit_inverse_inertia"):
+        for gamma, hi in PANDA_ROBUST:
+            rows.append({"base": "Panda", "case": f"{source}, Gd {gamma:g}, Q 100, eps0 0.02, robust box [-{hi:g}, {hi:g}]",
+                         "preset": "arm-output-feedback",
+                         "set": [ARMS["Panda"], *SHORT, f"controller.joint_scale.source={source}",
+                                 f"controller.fuzzy.gamma={gamma:g}", "controller.gains.Q=[100.0, 1.0]",
+                                 "controller.robust.eps0=0.02", f"controller.robust.lo={-hi:g}",
+                                 f"controller.robust.hi={hi:g}"]})
+    return rows
+
+
+# The cure on the 2-DOF tuned preset (short runs): the adaptation rate, Q's position weight and the boundary layer.
+TWO_LINK_GRID = {
+    "fuzzy.gamma": [5.0e5, 1.5e6, 5.0e6],
+    "gains.Q": [30.0, 117.0],
+    "robust.eps0": [0.00133, 0.005],
+}
+
+
+def two_link_rows() -> list[dict]:
+    rows = []
+    for gamma in TWO_LINK_GRID["fuzzy.gamma"]:
+        for q in TWO_LINK_GRID["gains.Q"]:
+            for eps0 in TWO_LINK_GRID["robust.eps0"]:
+                rows.append({"base": "2-DOF", "case": f"Gd {gamma:g}, Q {q:g}, eps0 {eps0:g}",
+                             "preset": "tuned-output-feedback",
+                             "set": [*SHORT, f"controller.fuzzy.gamma={gamma:g}",
+                                     f"controller.gains.Q=[{q}, {q}, 1.0, 1.0]", f"controller.robust.eps0={eps0:g}"]})
+    return rows
+
+
+GROUPS = {"cause": lambda: _before(cause_rows()), "panda": lambda: _before(panda_rows()),
+          "two-link": lambda: _before(two_link_rows()), "front": lambda: _before(front_rows()),
+          "shipped": shipped_rows}
 
 
 def smoothness(t: np.ndarray, tau: np.ndarray, steady_start: float, tick: float) -> dict:
@@ -159,7 +261,8 @@ def run_row(row: dict) -> dict:
     peak = np.asarray(m["peak_applied_torque"], dtype=float)
     out = {**row, "status": m["status"], "wall_s": round(wall, 1),
            "steady_rms_error": m["steady_rms_error"], "time_at_bound": m["time_at_bound"],
-           "peak_over_effort_limit": float(np.max(np.where(np.isfinite(limits), peak / limits, 0.0))),
+           "peak_over_effort_limit": float(np.max(peak[np.isfinite(limits)] / limits[np.isfinite(limits)]))
+           if np.any(np.isfinite(limits)) else None,  # None: the arm declares no effort limit
            "tick": tick}
     out.update(smoothness(a["t"], tau, scenario.steady_start, scenario.log_period) if m["status"] == "ok" else {})
     return out
@@ -168,6 +271,10 @@ def run_row(row: dict) -> dict:
 def _range(values, scale=1.0, digits=0) -> str:
     lo, hi = min(values) * scale, max(values) * scale
     return f"{lo:.{digits}f}" if f"{lo:.{digits}f}" == f"{hi:.{digits}f}" else f"{lo:.{digits}f} to {hi:.{digits}f}"
+
+
+def _ratio(value) -> str:
+    return "no limit" if value is None or value == 0 else f"{value:.2f}"  # 0: a row cached before None was written
 
 
 def markdown(rows: list[dict]) -> str:
@@ -183,7 +290,7 @@ def markdown(rows: list[dict]) -> str:
         bound = [b for b in r["time_at_bound"] if not math.isnan(b)]
         lines.append(f"| {r['base']} | {r['case']} | {max(r['steady_rms_error']):.4f} | {_range(share, 100)}{mark} | "
                      f"{max(r['torque_rate']):.3g} | {max(r['torque_tv_per_s']):.3g} | "
-                     f"{100 * max(bound) if bound else 0:.0f} | {r['peak_over_effort_limit']:.2f} |")
+                     f"{100 * max(bound) if bound else 0:.0f} | {_ratio(r['peak_over_effort_limit'])} |")
     return "\n".join(lines) + "\n"
 
 

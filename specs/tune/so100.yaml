@@ -1,5 +1,5 @@
 # The generic preset on the SO-100 (discrete at 1 kHz), as shipped, its gains searched around the preset's own
-# (eps 0.001, Q 1000, Gd 1e8, which is the base: trial 0).
+# (eps 0.001, Q 100, Gd 3e6 at the inverse-inertia scale, which is the base: trial 0), under the chatter constraint.
 # afofc tune specs/tune/so100.yaml --out results/tune-so100
 base: arm-output-feedback
 set: ["plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}"]
@@ -12,3 +12,4 @@ space:
 trials: 60
 seed: 0
 sampler: tpe
+constraints: {chatter: 0.05}  # [-] every joint at most 5 % of its torque power above 20 Hz (docs: smooth torque)

@@ -11,3 +11,4 @@ trials: 40
 seed: 0
 sampler: tpe
 peak_torque_limit: 250.0  # [N m] the preset's budget S = S1 + S2
+constraints: {chatter: 0.05}  # [-] every joint at most 5 % of its torque power above 20 Hz (docs: smooth torque)

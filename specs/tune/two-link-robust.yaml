@@ -20,3 +20,7 @@ trials: 50
 seed: 0
 sampler: tpe
 peak_torque_limit: 250.0  # [N m] the preset's budget S = S1 + S2
+# No chatter constraint here: the constraint takes the largest share over the conditions, and under the encoder, the
+# noise and the delay the torque chattered (82 to 99 % above 20 Hz) at both nominal-smooth settings of the chatter
+# study's front (docs: smooth torque), so every trial would be infeasible. tuned-output-feedback's Gd and Q come
+# from that study instead.

@@ -13,3 +13,4 @@ space:
 trials: 60
 seed: 0
 sampler: tpe
+constraints: {chatter: 0.05}  # [-] every joint at most 5 % of its torque power above 20 Hz (docs: smooth torque)

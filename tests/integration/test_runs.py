@@ -87,12 +87,16 @@ def test_the_nominal_tuned_preset_meets_its_target(tuned_output):
 @pytest.mark.parametrize("condition", [[], ["encoder.counts_per_rev=4096"], ["encoder.noise_std=0.001", "encoder.seed=1"],
                                        ["encoder.delay_samples=1", "encoder.sample_period=0.001"]])
 def test_the_tuned_preset_tracks_under_each_sensor_error_within_its_budget(condition):
-    """The targets afofc tune met over sensor error (issue 25), on its 1 kHz clock: <= 0.002 rad on both joints
-    in the nominal case, <= 0.005 rad under each of the three sensor errors, |tau| <= 250 N m."""
+    """On its 1 kHz clock: <= 0.002 rad on both joints in the nominal case (issue 25's target) with a smooth torque
+    (<= 5 % of each joint's power above 20 Hz, issue 33), <= 0.01 rad under each of the three sensor errors
+    (issue 33's target: issue 25's 0.005 was met by gains whose torque switched at every tick, docs: smooth
+    torque), |tau| <= 250 N m."""
     m = simulate(load_scenario("tuned-output-feedback", condition)).metrics
-    budget = 0.002 if not condition else 0.005
+    budget = 0.002 if not condition else 0.01
     assert m["status"] == "ok" and max(m["steady_rms_error"]) <= budget, (condition, m["steady_rms_error"])
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
+    if not condition:
+        assert max(m["chatter_share"]) <= 0.05, m["chatter_share"]
 
 
 def test_paper_preset_tracks_badly_as_the_design_page_predicts(paper_runs):

@@ -8,12 +8,16 @@ from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 
 SHORT = ["duration=3", "steady_start=1", "reference.period=2"]  # a reference jump in the steady window too
+# The generic preset's gains before the chatter study (issue 33): fast adaptation at the per-M_jj scale
+CHATTERING = ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
+              "controller.joint_scale.source=per_unit_inertia"]
 
 
 @pytest.fixture(scope="module")
 def chattering():
-    """The generic arm preset on its UR5 (issue 33: 98 to 100 % of the power above 20 Hz)."""
-    return simulate(load_scenario("arm-output-feedback", SHORT))
+    """The generic arm preset on its UR5 with its gains before the chatter study (issue 33: 98 to 100 % of the power
+    above 20 Hz)."""
+    return simulate(load_scenario("arm-output-feedback", [*SHORT, *CHATTERING]))
 
 
 def test_a_chattering_run_is_flagged_on_every_joint(chattering):
@@ -49,6 +53,6 @@ def test_a_smooth_run_is_not_flagged_and_a_continuous_loop_reads_its_log():
 
 def test_the_warning_share_is_the_scenarios(chattering):
     """The same run judged with warn_share 1 (the share cannot pass it) has no chatter warning."""
-    m = simulate(load_scenario("arm-output-feedback", [*SHORT, "smoothness.warn_share=1.0"])).metrics
+    m = simulate(load_scenario("arm-output-feedback", [*SHORT, *CHATTERING, "smoothness.warn_share=1.0"])).metrics
     assert not [w for w in m["warnings"] if " chatters: " in w]
     assert m["chatter_share"] == chattering.metrics["chatter_share"]

@@ -285,7 +285,8 @@ def test_a_bad_pruner_is_one_line_naming_the_key(pruner, message, no_diagram_bui
 
 SMOOTH = """
 base: tuned-output-feedback
-set: ["duration=1", "steady_start=0.5", "reference.period=1"]
+set: ["duration=1", "steady_start=0.5", "reference.period=1", "controller.fuzzy.gamma=4.93e7",
+      "controller.gains.Q=[117.0, 117.0, 1.0, 1.0]"]
 space:
   controller.gains.Q: {choices: [117.0, 1.0], entries: [0, 1]}
 constraints: {chatter: 0.05, torque_rate: 10000.0}
@@ -295,8 +296,9 @@ seed: 1
 
 
 def test_the_smoothness_constraints_make_a_chattering_trial_infeasible_and_the_best_a_smooth_one(tmp_path):
-    """The base, Q's position weight 117, tracks better but chatters (about 90 % of joint 2's power above 20 Hz,
-    3e5 N m/s on one tick); the paper's weight 1 does not (under 1 %, about 6000 N m/s)."""
+    """The base (the tuned preset's Gd and Q before the chatter study), Q's position weight 117, tracks better but
+    chatters (about 90 % of joint 2's power above 20 Hz, 3e5 N m/s on one tick); the paper's weight 1 does not
+    (under 1 %, about 6000 N m/s)."""
     spec = tmp_path / "spec.yaml"
     spec.write_text(SMOOTH)
     out = tmp_path / "tune"
