@@ -28,6 +28,7 @@ markdown_extensions:
 exclude_docs: |
   hooks.py
   refresh_results.py
+  chatter_study.py
   refresh_tunes.sh
   results/
   sweep_tuned.txt
@@ -38,6 +39,7 @@ nav:
   - Scenario and spec reference: scenario.md
   - Presets and results: presets.md
   - Arms: arms.md
+  - Smooth torque: smooth.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
   - Baselines: baselines.md

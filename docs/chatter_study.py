@@ -294,8 +294,32 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def knee_markdown(rows: list[dict]) -> str:
+    """Per arm (and 2-DOF condition), the front's knee: the row that tracks best among those that do not chatter
+    (every joint's share <= CHATTER_SHARE), beside the row that tracks best at all."""
+    header = ("| arm | knee: best tracking without chatter | worst steady RMS [rad] | worst share [%] | "
+              "best tracking at all | worst steady RMS [rad] | worst share [%] |")
+    lines = [header, "|---|---|---|---|---|---|---|"]
+    bases = {}
+    for r in rows:
+        if r["status"] == "ok":
+            base = r["base"] if r["base"] != "2-DOF" else f"2-DOF, {r['case'].split(', ')[-1]}"
+            bases.setdefault(base, []).append(r)
+    for base, runs in bases.items():
+        smooth = [r for r in runs if max(r["chatter_share"]) <= CHATTER_SHARE]
+        best = min(runs, key=lambda r: max(r["steady_rms_error"]))
+        knee = min(smooth, key=lambda r: max(r["steady_rms_error"])) if smooth else None
+        cells = (f"{knee['case']} | {max(knee['steady_rms_error']):.4f} | {100 * max(knee['chatter_share']):.1f}"
+                 if knee else "none | | ")
+        lines.append(f"| {base} | {cells} | {best['case']} | {max(best['steady_rms_error']):.4f} | "
+                     f"{100 * max(best['chatter_share']):.1f} |")
+    return "\n".join(lines) + "\n"
+
+
 def write(group: str, rows: list[dict], command: str) -> None:
     OUT.mkdir(parents=True, exist_ok=True)
+    if group == "front":
+        (OUT / "knee.md").write_text(knee_markdown(rows) + f"\nMade by `{command}`, from front.json.\n")
     (OUT / f"{group}.json").write_text(json.dumps(rows, indent=1) + "\n")
     with open(OUT / f"{group}.csv", "w", newline="") as f:
         w = csv.writer(f)
