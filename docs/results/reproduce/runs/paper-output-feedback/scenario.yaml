@@ -46,6 +46,8 @@ observer:
   eps: 0.01
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: none
   values: []
@@ -72,6 +74,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.01
