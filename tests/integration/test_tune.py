@@ -102,7 +102,7 @@ seed: 0
     out = tmp_path / "tune"
     assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
     rows = _rows(out)
-    assert rows[0]["trial"] == "0" and float(rows[0]["controller.fuzzy.gamma"]) == 1.93e7
+    assert rows[0]["trial"] == "0" and float(rows[0]["controller.fuzzy.gamma"]) == 1.0e7
     base = float(rows[0]["objective"])
     assert all(float(r["objective"]) > base for r in rows[1:]), rows
     printed = capsys.readouterr().out
