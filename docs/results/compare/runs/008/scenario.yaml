@@ -14,10 +14,10 @@ controller:
   gains:
     KP: [150.0, 150.0]
     KD: [120.0, 120.0]
-    Q: [117.0, 117.0, 1.0, 1.0]
+    Q: [30.0, 30.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 49300000.0
+    gamma: 10000000.0
     lo: -145.0
     hi: 145.0
     delta: 5.0
@@ -46,6 +46,8 @@ observer:
   eps: 0.00199
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: none
   values: []

@@ -23,6 +23,8 @@ observer:
   eps: 0.00199
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: none
   values: []
