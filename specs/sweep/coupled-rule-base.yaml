@@ -3,7 +3,8 @@
 # afofc sweep specs/sweep/coupled-rule-base.yaml --out results/coupled-rule-base
 # Measured at the generic preset's previous gains (set below), before specs/sweep/generic-gains.yaml raised them.
 base: arm-output-feedback
-set: ["observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6"]
+set: ["observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6",
+      "controller.joint_scale.source=per_unit_inertia"]  # the preset's scale when this sweep ran
 grid:
   plant:
     - "!UrdfArm {file: panda_description/urdf/panda.urdf}"
