@@ -29,6 +29,7 @@ markdown_extensions:
 exclude_docs: |
   hooks.py
   refresh_results.py
+  chatter_study.py
   refresh_tunes.sh
   results/
   sweep_tuned.txt
@@ -40,6 +41,7 @@ nav:
   - Presets and results: presets.md
   - Arms: arms.md
   - Tasks: tasks.md
+  - Smooth torque: smooth.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
   - Baselines: baselines.md

@@ -31,6 +31,7 @@ from afofc_drake.diagrams.controllers.slot import add_error_source
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
+from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems.law_with_state import set_held_values
@@ -161,7 +162,9 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     plant, n = arm.plant, arm.plant.num_velocities()
     reference = add_loop_reference(builder, scenario, n)
     controller = add_controller_parts(builder, scenario, plant, arm.q, arm.v, reference)
-    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
+    # The tau itself when the filter is off.
+    commanded = add_torque_filter(scenario.torque_filter, builder, controller.tau, n, scenario.sampling.period)
+    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, commanded, plant,
                             arm.torque_input, scenario.friction)
 
     sources = {

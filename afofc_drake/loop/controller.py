@@ -15,6 +15,7 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder, InputPort, OutputPort
 from pydrake.systems.primitives import PassThrough, VectorLogSink
 
+from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.loop.arm import require_discrete
 from afofc_drake.loop.closed_loop import add_controller_parts, add_loop_reference, log_signals
 from afofc_drake.models.plant_config import make_loop_plant
@@ -62,7 +63,9 @@ def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
     q_port = q_status.get_output_port()
     reference = add_loop_reference(builder, scenario, n)
     controller = add_controller_parts(builder, scenario, model, q_port, v_port, reference)
-    tau = builder.ExportOutput(controller.tau, "tau")
+    # The command filter, where the scenario has one, is the controller's: the arm applies what it is sent.
+    commanded = add_torque_filter(scenario.torque_filter, builder, controller.tau, n, clock.period)
+    tau = builder.ExportOutput(commanded, "tau")
     sources = {"q_measured": q_port, "q_desired": reference.q_desired, "v_desired": reference.v_desired,
                "tau": controller.tau, **controller.signals}
     logger, logged_rows = log_signals(builder, sources, None)
