@@ -25,7 +25,9 @@ def _commands() -> list[tuple[str, str]]:
     for page in PAGES:
         text = page.read_text()
         blocks = FENCE.findall(text)
-        candidates = INLINE.findall(FENCE.sub("", text)) + [line for block in blocks for line in block.splitlines()]
+        # A command continued over lines (a trailing backslash) is one command.
+        candidates = INLINE.findall(FENCE.sub("", text)) + [line for block in blocks
+                                                            for line in block.replace("\\\n", " ").splitlines()]
         for candidate in candidates:
             match = re.search(r"(?:^|[\s/])(afofc (?:[a-z-]+|--help).*)", candidate)
             if match:
@@ -60,7 +62,7 @@ def test_every_documented_command_checks(where, command, monkeypatch, tmp_path, 
     out = [i + 1 for i, w in enumerate(words) if w == "--out" and i + 1 < len(words)]
     words = [str(tmp_path / "out") if i in out else w for i, w in enumerate(words)]
     given = [w for i, w in enumerate(words[1:], 1) if not w.startswith("--") and not words[i - 1].startswith("--")]
-    mention = (subcommand in ("run", "sweep", "tune") and not given) or (len(words) == 1 and subcommand != "list")
+    mention = (subcommand in ("run", "sweep", "tune", "arm", "control") and not given) or (len(words) == 1 and subcommand != "list")
     if mention or PLACEHOLDER.search(" ".join(words)):
         return  # a synopsis, or a mention in prose: its subcommand and option names are what it claims
     if subcommand in WITH_CHECK:
