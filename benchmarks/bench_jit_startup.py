@@ -5,7 +5,8 @@ Run: .venv/bin/python benchmarks/bench_jit_startup.py [PRESET]   (default ur5-ou
 Each line is a new Python process with NUMBA_CACHE_DIR set to one temporary folder: the first finds it empty and
 compiles every kernel the loop calls (and writes them there), the next ones load them. Printed per process: the
 import of the package, the first simulate of a 0.1 s run (where the kernels compile or load), and a second
-simulate of the same run (nothing left to compile), and the kernels' cache hits and misses.
+simulate of the same run (nothing left to compile), the kernels' cache hits and misses, and what the process told
+the terminal about compiling (``laws.kernels.load`` announces a compile with its duration).
 """
 
 import json
@@ -16,20 +17,21 @@ import tempfile
 
 CHILD = r"""
 import json, sys, time
-start = time.perf_counter()
+start, start_cpu = time.perf_counter(), time.process_time()
 from afofc_drake.laws import kernels
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
-imported = time.perf_counter()
+imported, imported_cpu = time.perf_counter(), time.process_time()
 scenario = load_scenario(sys.argv[1], ["duration=0.1", "steady_start=0.05"])
 simulate(scenario)
-first = time.perf_counter()
+first, first_cpu = time.perf_counter(), time.process_time()
+loaded = kernels.load()  # 0: the first run loaded them
 simulate(scenario)
-second = time.perf_counter()
-hits = sum(sum(k.stats.cache_hits.values()) for k in kernels.KERNELS)
-misses = sum(sum(k.stats.cache_misses.values()) for k in kernels.KERNELS)
+second, second_cpu = time.perf_counter(), time.process_time()
+hits = sum(sum(k.stats.cache_hits.values()) for k in kernels.HOT)
+misses = sum(sum(k.stats.cache_misses.values()) for k in kernels.HOT)
 print(json.dumps({"import": imported - start, "first": first - imported, "second": second - first,
-                  "hits": hits, "misses": misses}))
+                  "cpu": [imported_cpu - start_cpu, first_cpu - imported_cpu, second_cpu - first_cpu], "hits": hits, "misses": misses, "loaded_after": loaded}))
 """
 
 
@@ -39,11 +41,18 @@ def main(argv: list[str]) -> int:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         print(f"{preset}, 0.1 s runs, each line a fresh process (seconds)")
         for label in ("empty cache", "warm cache", "warm cache"):
-            out = subprocess.run([sys.executable, "-c", CHILD, preset], env=env, check=True, capture_output=True,
-                                 text=True).stdout
-            r = json.loads(out.strip().splitlines()[-1])
+            done = subprocess.run([sys.executable, "-c", CHILD, preset], env=env, cwd=cache, check=True, capture_output=True,
+                                  text=True)
+            r = json.loads(done.stdout.strip().splitlines()[-1])
+            said = [line for line in done.stderr.splitlines() if line.startswith("afofc: compiled")]
             print(f"  {label:<12} import {r['import']:5.2f}  first run {r['first']:5.2f}  second run {r['second']:5.2f}"
-                  f"  kernel cache hits {r['hits']}, misses {r['misses']}", flush=True)
+                  f"  first - second {r['first'] - r['second']:5.2f}  kernel cache hits {r['hits']}, misses {r['misses']}",
+                  flush=True)
+            cpu = r["cpu"]
+            print(f"  {'':<12} (CPU    {cpu[0]:5.2f}  first run {cpu[1]:5.2f}  second run {cpu[2]:5.2f}  first - second "
+                  f"{cpu[1] - cpu[2]:5.2f}: the figures that a loaded machine leaves alone)", flush=True)
+            for line in said:
+                print(f"    the terminal said: {line}", flush=True)
     return 0
 
 

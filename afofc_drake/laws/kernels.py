@@ -14,11 +14,16 @@ at most. Theta is laid out as in ``AdaptiveFuzzyController``: joint j's R conseq
 
 from __future__ import annotations
 
+import math
+import sys
+import time
+
 import numpy as np
 from numba import njit
 
 from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
 
+_LOG2 = math.log(2.0)
 _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there, as in laws.fuzzy
 
 
@@ -192,10 +197,154 @@ def robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, h):
     return _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h)
 
 
+# The kernels the systems call: one each, flat (no lists, tuples or calls between kernels beyond two small helpers),
+# because numba's compile time grows fast with those (a robust pass through ``robust_term``'s tuple took 8 to 11 s
+# to compile with an empty cache, the flat one under 1 s). They compute what the kernels above compute, operation
+# for operation (tests/unit/laws/test_kernels.py holds them equal to the last bit).
+
+GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # ``fuzzy_pass``'s layouts of xi
+
+
+@njit
+def _memberships(x, input_of, c, inv_w, is_gauss, bounds):
+    """``normalised_memberships`` with numba's ``np.logaddexp(0, z)`` written out as it computes it (``npy_logaddexp``:
+    0 + log1p(exp(z)) for z < 0, z + log1p(exp(-z)) for z > 0, log 2 at 0): the ufunc costs seconds of compile."""
+    m = c.size
+    mu = np.empty(m)
+    for k in range(m):
+        z = (x[input_of[k]] - c[k]) * inv_w[k]
+        mu[k] = np.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + np.exp(min(z, _SIG_CLIP)))
+    for i in range(bounds.size - 1):
+        a, b = bounds[i], bounds[i + 1]
+        total = 0.0
+        for k in range(a, b):
+            total += mu[k]
+        if total > _TINY:
+            for k in range(a, b):
+                mu[k] /= total
+            continue
+        top = -np.inf
+        for k in range(a, b):
+            z = (x[input_of[k]] - c[k]) * inv_w[k]
+            if is_gauss[k]:
+                mu[k] = -z * z
+            elif z == 0.0:
+                mu[k] = -_LOG2
+            elif z < 0.0:
+                mu[k] = -(0.0 + math.log1p(math.exp(z)))
+            elif z > 0.0:
+                mu[k] = -(z + math.log1p(math.exp(-z)))
+            else:
+                mu[k] = z  # nan
+            top = max(top, mu[k])
+        total = 0.0
+        for k in range(a, b):
+            mu[k] = np.exp(mu[k] - top)
+            total += mu[k]
+        for k in range(a, b):
+            mu[k] /= total
+    return mu
+
+
+@njit
+def _tree_product(mu, bounds):
+    """The full grid's xi (R,) from the inputs' normalised memberships, the outer products paired level by level
+    as ``grid_basis`` pairs them (an odd last factor carried), in flat buffers."""
+    count = bounds.size - 1
+    sizes = np.empty(count, np.int64)
+    for i in range(count):
+        sizes[i] = bounds[i + 1] - bounds[i]
+    buf = mu.copy()
+    while count > 1:
+        pairs = count // 2
+        merged = (count + 1) // 2
+        new_sizes = np.empty(merged, np.int64)
+        for p in range(pairs):
+            new_sizes[p] = sizes[2 * p] * sizes[2 * p + 1]
+        if count % 2:
+            new_sizes[merged - 1] = sizes[count - 1]
+        total = 0
+        for p in range(merged):
+            total += new_sizes[p]
+        new_buf = np.empty(total)
+        src = 0
+        dst = 0
+        for p in range(pairs):
+            na, nb = sizes[2 * p], sizes[2 * p + 1]
+            for i in range(na):
+                for k in range(nb):
+                    new_buf[dst + i * nb + k] = buf[src + i] * buf[src + na + k]
+            src += na + nb
+            dst += na * nb
+        if count % 2:
+            for i in range(sizes[count - 1]):
+                new_buf[dst + i] = buf[src + i]
+        buf, sizes, count = new_buf, new_sizes, merged
+    return buf
+
+
+@njit
+def _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
+    """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid (``GRID``) and the additive basis (``ADDITIVE``), shared
+    by every joint; (n, R) per joint (``PER_JOINT``)."""
+    mu = _memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    if layout == GRID:
+        return _tree_product(mu, bounds).reshape(1, -1)
+    width = bounds[1] - bounds[0]
+    xi = np.empty((num_joints, width * width))
+    for j in range(num_joints):
+        position, velocity = bounds[j], bounds[num_joints + j]
+        for a in range(width):
+            for b in range(width):
+                xi[j, a * width + b] = mu[position + a] * mu[velocity + b]
+    if layout == ADDITIVE:
+        shared = np.empty((1, num_joints * width * width))
+        for j in range(num_joints):
+            for r in range(width * width):
+                shared[0, j * width * width + r] = xi[j, r] / num_joints
+        return shared
+    return xi
+
+
+@njit(cache=True)
+def basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
+    """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid and the additive basis, (n, R) per joint."""
+    return _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
+
+
+@njit(cache=True)
+def fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma, lo, hi, delta, h):
+    """(tau_d (n), Theta' (h = 0) or Theta_next (h > 0) (R n)) at xi = ``basis_rows(x)``: the basis and the law in one
+    call from Python, for every layout (one signature whatever the arm or the rule base)."""
+    xi = _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
+    return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
+
+
+@njit(cache=True)
+def robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h):
+    """(tau_s (n), then theta_s' (h = 0) or the sampled step clip(theta_s + h theta_s', lo - delta, hi + delta)), as
+    ``robust_rates`` and ``robust_tick``, in one flat loop."""
+    n = s.size
+    out = np.empty(n + 1)
+    drive = 0.0
+    for j in range(n):
+        t = np.tanh(s[j] / eps0)
+        out[j] = theta_s * t
+        drive += s[j] * t
+    raw = gamma * drive
+    if theta_s > hi and raw > 0.0:
+        raw *= 1.0 + (hi - theta_s) / delta
+    elif theta_s < lo and raw < 0.0:
+        raw *= 1.0 + (theta_s - lo) / delta
+    out[n] = raw if h == 0.0 else min(max(theta_s + h * raw, lo - delta), hi + delta)
+    return out
+
+
 class CompiledBasis:
     """A ``FuzzyBasis``, ``PerJointBasis`` or ``AdditiveBasis`` evaluated by the kernels: ``__call__(x)`` gives xi
     as (1, R) for a full grid or the additive basis (shared by every joint), (n, R) per joint, the same numbers
-    as the numpy basis (to rounding)."""
+    as the numpy basis (to rounding). Making one loads (or, the first time after an install, compiles) the
+    kernels it calls (``load``), so the first tick of a loop finds them ready."""
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis):
         grid = basis if isinstance(basis, FuzzyBasis) else basis._grid
@@ -203,25 +352,76 @@ class CompiledBasis:
         self.per_joint = isinstance(basis, PerJointBasis)
         self.additive = isinstance(basis, AdditiveBasis)
         self.num_joints = basis.n if self.per_joint or self.additive else 0
+        self.layout = PER_JOINT if self.per_joint else ADDITIVE if self.additive else GRID
         self._args = (grid._input_of.astype(np.int64), grid._c.astype(float), grid._inv_w.astype(float),
-                      grid._is_gauss.astype(np.bool_), np.asarray(grid._bounds, dtype=np.int64))
+                      grid._is_gauss.astype(np.bool_), np.asarray(grid._bounds, dtype=np.int64), self.layout,
+                      self.num_joints)
+        load()
 
     def __call__(self, x) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        if self.per_joint:
-            return per_joint_basis(x, *self._args, self.num_joints)
-        if self.additive:
-            return per_joint_basis(x, *self._args, self.num_joints).reshape(1, -1) / self.num_joints
-        return grid_basis(x, *self._args)
+        return basis_rows(np.asarray(x, dtype=float), *self._args)
 
     def law(self, x, theta, s, gamma, lo: float, hi: float, delta: float, h: float) -> np.ndarray:
         """(tau_d (n), Theta' (R n)) at h = 0, (tau_d, Theta_next) at a tick of h > 0 [s], as ``fuzzy_rates`` and
         ``fuzzy_tick`` at xi = ``self(x)``: basis and law in one compiled call (a tick of the loop makes one)."""
-        if self.per_joint or self.additive:
-            return per_joint_fuzzy_pass(x, *self._args, self.num_joints, self.additive, theta, s, gamma, lo, hi, delta,
-                                        h)
-        return grid_fuzzy_pass(x, *self._args, theta, s, gamma, lo, hi, delta, h)
+        return fuzzy_pass(x, *self._args, theta, s, gamma, lo, hi, delta, h)
 
 
-KERNELS = (normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, grid_fuzzy_pass,
-           per_joint_fuzzy_pass, robust_term, robust_rates, robust_tick)
+# What the systems call, with the argument types they pass (float64 arrays, int64 index arrays, a bool mask, Python
+# ints and floats): one signature each, whatever the arm, rule base or form. (``basis_rows``, xi alone, is for tests
+# and benchmarks, and compiles where it is first called.)
+HOT = (fuzzy_pass, robust_pass)
+KERNELS = HOT + (basis_rows, normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, grid_fuzzy_pass,
+                 per_joint_fuzzy_pass, robust_term, robust_rates, robust_tick)
+_loaded = False
+
+
+def _start_numba() -> None:
+    """Set up numba's compiler target (once a process, about 0.3 s) without importing scipy.
+
+    numba's CPU target, set up at its first compile or cache load, imports scipy.linalg only to decide whether
+    ``np.convolve``/``np.correlate`` may use BLAS (``numba.np.arraymath._HAVE_BLAS``); that import took 0.6 to
+    0.7 s of a fresh process's first run here, and no kernel uses those. numba's linear algebra still finds
+    scipy where it is used (``numba.np.linalg.ensure_blas`` imports it when such a kernel compiles)."""
+    from numba.core.registry import cpu_target
+
+    hide = "scipy.linalg" not in sys.modules
+    if hide:
+        sys.modules["scipy.linalg"] = None  # an import of scipy.linalg now raises ImportError
+    try:
+        cpu_target.target_context.refresh()
+    finally:
+        if hide:
+            del sys.modules["scipy.linalg"]
+
+
+def load() -> float:
+    """Load the systems' kernels from numba's cache, or compile them (the first time after an install, or after
+    the kernels change) and say so on stderr with the duration. Once a process; returns the seconds it took
+    (0 once loaded)."""
+    global _loaded
+    if _loaded:
+        return 0.0
+    start = time.perf_counter()
+    _start_numba()
+    misses = sum(sum(k.stats.cache_misses.values()) for k in HOT)
+    x, f, i = np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.int64)
+    args = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64))
+    fuzzy_pass(x[:1], *args, GRID, 0, f, f, f, -1.0, 1.0, 0.1, 0.0)
+    robust_pass(0.0, x, 1.0, 1.0, -1.0, 1.0, 0.1, 0.0)
+    seconds = time.perf_counter() - start
+    compiled = sum(sum(k.stats.cache_misses.values()) for k in HOT) - misses
+    if compiled:
+        print(f"afofc: compiled the controller kernels ({compiled} of {len(HOT)} not in numba's cache) in "
+              f"{seconds:.1f} s; later processes load them", file=sys.stderr, flush=True)
+    _loaded = True
+    return seconds
+
+
+def warm_kernels(scenario=None) -> float:
+    """Everything a controller's first tick would otherwise wait for: the compiled kernels, loaded (or compiled
+    once, announced). For a process that ticks a controller in real time, before its first tick; the kernels'
+    signatures are the same for every scenario, so ``scenario`` (accepted for such callers) changes nothing.
+    Returns the seconds it took."""
+    del scenario
+    return load()

@@ -36,13 +36,13 @@ class RobustLaw(LeafSystem):
     Inputs ``s`` (n) and ``theta_s`` (1) [N m]. Output ``tau_s_and_rate`` (n + 1): tau_s [N m], then
     - ``sample_period`` = 0: theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)) [N m / s];
     - ``sample_period`` h > 0: theta_s_next = clip(theta_s + h Proj(...), lo - delta, hi + delta) [N m].
-    One output, one call into Python a derivative evaluation (or a tick): ``laws.kernels.robust_rates`` or
-    ``robust_tick``.
+    One output, one call into Python a derivative evaluation (or a tick): ``laws.kernels.robust_pass``.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int, sample_period: float = 0.0):
         super().__init__()
         self.params, self.h = params, float(sample_period)
+        kernels.load()
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
         self.theta_s_port = self.DeclareVectorInputPort("theta_s", 1)
         self.DeclareVectorOutputPort("tau_s_and_rate", num_joints + 1, self._calc,
@@ -51,7 +51,4 @@ class RobustLaw(LeafSystem):
     def _calc(self, context, output):
         p = self.params
         theta_s, s = float(self.theta_s_port.Eval(context)[0]), self.s_port.Eval(context)
-        if self.h > 0:
-            output.SetFromVector(kernels.robust_tick(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))
-        else:
-            output.SetFromVector(kernels.robust_rates(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta))
+        output.SetFromVector(kernels.robust_pass(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))

@@ -14,5 +14,5 @@ def test_every_loop_calls_each_kernel_with_one_signature():
     signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernels.KERNELS}
     assert all(count <= 1 for count in signatures.values()), signatures
     # (what these call inside is compiled with them, or loaded with them from the cache)
-    called_by_the_systems = ("grid_fuzzy_pass", "per_joint_fuzzy_pass", "robust_rates", "robust_tick")
+    called_by_the_systems = ("fuzzy_pass", "robust_pass")
     assert all(signatures[name] == 1 for name in called_by_the_systems), signatures

@@ -115,3 +115,31 @@ def test_the_law_in_one_call_is_the_basis_then_the_law_to_the_last_bit(basis):
                                       kernels.fuzzy_rates(theta, s, gamma, xi, lo, hi, delta))
         np.testing.assert_array_equal(compiled.law(x, theta, s, gamma, lo, hi, delta, 1e-3),
                                       kernels.fuzzy_tick(theta, s, gamma, xi, lo, hi, delta, 1e-3))
+
+
+@pytest.mark.parametrize("basis", [paper_basis(2), paper_basis(3), PerJointBasis(3, home=[0.1, -0.2, 0.3]),
+                                   AdditiveBasis(3, home=[0.1, -0.2, 0.3])],
+                         ids=["grid-4-inputs", "grid-6-inputs", "per-joint", "additive"])
+def test_the_flat_kernels_the_systems_call_equal_the_previous_fused_kernels_to_the_last_bit(basis):
+    """``fuzzy_pass`` (one kernel for every layout, no lists) against ``grid_fuzzy_pass`` / ``per_joint_fuzzy_pass``,
+    and ``robust_pass`` against ``robust_rates`` / ``robust_tick``: the same operations in the same order."""
+    compiled = kernels.CompiledBasis(basis)
+    n = basis.n if hasattr(basis, "n") else basis.num_inputs // 2
+    lo, hi, delta = -2.0, 2.0, 0.5
+    geometry = compiled._args[:5]
+    for x in _inputs(basis.num_inputs, count=10):
+        theta = RNG.uniform(lo - delta, hi + delta, n * basis.num_rules)
+        s, gamma = RNG.normal(size=n), RNG.uniform(1e3, 1e6, n)
+        for h in (0.0, 1e-3):
+            if compiled.layout == kernels.GRID:
+                before = kernels.grid_fuzzy_pass(x, *geometry, theta, s, gamma, lo, hi, delta, h)
+            else:
+                before = kernels.per_joint_fuzzy_pass(x, *geometry, n, compiled.additive, theta, s, gamma, lo, hi,
+                                                      delta, h)
+            np.testing.assert_array_equal(compiled.law(x, theta, s, gamma, lo, hi, delta, h), before)
+    for theta_s in (-2.4, -2.1, 0.0, 1.0, 2.1, 2.45):
+        s = RNG.normal(size=n) * 10.0 ** RNG.integers(-5, 1)
+        np.testing.assert_array_equal(kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 0.0),
+                                      kernels.robust_rates(theta_s, s, 0.002, 3e5, lo, hi, delta))
+        np.testing.assert_array_equal(kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3),
+                                      kernels.robust_tick(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3))
