@@ -1,6 +1,8 @@
 """Slotine and Li's adaptive controller for any arm, on its inertial-parameter regressor (a baseline)."""
 
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
 
 from afofc_drake.validation import InputError, require_finite, require_positive
 
@@ -20,6 +22,9 @@ class SlotineLiController(LeafSystem):
     Inputs ``x`` = (q [rad], q' [rad/s]) (2n), ``x_desired`` = (q_d, q_d') (2n), ``a_desired`` = q_d'' (n)
     [rad/s^2]. Continuous state p_hat (10 n). Outputs ``tau`` (n) [N m], ``p_hat`` (10 n).
     ``Lambda`` [1/s], ``K`` [N m s/rad] per joint; ``Gamma`` per parameter (10 n).
+
+    tau and p_hat' come from one cache entry, so an evaluation of the loop (the output, then the derivatives, at
+    the same context) enters Python and builds the regressor once.
     """
 
     def __init__(self, regressor, Lambda, K, Gamma, p0):
@@ -39,7 +44,11 @@ class SlotineLiController(LeafSystem):
         self.x_desired_port = self.DeclareVectorInputPort("x_desired", 2 * n)
         self.a_desired_port = self.DeclareVectorInputPort("a_desired", n)
         self.DeclareContinuousState(BasicVector(p0))
-        self.DeclareVectorOutputPort("tau", n, self._calc_tau)
+        self._law = self.DeclareCacheEntry(
+            "tau_and_rate", ValueProducer(allocate=AbstractValue.Make(np.zeros(11 * n)).Clone, calc=self._calc_law),
+            {self.all_input_ports_ticket(), self.all_state_ticket()})
+        self.DeclareVectorOutputPort("tau", n, self._calc_tau,
+                                     prerequisites_of_calc={self._law.ticket()})
         self.DeclareStateOutputPort("p_hat", ContinuousStateIndex(0))
 
     def _terms(self, context):
@@ -51,10 +60,14 @@ class SlotineLiController(LeafSystem):
         Y = self.regressor(q, v, xd[n:] + self.Lambda * e1, self.a_desired_port.Eval(context) + self.Lambda * e2)
         return Y, s
 
-    def _calc_tau(self, context, output):
+    def _calc_law(self, context, value):
+        """(tau (n), p_hat' (10 n)) at this context, in one pass."""
         Y, s = self._terms(context)
-        output.SetFromVector(Y @ context.get_continuous_state_vector().get_value() + self.K * s)
+        value.set_value(np.concatenate([Y @ context.get_continuous_state_vector().get_value() + self.K * s,
+                                        self.Gamma * (Y.T @ s)]))
+
+    def _calc_tau(self, context, output):
+        output.SetFromVector(self._law.Eval(context)[:self.n])
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        Y, s = self._terms(context)
-        derivatives.get_mutable_vector().SetFromVector(self.Gamma * (Y.T @ s))
+        derivatives.get_mutable_vector().SetFromVector(self._law.Eval(context)[self.n:])

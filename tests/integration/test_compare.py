@@ -63,9 +63,12 @@ def test_slotine_li_block_computes_its_law():
     e1, e2 = xd[:2] - x[:2], xd[2:] - x[2:]
     s = e2 + np.array([5.0, 6.0]) * e1
     Y = regressor(x[:2], x[2:], xd[2:] + np.array([5.0, 6.0]) * e1, ad + np.array([5.0, 6.0]) * e2)
-    np.testing.assert_allclose(dut.GetOutputPort("tau").Eval(context), Y @ p0 + np.array([100.0, 80.0]) * s,
-                               rtol=1e-13)
-    np.testing.assert_allclose(dut.EvalTimeDerivatives(context).CopyToVector(), gamma * (Y.T @ s), rtol=1e-13)
+    # The same operations as the block's (one cache entry for both): equal to the last bit.
+    calls = []
+    dut.regressor = lambda *args: calls.append(args) or regressor(*args)
+    np.testing.assert_array_equal(dut.GetOutputPort("tau").Eval(context), Y @ p0 + np.array([100.0, 80.0]) * s)
+    np.testing.assert_array_equal(dut.EvalTimeDerivatives(context).CopyToVector(), gamma * (Y.T @ s))
+    assert len(calls) == 1, "the output and the derivatives at one context build the regressor once"
     with pytest.raises(InputError, match="slotine_li.K"):
         SlotineLiController(regressor, [5.0, 6.0], [100.0, -1.0], gamma, p0)
 
