@@ -35,24 +35,33 @@ print(json.dumps({"import": imported - start, "first": first - imported, "second
 """
 
 
-def main(argv: list[str]) -> int:
-    preset = argv[0] if argv else "ur5-output-feedback"
+def fresh_processes(preset: str) -> list[dict]:
+    """One fresh process with an empty numba cache, then two with the cache it wrote: each one's figures (import,
+    first and second run [s], their CPU times, cache hits and misses, and what it told the terminal)."""
+    rows = []
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        print(f"{preset}, 0.1 s runs, each line a fresh process (seconds)")
         for label in ("empty cache", "warm cache", "warm cache"):
-            done = subprocess.run([sys.executable, "-c", CHILD, preset], env=env, cwd=cache, check=True, capture_output=True,
-                                  text=True)
+            done = subprocess.run([sys.executable, "-c", CHILD, preset], env=env, cwd=cache, check=True,
+                                  capture_output=True, text=True)
             r = json.loads(done.stdout.strip().splitlines()[-1])
-            said = [line for line in done.stderr.splitlines() if line.startswith("afofc: compiled")]
-            print(f"  {label:<12} import {r['import']:5.2f}  first run {r['first']:5.2f}  second run {r['second']:5.2f}"
-                  f"  first - second {r['first'] - r['second']:5.2f}  kernel cache hits {r['hits']}, misses {r['misses']}",
-                  flush=True)
-            cpu = r["cpu"]
-            print(f"  {'':<12} (CPU    {cpu[0]:5.2f}  first run {cpu[1]:5.2f}  second run {cpu[2]:5.2f}  first - second "
-                  f"{cpu[1] - cpu[2]:5.2f}: the figures that a loaded machine leaves alone)", flush=True)
-            for line in said:
-                print(f"    the terminal said: {line}", flush=True)
+            r["label"] = label
+            r["said"] = [line for line in done.stderr.splitlines() if line.startswith("afofc: compiled")]
+            rows.append(r)
+    return rows
+
+
+def main(argv: list[str]) -> int:
+    preset = argv[0] if argv else "ur5-output-feedback"
+    print(f"{preset}, 0.1 s runs, each line a fresh process (seconds)")
+    for r in fresh_processes(preset):
+        print(f"  {r['label']:<12} import {r['import']:5.2f}  first run {r['first']:5.2f}  second run {r['second']:5.2f}"
+              f"  first - second {r['first'] - r['second']:5.2f}  kernel cache hits {r['hits']}, misses {r['misses']}")
+        cpu = r["cpu"]
+        print(f"  {'':<12} (CPU    {cpu[0]:5.2f}  first run {cpu[1]:5.2f}  second run {cpu[2]:5.2f}  first - second "
+              f"{cpu[1] - cpu[2]:5.2f}: the figures that a loaded machine leaves alone)")
+        for line in r["said"]:
+            print(f"    the terminal said: {line}")
     return 0
 
 

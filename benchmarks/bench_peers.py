@@ -1,6 +1,8 @@
-"""The Drake loops against hand-written peers, and the sampled form against the continuous one, in one run.
+"""Every row of issue 37's table in one run: the Drake loops against hand-written peers, the discrete 1 kHz form
+against the continuous one, a fresh process's first run, and Slotine-Li under the encoder, noise and delay.
 
-Run: .venv/bin/python benchmarks/bench_peers.py [--repeat N]   (best of N, default 3)
+Run: .venv/bin/python benchmarks/bench_peers.py [--repeat N] [--out FILE]   (best of N, default 3; FILE default
+docs/results/peers/peers.md, which docs/benchmarks.md includes)
 
 1. ur5-output-feedback in Drake (``simulate``, build excluded) against numpy_peer.py (numpy + Pinocchio's ABA, the
    same law and the same fixed RK3 steps), with their largest difference in q, and the Simulator's floor for
@@ -8,15 +10,24 @@ Run: .venv/bin/python benchmarks/bench_peers.py [--repeat N]   (best of N, defau
 2. paper-output-feedback (continuous, error-controlled) against scipy's RK45 at equal accuracy (the loosest
    tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py), and the
    Simulator's floor for it, flat and with the state nested one Diagram deeper.
-3. paper-output-feedback sampled at 1 kHz against its continuous run.
-Ratios are the figures to read: the machine is shared, so absolute seconds move from run to run.
+3. paper-output-feedback and ur5-output-feedback in the discrete 1 kHz form (discrete plant, lagged) against their
+   continuous runs, with bench_discrete.py's two floors (the loop with both laws computing nothing; the plant
+   driven by two Python blocks that compute nothing).
+4. A fresh process's first 0.1 s run with a warm numba cache and with an empty one (bench_jit_startup.py).
+5. Slotine-Li on the UR5 (the any-arm compare spec's row) under the encoder, noise and delay, against nominal.
+Ratios are the figures to read: the machine is shared, so absolute seconds move from run to run; the load average
+at the start and the end is written with the table.
 """
 
+import os
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from bench_closed_loop import _timed_run, best_run, scipy_equal_accuracy
+from bench_discrete import FORMS, loop_without_arithmetic, plant_with_two_python_blocks
+from bench_jit_startup import fresh_processes
 from numpy_peer import peer_loop
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
@@ -24,6 +35,10 @@ from pydrake.systems.primitives import ConstantVectorSource, Integrator
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import simulate
+from afofc_drake.studies.compare import ANY_ARM_SPEC, compare_cases, load_compare_spec
+
+OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "peers" / "peers.md"
 
 
 def best_wall(fn, repeat: int) -> tuple[float, object]:
@@ -58,36 +73,83 @@ def cpp_floor(run, nested: bool = False) -> float:
     return _timed_run(builder, plant, run)[0]
 
 
+def slotine_li_walls(repeat: int) -> dict[str, float]:
+    """condition -> best wall time [s] of the any-arm spec's Slotine-Li row on the UR5 (16 s runs)."""
+    spec = load_compare_spec(ANY_ARM_SPEC)
+    spec.controllers = {"slotine-li": spec.controllers["slotine-li"]}
+    spec.conditions = {k: v for k, v in spec.conditions.items() if k.startswith(("nominal", "encoder", "noise", "delay"))}
+    cases, _ = compare_cases(load_scenario("ur5-output-feedback"), spec)
+    return {case.values["condition"]: min(simulate(case.scenario).metrics["wall_time_s"] for _ in range(repeat))
+            for case in cases}
+
+
 def main(argv: list[str]) -> int:
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else OUT
+    rows = []  # (work, this project, peer, ratio)
+
+    def row(*cells: str) -> None:
+        rows.append(cells)
+        print(" | ".join(cells), flush=True)
+
+    load_start = os.getloadavg()[0]
     scenario = load_scenario("ur5-output-feedback")
     drake = best_run("ur5-output-feedback", repeat)
     run_peer, _ = peer_loop(scenario)
     peer_wall, q_peer = best_wall(run_peer, repeat)
     index = np.rint(drake.arrays["t"] / scenario.simulator.max_step_size).astype(int)
     agreement = float(np.max(np.abs(q_peer[index] - drake.arrays["q"])))
-    drake_wall = drake.metrics["wall_time_s"]
-    print(f"ur5-output-feedback: Drake {drake_wall:.3f} s, numpy + Pinocchio peer {peer_wall:.3f} s, "
-          f"peer/Drake {peer_wall / drake_wall:.2f} (max |q_peer - q_drake| = {agreement:.1e} rad)", flush=True)
+    ur5 = drake.metrics["wall_time_s"]
     floor = min(cpp_floor(drake) for _ in range(repeat))
-    print(f"  the Simulator alone on this loop's plant, state size and loggers, no Python: {floor:.3f} s "
-          f"(peer/floor {peer_wall / floor:.2f})", flush=True)
+    row("`ur5-output-feedback`, 16 s", f"{ur5:.2f} s", f"numpy + Pinocchio, the same law and steps: {peer_wall:.2f} s "
+        f"(max difference in q {agreement:.1e} rad)", f"peer/Drake **{peer_wall / ur5:.2f}**")
+    row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{floor:.2f} s", "",
+        f"floor/Drake {floor / ur5:.2f}")
 
     continuous = best_run("paper-output-feedback", repeat)
     drake_err, tol, err, scipy_wall, nfev = scipy_equal_accuracy(continuous, repeat)
-    wall = continuous.metrics["wall_time_s"]
-    print(f"paper-output-feedback: Drake {wall:.3f} s (error {drake_err:.1e} rad), scipy RK45 at {tol:.0e} "
-          f"{scipy_wall:.3f} s (error {err:.1e} rad, {nfev} evaluations), scipy/Drake {scipy_wall / wall:.2f}",
-          flush=True)
+    paper = continuous.metrics["wall_time_s"]
+    row("`paper-output-feedback`, continuous", f"{paper:.2f} s (error {drake_err:.1e} rad)",
+        f"scipy RK45 at equal accuracy (rtol {tol:.0e}, error {err:.1e} rad, {nfev} evaluations): {scipy_wall:.2f} s",
+        f"scipy/Drake **{scipy_wall / paper:.2f}**")
+    flat = min(cpp_floor(continuous) for _ in range(repeat))
+    row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{flat:.2f} s", "",
+        f"floor/Drake {flat / paper:.2f}")
 
-    flat, nested = (min(cpp_floor(continuous, nested) for _ in range(repeat)) for nested in (False, True))
-    print(f"  the Simulator alone on this loop's plant, state size and loggers, no Python: {flat:.3f} s; with the "
-          f"state nested one Diagram deeper: {nested:.3f} s", flush=True)
+    for preset, base in (("paper-output-feedback", paper), ("ur5-output-feedback", ur5)):
+        wall = best_run(preset, repeat, FORMS["discrete (lagged)"]).metrics["wall_time_s"]
+        row(f"`{preset}`, discrete at 1 kHz", f"{wall:.2f} s", f"its continuous run: {base:.2f} s",
+            f"discrete/continuous **{wall / base:.2f}**")
+        for name, timed in (("both laws computing nothing", loop_without_arithmetic),
+                            ("the plant and two Python blocks computing nothing", plant_with_two_python_blocks)):
+            low = timed(preset, repeat)
+            row(f"floor: that discrete loop, {name}", f"{low:.2f} s", "", f"floor/continuous {low / base:.2f}")
 
-    sampled = best_run("paper-output-feedback", repeat, ["sampling.period=0.001"])
-    sampled_wall = sampled.metrics["wall_time_s"]
-    print(f"paper-output-feedback sampled at 1 kHz: {sampled_wall:.3f} s against the continuous {wall:.3f} s, "
-          f"sampled/continuous {sampled_wall / wall:.2f}", flush=True)
+    empty, *warm = fresh_processes("ur5-output-feedback")
+    first = min(r["first"] for r in warm)
+    second = min(r["second"] for r in warm)
+    row("`ur5-output-feedback`, first 0.1 s run in a fresh process, warm numba cache", f"{first:.2f} s",
+        f"the same run again: {second:.2f} s", f"**{first - second:+.2f} s** "
+        f"(CPU {min(r['cpu'][1] for r in warm) - min(r['cpu'][2] for r in warm):+.2f} s)")
+    said = "; ".join(empty["said"]) or "nothing"
+    row("the same, empty cache (a fresh install)", f"{empty['first']:.2f} s (CPU {empty['cpu'][1]:.2f} s)",
+        f"the terminal said: {said}", "")
+
+    walls = slotine_li_walls(repeat)
+    nominal = walls.pop("nominal")
+    for condition, wall in walls.items():
+        row(f"Slotine-Li on the UR5, {condition}", f"{wall:.2f} s", f"nominal: {nominal:.2f} s",
+            f"**{wall / nominal:.2f}**")
+
+    load_end = os.getloadavg()[0]
+    table = ["| work | this project | peer | ratio |", "|---|---|---|---|"]
+    table += ["| " + " | ".join(cells) + " |" for cells in rows]
+    table.append("")
+    table.append(f"`benchmarks/bench_peers.py --repeat {repeat}`, one run, best of {repeat}, on {os.cpu_count()} "
+                 f"cores; load average {load_start:.1f} at the start, {load_end:.1f} at the end.")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(table) + "\n")
+    print(f"wrote {out}")
     return 0
 
 
