@@ -120,8 +120,7 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
     inputs = ControllerInputs(q_port, x_desired, reference.GetOutputPort("a_desired"), e_port, v_port,
                               scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
-                              plant_effort_limits(scenario.plant), h, n,
-                              measurement_period=h or (0.0 if scenario.encoder.ideal else scenario.encoder.sample_period))
+                              plant_effort_limits(scenario.plant), h, n)
     controller = add_controller(builder, scenario.controller, inputs)
     applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, controller.tau, plant,
                             added.torque_input, scenario.friction)

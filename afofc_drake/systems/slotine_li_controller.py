@@ -25,21 +25,9 @@ class SlotineLiController(LeafSystem):
 
     tau and p_hat' come from one cache entry, so an evaluation of the loop (the output, then the derivatives, at
     the same context) enters Python and builds the regressor once.
-
-    With ``sample_period`` h > 0, p_hat is discrete state instead, one explicit step a tick,
-    p_hat[k+1] = p_hat[k] + h Gamma Y_k^T s_k, from the values tau[k] was computed from (its inputs are held over
-    the tick, as the sampled fuzzy controller's are): the update at t_k+1 reads the same cache entry as the
-    torque held over [t_k, t_k+1), so a tick builds the regressor once.
-
-    ``held_inputs`` (with h > 0, in a loop whose plant and reference are continuous but whose q comes from a sampled
-    encoder): the block samples q', q_d, q_d' and q_d'' itself at each tick, into a second discrete group (4 n,
-    starting at ``held0``), and reads q live from a further input ``q`` (n) [rad] (the encoder's output, constant
-    over the tick), on which alone its torque then depends; without it every input is read live (a sampled loop
-    holds them already).
     """
 
-    def __init__(self, regressor, Lambda, K, Gamma, p0, *, sample_period: float = 0.0, held_inputs: bool = False,
-                 held0=None):
+    def __init__(self, regressor, Lambda, K, Gamma, p0):
         super().__init__()
         n = regressor.n
         self.regressor = regressor
@@ -55,62 +43,31 @@ class SlotineLiController(LeafSystem):
         self.x_port = self.DeclareVectorInputPort("x", 2 * n)
         self.x_desired_port = self.DeclareVectorInputPort("x_desired", 2 * n)
         self.a_desired_port = self.DeclareVectorInputPort("a_desired", n)
-        self.h = float(sample_period)
-        self.held = self.h > 0 and held_inputs
-        if self.h > 0:
-            self.DeclarePeriodicDiscreteUpdateEvent(self.h, 0.0, self._step)
-            state = self.DeclareDiscreteState(BasicVector(p0))
-            if self.held:
-                held0 = np.zeros(4 * n) if held0 is None else require_finite("slotine_li held0", held0).reshape(-1)
-                if held0.size != 4 * n:
-                    raise InputError(f"slotine_li held0 must have {4 * n} entries, got {held0.size}")
-                self.DeclareDiscreteState(BasicVector(held0))
-                self.q_port = self.DeclareVectorInputPort("q", n)
-        else:
-            self.DeclareContinuousState(BasicVector(p0))
-            state = ContinuousStateIndex(0)
+        self.DeclareContinuousState(BasicVector(p0))
         self._law = self.DeclareCacheEntry(
             "tau_and_rate", ValueProducer(allocate=AbstractValue.Make(np.zeros(11 * n)).Clone, calc=self._calc_law),
-            {self.q_port.ticket() if self.held else self.all_input_ports_ticket(), self.all_state_ticket()})
+            {self.all_input_ports_ticket(), self.all_state_ticket()})
         self.DeclareVectorOutputPort("tau", n, self._calc_tau,
                                      prerequisites_of_calc={self._law.ticket()})
-        self.DeclareStateOutputPort("p_hat", state)
-
-    def _live_inputs(self, context) -> np.ndarray:
-        """(q', q_d, q_d', q_d'') (4 n) from the input ports."""
-        n = self.n
-        return np.concatenate([self.x_port.Eval(context)[n:], self.x_desired_port.Eval(context),
-                               self.a_desired_port.Eval(context)])
+        self.DeclareStateOutputPort("p_hat", ContinuousStateIndex(0))
 
     def _terms(self, context):
         n = self.n
-        if self.held:
-            q = self.q_port.Eval(context)
-            held = context.get_discrete_state(1).get_value()
-            v, xd, ad = held[:n], held[n:3 * n], held[3 * n:]
-        else:
-            x, xd, ad = self.x_port.Eval(context), self.x_desired_port.Eval(context), self.a_desired_port.Eval(context)
-            q, v = x[:n], x[n:]
+        x, xd = self.x_port.Eval(context), self.x_desired_port.Eval(context)
+        q, v = x[:n], x[n:]
         e1, e2 = xd[:n] - q, xd[n:] - v
         s = e2 + self.Lambda * e1
-        Y = self.regressor(q, v, xd[n:] + self.Lambda * e1, ad + self.Lambda * e2)
+        Y = self.regressor(q, v, xd[n:] + self.Lambda * e1, self.a_desired_port.Eval(context) + self.Lambda * e2)
         return Y, s
 
     def _calc_law(self, context, value):
         """(tau (n), p_hat' (10 n)) at this context, in one pass."""
         Y, s = self._terms(context)
-        p_hat = (context.get_discrete_state(0) if self.h > 0 else context.get_continuous_state_vector()).get_value()
-        value.set_value(np.concatenate([Y @ p_hat + self.K * s, self.Gamma * (Y.T @ s)]))
+        value.set_value(np.concatenate([Y @ context.get_continuous_state_vector().get_value() + self.K * s,
+                                        self.Gamma * (Y.T @ s)]))
 
     def _calc_tau(self, context, output):
         output.SetFromVector(self._law.Eval(context)[:self.n])
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        if self.h > 0:
-            return  # no continuous state
         derivatives.get_mutable_vector().SetFromVector(self._law.Eval(context)[self.n:])
-
-    def _step(self, context, discrete_state):
-        discrete_state.set_value(0, context.get_discrete_state(0).get_value() + self.h * self._law.Eval(context)[self.n:])
-        if self.held:
-            discrete_state.set_value(1, self._live_inputs(context))

@@ -252,32 +252,3 @@ def test_a_spec_keeps_the_order_of_its_controllers_and_conditions():
     spec = load_compare_spec(TWO_LINK_SPEC)
     assert list(spec.controllers) == list(written["controllers"]) and list(spec.conditions) == list(written["conditions"])
     assert list(spec.conditions) != sorted(spec.conditions)  # the check can fail: this spec is not in sorted order
-
-
-def test_the_sampled_slotine_li_block_holds_its_inputs_and_steps_p_hat_once_a_tick():
-    """With held inputs: the torque over a tick from the live q and the values held at the tick; the tick's update
-    steps p_hat by h Gamma Y^T s from those same values (the torque's cache entry) and holds the new inputs."""
-    from afofc_drake.models.plant_config import load_plant_robot
-    from afofc_drake.models.regressors import InertialRegressor
-
-    robot = load_plant_robot(TwoLinkArm())
-    regressor = InertialRegressor(robot.pin_model, robot.pin_to_drake_v)
-    gamma, p0, h, Lambda, K = np.repeat([2.0, 3.0], 10), regressor.parameters() * 1.1, 1e-3, [5.0, 6.0], [100.0, 80.0]
-    held0 = np.array([0.3, 0.4, 0.2, 0.1, -0.1, 0.5, 1.0, -2.0])  # (q', q_d, q_d', q_d'')
-    dut = SlotineLiController(regressor, Lambda, K, gamma, p0, sample_period=h, held_inputs=True, held0=held0)
-    context = dut.CreateDefaultContext()
-    q = np.array([0.1, -0.2])
-    dut.GetInputPort("q").FixValue(context, q)
-    live = np.array([9.0, 9.0, 7.0, 7.0, 7.0, 7.0, 5.0, 5.0])  # what the update holds for the next tick
-    dut.GetInputPort("x").FixValue(context, np.concatenate([[8.0, 8.0], live[:2]]))
-    dut.GetInputPort("x_desired").FixValue(context, live[2:6])
-    dut.GetInputPort("a_desired").FixValue(context, live[6:])
-    v, xd, ad = held0[:2], held0[2:6], held0[6:]
-    e1, e2 = xd[:2] - q, xd[2:] - v
-    s = e2 + np.array(Lambda) * e1
-    Y = regressor(q, v, xd[2:] + np.array(Lambda) * e1, ad + np.array(Lambda) * e2)
-    np.testing.assert_array_equal(dut.GetOutputPort("tau").Eval(context), Y @ p0 + np.array(K) * s)
-    assert context.num_continuous_states() == 0
-    updated = dut.EvalUniquePeriodicDiscreteUpdate(context)
-    np.testing.assert_array_equal(updated.get_vector(0).CopyToVector(), p0 + h * (gamma * (Y.T @ s)))
-    np.testing.assert_array_equal(updated.get_vector(1).CopyToVector(), live)

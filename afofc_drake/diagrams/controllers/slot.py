@@ -42,7 +42,6 @@ class ControllerInputs:
     effort_limits: np.ndarray  # (n) [N m] the model file's effort limits (inf where none)
     sample_period: float  # [s] the controller's tick; 0 = continuous
     num_joints: int
-    measurement_period: float = 0.0  # [s] how often q is sampled (the tick, or a continuous loop's encoder); 0 = never
 
 
 @dataclasses.dataclass

@@ -6,11 +6,6 @@ inertial-parameter regressor, any arm.
 The initial estimate is the plant's own parameters x ``model_mass_scale`` (a model with every link's mass,
 first and second moments off by that factor). It reads (q, q') or (q, v_hat) through ``add_state_estimate``
 and keeps no torque bound itself.
-
-Where q is sampled (a sampled loop, or a continuous loop's encoder) the block is sampled with it: one step of
-p_hat a sample, the torque held over it, computed once from that sample (``SlotineLiController``'s
-``sample_period``); in a continuous loop it then holds q', q_d, q_d' and q_d'' itself. An error-controlled
-integrator would otherwise re-evaluate the law at every stage of the several steps it takes between samples.
 """
 
 import dataclasses
@@ -49,16 +44,9 @@ def add_slotine_li(builder: DiagramBuilder, config: SlotineLi, inputs: Controlle
     regressor = InertialRegressor(robot.pin_model, robot.pin_to_drake_v)
     # Pinocchio orders the parameters by its joints: link k's ten take the gain of its Drake joint.
     gamma = np.repeat(np.asarray(config.gamma, dtype=float)[robot.pin_to_drake_v], 10)
-    h = inputs.measurement_period
-    held = h > 0 and inputs.sample_period == 0  # a continuous loop reading a sampled encoder
-    n = inputs.num_joints
-    at_rest = np.concatenate([np.zeros(n), inputs.home, np.zeros(2 * n)])  # (q', q_d, q_d', q_d'') at t = 0
     controller = builder.AddNamedSystem("slotine_li", SlotineLiController(
-        regressor, config.Lambda, config.K, gamma, regressor.parameters() * config.model_mass_scale, sample_period=h,
-        held_inputs=held, held0=at_rest))
+        regressor, config.Lambda, config.K, gamma, regressor.parameters() * config.model_mass_scale))
     builder.Connect(add_state_estimate(builder, inputs), controller.GetInputPort("x"))
     builder.Connect(inputs.x_desired, controller.GetInputPort("x_desired"))
     builder.Connect(inputs.a_desired, controller.GetInputPort("a_desired"))
-    if held:
-        builder.Connect(inputs.q, controller.GetInputPort("q"))
-    return ControllerOutputs(controller.GetOutputPort("tau"), np.full(n, np.inf))
+    return ControllerOutputs(controller.GetOutputPort("tau"), np.full(inputs.num_joints, np.inf))
