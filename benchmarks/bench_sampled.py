@@ -58,7 +58,7 @@ def without_the_heavy_maths(name: str, period: float, repeat: int) -> float:
         return np.concatenate([np.zeros(s.size), theta])
 
     with mock.patch.object(kernels.CompiledBasis, "law", fuzzy_law), \
-            mock.patch.object(kernels, "robust_tick", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)):
+            mock.patch.object(kernels, "robust_pass", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)):
         return best_run(name, repeat, [f"sampling.period={period}"]).metrics["wall_time_s"]
 
 

@@ -6,10 +6,11 @@ random inputs, far outside every set included. The kernels exist because a deriv
 loop calls each block's law once: a dozen small numpy calls cost about 1 us each, a compiled loop over the
 same few hundred numbers a fraction of that.
 
-Compiled on first call and cached on disk (``cache=True``, next to this file or in ``NUMBA_CACHE_DIR``),
-so a fresh process, a Dask worker included, loads them instead of compiling. Every caller passes the
-same types (float64 arrays, float scalars), so each kernel has one signature: one compilation a process
-at most. Theta is laid out as in ``AdaptiveFuzzyController``: joint j's R consequents at j R ... j R + R - 1.
+The systems call two of them, ``fuzzy_pass`` and ``robust_pass`` (``HOT``); the others are the previous
+formulation, which tests hold those two to, bit for bit. Cached on disk (``cache=True``, next to this file or in
+``NUMBA_CACHE_DIR``): ``load`` (run when the first fuzzy controller is built, or by ``warm_kernels``) loads them,
+or compiles them once after an install and says so on stderr with the duration. Every caller passes the same
+types (float64 arrays, int64 index arrays, Python ints and floats), so each kernel has one signature. Theta is laid out as in ``AdaptiveFuzzyController``: joint j's R consequents at j R ... j R + R - 1.
 """
 
 from __future__ import annotations
