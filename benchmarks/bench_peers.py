@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from bench_closed_loop import _timed_run, best_run, scipy_equal_accuracy
+from bench_closed_loop import _timed_run, scipy_equal_accuracy
 from bench_discrete import FORMS, loop_without_arithmetic, plant_with_two_python_blocks
 from bench_jit_startup import fresh_processes
 from numpy_peer import peer_loop
@@ -73,14 +73,34 @@ def cpp_floor(run, nested: bool = False) -> float:
     return _timed_run(builder, plant, run)[0]
 
 
+def interleaved(timed: dict, repeat: int) -> dict:
+    """name -> (best wall time [s], the value of that call) over ``repeat`` rounds, each calling every timed function
+    once in turn (each returns (wall, value)), so that a load that drifts over the run weighs on all of them."""
+    best = {name: (np.inf, None) for name in timed}
+    for _ in range(repeat):
+        for name, fn in timed.items():
+            wall, value = fn()
+            if wall < best[name][0]:
+                best[name] = (wall, value)
+    return best
+
+
+def simulated(scenario):
+    """A timed call: simulate (build excluded), (wall [s], the run)."""
+    def run():
+        result = simulate(scenario)
+        return result.metrics["wall_time_s"], result
+    return run
+
+
 def slotine_li_walls(repeat: int) -> dict[str, float]:
-    """condition -> best wall time [s] of the any-arm spec's Slotine-Li row on the UR5 (16 s runs)."""
+    """condition -> best wall time [s] of the any-arm spec's Slotine-Li row on the UR5 (16 s runs), interleaved."""
     spec = load_compare_spec(ANY_ARM_SPEC)
     spec.controllers = {"slotine-li": spec.controllers["slotine-li"]}
     spec.conditions = {k: v for k, v in spec.conditions.items() if k.startswith(("nominal", "encoder", "noise", "delay"))}
     cases, _ = compare_cases(load_scenario("ur5-output-feedback"), spec)
-    return {case.values["condition"]: min(simulate(case.scenario).metrics["wall_time_s"] for _ in range(repeat))
-            for case in cases}
+    best = interleaved({case.values["condition"]: simulated(case.scenario) for case in cases}, repeat)
+    return {condition: wall for condition, (wall, _) in best.items()}
 
 
 def main(argv: list[str]) -> int:
@@ -94,21 +114,24 @@ def main(argv: list[str]) -> int:
 
     load_start = os.getloadavg()[0]
     scenario = load_scenario("ur5-output-feedback")
-    drake = best_run("ur5-output-feedback", repeat)
     run_peer, _ = peer_loop(scenario)
-    peer_wall, q_peer = best_wall(run_peer, repeat)
+    best = interleaved({"drake": simulated(scenario), "peer": lambda: best_wall(run_peer, 1)}, repeat)
+    (ur5, drake), (peer_wall, q_peer) = best["drake"], best["peer"]
     index = np.rint(drake.arrays["t"] / scenario.simulator.max_step_size).astype(int)
     agreement = float(np.max(np.abs(q_peer[index] - drake.arrays["q"])))
-    ur5 = drake.metrics["wall_time_s"]
     floor = min(cpp_floor(drake) for _ in range(repeat))
     row("`ur5-output-feedback`, 16 s", f"{ur5:.2f} s", f"numpy + Pinocchio, the same law and steps: {peer_wall:.2f} s "
         f"(max difference in q {agreement:.1e} rad)", f"peer/Drake **{peer_wall / ur5:.2f}**")
     row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{floor:.2f} s", "",
         f"floor/Drake {floor / ur5:.2f}")
 
-    continuous = best_run("paper-output-feedback", repeat)
-    drake_err, tol, err, scipy_wall, nfev = scipy_equal_accuracy(continuous, repeat)
-    paper = continuous.metrics["wall_time_s"]
+    paper_scenario = load_scenario("paper-output-feedback")
+    continuous = simulate(paper_scenario)
+    drake_err, tol, err, _, nfev = scipy_equal_accuracy(continuous, 1)  # the tolerance; timed below
+    from scipy_loop import simulate_scipy  # (on the path scipy_equal_accuracy puts it on: it lives with its tests)
+    best = interleaved({"drake": simulated(paper_scenario), "scipy": lambda: best_wall(
+        lambda: simulate_scipy(paper_scenario, continuous.arrays["t"], rtol=tol, atol=tol, method="RK45"), 1)}, repeat)
+    (paper, continuous), (scipy_wall, _) = best["drake"], best["scipy"]
     row("`paper-output-feedback`, continuous", f"{paper:.2f} s (error {drake_err:.1e} rad)",
         f"scipy RK45 at equal accuracy (rtol {tol:.0e}, error {err:.1e} rad, {nfev} evaluations): {scipy_wall:.2f} s",
         f"scipy/Drake **{scipy_wall / paper:.2f}**")
@@ -116,9 +139,11 @@ def main(argv: list[str]) -> int:
     row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{flat:.2f} s", "",
         f"floor/Drake {flat / paper:.2f}")
 
-    for preset, base in (("paper-output-feedback", paper), ("ur5-output-feedback", ur5)):
-        wall = best_run(preset, repeat, FORMS["discrete (lagged)"]).metrics["wall_time_s"]
-        row(f"`{preset}`, discrete at 1 kHz", f"{wall:.2f} s", f"its continuous run: {base:.2f} s",
+    for preset in ("paper-output-feedback", "ur5-output-feedback"):
+        best = interleaved({"continuous": simulated(load_scenario(preset)),
+                            "discrete": simulated(load_scenario(preset, FORMS["discrete (lagged)"]))}, repeat)
+        (base, _), (wall, _) = best["continuous"], best["discrete"]
+        row(f"`{preset}`, discrete at 1 kHz", f"{wall:.2f} s", f"its continuous run (this pair): {base:.2f} s",
             f"discrete/continuous **{wall / base:.2f}**")
         for name, timed in (("both laws computing nothing", loop_without_arithmetic),
                             ("the plant and two Python blocks computing nothing", plant_with_two_python_blocks)):
@@ -145,8 +170,8 @@ def main(argv: list[str]) -> int:
     table = ["| work | this project | peer | ratio |", "|---|---|---|---|"]
     table += ["| " + " | ".join(cells) + " |" for cells in rows]
     table.append("")
-    table.append(f"`benchmarks/bench_peers.py --repeat {repeat}`, one run, best of {repeat}, on {os.cpu_count()} "
-                 f"cores; load average {load_start:.1f} at the start, {load_end:.1f} at the end.")
+    table.append(f"`benchmarks/bench_peers.py --repeat {repeat}`, one run, best of {repeat} (each pair interleaved), on "
+                 f"{os.cpu_count()} cores; load average {load_start:.1f} at the start, {load_end:.1f} at the end.")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(table) + "\n")
     print(f"wrote {out}")
