@@ -52,8 +52,8 @@ def loop_without_arithmetic(preset: str, repeat: int) -> float:
     """[s] best wall time of the preset's discrete loop (lagged) with both laws' outputs zero and uncomputed."""
     scenario = load_scenario(preset, FORMS["discrete (lagged)"])
     calcs = fuzzy_law.FuzzyLaw._calc_law, robust_law.RobustLaw._calc
-    fuzzy_law.FuzzyLaw._calc_law = lambda self, context, value: value.set_value(np.zeros(value.get_value().size))
-    robust_law.RobustLaw._calc = lambda self, context, output: output.SetFromVector(np.zeros(output.size()))
+    zero = lambda self, context, value: value.set_value(np.zeros(value.get_value().size))
+    fuzzy_law.FuzzyLaw._calc_law = robust_law.RobustLaw._calc = zero
     try:
         walls = []
         for _ in range(repeat):
