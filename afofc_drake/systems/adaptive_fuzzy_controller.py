@@ -59,7 +59,8 @@ class AdaptiveFuzzyController(Diagram):
         theta0, gamma = _checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
         self.basis, self.params, self.n, self.sample_period = basis, params, num_joints, float(sample_period)
         builder = DiagramBuilder()
-        law = builder.AddNamedSystem("law", FuzzyLaw(basis, params, num_joints, gamma, theta0, self.sample_period))
+        law = builder.AddNamedSystem("law", FuzzyLaw.make(basis, params, num_joints, gamma, theta0,
+                                                          sample_period=self.sample_period))
         builder.ExportInput(law.GetInputPort("x"), "x")
         builder.ExportInput(law.GetInputPort("s"), "s")
         builder.ExportOutput(law.GetOutputPort("tau_d"), "tau_d")

@@ -24,7 +24,7 @@ class RobustAdaptiveTerm(Diagram):
         params.validate()
         self.params, self.n, self.sample_period = params, num_joints, float(sample_period)
         builder = DiagramBuilder()
-        law = builder.AddNamedSystem("law", RobustLaw(params, num_joints, self.sample_period))
+        law = builder.AddNamedSystem("law", RobustLaw.make(params, num_joints, sample_period=self.sample_period))
         builder.ExportInput(law.GetInputPort("s"), "s")
         builder.ExportOutput(law.GetOutputPort("tau_s"), "tau_s")
         builder.ExportOutput(law.GetOutputPort("theta_s"), "theta_s")

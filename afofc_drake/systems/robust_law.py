@@ -70,9 +70,19 @@ class RobustLaw(LeafSystem):
     def _calc_tau(self, context, output):
         output.SetFromVector(self._law.Eval(context)[:self.n])
 
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        if self.h == 0:
-            derivatives.get_mutable_vector().SetFromVector(self._law.Eval(context)[self.n:])
-
     def _step(self, context, discrete_state):
         discrete_state.set_value(0, self._law.Eval(context)[self.n:])
+
+    @classmethod
+    def make(cls, *args, sample_period: float = 0.0, **kwargs) -> "RobustLaw":
+        """The sampled form (h > 0), or the continuous one (``ContinuousRobustLaw``)."""
+        return (cls if sample_period > 0 else ContinuousRobustLaw)(*args, sample_period=sample_period, **kwargs)
+
+
+class ContinuousRobustLaw(RobustLaw):
+    """``RobustLaw`` with its state's derivatives: the continuous form. (Drake asks every leaf system of a Diagram
+    for its derivatives at each integrator stage; the sampled form has no such method, so that a sampled loop with
+    a continuous plant does not enter Python for them.)"""
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        derivatives.get_mutable_vector().SetFromVector(self._law.Eval(context)[self.n:])
