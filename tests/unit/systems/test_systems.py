@@ -198,3 +198,45 @@ def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
 def test_bad_parameters_name_the_field(make, field):
     with pytest.raises(InputError, match=field):
         make()
+
+
+@pytest.mark.parametrize("period", [0.0, 1e-3])
+def test_the_adaptive_blocks_hold_their_parameters_in_their_law_and_equal_the_kernels_to_the_last_bit(period):
+    """One leaf system each (``law``), whose state is the parameters (no port carries them into it); its torque and
+    its rate (continuous) or next value (sampled) are the compiled kernels' own numbers, bit for bit, as the law
+    with its state outside it computed them; the sampled form has no derivatives method (no Python at each stage)."""
+    from pydrake.systems.framework import LeafSystem
+
+    from afofc_drake.laws import kernels
+    from afofc_drake.systems.fuzzy_law import ContinuousFuzzyLaw, FuzzyLaw
+    from afofc_drake.systems.robust_law import ContinuousRobustLaw, RobustLaw
+
+    basis, n = paper_basis(), 2
+    fuzzy_params, robust_params = FuzzyConfig(gamma=50.0, lo=-2.0, hi=3.0, delta=0.2), RobustConfig()
+    fuzzy = AdaptiveFuzzyController(basis, fuzzy_params, n, sample_period=period)
+    robust = RobustAdaptiveTerm(robust_params, n, sample_period=period)
+    for dut, kind, continuous in ((fuzzy, FuzzyLaw, ContinuousFuzzyLaw), (robust, RobustLaw, ContinuousRobustLaw)):
+        leaves = dut.GetSystems()
+        assert [leaf.get_name() for leaf in leaves] == ["law"]
+        assert type(leaves[0]) is (kind if period else continuous)
+        overridden = type(leaves[0]).DoCalcTimeDerivatives is not LeafSystem.DoCalcTimeDerivatives
+        assert overridden == (period == 0)
+    rng = np.random.default_rng(3)
+    compiled = kernels.CompiledBasis(basis)
+    fuzzy_context, robust_context = fuzzy.CreateDefaultContext(), robust.CreateDefaultContext()
+    for _ in range(5):
+        theta, theta_s = rng.uniform(-2.2, 3.2, basis.num_rules * n), rng.uniform(-10.0, 10.0)
+        x, s = rng.normal(size=2 * n), rng.normal(size=n) * 1e-3
+        expected = compiled.law(x, theta, s, np.full(n, 50.0), -2.0, 3.0, 0.2, period)
+        p = robust_params
+        expected_s = kernels.robust_pass(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, period)
+        for dut, context, state, want in ((fuzzy, fuzzy_context, theta, expected),
+                                          (robust, robust_context, [theta_s], expected_s)):
+            (context.SetDiscreteState if period else context.SetContinuousState)(state)
+            if dut is fuzzy:
+                dut.GetInputPort("x").FixValue(context, x)
+            dut.GetInputPort("s").FixValue(context, s)
+            np.testing.assert_array_equal(dut.get_output_port(0).Eval(context), want[:n])
+            after = (dut.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0) if period else
+                     dut.EvalTimeDerivatives(context)).CopyToVector()
+            np.testing.assert_array_equal(after, want[n:])
