@@ -51,16 +51,16 @@ def _timed(simulator: Simulator, duration: float) -> float:
 def loop_without_arithmetic(preset: str, repeat: int) -> float:
     """[s] best wall time of the preset's discrete loop (lagged) with both laws' outputs zero and uncomputed."""
     scenario = load_scenario(preset, FORMS["discrete (lagged)"])
-    calcs = fuzzy_law.FuzzyLaw._calc_law, robust_law.RobustLaw._calc
-    zero = lambda self, context, value: value.set_value(np.zeros(value.get_value().size))
-    fuzzy_law.FuzzyLaw._calc_law = robust_law.RobustLaw._calc = zero
+    calcs = fuzzy_law.FuzzyLaw._calc, robust_law.RobustLaw._calc
+    zero = lambda self, context, output: output.SetFromVector(np.zeros(output.size()))
+    fuzzy_law.FuzzyLaw._calc = robust_law.RobustLaw._calc = zero
     try:
         walls = []
         for _ in range(repeat):
             loop = make_closed_loop_diagram(scenario)
             walls.append(_timed(make_simulator(loop, scenario), scenario.duration))
     finally:
-        fuzzy_law.FuzzyLaw._calc_law, robust_law.RobustLaw._calc = calcs
+        fuzzy_law.FuzzyLaw._calc, robust_law.RobustLaw._calc = calcs
     return min(walls)
 
 

@@ -6,6 +6,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from afofc_drake.laws.adaptation import check_box
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
 from afofc_drake.systems.fuzzy_law import FuzzyConfig, FuzzyLaw
+from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.validation import InputError
 
 
@@ -46,11 +47,13 @@ class AdaptiveFuzzyController(Diagram):
     taken at tick k with the x_k and s_k that tick k's torque tau_d = Theta[k]^T xi(x_k) is computed from
     (docs: the tick's order).
 
-    Inside: ``law`` (``FuzzyLaw``, the one Python block, which holds Theta as its own state: tau_d and Theta'
-    (or Theta_next) from one compiled call, so a derivative evaluation or a tick enters Python once and Theta
-    travels through no port). The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy`` and
-    ``laws.adaptation`` define it. Drake sees ``s`` reach ``tau_d`` (one cache entry holds both parts); tau_d
-    itself reads only x and Theta.
+    Inside: ``law`` (``FuzzyLaw``, the one Python block: tau_d and Theta' (or Theta_next) in one call, so a
+    derivative evaluation or a tick enters Python once), ``split`` (Demultiplexer) and ``theta_state``:
+    a C++ ``Integrator`` of Theta' starting at theta0, or, sampled, a ``ZeroOrderHold`` that samples
+    Theta_next at each tick and starts at theta0 once ``set_initial_values`` has run on the context
+    (``make_simulator`` does it for a loop). The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy``
+    and ``laws.adaptation`` define it. Drake sees ``s`` reach ``tau_d`` (one output carries both parts);
+    tau_d itself reads only x and Theta.
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig,
@@ -59,10 +62,17 @@ class AdaptiveFuzzyController(Diagram):
         theta0, gamma = _checked_fuzzy_setup(basis, params, num_joints, theta0, gain_scale)
         self.basis, self.params, self.n, self.sample_period = basis, params, num_joints, float(sample_period)
         builder = DiagramBuilder()
-        law = builder.AddNamedSystem("law", FuzzyLaw.make(basis, params, num_joints, gamma, theta0,
-                                                          sample_period=self.sample_period))
+        law = builder.AddNamedSystem("law", FuzzyLaw(basis, params, num_joints, gamma, self.sample_period))
+        tau_d, theta, self.held_initial_values = add_law_with_state(
+            builder, law.get_output_port(), num_joints, law.GetInputPort("theta"), theta0, self.sample_period,
+            "theta_state")
         builder.ExportInput(law.GetInputPort("x"), "x")
         builder.ExportInput(law.GetInputPort("s"), "s")
-        builder.ExportOutput(law.GetOutputPort("tau_d"), "tau_d")
-        builder.ExportOutput(law.GetOutputPort("theta"), "theta")
+        builder.ExportOutput(tau_d, "tau_d")
+        builder.ExportOutput(theta, "theta")
         builder.BuildInto(self)
+
+    def set_initial_values(self, root_context) -> None:
+        """Theta = theta0 in ``root_context`` (a context of this block, or of a diagram holding it); only the
+        sampled form needs it (a ZeroOrderHold takes its initial value from the context)."""
+        set_held_values(self, self.held_initial_values, root_context)

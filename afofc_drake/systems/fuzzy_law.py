@@ -3,8 +3,7 @@
 import dataclasses
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
@@ -36,65 +35,30 @@ class FuzzyConfig:
 
 
 class FuzzyLaw(LeafSystem):
-    """tau_d = Theta^T xi(x), eq. (3), and Theta's law, eq. (6), with Theta its own state.
+    """tau_d = Theta^T xi(x), eq. (3), and Theta's law, eq. (6), at the Theta it is given (no state of its own).
 
-    Inputs ``x`` (the fuzzy input, basis.num_inputs) and ``s`` (n). State Theta (R n) [N m], from ``theta0``:
-    - ``sample_period`` = 0: continuous, Theta' = Proj(Theta, Gd_j xi s_j) column by column [N m / s];
-    - ``sample_period`` h > 0: discrete, stepped every h to clip(Theta + h Proj(...), lo - delta, hi + delta)
-      (``adaptation.projected_step``) from the x and s that the torque held over the tick was computed from.
-    Outputs ``tau_d`` (n) [N m] and ``theta`` (R n) [N m] (the state).
-    One cache entry holds tau_d and Theta' (or Theta_next) from one compiled call
-    (``laws.kernels.CompiledBasis.law``, the basis and both parts), which the output and the derivatives (or the
-    tick's update) both read: an evaluation (or a tick) enters Python once, and Theta's 1250 numbers (the paper's
-    grid) travel through no port. ``gamma`` (n): the per-joint gains Gd c_j.
+    Inputs ``x`` (the fuzzy input, basis.num_inputs), ``s`` (n) and ``theta`` (R n) [N m].
+    Output ``tau_d_and_rate`` (n + R n): tau_d [N m], then
+    - ``sample_period`` = 0: Theta' = Proj(Theta, Gd_j xi s_j) column by column [N m / s];
+    - ``sample_period`` h > 0: Theta_next = clip(Theta + h Proj(...), lo - delta, hi + delta) [N m]
+      (``adaptation.projected_step``).
+    One output, so that a derivative evaluation (or a tick) enters Python once, and one compiled call
+    (``laws.kernels.CompiledBasis.law``) computes the basis and both parts. ``gamma`` (n): the per-joint gains Gd c_j.
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
-                 gamma, theta0, sample_period: float = 0.0):
+                 gamma, sample_period: float = 0.0):
         super().__init__()
         self.params, self.h, self._gamma = params, float(sample_period), np.asarray(gamma, dtype=float)
-        self.n = num_joints
         self._compiled = kernels.CompiledBasis(basis)
-        theta0 = np.asarray(theta0, dtype=float).reshape(-1)
         self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
-        if self.h > 0:
-            state = self.DeclareDiscreteState(BasicVector(theta0))
-            self.DeclarePeriodicDiscreteUpdateEvent(self.h, 0.0, self._step)
-        else:
-            self.DeclareContinuousState(BasicVector(theta0))
-            state = ContinuousStateIndex(0)
-        self._law = self.DeclareCacheEntry(
-            "tau_d_and_rate", ValueProducer(allocate=AbstractValue.Make(np.zeros(theta0.size + num_joints)).Clone,
-                                            calc=self._calc_law),
-            {self.x_port.ticket(), self.s_port.ticket(), self.all_state_ticket()})
-        self.DeclareVectorOutputPort("tau_d", num_joints, self._calc_tau, prerequisites_of_calc={self._law.ticket()})
-        self.DeclareStateOutputPort("theta", state)
+        self.theta_port = self.DeclareVectorInputPort("theta", basis.num_rules * num_joints)
+        self.DeclareVectorOutputPort("tau_d_and_rate", num_joints * (1 + basis.num_rules), self._calc,
+                                     prerequisites_of_calc={self.x_port.ticket(), self.s_port.ticket(),
+                                                            self.theta_port.ticket()})
 
-    def _theta(self, context) -> np.ndarray:
-        return (context.get_discrete_state(0) if self.h > 0 else context.get_continuous_state_vector()).CopyToVector()
-
-    def _calc_law(self, context, value):
+    def _calc(self, context, output):
         p = self.params
-        value.set_value(self._compiled.law(self.x_port.Eval(context), self._theta(context), self.s_port.Eval(context),
-                                           self._gamma, p.lo, p.hi, p.delta, self.h))
-
-    def _calc_tau(self, context, output):
-        output.SetFromVector(self._law.Eval(context)[:self.n])
-
-    def _step(self, context, discrete_state):
-        discrete_state.set_value(0, self._law.Eval(context)[self.n:])
-
-    @classmethod
-    def make(cls, *args, sample_period: float = 0.0, **kwargs) -> "FuzzyLaw":
-        """The sampled form (h > 0), or the continuous one (``ContinuousFuzzyLaw``)."""
-        return (cls if sample_period > 0 else ContinuousFuzzyLaw)(*args, sample_period=sample_period, **kwargs)
-
-
-class ContinuousFuzzyLaw(FuzzyLaw):
-    """``FuzzyLaw`` with its state's derivatives: the continuous form. (Drake asks every leaf system of a Diagram
-    for its derivatives at each integrator stage; the sampled form has no such method, so that a sampled loop with
-    a continuous plant does not enter Python for them.)"""
-
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        derivatives.get_mutable_vector().SetFromVector(self._law.Eval(context)[self.n:])
+        output.SetFromVector(self._compiled.law(self.x_port.Eval(context), self.theta_port.Eval(context),
+                                                self.s_port.Eval(context), self._gamma, p.lo, p.hi, p.delta, self.h))

@@ -2,6 +2,7 @@
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
+from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.systems.robust_law import RobustConfig, RobustLaw
 
 
@@ -15,8 +16,9 @@ class RobustAdaptiveTerm(Diagram):
     With ``sample_period`` h > 0, theta_s is discrete state instead:
     theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step_scalar``).
 
-    Inside: ``law`` (``RobustLaw``, the one Python block, which holds theta_s as its own state; compiled by
-    ``laws.kernels``; ``laws.robust`` and ``laws.adaptation`` define it).
+    Inside: ``law`` (``RobustLaw``, the one Python block, compiled by ``laws.kernels``; ``laws.robust`` and
+    ``laws.adaptation`` define it), ``split`` (Demultiplexer) and ``theta_s_state``: a C++ ``Integrator``, or,
+    sampled, a ``ZeroOrderHold`` that starts at theta_s0 once ``set_initial_values`` has run on the context.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int = 2, *, sample_period: float = 0.0):
@@ -24,8 +26,15 @@ class RobustAdaptiveTerm(Diagram):
         params.validate()
         self.params, self.n, self.sample_period = params, num_joints, float(sample_period)
         builder = DiagramBuilder()
-        law = builder.AddNamedSystem("law", RobustLaw.make(params, num_joints, sample_period=self.sample_period))
+        law = builder.AddNamedSystem("law", RobustLaw(params, num_joints, self.sample_period))
+        tau_s, theta_s, self.held_initial_values = add_law_with_state(
+            builder, law.get_output_port(), num_joints, law.GetInputPort("theta_s"), [params.theta_s0],
+            self.sample_period, "theta_s_state")
         builder.ExportInput(law.GetInputPort("s"), "s")
-        builder.ExportOutput(law.GetOutputPort("tau_s"), "tau_s")
-        builder.ExportOutput(law.GetOutputPort("theta_s"), "theta_s")
+        builder.ExportOutput(tau_s, "tau_s")
+        builder.ExportOutput(theta_s, "theta_s")
         builder.BuildInto(self)
+
+    def set_initial_values(self, root_context) -> None:
+        """theta_s = theta_s0 in ``root_context``; only the sampled form needs it (see AdaptiveFuzzyController)."""
+        set_held_values(self, self.held_initial_values, root_context)

@@ -2,9 +2,7 @@
 
 import dataclasses
 
-import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
@@ -33,56 +31,24 @@ class RobustConfig:
 
 
 class RobustLaw(LeafSystem):
-    """tau_s = theta_s tanh(s / eps0) and theta_s's law, with theta_s its own state.
+    """tau_s = theta_s tanh(s / eps0) and theta_s's law at the theta_s it is given (no state of its own).
 
-    Input ``s`` (n). State theta_s (1) [N m], from ``theta_s0``:
-    - ``sample_period`` = 0: continuous, theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)) [N m / s];
-    - ``sample_period`` h > 0: discrete, stepped every h to clip(theta_s + h Proj(...), lo - delta, hi + delta).
-    Outputs ``tau_s`` (n) [N m] and ``theta_s`` (1) [N m] (the state).
-    One cache entry holds tau_s and theta_s' (or theta_s_next) from one call of ``laws.kernels.robust_pass``, which
-    the output and the derivatives (or the tick's update) both read: one call into Python an evaluation (or a tick).
+    Inputs ``s`` (n) and ``theta_s`` (1) [N m]. Output ``tau_s_and_rate`` (n + 1): tau_s [N m], then
+    - ``sample_period`` = 0: theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)) [N m / s];
+    - ``sample_period`` h > 0: theta_s_next = clip(theta_s + h Proj(...), lo - delta, hi + delta) [N m].
+    One output, one call into Python a derivative evaluation (or a tick): ``laws.kernels.robust_pass``.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int, sample_period: float = 0.0):
         super().__init__()
-        self.params, self.h, self.n = params, float(sample_period), num_joints
+        self.params, self.h = params, float(sample_period)
         kernels.load()
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
-        if self.h > 0:
-            state = self.DeclareDiscreteState(BasicVector([params.theta_s0]))
-            self.DeclarePeriodicDiscreteUpdateEvent(self.h, 0.0, self._step)
-        else:
-            self.DeclareContinuousState(BasicVector([params.theta_s0]))
-            state = ContinuousStateIndex(0)
-        self._law = self.DeclareCacheEntry(
-            "tau_s_and_rate", ValueProducer(allocate=AbstractValue.Make(np.zeros(num_joints + 1)).Clone,
-                                            calc=self._calc),
-            {self.s_port.ticket(), self.all_state_ticket()})
-        self.DeclareVectorOutputPort("tau_s", num_joints, self._calc_tau, prerequisites_of_calc={self._law.ticket()})
-        self.DeclareStateOutputPort("theta_s", state)
+        self.theta_s_port = self.DeclareVectorInputPort("theta_s", 1)
+        self.DeclareVectorOutputPort("tau_s_and_rate", num_joints + 1, self._calc,
+                                     prerequisites_of_calc={self.s_port.ticket(), self.theta_s_port.ticket()})
 
-    def _calc(self, context, value):
+    def _calc(self, context, output):
         p = self.params
-        theta_s = (context.get_discrete_state(0) if self.h > 0 else context.get_continuous_state_vector()).GetAtIndex(0)
-        value.set_value(kernels.robust_pass(float(theta_s), self.s_port.Eval(context), p.eps0, p.gamma, p.lo, p.hi,
-                                            p.delta, self.h))
-
-    def _calc_tau(self, context, output):
-        output.SetFromVector(self._law.Eval(context)[:self.n])
-
-    def _step(self, context, discrete_state):
-        discrete_state.set_value(0, self._law.Eval(context)[self.n:])
-
-    @classmethod
-    def make(cls, *args, sample_period: float = 0.0, **kwargs) -> "RobustLaw":
-        """The sampled form (h > 0), or the continuous one (``ContinuousRobustLaw``)."""
-        return (cls if sample_period > 0 else ContinuousRobustLaw)(*args, sample_period=sample_period, **kwargs)
-
-
-class ContinuousRobustLaw(RobustLaw):
-    """``RobustLaw`` with its state's derivatives: the continuous form. (Drake asks every leaf system of a Diagram
-    for its derivatives at each integrator stage; the sampled form has no such method, so that a sampled loop with
-    a continuous plant does not enter Python for them.)"""
-
-    def DoCalcTimeDerivatives(self, context, derivatives):
-        derivatives.get_mutable_vector().SetFromVector(self._law.Eval(context)[self.n:])
+        theta_s, s = float(self.theta_s_port.Eval(context)[0]), self.s_port.Eval(context)
+        output.SetFromVector(kernels.robust_pass(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))

@@ -92,16 +92,15 @@ def _python_leaves(diagram, prefix: str = "") -> list[str]:
 def test_the_loop_enters_python_once_per_block_per_evaluation_or_tick(monkeypatch, preset, period):
     """The fuzzy controller's and the robust term's Python (their ``law``) runs once per derivative evaluation of
     the continuous loop, and once per tick of the sampled one: a law computes its output and its state's rate
-    (or next value) in one call: the fuzzy law into a cache entry that its output and its own state's derivatives
-    (or tick) read, the robust law into one output that a C++ Integrator or ZeroOrderHold takes its state from.
-    Publishes add at most one call each."""
+    (or next value) in one call, and a C++ Integrator or ZeroOrderHold holds the state. Publishes add at most
+    one call each."""
     from afofc_drake.systems.fuzzy_law import FuzzyLaw
     from afofc_drake.systems.robust_law import RobustLaw
 
     calls = {}
-    for cls, method in ((FuzzyLaw, "_calc_law"), (RobustLaw, "_calc")):
-        original = getattr(cls, method)
-        monkeypatch.setattr(cls, method, lambda self, context, output, original=original, name=cls.__name__: (
+    for cls in (FuzzyLaw, RobustLaw):
+        original = cls._calc
+        monkeypatch.setattr(cls, "_calc", lambda self, context, output, original=original, name=cls.__name__: (
             calls.__setitem__(name, calls.get(name, 0) + 1), original(self, context, output)))
     duration = 0.1
     scenario = load_scenario(preset, [f"sampling.period={period}", f"duration={duration}", "steady_start=0.05"])
