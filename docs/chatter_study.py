@@ -143,7 +143,8 @@ def front_rows() -> list[dict]:
 
 
 def shipped_rows() -> list[dict]:
-    rows = [{"base": arm, "case": "arm-output-feedback", "preset": "arm-output-feedback", "set": [plant]}
+    # The study's knee ships as its own preset; arm-output-feedback keeps the fast gains (its rows: "as shipped" above).
+    rows = [{"base": arm, "case": "arm-smooth-output-feedback", "preset": "arm-smooth-output-feedback", "set": [plant]}
             for arm, plant in ARMS.items()]
     conditions = CONDITIONS
     for preset in ("tuned-output-feedback", "tuned-state-feedback"):

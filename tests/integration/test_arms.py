@@ -371,16 +371,10 @@ ARMS_RESEARCHERS_USE = {"panda": "panda_description/urdf/panda.urdf", "xarm7": "
                         "z1": "z1_description/urdf/z1.urdf", "so100": "so_arm_description/urdf/so100.urdf"}
 
 
-# The generic preset's gains before the chatter study (issue 33): they tracked each of these arms within 0.01 rad,
-# with a torque that switched at the tick; the shipped gains trade that tracking for a smooth torque (docs: smooth).
-FAST_GAINS = ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
-              "controller.joint_scale.source=per_unit_inertia"]
-
-
-def _effort_limited_run(override: list[str]):
+def _effort_limited_run(override: list[str], preset: str = "arm-output-feedback"):
     from afofc_drake.models.plant_config import plant_effort_limits
 
-    scenario = load_scenario("arm-output-feedback", override)
+    scenario = load_scenario(preset, override)
     run = simulate(scenario)
     limits = plant_effort_limits(scenario.plant)
     peak = np.max(np.abs(run.arrays["tau_applied"]), axis=0)
@@ -390,19 +384,19 @@ def _effort_limited_run(override: list[str]):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(ARMS_RESEARCHERS_USE))
-def test_the_fast_gains_track_each_arm_out_of_the_box_within_its_effort_limits(name):
-    """The generic preset at its earlier fast gains with only the plant set: every joint's steady RMS error <= 0.01
-    rad, and the torque the plant receives never above the file's effort limit."""
-    run = _effort_limited_run([f"plant=!UrdfArm {{file: {ARMS_RESEARCHERS_USE[name]}}}", *FAST_GAINS])
+def test_the_generic_preset_tracks_each_arm_out_of_the_box_within_its_effort_limits(name):
+    """The generic preset with only the plant set: every joint's steady RMS error <= 0.01 rad, and the torque the
+    plant receives never above the file's effort limit."""
+    run = _effort_limited_run([f"plant=!UrdfArm {{file: {ARMS_RESEARCHERS_USE[name]}}}"])
     worst = max(run.metrics["steady_rms_error"])
     assert run.metrics["status"] == "ok" and worst <= 0.01, f"{name}: {run.metrics['status']}, worst {worst:.4g} rad"
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("plant", ["!LibraryRobot {name: ur3}", "!UrdfArm {file: examples/three_link_arm.urdf}"])
-def test_the_generic_preset_is_smooth_and_tracks_the_weakly_coupled_arms_within_their_effort_limits(plant):
+def test_the_smooth_preset_is_smooth_and_tracks_the_weakly_coupled_arms_within_their_effort_limits(plant):
     """Issue 33's targets, where the study met both (docs: smooth torque): <= 5 % of every joint's torque power
     above 20 Hz and every joint's steady RMS error <= 0.01 rad, within the effort limits."""
-    m = _effort_limited_run([f"plant={plant}"]).metrics
+    m = _effort_limited_run([f"plant={plant}"], "arm-smooth-output-feedback").metrics
     assert m["status"] == "ok" and max(m["steady_rms_error"]) <= 0.01, (plant, m["steady_rms_error"])
     assert max(m["chatter_share"]) <= 0.05, (plant, m["chatter_share"])

@@ -6,17 +6,11 @@
 # - reference.offset: [] is the arm's own home posture: the least-coupled posture over the reference's range
 #   (laws.home: the least of each joint's load comes from the other joints' motion), found by a seeded search.
 #   Give a sized list for another home, e.g. --set 'reference.offset=[0, -0.5, 0, 0.8, 0, 1.3, 0]'.
-# - k_j = 1 / (M(q_home)^-1)_jj / 2.62 kg m^2 (per unit of the inertia joint j meets when the others move freely;
-#   2.62 is the UR5's largest home inertia), and each joint's budget k_j S is capped by the file's effort limit;
-#   where a joint's load (gravity, damping, the reference's acceleration) needs more, its fuzzy box widens
-#   (load_margin: the budget covers twice the load).
-# - A fast observer (eps = the tick) and an adaptation (Gd 3e6, Q's position weight 100) whose loop stays well below
-#   the 1 kHz tick. The earlier Gd 1e8, Q 1000 and k_j = M_jj / 2.62 tracked every arm within 0.01 rad, but with a
-#   torque that switched from one end of its budget to the other at the tick (77 to 100 % of its power above 20 Hz),
-#   and the Panda's nearly coaxial joints 1 and 3 (1 / (M^-1)_jj 5.7 times below M_jj) chattered even at Gd 1e6.
-#   These values are the knee of the chatter study's front (docs/chatter_study.py, docs: smooth torque): the
-#   smoothest setting that keeps the UR arms and the three-link example within 0.01 rad; on the coupled Panda,
-#   xArm7, Z1 and SO-100 smooth torque costs tracking (the study's table gives each arm's front).
+# - k_j = M_jj(q_home) / 2.62 kg m^2 (the UR5's largest home inertia), and each joint's budget k_j S is capped by
+#   the file's effort limit; where a joint's load (gravity, damping, the reference's acceleration) needs more, its
+#   fuzzy box widens (load_margin: the budget covers twice the load).
+# - A fast observer (eps = the tick) and fast adaptation (Q, Gd): the distal joints of coupled arms, light and
+#   loaded by the proximal joints' motion, track only with them (docs: arms).
 # - The discrete form, as hardware runs an arm: the controller and a discrete MultibodyPlant (lagged, joint damping
 #   implicit) tick together at 1 kHz, so a file's stiff damping on a light joint costs no tiny steps, and the
 #   file's joint limits act.
@@ -28,10 +22,10 @@ log_period: 0.01
 plant: !LibraryRobot {name: ur5}
 reference: {period: 8.0, amplitude: [0.5], offset: [], wn: 2.0}
 controller: !Fuzzy
-  gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
-  fuzzy: {gamma: 3.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
+  gains: {KP: [150.0], KD: [120.0], Q: [1000.0, 1.0], phi_g0: 1.0}
+  fuzzy: {gamma: 1.0e8, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
   robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: per_unit_inverse_inertia, reference_inertia: 2.62, load_margin: 2.0}
+  joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0}
 observer: {eps: 0.001, H1: [1.0], H2: [1.0]}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}

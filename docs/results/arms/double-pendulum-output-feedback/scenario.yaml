@@ -41,8 +41,6 @@ observer:
   eps: 0.001
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
-torque_filter:
-  time_constant: 0.0
 actuation:
   limit: none
   values: []

@@ -12,10 +12,10 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0]
-    Q: [100.0, 100.0, 100.0, 1.0, 1.0, 1.0]
+    Q: [1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 3000000.0
+    gamma: 100000000.0
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -29,7 +29,7 @@ controller:
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: per_unit_inverse_inertia
+    source: per_unit_inertia
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
@@ -44,8 +44,6 @@ observer:
   eps: 0.001
   H1: [1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0]
-torque_filter:
-  time_constant: 0.0
 actuation:
   limit: declared
   values: []
