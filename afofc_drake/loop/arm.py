@@ -26,6 +26,7 @@ from pydrake.systems.primitives import VectorLogSink
 from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
 from afofc_drake.diagrams.drivers import DriverConfig, add_driver
 from afofc_drake.loop.closed_loop import (
+    LoggedDiagram,
     add_arm_parts,
     add_loop_reference,
     log_signals,
@@ -33,12 +34,11 @@ from afofc_drake.loop.closed_loop import (
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.systems.driver_guard import DriverGuard
-from afofc_drake.systems.law_with_state import set_held_values
 from afofc_drake.validation import InputError
 
 
 @dataclasses.dataclass
-class ArmLoop:
+class ArmLoop(LoggedDiagram):
     """A built arm: its diagram, the blocks its process drives, its logger (forced publish only)."""
 
     diagram: Diagram
@@ -55,21 +55,6 @@ class ArmLoop:
     @property
     def feedback(self) -> str:
         return self.scenario.feedback
-
-    def subsystem(self, name: str):
-        return self.diagram.GetSubsystemByName(name)
-
-    def signal_logs(self, root_context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """(sample times (T) [s], signal name -> its samples (T, size)), as ``ClosedLoop.signal_logs``."""
-        log = self.logger.FindLog(root_context)
-        data = log.data()
-        return log.sample_times(), {name: data[rows].T for name, rows in self.logged_rows.items()}
-
-    def set_initial_values(self, root_context) -> None:
-        set_held_values(self.diagram, self.held_initial_values, root_context)
-        for system in self.diagram.GetSystems():
-            if hasattr(system, "set_initial_values"):
-                system.set_initial_values(root_context)
 
 
 def require_discrete(scenario: Scenario, who: str) -> None:

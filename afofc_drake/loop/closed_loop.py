@@ -56,21 +56,12 @@ LOGGED_SIGNALS = {
 # loop has none (a periodic logger would add step boundaries): its metrics read the regular log.
 
 
-@dataclasses.dataclass
-class ClosedLoop:
-    """A built loop: the diagram, its logger and where each signal sits in it, and the blocks a caller may need."""
+class LoggedDiagram:
+    """What every built diagram of the loop offers (the in-process loop, the arm and the controller process): its
+    blocks by name, its logger's signals, and its holds' initial values. Needs ``diagram``, ``logger``,
+    ``logged_rows`` and ``held_initial_values``."""
 
-    diagram: Diagram
-    logger: VectorLogSink  # "log": every signal of LOGGED_SIGNALS the loop has, stacked (``logged_rows``)
-    logged_rows: dict[str, slice]  # signal name -> its rows in the logger's data
-    feedback: str  # "state" or "output"
-    torque_bound: float  # [N m] the largest per-joint bound the controller keeps (S = S1 + S2 for fuzzy)
-    num_joints: int
-    joint_torque_bound: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
-    # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
-    held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
-    scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
-    torque_logger: VectorLogSink | None = None  # "torque_log": the applied torque at every tick (sampled loops)
+    torque_logger = None  # a logger of the applied torque at every tick, where the diagram has one (ClosedLoop)
 
     def subsystem(self, name: str):
         return self.diagram.GetSubsystemByName(name)
@@ -89,6 +80,23 @@ class ClosedLoop:
         for system in self.diagram.GetSystems():
             if hasattr(system, "set_initial_values"):
                 system.set_initial_values(root_context)
+
+
+@dataclasses.dataclass
+class ClosedLoop(LoggedDiagram):
+    """A built loop: the diagram, its logger and where each signal sits in it, and the blocks a caller may need."""
+
+    diagram: Diagram
+    logger: VectorLogSink  # "log": every signal of LOGGED_SIGNALS the loop has, stacked (``logged_rows``)
+    logged_rows: dict[str, slice]  # signal name -> its rows in the logger's data
+    feedback: str  # "state" or "output"
+    torque_bound: float  # [N m] the largest per-joint bound the controller keeps (S = S1 + S2 for fuzzy)
+    num_joints: int
+    joint_torque_bound: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
+    # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
+    held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
+    torque_logger: VectorLogSink | None = None  # "torque_log": the applied torque at every tick (sampled loops)
 
 
 @dataclasses.dataclass

@@ -17,14 +17,13 @@ from pydrake.systems.primitives import PassThrough, VectorLogSink
 
 from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.loop.arm import require_discrete
-from afofc_drake.loop.closed_loop import add_controller_parts, add_loop_reference, log_signals
+from afofc_drake.loop.closed_loop import LoggedDiagram, add_controller_parts, add_loop_reference, log_signals
 from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.systems.law_with_state import set_held_values
 
 
 @dataclasses.dataclass
-class ControllerLoop:
+class ControllerLoop(LoggedDiagram):
     diagram: Diagram
     logger: VectorLogSink  # forced publish only
     logged_rows: dict[str, slice]
@@ -38,12 +37,6 @@ class ControllerLoop:
     model: object  # the controller's own MultibodyPlant (kept alive: blocks may hold it)
     # ZeroOrderHold name -> the value it holds before its first sample (a sampled time-based reference's)
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
-
-    def set_initial_values(self, root_context) -> None:
-        set_held_values(self.diagram, self.held_initial_values, root_context)
-        for system in self.diagram.GetSystems():
-            if hasattr(system, "set_initial_values"):
-                system.set_initial_values(root_context)
 
 
 def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
