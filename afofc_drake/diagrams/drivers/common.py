@@ -3,7 +3,9 @@
 
 import dataclasses
 
-from pydrake.systems.framework import InputPort, OutputPort
+from pydrake.lcm import DrakeLcmInterface
+from pydrake.systems.framework import DiagramBuilder, InputPort, LeafSystem, OutputPort, TriggerType
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
 
 from afofc_drake.validation import InputError, require_nonnegative, require_positive
 
@@ -41,3 +43,25 @@ class DriverPorts:
 # The arm signals a status carries: position_measured (the encoder's q), velocity (the plant's q'), torque_commanded
 # (the command as applied, before gravity compensation), torque_measured (what the plant receives).
 STATUS = ("position_measured", "velocity", "torque_commanded", "torque_measured")
+
+
+def add_lcm_driver(*, config: DriverSettings, builder: DiagramBuilder, lcm: DrakeLcmInterface,
+                   status_lcm: DrakeLcmInterface, command_type, receiver: LeafSystem, status_type,
+                   sender: LeafSystem, sender_inputs: dict[str, list[str]]) -> DriverPorts:
+    """Blocks ``command_subscriber`` (``command_type`` on ``lcm``, the arm's validated commands), ``command_receiver``
+    (``receiver``, reading the measured q), ``status_sender`` (``sender``, whose inputs ``sender_inputs`` names per
+    arm signal of ``STATUS``) and ``status_publisher`` (``status_type`` on ``status_lcm``, forced publish only: the
+    arm sends at its ticks). Both message families are built this way, with Drake's C++ serializers."""
+    add = builder.AddNamedSystem
+    subscriber = add("command_subscriber", LcmSubscriberSystem.Make(
+        channel=config.command_channel, lcm_type=command_type, lcm=lcm, use_cpp_serializer=True))
+    receiver = add("command_receiver", receiver)
+    builder.Connect(subscriber.get_output_port(), receiver.get_input_port(0))
+    sender = add("status_sender", sender)
+    publisher = add("status_publisher", LcmPublisherSystem.Make(
+        channel=config.status_channel, lcm_type=status_type, lcm=status_lcm,
+        publish_triggers={TriggerType.kForced}, use_cpp_serializer=True))
+    builder.Connect(sender.get_output_port(), publisher.get_input_port())
+    inputs = {name: [sender.GetInputPort(port) for port in sender_inputs[name]] for name in STATUS}
+    inputs["position_measured"].append(receiver.GetInputPort("position_measured"))
+    return DriverPorts(receiver.GetOutputPort("torque"), inputs, subscriber, publisher)

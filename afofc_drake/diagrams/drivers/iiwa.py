@@ -13,10 +13,9 @@ import numpy as np
 from drake import lcmt_iiwa_command, lcmt_iiwa_status
 from pydrake.lcm import DrakeLcmInterface
 from pydrake.manipulation import IiwaCommandReceiver, IiwaControlMode, IiwaStatusSender
-from pydrake.systems.framework import DiagramBuilder, TriggerType
-from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.framework import DiagramBuilder
 
-from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings
+from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings, add_lcm_driver
 
 
 @dataclasses.dataclass
@@ -59,22 +58,12 @@ class Iiwa(DriverSettings):
 
 def add_iiwa_driver(config: Iiwa, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
                     num_joints: int) -> DriverPorts:
-    """Blocks ``command_subscriber`` (on ``lcm``, the arm's validated commands), ``command_receiver``,
-    ``status_sender`` and ``status_publisher`` (on ``status_lcm``)."""
-    add = builder.AddNamedSystem
-    subscriber = add("command_subscriber", LcmSubscriberSystem.Make(
-        channel=config.command_channel, lcm_type=lcmt_iiwa_command, lcm=lcm, use_cpp_serializer=True))
-    receiver = add("command_receiver", IiwaCommandReceiver(num_joints=num_joints,
-                                                          control_mode=IiwaControlMode.kTorqueOnly))
-    builder.Connect(subscriber.get_output_port(), receiver.get_input_port(0))
-    sender = add("status_sender", IiwaStatusSender(num_joints=num_joints))
-    publisher = add("status_publisher", LcmPublisherSystem.Make(
-        channel=config.status_channel, lcm_type=lcmt_iiwa_status, lcm=status_lcm,
-        publish_triggers={TriggerType.kForced}, use_cpp_serializer=True))  # the arm publishes at its ticks
-    builder.Connect(sender.get_output_port(), publisher.get_input_port())
-    inputs = {"position_measured": [sender.GetInputPort("position_measured"), sender.GetInputPort("position_commanded"),
-                                    receiver.GetInputPort("position_measured")],
-              "velocity": [sender.GetInputPort("velocity_estimated")],
-              "torque_commanded": [sender.GetInputPort("torque_commanded")],
-              "torque_measured": [sender.GetInputPort("torque_measured")]}
-    return DriverPorts(receiver.GetOutputPort("torque"), inputs, subscriber, publisher)
+    """``common.add_lcm_driver`` with the iiwa's messages, ``IiwaCommandReceiver`` (kTorqueOnly) and
+    ``IiwaStatusSender``."""
+    return add_lcm_driver(
+        config=config, builder=builder, lcm=lcm, status_lcm=status_lcm, command_type=lcmt_iiwa_command,
+        receiver=IiwaCommandReceiver(num_joints=num_joints, control_mode=IiwaControlMode.kTorqueOnly),
+        status_type=lcmt_iiwa_status, sender=IiwaStatusSender(num_joints=num_joints),
+        sender_inputs={"position_measured": ["position_measured", "position_commanded"],
+                       "velocity": ["velocity_estimated"], "torque_commanded": ["torque_commanded"],
+                       "torque_measured": ["torque_measured"]})
