@@ -327,6 +327,7 @@ def _cmd_control(args) -> int:
     from afofc_drake.scenario import load_scenario
     from afofc_drake.simulation.control_process import run_control
     from afofc_drake.simulation.lcm_common import open_lcm
+    from afofc_drake.simulation.status import RunStatus
 
     scenario = load_scenario(args.scenario, args.set or [])
     require_discrete(scenario, "the controller process")  # before any socket opens
@@ -335,11 +336,11 @@ def _cmd_control(args) -> int:
     result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
                          status_timeout=args.status_timeout, hold_off=args.hold_off)
     status = result.metrics["status"]
-    if status != "ok":
+    if status != RunStatus.OK:
         print(f"afofc control: {result.metrics['message']}", file=sys.stderr)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "control")
-    return {"ok": 0, "stopped": 1, "interrupted": 130}[status]
+    return {RunStatus.OK: 0, RunStatus.STOPPED: 1, RunStatus.INTERRUPTED: 130}[status]
 
 
 def _add_lcm_commands(sub, set_help: str) -> None:

@@ -85,15 +85,17 @@ def plot_sweep(rows: list[dict], fields: list[str], num_joints: int, path) -> Pa
     """Worst-joint steady RMS error of every run (log scale); failed and timed-out runs marked at the top."""
     import numpy as np
 
+    from afofc_drake.simulation.status import RunStatus
+
     fig, ax = _subplots(figsize=(max(6.0, 0.25 * len(rows) + 3), 4.5))
     names = [r["run"] for r in rows]
-    worst = np.array([max(float(r[f"steady_rms_q{j + 1}"]) for j in range(num_joints)) if r["status"] == "ok"
+    worst = np.array([max(float(r[f"steady_rms_q{j + 1}"]) for j in range(num_joints)) if r["status"] == RunStatus.OK
                       else np.nan for r in rows])
     x = np.arange(len(rows))
     ok = np.isfinite(worst) & (worst > 0)
-    ax.semilogy(x[ok], worst[ok], "o", color="tab:blue", label="ok")
+    ax.semilogy(x[ok], worst[ok], "o", color="tab:blue", label=RunStatus.OK.value)
     top = np.nanmax(worst[ok]) * 2 if ok.any() else 1.0
-    for status, marker, color in (("failed", "x", "tab:red"), ("timeout", "s", "tab:orange")):
+    for status, marker, color in ((RunStatus.FAILED, "x", "tab:red"), (RunStatus.TIMEOUT, "s", "tab:orange")):
         bad = np.array([r["status"] == status for r in rows], dtype=bool)
         if bad.any():
             ax.semilogy(x[bad], np.full(bad.sum(), top), marker, color=color, label=status)
@@ -114,6 +116,8 @@ def plot_compare_chart(rows, path) -> Path:
     """Grouped bars: worst-joint steady RMS error per controller (bars) and condition (groups), log scale."""
     import numpy as np
 
+    from afofc_drake.simulation.status import RunStatus
+
     controllers = list(dict.fromkeys(r.controller for r in rows))
     conditions = list(dict.fromkeys(r.condition for r in rows))
     cell = {(r.controller, r.condition): r.metrics for r in rows}
@@ -125,7 +129,7 @@ def plot_compare_chart(rows, path) -> Path:
         for c in conditions:
             m = cell[(k, c)]
             rms = m.get("steady_rms_error", [np.nan])
-            values.append(max(rms) if m.get("status") == "ok" else np.nan)
+            values.append(max(rms) if m.get("status") == RunStatus.OK else np.nan)
         values = np.maximum(np.array(values, dtype=float), 1e-12)  # an exact cancellation (0) shows at the floor
         ax.bar(x + (i - (len(controllers) - 1) / 2) * width, values, width, label=k)
     ax.set_yscale("log")

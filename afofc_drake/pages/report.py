@@ -10,6 +10,7 @@ from pathlib import Path
 from afofc_drake.diagrams.controllers import controller_name
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import dump_scenario
+from afofc_drake.simulation.status import RunStatus
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
@@ -53,11 +54,11 @@ def metrics_table(metrics: dict) -> str:
 def run_report(result, figures: list[str], replay: str | None) -> str:
     """report.html of one run folder (the files named in ``figures`` and ``replay`` sit beside it)."""
     m, s = result.metrics, result.scenario
-    status = m.get("status", "ok")
+    status = m.get("status", RunStatus.OK)
     parts = [(f"<p>{html.escape(s.description or 'afofc run')}: {html.escape(str(s.plant))}, controller "
              f"<b>{html.escape(controller_name(s.controller))}</b>, {html.escape(s.feedback)} feedback, {s.duration:g} s simulated.</p>"),
              f"<p class=\"status-{html.escape(status)}\">status: {html.escape(status)}"
-             + (f": {html.escape(m.get('message', ''))}" if status != "ok" else "") + "</p>",
+             + (f": {html.escape(m.get('message', ''))}" if status != RunStatus.OK else "") + "</p>",
              *[f"<p class=\"status-warning\">warning: {html.escape(w)}</p>" for w in m.get("warnings", [])],
              "<h2>Metrics</h2>", f"<p>steady = t &ge; {s.steady_start:g} s.</p>", metrics_table(m)]
     if "joint_torque_bound" in m:

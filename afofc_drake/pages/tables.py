@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 
 from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE, SWEEP_CSV, TUNE_CALLS, TUNE_CSV
+from afofc_drake.simulation.status import RunStatus
 
 
 def _folders(parent, marker: str, kind: str = "run") -> list[Path]:
@@ -137,7 +138,7 @@ def tunes_markdown(tunes_dir) -> str:
         with open(folder / TUNE_CSV) as f:
             trials = list(csv.DictReader(f))
         calls = json.loads((folder / TUNE_CALLS).read_text())
-        ok = [t for t in trials if t["status"] == "ok"]
+        ok = [t for t in trials if t["status"] == RunStatus.OK]
         best = min(ok, key=lambda t: float(t["objective"])) if ok else None
         command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
         best_cells = f"{best['trial']} | {float(best['objective']):.3g}" if best else "- | -"
@@ -208,7 +209,7 @@ def tune_conditions_markdown(folder) -> str:
         trials = list(csv.DictReader(f))
     conditions = [c[len("objective["):-1] for c in trials[0] if c.startswith("objective[")]
     joints = [c for c in trials[0] if c.startswith("steady_rms_q")]
-    ok = [t for t in trials if t["status"] == "ok"]
+    ok = [t for t in trials if t["status"] == RunStatus.OK]
     best = min(ok, key=lambda t: float(t["objective"]))
     rows = [f"| trial | {' | '.join(conditions)} | worst | {conditions[0]}, per joint | peak torque [N m] |",
             "|---|" + "---|" * (len(conditions) + 3)]

@@ -27,6 +27,7 @@ from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.run import RunResult
 from afofc_drake.simulation.simulator import make_simulator
+from afofc_drake.simulation.status import RunStatus
 
 FAULT_EXIT_CODES = {"watchdog": 3, "no_controller": 4}  # the arm's exit code names its fault
 REJECTIONS = ("undecodable", "wrong_num_joints", "not_finite", "future_tick", "stale")
@@ -206,7 +207,7 @@ class ArmProcess:
         metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
         t_end = self.k * self.h
         metrics.update({
-            "status": "ok" if self.fault is None else "fault", "message": self.message, "fault": self.fault,
+            "status": RunStatus.OK if self.fault is None else RunStatus.FAULT, "message": self.message, "fault": self.fault,
             "fault_tick": self.fault_tick, "last_command_tick": self.applied_tick,
             "t_end": t_end, "feedback": self.scenario.feedback, "process": "arm", "pace": pace,
             "wall_time_s": self.wall, "real_time_factor": t_end / self.wall if self.wall else float("nan"),

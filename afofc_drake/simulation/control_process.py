@@ -21,6 +21,7 @@ from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.lcm_common import percentiles_us, tick_of
 from afofc_drake.simulation.metrics import compute_metrics
 from afofc_drake.simulation.run import RunResult
+from afofc_drake.simulation.status import RunStatus
 from afofc_drake.validation import InputError
 
 
@@ -184,15 +185,15 @@ def run_control(scenario: Scenario, lcm, url: str = "", first_status_timeout: fl
                            "224.0.0.0/4 dev lo`, and `ip link set lo multicast on`); without it DrakeLcm falls back "
                            "to memq silently and the two processes never hear each other")
     begin = time.perf_counter()
-    status, message = "ok", ""
+    status, message = RunStatus.OK, ""
     try:
         while not control.done:
             control.handle(0.01)
             if time.perf_counter() - control.last_status_wall > status_timeout:
-                status = "stopped"
+                status = RunStatus.STOPPED
                 message = (f"the status stopped at t = {control.tick * control.h:.4g} s (none for "
                            f"{status_timeout:g} s): the arm stopped, faulted or was killed")
                 break
     except KeyboardInterrupt:
-        status, message = "interrupted", f"interrupted (Ctrl-C) at t = {(control.tick or 0) * control.h:.4g} s"
+        status, message = RunStatus.INTERRUPTED, f"interrupted (Ctrl-C) at t = {(control.tick or 0) * control.h:.4g} s"
     return control.result(status, message, time.perf_counter() - begin)

@@ -9,6 +9,7 @@ from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.arm_process import ArmProcess
 from afofc_drake.simulation.control_process import ControllerProcess
 from afofc_drake.simulation.run import RunResult
+from afofc_drake.simulation.status import RunStatus
 
 
 def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[RunResult, RunResult]:
@@ -29,4 +30,4 @@ def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[RunResult
             break
         arm.advance()
     control.handle(0)
-    return arm.result("lockstep"), control.result("ok", "", 0.0)
+    return arm.result("lockstep"), control.result(RunStatus.OK, "", 0.0)

@@ -13,6 +13,9 @@ class RunStatus(str, enum.Enum):
     CANCELLED = "cancelled"  # a tune's run never finished: its trial was pruned or stopped first
     INFEASIBLE = "infeasible"  # a tune's trial that finished over an effort or torque limit
     NOT_APPLICABLE = "n/a"  # a compare row whose controller or condition cannot apply to the arm
+    FAULT = "fault"  # the simulated arm's driver faulted (its watchdog), braked and stopped
+    STOPPED = "stopped"  # the controller process: the arm's status stopped coming
+    INTERRUPTED = "interrupted"  # the controller process: Ctrl-C
 
     def __str__(self) -> str:  # the word itself in f-strings and CSV cells, on every Python version
         return self.value

@@ -48,6 +48,7 @@ from afofc_drake.results.files import (
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
 from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
+from afofc_drake.simulation.status import RunStatus
 from afofc_drake.studies.conditions import check_conditions, sized_overrides
 from afofc_drake.studies.engine import (
     Progress,
@@ -266,7 +267,7 @@ def condition_objective(metrics: dict, num_joints: int) -> float | None:
     """A finished condition's objective, its worst joint's steady RMS error [rad]; None unless it ended ok with a
     finite one."""
     value = max(joint_values(metrics, "steady_rms_error", num_joints))
-    return value if metrics.get("status") == "ok" and math.isfinite(value) else None
+    return value if metrics.get("status") == RunStatus.OK and math.isfinite(value) else None
 
 
 def condition_names(spec: TuneSpec) -> list[str]:
@@ -430,7 +431,7 @@ def trials_csv(study, spec: TuneSpec, num_joints: int) -> str:
         per_condition = a.get("conditions", {})
         writer.writerow([t.number, *[repr(t.params.get(k, float("nan"))) for k in keys], a.get("status", t.state.name),
                          a.get("reason", ""), a.get("pruned_at_period", ""),
-                         repr(t.value) if t.value is not None and a.get("status") != "pruned" else "",
+                         repr(t.value) if t.value is not None and a.get("status") != RunStatus.PRUNED else "",
                          *[repr(per_condition[c]) if per_condition.get(c) is not None else "" for c in conditions],
                          *[repr(v) for v in a.get("steady_rms", [float("nan")] * num_joints)],
                          *[repr(v) for v in a.get("peak_torque", [float("nan")] * num_joints)],
@@ -737,7 +738,7 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
     names = condition_names(spec)
     if done.pruned is not None:
         period, reason = done.pruned
-        trial.set_user_attr("status", "pruned")
+        trial.set_user_attr("status", RunStatus.PRUNED.value)
         if period is not None:
             trial.set_user_attr("pruned_at_period", period)
         trial.set_user_attr("reason", reason)
@@ -746,7 +747,7 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
         walls = [o.get("task_wall_s", math.nan) for o in outcomes.values()]
         trial.set_user_attr("wall_time_s", float(sum(w for w in walls if math.isfinite(w))))
         study.tell(trial, state=TrialState.PRUNED)
-        return "pruned"
+        return RunStatus.PRUNED
     first = outcomes[names[0]]["metrics"]
     trial.set_user_attr("wall_time_s", float(sum(o.get("task_wall_s", float("nan")) for o in outcomes.values())))
     trial.set_user_attr("task_wall_s", max(float(o.get("task_wall_s", float("nan"))) for o in outcomes.values()))
@@ -755,15 +756,15 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
     objectives, broken = {}, []
     for name in names:
         m = outcomes[name]["metrics"]
-        status = m.get("status", "failed")
+        status = m.get("status", RunStatus.FAILED)
         objectives[name] = max(joint_values(m, "steady_rms_error", n))
-        if status != "ok" or not math.isfinite(objectives[name]):
+        if status != RunStatus.OK or not math.isfinite(objectives[name]):
             broken.append(f"{name}: {status} ({m.get('message', '')})" if spec.conditions else
                           (m.get("message", "") or status))
     trial.set_user_attr("conditions", {k: v if math.isfinite(v) else None for k, v in objectives.items()})
     finished = [v for v in objectives.values() if math.isfinite(v)]
     if broken and (not spec.conditions or not finished):
-        trial.set_user_attr("status", first.get("status", "failed") if not spec.conditions else "failed")
+        trial.set_user_attr("status", str(first.get("status", RunStatus.FAILED)) if not spec.conditions else RunStatus.FAILED.value)
         trial.set_user_attr("reason", "; ".join(broken))
         study.tell(trial, state=TrialState.FAIL)
         return trial.user_attrs["status"]
@@ -777,7 +778,7 @@ def _tell(study, done: TrialInFlight, spec: TuneSpec, n: int) -> str:
         reasons += [f"{SMOOTHNESS_CONSTRAINTS[key][2]} {100 * v:.0f} % over its limit "
                     f"({getattr(spec.constraints, SMOOTHNESS_CONSTRAINTS[key][0]):g})" for key, v in smooth.items() if v > 0]
     worst = max([violation, *smooth.values()])
-    status = "infeasible" if worst > 0 else "ok"
+    status = RunStatus.INFEASIBLE if worst > 0 else RunStatus.OK
     trial.set_user_attr("status", status)
     if reasons:
         trial.set_user_attr("reason", "; ".join(reasons))
@@ -839,7 +840,7 @@ def trials_page_csv(text: str, reason_chars: int = 60) -> str:
     columns = [c for c in rows[0] if not c.startswith("peak_torque_q")]
 
     def rank(row):
-        ok = row["status"] == "ok" and row["objective"] not in ("", "nan")
+        ok = row["status"] == RunStatus.OK and row["objective"] not in ("", "nan")
         return (0, float(row["objective"]), int(row["trial"])) if ok else (1, 0.0, int(row["trial"]))
 
     def shown(column, value):
