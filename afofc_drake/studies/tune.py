@@ -650,7 +650,7 @@ class TrialRuns:
             Event(f"{self.channel}/{number}/{self.names.index(other)}/stop", client=self.client).set()
             if other != running and future.key in self.in_flight:
                 future.cancel()
-                self._finish(future, {"metrics": {"status": "cancelled"}, "task_wall_s": math.nan})
+                self._finish(future, {"metrics": {"status": RunStatus.CANCELLED}, "task_wall_s": math.nan})
 
     def _threshold(self) -> tuple[float, list[int]] | None:
         """The pruner's median or percentile of the completed trials' feasible objectives [rad], and those trials'
