@@ -497,9 +497,12 @@ RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as t
 
 EXIT_CODES = """exit codes:
   0    done (a sweep's, tune's or compare's failed runs are rows of its table, not an error)
-  1    afofc run: the run did not finish (failed or timeout; its partial log is written); check-model: FAIL
+  1    afofc run: the run did not finish (failed or timeout; its partial log is written); check-model: FAIL;
+       afofc control: the arm's status stopped coming
   2    bad input: one line naming the field, the file or the key (nothing ran); or a command line argparse refused
-  3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each
+  3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each;
+       afofc arm: its watchdog faulted (a command too old), it braked and wrote its folder
+  4    afofc arm: no controller answered its first statuses
   130  interrupted (Ctrl-C); 143 terminated (SIGTERM): what is kept is said, a resumable study resumes
 """
 
