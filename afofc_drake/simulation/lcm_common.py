@@ -19,6 +19,8 @@ def tick_of(utime: int, period: float) -> int:
 
 
 def utime_of(tick: int, period: float) -> int:
+    """[us] the utime Drake's status senders stamp at ``tick`` (int(t 1e6), t = tick ``period`` [s]); ``tick_of``
+    reads it back."""
     return int(tick * period * 1e6)
 
 
