@@ -10,8 +10,9 @@ controller's period, 1 ms unless the row changes it). From the torque the plant 
 
 Groups (``--only``): ``cause`` (each candidate alone, then together, on the Panda and the UR5 under the generic
 preset and on the 2-DOF tuned preset, short runs), ``front`` (the generic preset's gains on every arm of the arms
-table, the tracking against the smoothness), ``shipped`` (the shipped presets as they are, full runs),
-``smooth-task`` (the Panda on a smooth task). Each writes docs/results/chatter/GROUP.{csv,json,md}:
+table, the tracking against the smoothness; it also writes knee.md), ``shipped`` (the shipped presets as they are,
+full runs), ``panda`` and ``two-link`` (gains on the Panda and on the 2-DOF tuned preset). Each writes
+docs/results/chatter/GROUP.{csv,json,md}:
 
     PYTHONPATH=. .venv/bin/python docs/chatter_study.py [--only GROUP ...] [--workers 2]
 """
