@@ -26,6 +26,7 @@ import dataclasses
 import io
 import json
 import math
+import re
 import time
 import typing
 import uuid
@@ -174,6 +175,13 @@ def load_tune_spec(path=None, text: str | None = None) -> TuneSpec:
     spec = load_spec(TuneSpec, "tune spec", path, text, prepare=_no_empty_conditions)
     check_spec(spec)
     return spec
+
+
+def dump_tune_spec(spec: TuneSpec) -> str:
+    """The spec as YAML that ``load_tune_spec`` reads back to the same spec (a tune folder's tune.yaml): with no
+    conditions the key is left out, since a written empty ``conditions`` is refused as a slip."""
+    text = yaml_dump_typed(spec)
+    return text if spec.conditions else re.sub(r"^conditions: \{\}\n", "", text, flags=re.MULTILINE)
 
 
 def _no_empty_conditions(raw: dict) -> dict:
@@ -448,7 +456,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     folder = Path(folder)
     digest = spec_hash(spec, base)
     study = _open_study(folder, spec, digest)
-    write_text_atomic(folder / TUNE_SPEC, f"# spec hash {digest}\n" + yaml_dump_typed(spec))
+    write_text_atomic(folder / TUNE_SPEC, f"# spec hash {digest}\n" + dump_tune_spec(spec))
     _close_interrupted(study)
     distributions = _distributions(spec)
     n = base.num_joints

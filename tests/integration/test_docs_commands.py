@@ -1,6 +1,7 @@
-"""The docs hold to the code: every ``afofc ...`` command of the README and docs/*.md passes ``--check`` (or parses,
-for a command without one), every ``--set`` key names a scenario field, every spec example loads and expands,
-and every scenario and best.yaml under docs/results/ loads."""
+"""The docs hold to the code: every ``afofc ...`` command of the README and docs/**/*.md (and of the command.txt
+files under docs/results/, which the pages' tables show) passes ``--check`` (or parses, for a command without one),
+every ``--set`` key names a scenario field, every spec example loads and expands, and every scenario, best.yaml and
+tune spec under docs/results/ loads."""
 
 import re
 import shlex
@@ -11,11 +12,13 @@ import pytest
 from afofc_drake.cli import build_parser, main
 
 ROOT = Path(__file__).resolve().parents[2]
-PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+# The command that made each result folder: the arms, tasks, tune and sweep tables print it.
+COMMAND_FILES = sorted((ROOT / "docs" / "results").rglob("command.txt"))
 WITH_CHECK = ("run", "sweep", "tune", "compare")
 # A synopsis, not a command: a placeholder (SPEC, F, FOLDER, ...), an optional part ([...]) or an ellipsis.
 PLACEHOLDER = re.compile(r"\[|\.\.\.|(?<![\w.=-])(?:[A-Z][A-Z_0-9]*|F)(?![\w.])")
-INLINE = re.compile(r"`([^`\n]*\bafofc [^`\n]*)`")
+INLINE = re.compile(r"`([^`]*\bafofc [^`]*)`")  # a code span may run over a line break
 FENCE = re.compile(r"^```[^\n]*\n(.*?)^```", re.DOTALL | re.MULTILINE)
 
 
@@ -26,13 +29,17 @@ def _commands() -> list[tuple[str, str]]:
         text = page.read_text()
         blocks = FENCE.findall(text)
         # A command continued over lines (a trailing backslash) is one command.
-        candidates = INLINE.findall(FENCE.sub("", text)) + [line for block in blocks
-                                                            for line in block.replace("\\\n", " ").splitlines()]
+        candidates = [" ".join(span.split()) for span in INLINE.findall(FENCE.sub("", text))] + [
+            line for block in blocks for line in block.replace("\\\n", " ").splitlines()]
         for candidate in candidates:
             match = re.search(r"(?:^|[\s/])(afofc (?:[a-z-]+|--help).*)", candidate)
             if match:
                 command = match.group(1).split("&&")[0].split(" # ")[0].strip()
                 found.setdefault(command, f"{page.name}: {command}")
+    for file in COMMAND_FILES:
+        command = file.read_text().strip()
+        if command.startswith("afofc "):  # not the example scripts' own (python examples/task_space.py)
+            found.setdefault(command, f"{file.relative_to(ROOT)}: {command}")
     return sorted((where, command) for command, where in found.items())
 
 
@@ -78,8 +85,8 @@ def test_every_documented_command_checks(where, command, monkeypatch, tmp_path, 
 def _set_items() -> list[tuple[str, str]]:
     items = {}
     for page in PAGES:
-        for match in re.finditer(r"--set[ =]+('[^']*'|\"[^\"]*\"|[^\s`]+)", page.read_text()):
-            item = match.group(1).strip("'\"")
+        for match in re.finditer(r"--set[\s=]+('[^']*'|\"[^\"]*\"|[^\s`]+)", page.read_text()):
+            item = " ".join(match.group(1).strip("'\"").split())  # a value may run over a line break
             if "=" in item and not PLACEHOLDER.match(item):
                 items.setdefault(item, page.name)
     return sorted((where, item) for item, where in items.items())
@@ -123,12 +130,20 @@ def test_every_documented_spec_loads_and_checks(where, text, monkeypatch):
         assert expand(sweep_spec_from_text(text))
 
 
+RESULT_SPECS = sorted(p.relative_to(ROOT) for p in (ROOT / "docs" / "results").rglob("tune.yaml"))
 RESULT_SCENARIOS = sorted(p.relative_to(ROOT) for name in ("scenario.yaml", "best.yaml")
                           for p in (ROOT / "docs" / "results").rglob(name))
 
 
 def test_the_pages_hold_commands_and_results_to_check():
     assert len(COMMANDS) > 30 and len(RESULT_SCENARIOS) > 20, (len(COMMANDS), len(RESULT_SCENARIOS))
+    assert len(COMMAND_FILES) > 20 and len(RESULT_SPECS) > 5, (len(COMMAND_FILES), len(RESULT_SPECS))
+    # Each form the extraction must see, once: a code span over a line break, a --set whose value starts on the
+    # next line, a fenced command continued with a backslash.
+    commands = [c for _, c in COMMANDS]
+    assert any("controller.joint_scale.source=per_unit_inverse_inertia" in c for c in commands)
+    assert any(item.startswith("reference.offset=[0, -0.5, 0, 0.8") for _, item in _set_items())
+    assert any(c.startswith("afofc arm ") and "--pace realtime" in c for c in commands)
 
 
 @pytest.mark.parametrize("path", RESULT_SCENARIOS, ids=str)
@@ -136,3 +151,12 @@ def test_every_result_scenario_loads(path):
     from afofc_drake.scenario import load_scenario
 
     load_scenario(str(ROOT / path))
+
+
+@pytest.mark.parametrize("path", RESULT_SPECS, ids=str)
+def test_every_result_tune_spec_loads_and_checks(path, monkeypatch):
+    """The tune spec each tune folder ran (its tune.yaml): what ``afofc tune`` would check before a trial."""
+    from afofc_drake.studies.tune import check_spec, load_tune_spec
+
+    monkeypatch.chdir(ROOT)
+    check_spec(load_tune_spec(str(ROOT / path)))

@@ -11,7 +11,7 @@ from study_process import signal_after_rows
 
 from afofc_drake.cli import main
 from afofc_drake.results.files import TUNE_BEST, TUNE_CSV
-from afofc_drake.studies.tune import torque_violation, tune_spec_from_text
+from afofc_drake.studies.tune import dump_tune_spec, torque_violation, tune_spec_from_text
 from afofc_drake.validation import InputError
 
 SHORT = """
@@ -168,6 +168,15 @@ def test_an_empty_condition_list_is_refused():
     text = CONDITIONS[: CONDITIONS.index("conditions:")] + "conditions: {}\ntrials: 2\n"
     with pytest.raises(InputError, match="conditions is empty"):
         tune_spec_from_text(text)
+
+
+@pytest.mark.parametrize("text", [SHORT.replace("TRIALS", "2"), CONDITIONS], ids=["nominal alone", "conditions"])
+def test_the_spec_a_tune_folder_keeps_loads_back_to_the_same_spec(text):
+    """tune.yaml is the spec as run: with no conditions it must not hold the empty conditions the loader refuses."""
+    spec = tune_spec_from_text(text)
+    dumped = dump_tune_spec(spec)
+    assert ("conditions:" in dumped) == bool(spec.conditions)
+    assert tune_spec_from_text(dumped) == spec
 
 
 PRUNED = """

@@ -2,13 +2,13 @@
 base: tuned-output-feedback
 set: []
 space:
-  fuzzy.gamma:
+  controller.fuzzy.gamma:
     low: 1000000.0
     high: 20000000.0
     log: true
     choices: []
     entries: []
-  gains.Q:
+  controller.gains.Q:
     low: 10.0
     high: 80.0
     log: false
@@ -20,13 +20,13 @@ space:
     log: true
     choices: []
     entries: []
-  robust.eps0:
+  controller.robust.eps0:
     low: 0.0005
     high: 0.005
     log: true
     choices: []
     entries: []
-  robust.gamma:
+  controller.robust.gamma:
     low: 100000.0
     high: 2000000.0
     log: true

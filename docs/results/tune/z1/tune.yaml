@@ -37,7 +37,6 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
-conditions: {}
 aggregate: worst
 pruner:
   kind: none
