@@ -160,3 +160,32 @@ def test_every_result_tune_spec_loads_and_checks(path, monkeypatch):
 
     monkeypatch.chdir(ROOT)
     check_spec(load_tune_spec(str(ROOT / path)))
+
+
+def _scenario_examples() -> list[tuple[str, str]]:
+    """(where, text) of every YAML block of the pages that is a scenario: its first key is a Scenario field."""
+    import dataclasses
+
+    from afofc_drake.scenario import Scenario
+
+    fields = {f.name for f in dataclasses.fields(Scenario)}
+    found = []
+    for page in PAGES:
+        for block in FENCE.findall(page.read_text()):
+            first = re.match(r"\s*(\w+):", block)
+            if first and first.group(1) in fields and not re.search(r"^base:", block, re.MULTILINE):
+                found.append((f"{page.name}: scenario {len(found)}", block))
+    return found
+
+
+def test_the_pages_hold_a_scenario_example():
+    assert any("loop.md" in where for where, _ in _scenario_examples())
+
+
+@pytest.mark.parametrize("where, text", _scenario_examples(), ids=[w for w, _ in _scenario_examples()])
+def test_every_documented_scenario_loads(where, text, tmp_path, monkeypatch):
+    from afofc_drake.scenario import load_scenario
+
+    monkeypatch.chdir(ROOT)  # a file it names (examples/...) is the repository's
+    (tmp_path / "scenario.yaml").write_text(text)
+    load_scenario(str(tmp_path / "scenario.yaml"))
