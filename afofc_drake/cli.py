@@ -204,6 +204,8 @@ def _cmd_tune(args) -> int:
 
 
 def _cmd_compare(args) -> int:
+    import dataclasses
+
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES
     from afofc_drake.scenario import load_scenario
@@ -212,10 +214,13 @@ def _cmd_compare(args) -> int:
 
     if args.spec is not None:  # the spec's own base, unless --base is given
         spec = load_compare_spec(args.spec)
-        base = load_scenario(args.base or spec.base, args.set or [])
+        base = load_scenario(args.base or spec.base)
     else:
-        base = load_scenario(args.base or BASE, args.set or [])
-        spec = load_compare_spec(default_spec(base))
+        base = load_scenario(args.base or BASE)
+        spec = load_compare_spec(default_spec(load_scenario(args.base or BASE, args.set or [])))
+    # The command line's --set comes after the spec's set (it has the last word, as on `afofc run`), and compare.yaml
+    # keeps both.
+    spec = dataclasses.replace(spec, set=[*spec.set, *(args.set or [])])
     if args.check:
         from afofc_drake.scenario import apply_overrides
         from afofc_drake.studies.compare import compare_cases

@@ -2,6 +2,7 @@
 
 import csv
 import io
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -264,6 +265,27 @@ def test_a_killed_comparison_resumes_without_running_a_finished_pair_again(tmp_p
     other.write_text(SMALL_SPEC.replace("duration=1", "duration=2"))
     with pytest.raises(InputError, match="holds another comparison"):
         run_compare(load_scenario("tuned-output-feedback"), load_compare_spec(other), out, workers=1)
+
+
+def test_the_command_line_set_has_the_last_word_over_the_spec_s_set(tmp_path, monkeypatch):
+    """`afofc compare --spec S --set duration=0.5`: the run is 0.5 s long although the spec sets duration=1, and the
+    spec the folder keeps (compare.yaml) holds both sets, the command line's last."""
+    from afofc_drake.cli import main
+    from afofc_drake.studies import compare
+
+    given = {}
+
+    def run_compare(base, spec, folder, **_):  # what the command hands the study, without running it
+        given.update(base=base, spec=spec)
+        folder.mkdir()
+        (folder / "compare.md").write_text("")
+
+    monkeypatch.setattr(compare, "run_compare", lambda base, spec, folder, **kw: run_compare(base, spec, Path(folder)))
+    (tmp_path / "spec.yaml").write_text(SMALL_SPEC)
+    out = tmp_path / "compare"
+    assert main(["compare", "--spec", str(tmp_path / "spec.yaml"), "--set", "duration=0.5", "--out", str(out)]) == 0
+    assert given["spec"].set == ["duration=1", "steady_start=0.5", "duration=0.5"]
+    assert apply_overrides(given["base"], given["spec"].set).duration == 0.5  # as run_compare applies it
 
 
 def test_a_spec_keeps_the_order_of_its_controllers_and_conditions():
