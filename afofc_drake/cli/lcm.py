@@ -1,0 +1,128 @@
+"""`afofc arm` and `afofc control`: the two processes of an arm driven over LCM (docs: On an arm)."""
+
+from __future__ import annotations
+
+import sys
+
+from afofc_drake.cli.options import SET_HELP, metrics_table, positive_float
+
+
+def _timing_lines(metrics: dict) -> list[str]:
+    """The timing of `afofc arm` / `afofc control`, as the terminal summary prints it."""
+    timing = metrics.get("timing", {})
+    if "compute" in timing:  # the controller's
+        c = timing["compute"]
+        if not c["count"]:
+            return ["timing: no status answered"]
+        cpu = timing["compute_cpu"]
+        return [(f"controller compute per tick [us]: p50 {c['p50_us']:.0f}, p99 {c['p99_us']:.0f}, max "
+                 f"{c['max_us']:.0f} ({c['count']} ticks; its CPU time: p50 {cpu['p50_us']:.0f}, p99 "
+                 f"{cpu['p99_us']:.0f}); statuses missed {timing['statuses_missed']} "
+                 f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}")]
+    if "command_age_ticks" in timing:  # the arm's
+        rejected = timing["rejected_commands"]
+        return [f"command age at the arm [ticks]: {timing['command_age_ticks']} (max {timing['command_age_max_ticks']})",
+                (f"missed commands {timing['missed_commands']} of {timing['ticks']} ticks "
+                f"({100 * timing['missed_share']:.2f} %), late {timing['late_commands']}, tick overruns "
+                f"{timing['tick_overruns']}; rejected {sum(rejected.values())} {rejected}; clamped "
+                f"{timing['clamped_commands']}; rate-limited ticks {timing['rate_limited_ticks']}")]
+    return []
+
+
+def _lcm_summary(result, folder, who: str) -> None:
+    m = result.metrics
+    if result.arrays["t"].size > 1:
+        print(metrics_table(m))
+    else:
+        print(f"status: {m['status']}")
+    for line in _timing_lines(m):
+        print(line)
+    if m.get("message"):
+        print(f"{who}: {m['message']}")
+    replay = ", replay.html" if result.arrays["t"].size > 1 else ""
+    print(f"wrote {folder}/ (report.html{replay}, log.npz, metrics.json with its timing, scenario.yaml)")
+
+
+def _cmd_arm(args) -> int:
+    from afofc_drake.loop.arm import require_discrete
+    from afofc_drake.pages import save_run_with_pages
+    from afofc_drake.results import require_writable
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, run_arm
+    from afofc_drake.simulation.lcm_common import open_lcm
+
+    scenario = load_scenario(args.scenario, args.set or [])
+    require_discrete(scenario, "the arm")  # before any socket opens
+    require_writable(args.out)
+    lcm = open_lcm(args.lcm)
+    watch = None
+    if args.meshcat:
+        from afofc_drake.pages.live import LiveView
+
+        view = LiveView(scenario.plant, scenario.home)
+        print(f"arm: watch it move at {view.url}", flush=True)
+        watch = view.show
+    result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout, watch=watch)
+    folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
+    _lcm_summary(result, folder, "arm")
+    fault = result.metrics.get("fault")
+    return FAULT_EXIT_CODES[fault] if fault else 0
+
+
+def _cmd_control(args) -> int:
+    from afofc_drake.loop.arm import require_discrete
+    from afofc_drake.pages import save_run_with_pages
+    from afofc_drake.results import require_writable
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation.control_process import run_control
+    from afofc_drake.simulation.lcm_common import open_lcm
+    from afofc_drake.simulation.status import RunStatus
+
+    scenario = load_scenario(args.scenario, args.set or [])
+    require_discrete(scenario, "the controller process")  # before any socket opens
+    require_writable(args.out)
+    lcm = open_lcm(args.lcm)
+    result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
+                         status_timeout=args.status_timeout, hold_off=args.hold_off)
+    status = result.metrics["status"]
+    if status != RunStatus.OK:
+        print(f"afofc control: {result.metrics['message']}", file=sys.stderr)
+    folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
+    _lcm_summary(result, folder, "control")
+    return {RunStatus.OK: 0, RunStatus.STOPPED: 1, RunStatus.INTERRUPTED: 130}[status]
+
+
+def add_parsers(sub) -> None:
+    """`afofc arm` and `afofc control`: the two processes of an arm driven over LCM (docs: On an arm)."""
+    from afofc_drake.simulation.lcm_common import DEFAULT_URL
+
+    lcm_help = (f"LCM URL (default {DEFAULT_URL}: ttl=0 keeps the traffic on this host; ttl>0 reaches the LAN, "
+                "where anyone can command the arm)")
+    p = sub.add_parser("arm", help="the simulated arm as hardware: publish its status every tick, apply the latest "
+                                   "valid command's torque (with the driver's gravity compensation and watchdog)")
+    p.add_argument("scenario", help="a preset name or a YAML file (its discrete form: sampling.plant=discrete)")
+    p.add_argument("--lcm", default=DEFAULT_URL, help=lcm_help)
+    p.add_argument("--out", required=True, help="result folder (written atomically, also after a fault)")
+    p.add_argument("--pace", choices=("lockstep", "realtime"), default="lockstep",
+                   help="lockstep: a tick waits for its command (deterministic); realtime: the wall clock")
+    p.add_argument("--start-timeout", type=positive_float, default=30.0,
+                   help="wall time [s] to wait for the first command (default 30)")
+    p.add_argument("--meshcat", action="store_true", help="show the arm live in Meshcat (localhost), beside a ghost "
+                                                           "at q_desired, 25 frames a second of the arm's time")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
+    p.set_defaults(func=_cmd_arm)
+
+    p = sub.add_parser("control", help="the controller as its own process: read the arm's status, publish the "
+                                       "command at every status")
+    p.add_argument("scenario", help="a preset name or a YAML file (the same as the arm's)")
+    p.add_argument("--lcm", default=DEFAULT_URL, help=lcm_help)
+    p.add_argument("--out", required=True, help="result folder (written atomically)")
+    p.add_argument("--first-status-timeout", type=positive_float, default=10.0,
+                   help="wall time [s] to wait for the first status (default 10)")
+    p.add_argument("--status-timeout", type=positive_float, default=0.5,
+                   help="stop when the status stops for this long [s] (default 0.5)")
+    p.add_argument("--hold-off", type=float, default=0.0,
+                   help="answer no status for this long [s] after the first (a real iiwa driver aborts on a command "
+                        "within 0.25 s of its first status: give 0.3 there; default 0)")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
+    p.set_defaults(func=_cmd_control)

@@ -1,0 +1,76 @@
+"""What every command family shares: argument types, the engine's options, --check's answer, the metrics table and
+the progress line."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+CHECK_HELP = "load and check everything, print what would run, and run nothing (--out is not touched)"
+SET_HELP = "override one scenario value, e.g. --set observer.eps=0.005 (repeatable; YAML syntax)"
+
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+
+def positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {value}")
+    return value
+
+
+
+def add_engine_options(p) -> None:
+    p.add_argument("--workers", type=positive_int, help="local worker processes (default: the machine's cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler, e.g. tcp://host:8786")
+
+
+
+def would_run(what: str, names: list[str]) -> int:
+    """--check's answer: what the command would run, one name a line; nothing runs and --out is not touched."""
+    print(f"--check: everything loads and checks; would run {what}:")
+    for name in names:
+        print(f"  {name}")
+    print("(nothing ran)")
+    return 0
+
+
+
+def print_progress(report) -> None:
+    end = "\r" if sys.stderr.isatty() and not report.collapsed else "\n"
+    print(f"  {report.line()}", end=end, file=sys.stderr, flush=True)
+
+
+
+def metrics_table(metrics: dict) -> str:
+    n = len(metrics["steady_rms_error"])
+    lines = [f"{'metric':<20}" + "".join(f"{'joint ' + str(j + 1):>12}" for j in range(n))]
+    for key, unit in (("rms_error", "rad"), ("max_error", "rad"), ("steady_rms_error", "rad"),
+                      ("steady_max_error", "rad"), ("peak_torque", "N m")):
+        lines.append(f"{key + ' [' + unit + ']':<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
+    if "theta_min" in metrics:  # the fuzzy controller's parameters
+        lines.append(f"theta range [N m]   {metrics['theta_min']:.4g} .. {metrics['theta_max']:.4g}"
+                     f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
+    if "joint_torque_bound" in metrics:  # the controller's own budget per joint, and the share of the window at it
+        lines.append(f"{'budget [N m]':<20}" + "".join(f"{v:12.4g}" for v in metrics["joint_torque_bound"]))
+        lines.append(f"{'at budget [%]':<20}" + "".join(f"{100 * v:12.0f}" if math.isfinite(v) else f"{'-':>12}"
+                                                        for v in metrics.get("time_at_bound", [])))
+    if "chatter_share" in metrics:  # the smoothness of the torque the plant receives, over the steady window
+        label = f"above {metrics['chatter_cutoff']:g} Hz [%]"
+        lines.append(f"{label:<20}" + "".join(f"{100 * v:12.1f}" for v in metrics["chatter_share"]))
+        for key, label in (("max_torque_rate", "max rate [N m/s]"), ("torque_tv_per_s", "TV [N m/s]")):
+            lines.append(f"{label:<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
+    lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
+                 f"{metrics['integrator']['num_steps_taken']} steps")
+    warnings = metrics.get("warnings", [])
+    lines.append(f"status: {metrics['status']}" + (f", {len(warnings)} warning(s):" if warnings else ""))
+    lines += [f"  warning: {w}" for w in warnings]
+    return "\n".join(lines)
