@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from afofc_drake.studies.engine import read_rows
+from afofc_drake.studies.rows import read_rows
 from afofc_drake.studies.tune import PrunerConfig, load_tune_spec, run_tune
 
 RUNS = ("pruned", "unpruned")

@@ -12,17 +12,20 @@ from __future__ import annotations
 import argparse
 import sys
 
-from afofc_drake.cli import lcm, runs, studies
+from afofc_drake.cli.lcm import add_parsers as add_lcm_parsers
+from afofc_drake.cli.runs import add_parsers as add_run_parsers
+from afofc_drake.cli.studies import add_parsers as add_study_parsers
+from afofc_drake.cli.studies import add_reproduce_parser
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="afofc", description=__doc__, epilog=EXIT_CODES,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
-    studies.add_reproduce_parser(sub)  # the main job, listed first
-    runs.add_parsers(sub)
-    studies.add_parsers(sub)
-    lcm.add_parsers(sub)
+    add_reproduce_parser(sub)  # the main job, listed first
+    add_run_parsers(sub)
+    add_study_parsers(sub)
+    add_lcm_parsers(sub)
     return parser
 
 

@@ -11,7 +11,7 @@ from afofc_drake.cli.options import CHECK_HELP, SET_HELP, add_engine_options, po
 def _cmd_recovery(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.studies.engine import Progress
+    from afofc_drake.studies.progress import Progress
     from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 
     scenario = load_scenario(args.scenario, args.set or [])
@@ -30,7 +30,7 @@ def _cmd_recovery(args) -> int:
 def _cmd_sweep(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
-    from afofc_drake.studies.engine import Progress
+    from afofc_drake.studies.progress import Progress
     from afofc_drake.studies.sweep import expand, load_sweep_spec, run_sweep
 
     spec = load_sweep_spec(args.spec)
@@ -56,7 +56,7 @@ def _cmd_tune(args) -> int:
 
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import REPORT_FILE, TUNE_BEST, TUNE_CSV
-    from afofc_drake.studies.engine import Progress
+    from afofc_drake.studies.progress import Progress
     from afofc_drake.studies.tune import load_tune_spec, run_tune
 
     spec = load_tune_spec(args.spec)  # every key checked before any trial starts
@@ -90,7 +90,7 @@ def _cmd_compare(args) -> int:
     from afofc_drake.results.files import COMPARE_CHART, COMPARE_CSV, COMPARE_TABLE, COMPARE_TRACES
     from afofc_drake.scenario import load_scenario
     from afofc_drake.studies.compare import BASE, default_spec, load_compare_spec, run_compare
-    from afofc_drake.studies.engine import Progress
+    from afofc_drake.studies.progress import Progress
 
     if args.spec is not None:  # the spec's own base, unless --base is given
         spec = load_compare_spec(args.spec)
@@ -122,7 +122,7 @@ def _cmd_reproduce(args) -> int:
 
     require_writable(args.out)
     start = time.perf_counter()
-    from afofc_drake.studies.engine import Progress
+    from afofc_drake.studies.progress import Progress
 
     folder = run_reproduce(args.out, workers=args.workers, scheduler=args.scheduler, progress=Progress())
     print(f"wrote {folder}/{INDEX_FILE} (and runs/*/report.html, recovery/) in {time.perf_counter() - start:.0f} s")

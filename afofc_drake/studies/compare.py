@@ -38,20 +38,11 @@ from afofc_drake.results.files import (
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
 from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.conditions import check_conditions, check_override, sized_overrides
-from afofc_drake.studies.engine import (
-    Case,
-    Progress,
-    RowFile,
-    claim_folder,
-    content_hash,
-    engine,
-    joint_values,
-    load_spec,
-    outcome_of,
-    run_cases,
-    submit,
-    wall_budget,
-)
+from afofc_drake.studies.engine import Case, engine, outcome_of, run_cases, submit, wall_budget
+from afofc_drake.studies.folder import claim_folder, content_hash
+from afofc_drake.studies.progress import Progress
+from afofc_drake.studies.rows import RowFile, joint_values
+from afofc_drake.studies.spec import load_spec
 from afofc_drake.validation import InputError
 
 SPEC_DIR = Path(__file__).parent / "specs"

@@ -1,36 +1,25 @@
 """The engine of every study: cases (a named, validated scenario each) run as tasks on ``dask.distributed``.
 
-Every study reads as spec -> cases -> rows -> page on this one engine:
-- ``load_spec`` reads a study's spec file (one line naming the file, the key or the field on bad input) and
-  ``content_hash`` fingerprints what its runs compute, so that a folder refuses another spec;
-- ``engine()`` gives a client (the caller's, an existing scheduler's, or a ``LocalCluster`` of worker processes
-  bound to 127.0.0.1, closed on exit);
+Every study reads as spec -> cases -> rows -> page on this one engine, each step in its module:
+- ``studies.spec`` reads a study's spec file, ``studies.folder`` claims its folder by the hash of what its runs
+  compute, ``studies.rows`` appends its CSV rows, ``studies.progress`` draws its progress line;
+- here, ``engine()`` gives a client (the caller's, an existing scheduler's, or a ``LocalCluster`` of worker
+  processes bound to 127.0.0.1, closed on exit);
 - ``run_cases`` submits cases and hands each finished run to a callback as it completes (``submit`` and
   ``outcome_of`` are its two halves, for a study that decides what to run next, as the tuner does). A run
   that fails, times out or loses its worker is an outcome with its status, never an exception;
-- ``Progress`` is the one progress protocol: ``start(total, already)``, ``update(run, status, note)`` and
-  ``say(line)``, on one terminal line; a study given none is silent.
+- ``wall_budget`` is the one rule for a run's wall budget.
 """
 
 import contextlib
-import csv
 import dataclasses
-import hashlib
-import io
 import os
-import sys
 import time
-from collections.abc import Callable, Iterable
-from pathlib import Path
+from collections.abc import Callable
 
-import yaml
-from pydrake.common.yaml import yaml_load, yaml_load_typed
-
-from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import Scenario, dump_scenario
-from afofc_drake.scenario.loading import explain
 from afofc_drake.simulation.status import RunStatus
-from afofc_drake.validation import InputError, yaml_syntax_error
+from afofc_drake.validation import InputError
 
 
 class RunsNotFinished(RuntimeError):
@@ -40,64 +29,11 @@ class RunsNotFinished(RuntimeError):
 
 
 @dataclasses.dataclass
+
 class Case:
     run: str  # stable name, e.g. "run-0003"
     values: dict[str, str]  # swept field -> value (YAML text)
     scenario: Scenario
-
-
-
-def read_spec_file(path, kind: str) -> tuple[str, Path, str]:
-    """(text, folder, name) of a study's spec file; InputError naming it when it is missing."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{kind} {str(path)!r} not found")
-    return path.read_text(), path.parent, str(path)
-
-
-def spec_mapping(text: str, where: str, keys: str) -> dict:
-    """A spec's YAML text as a mapping: a syntax error is one line with its place, anything but a mapping is
-    refused naming the ``keys`` expected."""
-    try:
-        raw = yaml_load(data=text) or {}
-    except Exception as err:
-        if (syntax := yaml_syntax_error(err, where)) is not None:
-            raise syntax from err
-        raise
-    if not isinstance(raw, dict):
-        raise InputError(f"{where}: expected a mapping with {keys}")
-    return raw
-
-
-def load_spec(schema, kind: str, path=None, text: str | None = None, prepare: Callable[[dict], dict] | None = None):
-    """A study's spec (a ``schema`` dataclass) from the file ``path`` or from ``text``; ``prepare`` may take keys
-    out of the raw mapping first (the sweep's grid values stay YAML text). A relative ``base`` that names a file
-    beside the spec is read from there. InputError in one line naming the file and the key otherwise."""
-    folder, where = None, kind
-    if text is None:
-        text, folder, where = read_spec_file(path, kind)
-    keys = ", ".join(f.name for f in dataclasses.fields(schema))
-    raw = spec_mapping(text, where, keys)
-    if prepare is not None:
-        raw = prepare(raw)
-    try:
-        # PyYAML's dump keeps the mapping's order (a compare spec's controllers and conditions are its table's).
-        spec = yaml_load_typed(schema=schema, data=yaml.safe_dump(raw, sort_keys=False) if raw else "{}")
-    except (RuntimeError, ValueError, TypeError) as err:
-        raise InputError(f"{where}: {explain(raw, schema) or ' '.join(str(err).split())}") from err
-    base = getattr(spec, "base", None)
-    if folder is not None and base and not Path(base).is_absolute() and (folder / base).is_file():
-        spec.base = str(folder / base)
-    return spec
-
-
-def content_hash(parts: Iterable[str]) -> str:
-    """16 hex digits of what a study's runs compute (its expanded scenarios, and what else decides them): a
-    folder holding another study's rows is refused by it."""
-    digest = hashlib.sha256()
-    for part in parts:
-        digest.update(part.encode())
-    return digest.hexdigest()[:16]
 
 
 def one_line(err: BaseException, limit: int = 300) -> str:
@@ -160,62 +96,6 @@ def wall_budget(wall: float, factor: float, minimum: float) -> float:
     return max(minimum, factor * wall)
 
 
-def _csv_line(columns: list[str], row: dict) -> str:
-    buffer = io.StringIO()
-    csv.DictWriter(buffer, columns, lineterminator="\n").writerow(row)
-    return buffer.getvalue()
-
-
-def read_rows(path) -> list[dict]:
-    """The complete rows of a study's CSV (a line cut off by a kill is dropped)."""
-    path = Path(path)
-    if not path.is_file():
-        return []
-    text = path.read_text()
-    lines = text.splitlines(keepends=True)
-    if lines and not lines[-1].endswith("\n"):
-        lines = lines[:-1]
-    reader = csv.DictReader(io.StringIO("".join(lines)))
-    return [row for row in reader if row.get("wall_time_s") not in (None, "")]
-
-
-class RowFile:
-    """A study's CSV, appended a row at a time (flushed and fsynced) as runs finish, repaired of a cut-off last
-    line: a study killed half way keeps every finished row, and ``done`` says which runs (its "run" column) to
-    skip."""
-
-    def __init__(self, path: Path, columns: list[str]):
-        self.path, self.columns = path, columns
-        self.rows = read_rows(path)
-        # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
-        header = ",".join(columns) + "\n"  # column names are dotted fields and plain words: no quoting
-        write_text_atomic(path, header + "".join(_csv_line(columns, r) for r in self.rows))
-        self.done = {r["run"] for r in self.rows}
-
-    def append(self, row: dict) -> None:
-        with open(self.path, "a") as f:
-            f.write(_csv_line(self.columns, row))
-            f.flush()
-            os.fsync(f.fileno())
-        self.rows.append(row)
-        self.done.add(row["run"])
-
-
-def claim_folder(folder: Path, spec_file: str, digest: str, spec_text: str, kind: str) -> None:
-    """Make ``folder`` a study's, writing its spec as ``spec_file`` under a first line ``# spec hash DIGEST``;
-    InputError when it holds another study's (another hash), so that rows of two specs never mix."""
-    existing = Path(folder) / spec_file
-    if existing.is_file():
-        text = existing.read_text()
-        first = text.splitlines()[0] if text else ""
-        if first != f"# spec hash {digest}":
-            raise InputError(f"{folder} holds another {kind} ({first.removeprefix('# ').strip() or 'no hash'}); "
-                             f"this spec has hash {digest}: use another --out")
-    Path(folder).mkdir(parents=True, exist_ok=True)
-    write_text_atomic(existing, f"# spec hash {digest}\n" + spec_text)
-
-
-
 # What a client needs to reach a tls:// scheduler (dask's config, e.g. ~/.config/dask/*.yaml or DASK_* variables).
 TLS_CLIENT_KEYS = ("distributed.comm.tls.ca-file", "distributed.comm.tls.client.cert")
 
@@ -264,6 +144,7 @@ def close_client(client) -> None:
 
 
 @contextlib.contextmanager
+
 def engine(client=None, workers: int | None = None, scheduler: str | None = None, needed: bool = True):
     """``client`` itself when given; else, when ``needed``, a new ``make_client(workers, scheduler)``
     closed on exit (else None: nothing to run, no cluster started)."""
@@ -345,46 +226,3 @@ def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client,
     case_of = {future.key: case for future, case in zip(futures, cases)}
     for future in as_completed(futures):
         on_done(case_of[future.key], outcome_of(future))
-
-
-def joint_values(metrics: dict, key: str, n: int) -> list[float]:
-    """``metrics[key]`` as n floats, NaN where a failed run has none."""
-    values = list(metrics.get(key, [])) + [float("nan")] * n
-    return [float(v) for v in values[:n]]
-
-
-
-class Progress:
-    """The one progress protocol of every study: a count, the statuses so far, a note and an ETA on one
-    terminal line (one line per run when not a tty). A study calls ``start(total, already)`` once, then
-    ``update(run, status, note)`` as each run finishes; ``say(line)`` prints a line of its own."""
-
-    def __init__(self, stream=None):
-        self.stream = stream or sys.stderr
-        self.start(0)
-
-    def start(self, total: int, already: int = 0) -> None:
-        self.total, self.done, self.already = total, already, already
-        self.counts: dict[str, int] = {}
-        self.started = time.perf_counter()
-
-    def update(self, run: str, status: str, note: str = "") -> None:
-        self.done += 1
-        self.counts[status] = self.counts.get(status, 0) + 1
-        elapsed = time.perf_counter() - self.started
-        finished_here = self.done - self.already
-        eta = elapsed / finished_here * max(self.total - self.done, 0)
-        width = 24
-        filled = int(width * min(self.done, self.total) / max(self.total, 1))
-        statuses = " ".join(f"{k} {v}" for k, v in sorted(self.counts.items()))
-        line = (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} ({statuses}) "
-                f"last {run}: {status}{', ' + note if note else ''}, ETA {eta:.0f} s")
-        print(line, end="\r" if self._tty() and self.done < self.total else "\n", file=self.stream, flush=True)
-
-    def say(self, line: str) -> None:
-        print(line, file=self.stream, flush=True)
-
-    def _tty(self) -> bool:
-        return getattr(self.stream, "isatty", lambda: False)()
-
-

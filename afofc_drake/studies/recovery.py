@@ -13,7 +13,8 @@ from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
 from afofc_drake.simulation import RunResult, RunStatus
-from afofc_drake.studies.engine import Case, Progress, RunsNotFinished, engine, run_cases
+from afofc_drake.studies.engine import Case, RunsNotFinished, engine, run_cases
+from afofc_drake.studies.progress import Progress
 
 
 class RecoveryFailed(RunsNotFinished):

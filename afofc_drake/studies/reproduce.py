@@ -17,7 +17,8 @@ from afofc_drake.pages.report import metrics_table, page, table
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import INDEX_FILE, RECOVERY_DIR, REPORT_FILE, RUNS_DIR, TRACKING_FIGURE
 from afofc_drake.scenario import Scenario, load_scenario
-from afofc_drake.studies.engine import Case, Progress, RunsNotFinished, engine, run_cases
+from afofc_drake.studies.engine import Case, RunsNotFinished, engine, run_cases
+from afofc_drake.studies.progress import Progress
 from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 

@@ -27,18 +27,11 @@ from afofc_drake.pages.report import csv_page, write_page
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
 from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario, validate_scenario
 from afofc_drake.simulation import RunStatus
-from afofc_drake.studies.engine import (
-    Case,
-    Progress,
-    RowFile,
-    claim_folder,
-    content_hash,
-    engine,
-    joint_values,
-    load_spec,
-    read_rows,
-    run_cases,
-)
+from afofc_drake.studies.engine import Case, engine, run_cases
+from afofc_drake.studies.folder import claim_folder, content_hash
+from afofc_drake.studies.progress import Progress
+from afofc_drake.studies.rows import RowFile, joint_values, read_rows
+from afofc_drake.studies.spec import load_spec
 from afofc_drake.validation import InputError
 
 

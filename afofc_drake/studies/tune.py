@@ -50,17 +50,11 @@ from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_
 from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.studies.conditions import check_conditions, sized_overrides
-from afofc_drake.studies.engine import (
-    Progress,
-    content_hash,
-    engine,
-    joint_values,
-    load_spec,
-    outcome_of,
-    prepare_workers,
-    submit,
-    wall_budget,
-)
+from afofc_drake.studies.engine import engine, outcome_of, prepare_workers, submit, wall_budget
+from afofc_drake.studies.folder import content_hash
+from afofc_drake.studies.progress import Progress
+from afofc_drake.studies.rows import joint_values
+from afofc_drake.studies.spec import load_spec
 from afofc_drake.validation import InputError
 
 SAMPLERS = ("tpe", "random", "cmaes")

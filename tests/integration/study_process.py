@@ -7,7 +7,7 @@ import subprocess
 import sys
 import time
 
-from afofc_drake.studies.engine import read_rows
+from afofc_drake.studies.rows import read_rows
 
 
 def signal_after_rows(arguments: list[str], csv_path, rows: int, sig: int, timeout: float = 180.0,

@@ -242,7 +242,7 @@ def test_a_killed_comparison_resumes_without_running_a_finished_pair_again(tmp_p
 
     from study_process import signal_after_rows
 
-    from afofc_drake.studies.engine import read_rows
+    from afofc_drake.studies.rows import read_rows
 
     spec = tmp_path / "spec.yaml"
     spec.write_text(SMALL_SPEC)
@@ -289,7 +289,8 @@ def test_a_run_stopped_at_its_budget_reads_over_budget_not_as_a_failure():
 @pytest.mark.slow
 def test_each_controller_s_budget_comes_from_its_own_nominal_run(tmp_path):
     from afofc_drake.studies.compare import _budgets, csv_columns, make_row
-    from afofc_drake.studies.engine import RowFile, engine, wall_budget
+    from afofc_drake.studies.engine import engine, wall_budget
+    from afofc_drake.studies.rows import RowFile
 
     spec = load_compare_spec(text=SMALL_SPEC.replace("  ct: [\"controller=!ComputedTorque {}\", feedback=state]\n", "")
                              + "wall_budget_factor: 3\nmin_wall_budget: 0.001\n")
