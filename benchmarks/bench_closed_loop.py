@@ -104,7 +104,7 @@ def cpp_floor(run, theta_size=STATE_SIZES["fuzzy_controller"]):
 
 def best_run(name, repeat, overrides=()):
     runs = [simulate(load_scenario(name, list(overrides))) for _ in range(repeat)]
-    return min(runs, key=lambda r: r.metrics["wall_time_s"])
+    return min(runs, key=lambda r: r.wall_time_s)
 
 
 def scipy_equal_accuracy(run, repeat):
@@ -136,7 +136,7 @@ def main():
     for name in PRESETS:
         run = best_run(name, repeat)
         results[name] = run
-        m = run.metrics
+        m = run.to_dict()
         print(f"{name:<24}{m['wall_time_s']:10.3f}{m['real_time_factor']:8.1f}"
               f"{m['integrator']['num_steps_taken']:8d}{m['integrator']['num_derivative_evaluations']:9d}", flush=True)
     print()
@@ -145,12 +145,12 @@ def main():
     for name in PRESETS[:2]:
         run = results[name]
         drake_err, tol, err, wall, nfev = scipy_equal_accuracy(run, repeat)
-        ratio = wall / run.metrics["wall_time_s"]
+        ratio = wall / run.wall_time_s
         tol_text = f"{tol:.0e}" if tol else "none"
         print(f"{name:<24}{drake_err:11.2e}{tol_text:>8}{err:11.2e}{wall:10.3f}{nfev:9d}{ratio:13.2f}", flush=True)
     print()
     run = results["paper-output-feedback"]
-    m = run.metrics
+    m = run.to_dict()
     per_step = m["wall_time_s"] / m["integrator"]["num_steps_taken"] * 1e6
     per_eval = m["wall_time_s"] / m["integrator"]["num_derivative_evaluations"] * 1e6
     print(f"per step and per derivative evaluation (paper-output-feedback: {per_step:.0f} us a step, "

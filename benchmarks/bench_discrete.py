@@ -95,7 +95,7 @@ def main() -> None:
         base = None
         for form, overrides in FORMS.items():
             run = best_run(preset, args.repeat, overrides)
-            m = run.metrics
+            m = run.to_dict()
             base = base or m["wall_time_s"]
             print(f"  {form:<28} {m['wall_time_s']:7.2f} s ({m['wall_time_s'] / base:4.2f} x continuous), "
                   f"worst steady RMS {max(m['steady_rms_error']):.3g} rad, status {m['status']}")
@@ -107,7 +107,7 @@ def main() -> None:
         print("arm-output-feedback, discrete at 1 kHz (lagged), one run each:")
         for name, plant in ARMS.items():
             m = simulate(load_scenario("arm-output-feedback", [f"plant={plant}", *FORMS["discrete (lagged)"],
-                                                               *args.set])).metrics
+                                                               *args.set])).to_dict()
             print(f"  {name:<6} worst steady RMS {max(m['steady_rms_error']):.3g} rad, real-time factor "
                   f"{m['real_time_factor']:.2f}, status {m['status']}, {len(m['warnings'])} warning(s)")
 

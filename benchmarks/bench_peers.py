@@ -89,7 +89,7 @@ def simulated(scenario):
     """A timed call: simulate (build excluded), (wall [s], the run)."""
     def run():
         result = simulate(scenario)
-        return result.metrics["wall_time_s"], result
+        return result.wall_time_s, result
     return run
 
 

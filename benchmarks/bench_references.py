@@ -72,7 +72,7 @@ def main() -> int:
                 scenario = load_scenario("arm-output-feedback", [PANDA, overrides[name], f"duration={args.duration}",
                                                                  f"steady_start={args.duration / 2}"])
                 result = simulate(scenario)
-                factors[name] = max(factors[name], result.metrics["real_time_factor"])
+                factors[name] = max(factors[name], result.metrics.real_time_factor)
     print(f"{'reference':32s} {'build [s]':>10s} {'real-time factor':>17s} {'/ square wave':>14s}")
     for name in overrides:
         print(f"{name:32s} {builds[name]:10.3f} {factors[name]:17.3f} {factors[name] / factors['square wave']:14.3f}")

@@ -59,7 +59,7 @@ def without_the_heavy_maths(name: str, period: float, repeat: int) -> float:
 
     with mock.patch.object(kernels.CompiledBasis, "law", fuzzy_law), \
             mock.patch.object(kernels, "robust_pass", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)):
-        return best_run(name, repeat, [f"sampling.period={period}"]).metrics["wall_time_s"]
+        return best_run(name, repeat, [f"sampling.period={period}"]).wall_time_s
 
 
 def main(argv: list[str]) -> int:
@@ -76,7 +76,7 @@ def main(argv: list[str]) -> int:
     for name in ("paper-output-feedback", "tuned-nominal-output-feedback"):
         for h in (0.0, period):
             runs[name, h] = best_run(name, repeat, [f"sampling.period={h}"])
-            m = runs[name, h].metrics
+            m = runs[name, h].to_dict()
             label = "continuous" if h == 0 else f"sampled {h * 1e3:g} ms"
             print(f"  {name:<24} {label:<16} wall {m['wall_time_s']:6.2f} s  real-time factor "
                   f"{m['real_time_factor']:5.1f}  steps {m['integrator']['num_steps_taken']:6d}  "
@@ -84,8 +84,8 @@ def main(argv: list[str]) -> int:
     run = runs["paper-output-feedback", 0.0]
     drake_err, tol, err, wall, _ = scipy_equal_accuracy(run, repeat)
     print(f"continuous paper-output-feedback against scipy (RK45 at {tol:.0e}, error {err:.2e} <= Drake's "
-          f"{drake_err:.2e}): scipy {wall:.3f} s, Drake {run.metrics['wall_time_s']:.3f} s, "
-          f"scipy/Drake {wall / run.metrics['wall_time_s']:.2f}")
+          f"{drake_err:.2e}): scipy {wall:.3f} s, Drake {run.wall_time_s:.3f} s, "
+          f"scipy/Drake {wall / run.wall_time_s:.2f}")
     ticks = round(16.0 / period)
     wall = without_the_heavy_maths("paper-output-feedback", period, repeat)
     print(f"paper-output-feedback sampled, xi and the projections replaced by constants: wall {wall:.2f} s, "

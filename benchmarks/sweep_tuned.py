@@ -38,7 +38,7 @@ def grid(quick: bool):
 
 
 def run(overrides):
-    m = simulate(load_scenario("paper-output-feedback", FIXED + overrides)).metrics
+    m = simulate(load_scenario("paper-output-feedback", FIXED + overrides)).to_dict()
     ok = max(m["steady_rms_error"]) <= TARGET_RMS and max(m["peak_torque"]) <= TARGET_TORQUE
     return overrides, m["steady_rms_error"], m["peak_torque"], m["real_time_factor"], ok
 

@@ -256,7 +256,7 @@ def run_row(row: dict) -> dict:
     start = time.perf_counter()
     result = simulate(scenario, wall_budget=WALL_BUDGET)
     wall = time.perf_counter() - start
-    a, m = result.arrays, result.metrics
+    a, m = result.arrays, result.to_dict()
     tau = a.get("tau_applied", a["tau"])
     limits = np.asarray(m["effort_limits"], dtype=float)
     peak = np.asarray(m["peak_applied_torque"], dtype=float)

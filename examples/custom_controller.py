@@ -76,9 +76,9 @@ def main(argv=None) -> dict:
     scenario = load_scenario("paper-state-feedback", [controller, f"duration={args.duration}",
                                                       f"steady_start={args.duration / 2}"])
     result = simulate(scenario)
-    print(f"my_pd: status {result.metrics['status']}, steady RMS error per joint "
-          f"{', '.join(f'{v:.3g}' for v in result.metrics['steady_rms_error'])} rad")
-    return result.metrics
+    print(f"my_pd: status {result.status}, steady RMS error per joint "
+          f"{', '.join(f'{v:.3g}' for v in result.metrics.steady_rms_error)} rad")
+    return result.to_dict()
 
 
 if __name__ == "__main__":

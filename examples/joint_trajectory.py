@@ -57,7 +57,7 @@ def main(argv=None) -> dict:
                                                      f"reference=!JointTrajectory {{file: {CSV}}}",
                                                      f"duration={args.duration}", f"steady_start={args.duration / 2}"])
     result = simulate(scenario)
-    m = result.metrics
+    m = result.to_dict()
     print(f"status {m['status']}, steady RMS error per joint {', '.join(f'{v:.2g}' for v in m['steady_rms_error'])} "
           f"rad, peak torque {', '.join(f'{v:.3g}' for v in m['peak_applied_torque'])} N m")
     if args.out:

@@ -56,7 +56,7 @@ def main(argv=None) -> dict:
     scenario = load_scenario("arm-output-feedback", [f"plant={PANDA}", task_reference(), f"duration={args.duration}",
                                                      f"steady_start={min(4.0, args.duration / 2)}"])
     result = simulate(scenario)
-    m = result.metrics
+    m = result.to_dict()
     print(f"status {m['status']}, worst joint steady RMS {max(m['steady_rms_error']):.2g} rad; hand position error "
           f"RMS {m['frame_error_steady_rms'] * 1e3:.3g} mm, max {m['frame_error_steady_max'] * 1e3:.3g} mm (IK residual "
           f"max {m['ik_residual_max']:.2g} m)")

@@ -29,7 +29,7 @@ def main(argv=None) -> dict:
                                                      f"steady_start={args.duration / 2}"])
     print(f"{scenario.num_joints} joints, home {scenario.reference.offset} rad")
     result = simulate(scenario)
-    m = result.metrics
+    m = result.to_dict()
     print(f"status {m['status']}, steady RMS error per joint {', '.join(f'{v:.2g}' for v in m['steady_rms_error'])} "
           f"rad, peak torque {', '.join(f'{v:.2g}' for v in m['peak_applied_torque'])} N m "
           f"(effort limits {', '.join(f'{v:g}' for v in m['effort_limits'])})")

@@ -7,9 +7,9 @@ import sys
 from afofc_drake.cli.options import SET_HELP, metrics_table, positive_float
 
 
-def _timing_lines(metrics: dict) -> list[str]:
-    """The timing of `afofc arm` / `afofc control`, as the terminal summary prints it."""
-    timing = metrics.get("timing", {})
+def _timing_lines(result) -> list[str]:
+    """The timing of `afofc arm` / `afofc control` (an ``Outcome``'s), as the terminal summary prints it."""
+    timing = result.metrics.extra.get("timing", {})
     if "compute" in timing:  # the controller's
         c = timing["compute"]
         if not c["count"]:
@@ -30,15 +30,14 @@ def _timing_lines(metrics: dict) -> list[str]:
 
 
 def _lcm_summary(result, folder, who: str) -> None:
-    m = result.metrics
     if result.arrays["t"].size > 1:
-        print(metrics_table(m))
+        print(metrics_table(result))
     else:
-        print(f"status: {m['status']}")
-    for line in _timing_lines(m):
+        print(f"status: {result.status}")
+    for line in _timing_lines(result):
         print(line)
-    if m.get("message"):
-        print(f"{who}: {m['message']}")
+    if result.message:
+        print(f"{who}: {result.message}")
     replay = ", replay.html" if result.arrays["t"].size > 1 else ""
     print(f"wrote {folder}/ (report.html{replay}, log.npz, metrics.json with its timing, scenario.yaml)")
 
@@ -65,7 +64,7 @@ def _cmd_arm(args) -> int:
     result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout, watch=watch)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "arm")
-    fault = result.metrics.get("fault")
+    fault = result.metrics.extra.get("fault")
     return FAULT_EXIT_CODES[fault] if fault else 0
 
 
@@ -84,9 +83,9 @@ def _cmd_control(args) -> int:
     lcm = open_lcm(args.lcm)
     result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
                          status_timeout=args.status_timeout, hold_off=args.hold_off)
-    status = result.metrics["status"]
+    status = result.status
     if status != RunStatus.OK:
-        print(f"afofc control: {result.metrics['message']}", file=sys.stderr)
+        print(f"afofc control: {result.message}", file=sys.stderr)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "control")
     return {RunStatus.OK: 0, RunStatus.STOPPED: 1, RunStatus.INTERRUPTED: 130}[status]

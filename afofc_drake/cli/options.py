@@ -50,27 +50,29 @@ def print_progress(report) -> None:
 
 
 
-def metrics_table(metrics: dict) -> str:
-    n = len(metrics["steady_rms_error"])
+def metrics_table(result) -> str:
+    """A run's metrics (an ``Outcome``) as the terminal prints them."""
+    m = result.metrics
+    n = len(m.steady_rms_error)
     lines = [f"{'metric':<20}" + "".join(f"{'joint ' + str(j + 1):>12}" for j in range(n))]
     for key, unit in (("rms_error", "rad"), ("max_error", "rad"), ("steady_rms_error", "rad"),
                       ("steady_max_error", "rad"), ("peak_torque", "N m")):
-        lines.append(f"{key + ' [' + unit + ']':<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
-    if "theta_min" in metrics:  # the fuzzy controller's parameters
-        lines.append(f"theta range [N m]   {metrics['theta_min']:.4g} .. {metrics['theta_max']:.4g}"
-                     f"   (torque bound S = {metrics['torque_bound']:.4g} N m)")
-    if "joint_torque_bound" in metrics:  # the controller's own budget per joint, and the share of the window at it
-        lines.append(f"{'budget [N m]':<20}" + "".join(f"{v:12.4g}" for v in metrics["joint_torque_bound"]))
+        lines.append(f"{key + ' [' + unit + ']':<20}" + "".join(f"{v:12.4g}" for v in getattr(m, key)))
+    if m.theta is not None:  # the fuzzy controller's parameters
+        lines.append(f"theta range [N m]   {m.theta.theta_min:.4g} .. {m.theta.theta_max:.4g}"
+                     f"   (torque bound S = {m.torque_bound:.4g} N m)")
+    if m.joint_torque_bound is not None:  # the controller's own budget per joint, and the share of the window at it
+        lines.append(f"{'budget [N m]':<20}" + "".join(f"{v:12.4g}" for v in m.joint_torque_bound))
         lines.append(f"{'at budget [%]':<20}" + "".join(f"{100 * v:12.0f}" if math.isfinite(v) else f"{'-':>12}"
-                                                        for v in metrics.get("time_at_bound", [])))
-    if "chatter_share" in metrics:  # the smoothness of the torque the plant receives, over the steady window
-        label = f"above {metrics['chatter_cutoff']:g} Hz [%]"
-        lines.append(f"{label:<20}" + "".join(f"{100 * v:12.1f}" for v in metrics["chatter_share"]))
+                                                        for v in m.time_at_bound or []))
+    if m.smoothness is not None:  # the smoothness of the torque the plant receives, over the steady window
+        smooth = m.smoothness
+        label = f"above {smooth.chatter_cutoff:g} Hz [%]"
+        lines.append(f"{label:<20}" + "".join(f"{100 * v:12.1f}" for v in smooth.chatter_share))
         for key, label in (("max_torque_rate", "max rate [N m/s]"), ("torque_tv_per_s", "TV [N m/s]")):
-            lines.append(f"{label:<20}" + "".join(f"{v:12.4g}" for v in metrics[key]))
-    lines.append(f"wall time {metrics['wall_time_s']:.2f} s, real-time factor {metrics['real_time_factor']:.1f}, "
-                 f"{metrics['integrator']['num_steps_taken']} steps")
-    warnings = metrics.get("warnings", [])
-    lines.append(f"status: {metrics['status']}" + (f", {len(warnings)} warning(s):" if warnings else ""))
-    lines += [f"  warning: {w}" for w in warnings]
+            lines.append(f"{label:<20}" + "".join(f"{v:12.4g}" for v in getattr(smooth, key)))
+    lines.append(f"wall time {result.wall_time_s:.2f} s, real-time factor {m.real_time_factor:.1f}, "
+                 f"{m.integrator['num_steps_taken']} steps")
+    lines.append(f"status: {result.status}" + (f", {len(m.warnings)} warning(s):" if m.warnings else ""))
+    lines += [f"  warning: {w}" for w in m.warnings]
     return "\n".join(lines)

@@ -51,11 +51,10 @@ def _cmd_run(args) -> int:
     result = simulate(scenario, wall_budget=args.timeout, progress=print_progress, progress_every=3.0)
     folder = save_run_with_pages(result, args.out)  # the data (results), then its pages
     if not result.ok:
-        m = result.metrics
-        print(f"afofc: run {m['status']}: {m['message']}; likely cause: {likely_causes(scenario)}; "
+        print(f"afofc: run {result.status}: {result.message}; likely cause: {likely_causes(scenario)}; "
               f"partial log in {folder}/", file=sys.stderr)
         return 1
-    print(metrics_table(result.metrics))
+    print(metrics_table(result))
     print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png, torque.png)")
     return 0
 

@@ -105,7 +105,7 @@ def _cmd_compare(args) -> int:
         cases, not_applicable = compare_cases(apply_overrides(base, spec.set), spec)  # each case checked
         return would_run(f"{len(cases)} runs into {args.out}/ ({len(not_applicable)} pairs cannot apply: rows n/a)",
                           [case.run for case in cases]
-                          + [f"n/a: {r.controller} | {r.condition}: {r.metrics['message']}" for r in not_applicable])
+                          + [f"n/a: {r.controller} | {r.condition}: {r.outcome.message}" for r in not_applicable])
     require_writable(args.out)
     run_compare(base, spec, args.out, workers=args.workers, scheduler=args.scheduler, progress=Progress(),
                 run_timeout=args.run_timeout)

@@ -54,7 +54,7 @@ def plot_tracking(result, path) -> Path:
         ax.plot(a["t"], a["q_desired"][:, j], "k--", lw=1.2, label="desired")
         ax.plot(a["t"], a["q"][:, j], "b-", lw=1.2, label="actual")
         ax.set_ylabel(f"q{j + 1} [rad]")
-        ax.set_title(f"joint {j + 1}: steady RMS error {result.metrics['steady_rms_error'][j]:.3g} rad")
+        ax.set_title(f"joint {j + 1}: steady RMS error {result.metrics.steady_rms_error[j]:.3g} rad")
         ax.legend(loc="lower left", fontsize=8)
         ax.grid(alpha=0.3)
         torque_ax.plot(a["t"], a["tau"][:, j], "r-", lw=1.0)
@@ -116,20 +116,19 @@ def plot_compare_chart(rows, path) -> Path:
     """Grouped bars: worst-joint steady RMS error per controller (bars) and condition (groups), log scale."""
     import numpy as np
 
-    from afofc_drake.simulation.status import RunStatus
 
     controllers = list(dict.fromkeys(r.controller for r in rows))
     conditions = list(dict.fromkeys(r.condition for r in rows))
-    cell = {(r.controller, r.condition): r.metrics for r in rows}
+    cell = {(r.controller, r.condition): r.outcome for r in rows}
     fig, ax = _subplots(figsize=(max(8.0, 1.6 * len(conditions)), 5))
     width = 0.8 / len(controllers)
     x = np.arange(len(conditions))
     for i, k in enumerate(controllers):
         values = []
         for c in conditions:
-            m = cell[(k, c)]
-            rms = m.get("steady_rms_error", [np.nan])
-            values.append(max(rms) if m.get("status") == RunStatus.OK else np.nan)
+            outcome = cell[(k, c)]
+            rms = outcome.metrics.steady_rms_error or [np.nan]
+            values.append(max(rms) if outcome.ok else np.nan)
         values = np.maximum(np.array(values, dtype=float), 1e-12)  # an exact cancellation (0) shows at the floor
         ax.bar(x + (i - (len(controllers) - 1) / 2) * width, values, width, label=k)
     ax.set_yscale("log")
@@ -221,7 +220,7 @@ def plot_torque_smoothness(result, path) -> Path:
     t, tau = t[steady], tau[steady]
     n = tau.shape[1]
     cutoff = result.scenario.smoothness.cutoff
-    share = result.metrics.get("chatter_share", [float("nan")] * n)
+    share = result.metrics.joint("chatter_share", n)
     fig, joints, _ = _joint_grid(n, 2, 2.8, sharex="row")
     zoom = t >= (t[-1] - 1.0 if t.size else 0.0)
     f = np.fft.rfftfreq(t.size, period)[1:]
@@ -248,7 +247,7 @@ def plot_frame_path(result, path) -> Path:
     [m], and the position error |p - p_target| [mm] against time."""
     import numpy as np
 
-    a, m = result.arrays, result.metrics
+    a, task = result.arrays, result.metrics.task_space
     fig, (top, side, error) = _subplots(1, 3, figsize=(15, 4.4))
     for ax, (i, k) in ((top, (0, 1)), (side, (0, 2))):
         ax.plot(a["frame_target"][:, i], a["frame_target"][:, k], "k--", lw=1.2, label="target")
@@ -264,9 +263,9 @@ def plot_frame_path(result, path) -> Path:
     error.axvline(result.scenario.steady_start, color="k", lw=0.8, ls=":")
     error.set_xlabel("t [s]")
     error.set_ylabel("position error [mm]")
-    error.set_title(f"steady RMS {1e3 * m['frame_error_steady_rms']:.3g} mm, max "
-                    f"{1e3 * m['frame_error_steady_max']:.3g} mm", fontsize=9)
+    error.set_title(f"steady RMS {1e3 * task.frame_error_steady_rms:.3g} mm, max "
+                    f"{1e3 * task.frame_error_steady_max:.3g} mm", fontsize=9)
     error.grid(alpha=0.3)
-    fig.suptitle(f"{result.scenario.description or 'afofc run'}: {m.get('frame', 'frame')} against its target path",
+    fig.suptitle(f"{result.scenario.description or 'afofc run'}: {task.frame} against its target path",
                  fontsize=10)
     return _save(fig, path)

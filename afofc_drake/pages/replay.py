@@ -142,7 +142,7 @@ def replay_html(plant_config, t, q, q_desired, saved_urdf: Path | None = None, t
 
 
 def write_replay(result, path, saved_urdf: Path | None = None) -> Path:
-    """Write the replay page of a RunResult to ``path`` (atomically); ``saved_urdf``: see ``replay_html``."""
+    """Write the replay page of a Outcome to ``path`` (atomically); ``saved_urdf``: see ``replay_html``."""
     a = result.arrays
     path = Path(path)
     write_text_atomic(path, replay_html(result.scenario.plant, a["t"], a["q"], a["q_desired"], saved_urdf,

@@ -3,6 +3,7 @@ reproduction's index.html. Figures and the replay are files beside the page, lin
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import json
 from pathlib import Path
@@ -10,6 +11,7 @@ from pathlib import Path
 from afofc_drake.diagrams.controllers import controller_name
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import dump_scenario
+from afofc_drake.simulation import Metrics, Outcome
 from afofc_drake.simulation.status import RunStatus
 
 STYLE = """
@@ -41,52 +43,55 @@ def table(head: list[str], rows: list[list]) -> str:
     return "\n".join(out) + "</table>"
 
 
-def metrics_table(metrics: dict) -> str:
-    n = len(metrics.get("max_error", []))
+def metrics_table(metrics: Metrics) -> str:
+    n = len(metrics.max_error or [])
     rows = []
     for key, unit in (("rms_error", "rad"), ("max_error", "rad"), ("steady_rms_error", "rad"),
                       ("steady_max_error", "rad"), ("peak_torque", "N m"), ("peak_applied_torque", "N m")):
-        if key in metrics:
-            rows.append([f"{key} [{unit}]", *[float(v) for v in metrics[key]]])
+        values = getattr(metrics, key)
+        if values is not None:
+            rows.append([f"{key} [{unit}]", *[float(v) for v in values]])
     return table(["metric", *[f"joint {j + 1}" for j in range(n)]], rows)
 
 
-def run_report(result, figures: list[str], replay: str | None) -> str:
+def run_report(result: Outcome, figures: list[str], replay: str | None) -> str:
     """report.html of one run folder (the files named in ``figures`` and ``replay`` sit beside it)."""
-    m, s = result.metrics, result.scenario
-    status = m.get("status", RunStatus.OK)
+    m, s, status = result.metrics, result.scenario, result.status
     parts = [(f"<p>{html.escape(s.description or 'afofc run')}: {html.escape(str(s.plant))}, controller "
              f"<b>{html.escape(controller_name(s.controller))}</b>, {html.escape(s.feedback)} feedback, {s.duration:g} s simulated.</p>"),
              f"<p class=\"status-{html.escape(status)}\">status: {html.escape(status)}"
-             + (f": {html.escape(m.get('message', ''))}" if status != RunStatus.OK else "") + "</p>",
-             *[f"<p class=\"status-warning\">warning: {html.escape(w)}</p>" for w in m.get("warnings", [])],
+             + (f": {html.escape(result.message)}" if status != RunStatus.OK else "") + "</p>",
+             *[f"<p class=\"status-warning\">warning: {html.escape(w)}</p>" for w in m.warnings],
              "<h2>Metrics</h2>", f"<p>steady = t &ge; {s.steady_start:g} s.</p>", metrics_table(m)]
-    if "joint_torque_bound" in m:
-        n = len(m["joint_torque_bound"])
+    if m.joint_torque_bound is not None:
+        n = len(m.joint_torque_bound)
         parts += ["<h3>Limits, per joint</h3>", table(["limit", *[f"joint {j + 1}" for j in range(n)]], [
-            ["the controller's budget [N m]", *[float(v) for v in m["joint_torque_bound"]]],
-            ["peak |tau| [N m]", *[float(v) for v in m.get("peak_torque", [])]],
-            ["steady window at the budget [%]", *[100 * float(v) for v in m.get("time_at_bound", [])]],
-            ["the file's effort limit [N m]", *[float(v) for v in m.get("effort_limits", [])]]])]
-    if "chatter_share" in m:
-        n = len(m["chatter_share"])
+            ["the controller's budget [N m]", *[float(v) for v in m.joint_torque_bound]],
+            ["peak |tau| [N m]", *[float(v) for v in m.peak_torque or []]],
+            ["steady window at the budget [%]", *[100 * float(v) for v in m.time_at_bound or []]],
+            ["the file's effort limit [N m]", *[float(v) for v in m.effort_limits or []]]])]
+    if m.smoothness is not None:
+        smooth = m.smoothness
+        n = len(smooth.chatter_share)
         parts += [("<h3>Smoothness of the torque the plant receives, per joint</h3>"
-                   f"<p>Over the steady window, sampled every {1000 * m['torque_sample_period']:g} ms (the control tick "
-                   "of a sampled loop, the log period of a continuous one); the mean removed. A share above "
+                   f"<p>Over the steady window, sampled every {1000 * smooth.torque_sample_period:g} ms (the control "
+                   "tick of a sampled loop, the log period of a continuous one); the mean removed. A share above "
                    f"{100 * s.smoothness.warn_share:g} % is chatter (a warning above).</p>"),
                   table(["metric", *[f"joint {j + 1}" for j in range(n)]], [
-                      [f"power above {m.get('chatter_cutoff', s.smoothness.cutoff):g} Hz [%]",
-                       *[100 * float(v) for v in m["chatter_share"]]],
-                      ["largest torque rate [N m/s]", *[float(v) for v in m["max_torque_rate"]]],
-                      ["total variation per second [N m/s]", *[float(v) for v in m["torque_tv_per_s"]]]])]
-    extra = [(k, m[k]) for k in ("torque_bound", "theta_min", "theta_max", "theta_s_final", "wall_time_s",
-                                 "real_time_factor", "t_end", "frame_error_rms", "frame_error_steady_rms",
-                                 "frame_error_steady_max", "ik_residual_max") if k in m]
+                      [f"power above {smooth.chatter_cutoff:g} Hz [%]", *[100 * float(v) for v in smooth.chatter_share]],
+                      ["largest torque rate [N m/s]", *[float(v) for v in smooth.max_torque_rate]],
+                      ["total variation per second [N m/s]", *[float(v) for v in smooth.torque_tv_per_s]]])]
+    task = m.task_space
+    scalars = {"torque_bound": m.torque_bound, **(dataclasses.asdict(m.theta) if m.theta else {}),
+               "wall_time_s": result.wall_time_s, "real_time_factor": m.real_time_factor, "t_end": m.t_end,
+               **({k: getattr(task, k) for k in ("frame_error_rms", "frame_error_steady_rms", "frame_error_steady_max",
+                                                 "ik_residual_max")} if task else {})}
+    extra = [(k, v) for k, v in scalars.items() if v is not None]
     parts.append(table(["quantity", "value"], [[k, float(v)] for k, v in extra]))
-    if "integrator" in m:
-        parts.append(f"<pre>integrator: {html.escape(json.dumps(m['integrator']))}</pre>")
-    if "timing" in m:  # afofc arm / afofc control: the loop over LCM
-        parts.append(f"<h3>Timing</h3><pre>{html.escape(json.dumps(m['timing'], indent=1))}</pre>")
+    if m.integrator is not None:
+        parts.append(f"<pre>integrator: {html.escape(json.dumps(m.integrator))}</pre>")
+    if "timing" in m.extra:  # afofc arm / afofc control: the loop over LCM
+        parts.append(f"<h3>Timing</h3><pre>{html.escape(json.dumps(m.extra['timing'], indent=1))}</pre>")
     parts.append("<h2>Figures</h2>")
     parts += [f"<img src=\"{html.escape(f)}\" alt=\"{html.escape(f)}\">" for f in figures]
     if replay:

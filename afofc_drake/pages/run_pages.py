@@ -17,10 +17,10 @@ from afofc_drake.results.files import (
     TRACKING_FIGURE,
 )
 from afofc_drake.results.folder import write_result_files
-from afofc_drake.simulation import RunResult
+from afofc_drake.simulation import Outcome
 
 
-def write_run_pages(result: RunResult, folder, replay: bool = True) -> Path:
+def write_run_pages(result: Outcome, folder, replay: bool = True) -> Path:
     """Write tracking.png, errors.png, torque.png (where the run reached its steady window), (a task-space run)
     frame_path.png, (``replay``) replay.html and report.html into ``folder``, which ``results.save_result`` wrote.
     A run that failed at once has nothing to draw: its report alone."""
@@ -30,7 +30,7 @@ def write_run_pages(result: RunResult, folder, replay: bool = True) -> Path:
         plot_tracking(result, folder / TRACKING_FIGURE)
         plot_errors(result, folder / ERRORS_FIGURE)
         figures = [TRACKING_FIGURE, ERRORS_FIGURE]
-        if result.metrics.get("t_end", 0.0) > result.scenario.steady_start:  # a steady window to look at
+        if (result.metrics.t_end or 0.0) > result.scenario.steady_start:  # a steady window to look at
             plot_torque_smoothness(result, folder / TORQUE_FIGURE)
             figures.append(TORQUE_FIGURE)
         if "frame_position" in result.arrays:  # a task-space run
@@ -40,7 +40,7 @@ def write_run_pages(result: RunResult, folder, replay: bool = True) -> Path:
     return write_page(folder / REPORT_FILE, run_report(result, figures, replay_file))
 
 
-def save_run_with_pages(result: RunResult, folder, replay: bool = True) -> Path:
+def save_run_with_pages(result: Outcome, folder, replay: bool = True) -> Path:
     """The complete folder that ``afofc run`` writes: the data (``results``), then the pages, renamed into place
     together, so that a failure in either leaves no folder, or the old one as it was."""
     with AtomicFolder(folder) as tmp:

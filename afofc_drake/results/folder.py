@@ -1,6 +1,6 @@
 """A run's folder: ``save_result`` writes log.npz, metrics.json, scenario.yaml (and a URDF arm's text, arm.urdf, and
 a file-based reference's CSV, reference.csv)
-atomically; ``load_result`` reads them back into the same ``RunResult``, on any machine that has the folder."""
+atomically; ``load_result`` reads them back into the same ``Outcome``, on any machine that has the folder."""
 
 from __future__ import annotations
 
@@ -15,14 +15,14 @@ from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, REFERENCE_FILE, SCENARIO_FILE
 from afofc_drake.scenario import dump_scenario, scenario_from_yaml_text, trust_scenario
-from afofc_drake.simulation import RunResult
+from afofc_drake.simulation import Outcome
 from afofc_drake.validation import InputError
 
 
-def write_result_files(result: RunResult, folder: Path) -> None:
+def write_result_files(result: Outcome, folder: Path) -> None:
     """The data files into an existing (temporary) ``folder``; ``save_result`` is the atomic form."""
     np.savez(folder / LOG_FILE, **result.arrays)
-    (folder / METRICS_FILE).write_text(json.dumps(result.metrics, indent=2) + "\n")
+    (folder / METRICS_FILE).write_text(json.dumps(result.to_dict(), indent=2) + "\n")
     scenario = result.scenario
     reference_file = getattr(scenario.reference, "file", "")
     if reference_file:  # the task's CSV as the run read it, named by the folder's scenario.yaml
@@ -34,14 +34,14 @@ def write_result_files(result: RunResult, folder: Path) -> None:
         (folder / ARM_FILE).write_text(prepare_urdf(plant.file, tuple(plant.joints)).visual_text)
 
 
-def save_result(result: RunResult, folder) -> Path:
+def save_result(result: Outcome, folder) -> Path:
     """Write the run's data into ``folder``, replacing it whole: a failure leaves the old folder as it was."""
     with AtomicFolder(folder) as tmp:
         write_result_files(result, tmp)
     return Path(folder)
 
 
-def load_result(folder) -> RunResult:
+def load_result(folder) -> Outcome:
     """Reload what ``save_result`` wrote."""
     folder = Path(folder)
     for name in (LOG_FILE, METRICS_FILE, SCENARIO_FILE):
@@ -55,4 +55,4 @@ def load_result(folder) -> RunResult:
     if getattr(scenario.reference, "file", "") == REFERENCE_FILE:  # the folder's copy, wherever the folder is
         reference = dataclasses.replace(scenario.reference, file=str(folder / REFERENCE_FILE))
         scenario = trust_scenario(dataclasses.replace(scenario, reference=reference))
-    return RunResult(scenario, arrays, metrics)
+    return Outcome.from_dict(metrics, scenario, arrays)

@@ -25,7 +25,7 @@ from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.lcm_common import tick_of
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
-from afofc_drake.simulation.run import RunResult
+from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
 
@@ -202,7 +202,7 @@ class ArmProcess:
             "tick_overruns": self.overruns,
         }
 
-    def result(self, pace: str) -> RunResult:
+    def result(self, pace: str) -> Outcome:
         arrays = collect_arrays(self.loop, self.context)
         metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
         t_end = self.k * self.h
@@ -223,7 +223,7 @@ class ArmProcess:
                                         self.scenario.smoothness.cutoff, self.scenario.smoothness.warn_share)
             metrics["warnings"] += smooth.pop("warnings")
             metrics.update(smooth)
-        return RunResult(self.scenario, arrays, metrics)
+        return Outcome.from_dict(metrics, self.scenario, arrays)
 
 
 def _sleep_until(wall: float) -> None:
@@ -233,7 +233,7 @@ def _sleep_until(wall: float) -> None:
 
 
 def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: float = 30.0,
-            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04) -> RunResult:
+            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04) -> Outcome:
     """Run the arm to ``scenario.duration`` (or a fault). ``lockstep``: each tick waits for its own command (up to
     ``lockstep_wait`` [s] of wall time, after which it goes on with the latest, and the watchdog counts); ``realtime``:
     tick k starts at wall time k h, and its command must come within the tick. ``watch(q, q_desired)`` (a live view)

@@ -20,7 +20,7 @@ from afofc_drake.loop.controller import ControllerLoop, make_controller_diagram
 from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.lcm_common import percentiles_us, tick_of
 from afofc_drake.simulation.metrics import compute_metrics
-from afofc_drake.simulation.run import RunResult
+from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.validation import InputError
 
@@ -123,7 +123,7 @@ class ControllerProcess:
                 "missed_share": self.skipped / (answered + self.skipped) if answered else 0.0,
                 "ignored_statuses": dict(self.ignored)}
 
-    def result(self, status: str, message: str, wall: float) -> RunResult:
+    def result(self, status: str, message: str, wall: float) -> Outcome:
         n = self.loop.num_joints
         log = self.loop.logger.FindLog(self.context)
         data = {name: log.data()[rows].T for name, rows in self.loop.logged_rows.items()}
@@ -154,7 +154,7 @@ class ControllerProcess:
             "real_time_factor": t_end / wall if wall else float("nan"),
             "integrator": {"num_steps_taken": self.tick or 0}, "timing": self.timing(),
         })
-        return RunResult(self.scenario, arrays, metrics)
+        return Outcome.from_dict(metrics, self.scenario, arrays)
 
     def handle(self, timeout_s: float) -> None:
         self.lcm.HandleSubscriptions(max(0, int(timeout_s * 1000)))
@@ -167,7 +167,7 @@ class ControllerProcess:
 
 
 def run_control(scenario: Scenario, lcm, url: str = "", first_status_timeout: float = 10.0,
-                status_timeout: float = 0.5, hold_off: float = 0.0, log=None) -> RunResult:
+                status_timeout: float = 0.5, hold_off: float = 0.0, log=None) -> Outcome:
     """Answer statuses until the scenario's end. No first status within ``first_status_timeout`` [s]: ``NoStatus``
     (what to check); the status stopping for ``status_timeout`` [s]: a result with status "stopped". Ctrl-C: a
     result with status "interrupted". ``hold_off`` [s]: answer no status for this long after the first (the iiwa

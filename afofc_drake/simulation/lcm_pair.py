@@ -8,11 +8,11 @@ from pydrake.lcm import DrakeLcm
 from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.arm_process import ArmProcess
 from afofc_drake.simulation.control_process import ControllerProcess
-from afofc_drake.simulation.run import RunResult
+from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.status import RunStatus
 
 
-def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[RunResult, RunResult]:
+def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[Outcome, Outcome]:
     """(the arm's result, the controller's result) of ``scenario`` run to its end, tick by tick: the arm publishes
     its status, the controller answers, the arm applies the answer and steps."""
     lcm = DrakeLcm("memq://")

@@ -1,4 +1,4 @@
-"""Run a closed loop with Drake's Simulator: a scenario in, a ``RunResult`` (arrays and metrics) out.
+"""Run a closed loop with Drake's Simulator: a scenario in, an ``Outcome`` (status, metrics, arrays) out.
 
 Knows nothing of fuzzy logic (it reads the loggers the diagram builder returns), nor of files or
 pages: ``afofc_drake.results`` saves a result, ``afofc_drake.pages`` draws it.
@@ -6,7 +6,6 @@ pages: ``afofc_drake.results`` saves a result, ``afofc_drake.pages`` draws it.
 
 from __future__ import annotations
 
-import dataclasses
 import time
 
 import numpy as np
@@ -15,33 +14,14 @@ from pydrake.systems.analysis import Simulator
 
 from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
-from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_from_yaml_text
+from afofc_drake.scenario import Scenario, likely_causes
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
+from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.simulation.task_metrics import add_task_space_arrays, task_space_metrics
-
-
-@dataclasses.dataclass
-class RunResult:
-    scenario: Scenario
-    arrays: dict[str, np.ndarray]  # see ARRAY_DOC
-    metrics: dict  # see compute_metrics and simulate ("status", "message", ...)
-
-    @property
-    def ok(self) -> bool:
-        return self.metrics.get("status") == RunStatus.OK  # a result without a status is no finished run
-
-    # Pickled through the scenario's YAML (Drake's SimulatorConfig does not pickle), so a result can
-    # travel from a sweep worker to the client.
-    def __getstate__(self):
-        return {"scenario": dump_scenario(self.scenario), "arrays": self.arrays, "metrics": self.metrics}
-
-    def __setstate__(self, state):
-        self.scenario = scenario_from_yaml_text(state["scenario"], trusted=True)  # checked where it ran
-        self.arrays, self.metrics = state["arrays"], state["metrics"]
 
 
 def add_payload(loop, context, payload) -> None:
@@ -60,25 +40,25 @@ def add_payload(loop, context, payload) -> None:
 
 def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None = None, progress=None,
              progress_every: float = 2.0, period_check: PeriodCheck | None = None,
-             steady_bound: SteadyBound | None = None) -> RunResult:
+             steady_bound: SteadyBound | None = None) -> Outcome:
     """Run a loop for its scenario's ``duration`` and return logged arrays plus metrics.
 
     ``scenario_or_loop`` is a scenario (its loop is built here, ``loop.make_closed_loop_diagram``, which checks
     it once) or a ``ClosedLoop`` built and perhaps changed by the caller: its diagram runs as it is, with the
     settings (duration, integrator, seed, payload) of the scenario it was built from.
 
-    A run that fails is returned, not raised: ``metrics["status"]`` is "ok", "failed" (Drake's
+    A run that fails is returned, not raised: the outcome's ``status`` is "ok", "failed" (Drake's
     integrator gave up, a non-finite value, or a plant state beyond ``DIVERGENCE_BOUND_Q`` /
     ``DIVERGENCE_BOUND_V``, or any exception while stepping) or "timeout" (``wall_budget`` [s] of
-    wall-clock exceeded), ``metrics["message"]`` says when and why, and the arrays hold the logs up
+    wall-clock exceeded), its ``message`` says when and why, and the arrays hold the logs up
     to the time reached. ``progress(report)`` is called with a ``ProgressReport`` (time reached, wall
     time, mean step, and whether the step has collapsed) every ``progress_every`` s of wall time.
     ``period_check`` (``monitor.PeriodCheck``) looks at the run after each reference period and may stop it
     ("pruned": a tuner's hopeless trial), and ``steady_bound`` (``monitor.SteadyBound``) stops it ("pruned") once its
-    steady RMS error is sure to end above a threshold, with that bound in ``metrics["steady_rms_lower_bound"]``;
+    steady RMS error is sure to end above a threshold, with that bound in ``metrics.steady_rms_lower_bound``;
     like the rest of the monitor they add no step boundary.
     The metrics include the torque's smoothness (``metrics.smoothness_metrics`` on ``torque_samples``: every tick
-    of a sampled loop), and ``metrics["warnings"]`` names each joint that chatters.
+    of a sampled loop), and ``metrics.warnings`` names each joint that chatters.
     Bad input still raises InputError, before anything is built.
     """
     if isinstance(scenario_or_loop, ClosedLoop):
@@ -134,7 +114,7 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
                                 scenario.smoothness.cutoff, scenario.smoothness.warn_share)
     metrics["warnings"] += smooth.pop("warnings")
     metrics.update(smooth)
-    return RunResult(scenario, arrays, metrics)
+    return Outcome.from_dict(metrics, scenario, arrays)
 
 
 def torque_samples(arrays: dict[str, np.ndarray], scenario: Scenario) -> tuple[np.ndarray, np.ndarray, float]:

@@ -9,9 +9,7 @@ unless given (``engine.wall_budget``), so that the comparison always ends, and a
 everywhere is not cut short for it; a run stopped at its budget reads "over budget" in the table, not a failure.
 """
 
-import csv
 import dataclasses
-import io
 import itertools
 import math
 from pathlib import Path
@@ -36,12 +34,13 @@ from afofc_drake.results.files import (
     RUNS_DIR,
 )
 from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
-from afofc_drake.simulation import RunStatus
+from afofc_drake.simulation import Metrics, Outcome, RunStatus
+from afofc_drake.simulation.outcome import Smoothness, ThetaRange
 from afofc_drake.studies.conditions import check_conditions, check_override, sized_overrides
 from afofc_drake.studies.engine import Case, engine, outcome_of, run_cases, submit, wall_budget
 from afofc_drake.studies.folder import claim_folder, content_hash
 from afofc_drake.studies.progress import Progress
-from afofc_drake.studies.rows import RowFile, joint_values
+from afofc_drake.studies.rows import Column, RowFile, float_repr, per_joint, same, table_text
 from afofc_drake.studies.spec import load_spec
 from afofc_drake.validation import InputError
 
@@ -91,12 +90,12 @@ def default_spec(base: Scenario) -> Path:
 class CompareRow:
     controller: str
     condition: str
-    metrics: dict  # the run's metrics (status, message, steady_rms_error, ...)
+    outcome: Outcome  # the run's (as its compare.csv row holds it: status, message, the table's figures)
 
 
 @dataclasses.dataclass
 class CompareTraces:
-    """The runs that come back whole, for the figures: controller -> RunResult."""
+    """The runs that come back whole, for the figures: controller -> Outcome."""
 
     nominal: dict = dataclasses.field(default_factory=dict)
     payload: dict = dataclasses.field(default_factory=dict)  # the payload condition's runs, if the spec has one
@@ -112,7 +111,7 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
             overrides = sized_overrides(base, spec.controllers[controller] + spec.conditions[condition])
             scenario = validate_scenario(apply_overrides(base, overrides))
         except InputError as err:
-            rows.append(CompareRow(controller, condition, {"status": NOT_APPLICABLE, "message": str(err)}))
+            rows.append(CompareRow(controller, condition, Outcome(None, NOT_APPLICABLE, str(err))))
             continue
         cases.append(Case(f"{controller} | {condition}", values, scenario))
     return cases, rows
@@ -126,31 +125,35 @@ KEYS = (("steady_rms", "steady_rms_error"), ("steady_max", "steady_max_error"), 
 SCALARS = ("theta_min", "theta_max")  # [N m] the fuzzy controller's parameters (NaN for the others)
 
 
-def csv_columns(num_joints: int) -> list[str]:
-    return ["run", "controller", "condition", "status", *[f"{name}_q{j + 1}" for name, _ in KEYS
-                                                           for j in range(num_joints)], *SCALARS, "wall_time_s",
-            "message"]
+def csv_columns(num_joints: int) -> list[Column]:
+    """compare.csv's table: the pair, the status, the per-joint figures (``KEYS``), the fuzzy law's theta range,
+    the wall time and the message."""
+    six = "{:.6g}".format
+    return [*same("run", "controller", "condition", "status"),
+            *[column for name, key in KEYS for column in per_joint(name, key, num_joints, six)],
+            *[Column(key, key, float_repr) for key in SCALARS], Column("wall_time_s", "wall_time_s", "{:.3g}".format),
+            *same("message")]
 
 
-def make_row(run: str, controller: str, condition: str, metrics: dict, num_joints: int) -> dict:
-    row = {"run": run, "controller": controller, "condition": condition, "status": metrics.get("status", RunStatus.FAILED)}
-    for name, key in KEYS:
-        for j, value in enumerate(joint_values(metrics, key, num_joints)):
-            row[f"{name}_q{j + 1}"] = f"{value:.6g}"
-    for key in SCALARS:
-        row[key] = repr(float(metrics.get(key, float("nan"))))
-    row["wall_time_s"] = f"{float(metrics.get('wall_time_s', float('nan'))):.3g}"
-    row["message"] = metrics.get("message", "")
-    return row
+def row_values(run: str, controller: str, condition: str, outcome: Outcome, num_joints: int) -> dict:
+    """A pair's flat row: its names, then its outcome's (``Outcome.row``)."""
+    return {"run": run, "controller": controller, "condition": condition, **outcome.row(num_joints)}
 
 
-def row_metrics(row: dict, num_joints: int) -> dict:
-    """The metrics a row of compare.csv holds (what the table and the chart read)."""
-    metrics = {"status": row["status"], "message": row.get("message", ""), "wall_time_s": float(row["wall_time_s"])}
-    for name, key in KEYS:  # a column a row of an older file lacks is no figure
-        metrics[key] = [float(row.get(f"{name}_q{j + 1}") or "nan") for j in range(num_joints)]
-    metrics.update({key: float(row[key]) for key in SCALARS if math.isfinite(float(row.get(key) or "nan"))})
-    return metrics
+def row_outcome(row: dict, num_joints: int) -> Outcome:
+    """The outcome a row of compare.csv holds (what the table and the chart read); a column a row of an older file
+    lacks is no figure."""
+    def joints(name):
+        return [float(row.get(f"{name}_q{j + 1}") or "nan") for j in range(num_joints)]
+
+    figures = {key: joints(name) for name, key in KEYS}
+    smoothness = Smoothness(figures.pop("chatter_share"), figures.pop("max_torque_rate"),
+                            figures.pop("torque_tv_per_s"), math.nan, math.nan)
+    theta = [float(row.get(key) or "nan") for key in SCALARS]
+    metrics = Metrics(**figures, smoothness=smoothness,
+                      theta=ThetaRange(*theta, math.nan) if all(math.isfinite(v) for v in theta) else None)
+    return Outcome(None, RunStatus(row["status"]), row.get("message", ""), metrics,
+                   wall_time_s=float(row["wall_time_s"]))
 
 
 def _traced(case: Case) -> bool:
@@ -181,22 +184,22 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
     order = list(itertools.product(spec.controllers, spec.conditions))
     slug = {f"{a} | {b}": f"{i:03d}" for i, (a, b) in enumerate(order)}
     digest = content_hash([dump_scenario(base)] + [part for case in cases for part in (case.run, dump_scenario(
-        case.scenario))] + [f"{r.controller} | {r.condition}: {r.metrics['message']}" for r in not_applicable])
+        case.scenario))] + [f"{r.controller} | {r.condition}: {r.outcome.message}" for r in not_applicable])
     claim_folder(folder, COMPARE_SPEC, digest, yaml_dump_typed(spec), "comparison")
     rows = RowFile(folder / COMPARE_CSV, csv_columns(n))
     for r in not_applicable:
         if f"{r.controller} | {r.condition}" not in rows.done:
-            rows.append(make_row(f"{r.controller} | {r.condition}", r.controller, r.condition, r.metrics, n))
+            rows.append(row_values(f"{r.controller} | {r.condition}", r.controller, r.condition, r.outcome, n))
     todo = [case for case in cases if case.run not in rows.done]
     if progress:
         progress.start(len(cases), len(cases) - len(todo))
 
-    def on_done(case, outcome):
-        if outcome["result"] is not None:
-            save_result(outcome["result"], folder / RUNS_DIR / slug[case.run])
-        rows.append(make_row(case.run, case.values["controller"], case.values["condition"], outcome["metrics"], n))
+    def on_done(case: Case, outcome: Outcome) -> None:
+        if outcome.arrays:
+            save_result(outcome, folder / RUNS_DIR / slug[case.run])
+        rows.append(row_values(case.run, case.values["controller"], case.values["condition"], outcome, n))
         if progress:
-            progress.update(case.run, outcome["metrics"].get("status", RunStatus.FAILED))
+            progress.update(case.run, outcome.status)
 
     with engine(client, workers, scheduler, needed=bool(todo)) as running:
         budgets = {controller: run_timeout for controller in spec.controllers}
@@ -213,7 +216,7 @@ def run_compare(base: Scenario | None = None, spec: CompareSpec | None = None, f
         run_cases([c for c in todo if _traced(c)], on_done, running, budget_of, keep_result=True)
         run_cases([c for c in todo if not _traced(c)], on_done, running, budget_of)
     by_pair = {(r["controller"], r["condition"]): r for r in rows.rows}
-    all_rows = [CompareRow(a, b, row_metrics(by_pair[(a, b)], n)) for a, b in order]
+    all_rows = [CompareRow(a, b, row_outcome(by_pair[(a, b)], n)) for a, b in order]
     traces = CompareTraces()
     for case in cases:
         if _traced(case) and (folder / RUNS_DIR / slug[case.run]).is_dir():
@@ -234,10 +237,10 @@ def _budgets(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile,
     if same is not None:
         outcome = outcome_of(submit(client, same.scenario, None, _traced(same)))
         on_done(same, outcome)
-        wall = outcome["task_wall_s"]
+        wall = outcome.task_wall_s
     else:
         done = [r for r in rows.rows if r["status"] == RunStatus.OK and r["condition"] == "nominal"]
-        wall = outcome_of(submit(client, base))["task_wall_s"] if not done else min(float(r["wall_time_s"]) for r in done)
+        wall = outcome_of(submit(client, base)).task_wall_s if not done else min(float(r["wall_time_s"]) for r in done)
     base_budget = wall_budget(wall, spec.wall_budget_factor, spec.min_wall_budget)
     nominals = [case for case in todo if case.values["condition"] == "nominal" and case.run not in rows.done]
     run_cases(nominals, on_done, client, base_budget, keep_result=True)
@@ -250,33 +253,23 @@ def _budgets(spec: CompareSpec, base: Scenario, todo: list[Case], rows: RowFile,
 def compare_csv(rows: list["CompareRow"]) -> str:
     """Every row as CSV text, in the spec's order (compare.csv holds them in the order they finished)."""
     n = _num_joints(rows)
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, csv_columns(n), lineterminator="\n")
-    writer.writeheader()
-    for r in rows:
-        writer.writerow(make_row(f"{r.controller} | {r.condition}", r.controller, r.condition, r.metrics, n))
-    return buffer.getvalue()
+    return table_text(csv_columns(n), [row_values(f"{r.controller} | {r.condition}", r.controller, r.condition,
+                                                  r.outcome, n) for r in rows])
 
 
 def _num_joints(rows: list["CompareRow"]) -> int:
-    return max((len(r.metrics.get("steady_rms_error", [])) for r in rows), default=0) or 1
+    return max((len(r.outcome.metrics.steady_rms_error or []) for r in rows), default=0) or 1
 
 
-def _worst(metrics: dict) -> float:
-    values = list(metrics.get("steady_rms_error", [float("nan")]))
-    return max(values) if metrics.get("status") == RunStatus.OK and all(np.isfinite(values)) else float("inf")
+def _worst(outcome: Outcome) -> float:
+    values = outcome.metrics.steady_rms_error or [math.nan]
+    return max(values) if outcome.ok and all(np.isfinite(values)) else float("inf")
 
 
-def _worst_of(metrics: dict, key: str) -> float:
-    """The worst joint's ``metrics[key]``; NaN where the row has no such figure."""
-    values = [v for v in metrics.get(key, []) if math.isfinite(v)]
-    return max(values) if values else math.nan
-
-
-def chatters(metrics: dict, chatter_limit: float) -> bool:
+def chatters(metrics: Metrics, chatter_limit: float) -> bool:
     """Whether a cell's worst joint has more than ``chatter_limit`` of its steady torque power above the cut-off
     (a cell without the figure does not)."""
-    return _worst_of(metrics, "chatter_share") > chatter_limit
+    return metrics.worst("chatter_share") > chatter_limit
 
 
 def _rate(value: float) -> str:
@@ -291,11 +284,11 @@ def compare_table(rows: list[CompareRow], track_limit: float = math.inf, chatter
     (worst share at most ``chatter_limit``, else italic): where none does, none is bold."""
     controllers = list(dict.fromkeys(r.controller for r in rows))
     conditions = list(dict.fromkeys(r.condition for r in rows))
-    cell = {(r.controller, r.condition): r.metrics for r in rows}
+    cell = {(r.controller, r.condition): r.outcome for r in rows}
 
     def rank(k, c):
         m = cell[(k, c)]
-        return _worst(m) if not chatters(m, chatter_limit) else math.inf
+        return _worst(m) if not chatters(m.metrics, chatter_limit) else math.inf
 
     best = {c: min(controllers, key=lambda k: rank(k, c)) for c in conditions}
     best = {c: k for c, k in best.items() if rank(k, c) < track_limit}
@@ -312,16 +305,16 @@ def compare_table(rows: list[CompareRow], track_limit: float = math.inf, chatter
     for k in controllers:
         cells = []
         for c in conditions:
-            m = cell[(k, c)]
-            if m.get("status") != RunStatus.OK:
-                status = m.get("status", RunStatus.FAILED)
-                cells.append(OVER_BUDGET if status == RunStatus.TIMEOUT else str(status))
+            outcome = cell[(k, c)]
+            if not outcome.ok:
+                cells.append(OVER_BUDGET if outcome.status == RunStatus.TIMEOUT else str(outcome.status))
                 continue
-            share, tv = _worst_of(m, "chatter_share"), _worst_of(m, "torque_tv_per_s")
-            effort = f"{max(m['peak_applied_torque']):.3g}"
+            m = outcome.metrics
+            share, tv = m.worst("chatter_share"), m.worst("torque_tv_per_s")
+            effort = f"{max(m.peak_applied_torque):.3g}"
             if math.isfinite(share):
                 effort += f"; {100 * share:.0f} %; {_rate(tv)}"
-            text = f"{_worst(m):.2g} ({effort})"
+            text = f"{_worst(outcome):.2g} ({effort})"
             if best.get(c) == k:
                 text = f"**{text}**"
             elif chatters(m, chatter_limit):

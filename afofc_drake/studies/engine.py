@@ -18,7 +18,7 @@ import time
 from collections.abc import Callable
 
 from afofc_drake.scenario import Scenario, dump_scenario
-from afofc_drake.simulation.status import RunStatus
+from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.validation import InputError
 
 
@@ -65,8 +65,9 @@ def ask_study(queue_name: str, tag: str):
 
 
 def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
-             report_to: tuple[str, str, float] | None = None, stop_above: float | None = None) -> dict:
-    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status. With ``report_to``
+             report_to: tuple[str, str, float] | None = None, stop_above: float | None = None) -> Outcome:
+    """Run one scenario (given as YAML text) on a worker: its ``Outcome``, with its arrays when ``keep_result``
+    and the task's wall time. Never raises: a failure is a status. With ``report_to``
     (queue name, tag, window share) the run reports its running objective after each reference period, over that
     share of the period (``ask_study``, ``PeriodCheck``). With ``stop_above`` [rad] the run stops ("pruned") once its
     worst joint's steady RMS error is sure to end above it (``SteadyBound``)."""
@@ -82,12 +83,13 @@ def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
             queue_name, tag, window = report_to
             check = PeriodCheck(scenario.reference_period, ask_study(queue_name, tag), window)
         bound = None if stop_above is None else SteadyBound(stop_above)
-        result = simulate(scenario, wall_budget=run_timeout, period_check=check, steady_bound=bound)
-        out = {"metrics": result.metrics, "result": result if keep_result else None}
+        outcome = simulate(scenario, wall_budget=run_timeout, period_check=check, steady_bound=bound)
+        if not keep_result:
+            outcome = outcome.without_arrays()
     except Exception as err:  # noqa: BLE001 (any exception is a failed row, with its one-line message)
-        out = {"metrics": {"status": RunStatus.FAILED, "message": one_line(err)}, "result": None}
-    out["task_wall_s"] = time.perf_counter() - start
-    return out
+        outcome = Outcome.failed(one_line(err))
+    outcome.task_wall_s = time.perf_counter() - start
+    return outcome
 
 
 def wall_budget(wall: float, factor: float, minimum: float) -> float:
@@ -197,19 +199,18 @@ def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_re
                          pure=False, priority=priority)
 
 
-def outcome_of(future) -> dict:
-    """A finished task's outcome ({"metrics", "result", "task_wall_s"}); a worker that died (a crash, a kill) is a
-    failed outcome, not an exception. The future is released."""
+def outcome_of(future) -> Outcome:
+    """A finished task's ``Outcome``; a worker that died (a crash, a kill) is a failed outcome, not an exception.
+    The future is released."""
     try:
         outcome = future.result()
     except Exception as err:  # noqa: BLE001 (KilledWorker, a crash in the worker: a failed row)
-        outcome = {"metrics": {"status": RunStatus.FAILED, "message": one_line(err)}, "result": None,
-                   "task_wall_s": float("nan")}
+        outcome = Outcome.failed(one_line(err))
     future.release()
     return outcome
 
 
-def run_cases(cases: list[Case], on_done: Callable[[Case, dict], None], client,
+def run_cases(cases: list[Case], on_done: Callable[[Case, Outcome], None], client,
               run_timeout: float | None | Callable[[Case], float | None] = None, keep_result: bool = False) -> None:
     """Submit every case to ``client``; call ``on_done(case, outcome)`` in the order runs finish. ``run_timeout``
     [s]: every run's wall budget, or a function giving each case's.

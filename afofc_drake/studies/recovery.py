@@ -12,7 +12,7 @@ from afofc_drake.pages.report import csv_page
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
 from afofc_drake.scenario import Scenario, validate_scenario
-from afofc_drake.simulation import RunResult, RunStatus
+from afofc_drake.simulation import Outcome
 from afofc_drake.studies.engine import Case, RunsNotFinished, engine, run_cases
 from afofc_drake.studies.progress import Progress
 
@@ -30,7 +30,7 @@ class RecoveryResult:
     max_deviation: np.ndarray  # (len(eps), n) [rad] max_t |q_OF(t) - q_SF(t)| per joint
     steady_rms_state: list[float]  # [rad] per joint, state feedback
     steady_rms_output: np.ndarray  # (len(eps), n) [rad]
-    state_feedback: RunResult
+    state_feedback: Outcome
 
     def loglog_slope(self) -> np.ndarray:
         """Least-squares slope of log max deviation against log eps, per joint."""
@@ -76,18 +76,16 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
         validate_scenario(case.scenario)
     if progress:
         progress.start(len(cases))
-    results: dict[str, RunResult] = {}
+    results: dict[str, Outcome] = {}
     failed: list[str] = []
 
-    def on_done(case, outcome):
-        result, m = outcome["result"], outcome["metrics"]
-        status = m.get("status", RunStatus.FAILED)
-        if result is None or not result.ok:
-            failed.append(f"{case.run} {status} ({m.get('message', '')})")
+    def on_done(case: Case, outcome: Outcome) -> None:
+        if not outcome.ok:
+            failed.append(f"{case.run} {outcome.status} ({outcome.message})")
         else:
-            results[case.run] = result
+            results[case.run] = outcome
         if progress:
-            progress.update(case.run, status)
+            progress.update(case.run, outcome.status)
 
     with engine(client, workers, scheduler) as running:
         run_cases(cases, on_done, running, run_timeout, keep_result=True)
@@ -99,5 +97,5 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
         of = results[case.run]
         assert of.arrays["t"].shape == sf.arrays["t"].shape, "one scenario, one log period: the same sample times"
         devs.append(np.max(np.abs(of.arrays["q"] - sf.arrays["q"]), axis=0))
-        rms.append(of.metrics["steady_rms_error"])
-    return RecoveryResult(eps_values, np.array(devs), sf.metrics["steady_rms_error"], np.array(rms), sf)
+        rms.append(of.metrics.steady_rms_error)
+    return RecoveryResult(eps_values, np.array(devs), sf.metrics.steady_rms_error, np.array(rms), sf)

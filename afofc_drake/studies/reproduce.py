@@ -17,6 +17,7 @@ from afofc_drake.pages.report import metrics_table, page, table
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import INDEX_FILE, RECOVERY_DIR, REPORT_FILE, RUNS_DIR, TRACKING_FIGURE
 from afofc_drake.scenario import Scenario, load_scenario
+from afofc_drake.simulation import Outcome
 from afofc_drake.studies.engine import Case, RunsNotFinished, engine, run_cases
 from afofc_drake.studies.progress import Progress
 from afofc_drake.studies.recovery import DEFAULT_EPS, run_recovery
@@ -104,18 +105,18 @@ def index_page(results: dict, recovery, wall: float) -> str:
         "<h3>Why it tracks badly</h3>",
         (f"<p class=\"note\">The consequent box [{c.fuzzy.lo:g}, {c.fuzzy.hi:g}] bounds |tau_d| by "
          f"{c.fuzzy.torque_bound():.1f} N m and theta_s's box bounds |tau_s| by {c.robust.torque_bound():.1f} N m, so "
-         f"the controller can never give more than S = {S:.1f} N m (measured peak: {max(pof['peak_torque']):.1f} "
+         f"the controller can never give more than S = {S:.1f} N m (measured peak: {max(pof.peak_torque):.1f} "
          f"N m). Joint 1 needs about {need:.0f} N m at the reference's peak acceleration ({acceleration:.3g} rad/s^2 "
          f"against an inertia up to {inertia:.3g} kg m^2). The sliding variable s = B^T P e = {c1:.2g} e1 + "
          f"{c2:.2g} e2 also has a slope of only {c1 / c2:.2g} 1/s. So the paper preset tracks joint 1 to "
-         f"{pof['steady_rms_error'][0]:.2f} rad steady RMS, not to the figures the paper prints. It is reported as "
+         f"{pof.steady_rms_error[0]:.2f} rad steady RMS, not to the figures the paper prints. It is reported as "
          "it is, not tuned.</p>"),
         "<h2>The tuned preset: same structure, model-free</h2>",
         table(["parameter", "paper", "tuned", "why"], tuned_changes(paper, tuned)),
         _figure("tuned-state-feedback", "tuned preset, state feedback"),
         _figure("tuned-output-feedback", "tuned preset, output feedback"), metrics_table(tof),
-        (f"<p>Under output feedback the tuned preset tracks to {max(tof['steady_rms_error']):.4f} rad steady RMS "
-         f"with |tau| &le; {max(tof['peak_torque']):.0f} N m, within its budget S = {budget(tuned):.0f} N m. Its gains "
+        (f"<p>Under output feedback the tuned preset tracks to {max(tof.steady_rms_error):.4f} rad steady RMS "
+         f"with |tau| &le; {max(tof.peak_torque):.0f} N m, within its budget S = {budget(tuned):.0f} N m. Its gains "
          "were found by <code>afofc tune specs/tune/two-link-robust.yaml</code> for the worst of the nominal case and "
          "three sensor errors (a 4096-count encoder, 1e-3 rad noise, a 1 ms delay), on the controller's 1 kHz clock. "
          "<code>tuned-nominal-output-feedback</code>, tuned for the nominal case alone, tracks it closer and "
@@ -127,8 +128,8 @@ def index_page(results: dict, recovery, wall: float) -> str:
         f"(<a href=\"{RECOVERY_DIR}/report.html\">recovery report</a>)</p>"),
         f"<img src=\"{RECOVERY_DIR}/recovery.png\" alt=\"recovery\">",
         "<h2>Every run</h2><ul>" + "".join(
-            f"<li><a href=\"{RUNS_DIR}/{name}/{REPORT_FILE}\">{name}</a>: status {html.escape(r.metrics['status'])}, "
-            f"steady RMS {', '.join(f'{v:.3g}' for v in r.metrics['steady_rms_error'])} rad</li>"
+            f"<li><a href=\"{RUNS_DIR}/{name}/{REPORT_FILE}\">{name}</a>: status {html.escape(r.status)}, "
+            f"steady RMS {', '.join(f'{v:.3g}' for v in r.metrics.steady_rms_error)} rad</li>"
             for name, r in results.items()) + "</ul>",
     ]
     return page("Adaptive fuzzy output-feedback control of a robot arm: Section V, reproduced", "\n".join(parts))
@@ -141,14 +142,13 @@ def run_reproduce(folder, workers: int | None = None, scheduler: str | None = No
     cases = [Case(name, {}, load_scenario(name)) for name in PRESETS]  # every preset validated first
     results = {}
     with engine(None, workers, scheduler) as client, AtomicFolder(folder) as tmp:
-        def on_done(case, outcome):
-            result = outcome["result"]
-            if result is None:
-                raise RunsNotFinished(f"reproduce: {case.run} failed: {outcome['metrics'].get('message')}")
-            save_run_with_pages(result, tmp / RUNS_DIR / case.run)
-            results[case.run] = result
+        def on_done(case: Case, outcome: Outcome) -> None:
+            if outcome.scenario is None:  # no run at all (an exception before it, a lost worker)
+                raise RunsNotFinished(f"reproduce: {case.run} failed: {outcome.message}")
+            save_run_with_pages(outcome, tmp / RUNS_DIR / case.run)
+            results[case.run] = outcome
             if progress:
-                progress.update(case.run, result.metrics["status"])
+                progress.update(case.run, outcome.status)
 
         if progress:
             progress.start(len(cases))

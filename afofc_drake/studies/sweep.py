@@ -26,11 +26,11 @@ from afofc_drake.pages.plots import plot_sweep
 from afofc_drake.pages.report import csv_page, write_page
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
 from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario, validate_scenario
-from afofc_drake.simulation import RunStatus
+from afofc_drake.simulation import Outcome, RunStatus
 from afofc_drake.studies.engine import Case, engine, run_cases
 from afofc_drake.studies.folder import claim_folder, content_hash
 from afofc_drake.studies.progress import Progress
-from afofc_drake.studies.rows import RowFile, joint_values, read_rows
+from afofc_drake.studies.rows import Column, RowFile, float_repr, per_joint, read_rows, same
 from afofc_drake.studies.spec import load_spec
 from afofc_drake.validation import InputError
 
@@ -147,19 +147,19 @@ def spec_hash(cases: list[Case]) -> str:
 
 # ---- rows ---------------------------------------------------------------------------------------
 
-def csv_columns(fields: list[str], num_joints: int) -> list[str]:
-    per_joint = [f"{name}_q{j + 1}" for name in ("steady_rms", "max_error", "peak_torque") for j in range(num_joints)]
-    return ["run", *fields, "status", "message", *per_joint, "wall_time_s"]
+def csv_columns(fields: list[str], num_joints: int) -> list[Column]:
+    """sweep.csv's table: the run, its swept fields, its outcome's status and message, the per-joint figures and
+    the wall time."""
+    per_joint_columns = [column for name, key in (("steady_rms", "steady_rms_error"), ("max_error", "max_error"),
+                                                  ("peak_torque", "peak_torque"))
+                         for column in per_joint(name, key, num_joints)]
+    return [*same("run", *fields, "status", "message"), *per_joint_columns, Column("wall_time_s", "wall_time_s",
+                                                                                   float_repr)]
 
 
-def make_row(case: Case, metrics: dict, num_joints: int) -> dict:
-    row = {"run": case.run, **case.values, "status": metrics.get("status", RunStatus.FAILED),
-           "message": metrics.get("message", "")}
-    for name, key in (("steady_rms", "steady_rms_error"), ("max_error", "max_error"), ("peak_torque", "peak_torque")):
-        for j, value in enumerate(joint_values(metrics, key, num_joints)):
-            row[f"{name}_q{j + 1}"] = repr(value)
-    row["wall_time_s"] = repr(float(metrics.get("wall_time_s", float("nan"))))
-    return row
+def row_values(case: Case, outcome: Outcome, num_joints: int) -> dict:
+    """A case's flat row: its run and swept values, then its outcome's (``Outcome.row``)."""
+    return {"run": case.run, **case.values, **outcome.row(num_joints)}
 
 
 # ---- the sweep ----------------------------------------------------------------------------------
@@ -179,7 +179,7 @@ class SweepSummary:
     folder: Path
     total: int
     skipped: int  # already in sweep.csv from an earlier, interrupted or finished, call
-    counts: dict[str, int]  # status -> rows of this call
+    counts: dict[RunStatus, int]  # status -> rows of this call
     wall_s: float
 
 
@@ -199,15 +199,13 @@ def run_sweep(spec: SweepSpec, folder, workers: int | None = None, scheduler: st
     counts: dict[str, int] = {}
     start = time.perf_counter()
 
-    def on_done(case: Case, outcome: dict) -> None:
-        metrics = outcome["metrics"]
-        if keep_logs and outcome["result"] is not None:
-            save_run_with_pages(outcome["result"], folder / RUNS_DIR / case.run)
-        row = make_row(case, metrics, n)
-        rows.append(row)
-        counts[row["status"]] = counts.get(row["status"], 0) + 1
+    def on_done(case: Case, outcome: Outcome) -> None:
+        if keep_logs and outcome.scenario is not None:
+            save_run_with_pages(outcome, folder / RUNS_DIR / case.run)
+        rows.append(row_values(case, outcome, n))
+        counts[outcome.status] = counts.get(outcome.status, 0) + 1
         if progress:
-            progress.update(case.run, row["status"])
+            progress.update(case.run, outcome.status)
 
     with engine(client, workers, scheduler, needed=bool(todo)) as running:
         run_cases(todo, on_done, running, run_timeout, keep_result=keep_logs)

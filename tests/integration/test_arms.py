@@ -177,7 +177,7 @@ def test_a_python_controller_fills_the_slot_without_touching_the_fuzzy_builder(t
     result = simulate(loop)  # the loop as built
     assert set(result.arrays) >= {"t", "q", "v", "q_desired", "tau"} and "theta_min" not in result.arrays
     # a stiff PD on the paper arm tracks the slow reference to a few hundredths of a radian
-    assert 1e-4 < max(result.metrics["max_error"]) < 0.1, result.metrics["max_error"]
+    assert 1e-4 < max(result.metrics.max_error) < 0.1, result.metrics.max_error
 
 
 @pytest.mark.parametrize("override,field", [
@@ -220,7 +220,7 @@ def test_overrides_edit_the_current_plant_variant():
 @pytest.mark.slow
 def test_ur5_output_feedback_meets_its_target_and_its_plant_is_pinocchios(ur5):
     run = simulate(ur5)
-    a, m = run.arrays, run.metrics
+    a, m = run.arrays, run.to_dict()
     assert all(np.all(np.isfinite(v)) for v in a.values())
     assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
     assert np.all(np.array(m["peak_torque"]) <= UR5_EFFORT), m["peak_torque"]
@@ -257,7 +257,7 @@ def test_double_pendulum_output_feedback_runs_and_saves(tmp_path):
     result = load_result(tmp_path / "dp")
     assert result.arrays["q"].shape[1] == 2 and np.all(np.isfinite(result.arrays["q"]))
     assert isinstance(result.scenario.plant, LibraryRobot)
-    assert max(result.metrics["steady_rms_error"]) <= DOUBLE_PENDULUM_TARGET, result.metrics["steady_rms_error"]
+    assert max(result.metrics.steady_rms_error) <= DOUBLE_PENDULUM_TARGET, result.metrics.steady_rms_error
 
 
 DOUBLE_PENDULUM_TARGET = 0.01  # [rad] steady RMS on every joint (measured: 0.0051, 0.0033)
@@ -308,7 +308,7 @@ def test_an_arm_whose_actuators_are_out_of_joint_order_runs_as_the_same_arm_in_o
     loops = [make_state_feedback_diagram(s) for s in scenarios]
     assert [any(s.get_name() == "actuator_order" for s in loop.diagram.GetSystems()) for loop in loops] == [False, True]
     runs = [simulate(loop) for loop in loops]
-    assert all(r.metrics["status"] == "ok" for r in runs), [r.metrics["message"] for r in runs]
+    assert all(r.status == "ok" for r in runs), [r.message for r in runs]
     np.testing.assert_allclose(runs[1].arrays["q"], runs[0].arrays["q"], rtol=0, atol=1e-9)
 
 
@@ -388,8 +388,8 @@ def test_the_generic_preset_tracks_each_arm_out_of_the_box_within_its_effort_lim
     """The generic preset with only the plant set: every joint's steady RMS error <= 0.01 rad, and the torque the
     plant receives never above the file's effort limit."""
     run = _effort_limited_run([f"plant=!UrdfArm {{file: {ARMS_RESEARCHERS_USE[name]}}}"])
-    worst = max(run.metrics["steady_rms_error"])
-    assert run.metrics["status"] == "ok" and worst <= 0.01, f"{name}: {run.metrics['status']}, worst {worst:.4g} rad"
+    worst = max(run.metrics.steady_rms_error)
+    assert run.status == "ok" and worst <= 0.01, f"{name}: {run.status}, worst {worst:.4g} rad"
 
 
 @pytest.mark.slow
@@ -397,6 +397,6 @@ def test_the_generic_preset_tracks_each_arm_out_of_the_box_within_its_effort_lim
 def test_the_smooth_preset_is_smooth_and_tracks_the_weakly_coupled_arms_within_their_effort_limits(plant):
     """Issue 33's targets, where the study met both (docs: smooth torque): <= 5 % of every joint's torque power
     above 20 Hz and every joint's steady RMS error <= 0.01 rad, within the effort limits."""
-    m = _effort_limited_run([f"plant={plant}"], "arm-smooth-output-feedback").metrics
+    m = _effort_limited_run([f"plant={plant}"], "arm-smooth-output-feedback").to_dict()
     assert m["status"] == "ok" and max(m["steady_rms_error"]) <= 0.01, (plant, m["steady_rms_error"])
     assert max(m["chatter_share"]) <= 0.05, (plant, m["chatter_share"])

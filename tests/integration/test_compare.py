@@ -2,6 +2,7 @@
 
 import csv
 import io
+import math
 
 import numpy as np
 import pytest
@@ -9,7 +10,8 @@ import pytest
 from afofc_drake.models import TwoLinkArm, make_loop_plant
 from afofc_drake.models.regressors import christoffel_coriolis, two_link_regressor
 from afofc_drake.scenario import apply_overrides, load_scenario
-from afofc_drake.simulation import simulate
+from afofc_drake.simulation import Metrics, Outcome, RunStatus, simulate
+from afofc_drake.simulation.outcome import Smoothness
 from afofc_drake.studies.compare import (
     ANY_ARM_SPEC,
     NOT_APPLICABLE,
@@ -88,9 +90,9 @@ def test_computed_torque_cancels_the_dynamics_and_a_wrong_model_shows():
     controllers = load_compare_spec(TWO_LINK_SPEC).controllers
     exact = simulate(apply_overrides(base, controllers["computed-torque"]))
     wrong = simulate(apply_overrides(base, controllers["computed-torque-mass+30%"]))
-    assert max(exact.metrics["steady_rms_error"]) <= 1e-3, exact.metrics["steady_rms_error"]
-    assert max(wrong.metrics["steady_rms_error"]) > 1e-4 and \
-        max(wrong.metrics["steady_rms_error"]) > 10 * max(exact.metrics["steady_rms_error"]), wrong.metrics
+    assert max(exact.metrics.steady_rms_error) <= 1e-3, exact.metrics.steady_rms_error
+    assert max(wrong.metrics.steady_rms_error) > 1e-4 and \
+        max(wrong.metrics.steady_rms_error) > 10 * max(exact.metrics.steady_rms_error), wrong.metrics
 
 
 @pytest.mark.slow
@@ -104,7 +106,7 @@ def test_compare_every_controller_nominal_and_under_the_torque_limit(tmp_path):
     rows, traces = run_compare(base, spec, folder, workers=2)
     assert len(rows) == 2 * len(CONTROLLERS) and set(traces.nominal) == set(CONTROLLERS) and not traces.payload
     for r in rows:
-        m = r.metrics
+        m = r.outcome.to_dict()
         assert m["status"] == "ok", (r.controller, r.condition, m.get("message"))
         for key in ("steady_rms_error", "steady_max_error", "peak_torque", "torque_tv_per_s"):
             assert np.all(np.isfinite(m[key])), (r.controller, r.condition, key)
@@ -144,10 +146,10 @@ def test_the_any_arm_spec_sizes_its_values_by_the_arm_and_reports_what_cannot_ap
     cases, na = compare_cases(load_scenario("tuned-output-feedback"), spec)
     assert {r.condition for r in na} == {"disturbance 5% of effort, 0.5 Hz", "constant disturbance 5% of effort",
                                          "actuator limit 50% of effort", "friction 2% of effort"}
-    assert all(r.metrics["status"] == NOT_APPLICABLE and "no effort limit" in r.metrics["message"] for r in na)
+    assert all(r.outcome.status == NOT_APPLICABLE and "no effort limit" in r.outcome.message for r in na)
     # A two-link-only condition on the UR5: a row, never a crash.
     cases, na = compare_cases(ur5, load_compare_spec(TWO_LINK_SPEC))
-    assert any(r.condition == "masses +30%" and r.metrics["status"] == NOT_APPLICABLE for r in na)
+    assert any(r.condition == "masses +30%" and r.outcome.status == NOT_APPLICABLE for r in na)
 
 
 @pytest.mark.parametrize("spec_path,base,shape", [(TWO_LINK_SPEC, "tuned-output-feedback", (7, 10)),
@@ -155,7 +157,7 @@ def test_the_any_arm_spec_sizes_its_values_by_the_arm_and_reports_what_cannot_ap
 def test_the_shipped_specs_apply_whole_to_their_arms(spec_path, base, shape):
     spec = load_compare_spec(spec_path)
     cases, na = compare_cases(load_scenario(base), spec)
-    assert (len(spec.controllers), len(spec.conditions)) == shape and not na, [r.metrics["message"] for r in na]
+    assert (len(spec.controllers), len(spec.conditions)) == shape and not na, [r.outcome.message for r in na]
     assert len(cases) == shape[0] * shape[1]
 
 
@@ -186,14 +188,16 @@ def test_a_field_of_another_variant_is_not_a_typo_but_a_row_that_cannot_apply():
     spec = load_compare_spec(text="base: tuned-output-feedback\ncontrollers: {pd: ['controller=!Pd {kp: [150], kd: [120]}']}\n"
                                   "conditions: {nominal: [], heavy: [plant.m1=5.2]}\n")
     _, na = compare_cases(load_scenario("ur5-output-feedback"), spec)
-    assert [(r.condition, r.metrics["status"]) for r in na] == [("heavy", NOT_APPLICABLE)]
+    assert [(r.condition, r.outcome.status) for r in na] == [("heavy", NOT_APPLICABLE)]
 
 
 def test_no_best_is_marked_among_cells_that_all_fail_to_track():
     from afofc_drake.studies.compare import CompareRow
 
-    ok = {"status": "ok", "peak_applied_torque": [1.0], "steady_rms_error": [1.1]}
-    rows = [CompareRow("a", "payload", ok), CompareRow("b", "payload", dict(ok, steady_rms_error=[1.3]))]
+    def ok(rms):
+        return Outcome(None, RunStatus.OK, metrics=Metrics(peak_applied_torque=[1.0], steady_rms_error=[rms]))
+
+    rows = [CompareRow("a", "payload", ok(1.1)), CompareRow("b", "payload", ok(1.3))]
     def bold_cells(table):
         return sum(line.count("**") for line in table.splitlines() if line.startswith("| ") and "controller" not in line)
 
@@ -204,8 +208,9 @@ def test_the_best_cell_is_marked_only_among_the_cells_that_do_not_chatter():
     from afofc_drake.studies.compare import CompareRow
 
     def cell(rms, share, tv):
-        return {"status": "ok", "peak_applied_torque": [100.0, 50.0], "steady_rms_error": [rms, rms / 2],
-                "chatter_share": [share, share / 10], "torque_tv_per_s": [tv, 1.0]}
+        smooth = Smoothness([share, share / 10], [math.nan] * 2, [tv, 1.0], math.nan, math.nan)
+        return Outcome(None, RunStatus.OK, metrics=Metrics(peak_applied_torque=[100.0, 50.0],
+                                                           steady_rms_error=[rms, rms / 2], smoothness=smooth))
 
     rows = [CompareRow("chattering", "nominal", cell(0.001, 0.9, 13000.0)),  # best tracking, won by chatter
             CompareRow("smooth", "nominal", cell(0.002, 0.01, 40.0)),
@@ -279,16 +284,16 @@ def test_a_spec_keeps_the_order_of_its_controllers_and_conditions():
 def test_a_run_stopped_at_its_budget_reads_over_budget_not_as_a_failure():
     from afofc_drake.studies.compare import OVER_BUDGET, CompareRow
 
-    ok = {"status": "ok", "peak_applied_torque": [1.0], "steady_rms_error": [0.1]}
-    rows = [CompareRow("a", "nominal", ok), CompareRow("a", "noise", {"status": "timeout", "message": "x"}),
-            CompareRow("b", "nominal", ok), CompareRow("b", "noise", {"status": "failed", "message": "y"})]
+    ok = Outcome(None, RunStatus.OK, metrics=Metrics(peak_applied_torque=[1.0], steady_rms_error=[0.1]))
+    rows = [CompareRow("a", "nominal", ok), CompareRow("a", "noise", Outcome(None, RunStatus.TIMEOUT, "x")),
+            CompareRow("b", "nominal", ok), CompareRow("b", "noise", Outcome(None, RunStatus.FAILED, "y"))]
     body = {line.split(" | ")[0]: line for line in compare_table(rows).splitlines() if line.startswith("| ")}
     assert body["| a"].endswith(f"| {OVER_BUDGET} |") and body["| b"].endswith("| failed |"), body
 
 
 @pytest.mark.slow
 def test_each_controller_s_budget_comes_from_its_own_nominal_run(tmp_path):
-    from afofc_drake.studies.compare import _budgets, csv_columns, make_row
+    from afofc_drake.studies.compare import _budgets, csv_columns, row_values
     from afofc_drake.studies.engine import engine, wall_budget
     from afofc_drake.studies.rows import RowFile
 
@@ -299,7 +304,7 @@ def test_each_controller_s_budget_comes_from_its_own_nominal_run(tmp_path):
     rows = RowFile(tmp_path / "compare.csv", csv_columns(2))
 
     def on_done(case, outcome):
-        rows.append(make_row(case.run, case.values["controller"], case.values["condition"], outcome["metrics"], 2))
+        rows.append(row_values(case.run, case.values["controller"], case.values["condition"], outcome, 2))
 
     with engine(workers=1) as client:
         budgets = _budgets(spec, base, cases, rows, client, on_done)

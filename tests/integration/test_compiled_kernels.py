@@ -16,7 +16,7 @@ def test_every_loop_calls_each_kernel_with_one_signature():
     short = ["duration=0.05", "steady_start=0.01"]
     for name, extra in (("paper-output-feedback", []), ("paper-state-feedback", ["sampling.period=0.001"]),
                         ("ur5-output-feedback", []), ("ur5-output-feedback", ["sampling.period=0.001"])):
-        assert simulate(load_scenario(name, short + extra)).metrics["status"] == "ok", name
+        assert simulate(load_scenario(name, short + extra)).status == "ok", name
     signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernels.KERNELS}
     assert all(count <= 1 for count in signatures.values()), signatures
     # (what these call inside is compiled with them, or loaded with them from the cache)

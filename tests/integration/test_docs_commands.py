@@ -118,7 +118,7 @@ def test_every_documented_spec_loads_and_checks(where, text, monkeypatch):
     elif re.search(r"^controllers:", text, re.MULTILINE):
         spec = load_compare_spec(text=text)
         cases, not_applicable = compare_cases(load_scenario(spec.base, spec.set), spec)
-        assert cases and not not_applicable, [r.metrics["message"] for r in not_applicable]
+        assert cases and not not_applicable, [r.outcome.message for r in not_applicable]
     else:
         assert expand(sweep_spec_from_text(text))
 

@@ -46,7 +46,7 @@ def test_a_controller_of_your_own_on_the_error_port_runs_under_output_feedback()
     loop = make_closed_loop_diagram(scenario)
     assert loop.subsystem("observer") is not None and loop.subsystem("error_pd") is not None  # it reads e_hat
     result = simulate(loop)
-    assert result.metrics["status"] == "ok" and max(result.metrics["steady_rms_error"]) < 0.005, result.metrics
+    assert result.status == "ok" and max(result.metrics.steady_rms_error) < 0.005, result.metrics
 
 
 def test_the_panda_hand_draws_its_circle_through_inverse_kinematics():

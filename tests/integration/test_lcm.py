@@ -56,11 +56,11 @@ def test_the_lockstep_pair_on_memq_equals_the_in_process_discrete_loop_to_the_la
     scenario = load_scenario(name, sets)
     in_process = simulate(scenario)
     arm, controller = run_lockstep_pair(scenario)
-    assert arm.ok and controller.ok, arm.metrics["message"]
+    assert arm.ok and controller.ok, arm.message
     _assert_bit_equal(in_process.arrays, arm.arrays, controller.arrays)
-    timing = arm.metrics["timing"]
+    timing = arm.metrics.extra["timing"]
     assert timing["command_age_ticks"] == {"0": 501} and timing["missed_commands"] == 0
-    assert controller.metrics["timing"]["statuses_answered"] == 501
+    assert controller.metrics.extra["timing"]["statuses_answered"] == 501
 
 
 def test_gravity_compensation_adds_g_of_q_to_the_command():

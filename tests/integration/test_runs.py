@@ -77,7 +77,7 @@ def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_outpu
 
 def test_the_nominal_tuned_preset_meets_its_target(tuned_output):
     """The target afofc tune met for the nominal case (issue 17): <= 0.002 rad on both joints within 250 N m."""
-    m = tuned_output.metrics
+    m = tuned_output.to_dict()
     assert tuned_output.scenario.controller.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
     assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
@@ -91,7 +91,7 @@ def test_the_tuned_preset_tracks_under_each_sensor_error_within_its_budget(condi
     (<= 5 % of each joint's power above 20 Hz, issue 33), <= 0.01 rad under each of the three sensor errors
     (issue 33's target: issue 25's 0.005 was met by gains whose torque switched at every tick, docs: smooth
     torque), |tau| <= 250 N m."""
-    m = simulate(load_scenario("tuned-output-feedback", condition)).metrics
+    m = simulate(load_scenario("tuned-output-feedback", condition)).to_dict()
     budget = 0.002 if not condition else 0.01
     assert m["status"] == "ok" and max(m["steady_rms_error"]) <= budget, (condition, m["steady_rms_error"])
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
@@ -101,7 +101,7 @@ def test_the_tuned_preset_tracks_under_each_sensor_error_within_its_budget(condi
 
 def test_paper_preset_tracks_badly_as_the_design_page_predicts(paper_runs):
     # |tau_d| <= 10.1 N m cannot deliver joint 1's ~160 N m: reported, not hidden.
-    assert paper_runs["output"].metrics["steady_rms_error"][0] > 0.1
+    assert paper_runs["output"].metrics.steady_rms_error[0] > 0.1
 
 
 def test_recovery_decreases_monotonically_as_eps_shrinks():
@@ -126,10 +126,10 @@ def test_result_saves_reloads_and_has_every_array_and_metric(paper_runs, tmp_pat
     for key, value in run.arrays.items():
         np.testing.assert_array_equal(back.arrays[key], value)
         assert value.shape[0] == run.arrays["t"].shape[0], key
-    assert back.metrics == json.loads(json.dumps(run.metrics))
+    assert back.to_dict() == json.loads(json.dumps(run.to_dict()))
     for key in ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "peak_torque",
                 "wall_time_s", "real_time_factor", "integrator"):
-        assert key in back.metrics
+        assert key in back.to_dict()
     assert dump_scenario(back.scenario) == dump_scenario(run.scenario)  # SimulatorConfig has no ==
 
 

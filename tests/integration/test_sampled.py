@@ -318,7 +318,7 @@ def test_a_discrete_loop_advanced_in_pieces_between_looks_logs_what_one_advance_
     simulator.Initialize()
     simulator.AdvanceTo(scenario.duration)  # at once, no monitor
     plain = collect_arrays(loop, simulator.get_context())
-    assert run.metrics["status"] == "ok" and run.metrics["t_end"] == scenario.duration
+    assert run.status == "ok" and run.metrics.t_end == scenario.duration
     assert set(run.arrays) == set(plain)
     for name, values in plain.items():
         np.testing.assert_array_equal(run.arrays[name], values, err_msg=name)

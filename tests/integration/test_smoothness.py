@@ -21,7 +21,7 @@ def chattering():
 
 
 def test_a_chattering_run_is_flagged_on_every_joint(chattering):
-    m = chattering.metrics
+    m = chattering.to_dict()
     assert m["status"] == "ok", m["message"]
     assert m["torque_sample_period"] == 0.001 and m["chatter_cutoff"] == 20.0
     assert min(m["chatter_share"]) > 0.5, m["chatter_share"]
@@ -44,7 +44,7 @@ def test_the_tick_samples_are_the_applied_torque_at_every_tick(chattering):
 
 def test_a_smooth_run_is_not_flagged_and_a_continuous_loop_reads_its_log():
     result = simulate(load_scenario("ur5-output-feedback", ["duration=4", "steady_start=2", "reference.period=4"]))
-    m = result.metrics
+    m = result.to_dict()
     assert m["status"] == "ok", m["message"]
     assert "t_tick" not in result.arrays and m["torque_sample_period"] == result.scenario.log_period
     assert max(m["chatter_share"]) < result.scenario.smoothness.warn_share, m["chatter_share"]
@@ -53,6 +53,6 @@ def test_a_smooth_run_is_not_flagged_and_a_continuous_loop_reads_its_log():
 
 def test_the_warning_share_is_the_scenarios(chattering):
     """The same run judged with warn_share 1 (the share cannot pass it) has no chatter warning."""
-    m = simulate(load_scenario("arm-output-feedback", [*SHORT, *CHATTERING, "smoothness.warn_share=1.0"])).metrics
+    m = simulate(load_scenario("arm-output-feedback", [*SHORT, *CHATTERING, "smoothness.warn_share=1.0"])).to_dict()
     assert not [w for w in m["warnings"] if " chatters: " in w]
-    assert m["chatter_share"] == chattering.metrics["chatter_share"]
+    assert m["chatter_share"] == chattering.metrics.smoothness.chatter_share

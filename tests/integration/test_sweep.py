@@ -83,7 +83,7 @@ def test_diverging_run_is_a_failed_row_and_rows_equal_single_runs(client, tmp_pa
         row = rows[case.run]
         if row["status"] != "ok":
             continue
-        single = simulate(case.scenario).metrics
+        single = simulate(case.scenario).to_dict()
         for j in range(2):
             assert float(row[f"steady_rms_q{j + 1}"]) == single["steady_rms_error"][j]
             assert float(row[f"max_error_q{j + 1}"]) == single["max_error"][j]
@@ -141,8 +141,8 @@ def test_cli_run_that_diverges_exits_1_with_one_line_and_a_partial_log(tmp_path,
 def test_cli_run_past_its_wall_budget_is_a_timeout(tmp_path):
     scenario = apply_overrides(load_scenario("tuned-output-feedback"), ["duration=16"])
     run = simulate(scenario, wall_budget=0.3)
-    assert run.metrics["status"] == "timeout" and run.metrics["t_end"] < 16.0
-    assert "wall-clock budget" in run.metrics["message"]
+    assert run.status == "timeout" and run.metrics.t_end < 16.0
+    assert "wall-clock budget" in run.message
 
 
 def test_a_python_controller_runs_in_a_sweep_on_every_worker(client, tmp_path):
@@ -161,7 +161,7 @@ grid: {{controller.params.kp: ["[2000]", "[4000]", "[8000]"]}}
     errors = [float(rows[kp]["steady_rms_q1"]) for kp in ("[2000]", "[4000]", "[8000]")]
     assert errors[0] > errors[1] > errors[2], errors  # a stiffer PD tracks closer
     here = simulate(load_scenario("paper-state-feedback", [*spec.set[:2], spec.set[2], "controller.params.kp=[4000]"]))
-    assert float(rows["[4000]"]["steady_rms_q1"]) == here.metrics["steady_rms_error"][0]
+    assert float(rows["[4000]"]["steady_rms_q1"]) == here.metrics.steady_rms_error[0]
 
 
 def test_a_python_factory_that_fails_is_one_line_before_any_run(tmp_path):

@@ -35,7 +35,7 @@ def test_afofc_run_takes_sines_through_set_and_tracks_them(tmp_path):
     assert isinstance(result.scenario.reference, Sines)
     np.testing.assert_allclose(result.arrays["q"][0], [0.15, 0.15], atol=1e-12)  # at rest at q_d(0)
     np.testing.assert_allclose(result.arrays["v"][0], 0, atol=1e-12)
-    assert max(result.metrics["steady_rms_error"]) < 0.05
+    assert max(result.metrics.steady_rms_error) < 0.05
 
 
 def test_a_trajectory_file_travels_with_its_run_folder(tmp_path, monkeypatch):
@@ -64,7 +64,7 @@ def test_waypoints_from_a_scenario_file_start_at_rest_at_the_first_knot(tmp_path
     np.testing.assert_allclose(scenario.home, [0.1, -0.1])
     assert scenario.reference_period == 2.0  # the task's duration: the studies report once per task
     result = simulate(scenario)
-    assert result.metrics["status"] == "ok"
+    assert result.status == "ok"
     np.testing.assert_allclose(result.arrays["q_desired"][-1], [0.1, -0.1], atol=1e-12)  # held at the last knot
 
 
@@ -109,7 +109,7 @@ def test_a_task_space_run_reports_the_frames_error_and_draws_its_path(tmp_path):
                  "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}", "--set", task, *SHORT]) == 0
     result = load_result(out)
     assert isinstance(result.scenario.reference, TaskSpace)
-    m = result.metrics
+    m = result.to_dict()
     assert m["ik_residual_max"] < 1e-5 and len(m["ik_residual"]) == 11
     # the frame error is the distance between FK of q and the target: recomputed from the logged arrays
     error = np.linalg.norm(result.arrays["frame_position"] - result.arrays["frame_target"], axis=1)

@@ -11,7 +11,7 @@ from study_process import signal_after_rows
 
 from afofc_drake.cli import main
 from afofc_drake.results.files import TUNE_BEST, TUNE_CSV
-from afofc_drake.studies.tune import torque_violation, tune_spec_from_text
+from afofc_drake.studies.tune import TrialRecord, tune_spec_from_text
 from afofc_drake.validation import InputError
 
 SHORT = """
@@ -79,13 +79,6 @@ def test_a_bad_spec_is_one_line_naming_the_key(change, key, no_diagram_build):
 def test_an_empty_space_is_refused():
     with pytest.raises(InputError, match="space is empty"):
         tune_spec_from_text("base: paper-output-feedback\nspace: {}\n")
-
-
-def test_the_torque_constraint_reads_the_effort_limits_and_the_spec_limit():
-    metrics = {"peak_applied_torque": [100.0, 10.0], "effort_limits": [150.0, float("inf")]}
-    assert torque_violation(metrics, None) == pytest.approx(100 / 150 - 1)
-    assert torque_violation(metrics, 50.0) == pytest.approx(1.0)
-    assert torque_violation({"peak_applied_torque": [1.0], "effort_limits": [float("inf")]}, None) < 0
 
 
 def test_the_base_is_the_first_trial_so_the_best_is_never_worse_than_the_start(tmp_path, capsys):
@@ -248,7 +241,7 @@ def test_the_bound_stops_a_trial_only_where_it_cannot_end_below_the_percentile(t
         finished = [float(row[f"objective[{c}]"]) for c in CONDITION_NAMES if row[f"objective[{c}]"]]
         assert row["pruned_at_period"] == "" and row["objective"] == "", row
         trial = trials[int(row["trial"])]
-        against = [trials[k] for k in trial.user_attrs["pruned_against"]]
+        against = [trials[k] for k in TrialRecord.of(trial).pruned_against]
         assert len(against) >= 2 and all(t.state.name == "COMPLETE" and t.datetime_complete < trial.datetime_complete
                                          for t in against), row
         threshold = np.percentile([t.value for t in against], 40.0)
@@ -261,7 +254,7 @@ def test_the_bound_stops_a_trial_only_where_it_cannot_end_below_the_percentile(t
         name, _, message = row["reason"].partition(": ")
         stated = float(message.split("at least ")[1].split(" rad")[0])
         scenario = condition_scenario(apply_overrides(base, overrides_for(base, spec, trial.params)), spec, name)
-        final = max(simulate(scenario).metrics["steady_rms_error"])
+        final = max(simulate(scenario).metrics.steady_rms_error)
         assert final >= stated > threshold, (row["reason"], final, threshold)
     for row in rows:
         if row["status"] == "ok":

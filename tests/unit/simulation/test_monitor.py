@@ -14,7 +14,7 @@ def test_a_collapsed_step_is_reported_with_the_likely_cause_and_stops_the_run():
     scenario = load_scenario("paper-output-feedback", ["observer.eps=1e-7", "duration=2", "steady_start=1"])
     reports = []
     result = simulate(scenario, progress=reports.append, progress_every=1e-3)  # no wall budget: it must end itself
-    m = result.metrics
+    m = result.to_dict()
     assert m["status"] == "failed" and m["message"].startswith("the step collapsed at t = "), m["message"]
     steps = m["integrator"]["num_steps_taken"]
     # The first window below the floor stops it (the monitor also sees the initial context: one look more than steps).
@@ -64,7 +64,7 @@ def test_a_period_check_reads_each_period_s_worst_rms_changes_no_number_and_can_
     plain = simulate(scenario)
     seen = []
     watched = simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: seen.append((p, v)) or False))
-    assert watched.metrics["steady_rms_error"] == plain.metrics["steady_rms_error"], "the check added a step boundary"
+    assert watched.metrics.steady_rms_error == plain.metrics.steady_rms_error, "the check added a step boundary"
     err = plain.arrays["q_desired"] - plain.arrays["q"]
     t = plain.arrays["t"]
     expected = [(p, float(np.max(np.sqrt(np.mean(err[(t >= p - 1) & (t <= p)] ** 2, axis=0))))) for p in (1, 2)]
@@ -75,8 +75,8 @@ def test_a_period_check_reads_each_period_s_worst_rms_changes_no_number_and_can_
     expected = [(p, float(np.max(np.sqrt(np.mean(err[(t >= p - 0.5) & (t <= p)] ** 2, axis=0))))) for p in (1, 2)]
     assert halves == expected and halves != seen, (halves, expected)  # the second half of each period
     stopped = simulate(scenario, period_check=PeriodCheck(1.0, lambda p, v: p == 1))
-    assert stopped.metrics["status"] == "pruned" and "period 1" in stopped.metrics["message"]
-    assert 1.0 <= stopped.metrics["t_end"] < 1.2, stopped.metrics["t_end"]
+    assert stopped.status == "pruned" and "period 1" in stopped.message
+    assert 1.0 <= stopped.metrics.t_end < 1.2, stopped.metrics.t_end
 
 
 def test_the_steady_bound_is_below_the_final_figure_at_every_time_and_stops_a_run_only_above_it():
@@ -86,7 +86,7 @@ def test_the_steady_bound_is_below_the_final_figure_at_every_time_and_stops_a_ru
     scenario = load_scenario("paper-output-feedback", ["duration=3", "steady_start=1.5"])
     plain = simulate(scenario)
     t, err = plain.arrays["t"], plain.arrays["q_desired"] - plain.arrays["q"]
-    final = max(plain.metrics["steady_rms_error"])
+    final = max(plain.metrics.steady_rms_error)
     most = steady_samples_at_most(1.5, 3.0, scenario.log_period)
     count = int(np.count_nonzero(t >= 1.5))
     assert count <= most <= count + 3, (count, most)
@@ -97,7 +97,7 @@ def test_the_steady_bound_is_below_the_final_figure_at_every_time_and_stops_a_ru
     assert prefixes[-1] == pytest.approx(final * np.sqrt(count / most), rel=1e-12)
     # Above the final figure the run is never stopped and its numbers do not change; below it, it stops early.
     kept = simulate(scenario, steady_bound=SteadyBound(final * 1.0001, every=0.05))
-    assert kept.metrics["status"] == "ok" and kept.metrics["steady_rms_error"] == plain.metrics["steady_rms_error"]
+    assert kept.status == "ok" and kept.metrics.steady_rms_error == plain.metrics.steady_rms_error
     stopped = simulate(scenario, steady_bound=SteadyBound(final / 4, every=0.05))
-    assert stopped.metrics["status"] == "pruned" and stopped.metrics["t_end"] < 3.0, stopped.metrics["message"]
-    assert final / 4 < stopped.metrics["steady_rms_lower_bound"] <= final, stopped.metrics
+    assert stopped.status == "pruned" and stopped.metrics.t_end < 3.0, stopped.message
+    assert final / 4 < stopped.metrics.steady_rms_lower_bound <= final, stopped.to_dict()

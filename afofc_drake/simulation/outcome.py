@@ -1,0 +1,212 @@
+"""What a run gives back, typed: its ``Metrics`` (per-joint figures, with the optional sections a run may have) and
+its ``Outcome`` (status, message, metrics, arrays, wall times), which ``simulate`` returns and a study's task
+carries back unchanged.
+
+Each has one JSON form (``to_dict``/``from_dict``, the mapping of ``metrics.json``, in the order it has always had,
+so that a file of any age reads back) and one flat row (``row``: a per-joint list ``name`` becomes the columns
+``name_q1 .. name_qN``), from which every study's CSV takes its columns (``studies.rows``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from afofc_drake.scenario import Scenario, dump_scenario, scenario_from_yaml_text
+from afofc_drake.simulation.status import RunStatus
+
+
+@dataclasses.dataclass
+class ThetaRange:
+    """The fuzzy law's parameters over the run (``compute_metrics``): the adaptive theta's extremes [N m] and the
+    robust term's theta_s at the end."""
+
+    theta_min: float
+    theta_max: float
+    theta_s_final: float
+
+
+@dataclasses.dataclass
+class TaskSpaceMetrics:
+    """A task-space reference's figures (``task_metrics.task_space_metrics``): the frame's position error [m] and
+    the inverse kinematics' residual per knot [m]."""
+
+    frame: str
+    frame_error_rms: float
+    frame_error_steady_rms: float
+    frame_error_steady_max: float
+    ik_residual_max: float
+    ik_residual: list[float]
+
+
+@dataclasses.dataclass
+class Smoothness:
+    """The torque's smoothness over the steady window (``metrics.smoothness_metrics``), per joint."""
+
+    chatter_share: list[float]  # [-] its power above chatter_cutoff
+    max_torque_rate: list[float]  # [N m/s]
+    torque_tv_per_s: list[float]  # [N m/s] total variation per second
+    torque_sample_period: float  # [s]
+    chatter_cutoff: float  # [Hz]
+
+
+@dataclasses.dataclass
+class Metrics:
+    """A run's figures. Per joint [rad, N m]: the tracking errors over the run and over the steady window (t >=
+    steady_start), the torque's peaks (the controller's, and the one the plant receives). A figure a run does not
+    have (it stopped first, an older file, a process that keeps none) is None; ``extra`` holds what a process adds
+    besides (the LCM arm's timing and fault), as read."""
+
+    rms_error: list[float] | None = None
+    max_error: list[float] | None = None
+    steady_rms_error: list[float] | None = None
+    steady_max_error: list[float] | None = None
+    peak_torque: list[float] | None = None
+    peak_applied_torque: list[float] | None = None
+    theta: ThetaRange | None = None  # the fuzzy controller's only
+    task_space: TaskSpaceMetrics | None = None  # a task-space reference's only
+    t_end: float | None = None  # [s] the time reached
+    feedback: str | None = None  # "state" or "output"
+    torque_bound: float | None = None  # [N m] the controller's S
+    joint_torque_bound: list[float] | None = None  # [N m] its budget per joint
+    effort_limits: list[float] | None = None  # [N m] the model file's (inf: none)
+    real_time_factor: float | None = None
+    integrator: dict | None = None  # Drake's integrator statistics
+    steady_rms_lower_bound: float | None = None  # [rad] where a SteadyBound stopped the run
+    time_at_bound: list[float] | None = None  # [-] share of the steady window at joint_torque_bound
+    warnings: list[str] = dataclasses.field(default_factory=list)
+    smoothness: Smoothness | None = None
+    extra: dict = dataclasses.field(default_factory=dict)
+
+    def joint(self, name: str, n: int) -> list[float]:
+        """The per-joint figure ``name`` (a field, or a field of a section) as ``n`` floats, NaN where the run has
+        none."""
+        values = _flat_fields(self).get(name)
+        values = list(values) if isinstance(values, (list, tuple, np.ndarray)) else []
+        return [float(v) for v in (values + [math.nan] * n)[:n]]
+
+    def worst(self, name: str = "steady_rms_error") -> float:
+        """The worst joint's ``name`` among its finite values; NaN where there is none."""
+        values = [v for v in (_flat_fields(self).get(name) or []) if math.isfinite(v)]
+        return max(values) if values else math.nan
+
+    def row(self, num_joints: int) -> dict:
+        """One flat row: each scalar under its name, each per-joint list as ``name_q1 .. name_qN`` (``num_joints``,
+        NaN where missing); sections flattened, warnings and ``extra`` left to the JSON."""
+        row = {}
+        for name, value in _flat_fields(self).items():
+            if name in ("warnings", "integrator", "frame", "ik_residual"):
+                continue
+            if isinstance(value, list):
+                for j, v in enumerate(self.joint(name, num_joints)):
+                    row[f"{name}_q{j + 1}"] = v
+            else:
+                row[name] = math.nan if value is None else value
+        return row
+
+
+# The sections' fields, flat in the JSON mapping.
+_SECTIONS = {"theta": ThetaRange, "task_space": TaskSpaceMetrics, "smoothness": Smoothness}
+
+
+def _flat_fields(metrics: Metrics) -> dict:
+    """Every field by its JSON name, the sections' fields in the place of their section."""
+    flat = {}
+    for field in dataclasses.fields(metrics):
+        value = getattr(metrics, field.name)
+        if field.name in _SECTIONS:
+            if value is not None:
+                flat.update(dataclasses.asdict(value))
+        elif field.name != "extra":
+            flat[field.name] = value
+    return flat
+
+
+# The JSON mapping's order (simulate's, as metrics.json files have always been written): the outcome's status,
+# message and wall time among the metrics.
+_JSON_ORDER = ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "peak_torque", "peak_applied_torque",
+               "theta_min", "theta_max", "theta_s_final", "frame", "frame_error_rms", "frame_error_steady_rms",
+               "frame_error_steady_max", "ik_residual_max", "ik_residual", "status", "message", "t_end", "feedback",
+               "torque_bound", "joint_torque_bound", "effort_limits", "wall_time_s", "real_time_factor", "integrator",
+               "steady_rms_lower_bound", "time_at_bound", "warnings", "chatter_share", "max_torque_rate",
+               "torque_tv_per_s", "torque_sample_period", "chatter_cutoff", "task_wall_s")
+
+
+@dataclasses.dataclass
+class Outcome:
+    """One run's outcome: ``simulate``'s (and the LCM processes') return, a study task's answer. A run that failed
+    is an outcome, not an exception: ``status`` says how it ended (``RunStatus``), ``message`` when and why. Its
+    ``arrays`` are the logs (``logs.ARRAY_DOC``), empty where a study did not keep them; ``scenario`` is the one it
+    ran (None for a task that never started one)."""
+
+    scenario: Scenario | None
+    status: RunStatus
+    message: str = ""
+    metrics: Metrics = dataclasses.field(default_factory=Metrics)
+    arrays: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    wall_time_s: float = math.nan  # [s] the simulation's wall time
+    task_wall_s: float = math.nan  # [s] the study task's, on its worker (NaN: not run as a task, or lost)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == RunStatus.OK
+
+    @classmethod
+    def failed(cls, message: str, status: RunStatus = RunStatus.FAILED, task_wall_s: float = math.nan) -> Outcome:
+        """A task that gave no run (an exception before it, a lost worker, a cancelled one)."""
+        return cls(None, status, message, task_wall_s=task_wall_s)
+
+    def without_arrays(self) -> Outcome:
+        return dataclasses.replace(self, arrays={})
+
+    def to_dict(self) -> dict:
+        """The JSON mapping (metrics.json): every figure the run has, by name, in the order of ``_JSON_ORDER``
+        (then ``extra``'s, as read)."""
+        flat = {k: v for k, v in _flat_fields(self.metrics).items() if v is not None}
+        flat.update({"status": self.status.value, "message": self.message, "wall_time_s": self.wall_time_s})
+        if math.isfinite(self.task_wall_s):
+            flat["task_wall_s"] = self.task_wall_s
+        if not self.metrics.warnings and "time_at_bound" not in flat and "chatter_share" not in flat:
+            flat.pop("warnings")  # a run with no window figures has no warnings entry (as written before)
+        if math.isnan(self.wall_time_s) and "t_end" not in flat:
+            flat.pop("wall_time_s")
+        ordered = {k: flat[k] for k in _JSON_ORDER if k in flat}
+        return {**ordered, **self.metrics.extra}
+
+    @classmethod
+    def from_dict(cls, data: dict, scenario: Scenario | None = None, arrays: dict | None = None) -> Outcome:
+        """Read back ``to_dict``'s mapping (or an older metrics.json: what it lacks is None; a key it does not know
+        goes to ``extra``). A mapping without a status is no finished run: failed."""
+        data = dict(data)
+        status = RunStatus(data.pop("status", RunStatus.FAILED))
+        message = data.pop("message", "")
+        wall = float(data.pop("wall_time_s", math.nan))
+        task_wall = float(data.pop("task_wall_s", math.nan))
+        sections = {}
+        for name, section in _SECTIONS.items():
+            names = [f.name for f in dataclasses.fields(section)]
+            if all(k in data for k in names):
+                sections[name] = section(**{k: data.pop(k) for k in names})
+        known = {f.name for f in dataclasses.fields(Metrics)} - set(_SECTIONS) - {"extra"}
+        plain = {k: data.pop(k) for k in list(data) if k in known}
+        metrics = Metrics(**plain, **sections, extra=data)
+        return cls(scenario, status, message, metrics, arrays or {}, wall, task_wall)
+
+    def row(self, num_joints: int) -> dict:
+        """One flat row: status, message, the wall times, then ``Metrics.row``."""
+        return {"status": self.status, "message": self.message, "wall_time_s": self.wall_time_s,
+                "task_wall_s": self.task_wall_s, **self.metrics.row(num_joints)}
+
+    # Pickled through the scenario's YAML (Drake's SimulatorConfig does not pickle), so that an outcome travels
+    # from a study's worker to its client.
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["scenario"] = None if self.scenario is None else dump_scenario(self.scenario)
+        return state
+
+    def __setstate__(self, state):
+        text = state.pop("scenario")
+        self.__dict__.update(state)
+        self.scenario = None if text is None else scenario_from_yaml_text(text, trusted=True)  # checked where it ran
