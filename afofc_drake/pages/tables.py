@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 
 from afofc_drake.results.files import METRICS_FILE, SCENARIO_FILE, SWEEP_CSV, TUNE_CALLS, TUNE_CSV
+from afofc_drake.simulation import Metrics, Outcome
 from afofc_drake.simulation.status import RunStatus
 
 
@@ -34,10 +35,10 @@ def runs_markdown(runs_dir) -> str:
     rows = ["| run | status | steady RMS error [rad] | steady max error [rad] | peak torque [N m] | steps |",
             "|---|---|---|---|---|---|"]
     for folder in _folders(runs_dir, METRICS_FILE):
-        m = json.loads((folder / METRICS_FILE).read_text())
-        rows.append(f"| `{folder.name}` | {m['status']} | {_joints(m['steady_rms_error'])} | "
-                    f"{_joints(m['steady_max_error'])} | {_joints(m['peak_torque'])} | "
-                    f"{m['integrator']['num_steps_taken']} |")
+        outcome = _outcome(folder)
+        m = outcome.metrics
+        rows.append(f"| `{folder.name}` | {outcome.status} | {_joints(m.steady_rms_error)} | "
+                    f"{_joints(m.steady_max_error)} | {_joints(m.peak_torque)} | {m.integrator['num_steps_taken']} |")
     return "\n".join(rows) + "\n"
 
 
@@ -78,10 +79,21 @@ def timings_markdown(results_dir) -> str:
     return "\n".join(rows) + "\n"
 
 
-def _worst_figure(metrics: dict, key: str, shown) -> str:
-    """The worst joint's ``metrics[key]`` through ``shown``; "-" where the run has no such figure (an older file)."""
-    values = [float(v) for v in metrics.get(key, []) if math.isfinite(float(v))]
-    return shown(max(values)) if values else "-"
+def _outcome(folder: Path) -> Outcome:
+    """A run folder's outcome, from its metrics.json alone (the tables read no logs)."""
+    return Outcome.from_dict(json.loads((folder / METRICS_FILE).read_text()))
+
+
+def _worst_figure(metrics: Metrics, name: str, shown) -> str:
+    """The worst joint's figure ``name`` through ``shown``; "-" where the run has none (an older file)."""
+    worst = metrics.worst(name)
+    return shown(worst) if math.isfinite(worst) else "-"
+
+
+def _effort_share(metrics: Metrics) -> float:
+    """max_j |tau_j| / its effort limit (a joint without one: 0)."""
+    limits = metrics.effort_limits or [float("inf")] * len(metrics.peak_torque)
+    return max(abs(t) / lim for t, lim in zip(metrics.peak_applied_torque, limits))
 
 
 def arms_markdown(runs_dir) -> str:
@@ -93,15 +105,14 @@ def arms_markdown(runs_dir) -> str:
              "max \\|tau_j\\| / effort limit | chatter share, worst joint | largest torque rate [N m/s] | "
              "real-time factor | steps |"), "|---|---|---|---|---|---|---|---|---|"]
     for folder in _folders(runs_dir, COMMAND_FILE):
-        m = json.loads((folder / METRICS_FILE).read_text())
-        limits = m.get("effort_limits") or [float("inf")] * len(m["peak_torque"])
-        share = max(abs(t) / lim for t, lim in zip(m["peak_applied_torque"], limits))
+        outcome = _outcome(folder)
+        m = outcome.metrics
         command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
         chatter = _worst_figure(m, "chatter_share", lambda v: f"{100 * v:.0f} %")
         rate = _worst_figure(m, "max_torque_rate", lambda v: f"{v:.3g}")
-        rows.append(f"| `{command}` | {m['status']} | {max(m['steady_rms_error']):.2g} | "
-                    f"{_joints(m['steady_rms_error'])} | {share:.2f} | {chatter} | {rate} | "
-                    f"{m['real_time_factor']:.1f} | {m['integrator']['num_steps_taken']} |")
+        rows.append(f"| `{command}` | {outcome.status} | {max(m.steady_rms_error):.2g} | "
+                    f"{_joints(m.steady_rms_error)} | {_effort_share(m):.2f} | {chatter} | {rate} | "
+                    f"{m.real_time_factor:.1f} | {m.integrator['num_steps_taken']} |")
     return "\n".join(rows) + "\n"
 
 
@@ -114,18 +125,17 @@ def tasks_markdown(runs_dir) -> str:
              "frame error, steady RMS / max [mm] | IK residual, max [m] | real-time factor | steps |"),
             "|---|---|---|---|---|---|---|---|---|"]
     for folder in _folders(runs_dir, COMMAND_FILE):
-        m = json.loads((folder / METRICS_FILE).read_text())
-        limits = m.get("effort_limits") or [float("inf")] * len(m["peak_torque"])
-        share = max(abs(t) / lim for t, lim in zip(m["peak_applied_torque"], limits))
+        outcome = _outcome(folder)
+        m, task = outcome.metrics, outcome.metrics.task_space
         command = (folder / COMMAND_FILE).read_text().strip().replace("|", "\\|")
         text = (folder / SCENARIO_FILE).read_text()
         kind = next((f"`!{k}`" for k in ("Sines", "Waypoints", "JointTrajectory", "TaskSpace")
                      if f"reference: !{k}" in text), "`!SquareWave`")
-        frame = (f"{1e3 * m['frame_error_steady_rms']:.2f} / {1e3 * m['frame_error_steady_max']:.2f}"
-                 if "frame_error_steady_rms" in m else "-")
-        ik = f"{m['ik_residual_max']:.1e}" if "ik_residual_max" in m else "-"
-        rows.append(f"| `{command}` | {kind} | {m['status']} | {max(m['steady_rms_error']):.2g} | {share:.2f} | "
-                    f"{frame} | {ik} | {m['real_time_factor']:.2f} | {m['integrator']['num_steps_taken']} |")
+        frame = f"{1e3 * task.frame_error_steady_rms:.2f} / {1e3 * task.frame_error_steady_max:.2f}" if task else "-"
+        ik = f"{task.ik_residual_max:.1e}" if task else "-"
+        rows.append(f"| `{command}` | {kind} | {outcome.status} | {max(m.steady_rms_error):.2g} | "
+                    f"{_effort_share(m):.2f} | {frame} | {ik} | {m.real_time_factor:.2f} | "
+                    f"{m.integrator['num_steps_taken']} |")
     return "\n".join(rows) + "\n"
 
 

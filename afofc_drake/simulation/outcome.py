@@ -83,28 +83,37 @@ class Metrics:
     def joint(self, name: str, n: int) -> list[float]:
         """The per-joint figure ``name`` (a field, or a field of a section) as ``n`` floats, NaN where the run has
         none."""
-        values = _flat_fields(self).get(name)
+        values = self._figure(name)
         values = list(values) if isinstance(values, (list, tuple, np.ndarray)) else []
         return [float(v) for v in (values + [math.nan] * n)[:n]]
 
     def worst(self, name: str = "steady_rms_error") -> float:
         """The worst joint's ``name`` among its finite values; NaN where there is none."""
-        values = [v for v in (_flat_fields(self).get(name) or []) if math.isfinite(v)]
+        values = [float(v) for v in (self._figure(name) or []) if math.isfinite(float(v))]
         return max(values) if values else math.nan
+
+    def _figure(self, name: str):
+        """A figure by its JSON name: a field, a section's field, or one ``extra`` holds (an older file's section
+        that lacks some of its fields)."""
+        flat = _flat_fields(self)
+        return flat[name] if name in flat else self.extra.get(name)
 
     def row(self, num_joints: int) -> dict:
         """One flat row: each scalar under its name, each per-joint list as ``name_q1 .. name_qN`` (``num_joints``,
         NaN where missing); sections flattened, warnings and ``extra`` left to the JSON."""
         row = {}
         for name, value in _flat_fields(self).items():
-            if name in ("warnings", "integrator", "frame", "ik_residual"):
-                continue
-            if isinstance(value, list):
-                for j, v in enumerate(self.joint(name, num_joints)):
-                    row[f"{name}_q{j + 1}"] = v
-            else:
+            if name in PER_JOINT:
+                row.update({f"{name}_q{j + 1}": v for j, v in enumerate(self.joint(name, num_joints))})
+            elif name not in ("warnings", "integrator", "frame", "ik_residual"):
                 row[name] = math.nan if value is None else value
         return row
+
+
+# The per-joint figures (a list a joint), each ``name_q1 .. name_qN`` in a row.
+PER_JOINT = ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "peak_torque", "peak_applied_torque",
+             "joint_torque_bound", "effort_limits", "time_at_bound", "chatter_share", "max_torque_rate",
+             "torque_tv_per_s")
 
 
 # The sections' fields, flat in the JSON mapping.
