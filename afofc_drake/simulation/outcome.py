@@ -80,6 +80,26 @@ class Metrics:
     smoothness: Smoothness | None = None
     extra: dict = dataclasses.field(default_factory=dict)
 
+    def to_dict(self) -> dict:
+        """The JSON mapping: every figure the run has, by name (a section's fields flat), then ``extra``'s."""
+        flat = {k: v for k, v in _flat_fields(self).items() if v is not None}
+        if not self.warnings and "time_at_bound" not in flat and "chatter_share" not in flat:
+            flat.pop("warnings")  # a run with no window figures has no warnings entry (as written before)
+        return {**{k: flat[k] for k in _JSON_ORDER if k in flat}, **self.extra}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Metrics:
+        """Read back ``to_dict``'s mapping, or an older one: what it lacks is None, a key it does not know goes to
+        ``extra`` (as does a section that lacks some of its fields)."""
+        data = dict(data)
+        sections = {}
+        for name, section in _SECTIONS.items():
+            names = [f.name for f in dataclasses.fields(section)]
+            if all(k in data for k in names):
+                sections[name] = section(**{k: data.pop(k) for k in names})
+        known = {f.name for f in dataclasses.fields(cls)} - set(_SECTIONS) - {"extra"}
+        return cls(**{k: data.pop(k) for k in list(data) if k in known}, **sections, extra=data)
+
     def joint(self, name: str, n: int) -> list[float]:
         """The per-joint figure ``name`` (a field, or a field of a section) as ``n`` floats, NaN where the run has
         none."""
@@ -171,37 +191,27 @@ class Outcome:
         return dataclasses.replace(self, arrays={})
 
     def to_dict(self) -> dict:
-        """The JSON mapping (metrics.json): every figure the run has, by name, in the order of ``_JSON_ORDER``
-        (then ``extra``'s, as read)."""
-        flat = {k: v for k, v in _flat_fields(self.metrics).items() if v is not None}
-        flat.update({"status": self.status.value, "message": self.message, "wall_time_s": self.wall_time_s})
+        """The JSON mapping (metrics.json): the metrics' (``Metrics.to_dict``) with the status, the message and the
+        wall times in their places (``_JSON_ORDER``)."""
+        metrics = self.metrics.to_dict()
+        known = {k: metrics.pop(k) for k in list(metrics) if k in _JSON_ORDER}
+        known.update({"status": self.status.value, "message": self.message, "wall_time_s": self.wall_time_s})
         if math.isfinite(self.task_wall_s):
-            flat["task_wall_s"] = self.task_wall_s
-        if not self.metrics.warnings and "time_at_bound" not in flat and "chatter_share" not in flat:
-            flat.pop("warnings")  # a run with no window figures has no warnings entry (as written before)
-        if math.isnan(self.wall_time_s) and "t_end" not in flat:
-            flat.pop("wall_time_s")
-        ordered = {k: flat[k] for k in _JSON_ORDER if k in flat}
-        return {**ordered, **self.metrics.extra}
+            known["task_wall_s"] = self.task_wall_s
+        if math.isnan(self.wall_time_s) and "t_end" not in known:
+            known.pop("wall_time_s")  # no run at all
+        return {**{k: known[k] for k in _JSON_ORDER if k in known}, **metrics}
 
     @classmethod
     def from_dict(cls, data: dict, scenario: Scenario | None = None, arrays: dict | None = None) -> Outcome:
-        """Read back ``to_dict``'s mapping (or an older metrics.json: what it lacks is None; a key it does not know
-        goes to ``extra``). A mapping without a status is no finished run: failed."""
+        """Read back ``to_dict``'s mapping (or an older metrics.json, see ``Metrics.from_dict``). A mapping without
+        a status is no finished run: failed."""
         data = dict(data)
         status = RunStatus(data.pop("status", RunStatus.FAILED))
         message = data.pop("message", "")
         wall = float(data.pop("wall_time_s", math.nan))
         task_wall = float(data.pop("task_wall_s", math.nan))
-        sections = {}
-        for name, section in _SECTIONS.items():
-            names = [f.name for f in dataclasses.fields(section)]
-            if all(k in data for k in names):
-                sections[name] = section(**{k: data.pop(k) for k in names})
-        known = {f.name for f in dataclasses.fields(Metrics)} - set(_SECTIONS) - {"extra"}
-        plain = {k: data.pop(k) for k in list(data) if k in known}
-        metrics = Metrics(**plain, **sections, extra=data)
-        return cls(scenario, status, message, metrics, arrays or {}, wall, task_wall)
+        return cls(scenario, status, message, Metrics.from_dict(data), arrays or {}, wall, task_wall)
 
     def row(self, num_joints: int) -> dict:
         """One flat row: status, message, the wall times, then ``Metrics.row``."""

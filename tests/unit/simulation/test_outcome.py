@@ -59,3 +59,11 @@ def test_the_metrics_name_each_joint_s_figure_and_the_worst():
                 task_space=TaskSpaceMetrics("f", 0.0, 0.0, 0.0, 0.0, []))
     assert m.worst() == 0.5 and m.worst("chatter_share") == 0.1 and math.isnan(m.worst("peak_torque"))
     assert m.joint("chatter_share", 2)[0] == 0.1 and math.isnan(m.joint("chatter_share", 2)[1])
+
+
+def test_the_metrics_alone_round_trip_through_their_json_form():
+    figures = {k: v for k, v in WRITTEN.items() if k not in ("status", "message", "wall_time_s")}
+    metrics = Metrics.from_dict(figures)
+    assert json.dumps(metrics.to_dict()) == json.dumps(figures)
+    assert Metrics.from_dict({"chatter_share": [0.1]}).extra == {"chatter_share": [0.1]}  # half a section: as read
+    assert Metrics.from_dict({"chatter_share": [0.1]}).worst("chatter_share") == 0.1
