@@ -2,11 +2,34 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 
 class InputError(ValueError):
     """A user-supplied value is outside its allowed range; the message names the field."""
+
+
+@dataclasses.dataclass(frozen=True)
+class CheckContext:
+    """What a config's ``validate(context)`` may need beyond its own fields: where it sits in the scenario (the
+    field prefix every message names) and the facts its cross-checks read. Every part's config checks itself with
+    this one signature; ``scenario.check_scenario`` hands each part its own ``at(name)``."""
+
+    prefix: str = ""  # the config's dotted place: "controller", "controller.fuzzy", "reference"
+    num_joints: int | None = None  # the arm's; None while the plant itself is checked (it tells the count)
+    duration: float | None = None  # [s] the run's; None outside a scenario
+    plant: object = None  # the scenario's plant config (models.plant_config.PlantConfig), for model-reading checks
+    sample_period: float = 0.0  # [s] the controller's tick; 0 = continuous
+
+    def field(self, name: str) -> str:
+        """The dotted name of the config's field ``name``: ``controller.gains.KP``."""
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def at(self, name: str) -> CheckContext:
+        """The context of the sub-config in field ``name``."""
+        return dataclasses.replace(self, prefix=self.field(name))
 
 
 def require_finite(name: str, value) -> np.ndarray:

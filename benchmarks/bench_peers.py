@@ -59,7 +59,7 @@ def cpp_floor(run, nested: bool = False) -> float:
     scenario = run.scenario
     loop_states = make_closed_loop_diagram(scenario).diagram.CreateDefaultContext().num_continuous_states()
     builder = DiagramBuilder()
-    plant = add_plant(builder, scenario.plant, home=scenario.home).plant
+    plant = add_plant(config=scenario.plant, builder=builder, home=scenario.home).plant
     size = loop_states - plant.num_multibody_states()
     inner = DiagramBuilder() if nested else builder
     held = inner.AddSystem(Integrator(size))

@@ -10,7 +10,7 @@
     .venv/bin/afofc run paper-output-feedback --out F --set observer.eps=0.002 \\
         --set 'controller=!Python {factory: examples/custom_controller.py:error_pd, params: {kp: [4000], kd: [400]}}'
 
-``my_pd(**params)`` is the factory: it checks its parameters and returns a builder ``add(builder, inputs)``
+``my_pd(**params)`` is the factory: it checks its parameters and returns a builder ``add(*, builder, inputs)``
 that reads the slot's ports (``ControllerInputs``: q, x_desired, and v under state feedback) and returns its
 torque port (``ControllerOutputs``). The same scenario runs from ``afofc run``, ``sweep``, ``tune`` and
 ``compare``, on every worker of a local cluster or of a scheduler (the engine ships this file to them).
@@ -31,7 +31,7 @@ def my_pd(kp: list[float], kd: list[float]):
     if len(kp) != len(kd):
         raise InputError(f"kp and kd must have as many entries, got {len(kp)} and {len(kd)}")
 
-    def add(builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
+    def add(*, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
         """Blocks my_pd_inputs, my_pd."""
         n = inputs.num_joints
         if inputs.v is None:
@@ -54,7 +54,7 @@ def error_pd(kp: list[float], kd: list[float]):
     if len(kp) != len(kd):
         raise InputError(f"kp and kd must have as many entries, got {len(kp)} and {len(kd)}")
 
-    def add(builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
+    def add(*, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
         """Block error_pd."""
         n = inputs.num_joints
         KP, KD = (np.diag(np.broadcast_to(np.asarray(g, dtype=float), (n,))) for g in (kp, kd))

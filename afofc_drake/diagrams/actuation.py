@@ -1,20 +1,29 @@
 """The actuation part, between the controller slot and the plant: an actuator limit, then the disturbance.
 
-Contract: in, the controller's torque (n) [N m]; out, the torque the plant receives, connected to
-its actuation input: clip(tau, -limit, limit) + d (+ the plant's joint friction tau_f(q'), when the scenario
-gives one: a torque the plant has and no controller models). The limit is the actuator's, separate from any
-bound a controller keeps itself (the fuzzy controller's S).
+Contract: in, the controller's torque (n) [N m]; out, the torque the plant receives, connected to the plant's
+torque input (``diagrams.plant.AddedPlant.torque_input``): clip(tau, -limit, limit) + d. The limit is the
+actuator's, separate from any bound a controller keeps itself (the fuzzy controller's S). The plant's own joint
+friction is the plant's part (``diagrams.plant``), behind that input.
 """
 
 import dataclasses
 
 import numpy as np
-from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Saturation, Sine
 
 from afofc_drake.models.plant_config import PlantConfig, plant_effort_limits
-from afofc_drake.systems.joint_friction import FrictionConfig, JointFriction
+from afofc_drake.validation import (
+    CheckContext,
+    InputError,
+    require_finite,
+    require_nonnegative,
+    require_per_joint,
+    require_positive,
+)
+
+ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "declared", "listed")
+DISTURBANCE_KINDS = ("none", "constant", "sinusoid")
 
 
 @dataclasses.dataclass
@@ -23,6 +32,21 @@ class ActuationConfig:
 
     limit: str = "none"  # "none", "urdf" (the model file's effort limits), "declared" (those it declares) or "listed"
     values: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint, for "listed"
+
+    def validate(self, context: CheckContext) -> None:
+        """The source, its values, and (``urdf``, with ``context.plant``) a limit on every joint of the model."""
+        if self.limit not in ACTUATOR_LIMIT_SOURCES:
+            raise InputError(f"{context.field('limit')} must be one of {ACTUATOR_LIMIT_SOURCES}, got {self.limit!r}")
+        if self.limit == "listed":
+            require_per_joint(context.field("values"), self.values, context.num_joints)
+            require_positive(context.field("values"), self.values)
+        elif self.values:
+            raise InputError(f"{context.field('values')} is only read with limit: listed, got {self.values!r} with "
+                             f"{self.limit!r}")
+        if self.limit == "urdf" and context.plant is not None and \
+                not np.all(np.isfinite(plant_effort_limits(context.plant))):
+            raise InputError(f"{context.field('limit')}: urdf, but the model file of {context.plant} declares no "
+                             "effort limit on some joints; use limit: listed with values")
 
 
 @dataclasses.dataclass
@@ -33,6 +57,15 @@ class DisturbanceConfig:
     amplitude: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])  # [N m] per joint
     frequency: float = 1.0  # [rad/s] sinusoid only
     phase: float = 0.0  # [rad] sinusoid only
+
+    def validate(self, context: CheckContext) -> None:
+        if self.kind not in DISTURBANCE_KINDS:
+            raise InputError(f"{context.field('kind')} must be one of {DISTURBANCE_KINDS}, got {self.kind!r}")
+        if self.kind != "none":  # with no disturbance its amplitude is not read
+            require_per_joint(context.field("amplitude"), self.amplitude, context.num_joints)
+        require_finite(context.field("amplitude"), self.amplitude)
+        require_nonnegative(context.field("frequency"), self.frequency)
+        require_finite(context.field("phase"), self.phase)
 
 
 def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np.ndarray | None:
@@ -45,14 +78,14 @@ def actuator_limits(actuation: ActuationConfig, plant_config: PlantConfig) -> np
     return limits if np.any(np.isfinite(limits)) else None
 
 
-def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturbance: DisturbanceConfig,
-                  plant_config: PlantConfig, tau: OutputPort, plant: MultibodyPlant, torque_input: InputPort,
-                  friction: FrictionConfig | None = None) -> OutputPort:
-    """Blocks [``actuator_limit``] [, ``disturbance``, ``disturbed_torque``], connected to ``torque_input`` (the
-    plant's torque in velocity order, ``diagrams.plant.AddedPlant``); returns the applied-torque port."""
+def add_actuation(*, config: ActuationConfig, disturbance: DisturbanceConfig, builder: DiagramBuilder,
+                  plant_config: PlantConfig, tau: OutputPort, plant_torque: InputPort) -> OutputPort:
+    """Blocks [``actuator_limit``] [, ``disturbance``, ``disturbed_torque``] between the controller's ``tau`` and
+    ``plant_torque`` (the plant's torque input in velocity order, ``diagrams.plant.AddedPlant.torque_input``);
+    returns the applied-torque port (``tau`` itself when the part adds no block)."""
     add = builder.AddNamedSystem
-    n = plant.num_velocities()
-    limits = actuator_limits(actuation, plant_config)
+    n = tau.size()
+    limits = actuator_limits(config, plant_config)
     if limits is not None:
         limit = add("actuator_limit", Saturation(-limits, limits))
         builder.Connect(tau, limit.get_input_port())
@@ -68,13 +101,5 @@ def add_actuation(builder: DiagramBuilder, actuation: ActuationConfig, disturban
         builder.Connect(tau, disturbed.get_input_port(0))
         builder.Connect(source.get_output_port(0), disturbed.get_input_port(1))
         tau = disturbed.get_output_port()
-    if friction is not None and friction.active:  # the plant's own friction, which no controller models
-        joint_friction = add("joint_friction", JointFriction(friction, n))
-        builder.Connect(plant.get_state_output_port(), joint_friction.get_input_port())
-        with_friction = add("torque_with_friction", Adder(2, n))
-        builder.Connect(tau, with_friction.get_input_port(0))
-        builder.Connect(joint_friction.get_output_port(), with_friction.get_input_port(1))
-        builder.Connect(with_friction.get_output_port(), torque_input)
-        return tau  # the logged applied torque is the actuator's; friction is the plant's
-    builder.Connect(tau, torque_input)
+    builder.Connect(tau, plant_torque)
     return tau

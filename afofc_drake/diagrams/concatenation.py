@@ -4,7 +4,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Selector, SelectorParams
 
 
-def add_concatenation(builder: DiagramBuilder, name: str, sizes: list[int]):
+def add_concatenation(*, builder: DiagramBuilder, name: str, sizes: list[int]):
     """A named concatenation of inputs ``u0``, ``u1``, ... of the given sizes into ``y``: Drake's ``Selector`` (C++).
 
     Not Drake's ``Multiplexer``, whose output depends on time: in the sampled loop, where every signal is

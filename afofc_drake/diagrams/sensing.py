@@ -13,6 +13,7 @@ from pydrake.systems.primitives import MatrixGain, RandomSource, ZeroOrderHold
 
 from afofc_drake.diagrams.concatenation import add_concatenation
 from afofc_drake.systems.encoder import Encoder
+from afofc_drake.validation import CheckContext, InputError, require_nonnegative, require_positive
 
 
 @dataclasses.dataclass
@@ -25,20 +26,30 @@ class EncoderConfig:
     sample_period: float = 0.001  # [s] encoder sampling when quantisation, noise or delay is on
     delay_samples: int = 0  # [samples] the controller reads each reading this many samples late; 0 = none
 
+    def validate(self, context: CheckContext) -> None:
+        if not (isinstance(self.counts_per_rev, int) and self.counts_per_rev >= 0):
+            raise InputError(f"{context.field('counts_per_rev')} must be an integer >= 0 (0 = no quantisation), got "
+                             f"{self.counts_per_rev!r}")
+        require_nonnegative(context.field("noise_std"), self.noise_std)
+        require_positive(context.field("sample_period"), self.sample_period)
+        if not (isinstance(self.delay_samples, int) and self.delay_samples >= 0):
+            raise InputError(f"{context.field('delay_samples')} must be an integer >= 0, got {self.delay_samples!r}")
+
     @property
     def ideal(self) -> bool:
         return self.counts_per_rev == 0 and self.noise_std == 0.0 and self.delay_samples == 0
 
 
-def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: OutputPort, n: int,
-                q0: np.ndarray, sample_period: float = 0.0) -> tuple[OutputPort, dict[str, np.ndarray]]:
+def add_sensing(*, config: EncoderConfig, builder: DiagramBuilder, state: OutputPort, q0: np.ndarray,
+                sample_period: float = 0.0) -> tuple[OutputPort, dict[str, np.ndarray]]:
     """Blocks ``position_sensor`` [, ``encoder`` (sampled, quantising, starting at q0) [, ``encoder_noise``,
     ``noisy_position_inputs``, ``noisy_position``]]; returns the measured-q port, and the initial values
     (block name -> value) that the root context must be given (``ClosedLoop.set_initial_values``).
 
     A sampled-data controller (``sample_period`` > 0) always reads q through the encoder, sampled at
     its tick (``encoder.sample_period`` is then the controller's period). An ideal encoder there is
-    Drake's ZeroOrderHold (C++), holding q0 until its first sample at t = 0."""
+    Drake's ZeroOrderHold (C++), holding q0 until its first sample at t = 0. ``state``: the plant's (q, q')."""
+    encoder, state_port, n = config, state, state.size() // 2
     add = builder.AddNamedSystem
     position_sensor = add("position_sensor", MatrixGain(np.hstack([np.eye(n), np.zeros((n, n))])))
     builder.Connect(state_port, position_sensor.get_input_port())
@@ -57,7 +68,7 @@ def add_sensing(builder: DiagramBuilder, encoder: EncoderConfig, state_port: Out
         noise = add("encoder_noise", RandomSource(RandomDistribution.kGaussian, n, period))
         # q + noise_std w as a MatrixGain of (q, w): unlike Gain and Adder, its output does not depend on time, so
         # what a sampled controller computes from it stays cached between ticks.
-        inputs = add_concatenation(builder, "noisy_position_inputs", [n, n])
+        inputs = add_concatenation(builder=builder, name="noisy_position_inputs", sizes=[n, n])
         noisy = add("noisy_position", MatrixGain(np.hstack([np.eye(n), encoder.noise_std * np.eye(n)])))
         builder.Connect(q_port, inputs.get_input_port(0))
         builder.Connect(noise.get_output_port(), inputs.get_input_port(1))

@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import LinearSystem
 
-from afofc_drake.validation import require_nonnegative
+from afofc_drake.validation import CheckContext, require_nonnegative
 
 
 @dataclasses.dataclass
@@ -26,8 +26,8 @@ class TorqueFilterConfig:
 
     time_constant: float = 0.0  # [s] T; 0 = no filter (the cut-off is 1 / (2 pi T) Hz)
 
-    def validate(self, prefix: str = "torque_filter") -> None:
-        require_nonnegative(f"{prefix}.time_constant", self.time_constant)
+    def validate(self, context: CheckContext) -> None:
+        require_nonnegative(context.field("time_constant"), self.time_constant)
 
     @property
     def active(self) -> bool:
@@ -43,13 +43,13 @@ def torque_filter_matrices(time_constant: float, num_joints: int, sample_period:
     return a * eye, (1 - a) * eye, a * eye, (1 - a) * eye
 
 
-def add_torque_filter(config: TorqueFilterConfig, builder: DiagramBuilder, tau: OutputPort, num_joints: int,
+def add_torque_filter(*, config: TorqueFilterConfig, builder: DiagramBuilder, tau: OutputPort,
                       sample_period: float) -> OutputPort:
     """Block ``torque_filter`` (a ``LinearSystem``) fed by ``tau`` when the filter is on; returns its output, or
     ``tau`` unchanged when it is off."""
     if not config.active:
         return tau
-    A, B, C, D = torque_filter_matrices(config.time_constant, num_joints, sample_period)
+    A, B, C, D = torque_filter_matrices(config.time_constant, tau.size(), sample_period)
     block = builder.AddNamedSystem("torque_filter", LinearSystem(A, B, C, D, sample_period))
     builder.Connect(tau, block.get_input_port())
     return block.get_output_port()

@@ -3,7 +3,7 @@
     LCM command ─► [the arm process validates it] ─► command_subscriber ─► command_receiver ─► guard ─┐
     LCM status  ◄── status_publisher ◄── status_sender ◄── encoder q, q', torques                     │
                                                                                                     ▼
-        plant (discrete, on the controller's clock) ◄── actuation (limit, disturbance, friction) ◄──┘
+        plant (discrete, on the controller's clock; its friction) ◄── actuation (limit, disturbance) ◄──┘
 
 The plant, its sensing and its actuation are the in-process loop's own parts (``closed_loop.add_arm_parts``,
 ``diagrams.actuation``); the driver (``diagrams.drivers``) replaces the controller: the command's torque, rate
@@ -32,7 +32,7 @@ from afofc_drake.loop.closed_loop import (
     log_signals,
 )
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
-from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
 from afofc_drake.systems.driver_guard import DriverGuard
 from afofc_drake.validation import InputError
 
@@ -64,17 +64,19 @@ def require_discrete(scenario: Scenario, who: str) -> None:
                          f"(got period {s.period:g}, plant {s.plant})")
 
 
-def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface) -> ArmLoop:
-    """The arm of ``scenario`` (its discrete form). ``lcm``: the bus of the validated commands (the arm process
-    republishes on it each command it accepts); ``status_lcm``: where the status goes (the controller's bus)."""
-    validate_scenario(scenario)
+def make_arm_diagram(scenario: Scenario | CheckedScenario, lcm: DrakeLcmInterface,
+                     status_lcm: DrakeLcmInterface) -> ArmLoop:
+    """The arm of ``scenario`` (its discrete form; checked unless a ``CheckedScenario``). ``lcm``: the bus of the
+    validated commands (the arm process republishes on it each command it accepts); ``status_lcm``: where the
+    status goes (the controller's bus)."""
+    scenario = check_scenario(scenario).scenario
     require_discrete(scenario, "the arm")
     h = scenario.sampling.period
     builder = DiagramBuilder()
-    arm = add_arm_parts(builder, scenario)
-    plant, n = arm.plant, arm.plant.num_velocities()
+    arm = add_arm_parts(scenario=scenario, builder=builder)
+    n = arm.plant.num_velocities()
     config = scenario.driver
-    driver = add_driver(config, builder, lcm, status_lcm, n)
+    driver = add_driver(config=config, builder=builder, lcm=lcm, status_lcm=status_lcm, num_joints=n)
     guard = builder.AddNamedSystem("driver_guard", DriverGuard(n, h, config.torque_rate_limit,
                                                                config.gravity_compensation, config.brake_damping))
     builder.Connect(driver.commanded_torque, guard.command_port)
@@ -88,15 +90,17 @@ def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface, status_lcm: Dra
         builder.Connect(arm.state, gravity.get_input_port_estimated_state())
         builder.Connect(gravity.get_output_port_generalized_force(), guard.gravity_port)
     tau = guard.get_output_port()
-    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, tau, plant,
-                            arm.torque_input, scenario.friction)
-    signals = {"position_measured": arm.q, "torque_commanded": driver.commanded_torque, "torque_measured": applied,
-               "velocity": arm.v if arm.v is not None else _velocity(builder, arm.state, n)}
+    applied = add_actuation(config=scenario.actuation, disturbance=scenario.disturbance, builder=builder,
+                            plant_config=scenario.plant, tau=tau, plant_torque=arm.torque_input)
+    measured = arm.measured
+    signals = {"position_measured": measured.q, "torque_commanded": driver.commanded_torque,
+               "torque_measured": applied,
+               "velocity": measured.v if measured.v is not None else _velocity(builder, arm.state, n)}
     for name, port in signals.items():
         for status_input in driver.status_inputs[name]:
             builder.Connect(port, status_input)
-    reference = add_loop_reference(builder, scenario, n)
-    sources = {"state": arm.state, "q_measured": arm.q, "q_desired": reference.q_desired,
+    reference = add_loop_reference(scenario=scenario, builder=builder, num_joints=n)
+    sources = {"state": arm.state, "q_measured": measured.q, "q_desired": reference.q_desired,
                "v_desired": reference.v_desired, "tau": driver.commanded_torque,
                "tau_applied": applied}
     logger, logged_rows = log_signals(builder, sources, None)

@@ -10,7 +10,8 @@
     error       diagrams/controllers/slot.py: e measured (state feedback) or e_hat of the observer (output)
     controller  diagrams/controllers/: the slot's contract (slot.py) and scenario.controller's variant
                 (one file each: fuzzy.py, pd.py, computed_torque.py, slotine_li.py, python.py)
-    actuation   diagrams/actuation.py: [actuator_limit] [+ disturbance] -> plant
+    actuation   diagrams/actuation.py: [actuator_limit] [+ disturbance] -> plant (whose own friction is the
+                plant's part)
 
 The two loops differ only in where the controller's e comes from (``feedback``). Under output
 feedback nothing reads the plant's velocity: the slot is given no velocity port. The observer belongs to
@@ -27,13 +28,13 @@ from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Multiplexer,
 
 from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
-from afofc_drake.diagrams.controllers.slot import add_error_source
+from afofc_drake.diagrams.controllers.slot import ErrorSignals, add_error_source
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.models.plant_config import plant_effort_limits
-from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario, plain
 from afofc_drake.systems.law_with_state import set_held_values
 
 # Signal name -> what it records (all at scenario.log_period, by one logger). The first five exist in every loop;
@@ -100,38 +101,47 @@ class ClosedLoop(LoggedDiagram):
 
 
 @dataclasses.dataclass
+class Measured:
+    """What the controller reads of the arm."""
+
+    q: OutputPort  # (n) [rad] measured q
+    v: OutputPort | None  # (n) [rad/s] the plant's q', sampled: state feedback only
+
+
+@dataclasses.dataclass
 class ArmParts:
     """The arm's side of a loop: the plant, its sensing and (state feedback) its sampled velocity."""
 
     plant: object  # MultibodyPlant
     torque_input: object  # InputPort (n) [N m]: the torque the plant receives, in velocity order
     state: OutputPort  # (2n) the plant's (q, q')
-    q: OutputPort  # (n) [rad] measured q
-    v: OutputPort | None  # (n) [rad/s] the plant's q', sampled: state feedback only
+    measured: Measured
     held_initial_values: dict[str, np.ndarray]
 
 
-def add_arm_parts(builder: DiagramBuilder, scenario: Scenario) -> ArmParts:
-    """The plant (continuous, or discrete on the controller's clock), its sensing and, under state feedback, its
-    sampled velocity: the blocks a controller reads from, shared by the in-process loop and the arm process."""
+def add_arm_parts(*, scenario: Scenario, builder: DiagramBuilder) -> ArmParts:
+    """The plant (continuous, or discrete on the controller's clock) with its own friction, its sensing and, under
+    state feedback, its sampled velocity: the blocks a controller reads from, shared by the in-process loop and
+    the arm process."""
     clock = scenario.sampling
-    added = add_plant(builder, scenario.plant, home=scenario.home,
+    added = add_plant(config=scenario.plant, builder=builder, home=scenario.home, friction=scenario.friction,
                       time_step=clock.period if clock.plant == "discrete" else 0.0,
                       approximation=clock.discrete_approximation)
     plant = added.plant
     n = plant.num_velocities()
     h = clock.period
     state = plant.get_state_output_port()
-    q_port, held_initial_values = add_sensing(builder, scenario.encoder, state, n, q0=scenario.home, sample_period=h)
+    q_port, held_initial_values = add_sensing(config=scenario.encoder, builder=builder, state=state, q0=scenario.home,
+                                              sample_period=h)
     v_port = None
     if scenario.feedback == "state":
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
-    return ArmParts(plant, added.torque_input, state, q_port, v_port, held_initial_values)
+    return ArmParts(plant, added.torque_input, state, Measured(q_port, v_port), held_initial_values)
 
 
-def add_loop_reference(builder: DiagramBuilder, scenario: Scenario, num_joints: int) -> ReferencePorts:
+def add_loop_reference(*, scenario: Scenario, builder: DiagramBuilder, num_joints: int) -> ReferencePorts:
     """The scenario's reference (``diagrams.references``: the one place a loop builds it), its ports x_desired,
     a_desired (read by the controller) and q_desired, v_desired (read by the loggers). Sampled, it is exact at
     every tick and held, so the controller reads it directly."""
@@ -143,41 +153,46 @@ def add_loop_reference(builder: DiagramBuilder, scenario: Scenario, num_joints: 
                          read_before_update=discrete, log_period=scenario.log_period, plant_config=scenario.plant)
 
 
-def add_controller_parts(builder: DiagramBuilder, scenario: Scenario, plant, q_port: OutputPort,
-                         v_port: OutputPort | None, reference) -> ControllerOutputs:
+def add_controller_parts(*, scenario: CheckedScenario, builder: DiagramBuilder, model, measured: Measured,
+                         reference: ReferencePorts) -> ControllerOutputs:
     """The error source (measured e, or the observer's e_hat) and the controller slot's occupant, reading the
-    measured q (and v), and the reference's x_desired, a C++ port. ``plant`` is the model the controller may use
+    ``measured`` q (and v), and the reference's x_desired, a C++ port. ``model`` is the plant the controller may use
     for its sizing; it need not be in ``builder`` (the controller process has no plant)."""
-    n = plant.num_velocities()
+    n = model.num_velocities()
     h = scenario.sampling.period
     x_desired = reference.x_desired
-    e_port = add_error_source(builder, scenario.feedback, scenario.observer, q_port, x_desired, v_port, n, h)
-    inputs = ControllerInputs(q_port, x_desired, reference.a_desired, e_port, v_port,
-                              scenario.feedback, plant, scenario.plant, scenario.home, scenario.reference,
+    e_port = add_error_source(observer=scenario.observer, builder=builder, feedback=scenario.feedback,
+                              signals=ErrorSignals(measured.q, x_desired, measured.v), sample_period=h)
+    inputs = ControllerInputs(measured.q, x_desired, reference.a_desired, e_port, measured.v,
+                              scenario.feedback, model, scenario.plant, scenario.home, scenario.reference,
                               plant_effort_limits(scenario.plant), h, n)
-    return add_controller(builder, scenario.controller, inputs)
+    return add_controller(config=scenario.controller, builder=builder, inputs=inputs,
+                          slot_builder=scenario.slot_builder)
 
 
-def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:
-    """Build the loop of ``scenario`` (``feedback`` overrides ``scenario.feedback``), checked first (once: a
-    loaded scenario was checked on its way in) so that a bad field is an InputError before any block is added.
-    ``ClosedLoop.scenario`` is the scenario it was built from."""
-    if feedback is not None:
-        scenario = dataclasses.replace(scenario, feedback=feedback)
-    validate_scenario(scenario)
+def make_closed_loop_diagram(scenario: Scenario | CheckedScenario, feedback: str | None = None) -> ClosedLoop:
+    """Build the loop of ``scenario`` (``feedback`` overrides ``scenario.feedback``). A ``CheckedScenario`` is built
+    as it is; a plain ``Scenario`` (or one whose feedback is overridden) is checked first, so that a bad field is
+    an InputError before any block is added. ``ClosedLoop.scenario`` is the scenario it was built from."""
+    if feedback is not None and feedback != scenario.feedback:
+        scenario = dataclasses.replace(plain(scenario), feedback=feedback)
+    checked = check_scenario(scenario)
+    scenario = checked.scenario
     builder = DiagramBuilder()
-    arm = add_arm_parts(builder, scenario)
-    plant, n = arm.plant, arm.plant.num_velocities()
-    reference = add_loop_reference(builder, scenario, n)
-    controller = add_controller_parts(builder, scenario, plant, arm.q, arm.v, reference)
+    arm = add_arm_parts(scenario=scenario, builder=builder)
+    n = arm.plant.num_velocities()
+    reference = add_loop_reference(scenario=scenario, builder=builder, num_joints=n)
+    controller = add_controller_parts(scenario=checked, builder=builder, model=arm.plant, measured=arm.measured,
+                                      reference=reference)
     # The tau itself when the filter is off.
-    commanded = add_torque_filter(scenario.torque_filter, builder, controller.tau, n, scenario.sampling.period)
-    applied = add_actuation(builder, scenario.actuation, scenario.disturbance, scenario.plant, commanded, plant,
-                            arm.torque_input, scenario.friction)
+    commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,
+                                  sample_period=scenario.sampling.period)
+    applied = add_actuation(config=scenario.actuation, disturbance=scenario.disturbance, builder=builder,
+                            plant_config=scenario.plant, tau=commanded, plant_torque=arm.torque_input)
 
     sources = {
         "state": arm.state,
-        "q_measured": arm.q,
+        "q_measured": arm.measured.q,
         "q_desired": reference.q_desired,
         "v_desired": reference.v_desired,
         "tau": controller.tau,

@@ -17,9 +17,9 @@ from pydrake.systems.primitives import PassThrough, VectorLogSink
 
 from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.loop.arm import require_discrete
-from afofc_drake.loop.closed_loop import LoggedDiagram, add_controller_parts, add_loop_reference, log_signals
+from afofc_drake.loop.closed_loop import LoggedDiagram, Measured, add_controller_parts, add_loop_reference, log_signals
 from afofc_drake.models.plant_config import make_loop_plant
-from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
 
 
 @dataclasses.dataclass
@@ -39,8 +39,10 @@ class ControllerLoop(LoggedDiagram):
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
 
-def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
-    validate_scenario(scenario)
+def make_controller_diagram(scenario: Scenario | CheckedScenario) -> ControllerLoop:
+    """The controller's side of ``scenario`` (checked unless a ``CheckedScenario``)."""
+    checked = check_scenario(scenario)
+    scenario = checked.scenario
     require_discrete(scenario, "the controller process")
     clock = scenario.sampling
     model = make_loop_plant(scenario.plant, clock.period, clock.discrete_approximation)
@@ -54,10 +56,12 @@ def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
         v_input = builder.ExportInput(v_status.get_input_port(), "v_measured")
         v_port = v_status.get_output_port()
     q_port = q_status.get_output_port()
-    reference = add_loop_reference(builder, scenario, n)
-    controller = add_controller_parts(builder, scenario, model, q_port, v_port, reference)
+    reference = add_loop_reference(scenario=scenario, builder=builder, num_joints=n)
+    controller = add_controller_parts(scenario=checked, builder=builder, model=model, measured=Measured(q_port, v_port),
+                                      reference=reference)
     # The command filter, where the scenario has one, is the controller's: the arm applies what it is sent.
-    commanded = add_torque_filter(scenario.torque_filter, builder, controller.tau, n, clock.period)
+    commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,
+                                  sample_period=clock.period)
     tau = builder.ExportOutput(commanded, "tau")
     sources = {"q_measured": q_port, "q_desired": reference.q_desired, "v_desired": reference.v_desired,
                "tau": controller.tau, **controller.signals}

@@ -26,7 +26,7 @@ from afofc_drake.models.robots import (
 )
 from afofc_drake.models.two_link import TwoLinkArm
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 
 @dataclasses.dataclass
@@ -35,23 +35,15 @@ class LibraryRobot:
 
     name: str = "paper-arm"  # one of KNOWN_ROBOTS
 
-    def validate(self, prefix: str = "plant") -> None:
+    def validate(self, context: CheckContext) -> None:
         if self.name not in KNOWN_ROBOTS:
-            raise InputError(f"{prefix}.name: unknown robot {self.name!r}; known robots: {', '.join(KNOWN_ROBOTS)}")
+            raise InputError(f"{context.field('name')}: unknown robot {self.name!r}; known robots: "
+                             f"{', '.join(KNOWN_ROBOTS)}")
 
 
 PlantConfig = typing.Union[TwoLinkArm, LibraryRobot, UrdfArm]  # noqa: UP007 (pydrake's YAML reads typing.Union)
 
-
-def make_loop_plant(config: PlantConfig, time_step: float = 0.0, approximation: str = "lagged") -> MultibodyPlant:
-    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm``, a named robot or a ``UrdfArm``;
-    continuous when ``time_step`` = 0, else discrete with ``approximation`` (``robots.DISCRETE_APPROXIMATIONS``)."""
-    if isinstance(config, TwoLinkArm):
-        return make_plant(config, time_step, approximation)
-    config.validate()
-    if isinstance(config, UrdfArm):
-        return load_urdf_arm(config, time_step, approximation).plant
-    return load_robot(config.name, time_step, approximation).plant
+PLANT_CONTEXT = CheckContext(prefix="plant")  # where a plant config handed in from Python names its bad field
 
 
 @cache
@@ -60,40 +52,74 @@ def _urdf_arm_info(file: str, joints: tuple[str, ...]) -> tuple[int, tuple[float
     return len(prepared.arm_joints), tuple(prepared.effort_limits[name] for name in prepared.arm_joints)
 
 
-def _info(config) -> tuple[int, tuple[float, ...]]:
-    config.validate()
-    if isinstance(config, UrdfArm):
-        return _urdf_arm_info(config.file, tuple(config.joints))
-    return _library_robot_info(config.name)
-
-
 @cache
 def _library_robot_info(name: str) -> tuple[int, tuple[float, ...]]:
     plant = load_robot(name).plant
     return plant.num_velocities(), tuple(effort_limits(plant))
 
 
+@dataclasses.dataclass(frozen=True)
+class PlantVariant:
+    """What the plant slot does with one variant: its model in Drake (``plant``) and in both libraries
+    (``robot``), its joint count and declared effort limits [N m] without a diagram (``info``), the key of its
+    least-coupled home (None: the home is q = 0), and the closed-form arm behind it (None: none)."""
+
+    plant: typing.Callable  # (config, time_step, approximation) -> MultibodyPlant
+    robot: typing.Callable  # (config) -> Robot
+    info: typing.Callable  # (config) -> (num_joints, effort limits)
+    home_key: typing.Callable | None  # (config) -> a hashable key that _home_of rebuilds the config from
+    two_link: typing.Callable  # (config) -> TwoLinkArm | None
+
+
+PLANT_VARIANTS = {
+    TwoLinkArm: PlantVariant(
+        plant=lambda c, h, a: make_plant(c, h, a), robot=load_two_link_robot,
+        # the generated URDF's 1e6 is a placeholder, not a limit
+        info=lambda c: (c.num_joints, (np.inf,) * c.num_joints), home_key=None, two_link=lambda c: c),
+    LibraryRobot: PlantVariant(
+        plant=lambda c, h, a: load_robot(c.name, h, a).plant, robot=lambda c: load_robot(c.name),
+        info=lambda c: _library_robot_info(c.name), home_key=lambda c: ("LibraryRobot", (c.name,)),
+        two_link=lambda c: TWO_LINK_ROBOTS.get(c.name)),
+    UrdfArm: PlantVariant(
+        plant=lambda c, h, a: load_urdf_arm(c, h, a).plant, robot=load_urdf_arm,
+        info=lambda c: _urdf_arm_info(c.file, tuple(c.joints)),
+        home_key=lambda c: ("UrdfArm", (c.file, tuple(c.joints), c.gravity)), two_link=lambda c: None),
+}
+
+
+def validate_plant(config: PlantConfig, context: CheckContext = PLANT_CONTEXT) -> None:
+    """The slot's check: one of its variants, then the variant's own ``validate(context)``."""
+    if type(config) not in PLANT_VARIANTS:
+        raise InputError(f"{context.prefix} must be a !TwoLinkArm, a !LibraryRobot or a !UrdfArm, got "
+                         f"{type(config).__name__}")
+    config.validate(context)
+
+
+def _variant(config: PlantConfig) -> PlantVariant:
+    """The table's entry of a checked ``config`` (the check again for one handed in from Python)."""
+    validate_plant(config)
+    return PLANT_VARIANTS[type(config)]
+
+
+def make_loop_plant(config: PlantConfig, time_step: float = 0.0, approximation: str = "lagged") -> MultibodyPlant:
+    """The finalized plant of a scenario's plant slot: a ``TwoLinkArm``, a named robot or a ``UrdfArm``;
+    continuous when ``time_step`` = 0, else discrete with ``approximation`` (``robots.DISCRETE_APPROXIMATIONS``)."""
+    return _variant(config).plant(config, time_step, approximation)
+
+
 def plant_num_joints(config: PlantConfig) -> int:
     """Joint count of a plant slot occupant, without building a diagram (cached per robot name)."""
-    if isinstance(config, TwoLinkArm):
-        return config.num_joints
-    return _info(config)[0]
+    return _variant(config).info(config)[0]
 
 
 def plant_effort_limits(config: PlantConfig) -> np.ndarray:
     """Per-joint effort limits [N m] that the model file declares (inf where it declares none)."""
-    if isinstance(config, TwoLinkArm):
-        return np.full(config.num_joints, np.inf)  # the generated URDF's 1e6 is a placeholder, not a limit
-    return np.array(_info(config)[1])
+    return np.array(_variant(config).info(config)[1], dtype=float)
 
 
 def two_link_arm_of(config: PlantConfig) -> TwoLinkArm | None:
     """The closed-form arm behind a plant slot occupant (a TwoLinkArm or a named paper arm), else None."""
-    if isinstance(config, TwoLinkArm):
-        return config
-    if isinstance(config, UrdfArm):
-        return None
-    return TWO_LINK_ROBOTS.get(config.name)
+    return _variant(config).two_link(config)
 
 
 def scaled_mass_context(plant: MultibodyPlant, scale: float):
@@ -134,24 +160,16 @@ def plant_home(config: PlantConfig, amplitude, wn: float | None = None, peak_acc
     acceleration is ``peak_acceleration`` [rad/s^2] per joint, or a filtered square wave's of natural frequency
     ``wn`` [rad/s]: zero for a ``TwoLinkArm``; else the least-coupled posture (``laws.home.least_coupled_home``),
     rounded to 1 mrad."""
-    if isinstance(config, TwoLinkArm):
-        return np.zeros(config.num_joints)
-    config.validate()
+    variant = _variant(config)
+    if variant.home_key is None:
+        return np.zeros(plant_num_joints(config))
     if peak_acceleration is None:
         peak_acceleration = square_wave_peak_acceleration(amplitude, wn)
     amplitude = tuple(float(a) for a in amplitude)
     acceleration = tuple(float(a) for a in peak_acceleration)
-    if isinstance(config, UrdfArm):
-        return np.array(_home_of("UrdfArm", (config.file, tuple(config.joints), config.gravity), amplitude,
-                                 acceleration))
-    return np.array(_home_of("LibraryRobot", (config.name,), amplitude, acceleration))
+    return np.array(_home_of(*variant.home_key(config), amplitude, acceleration))
 
 
 def load_plant_robot(config: PlantConfig) -> Robot:
     """The plant slot occupant in both libraries (Drake's plant and Pinocchio's model, with their joint map)."""
-    if isinstance(config, TwoLinkArm):
-        return load_two_link_robot(config)
-    config.validate()
-    if isinstance(config, UrdfArm):
-        return load_urdf_arm(config)
-    return load_robot(config.name)
+    return _variant(config).robot(config)

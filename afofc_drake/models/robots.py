@@ -13,7 +13,7 @@ from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.multibody.tree import JointIndex
 
 from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
-from afofc_drake.models.two_link import PAPER_ARM, TwoLinkArm, two_link_urdf
+from afofc_drake.models.two_link import ARM_CONTEXT, PAPER_ARM, TwoLinkArm, two_link_urdf
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.validation import InputError
 
@@ -93,7 +93,7 @@ def _free_empty_limits(plant: MultibodyPlant) -> None:
 def make_plant(arm: TwoLinkArm = PAPER_ARM, time_step: float = 0.0, approximation: str = "lagged") -> MultibodyPlant:
     """A finalized MultibodyPlant of ``arm`` (continuous when time_step = 0, else discrete with the
     ``approximation`` of ``DISCRETE_APPROXIMATIONS``), one actuator per joint."""
-    arm.validate()
+    arm.validate(ARM_CONTEXT)
     return _drake_plant(two_link_urdf(arm), None, arm.g, time_step, approximation=approximation)
 
 
@@ -105,7 +105,7 @@ def _pinocchio_from_xml(urdf: str, gravity: float) -> pin.Model:
 
 def make_pinocchio_model(arm: TwoLinkArm = PAPER_ARM) -> pin.Model:
     """The pinocchio.Model built from the same URDF text as make_plant(arm)."""
-    arm.validate()
+    arm.validate(ARM_CONTEXT)
     return _pinocchio_from_xml(two_link_urdf(arm), arm.g)
 
 
@@ -150,7 +150,7 @@ def erd_urdf_path(name: str) -> Path:
 def load_two_link_robot(arm: TwoLinkArm, name: str = "two-link", urdf: str | None = None,
                         time_step: float = 0.0, approximation: str = "lagged") -> Robot:
     """A ``TwoLinkArm`` in both libraries, from ``urdf`` (default: ``two_link_urdf(arm)``)."""
-    arm.validate()
+    arm.validate(ARM_CONTEXT)
     urdf = urdf if urdf is not None else two_link_urdf(arm)
     plant = _drake_plant(urdf, None, arm.g, time_step, approximation=approximation)
     model = _pinocchio_from_xml(urdf, arm.g)

@@ -14,7 +14,10 @@ import math
 
 import numpy as np
 
-from afofc_drake.validation import InputError, require_finite, require_positive
+from afofc_drake.validation import CheckContext, InputError, require_finite, require_positive
+
+# Where an arm built in Python (not read from a scenario) names its bad field.
+ARM_CONTEXT = CheckContext(prefix="TwoLinkArm")
 
 
 @dataclasses.dataclass
@@ -32,9 +35,10 @@ class TwoLinkArm:
     g: float = 9.81  # [m/s^2] gravity magnitude (used by Drake and Pinocchio too)
 
     def __post_init__(self):
-        self.validate()
+        self.validate(ARM_CONTEXT)
 
-    def validate(self, prefix: str = "TwoLinkArm") -> None:
+    def validate(self, context: CheckContext) -> None:
+        prefix = context.prefix
         for field in ("l1", "l2", "m1", "m2"):
             require_positive(f"{prefix}.{field}", getattr(self, field))
         require_finite(f"{prefix}.g", self.g)

@@ -19,7 +19,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 ARM_JOINT_TYPES = ("revolute", "continuous")
 MOVABLE_JOINT_TYPES = ("revolute", "continuous", "prismatic", "floating", "planar")
@@ -33,8 +33,9 @@ class UrdfArm:
     joints: list[str] = dataclasses.field(default_factory=list)  # the arm's joints, in order; [] = every revolute one
     gravity: float = 9.81  # [m/s^2] along -z of the world
 
-    def validate(self, prefix: str = "plant") -> None:
-        prepare_urdf(self.file, tuple(self.joints), prefix)
+    def validate(self, context: CheckContext) -> None:
+        """The file: found, a URDF, its ``joints`` there and movable."""
+        prepare_urdf(self.file, tuple(self.joints), context.prefix)
 
     def __str__(self) -> str:
         return f"UrdfArm({self.file})"

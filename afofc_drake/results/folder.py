@@ -14,7 +14,7 @@ import numpy as np
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, REFERENCE_FILE, SCENARIO_FILE
-from afofc_drake.scenario import dump_scenario, scenario_from_yaml_text, trust_scenario
+from afofc_drake.scenario import dump_scenario, scenario_record
 from afofc_drake.simulation import RunResult
 from afofc_drake.validation import InputError
 
@@ -51,8 +51,8 @@ def load_result(folder) -> RunResult:
         arrays = {k: data[k] for k in data.files}
     metrics = json.loads((folder / METRICS_FILE).read_text())
     # The scenario as it ran, taken as it is: its arm's file may be absent on this machine (ARM_FILE has its text).
-    scenario = scenario_from_yaml_text((folder / SCENARIO_FILE).read_text(), trusted=True)
+    scenario = scenario_record((folder / SCENARIO_FILE).read_text())
     if getattr(scenario.reference, "file", "") == REFERENCE_FILE:  # the folder's copy, wherever the folder is
         reference = dataclasses.replace(scenario.reference, file=str(folder / REFERENCE_FILE))
-        scenario = trust_scenario(dataclasses.replace(scenario, reference=reference))
+        scenario = dataclasses.replace(scenario, reference=reference)
     return RunResult(scenario, arrays, metrics)

@@ -29,8 +29,9 @@ from afofc_drake.scenario.loading import (
     load_scenario,
     preset_names,
     scenario_from_yaml_text,
+    scenario_record,
 )
-from afofc_drake.scenario.scenario import Scenario, likely_causes, trust_scenario, validate_scenario
+from afofc_drake.scenario.scenario import CheckedScenario, Scenario, check_scenario, likely_causes, plain
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.high_gain_observer import ObserverConfig
 from afofc_drake.systems.joint_friction import FrictionConfig
@@ -39,6 +40,7 @@ from afofc_drake.systems.robust_law import RobustConfig
 __all__ = [
     "PRESET_DIR",
     "ActuationConfig",
+    "CheckedScenario",
     "ComputedTorque",
     "ControllerConfig",
     "DisturbanceConfig",
@@ -69,11 +71,12 @@ __all__ = [
     "UrdfArm",
     "Waypoints",
     "apply_overrides",
+    "check_scenario",
     "dump_scenario",
     "likely_causes",
     "load_scenario",
+    "plain",
     "preset_names",
     "scenario_from_yaml_text",
-    "trust_scenario",
-    "validate_scenario",
+    "scenario_record",
 ]

@@ -11,6 +11,14 @@ import dataclasses
 
 from pydrake.systems.analysis import SimulatorConfig
 
+from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
+from afofc_drake.validation import CheckContext, InputError, require_finite, require_nonnegative, require_positive
+
+PLANT_CLOCKS = ("continuous", "discrete")
+INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_shampine3",
+                       "radau1", "radau3", "implicit_euler", "explicit_euler", "semi_explicit_euler",
+                       "velocity_implicit_euler")
+
 
 @dataclasses.dataclass
 class PayloadConfig:
@@ -20,6 +28,16 @@ class PayloadConfig:
     mass: float = 0.0  # [kg] 0 = none
     at_time: float = 4.0  # [s] when it is added
     offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m] in the last link's frame
+
+    def validate(self, context: CheckContext) -> None:
+        require_nonnegative(context.field("mass"), self.mass)
+        if self.mass > 0 and not (0 < self.at_time < context.duration):
+            raise InputError(f"{context.field('at_time')} must be in (0, duration) = (0, {context.duration}), got "
+                             f"{self.at_time!r}")
+        if len(self.offset) != 3:
+            raise InputError(f"{context.field('offset')} must have 3 entries (x, y, z in the last link's frame), got "
+                             f"{len(self.offset)}")
+        require_finite(context.field("offset"), self.offset)
 
 
 @dataclasses.dataclass
@@ -34,6 +52,21 @@ class SamplingConfig:
     plant: str = "continuous"  # "continuous" (error-controlled integration) or "discrete" (time_step = period)
     discrete_approximation: str = "lagged"  # the discrete plant's: "lagged" or "sap" (joint damping implicit)
 
+    def validate(self, context: CheckContext) -> None:
+        require_nonnegative(context.field("period"), self.period)
+        if self.period > context.duration:
+            raise InputError(f"{context.field('period')} must be in [0, duration] = [0, {context.duration}], got "
+                             f"{self.period!r}")
+        if self.plant not in PLANT_CLOCKS:
+            raise InputError(f"{context.field('plant')} must be one of {PLANT_CLOCKS}, got {self.plant!r}")
+        if self.plant == "discrete" and self.period == 0:
+            raise InputError(f"{context.field('plant')}: discrete steps the plant on the controller's clock, so it "
+                             f"needs {context.field('period')} > 0 (e.g. 0.001)")
+        if self.discrete_approximation not in DISCRETE_APPROXIMATIONS:
+            raise InputError(f"{context.field('discrete_approximation')} must be one of "
+                             f"{tuple(DISCRETE_APPROXIMATIONS)} (they treat joint damping implicitly), got "
+                             f"{self.discrete_approximation!r}")
+
 
 @dataclasses.dataclass
 class SmoothnessConfig:
@@ -43,6 +76,22 @@ class SmoothnessConfig:
     cutoff: float = 20.0  # [Hz] chatter = power above this (every shipped task lives below 2 Hz)
     warn_share: float = 0.05  # [-] a joint whose share passes this gets a warning
 
+    def validate(self, context: CheckContext) -> None:
+        require_positive(context.field("cutoff"), self.cutoff)
+        if not (0 <= self.warn_share <= 1):
+            raise InputError(f"{context.field('warn_share')} must be in [0, 1], got {self.warn_share!r}")
+
 
 def default_simulator_config() -> SimulatorConfig:
     return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4)
+
+
+def validate_simulator(config: SimulatorConfig, context: CheckContext) -> None:
+    """Drake's ``SimulatorConfig`` (no method of ours), checked as every other part is."""
+    if config.integration_scheme not in INTEGRATION_SCHEMES:
+        raise InputError(f"{context.field('integration_scheme')} must be one of {INTEGRATION_SCHEMES}, got "
+                         f"{config.integration_scheme!r}")
+    require_positive(context.field("max_step_size"), config.max_step_size)
+    require_positive(context.field("accuracy"), config.accuracy)
+    if config.accuracy > 1:
+        raise InputError(f"{context.field('accuracy')} must be in (0, 1], got {config.accuracy!r}")

@@ -15,7 +15,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from afofc_drake.diagrams.references import Sines, SquareWave, reference_envelope
 from afofc_drake.models.plant_config import plant_home
-from afofc_drake.scenario.scenario import Scenario, trust_scenario, validate_scenario
+from afofc_drake.scenario.scenario import CheckedScenario, Scenario, check_scenario, plain
 from afofc_drake.validation import InputError, yaml_syntax_error
 
 PRESET_DIR = Path(__file__).parent / "presets"
@@ -142,8 +142,9 @@ def _load(where: str, **kwargs) -> Scenario:
         raise InputError(f"{where}: {explain(raw, kwargs['schema']) or ' '.join(str(err).split())}") from err
 
 
-def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
-    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides; checked."""
+def load_scenario(name_or_path: str, overrides: list[str] = ()) -> CheckedScenario:
+    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides; checked (the
+    one check: a ``CheckedScenario`` is built and run as it is)."""
     path = Path(name_or_path)
     if name_or_path in preset_names():
         path = PRESET_DIR / f"{name_or_path}.yaml"
@@ -154,7 +155,7 @@ def load_scenario(name_or_path: str, overrides: list[str] = ()) -> Scenario:
     scenario = _load(str(path), schema=Scenario, filename=str(path))
     scenario = _reference_file_beside(scenario, path.parent)
     scenario = apply_overrides(scenario, overrides)  # then the per-joint lists are sized by the arm
-    return validate_scenario(scenario)
+    return check_scenario(scenario)
 
 
 def _reference_file_beside(scenario: Scenario, folder: Path) -> Scenario:
@@ -166,8 +167,10 @@ def _reference_file_beside(scenario: Scenario, folder: Path) -> Scenario:
     return scenario
 
 
-def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
-    """Apply ``a.b.c=value`` strings (value in YAML syntax, e.g. ``controller.gains.KP=[200, 200]``)."""
+def apply_overrides(scenario: Scenario | CheckedScenario, overrides: list[str]) -> Scenario:
+    """Apply ``a.b.c=value`` strings (value in YAML syntax, e.g. ``controller.gains.KP=[200, 200]``): a new
+    ``Scenario``, not checked (``check_scenario`` it)."""
+    scenario = plain(scenario)
     for item in overrides:
         key, sep, value = item.partition("=")
         key, text = key.strip(), value.strip()
@@ -213,13 +216,15 @@ def _variant_tags(scenario: Scenario, parts: list[str]) -> list[str]:
     return tags
 
 
-def scenario_from_yaml_text(text: str, trusted: bool = False) -> Scenario:
-    """A scenario from its YAML text: checked, or with ``trusted`` taken as it is (a result folder's scenario, or a
-    study's case on a worker: checked where it came from; a result folder's arm file may be absent here)."""
-    scenario = _load("scenario", schema=Scenario, data=text)
-    if trusted:
-        return trust_scenario(scenario)
-    return validate_scenario(resolve_per_joint(scenario))
+def scenario_from_yaml_text(text: str) -> CheckedScenario:
+    """A scenario from its YAML text, checked."""
+    return check_scenario(resolve_per_joint(_load("scenario", schema=Scenario, data=text)))
+
+
+def scenario_record(text: str) -> Scenario:
+    """A scenario as a result folder records it, read as it ran and not checked (its arm's file may be absent
+    here): a record to read, which a builder checks before it runs it."""
+    return _load("scenario", schema=Scenario, data=text)
 
 
 # Per-joint list fields (dotted): one entry applies to every joint. The controller's come from its variant
@@ -247,7 +252,7 @@ def resolve_per_joint(scenario: Scenario) -> Scenario:
     """The scenario with its per-joint lists sized by the arm: a one-entry list becomes one entry per joint,
     the fuzzy controller's gains.Q of one or two entries becomes 2n, and an empty offset of a square wave or of
     sines becomes the arm's own home posture (``models.plant_config.plant_home``: the least-coupled posture over
-    the reference's range). Lists of any other length are left for ``validate_scenario`` to judge. Returns a new
+    the reference's range). Lists of any other length are left for ``check_scenario`` to judge. Returns a new
     scenario."""
     n = scenario.num_joints
     if hasattr(scenario.reference, "sized"):
@@ -287,5 +292,5 @@ def _with_home(scenario: Scenario, n: int) -> Scenario:
     return scenario
 
 
-def dump_scenario(scenario: Scenario) -> str:
-    return yaml_dump_typed(scenario)
+def dump_scenario(scenario: Scenario | CheckedScenario) -> str:
+    return yaml_dump_typed(plain(scenario))

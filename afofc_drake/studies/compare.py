@@ -35,7 +35,7 @@ from afofc_drake.results.files import (
     REPORT_FILE,
     RUNS_DIR,
 )
-from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, dump_scenario, load_scenario
 from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.conditions import check_conditions, check_override, sized_overrides
 from afofc_drake.studies.engine import (
@@ -119,7 +119,7 @@ def compare_cases(base: Scenario, spec: CompareSpec) -> tuple[list[Case], list["
         values = {"controller": controller, "condition": condition}
         try:
             overrides = sized_overrides(base, spec.controllers[controller] + spec.conditions[condition])
-            scenario = validate_scenario(apply_overrides(base, overrides))
+            scenario = check_scenario(apply_overrides(base, overrides))
         except InputError as err:
             rows.append(CompareRow(controller, condition, {"status": NOT_APPLICABLE, "message": str(err)}))
             continue

@@ -27,7 +27,7 @@ import yaml
 from pydrake.common.yaml import yaml_load, yaml_load_typed
 
 from afofc_drake.results.atomic import write_text_atomic
-from afofc_drake.scenario import Scenario, dump_scenario
+from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
 from afofc_drake.scenario.loading import explain
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.validation import InputError, yaml_syntax_error
@@ -128,19 +128,17 @@ def ask_study(queue_name: str, tag: str):
     return decide
 
 
-def run_task(scenario_yaml: str, run_timeout: float | None, keep_result: bool,
+def run_task(scenario: CheckedScenario, run_timeout: float | None, keep_result: bool,
              report_to: tuple[str, str, float] | None = None, stop_above: float | None = None) -> dict:
-    """Run one scenario (given as YAML text) on a worker. Never raises: a failure is a status. With ``report_to``
+    """Run one checked scenario on a worker (it arrives as its YAML text, and is not checked again: its type
+    says the study checked it). Never raises: a failure is a status. With ``report_to``
     (queue name, tag, window share) the run reports its running objective after each reference period, over that
     share of the period (``ask_study``, ``PeriodCheck``). With ``stop_above`` [rad] the run stops ("pruned") once its
     worst joint's steady RMS error is sure to end above it (``SteadyBound``)."""
-    from afofc_drake.scenario import scenario_from_yaml_text
     from afofc_drake.simulation import PeriodCheck, SteadyBound, simulate
 
     start = time.perf_counter()
     try:
-        # The study checked the case before submitting it: the worker trusts it.
-        scenario = scenario_from_yaml_text(scenario_yaml, trusted=True)
         check = None
         if report_to is not None:
             queue_name, tag, window = report_to
@@ -308,11 +306,11 @@ def prepare_workers(client, scenarios: list[Scenario]) -> None:
             raise InputError(f"worker {worker} ({len(failed)} of {len(client.scheduler_info()['workers'])}): {why}")
 
 
-def submit(client, scenario: Scenario, run_timeout: float | None = None, keep_result: bool = False,
+def submit(client, scenario: CheckedScenario, run_timeout: float | None = None, keep_result: bool = False,
            report_to: tuple[str, str, float] | None = None, priority: int = 0, stop_above: float | None = None):
     """One run of a checked ``scenario`` as a task (its future); ``outcome_of`` reads it. ``report_to`` and
     ``stop_above``: see ``run_task``; ``priority``: Dask's (higher runs first)."""
-    return client.submit(run_task, dump_scenario(scenario), run_timeout, keep_result, report_to, stop_above,
+    return client.submit(run_task, check_scenario(scenario), run_timeout, keep_result, report_to, stop_above,
                          pure=False, priority=priority)
 
 

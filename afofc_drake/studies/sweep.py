@@ -25,7 +25,7 @@ from afofc_drake.pages import save_run_with_pages
 from afofc_drake.pages.plots import plot_sweep
 from afofc_drake.pages.report import csv_page, write_page
 from afofc_drake.results.files import REPORT_FILE, RUNS_DIR, SWEEP_CSV, SWEEP_FIGURE, SWEEP_SPEC
-from afofc_drake.scenario import apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.scenario import apply_overrides, check_scenario, dump_scenario, load_scenario
 from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.engine import (
     Case,
@@ -138,8 +138,8 @@ def expand(spec: SweepSpec) -> list[Case]:
         try:
             overrides = [f"{k}={v}" for k, v in values.items()]
             # Another arm is loaded as --set loads it, so that the one-entry lists are sized by its joints.
-            scenario = validate_scenario(load_scenario(spec.base, [*spec.set, *overrides]) if "plant" in values
-                                         else apply_overrides(base, overrides))
+            scenario = check_scenario(load_scenario(spec.base, [*spec.set, *overrides]) if "plant" in values
+                                      else apply_overrides(base, overrides))
         except InputError as err:
             described = ", ".join(f"{k}={v}" for k, v in values.items())
             raise InputError(f"{run} ({described}): {err}") from err

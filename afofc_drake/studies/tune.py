@@ -46,7 +46,7 @@ from afofc_drake.results.files import (
     TUNE_SPEC,
     TUNE_STUDY,
 )
-from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, dump_scenario, load_scenario, plain
 from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.studies.conditions import check_conditions, sized_overrides
@@ -241,7 +241,7 @@ def check_spec(spec: TuneSpec) -> Scenario:
             raise InputError(f"space.{key}: not a number field (it is {type(value).__name__})")
         for probe in (r.choices or [r.low, r.high]):  # each end of the range is a valid scenario
             try:
-                validate_scenario(apply_overrides(base, overrides_for(base, spec, {key: probe})))
+                check_scenario(apply_overrides(base, overrides_for(base, spec, {key: probe})))
             except InputError as err:
                 raise InputError(f"space.{key} = {probe}: {err}") from err
     return base
@@ -278,7 +278,7 @@ def condition_scenario(scenario: Scenario, spec: TuneSpec, name: str) -> Scenari
     """A trial's scenario under the named condition (its arm-sized overrides on top), checked."""
     if not spec.conditions:
         return scenario
-    return validate_scenario(apply_overrides(scenario, sized_overrides(scenario, spec.conditions[name])))
+    return check_scenario(apply_overrides(scenario, sized_overrides(scenario, spec.conditions[name])))
 
 
 def overrides_for(base: Scenario, spec: TuneSpec, params: dict[str, float]) -> list[str]:
@@ -489,7 +489,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
         while todo > 0 or (runs is not None and runs.in_flight):  # as many runs in flight as workers
             while todo > 0 and len(runs.in_flight) < slots:  # Optuna asks with what it was told
                 trial = study.ask(distributions)
-                runs.submit(trial, validate_scenario(apply_overrides(base, overrides_for(base, spec, trial.params))),
+                runs.submit(trial, check_scenario(apply_overrides(base, overrides_for(base, spec, trial.params))),
                             budget)
                 todo -= 1
             for done in runs.finished():
@@ -504,7 +504,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
     if best is not None:
         scenario = base if best.user_attrs.get(BASE_ATTR) else apply_overrides(base, overrides_for(base, spec, best.params))
-        scenario = dataclasses.replace(scenario, description=f"{scenario.description} (afofc tune: trial "
+        scenario = dataclasses.replace(plain(scenario), description=f"{scenario.description} (afofc tune: trial "
                                                              f"{best.number}, {best.value:.4g} rad)")
         write_text_atomic(folder / TUNE_BEST, dump_scenario(scenario))
     write_tune_page(study, spec, folder, best)

@@ -7,14 +7,14 @@ from afofc_drake.laws.adaptation import check_box
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
 from afofc_drake.systems.fuzzy_law import FuzzyConfig, FuzzyLaw
 from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 
 def _checked_fuzzy_setup(basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
                         theta0, gain_scale) -> tuple[np.ndarray, np.ndarray]:
     """(theta0 (R n), the per-joint gains Gd c_j (n)), checked: the basis fits the joints, theta0 has R n
     entries inside its box, gain_scale has n entries."""
-    params.validate(num_joints)
+    params.validate(CheckContext(prefix="fuzzy", num_joints=num_joints))
     R, n = basis.num_rules, num_joints
     if isinstance(basis, PerJointBasis | AdditiveBasis) and basis.n != n:
         raise InputError(f"fuzzy: a {type(basis).__name__} for {basis.n} joints cannot drive {n} joints")
@@ -64,8 +64,9 @@ class AdaptiveFuzzyController(Diagram):
         builder = DiagramBuilder()
         law = builder.AddNamedSystem("law", FuzzyLaw(basis, params, num_joints, gamma, self.sample_period))
         tau_d, theta, self.held_initial_values = add_law_with_state(
-            builder, law.get_output_port(), num_joints, law.GetInputPort("theta"), theta0, self.sample_period,
-            "theta_state")
+            builder=builder, law_output=law.get_output_port(), output_size=num_joints,
+            state_input=law.GetInputPort("theta"), initial=theta0, sample_period=self.sample_period,
+            state_name="theta_state")
         builder.ExportInput(law.GetInputPort("x"), "x")
         builder.ExportInput(law.GetInputPort("s"), "s")
         builder.ExportOutput(tau_d, "tau_d")

@@ -4,6 +4,7 @@ tick (at a tick, the sampled reference's own outputs are exact)."""
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws.reference import filtered_square_wave
+from afofc_drake.validation import CheckContext
 
 
 class ClosedFormReference(LeafSystem):
@@ -15,7 +16,7 @@ class ClosedFormReference(LeafSystem):
 
     def __init__(self, params, num_joints: int = 2):
         super().__init__()
-        params.validate(num_joints)
+        params.validate(CheckContext(prefix="reference", num_joints=num_joints))
         self.params = params
         now = {self.time_ticket()}
         self.DeclareVectorOutputPort(

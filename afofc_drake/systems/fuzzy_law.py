@@ -8,7 +8,7 @@ from pydrake.systems.framework import LeafSystem
 from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis, check_rule_base
-from afofc_drake.validation import require_positive
+from afofc_drake.validation import CheckContext, require_positive
 
 
 @dataclasses.dataclass
@@ -24,10 +24,11 @@ class FuzzyConfig:
     # reads every joint's 25-rule block (AdditiveBasis, 25 n rules shared)
     rule_base: str = "full"
 
-    def validate(self, num_joints: int, prefix: str = "fuzzy") -> None:
+    def validate(self, context: CheckContext) -> None:
+        prefix = context.prefix
         require_positive(f"{prefix}.gamma", self.gamma)
         check_box(prefix, self.lo, self.hi, self.delta, "theta0", self.theta0)
-        check_rule_base(self.rule_base, num_joints, f"{prefix}.rule_base")
+        check_rule_base(self.rule_base, context.num_joints, f"{prefix}.rule_base")
 
     def torque_bound(self) -> float:
         """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""

@@ -8,7 +8,7 @@ from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LinearSystem
 
-from afofc_drake.validation import InputError, require_positive, require_positive_definite
+from afofc_drake.validation import CheckContext, InputError, require_positive, require_positive_definite
 
 
 @dataclasses.dataclass
@@ -19,17 +19,18 @@ class ObserverConfig:
     H1: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H1 (one per joint)
     H2: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H2
 
-    def validate(self, num_joints: int) -> None:
-        require_positive("observer.eps", self.eps)
+    def validate(self, context: CheckContext) -> None:
+        num_joints = context.num_joints
+        require_positive(context.field("eps"), self.eps)
         for name in ("H1", "H2"):
             value = np.asarray(getattr(self, name), dtype=float)
             if value.shape not in ((num_joints,), (num_joints, num_joints)):
-                raise InputError(f"observer.{name} must have {num_joints} diagonal entries (or be "
+                raise InputError(f"{context.field(name)} must have {num_joints} diagonal entries (or be "
                                  f"{num_joints}x{num_joints}), got shape {value.shape}")
-            require_positive_definite(f"observer.{name}", value)
+            require_positive_definite(context.field(name), value)
 
     def matrices(self, num_joints: int) -> tuple[np.ndarray, np.ndarray]:
-        self.validate(num_joints)
+        self.validate(CheckContext(prefix="observer", num_joints=num_joints))
         as_matrix = lambda v: np.diag(v) if np.ndim(v) == 1 else np.asarray(v, dtype=float)
         return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
 

@@ -5,6 +5,7 @@ import dataclasses
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws.friction import friction_torque
+from afofc_drake.validation import CheckContext, require_nonnegative, require_per_joint, require_positive
 
 
 @dataclasses.dataclass
@@ -15,6 +16,13 @@ class FrictionConfig:
     viscous: list[float] = dataclasses.field(default_factory=list)  # [N m s/rad] per joint
     coulomb: list[float] = dataclasses.field(default_factory=list)  # [N m] per joint
     velocity_scale: float = 0.01  # [rad/s] the tanh's width: Coulomb friction smoothed below this speed
+
+    def validate(self, context: CheckContext) -> None:
+        for name in ("viscous", "coulomb"):
+            if getattr(self, name):
+                require_per_joint(context.field(name), getattr(self, name), context.num_joints)
+                require_nonnegative(context.field(name), getattr(self, name))
+        require_positive(context.field("velocity_scale"), self.velocity_scale)
 
     @property
     def active(self) -> bool:

@@ -6,7 +6,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, InputPort, Output
 from pydrake.systems.primitives import Demultiplexer, Integrator, ZeroOrderHold
 
 
-def add_law_with_state(builder: DiagramBuilder, law_output: OutputPort, output_size: int, state_input: InputPort,
+def add_law_with_state(*, builder: DiagramBuilder, law_output: OutputPort, output_size: int, state_input: InputPort,
                        initial, sample_period: float, state_name: str) -> tuple[OutputPort, OutputPort, dict]:
     """Blocks ``split`` (Demultiplexer: the output, then the rate or next state) and ``state_name``: an
     ``Integrator`` of the rate starting at ``initial`` (``sample_period`` = 0), or a ``ZeroOrderHold`` that

@@ -4,6 +4,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from afofc_drake.systems.law_with_state import add_law_with_state, set_held_values
 from afofc_drake.systems.robust_law import RobustConfig, RobustLaw
+from afofc_drake.validation import CheckContext
 
 
 class RobustAdaptiveTerm(Diagram):
@@ -23,13 +24,14 @@ class RobustAdaptiveTerm(Diagram):
 
     def __init__(self, params: RobustConfig, num_joints: int = 2, *, sample_period: float = 0.0):
         super().__init__()
-        params.validate()
+        params.validate(CheckContext(prefix="robust"))
         self.params, self.n, self.sample_period = params, num_joints, float(sample_period)
         builder = DiagramBuilder()
         law = builder.AddNamedSystem("law", RobustLaw(params, num_joints, self.sample_period))
         tau_s, theta_s, self.held_initial_values = add_law_with_state(
-            builder, law.get_output_port(), num_joints, law.GetInputPort("theta_s"), [params.theta_s0],
-            self.sample_period, "theta_s_state")
+            builder=builder, law_output=law.get_output_port(), output_size=num_joints,
+            state_input=law.GetInputPort("theta_s"), initial=[params.theta_s0], sample_period=self.sample_period,
+            state_name="theta_s_state")
         builder.ExportInput(law.GetInputPort("s"), "s")
         builder.ExportOutput(tau_s, "tau_s")
         builder.ExportOutput(theta_s, "theta_s")

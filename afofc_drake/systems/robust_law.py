@@ -6,7 +6,7 @@ from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
-from afofc_drake.validation import require_positive
+from afofc_drake.validation import CheckContext, require_positive
 
 
 @dataclasses.dataclass
@@ -20,7 +20,8 @@ class RobustConfig:
     delta: float = 0.1  # [N m] projection boundary width
     theta_s0: float = 0.0  # [N m] initial theta_s
 
-    def validate(self, prefix: str = "robust") -> None:
+    def validate(self, context: CheckContext) -> None:
+        prefix = context.prefix
         require_positive(f"{prefix}.gamma", self.gamma)
         require_positive(f"{prefix}.eps0", self.eps0)
         check_box(prefix, self.lo, self.hi, self.delta, "theta_s0", self.theta_s0)

@@ -6,7 +6,7 @@ from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, LinearSystem, MatrixGain
 
-from afofc_drake.validation import require_divides
+from afofc_drake.validation import CheckContext, require_divides
 
 
 class SquareWaveReference(Diagram):
@@ -40,7 +40,7 @@ class SquareWaveReference(Diagram):
     def __init__(self, params, num_joints: int = 2, *, sample_period: float = 0.0,
                  read_before_update: bool = False):
         super().__init__()
-        params.validate(num_joints)
+        params.validate(CheckContext(prefix="reference", num_joints=num_joints))
         self.params, self.n = params, num_joints
         self.sample_period = h = float(sample_period)
         n, wn, half = num_joints, params.wn, params.period / 2

@@ -21,7 +21,7 @@ from afofc_drake.loop import make_output_feedback_diagram, make_state_feedback_d
 from afofc_drake.models import LibraryRobot, Robot, TwoLinkArm, load_robot, make_pinocchio_model, make_plant
 from afofc_drake.models.crosscheck import _Evaluators
 from afofc_drake.results import load_result
-from afofc_drake.scenario import FuzzyConfig, JointScaleConfig, apply_overrides, load_scenario, validate_scenario
+from afofc_drake.scenario import FuzzyConfig, JointScaleConfig, apply_overrides, check_scenario, load_scenario
 from afofc_drake.simulation import simulate
 from afofc_drake.systems import AdaptiveFuzzyController
 from afofc_drake.validation import InputError
@@ -157,7 +157,7 @@ def test_a_python_controller_fills_the_slot_without_touching_the_fuzzy_builder(t
         from afofc_drake.diagrams.controllers import ControllerOutputs
 
         def make(kp, kd):
-            def add(builder, inputs):
+            def add(*, builder, inputs):
                 n = inputs.num_joints
                 KP, KD = np.diag(kp), np.diag(kd)
                 signals = builder.AddNamedSystem("pd_inputs", Multiplexer([2 * n, n, n]))
@@ -207,7 +207,7 @@ def test_bad_arm_input_is_rejected_naming_the_field_before_any_build(override, f
 ])
 def test_ur5_with_two_joint_sizes_is_rejected_naming_the_field(ur5, override, field):
     with pytest.raises(InputError, match=field):
-        validate_scenario(apply_overrides(ur5, [override]))
+        check_scenario(apply_overrides(ur5, [override]))
 
 
 def test_overrides_edit_the_current_plant_variant():

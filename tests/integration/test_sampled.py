@@ -231,8 +231,8 @@ def _plant_under_held_torque(h: float, discrete: bool, approximation: str = "lag
     from afofc_drake.models.two_link import TwoLinkArm
 
     builder = DiagramBuilder()
-    added = add_plant(builder, TwoLinkArm(vertical=True), home=[0.3, -0.2], time_step=h if discrete else 0.0,
-                      approximation=approximation)
+    added = add_plant(config=TwoLinkArm(vertical=True), builder=builder, home=[0.3, -0.2],
+                      time_step=h if discrete else 0.0, approximation=approximation)
     source = builder.AddSystem(Sine(np.array([20.0, 8.0]), np.array([3.0, 5.0]), np.zeros(2)))
     hold = builder.AddSystem(ZeroOrderHold(h, 2))
     builder.Connect(source.get_output_port(0), hold.get_input_port())

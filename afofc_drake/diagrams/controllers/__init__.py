@@ -7,8 +7,8 @@ the file of its builder (YAML tag = class name), as ``plant:`` is.
 - ``!SlotineLi`` (``slotine_li.py``): Slotine-Li adaptive control on Pinocchio's regressor;
 - ``!Python`` (``python.py``): a controller of your own, loaded by import.
 
-Each variant has ``validate(num_joints, prefix)`` (InputError naming a bad field) and a builder
-``add_<name>(builder, config, inputs) -> ControllerOutputs`` (the contract in ``slot.py``).
+Each variant has ``validate(context)`` (``validation.CheckContext``; InputError naming a bad field) and a builder
+``add_<name>(*, config, builder, inputs) -> ControllerOutputs`` (the contract in ``slot.py``), found in ``BUILDERS``.
 """
 
 import typing
@@ -18,9 +18,10 @@ from pydrake.systems.framework import DiagramBuilder
 from afofc_drake.diagrams.controllers.computed_torque import ComputedTorque, add_computed_torque
 from afofc_drake.diagrams.controllers.fuzzy import Fuzzy, add_fuzzy_controller
 from afofc_drake.diagrams.controllers.pd import Pd, add_pd
-from afofc_drake.diagrams.controllers.python import Python, add_python_controller
+from afofc_drake.diagrams.controllers.python import Python, add_python_controller, controller_builder
 from afofc_drake.diagrams.controllers.slot import ControllerBuilder, ControllerInputs, ControllerOutputs
 from afofc_drake.diagrams.controllers.slotine_li import SlotineLi, add_slotine_li
+from afofc_drake.validation import CheckContext, InputError
 
 ControllerConfig = typing.Union[Fuzzy, Pd, ComputedTorque, SlotineLi, Python]  # noqa: UP007 (pydrake's YAML)
 
@@ -33,10 +34,29 @@ def controller_name(config: ControllerConfig) -> str:
     return f"!{type(config).__name__}" + (f" {config.factory}" if isinstance(config, Python) else "")
 
 
-def add_controller(builder: DiagramBuilder, config: ControllerConfig, inputs: ControllerInputs) -> ControllerOutputs:
-    """The blocks of ``config``'s variant in the slot (a validated config)."""
-    return BUILDERS[type(config)](builder, config, inputs)
+def validate_controller(config: ControllerConfig, context: CheckContext) -> None:
+    """The slot's check: one of its variants, then the variant's own ``validate(context)``."""
+    if type(config) not in BUILDERS:
+        raise InputError(f"{context.prefix} must be a !Fuzzy, !Pd, !ComputedTorque, !SlotineLi or !Python, got "
+                         f"{type(config).__name__}")
+    config.validate(context)
+
+
+def builder_of(config: ControllerConfig) -> ControllerBuilder:
+    """The slot's builder of a checked ``config``: its variant's, from ``BUILDERS``; for ``!Python`` the user's
+    builder bound in, its factory called here (once: ``scenario.CheckedScenario`` keeps what this returns)."""
+    if isinstance(config, Python):
+        return controller_builder(config)
+    return BUILDERS[type(config)]
+
+
+def add_controller(*, config: ControllerConfig, builder: DiagramBuilder, inputs: ControllerInputs,
+                   slot_builder: ControllerBuilder | None = None) -> ControllerOutputs:
+    """The blocks of ``config``'s variant in the slot (a checked config), by ``slot_builder`` (``builder_of``'s, where
+    the check made it already) or its own."""
+    return (slot_builder or builder_of(config))(config=config, builder=builder, inputs=inputs)
 
 
 __all__ = ["BUILDERS", "ComputedTorque", "ControllerBuilder", "ControllerConfig", "ControllerInputs",
-           "ControllerOutputs", "Fuzzy", "Pd", "Python", "SlotineLi", "add_controller", "controller_name"]
+           "ControllerOutputs", "Fuzzy", "Pd", "Python", "SlotineLi", "add_controller", "builder_of", "controller_name",
+           "validate_controller"]

@@ -14,7 +14,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_state_estimate
 from afofc_drake.models.plant_config import make_loop_plant, scaled_mass_context
-from afofc_drake.validation import require_per_joint, require_positive
+from afofc_drake.validation import CheckContext, require_per_joint, require_positive
 
 
 @dataclasses.dataclass
@@ -27,14 +27,15 @@ class ComputedTorque:
 
     PER_JOINT = ("kp", "kd")
 
-    def validate(self, num_joints: int, prefix: str = "controller") -> None:
+    def validate(self, context: CheckContext) -> None:
+        prefix, num_joints = context.prefix, context.num_joints
         for name in ("kp", "kd"):
             require_per_joint(f"{prefix}.{name}", getattr(self, name), num_joints)
             require_positive(f"{prefix}.{name}", getattr(self, name))
         require_positive(f"{prefix}.model_mass_scale", self.model_mass_scale)
 
 
-def add_computed_torque(builder: DiagramBuilder, config: ComputedTorque, inputs: ControllerInputs) -> ControllerOutputs:
+def add_computed_torque(*, config: ComputedTorque, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
     """Block ``computed_torque`` (InverseDynamicsController on its own model plant)."""
     n = inputs.num_joints
     model = make_loop_plant(inputs.plant_config)  # the controller's own copy: the plant's URDF, masses scaled
@@ -42,7 +43,7 @@ def add_computed_torque(builder: DiagramBuilder, config: ComputedTorque, inputs:
     controller = builder.AddNamedSystem("computed_torque", InverseDynamicsController(
         model, kp=np.asarray(config.kp, dtype=float), ki=np.zeros(n), kd=np.asarray(config.kd, dtype=float),
         has_reference_acceleration=True, plant_context=context))
-    builder.Connect(add_state_estimate(builder, inputs), controller.get_input_port_estimated_state())
+    builder.Connect(add_state_estimate(builder=builder, inputs=inputs), controller.get_input_port_estimated_state())
     builder.Connect(inputs.x_desired, controller.get_input_port_desired_state())
     builder.Connect(inputs.a_desired, controller.get_input_port_desired_acceleration())
     return ControllerOutputs(controller.get_output_port_generalized_force(), np.full(n, np.inf))

@@ -32,7 +32,7 @@ from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
-from afofc_drake.validation import InputError, require_nonnegative, require_per_joint, require_positive
+from afofc_drake.validation import CheckContext, InputError, require_nonnegative, require_per_joint, require_positive
 
 JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "per_unit_inverse_inertia", "per_unit_effort",
                        "listed")
@@ -47,6 +47,19 @@ class GainsConfig:
     KD: list[float] = dataclasses.field(default_factory=lambda: [120.0, 120.0])  # [1/s] diagonal of KD
     Q: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0, 1.0, 1.0])  # [-] diagonal of Q (2n)
     phi_g0: float = 1.0  # [1/(kg m^2)] known bound standing in for M^-1 (Assumption 2); 1 = model-free
+
+    def validate(self, context: CheckContext) -> None:
+        """One entry per joint (2n for Q), positive, and Q, KP, KD giving a Lyapunov P."""
+        n = context.num_joints
+        require_per_joint(context.field("KP"), self.KP, n)
+        require_per_joint(context.field("KD"), self.KD, n)
+        if len(self.Q) != 2 * n:
+            raise InputError(f"{context.field('Q')} must have {2 * n} entries (2 per joint), 2 (every position "
+                             f"weight, every velocity weight) or 1, got {len(self.Q)}")
+        for name in ("KP", "KD", "Q"):
+            require_positive(context.field(name), getattr(self, name))
+        require_positive(context.field("phi_g0"), self.phi_g0)
+        lyapunov_P(np.diag(self.KP), np.diag(self.KD), np.diag(self.Q))
 
 
 # [kg m^2] the inertia the per-unit gains were tuned for: the UR5's largest M_ii at its home posture (shoulder
@@ -87,6 +100,23 @@ class JointScaleConfig:
     load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for the "per_unit_*" scales
     effort_margin: float = 0.0  # [-] ... plus this share of its effort limit (unmodelled disturbance), likewise
 
+    def validate(self, context: CheckContext) -> None:
+        if self.source not in JOINT_SCALE_SOURCES:
+            raise InputError(f"{context.field('source')} must be one of {JOINT_SCALE_SOURCES}, got {self.source!r}")
+        if self.source == "listed":
+            require_per_joint(context.field("values"), self.values, context.num_joints)
+            require_positive(context.field("values"), self.values)
+        elif self.values:
+            raise InputError(f"{context.field('values')} is only read with source: listed, got {self.values!r} "
+                             f"with {self.source!r}")
+        require_positive(context.field("reference_inertia"), self.reference_inertia)
+        require_positive(context.field("reference_effort"), self.reference_effort)
+        require_nonnegative(context.field("load_margin"), self.load_margin)
+        require_nonnegative(context.field("effort_margin"), self.effort_margin)
+        if self.effort_margin >= 1:
+            raise InputError(f"{context.field('effort_margin')} is a share of the effort limit, in [0, 1), got "
+                             f"{self.effort_margin!r}")
+
 
 @dataclasses.dataclass
 class Fuzzy:
@@ -104,35 +134,9 @@ class Fuzzy:
     # Per-joint lists (dotted, below the variant) whose single entry applies to every joint; gains.Q is 2n long.
     PER_JOINT = ("gains.KP", "gains.KD", "joint_scale.values")
 
-    def validate(self, num_joints: int, prefix: str = "controller") -> None:
-        n, g = num_joints, self.gains
-        require_per_joint(f"{prefix}.gains.KP", g.KP, n)
-        require_per_joint(f"{prefix}.gains.KD", g.KD, n)
-        if len(g.Q) != 2 * n:
-            raise InputError(f"{prefix}.gains.Q must have {2 * n} entries (2 per joint), 2 (every position weight, "
-                             f"every velocity weight) or 1, got {len(g.Q)}")
-        for name in ("KP", "KD", "Q"):
-            require_positive(f"{prefix}.gains.{name}", getattr(g, name))
-        require_positive(f"{prefix}.gains.phi_g0", g.phi_g0)
-        lyapunov_P(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q))
-        self.fuzzy.validate(n, f"{prefix}.fuzzy")
-        self.robust.validate(f"{prefix}.robust")
-        j = self.joint_scale
-        if j.source not in JOINT_SCALE_SOURCES:
-            raise InputError(f"{prefix}.joint_scale.source must be one of {JOINT_SCALE_SOURCES}, got {j.source!r}")
-        if j.source == "listed":
-            require_per_joint(f"{prefix}.joint_scale.values", j.values, n)
-            require_positive(f"{prefix}.joint_scale.values", j.values)
-        elif j.values:
-            raise InputError(f"{prefix}.joint_scale.values is only read with source: listed, got {j.values!r} "
-                             f"with {j.source!r}")
-        require_positive(f"{prefix}.joint_scale.reference_inertia", j.reference_inertia)
-        require_positive(f"{prefix}.joint_scale.reference_effort", j.reference_effort)
-        require_nonnegative(f"{prefix}.joint_scale.load_margin", j.load_margin)
-        require_nonnegative(f"{prefix}.joint_scale.effort_margin", j.effort_margin)
-        if j.effort_margin >= 1:
-            raise InputError(f"{prefix}.joint_scale.effort_margin is a share of the effort limit, in [0, 1), got "
-                             f"{j.effort_margin!r}")
+    def validate(self, context: CheckContext) -> None:
+        for name in ("gains", "fuzzy", "robust", "joint_scale"):
+            getattr(self, name).validate(context.at(name))
 
 
 def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarray:
@@ -172,7 +176,7 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
                          inputs.effort_limits, scale.effort_margin)
 
 
-def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: ControllerInputs) -> ControllerOutputs:
+def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
     """The adaptive fuzzy controller with the robust term and the bound S = S1 + S2 (eq. 17)."""
     n = inputs.num_joints
     add = builder.AddNamedSystem
@@ -183,7 +187,8 @@ def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: Control
     builder.Connect(e_port, sliding.get_input_port())
 
     # x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback.
-    fuzzy_input = add_velocity_from_error(builder, inputs, "fuzzy_input", "fuzzy_input_signals")
+    fuzzy_input = add_velocity_from_error(builder=builder, inputs=inputs, name="fuzzy_input",
+                                          signals_name="fuzzy_input_signals")
 
     # Position sets centred on the home posture (the paper's arm: home = 0).
     basis = make_rule_base(config.fuzzy.rule_base, n, inputs.home)

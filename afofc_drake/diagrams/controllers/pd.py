@@ -11,7 +11,7 @@ from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_state_estimate
-from afofc_drake.validation import require_per_joint, require_positive
+from afofc_drake.validation import CheckContext, require_per_joint, require_positive
 
 
 @dataclasses.dataclass
@@ -23,17 +23,18 @@ class Pd:
 
     PER_JOINT = ("kp", "kd")
 
-    def validate(self, num_joints: int, prefix: str = "controller") -> None:
+    def validate(self, context: CheckContext) -> None:
+        prefix, num_joints = context.prefix, context.num_joints
         for name in ("kp", "kd"):
             require_per_joint(f"{prefix}.{name}", getattr(self, name), num_joints)
             require_positive(f"{prefix}.{name}", getattr(self, name))
 
 
-def add_pd(builder: DiagramBuilder, config: Pd, inputs: ControllerInputs) -> ControllerOutputs:
+def add_pd(*, config: Pd, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
     """Block ``pd`` (PidController, ki = 0)."""
     n = inputs.num_joints
     pd = builder.AddNamedSystem("pd", PidController(kp=np.asarray(config.kp, dtype=float), ki=np.zeros(n),
                                                     kd=np.asarray(config.kd, dtype=float)))
-    builder.Connect(add_state_estimate(builder, inputs), pd.get_input_port_estimated_state())
+    builder.Connect(add_state_estimate(builder=builder, inputs=inputs), pd.get_input_port_estimated_state())
     builder.Connect(inputs.x_desired, pd.get_input_port_desired_state())
     return ControllerOutputs(pd.get_output_port_control(), np.full(n, np.inf))

@@ -2,9 +2,12 @@
 
 ``factory`` is ``"package.module:function"`` (importable where the run happens: an installed package, or a
 module on the path) or ``"path/to/file.py:function"``. The function is called as ``function(**params)`` and
-returns a builder ``add(builder, inputs) -> ControllerOutputs`` (the slot's contract, ``slot.py``). It is
-called once on the way in, so that an import that fails, parameters it does not take, or a result that is
-not callable are one-line errors before any run; a builder that returns something else than
+returns a builder ``add(*, builder, inputs) -> ControllerOutputs`` (the slot's contract, ``slot.py``), called
+with keyword arguments. The check imports the factory and binds ``params`` to its signature (``validate``); the
+factory itself is called once per build of the loop (``controller_builder``: by ``scenario.check_scenario``,
+which hands the builder it made to the build of the scenario it checked; again only where a checked scenario
+arrives without it, on a study's worker). So an import that fails, parameters it does not take, or a result
+that is not callable are one-line errors before any run; a builder that returns something else than
 ``ControllerOutputs`` is one when the loop is built, still before any simulation.
 
 A study's engine ships a ``file.py`` factory to every worker (Dask's ``upload_file``), so that a scheduler's
@@ -12,8 +15,10 @@ workers on other machines import it too; a ``package.module`` factory must be in
 """
 
 import dataclasses
+import functools
 import importlib
 import importlib.util
+import inspect
 import sys
 import typing
 from pathlib import Path
@@ -22,7 +27,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 # A parameter is a number or a list of numbers (pydrake's YAML reader tells them apart by their shape).
 ParamValue = typing.Union[list[float], float]  # noqa: UP007 (pydrake's YAML reads typing.Union)
@@ -37,8 +42,17 @@ class Python:
 
     PER_JOINT = ()
 
-    def validate(self, num_joints: int, prefix: str = "controller") -> None:
-        controller_builder(self, prefix)
+    def validate(self, context: CheckContext) -> None:
+        """The factory imports, and takes ``params`` (its signature binds them; it is not called here)."""
+        factory = load_factory(self, context.prefix)
+        try:
+            signature = inspect.signature(factory)
+        except (TypeError, ValueError):  # a callable without a signature: the call will tell
+            return
+        try:
+            signature.bind(**self.params)
+        except TypeError as err:
+            raise InputError(f"{context.field('params')}: {self.factory}: {err}") from err
 
     @property
     def file(self) -> Path | None:
@@ -85,8 +99,9 @@ def load_factory(config: Python, prefix: str = "controller"):
     return function
 
 
-def controller_builder(config: Python, prefix: str = "controller"):
-    """``factory(**params)``, checked to be callable; InputError naming the field otherwise."""
+def make_user_builder(config: Python, prefix: str = "controller"):
+    """``factory(**params)`` (the one call of the factory for a build), checked to be callable; InputError naming
+    the field otherwise."""
     factory = load_factory(config, prefix)
     try:
         built = factory(**config.params)
@@ -96,13 +111,22 @@ def controller_builder(config: Python, prefix: str = "controller"):
         raise InputError(f"{prefix}.params: {err}") from err
     if not callable(built):
         raise InputError(f"{prefix}.factory: {config.factory} returned {type(built).__name__}, not a builder "
-                         "add(builder, inputs) -> ControllerOutputs")
+                         "add(*, builder, inputs) -> ControllerOutputs")
     return built
 
 
-def add_python_controller(builder: DiagramBuilder, config: Python, inputs: ControllerInputs) -> ControllerOutputs:
-    """The blocks the user's builder adds; its result checked against the slot's contract."""
-    outputs = controller_builder(config)(builder, inputs)
+def controller_builder(config: Python, prefix: str = "controller"):
+    """The slot's builder of ``config``: ``add_python_controller`` bound to the user's builder it makes."""
+    return functools.partial(add_python_controller, user_builder=make_user_builder(config, prefix))
+
+
+def add_python_controller(*, config: Python, builder: DiagramBuilder, inputs: ControllerInputs,
+                          user_builder=None) -> ControllerOutputs:
+    """The blocks the user's builder adds (``user_builder``, made by ``controller_builder``; made here when not
+    given); its result checked against the slot's contract."""
+    if user_builder is None:
+        user_builder = make_user_builder(config)
+    outputs = user_builder(builder=builder, inputs=inputs)
     if not isinstance(outputs, ControllerOutputs):
         raise InputError(f"controller.factory: the builder of {config.factory} returned {type(outputs).__name__}, "
                          "not ControllerOutputs")

@@ -1,7 +1,7 @@
 """The controller slot: what every controller reads and writes, and the tracking-error source that the
 Theorem 1 and Theorem 2 loops differ in. The variants are ``controllers.ControllerConfig``.
 
-Contract of a controller's builder, ``add_<name>(builder, config, inputs) -> ControllerOutputs``, where
+Contract of a controller's builder, ``add_<name>(*, config, builder, inputs) -> ControllerOutputs``, where
 ``config`` is its own variant of ``controller:``:
 reads ``inputs.q`` (measured q, n) [rad], ``inputs.x_desired`` = (q_d [rad], q_d' [rad/s]) (2n),
 ``inputs.a_desired`` = q_d'' (n) [rad/s^2], ``inputs.e`` = (e1, e2) (2n) [rad, rad/s] (measured under state
@@ -51,22 +51,32 @@ class ControllerOutputs:
     signals: dict[str, OutputPort] = dataclasses.field(default_factory=dict)  # logger name -> port
 
 
-ControllerBuilder = Callable[[DiagramBuilder, ControllerInputs], ControllerOutputs]
+# Called as builder(config=..., builder=..., inputs=...) -> ControllerOutputs.
+ControllerBuilder = Callable[..., ControllerOutputs]
 
 
-def add_error_source(builder: DiagramBuilder, feedback: str, observer: ObserverConfig, q: OutputPort,
-                     x_desired: OutputPort, v: OutputPort | None, num_joints: int,
+@dataclasses.dataclass
+class ErrorSignals:
+    """What the tracking error is computed from."""
+
+    q: OutputPort  # (n) [rad] measured joint positions
+    x_desired: OutputPort  # (2n) [rad, rad/s] the reference's (q_d, q_d')
+    v: OutputPort | None  # (n) [rad/s] the plant's velocity: state feedback only
+
+
+def add_error_source(*, observer: ObserverConfig, builder: DiagramBuilder, feedback: str, signals: ErrorSignals,
                      sample_period: float = 0.0) -> OutputPort:
-    """e = (e1, e2) (2n) [rad, rad/s]: measured under state feedback, e_hat of the observer under output.
+    """e = (e1, e2) (2n) [rad, rad/s]: measured under state feedback, e_hat of the ``observer`` under output.
 
     Blocks: ``position_error_inputs``, ``position_error`` (e1 = q_d - q); then ``velocity_error_inputs``,
     ``velocity_error``, ``error_state`` (e2 = q_d' - q') for state feedback, or ``observer`` (eq. 13), which
     every controller of an output-feedback loop reads.
     """
-    n = num_joints
+    q, x_desired, v = signals.q, signals.x_desired, signals.v
+    n = q.size()
     I, Z = np.eye(n), np.zeros((n, n))
     add = builder.AddNamedSystem
-    desired_and_measured = add_concatenation(builder, "position_error_inputs", [2 * n, n])
+    desired_and_measured = add_concatenation(builder=builder, name="position_error_inputs", sizes=[2 * n, n])
     builder.Connect(x_desired, desired_and_measured.get_input_port(0))
     builder.Connect(q, desired_and_measured.get_input_port(1))
     position_error = add("position_error", MatrixGain(np.hstack([I, Z, -I])))
@@ -77,25 +87,25 @@ def add_error_source(builder: DiagramBuilder, feedback: str, observer: ObserverC
         return estimator.GetOutputPort("e_hat")
     if v is None:
         raise ValueError("state feedback needs the plant's velocity port")
-    velocity_inputs = add_concatenation(builder, "velocity_error_inputs", [2 * n, n])
+    velocity_inputs = add_concatenation(builder=builder, name="velocity_error_inputs", sizes=[2 * n, n])
     builder.Connect(x_desired, velocity_inputs.get_input_port(0))
     builder.Connect(v, velocity_inputs.get_input_port(1))
     velocity_error = add("velocity_error", MatrixGain(np.hstack([Z, I, -I])))
     builder.Connect(velocity_inputs.get_output_port(), velocity_error.get_input_port())
-    error_state = add_concatenation(builder, "error_state", [n, n])
+    error_state = add_concatenation(builder=builder, name="error_state", sizes=[n, n])
     builder.Connect(position_error.get_output_port(), error_state.get_input_port(0))
     builder.Connect(velocity_error.get_output_port(), error_state.get_input_port(1))
     return error_state.get_output_port()
 
 
-def add_velocity_from_error(builder: DiagramBuilder, inputs: ControllerInputs, name: str,
+def add_velocity_from_error(*, builder: DiagramBuilder, inputs: ControllerInputs, name: str,
                             signals_name: str) -> OutputPort:
     """(q, q_d' - e2) (2n) from the slot's error e = (e1, e2): (q, q') for the measured e, (q, v_hat) for e_hat.
 
     Blocks ``signals_name`` (a concatenation of q, x_desired, e) and ``name`` (MatrixGain)."""
     n = inputs.num_joints
     I, Z = np.eye(n), np.zeros((n, n))
-    signals = add_concatenation(builder, signals_name, [n, 2 * n, 2 * n])
+    signals = add_concatenation(builder=builder, name=signals_name, sizes=[n, 2 * n, 2 * n])
     builder.Connect(inputs.q, signals.get_input_port(0))
     builder.Connect(inputs.x_desired, signals.get_input_port(1))
     builder.Connect(inputs.e, signals.get_input_port(2))
@@ -104,7 +114,7 @@ def add_velocity_from_error(builder: DiagramBuilder, inputs: ControllerInputs, n
     return estimate.get_output_port()
 
 
-def add_state_estimate(builder: DiagramBuilder, inputs: ControllerInputs) -> OutputPort:
+def add_state_estimate(*, builder: DiagramBuilder, inputs: ControllerInputs) -> OutputPort:
     """(q, q') under state feedback, (q, v_hat) with v_hat = q_d' - e2_hat under output feedback (2n).
 
     Blocks: ``measured_state`` (``add_concatenation``), or ``velocity_estimate_inputs`` and
@@ -112,8 +122,9 @@ def add_state_estimate(builder: DiagramBuilder, inputs: ControllerInputs) -> Out
     """
     n = inputs.num_joints
     if inputs.feedback == "state":
-        state = add_concatenation(builder, "measured_state", [n, n])
+        state = add_concatenation(builder=builder, name="measured_state", sizes=[n, n])
         builder.Connect(inputs.q, state.get_input_port(0))
         builder.Connect(inputs.v, state.get_input_port(1))
         return state.get_output_port()
-    return add_velocity_from_error(builder, inputs, "velocity_estimate", "velocity_estimate_inputs")
+    return add_velocity_from_error(builder=builder, inputs=inputs, name="velocity_estimate",
+                                   signals_name="velocity_estimate_inputs")

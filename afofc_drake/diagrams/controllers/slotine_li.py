@@ -17,7 +17,7 @@ from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOu
 from afofc_drake.models.plant_config import load_plant_robot
 from afofc_drake.models.regressors import InertialRegressor
 from afofc_drake.systems.slotine_li_controller import SlotineLiController
-from afofc_drake.validation import require_per_joint, require_positive
+from afofc_drake.validation import CheckContext, require_per_joint, require_positive
 
 
 @dataclasses.dataclass
@@ -31,14 +31,15 @@ class SlotineLi:
 
     PER_JOINT = ("Lambda", "K", "gamma")
 
-    def validate(self, num_joints: int, prefix: str = "controller") -> None:
+    def validate(self, context: CheckContext) -> None:
+        prefix, num_joints = context.prefix, context.num_joints
         for name in self.PER_JOINT:
             require_per_joint(f"{prefix}.{name}", getattr(self, name), num_joints)
             require_positive(f"{prefix}.{name}", getattr(self, name))
         require_positive(f"{prefix}.model_mass_scale", self.model_mass_scale)
 
 
-def add_slotine_li(builder: DiagramBuilder, config: SlotineLi, inputs: ControllerInputs) -> ControllerOutputs:
+def add_slotine_li(*, config: SlotineLi, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
     """Block ``slotine_li`` (SlotineLiController), its parameters starting at model_mass_scale x the plant's."""
     robot = load_plant_robot(inputs.plant_config)
     regressor = InertialRegressor(robot.pin_model, robot.pin_to_drake_v)
@@ -46,7 +47,7 @@ def add_slotine_li(builder: DiagramBuilder, config: SlotineLi, inputs: Controlle
     gamma = np.repeat(np.asarray(config.gamma, dtype=float)[robot.pin_to_drake_v], 10)
     controller = builder.AddNamedSystem("slotine_li", SlotineLiController(
         regressor, config.Lambda, config.K, gamma, regressor.parameters() * config.model_mass_scale))
-    builder.Connect(add_state_estimate(builder, inputs), controller.GetInputPort("x"))
+    builder.Connect(add_state_estimate(builder=builder, inputs=inputs), controller.GetInputPort("x"))
     builder.Connect(inputs.x_desired, controller.GetInputPort("x_desired"))
     builder.Connect(inputs.a_desired, controller.GetInputPort("a_desired"))
     return ControllerOutputs(controller.GetOutputPort("tau"), np.full(inputs.num_joints, np.inf))

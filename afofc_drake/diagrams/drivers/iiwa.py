@@ -16,6 +16,7 @@ from pydrake.manipulation import IiwaCommandReceiver, IiwaControlMode, IiwaStatu
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings, add_lcm_driver
+from afofc_drake.validation import CheckContext
 
 
 @dataclasses.dataclass
@@ -29,8 +30,8 @@ class Iiwa(DriverSettings):
     COMMAND_TYPE = lcmt_iiwa_command
     torque_rate_limit = float("inf")  # [N m/s] none
 
-    def validate(self, num_joints: int, prefix: str = "driver") -> None:
-        self.validate_common(prefix)
+    def validate(self, context: CheckContext) -> None:
+        self.validate_common(context.prefix)
 
     @staticmethod
     def status_fields(message) -> tuple[np.ndarray, np.ndarray, int]:
@@ -56,7 +57,7 @@ class Iiwa(DriverSettings):
         return message.utime, np.asarray(message.joint_torque, dtype=float), all(k == num_joints for k in sizes)
 
 
-def add_iiwa_driver(config: Iiwa, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
+def add_iiwa_driver(*, config: Iiwa, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
                     num_joints: int) -> DriverPorts:
     """``common.add_lcm_driver`` with the iiwa's messages, ``IiwaCommandReceiver`` (kTorqueOnly) and
     ``IiwaStatusSender``."""

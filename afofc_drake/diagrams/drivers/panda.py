@@ -16,7 +16,7 @@ from pydrake.manipulation import PandaCommandReceiver, PandaControlMode, PandaSt
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings, add_lcm_driver
-from afofc_drake.validation import require_positive
+from afofc_drake.validation import CheckContext, require_positive
 
 
 @dataclasses.dataclass
@@ -30,9 +30,9 @@ class Panda(DriverSettings):
     STATUS_TYPE = lcmt_panda_status
     COMMAND_TYPE = lcmt_panda_command
 
-    def validate(self, num_joints: int, prefix: str = "driver") -> None:
-        self.validate_common(prefix)
-        require_positive(f"{prefix}.torque_rate_limit", self.torque_rate_limit)
+    def validate(self, context: CheckContext) -> None:
+        self.validate_common(context.prefix)
+        require_positive(context.field("torque_rate_limit"), self.torque_rate_limit)
 
     @staticmethod
     def status_fields(message) -> tuple[np.ndarray, np.ndarray, int]:
@@ -61,8 +61,8 @@ class Panda(DriverSettings):
         return message.utime, np.asarray(message.joint_torque, dtype=float), ok
 
 
-def add_panda_driver(config: Panda, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
-                     num_joints: int) -> DriverPorts:
+def add_panda_driver(*, config: Panda, builder: DiagramBuilder, lcm: DrakeLcmInterface,
+                     status_lcm: DrakeLcmInterface, num_joints: int) -> DriverPorts:
     """``common.add_lcm_driver`` with the Panda's messages, ``PandaCommandReceiver`` (kTorque) and
     ``PandaStatusSender``."""
     return add_lcm_driver(

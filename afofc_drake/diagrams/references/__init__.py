@@ -57,7 +57,7 @@ from afofc_drake.diagrams.references.waypoints import (
     waypoints_period,
     waypoints_start,
 )
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 ReferenceConfig = typing.Union[SquareWave, Sines, Waypoints, JointTrajectory, TaskSpace]  # noqa: UP007 (pydrake's YAML)
 
@@ -104,15 +104,14 @@ def reference_period(config: ReferenceConfig, plant_config=None) -> float:
     return float(VARIANTS[type(config)][3](config, plant_config))
 
 
-def validate_reference(config: ReferenceConfig, num_joints: int, plant_config=None, prefix: str = "reference") -> None:
-    """The variant's fields, then (with ``plant_config``) what it needs of the arm: its files, its frame, the
-    points' reach and the joint limits. InputError naming the first bad field."""
+def validate_reference(config: ReferenceConfig, context: CheckContext) -> None:
+    """The slot's check: a variant, then its own ``validate(context)`` (its fields, and with ``context.plant`` what
+    it needs of the arm: its files, its frame, the points' reach and the joint limits). InputError naming the first
+    bad field."""
     if not isinstance(config, typing.get_args(ReferenceConfig)):
-        raise InputError(f"{prefix} must be one of {', '.join('!' + v.__name__ for v in VARIANTS)}, got "
+        raise InputError(f"{context.prefix} must be one of {', '.join('!' + v.__name__ for v in VARIANTS)}, got "
                          f"{type(config).__name__}")
-    config.validate(num_joints, prefix)
-    if plant_config is not None and hasattr(config, "check_plant"):
-        config.check_plant(plant_config, prefix)
+    config.validate(context)
 
 
 __all__ = ["VARIANTS", "Envelope", "JointTrajectory", "ReferenceConfig", "ReferencePorts", "SineComponent", "Sines",

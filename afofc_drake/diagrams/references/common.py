@@ -164,7 +164,7 @@ def joint_columns(where: str, file: str, plant_config, num_joints: int):
     return pick
 
 
-def add_time_based(builder: DiagramBuilder, source, num_joints: int, sample_period: float,
+def add_time_based(*, source, builder: DiagramBuilder, num_joints: int, sample_period: float,
                    read_before_update: bool) -> ReferencePorts:
     """The ports of a source of time alone whose one output is (q_d, q_d', q_d'') (3n): a Diagram "reference"
     of the source and MatrixGains picking the parts.

@@ -17,7 +17,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from afofc_drake.diagrams.references.common import check_within_limits, clamped_spline, joint_columns, read_csv
 from afofc_drake.diagrams.references.trajectory_source import add_spline, spline_start, task_envelope
 from afofc_drake.models.plant_config import plant_num_joints
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 
 @dataclasses.dataclass
@@ -26,13 +26,14 @@ class JointTrajectory:
 
     PER_JOINT = ()
 
-    def validate(self, num_joints: int | None = None, prefix: str = "reference") -> None:
+    def validate(self, context: CheckContext) -> None:
+        """A file named, then (with ``context.plant``) its columns and the joint limits."""
+        prefix = context.prefix
         if not self.file:
             raise InputError(f"{prefix}.file must name a CSV file (columns t, then one per joint)")
-
-    def check_plant(self, plant_config, prefix: str = "reference") -> None:
-        q = _knots(self, plant_config, prefix)[1]
-        check_within_limits(prefix, plant_config, q, joint_trajectory_envelope(self, plant_config))
+        if context.plant is not None:
+            q = _knots(self, context.plant, prefix)[1]
+            check_within_limits(prefix, context.plant, q, joint_trajectory_envelope(self, context.plant))
 
 
 _READ: dict = {}
@@ -61,7 +62,7 @@ def joint_trajectory_spline(config: JointTrajectory, plant_config) -> PiecewiseP
 
 
 def add_joint_trajectory(*, config: JointTrajectory, plant_config, **kwargs):
-    return add_spline(joint_trajectory_spline(config, plant_config), **kwargs)
+    return add_spline(trajectory=joint_trajectory_spline(config, plant_config), **kwargs)
 
 
 def joint_trajectory_start(config: JointTrajectory, plant_config) -> np.ndarray:

@@ -15,7 +15,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, Multiplexer, Sine
 
 from afofc_drake.diagrams.references.common import Envelope, ReferencePorts, add_time_based, check_within_limits
-from afofc_drake.validation import InputError, require_finite, require_positive
+from afofc_drake.validation import CheckContext, InputError, require_finite, require_positive
 
 REST_TOLERANCE = 1e-9  # [rad/s] |q_d'(0)| below this is at rest
 
@@ -43,7 +43,10 @@ class Sines:
         return dataclasses.replace(self, offset=grow(self.offset), components=[
             dataclasses.replace(c, amplitude=grow(c.amplitude), phase=grow(c.phase)) for c in self.components])
 
-    def validate(self, num_joints: int | None = None, prefix: str = "reference") -> None:
+    def validate(self, context: CheckContext) -> None:
+        """Its fields, their lengths and the rest at t = 0 (with ``context.num_joints``), then (with
+        ``context.plant``) the joint limits."""
+        prefix, num_joints = context.prefix, context.num_joints
         if not self.components:
             raise InputError(f"{prefix}.components must hold at least one sine")
         require_finite(f"{prefix}.offset", self.offset)
@@ -67,8 +70,10 @@ class Sines:
                 j = int(moving[0])
                 raise InputError(f"{prefix}.components: q_d'(0) = {v0[j]:.4g} rad/s on joint {j + 1}, but the arm "
                                  "starts at rest; give phases whose sines start at rest (pi/2: a cosine)")
+        if context.plant is not None:
+            self._check_plant(context.plant, prefix)
 
-    def check_plant(self, plant_config, prefix: str = "reference") -> None:
+    def _check_plant(self, plant_config, prefix: str) -> None:
         envelope = sines_envelope(self)
         check_within_limits(prefix, plant_config, [sines_start(self), envelope.q_min, envelope.q_max], envelope,
                             names=["q_d(0)", "the lowest q_d (offset - sum |A_k|)", "the highest q_d (offset + sum |A_k|)"])
@@ -100,7 +105,8 @@ def add_sines(*, config: Sines, builder: DiagramBuilder, num_joints: int, sample
     inner.ExportOutput(combine.get_output_port(), "qva")
     source = Diagram()
     inner.BuildInto(source)
-    return add_time_based(builder, source, n, sample_period, read_before_update)
+    return add_time_based(source=source, builder=builder, num_joints=n, sample_period=sample_period,
+                          read_before_update=read_before_update)
 
 
 def sines_value(config: Sines, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

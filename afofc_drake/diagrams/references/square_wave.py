@@ -10,7 +10,7 @@ from afofc_drake.diagrams.references.common import Envelope, ReferencePorts
 from afofc_drake.laws.joint_scale import square_wave_peak_acceleration, square_wave_peak_velocity
 from afofc_drake.systems.closed_form_reference import ClosedFormReference
 from afofc_drake.systems.square_wave_reference import SquareWaveReference
-from afofc_drake.validation import InputError, divides, require_divides, require_finite, require_positive
+from afofc_drake.validation import CheckContext, InputError, divides, require_divides, require_finite, require_positive
 
 
 @dataclasses.dataclass
@@ -24,7 +24,9 @@ class SquareWave:
 
     PER_JOINT = ("amplitude", "offset")  # one entry applies to every joint
 
-    def validate(self, num_joints: int | None = None, prefix: str = "reference") -> None:
+    def validate(self, context: CheckContext) -> None:
+        """Its fields, their lengths (with ``context.num_joints``), and that a sampled loop's tick divides T/2."""
+        prefix, num_joints = context.prefix, context.num_joints
         require_positive(f"{prefix}.period", self.period)
         require_positive(f"{prefix}.wn", self.wn)
         require_positive(f"{prefix}.amplitude", self.amplitude)
@@ -34,10 +36,8 @@ class SquareWave:
                 size = len(getattr(self, name))
                 if size != num_joints:
                     raise InputError(f"{prefix}.{name} must have {num_joints} entries (one per joint) or 1, got {size}")
-
-    def check_sampling(self, sample_period: float) -> None:
-        """A sampled loop's tick divides T/2: no jump falls inside a tick."""
-        require_divides("sampling.period", sample_period, self.period / 2, "reference.period / 2")
+        if context.sample_period > 0:  # a sampled loop's tick divides T/2: no jump falls inside a tick
+            require_divides("sampling.period", context.sample_period, self.period / 2, f"{prefix}.period / 2")
 
 
 def add_square_wave(*, config: SquareWave, builder: DiagramBuilder, num_joints: int, sample_period: float = 0.0,

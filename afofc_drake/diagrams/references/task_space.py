@@ -26,7 +26,7 @@ from afofc_drake.diagrams.references.common import (
 )
 from afofc_drake.diagrams.references.trajectory_source import add_spline, spline_start, task_envelope
 from afofc_drake.models.inverse_kinematics import arm_limits, solve_path
-from afofc_drake.validation import InputError, require_finite
+from afofc_drake.validation import CheckContext, InputError, require_finite
 
 ORIENTATIONS = ("free", "hold")
 REACH_TOLERANCE = 1e-4  # [m] a knot whose IK solution leaves more than this to its point cannot be reached
@@ -43,7 +43,9 @@ class TaskSpace:
 
     PER_JOINT = ()
 
-    def validate(self, num_joints: int | None = None, prefix: str = "reference") -> None:
+    def validate(self, context: CheckContext) -> None:
+        """Its fields, then (with ``context.plant``) the frame, the points' reach and the joint limits."""
+        prefix, num_joints = context.prefix, context.num_joints
         if not self.frame:
             raise InputError(f"{prefix}.frame must name a frame of the arm (e.g. panda_hand)")
         if self.orientation not in ORIENTATIONS:
@@ -65,8 +67,10 @@ class TaskSpace:
             raise InputError(f"{prefix}.t must start at 0 (the arm starts at rest at the first point), got {self.t[0]:g}")
         if self.posture and num_joints is not None and len(self.posture) != num_joints:
             raise InputError(f"{prefix}.posture must have {num_joints} entries (one per joint), got {len(self.posture)}")
+        if context.plant is not None:
+            self._check_plant(context.plant, prefix)
 
-    def check_plant(self, plant_config, prefix: str = "reference") -> None:
+    def _check_plant(self, plant_config, prefix: str) -> None:
         solved = task_space_solution(self, plant_config, prefix)
         check_within_limits(prefix, plant_config, solved.q, task_space_envelope(self, plant_config))
 
@@ -132,7 +136,7 @@ _SOLUTIONS: dict = {}
 
 
 def add_task_space(*, config: TaskSpace, plant_config, **kwargs):
-    return add_spline(task_space_solution(config, plant_config).joints, **kwargs)
+    return add_spline(trajectory=task_space_solution(config, plant_config).joints, **kwargs)
 
 
 def task_space_start(config: TaskSpace, plant_config) -> np.ndarray:

@@ -9,11 +9,12 @@ from pydrake.trajectories import PiecewisePolynomial
 from afofc_drake.diagrams.references.common import Envelope, ReferencePorts, add_time_based, spline_envelope
 
 
-def add_spline(trajectory: PiecewisePolynomial, *, builder: DiagramBuilder, num_joints: int,
+def add_spline(*, trajectory: PiecewisePolynomial, builder: DiagramBuilder, num_joints: int,
                sample_period: float = 0.0, read_before_update: bool = False, **_) -> ReferencePorts:
     """(q_d, q_d', q_d'') from ``TrajectorySource(trajectory, output_derivative_order=2)``: exact at any time."""
     source = TrajectorySource(trajectory, output_derivative_order=2)
-    return add_time_based(builder, source, num_joints, sample_period, read_before_update)
+    return add_time_based(source=source, builder=builder, num_joints=num_joints, sample_period=sample_period,
+                          read_before_update=read_before_update)
 
 
 def spline_start(trajectory: PiecewisePolynomial) -> np.ndarray:

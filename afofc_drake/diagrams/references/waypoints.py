@@ -21,7 +21,7 @@ from afofc_drake.diagrams.references.common import (
     with_rest_after,
 )
 from afofc_drake.diagrams.references.trajectory_source import add_spline, spline_start, task_envelope
-from afofc_drake.validation import InputError, require_finite
+from afofc_drake.validation import CheckContext, InputError, require_finite
 
 SHAPES = ("minimum_jerk", "cubic")
 
@@ -34,7 +34,10 @@ class Waypoints:
 
     PER_JOINT = ()
 
-    def validate(self, num_joints: int | None = None, prefix: str = "reference") -> None:
+    def validate(self, context: CheckContext) -> None:
+        """Its knots (with ``context.num_joints``: one entry per joint), then (with ``context.plant``) the joint
+        limits."""
+        prefix, num_joints = context.prefix, context.num_joints
         t = check_knot_times(f"{prefix}.t", self.t)
         if t[0] != 0:
             raise InputError(f"{prefix}.t must start at 0 (the arm starts at rest at the first knot), got {t[0]:g}")
@@ -46,9 +49,8 @@ class Waypoints:
             require_finite(f"{prefix}.q[{k}]", row)
             if num_joints is not None and len(row) != num_joints:
                 raise InputError(f"{prefix}.q[{k}] must have {num_joints} entries (one per joint), got {len(row)}")
-
-    def check_plant(self, plant_config, prefix: str = "reference") -> None:
-        check_within_limits(prefix, plant_config, self.q, waypoints_envelope(self))
+        if context.plant is not None:
+            check_within_limits(prefix, context.plant, self.q, waypoints_envelope(self))
 
 
 def minimum_jerk(t, q) -> PiecewisePolynomial:
@@ -79,7 +81,7 @@ def waypoints_trajectory(config: Waypoints) -> PiecewisePolynomial:
 
 
 def add_waypoints(*, config: Waypoints, **kwargs):
-    return add_spline(waypoints_trajectory(config), **kwargs)
+    return add_spline(trajectory=waypoints_trajectory(config), **kwargs)
 
 
 def waypoints_start(config: Waypoints, plant_config=None) -> np.ndarray:

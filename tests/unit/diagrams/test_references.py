@@ -27,7 +27,13 @@ from afofc_drake.models.plant_config import LibraryRobot
 from afofc_drake.models.urdf_arm import UrdfArm
 from afofc_drake.scenario import apply_overrides, load_scenario
 from afofc_drake.systems.law_with_state import set_held_values
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
+
+
+def _check(config, num_joints: int, plant=None) -> None:
+    """The reference slot's check, as the scenario runs it for a ``num_joints`` arm (``plant``: its model)."""
+    validate_reference(config, CheckContext(prefix="reference", num_joints=num_joints, plant=plant))
+
 
 UR5 = LibraryRobot("ur5")
 PANDA = UrdfArm(file="panda_description/urdf/panda.urdf")
@@ -75,7 +81,7 @@ def test_sines_give_their_closed_form_and_its_derivatives():
 def test_sines_must_start_at_rest():
     moving = Sines(offset=[0.0], components=[SineComponent([0.1], 0.5, [0.0])])
     with pytest.raises(InputError, match=r"q_d'\(0\) = 0.3142 rad/s on joint 1.*pi/2"):
-        validate_reference(moving, 1)
+        _check(moving, 1)
 
 
 def test_minimum_jerk_waypoints_rest_at_every_knot_and_pass_halfway_at_the_middle():
@@ -117,7 +123,7 @@ def test_a_joint_trajectory_file_is_splined_with_derivatives_consistent_with_its
     t = np.arange(0, 4.01, 0.05) + 10.0  # shifted to start at 0
     file = _csv(tmp_path / "traj.csv", ["t", *[f"q{j + 1}" for j in range(6)]], _ur5_rows(t))
     config = JointTrajectory(file=file)
-    validate_reference(config, 6, UR5)
+    _check(config, 6, UR5)
     times = np.linspace(0.2, 3.8, 50)
     q, v, _, a = _outputs(config, 6, times, plant_config=UR5)
     step = 1e-5
@@ -151,16 +157,16 @@ def test_a_joint_trajectory_file_reads_the_arms_joint_names(tmp_path):
 def test_a_bad_trajectory_file_is_one_line_naming_it(tmp_path, header, rows, message):
     file = _csv(tmp_path / "bad.csv", header, rows)
     with pytest.raises(InputError, match=message):
-        validate_reference(JointTrajectory(file=file), 6, UR5)
+        _check(JointTrajectory(file=file), 6, UR5)
 
 
 def test_waypoints_beyond_a_limit_and_of_the_wrong_size_are_named():
     with pytest.raises(InputError, match=r"reference.q\[1\] must have 6 entries"):
-        validate_reference(Waypoints(q=[[0.0] * 6, [0.0] * 5], t=[0, 1]), 6, UR5)
+        _check(Waypoints(q=[[0.0] * 6, [0.0] * 5], t=[0, 1]), 6, UR5)
     with pytest.raises(InputError, match=r"knot 2 takes joint 3 to 3.5 rad"):
-        validate_reference(Waypoints(q=[[0.0] * 6, [0, 0, 3.5, 0, 0, 0]], t=[0, 4]), 6, UR5)
+        _check(Waypoints(q=[[0.0] * 6, [0, 0, 3.5, 0, 0, 0]], t=[0, 4]), 6, UR5)
     with pytest.raises(InputError, match=r"reference.t must increase: entry 3"):
-        validate_reference(Waypoints(q=[[0.0] * 6] * 3, t=[0, 1, 0.5]), 6, UR5)
+        _check(Waypoints(q=[[0.0] * 6] * 3, t=[0, 1, 0.5]), 6, UR5)
 
 
 def _circle(n=21, radius=0.1):
@@ -171,7 +177,7 @@ def _circle(n=21, radius=0.1):
 def test_a_task_space_path_is_solved_to_knots_that_place_the_frame_on_its_points():
     config = TaskSpace(frame="panda_hand", points=_circle(), t=np.linspace(0, 4, 21).tolist(), orientation="hold",
                        posture=READY)
-    validate_reference(config, 7, PANDA)
+    _check(config, 7, PANDA)
     solution = task_space_solution(config, PANDA)
     assert solution.residual.max() < 1e-5  # inverse_kinematics.POSITION_TOLERANCE
     reached = frame_positions(loop_plant(PANDA), "panda_hand", solution.q)
@@ -192,11 +198,11 @@ def test_a_task_space_path_is_solved_to_knots_that_place_the_frame_on_its_points
 
 def test_a_task_space_frame_the_arm_lacks_and_a_point_out_of_reach_are_named():
     with pytest.raises(InputError, match=r"reference.frame: the arm has no frame 'hand'; its frames: .*panda_hand"):
-        validate_reference(TaskSpace(frame="hand", points=_circle(3), t=[0, 1, 2]), 7, PANDA)
+        _check(TaskSpace(frame="hand", points=_circle(3), t=[0, 1, 2]), 7, PANDA)
     far = _circle(3)
     far[2] = [2.0, 0.0, 0.5]
     with pytest.raises(InputError, match=r"cannot reach point 3 \[2.0, 0.0, 0.5\] of panda_hand: 1\.\d+ m left"):
-        validate_reference(TaskSpace(frame="panda_hand", points=far, t=[0, 1, 2], posture=READY), 7, PANDA)
+        _check(TaskSpace(frame="panda_hand", points=far, t=[0, 1, 2], posture=READY), 7, PANDA)
 
 
 @pytest.mark.parametrize("discrete", [False, True])

@@ -9,14 +9,15 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from afofc_drake.diagrams.torque_filter import TorqueFilterConfig, add_torque_filter
-from afofc_drake.scenario import load_scenario, validate_scenario
+from afofc_drake.scenario import load_scenario
 from afofc_drake.validation import InputError
 
 
 def _filtered_step(time_constant: float, sample_period: float, t: float) -> np.ndarray:
     builder = DiagramBuilder()
     step = builder.AddSystem(ConstantVectorSource([2.0, -1.0]))
-    out = add_torque_filter(TorqueFilterConfig(time_constant), builder, step.get_output_port(), 2, sample_period)
+    out = add_torque_filter(config=TorqueFilterConfig(time_constant), builder=builder, tau=step.get_output_port(),
+                            sample_period=sample_period)
     diagram = builder.Build()
     simulator = Simulator(diagram)
     simulator.get_mutable_integrator().set_target_accuracy(1e-10)
@@ -41,11 +42,11 @@ def test_the_continuous_filter_is_a_first_order_lag():
 def test_off_adds_no_block_and_returns_the_same_port():
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantVectorSource([1.0]))
-    assert add_torque_filter(TorqueFilterConfig(), builder, source.get_output_port(), 1, 0.001) \
-        is source.get_output_port()
+    assert add_torque_filter(config=TorqueFilterConfig(), builder=builder, tau=source.get_output_port(),
+                             sample_period=0.001) is source.get_output_port()
     assert builder.GetSystems() == [source]
 
 
 def test_a_negative_time_constant_is_one_line_naming_the_field():
     with pytest.raises(InputError, match="torque_filter.time_constant"):
-        validate_scenario(load_scenario("paper-output-feedback", ["torque_filter.time_constant=-0.01"]))
+        load_scenario("paper-output-feedback", ["torque_filter.time_constant=-0.01"])

@@ -7,6 +7,7 @@ import pytest
 
 from afofc_drake.models import UrdfArm, load_urdf_arm, plant_effort_limits, plant_num_joints
 from afofc_drake.models.crosscheck import check_model
+from afofc_drake.models.plant_config import PLANT_CONTEXT
 from afofc_drake.models.robots import effort_limits, library_urdf_arms
 from afofc_drake.models.urdf_arm import prepare_urdf
 from afofc_drake.validation import InputError
@@ -73,14 +74,14 @@ def test_a_bad_file_is_one_line_naming_it(tmp_path, text, why):
     if text is not None:
         path.write_text(text)
     with pytest.raises(InputError) as caught:
-        UrdfArm(file=str(path)).validate()
+        UrdfArm(file=str(path)).validate(PLANT_CONTEXT)
     message = str(caught.value)
     assert str(path) in message and why in message and "\n" not in message, message
 
 
 def test_an_unknown_joint_name_is_named():
     with pytest.raises(InputError, match=r"has no joint 'elbow' \(plant.joints\)"):
-        UrdfArm(file=XARM7, joints=["elbow"]).validate()
+        UrdfArm(file=XARM7, joints=["elbow"]).validate(PLANT_CONTEXT)
 
 
 def test_the_library_list_holds_the_serial_arms_and_not_the_trees():
