@@ -32,7 +32,7 @@ from afofc_drake.loop.closed_loop import (
     log_signals,
 )
 from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
-from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
+from afofc_drake.scenario import Scenario, check_scenario
 from afofc_drake.systems.driver_guard import DriverGuard
 from afofc_drake.validation import InputError
 
@@ -64,12 +64,12 @@ def require_discrete(scenario: Scenario, who: str) -> None:
                          f"(got period {s.period:g}, plant {s.plant})")
 
 
-def make_arm_diagram(scenario: Scenario | CheckedScenario, lcm: DrakeLcmInterface,
+def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface,
                      status_lcm: DrakeLcmInterface) -> ArmLoop:
     """The arm of ``scenario`` (its discrete form; checked unless a ``CheckedScenario``). ``lcm``: the bus of the
     validated commands (the arm process republishes on it each command it accepts); ``status_lcm``: where the
     status goes (the controller's bus)."""
-    scenario = check_scenario(scenario).scenario
+    scenario = check_scenario(scenario)
     require_discrete(scenario, "the arm")
     h = scenario.sampling.period
     builder = DiagramBuilder()

@@ -34,7 +34,7 @@ from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.models.plant_config import plant_effort_limits
-from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario, plain
+from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
 from afofc_drake.systems.law_with_state import set_held_values
 
 # Signal name -> what it records (all at scenario.log_period, by one logger). The first five exist in every loop;
@@ -170,19 +170,18 @@ def add_controller_parts(*, scenario: CheckedScenario, builder: DiagramBuilder, 
                           slot_builder=scenario.slot_builder)
 
 
-def make_closed_loop_diagram(scenario: Scenario | CheckedScenario, feedback: str | None = None) -> ClosedLoop:
+def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) -> ClosedLoop:
     """Build the loop of ``scenario`` (``feedback`` overrides ``scenario.feedback``). A ``CheckedScenario`` is built
-    as it is; a plain ``Scenario`` (or one whose feedback is overridden) is checked first, so that a bad field is
-    an InputError before any block is added. ``ClosedLoop.scenario`` is the scenario it was built from."""
+    as it is; a plain ``Scenario`` is checked first, so that a bad field is an InputError before any block is
+    added. ``ClosedLoop.scenario`` is the (checked) scenario it was built from."""
     if feedback is not None and feedback != scenario.feedback:
-        scenario = dataclasses.replace(plain(scenario), feedback=feedback)
-    checked = check_scenario(scenario)
-    scenario = checked.scenario
+        scenario = dataclasses.replace(scenario, feedback=feedback)  # a CheckedScenario's replace checks it
+    scenario = check_scenario(scenario)
     builder = DiagramBuilder()
     arm = add_arm_parts(scenario=scenario, builder=builder)
     n = arm.plant.num_velocities()
     reference = add_loop_reference(scenario=scenario, builder=builder, num_joints=n)
-    controller = add_controller_parts(scenario=checked, builder=builder, model=arm.plant, measured=arm.measured,
+    controller = add_controller_parts(scenario=scenario, builder=builder, model=arm.plant, measured=arm.measured,
                                       reference=reference)
     # The tau itself when the filter is off.
     commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,

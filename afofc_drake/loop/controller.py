@@ -19,7 +19,7 @@ from afofc_drake.diagrams.torque_filter import add_torque_filter
 from afofc_drake.loop.arm import require_discrete
 from afofc_drake.loop.closed_loop import LoggedDiagram, Measured, add_controller_parts, add_loop_reference, log_signals
 from afofc_drake.models.plant_config import make_loop_plant
-from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
+from afofc_drake.scenario import Scenario, check_scenario
 
 
 @dataclasses.dataclass
@@ -39,10 +39,9 @@ class ControllerLoop(LoggedDiagram):
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
 
-def make_controller_diagram(scenario: Scenario | CheckedScenario) -> ControllerLoop:
+def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
     """The controller's side of ``scenario`` (checked unless a ``CheckedScenario``)."""
-    checked = check_scenario(scenario)
-    scenario = checked.scenario
+    scenario = check_scenario(scenario)
     require_discrete(scenario, "the controller process")
     clock = scenario.sampling
     model = make_loop_plant(scenario.plant, clock.period, clock.discrete_approximation)
@@ -57,7 +56,7 @@ def make_controller_diagram(scenario: Scenario | CheckedScenario) -> ControllerL
         v_port = v_status.get_output_port()
     q_port = q_status.get_output_port()
     reference = add_loop_reference(scenario=scenario, builder=builder, num_joints=n)
-    controller = add_controller_parts(scenario=checked, builder=builder, model=model, measured=Measured(q_port, v_port),
+    controller = add_controller_parts(scenario=scenario, builder=builder, model=model, measured=Measured(q_port, v_port),
                                       reference=reference)
     # The command filter, where the scenario has one, is the controller's: the arm applies what it is sent.
     commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,

@@ -167,7 +167,7 @@ def _reference_file_beside(scenario: Scenario, folder: Path) -> Scenario:
     return scenario
 
 
-def apply_overrides(scenario: Scenario | CheckedScenario, overrides: list[str]) -> Scenario:
+def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
     """Apply ``a.b.c=value`` strings (value in YAML syntax, e.g. ``controller.gains.KP=[200, 200]``): a new
     ``Scenario``, not checked (``check_scenario`` it)."""
     scenario = plain(scenario)
@@ -292,5 +292,5 @@ def _with_home(scenario: Scenario, n: int) -> Scenario:
     return scenario
 
 
-def dump_scenario(scenario: Scenario | CheckedScenario) -> str:
+def dump_scenario(scenario: Scenario) -> str:
     return yaml_dump_typed(plain(scenario))

@@ -90,47 +90,66 @@ class Scenario:
         return reference_period(self.reference, self.plant)
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
-class CheckedScenario:
-    """A scenario that ``check_scenario`` passed, and the controller slot's builder that the check made for it
-    (for ``!Python``: the one call of its factory). Made by ``check_scenario`` alone, and by unpickling one: a
-    checked scenario travels to a study's worker as its YAML text and is read back there without a second check,
-    its type saying it was checked (its slot builder is made again there, on first use).
+@dataclasses.dataclass(eq=False)
+class CheckedScenario(Scenario):
+    """A ``Scenario`` that is checked: making one checks it (``check_scenario``, or ``dataclasses.replace`` of one,
+    which checks the result), and it is not changed in place. A builder given one does not check it again. It
+    holds the controller slot's builder that its check made (``slot_builder``: for ``!Python``, the one call of
+    its factory).
 
-    Reads as the scenario it holds (``checked.duration``); to change a field, change ``checked.scenario`` (a plain
-    ``Scenario``) and check the result again."""
+    It travels to a study's worker as its YAML text and is read back there as a ``CheckedScenario`` without a
+    second check: its type says it was checked where it was made (its slot builder is made again there, on first
+    use)."""
 
-    scenario: Scenario
-    _slot_builder: ControllerBuilder | None = dataclasses.field(default=None, repr=False)
+    def __post_init__(self):
+        _check(self)
+        object.__setattr__(self, "_slot_builder", builder_of(self.controller))  # named now if a factory fails
+        object.__setattr__(self, "_sealed", True)
 
-    def __getattr__(self, name: str):
-        if name.startswith("__") or name in ("scenario", "_slot_builder"):  # the copy and pickle protocols
-            raise AttributeError(name)
-        return getattr(self.scenario, name)
+    def __setattr__(self, name, value):
+        if getattr(self, "_sealed", False):
+            raise dataclasses.FrozenInstanceError(f"a CheckedScenario is not changed in place ({name}): use "
+                                                  "dataclasses.replace, which checks the result")
+        object.__setattr__(self, name, value)
 
     def __reduce__(self):
-        return _checked_from_yaml, (yaml_dump_typed(self.scenario),)
+        return _checked_from_yaml, (yaml_dump_typed(plain(self)),)
 
     @property
     def slot_builder(self) -> ControllerBuilder:
         """The controller slot's builder of this scenario's controller (``diagrams.controllers.builder_of``)."""
-        if self._slot_builder is None:
-            object.__setattr__(self, "_slot_builder", builder_of(self.scenario.controller))
+        if getattr(self, "_slot_builder", None) is None:
+            object.__setattr__(self, "_slot_builder", builder_of(self.controller))
         return self._slot_builder
 
 
 def _checked_from_yaml(text: str) -> CheckedScenario:
     """A pickled ``CheckedScenario`` back: checked where it was made, so not again."""
-    return CheckedScenario(yaml_load_typed(schema=Scenario, data=text))
+    checked = object.__new__(CheckedScenario)
+    checked.__dict__.update(vars(yaml_load_typed(schema=Scenario, data=text)), _sealed=True)
+    return checked
 
 
-def check_scenario(s: Scenario | CheckedScenario) -> CheckedScenario:
+def _fields(s: Scenario) -> dict:
+    return {f.name: getattr(s, f.name) for f in dataclasses.fields(Scenario)}
+
+
+def check_scenario(s: Scenario) -> CheckedScenario:
     """Check every field, each part by its own ``validate(context)``; raise InputError naming the first bad one.
     A ``CheckedScenario`` is returned as it is."""
     if isinstance(s, CheckedScenario):
         return s
     if not isinstance(s, Scenario):
         raise InputError(f"expected a Scenario, got {type(s).__name__}")
+    return CheckedScenario(**_fields(s))
+
+
+def plain(s: Scenario) -> Scenario:
+    """A plain ``Scenario`` of ``s`` (the same parts), one that may be changed in place and is checked again."""
+    return Scenario(**_fields(s)) if isinstance(s, CheckedScenario) else s
+
+
+def _check(s: Scenario) -> None:
     validate_plant(s.plant, CheckContext(prefix="plant"))
     n = s.num_joints
     if s.feedback not in FEEDBACK_KINDS:
@@ -153,13 +172,6 @@ def check_scenario(s: Scenario | CheckedScenario) -> CheckedScenario:
         getattr(s, name).validate(context.at(name))
     validate_driver(s.driver, context.at("driver"))
     validate_simulator(s.simulator, context.at("simulator"))
-    # The slot's builder, made once here: a !Python factory that fails, or returns no builder, is named now.
-    return CheckedScenario(s, builder_of(s.controller))
-
-
-def plain(s: Scenario | CheckedScenario) -> Scenario:
-    """The ``Scenario`` itself, of a checked one or not."""
-    return s.scenario if isinstance(s, CheckedScenario) else s
 
 
 def likely_causes(s: Scenario) -> str:

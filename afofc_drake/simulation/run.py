@@ -15,7 +15,7 @@ from pydrake.systems.analysis import Simulator
 
 from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
-from afofc_drake.scenario import CheckedScenario, Scenario, dump_scenario, likely_causes, scenario_record
+from afofc_drake.scenario import Scenario, dump_scenario, likely_causes, scenario_record
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
@@ -58,14 +58,14 @@ def add_payload(loop, context, payload) -> None:
     body.SetSpatialInertiaInBodyFrame(plant_context, inertia)
 
 
-def simulate(scenario_or_loop: Scenario | CheckedScenario | ClosedLoop, wall_budget: float | None = None, progress=None,
+def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None = None, progress=None,
              progress_every: float = 2.0, period_check: PeriodCheck | None = None,
              steady_bound: SteadyBound | None = None) -> RunResult:
     """Run a loop for its scenario's ``duration`` and return logged arrays plus metrics.
 
     ``scenario_or_loop`` is a scenario (its loop is built here, ``loop.make_closed_loop_diagram``, which checks
-    a plain ``Scenario`` and builds a ``CheckedScenario`` as it is) or a ``ClosedLoop`` built and perhaps changed by the caller: its diagram runs as it is, with the
-    settings (duration, integrator, seed, payload) of the scenario it was built from.
+    a plain ``Scenario`` and builds a ``CheckedScenario`` as it is) or a ``ClosedLoop`` built and perhaps changed
+    by the caller: its diagram runs as it is, with the settings (duration, integrator, seed, payload) of the scenario it was built from.
 
     A run that fails is returned, not raised: ``metrics["status"]`` is "ok", "failed" (Drake's
     integrator gave up, a non-finite value, or a plant state beyond ``DIVERGENCE_BOUND_Q`` /

@@ -11,7 +11,7 @@ from afofc_drake.pages.plots import plot_recovery
 from afofc_drake.pages.report import csv_page
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
-from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario, plain
+from afofc_drake.scenario import Scenario, check_scenario
 from afofc_drake.simulation import RunResult, RunStatus
 from afofc_drake.studies.engine import Case, Progress, RunsNotFinished, engine, run_cases
 
@@ -59,7 +59,7 @@ class RecoveryResult:
         return Path(folder)
 
 
-def run_recovery(scenario: Scenario | CheckedScenario, eps_values=DEFAULT_EPS,
+def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
                  progress: Progress | None = None, workers: int | None = None,
                  scheduler: str | None = None, client=None, run_timeout: float | None = None) -> RecoveryResult:
     """max |q_OF - q_SF| for each eps, the runs as cases on the study engine (``studies.engine.run_cases``).
@@ -68,11 +68,11 @@ def run_recovery(scenario: Scenario | CheckedScenario, eps_values=DEFAULT_EPS,
     wall time, when given); then, if any failed or timed out, ``RecoveryFailed`` names each, in one line.
     """
     eps_values = [float(e) for e in eps_values]
-    scenario = plain(scenario)
-    state = Case("state feedback", {}, check_scenario(dataclasses.replace(scenario, feedback="state")))
-    cases = [state] + [Case(f"output feedback, eps = {e:g}", {"observer.eps": repr(e)}, check_scenario(
-        dataclasses.replace(scenario, feedback="output", observer=dataclasses.replace(scenario.observer, eps=e))))
-        for e in eps_values]
+    state = Case("state feedback", {}, dataclasses.replace(scenario, feedback="state"))
+    cases = [state] + [Case(f"output feedback, eps = {e:g}", {"observer.eps": repr(e)}, dataclasses.replace(
+        scenario, feedback="output", observer=dataclasses.replace(scenario.observer, eps=e))) for e in eps_values]
+    for case in cases:  # every case checked before the first run (a CheckedScenario's replace was checked)
+        case.scenario = check_scenario(case.scenario)
     if progress:
         progress.start(len(cases))
     results: dict[str, RunResult] = {}

@@ -46,7 +46,7 @@ from afofc_drake.results.files import (
     TUNE_SPEC,
     TUNE_STUDY,
 )
-from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, dump_scenario, load_scenario, plain
+from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, dump_scenario, load_scenario
 from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.studies.conditions import check_conditions, sized_overrides
@@ -504,7 +504,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
     if best is not None:
         scenario = base if best.user_attrs.get(BASE_ATTR) else apply_overrides(base, overrides_for(base, spec, best.params))
-        scenario = dataclasses.replace(plain(scenario), description=f"{scenario.description} (afofc tune: trial "
+        scenario = dataclasses.replace(scenario, description=f"{scenario.description} (afofc tune: trial "
                                                              f"{best.number}, {best.value:.4g} rad)")
         write_text_atomic(folder / TUNE_BEST, dump_scenario(scenario))
     write_tune_page(study, spec, folder, best)

@@ -14,7 +14,7 @@ import numpy as np
 from afofc_drake.laws.adaptation import project
 from afofc_drake.laws.fuzzy import paper_basis
 from afofc_drake.models import TwoLinkArm
-from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
+from afofc_drake.scenario import Scenario, check_scenario
 
 
 def _sliding_gain(scenario: Scenario) -> np.ndarray:
@@ -28,9 +28,9 @@ def _sliding_gain(scenario: Scenario) -> np.ndarray:
     return g.phi_g0 * P[n:, :]  # B^T P
 
 
-def make_rhs(scenario: Scenario | CheckedScenario):
+def make_rhs(scenario: Scenario):
     """(rhs(t, y, r), y0, layout): y = [q, v, q_d, v_d, (e_hat if output feedback), Theta, theta_s]."""
-    scenario = check_scenario(scenario).scenario
+    scenario = check_scenario(scenario)
     if scenario.disturbance.kind != "none" or not scenario.encoder.ideal:
         raise ValueError("the independent loop covers the disturbance-free, ideal-encoder scenarios")
     if not isinstance(scenario.plant, TwoLinkArm) or scenario.controller.fuzzy.rule_base != "full" \

@@ -19,7 +19,7 @@ from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.laws.friction import friction_torque
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.models import TwoLinkArm
-from afofc_drake.scenario import CheckedScenario, FrictionConfig, check_scenario, dump_scenario, load_scenario
+from afofc_drake.scenario import CheckedScenario, FrictionConfig, check_scenario, dump_scenario, load_scenario, plain
 from afofc_drake.scenario import scenario as scenario_module
 
 
@@ -92,7 +92,7 @@ def test_a_checked_scenario_pickles_as_its_yaml_and_is_not_checked_again(monkeyp
     assert check_scenario(back) is back
     make_closed_loop_diagram(back)  # built as it is
     with pytest.raises(AssertionError, match="checked again"):
-        make_closed_loop_diagram(back.scenario)  # a plain Scenario is checked
+        make_closed_loop_diagram(plain(back))  # a plain Scenario is checked
 
 
 def test_a_python_factory_is_called_once_for_a_loaded_scenario_and_its_build(tmp_path):
@@ -121,7 +121,7 @@ def test_a_python_factory_is_called_once_for_a_loaded_scenario_and_its_build(tmp
     assert len(calls) == 1  # by the check, which bound the params to the signature before
     loop = make_closed_loop_diagram(checked)
     assert len(calls) == 1 and "counted_pd" in {s.get_name() for s in loop.diagram.GetSystems()}
-    make_closed_loop_diagram(checked.scenario)  # a plain scenario: one check and one build, one call
+    make_closed_loop_diagram(plain(checked))  # a plain scenario: one check and one build, one call
     assert len(calls) == 2
     assert callable(pickle.loads(pickle.dumps(checked)).slot_builder)  # a worker's copy makes its builder once, on first use
     assert len(calls) == 3
