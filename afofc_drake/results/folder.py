@@ -14,7 +14,7 @@ import numpy as np
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, REFERENCE_FILE, SCENARIO_FILE
-from afofc_drake.scenario import dump_scenario, scenario_record
+from afofc_drake.scenario import dump_scenario, plain, scenario_record
 from afofc_drake.simulation import RunResult
 from afofc_drake.validation import InputError
 
@@ -27,7 +27,8 @@ def write_result_files(result: RunResult, folder: Path) -> None:
     reference_file = getattr(scenario.reference, "file", "")
     if reference_file:  # the task's CSV as the run read it, named by the folder's scenario.yaml
         shutil.copyfile(reference_file, folder / REFERENCE_FILE)
-        scenario = dataclasses.replace(scenario, reference=dataclasses.replace(scenario.reference, file=REFERENCE_FILE))
+        scenario = dataclasses.replace(plain(scenario), reference=dataclasses.replace(scenario.reference,
+                                                                                     file=REFERENCE_FILE))
     (folder / SCENARIO_FILE).write_text(dump_scenario(scenario))
     plant = result.scenario.plant
     if isinstance(plant, UrdfArm):  # the arm as the run read it, for a replay where the file is absent

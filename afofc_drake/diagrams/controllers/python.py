@@ -49,6 +49,13 @@ class Python:
             signature = inspect.signature(factory)
         except (TypeError, ValueError):  # a callable without a signature: the call will tell
             return
+        parameters = signature.parameters.values()
+        if not any(p.kind == p.VAR_KEYWORD for p in parameters):  # the call's own word for a parameter it lacks
+            taken = {p.name for p in parameters if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
+            unknown = [name for name in self.params if name not in taken]
+            if unknown:
+                raise InputError(f"{context.field('params')}: {self.factory}: got an unexpected keyword argument "
+                                 f"{unknown[0]!r}")
         try:
             signature.bind(**self.params)
         except TypeError as err:
