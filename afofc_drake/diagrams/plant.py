@@ -59,4 +59,4 @@ def add_plant(*, config: PlantConfig, builder: DiagramBuilder, home, friction: F
         builder.Connect(joint_friction.get_output_port(), with_friction.get_input_port(1))
         builder.Connect(with_friction.get_output_port(), torque_input)
         torque_input = with_friction.get_input_port(0)
-    return AddedPlant(plant, torque_input)
+    return AddedPlant(plant=plant, torque_input=torque_input)

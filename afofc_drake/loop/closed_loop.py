@@ -138,7 +138,8 @@ def add_arm_parts(*, scenario: Scenario, builder: DiagramBuilder) -> ArmParts:
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
-    return ArmParts(plant, added.torque_input, state, Measured(q_port, v_port), held_initial_values)
+    return ArmParts(plant=plant, torque_input=added.torque_input, state=state, measured=Measured(q=q_port, v=v_port),
+                    held_initial_values=held_initial_values)
 
 
 def add_loop_reference(*, scenario: Scenario, builder: DiagramBuilder, num_joints: int) -> ReferencePorts:
@@ -162,10 +163,11 @@ def add_controller_parts(*, scenario: CheckedScenario, builder: DiagramBuilder, 
     h = scenario.sampling.period
     x_desired = reference.x_desired
     e_port = add_error_source(observer=scenario.observer, builder=builder, feedback=scenario.feedback,
-                              signals=ErrorSignals(measured.q, x_desired, measured.v), sample_period=h)
-    inputs = ControllerInputs(measured.q, x_desired, reference.a_desired, e_port, measured.v,
-                              scenario.feedback, model, scenario.plant, scenario.home, scenario.reference,
-                              plant_effort_limits(scenario.plant), h, n)
+                              signals=ErrorSignals(q=measured.q, x_desired=x_desired, v=measured.v), sample_period=h)
+    inputs = ControllerInputs(q=measured.q, x_desired=x_desired, a_desired=reference.a_desired, e=e_port, v=measured.v,
+                              feedback=scenario.feedback, plant=model, plant_config=scenario.plant, home=scenario.home,
+                              reference=scenario.reference, effort_limits=plant_effort_limits(scenario.plant),
+                              sample_period=h, num_joints=n)
     return add_controller(config=scenario.controller, builder=builder, inputs=inputs,
                           slot_builder=scenario.slot_builder)
 

@@ -56,8 +56,8 @@ def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
         v_port = v_status.get_output_port()
     q_port = q_status.get_output_port()
     reference = add_loop_reference(scenario=scenario, builder=builder, num_joints=n)
-    controller = add_controller_parts(scenario=scenario, builder=builder, model=model, measured=Measured(q_port, v_port),
-                                      reference=reference)
+    controller = add_controller_parts(scenario=scenario, builder=builder, model=model,
+                                      measured=Measured(q=q_port, v=v_port), reference=reference)
     # The command filter, where the scenario has one, is the controller's: the arm applies what it is sent.
     commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,
                                   sample_period=clock.period)

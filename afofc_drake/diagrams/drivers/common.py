@@ -64,4 +64,5 @@ def add_lcm_driver(*, config: DriverSettings, builder: DiagramBuilder, lcm: Drak
     builder.Connect(sender.get_output_port(), publisher.get_input_port())
     inputs = {name: [sender.GetInputPort(port) for port in sender_inputs[name]] for name in STATUS}
     inputs["position_measured"].append(receiver.GetInputPort("position_measured"))
-    return DriverPorts(receiver.GetOutputPort("torque"), inputs, subscriber, publisher)
+    return DriverPorts(commanded_torque=receiver.GetOutputPort("torque"), status_inputs=inputs, subscriber=subscriber,
+                       publisher=publisher)

@@ -191,8 +191,8 @@ def add_time_based(*, source, builder: DiagramBuilder, num_joints: int, sample_p
     diagram = Diagram()
     inner.BuildInto(diagram)
     reference = builder.AddNamedSystem("reference", diagram)
-    ports = ReferencePorts(*(reference.GetOutputPort(name) for name in ("q_desired", "v_desired", "x_desired",
-                                                                        "a_desired")))
+    ports = ReferencePorts(**{name: reference.GetOutputPort(name) for name in ("q_desired", "v_desired", "x_desired",
+                                                                              "a_desired")})
     if sample_period > 0 and not read_before_update:
         context = reference.CreateDefaultContext()
         for name in ("x_desired", "a_desired"):

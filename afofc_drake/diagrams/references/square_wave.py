@@ -49,8 +49,9 @@ def add_square_wave(*, config: SquareWave, builder: DiagramBuilder, num_joints: 
     logged = reference
     if sample_period > 0 and log_period > 0 and not divides(sample_period, log_period):
         logged = builder.AddNamedSystem("reference_closed_form", ClosedFormReference(config, num_joints))
-    return ReferencePorts(logged.GetOutputPort("q_desired"), logged.GetOutputPort("v_desired"),
-                          reference.GetOutputPort("x_desired"), reference.GetOutputPort("a_desired"))
+    return ReferencePorts(q_desired=logged.GetOutputPort("q_desired"), v_desired=logged.GetOutputPort("v_desired"),
+                          x_desired=reference.GetOutputPort("x_desired"),
+                          a_desired=reference.GetOutputPort("a_desired"))
 
 
 def square_wave_start(config: SquareWave, plant_config=None) -> np.ndarray:
