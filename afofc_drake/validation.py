@@ -95,3 +95,14 @@ def require_per_joint(name: str, value, num_joints: int) -> None:
     """A per-joint list has one entry per joint; one entry would have applied to every joint."""
     if len(value) != num_joints:
         raise InputError(f"{name} must have {num_joints} entries (one per joint) or 1, got {len(value)}")
+
+
+def require_listed_values(context: CheckContext, kind: str, values: str, config) -> None:
+    """``config.<values>`` has one positive entry per joint when ``config.<kind>`` is "listed", and none otherwise
+    (the actuator limit's ``values``, the joint scale's)."""
+    chosen, given = getattr(config, kind), getattr(config, values)
+    if chosen == "listed":
+        require_per_joint(context.field(values), given, context.num_joints)
+        require_positive(context.field(values), given)
+    elif given:
+        raise InputError(f"{context.field(values)} is only read with {kind}: listed, got {given!r} with {chosen!r}")

@@ -17,9 +17,9 @@ from afofc_drake.validation import (
     CheckContext,
     InputError,
     require_finite,
+    require_listed_values,
     require_nonnegative,
     require_per_joint,
-    require_positive,
 )
 
 ACTUATOR_LIMIT_SOURCES = ("none", "urdf", "declared", "listed")
@@ -37,12 +37,7 @@ class ActuationConfig:
         """The source, its values, and (``urdf``, with ``context.plant``) a limit on every joint of the model."""
         if self.limit not in ACTUATOR_LIMIT_SOURCES:
             raise InputError(f"{context.field('limit')} must be one of {ACTUATOR_LIMIT_SOURCES}, got {self.limit!r}")
-        if self.limit == "listed":
-            require_per_joint(context.field("values"), self.values, context.num_joints)
-            require_positive(context.field("values"), self.values)
-        elif self.values:
-            raise InputError(f"{context.field('values')} is only read with limit: listed, got {self.values!r} with "
-                             f"{self.limit!r}")
+        require_listed_values(context, "limit", "values", self)
         if self.limit == "urdf" and context.plant is not None and \
                 not np.all(np.isfinite(plant_effort_limits(context.plant))):
             raise InputError(f"{context.field('limit')}: urdf, but the model file of {context.plant} declares no "

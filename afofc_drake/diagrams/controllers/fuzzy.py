@@ -32,7 +32,14 @@ from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
-from afofc_drake.validation import CheckContext, InputError, require_nonnegative, require_per_joint, require_positive
+from afofc_drake.validation import (
+    CheckContext,
+    InputError,
+    require_listed_values,
+    require_nonnegative,
+    require_per_joint,
+    require_positive,
+)
 
 JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "per_unit_inverse_inertia", "per_unit_effort",
                        "listed")
@@ -103,12 +110,7 @@ class JointScaleConfig:
     def validate(self, context: CheckContext) -> None:
         if self.source not in JOINT_SCALE_SOURCES:
             raise InputError(f"{context.field('source')} must be one of {JOINT_SCALE_SOURCES}, got {self.source!r}")
-        if self.source == "listed":
-            require_per_joint(context.field("values"), self.values, context.num_joints)
-            require_positive(context.field("values"), self.values)
-        elif self.values:
-            raise InputError(f"{context.field('values')} is only read with source: listed, got {self.values!r} "
-                             f"with {self.source!r}")
+        require_listed_values(context, "source", "values", self)
         require_positive(context.field("reference_inertia"), self.reference_inertia)
         require_positive(context.field("reference_effort"), self.reference_effort)
         require_nonnegative(context.field("load_margin"), self.load_margin)
