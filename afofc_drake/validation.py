@@ -2,11 +2,34 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 
 class InputError(ValueError):
     """A user-supplied value is outside its allowed range; the message names the field."""
+
+
+@dataclasses.dataclass(frozen=True)
+class CheckContext:
+    """What a config's ``validate(context)`` may need beyond its own fields: where it sits in the scenario (the
+    field prefix every message names) and the facts its cross-checks read. Every part's config checks itself with
+    this one signature; ``scenario.check_scenario`` hands each part its own ``at(name)``."""
+
+    prefix: str = ""  # the config's dotted place: "controller", "controller.fuzzy", "reference"
+    num_joints: int | None = None  # the arm's; None while the plant itself is checked (it tells the count)
+    duration: float | None = None  # [s] the run's; None outside a scenario
+    plant: object = None  # the scenario's plant config (models.plant_config.PlantConfig), for model-reading checks
+    sample_period: float = 0.0  # [s] the controller's tick; 0 = continuous
+
+    def field(self, name: str) -> str:
+        """The dotted name of the config's field ``name``: ``controller.gains.KP``."""
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def at(self, name: str) -> CheckContext:
+        """The context of the sub-config in field ``name``."""
+        return dataclasses.replace(self, prefix=self.field(name))
 
 
 def require_finite(name: str, value) -> np.ndarray:
@@ -72,3 +95,14 @@ def require_per_joint(name: str, value, num_joints: int) -> None:
     """A per-joint list has one entry per joint; one entry would have applied to every joint."""
     if len(value) != num_joints:
         raise InputError(f"{name} must have {num_joints} entries (one per joint) or 1, got {len(value)}")
+
+
+def require_listed_values(context: CheckContext, kind: str, values: str, config) -> None:
+    """``config.<values>`` has one positive entry per joint when ``config.<kind>`` is "listed", and none otherwise
+    (the actuator limit's ``values``, the joint scale's)."""
+    chosen, given = getattr(config, kind), getattr(config, values)
+    if chosen == "listed":
+        require_per_joint(context.field(values), given, context.num_joints)
+        require_positive(context.field(values), given)
+    elif given:
+        raise InputError(f"{context.field(values)} is only read with {kind}: listed, got {given!r} with {chosen!r}")

@@ -25,7 +25,7 @@ def time_engine(cases, workers: int) -> tuple[float, float]:
         run_cases(warm * workers, lambda c, o: None, client)
         task_walls = []
         start = time.perf_counter()
-        run_cases(cases, lambda c, o: task_walls.append(o["task_wall_s"]), client)
+        run_cases(cases, lambda c, o: task_walls.append(o.task_wall_s), client)
         wall = time.perf_counter() - start
     return wall, sum(task_walls)
 

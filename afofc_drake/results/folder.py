@@ -14,7 +14,7 @@ import numpy as np
 from afofc_drake.models.urdf_arm import UrdfArm, prepare_urdf
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import ARM_FILE, LOG_FILE, METRICS_FILE, REFERENCE_FILE, SCENARIO_FILE
-from afofc_drake.scenario import dump_scenario, scenario_from_yaml_text, trust_scenario
+from afofc_drake.scenario import dump_scenario, plain, scenario_record
 from afofc_drake.simulation import Outcome
 from afofc_drake.validation import InputError
 
@@ -27,7 +27,8 @@ def write_result_files(result: Outcome, folder: Path) -> None:
     reference_file = getattr(scenario.reference, "file", "")
     if reference_file:  # the task's CSV as the run read it, named by the folder's scenario.yaml
         shutil.copyfile(reference_file, folder / REFERENCE_FILE)
-        scenario = dataclasses.replace(scenario, reference=dataclasses.replace(scenario.reference, file=REFERENCE_FILE))
+        scenario = dataclasses.replace(plain(scenario), reference=dataclasses.replace(scenario.reference,
+                                                                                     file=REFERENCE_FILE))
     (folder / SCENARIO_FILE).write_text(dump_scenario(scenario))
     plant = result.scenario.plant
     if isinstance(plant, UrdfArm):  # the arm as the run read it, for a replay where the file is absent
@@ -51,8 +52,8 @@ def load_result(folder) -> Outcome:
         arrays = {k: data[k] for k in data.files}
     metrics = json.loads((folder / METRICS_FILE).read_text())
     # The scenario as it ran, taken as it is: its arm's file may be absent on this machine (ARM_FILE has its text).
-    scenario = scenario_from_yaml_text((folder / SCENARIO_FILE).read_text(), trusted=True)
+    scenario = scenario_record((folder / SCENARIO_FILE).read_text())
     if getattr(scenario.reference, "file", "") == REFERENCE_FILE:  # the folder's copy, wherever the folder is
         reference = dataclasses.replace(scenario.reference, file=str(folder / REFERENCE_FILE))
-        scenario = trust_scenario(dataclasses.replace(scenario, reference=reference))
+        scenario = dataclasses.replace(scenario, reference=reference)
     return Outcome.from_dict(metrics, scenario, arrays)

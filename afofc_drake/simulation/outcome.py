@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from afofc_drake.scenario import Scenario, dump_scenario, scenario_from_yaml_text
+from afofc_drake.scenario import Scenario, dump_scenario, scenario_record
 from afofc_drake.simulation.status import RunStatus
 
 
@@ -228,4 +228,4 @@ class Outcome:
     def __setstate__(self, state):
         text = state.pop("scenario")
         self.__dict__.update(state)
-        self.scenario = None if text is None else scenario_from_yaml_text(text, trusted=True)  # checked where it ran
+        self.scenario = None if text is None else scenario_record(text)  # a record of what ran

@@ -44,8 +44,8 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     """Run a loop for its scenario's ``duration`` and return logged arrays plus metrics.
 
     ``scenario_or_loop`` is a scenario (its loop is built here, ``loop.make_closed_loop_diagram``, which checks
-    it once) or a ``ClosedLoop`` built and perhaps changed by the caller: its diagram runs as it is, with the
-    settings (duration, integrator, seed, payload) of the scenario it was built from.
+    a plain ``Scenario`` and builds a ``CheckedScenario`` as it is) or a ``ClosedLoop`` built and perhaps changed
+    by the caller: its diagram runs as it is, with the settings (duration, integrator, seed, payload) of the scenario it was built from.
 
     A run that fails is returned, not raised: the outcome's ``status`` is "ok", "failed" (Drake's
     integrator gave up, a non-finite value, or a plant state beyond ``DIVERGENCE_BOUND_Q`` /

@@ -11,7 +11,7 @@ from afofc_drake.pages.plots import plot_recovery
 from afofc_drake.pages.report import csv_page
 from afofc_drake.results.atomic import AtomicFolder
 from afofc_drake.results.files import RECOVERY_CSV, RECOVERY_FIGURE, REPORT_FILE
-from afofc_drake.scenario import Scenario, validate_scenario
+from afofc_drake.scenario import Scenario, check_scenario
 from afofc_drake.simulation import Outcome
 from afofc_drake.studies.engine import Case, RunsNotFinished, engine, run_cases
 from afofc_drake.studies.progress import Progress
@@ -72,8 +72,8 @@ def run_recovery(scenario: Scenario, eps_values=DEFAULT_EPS,
     state = Case("state feedback", {}, dataclasses.replace(scenario, feedback="state"))
     cases = [state] + [Case(f"output feedback, eps = {e:g}", {"observer.eps": repr(e)}, dataclasses.replace(
         scenario, feedback="output", observer=dataclasses.replace(scenario.observer, eps=e))) for e in eps_values]
-    for case in cases:
-        validate_scenario(case.scenario)
+    for case in cases:  # every case checked before the first run (a CheckedScenario's replace was checked)
+        case.scenario = check_scenario(case.scenario)
     if progress:
         progress.start(len(cases))
     results: dict[str, Outcome] = {}

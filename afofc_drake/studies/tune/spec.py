@@ -11,7 +11,7 @@ import typing
 
 from pydrake.common.yaml import yaml_dump_typed
 
-from afofc_drake.scenario import Scenario, apply_overrides, dump_scenario, load_scenario, validate_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, dump_scenario, load_scenario
 from afofc_drake.scenario.loading import OLD_CONTROLLER_SECTIONS
 from afofc_drake.studies.conditions import check_conditions, sized_overrides
 from afofc_drake.studies.folder import content_hash
@@ -203,7 +203,7 @@ def check_spec(spec: TuneSpec) -> Scenario:
             raise InputError(f"space.{key}: not a number field (it is {type(value).__name__})")
         for probe in (r.choices or [r.low, r.high]):  # each end of the range is a valid scenario
             try:
-                validate_scenario(apply_overrides(base, overrides_for(base, spec, {key: probe})))
+                check_scenario(apply_overrides(base, overrides_for(base, spec, {key: probe})))
             except InputError as err:
                 raise InputError(f"space.{key} = {probe}: {err}") from err
     return base
@@ -223,7 +223,7 @@ def condition_scenario(scenario: Scenario, spec: TuneSpec, name: str) -> Scenari
     """A trial's scenario under the named condition (its arm-sized overrides on top), checked."""
     if not spec.conditions:
         return scenario
-    return validate_scenario(apply_overrides(scenario, sized_overrides(scenario, spec.conditions[name])))
+    return check_scenario(apply_overrides(scenario, sized_overrides(scenario, spec.conditions[name])))
 
 
 

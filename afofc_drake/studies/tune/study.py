@@ -12,7 +12,7 @@ from pathlib import Path
 from afofc_drake.pages.tune_page import write_tune_page
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import TUNE_BEST, TUNE_CALLS, TUNE_CSV, TUNE_SPEC, TUNE_STUDY
-from afofc_drake.scenario import apply_overrides, dump_scenario, validate_scenario
+from afofc_drake.scenario import apply_overrides, check_scenario, dump_scenario
 from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.engine import engine, prepare_workers, wall_budget
 from afofc_drake.studies.folder import claim_folder
@@ -140,7 +140,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
         while todo > 0 or (runs is not None and runs.in_flight):  # as many runs in flight as workers
             while todo > 0 and len(runs.in_flight) < slots:  # Optuna asks with what it was told
                 trial = study.ask(space)
-                runs.submit(trial, validate_scenario(apply_overrides(base, overrides_for(base, spec, trial.params))),
+                runs.submit(trial, check_scenario(apply_overrides(base, overrides_for(base, spec, trial.params))),
                             budget)
                 todo -= 1
             for done in runs.finished():
