@@ -1,4 +1,5 @@
-"""The per-joint scale k of the fuzzy controller's torque, tau = diag(k) clip(tau_d + tau_s, -S, S)."""
+"""The scale K of the fuzzy controller's torque, tau = K clip(tau_d + tau_s, -S, S): per joint (K = diag(k)) or
+the home mass matrix (K = M(q_home) / M_ref)."""
 
 import numpy as np
 
@@ -30,6 +31,21 @@ def per_unit_inertia_scale(inertia, reference_inertia: float) -> np.ndarray:
     return np.asarray(inertia, dtype=float) / reference_inertia
 
 
+def per_unit_mass_matrix_scale(mass, reference_inertia: float) -> np.ndarray:
+    """K = M(q_home) / M_ref (n x n): the plant's input matrix M^-1 K is I / M_ref at home, every joint direction
+    the same loop gain (a per-joint scale leaves M^-1 diag(k)'s eigenvalues apart on a coupled arm). M [kg m^2]."""
+    return np.asarray(mass, dtype=float) / reference_inertia
+
+
+def effort_cap(scale, effort) -> np.ndarray:
+    """[N m] S_j <= effort_j / K_jj (before the scale; K n x n, or k (n) for diag(k)): joint j's own share of its
+    torque within its effort limit. Under a full K the other joints' u_i add K_ji u_i, which the actuation's
+    limit clamps; capping at effort_j / sum_i |K_ji| instead starves the Panda's joints of the budget they hold
+    gravity with (measured: docs, smooth torque)."""
+    scale = np.asarray(scale, dtype=float)
+    return np.asarray(effort, dtype=float) / (np.diag(scale) if scale.ndim == 2 else scale)
+
+
 def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin: float, effort=None,
                   effort_margin: float = 0.0) -> np.ndarray:
     """b_j >= 1, the factor on joint j's fuzzy box such that its budget k_j (b_j S1 + S2) covers
@@ -44,3 +60,15 @@ def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin:
     spare = np.zeros_like(load) if effort is None else np.where(np.isfinite(effort), effort, 0.0) * effort_margin
     need = (load_margin * load + spare) / np.asarray(k, dtype=float)
     return np.maximum(1.0, (need - robust_bound) / fuzzy_bound)
+
+
+def mass_matrix_scale_load(scale, gravity_at_corners, damping, peak_velocity, peak_acceleration,
+                           reference_inertia: float) -> np.ndarray:
+    """[N m] what u_j must hold under tau = K u, K = M(q_home) / M_ref (``per_unit_mass_matrix_scale``): u = K^-1 tau,
+    so gravity needs max over the corners of |K^-1 g(q)|, the joint damping |K^-1| |D q'| at the peak velocity,
+    and the reference's acceleration M_ref |q_d''| (K^-1 M = M_ref I at home). A light distal joint whose column of
+    M^-1 is large so gets the budget the proximal joints' gravity asks of it. ``gravity_at_corners`` (c x n)."""
+    inverse = np.linalg.inv(np.asarray(scale, dtype=float))
+    gravity = np.max(np.abs(np.asarray(gravity_at_corners, dtype=float) @ inverse.T), axis=0)
+    friction = np.abs(inverse) @ (np.asarray(damping, dtype=float) * np.asarray(peak_velocity, dtype=float))
+    return gravity + friction + reference_inertia * np.asarray(peak_acceleration, dtype=float)

@@ -4,8 +4,9 @@
     s  = phi_g0 B^T P e                           (sliding_gain, MatrixGain)
     x  = (q, q_d' - e2)                           (fuzzy_input, MatrixGain): (q, q') or (q, v_hat)
     tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   (fuzzy_controller, [fuzzy_budget], robust_term, torque_sum,
-                                                     saturation, joint_scale when K = diag(k) != I)
-    S_j = min(b_j S1 + S2, effort_limit_j / k_j)      (the budget capped by the joint's effort limit)
+                                                     saturation, joint_scale when K != I: diag(k), or
+                                                     M(q_home) / M_ref under per_unit_mass_matrix)
+    S_j = min(b_j S1 + S2, effort_limit_j / K_jj)      (the budget capped by the joint's effort limit)
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 """
 
@@ -23,8 +24,11 @@ from afofc_drake.laws.adaptation import lyapunov_P
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
+    effort_cap,
     joint_load,
+    mass_matrix_scale_load,
     per_unit_inertia_scale,
+    per_unit_mass_matrix_scale,
 )
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
@@ -34,8 +38,8 @@ from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 from afofc_drake.validation import InputError, require_nonnegative, require_per_joint, require_positive
 
-JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "per_unit_inverse_inertia", "per_unit_effort",
-                       "listed")
+JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "per_unit_inverse_inertia", "per_unit_mass_matrix",
+                       "per_unit_effort", "listed")
 UR5_REFERENCE_EFFORT = 150.0  # [N m] the effort limit of the UR5's joint with k = 1 (shoulder lift)
 
 
@@ -71,13 +75,19 @@ class JointScaleConfig:
       (``laws.joint_scale.budget_factor``);
     - ``per_unit_inverse_inertia``: k_j = 1 / (M(q_home)^-1)_jj / ``reference_inertia``, the inertia joint j
       meets when the other joints are free to move (below M_jj on a coupled arm), with the same budget rule;
+    - ``per_unit_mass_matrix``: not a per-joint scale but the matrix K = M(q_home) / ``reference_inertia``
+      (tau = K u), so that the plant's input matrix M(q)^-1 K is I / M_ref at home: every joint direction,
+      coupled ones included, has the same loop gain (a diagonal k leaves M^-1 diag(k)'s eigenvalues up to 2.6
+      times apart on the Panda). Joint j's fuzzy box widens where the load u_j = (K^-1 tau)_j needs it
+      (``laws.joint_scale.mass_matrix_scale_load``), its budget is capped at effort_j / K_jj, and the
+      actuation's limit clamps what the other joints' u_i add;
     - ``per_unit_effort``: k_j = effort_limit_j / ``reference_effort``, with the same budget rule (a joint with
       no effort limit is refused);
     - ``listed``: ``values``.
 
-    In the Lyapunov argument the plant's input matrix becomes M^-1 diag(k), and phi_g0 bounds that instead
-    of M^-1 (Assumption 2): with k from the home inertia, M^-1 diag(k) is close to a multiple of I near home,
-    which is what the scalar phi_g0 assumes.
+    In the Lyapunov argument the plant's input matrix becomes M^-1 K, and phi_g0 bounds that instead
+    of M^-1 (Assumption 2): with K from the home inertia, M^-1 K is close to a multiple of I near home
+    (equal to it at home under ``per_unit_mass_matrix``), which is what the scalar phi_g0 assumes.
     """
 
     source: str = "none"  # one of JOINT_SCALE_SOURCES: "none" (k = 1), "home_inertia", "per_unit_*" or "listed"
@@ -130,6 +140,9 @@ class Fuzzy:
         require_positive(f"{prefix}.joint_scale.reference_effort", j.reference_effort)
         require_nonnegative(f"{prefix}.joint_scale.load_margin", j.load_margin)
         require_nonnegative(f"{prefix}.joint_scale.effort_margin", j.effort_margin)
+        if j.effort_margin and j.source == "per_unit_mass_matrix":
+            raise InputError(f"{prefix}.joint_scale.effort_margin is not read with source: per_unit_mass_matrix (its "
+                             f"budget follows the load K^-1 tau), got {j.effort_margin!r}")
         if j.effort_margin >= 1:
             raise InputError(f"{prefix}.joint_scale.effort_margin is a share of the effort limit, in [0, 1), got "
                              f"{j.effort_margin!r}")
@@ -137,7 +150,7 @@ class Fuzzy:
 
 def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarray:
     """k (n) [-]: ones, listed, M_jj(q_home) / max_i M_ii(q_home) or M_jj(q_home) / M_ref, from the plant
-    (model knowledge)."""
+    (model knowledge); K (n x n) = M(q_home) / M_ref under ``per_unit_mass_matrix``."""
     if config.source == "listed":
         return np.asarray(config.values, dtype=float)
     if config.source == "none":
@@ -148,6 +161,8 @@ def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarra
                              f"the arm declares {inputs.effort_limits.tolist()}")
         return np.asarray(inputs.effort_limits, dtype=float) / config.reference_effort
     mass = mass_matrix_at(inputs.plant, inputs.home)
+    if config.source == "per_unit_mass_matrix":
+        return per_unit_mass_matrix_scale(mass, config.reference_inertia)
     if config.source == "per_unit_inverse_inertia":
         return per_unit_inertia_scale(1.0 / np.diag(np.linalg.inv(mass)), config.reference_inertia)
     inertia = np.diag(mass)
@@ -164,6 +179,12 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
         return np.ones(inputs.num_joints)
     envelope = reference_envelope(inputs.reference, inputs.plant_config)
     corners = (envelope.q_min, inputs.home, envelope.q_max)  # the reference's range, every joint at once
+    if scale.source == "per_unit_mass_matrix":  # the load in u = K^-1 tau, against the unscaled budget (k = 1)
+        load = mass_matrix_scale_load(joint_scale(scale, inputs), [gravity_at(inputs.plant, q) for q in corners],
+                                      joint_damping(inputs.plant), envelope.peak_velocity, envelope.peak_acceleration,
+                                      scale.reference_inertia)
+        return budget_factor(load, np.ones(inputs.num_joints), config.fuzzy.torque_bound(),
+                             config.robust.torque_bound(), scale.load_margin)
     gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
     inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
     load = joint_load(inertia, gravity, joint_damping(inputs.plant), envelope.peak_velocity,
@@ -188,7 +209,8 @@ def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: Control
     # Position sets centred on the home posture (the paper's arm: home = 0).
     basis = make_rule_base(config.fuzzy.rule_base, n, inputs.home)
     h = inputs.sample_period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
-    k = joint_scale(config.joint_scale, inputs)
+    scale_matrix = joint_scale(config.joint_scale, inputs)  # k (n), or K (n x n) under per_unit_mass_matrix
+    k = np.diag(scale_matrix) if scale_matrix.ndim == 2 else scale_matrix
     b = joint_budget_factor(config, inputs, k)  # ones but where a joint's load needs a wider fuzzy box
     controller = add("fuzzy_controller", AdaptiveFuzzyController(
         basis, config.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
@@ -206,14 +228,15 @@ def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: Control
     builder.Connect(tau_d, torque_sum.get_input_port(0))
     builder.Connect(robust.GetOutputPort("tau_s"), torque_sum.get_input_port(1))
     # S_j = b_j S1 + S2 (eq. 17, with joint j's fuzzy box b_j times wider), and each joint's budget k_j S_j
-    # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / k_j) before the scale.
+    # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / K_jj) before the scale.
     bounds = b * config.fuzzy.torque_bound() + config.robust.torque_bound()
-    per_joint = np.minimum(bounds, inputs.effort_limits / k)
+    per_joint = np.minimum(bounds, effort_cap(scale_matrix, inputs.effort_limits))
     saturation = add("saturation", Saturation(-per_joint, per_joint))
     builder.Connect(torque_sum.get_output_port(), saturation.get_input_port())
     tau = saturation.get_output_port()
-    if not np.all(k == 1.0):
-        scale = add("joint_scale", MatrixGain(np.diag(k)))
+    gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
+    if not np.array_equal(gain, np.eye(n)):
+        scale = add("joint_scale", MatrixGain(gain))
         builder.Connect(tau, scale.get_input_port())
         tau = scale.get_output_port()
 
@@ -227,4 +250,6 @@ def add_fuzzy_controller(builder: DiagramBuilder, config: Fuzzy, inputs: Control
         "theta_s": robust.GetOutputPort("theta_s"),
         "theta_summary": monitor.get_output_port(),
     }
-    return ControllerOutputs(tau, per_joint * k, signals)
+    # The largest |tau_j| the controller can command: sum_i |K_ji| S_i, within the effort limit where it has one.
+    bound = np.minimum(np.abs(gain) @ per_joint, inputs.effort_limits) if scale_matrix.ndim == 2 else per_joint * k
+    return ControllerOutputs(tau, bound, signals)
