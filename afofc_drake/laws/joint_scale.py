@@ -62,13 +62,24 @@ def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin:
     return np.maximum(1.0, (need - robust_bound) / fuzzy_bound)
 
 
-def mass_matrix_scale_load(scale, gravity_at_corners, damping, peak_velocity, peak_acceleration,
-                           reference_inertia: float) -> np.ndarray:
-    """[N m] what u_j must hold under tau = K u, K = M(q_home) / M_ref (``per_unit_mass_matrix_scale``): u = K^-1 tau,
-    so gravity needs max over the corners of |K^-1 g(q)|, the joint damping |K^-1| |D q'| at the peak velocity,
-    and the reference's acceleration M_ref |q_d''| (K^-1 M = M_ref I at home). A light distal joint whose column of
-    M^-1 is large so gets the budget the proximal joints' gravity asks of it. ``gravity_at_corners`` (c x n)."""
+def mass_matrix_scale_load(scale, mass, gravity_at_corners, damping, peak_velocity, peak_acceleration) -> np.ndarray:
+    """[N m] what u_j must hold under tau = K u (``per_unit_mass_matrix_scale``): u = K^-1 tau, so gravity needs
+    max over the corners of |K^-1 g(q)|, the joint damping |K^-1| |D q'| at the peak velocity, and the reference's
+    acceleration |K^-1 M| |q_d''| (M_ref |q_d''| where K = M / M_ref). A light distal joint whose column of M^-1
+    is large so gets the budget the proximal joints' gravity asks of it. ``gravity_at_corners`` (c x n), M the
+    home mass matrix [kg m^2]."""
     inverse = np.linalg.inv(np.asarray(scale, dtype=float))
     gravity = np.max(np.abs(np.asarray(gravity_at_corners, dtype=float) @ inverse.T), axis=0)
     friction = np.abs(inverse) @ (np.asarray(damping, dtype=float) * np.asarray(peak_velocity, dtype=float))
-    return gravity + friction + reference_inertia * np.asarray(peak_acceleration, dtype=float)
+    acceleration = np.broadcast_to(np.asarray(peak_acceleration, dtype=float), inverse.shape[:1])
+    inertial = np.abs(inverse @ np.asarray(mass, dtype=float)) @ acceleration
+    return gravity + friction + inertial
+
+
+def impedance_inertia(mass, damping, frequency: float) -> np.ndarray:
+    """[kg m^2] M + diag(D) / w: the inertia a joint's torque meets at the frequency w [rad/s] when its damping D
+    [N m s/rad] is counted as inertia (|M s^2 + D s| / w^2 <= M + D / w at s = j w). A light joint whose file
+    declares a stiff damping (the xArm7's and Z1's wrists: D / M_jj above 1e4 1/s) is damping-dominated: scaled by
+    M_jj alone its loop is orders of magnitude slower than the others'. w = 0: M unchanged."""
+    mass = np.asarray(mass, dtype=float)
+    return mass if frequency == 0 else mass + np.diag(np.asarray(damping, dtype=float)) / frequency

@@ -25,6 +25,7 @@ from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
     effort_cap,
+    impedance_inertia,
     joint_load,
     mass_matrix_scale_load,
     per_unit_inertia_scale,
@@ -85,6 +86,10 @@ class JointScaleConfig:
       no effort limit is refused);
     - ``listed``: ``values``.
 
+    ``damping_frequency`` w > 0 makes the inertia scales read M + diag(D) / w for M: a joint whose file declares a
+    damping D far above its inertia (D / M_jj above 1e4 1/s on the xArm7's and Z1's wrists) is then scaled by the
+    torque its motion at w meets, not by its tiny inertia alone.
+
     In the Lyapunov argument the plant's input matrix becomes M^-1 K, and phi_g0 bounds that instead
     of M^-1 (Assumption 2): with K from the home inertia, M^-1 K is close to a multiple of I near home
     (equal to it at home under ``per_unit_mass_matrix``), which is what the scalar phi_g0 assumes.
@@ -95,6 +100,9 @@ class JointScaleConfig:
     reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for the per_unit_*inertia scales
     reference_effort: float = UR5_REFERENCE_EFFORT  # [N m] for "per_unit_effort"
     load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for the "per_unit_*" scales
+    # [rad/s] w: the *inertia scales take M + diag(D) / w, each joint's damping D counted as inertia at w (0: off;
+    # laws.joint_scale.impedance_inertia), so that a damping-dominated light joint gets a loop like the others'
+    damping_frequency: float = 0.0
     effort_margin: float = 0.0  # [-] ... plus this share of its effort limit (unmodelled disturbance), likewise
 
 
@@ -139,6 +147,7 @@ class Fuzzy:
         require_positive(f"{prefix}.joint_scale.reference_inertia", j.reference_inertia)
         require_positive(f"{prefix}.joint_scale.reference_effort", j.reference_effort)
         require_nonnegative(f"{prefix}.joint_scale.load_margin", j.load_margin)
+        require_nonnegative(f"{prefix}.joint_scale.damping_frequency", j.damping_frequency)
         require_nonnegative(f"{prefix}.joint_scale.effort_margin", j.effort_margin)
         if j.effort_margin and j.source == "per_unit_mass_matrix":
             raise InputError(f"{prefix}.joint_scale.effort_margin is not read with source: per_unit_mass_matrix (its "
@@ -160,7 +169,8 @@ def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarra
             raise InputError("controller.joint_scale.source: per_unit_effort needs every joint's effort limit, and "
                              f"the arm declares {inputs.effort_limits.tolist()}")
         return np.asarray(inputs.effort_limits, dtype=float) / config.reference_effort
-    mass = mass_matrix_at(inputs.plant, inputs.home)
+    mass = impedance_inertia(mass_matrix_at(inputs.plant, inputs.home), joint_damping(inputs.plant),
+                             config.damping_frequency)
     if config.source == "per_unit_mass_matrix":
         return per_unit_mass_matrix_scale(mass, config.reference_inertia)
     if config.source == "per_unit_inverse_inertia":
@@ -180,9 +190,9 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
     envelope = reference_envelope(inputs.reference, inputs.plant_config)
     corners = (envelope.q_min, inputs.home, envelope.q_max)  # the reference's range, every joint at once
     if scale.source == "per_unit_mass_matrix":  # the load in u = K^-1 tau, against the unscaled budget (k = 1)
-        load = mass_matrix_scale_load(joint_scale(scale, inputs), [gravity_at(inputs.plant, q) for q in corners],
-                                      joint_damping(inputs.plant), envelope.peak_velocity, envelope.peak_acceleration,
-                                      scale.reference_inertia)
+        load = mass_matrix_scale_load(joint_scale(scale, inputs), mass_matrix_at(inputs.plant, inputs.home),
+                                      [gravity_at(inputs.plant, q) for q in corners], joint_damping(inputs.plant),
+                                      envelope.peak_velocity, envelope.peak_acceleration)
         return budget_factor(load, np.ones(inputs.num_joints), config.fuzzy.torque_bound(),
                              config.robust.torque_bound(), scale.load_margin)
     gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)

@@ -6,8 +6,12 @@ import pytest
 from afofc_drake.laws.home import cross_coupling, gravity_jacobian, least_coupled_home
 from afofc_drake.laws.joint_scale import (
     budget_factor,
+    effort_cap,
+    impedance_inertia,
     joint_load,
+    mass_matrix_scale_load,
     per_unit_inertia_scale,
+    per_unit_mass_matrix_scale,
     square_wave_peak_acceleration,
     square_wave_peak_velocity,
 )
@@ -45,6 +49,53 @@ def test_the_load_and_the_budget_factor_in_closed_form():
     b2 = budget_factor(load, k, 100.0, 50.0, 2.0, effort=effort, effort_margin=0.5)
     np.testing.assert_allclose(b2, [(2 * 20.48 + 150.0 - 50) / 100, (2 * 62 + 50.0) / k[1] / 100 - 0.5, b[2]])
     assert np.all(k * (b2 * 100.0 + 50.0) >= 2.0 * load + 0.5 * np.where(np.isfinite(effort), effort, 0) - 1e-9)
+
+
+def test_the_mass_matrix_scale_gives_every_joint_direction_the_same_loop_gain_at_home():
+    """M^-1 K = I / M_ref (a diagonal k = 1 / (M^-1)_jj only normalises M^-1 diag(k)'s diagonal: its eigenvalues
+    spread where the joints couple)."""
+    M = np.array([[2.0, 1.2, 0.0], [1.2, 1.0, 0.3], [0.0, 0.3, 0.1]])
+    K = per_unit_mass_matrix_scale(M, reference_inertia=2.62)
+    np.testing.assert_allclose(np.linalg.solve(M, K), np.eye(3) / 2.62, atol=1e-14)
+    k = 1.0 / np.diag(np.linalg.inv(M)) / 2.62
+    coupled = np.linalg.eigvals(np.linalg.solve(M, np.diag(k))).real * 2.62
+    np.testing.assert_allclose(np.diag(np.linalg.solve(M, np.diag(k))), 1 / 2.62, rtol=1e-12)
+    assert coupled.max() > 1.5 and coupled.min() < 0.5, coupled  # this M's coupling spreads them
+    # Each joint's own share of its torque within its effort limit: effort_j / K_jj, for a matrix or diag(k)
+    np.testing.assert_allclose(effort_cap(K, [10.0, 20.0, 3.0]), [10.0 / K[0, 0], 20.0 / K[1, 1], 3.0 / K[2, 2]])
+    np.testing.assert_allclose(effort_cap(np.array([0.5, 2.0]), [10.0, np.inf]), [20.0, np.inf])
+
+
+def test_the_load_under_the_mass_matrix_scale_in_closed_form():
+    """u = K^-1 tau: gravity's worst corner, the damping through |K^-1| and M_ref q_d''; a diagonal M gives the
+    per-joint load over k_j."""
+    M, corners = np.diag([2.62, 0.5]), np.array([[10.0, -3.0], [-12.0, 2.0]])
+    K = per_unit_mass_matrix_scale(M, 2.62)
+    load = mass_matrix_scale_load(K, M, corners, damping=[0.0, 2.0], peak_velocity=0.5, peak_acceleration=4.0)
+    per_joint = joint_load(np.diag(M), np.abs(corners).max(axis=0), [0.0, 2.0], 0.5, 4.0)
+    np.testing.assert_allclose(load, per_joint / np.diag(K))
+    # Coupled: gravity's u at each corner is K^-1 g (not |K^-1| |g|), the worst corner per joint
+    M = np.array([[2.0, 1.0], [1.0, 1.0]])
+    K = per_unit_mass_matrix_scale(M, 1.0)
+    load = mass_matrix_scale_load(K, M, [[3.0, 2.0], [1.0, 1.0]], damping=[1.0, 0.0], peak_velocity=1.0,
+                                  peak_acceleration=0.0)
+    # K^-1 = [[1, -1], [-1, 2]]: u(g1) = (1, 1), u(g2) = (0, 1); damping (1, 0) through |K^-1|: (1, 1)
+    np.testing.assert_allclose(load, [1.0 + 1.0, 1.0 + 1.0])
+    # The acceleration through |K^-1 M|: M_ref q_d'' when K = M / M_ref, another K couples it
+    a = np.array([4.0, 1.0])
+    np.testing.assert_allclose(mass_matrix_scale_load(K / 2.0, M, np.zeros((1, 2)), [0, 0], 0.0, a), 2.0 * a)
+    np.testing.assert_allclose(mass_matrix_scale_load(np.eye(2), M, np.zeros((1, 2)), [0, 0], 0.0, a),
+                               np.abs(M) @ a)
+
+
+def test_the_impedance_inertia_counts_the_damping_at_the_frequency():
+    M = np.array([[2.0, 0.1], [0.1, 1e-4]])
+    np.testing.assert_array_equal(impedance_inertia(M, [10.0, 2.0], 0.0), M)
+    np.testing.assert_allclose(impedance_inertia(M, [10.0, 2.0], 20.0), M + np.diag([0.5, 0.1]))
+    # Damping-dominated (D / M_jj = 2e4 1/s): the bound M + D / w is within sqrt(2) of |M (j w)^2 + D j w| / w^2
+    w = 20.0
+    exact = abs(-M[1, 1] * w**2 + 2.0j * w) / w**2
+    assert exact <= impedance_inertia(M, [10.0, 2.0], w)[1, 1] <= np.sqrt(2) * exact
 
 
 def test_cross_coupling_is_zero_for_a_decoupled_arm_and_the_off_diagonal_share_otherwise():
