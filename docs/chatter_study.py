@@ -10,8 +10,8 @@ controller's period, 1 ms unless the row changes it). From the torque the plant 
 
 Groups (``--only``): ``cause`` (each candidate alone, then together, on the Panda and the UR5 under the generic
 preset and on the 2-DOF tuned preset, short runs), ``front`` (the generic preset's gains on every arm of the arms
-table, the tracking against the smoothness), ``shipped`` (the shipped presets as they are, full runs),
-``smooth-task`` (the Panda on a smooth task). Each writes docs/results/chatter/GROUP.{csv,json,md}:
+table, the tracking against the smoothness, then the mass-matrix scale), ``shipped`` (the shipped presets as they
+are, full runs, the generic one on the multi-sine too). Each writes docs/results/chatter/GROUP.{csv,json,md}:
 
     PYTHONPATH=. .venv/bin/python docs/chatter_study.py [--only GROUP ...] [--workers 2]
 """
@@ -69,7 +69,9 @@ CANDIDATES = {
 # The presets as they were before this study (the groups below start from them, so that a rerun gives the same
 # rows after the presets changed): the generic preset's Gd, Q and joint scale, the tuned 2-DOF preset's Gd and Q.
 BEFORE = {"arm-output-feedback": ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
-                                  "controller.joint_scale.source=per_unit_inertia"],
+                                  "controller.joint_scale.source=per_unit_inertia", "controller.robust.eps0=0.002",
+                                  "controller.joint_scale.load_margin=2.0",
+                                  "controller.joint_scale.damping_frequency=0.0"],
           "tuned-output-feedback": ["controller.fuzzy.gamma=4.93e7", "controller.gains.Q=[117.0, 117.0, 1.0, 1.0]"]}
 
 
@@ -126,6 +128,22 @@ FRONT_GAINS = {
         "controller.gains.Q=[100.0, 1.0]", "controller.robust.eps0=0.02", "controller.robust.lo=-10",
         "controller.robust.hi=10"],
 }
+# The matrix scale (tau = K u, K = M(q_home) / 2.62: every joint direction the same loop gain at home), its budget's
+# load margin, the joint damping counted as inertia at 20 rad/s, and the boundary layer; the first two rows on the
+# coupled arms alone (the ones a per-joint scale leaves off).
+MASS = ["controller.joint_scale.source=per_unit_mass_matrix", "controller.fuzzy.gamma=3e6",
+        "controller.gains.Q=[100.0, 1.0]"]
+COUPLED = ("Panda", "xArm7", "Z1", "SO-100")
+FRONT_MASS = {
+    "mass matrix, Gd 3e6, Q 100": (MASS, COUPLED),
+    "mass matrix, margin 1, Gd 3e6, Q 100": ([*MASS, "controller.joint_scale.load_margin=1.0"], COUPLED),
+    "mass matrix, margin 1.5, Gd 3e6, Q 100": ([*MASS, "controller.joint_scale.load_margin=1.5"], tuple(ARMS)),
+    "mass matrix, margin 1.5, D / 20 rad/s, Gd 3e6, Q 100": (
+        [*MASS, "controller.joint_scale.load_margin=1.5", "controller.joint_scale.damping_frequency=20"], tuple(ARMS)),
+    "mass matrix, margin 1.5, D / 20 rad/s, Gd 3e6, Q 100, eps0 0.006": (
+        [*MASS, "controller.joint_scale.load_margin=1.5", "controller.joint_scale.damping_frequency=20",
+         "controller.robust.eps0=0.006"], tuple(ARMS)),
+}
 CONDITIONS = {"nominal": [], "encoder 4096 counts/rev": ["encoder.counts_per_rev=4096"],
               "noise 1e-3 rad": ["encoder.noise_std=0.001", "encoder.seed=1"],
               "delay 1 ms": ["encoder.delay_samples=1", "encoder.sample_period=0.001"]}  # the compare spec's
@@ -136,6 +154,8 @@ TWO_LINK_FRONT = {"Gd 5e6, Q 30": ["controller.fuzzy.gamma=5e6", "controller.gai
 def front_rows() -> list[dict]:
     rows = [{"base": arm, "case": case, "preset": "arm-output-feedback", "set": [plant, *overrides]}
             for case, overrides in FRONT_GAINS.items() for arm, plant in ARMS.items()]
+    rows += [{"base": arm, "case": case, "preset": "arm-output-feedback", "set": [ARMS[arm], *overrides]}
+             for case, (overrides, arms) in FRONT_MASS.items() for arm in arms]
     rows += [{"base": "2-DOF", "case": f"tuned-output-feedback, {case}, {name}", "preset": "tuned-output-feedback",
               "set": [*overrides, *condition]}
              for case, overrides in TWO_LINK_FRONT.items() for name, condition in CONDITIONS.items()]
@@ -143,9 +163,12 @@ def front_rows() -> list[dict]:
 
 
 def shipped_rows() -> list[dict]:
-    # The study's knee ships as its own preset; arm-output-feedback keeps the fast gains (its rows: "as shipped" above).
-    rows = [{"base": arm, "case": "arm-smooth-output-feedback", "preset": "arm-smooth-output-feedback", "set": [plant]}
+    # The generic preset as shipped on every arm, then on the multi-sine (the smooth task's target: the Panda's
+    # torque rate within 1000 N m/s on every joint).
+    rows = [{"base": arm, "case": "arm-output-feedback", "preset": "arm-output-feedback", "set": [plant]}
             for arm, plant in ARMS.items()]
+    rows += [{"base": arm, "case": "arm-sines-output-feedback", "preset": "arm-sines-output-feedback",
+              "set": [ARMS[arm]]} for arm in ("Panda", "xArm7", "UR5")]
     conditions = CONDITIONS
     for preset in ("tuned-output-feedback", "tuned-state-feedback"):
         rows += [{"base": "2-DOF", "case": f"{preset}, {name}", "preset": preset, "set": overrides}

@@ -4,7 +4,9 @@
 # eps 0.0025, Q 30 and Gd 1e6, the UR5's gains (docs: arms).
 # afofc sweep specs/sweep/generic-gains.yaml --out results/generic-gains
 base: arm-output-feedback
-set: [controller.joint_scale.source=per_unit_inertia]  # the preset's scale when this sweep ran (before docs: smooth)
+set: [controller.joint_scale.source=per_unit_inertia,
+      "controller.robust.eps0=0.002", "controller.joint_scale.load_margin=2.0",
+      "controller.joint_scale.damping_frequency=0.0"]  # the preset's scale when this sweep ran (before docs: smooth)
 grid:
   plant:
     - "!UrdfArm {file: panda_description/urdf/panda.urdf}"

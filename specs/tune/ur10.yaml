@@ -1,9 +1,13 @@
 # The generic preset on the UR10, its gains searched.
 # afofc tune specs/tune/ur10.yaml --out results/tune-ur10
-# Measured at the generic preset's previous gains (set below), before specs/sweep/generic-gains.yaml raised them.
+# Measured at the generic preset's previous gains and scale (set below), before specs/sweep/generic-gains.yaml
+# raised them.
 base: arm-output-feedback
 set: ["plant=!LibraryRobot {name: ur10}",
-      "observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6"]
+      "observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6",
+      "controller.joint_scale.source=per_unit_inertia", "controller.robust.eps0=0.002",
+      "controller.joint_scale.load_margin=2.0",
+      "controller.joint_scale.damping_frequency=0.0"]
 space:
   controller.fuzzy.gamma: {low: 2.0e5, high: 5.0e6, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

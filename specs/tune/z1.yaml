@@ -1,5 +1,6 @@
-# The generic preset on the Unitree Z1 (discrete at 1 kHz), as shipped, its gains searched around the preset's own
-# (eps 0.001, Q 100, Gd 3e6 at the inverse-inertia scale, which is the base: trial 0), under the chatter constraint.
+# The generic preset on the Unitree Z1 (discrete at 1 kHz), as shipped (the mass-matrix scale, eps 0.001, Q 100,
+# Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint. docs/results/tune/z1/ is
+# an earlier run, from the preset before issue 33 (Gd 1e8, Q 1000 at the per-M_jj scale).
 # afofc tune specs/tune/z1.yaml --out results/tune-z1
 base: arm-output-feedback
 set: ["plant=!UrdfArm {file: z1_description/urdf/z1.urdf}"]

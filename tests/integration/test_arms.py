@@ -126,6 +126,53 @@ def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
     assert max(loop.joint_torque_bound) <= min(UR5_EFFORT[:3]) and np.all(np.array(loop.joint_torque_bound) <= UR5_EFFORT)
 
 
+def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_multiple_of_the_identity_at_home():
+    """``per_unit_mass_matrix``: the ``joint_scale`` block is K = (M(q_home) + D / w) / M_ref, recomputed here with
+    Pinocchio (CRBA); with w = 0, M(q_home)^-1 K = I / M_ref. Theta far outside its box: tau = K S, S each joint's
+    budget, every S_j within effort_j / K_jj and above the load u = K^-1 tau the budget rule asks for."""
+    import pinocchio as pin
+
+    from afofc_drake.models.plant_config import plant_effort_limits
+
+    xarm = "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
+    scenario = load_scenario("arm-output-feedback", [xarm, "actuation.limit=none", "sampling.period=0",
+                                                     "sampling.plant=continuous"])  # Theta a continuous state
+    assert scenario.controller.joint_scale.source == "per_unit_mass_matrix"
+    loop = make_state_feedback_diagram(dataclasses.replace(scenario, feedback="state"))
+    K = loop.subsystem("joint_scale").D()
+    from afofc_drake.models import load_urdf_arm
+
+    arm = load_urdf_arm(scenario.plant)
+    order = arm.pin_to_drake_v  # x_pin = x_drake[order]
+    M_pin = pin.crba(arm.pin_model, arm.pin_model.createData(), np.asarray(scenario.home)[order])
+    M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+    M = np.empty_like(M_pin)
+    M[np.ix_(order, order)] = M_pin
+    damping = np.array([10.0, 10.0, 5.0, 5.0, 5.0, 2.0, 2.0])  # the file's, as Drake reads it
+    np.testing.assert_allclose(K, (M + np.diag(damping) / 20.0) / 2.62, rtol=1e-9, atol=1e-12)
+    w0 = make_state_feedback_diagram(apply_overrides(scenario, ["controller.joint_scale.damping_frequency=0"]))
+    np.testing.assert_allclose(np.linalg.solve(M, w0.subsystem("joint_scale").D()), np.eye(7) / 2.62, atol=1e-9)
+    S = loop.subsystem("saturation")
+    context = loop.diagram.CreateDefaultContext()
+    loop.subsystem("fuzzy_controller").GetMyMutableContextFromRoot(context).SetContinuousState(
+        np.full(25 * 7, 1e6))
+    plant = loop.subsystem("plant")
+    budget = S.get_output_port().Eval(S.GetMyContextFromRoot(context))
+    np.testing.assert_allclose(plant.get_actuation_input_port().Eval(plant.GetMyContextFromRoot(context)),
+                               K @ budget, rtol=1e-12)
+    assert np.all(budget <= plant_effort_limits(scenario.plant) / np.diag(K) * (1 + 1e-12)), budget
+
+
+@pytest.mark.parametrize("override,field", [
+    ("controller.joint_scale.damping_frequency=-1", "controller.joint_scale.damping_frequency"),
+    ("controller.joint_scale.effort_margin=0.1", "controller.joint_scale.effort_margin is not read with source: "
+                                                "per_unit_mass_matrix"),
+])
+def test_bad_mass_matrix_scale_input_names_the_field(override, field):
+    with pytest.raises(InputError, match=field):
+        load_scenario("arm-output-feedback", [override])
+
+
 def test_the_ur5_budgets_cover_twice_the_load_from_pinocchio_plus_a_tenth_of_the_effort(ur5):
     """The budget rule, against the load recomputed with Pinocchio: B_j = min(max(k_j S, 2 load_j + 0.1 limit_j),
     limit_j), load_j = max |g_j| over the reference's corners + M_jj x its peak acceleration (no damping here)."""
@@ -382,21 +429,17 @@ def _effort_limited_run(override: list[str], preset: str = "arm-output-feedback"
     return run
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("name", list(ARMS_RESEARCHERS_USE))
-def test_the_generic_preset_tracks_each_arm_out_of_the_box_within_its_effort_limits(name):
-    """The generic preset with only the plant set: every joint's steady RMS error <= 0.01 rad, and the torque the
-    plant receives never above the file's effort limit."""
-    run = _effort_limited_run([f"plant=!UrdfArm {{file: {ARMS_RESEARCHERS_USE[name]}}}"])
-    worst = max(run.metrics["steady_rms_error"])
-    assert run.metrics["status"] == "ok" and worst <= 0.01, f"{name}: {run.metrics['status']}, worst {worst:.4g} rad"
+ARMS_TABLE = {**{name: f"!UrdfArm {{file: {path}}}" for name, path in ARMS_RESEARCHERS_USE.items()},
+              "ur3": "!LibraryRobot {name: ur3}", "ur5": "!LibraryRobot {name: ur5}",
+              "ur10": "!LibraryRobot {name: ur10}", "three-link": "!UrdfArm {file: examples/three_link_arm.urdf}"}
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("plant", ["!LibraryRobot {name: ur3}", "!UrdfArm {file: examples/three_link_arm.urdf}"])
-def test_the_smooth_preset_is_smooth_and_tracks_the_weakly_coupled_arms_within_their_effort_limits(plant):
-    """Issue 33's targets, where the study met both (docs: smooth torque): <= 5 % of every joint's torque power
-    above 20 Hz and every joint's steady RMS error <= 0.01 rad, within the effort limits."""
-    m = _effort_limited_run([f"plant={plant}"], "arm-smooth-output-feedback").metrics
-    assert m["status"] == "ok" and max(m["steady_rms_error"]) <= 0.01, (plant, m["steady_rms_error"])
-    assert max(m["chatter_share"]) <= 0.05, (plant, m["chatter_share"])
+@pytest.mark.parametrize("name", list(ARMS_TABLE))
+def test_the_generic_preset_tracks_each_arm_smoothly_out_of_the_box_within_its_effort_limits(name):
+    """Issue 33's targets, with only the plant set: every joint's steady RMS error <= 0.01 rad, at most 5 % of every
+    joint's torque power above 20 Hz, and the torque the plant receives never above the file's effort limit."""
+    m = _effort_limited_run([f"plant={ARMS_TABLE[name]}"]).metrics
+    worst = max(m["steady_rms_error"])
+    assert m["status"] == "ok" and worst <= 0.01, f"{name}: {m['status']}, worst {worst:.4g} rad"
+    assert max(m["chatter_share"]) <= 0.05, (name, m["chatter_share"])

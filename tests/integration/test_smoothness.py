@@ -10,7 +10,8 @@ from afofc_drake.simulation import simulate
 SHORT = ["duration=3", "steady_start=1", "reference.period=2"]  # a reference jump in the steady window too
 # The generic preset's gains before the chatter study (issue 33): fast adaptation at the per-M_jj scale
 CHATTERING = ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
-              "controller.joint_scale.source=per_unit_inertia"]
+              "controller.joint_scale.source=per_unit_inertia", "controller.robust.eps0=0.002",
+              "controller.joint_scale.load_margin=2.0", "controller.joint_scale.damping_frequency=0.0"]
 
 
 @pytest.fixture(scope="module")

@@ -1,20 +1,28 @@
-# Any serial arm, output feedback: gains per unit of joint inertia, chosen by a sweep over seven arms (the Panda,
-# xArm7, Z1, SO-100, UR3, UR5, UR10 and the three-link example: specs/sweep/generic-gains.yaml, docs: arms).
-# Switch the arm with --set 'plant=!UrdfArm {file: PATH}' (or !LibraryRobot {name: ...}); nothing here is sized
-# for one arm.
+# Any serial arm, output feedback, with a torque a real arm accepts (issue 33; docs: arms, smooth torque). Switch
+# the arm with --set 'plant=!UrdfArm {file: PATH}' (or !LibraryRobot {name: ...}); nothing here is sized for one arm.
 # - Every per-joint list has one entry, which applies to every joint (gains.Q: position, velocity weights).
 # - reference.offset: [] is the arm's own home posture: the least-coupled posture over the reference's range
 #   (laws.home: the least of each joint's load comes from the other joints' motion), found by a seeded search.
 #   Give a sized list for another home, e.g. --set 'reference.offset=[0, -0.5, 0, 0.8, 0, 1.3, 0]'.
-# - k_j = M_jj(q_home) / 2.62 kg m^2 (the UR5's largest home inertia), and each joint's budget k_j S is capped by
-#   the file's effort limit; where a joint's load (gravity, damping, the reference's acceleration) needs more, its
-#   fuzzy box widens (load_margin: the budget covers twice the load).
-# - A fast observer (eps = the tick) and fast adaptation (Q, Gd): the distal joints of coupled arms, light and
-#   loaded by the proximal joints' motion, track only with them (docs: arms).
+# - The torque scale is a matrix, tau = K u with K = (M(q_home) + D / 20 rad/s) / 2.62 kg m^2 (joint_scale:
+#   per_unit_mass_matrix; 2.62 is the UR5's largest home inertia, D the file's joint damping): the plant's input
+#   matrix M^-1 K is I / 2.62 near home, every joint direction the same loop gain, coupled ones included. A
+#   per-joint scale left M^-1 diag(k)'s eigenvalues up to 2.6 times apart on the Panda (its nearly coaxial joints 1
+#   and 3 chattered), and damping_frequency counts the xArm7's and Z1's stiffly damped light wrists as the inertia
+#   their motion meets at 20 rad/s. Each joint's fuzzy box widens where its load u = K^-1 tau needs it (load_margin
+#   1.5: the budget covers 1.5 times the load; 1 left the SO-100 unable to hold itself, 2 let the Panda's torque hit
+#   its effort limits and chatter), and each joint's budget is capped at its effort limit over K_jj.
+# - An adaptation (Gd 3e6, Q's position weight 100) whose loop stays well below the 1 kHz tick, and the robust
+#   term's boundary layer eps0 = 0.006 (0.002 left the Panda's joint 1 at 6 % of its power above 20 Hz, 0.005 the
+#   UR3's joint 5 at 5.2 %). The previous gains (Gd 1e8, Q 1000, k_j = M_jj / 2.62) tracked every arm within
+#   0.01 rad with a torque that switched from one end of its budget to the other at the tick.
+# - Measured (docs: smooth torque, the study's shipped table; docs: arms, the arms table): every arm of the arms
+#   table within 0.01 rad and at most 5 % of every joint's torque power above 20 Hz, within its effort limits. The
+#   margins are thin on the Panda (about 0.009 rad, 4.4 %): the front table there shows the neighbouring settings.
 # - The discrete form, as hardware runs an arm: the controller and a discrete MultibodyPlant (lagged, joint damping
 #   implicit) tick together at 1 kHz, so a file's stiff damping on a light joint costs no tiny steps, and the
 #   file's joint limits act.
-description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback, discrete at 1 kHz
+description: any serial arm, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -22,10 +30,10 @@ log_period: 0.01
 plant: !LibraryRobot {name: ur5}
 reference: {period: 8.0, amplitude: [0.5], offset: [], wn: 2.0}
 controller: !Fuzzy
-  gains: {KP: [150.0], KD: [120.0], Q: [1000.0, 1.0], phi_g0: 1.0}
-  fuzzy: {gamma: 1.0e8, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
-  robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0}
+  gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
+  fuzzy: {gamma: 3.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
+  robust: {gamma: 3.0e5, eps0: 0.006, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 20.0}
 observer: {eps: 0.001, H1: [1.0], H2: [1.0]}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}

@@ -4,7 +4,7 @@
 # Each joint reaches +-0.19 rad about home, at most 0.47 rad/s and 1.6 rad/s^2 (docs: tasks). Cosines (phase
 # pi/2) start at rest, at home + 0.19 rad. Switch the arm with --set 'plant=!UrdfArm {file: PATH}'.
 # - reference.offset: [] is the arm's own home posture for this range (laws.home), as in arm-output-feedback.
-description: any serial arm on a multi-sine, per-unit-inertia gains, per-joint rule base, output feedback, discrete at 1 kHz
+description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -17,10 +17,10 @@ reference: !Sines
     - {amplitude: [0.05], frequency: 0.5, phase: [1.5707963267948966]}
     - {amplitude: [0.02], frequency: 1.0, phase: [1.5707963267948966]}
 controller: !Fuzzy
-  gains: {KP: [150.0], KD: [120.0], Q: [1000.0, 1.0], phi_g0: 1.0}
-  fuzzy: {gamma: 1.0e8, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
-  robust: {gamma: 3.0e5, eps0: 0.002, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: per_unit_inertia, reference_inertia: 2.62, load_margin: 2.0}
+  gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
+  fuzzy: {gamma: 3.0e6, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
+  robust: {gamma: 3.0e5, eps0: 0.006, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 20.0}
 observer: {eps: 0.001, H1: [1.0], H2: [1.0]}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}
