@@ -11,7 +11,8 @@ controller's period, 1 ms unless the row changes it). From the torque the plant 
 Groups (``--only``): ``cause`` (each candidate alone, then together, on the Panda and the UR5 under the generic
 preset and on the 2-DOF tuned preset, short runs), ``front`` (the generic preset's gains on every arm of the arms
 table, the tracking against the smoothness, then the mass-matrix scale), ``shipped`` (the shipped presets as they
-are, full runs, the generic one on the multi-sine too). Each writes docs/results/chatter/GROUP.{csv,json,md}:
+are, full runs, the generic one on the multi-sine too), ``scale`` (no runs: the eigenvalues of each joint scale's
+input matrix M^-1 K per arm, docs: smooth torque). Each writes docs/results/chatter/GROUP.{csv,json,md}:
 
     PYTHONPATH=. .venv/bin/python docs/chatter_study.py [--only GROUP ...] [--workers 2]
 """
@@ -247,9 +248,53 @@ def two_link_rows() -> list[dict]:
     return rows
 
 
+# The input matrix each scale gives at home, no run needed (group ``scale``): the eigenvalues of M_ref M(q)^-1 K,
+# 1 on every joint direction where the loop gain is the reference's. At home for each scale (damping_frequency 0:
+# the mass alone), and for the matrix scale over the reference's range too (q at its lower and upper corner).
+SCALES = ("per_unit_inertia", "per_unit_inverse_inertia", "per_unit_mass_matrix")
+
+
+def scale_rows() -> list[dict]:
+    from afofc_drake.diagrams.references import reference_envelope
+    from afofc_drake.loop import make_output_feedback_diagram
+    from afofc_drake.models.robots import mass_matrix_at
+    from afofc_drake.scenario import load_scenario
+
+    rows = []
+    for arm, plant in ARMS.items():
+        row = {"base": arm}
+        for source in SCALES:
+            scenario = load_scenario("arm-output-feedback", [plant, f"controller.joint_scale.source={source}",
+                                                             "controller.joint_scale.damping_frequency=0"])
+            loop = make_output_feedback_diagram(scenario)
+            gain = loop.subsystem("joint_scale").D()
+            ref = scenario.controller.joint_scale.reference_inertia
+            home = np.asarray(scenario.home)
+            plant_system = loop.subsystem("plant")
+            ev = np.linalg.eigvals(ref * np.linalg.solve(mass_matrix_at(plant_system, home), gain)).real
+            row[source] = [float(ev.min()), float(ev.max())]
+            if source == "per_unit_mass_matrix":
+                envelope = reference_envelope(scenario.reference, scenario.plant)
+                corners = [np.linalg.eigvals(ref * np.linalg.solve(mass_matrix_at(plant_system, q), gain)).real
+                           for q in (envelope.q_min, envelope.q_max)]
+                row["mass_matrix_over_range"] = [float(min(c.min() for c in corners)),
+                                                 float(max(c.max() for c in corners))]
+        rows.append(row)
+    return rows
+
+
+def scale_markdown(rows: list[dict]) -> str:
+    lines = [("| arm | k_j = M_jj / M_ref | k_j = 1 / (M^-1)_jj / M_ref | K = M(q_home) / M_ref | K, at the "
+              "reference's corners |"), "|---|---|---|---|---|"]
+    for r in rows:
+        cells = [f"{r[key][0]:.2f} to {r[key][1]:.2f}" for key in (*SCALES, "mass_matrix_over_range")]
+        lines.append(f"| {r['base']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 GROUPS = {"cause": lambda: _before(cause_rows()), "panda": lambda: _before(panda_rows()),
           "two-link": lambda: _before(two_link_rows()), "front": lambda: _before(front_rows()),
-          "shipped": shipped_rows}
+          "shipped": shipped_rows, "scale": scale_rows}
 
 
 def smoothness(t: np.ndarray, tau: np.ndarray, steady_start: float, tick: float) -> dict:
@@ -371,6 +416,13 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     for group in args.only:
+        if group == "scale":  # no runs: the input matrix at home from each scale
+            rows = scale_rows()
+            OUT.mkdir(parents=True, exist_ok=True)
+            (OUT / "scale.json").write_text(json.dumps(rows, indent=1) + "\n")
+            (OUT / "scale.md").write_text(scale_markdown(rows) + "\nMade by `python docs/chatter_study.py --only "
+                                          "scale`: the eigenvalues of M_ref M(q)^-1 K, lowest to highest.\n")
+            continue
         rows = GROUPS[group]()
         start = time.perf_counter()
         cache_file = OUT / f".{group}-cache.json"  # rows already run (same preset and overrides): a rerun resumes
