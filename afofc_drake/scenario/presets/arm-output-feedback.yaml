@@ -14,11 +14,12 @@
 #   its effort limits and chatter), and each joint's budget is capped at its effort limit over K_jj.
 # - An adaptation (Gd 3e6, Q's position weight 100) whose loop stays well below the 1 kHz tick, and the robust
 #   term's boundary layer eps0 = 0.006 (0.002 left the Panda's joint 1 at 6 % of its power above 20 Hz, 0.005 the
-#   UR3's joint 5 at 5.2 %). The previous gains (Gd 1e8, Q 1000, k_j = M_jj / 2.62) tracked every arm within
+#   UR3's joint 5 at 5.2 %; the share near 5 % does not fall monotonically with eps0). The previous gains (Gd 1e8, Q 1000, k_j = M_jj / 2.62) tracked every arm within
 #   0.01 rad with a torque that switched from one end of its budget to the other at the tick.
 # - Measured (docs: smooth torque, the study's shipped table; docs: arms, the arms table): every arm of the arms
-#   table within 0.01 rad and at most 5 % of every joint's torque power above 20 Hz, within its effort limits. The
-#   margins are thin on the Panda (about 0.009 rad, 4.4 %): the front table there shows the neighbouring settings.
+#   table within 0.01 rad (worst: the Panda, 0.0094 rad) and within its effort limits; every joint at most 5 % of
+#   its torque power above 20 Hz but the UR5's joint 6, at 5.1 % (the Panda's worst 4.4 %, the UR3's 4.7 %). The
+#   front table there shows the neighbouring settings, each of which misses a target on some arm.
 # - The discrete form, as hardware runs an arm: the controller and a discrete MultibodyPlant (lagged, joint damping
 #   implicit) tick together at 1 kHz, so a file's stiff damping on a light joint costs no tiny steps, and the
 #   file's joint limits act.
