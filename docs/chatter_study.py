@@ -163,6 +163,9 @@ def front_rows() -> list[dict]:
     return rows
 
 
+PANDA_READY = "[0, -0.785, 0, -2.356, 0, 1.571, 0.785]"  # [rad] the Panda's usual ready posture
+
+
 def shipped_rows() -> list[dict]:
     # The generic preset as shipped on every arm, then on the multi-sine (the smooth task's target: the Panda's
     # torque rate within 1000 N m/s on every joint).
@@ -170,6 +173,8 @@ def shipped_rows() -> list[dict]:
             for arm, plant in ARMS.items()]
     rows += [{"base": arm, "case": "arm-sines-output-feedback", "preset": "arm-sines-output-feedback",
               "set": [ARMS[arm]]} for arm in ("Panda", "xArm7", "UR5")]
+    rows.append({"base": "Panda", "case": "arm-sines-output-feedback, at the ready posture",
+                 "preset": "arm-sines-output-feedback", "set": [ARMS["Panda"], f"reference.offset={PANDA_READY}"]})
     conditions = CONDITIONS
     for preset in ("tuned-output-feedback", "tuned-state-feedback"):
         rows += [{"base": "2-DOF", "case": f"{preset}, {name}", "preset": preset, "set": overrides}

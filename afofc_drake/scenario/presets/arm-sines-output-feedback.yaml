@@ -1,9 +1,13 @@
-# The generic arm preset (arm-output-feedback: its gains, observer, sampling and plant, unchanged) on a multi-sine
+# The generic arm preset (arm-output-feedback: its gains, scale, observer, sampling and plant) on a multi-sine
 # for any arm: three cosines per joint about the arm's home posture, 0.12 rad at 0.25 Hz, 0.05 rad at 0.5 Hz and
 # 0.02 rad at 1 Hz (harmonics: the sum repeats every 4 s, so the steady window t >= 8 s holds two whole periods).
 # Each joint reaches +-0.19 rad about home, at most 0.47 rad/s and 1.6 rad/s^2 (docs: tasks). Cosines (phase
 # pi/2) start at rest, at home + 0.19 rad. Switch the arm with --set 'plant=!UrdfArm {file: PATH}'.
 # - reference.offset: [] is the arm's own home posture for this range (laws.home), as in arm-output-feedback.
+# - Measured (docs: smooth torque, the shipped table; docs: tasks): the xArm7 and the UR5 within 0.002 rad, smooth.
+#   On the Panda at its searched home for this range the mass-matrix scale does not hold the arm (it falls: 1.95 rad
+#   RMS); at the Panda's ready posture, --set 'reference.offset=[0, -0.785, 0, -2.356, 0, 1.571, 0.785]', it tracks
+#   to 0.0018 rad with a largest torque rate of 685 N m/s, within the Franka's 1000 N m/s (docs: tasks).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
