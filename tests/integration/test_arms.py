@@ -165,8 +165,7 @@ def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_
 
 @pytest.mark.parametrize("override,field", [
     ("controller.joint_scale.damping_frequency=-1", "controller.joint_scale.damping_frequency"),
-    ("controller.joint_scale.effort_margin=0.1", "controller.joint_scale.effort_margin is not read with source: "
-                                                "per_unit_mass_matrix"),
+    ("controller.joint_scale.effort_margin=0.1", "effort_margin is not read with source: per_unit_mass_matrix"),
 ])
 def test_bad_mass_matrix_scale_input_names_the_field(override, field):
     with pytest.raises(InputError, match=field):

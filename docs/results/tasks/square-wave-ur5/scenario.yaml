@@ -1,5 +1,5 @@
-description: any serial arm, per-unit-inertia gains, per-joint rule base, output feedback,
-  discrete at 1 kHz
+description: any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
+  base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -10,10 +10,10 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 100000000.0
+    gamma: 3000000.0
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -21,17 +21,18 @@ controller:
     rule_base: per_joint
   robust:
     gamma: 300000.0
-    eps0: 0.002
+    eps0: 0.006
     lo: -45.0
     hi: 45.0
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: per_unit_inertia
+    source: per_unit_mass_matrix
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
-    load_margin: 2.0
+    load_margin: 1.5
+    damping_frequency: 20.0
     effort_margin: 0.0
 reference:
   period: 8.0
@@ -42,6 +43,8 @@ observer:
   eps: 0.001
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: declared
   values: []
@@ -68,6 +71,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -76,3 +82,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND
