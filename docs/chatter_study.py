@@ -145,6 +145,13 @@ FRONT_MASS = {
         [*MASS, "controller.joint_scale.load_margin=1.5", "controller.joint_scale.damping_frequency=20",
          "controller.robust.eps0=0.006"], tuple(ARMS)),
 }
+# The shipped setting's neighbours in the adaptation rate (the generic preset's gains re-swept under the
+# smoothness target, with the chatter columns a sweep's table does not have).
+for _gamma in ("2e6", "5e6"):
+    FRONT_MASS[f"mass matrix, margin 1.5, D / 20 rad/s, Gd {_gamma}, Q 100, eps0 0.006"] = (
+        ["controller.joint_scale.source=per_unit_mass_matrix", f"controller.fuzzy.gamma={_gamma}",
+         "controller.gains.Q=[100.0, 1.0]", "controller.joint_scale.load_margin=1.5",
+         "controller.joint_scale.damping_frequency=20", "controller.robust.eps0=0.006"], tuple(ARMS))
 CONDITIONS = {"nominal": [], "encoder 4096 counts/rev": ["encoder.counts_per_rev=4096"],
               "noise 1e-3 rad": ["encoder.noise_std=0.001", "encoder.seed=1"],
               "delay 1 ms": ["encoder.delay_samples=1", "encoder.sample_period=0.001"]}  # the compare spec's
