@@ -10,9 +10,10 @@ controller's period, 1 ms unless the row changes it). From the torque the plant 
 
 Groups (``--only``): ``cause`` (each candidate alone, then together, on the Panda and the UR5 under the generic
 preset and on the 2-DOF tuned preset, short runs), ``front`` (the generic preset's gains on every arm of the arms
-table, the tracking against the smoothness; it also writes knee.md), ``shipped`` (the shipped presets as they are,
-full runs), ``panda`` and ``two-link`` (gains on the Panda and on the 2-DOF tuned preset). Each writes
-docs/results/chatter/GROUP.{csv,json,md}:
+table, the tracking against the smoothness, then the mass-matrix scale; it also writes knee.md), ``shipped`` (the
+shipped presets as they are, full runs, the generic one on the multi-sine too), ``panda`` and ``two-link`` (gains on
+the Panda and on the 2-DOF tuned preset), ``scale`` (no runs: the eigenvalues of each joint scale's input matrix
+M^-1 K per arm, docs: smooth torque). Each writes docs/results/chatter/GROUP.{csv,json,md}:
 
     PYTHONPATH=. .venv/bin/python docs/chatter_study.py [--only GROUP ...] [--workers 2]
 """
@@ -70,7 +71,9 @@ CANDIDATES = {
 # The presets as they were before this study (the groups below start from them, so that a rerun gives the same
 # rows after the presets changed): the generic preset's Gd, Q and joint scale, the tuned 2-DOF preset's Gd and Q.
 BEFORE = {"arm-output-feedback": ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
-                                  "controller.joint_scale.source=per_unit_inertia"],
+                                  "controller.joint_scale.source=per_unit_inertia", "controller.robust.eps0=0.002",
+                                  "controller.joint_scale.load_margin=2.0",
+                                  "controller.joint_scale.damping_frequency=0.0"],
           "tuned-output-feedback": ["controller.fuzzy.gamma=4.93e7", "controller.gains.Q=[117.0, 117.0, 1.0, 1.0]"]}
 
 
@@ -127,6 +130,29 @@ FRONT_GAINS = {
         "controller.gains.Q=[100.0, 1.0]", "controller.robust.eps0=0.02", "controller.robust.lo=-10",
         "controller.robust.hi=10"],
 }
+# The matrix scale (tau = K u, K = M(q_home) / 2.62: every joint direction the same loop gain at home), its budget's
+# load margin, the joint damping counted as inertia at 20 rad/s, and the boundary layer; the first two rows on the
+# coupled arms alone (the ones a per-joint scale leaves off).
+MASS = ["controller.joint_scale.source=per_unit_mass_matrix", "controller.fuzzy.gamma=3e6",
+        "controller.gains.Q=[100.0, 1.0]"]
+COUPLED = ("Panda", "xArm7", "Z1", "SO-100")
+FRONT_MASS = {
+    "mass matrix, Gd 3e6, Q 100": (MASS, COUPLED),
+    "mass matrix, margin 1, Gd 3e6, Q 100": ([*MASS, "controller.joint_scale.load_margin=1.0"], COUPLED),
+    "mass matrix, margin 1.5, Gd 3e6, Q 100": ([*MASS, "controller.joint_scale.load_margin=1.5"], tuple(ARMS)),
+    "mass matrix, margin 1.5, D / 20 rad/s, Gd 3e6, Q 100": (
+        [*MASS, "controller.joint_scale.load_margin=1.5", "controller.joint_scale.damping_frequency=20"], tuple(ARMS)),
+    "mass matrix, margin 1.5, D / 20 rad/s, Gd 3e6, Q 100, eps0 0.006": (
+        [*MASS, "controller.joint_scale.load_margin=1.5", "controller.joint_scale.damping_frequency=20",
+         "controller.robust.eps0=0.006"], tuple(ARMS)),
+}
+# The shipped setting's neighbours in the adaptation rate (the generic preset's gains re-swept under the
+# smoothness target, with the chatter columns a sweep's table does not have).
+for _gamma in ("2e6", "5e6"):
+    FRONT_MASS[f"mass matrix, margin 1.5, D / 20 rad/s, Gd {_gamma}, Q 100, eps0 0.006"] = (
+        ["controller.joint_scale.source=per_unit_mass_matrix", f"controller.fuzzy.gamma={_gamma}",
+         "controller.gains.Q=[100.0, 1.0]", "controller.joint_scale.load_margin=1.5",
+         "controller.joint_scale.damping_frequency=20", "controller.robust.eps0=0.006"], tuple(ARMS))
 CONDITIONS = {"nominal": [], "encoder 4096 counts/rev": ["encoder.counts_per_rev=4096"],
               "noise 1e-3 rad": ["encoder.noise_std=0.001", "encoder.seed=1"],
               "delay 1 ms": ["encoder.delay_samples=1", "encoder.sample_period=0.001"]}  # the compare spec's
@@ -137,16 +163,26 @@ TWO_LINK_FRONT = {"Gd 5e6, Q 30": ["controller.fuzzy.gamma=5e6", "controller.gai
 def front_rows() -> list[dict]:
     rows = [{"base": arm, "case": case, "preset": "arm-output-feedback", "set": [plant, *overrides]}
             for case, overrides in FRONT_GAINS.items() for arm, plant in ARMS.items()]
+    rows += [{"base": arm, "case": case, "preset": "arm-output-feedback", "set": [ARMS[arm], *overrides]}
+             for case, (overrides, arms) in FRONT_MASS.items() for arm in arms]
     rows += [{"base": "2-DOF", "case": f"tuned-output-feedback, {case}, {name}", "preset": "tuned-output-feedback",
               "set": [*overrides, *condition]}
              for case, overrides in TWO_LINK_FRONT.items() for name, condition in CONDITIONS.items()]
     return rows
 
 
+PANDA_READY = "[0, -0.785, 0, -2.356, 0, 1.571, 0.785]"  # [rad] the Panda's usual ready posture
+
+
 def shipped_rows() -> list[dict]:
-    # The study's knee ships as its own preset; arm-output-feedback keeps the fast gains (its rows: "as shipped" above).
-    rows = [{"base": arm, "case": "arm-smooth-output-feedback", "preset": "arm-smooth-output-feedback", "set": [plant]}
+    # The generic preset as shipped on every arm, then on the multi-sine (the smooth task's target: the Panda's
+    # torque rate within 1000 N m/s on every joint).
+    rows = [{"base": arm, "case": "arm-output-feedback", "preset": "arm-output-feedback", "set": [plant]}
             for arm, plant in ARMS.items()]
+    rows += [{"base": arm, "case": "arm-sines-output-feedback", "preset": "arm-sines-output-feedback",
+              "set": [ARMS[arm]]} for arm in ("Panda", "xArm7", "UR5")]
+    rows.append({"base": "Panda", "case": "arm-sines-output-feedback, at the ready posture",
+                 "preset": "arm-sines-output-feedback", "set": [ARMS["Panda"], f"reference.offset={PANDA_READY}"]})
     conditions = CONDITIONS
     for preset in ("tuned-output-feedback", "tuned-state-feedback"):
         rows += [{"base": "2-DOF", "case": f"{preset}, {name}", "preset": preset, "set": overrides}
@@ -225,9 +261,53 @@ def two_link_rows() -> list[dict]:
     return rows
 
 
+# The input matrix each scale gives at home, no run needed (group ``scale``): the eigenvalues of M_ref M(q)^-1 K,
+# 1 on every joint direction where the loop gain is the reference's. At home for each scale (damping_frequency 0:
+# the mass alone), and for the matrix scale over the reference's range too (q at its lower and upper corner).
+SCALES = ("per_unit_inertia", "per_unit_inverse_inertia", "per_unit_mass_matrix")
+
+
+def scale_rows() -> list[dict]:
+    from afofc_drake.diagrams.references import reference_envelope
+    from afofc_drake.loop import make_output_feedback_diagram
+    from afofc_drake.models.robots import mass_matrix_at
+    from afofc_drake.scenario import load_scenario
+
+    rows = []
+    for arm, plant in ARMS.items():
+        row = {"base": arm}
+        for source in SCALES:
+            scenario = load_scenario("arm-output-feedback", [plant, f"controller.joint_scale.source={source}",
+                                                             "controller.joint_scale.damping_frequency=0"])
+            loop = make_output_feedback_diagram(scenario)
+            gain = loop.subsystem("joint_scale").D()
+            ref = scenario.controller.joint_scale.reference_inertia
+            home = np.asarray(scenario.home)
+            plant_system = loop.subsystem("plant")
+            ev = np.linalg.eigvals(ref * np.linalg.solve(mass_matrix_at(plant_system, home), gain)).real
+            row[source] = [float(ev.min()), float(ev.max())]
+            if source == "per_unit_mass_matrix":
+                envelope = reference_envelope(scenario.reference, scenario.plant)
+                corners = [np.linalg.eigvals(ref * np.linalg.solve(mass_matrix_at(plant_system, q), gain)).real
+                           for q in (envelope.q_min, envelope.q_max)]
+                row["mass_matrix_over_range"] = [float(min(c.min() for c in corners)),
+                                                 float(max(c.max() for c in corners))]
+        rows.append(row)
+    return rows
+
+
+def scale_markdown(rows: list[dict]) -> str:
+    lines = [("| arm | k_j = M_jj / M_ref | k_j = 1 / (M^-1)_jj / M_ref | K = M(q_home) / M_ref | K, at the "
+              "reference's corners |"), "|---|---|---|---|---|"]
+    for r in rows:
+        cells = [f"{r[key][0]:.2f} to {r[key][1]:.2f}" for key in (*SCALES, "mass_matrix_over_range")]
+        lines.append(f"| {r['base']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 GROUPS = {"cause": lambda: _before(cause_rows()), "panda": lambda: _before(panda_rows()),
           "two-link": lambda: _before(two_link_rows()), "front": lambda: _before(front_rows()),
-          "shipped": shipped_rows}
+          "shipped": shipped_rows, "scale": scale_rows}
 
 
 def smoothness(t: np.ndarray, tau: np.ndarray, steady_start: float, tick: float) -> dict:
@@ -349,6 +429,13 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     for group in args.only:
+        if group == "scale":  # no runs: the input matrix at home from each scale
+            rows = scale_rows()
+            OUT.mkdir(parents=True, exist_ok=True)
+            (OUT / "scale.json").write_text(json.dumps(rows, indent=1) + "\n")
+            (OUT / "scale.md").write_text(scale_markdown(rows) + "\nMade by `python docs/chatter_study.py --only "
+                                          "scale`: the eigenvalues of M_ref M(q)^-1 K, lowest to highest.\n")
+            continue
         rows = GROUPS[group]()
         start = time.perf_counter()
         cache_file = OUT / f".{group}-cache.json"  # rows already run (same preset and overrides): a rerun resumes
