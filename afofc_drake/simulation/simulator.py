@@ -1,5 +1,7 @@
 """Drake's Simulator for a built loop: the scenario's integrator settings, the noise seed, the statistics."""
 
+import copy
+
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 
@@ -23,11 +25,34 @@ def apply_simulator_config(config: SimulatorConfig, simulator: Simulator) -> Non
         simulator.get_mutable_integrator().set_maximum_step_size(config.max_step_size * (1 + SLIVER_STRETCH))
 
 
+def sample_grid_step(scenario: Scenario) -> float | None:
+    """[s] The fixed step of a continuous loop that reads q through a sampled encoder (quantisation, noise or
+    delay) on an error-controlled integrator whose maximum step is at least the encoder's period; None otherwise.
+
+    The integrator stops at every encoder sample whatever it does. Error-controlled, it takes two steps a
+    sample there: Drake keeps the ideal step of its last step that no event cut short, which its hysteresis
+    holds just below the period, then spends a second step on the sliver to the sample (a Slotine-Li UR5 run:
+    7151 steps in 4 s against 4000 samples; with a 1 ms delay, 0.8998 ms then 0.1002 ms, every sample). One
+    step from sample to sample is as close to a run at accuracy 1e-7 as the error-controlled run is
+    (docs/benchmarks.md, "Sampled sensing in a continuous loop"), at about half the evaluations.
+    """
+    config = scenario.simulator
+    period = scenario.encoder.sample_period
+    if (scenario.sampling.period > 0 or scenario.encoder.ideal or not config.use_error_control
+            or config.max_step_size < period):
+        return None
+    return period
+
+
 def make_simulator(loop: ClosedLoop, scenario: Scenario) -> Simulator:
-    """A Simulator with the scenario's integrator settings, the encoder noise seed and the holds' initial values
-    applied."""
+    """A Simulator with the scenario's integrator settings (on the encoder's sample grid where
+    ``sample_grid_step`` says so), the encoder noise seed and the holds' initial values applied."""
     simulator = Simulator(loop.diagram)
-    apply_simulator_config(scenario.simulator, simulator)
+    config, step = scenario.simulator, sample_grid_step(scenario)
+    if step is not None:
+        config = copy.copy(config)
+        config.use_error_control, config.max_step_size = False, step
+    apply_simulator_config(config, simulator)
     if not scenario.encoder.ideal and scenario.encoder.noise_std > 0:
         # Only the noise source draws from the seed: its samples do not depend on which other blocks the
         # diagram holds (the whole diagram's SetRandomContext would hand the generator to every block in turn).
