@@ -1,4 +1,5 @@
-"""The controller's arithmetic compiled with numba: the fuzzy basis, Theta's projected law, tau_d and the robust term.
+"""The controller's arithmetic compiled with numba: the fuzzy basis, Theta's projected law and tau_d (the robust
+term's kernels are ``laws.robust_kernels``), and the loading of every kernel the systems call.
 
 Each kernel computes what its numpy reference computes (``laws.fuzzy``, ``laws.adaptation``,
 ``laws.robust``), which stays the definition; tests/unit/laws/test_kernels.py holds the two to 1e-12 at
@@ -23,6 +24,7 @@ import numpy as np
 from numba import njit
 
 from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
+from afofc_drake.laws.robust_kernels import ROBUST_KERNELS, robust_pass
 
 _LOG2 = math.log(2.0)
 _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there, as in laws.fuzzy
@@ -157,47 +159,6 @@ def per_joint_fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, num_joints, ad
     return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
 
 
-@njit(cache=True)
-def robust_term(theta_s, s, eps0, gamma, lo, hi, delta):
-    """(tau_s = theta_s tanh(s / eps0) (n), theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0))), as
-    ``robust.robust_torque`` and ``adaptation.project_scalar``."""
-    tau = np.empty(s.size)
-    drive = 0.0
-    for j in range(s.size):
-        t = np.tanh(s[j] / eps0)
-        tau[j] = theta_s * t
-        drive += s[j] * t
-    raw = gamma * drive
-    if theta_s > hi and raw > 0.0:
-        raw *= 1.0 + (hi - theta_s) / delta
-    elif theta_s < lo and raw < 0.0:
-        raw *= 1.0 + (theta_s - lo) / delta
-    return tau, raw
-
-
-@njit(cache=True)
-def _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h):
-    """(tau_s (n), then theta_s' (h = 0) or the sampled step clip(theta_s + h theta_s', lo - delta, hi + delta))."""
-    tau, rate = robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
-    out = np.empty(s.size + 1)
-    out[:s.size] = tau
-    out[s.size] = rate if h == 0.0 else min(max(theta_s + h * rate, lo - delta), hi + delta)
-    return out
-
-
-@njit(cache=True)
-def robust_rates(theta_s, s, eps0, gamma, lo, hi, delta):
-    """(tau_s (n), theta_s') concatenated: ``robust_term`` as one vector."""
-    return _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, 0.0)
-
-
-@njit(cache=True)
-def robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, h):
-    """One sampled tick of the robust term, (tau_s (n), theta_s_next) concatenated: ``robust_term``, and
-    ``adaptation.projected_step_scalar`` of its rate."""
-    return _robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h)
-
-
 # The kernels the systems call: one each, flat (no lists, tuples or calls between kernels beyond two small helpers),
 # because numba's compile time grows fast with those (a robust pass through ``robust_term``'s tuple took 8 to 11 s
 # to compile with an empty cache, the flat one under 1 s). They compute what the kernels above compute, operation
@@ -321,26 +282,6 @@ def fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, thet
     return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
 
 
-@njit(cache=True)
-def robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, h):
-    """(tau_s (n), then theta_s' (h = 0) or the sampled step clip(theta_s + h theta_s', lo - delta, hi + delta)), as
-    ``robust_rates`` and ``robust_tick``, in one flat loop."""
-    n = s.size
-    out = np.empty(n + 1)
-    drive = 0.0
-    for j in range(n):
-        t = np.tanh(s[j] / eps0)
-        out[j] = theta_s * t
-        drive += s[j] * t
-    raw = gamma * drive
-    if theta_s > hi and raw > 0.0:
-        raw *= 1.0 + (hi - theta_s) / delta
-    elif theta_s < lo and raw < 0.0:
-        raw *= 1.0 + (theta_s - lo) / delta
-    out[n] = raw if h == 0.0 else min(max(theta_s + h * raw, lo - delta), hi + delta)
-    return out
-
-
 class CompiledBasis:
     """A ``FuzzyBasis``, ``PerJointBasis`` or ``AdditiveBasis`` evaluated by the kernels: ``__call__(x)`` gives xi
     as (1, R) for a full grid or the additive basis (shared by every joint), (n, R) per joint, the same numbers
@@ -373,7 +314,7 @@ class CompiledBasis:
 # and benchmarks, and compiles where it is first called.)
 HOT = (fuzzy_pass, robust_pass)
 KERNELS = HOT + (basis_rows, normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, grid_fuzzy_pass,
-                 per_joint_fuzzy_pass, robust_term, robust_rates, robust_tick)
+                 per_joint_fuzzy_pass) + ROBUST_KERNELS
 _loaded = False
 
 

@@ -4,7 +4,7 @@ import dataclasses
 
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import kernels
+from afofc_drake.laws import kernels, robust_kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
 from afofc_drake.validation import require_positive
 
@@ -36,7 +36,7 @@ class RobustLaw(LeafSystem):
     Inputs ``s`` (n) and ``theta_s`` (1) [N m]. Output ``tau_s_and_rate`` (n + 1): tau_s [N m], then
     - ``sample_period`` = 0: theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)) [N m / s];
     - ``sample_period`` h > 0: theta_s_next = clip(theta_s + h Proj(...), lo - delta, hi + delta) [N m].
-    One output, one call into Python a derivative evaluation (or a tick): ``laws.kernels.robust_pass``.
+    One output, one call into Python a derivative evaluation (or a tick): ``laws.robust_kernels.robust_pass``.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int, sample_period: float = 0.0):
@@ -51,4 +51,4 @@ class RobustLaw(LeafSystem):
     def _calc(self, context, output):
         p = self.params
         theta_s, s = float(self.theta_s_port.Eval(context)[0]), self.s_port.Eval(context)
-        output.SetFromVector(kernels.robust_pass(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))
+        output.SetFromVector(robust_kernels.robust_pass(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from afofc_drake.laws import kernels
+from afofc_drake.laws import kernels, robust_kernels
 from afofc_drake.laws.adaptation import project, project_scalar, projected_step, projected_step_scalar
 from afofc_drake.laws.fuzzy import (
     GAUSS,
@@ -90,13 +90,13 @@ def test_compiled_robust_term_equals_numpy():
     for theta_s in (-44.0, -40.5, 0.0, 12.0, 41.0, 44.9):
         for _ in range(10):
             s = RNG.normal(size=6) * 10.0 ** RNG.integers(-5, 1)
-            tau, rate = kernels.robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
+            tau, rate = robust_kernels.robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
             assert np.max(np.abs(tau - robust_torque(theta_s, s, eps0))) < TOL
             expected = project_scalar(theta_s, gamma * float(s @ np.tanh(s / eps0)), lo, hi, delta)
             assert abs(rate - expected) <= TOL * max(1.0, abs(expected)), (rate, expected)
-            rates = kernels.robust_rates(theta_s, s, eps0, gamma, lo, hi, delta)
+            rates = robust_kernels.robust_rates(theta_s, s, eps0, gamma, lo, hi, delta)
             assert np.array_equal(rates[:-1], tau) and rates[-1] == rate
-            tick = kernels.robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
+            tick = robust_kernels.robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
             assert np.max(np.abs(tick[:-1] - tau)) == 0.0
             assert abs(tick[-1] - projected_step_scalar(theta_s, expected, 1e-3, lo, hi, delta)) <= TOL * max(1.0, abs(expected))
 
@@ -139,7 +139,7 @@ def test_the_flat_kernels_the_systems_call_equal_the_previous_fused_kernels_to_t
             np.testing.assert_array_equal(compiled.law(x, theta, s, gamma, lo, hi, delta, h), before)
     for theta_s in (-2.4, -2.1, 0.0, 1.0, 2.1, 2.45):
         s = RNG.normal(size=n) * 10.0 ** RNG.integers(-5, 1)
-        np.testing.assert_array_equal(kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 0.0),
-                                      kernels.robust_rates(theta_s, s, 0.002, 3e5, lo, hi, delta))
-        np.testing.assert_array_equal(kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3),
-                                      kernels.robust_tick(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3))
+        np.testing.assert_array_equal(robust_kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 0.0),
+                                      robust_kernels.robust_rates(theta_s, s, 0.002, 3e5, lo, hi, delta))
+        np.testing.assert_array_equal(robust_kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3),
+                                      robust_kernels.robust_tick(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3))
