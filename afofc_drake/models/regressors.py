@@ -70,19 +70,27 @@ class InertialRegressor:
         self.order = np.asarray(pin_to_drake_v, dtype=int)
         self.n = pin_model.nv
         self.zero = np.zeros(self.n)
+        self._reordered = not np.array_equal(self.order, np.arange(self.n))  # most arms: the same order
 
     def parameters(self) -> np.ndarray:
         """pi (10 per link, Pinocchio's joint order) of the model: the true values for the plant's own model."""
         return np.concatenate([self.model.inertias[i].toDynamicParameters() for i in range(1, self.model.njoints)])
 
     def _raw(self, q, u, a) -> np.ndarray:
-        return self._pin.computeJointTorqueRegressor(self.model, self.data, q, u, a).copy()
+        """Pinocchio's regressor, in its own buffer (data.jointTorqueRegressor): the next call overwrites it."""
+        return self._pin.computeJointTorqueRegressor(self.model, self.data, q, u, a)
 
     def __call__(self, q, v, v_ref, a_ref) -> np.ndarray:
         """Y (n, 10 n): rows in Drake's velocity order."""
         o = self.order
-        q, v, v_ref, a_ref = (np.asarray(x, dtype=float)[o] for x in (q, v, v_ref, a_ref))
-        Y = self._raw(q, self.zero, a_ref) + (self._raw(q, v + v_ref, self.zero) - self._raw(q, v - v_ref, self.zero)) / 4
+        q, v, v_ref, a_ref = (np.asarray(x, dtype=float) for x in (q, v, v_ref, a_ref))
+        if self._reordered:
+            q, v, v_ref, a_ref = q[o], v[o], v_ref[o], a_ref[o]
+        inertial = self._raw(q, self.zero, a_ref).copy()
+        plus = self._raw(q, v + v_ref, self.zero).copy()
+        Y = inertial + (plus - self._raw(q, v - v_ref, self.zero)) / 4
+        if not self._reordered:
+            return Y
         out = np.empty_like(Y)
         out[o] = Y
         return out
