@@ -14,7 +14,9 @@ docs/results/peers/peers.md, which docs/benchmarks.md includes)
    continuous runs, with bench_discrete.py's two floors (the loop with both laws computing nothing; the plant
    driven by two Python blocks that compute nothing).
 4. A fresh process's first 0.1 s run with a warm numba cache and with an empty one (bench_jit_startup.py).
-5. Slotine-Li on the UR5 (the any-arm compare spec's row) under the encoder, noise and delay, against nominal.
+5. Slotine-Li on the UR5 (the any-arm compare spec's row) under the encoder, noise and delay, against nominal, with
+   its integrator steps and evaluations, each also off the sample grid (error-controlled, as before
+   ``simulation.simulator.sample_grid_step``), and the floor of one RK3 step a sample.
 Ratios are the figures to read: the machine is shared, so absolute seconds move from run to run; the load average
 at the start and the end is written with the table.
 """
@@ -35,7 +37,8 @@ from pydrake.systems.primitives import ConstantVectorSource, Integrator
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
-from afofc_drake.simulation import simulate
+from afofc_drake.simulation import apply_simulator_config, make_simulator, simulate
+from afofc_drake.simulation.simulator import sample_grid_step
 from afofc_drake.studies.compare import ANY_ARM_SPEC, compare_cases, load_compare_spec
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "peers" / "peers.md"
@@ -93,14 +96,40 @@ def simulated(scenario):
     return run
 
 
-def slotine_li_walls(repeat: int) -> dict[str, float]:
-    """condition -> best wall time [s] of the any-arm spec's Slotine-Li row on the UR5 (16 s runs), interleaved."""
+def off_the_grid(scenario):
+    """A timed call: the run on the scenario's own error-controlled settings, as before ``sample_grid_step`` put a
+    sampled encoder's continuous loop on the sample grid: (wall [s], (derivative evaluations, steps))."""
+    def run():
+        loop = make_closed_loop_diagram(scenario)
+        simulator = make_simulator(loop, scenario)
+        apply_simulator_config(scenario.simulator, simulator)
+        simulator.Initialize()
+        start = time.perf_counter()
+        simulator.AdvanceTo(scenario.duration)
+        integrator = simulator.get_integrator()
+        return time.perf_counter() - start, (integrator.get_num_derivative_evaluations(),
+                                             integrator.get_num_steps_taken())
+    return run
+
+
+def slotine_li_walls(repeat: int) -> dict[str, tuple[float, int, int]]:
+    """condition -> (best wall time [s], derivative evaluations, steps) of the any-arm spec's Slotine-Li row on the
+    UR5 (16 s runs), interleaved; each sensor condition also off the sample grid (its key + " off the grid")."""
     spec = load_compare_spec(ANY_ARM_SPEC)
     spec.controllers = {"slotine-li": spec.controllers["slotine-li"]}
     spec.conditions = {k: v for k, v in spec.conditions.items() if k.startswith(("nominal", "encoder", "noise", "delay"))}
     cases, _ = compare_cases(load_scenario("ur5-output-feedback"), spec)
-    best = interleaved({case.values["condition"]: simulated(case.scenario) for case in cases}, repeat)
-    return {condition: wall for condition, (wall, _) in best.items()}
+    timed = {case.values["condition"]: simulated(case.scenario) for case in cases}
+    timed.update({case.values["condition"] + " off the grid": off_the_grid(case.scenario) for case in cases
+                  if sample_grid_step(case.scenario) is not None})
+    counted = {}
+    for name, (wall, value) in interleaved(timed, repeat).items():
+        if isinstance(value, tuple):
+            counted[name] = (wall, *value)
+        else:
+            integrator = value.metrics["integrator"]
+            counted[name] = (wall, integrator["num_derivative_evaluations"], integrator["num_steps_taken"])
+    return counted
 
 
 def main(argv: list[str]) -> int:
@@ -161,10 +190,14 @@ def main(argv: list[str]) -> int:
         f"the terminal said: {said}", "")
 
     walls = slotine_li_walls(repeat)
-    nominal = walls.pop("nominal")
-    for condition, wall in walls.items():
-        row(f"Slotine-Li on the UR5, {condition}", f"{wall:.2f} s", f"nominal: {nominal:.2f} s",
+    nominal, nominal_evaluations, nominal_steps = walls.pop("nominal")
+    for condition, (wall, evaluations, steps) in walls.items():
+        row(f"Slotine-Li on the UR5, {condition}", f"{wall:.2f} s ({steps} steps, {evaluations} evaluations)",
+            f"nominal: {nominal:.2f} s ({nominal_steps} steps, {nominal_evaluations} evaluations)",
             f"**{wall / nominal:.2f}**")
+    samples = round(16.0 / 0.001)
+    row("floor: one RK3 step a sample (the integrator stops at every encoder sample), 3 evaluations a step",
+        f"{3 * samples} evaluations", f"nominal: {nominal_evaluations}", f"floor/nominal {3 * samples / nominal_evaluations:.2f}")
 
     load_end = os.getloadavg()[0]
     table = ["| work | this project | peer | ratio |", "|---|---|---|---|"]

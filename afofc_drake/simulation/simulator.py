@@ -31,10 +31,10 @@ def sample_grid_step(scenario: Scenario) -> float | None:
 
     The integrator stops at every encoder sample whatever it does. Error-controlled, it takes two steps a
     sample there: Drake keeps the ideal step of its last step that no event cut short, which its hysteresis
-    holds just below the period, then spends a second step on the sliver to the sample (a Slotine-Li UR5 run:
-    7151 steps in 4 s against 4000 samples; with a 1 ms delay, 0.8998 ms then 0.1002 ms, every sample). One
-    step from sample to sample is as close to a run at accuracy 1e-7 as the error-controlled run is
-    (docs/benchmarks.md, "Sampled sensing in a continuous loop"), at about half the evaluations.
+    holds just below the period, then spends a second step on the sliver to the sample (with a 1 ms delay:
+    0.8998 ms then 0.1002 ms, every sample). One step from sample to sample takes about half the evaluations; against
+    a run at accuracy 1e-7 it is as close as the error-controlled run under quantisation and delay, and a few times
+    farther (micro-radians) under noise (docs/benchmarks.md, "Sampled sensing in a continuous loop").
     """
     config = scenario.simulator
     period = scenario.encoder.sample_period
