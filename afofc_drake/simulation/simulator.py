@@ -34,7 +34,9 @@ def sample_grid_step(scenario: Scenario) -> float | None:
     holds just below the period, then spends a second step on the sliver to the sample (with a 1 ms delay:
     0.8998 ms then 0.1002 ms, every sample). One step from sample to sample takes about half the evaluations; against
     a run at accuracy 1e-7 it is as close as the error-controlled run under quantisation and delay, and a few times
-    farther (micro-radians) under noise (docs/benchmarks.md, "Sampled sensing in a continuous loop").
+    farther (micro-radians) under noise (docs/benchmarks.md, "Sampled sensing in a continuous loop"). A loop stiff
+    enough to need steps below the period (a tiny observer eps) keeps its error control with a ``max_step_size``
+    below the encoder's period.
     """
     config = scenario.simulator
     period = scenario.encoder.sample_period
