@@ -96,13 +96,15 @@ def simulated(scenario):
     return run
 
 
-def off_the_grid(scenario):
-    """A timed call: the run on the scenario's own error-controlled settings, as before ``sample_grid_step`` put a
-    sampled encoder's continuous loop on the sample grid: (wall [s], (derivative evaluations, steps))."""
+def counted(scenario, off_the_grid: bool = False):
+    """A timed call: the scenario's loop on make_simulator's settings, or ``off_the_grid`` on the scenario's own
+    error-controlled ones (as before ``sample_grid_step`` put a sampled encoder's continuous loop on the sample
+    grid), build excluded: (wall [s], (derivative evaluations, steps))."""
     def run():
         loop = make_closed_loop_diagram(scenario)
         simulator = make_simulator(loop, scenario)
-        apply_simulator_config(scenario.simulator, simulator)
+        if off_the_grid:
+            apply_simulator_config(scenario.simulator, simulator)
         simulator.Initialize()
         start = time.perf_counter()
         simulator.AdvanceTo(scenario.duration)
@@ -119,17 +121,10 @@ def slotine_li_walls(repeat: int) -> dict[str, tuple[float, int, int]]:
     spec.controllers = {"slotine-li": spec.controllers["slotine-li"]}
     spec.conditions = {k: v for k, v in spec.conditions.items() if k.startswith(("nominal", "encoder", "noise", "delay"))}
     cases, _ = compare_cases(load_scenario("ur5-output-feedback"), spec)
-    timed = {case.values["condition"]: simulated(case.scenario) for case in cases}
-    timed.update({case.values["condition"] + " off the grid": off_the_grid(case.scenario) for case in cases
-                  if sample_grid_step(case.scenario) is not None})
-    counted = {}
-    for name, (wall, value) in interleaved(timed, repeat).items():
-        if isinstance(value, tuple):
-            counted[name] = (wall, *value)
-        else:
-            integrator = value.metrics["integrator"]
-            counted[name] = (wall, integrator["num_derivative_evaluations"], integrator["num_steps_taken"])
-    return counted
+    timed = {case.values["condition"]: counted(case.scenario) for case in cases}
+    timed.update({case.values["condition"] + " off the grid": counted(case.scenario, off_the_grid=True)
+                  for case in cases if sample_grid_step(case.scenario) is not None})
+    return {name: (wall, *counts) for name, (wall, counts) in interleaved(timed, repeat).items()}
 
 
 def main(argv: list[str]) -> int:

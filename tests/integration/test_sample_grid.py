@@ -9,7 +9,7 @@ import pytest
 
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
-from afofc_drake.simulation import collect_arrays, simulate
+from afofc_drake.simulation import collect_arrays
 from afofc_drake.simulation.simulator import apply_simulator_config, make_simulator, sample_grid_step
 
 pytestmark = pytest.mark.slow
@@ -17,14 +17,16 @@ pytestmark = pytest.mark.slow
 ENCODER = ["encoder.counts_per_rev=4096", "duration=0.5", "steady_start=0.25"]
 
 
-def _error_controlled_q(scenario, accuracy=None, max_step=None):
-    """q of the run on the scenario's own error-controlled settings (or tighter), off the sample grid."""
+def _run(scenario, accuracy=None, max_step=None, off_the_grid=False):
+    """(q, steps) of the run as make_simulator sets it up, or ``off_the_grid`` on the scenario's own
+    error-controlled settings (or tighter ones)."""
     loop = make_closed_loop_diagram(scenario)
     simulator = make_simulator(loop, scenario)
-    config = copy.copy(scenario.simulator)
-    config.accuracy = accuracy or config.accuracy
-    config.max_step_size = max_step or config.max_step_size
-    apply_simulator_config(config, simulator)
+    if off_the_grid:
+        config = copy.copy(scenario.simulator)
+        config.accuracy = accuracy or config.accuracy
+        config.max_step_size = max_step or config.max_step_size
+        apply_simulator_config(config, simulator)
     simulator.Initialize()
     simulator.AdvanceTo(scenario.duration)
     return collect_arrays(loop, simulator.get_context())["q"], simulator.get_integrator().get_num_steps_taken()
@@ -43,12 +45,12 @@ def test_which_loops_step_on_the_sample_grid():
 
 def test_the_encoder_run_takes_one_step_a_sample_and_is_as_accurate_as_the_error_controlled_one():
     scenario = load_scenario("paper-output-feedback", ENCODER)
-    run = simulate(scenario)
-    assert run.metrics["integrator"]["num_steps_taken"] == 500  # 0.5 s of 1 ms samples
-    q_reference, _ = _error_controlled_q(scenario, accuracy=1e-7, max_step=0.0009)
-    q_controlled, steps = _error_controlled_q(scenario)
+    q_grid, grid_steps = _run(scenario)
+    assert grid_steps == 500  # 0.5 s of 1 ms samples
+    q_reference, _ = _run(scenario, accuracy=1e-7, max_step=0.0009, off_the_grid=True)
+    q_controlled, steps = _run(scenario, off_the_grid=True)
     assert steps > 500  # more than one step a sample: the run it replaces
-    grid_error = np.max(np.abs(run.arrays["q"] - q_reference))
+    grid_error = np.max(np.abs(q_grid - q_reference))
     controlled_error = np.max(np.abs(q_controlled - q_reference))
     print(f"max |q - q(accuracy 1e-7)|: grid {grid_error:.2e}, error-controlled {controlled_error:.2e} rad")
     assert grid_error <= 2 * controlled_error + 1e-9, (grid_error, controlled_error)
