@@ -91,11 +91,9 @@ def test_the_circle_check_sees_a_circle():
 
 
 MAX_LINES = 400  # a module longer than this holds more than one concern: split it by concern
-# laws/kernels.py is being split on the speed branch (issue 36); drop it from here once that is merged.
-LONG_FOR_NOW = {"laws/kernels.py"}
 
 
 def test_no_module_is_longer_than_one_concern_needs():
     long = {str(p.relative_to(PACKAGE)): n for p in PACKAGE.rglob("*.py")
             if (n := len(p.read_text().splitlines())) > MAX_LINES}
-    assert set(long) <= LONG_FOR_NOW, f"modules over {MAX_LINES} lines: {long}"
+    assert not long, f"modules over {MAX_LINES} lines: {long}"
