@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
-from afofc_drake.laws.robust_kernels import ROBUST_KERNELS, robust_pass
+from afofc_drake.laws.robust_kernels import robust_pass
 
 _LOG2 = math.log(2.0)
 _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there, as in laws.fuzzy
@@ -314,7 +314,7 @@ class CompiledBasis:
 # and benchmarks, and compiles where it is first called.)
 HOT = (fuzzy_pass, robust_pass)
 KERNELS = HOT + (basis_rows, normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, grid_fuzzy_pass,
-                 per_joint_fuzzy_pass) + ROBUST_KERNELS
+                 per_joint_fuzzy_pass)
 _loaded = False
 
 

@@ -85,19 +85,18 @@ def test_compiled_law_and_torque_equal_numpy_inside_and_beyond_the_box(shared):
         assert np.max(np.abs(tick[n:] - projected_step(theta, rate, h, lo, hi, delta))) < TOL * scale
 
 
-def test_compiled_robust_term_equals_numpy():
+def test_the_compiled_robust_term_equals_numpy():
+    """``robust_pass`` against ``robust_torque`` and ``project_scalar`` (h = 0) / ``projected_step_scalar`` (a tick)."""
     lo, hi, delta, eps0, gamma = -40.0, 40.0, 5.0, 0.002, 3e5
     for theta_s in (-44.0, -40.5, 0.0, 12.0, 41.0, 44.9):
         for _ in range(10):
             s = RNG.normal(size=6) * 10.0 ** RNG.integers(-5, 1)
-            tau, rate = robust_kernels.robust_term(theta_s, s, eps0, gamma, lo, hi, delta)
-            assert np.max(np.abs(tau - robust_torque(theta_s, s, eps0))) < TOL
             expected = project_scalar(theta_s, gamma * float(s @ np.tanh(s / eps0)), lo, hi, delta)
-            assert abs(rate - expected) <= TOL * max(1.0, abs(expected)), (rate, expected)
-            rates = robust_kernels.robust_rates(theta_s, s, eps0, gamma, lo, hi, delta)
-            assert np.array_equal(rates[:-1], tau) and rates[-1] == rate
-            tick = robust_kernels.robust_tick(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
-            assert np.max(np.abs(tick[:-1] - tau)) == 0.0
+            rates = robust_kernels.robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, 0.0)
+            assert np.max(np.abs(rates[:-1] - robust_torque(theta_s, s, eps0))) < TOL
+            assert abs(rates[-1] - expected) <= TOL * max(1.0, abs(expected)), (rates[-1], expected)
+            tick = robust_kernels.robust_pass(theta_s, s, eps0, gamma, lo, hi, delta, 1e-3)
+            assert np.array_equal(tick[:-1], rates[:-1])
             assert abs(tick[-1] - projected_step_scalar(theta_s, expected, 1e-3, lo, hi, delta)) <= TOL * max(1.0, abs(expected))
 
 
@@ -121,8 +120,8 @@ def test_the_law_in_one_call_is_the_basis_then_the_law_to_the_last_bit(basis):
                                    AdditiveBasis(3, home=[0.1, -0.2, 0.3])],
                          ids=["grid-4-inputs", "grid-6-inputs", "per-joint", "additive"])
 def test_the_flat_kernels_the_systems_call_equal_the_previous_fused_kernels_to_the_last_bit(basis):
-    """``fuzzy_pass`` (one kernel for every layout, no lists) against ``grid_fuzzy_pass`` / ``per_joint_fuzzy_pass``,
-    and ``robust_pass`` against ``robust_rates`` / ``robust_tick``: the same operations in the same order."""
+    """``fuzzy_pass`` (one kernel for every layout, no lists) against ``grid_fuzzy_pass`` / ``per_joint_fuzzy_pass``:
+    the same operations in the same order."""
     compiled = kernels.CompiledBasis(basis)
     n = basis.n if hasattr(basis, "n") else basis.num_inputs // 2
     lo, hi, delta = -2.0, 2.0, 0.5
@@ -137,9 +136,3 @@ def test_the_flat_kernels_the_systems_call_equal_the_previous_fused_kernels_to_t
                 before = kernels.per_joint_fuzzy_pass(x, *geometry, n, compiled.additive, theta, s, gamma, lo, hi,
                                                       delta, h)
             np.testing.assert_array_equal(compiled.law(x, theta, s, gamma, lo, hi, delta, h), before)
-    for theta_s in (-2.4, -2.1, 0.0, 1.0, 2.1, 2.45):
-        s = RNG.normal(size=n) * 10.0 ** RNG.integers(-5, 1)
-        np.testing.assert_array_equal(robust_kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 0.0),
-                                      robust_kernels.robust_rates(theta_s, s, 0.002, 3e5, lo, hi, delta))
-        np.testing.assert_array_equal(robust_kernels.robust_pass(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3),
-                                      robust_kernels.robust_tick(theta_s, s, 0.002, 3e5, lo, hi, delta, 1e-3))
