@@ -33,6 +33,7 @@ from bench_jit_startup import fresh_processes
 from numpy_peer import peer_loop
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
+from timing import write_table
 
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.loop import make_closed_loop_diagram
@@ -194,15 +195,10 @@ def main(argv: list[str]) -> int:
     row("floor: one RK3 step a sample (the integrator stops at every encoder sample), 3 evaluations a step",
         f"{3 * samples} evaluations", f"nominal: {nominal_evaluations}", f"floor/nominal {3 * samples / nominal_evaluations:.2f}")
 
-    load_end = os.getloadavg()[0]
     table = ["| work | this project | peer | ratio |", "|---|---|---|---|"]
     table += ["| " + " | ".join(cells) + " |" for cells in rows]
-    table.append("")
-    table.append(f"`benchmarks/bench_peers.py --repeat {repeat}`, one run, best of {repeat} (each pair interleaved), on "
-                 f"{os.cpu_count()} cores; load average {load_start:.1f} at the start, {load_end:.1f} at the end.")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(table) + "\n")
-    print(f"wrote {out}")
+    write_table(out, table, f"`benchmarks/bench_peers.py --repeat {repeat}`, one run, best of {repeat} (each pair "
+                "interleaved)", load_start)
     return 0
 
 

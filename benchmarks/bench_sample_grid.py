@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from timing import write_table
 
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import apply_overrides, load_scenario
@@ -70,13 +71,8 @@ def main(argv: list[str]) -> int:
             cells.append(f"{steps} steps, {wall:.2f} s; max \\|q - q_ref\\| {np.max(np.abs(q - q_reference)):.1e} rad")
         table.append(f"| {name} | " + " | ".join(cells) + " |")
         print(table[-1], f"(reference: {reference_steps} steps)", flush=True)
-    table.append("")
-    table.append(f"`benchmarks/bench_sample_grid.py --duration {duration:g}`: {duration:g} s runs; q_ref: the same run off "
-                 f"the grid at accuracy {REFERENCE_ACCURACY:g} (maximum step 0.9 sample periods); on {os.cpu_count()} "
-                 f"cores, load average {load_start:.1f} at the start, {os.getloadavg()[0]:.1f} at the end.")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(table) + "\n")
-    print(f"wrote {out}")
+    write_table(out, table, f"`benchmarks/bench_sample_grid.py --duration {duration:g}`: {duration:g} s runs; q_ref: the "
+                f"same run off the grid at accuracy {REFERENCE_ACCURACY:g} (maximum step 0.9 sample periods)", load_start)
     return 0
 
 

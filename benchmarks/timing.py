@@ -1,6 +1,8 @@
 """Timing helper shared by the benchmarks (run them as scripts: this folder is then on sys.path)."""
 
+import os
 import time
+from pathlib import Path
 
 
 def per_call_us(fn, min_time: float = 0.3) -> float:
@@ -24,3 +26,14 @@ def isolated_context(system, root_context):
         if port.HasValue(inside):
             port.FixValue(alone, port.Eval(inside))
     return alone
+
+
+def write_table(out: Path, table: list[str], command: str, load_start: float) -> None:
+    """Write a benchmark's markdown ``table`` to ``out`` with a closing line naming the ``command``, the cores and the
+    load average at the start and at the end (the machines here are shared: a figure comes with its load)."""
+    closing = (f"{command}, on {os.cpu_count()} cores; load average {load_start:.1f} at the start, "
+               f"{os.getloadavg()[0]:.1f} at the end.")
+    table = [*table, "", closing]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(table) + "\n")
+    print(f"wrote {out}")
