@@ -5,7 +5,7 @@
     x  = (q, q_d' - e2)                           (fuzzy_input, MatrixGain): (q, q') or (q, v_hat)
     tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   (fuzzy_controller, [fuzzy_budget], robust_term, torque_sum,
                                                      saturation, joint_scale when K != I: diag(k), or
-                                                     M(q_home) / M_ref under per_unit_mass_matrix)
+                                                     M(q_c) / M_ref under per_unit_mass_matrix, q_c the reference's centre)
     S_j = min(b_j S1 + S2, effort_limit_j / K_jj)      (the budget capped by the joint's effort limit)
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 """
@@ -19,7 +19,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
-from afofc_drake.diagrams.references import reference_envelope
+from afofc_drake.diagrams.references import reference_centre, reference_envelope
 from afofc_drake.laws.adaptation import lyapunov_P
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
@@ -85,7 +85,9 @@ class JointScaleConfig:
     """Per-joint scale k_j of the fuzzy controller's torque: tau = diag(k) clip(tau_d + tau_s, -S_j, S_j).
 
     Equivalent to scaling joint j's adaptation gains Gd, Gs, its boxes and its budget S by k_j (the
-    laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF:
+    laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF, read at
+    q_home = the reference's centre (``scale_posture``: the offset of a square wave, where it starts, or of sines,
+    which start at the edge of their range; the middle of a spline's range):
 
     - ``home_inertia``: k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1], relative to the arm itself;
     - ``per_unit_inertia``: k_j = M_jj(q_home) / ``reference_inertia``, so that the gains, boxes and budget
@@ -163,6 +165,15 @@ class Fuzzy:
             getattr(self, name).validate(context.at(name))
 
 
+def scale_posture(inputs: ControllerInputs) -> np.ndarray:
+    """[rad] where the scale reads the arm's inertia: the reference's centre (``references.reference_centre``), not
+    its start. A square wave starts at its centre; sines start at the edge of their range, and the Panda's mass-matrix
+    scale read there capped joint 2's budget (effort / K_22) at 77 against the 74 its path needs before any margin:
+    the arm fell (docs: smooth torque, a smooth task)."""
+    n = inputs.num_joints
+    return np.broadcast_to(reference_centre(inputs.reference, inputs.plant_config), (n,)).astype(float)
+
+
 def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarray:
     """k (n) [-]: ones, listed, M_jj(q_home) / max_i M_ii(q_home) or M_jj(q_home) / M_ref, from the plant
     (model knowledge); K (n x n) = M(q_home) / M_ref under ``per_unit_mass_matrix``."""
@@ -175,7 +186,7 @@ def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarra
             raise InputError("controller.joint_scale.source: per_unit_effort needs every joint's effort limit, and "
                              f"the arm declares {inputs.effort_limits.tolist()}")
         return np.asarray(inputs.effort_limits, dtype=float) / config.reference_effort
-    mass = impedance_inertia(mass_matrix_at(inputs.plant, inputs.home), joint_damping(inputs.plant),
+    mass = impedance_inertia(mass_matrix_at(inputs.plant, scale_posture(inputs)), joint_damping(inputs.plant),
                              config.damping_frequency)
     if config.source == "per_unit_mass_matrix":
         return per_unit_mass_matrix_scale(mass, config.reference_inertia)
@@ -196,13 +207,13 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) 
     envelope = reference_envelope(inputs.reference, inputs.plant_config)
     corners = (envelope.q_min, inputs.home, envelope.q_max)  # the reference's range, every joint at once
     if scale.source == "per_unit_mass_matrix":  # the load in u = K^-1 tau, against the unscaled budget (k = 1)
-        load = mass_matrix_scale_load(joint_scale(scale, inputs), mass_matrix_at(inputs.plant, inputs.home),
+        load = mass_matrix_scale_load(joint_scale(scale, inputs), mass_matrix_at(inputs.plant, scale_posture(inputs)),
                                       [gravity_at(inputs.plant, q) for q in corners], joint_damping(inputs.plant),
                                       envelope.peak_velocity, envelope.peak_acceleration)
         return budget_factor(load, np.ones(inputs.num_joints), config.fuzzy.torque_bound(),
                              config.robust.torque_bound(), scale.load_margin)
     gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
-    inertia = np.diag(mass_matrix_at(inputs.plant, inputs.home))
+    inertia = np.diag(mass_matrix_at(inputs.plant, scale_posture(inputs)))
     load = joint_load(inertia, gravity, joint_damping(inputs.plant), envelope.peak_velocity,
                       envelope.peak_acceleration)
     return budget_factor(load, k, config.fuzzy.torque_bound(), config.robust.torque_bound(), scale.load_margin,

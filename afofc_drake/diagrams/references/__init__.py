@@ -99,6 +99,16 @@ def reference_envelope(config: ReferenceConfig, plant_config=None) -> Envelope:
     return VARIANTS[type(config)][2](config, plant_config)
 
 
+def reference_centre(config: ReferenceConfig, plant_config=None) -> np.ndarray:
+    """[rad] the posture the task swings about, where a controller sized at one posture is sized: the offset of a
+    square wave or of sines (the middle of their range; a square wave starts there, sines start at its edge), else
+    the middle of the range the task sweeps."""
+    if isinstance(config, (SquareWave, Sines)):
+        return np.asarray(config.offset, dtype=float)
+    envelope = reference_envelope(config, plant_config)
+    return 0.5 * (envelope.q_min + envelope.q_max)
+
+
 def reference_period(config: ReferenceConfig, plant_config=None) -> float:
     """[s] the reference's natural period, for the studies' per-period checks."""
     return float(VARIANTS[type(config)][3](config, plant_config))
@@ -115,5 +125,5 @@ def validate_reference(config: ReferenceConfig, context: CheckContext) -> None:
 
 
 __all__ = ["VARIANTS", "Envelope", "JointTrajectory", "ReferenceConfig", "ReferencePorts", "SineComponent", "Sines",
-           "SquareWave", "TaskSpace", "Waypoints", "add_reference", "reference_envelope", "reference_name",
+           "SquareWave", "TaskSpace", "Waypoints", "add_reference", "reference_centre", "reference_envelope", "reference_name",
            "reference_period", "reference_start", "task_space_solution", "validate_reference"]
