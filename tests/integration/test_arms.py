@@ -445,3 +445,49 @@ def test_the_generic_preset_tracks_each_arm_smoothly_out_of_the_box_within_its_e
     # The UR5's wrist (joint 6) is the one miss, measured at 5.1 % (docs: smooth torque, the shipped table)
     share = run.metrics.smoothness.chatter_share
     assert max(share) <= (0.052 if name == "ur5" else 0.05), (name, share)
+
+
+def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_covers_the_panda_path_load():
+    """Sines start at the edge of their range (offset + sum_k A_k); the scale reads M at the offset, the middle
+    (K recomputed with Pinocchio's CRBA there). Read at the start, the Panda's joint 2 budget, effort / K_22, was 77
+    against the 74 that u_2 = (K^-1 tau)_j needs along the path (tau by Pinocchio's RNEA, plus the file's damping):
+    the arm fell. At the centre the budget covers that load with margin."""
+    import pinocchio as pin
+
+    from afofc_drake.diagrams.references.sines import sines_value
+    from afofc_drake.models import load_urdf_arm
+
+    panda = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
+    scenario = load_scenario("arm-sines-output-feedback", [panda, "sampling.period=0", "sampling.plant=continuous",
+                                                           "actuation.limit=none"])
+    offset = np.asarray(scenario.reference.offset)
+    assert np.abs(np.asarray(scenario.home) - offset).max() > 0.18  # the start is the range's edge
+    loop = make_state_feedback_diagram(dataclasses.replace(scenario, feedback="state"))
+    K = loop.subsystem("joint_scale").D()
+    arm = load_urdf_arm(scenario.plant)
+    order = arm.pin_to_drake_v
+    model, data = arm.pin_model, arm.pin_model.createData()
+    damping = np.full(7, 0.003)  # [N m s/rad] the file's, as Drake reads it
+
+    def drake_order(matrix_or_vector):
+        out = np.empty_like(matrix_or_vector)
+        if matrix_or_vector.ndim == 2:
+            out[np.ix_(order, order)] = matrix_or_vector
+        else:
+            out[order] = matrix_or_vector
+        return out
+
+    M_pin = pin.crba(model, data, offset[order])
+    M = drake_order(np.triu(M_pin) + np.triu(M_pin, 1).T)
+    np.testing.assert_allclose(K, (M + np.diag(damping) / 20.0) / 2.62, rtol=1e-9, atol=1e-12)
+    times = np.arange(0.0, 4.0, 0.01)  # one period of the harmonics
+    q, v, a = sines_value(scenario.reference, times)
+    tau = np.array([drake_order(pin.rnea(model, data, qi[order], vi[order], ai[order])) + damping * vi
+                    for qi, vi, ai in zip(q, v, a, strict=True)])
+    load = np.abs(tau @ np.linalg.inv(K).T).max(axis=0)
+    S = loop.subsystem("saturation").get_output_port()  # the budget: Theta far outside its box
+    context = loop.diagram.CreateDefaultContext()
+    loop.subsystem("fuzzy_controller").GetMyMutableContextFromRoot(context).SetContinuousState(
+        np.full(25 * 7, 1e6))
+    budget = S.Eval(loop.subsystem("saturation").GetMyContextFromRoot(context))
+    assert np.all(budget >= 1.3 * load), (budget, load)
