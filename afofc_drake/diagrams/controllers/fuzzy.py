@@ -87,7 +87,7 @@ class JointScaleConfig:
     Equivalent to scaling joint j's adaptation gains Gd, Gs, its boxes and its budget S by k_j (the
     laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF, read at
     q_home = the reference's centre (``scale_posture``: the offset of a square wave, where it starts, or of sines,
-    which start at the edge of their range; the middle of a spline's range):
+    which start at the edge of their range; a spline's start):
 
     - ``home_inertia``: k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1], relative to the arm itself;
     - ``per_unit_inertia``: k_j = M_jj(q_home) / ``reference_inertia``, so that the gains, boxes and budget

@@ -101,12 +101,12 @@ def reference_envelope(config: ReferenceConfig, plant_config=None) -> Envelope:
 
 def reference_centre(config: ReferenceConfig, plant_config=None) -> np.ndarray:
     """[rad] the posture the task swings about, where a controller sized at one posture is sized: the offset of a
-    square wave or of sines (the middle of their range; a square wave starts there, sines start at its edge), else
-    the middle of the range the task sweeps."""
+    square wave (where it starts) or of sines (the middle of their range; they start at its edge), else the start.
+    A spline's middle of range, or its time-mean, tracked the Panda's hand circle and the UR5's pick-and-place
+    closer but the Panda's waypoints worse (docs: smooth torque, a smooth task), so a spline keeps its start."""
     if isinstance(config, (SquareWave, Sines)):
         return np.asarray(config.offset, dtype=float)
-    envelope = reference_envelope(config, plant_config)
-    return 0.5 * (envelope.q_min + envelope.q_max)
+    return reference_start(config, plant_config)
 
 
 def reference_period(config: ReferenceConfig, plant_config=None) -> float:

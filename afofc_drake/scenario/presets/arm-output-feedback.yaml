@@ -5,7 +5,8 @@
 #   (laws.home: the least of each joint's load comes from the other joints' motion), found by a seeded search.
 #   Give a sized list for another home, e.g. --set 'reference.offset=[0, -0.5, 0, 0.8, 0, 1.3, 0]'.
 # - The torque scale is a matrix, tau = K u with K = (M(q_home) + D / 20 rad/s) / 2.62 kg m^2 (joint_scale:
-#   per_unit_mass_matrix; 2.62 is the UR5's largest home inertia, D the file's joint damping): the plant's input
+#   per_unit_mass_matrix; 2.62 is the UR5's largest home inertia, D the file's joint damping; q_home the task's
+#   centre, here the square wave's offset, where it starts): the plant's input
 #   matrix M^-1 K is I / 2.62 near home, every joint direction the same loop gain, coupled ones included. A
 #   per-joint scale left M^-1 diag(k)'s eigenvalues up to 2.6 times apart on the Panda (its nearly coaxial joints 1
 #   and 3 chattered), and damping_frequency counts the xArm7's and Z1's stiffly damped light wrists as the inertia

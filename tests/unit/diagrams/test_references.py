@@ -229,10 +229,10 @@ def test_the_reference_loads_untagged_as_a_square_wave_and_tagged_through_set():
         load_scenario("paper-output-feedback", ["reference=!Sine {components: []}"])
 
 
-def test_the_centre_is_a_square_waves_start_the_sines_offset_and_the_middle_of_a_splines_range():
+def test_the_centre_is_a_square_waves_start_the_sines_offset_and_a_splines_start():
     square = SquareWave(period=8.0, amplitude=[0.5, 0.2], offset=[0.3, -1.0], wn=2.0)
     np.testing.assert_array_equal(reference_centre(square), reference_start(square))  # bit for bit: unchanged
     np.testing.assert_array_equal(reference_centre(SINES), [0.3, -1.0])
     np.testing.assert_allclose(reference_start(SINES), [0.3 + 0.2 + 0.05, -1.0 - 0.1 + 0.02], atol=1e-12)
     moves = Waypoints(q=[[0.0, 1.0], [1.0, -1.0], [0.5, 0.0]], t=[0.0, 2.0, 4.0], shape="minimum_jerk")
-    np.testing.assert_allclose(reference_centre(moves), [0.5, 0.0], atol=1e-12)  # knots at rest: the range's ends
+    np.testing.assert_array_equal(reference_centre(moves), reference_start(moves))  # a spline keeps its start
