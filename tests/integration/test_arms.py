@@ -491,3 +491,16 @@ def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_c
         np.full(25 * 7, 1e6))
     budget = S.Eval(loop.subsystem("saturation").GetMyContextFromRoot(context))
     assert np.all(budget >= 1.3 * load), (budget, load)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("offset", [[], [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]], ids=["searched", "ready"])
+def test_the_multi_sine_preset_holds_the_panda_within_the_frankas_torque_rate(offset):
+    """Issue 33's smooth-task target: the Panda on the multi-sine, at its searched home (where it fell while the
+    scale read the sines' start) and at its ready posture, every joint's largest torque rate <= 1000 N m/s (measured
+    486 and 341 N m/s), steady RMS <= 0.005 rad, every joint <= 5 % above 20 Hz, within the effort limits."""
+    panda = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
+    run = _effort_limited_run([panda, f"reference.offset={offset}"], preset="arm-sines-output-feedback")
+    smooth = run.metrics.smoothness
+    assert run.status == "ok" and max(run.metrics.steady_rms_error) <= 0.005, run.metrics.steady_rms_error
+    assert max(smooth.max_torque_rate) <= 1000.0 and max(smooth.chatter_share) <= 0.05, smooth
