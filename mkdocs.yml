@@ -30,6 +30,7 @@ exclude_docs: |
   hooks.py
   refresh_results.py
   chatter_study.py
+  sines_scale_study.py
   refresh_tunes.sh
   results/
   sweep_tuned.txt

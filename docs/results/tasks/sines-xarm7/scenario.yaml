@@ -16,7 +16,7 @@ controller:
       1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 3000000.0
+    gamma: 1000000.0
     lo: -95.0
     hi: 95.0
     delta: 5.0
