@@ -103,8 +103,12 @@ def main() -> int:
             subprocess.run([*command, "--out", str(out)], check=False)  # a failed run is a row with its status
             shown = " ".join(f"'{w}'" if " " in w else w for w in (["python"] if example else ["afofc"]) + words)
             (out / COMMAND_FILE).write_text(f"{shown} --out F\n")
-        for written in Path(tmp).iterdir():  # the folders this script makes; docs/results/tune/ is kept
-            shutil.rmtree(DOCS_RESULTS / written.name, ignore_errors=True)
+        # The folders this script makes, each run's alone: what other commands write beside them (tune/,
+        # tasks/bench.md from bench_references.py) is kept.
+        for written in Path(tmp).iterdir():
+            grouped = written.name in ("arms", "generic", "sweeps", "tasks")
+            for folder in written.iterdir() if grouped else [written]:
+                shutil.rmtree(DOCS_RESULTS / folder.relative_to(tmp), ignore_errors=True)
         for path in Path(tmp).rglob("*"):
             if path.name in KEPT:
                 target = DOCS_RESULTS / path.relative_to(tmp)
