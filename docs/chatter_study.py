@@ -420,7 +420,10 @@ def write(group: str, rows: list[dict], command: str) -> None:
 
 
 def _key(row: dict) -> str:
-    return json.dumps([row["preset"], row["set"]])
+    """The scenario a row runs, as its YAML: a preset edited since a row was cached runs again."""
+    from afofc_drake.scenario import dump_scenario, load_scenario
+
+    return dump_scenario(load_scenario(row["preset"], list(row["set"])))
 
 
 def main() -> int:
@@ -438,7 +441,7 @@ def main() -> int:
             continue
         rows = GROUPS[group]()
         start = time.perf_counter()
-        cache_file = OUT / f".{group}-cache.json"  # rows already run (same preset and overrides): a rerun resumes
+        cache_file = OUT / f".{group}-cache.json"  # rows already run (the same scenario): a rerun resumes
         cache = json.loads(cache_file.read_text()) if cache_file.exists() else {}
         todo = [r for r in rows if _key(r) not in cache]
         with ProcessPoolExecutor(args.workers) as pool:
