@@ -73,7 +73,8 @@ def _cmd_control(args) -> int:
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.simulation.control_process import run_control
+    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES
+    from afofc_drake.simulation.control_process import NoStatus, run_control
     from afofc_drake.simulation.lcm_common import open_lcm
     from afofc_drake.simulation.status import RunStatus
 
@@ -81,8 +82,12 @@ def _cmd_control(args) -> int:
     require_discrete(scenario, "the controller process")  # before any socket opens
     require_writable(args.out)
     lcm = open_lcm(args.lcm)
-    result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
-                         status_timeout=args.status_timeout, hold_off=args.hold_off)
+    try:
+        result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
+                             status_timeout=args.status_timeout, hold_off=args.hold_off)
+    except NoStatus as err:  # nothing ran and nothing is written, as for afofc arm with no controller
+        print(f"afofc: error: {err}", file=sys.stderr)
+        return FAULT_EXIT_CODES["no_controller"]  # the same code: the other process never answered
     status = result.status
     if status != RunStatus.OK:
         print(f"afofc control: {result.message}", file=sys.stderr)

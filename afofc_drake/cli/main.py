@@ -32,7 +32,6 @@ def build_parser() -> argparse.ArgumentParser:
 RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as they finish
 
 
-
 EXIT_CODES = """exit codes:
   0    done (a sweep's, tune's or compare's failed runs are rows of its table, not an error)
   1    afofc run: the run did not finish (failed or timeout; its partial log is written); check-model: FAIL;
@@ -40,10 +39,9 @@ EXIT_CODES = """exit codes:
   2    bad input: one line naming the field, the file or the key (nothing ran); or a command line argparse refused
   3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each;
        afofc arm: its watchdog faulted (a command too old), it braked and wrote its folder
-  4    afofc arm: no controller answered its first statuses
+  4    afofc arm: no controller answered its first statuses; afofc control: no first status came from the arm
   130  interrupted (Ctrl-C); 143 terminated (SIGTERM): what is kept is said, a resumable study resumes
 """
-
 
 
 class Terminated(KeyboardInterrupt):
@@ -51,10 +49,8 @@ class Terminated(KeyboardInterrupt):
     the cluster is closed, and the user told what is kept."""
 
 
-
 def _raise_terminated(signum, frame):
     raise Terminated
-
 
 
 def main(argv: list[str] | None = None) -> int:

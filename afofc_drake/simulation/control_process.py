@@ -22,11 +22,10 @@ from afofc_drake.simulation.lcm_common import percentiles_us, tick_of
 from afofc_drake.simulation.metrics import compute_metrics
 from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.status import RunStatus
-from afofc_drake.validation import InputError
 
 
-class NoStatus(InputError):
-    """No status came: the one line says what to check."""
+class NoStatus(RuntimeError):
+    """No first status came (no arm, or another LCM URL): not bad input; the one line says what to check."""
 
 
 class ControllerProcess:

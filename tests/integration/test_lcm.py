@@ -236,3 +236,18 @@ def test_the_arm_killed_the_controller_stops_with_one_line(tmp_path):
     assert "Traceback" not in text
     assert json.loads((tmp_path / "control" / "metrics.json").read_text())["status"] == "stopped"
     os.killpg(process.pid, signal.SIGKILL) if process.poll() is None else None
+
+
+def test_the_controller_with_no_arm_stops_with_one_line_and_its_own_exit_code(tmp_path, capsys):
+    """`afofc control` on a bus no arm publishes on: exit 4 (the other process never answered, as `afofc arm` with no
+    controller), one line naming the channel and the URL, and no folder (nothing ran): not the bad-input code 2."""
+    from afofc_drake.cli import main
+
+    out = tmp_path / "control"
+    code = main(["control", "paper-output-feedback", "--set", DISCRETE[0], "--set", DISCRETE[1], "--lcm", "memq://",
+                 "--first-status-timeout", "0.2", "--out", str(out)])
+    error = capsys.readouterr().err.strip().splitlines()
+    assert code == FAULT_EXIT_CODES["no_controller"] == 4, error
+    errors = [line for line in error if line.startswith("afofc: error:")]  # beside the progress lines
+    assert len(errors) == 1 and "no status on" in errors[0] and "memq://" in errors[0], error
+    assert not out.exists()
