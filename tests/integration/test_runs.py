@@ -76,11 +76,13 @@ def test_every_logged_run_keeps_theta_in_its_widened_box(paper_runs, tuned_outpu
 
 
 def test_the_nominal_tuned_preset_meets_its_target(tuned_output):
-    """The target afofc tune met for the nominal case (issue 17): <= 0.002 rad on both joints within 250 N m."""
+    """The target afofc tune met for the nominal case (issue 17): <= 0.002 rad on both joints within 250 N m, with the
+    smooth torque its tune's chatter constraint kept (<= 5 % of each joint's power above 20 Hz, issue 33)."""
     m = tuned_output.metrics
     assert tuned_output.scenario.controller.gains.phi_g0 == 1.0 and tuned_output.scenario.feedback == "output"
     assert max(m["steady_rms_error"]) <= 0.002, m["steady_rms_error"]
     assert max(m["peak_torque"]) <= 250.0, m["peak_torque"]
+    assert max(m["chatter_share"]) <= 0.05, m["chatter_share"]
 
 
 @pytest.mark.slow
