@@ -1,5 +1,5 @@
-description: 'tuned preset (same structure, model-free) (afofc tune: trial 31, 0.0006694
-  rad)'
+description: 'tuned for the nominal case alone (same structure, model-free, continuous)
+  (afofc tune: trial 29, 0.001161 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -15,18 +15,18 @@ controller:
   gains:
     KP: [150.0, 150.0]
     KD: [120.0, 120.0]
-    Q: [58.71659801404075, 58.71659801404075, 1.0, 1.0]
+    Q: [30.355273839169485, 30.355273839169485, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 19305350.180212207
+    gamma: 13706895.395405622
     lo: -145.0
     hi: 145.0
     delta: 5.0
     theta0: 0.0
     rule_base: full
   robust:
-    gamma: 368513.4452345739
-    eps0: 0.000962872789894633
+    gamma: 143810.9251108518
+    eps0: 0.000812292522010207
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -44,9 +44,11 @@ reference:
   offset: [0.0, 0.0]
   wn: 2.0
 observer:
-  eps: 0.0011875747686563721
+  eps: 0.00102599825741301
   H1: [1.0, 1.0]
   H2: [1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: none
   values: []
@@ -73,6 +75,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.01
@@ -81,3 +86,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

@@ -1,34 +1,34 @@
-# spec hash 5b2fe00abf87521c
-base: tuned-output-feedback
+# spec hash 3fba655a6616511f
+base: tuned-nominal-output-feedback
 set: []
 space:
-  fuzzy.gamma:
+  controller.fuzzy.gamma:
     low: 1000000.0
     high: 20000000.0
     log: true
     choices: []
     entries: []
-  gains.Q:
+  controller.gains.Q:
     low: 10.0
     high: 80.0
     log: false
     choices: []
     entries: [0, 1]
-  observer.eps:
-    low: 0.001
-    high: 0.004
-    log: true
-    choices: []
-    entries: []
-  robust.eps0:
+  controller.robust.eps0:
     low: 0.0005
     high: 0.005
     log: true
     choices: []
     entries: []
-  robust.gamma:
+  controller.robust.gamma:
     low: 100000.0
     high: 2000000.0
+    log: true
+    choices: []
+    entries: []
+  observer.eps:
+    low: 0.001
+    high: 0.004
     log: true
     choices: []
     entries: []
@@ -38,3 +38,14 @@ sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
 peak_torque_limit: 250.0
+constraints:
+  chatter: 0.05
+conditions: {}
+aggregate: worst
+pruner:
+  kind: none
+  percentile: 50.0
+  warmup_trials: 5
+  window: 1.0
+  mid_run: true
+  bound: true
