@@ -11,6 +11,7 @@ from study_process import signal_after_rows
 
 from afofc_drake.cli import main
 from afofc_drake.results.files import TUNE_BEST, TUNE_CSV
+from afofc_drake.scenario import load_scenario
 from afofc_drake.studies.tune import torque_violation, tune_spec_from_text
 from afofc_drake.validation import InputError
 
@@ -102,7 +103,8 @@ seed: 0
     out = tmp_path / "tune"
     assert main(["tune", str(spec), "--out", str(out), "--workers", "2"]) == 0
     rows = _rows(out)
-    assert rows[0]["trial"] == "0" and float(rows[0]["controller.fuzzy.gamma"]) == 1.0e7
+    preset_gd = load_scenario("tuned-nominal-output-feedback").controller.fuzzy.gamma  # the base's own, not a draw
+    assert rows[0]["trial"] == "0" and float(rows[0]["controller.fuzzy.gamma"]) == preset_gd
     base = float(rows[0]["objective"])
     assert all(float(r["objective"]) > base for r in rows[1:]), rows
     printed = capsys.readouterr().out
