@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 56, 0.0002885 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 47, 0.0003135 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -10,19 +10,19 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [72.69839153758709, 72.69839153758709, 72.69839153758709, 72.69839153758709,
-      72.69839153758709, 72.69839153758709, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [65.03881057039483, 65.03881057039483, 65.03881057039483, 65.03881057039483,
+      65.03881057039483, 65.03881057039483, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 4738942.89129912
+    gamma: 4642973.839710798
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 416095.8652150288
-    eps0: 0.0006613080259808535
+    gamma: 293074.19127332495
+    eps0: 0.0006189752792028012
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -40,9 +40,11 @@ reference:
   offset: [0.432, -0.049, 1.571, 0.867, 1.064, -1.571]
   wn: 2.0
 observer:
-  eps: 0.0017006960511654781
+  eps: 0.0017483186992633723
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: declared
   values: []
@@ -69,6 +71,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -77,3 +82,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

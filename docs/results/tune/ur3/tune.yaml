@@ -1,6 +1,7 @@
-# spec hash 46e284d82d575e2b
+# spec hash 1c69b41df5ff57a6
 base: arm-output-feedback
-set: ['plant=!LibraryRobot {name: ur3}']
+set: ['plant=!LibraryRobot {name: ur3}', observer.eps=0.0025, 'controller.gains.Q=[30.0,
+    1.0]', controller.fuzzy.gamma=1.0e6]
 space:
   controller.fuzzy.gamma:
     low: 200000.0
@@ -37,6 +38,8 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+constraints:
+  chatter: 0.05
 conditions: {}
 aggregate: worst
 pruner:
@@ -44,3 +47,5 @@ pruner:
   percentile: 50.0
   warmup_trials: 5
   window: 1.0
+  mid_run: true
+  bound: true
