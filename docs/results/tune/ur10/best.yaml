@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 47, 0.0001477 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 47, 0.0001604 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -10,19 +10,19 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [74.38977655575144, 74.38977655575144, 74.38977655575144, 74.38977655575144,
-      74.38977655575144, 74.38977655575144, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [76.47577279048181, 76.47577279048181, 76.47577279048181, 76.47577279048181,
+      76.47577279048181, 76.47577279048181, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 4725532.992668538
+    gamma: 4662954.251303499
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 296655.9369975336
-    eps0: 0.0007442469536070355
+    gamma: 92420.7877866934
+    eps0: 0.0006536625111752736
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -40,9 +40,11 @@ reference:
   offset: [0.185, -0.547, -1.514, 1.487, 1.078, -1.571]
   wn: 2.0
 observer:
-  eps: 0.0016594784004763312
+  eps: 0.0016459988388784564
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: declared
   values: []
@@ -69,6 +71,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -77,3 +82,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

@@ -1,6 +1,7 @@
-# spec hash de212d48b81bed1d
+# spec hash ec0eee6d03b730fa
 base: arm-output-feedback
-set: ['plant=!LibraryRobot {name: ur10}']
+set: ['plant=!LibraryRobot {name: ur10}', observer.eps=0.0025, 'controller.gains.Q=[30.0,
+    1.0]', controller.fuzzy.gamma=1.0e6]
 space:
   controller.fuzzy.gamma:
     low: 200000.0
@@ -37,6 +38,8 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+constraints:
+  chatter: 0.05
 conditions: {}
 aggregate: worst
 pruner:
@@ -44,3 +47,5 @@ pruner:
   percentile: 50.0
   warmup_trials: 5
   window: 1.0
+  mid_run: true
+  bound: true
