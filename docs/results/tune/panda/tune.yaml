@@ -1,4 +1,4 @@
-# spec hash a33c7e83ed2c806f
+# spec hash c20388eddad24d71
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
 space:
@@ -37,6 +37,8 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+constraints:
+  chatter: 0.05
 conditions: {}
 aggregate: worst
 pruner:
