@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 57, 0.0009361 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 55, 0.02447 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -12,20 +12,20 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [2351.548761700498, 2351.548761700498, 2351.548761700498, 2351.548761700498,
-      2351.548761700498, 2351.548761700498, 2351.548761700498, 1.0, 1.0, 1.0, 1.0,
+    Q: [917.1380843662121, 917.1380843662121, 917.1380843662121, 917.1380843662121,
+      917.1380843662121, 917.1380843662121, 917.1380843662121, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 87003754.6257286
+    gamma: 3605139.356435897
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 30982.815118131486
-    eps0: 0.008620499372869373
+    gamma: 618121.3199072542
+    eps0: 0.003996475945817698
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -43,9 +43,11 @@ reference:
   offset: [-0.627, -0.458, -0.749, 0.419, -1.271, -0.502, -1.571]
   wn: 2.0
 observer:
-  eps: 0.0005965439402436348
+  eps: 0.0008679607574244155
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: declared
   values: []
@@ -72,6 +74,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -80,3 +85,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

@@ -1,4 +1,4 @@
-# spec hash e1625e99f6fdd478
+# spec hash 80852579799288df
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}']
 space:
@@ -37,6 +37,8 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+constraints:
+  chatter: 0.05
 conditions: {}
 aggregate: worst
 pruner:
