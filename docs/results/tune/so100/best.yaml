@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 15, 0.002054 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 58, 0.002797 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -12,19 +12,19 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [741.349411250519, 741.349411250519, 741.349411250519, 741.349411250519, 741.349411250519,
-      741.349411250519, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [292.69170674602464, 292.69170674602464, 292.69170674602464, 292.69170674602464,
+      292.69170674602464, 292.69170674602464, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 28281644.990069944
+    gamma: 4056659.911869705
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 103936.16769841814
-    eps0: 0.015407483475217566
+    gamma: 187666.25033353857
+    eps0: 0.001687206163982591
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -42,9 +42,11 @@ reference:
   offset: [-1.5, 1.014, -0.606, -0.999, 1.55, 0.345]
   wn: 2.0
 observer:
-  eps: 0.00065179833455073
+  eps: 0.0007300702847178713
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: declared
   values: []
@@ -71,6 +73,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -79,3 +84,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

@@ -1,4 +1,4 @@
-# spec hash f2686c01df44cbe9
+# spec hash 5c264b8e735588af
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
 space:
@@ -37,6 +37,8 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+constraints:
+  chatter: 0.05
 conditions: {}
 aggregate: worst
 pruner:

@@ -1,5 +1,5 @@
 description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 49, 0.0007647 rad)'
+  feedback, discrete at 1 kHz (afofc tune: trial 46, 0.01403 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -12,20 +12,20 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [784.4042656218611, 784.4042656218611, 784.4042656218611, 784.4042656218611,
-      784.4042656218611, 784.4042656218611, 784.4042656218611, 1.0, 1.0, 1.0, 1.0,
+    Q: [335.2171913717146, 335.2171913717146, 335.2171913717146, 335.2171913717146,
+      335.2171913717146, 335.2171913717146, 335.2171913717146, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 73528443.26100011
+    gamma: 4275992.211966436
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     rule_base: per_joint
   robust:
-    gamma: 35826.14572683783
-    eps0: 0.06410678765138686
+    gamma: 493833.5784067411
+    eps0: 0.019006198401159604
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -43,9 +43,11 @@ reference:
   offset: [0.616, 0.707, -0.639, 0.011, 0.77, 1.124, -0.73]
   wn: 2.0
 observer:
-  eps: 0.0005631760662454467
+  eps: 0.0007596671429636352
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+torque_filter:
+  time_constant: 0.0
 actuation:
   limit: declared
   values: []
@@ -72,6 +74,9 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+smoothness:
+  cutoff: 20.0
+  warn_share: 0.05
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -80,3 +85,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

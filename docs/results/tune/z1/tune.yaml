@@ -1,4 +1,4 @@
-# spec hash 2640b5cab3352539
+# spec hash 603ae695c10f3b1e
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}']
 space:
@@ -37,6 +37,8 @@ seed: 0
 sampler: tpe
 wall_budget_factor: 8.0
 min_wall_budget: 20.0
+constraints:
+  chatter: 0.05
 conditions: {}
 aggregate: worst
 pruner:
