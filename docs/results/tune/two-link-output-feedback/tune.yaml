@@ -40,7 +40,6 @@ min_wall_budget: 20.0
 peak_torque_limit: 250.0
 constraints:
   chatter: 0.05
-conditions: {}
 aggregate: worst
 pruner:
   kind: none
