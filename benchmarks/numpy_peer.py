@@ -38,7 +38,8 @@ def peer_loop(scenario: Scenario):
     B_obs = np.vstack([H1 / ob.eps, H2 / ob.eps**2])
     basis = PerJointBasis(n, s.home)
     R = basis.num_rules
-    k = joint_scale(s.controller.joint_scale, SimpleNamespace(plant=robot.plant, home=s.home, num_joints=n))
+    k = joint_scale(s.controller.joint_scale, SimpleNamespace(plant=robot.plant, home=s.home, num_joints=n,
+                                                              reference=s.reference, plant_config=s.plant))
     S = np.minimum(fz.torque_bound() + rb.torque_bound(), plant_effort_limits(s.plant) / k)
     effort = plant_effort_limits(s.plant)
     damping = model.damping[inv]  # Drake's plant has the URDF's joint damping; Pinocchio's ABA does not
