@@ -198,26 +198,25 @@ def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarra
     return per_unit_inertia_scale(inertia, config.reference_inertia)
 
 
-def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, k: np.ndarray) -> np.ndarray:
+def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, scale: np.ndarray) -> np.ndarray:
     """b (n) >= 1 under the ``per_unit_*`` scales (``laws.joint_scale.budget_factor``, the load from the URDF along
-    the reference); ones otherwise."""
-    scale = config.joint_scale
-    if not scale.source.startswith("per_unit") or (scale.load_margin == 0 and scale.effort_margin == 0):
+    the reference); ones otherwise. ``scale``: ``joint_scale``'s k (n), or K (n x n) under ``per_unit_mass_matrix``."""
+    kind = config.joint_scale
+    if not kind.source.startswith("per_unit") or (kind.load_margin == 0 and kind.effort_margin == 0):
         return np.ones(inputs.num_joints)
     envelope = reference_envelope(inputs.reference, inputs.plant_config)
     corners = (envelope.q_min, inputs.home, envelope.q_max)  # the reference's range, every joint at once
-    if scale.source == "per_unit_mass_matrix":  # the load in u = K^-1 tau, against the unscaled budget (k = 1)
-        load = mass_matrix_scale_load(joint_scale(scale, inputs), mass_matrix_at(inputs.plant, scale_posture(inputs)),
-                                      [gravity_at(inputs.plant, q) for q in corners], joint_damping(inputs.plant),
-                                      envelope.peak_velocity, envelope.peak_acceleration)
+    mass = mass_matrix_at(inputs.plant, scale_posture(inputs))
+    if kind.source == "per_unit_mass_matrix":  # the load in u = K^-1 tau, against the unscaled budget (k = 1)
+        load = mass_matrix_scale_load(scale, mass, [gravity_at(inputs.plant, q) for q in corners],
+                                      joint_damping(inputs.plant), envelope.peak_velocity, envelope.peak_acceleration)
         return budget_factor(load, np.ones(inputs.num_joints), config.fuzzy.torque_bound(),
-                             config.robust.torque_bound(), scale.load_margin)
+                             config.robust.torque_bound(), kind.load_margin)
     gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
-    inertia = np.diag(mass_matrix_at(inputs.plant, scale_posture(inputs)))
-    load = joint_load(inertia, gravity, joint_damping(inputs.plant), envelope.peak_velocity,
+    load = joint_load(np.diag(mass), gravity, joint_damping(inputs.plant), envelope.peak_velocity,
                       envelope.peak_acceleration)
-    return budget_factor(load, k, config.fuzzy.torque_bound(), config.robust.torque_bound(), scale.load_margin,
-                         inputs.effort_limits, scale.effort_margin)
+    return budget_factor(load, scale, config.fuzzy.torque_bound(), config.robust.torque_bound(), kind.load_margin,
+                         inputs.effort_limits, kind.effort_margin)
 
 
 def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:
@@ -239,7 +238,7 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     h = inputs.sample_period  # 0: continuous; > 0: discrete Theta and theta_s, one step a tick
     scale_matrix = joint_scale(config.joint_scale, inputs)  # k (n), or K (n x n) under per_unit_mass_matrix
     k = np.diag(scale_matrix) if scale_matrix.ndim == 2 else scale_matrix
-    b = joint_budget_factor(config, inputs, k)  # ones but where a joint's load needs a wider fuzzy box
+    b = joint_budget_factor(config, inputs, scale_matrix)  # ones but where a joint's load needs a wider box
     controller = add("fuzzy_controller", AdaptiveFuzzyController(
         basis, config.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
     robust = add("robust_term", RobustAdaptiveTerm(config.robust, n, sample_period=h))
