@@ -34,7 +34,8 @@ _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there
 def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
     """mu_ij / sum_j mu_ij for every set of every input (concatenated in input order), as
     ``FuzzyBasis.normalised_memberships``; an input whose memberships all underflow is normalised in the
-    log domain."""
+    log domain. There numba's ``np.logaddexp(0, z)`` is written out as it computes it (``npy_logaddexp``:
+    0 + log1p(exp(z)) for z < 0, z + log1p(exp(-z)) for z > 0, log 2 at 0): the ufunc costs seconds of compile."""
     m = c.size
     mu = np.empty(m)
     for k in range(m):
@@ -53,7 +54,16 @@ def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
         top = -np.inf
         for k in range(a, b):
             z = (x[input_of[k]] - c[k]) * inv_w[k]
-            mu[k] = -z * z if is_gauss[k] else -np.logaddexp(0.0, z)
+            if is_gauss[k]:
+                mu[k] = -z * z
+            elif z == 0.0:
+                mu[k] = -_LOG2
+            elif z < 0.0:
+                mu[k] = -(0.0 + math.log1p(math.exp(z)))
+            elif z > 0.0:
+                mu[k] = -(z + math.log1p(math.exp(-z)))
+            else:
+                mu[k] = z  # nan
             top = max(top, mu[k])
         total = 0.0
         for k in range(a, b):
@@ -160,52 +170,11 @@ def per_joint_fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, num_joints, ad
 
 
 # The kernels the systems call: one each, flat (no lists, tuples or calls between kernels beyond two small helpers),
-# because numba's compile time grows fast with those (a robust pass through ``robust_term``'s tuple took 8 to 11 s
+# because numba's compile time grows fast with those (a robust pass through a tuple-returning kernel took 8 to 11 s
 # to compile with an empty cache, the flat one under 1 s). They compute what the kernels above compute, operation
 # for operation (tests/unit/laws/test_kernels.py holds them equal to the last bit).
 
 GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # ``fuzzy_pass``'s layouts of xi
-
-
-@njit
-def _memberships(x, input_of, c, inv_w, is_gauss, bounds):
-    """``normalised_memberships`` with numba's ``np.logaddexp(0, z)`` written out as it computes it (``npy_logaddexp``:
-    0 + log1p(exp(z)) for z < 0, z + log1p(exp(-z)) for z > 0, log 2 at 0): the ufunc costs seconds of compile."""
-    m = c.size
-    mu = np.empty(m)
-    for k in range(m):
-        z = (x[input_of[k]] - c[k]) * inv_w[k]
-        mu[k] = np.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + np.exp(min(z, _SIG_CLIP)))
-    for i in range(bounds.size - 1):
-        a, b = bounds[i], bounds[i + 1]
-        total = 0.0
-        for k in range(a, b):
-            total += mu[k]
-        if total > _TINY:
-            for k in range(a, b):
-                mu[k] /= total
-            continue
-        top = -np.inf
-        for k in range(a, b):
-            z = (x[input_of[k]] - c[k]) * inv_w[k]
-            if is_gauss[k]:
-                mu[k] = -z * z
-            elif z == 0.0:
-                mu[k] = -_LOG2
-            elif z < 0.0:
-                mu[k] = -(0.0 + math.log1p(math.exp(z)))
-            elif z > 0.0:
-                mu[k] = -(z + math.log1p(math.exp(-z)))
-            else:
-                mu[k] = z  # nan
-            top = max(top, mu[k])
-        total = 0.0
-        for k in range(a, b):
-            mu[k] = np.exp(mu[k] - top)
-            total += mu[k]
-        for k in range(a, b):
-            mu[k] /= total
-    return mu
 
 
 @njit
@@ -249,7 +218,7 @@ def _tree_product(mu, bounds):
 def _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
     """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid (``GRID``) and the additive basis (``ADDITIVE``), shared
     by every joint; (n, R) per joint (``PER_JOINT``)."""
-    mu = _memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
     if layout == GRID:
         return _tree_product(mu, bounds).reshape(1, -1)
     width = bounds[1] - bounds[0]
