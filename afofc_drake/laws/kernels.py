@@ -100,7 +100,13 @@ def grid_basis(x, input_of, c, inv_w, is_gauss, bounds):
 def per_joint_basis(x, input_of, c, inv_w, is_gauss, bounds, num_joints):
     """Xi (n, R): row j the outer product of joint j's position and velocity memberships (``PerJointBasis``),
     inputs ordered (q1 ... qn, q1' ... qn')."""
-    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    return _per_joint_rows(normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds), bounds, num_joints)
+
+
+@njit
+def _per_joint_rows(mu, bounds, num_joints):
+    """Xi (n, R) from the normalised memberships ``mu``: row j the outer product of joint j's position sets
+    (``bounds[j]``) and velocity sets (``bounds[n + j]``), equally many each."""
     width = bounds[1] - bounds[0]
     xi = np.empty((num_joints, width * width))
     for j in range(num_joints):
@@ -221,13 +227,8 @@ def _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
     mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
     if layout == GRID:
         return _tree_product(mu, bounds).reshape(1, -1)
+    xi = _per_joint_rows(mu, bounds, num_joints)
     width = bounds[1] - bounds[0]
-    xi = np.empty((num_joints, width * width))
-    for j in range(num_joints):
-        position, velocity = bounds[j], bounds[num_joints + j]
-        for a in range(width):
-            for b in range(width):
-                xi[j, a * width + b] = mu[position + a] * mu[velocity + b]
     if layout == ADDITIVE:
         shared = np.empty((1, num_joints * width * width))
         for j in range(num_joints):
