@@ -1,5 +1,6 @@
-"""The controller's arithmetic compiled with numba: the fuzzy basis, Theta's projected law and tau_d (the robust
-term's kernels are ``laws.robust_kernels``), and the loading of every kernel the systems call.
+"""The fuzzy law's arithmetic compiled with numba: the fuzzy basis, Theta's projected law and tau_d (the robust
+term's kernel is ``laws.robust_kernels``, the fused controller's ``laws.controller_kernel``; ``laws.kernel_cache``
+loads them).
 
 Each kernel computes what its numpy reference computes (``laws.fuzzy``, ``laws.adaptation``,
 ``laws.robust``), which stays the definition; tests/unit/laws/test_kernels.py holds the two to 1e-12 at
@@ -7,24 +8,19 @@ random inputs, far outside every set included. The kernels exist because a deriv
 loop calls each block's law once: a dozen small numpy calls cost about 1 us each, a compiled loop over the
 same few hundred numbers a fraction of that.
 
-The systems call two of them, ``fuzzy_pass`` and ``robust_pass`` (``HOT``); the others are the previous
-formulation, which tests hold those two to, bit for bit. Cached on disk (``cache=True``, next to this file or in
-``NUMBA_CACHE_DIR``): ``load`` (run when the first fuzzy controller is built, or by ``warm_kernels``) loads them,
-or compiles them once after an install and says so on stderr with the duration. Every caller passes the same
-types (float64 arrays, int64 index arrays, Python ints and floats), so each kernel has one signature. Theta is laid out as in ``AdaptiveFuzzyController``: joint j's R consequents at j R ... j R + R - 1.
+The systems call ``fuzzy_pass`` (and ``controller_kernel.controller_pass`` calls what it calls); the others are the
+previous formulation, which tests hold it to, bit for bit. Theta is laid out as in ``AdaptiveFuzzyController``:
+joint j's R consequents at j R ... j R + R - 1.
 """
 
 from __future__ import annotations
 
 import math
-import sys
-import time
 
 import numpy as np
 from numba import njit
 
 from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
-from afofc_drake.laws.robust_kernels import robust_pass
 
 _LOG2 = math.log(2.0)
 _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there, as in laws.fuzzy
@@ -255,8 +251,7 @@ def fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, thet
 class CompiledBasis:
     """A ``FuzzyBasis``, ``PerJointBasis`` or ``AdditiveBasis`` evaluated by the kernels: ``__call__(x)`` gives xi
     as (1, R) for a full grid or the additive basis (shared by every joint), (n, R) per joint, the same numbers
-    as the numpy basis (to rounding). Making one loads (or, the first time after an install, compiles) the
-    kernels it calls (``load``), so the first tick of a loop finds them ready."""
+    as the numpy basis (to rounding). The systems that call it load its kernel first (``kernel_cache.load``)."""
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis):
         grid = basis if isinstance(basis, FuzzyBasis) else basis._grid
@@ -268,7 +263,11 @@ class CompiledBasis:
         self._args = (grid._input_of.astype(np.int64), grid._c.astype(float), grid._inv_w.astype(float),
                       grid._is_gauss.astype(np.bool_), np.asarray(grid._bounds, dtype=np.int64), self.layout,
                       self.num_joints)
-        load()
+
+    @property
+    def arguments(self) -> tuple:
+        """The basis as the kernels take it: (input_of, c, inv_w, is_gauss, bounds, layout, num_joints)."""
+        return self._args
 
     def __call__(self, x) -> np.ndarray:
         return basis_rows(np.asarray(x, dtype=float), *self._args)
@@ -277,63 +276,3 @@ class CompiledBasis:
         """(tau_d (n), Theta' (R n)) at h = 0, (tau_d, Theta_next) at a tick of h > 0 [s], as ``fuzzy_rates`` and
         ``fuzzy_tick`` at xi = ``self(x)``: basis and law in one compiled call (a tick of the loop makes one)."""
         return fuzzy_pass(x, *self._args, theta, s, gamma, lo, hi, delta, h)
-
-
-# What the systems call, with the argument types they pass (float64 arrays, int64 index arrays, a bool mask, Python
-# ints and floats): one signature each, whatever the arm, rule base or form. (``basis_rows``, xi alone, is for tests
-# and benchmarks, and compiles where it is first called.)
-HOT = (fuzzy_pass, robust_pass)
-KERNELS = HOT + (basis_rows, normalised_memberships, grid_basis, per_joint_basis, fuzzy_rates, fuzzy_tick, grid_fuzzy_pass,
-                 per_joint_fuzzy_pass)
-_loaded = False
-
-
-def _start_numba() -> None:
-    """Set up numba's compiler target (once a process, about 0.3 s) without importing scipy.
-
-    numba's CPU target, set up at its first compile or cache load, imports scipy.linalg only to decide whether
-    ``np.convolve``/``np.correlate`` may use BLAS (``numba.np.arraymath._HAVE_BLAS``); that import took 0.6 to
-    0.7 s of a fresh process's first run here, and no kernel uses those. numba's linear algebra still finds
-    scipy where it is used (``numba.np.linalg.ensure_blas`` imports it when such a kernel compiles)."""
-    from numba.core.registry import cpu_target
-
-    hide = "scipy.linalg" not in sys.modules
-    if hide:
-        sys.modules["scipy.linalg"] = None  # an import of scipy.linalg now raises ImportError
-    try:
-        cpu_target.target_context.refresh()
-    finally:
-        if hide:
-            del sys.modules["scipy.linalg"]
-
-
-def load() -> float:
-    """Load the systems' kernels from numba's cache, or compile them (the first time after an install, or after
-    the kernels change) and say so on stderr with the duration. Once a process; returns the seconds it took
-    (0 once loaded)."""
-    global _loaded
-    if _loaded:
-        return 0.0
-    start = time.perf_counter()
-    _start_numba()
-    misses = sum(sum(k.stats.cache_misses.values()) for k in HOT)
-    x, f, i = np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.int64)
-    args = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64))
-    fuzzy_pass(x[:1], *args, GRID, 0, f, f, f, -1.0, 1.0, 0.1, 0.0)
-    robust_pass(0.0, x, 1.0, 1.0, -1.0, 1.0, 0.1, 0.0)
-    seconds = time.perf_counter() - start
-    compiled = sum(sum(k.stats.cache_misses.values()) for k in HOT) - misses
-    if compiled:
-        print(f"afofc: compiled the controller kernels ({compiled} of {len(HOT)} not in numba's cache) in "
-              f"{seconds:.1f} s; later processes load them", file=sys.stderr, flush=True)
-    _loaded = True
-    return seconds
-
-
-def warm_kernels(scenario=None) -> float:
-    """Everything a controller's first tick would otherwise wait for: the compiled kernels, loaded (or compiled
-    once, announced). For a process that ticks a controller in real time, before its first tick; the kernels'
-    signatures are the same for every scenario, so ``scenario`` (accepted for such callers) changes nothing.
-    Returns the seconds it took."""
-    del scenario
-    return load()

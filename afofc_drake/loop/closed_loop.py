@@ -210,7 +210,8 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     diagram.set_name(f"afofc_{scenario.feedback}_feedback")
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
-                      {**arm.held_initial_values, **reference.held_initial_values}, scenario, torque_logger)
+                      {**arm.held_initial_values, **reference.held_initial_values, **controller.held_initial_values},
+                      scenario, torque_logger)
 
 
 def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:

@@ -70,4 +70,5 @@ def make_controller_diagram(scenario: Scenario) -> ControllerLoop:
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ControllerLoop(diagram, logger, logged_rows, scenario, n, diagram.get_input_port(q_input),
                           None if v_input is None else diagram.get_input_port(v_input), diagram.get_output_port(tau),
-                          float(bounds.max()), bounds.tolist(), model, reference.held_initial_values)
+                          float(bounds.max()), bounds.tolist(), model,
+                          {**reference.held_initial_values, **controller.held_initial_values})

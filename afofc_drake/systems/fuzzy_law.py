@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import kernels
+from afofc_drake.laws import kernel_cache, kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis, check_rule_base
 from afofc_drake.validation import CheckContext, require_positive
@@ -52,6 +52,7 @@ class FuzzyLaw(LeafSystem):
         super().__init__()
         self.params, self.h, self._gamma = params, float(sample_period), np.asarray(gamma, dtype=float)
         self._compiled = kernels.CompiledBasis(basis)
+        kernel_cache.load(kernel_cache.fuzzy_call())
         self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
         self.theta_port = self.DeclareVectorInputPort("theta", basis.num_rules * num_joints)

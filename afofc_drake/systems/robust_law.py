@@ -4,7 +4,7 @@ import dataclasses
 
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import kernels, robust_kernels
+from afofc_drake.laws import kernel_cache, robust_kernels
 from afofc_drake.laws.adaptation import box_bound, check_box
 from afofc_drake.validation import CheckContext, require_positive
 
@@ -43,7 +43,7 @@ class RobustLaw(LeafSystem):
     def __init__(self, params: RobustConfig, num_joints: int, sample_period: float = 0.0):
         super().__init__()
         self.params, self.h = params, float(sample_period)
-        kernels.load()
+        kernel_cache.load(kernel_cache.robust_call())
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
         self.theta_s_port = self.DeclareVectorInputPort("theta_s", 1)
         self.DeclareVectorOutputPort("tau_s_and_rate", num_joints + 1, self._calc,

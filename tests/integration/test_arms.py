@@ -94,8 +94,9 @@ def test_library_robot_in_the_plant_slot_starts_at_home_with_the_urdf_limits(ur5
     loop = make_output_feedback_diagram(ur5)
     assert loop.num_joints == 6
     names = {s.get_name() for s in loop.diagram.GetSystems()}
-    assert {"plant", "reference", "observer", "fuzzy_controller", "robust_term", "saturation", "joint_scale",
+    assert {"plant", "reference", "observer", "fuzzy_controller", "robust_term", "controller_law",
             "actuator_limit"} <= names
+    assert not np.array_equal(loop.subsystem("controller_law").scale, np.eye(6))  # the UR5's per-joint scale
     context = loop.diagram.CreateDefaultContext()
     plant = loop.subsystem("plant")
     np.testing.assert_array_equal(plant.GetPositions(plant.GetMyContextFromRoot(context)), UR5_HOME)
@@ -104,7 +105,7 @@ def test_library_robot_in_the_plant_slot_starts_at_home_with_the_urdf_limits(ur5
     limit.get_input_port().FixValue(limit_context, np.full(6, 1e3))
     np.testing.assert_array_equal(limit.get_output_port().Eval(limit_context), UR5_EFFORT)
     # per-joint rule base: 25 rules a joint, 150 consequents in all
-    assert loop.subsystem("fuzzy_controller").get_output_port(1).size() == 150
+    assert loop.subsystem("fuzzy_controller").get_output_port().size() == 150
 
 
 def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
@@ -127,7 +128,7 @@ def test_joint_scale_from_home_inertia_scales_the_torque_budget(ur5):
 
 
 def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_multiple_of_the_identity_at_home():
-    """``per_unit_mass_matrix``: the ``joint_scale`` block is K = (M(q_home) + D / w) / M_ref, recomputed here with
+    """``per_unit_mass_matrix``: the controller's scale is K = (M(q_home) + D / w) / M_ref, recomputed here with
     Pinocchio (CRBA); with w = 0, M(q_home)^-1 K = I / M_ref. Theta far outside its box: tau = K S, S each joint's
     budget, every S_j within effort_j / K_jj and above the load u = K^-1 tau the budget rule asks for."""
     import pinocchio as pin
@@ -139,7 +140,8 @@ def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_
                                                      "sampling.plant=continuous"])  # Theta a continuous state
     assert scenario.controller.joint_scale.source == "per_unit_mass_matrix"
     loop = make_state_feedback_diagram(dataclasses.replace(scenario, feedback="state"))
-    K = loop.subsystem("joint_scale").D()
+    law = loop.subsystem("controller_law")
+    K = law.scale
     from afofc_drake.models import load_urdf_arm
 
     arm = load_urdf_arm(scenario.plant)
@@ -151,13 +153,12 @@ def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_
     damping = np.array([10.0, 10.0, 5.0, 5.0, 5.0, 2.0, 2.0])  # the file's, as Drake reads it
     np.testing.assert_allclose(K, (M + np.diag(damping) / 20.0) / 2.62, rtol=1e-9, atol=1e-12)
     w0 = make_state_feedback_diagram(apply_overrides(scenario, ["controller.joint_scale.damping_frequency=0"]))
-    np.testing.assert_allclose(np.linalg.solve(M, w0.subsystem("joint_scale").D()), np.eye(7) / 2.62, atol=1e-9)
-    S = loop.subsystem("saturation")
+    np.testing.assert_allclose(np.linalg.solve(M, w0.subsystem("controller_law").scale), np.eye(7) / 2.62, atol=1e-9)
     context = loop.diagram.CreateDefaultContext()
     loop.subsystem("fuzzy_controller").GetMyMutableContextFromRoot(context).SetContinuousState(
         np.full(25 * 7, 1e6))
     plant = loop.subsystem("plant")
-    budget = S.get_output_port().Eval(S.GetMyContextFromRoot(context))
+    budget = law.limit  # where Theta far outside its box saturates every joint
     np.testing.assert_allclose(plant.get_actuation_input_port().Eval(plant.GetMyContextFromRoot(context)),
                                K @ budget, rtol=1e-12)
     assert np.all(budget <= plant_effort_limits(scenario.plant) / np.diag(K) * (1 + 1e-12)), budget
@@ -463,7 +464,8 @@ def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_c
     offset = np.asarray(scenario.reference.offset)
     assert np.abs(np.asarray(scenario.home) - offset).max() > 0.18  # the start is the range's edge
     loop = make_state_feedback_diagram(dataclasses.replace(scenario, feedback="state"))
-    K = loop.subsystem("joint_scale").D()
+    law = loop.subsystem("controller_law")
+    K = law.scale
     arm = load_urdf_arm(scenario.plant)
     order = arm.pin_to_drake_v
     model, data = arm.pin_model, arm.pin_model.createData()
@@ -485,11 +487,13 @@ def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_c
     tau = np.array([drake_order(pin.rnea(model, data, qi[order], vi[order], ai[order])) + damping * vi
                     for qi, vi, ai in zip(q, v, a, strict=True)])
     load = np.abs(tau @ np.linalg.inv(K).T).max(axis=0)
-    S = loop.subsystem("saturation").get_output_port()  # the budget: Theta far outside its box
     context = loop.diagram.CreateDefaultContext()
     loop.subsystem("fuzzy_controller").GetMyMutableContextFromRoot(context).SetContinuousState(
         np.full(25 * 7, 1e6))
-    budget = S.Eval(loop.subsystem("saturation").GetMyContextFromRoot(context))
+    plant = loop.subsystem("plant")  # Theta far outside its box: tau = K S, S the budget
+    tau = plant.get_actuation_input_port().Eval(plant.GetMyContextFromRoot(context))
+    budget = np.linalg.solve(K, tau)
+    np.testing.assert_allclose(budget, law.limit, rtol=1e-9)
     assert np.all(budget >= 1.3 * load), (budget, load)
 
 

@@ -4,11 +4,12 @@ import dataclasses
 
 import numpy as np
 import pytest
-from pydrake.systems.primitives import MatrixGain, Saturation
+from pydrake.systems.primitives import Integrator, MatrixGain, Saturation
 
 from afofc_drake.loop import make_closed_loop_diagram, make_output_feedback_diagram, make_state_feedback_diagram
-from afofc_drake.scenario import DisturbanceConfig, EncoderConfig, load_scenario
+from afofc_drake.scenario import DisturbanceConfig, EncoderConfig, apply_overrides, load_scenario
 from afofc_drake.simulation import simulate
+from afofc_drake.systems.controller_law import ControllerLaw
 
 
 @pytest.fixture(scope="module")
@@ -20,15 +21,21 @@ def names(loop):
     return {s.get_name() for s in loop.diagram.GetSystems()}
 
 
-def test_blocks_are_named_and_loops_differ_only_in_the_error_source(paper):
+@pytest.mark.parametrize("fused", [True, False])
+def test_blocks_are_named_and_loops_differ_only_in_the_error_source(paper, fused):
+    paper = apply_overrides(paper, [f"controller.fused={str(fused).lower()}"])
     sf, of = make_state_feedback_diagram(paper), make_output_feedback_diagram(paper)
-    common = {"plant", "reference", "fuzzy_controller", "robust_term", "saturation", "position_error",
-              "sliding_gain", "fuzzy_input", "torque_sum"}
+    common = {"plant", "reference", "fuzzy_controller", "robust_term", "position_error", "sliding_gain", "fuzzy_input"}
+    common |= {"controller_law", "controller_split"} if fused else {"saturation", "torque_sum"}
     assert common <= names(sf) and common <= names(of)
     assert "observer" in names(of) and "observer" not in names(sf)
     assert {"velocity_sensor", "velocity_error"} <= names(sf) and "velocity_sensor" not in names(of)
     assert isinstance(of.subsystem("sliding_gain"), MatrixGain)
-    assert isinstance(of.subsystem("saturation"), Saturation)
+    if fused:  # Theta and theta_s are C++ Integrators' states, the arithmetic one Python block
+        assert isinstance(of.subsystem("fuzzy_controller"), Integrator)
+        assert isinstance(of.subsystem("controller_law"), ControllerLaw)
+    else:
+        assert isinstance(of.subsystem("saturation"), Saturation)
     assert sf.feedback == "state" and of.feedback == "output"
 
 
@@ -74,7 +81,8 @@ def test_constant_disturbance_enters_the_plant(paper):
     scenario = dataclasses.replace(paper, disturbance=DisturbanceConfig(kind="constant", amplitude=[3.0, -2.0]))
     loop = make_output_feedback_diagram(scenario)
     context = _random_context(loop, seed=3)
-    tau = loop.subsystem("saturation").get_output_port().Eval(loop.subsystem("saturation").GetMyContextFromRoot(context))
+    split = loop.subsystem("controller_split")  # its first output: the controller's tau
+    tau = split.get_output_port(0).Eval(split.GetMyContextFromRoot(context))
     np.testing.assert_allclose(_torque(loop, context), tau + np.array([3.0, -2.0]), atol=1e-12)
     assert "disturbance" in names(loop)
 

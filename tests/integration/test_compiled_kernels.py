@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from afofc_drake.laws import kernels
+from afofc_drake.laws import kernel_cache
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 
@@ -17,21 +17,25 @@ def test_every_loop_calls_each_kernel_with_one_signature():
     for name, extra in (("paper-output-feedback", []), ("paper-state-feedback", ["sampling.period=0.001"]),
                         ("ur5-output-feedback", []), ("ur5-output-feedback", ["sampling.period=0.001"])):
         assert simulate(load_scenario(name, short + extra)).status == "ok", name
-    signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernels.KERNELS}
+    for name, extra in (("paper-output-feedback", ["controller.fused=false"]),
+                        ("ur5-output-feedback", ["sampling.period=0.001", "controller.fused=false"])):
+        assert simulate(load_scenario(name, short + extra)).status == "ok", name
+    signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernel_cache.KERNELS}
     assert all(count <= 1 for count in signatures.values()), signatures
     # (what these call inside is compiled with them, or loaded with them from the cache)
-    called_by_the_systems = ("fuzzy_pass", "robust_pass")
+    called_by_the_systems = ("controller_pass", "fuzzy_pass", "robust_pass")
     assert all(signatures[name] == 1 for name in called_by_the_systems), signatures
 
 
 CHILD = """
 import sys
-from afofc_drake.laws import kernels
+from afofc_drake.laws import kernel_cache
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 simulate(load_scenario("paper-output-feedback", ["duration=0.05", "steady_start=0.01"]))
-hits = sum(sum(k.stats.cache_hits.values()) for k in kernels.HOT)
-print(hits, "scipy.linalg" in sys.modules, kernels.warm_kernels())
+used = [kernel for kernel in kernel_cache.HOT if kernel.signatures]
+hits = sum(sum(k.stats.cache_hits.values()) for k in used)
+print(len(used), hits, "scipy.linalg" in sys.modules, kernel_cache.warm_kernels() > 0)
 """
 
 
@@ -41,9 +45,12 @@ def test_a_fresh_install_compiles_once_and_says_so_and_a_later_process_loads_wit
     runs = [subprocess.run([sys.executable, "-c", CHILD], env=env, cwd=tmp_path, capture_output=True, text=True,
                            check=True) for _ in range(2)]
     said = [[line for line in run.stderr.splitlines() if line.startswith("afofc: compiled")] for run in runs]
-    assert len(said[0]) == 1 and " in " in said[0][0] and said[0][0].endswith("later processes load them"), said
+    # the loop compiles its one kernel and says so; warm_kernels then compiles the rest, and says so too
+    assert len(said[0]) == 2 and "(1 of 1 not in numba's cache) in " in said[0][0], said
+    assert all(line.endswith("later processes load them") for line in said[0]), said
     assert said[1] == [], said[1]
-    hits, scipy_linalg, warm_again = runs[1].stdout.split()
-    assert int(hits) == len(kernels.HOT), runs[1].stdout  # every kernel the systems call, from the cache
+    used, hits, scipy_linalg, warmed = runs[1].stdout.split()
+    assert int(used) == 1, runs[1].stdout  # the fused loop loads only its one kernel (kernels load where used)
+    assert int(hits) == 1, runs[1].stdout  # ... from the cache
     assert scipy_linalg == "False"  # numba's target set up without its BLAS check's import
-    assert float(warm_again) == 0.0  # already loaded by the loop: nothing left to warm
+    assert warmed == "True"  # warm_kernels then loads the others, which this loop had not needed

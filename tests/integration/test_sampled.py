@@ -87,25 +87,30 @@ def _python_leaves(diagram, prefix: str = "") -> list[str]:
     return leaves
 
 
+@pytest.mark.parametrize("fused", [True, False])
 @pytest.mark.parametrize("period", [0.0, 0.001])
 @pytest.mark.parametrize("preset", ["paper-output-feedback", "paper-state-feedback", "ur5-output-feedback"])
-def test_the_loop_enters_python_once_per_block_per_evaluation_or_tick(monkeypatch, preset, period):
-    """The fuzzy controller's and the robust term's Python (their ``law``) runs once per derivative evaluation of
-    the continuous loop, and once per tick of the sampled one: a law computes its output and its state's rate
-    (or next value) in one call, and a C++ Integrator or ZeroOrderHold holds the state. Publishes add at most
-    one call each."""
+def test_the_loop_enters_python_once_per_evaluation_or_tick(monkeypatch, preset, period, fused):
+    """The fuzzy controller's Python runs once per derivative evaluation of the continuous loop, and once per tick
+    of the sampled one: fused, one ``controller_law`` computes both laws and the torque; unfused, the fuzzy
+    controller's and the robust term's ``law`` each compute their output and their state's rate (or next value) in
+    one call. C++ Integrators or ZeroOrderHolds hold the states. Publishes add at most one call each."""
+    from afofc_drake.systems.controller_law import ControllerLaw
     from afofc_drake.systems.fuzzy_law import FuzzyLaw
     from afofc_drake.systems.robust_law import RobustLaw
 
+    laws = (ControllerLaw,) if fused else (FuzzyLaw, RobustLaw)
     calls = {}
-    for cls in (FuzzyLaw, RobustLaw):
+    for cls in (ControllerLaw, FuzzyLaw, RobustLaw):
         original = cls._calc
         monkeypatch.setattr(cls, "_calc", lambda self, context, output, original=original, name=cls.__name__: (
             calls.__setitem__(name, calls.get(name, 0) + 1), original(self, context, output)))
     duration = 0.1
-    scenario = load_scenario(preset, [f"sampling.period={period}", f"duration={duration}", "steady_start=0.05"])
+    scenario = load_scenario(preset, [f"sampling.period={period}", f"duration={duration}", "steady_start=0.05",
+                                      f"controller.fused={str(fused).lower()}"])
     loop = make_closed_loop_diagram(scenario)
-    expected = {"fuzzy_controller/law", "robust_term/law", "theta_monitor"}
+    expected = {"controller_law", "theta_monitor"} if fused else {"fuzzy_controller/law", "robust_term/law",
+                                                                  "theta_monitor"}
     assert set(_python_leaves(loop.diagram)) == expected  # the rest is C++
     simulator = make_simulator(loop, scenario)
     simulator.AdvanceTo(duration)
@@ -115,7 +120,7 @@ def test_the_loop_enters_python_once_per_block_per_evaluation_or_tick(monkeypatc
         assert min(calls.values()) >= budget - 1, calls
     else:
         budget = simulator.get_integrator().get_num_derivative_evaluations() + publishes
-    assert set(calls) == {"FuzzyLaw", "RobustLaw"} and max(calls.values()) <= budget, (calls, budget)
+    assert set(calls) == {cls.__name__ for cls in laws} and max(calls.values()) <= budget, (calls, budget)
 
 
 @pytest.mark.parametrize("period", [0.0, 0.001])
@@ -144,11 +149,11 @@ def test_sampled_loop_holds_the_torque_between_ticks():
     names = {s.get_name() for s in loop.diagram.GetSystems()}
     assert {"encoder", "reference", "observer", "fuzzy_controller", "robust_term"} <= names
     simulator = make_simulator(loop, scenario)
-    saturation = loop.subsystem("saturation")
+    split = loop.subsystem("controller_split")  # its first output: the controller's tau
     tau = []
     for t in np.arange(1, 101) * 1e-3:
         simulator.AdvanceTo(t)
-        tau.append(saturation.get_output_port().Eval(saturation.GetMyContextFromRoot(simulator.get_context())))
+        tau.append(split.get_output_port(0).Eval(split.GetMyContextFromRoot(simulator.get_context())))
     changes = np.flatnonzero(np.any(np.abs(np.diff(tau, axis=0)) > 0, axis=1)) + 1  # samples where tau moves
     assert len(changes) > 5 and len(set(changes % 4)) == 1 and np.all(np.diff(changes) == 4), changes
 

@@ -16,7 +16,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, MatrixGain, Saturation
+from pydrake.systems.primitives import Adder, Demultiplexer, Integrator, MatrixGain, Saturation, ZeroOrderHold
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
@@ -33,6 +33,7 @@ from afofc_drake.laws.joint_scale import (
 )
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
+from afofc_drake.systems.controller_law import ControllerLaw
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.robust_law import RobustConfig
@@ -156,6 +157,10 @@ class Fuzzy:
     fuzzy: FuzzyConfig = dataclasses.field(default_factory=FuzzyConfig)
     robust: RobustConfig = dataclasses.field(default_factory=RobustConfig)
     joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
+    # true: one Python block (``controller_law``) computes both laws and the torque's assembly, and Theta and
+    # theta_s are the states of ``fuzzy_controller`` and ``robust_term`` (C++ holds); false: each part its own
+    # block, ``AdaptiveFuzzyController`` and ``RobustAdaptiveTerm`` (to inspect them); the same numbers either way
+    fused: bool = True
 
     # Per-joint lists (dotted, below the variant) whose single entry applies to every joint; gains.Q is 2n long.
     PER_JOINT = ("gains.KP", "gains.KD", "joint_scale.values")
@@ -239,13 +244,68 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     scale_matrix = joint_scale(config.joint_scale, inputs)  # k (n), or K (n x n) under per_unit_mass_matrix
     k = np.diag(scale_matrix) if scale_matrix.ndim == 2 else scale_matrix
     b = joint_budget_factor(config, inputs, scale_matrix)  # ones but where a joint's load needs a wider box
+    gamma = config.fuzzy.gamma * (1.0 / b)
+    # S_j = b_j S1 + S2 (eq. 17, with joint j's fuzzy box b_j times wider), and each joint's budget k_j S_j
+    # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / K_jj) before the scale.
+    bounds = b * config.fuzzy.torque_bound() + config.robust.torque_bound()
+    per_joint = np.minimum(bounds, effort_cap(scale_matrix, inputs.effort_limits))
+    gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
+    scaled = not np.array_equal(gain, np.eye(n))
+    parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint, "gain": gain if scaled else None}
+    if config.fused:
+        tau, theta, signals, held = _add_fused(config, fuzzy_input, sliding.get_output_port(), gamma, h, **parts)
+    else:
+        tau, theta, signals, held = _add_blocks(config, fuzzy_input, sliding.get_output_port(), h, **parts)
+    monitor = add("theta_monitor", ParameterMonitor(basis.num_rules * n))
+    builder.Connect(theta, monitor.get_input_port())
+    signals = {"e_used": e_port, "fuzzy_input": fuzzy_input, **signals, "theta_summary": monitor.get_output_port()}
+    # The largest |tau_j| the controller can command: sum_i |K_ji| S_i, within the effort limit where it has one.
+    bound = np.minimum(np.abs(gain) @ per_joint, inputs.effort_limits) if scale_matrix.ndim == 2 else per_joint * k
+    return ControllerOutputs(tau, bound, signals, held)
+
+
+def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
+    return np.full(basis.num_rules * n, config.fuzzy.theta0)
+
+
+def _add_fused(config: Fuzzy, x, s, gamma, h, *, builder, n, basis, b, per_joint, gain):
+    """``controller_law`` (``ControllerLaw``: both laws and tau = K clip(b tau_d + tau_s, -S, S), one Python call),
+    ``controller_split`` (Demultiplexer) and the states: ``fuzzy_controller`` (Theta, R n) and ``robust_term``
+    (theta_s, 1), each an ``Integrator`` of its rate, or sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
+    law = builder.AddNamedSystem("controller_law", ControllerLaw(
+        basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, gamma=gamma, budget=b, limit=per_joint,
+        scale=gain, sample_period=h))
+    R = basis.num_rules
+    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, R * n, 1]))
+    builder.Connect(law.get_output_port(), split.get_input_port())
+    builder.Connect(x, law.GetInputPort("x"))
+    builder.Connect(s, law.GetInputPort("s"))
+    held, states = {}, {}
+    for name, port, index, initial in (("fuzzy_controller", "theta", 3, _theta0(config, basis, n)),
+                                       ("robust_term", "theta_s", 4, np.array([config.robust.theta_s0]))):
+        if h > 0:
+            state = builder.AddNamedSystem(name, ZeroOrderHold(h, initial.size))
+            held[name] = initial
+        else:
+            state = builder.AddNamedSystem(name, Integrator(initial.size))
+            state.set_default_integral_value(initial)
+        builder.Connect(split.get_output_port(index), state.get_input_port())
+        builder.Connect(state.get_output_port(), law.GetInputPort(port))
+        states[port] = state.get_output_port()
+    signals = {"tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": states["theta_s"]}
+    return split.get_output_port(0), states["theta"], signals, held
+
+
+def _add_blocks(config: Fuzzy, x, s, h, *, builder, n, basis, b, per_joint, gain):
+    """The same controller as blocks of their own: ``fuzzy_controller`` (``AdaptiveFuzzyController``),
+    ``robust_term`` (``RobustAdaptiveTerm``), ``torque_sum``, [``fuzzy_budget``], ``saturation``, [``joint_scale``]."""
+    add = builder.AddNamedSystem
     controller = add("fuzzy_controller", AdaptiveFuzzyController(
         basis, config.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
     robust = add("robust_term", RobustAdaptiveTerm(config.robust, n, sample_period=h))
-    builder.Connect(fuzzy_input, controller.GetInputPort("x"))
-    builder.Connect(sliding.get_output_port(), controller.GetInputPort("s"))
-    builder.Connect(sliding.get_output_port(), robust.GetInputPort("s"))
-
+    builder.Connect(x, controller.GetInputPort("x"))
+    builder.Connect(s, controller.GetInputPort("s"))
+    builder.Connect(s, robust.GetInputPort("s"))
     torque_sum = add("torque_sum", Adder(2, n))
     tau_d = controller.GetOutputPort("tau_d")
     if not np.all(b == 1.0):
@@ -254,29 +314,15 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
         tau_d = budget.get_output_port()
     builder.Connect(tau_d, torque_sum.get_input_port(0))
     builder.Connect(robust.GetOutputPort("tau_s"), torque_sum.get_input_port(1))
-    # S_j = b_j S1 + S2 (eq. 17, with joint j's fuzzy box b_j times wider), and each joint's budget k_j S_j
-    # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / K_jj) before the scale.
-    bounds = b * config.fuzzy.torque_bound() + config.robust.torque_bound()
-    per_joint = np.minimum(bounds, effort_cap(scale_matrix, inputs.effort_limits))
     saturation = add("saturation", Saturation(-per_joint, per_joint))
     builder.Connect(torque_sum.get_output_port(), saturation.get_input_port())
     tau = saturation.get_output_port()
-    gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
-    if not np.array_equal(gain, np.eye(n)):
+    if gain is not None:
         scale = add("joint_scale", MatrixGain(gain))
         builder.Connect(tau, scale.get_input_port())
         tau = scale.get_output_port()
+    signals = {"tau_d": controller.GetOutputPort("tau_d"), "tau_s": robust.GetOutputPort("tau_s"),
+               "theta_s": robust.GetOutputPort("theta_s")}
+    return tau, controller.GetOutputPort("theta"), signals, {}
 
-    monitor = add("theta_monitor", ParameterMonitor(basis.num_rules * n))
-    builder.Connect(controller.GetOutputPort("theta"), monitor.get_input_port())
-    signals = {
-        "e_used": e_port,
-        "fuzzy_input": fuzzy_input,
-        "tau_d": controller.GetOutputPort("tau_d"),
-        "tau_s": robust.GetOutputPort("tau_s"),
-        "theta_s": robust.GetOutputPort("theta_s"),
-        "theta_summary": monitor.get_output_port(),
-    }
-    # The largest |tau_j| the controller can command: sum_i |K_ji| S_i, within the effort limit where it has one.
-    bound = np.minimum(np.abs(gain) @ per_joint, inputs.effort_limits) if scale_matrix.ndim == 2 else per_joint * k
-    return ControllerOutputs(tau, bound, signals)
+

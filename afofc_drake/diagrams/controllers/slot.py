@@ -49,6 +49,8 @@ class ControllerOutputs:
     tau: OutputPort  # (n) [N m] the controller's torque command
     torque_bound: np.ndarray  # (n) [N m] the bound the controller keeps on |tau_j| itself (inf: none)
     signals: dict[str, OutputPort] = dataclasses.field(default_factory=dict)  # logger name -> port
+    # ZeroOrderHold name -> the value it holds before its first sample (Drake's default is zero)
+    held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
 
 # Called as builder(config=..., builder=..., inputs=...) -> ControllerOutputs.

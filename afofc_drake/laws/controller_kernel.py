@@ -1,0 +1,57 @@
+"""The fuzzy controller's whole evaluation as one compiled call: the basis, Theta's projected law, the robust term and
+theta_s's law, and the torque's assembly tau = K clip(b tau_d + tau_s, -S, S) (``diagrams.controllers.fuzzy``).
+
+``controller_pass`` computes what ``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, by
+calling them, and then what the unfused loop's C++ blocks compute (``fuzzy_budget``, ``torque_sum``, ``saturation``,
+``joint_scale``), in their order: tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and
+tests/integration/test_fused_controller.py the loops."""
+
+import numpy as np
+from numba import njit
+
+from afofc_drake.laws.kernels import GRID, _basis_rows, _fuzzy_pass
+from afofc_drake.laws.robust_kernels import robust_pass
+
+
+@njit(cache=True)
+def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma, lo, hi, delta, h,
+                    theta_s, eps0, gamma_s, lo_s, hi_s, delta_s, budget, limit, scale, scaled):
+    """(tau (n), tau_d (n), tau_s (n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)) concatenated.
+
+    tau_d and Theta's part are ``fuzzy_pass`` (basis ``input_of`` ... ``num_joints``, law ``theta`` ... ``h``),
+    tau_s and theta_s's part are ``robust_pass`` (``theta_s`` (1), ``eps0`` ... ``delta_s``, the same s and h), and
+    tau [N m] = K u with u = min(max(b tau_d + tau_s, -S), S), ``budget`` b (n), ``limit`` S (n) and ``scale`` K
+    (n x n), applied where ``scaled`` (K = I otherwise); K u is summed column after column, as a MatrixGain sums it."""
+    n = s.size
+    fuzzy = _fuzzy_pass(theta, s, gamma, _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints),
+                        lo, hi, delta, h)
+    robust = robust_pass(theta_s[0], s, eps0, gamma_s, lo_s, hi_s, delta_s, h)
+    rates = fuzzy.size - n
+    out = np.empty(3 * n + rates + 1)
+    u = np.empty(n)
+    for j in range(n):
+        u[j] = min(max(budget[j] * fuzzy[j] + robust[j], -limit[j]), limit[j])
+        out[n + j] = fuzzy[j]
+        out[2 * n + j] = robust[j]
+    if scaled:
+        for i in range(n):
+            out[i] = 0.0
+        for k in range(n):
+            for i in range(n):
+                out[i] += scale[i, k] * u[k]
+    else:
+        for i in range(n):
+            out[i] = u[i]
+    for k in range(rates):
+        out[3 * n + k] = fuzzy[n + k]
+    out[3 * n + rates] = robust[n]
+    return out
+
+
+def warm_call() -> tuple:
+    """(``controller_pass``, arguments of the types ``ControllerLaw`` passes): what ``laws.kernel_cache.load`` calls to load it
+    from numba's cache (or compile it) before a loop's first evaluation."""
+    x, f, i = np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.int64)
+    basis = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64), GRID, 0)
+    return controller_pass, (x[:1], *basis, f, f, f, -1.0, 1.0, 0.1, 0.0, f, 1.0, 1.0, -1.0, 1.0, 0.1, f, f,
+                             np.zeros((1, 1)), False)

@@ -1,0 +1,96 @@
+"""Where the compiled kernels come from: numba's cache on disk (``cache=True``: next to ``laws/`` or in
+``NUMBA_CACHE_DIR``), loaded only where a block calls them, or compiled there once after an install, which the
+terminal is told with its duration.
+
+A block loads its kernel when it is built (``load``, with arguments of the types it passes), so that a loop's first
+evaluation finds it ready; ``warm_kernels`` loads every kernel the systems call, for a process that ticks a
+controller in real time. Every caller passes the same types (float64 arrays, int64 index arrays, a bool mask,
+Python ints and floats, a bool), so each kernel has one signature whatever the arm, rule base or form.
+"""
+
+import sys
+import time
+
+import numpy as np
+
+from afofc_drake.laws import controller_kernel, kernels
+from afofc_drake.laws.kernels import GRID, fuzzy_pass
+from afofc_drake.laws.robust_kernels import robust_pass
+
+# What the systems call: the fused fuzzy controller (``ControllerLaw``), and the unfused blocks' two laws.
+HOT = (controller_kernel.controller_pass, fuzzy_pass, robust_pass)
+# ... and the previous formulations, which tests hold the hot ones to (each compiles where it is first called).
+KERNELS = HOT + (kernels.basis_rows, kernels.normalised_memberships, kernels.grid_basis, kernels.per_joint_basis,
+                 kernels.fuzzy_rates, kernels.fuzzy_tick, kernels.grid_fuzzy_pass, kernels.per_joint_fuzzy_pass)
+_loaded: set = set()  # the kernels loaded in this process
+_started = False
+
+
+def _start_numba() -> None:
+    """Set up numba's compiler target (once a process, about 0.3 s) without importing scipy.
+
+    numba's CPU target, set up at its first compile or cache load, imports scipy.linalg only to decide whether
+    ``np.convolve``/``np.correlate`` may use BLAS (``numba.np.arraymath._HAVE_BLAS``); that import took 0.6 to
+    0.7 s of a fresh process's first run here, and no kernel uses those. numba's linear algebra still finds
+    scipy where it is used (``numba.np.linalg.ensure_blas`` imports it when such a kernel compiles)."""
+    from numba.core.registry import cpu_target
+
+    hide = "scipy.linalg" not in sys.modules
+    if hide:
+        sys.modules["scipy.linalg"] = None  # an import of scipy.linalg now raises ImportError
+    try:
+        cpu_target.target_context.refresh()
+    finally:
+        if hide:
+            del sys.modules["scipy.linalg"]
+
+
+def fuzzy_call() -> tuple:
+    """(``fuzzy_pass``, arguments of the types ``FuzzyLaw`` passes)."""
+    x, f, i = np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.int64)
+    basis = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64))
+    return fuzzy_pass, (x[:1], *basis, GRID, 0, f, f, f, -1.0, 1.0, 0.1, 0.0)
+
+
+def robust_call() -> tuple:
+    """(``robust_pass``, arguments of the types ``RobustLaw`` passes)."""
+    return robust_pass, (0.0, np.zeros(2), 1.0, 1.0, -1.0, 1.0, 0.1, 0.0)
+
+
+def every_call() -> tuple:
+    """Each kernel of ``HOT`` with its warm-up arguments."""
+    return controller_kernel.warm_call(), fuzzy_call(), robust_call()
+
+
+def load(*calls) -> float:
+    """Load kernels from numba's cache, or compile them (the first time after an install, or after the kernels
+    change) and say so on stderr with the duration: each of ``calls`` is (kernel, arguments of the types its system
+    passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
+    process; returns the seconds it took (0 once loaded)."""
+    global _started
+    todo = [(kernel, args) for kernel, args in (calls or every_call()) if kernel not in _loaded]
+    if not todo:
+        return 0.0
+    start = time.perf_counter()
+    if not _started:
+        _start_numba()
+        _started = True
+    misses = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo)
+    for kernel, args in todo:
+        kernel(*args)
+        _loaded.add(kernel)
+    seconds = time.perf_counter() - start
+    compiled = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo) - misses
+    if compiled:
+        print(f"afofc: compiled the controller kernels ({compiled} of {len(todo)} not in numba's cache) in "
+              f"{seconds:.1f} s; later processes load them", file=sys.stderr, flush=True)
+    return seconds
+
+
+def warm_kernels(scenario=None) -> float:
+    """Everything a controller's first tick would otherwise wait for: every kernel the systems call, loaded (or
+    compiled once, announced). For a process that ticks a controller in real time, before its first tick; the
+    kernels' signatures are the same for every scenario, so ``scenario`` (accepted for such callers) changes nothing.
+    Returns the seconds it took."""
+    del scenario
+    return load()

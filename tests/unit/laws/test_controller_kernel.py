@@ -1,0 +1,45 @@
+"""The fused kernel against the two it calls and the unfused loop's C++ blocks, to the last bit, at random inputs."""
+
+import numpy as np
+import pytest
+from pydrake.systems.primitives import MatrixGain
+
+from afofc_drake.laws import controller_kernel, kernel_cache, kernels, robust_kernels
+from afofc_drake.laws.fuzzy import make_rule_base
+
+RNG = np.random.default_rng(23)
+
+
+def _matrix_gain(K, u):
+    """K u as Drake's MatrixGain computes it (the unfused loop's ``joint_scale``)."""
+    gain = MatrixGain(K)
+    context = gain.CreateDefaultContext()
+    gain.get_input_port().FixValue(context, u)
+    return gain.get_output_port().Eval(context)
+
+
+@pytest.mark.parametrize("rule_base,n", [("full", 2), ("per_joint", 6), ("additive", 3)])
+@pytest.mark.parametrize("h", [0.0, 0.001])
+@pytest.mark.parametrize("scaled", [False, True])
+def test_the_fused_pass_is_the_two_laws_then_budget_sum_saturation_and_scale(rule_base, n, h, scaled):
+    kernel_cache.load()
+    basis = make_rule_base(rule_base, n, np.zeros(n))
+    args = kernels.CompiledBasis(basis).arguments
+    R = basis.num_rules
+    for trial in range(20):
+        x = RNG.uniform(-3, 3, basis.num_inputs) * (1e3 if trial % 5 == 4 else 1.0)
+        theta = RNG.uniform(-11, 11, R * n)  # inside and just outside the box: the projection acts
+        s = RNG.normal(0, 2, n)
+        gamma = RNG.uniform(100, 1e4, n)
+        theta_s = np.array([RNG.uniform(-10.5, 10.5)])
+        b = np.where(RNG.random(n) < 0.5, 1.0, RNG.uniform(1, 3, n))
+        limit = RNG.uniform(0.5, 20, n)  # low enough that some joints saturate
+        K = RNG.normal(0, 1, (n, n)) + 3 * np.eye(n) if scaled else np.eye(n)
+        fused = controller_kernel.controller_pass(x, *args, theta, s, gamma, -10.0, 10.0, 0.1, h, theta_s, 0.01,
+                                                  500.0, -10.0, 10.0, 0.1, b, limit, K, scaled)
+        fuzzy = kernels.fuzzy_pass(x, *args, theta, s, gamma, -10.0, 10.0, 0.1, h)
+        robust = robust_kernels.robust_pass(float(theta_s[0]), s, 0.01, 500.0, -10.0, 10.0, 0.1, h)
+        u = np.clip(b * fuzzy[:n] + robust[:n], -limit, limit)
+        tau = _matrix_gain(K, u) if scaled else u
+        expected = np.concatenate([tau, fuzzy[:n], robust[:n], fuzzy[n:], robust[n:]])
+        np.testing.assert_array_equal(fused, expected)
