@@ -94,3 +94,12 @@ def warm_kernels(scenario=None) -> float:
     Returns the seconds it took."""
     del scenario
     return load()
+
+
+def compiled(kernel):
+    """The compiled function of ``kernel``'s one signature (loaded first with ``load``), called without the
+    dispatcher's type checks: for a block whose arguments' types are fixed when it is built (C-contiguous float64
+    and int64 arrays, a bool mask, floats, ints, bools, as its warm-up call passes them)."""
+    if len(kernel.signatures) != 1:
+        raise RuntimeError(f"{kernel.__name__} has {len(kernel.signatures)} signatures: load it once first")
+    return kernel.overloads[kernel.signatures[0]].entry_point

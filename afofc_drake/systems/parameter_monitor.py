@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 
 def parameter_summary(theta) -> np.ndarray:
-    """(||theta||_F, min theta, max theta)."""
-    theta = np.asarray(theta)
-    return np.array([np.linalg.norm(theta), theta.min(), theta.max()])
+    """(||theta||_F, min theta, max theta): the norm as ``np.linalg.norm`` forms it for a vector, sqrt(theta . theta),
+    without its checks (this runs at every log sample)."""
+    theta = np.asarray(theta).ravel()
+    return np.array([math.sqrt(theta.dot(theta)), theta.min(), theta.max()])
 
 
 class ParameterMonitor(LeafSystem):

@@ -25,16 +25,18 @@ def names(loop):
 def test_blocks_are_named_and_loops_differ_only_in_the_error_source(paper, fused):
     paper = apply_overrides(paper, [f"controller.fused={str(fused).lower()}"])
     sf, of = make_state_feedback_diagram(paper), make_output_feedback_diagram(paper)
-    common = {"plant", "reference", "fuzzy_controller", "robust_term", "position_error", "sliding_gain", "fuzzy_input"}
-    common |= {"controller_law", "controller_split"} if fused else {"saturation", "torque_sum"}
+    common = {"plant", "reference", "fuzzy_controller", "robust_term", "position_error"}
+    common |= {"controller_law", "controller_split"} if fused else {"sliding_gain", "fuzzy_input", "saturation",
+                                                                    "torque_sum"}
     assert common <= names(sf) and common <= names(of)
     assert "observer" in names(of) and "observer" not in names(sf)
     assert {"velocity_sensor", "velocity_error"} <= names(sf) and "velocity_sensor" not in names(of)
-    assert isinstance(of.subsystem("sliding_gain"), MatrixGain)
-    if fused:  # Theta and theta_s are C++ Integrators' states, the arithmetic one Python block
+    if fused:  # Theta and theta_s are C++ Integrators' states, the arithmetic (s, x, laws, torque) one Python block
         assert isinstance(of.subsystem("fuzzy_controller"), Integrator)
         assert isinstance(of.subsystem("controller_law"), ControllerLaw)
+        assert not {"sliding_gain", "fuzzy_input", "saturation", "torque_sum"} & names(of)
     else:
+        assert isinstance(of.subsystem("sliding_gain"), MatrixGain)
         assert isinstance(of.subsystem("saturation"), Saturation)
     assert sf.feedback == "state" and of.feedback == "output"
 

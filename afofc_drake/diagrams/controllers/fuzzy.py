@@ -1,13 +1,17 @@
 """``controller: !Fuzzy``: the paper's adaptive fuzzy controller with the robust term (state or output feedback).
 
     e  = (q_d - q, q_d' - q') or e_hat            (slot.add_error_source)
-    s  = phi_g0 B^T P e                           (sliding_gain, MatrixGain)
-    x  = (q, q_d' - e2)                           (fuzzy_input, MatrixGain): (q, q') or (q, v_hat)
-    tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   (fuzzy_controller, [fuzzy_budget], robust_term, torque_sum,
-                                                     saturation, joint_scale when K != I: diag(k), or
-                                                     M(q_c) / M_ref under per_unit_mass_matrix, q_c the reference's centre)
+    s  = phi_g0 B^T P e                           eq. (8)
+    x  = (q, q_d' - e2)                           (q, q') or (q, v_hat)
+    tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   K: diag(k), or M(q_c) / M_ref under per_unit_mass_matrix, q_c the
+                                                     reference's centre
     S_j = min(b_j S1 + S2, effort_limit_j / K_jj)      (the budget capped by the joint's effort limit)
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
+
+Fused (``fused: true``, the default), all of it is one Python block, ``controller_law``, and Theta and theta_s are the
+states of the C++ blocks ``fuzzy_controller`` and ``robust_term``; as blocks of their own (``fused: false``):
+``sliding_gain``, ``fuzzy_input`` (MatrixGains), ``fuzzy_controller``, [``fuzzy_budget``], ``robust_term``,
+``torque_sum``, ``saturation``, [``joint_scale``], with the same numbers.
 """
 
 # No `from __future__ import annotations`: pydrake's YAML reader needs real types in the configs.
@@ -231,12 +235,7 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     e_port = inputs.e
 
     g = config.gains
-    sliding = add("sliding_gain", MatrixGain(sliding_gain_matrix(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q), g.phi_g0)))
-    builder.Connect(e_port, sliding.get_input_port())
-
-    # x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback.
-    fuzzy_input = add_velocity_from_error(builder=builder, inputs=inputs, name="fuzzy_input",
-                                          signals_name="fuzzy_input_signals")
+    sliding = sliding_gain_matrix(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q), g.phi_g0)  # s = S e (eq. 8)
 
     # Position sets centred on the home posture (the paper's arm: home = 0).
     basis = make_rule_base(config.fuzzy.rule_base, n, inputs.home)
@@ -253,12 +252,12 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     scaled = not np.array_equal(gain, np.eye(n))
     parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint, "gain": gain if scaled else None}
     if config.fused:
-        tau, theta, signals, held = _add_fused(config, fuzzy_input, sliding.get_output_port(), gamma, h, **parts)
+        tau, theta, signals, held = _add_fused(config, inputs, sliding, gamma, h, **parts)
     else:
-        tau, theta, signals, held = _add_blocks(config, fuzzy_input, sliding.get_output_port(), h, **parts)
+        tau, theta, signals, held = _add_blocks(config, inputs, sliding, h, **parts)
     monitor = add("theta_monitor", ParameterMonitor(basis.num_rules * n))
     builder.Connect(theta, monitor.get_input_port())
-    signals = {"e_used": e_port, "fuzzy_input": fuzzy_input, **signals, "theta_summary": monitor.get_output_port()}
+    signals = {"e_used": e_port, **signals, "theta_summary": monitor.get_output_port()}
     # The largest |tau_j| the controller can command: sum_i |K_ji| S_i, within the effort limit where it has one.
     bound = np.minimum(np.abs(gain) @ per_joint, inputs.effort_limits) if scale_matrix.ndim == 2 else per_joint * k
     return ControllerOutputs(tau, bound, signals, held)
@@ -268,21 +267,23 @@ def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
     return np.full(basis.num_rules * n, config.fuzzy.theta0)
 
 
-def _add_fused(config: Fuzzy, x, s, gamma, h, *, builder, n, basis, b, per_joint, gain):
-    """``controller_law`` (``ControllerLaw``: both laws and tau = K clip(b tau_d + tau_s, -S, S), one Python call),
-    ``controller_split`` (Demultiplexer) and the states: ``fuzzy_controller`` (Theta, R n) and ``robust_term``
-    (theta_s, 1), each an ``Integrator`` of its rate, or sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
+def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain):
+    """``controller_law`` (``ControllerLaw``: s = S e, x, both laws and tau = K clip(b tau_d + tau_s, -S, S), one
+    Python call), ``controller_split`` (Demultiplexer: tau, tau_d, tau_s, x, the two rates) and the states:
+    ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
+    sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
     law = builder.AddNamedSystem("controller_law", ControllerLaw(
-        basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, gamma=gamma, budget=b, limit=per_joint,
-        scale=gain, sample_period=h))
+        basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
+        limit=per_joint, scale=gain, sample_period=h))
     R = basis.num_rules
-    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, R * n, 1]))
+    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, 2 * n, R * n, 1]))
     builder.Connect(law.get_output_port(), split.get_input_port())
-    builder.Connect(x, law.GetInputPort("x"))
-    builder.Connect(s, law.GetInputPort("s"))
+    builder.Connect(inputs.e, law.GetInputPort("e"))
+    builder.Connect(inputs.q, law.GetInputPort("q"))
+    builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
     held, states = {}, {}
-    for name, port, index, initial in (("fuzzy_controller", "theta", 3, _theta0(config, basis, n)),
-                                       ("robust_term", "theta_s", 4, np.array([config.robust.theta_s0]))):
+    for name, port, index, initial in (("fuzzy_controller", "theta", 4, _theta0(config, basis, n)),
+                                       ("robust_term", "theta_s", 5, np.array([config.robust.theta_s0]))):
         if h > 0:
             state = builder.AddNamedSystem(name, ZeroOrderHold(h, initial.size))
             held[name] = initial
@@ -292,14 +293,21 @@ def _add_fused(config: Fuzzy, x, s, gamma, h, *, builder, n, basis, b, per_joint
         builder.Connect(split.get_output_port(index), state.get_input_port())
         builder.Connect(state.get_output_port(), law.GetInputPort(port))
         states[port] = state.get_output_port()
-    signals = {"tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": states["theta_s"]}
+    signals = {"fuzzy_input": split.get_output_port(3), "tau_d": split.get_output_port(1),
+               "tau_s": split.get_output_port(2), "theta_s": states["theta_s"]}
     return split.get_output_port(0), states["theta"], signals, held
 
 
-def _add_blocks(config: Fuzzy, x, s, h, *, builder, n, basis, b, per_joint, gain):
-    """The same controller as blocks of their own: ``fuzzy_controller`` (``AdaptiveFuzzyController``),
-    ``robust_term`` (``RobustAdaptiveTerm``), ``torque_sum``, [``fuzzy_budget``], ``saturation``, [``joint_scale``]."""
+def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain):
+    """The same controller as blocks of their own: ``sliding_gain`` (MatrixGain), ``fuzzy_input_signals`` and
+    ``fuzzy_input`` (x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback),
+    ``fuzzy_controller`` (``AdaptiveFuzzyController``), ``robust_term`` (``RobustAdaptiveTerm``), ``torque_sum``,
+    [``fuzzy_budget``], ``saturation``, [``joint_scale``]."""
     add = builder.AddNamedSystem
+    s = add("sliding_gain", MatrixGain(sliding))
+    builder.Connect(inputs.e, s.get_input_port())
+    s = s.get_output_port()
+    x = add_velocity_from_error(builder=builder, inputs=inputs, name="fuzzy_input", signals_name="fuzzy_input_signals")
     controller = add("fuzzy_controller", AdaptiveFuzzyController(
         basis, config.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
     robust = add("robust_term", RobustAdaptiveTerm(config.robust, n, sample_period=h))
@@ -321,7 +329,7 @@ def _add_blocks(config: Fuzzy, x, s, h, *, builder, n, basis, b, per_joint, gain
         scale = add("joint_scale", MatrixGain(gain))
         builder.Connect(tau, scale.get_input_port())
         tau = scale.get_output_port()
-    signals = {"tau_d": controller.GetOutputPort("tau_d"), "tau_s": robust.GetOutputPort("tau_s"),
+    signals = {"fuzzy_input": x, "tau_d": controller.GetOutputPort("tau_d"), "tau_s": robust.GetOutputPort("tau_s"),
                "theta_s": robust.GetOutputPort("theta_s")}
     return tau, controller.GetOutputPort("theta"), signals, {}
 

@@ -27,7 +27,7 @@ def test_the_fused_pass_is_the_two_laws_then_budget_sum_saturation_and_scale(rul
     args = kernels.CompiledBasis(basis).arguments
     R = basis.num_rules
     for trial in range(20):
-        x = RNG.uniform(-3, 3, basis.num_inputs) * (1e3 if trial % 5 == 4 else 1.0)
+        x = RNG.uniform(-3, 3, basis.num_inputs) * (1e3 if trial % 5 == 4 else 1.0)  # its q part is used
         theta = RNG.uniform(-11, 11, R * n)  # inside and just outside the box: the projection acts
         s = RNG.normal(0, 2, n)
         gamma = RNG.uniform(100, 1e4, n)
@@ -35,11 +35,16 @@ def test_the_fused_pass_is_the_two_laws_then_budget_sum_saturation_and_scale(rul
         b = np.where(RNG.random(n) < 0.5, 1.0, RNG.uniform(1, 3, n))
         limit = RNG.uniform(0.5, 20, n)  # low enough that some joints saturate
         K = RNG.normal(0, 1, (n, n)) + 3 * np.eye(n) if scaled else np.eye(n)
-        fused = controller_kernel.controller_pass(x, *args, theta, s, gamma, -10.0, 10.0, 0.1, h, theta_s, 0.01,
-                                                  500.0, -10.0, 10.0, 0.1, b, limit, K, scaled)
+        e, q, x_desired = RNG.normal(0, 1, 2 * n), x[:n], RNG.normal(0, 1, 2 * n)
+        Z, I = np.zeros((n, n)), np.eye(n)  # q_d' - e2 from (q_d, q_d', e1, e2), as the unfused fuzzy_input forms it
+        x = np.concatenate([q, _matrix_gain(np.hstack([Z, I, Z, -I]), np.concatenate([x_desired, e]))])
+        S = RNG.normal(0, 1, (n, 2 * n))
+        s = _matrix_gain(S, e)  # the unfused sliding_gain
+        fused = controller_kernel.controller_pass(e, q, x_desired, theta, theta_s, S, *args, gamma, -10.0, 10.0, 0.1,
+                                                  h, 0.01, 500.0, -10.0, 10.0, 0.1, b, limit, K, scaled)
         fuzzy = kernels.fuzzy_pass(x, *args, theta, s, gamma, -10.0, 10.0, 0.1, h)
         robust = robust_kernels.robust_pass(float(theta_s[0]), s, 0.01, 500.0, -10.0, 10.0, 0.1, h)
         u = np.clip(b * fuzzy[:n] + robust[:n], -limit, limit)
         tau = _matrix_gain(K, u) if scaled else u
-        expected = np.concatenate([tau, fuzzy[:n], robust[:n], fuzzy[n:], robust[n:]])
+        expected = np.concatenate([tau, fuzzy[:n], robust[:n], x, fuzzy[n:], robust[n:]])
         np.testing.assert_array_equal(fused, expected)
