@@ -1,4 +1,4 @@
-"""The robust term's arithmetic compiled with numba (``laws.kernels`` loads it with the fuzzy law's kernels).
+"""The robust term's arithmetic compiled with numba (``laws.kernel_cache`` loads it where a block calls it).
 
 ``robust_pass``, the kernel the systems call, computes what ``laws.robust.robust_torque`` and
 ``laws.adaptation.project_scalar`` / ``projected_step_scalar`` compute (tests/unit/laws/test_kernels.py holds it to

@@ -54,6 +54,10 @@ class AdaptiveFuzzyController(Diagram):
     (``make_simulator`` does it for a loop). The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy``
     and ``laws.adaptation`` define it. Drake sees ``s`` reach ``tau_d`` (one output carries both parts);
     tau_d itself reads only x and Theta.
+
+    A loop builds this block under ``controller.fused=false``; by default its law is computed by ``ControllerLaw``
+    (``controller_law``) with the robust term's and the torque's, and the block named ``fuzzy_controller`` is the
+    C++ state alone (``diagrams.controllers.fuzzy``).
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig,

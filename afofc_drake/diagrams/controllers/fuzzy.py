@@ -3,9 +3,11 @@
     e  = (q_d - q, q_d' - q') or e_hat            (slot.add_error_source)
     s  = phi_g0 B^T P e                           (sliding_gain, MatrixGain)
     x  = (q, q_d' - e2)                           (fuzzy_input, MatrixGain): (q, q') or (q, v_hat)
-    tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   (fuzzy_controller, [fuzzy_budget], robust_term, torque_sum,
-                                                     saturation, joint_scale when K != I: diag(k), or
-                                                     M(q_c) / M_ref under per_unit_mass_matrix, q_c the reference's centre)
+    tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   (controller_law: both laws, the clip and K in one call, and
+                                                     controller_split; Theta and theta_s held by fuzzy_controller and
+                                                     robust_term; ``fused=False``: fuzzy_controller, [fuzzy_budget],
+                                                     robust_term, torque_sum, saturation, [joint_scale])
+    K = I, diag(k), or M(q_c) / M_ref under per_unit_mass_matrix, q_c the reference's centre
     S_j = min(b_j S1 + S2, effort_limit_j / K_jj)      (the budget capped by the joint's effort limit)
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 """
@@ -160,7 +162,7 @@ class Fuzzy:
     # true: one Python block (``controller_law``) computes both laws and the torque's assembly, and Theta and
     # theta_s are the states of ``fuzzy_controller`` and ``robust_term`` (C++ holds); false: each part its own
     # block, ``AdaptiveFuzzyController`` and ``RobustAdaptiveTerm`` (to inspect them); the same numbers either way
-    fused: bool = True
+    fused: bool = True  # true: one Python block (controller_law) for both laws and the torque; false: a block each
 
     # Per-joint lists (dotted, below the variant) whose single entry applies to every joint; gains.Q is 2n long.
     PER_JOINT = ("gains.KP", "gains.KD", "joint_scale.values")
