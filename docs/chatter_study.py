@@ -280,7 +280,7 @@ def scale_rows() -> list[dict]:
             scenario = load_scenario("arm-output-feedback", [plant, f"controller.joint_scale.source={source}",
                                                              "controller.joint_scale.damping_frequency=0"])
             loop = make_output_feedback_diagram(scenario)
-            gain = loop.subsystem("joint_scale").D()
+            gain = loop.subsystem("controller_law").scale  # K (n x n) [-], diag(k) for a per-joint scale
             ref = scenario.controller.joint_scale.reference_inertia
             home = np.asarray(scenario.home)
             plant_system = loop.subsystem("plant")
