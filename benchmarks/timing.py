@@ -28,6 +28,15 @@ def isolated_context(system, root_context):
     return alone
 
 
+def inputs_changed(system, context):
+    """A callable that tells ``context`` (of ``system`` alone, inputs fixed) that its first input port's value changed,
+    without copying it: a block with no state of its own (``controller_law``) then recomputes its outputs at the
+    next Eval, as it does at each evaluation of the loop, where its inputs move."""
+    port = system.get_input_port(0)
+    fixed = port.FixValue(context, port.Eval(context))
+    return fixed.GetMutableData  # notifies the port's dependents (Drake's FixedInputPortValue::GetMutableData)
+
+
 def write_table(out: Path, table: list[str], command: str, load_start: float) -> None:
     """Write a benchmark's markdown ``table`` to ``out`` with a closing line naming the ``command``, the cores and the
     load average at the start and at the end (the machines here are shared: a figure comes with its load)."""
