@@ -1,16 +1,20 @@
 """The sampled-data controller: the cost of one controller tick and the real-time factor of 16 s runs.
 
-Run: .venv/bin/python benchmarks/bench_sampled.py [--period H] [--repeat N]   (default H = 0.001 s, N = 3)
-Tick cost: at the state a run reaches at t = 8 s, the periodic discrete update of the three
-blocks (observer, fuzzy controller, robust term) plus the outputs the plant's torque needs
-(tau_d, tau_s), each block alone with its inputs fixed to their values in the loop, the
-state re-set before each tick, so the controller's law is computed afresh as at a real tick. Then the real-time factor of
-the 16 s runs of paper-output-feedback and tuned-nominal-output-feedback sampled at H, with the
-continuous runs beside them, and last the continuous paper-output-feedback against the scipy
-version of the same loop at equal accuracy (as in bench_closed_loop.py), and the sampled run once
-more with xi and the projections replaced by constants: a wrong controller, timed only to show what
-the loop's structure costs without its heaviest maths. All in one run, best of --repeat N
-(default 3); compare ratios.
+Run: .venv/bin/python benchmarks/bench_sampled.py [--period H] [--repeat N] [--duration S]
+(default H = 0.001 s, N = 3, S = 16: the presets' own; a shorter S also halves steady_start)
+Tick cost, in both forms of the fuzzy controller: at the state a run reaches at t = steady_start (8 s), each block of
+the tick alone, with its inputs fixed to their values in the loop. Fused (the default): the observer's periodic
+discrete update, ``controller_law``'s one output (the held torque, tau_d, tau_s and the next Theta and theta_s, one
+compiled call; its inputs marked changed before each call, so it computes afresh as at a real tick), and the two
+``ZeroOrderHold``s ``fuzzy_controller`` and ``robust_term`` sampling those next values. With
+``controller.fused=false``: the observer, and the fuzzy controller and the robust term as Diagrams of their own
+(their discrete update plus the output the plant's torque needs, tau_d or tau_s), the state re-set before each
+tick (each block timed through its Python binding, so a C++ block's figure includes one such call). Then the
+real-time factor of the runs of paper-output-feedback and tuned-nominal-output-feedback sampled at
+H, with the continuous runs beside them (the default form), and last the continuous paper-output-feedback against
+the scipy version of the same loop at equal accuracy (as in bench_closed_loop.py), and the sampled run once more
+with xi and the projections replaced by constants: a wrong controller, timed only to show what the loop's
+structure costs without its heaviest maths. All in one run, best of --repeat N (default 3); compare ratios.
 """
 
 import sys
@@ -18,18 +22,23 @@ from unittest import mock
 
 import numpy as np
 from bench_closed_loop import best_run, scipy_equal_accuracy
-from timing import isolated_context, per_call_us
+from timing import inputs_changed, isolated_context, per_call_us
 
-from afofc_drake.laws import kernels
+from afofc_drake.laws import kernels, robust_kernels
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
+from afofc_drake.systems.controller_law import ControllerLaw
 
-BLOCKS = {"observer": [], "fuzzy_controller": ["tau_d"], "robust_term": ["tau_s"]}
+FORMS = {"fused": "controller.fused=true", "blocks": "controller.fused=false"}
+# Block -> the outputs a tick computes in Python (the rest are C++ views of the state); blocks not in a form are
+# skipped (fused: no adaptive Diagrams; fused=false: no controller_law, and fuzzy_controller has tau_d).
+BLOCKS = {"observer": [], "controller_law": ["torque_and_rates"], "fuzzy_controller": ["tau_d"],
+          "robust_term": ["tau_s"]}
 
 
-def tick_cost(name: str, period: float) -> dict:
-    scenario = load_scenario(name, [f"sampling.period={period}"])
+def tick_cost(name: str, period: float, overrides=()) -> dict:
+    scenario = load_scenario(name, [*overrides, f"sampling.period={period}"])
     loop = make_closed_loop_diagram(scenario)
     simulator = make_simulator(loop, scenario)
     simulator.Initialize()
@@ -37,45 +46,68 @@ def tick_cost(name: str, period: float) -> dict:
     root = simulator.get_context()
     costs = {}
     for block, outputs in BLOCKS.items():
+        if not loop.diagram.HasSubsystemNamed(block):
+            continue
         system = loop.subsystem(block)
         alone = isolated_context(system, root)
-        state = alone.get_discrete_state_vector().CopyToVector()
+        ports = [system.GetOutputPort(port) for port in outputs if system.HasOutputPort(port)]
+        if system.num_discrete_state_groups():
+            state = alone.get_discrete_state_vector().CopyToVector()
 
-        def one_tick(system=system, alone=alone, state=state, outputs=outputs):
-            alone.SetDiscreteState(state)  # invalidates the outputs' caches
-            system.EvalUniquePeriodicDiscreteUpdate(alone)
-            for port in outputs:
-                system.GetOutputPort(port).Eval(alone)
+            def one_tick(system=system, alone=alone, state=state, ports=ports):
+                alone.SetDiscreteState(state)  # invalidates the outputs' caches
+                system.EvalUniquePeriodicDiscreteUpdate(alone)
+                for port in ports:
+                    port.Eval(alone)
+        else:  # controller_law: no state of its own, its inputs marked changed
+            changed = inputs_changed(system, alone)
+
+            def one_tick(changed=changed, alone=alone, ports=ports):
+                changed()
+                for port in ports:
+                    port.Eval(alone)
 
         costs[block] = per_call_us(one_tick)
     return costs
 
 
-def without_the_heavy_maths(name: str, period: float, repeat: int) -> float:
+def _no_controller_pass(self, context, output):
+    """``ControllerLaw``'s output, its inputs read, with every torque zero and the next Theta, theta_s as they are."""
+    self.x_port.Eval(context)
+    s, theta, theta_s = self.s_port.Eval(context), self.theta_port.Eval(context), self.theta_s_port.Eval(context)
+    output.SetFromVector(np.concatenate([np.zeros(3 * s.size), theta, theta_s]))
+
+
+def without_the_heavy_maths(name: str, period: float, repeat: int, overrides=()) -> float:
     """Best wall time [s] of the sampled run with xi and the projections replaced by constants (a wrong
-    controller, kept only to time the rest): what the loop's structure costs, Python traffic included."""
+    controller, kept only to time the rest): what the loop's structure costs, Python traffic included. Both forms'
+    arithmetic is replaced (``ControllerLaw``'s call; ``fuzzy_pass`` and ``robust_pass``), the form run the default."""
     def fuzzy_law(self, x, theta, s, *_):
         return np.concatenate([np.zeros(s.size), theta])
 
     with mock.patch.object(kernels.CompiledBasis, "law", fuzzy_law), \
-            mock.patch.object(kernels, "robust_pass", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)):
-        return best_run(name, repeat, [f"sampling.period={period}"]).wall_time_s
+            mock.patch.object(robust_kernels, "robust_pass", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)), \
+            mock.patch.object(ControllerLaw, "_calc", _no_controller_pass):
+        return best_run(name, repeat, [*overrides, f"sampling.period={period}"]).wall_time_s
 
 
 def main(argv: list[str]) -> int:
     period = float(argv[argv.index("--period") + 1]) if "--period" in argv else 0.001
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    duration = float(argv[argv.index("--duration") + 1]) if "--duration" in argv else 16.0
+    base = [] if duration == 16.0 else [f"duration={duration}", f"steady_start={duration / 2}"]
     print(f"controller tick at period {period * 1e3:g} ms (microseconds; the budget of 10 % is {period * 1e5:.0f} us)")
     for name in ("paper-output-feedback", "tuned-nominal-output-feedback"):
-        costs = tick_cost(name, period)
-        cells = "  ".join(f"{k} {v:6.1f}" for k, v in costs.items())
-        print(f"  {name:<24} {cells}  all three {sum(costs.values()):6.1f} us "
-              f"({sum(costs.values()) / (period * 1e6):.1%} of the period)")
-    print(f"16 s runs (build excluded, best of {repeat}):")
+        for form, fused in FORMS.items():
+            costs = tick_cost(name, period, [*base, fused])
+            cells = "  ".join(f"{k} {v:6.1f}" for k, v in costs.items())
+            print(f"  {name:<30} {form:<7} {cells}  the tick's blocks {sum(costs.values()):6.1f} us "
+                  f"({sum(costs.values()) / (period * 1e6):.1%} of the period)", flush=True)
+    print(f"{duration:g} s runs (build excluded, best of {repeat}):")
     runs = {}
     for name in ("paper-output-feedback", "tuned-nominal-output-feedback"):
         for h in (0.0, period):
-            runs[name, h] = best_run(name, repeat, [f"sampling.period={h}"])
+            runs[name, h] = best_run(name, repeat, [*base, f"sampling.period={h}"])
             m = runs[name, h].to_dict()
             label = "continuous" if h == 0 else f"sampled {h * 1e3:g} ms"
             print(f"  {name:<24} {label:<16} wall {m['wall_time_s']:6.2f} s  real-time factor "
@@ -86,10 +118,10 @@ def main(argv: list[str]) -> int:
     print(f"continuous paper-output-feedback against scipy (RK45 at {tol:.0e}, error {err:.2e} <= Drake's "
           f"{drake_err:.2e}): scipy {wall:.3f} s, Drake {run.wall_time_s:.3f} s, "
           f"scipy/Drake {wall / run.wall_time_s:.2f}")
-    ticks = round(16.0 / period)
-    wall = without_the_heavy_maths("paper-output-feedback", period, repeat)
+    ticks = round(duration / period)
+    wall = without_the_heavy_maths("paper-output-feedback", period, repeat, base)
     print(f"paper-output-feedback sampled, xi and the projections replaced by constants: wall {wall:.2f} s, "
-          f"{wall / ticks * 1e6:.0f} us a tick, real-time factor {16.0 / wall:.1f}")
+          f"{wall / ticks * 1e6:.0f} us a tick, real-time factor {duration / wall:.1f}")
     return 0
 
 
