@@ -1,13 +1,14 @@
 """Wall time and real-time factor of the four presets, and of the scipy version of the same loop.
 
-Run: .venv/bin/python benchmarks/bench_closed_loop.py [--repeat N]
+Run: .venv/bin/python benchmarks/bench_closed_loop.py [--repeat N] [--duration S]   (S default 16, the presets' own)
 For each preset: best-of-N wall time of `simulate` (build excluded, Drake Simulator only) and the
 real-time factor (16 s simulated / wall time). For the paper presets, the same loop as one numpy
 right-hand side (scipy_loop) is integrated by scipy's solve_ivp at "equal accuracy":
 the loosest tolerance (RK45, rtol = atol from 1e-4 down) whose max |q - q_ref| is no larger than
-Drake's, q_ref being scipy at 1e-10, timed best-of-N as well. Last, two floors with the same state sizes, loggers
+Drake's, q_ref being scipy at 1e-10, timed best-of-N as well. Last, floors with the same state sizes, loggers
 and integrator settings: Python systems that compute nothing (the framework's cost with these
-callbacks), and no Python at all (Drake Integrator primitives hold the states: the integrator's own
+callbacks), the fused loop's shape (the states in C++ Integrators and one Python block, computing nothing, between
+Theta and its rate and the torque, as ``controller_law`` sits), and no Python at all (Drake Integrator primitives hold the states: the integrator's own
 vector work on the 1266-element Diagram state, which bounds what any controller of this size can reach). All in one run, so the ratios are comparable; absolute
 seconds depend on the (shared, noisy) machine.
 """
@@ -19,7 +20,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import ContinuousStateIndex, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Adder, ConstantVectorSource, Integrator, LogVectorOutput
+from pydrake.systems.primitives import Adder, ConstantVectorSource, Demultiplexer, Integrator, LogVectorOutput
 
 from afofc_drake.models.robots import make_plant
 from afofc_drake.scenario import load_scenario
@@ -86,6 +87,30 @@ def framework_floor(run):
     return _timed_run(builder, plant, run)
 
 
+def fused_floor(run):
+    """The same plant, state sizes and loggers, every state in a C++ Integrator (as the fused loop holds Theta in
+    ``fuzzy_controller`` and theta_s in ``robust_term``), and one Python block with no state that computes nothing
+    from Theta: the torque, Theta's and theta_s's rates (zeros), split by a Demultiplexer, as ``controller_law``'s
+    output is by ``controller_split``. Returns (wall [s], derivative evaluations, steps)."""
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(make_plant())
+    R, n = STATE_SIZES["fuzzy_controller"], 2
+    theta = builder.AddSystem(Integrator(R))
+    theta_s = builder.AddSystem(Integrator(1))
+    law = builder.AddSystem(_Idle(0, R, n + R + 1))
+    split = builder.AddSystem(Demultiplexer([n, R, 1]))
+    builder.Connect(theta.get_output_port(), law.get_input_port())
+    builder.Connect(law.get_output_port(), split.get_input_port())
+    builder.Connect(split.get_output_port(0), plant.get_actuation_input_port())
+    builder.Connect(split.get_output_port(1), theta.get_input_port())
+    builder.Connect(split.get_output_port(2), theta_s.get_input_port())
+    for name in ("reference", "observer"):
+        held = builder.AddSystem(Integrator(STATE_SIZES[name]))
+        rate = builder.AddSystem(ConstantVectorSource(np.zeros(STATE_SIZES[name])))
+        builder.Connect(rate.get_output_port(), held.get_input_port())
+    return _timed_run(builder, plant, run)
+
+
 def cpp_floor(run, theta_size=STATE_SIZES["fuzzy_controller"]):
     """The same plant, state sizes and loggers with no Python at all (Drake Integrator primitives hold
     the states): the integrator's own work on a 1266-element Diagram state (16 with ``theta_size`` 1).
@@ -131,10 +156,12 @@ def scipy_equal_accuracy(run, repeat):
 
 def main():
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 3
+    duration = float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in sys.argv else 16.0
+    short = [] if duration == 16.0 else [f"duration={duration}", f"steady_start={duration / 2}"]
     print(f"{'preset':<24}{'wall [s]':>10}{'RTF':>8}{'steps':>8}{'f evals':>9}")
     results = {}
     for name in PRESETS:
-        run = best_run(name, repeat)
+        run = best_run(name, repeat, short)
         results[name] = run
         m = run.to_dict()
         print(f"{name:<24}{m['wall_time_s']:10.3f}{m['real_time_factor']:8.1f}"
@@ -156,6 +183,7 @@ def main():
     print(f"per step and per derivative evaluation (paper-output-feedback: {per_step:.0f} us a step, "
           f"{per_eval:.0f} us an evaluation):")
     for label, floor in (("Python systems that compute nothing", framework_floor),
+                         ("one Python block, states in C++ Integrators", fused_floor),
                          ("no Python at all (C++ Integrator primitives)", cpp_floor),
                          ("no Python, and Theta of 1 instead of 1250", lambda run: cpp_floor(run, theta_size=1))):
         wall, evals, steps = min(floor(run) for _ in range(repeat))
