@@ -12,7 +12,7 @@ derivative evaluations. Then, at the state reached at t = steady_start, the cost
 the whole diagram, and each block alone (a context of its own, inputs fixed to their values in the loop, the
 state re-set, or for a block with no state its inputs marked changed, before every call so that no cache is
 reused): the plant (C++ MultibodyPlant), the reference, the observer and the fuzzy controller's blocks ("-": not
-in this form). "framework" is the whole minus the blocks: the diagram's plumbing (MatrixGains, Selectors,
+in this form), each timed through its Python binding, so a C++ block's figure includes one such call. "framework" is the whole minus the blocks: the diagram's plumbing (MatrixGains, Selectors,
 Demultiplexers, state vectors). All in one run; compare ratios.
 """
 
