@@ -161,10 +161,9 @@ class Fuzzy:
     fuzzy: FuzzyConfig = dataclasses.field(default_factory=FuzzyConfig)
     robust: RobustConfig = dataclasses.field(default_factory=RobustConfig)
     joint_scale: JointScaleConfig = dataclasses.field(default_factory=JointScaleConfig)
-    # true: one Python block (``controller_law``) computes both laws and the torque's assembly, and Theta and
-    # theta_s are the states of ``fuzzy_controller`` and ``robust_term`` (C++ holds); false: each part its own
-    # block, ``AdaptiveFuzzyController`` and ``RobustAdaptiveTerm`` (to inspect them); the same numbers either way
-    fused: bool = True  # true: one Python block (controller_law) for both laws and the torque; false: a block each
+    # Theta and theta_s are then the states of ``fuzzy_controller`` and ``robust_term`` (C++ holds); false builds
+    # AdaptiveFuzzyController, RobustAdaptiveTerm and the MatrixGains around them, to inspect each; the same numbers
+    fused: bool = True  # true: one Python block (controller_law) for s, x, both laws and the torque; false: a block each
 
     # Per-joint lists (dotted, below the variant) whose single entry applies to every joint; gains.Q is 2n long.
     PER_JOINT = ("gains.KP", "gains.KD", "joint_scale.values")
