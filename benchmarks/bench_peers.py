@@ -170,7 +170,7 @@ def main(argv: list[str]) -> int:
         (base, _), (wall, _) = best["continuous"], best["discrete"]
         row(f"`{preset}`, discrete at 1 kHz", f"{wall:.2f} s", f"its continuous run (this pair): {base:.2f} s",
             f"discrete/continuous **{wall / base:.2f}**")
-        for name, timed in (("both laws computing nothing", loop_without_arithmetic),
+        for name, timed in (("the controller computing nothing", loop_without_arithmetic),
                             ("the plant and two Python blocks computing nothing", plant_with_two_python_blocks)):
             low = timed(preset, repeat)
             row(f"floor: that discrete loop, {name}", f"{low:.2f} s", "", f"floor/continuous {low / base:.2f}")

@@ -1,0 +1,166 @@
+"""Where a derivative evaluation or a 1 kHz tick of the fused loop goes, microsecond by microsecond, in one run.
+
+Run: .venv/bin/python benchmarks/bench_tick.py [--repeat N] [--duration S] [--out FILE]   (best of N, default 3;
+S default the presets' 16 s; FILE default docs/results/peers/tick.md, which docs/benchmarks.md includes)
+
+For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
+run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
+- ``controller_law``'s five input Evals, which compute on demand the C++ blocks upstream of it (the encoder's hold,
+  the reference, the position error, the observer), its compiled call (``laws.controller_kernel.controller_pass``),
+  and the copy of its output, timed inside the run with ``time.perf_counter`` around each (an instrumented run of its
+  own, so the totals come from an uninstrumented one);
+- entering Python: what the binding costs to call a Python output that computes nothing (that block alone, its input
+  marked changed before each call);
+- the plant alone: the same plant under a constant torque, with the same integrator settings (or the same discrete
+  step) and one logger at the loop's log period, per its own evaluations or ticks;
+- the rest: the run's total less all of the above, i.e. the blocks downstream of the law (the split, the states'
+  Integrators or holds, the actuator limit), the integrator's work on the controller's states, Drake's event handling
+  and cache invalidation, the loggers, the step monitor.
+"""
+
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from timing import inputs_changed, per_call_us, write_table
+
+from afofc_drake.models.plant_config import make_loop_plant
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import apply_simulator_config, simulate
+from afofc_drake.systems.controller_law import ControllerLaw
+
+OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "peers" / "tick.md"
+DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
+CASES = {"ur5-output-feedback, continuous": ("ur5-output-feedback", []),
+         "ur5-output-feedback, 1 kHz": ("ur5-output-feedback", DISCRETE),
+         "paper-output-feedback, continuous": ("paper-output-feedback", []),
+         "paper-output-feedback, 1 kHz": ("paper-output-feedback", DISCRETE)}
+
+
+class _Parts:
+    """Seconds spent in each part of ``ControllerLaw._calc`` over a run, and its calls."""
+
+    def __init__(self):
+        self.evals = self.kernel = self.copy = 0.0
+        self.calls = 0
+
+
+def _instrumented(parts: _Parts):
+    def calc(self, context, output):
+        start = time.perf_counter()
+        signals = (self.e_port.Eval(context), self.q_port.Eval(context), self.x_desired_port.Eval(context),
+                   self.theta_port.Eval(context), self.theta_s_port.Eval(context))
+        evaluated = time.perf_counter()
+        out = self._pass(*signals, *self._constants)
+        computed = time.perf_counter()
+        output.SetFromVector(out)
+        parts.evals += evaluated - start
+        parts.kernel += computed - evaluated
+        parts.copy += time.perf_counter() - computed
+        parts.calls += 1
+    return calc
+
+
+def evaluations(run, scenario) -> int:
+    """The derivative evaluations of a continuous run, the ticks of a discrete one."""
+    if scenario.sampling.period > 0:
+        return round(scenario.duration / scenario.sampling.period)
+    return run.metrics.integrator["num_derivative_evaluations"]
+
+
+def plant_alone(scenario) -> tuple[float, int]:
+    """(wall [s], evaluations or ticks) of the scenario's plant alone under a constant torque, as the loop steps it."""
+    builder = DiagramBuilder()
+    h = scenario.sampling.period if scenario.sampling.plant == "discrete" else 0.0
+    plant = builder.AddSystem(make_loop_plant(scenario.plant, h, scenario.sampling.discrete_approximation))
+    torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
+    LogVectorOutput(plant.get_state_output_port(), builder, publish_period=scenario.log_period)
+    simulator = Simulator(builder.Build())
+    apply_simulator_config(scenario.simulator, simulator)
+    context = simulator.get_mutable_context()
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(context), scenario.home)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(scenario.duration)
+    wall = time.perf_counter() - start
+    count = round(scenario.duration / h) if h else simulator.get_integrator().get_num_derivative_evaluations()
+    return wall, count
+
+
+class _Nothing(LeafSystem):
+    """One input of ``size``, one output of one number that computes nothing: the cost of entering Python."""
+
+    def __init__(self, size: int):
+        super().__init__()
+        self.DeclareVectorInputPort("u", size)
+        self.DeclareVectorOutputPort("y", 1, lambda context, output: None)
+
+
+def entering_python_us() -> float:
+    system = _Nothing(3)
+    context = system.CreateDefaultContext()
+    system.get_input_port().FixValue(context, np.zeros(3))
+    changed, port = inputs_changed(system, context), system.get_output_port()
+
+    def call():
+        changed()
+        port.Eval(context)
+    return per_call_us(call)
+
+
+def breakdown(preset: str, sets: list[str], repeat: int) -> dict[str, float]:
+    """[us] per evaluation or tick: the run's total and its parts (the module docstring)."""
+    scenario = load_scenario(preset, sets)
+    simulate(scenario)  # the kernels loaded, the first build's caches warm
+    best, count = np.inf, None
+    for _ in range(repeat):
+        run = simulate(scenario)
+        if run.wall_time_s < best:
+            best, count = run.wall_time_s, evaluations(run, scenario)
+    parts = _Parts()
+    original = ControllerLaw._calc
+    ControllerLaw._calc = _instrumented(parts)
+    try:
+        simulate(scenario)
+    finally:
+        ControllerLaw._calc = original
+    plant_wall, plant_count = min(plant_alone(scenario) for _ in range(repeat))
+    us = 1e6 / count
+    row = {"total": best * us, "law's input Evals": parts.evals * us, "compiled call": parts.kernel * us,
+           "output copy": parts.copy * us, "entering Python": entering_python_us() * parts.calls / count,
+           "the plant alone": plant_wall / plant_count * 1e6}
+    row["the rest"] = row["total"] - sum(v for k, v in row.items() if k != "total")
+    row["count"] = count
+    return row
+
+
+def main(argv: list[str]) -> int:
+    repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else OUT
+    duration = argv[argv.index("--duration") + 1] if "--duration" in argv else None
+    short = [] if duration is None else [f"duration={duration}", f"steady_start={float(duration) / 2}"]
+    load_start = os.getloadavg()[0]
+    columns = ["total", "law's input Evals", "compiled call", "output copy", "entering Python", "the plant alone",
+               "the rest"]
+    table = ["| run | per | " + " | ".join(columns) + " |", "|---|---|" + "---|" * len(columns)]
+    for label, (preset, sets) in CASES.items():
+        row = breakdown(preset, [*sets, *short], repeat)
+        per = f"tick ({row['count']})" if sets else f"evaluation ({row['count']})"
+        cells = [f"{row[c]:.1f}" for c in columns]
+        table.append(f"| {label} | {per} | " + " | ".join(cells) + " |")
+        print(table[-1], flush=True)
+    command = f"`benchmarks/bench_tick.py --repeat {repeat}`" + (f" `--duration {duration}`" if duration else "")
+    note = (f"Microseconds per derivative evaluation (continuous) or per tick (1 kHz); totals best of {repeat}, parts "
+            "from one instrumented run.")
+    write_table(out, [*table, "", note], command, load_start)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
