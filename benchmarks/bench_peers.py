@@ -9,10 +9,10 @@ docs/results/peers/peers.md, which docs/benchmarks.md includes)
    this loop (its plant, state size and loggers with no controller and no Python).
 2. paper-output-feedback (continuous, error-controlled) against scipy's RK45 at equal accuracy (the loosest
    tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py), and the
-   Simulator's floor for it, flat and with the state nested one Diagram deeper.
+   Simulator's floor for it (its states flat, as the fused loop holds them).
 3. paper-output-feedback and ur5-output-feedback in the discrete 1 kHz form (discrete plant, lagged) against their
-   continuous runs, with bench_discrete.py's two floors (the loop with both laws computing nothing; the plant
-   driven by two Python blocks that compute nothing).
+   continuous runs, with bench_discrete.py's two floors (the loop with its controller computing nothing; the plant
+   driven by one Python block that computes nothing, as the fused controller is one).
 4. A fresh process's first 0.1 s run with a warm numba cache and with an empty one (bench_jit_startup.py).
 5. Slotine-Li on the UR5 (the any-arm compare spec's row) under the encoder, noise and delay, against nominal, with
    its integrator steps and evaluations, each also off the sample grid (error-controlled, as before
@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 from bench_closed_loop import _timed_run, scipy_equal_accuracy
-from bench_discrete import FORMS, loop_without_arithmetic, plant_with_two_python_blocks
+from bench_discrete import FORMS, loop_without_arithmetic, plant_with_python_blocks
 from bench_jit_startup import fresh_processes
 from numpy_peer import peer_loop
 from pydrake.systems.framework import DiagramBuilder
@@ -171,7 +171,8 @@ def main(argv: list[str]) -> int:
         row(f"`{preset}`, discrete at 1 kHz", f"{wall:.2f} s", f"its continuous run (this pair): {base:.2f} s",
             f"discrete/continuous **{wall / base:.2f}**")
         for name, timed in (("the controller computing nothing", loop_without_arithmetic),
-                            ("the plant and two Python blocks computing nothing", plant_with_two_python_blocks)):
+                            ("the plant and one Python block computing nothing",
+                             lambda preset, repeat: plant_with_python_blocks(preset, repeat, blocks=1))):
             low = timed(preset, repeat)
             row(f"floor: that discrete loop, {name}", f"{low:.2f} s", "", f"floor/continuous {low / base:.2f}")
 
