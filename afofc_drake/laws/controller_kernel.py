@@ -9,8 +9,8 @@ tests/integration/test_fused_controller.py the loops."""
 import numpy as np
 from numba import njit
 
-from afofc_drake.laws.kernels import GRID, _basis_rows, _fuzzy_pass
-from afofc_drake.laws.robust_kernels import robust_pass
+from afofc_drake.laws.kernels import ADDITIVE, GRID, PER_JOINT, _law_into, _per_joint_rows, _tree_product, normalised_memberships
+from afofc_drake.laws.robust_kernels import _robust_into
 
 
 @njit(cache=True)
@@ -18,33 +18,34 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
                     theta_s, eps0, gamma_s, lo_s, hi_s, delta_s, budget, limit, scale, scaled):
     """(tau (n), tau_d (n), tau_s (n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)) concatenated.
 
-    tau_d and Theta's part are ``fuzzy_pass`` (basis ``input_of`` ... ``num_joints``, law ``theta`` ... ``h``),
-    tau_s and theta_s's part are ``robust_pass`` (``theta_s`` (1), ``eps0`` ... ``delta_s``, the same s and h), and
-    tau [N m] = K u with u = min(max(b tau_d + tau_s, -S), S), ``budget`` b (n), ``limit`` S (n) and ``scale`` K
-    (n x n), applied where ``scaled`` (K = I otherwise); K u is summed column after column, as a MatrixGain sums it."""
+    tau_d and Theta's part are ``fuzzy_pass``'s (basis ``input_of`` ... ``num_joints``, law ``theta`` ... ``h``),
+    tau_s and theta_s's part ``robust_pass``'s (``theta_s`` (1), ``eps0`` ... ``delta_s``, the same s and h), both
+    written in place (their code is inlined here: one compiled function), and tau [N m] = K u with
+    u = min(max(b tau_d + tau_s, -S), S), ``budget`` b (n), ``limit`` S (n) and ``scale`` K (n x n), applied where
+    ``scaled`` (K = I otherwise); K u is summed column after column, as a MatrixGain sums it."""
     n = s.size
-    fuzzy = _fuzzy_pass(theta, s, gamma, _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints),
-                        lo, hi, delta, h)
-    robust = robust_pass(theta_s[0], s, eps0, gamma_s, lo_s, hi_s, delta_s, h)
-    rates = fuzzy.size - n
+    rates = theta.size
     out = np.empty(3 * n + rates + 1)
-    u = np.empty(n)
-    for j in range(n):
-        u[j] = min(max(budget[j] * fuzzy[j] + robust[j], -limit[j]), limit[j])
-        out[n + j] = fuzzy[j]
-        out[2 * n + j] = robust[j]
+    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    if layout == GRID:
+        xi = _tree_product(mu, bounds)
+    else:
+        xi = _per_joint_rows(mu, bounds, num_joints, layout == ADDITIVE)
+    _law_into(out, n, 3 * n, theta, s, gamma, xi, layout != PER_JOINT, lo, hi, delta, h)
+    _robust_into(out, 2 * n, 3 * n + rates, theta_s[0], s, eps0, gamma_s, lo_s, hi_s, delta_s, h)
     if scaled:
         for i in range(n):
             out[i] = 0.0
-        for k in range(n):
+    for k in range(n):
+        # min(max(v, -S), S) as numba computes it: max(a, b) is b if b > a else a, min(a, b) b if b < a else a
+        v = budget[k] * out[n + k] + out[2 * n + k]
+        v = -limit[k] if -limit[k] > v else v
+        v = limit[k] if limit[k] < v else v
+        if scaled:
             for i in range(n):
-                out[i] += scale[i, k] * u[k]
-    else:
-        for i in range(n):
-            out[i] = u[i]
-    for k in range(rates):
-        out[3 * n + k] = fuzzy[n + k]
-    out[3 * n + rates] = robust[n]
+                out[i] += scale[i, k] * v
+        else:
+            out[k] = v
     return out
 
 

@@ -26,17 +26,19 @@ _LOG2 = math.log(2.0)
 _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there, as in laws.fuzzy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
     """mu_ij / sum_j mu_ij for every set of every input (concatenated in input order), as
     ``FuzzyBasis.normalised_memberships``; an input whose memberships all underflow is normalised in the
     log domain. There numba's ``np.logaddexp(0, z)`` is written out as it computes it (``npy_logaddexp``:
-    0 + log1p(exp(z)) for z < 0, z + log1p(exp(-z)) for z > 0, log 2 at 0): the ufunc costs seconds of compile."""
+    0 + log1p(exp(z)) for z < 0, z + log1p(exp(-z)) for z > 0, log 2 at 0): the ufunc costs seconds of compile;
+    likewise math.exp for np.exp (the same LLVM intrinsic, without the ufunc's typing) and min/max as numba computes
+    them (min(a, b) is b if b < a else a, max(a, b) b if b > a else a)."""
     m = c.size
     mu = np.empty(m)
     for k in range(m):
         z = (x[input_of[k]] - c[k]) * inv_w[k]
-        mu[k] = np.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + np.exp(min(z, _SIG_CLIP)))
+        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(_SIG_CLIP if _SIG_CLIP < z else z))
     for i in range(bounds.size - 1):
         a, b = bounds[i], bounds[i + 1]
         total = 0.0
@@ -47,7 +49,7 @@ def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
                 mu[k] /= total
             continue
         # Far outside every set of this input: log mu, shifted by its largest, then normalised.
-        top = -np.inf
+        top = -math.inf
         for k in range(a, b):
             z = (x[input_of[k]] - c[k]) * inv_w[k]
             if is_gauss[k]:
@@ -60,10 +62,10 @@ def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
                 mu[k] = -(z + math.log1p(math.exp(-z)))
             else:
                 mu[k] = z  # nan
-            top = max(top, mu[k])
+            top = mu[k] if mu[k] > top else top
         total = 0.0
         for k in range(a, b):
-            mu[k] = np.exp(mu[k] - top)
+            mu[k] = math.exp(mu[k] - top)
             total += mu[k]
         for k in range(a, b):
             mu[k] /= total
@@ -96,21 +98,8 @@ def grid_basis(x, input_of, c, inv_w, is_gauss, bounds):
 def per_joint_basis(x, input_of, c, inv_w, is_gauss, bounds, num_joints):
     """Xi (n, R): row j the outer product of joint j's position and velocity memberships (``PerJointBasis``),
     inputs ordered (q1 ... qn, q1' ... qn')."""
-    return _per_joint_rows(normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds), bounds, num_joints)
-
-
-@njit
-def _per_joint_rows(mu, bounds, num_joints):
-    """Xi (n, R) from the normalised memberships ``mu``: row j the outer product of joint j's position sets
-    (``bounds[j]``) and velocity sets (``bounds[n + j]``), equally many each."""
-    width = bounds[1] - bounds[0]
-    xi = np.empty((num_joints, width * width))
-    for j in range(num_joints):
-        position, velocity = bounds[j], bounds[num_joints + j]
-        for a in range(width):
-            for b in range(width):
-                xi[j, a * width + b] = mu[position + a] * mu[velocity + b]
-    return xi
+    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    return _per_joint_rows(mu, bounds, num_joints, False).reshape(num_joints, -1)
 
 
 @njit(cache=True)
@@ -171,15 +160,18 @@ def per_joint_fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, num_joints, ad
     return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
 
 
-# The kernels the systems call: one each, flat (no lists, tuples or calls between kernels beyond two small helpers),
-# because numba's compile time grows fast with those (a robust pass through a tuple-returning kernel took 8 to 11 s
-# to compile with an empty cache, the flat one under 1 s). They compute what the kernels above compute, operation
-# for operation (tests/unit/laws/test_kernels.py holds them equal to the last bit).
+# The kernels the systems call, and what they are made of. numba's compile time (with an empty cache) goes to each
+# njit function's own module, CPython wrapper and LLVM pass, to each construct's generated code (an array's
+# allocation, a reshape, a 2-D index) and grows fast with lists and tuples between kernels (a robust pass through a
+# tuple-returning kernel took 8 to 11 s): so the hot path is written in flat buffers, its parts write into the
+# caller's output at given offsets, and they are inlined into the one kernel a system calls (``inline="always"``),
+# not compiled as kernels of their own. They compute what the previous formulation above computes, operation for
+# operation (tests/unit/laws/test_kernels.py holds them equal to the last bit).
 
 GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # ``fuzzy_pass``'s layouts of xi
 
 
-@njit
+@njit(inline="always")
 def _tree_product(mu, bounds):
     """The full grid's xi (R,) from the inputs' normalised memberships, the outer products paired level by level
     as ``grid_basis`` pairs them (an odd last factor carried), in flat buffers."""
@@ -191,14 +183,9 @@ def _tree_product(mu, bounds):
     while count > 1:
         pairs = count // 2
         merged = (count + 1) // 2
-        new_sizes = np.empty(merged, np.int64)
-        for p in range(pairs):
-            new_sizes[p] = sizes[2 * p] * sizes[2 * p + 1]
-        if count % 2:
-            new_sizes[merged - 1] = sizes[count - 1]
         total = 0
         for p in range(merged):
-            total += new_sizes[p]
+            total += sizes[2 * p] * sizes[2 * p + 1] if p < pairs else sizes[count - 1]
         new_buf = np.empty(total)
         src = 0
         dst = 0
@@ -209,43 +196,93 @@ def _tree_product(mu, bounds):
                     new_buf[dst + i * nb + k] = buf[src + i] * buf[src + na + k]
             src += na + nb
             dst += na * nb
+            sizes[p] = na * nb  # pair p's product is factor p of the next level (read: 2 p, 2 p + 1 >= p)
         if count % 2:
             for i in range(sizes[count - 1]):
                 new_buf[dst + i] = buf[src + i]
-        buf, sizes, count = new_buf, new_sizes, merged
+            sizes[pairs] = sizes[count - 1]
+        buf, count = new_buf, merged
     return buf
 
 
-@njit
-def _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
-    """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid (``GRID``) and the additive basis (``ADDITIVE``), shared
-    by every joint; (n, R) per joint (``PER_JOINT``)."""
+@njit(inline="always")
+def _per_joint_rows(mu, bounds, num_joints, shared):
+    """Xi flat (n R): row j (at j R) the outer product of joint j's position sets (``bounds[j]``) and velocity sets
+    (``bounds[n + j]``), equally many each; ``shared``: each divided by n, one row for every joint (the additive
+    basis)."""
+    width = bounds[1] - bounds[0]
+    xi = np.empty(num_joints * width * width)
+    for j in range(num_joints):
+        position, velocity = bounds[j], bounds[num_joints + j]
+        for a in range(width):
+            for b in range(width):
+                product = mu[position + a] * mu[velocity + b]
+                xi[(j * width + a) * width + b] = product / num_joints if shared else product
+    return xi
+
+
+@njit(inline="always")
+def _basis_flat(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
+    """xi flat as the hot path uses it: (R,) shared by every joint for the full grid (``GRID``) and the additive
+    basis (``ADDITIVE``), (n R) one row of R a joint (``PER_JOINT``)."""
     mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
     if layout == GRID:
-        return _tree_product(mu, bounds).reshape(1, -1)
-    xi = _per_joint_rows(mu, bounds, num_joints)
-    width = bounds[1] - bounds[0]
-    if layout == ADDITIVE:
-        shared = np.empty((1, num_joints * width * width))
-        for j in range(num_joints):
-            for r in range(width * width):
-                shared[0, j * width * width + r] = xi[j, r] / num_joints
-        return shared
-    return xi
+        return _tree_product(mu, bounds)
+    return _per_joint_rows(mu, bounds, num_joints, layout == ADDITIVE)
+
+
+@njit(inline="always")
+def _law_into(out, tau_at, rates_at, theta, s, gamma, xi, shared, lo, hi, delta, h):
+    """``_fuzzy_pass`` on a flat xi (one row of R shared, or n rows), into ``out``: tau_d (n) at ``tau_at``, Theta'
+    (h = 0) or Theta_next (h > 0) (R n) at ``rates_at``. min/max are written out as numba computes them (max(a, b)
+    is b if b > a else a)."""
+    n = s.size
+    rules = xi.size if shared else xi.size // n
+    for j in range(n):
+        row = 0 if shared else j * rules
+        gain = gamma[j] * s[j]
+        total = 0.0
+        for r in range(rules):
+            k = j * rules + r
+            t = theta[k]
+            total += t * xi[row + r]
+            raw = gain * xi[row + r]
+            if t > hi and raw > 0.0:
+                raw *= 1.0 + (hi - t) / delta
+            elif t < lo and raw < 0.0:
+                raw *= 1.0 + (t - lo) / delta
+            if h != 0.0:
+                raw = t + h * raw
+                floor, ceiling = lo - delta, hi + delta
+                raw = floor if floor > raw else raw
+                raw = ceiling if ceiling < raw else raw
+            out[rates_at + k] = raw
+        out[tau_at + j] = total
+
+
+@njit(inline="always")
+def _fuzzy_into(out, tau_at, rates_at, x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma,
+                lo, hi, delta, h):
+    """The basis at x, then the law, into ``out`` (``_law_into``)."""
+    xi = _basis_flat(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
+    _law_into(out, tau_at, rates_at, theta, s, gamma, xi, layout != PER_JOINT, lo, hi, delta, h)
 
 
 @njit(cache=True)
 def basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
     """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid and the additive basis, (n, R) per joint."""
-    return _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
+    xi = _basis_flat(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
+    return xi.reshape(num_joints if layout == PER_JOINT else 1, -1)
 
 
 @njit(cache=True)
 def fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma, lo, hi, delta, h):
     """(tau_d (n), Theta' (h = 0) or Theta_next (h > 0) (R n)) at xi = ``basis_rows(x)``: the basis and the law in one
     call from Python, for every layout (one signature whatever the arm or the rule base)."""
-    xi = _basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
-    return _fuzzy_pass(theta, s, gamma, xi, lo, hi, delta, h)
+    out = np.empty(s.size + theta.size)
+    _fuzzy_into(out, 0, s.size, x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma, lo, hi,
+                delta, h)
+    return out
 
 
 class CompiledBasis:
