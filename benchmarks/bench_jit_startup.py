@@ -6,7 +6,7 @@ Each line is a new Python process with NUMBA_CACHE_DIR set to one temporary fold
 compiles every kernel the loop calls (and writes them there), the next ones load them. Printed per process: the
 import of the package, the first simulate of a 0.1 s run (where the kernels compile or load), and a second
 simulate of the same run (nothing left to compile), the kernels' cache hits and misses, and what the process told
-the terminal about compiling (``laws.kernels.load`` announces a compile with its duration).
+the terminal about compiling (``laws.kernel_cache.load`` announces a compile with its duration).
 """
 
 import json
@@ -18,18 +18,18 @@ import tempfile
 CHILD = r"""
 import json, sys, time
 start, start_cpu = time.perf_counter(), time.process_time()
-from afofc_drake.laws import kernels
+from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 imported, imported_cpu = time.perf_counter(), time.process_time()
 scenario = load_scenario(sys.argv[1], ["duration=0.1", "steady_start=0.05"])
 simulate(scenario)
 first, first_cpu = time.perf_counter(), time.process_time()
-loaded = kernels.load()  # 0: the first run loaded them
+loaded = kernel_cache.load(controller_kernel.warm_call())  # 0: the first run loaded it
 simulate(scenario)
 second, second_cpu = time.perf_counter(), time.process_time()
-hits = sum(sum(k.stats.cache_hits.values()) for k in kernels.HOT)
-misses = sum(sum(k.stats.cache_misses.values()) for k in kernels.HOT)
+hits = sum(sum(k.stats.cache_hits.values()) for k in kernel_cache.HOT)
+misses = sum(sum(k.stats.cache_misses.values()) for k in kernel_cache.HOT)
 print(json.dumps({"import": imported - start, "first": first - imported, "second": second - first,
                   "cpu": [imported_cpu - start_cpu, first_cpu - imported_cpu, second_cpu - first_cpu], "hits": hits, "misses": misses, "loaded_after": loaded}))
 """

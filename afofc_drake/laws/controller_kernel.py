@@ -1,15 +1,24 @@
 """The fuzzy controller's whole evaluation as one compiled call: the basis, Theta's projected law, the robust term and
 theta_s's law, and the torque's assembly tau = K clip(b tau_d + tau_s, -S, S) (``diagrams.controllers.fuzzy``).
 
-``controller_pass`` computes what ``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, by
-calling them, and then what the unfused loop's C++ blocks compute (``fuzzy_budget``, ``torque_sum``, ``saturation``,
+``controller_pass`` computes what ``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, with
+their parts inlined (one compiled function, which numba compiles several times faster than a chain of kernels), and
+then what the unfused loop's C++ blocks compute (``fuzzy_budget``, ``torque_sum``, ``saturation``,
 ``joint_scale``), in their order: tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and
 tests/integration/test_fused_controller.py the loops."""
 
 import numpy as np
 from numba import njit
 
-from afofc_drake.laws.kernels import ADDITIVE, GRID, PER_JOINT, _law_into, _per_joint_rows, _tree_product, normalised_memberships
+from afofc_drake.laws.kernels import (
+    ADDITIVE,
+    GRID,
+    PER_JOINT,
+    _law_into,
+    _per_joint_rows,
+    _tree_product,
+    normalised_memberships,
+)
 from afofc_drake.laws.robust_kernels import _robust_into
 
 
@@ -37,10 +46,9 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
         for i in range(n):
             out[i] = 0.0
     for k in range(n):
-        # min(max(v, -S), S) as numba computes it: max(a, b) is b if b > a else a, min(a, b) b if b < a else a
         v = budget[k] * out[n + k] + out[2 * n + k]
-        v = -limit[k] if -limit[k] > v else v
-        v = limit[k] if limit[k] < v else v
+        v = max(v, -limit[k])
+        v = min(v, limit[k])
         if scaled:
             for i in range(n):
                 out[i] += scale[i, k] * v

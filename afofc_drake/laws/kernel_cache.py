@@ -2,6 +2,11 @@
 ``NUMBA_CACHE_DIR``), loaded only where a block calls them, or compiled there once after an install, which the
 terminal is told with its duration.
 
+A cached kernel is loaded as numba's dispatcher loads it on a cache hit, less the set-up of numba's whole compiler
+target that numba's cache makes first (every typing and lowering registry, about 0.3 s of imports in a fresh process:
+what compiling needs, not machine code read from disk, which needs numba's runtime alone). Only a miss sets the
+target up, to compile.
+
 A block loads its kernel when it is built (``load``, with arguments of the types it passes), so that a loop's first
 evaluation finds it ready; ``warm_kernels`` loads every kernel the systems call, for a process that ticks a
 controller in real time. Every caller passes the same types (float64 arrays, int64 index arrays, a bool mask,
@@ -11,6 +16,7 @@ Python ints and floats, a bool), so each kernel has one signature whatever the a
 import sys
 import time
 
+import numba
 import numpy as np
 
 from afofc_drake.laws import controller_kernel, kernels
@@ -45,6 +51,31 @@ def _start_numba() -> None:
             del sys.modules["scipy.linalg"]
 
 
+def _load_cached(kernel, args) -> bool:
+    """Add ``kernel``'s machine code for the types of ``args`` from numba's cache, as ``Dispatcher.compile`` does on a
+    cache hit (numba 0.68), without its ``target_context.refresh()``: the code needs only numba's runtime (NRT,
+    initialised here; without it the first allocation crashes). False on a miss, or where this numba's internals
+    differ from those (the caller then goes numba's documented way: a call, which loads or compiles)."""
+    if not numba.__version__.startswith(_FAST_LOAD_NUMBA):
+        return False
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.runtime import rtsys
+
+    signature = tuple(numba.typeof(a) for a in args)
+    with global_compiler_lock:
+        rtsys.initialize(kernel.targetctx)
+        compiled = kernel._cache._load_overload(signature, kernel.targetctx)
+        if compiled is None or compiled.objectmode:
+            return False
+        kernel._cache_hits[signature] += 1
+        kernel.targetctx.insert_user_function(compiled.entry_point, compiled.fndesc, [compiled.library])
+        kernel.add_overload(compiled)
+    return True
+
+
+_FAST_LOAD_NUMBA = "0.68."  # the numba whose dispatcher ``_load_cached`` follows (elsewhere: numba's own load)
+
+
 def fuzzy_call() -> tuple:
     """(``fuzzy_pass``, arguments of the types ``FuzzyLaw`` passes)."""
     x, f, i = np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.int64)
@@ -63,21 +94,22 @@ def every_call() -> tuple:
 
 
 def load(*calls) -> float:
-    """Load kernels from numba's cache, or compile them (the first time after an install, or after the kernels
-    change) and say so on stderr with the duration: each of ``calls`` is (kernel, arguments of the types its system
-    passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
+    """Load kernels from numba's cache (``_load_cached``), or compile them (the first time after an install, or after
+    the kernels change) and say so on stderr with the duration: each of ``calls`` is (kernel, arguments of the types
+    its system passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
     process; returns the seconds it took (0 once loaded)."""
     global _started
     todo = [(kernel, args) for kernel, args in (calls or every_call()) if kernel not in _loaded]
     if not todo:
         return 0.0
     start = time.perf_counter()
-    if not _started:
+    missing = [kernel for kernel, args in todo if not _load_cached(kernel, args)]
+    if missing and not _started:
         _start_numba()
         _started = True
     misses = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo)
     for kernel, args in todo:
-        kernel(*args)
+        kernel(*args)  # a loaded kernel runs at once; a missing one is loaded or compiled by numba here
         _loaded.add(kernel)
     seconds = time.perf_counter() - start
     compiled = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo) - misses

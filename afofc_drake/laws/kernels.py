@@ -32,13 +32,13 @@ def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
     ``FuzzyBasis.normalised_memberships``; an input whose memberships all underflow is normalised in the
     log domain. There numba's ``np.logaddexp(0, z)`` is written out as it computes it (``npy_logaddexp``:
     0 + log1p(exp(z)) for z < 0, z + log1p(exp(-z)) for z > 0, log 2 at 0): the ufunc costs seconds of compile;
-    likewise math.exp for np.exp (the same LLVM intrinsic, without the ufunc's typing) and min/max as numba computes
-    them (min(a, b) is b if b < a else a, max(a, b) b if b > a else a)."""
+    likewise math.exp for np.exp on a float (numba lowers both to the same LLVM intrinsic, without the ufunc's
+    typing)."""
     m = c.size
     mu = np.empty(m)
     for k in range(m):
         z = (x[input_of[k]] - c[k]) * inv_w[k]
-        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(_SIG_CLIP if _SIG_CLIP < z else z))
+        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(min(z, _SIG_CLIP)))
     for i in range(bounds.size - 1):
         a, b = bounds[i], bounds[i + 1]
         total = 0.0
@@ -62,7 +62,7 @@ def normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds):
                 mu[k] = -(z + math.log1p(math.exp(-z)))
             else:
                 mu[k] = z  # nan
-            top = mu[k] if mu[k] > top else top
+            top = max(top, mu[k])
         total = 0.0
         for k in range(a, b):
             mu[k] = math.exp(mu[k] - top)
@@ -179,7 +179,7 @@ def _tree_product(mu, bounds):
     sizes = np.empty(count, np.int64)
     for i in range(count):
         sizes[i] = bounds[i + 1] - bounds[i]
-    buf = mu.copy()
+    buf = mu  # not written: each level writes a new buffer
     while count > 1:
         pairs = count // 2
         merged = (count + 1) // 2
@@ -222,20 +222,9 @@ def _per_joint_rows(mu, bounds, num_joints, shared):
 
 
 @njit(inline="always")
-def _basis_flat(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
-    """xi flat as the hot path uses it: (R,) shared by every joint for the full grid (``GRID``) and the additive
-    basis (``ADDITIVE``), (n R) one row of R a joint (``PER_JOINT``)."""
-    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
-    if layout == GRID:
-        return _tree_product(mu, bounds)
-    return _per_joint_rows(mu, bounds, num_joints, layout == ADDITIVE)
-
-
-@njit(inline="always")
 def _law_into(out, tau_at, rates_at, theta, s, gamma, xi, shared, lo, hi, delta, h):
     """``_fuzzy_pass`` on a flat xi (one row of R shared, or n rows), into ``out``: tau_d (n) at ``tau_at``, Theta'
-    (h = 0) or Theta_next (h > 0) (R n) at ``rates_at``. min/max are written out as numba computes them (max(a, b)
-    is b if b > a else a)."""
+    (h = 0) or Theta_next (h > 0) (R n) at ``rates_at``."""
     n = s.size
     rules = xi.size if shared else xi.size // n
     for j in range(n):
@@ -254,34 +243,34 @@ def _law_into(out, tau_at, rates_at, theta, s, gamma, xi, shared, lo, hi, delta,
             if h != 0.0:
                 raw = t + h * raw
                 floor, ceiling = lo - delta, hi + delta
-                raw = floor if floor > raw else raw
-                raw = ceiling if ceiling < raw else raw
+                raw = max(raw, floor)
+                raw = min(raw, ceiling)
             out[rates_at + k] = raw
         out[tau_at + j] = total
 
 
-@njit(inline="always")
-def _fuzzy_into(out, tau_at, rates_at, x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma,
-                lo, hi, delta, h):
-    """The basis at x, then the law, into ``out`` (``_law_into``)."""
-    xi = _basis_flat(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
-    _law_into(out, tau_at, rates_at, theta, s, gamma, xi, layout != PER_JOINT, lo, hi, delta, h)
-
-
 @njit(cache=True)
 def basis_rows(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints):
-    """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid and the additive basis, (n, R) per joint."""
-    xi = _basis_flat(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints)
-    return xi.reshape(num_joints if layout == PER_JOINT else 1, -1)
+    """xi as ``fuzzy_pass`` uses it: (1, R) for the full grid (``GRID``) and the additive basis (``ADDITIVE``), shared
+    by every joint; (n, R) per joint (``PER_JOINT``)."""
+    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    if layout == GRID:
+        return _tree_product(mu, bounds).reshape(1, -1)
+    return _per_joint_rows(mu, bounds, num_joints, layout == ADDITIVE).reshape(num_joints if layout == PER_JOINT else 1,
+                                                                             -1)
 
 
 @njit(cache=True)
 def fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma, lo, hi, delta, h):
     """(tau_d (n), Theta' (h = 0) or Theta_next (h > 0) (R n)) at xi = ``basis_rows(x)``: the basis and the law in one
     call from Python, for every layout (one signature whatever the arm or the rule base)."""
+    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    if layout == GRID:
+        xi = _tree_product(mu, bounds)
+    else:
+        xi = _per_joint_rows(mu, bounds, num_joints, layout == ADDITIVE)
     out = np.empty(s.size + theta.size)
-    _fuzzy_into(out, 0, s.size, x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints, theta, s, gamma, lo, hi,
-                delta, h)
+    _law_into(out, 0, s.size, theta, s, gamma, xi, layout != PER_JOINT, lo, hi, delta, h)
     return out
 
 

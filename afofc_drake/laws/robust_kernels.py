@@ -17,7 +17,7 @@ from numba import njit
 def _robust_into(out, tau_at, rate_at, theta_s, s, eps0, gamma, lo, hi, delta, h):
     """Into ``out``: tau_s = theta_s tanh(s / eps0) (n) at ``tau_at``, theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0))
     (h = 0), or the sampled step clip(theta_s + h theta_s', lo - delta, hi + delta) (h > 0 [s]), at ``rate_at``.
-    math.tanh is the function np.tanh calls on a float; min/max are written out as numba computes them."""
+    math.tanh: the function numba's np.tanh calls on a float, without the ufunc's typing."""
     drive = 0.0
     for j in range(s.size):
         t = math.tanh(s[j] / eps0)
@@ -31,8 +31,8 @@ def _robust_into(out, tau_at, rate_at, theta_s, s, eps0, gamma, lo, hi, delta, h
     if h != 0.0:
         raw = theta_s + h * raw
         floor, ceiling = lo - delta, hi + delta
-        raw = floor if floor > raw else raw
-        raw = ceiling if ceiling < raw else raw
+        raw = max(raw, floor)
+        raw = min(raw, ceiling)
     out[rate_at] = raw
 
 
