@@ -30,6 +30,12 @@ KERNELS = HOT + (kernels.basis_rows, kernels.normalised_memberships, kernels.gri
                  kernels.fuzzy_rates, kernels.fuzzy_tick, kernels.grid_fuzzy_pass, kernels.per_joint_fuzzy_pass)
 _loaded: set = set()  # the kernels loaded in this process
 _started = False
+_spent = 0.0  # [s] in ``load`` in this process
+
+
+def seconds_spent() -> float:
+    """The seconds this process spent in ``load``, loading kernels from the cache or compiling them."""
+    return _spent
 
 
 def _start_numba() -> None:
@@ -98,7 +104,7 @@ def load(*calls) -> float:
     the kernels change) and say so on stderr with the duration: each of ``calls`` is (kernel, arguments of the types
     its system passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
     process; returns the seconds it took (0 once loaded)."""
-    global _started
+    global _started, _spent
     todo = [(kernel, args) for kernel, args in (calls or every_call()) if kernel not in _loaded]
     if not todo:
         return 0.0
@@ -112,6 +118,7 @@ def load(*calls) -> float:
         kernel(*args)  # a loaded kernel runs at once; a missing one is loaded or compiled by numba here
         _loaded.add(kernel)
     seconds = time.perf_counter() - start
+    _spent += seconds
     compiled = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo) - misses
     if compiled:
         print(f"afofc: compiled the controller kernels ({compiled} of {len(todo)} not in numba's cache) in "
