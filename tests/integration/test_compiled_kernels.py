@@ -35,12 +35,13 @@ from afofc_drake.simulation import simulate
 simulate(load_scenario("paper-output-feedback", ["duration=0.05", "steady_start=0.01"]))
 used = [kernel for kernel in kernel_cache.HOT if kernel.signatures]
 hits = sum(sum(k.stats.cache_hits.values()) for k in used)
-print(len(used), hits, "scipy.linalg" in sys.modules, kernel_cache.warm_kernels() > 0)
+registries = "numba.np.polynomial.polynomial_core" in sys.modules  # one of numba's target set-up's imports
+print(len(used), hits, "scipy.linalg" in sys.modules, registries, kernel_cache.warm_kernels() > 0)
 """
 
 
 @pytest.mark.slow
-def test_a_fresh_install_compiles_once_and_says_so_and_a_later_process_loads_without_scipy(tmp_path):
+def test_a_fresh_install_compiles_once_and_says_so_and_a_later_process_loads_without_numbas_set_up(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
     runs = [subprocess.run([sys.executable, "-c", CHILD], env=env, cwd=tmp_path, capture_output=True, text=True,
                            check=True) for _ in range(2)]
@@ -49,8 +50,9 @@ def test_a_fresh_install_compiles_once_and_says_so_and_a_later_process_loads_wit
     assert len(said[0]) == 2 and "(1 of 1 not in numba's cache) in " in said[0][0], said
     assert all(line.endswith("later processes load them") for line in said[0]), said
     assert said[1] == [], said[1]
-    used, hits, scipy_linalg, warmed = runs[1].stdout.split()
+    used, hits, scipy_linalg, registries, warmed = runs[1].stdout.split()
     assert int(used) == 1, runs[1].stdout  # the fused loop loads only its one kernel (kernels load where used)
     assert int(hits) == 1, runs[1].stdout  # ... from the cache
     assert scipy_linalg == "False"  # numba's target set up without its BLAS check's import
+    assert registries == "False"  # ... and not set up at all to load a cached kernel (kernel_cache._load_cached)
     assert warmed == "True"  # warm_kernels then loads the others, which this loop had not needed

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from numba import njit
 from pydrake.systems.primitives import MatrixGain
 
 from afofc_drake.laws import controller_kernel, kernel_cache, kernels, robust_kernels
@@ -43,3 +44,21 @@ def test_the_fused_pass_is_the_two_laws_then_budget_sum_saturation_and_scale(rul
         tau = _matrix_gain(K, u) if scaled else u
         expected = np.concatenate([tau, fuzzy[:n], robust[:n], fuzzy[n:], robust[n:]])
         np.testing.assert_array_equal(fused, expected)
+
+
+def test_a_kernel_loaded_from_the_cache_without_numbas_set_up_is_the_compiled_one():
+    """``kernel_cache._load_cached`` into a new dispatcher of ``controller_pass`` (the same function, so the same cache
+    entry): found for the types the systems pass and equal to the last bit; a miss for types never compiled."""
+    kernel_cache.load()  # in the cache now, loaded or compiled
+    kernel, args = controller_kernel.warm_call()
+    fresh = njit(cache=True)(kernel.py_func)
+    assert kernel_cache._load_cached(fresh, args)
+    assert sum(fresh.stats.cache_hits.values()) == 1 and len(fresh.signatures) == 1
+    basis = make_rule_base("per_joint", 3, np.zeros(3))
+    x, theta, s = RNG.uniform(-3, 3, 6), RNG.uniform(-11, 11, 75), RNG.normal(0, 2, 3)
+    call = (x, *kernels.CompiledBasis(basis).arguments, theta, s, np.full(3, 500.0), -10.0, 10.0, 0.1, 0.001,
+            np.array([2.0]), 0.01, 500.0, -10.0, 10.0, 0.1, np.full(3, 1.5), np.full(3, 5.0), np.eye(3), True)
+    np.testing.assert_array_equal(fresh(*call), kernel(*call))
+    assert len(fresh.signatures) == 1  # the call ran the loaded code: nothing compiled
+    other = njit(cache=True)(kernel.py_func)
+    assert not kernel_cache._load_cached(other, tuple(np.float32(a) if isinstance(a, float) else a for a in args))
