@@ -1,25 +1,26 @@
 """The fuzzy controller's whole evaluation as one compiled call: the basis, Theta's projected law, the robust term and
 theta_s's law, and the torque's assembly tau = K clip(b tau_d + tau_s, -S, S) (``diagrams.controllers.fuzzy``).
 
-``controller_pass`` computes what ``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, with
-their parts inlined (one compiled function, which numba compiles several times faster than a chain of kernels), and
-then what the unfused loop's C++ blocks compute (``fuzzy_budget``, ``torque_sum``, ``saturation``,
-``joint_scale``), in their order: tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and
-tests/integration/test_fused_controller.py the loops."""
+``controller_pass`` computes what ``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, and
+then what the unfused loop's C++ blocks compute (``fuzzy_budget``, ``torque_sum``, ``saturation``, ``joint_scale``),
+in their order: tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and
+tests/integration/test_fused_controller.py the loops.
+
+It is written out in one function, each part the code of the kernel part it repeats (``normalised_memberships``,
+``_tree_product``, ``_per_joint_rows``, ``_law_into``, ``_robust_into``), rather than calling them: with an empty
+cache numba compiled it in 2.9 to 3.3 s CPU here, against 3.7 to 3.9 s with those parts inlined by numba
+(``inline="always"``, whose IR copies cost the difference) and about 6 s as a chain of kernels (measured in one run
+each, alternated, on a loaded 2-core machine). A change to one of those parts is a change here too; the tests
+above fail until both agree.
+"""
+
+import math
 
 import numpy as np
 from numba import njit
 
-from afofc_drake.laws.kernels import (
-    ADDITIVE,
-    GRID,
-    PER_JOINT,
-    _law_into,
-    _per_joint_rows,
-    _tree_product,
-    normalised_memberships,
-)
-from afofc_drake.laws.robust_kernels import _robust_into
+from afofc_drake.laws.fuzzy import _TINY
+from afofc_drake.laws.kernels import _LOG2, _SIG_CLIP, ADDITIVE, GRID, PER_JOINT
 
 
 @njit(cache=True)
@@ -28,32 +29,132 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
     """(tau (n), tau_d (n), tau_s (n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)) concatenated.
 
     tau_d and Theta's part are ``fuzzy_pass``'s (basis ``input_of`` ... ``num_joints``, law ``theta`` ... ``h``),
-    tau_s and theta_s's part ``robust_pass``'s (``theta_s`` (1), ``eps0`` ... ``delta_s``, the same s and h), both
-    written in place (their code is inlined here: one compiled function), and tau [N m] = K u with
-    u = min(max(b tau_d + tau_s, -S), S), ``budget`` b (n), ``limit`` S (n) and ``scale`` K (n x n), applied where
-    ``scaled`` (K = I otherwise); K u is summed column after column, as a MatrixGain sums it."""
+    tau_s and theta_s's part ``robust_pass``'s (``theta_s`` (1), ``eps0`` ... ``delta_s``, the same s and h), and
+    tau [N m] = K u with u = min(max(b tau_d + tau_s, -S), S), ``budget`` b (n), ``limit`` S (n) and ``scale`` K
+    (n x n), applied where ``scaled`` (K = I otherwise); K u is summed column after column, as a MatrixGain sums it."""
     n = s.size
     rates = theta.size
     out = np.empty(3 * n + rates + 1)
-    mu = normalised_memberships(x, input_of, c, inv_w, is_gauss, bounds)
+    # normalised_memberships: mu, input by input, in the log domain where every set of an input underflows
+    m = c.size
+    mu = np.empty(m)
+    for k in range(m):
+        z = (x[input_of[k]] - c[k]) * inv_w[k]
+        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(min(z, _SIG_CLIP)))
+    for i in range(bounds.size - 1):
+        a, b = bounds[i], bounds[i + 1]
+        total = 0.0
+        for k in range(a, b):
+            total += mu[k]
+        if total > _TINY:
+            for k in range(a, b):
+                mu[k] /= total
+            continue
+        top = -math.inf
+        for k in range(a, b):
+            z = (x[input_of[k]] - c[k]) * inv_w[k]
+            if is_gauss[k]:
+                mu[k] = -z * z
+            elif z == 0.0:
+                mu[k] = -_LOG2
+            elif z < 0.0:
+                mu[k] = -(0.0 + math.log1p(math.exp(z)))
+            elif z > 0.0:
+                mu[k] = -(z + math.log1p(math.exp(-z)))
+            else:
+                mu[k] = z  # nan
+            top = max(top, mu[k])
+        total = 0.0
+        for k in range(a, b):
+            mu[k] = math.exp(mu[k] - top)
+            total += mu[k]
+        for k in range(a, b):
+            mu[k] /= total
     if layout == GRID:
-        xi = _tree_product(mu, bounds)
+        # _tree_product: the full grid's xi, factors paired level by level, an odd last one carried
+        count = bounds.size - 1
+        sizes = np.empty(count, np.int64)
+        for i in range(count):
+            sizes[i] = bounds[i + 1] - bounds[i]
+        xi = mu
+        while count > 1:
+            pairs = count // 2
+            merged = (count + 1) // 2
+            size = 0
+            for p in range(merged):
+                size += sizes[2 * p] * sizes[2 * p + 1] if p < pairs else sizes[count - 1]
+            level = np.empty(size)
+            src = 0
+            dst = 0
+            for p in range(pairs):
+                na, nb = sizes[2 * p], sizes[2 * p + 1]
+                for i in range(na):
+                    for k in range(nb):
+                        level[dst + i * nb + k] = xi[src + i] * xi[src + na + k]
+                src += na + nb
+                dst += na * nb
+                sizes[p] = na * nb
+            if count % 2:
+                for i in range(sizes[count - 1]):
+                    level[dst + i] = xi[src + i]
+                sizes[pairs] = sizes[count - 1]
+            xi, count = level, merged
     else:
-        xi = _per_joint_rows(mu, bounds, num_joints, layout == ADDITIVE)
-    _law_into(out, n, 3 * n, theta, s, gamma, xi, layout != PER_JOINT, lo, hi, delta, h)
-    _robust_into(out, 2 * n, 3 * n + rates, theta_s[0], s, eps0, gamma_s, lo_s, hi_s, delta_s, h)
+        # _per_joint_rows: row j joint j's position sets times its velocity sets (divided by n: additive, shared)
+        width = bounds[1] - bounds[0]
+        xi = np.empty(num_joints * width * width)
+        for j in range(num_joints):
+            position, velocity = bounds[j], bounds[num_joints + j]
+            for a in range(width):
+                for b in range(width):
+                    product = mu[position + a] * mu[velocity + b]
+                    xi[(j * width + a) * width + b] = product / num_joints if layout == ADDITIVE else product
+    # _law_into: tau_d at n, Theta' or Theta_next at 3 n
+    shared = layout != PER_JOINT
+    rules = xi.size if shared else xi.size // n
+    for j in range(n):
+        row = 0 if shared else j * rules
+        gain = gamma[j] * s[j]
+        total = 0.0
+        for r in range(rules):
+            k = j * rules + r
+            t = theta[k]
+            total += t * xi[row + r]
+            raw = gain * xi[row + r]
+            if t > hi and raw > 0.0:
+                raw *= 1.0 + (hi - t) / delta
+            elif t < lo and raw < 0.0:
+                raw *= 1.0 + (t - lo) / delta
+            if h != 0.0:
+                raw = min(max(t + h * raw, lo - delta), hi + delta)
+            out[3 * n + k] = raw
+        out[n + j] = total
+    # _robust_into: tau_s at 2 n, theta_s' or theta_s_next last
+    t_s = theta_s[0]
+    drive = 0.0
+    for j in range(n):
+        t = math.tanh(s[j] / eps0)
+        out[2 * n + j] = t_s * t
+        drive += s[j] * t
+    raw = gamma_s * drive
+    if t_s > hi_s and raw > 0.0:
+        raw *= 1.0 + (hi_s - t_s) / delta_s
+    elif t_s < lo_s and raw < 0.0:
+        raw *= 1.0 + (t_s - lo_s) / delta_s
+    if h != 0.0:
+        raw = min(max(t_s + h * raw, lo_s - delta_s), hi_s + delta_s)
+    out[3 * n + rates] = raw
+    # the assembly: u = clip(b tau_d + tau_s, -S, S), tau = K u (or u)
     if scaled:
         for i in range(n):
             out[i] = 0.0
     for k in range(n):
-        v = budget[k] * out[n + k] + out[2 * n + k]
-        v = max(v, -limit[k])
-        v = min(v, limit[k])
+        u = min(max(budget[k] * out[n + k] + out[2 * n + k], -limit[k]), limit[k])
         if scaled:
             for i in range(n):
-                out[i] += scale[i, k] * v
+                out[i] += scale[i, k] * u
         else:
-            out[k] = v
+            out[k] = u
     return out
 
 

@@ -161,12 +161,13 @@ def per_joint_fuzzy_pass(x, input_of, c, inv_w, is_gauss, bounds, num_joints, ad
 
 
 # The kernels the systems call, and what they are made of. numba's compile time (with an empty cache) goes to each
-# njit function's own module, CPython wrapper and LLVM pass, to each construct's generated code (an array's
-# allocation, a reshape, a 2-D index) and grows fast with lists and tuples between kernels (a robust pass through a
-# tuple-returning kernel took 8 to 11 s): so the hot path is written in flat buffers, its parts write into the
-# caller's output at given offsets, and they are inlined into the one kernel a system calls (``inline="always"``),
-# not compiled as kernels of their own. They compute what the previous formulation above computes, operation for
-# operation (tests/unit/laws/test_kernels.py holds them equal to the last bit).
+# njit function's own module, CPython wrapper and LLVM passes (a caller's module links and optimises its callees'
+# again), to each construct's generated code (an array's allocation, a reshape, a 2-D index, a ufunc's typing) and
+# grows fast with lists and tuples between kernels (a robust pass through a tuple-returning kernel took 8 to 11 s):
+# so the hot path is written in flat buffers, its parts write into the caller's output at given offsets and are
+# inlined (``inline="always"``) into ``fuzzy_pass`` and ``robust_kernels.robust_pass``, and ``controller_kernel``
+# writes the same code out in one function. They compute what the previous formulation above computes, operation
+# for operation (tests/unit/laws/test_kernels.py holds them equal to the last bit).
 
 GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # ``fuzzy_pass``'s layouts of xi
 
@@ -241,10 +242,7 @@ def _law_into(out, tau_at, rates_at, theta, s, gamma, xi, shared, lo, hi, delta,
             elif t < lo and raw < 0.0:
                 raw *= 1.0 + (t - lo) / delta
             if h != 0.0:
-                raw = t + h * raw
-                floor, ceiling = lo - delta, hi + delta
-                raw = max(raw, floor)
-                raw = min(raw, ceiling)
+                raw = min(max(t + h * raw, lo - delta), hi + delta)
             out[rates_at + k] = raw
         out[tau_at + j] = total
 

@@ -2,9 +2,9 @@
 
 ``robust_pass``, the kernel the unfused ``RobustLaw`` calls, computes what ``laws.robust.robust_torque`` and
 ``laws.adaptation.project_scalar`` / ``projected_step_scalar`` compute (tests/unit/laws/test_kernels.py holds it to
-them to 1e-12), in one flat loop (``_robust_into``, which the fused ``controller_kernel.controller_pass`` inlines
-too): numba's compile time grows fast with tuples between kernels (a pass through a tuple-returning robust kernel
-took 8 to 11 s to compile with an empty cache, the flat one under 1 s).
+them to 1e-12), in one flat loop (``_robust_into``, which ``controller_kernel.controller_pass`` writes out too):
+numba's compile time grows fast with tuples between kernels (a pass through a tuple-returning robust kernel took 8 to
+11 s to compile with an empty cache, the flat one under 1 s).
 """
 
 import math
@@ -29,10 +29,7 @@ def _robust_into(out, tau_at, rate_at, theta_s, s, eps0, gamma, lo, hi, delta, h
     elif theta_s < lo and raw < 0.0:
         raw *= 1.0 + (theta_s - lo) / delta
     if h != 0.0:
-        raw = theta_s + h * raw
-        floor, ceiling = lo - delta, hi + delta
-        raw = max(raw, floor)
-        raw = min(raw, ceiling)
+        raw = min(max(theta_s + h * raw, lo - delta), hi + delta)
     out[rate_at] = raw
 
 

@@ -1,4 +1,5 @@
-"""The fused kernel against the two it calls and the unfused loop's C++ blocks, to the last bit, at random inputs."""
+"""The fused kernel against the two kernels whose code it repeats and the unfused loop's C++ blocks, to the last bit, at
+random inputs (six inputs on the full grid: an odd factor carried in the pairing)."""
 
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ def _matrix_gain(K, u):
     return gain.get_output_port().Eval(context)
 
 
-@pytest.mark.parametrize("rule_base,n", [("full", 2), ("per_joint", 6), ("additive", 3)])
+@pytest.mark.parametrize("rule_base,n", [("full", 2), ("full", 3), ("per_joint", 6), ("additive", 3)])
 @pytest.mark.parametrize("h", [0.0, 0.001])
 @pytest.mark.parametrize("scaled", [False, True])
 def test_the_fused_pass_is_the_two_laws_then_budget_sum_saturation_and_scale(rule_base, n, h, scaled):
