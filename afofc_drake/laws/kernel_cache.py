@@ -39,9 +39,10 @@ def seconds_spent() -> float:
 
 
 def _start_numba() -> None:
-    """Set up numba's compiler target (once a process, about 0.3 s) without importing scipy.
+    """Set up numba's compiler target (once a process, about 0.3 s; only to compile) without importing scipy.
 
-    numba's CPU target, set up at its first compile or cache load, imports scipy.linalg only to decide whether
+    numba's CPU target, set up at its first compile (and by numba's own cache load, which ``_load_cached`` skips),
+    imports scipy.linalg only to decide whether
     ``np.convolve``/``np.correlate`` may use BLAS (``numba.np.arraymath._HAVE_BLAS``); that import took 0.6 to
     0.7 s of a fresh process's first run here, and no kernel uses those. numba's linear algebra still finds
     scipy where it is used (``numba.np.linalg.ensure_blas`` imports it when such a kernel compiles)."""
@@ -62,7 +63,8 @@ def _load_cached(kernel, args) -> bool:
     cache hit (numba 0.68), without its ``target_context.refresh()``: the code needs only numba's runtime (NRT,
     initialised here; without it the first allocation crashes). False on a miss, or where this numba's internals
     differ from those (the caller then goes numba's documented way: a call, which loads or compiles)."""
-    if not numba.__version__.startswith(_FAST_LOAD_NUMBA):
+    cache = getattr(kernel, "_cache", None)  # a FunctionCache where cache=True; absent with NUMBA_DISABLE_JIT
+    if not numba.__version__.startswith(_FAST_LOAD_NUMBA) or not hasattr(cache, "_load_overload"):
         return False
     from numba.core.compiler_lock import global_compiler_lock
     from numba.core.runtime import rtsys
@@ -70,7 +72,7 @@ def _load_cached(kernel, args) -> bool:
     signature = tuple(numba.typeof(a) for a in args)
     with global_compiler_lock:
         rtsys.initialize(kernel.targetctx)
-        compiled = kernel._cache._load_overload(signature, kernel.targetctx)
+        compiled = cache._load_overload(signature, kernel.targetctx)
         if compiled is None or compiled.objectmode:
             return False
         kernel._cache_hits[signature] += 1
