@@ -10,8 +10,10 @@ It is written out in one function, each part the code of the kernel part it repe
 ``_tree_product``, ``_per_joint_rows``, ``_law_into``, ``_robust_into``), rather than calling them: with an empty
 cache numba compiled it in 2.9 to 3.3 s CPU here, against 3.7 to 3.9 s with those parts inlined by numba
 (``inline="always"``, whose IR copies cost the difference) and about 6 s as a chain of kernels (measured in one run
-each, alternated, on a loaded 2-core machine). A change to one of those parts is a change here too; the tests
-above fail until both agree.
+each, alternated, on a loaded 2-core machine). min and max are written out as numba computes them (max(a, b) is
+b if b > a else a, min(a, b) b if b < a else a: the same numbers), which spares compiling their two overloads (about
+0.04 s each in a fresh process). A change to one of those parts is a change here too; the tests above fail until
+both agree.
 """
 
 import math
@@ -40,7 +42,8 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
     mu = np.empty(m)
     for k in range(m):
         z = (x[input_of[k]] - c[k]) * inv_w[k]
-        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(min(z, _SIG_CLIP)))
+        clipped = _SIG_CLIP if _SIG_CLIP < z else z  # noqa: FURB136 (min(z, _SIG_CLIP))
+        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(clipped))
     for i in range(bounds.size - 1):
         a, b = bounds[i], bounds[i + 1]
         total = 0.0
@@ -63,7 +66,7 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
                 mu[k] = -(z + math.log1p(math.exp(-z)))
             else:
                 mu[k] = z  # nan
-            top = max(top, mu[k])
+            top = mu[k] if mu[k] > top else top  # noqa: FURB136 (max(top, mu[k]))
         total = 0.0
         for k in range(a, b):
             mu[k] = math.exp(mu[k] - top)
@@ -71,9 +74,10 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
         for k in range(a, b):
             mu[k] /= total
     if layout == GRID:
-        # _tree_product: the full grid's xi, factors paired level by level, an odd last one carried
+        # _tree_product: the full grid's xi, factors paired level by level, an odd last one carried (the factors'
+        # sizes in a copy of bounds: an int64 buffer without compiling np.empty for int64 too)
         count = bounds.size - 1
-        sizes = np.empty(count, np.int64)
+        sizes = bounds.copy()
         for i in range(count):
             sizes[i] = bounds[i + 1] - bounds[i]
         xi = mu
@@ -126,7 +130,9 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
             elif t < lo and raw < 0.0:
                 raw *= 1.0 + (t - lo) / delta
             if h != 0.0:
-                raw = min(max(t + h * raw, lo - delta), hi + delta)
+                raw, floor, ceiling = t + h * raw, lo - delta, hi + delta
+                raw = floor if floor > raw else raw  # noqa: FURB136 (max(raw, floor))
+                raw = ceiling if ceiling < raw else raw  # noqa: FURB136 (min(raw, ceiling))
             out[3 * n + k] = raw
         out[n + j] = total
     # _robust_into: tau_s at 2 n, theta_s' or theta_s_next last
@@ -142,14 +148,18 @@ def controller_pass(x, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
     elif t_s < lo_s and raw < 0.0:
         raw *= 1.0 + (t_s - lo_s) / delta_s
     if h != 0.0:
-        raw = min(max(t_s + h * raw, lo_s - delta_s), hi_s + delta_s)
+        raw, floor, ceiling = t_s + h * raw, lo_s - delta_s, hi_s + delta_s
+        raw = floor if floor > raw else raw  # noqa: FURB136
+        raw = ceiling if ceiling < raw else raw  # noqa: FURB136
     out[3 * n + rates] = raw
     # the assembly: u = clip(b tau_d + tau_s, -S, S), tau = K u (or u)
     if scaled:
         for i in range(n):
             out[i] = 0.0
     for k in range(n):
-        u = min(max(budget[k] * out[n + k] + out[2 * n + k], -limit[k]), limit[k])
+        u, floor, ceiling = budget[k] * out[n + k] + out[2 * n + k], -limit[k], limit[k]
+        u = floor if floor > u else u  # noqa: FURB136
+        u = ceiling if ceiling < u else u  # noqa: FURB136
         if scaled:
             for i in range(n):
                 out[i] += scale[i, k] * u
