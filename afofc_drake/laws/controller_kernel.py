@@ -11,8 +11,9 @@ the loops.
 It is written out in one function, each part the code of the kernel part it repeats (``normalised_memberships``,
 ``_tree_product``, ``_per_joint_rows``, ``_law_into``, ``_robust_into``), rather than calling them: with an empty
 cache numba compiled it in 2.9 to 3.3 s CPU here, against 3.7 to 3.9 s with those parts inlined by numba
-(``inline="always"``, whose IR copies cost the difference) and about 6 s as a chain of kernels (measured in one run
-each, alternated, on a loaded 2-core machine). min and max are written out as numba computes them (max(a, b) is
+(``inline="always"``, whose IR copies cost the difference) and 6.3 to 6.5 s as the chain of kernels it was (one run
+each, alternated, on a loaded 2-core machine; ``kernel_cache.load``'s whole compile, numba's target set-up included,
+went from 5.3 to 6.8 s to 2.4 to 3.7 s). min and max are written out as numba computes them (max(a, b) is
 b if b > a else a, min(a, b) b if b < a else a: the same numbers), which spares compiling their two overloads (about
 0.04 s each in a fresh process). A change to one of those parts is a change here too; the tests above fail until
 both agree.
