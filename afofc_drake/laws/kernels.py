@@ -8,8 +8,8 @@ random inputs, far outside every set included. The kernels exist because a deriv
 loop calls each block's law once: a dozen small numpy calls cost about 1 us each, a compiled loop over the
 same few hundred numbers a fraction of that.
 
-The systems call ``fuzzy_pass`` (and ``controller_kernel.controller_pass`` calls what it calls); the others are the
-previous formulation, which tests hold it to, bit for bit. Theta is laid out as in ``AdaptiveFuzzyController``:
+The unfused ``FuzzyLaw`` calls ``fuzzy_pass`` (and ``controller_kernel.controller_pass`` repeats its code, written
+out); the others are the previous formulation, which tests hold it to, bit for bit. Theta is laid out as in ``AdaptiveFuzzyController``:
 joint j's R consequents at j R ... j R + R - 1.
 """
 
