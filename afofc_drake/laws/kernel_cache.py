@@ -2,6 +2,11 @@
 ``NUMBA_CACHE_DIR``), loaded only where a block calls them, or compiled there once after an install, which the
 terminal is told with its duration.
 
+A cached kernel is loaded as numba's dispatcher loads it on a cache hit, less the set-up of numba's whole compiler
+target that numba's cache makes first (every typing and lowering registry, about 0.3 s of imports in a fresh process:
+what compiling needs, not machine code read from disk, which needs numba's runtime alone). Only a miss sets the
+target up, to compile.
+
 A block loads its kernel when it is built (``load``, with arguments of the types it passes), so that a loop's first
 evaluation finds it ready; ``warm_kernels`` loads every kernel the systems call, for a process that ticks a
 controller in real time. Every caller passes the same types (float64 arrays, int64 index arrays, a bool mask,
@@ -11,6 +16,7 @@ Python ints and floats, a bool), so each kernel has one signature whatever the a
 import sys
 import time
 
+import numba
 import numpy as np
 
 from afofc_drake.laws import controller_kernel, kernels
@@ -24,12 +30,19 @@ KERNELS = HOT + (kernels.basis_rows, kernels.normalised_memberships, kernels.gri
                  kernels.fuzzy_rates, kernels.fuzzy_tick, kernels.grid_fuzzy_pass, kernels.per_joint_fuzzy_pass)
 _loaded: set = set()  # the kernels loaded in this process
 _started = False
+_spent = 0.0  # [s] in ``load`` in this process
+
+
+def seconds_spent() -> float:
+    """The seconds this process spent in ``load``, loading kernels from the cache or compiling them."""
+    return _spent
 
 
 def _start_numba() -> None:
-    """Set up numba's compiler target (once a process, about 0.3 s) without importing scipy.
+    """Set up numba's compiler target (once a process, about 0.3 s; only to compile) without importing scipy.
 
-    numba's CPU target, set up at its first compile or cache load, imports scipy.linalg only to decide whether
+    numba's CPU target, set up at its first compile (and by numba's own cache load, which ``_load_cached`` skips),
+    imports scipy.linalg only to decide whether
     ``np.convolve``/``np.correlate`` may use BLAS (``numba.np.arraymath._HAVE_BLAS``); that import took 0.6 to
     0.7 s of a fresh process's first run here, and no kernel uses those. numba's linear algebra still finds
     scipy where it is used (``numba.np.linalg.ensure_blas`` imports it when such a kernel compiles)."""
@@ -43,6 +56,32 @@ def _start_numba() -> None:
     finally:
         if hide:
             del sys.modules["scipy.linalg"]
+
+
+def _load_cached(kernel, args) -> bool:
+    """Add ``kernel``'s machine code for the types of ``args`` from numba's cache, as ``Dispatcher.compile`` does on a
+    cache hit (numba 0.68), without its ``target_context.refresh()``: the code needs only numba's runtime (NRT,
+    initialised here; without it the first allocation crashes). False on a miss, or where this numba's internals
+    differ from those (the caller then goes numba's documented way: a call, which loads or compiles)."""
+    cache = getattr(kernel, "_cache", None)  # a FunctionCache where cache=True; absent with NUMBA_DISABLE_JIT
+    if not numba.__version__.startswith(_FAST_LOAD_NUMBA) or not hasattr(cache, "_load_overload"):
+        return False
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.runtime import rtsys
+
+    signature = tuple(numba.typeof(a) for a in args)
+    with global_compiler_lock:
+        rtsys.initialize(kernel.targetctx)
+        compiled = cache._load_overload(signature, kernel.targetctx)
+        if compiled is None or compiled.objectmode:
+            return False
+        kernel._cache_hits[signature] += 1
+        kernel.targetctx.insert_user_function(compiled.entry_point, compiled.fndesc, [compiled.library])
+        kernel.add_overload(compiled)
+    return True
+
+
+_FAST_LOAD_NUMBA = "0.68."  # the numba whose dispatcher ``_load_cached`` follows (elsewhere: numba's own load)
 
 
 def fuzzy_call() -> tuple:
@@ -63,23 +102,25 @@ def every_call() -> tuple:
 
 
 def load(*calls) -> float:
-    """Load kernels from numba's cache, or compile them (the first time after an install, or after the kernels
-    change) and say so on stderr with the duration: each of ``calls`` is (kernel, arguments of the types its system
-    passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
+    """Load kernels from numba's cache (``_load_cached``), or compile them (the first time after an install, or after
+    the kernels change) and say so on stderr with the duration: each of ``calls`` is (kernel, arguments of the types
+    its system passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
     process; returns the seconds it took (0 once loaded)."""
-    global _started
+    global _started, _spent
     todo = [(kernel, args) for kernel, args in (calls or every_call()) if kernel not in _loaded]
     if not todo:
         return 0.0
     start = time.perf_counter()
-    if not _started:
+    missing = [kernel for kernel, args in todo if not _load_cached(kernel, args)]
+    if missing and not _started:
         _start_numba()
         _started = True
     misses = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo)
     for kernel, args in todo:
-        kernel(*args)
+        kernel(*args)  # a loaded kernel runs at once; a missing one is loaded or compiled by numba here
         _loaded.add(kernel)
     seconds = time.perf_counter() - start
+    _spent += seconds
     compiled = sum(sum(kernel.stats.cache_misses.values()) for kernel, _ in todo) - misses
     if compiled:
         print(f"afofc: compiled the controller kernels ({compiled} of {len(todo)} not in numba's cache) in "
