@@ -23,7 +23,7 @@ import numpy as np
 from bench_closed_loop import _Idle, best_run
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput
+from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput
 
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.models.plant_config import make_loop_plant
@@ -54,12 +54,29 @@ def _timed(simulator: Simulator, duration: float) -> float:
 LAWS = (controller_law.ControllerLaw, fuzzy_law.FuzzyLaw, robust_law.RobustLaw)  # the Python blocks of both forms
 
 
+def holding_torque(scenario) -> np.ndarray:
+    """[N m] the torque that holds the scenario's plant at rest at its home posture (its gravity): the floors hold the
+    arm there, since an arm that falls into its joint limits makes the discrete plant's step dearer than the loop's."""
+    plant = make_loop_plant(scenario.plant, 0.0, "lagged")
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, scenario.home)
+    return -plant.CalcGravityGeneralizedForces(context)
+
+
 def loop_without_arithmetic(preset: str, repeat: int, overrides=()) -> float:
-    """[s] best wall time of the preset's discrete loop (lagged) with its controller's outputs zero and uncomputed
-    (``controller_law``'s, or under ``controller.fused=false`` both laws')."""
+    """[s] best wall time of the preset's discrete loop (lagged) with its controller's outputs constant and uncomputed:
+    ``controller_law``'s the ``holding_torque`` and zeros (Theta, theta_s constant), or under
+    ``controller.fused=false`` both laws' zeros."""
     scenario = load_scenario(preset, [*overrides, *FORMS["discrete (lagged)"]])
     calcs = [law._calc for law in LAWS]
-    zero = lambda self, context, output: output.SetFromVector(np.zeros(output.size()))
+    hold = holding_torque(scenario)
+
+    def zero(self, context, output):
+        out = np.zeros(output.size())
+        if isinstance(self, controller_law.ControllerLaw):
+            out[:hold.size] = hold
+        output.SetFromVector(out)
+
     for law in LAWS:
         law._calc = zero
     try:
@@ -74,22 +91,27 @@ def loop_without_arithmetic(preset: str, repeat: int, overrides=()) -> float:
 
 
 def plant_with_python_blocks(preset: str, repeat: int, overrides=(), blocks: int = 2) -> float:
-    """[s] best wall time of the preset's plant, discrete (lagged), driven by ``blocks`` Python blocks that compute
-    nothing (two by default, as the unfused controller's two laws; one, as ``controller_law``)."""
+    """[s] best wall time of the preset's plant, discrete (lagged), from its home posture, driven by ``blocks`` Python
+    blocks that compute nothing (two by default, as the unfused controller's two laws; one, as ``controller_law``)
+    and the ``holding_torque``."""
     scenario = load_scenario(preset, list(overrides))
     walls = []
     for _ in range(repeat):
         builder = DiagramBuilder()
         plant = builder.AddSystem(make_loop_plant(scenario.plant, 0.001, "lagged"))
         n = plant.num_velocities()
-        total = builder.AddSystem(Adder(blocks, n))
+        total = builder.AddSystem(Adder(blocks + 1, n))
         for i in range(blocks):
             block = builder.AddSystem(_Idle(0, 2 * n, n))  # no state: a callback that reads u, outputs zeros
             builder.Connect(plant.get_state_output_port(), block.get_input_port())
             builder.Connect(block.get_output_port(), total.get_input_port(i))
+        builder.Connect(builder.AddSystem(ConstantVectorSource(holding_torque(scenario))).get_output_port(),
+                        total.get_input_port(blocks))
         builder.Connect(total.get_output_port(), plant.get_actuation_input_port())
         LogVectorOutput(plant.get_state_output_port(), builder, publish_period=scenario.log_period)
-        walls.append(_timed(Simulator(builder.Build()), scenario.duration))
+        simulator = Simulator(builder.Build())
+        plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()), scenario.home)
+        walls.append(_timed(simulator, scenario.duration))
     return min(walls)
 
 

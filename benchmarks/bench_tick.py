@@ -11,7 +11,7 @@ run as ``simulate`` makes it, build excluded) per derivative evaluation (continu
   own, so the totals come from an uninstrumented one);
 - entering Python: what the binding costs to call a Python output that computes nothing (that block alone, its input
   marked changed before each call);
-- the plant alone: the same plant under a constant torque, with the same integrator settings (or the same discrete
+- the plant alone: the same plant held at rest at home by a constant torque (its gravity there), with the same integrator settings (or the same discrete
   step) and one logger at the loop's log period, per its own evaluations or ticks;
 - the rest: the run's total less all of the above, i.e. the blocks downstream of the law (the split, the states'
   Integrators or holds, the actuator limit), the integrator's work on the controller's states, Drake's event handling
@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_discrete import holding_torque
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
@@ -74,11 +75,12 @@ def evaluations(run, scenario) -> int:
 
 
 def plant_alone(scenario) -> tuple[float, int]:
-    """(wall [s], evaluations or ticks) of the scenario's plant alone under a constant torque, as the loop steps it."""
+    """(wall [s], evaluations or ticks) of the scenario's plant alone, held at rest at its home posture by a constant
+    torque (its gravity there), as the loop steps it."""
     builder = DiagramBuilder()
     h = scenario.sampling.period if scenario.sampling.plant == "discrete" else 0.0
     plant = builder.AddSystem(make_loop_plant(scenario.plant, h, scenario.sampling.discrete_approximation))
-    torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
+    torque = builder.AddSystem(ConstantVectorSource(holding_torque(scenario)))  # at rest at home
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
     LogVectorOutput(plant.get_state_output_port(), builder, publish_period=scenario.log_period)
     simulator = Simulator(builder.Build())
