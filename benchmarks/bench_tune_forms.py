@@ -2,8 +2,11 @@
 block) against ``controller.fused=false`` (a block each), the same trials expected to the last digit.
 
 Run: .venv/bin/python benchmarks/bench_tune_forms.py [SPEC] [--trials N] [--workers W] [--out FILE]
-(SPEC default specs/tune/ur10.yaml, the docs' UR10 tune; N default 40; W default 2; FILE default
+(SPEC default specs/tune/ur10.yaml, the docs' UR10 tune; N default 40; W default 1; FILE default
 docs/results/peers/tune_forms.md, which docs/benchmarks.md includes)
+
+One worker by default: with more, the sampler's next draw depends on which running trials have finished, so the two
+tunes' trials part ways as soon as their timings differ, and the best trials cannot be compared.
 
 Each tune runs on the engine with a local cluster of W workers and a trial budget of 300 s (a trial over its budget
 would end the two tunes differently on a loaded machine). Written: each form's wall time, its best trial and
@@ -34,7 +37,7 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("spec", nargs="?", default=str(ROOT / "specs" / "tune" / "ur10.yaml"))
     parser.add_argument("--trials", type=int, default=40)
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--out", default=str(OUT))
     args = parser.parse_args(argv)
     base = load_tune_spec(args.spec)
@@ -57,7 +60,7 @@ def main(argv: list[str]) -> int:
     (blocks, _), (fused, _) = results["blocks"], results["fused"]
     spec_name = Path(args.spec).resolve()
     spec_name = spec_name.relative_to(ROOT) if spec_name.is_relative_to(ROOT) else spec_name
-    summary_line = (f"{len(rows['fused'])} trials of `{spec_name}` on {args.workers} workers; trials differing in any "
+    summary_line = (f"{len(rows['fused'])} trials of `{spec_name}` on {args.workers} worker{'s' if args.workers > 1 else ''}; trials differing in any "
                     f"column but the timings: {differing}; blocks/fused **{blocks / fused:.2f}**.")
     table += ["", summary_line]
     write_table(Path(args.out), table, f"`benchmarks/bench_tune_forms.py --trials {args.trials} --workers "
