@@ -13,6 +13,7 @@ Every study reads as spec -> cases -> rows -> page on this one engine, each step
 
 import contextlib
 import dataclasses
+import logging
 import os
 import time
 from collections.abc import Callable
@@ -131,6 +132,10 @@ def make_client(workers: int | None = None, scheduler: str | None = None):
             raise InputError(f"--scheduler {scheduler}: no dask scheduler answered within "
                              f"{SCHEDULER_CONNECT_TIMEOUT:g} s (is one running there, and reachable from here?)") from None
     n = workers or os.cpu_count() or 1
+    # A batched stream that closes as the cluster shuts down (a stop by SIGTERM) logs its CommClosedError at INFO with
+    # a traceback, and the cluster puts distributed's log level back when it closes, so that line could land after a
+    # clean stop: this logger keeps to warnings.
+    logging.getLogger("distributed.batched").setLevel(logging.WARNING)
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=40)
     return Client(cluster)
