@@ -27,6 +27,7 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOut
 
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.models.plant_config import make_loop_plant
+from afofc_drake.models.robots import gravity_at
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator, simulate
 from afofc_drake.systems import controller_law, fuzzy_law, robust_law
@@ -57,10 +58,7 @@ LAWS = (controller_law.ControllerLaw, fuzzy_law.FuzzyLaw, robust_law.RobustLaw) 
 def holding_torque(scenario) -> np.ndarray:
     """[N m] the torque that holds the scenario's plant at rest at its home posture (its gravity): the floors hold the
     arm there, since an arm that falls into its joint limits makes the discrete plant's step dearer than the loop's."""
-    plant = make_loop_plant(scenario.plant, 0.0, "lagged")
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, scenario.home)
-    return -plant.CalcGravityGeneralizedForces(context)
+    return gravity_at(make_loop_plant(scenario.plant, 0.0, "lagged"), scenario.home)
 
 
 def loop_without_arithmetic(preset: str, repeat: int, overrides=()) -> float:

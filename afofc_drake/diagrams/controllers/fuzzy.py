@@ -20,7 +20,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, Demultiplexer, Integrator, MatrixGain, Saturation, ZeroOrderHold
+from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
@@ -39,6 +39,7 @@ from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
 from afofc_drake.systems.controller_law import ControllerLaw
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
+from afofc_drake.systems.law_with_state import add_state_hold
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
@@ -282,13 +283,9 @@ def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, bu
     builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
     held, states = {}, {}
     for name, port, index, initial in (("fuzzy_controller", "theta", 4, _theta0(config, basis, n)),
-                                       ("robust_term", "theta_s", 5, np.array([config.robust.theta_s0]))):
-        if h > 0:
-            state = builder.AddNamedSystem(name, ZeroOrderHold(h, initial.size))
-            held[name] = initial
-        else:
-            state = builder.AddNamedSystem(name, Integrator(initial.size))
-            state.set_default_integral_value(initial)
+                                       ("robust_term", "theta_s", 5, [config.robust.theta_s0])):
+        state, initial_values = add_state_hold(builder=builder, name=name, initial=initial, sample_period=h)
+        held.update(initial_values)
         builder.Connect(split.get_output_port(index), state.get_input_port())
         builder.Connect(state.get_output_port(), law.GetInputPort(port))
         states[port] = state.get_output_port()
