@@ -5,11 +5,13 @@ Run: .venv/bin/python benchmarks/bench_peers.py [--repeat N] [--out FILE]   (bes
 docs/results/peers/peers.md, which docs/benchmarks.md includes)
 
 1. ur5-output-feedback in Drake (``simulate``, build excluded) against numpy_peer.py (numpy + Pinocchio's ABA, the
-   same law and the same fixed RK3 steps), with their largest difference in q, and the Simulator's floor for
-   this loop (its plant, state size and loggers with no controller and no Python).
+   same law and the same fixed RK3 steps), with their largest difference in q, and two floors: the Simulator on
+   this loop's plant, state size and loggers with no controller and no Python, and the same with the law's own
+   call each evaluation (its five inputs, its compiled kernel, its output): peer/that floor is the most peer/Drake
+   could reach with every other block free.
 2. paper-output-feedback (continuous, error-controlled) against scipy's RK45 at equal accuracy (the loosest
-   tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py), and the
-   Simulator's floor for it (its states flat, as the fused loop holds them).
+   tolerance whose error against scipy at 1e-10 is no larger than Drake's; bench_closed_loop.py), and the same two
+   floors (its states flat, as the fused loop holds them), scaled to the loop's derivative evaluations.
 3. paper-output-feedback and ur5-output-feedback in the discrete 1 kHz form (discrete plant, lagged) against their
    continuous runs, with bench_discrete.py's two floors (the loop with its controller computing nothing; the plant
    driven by one Python block that computes nothing, as the fused controller is one).
@@ -31,7 +33,7 @@ from bench_closed_loop import _timed_run, scipy_equal_accuracy
 from bench_discrete import FORMS, loop_without_arithmetic, plant_with_python_blocks
 from bench_jit_startup import fresh_processes
 from numpy_peer import peer_loop
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 from timing import write_table
 
@@ -54,10 +56,17 @@ def best_wall(fn, repeat: int) -> tuple[float, object]:
     return best, value
 
 
+def at_loop_evaluations(run, wall: float, evaluations: int) -> float:
+    """A floor's wall time [s] scaled to the loop's derivative evaluations: an error-controlled floor (its plant
+    falling freely under zero torque) takes other steps than the loop, and its cost goes by evaluation."""
+    return wall * run.metrics.integrator["num_derivative_evaluations"] / evaluations
+
+
 def cpp_floor(run, nested: bool = False) -> float:
-    """Wall time [s] of the same plant, the same continuous state size as the loop (a C++ Integrator holding
-    the controller's and the reference's part) and as many loggers, on the same integrator settings, with no
-    controller and no Python: what the Simulator costs for this loop before any block computes anything.
+    """Wall time [s], at the loop's evaluations (``at_loop_evaluations``), of the same plant, the same continuous
+    state size as the loop (a C++ Integrator holding the controller's and the reference's part) and as many
+    loggers, on the same integrator settings, with no controller and no Python: what the Simulator costs for this
+    loop before any block computes anything.
     ``nested``: that Integrator inside a Diagram of its own, as the fuzzy controller's Theta is in the loop
     (each state element is then reached through one more level of Drake's Supervector)."""
     scenario = run.scenario
@@ -74,7 +83,50 @@ def cpp_floor(run, nested: bool = False) -> float:
         builder.AddSystem(inner.Build())
     torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
-    return _timed_run(builder, plant, run)[0]
+    return at_loop_evaluations(run, *_timed_run(builder, plant, run)[:2])
+
+
+class _LawCall(LeafSystem):
+    """The fused law's work alone: its five inputs (fixed values) evaluated and its compiled call made into a buffer of
+    the law's output size, then an output of ``size`` numbers (zeros, so that the floor's states stay still) copied,
+    once per evaluation of that output. ``law`` is the loop's ``controller_law``, whose kernel and constants it
+    calls."""
+
+    def __init__(self, law, size: int):
+        super().__init__()
+        self._pass, self._constants, self._zeros = law._pass, law._constants, np.zeros(size)
+        self._buffer = np.zeros(law.get_output_port().size())
+        self.inputs = [self.DeclareVectorInputPort(law.get_input_port(i).get_name(), law.get_input_port(i).size())
+                       for i in range(law.num_input_ports())]
+        self.DeclareVectorOutputPort("rate", size, self._calc,
+                                     prerequisites_of_calc={port.ticket() for port in self.inputs})
+
+    def _calc(self, context, output):
+        self._pass(self._buffer, *(port.Eval(context) for port in self.inputs), *self._constants)
+        output.SetFromVector(self._zeros)
+
+
+def law_floor(run) -> float:
+    """Wall time [s], at the loop's evaluations, of ``cpp_floor`` with the loop's law called once per derivative evaluation (``_LawCall``, its
+    inputs fixed at the loop's initial values): the loop with every block but the plant, the states' Integrator,
+    the loggers and the law free, which bounds what removing the rest of the glue could give."""
+    scenario = run.scenario
+    loop = make_closed_loop_diagram(scenario)
+    loop_context = loop.diagram.CreateDefaultContext()
+    law = loop.subsystem("controller_law")
+    law_context = law.GetMyContextFromRoot(loop_context)
+    builder = DiagramBuilder()
+    plant = add_plant(config=scenario.plant, builder=builder, home=scenario.home).plant
+    size = loop_context.num_continuous_states() - plant.num_multibody_states()
+    held = builder.AddSystem(Integrator(size))
+    call = builder.AddSystem(_LawCall(law, size))
+    for i, port in enumerate(call.inputs):
+        value = builder.AddSystem(ConstantVectorSource(law.get_input_port(i).Eval(law_context)))
+        builder.Connect(value.get_output_port(), port)
+    builder.Connect(call.get_output_port(), held.get_input_port())
+    torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
+    return at_loop_evaluations(run, *_timed_run(builder, plant, run)[:2])
 
 
 def interleaved(timed: dict, repeat: int) -> dict:
@@ -149,6 +201,9 @@ def main(argv: list[str]) -> int:
         f"(max difference in q {agreement:.1e} rad)", f"peer/Drake **{peer_wall / ur5:.2f}**")
     row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{floor:.2f} s", "",
         f"floor/Drake {floor / ur5:.2f}")
+    with_law = min(law_floor(drake) for _ in range(repeat))
+    row("floor: the same, with the law's call (its inputs evaluated, its kernel, its output) each evaluation",
+        f"{with_law:.2f} s", "", f"peer/floor {peer_wall / with_law:.2f} (the most peer/Drake can reach)")
 
     paper_scenario = load_scenario("paper-output-feedback")
     continuous = simulate(paper_scenario)
@@ -163,6 +218,9 @@ def main(argv: list[str]) -> int:
     flat = min(cpp_floor(continuous) for _ in range(repeat))
     row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{flat:.2f} s", "",
         f"floor/Drake {flat / paper:.2f}")
+    with_law = min(law_floor(continuous) for _ in range(repeat))
+    row("floor: the same, with the law's call (its inputs evaluated, its kernel, its output) each evaluation",
+        f"{with_law:.2f} s", "", f"scipy/floor {scipy_wall / with_law:.2f} (the most scipy/Drake can reach)")
 
     for preset in ("paper-output-feedback", "ur5-output-feedback"):
         best = interleaved({"continuous": simulated(load_scenario(preset)),

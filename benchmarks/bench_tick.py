@@ -6,8 +6,8 @@ S default the presets' 16 s; FILE default docs/results/peers/tick.md, which docs
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
 - ``controller_law``'s five input Evals, which compute on demand the C++ blocks upstream of it (the encoder's hold,
-  the reference, the position error, the observer), its compiled call (``laws.controller_kernel.controller_pass``),
-  and the copy of its output, timed inside the run with ``time.perf_counter`` around each (an instrumented run of its
+  the reference, the position error, the observer), the view of its output's buffer it writes into, and its compiled
+  call (``laws.controller_kernel.controller_pass``), timed inside the run with ``time.perf_counter`` around each (an instrumented run of its
   own, so the totals come from an uninstrumented one);
 - entering Python: what the binding costs to call a Python output that computes nothing (that block alone, its input
   marked changed before each call);
@@ -47,7 +47,7 @@ class _Parts:
     """Seconds spent in each part of ``ControllerLaw._calc`` over a run, and its calls."""
 
     def __init__(self):
-        self.evals = self.kernel = self.copy = 0.0
+        self.evals = self.view = self.kernel = 0.0
         self.calls = 0
 
 
@@ -57,12 +57,12 @@ def _instrumented(parts: _Parts):
         signals = (self.e_port.Eval(context), self.q_port.Eval(context), self.x_desired_port.Eval(context),
                    self.theta_port.Eval(context), self.theta_s_port.Eval(context))
         evaluated = time.perf_counter()
-        out = self._pass(*signals, *self._constants)
-        computed = time.perf_counter()
-        output.SetFromVector(out)
+        buffer = output.get_mutable_value()
+        viewed = time.perf_counter()
+        self._pass(buffer, *signals, *self._constants)
         parts.evals += evaluated - start
-        parts.kernel += computed - evaluated
-        parts.copy += time.perf_counter() - computed
+        parts.view += viewed - evaluated
+        parts.kernel += time.perf_counter() - viewed
         parts.calls += 1
     return calc
 
@@ -135,7 +135,7 @@ def breakdown(preset: str, sets: list[str], repeat: int) -> dict[str, float]:
     plant_wall, plant_count = min(plant_alone(scenario) for _ in range(repeat))
     us = 1e6 / count
     row = {"total": best * us, "law's input Evals": parts.evals * us, "compiled call": parts.kernel * us,
-           "output copy": parts.copy * us, "entering Python": entering_python_us() * parts.calls / count,
+           "output view": parts.view * us, "entering Python": entering_python_us() * parts.calls / count,
            "the plant alone": plant_wall / plant_count * 1e6}
     row["the rest"] = row["total"] - sum(v for k, v in row.items() if k != "total")
     row["count"] = count
@@ -148,7 +148,7 @@ def main(argv: list[str]) -> int:
     duration = argv[argv.index("--duration") + 1] if "--duration" in argv else None
     short = [] if duration is None else [f"duration={duration}", f"steady_start={float(duration) / 2}"]
     load_start = os.getloadavg()[0]
-    columns = ["total", "law's input Evals", "compiled call", "output copy", "entering Python", "the plant alone",
+    columns = ["total", "law's input Evals", "output view", "compiled call", "entering Python", "the plant alone",
                "the rest"]
     table = ["| run | per | " + " | ".join(columns) + " |", "|---|---|" + "---|" * len(columns)]
     for label, (preset, sets) in CASES.items():

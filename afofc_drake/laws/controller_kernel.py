@@ -29,9 +29,11 @@ from afofc_drake.laws.kernels import _LOG2, _SIG_CLIP, ADDITIVE, GRID, PER_JOINT
 
 
 @njit(cache=True)
-def controller_pass(e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
+def controller_pass(out, e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
                     gamma, lo, hi, delta, h, eps0, gamma_s, lo_s, hi_s, delta_s, budget, limit, scale, scaled):
-    """(tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)) concatenated.
+    """Writes (tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)),
+    concatenated, into ``out`` (5 n + R n + 1), every entry: ``ControllerLaw`` passes its output's own buffer, which
+    spares a copy, and returning an array would box it at every call (numba unpickles its dtype each time).
 
     From the error ``e`` = (e1, e2) (2n), the measured ``q`` (n) and ``x_desired`` = (q_d, q_d') (2n): s = S e with
     ``sliding`` S = phi_g0 B^T P (n x 2n), summed column after column as the unfused loop's ``sliding_gain`` (a
@@ -42,7 +44,6 @@ def controller_pass(e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w
     ``scaled`` (K = I otherwise), summed like S e."""
     n = q.size
     rates = theta.size
-    out = np.empty(5 * n + rates + 1)
     # s = S e and x = (q, q_d' - e2), x also to the output (at 3 n); s starts at 0.0 as np.zeros would (np.empty
     # spares compiling np.zeros)
     s = np.empty(n)
@@ -185,7 +186,6 @@ def controller_pass(e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w
                 out[i] += scale[i, k] * u
         else:
             out[k] = u
-    return out
 
 
 def warm_call() -> tuple:
@@ -193,5 +193,5 @@ def warm_call() -> tuple:
     load it from numba's cache (or compile it) before a loop's first evaluation."""
     f, two, i = np.zeros(1), np.zeros(2), np.zeros(1, dtype=np.int64)
     basis = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64), GRID, 0)
-    return controller_pass, (two, f, two, f, f, np.zeros((1, 2)), *basis, f, -1.0, 1.0, 0.1, 0.0, 1.0, 1.0, -1.0, 1.0,
+    return controller_pass, (np.zeros(7), two, f, two, f, f, np.zeros((1, 2)), *basis, f, -1.0, 1.0, 0.1, 0.0, 1.0, 1.0, -1.0, 1.0,
                              0.1, f, f, np.zeros((1, 1)), False)

@@ -59,6 +59,7 @@ class ControllerLaw(LeafSystem):
                                      prerequisites_of_calc={port.ticket() for port in ports})
 
     def _calc(self, context, output):
-        output.SetFromVector(self._pass(
-            self.e_port.Eval(context), self.q_port.Eval(context), self.x_desired_port.Eval(context),
-            self.theta_port.Eval(context), self.theta_s_port.Eval(context), *self._constants))
+        # Into the output's own buffer (a writable view of it): no array returned, no copy.
+        self._pass(output.get_mutable_value(), self.e_port.Eval(context), self.q_port.Eval(context),
+                   self.x_desired_port.Eval(context), self.theta_port.Eval(context), self.theta_s_port.Eval(context),
+                   *self._constants)

@@ -42,8 +42,9 @@ def test_the_fused_pass_is_the_two_laws_then_budget_sum_saturation_and_scale(rul
         x = np.concatenate([q, _matrix_gain(np.hstack([Z, I, Z, -I]), np.concatenate([x_desired, e]))])
         S = RNG.normal(0, 1, (n, 2 * n))
         s = _matrix_gain(S, e)  # the unfused sliding_gain
-        fused = controller_kernel.controller_pass(e, q, x_desired, theta, theta_s, S, *args, gamma, -10.0, 10.0, 0.1,
-                                                  h, 0.01, 500.0, -10.0, 10.0, 0.1, b, limit, K, scaled)
+        fused = np.full(5 * n + theta.size + 1, np.nan)  # every entry written: none is left NaN
+        controller_kernel.controller_pass(fused, e, q, x_desired, theta, theta_s, S, *args, gamma, -10.0, 10.0, 0.1,
+                                          h, 0.01, 500.0, -10.0, 10.0, 0.1, b, limit, K, scaled)
         fuzzy = kernels.fuzzy_pass(x, *args, theta, s, gamma, -10.0, 10.0, 0.1, h)
         robust = robust_kernels.robust_pass(float(theta_s[0]), s, 0.01, 500.0, -10.0, 10.0, 0.1, h)
         u = np.clip(b * fuzzy[:n] + robust[:n], -limit, limit)
@@ -65,7 +66,10 @@ def test_a_kernel_loaded_from_the_cache_without_numbas_set_up_is_the_compiled_on
     call = (e, q, x_desired, RNG.uniform(-11, 11, 75), np.array([2.0]), RNG.normal(0, 1, (3, 6)),
             *kernels.CompiledBasis(basis).arguments, np.full(3, 500.0), -10.0, 10.0, 0.1, 0.001, 0.01, 500.0, -10.0,
             10.0, 0.1, np.full(3, 1.5), np.full(3, 5.0), np.eye(3), True)
-    np.testing.assert_array_equal(fresh(*call), kernel(*call))
+    loaded, compiled = np.full(91, np.nan), np.full(91, np.nan)
+    fresh(loaded, *call)
+    kernel(compiled, *call)
+    np.testing.assert_array_equal(loaded, compiled)
     assert len(fresh.signatures) == 1  # the call ran the loaded code: nothing compiled
     other = njit(cache=True)(kernel.py_func)
     assert not kernel_cache._load_cached(other, tuple(np.float32(a) if isinstance(a, float) else a for a in args))
