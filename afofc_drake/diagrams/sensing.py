@@ -41,27 +41,33 @@ class EncoderConfig:
 
 
 def add_sensing(*, config: EncoderConfig, builder: DiagramBuilder, state: OutputPort, q0: np.ndarray,
-                sample_period: float = 0.0) -> tuple[OutputPort, dict[str, np.ndarray]]:
+                sample_period: float = 0.0, held_by_plant: bool = False) -> tuple[OutputPort, dict[str, np.ndarray]]:
     """Blocks ``position_sensor`` [, ``encoder`` (sampled, quantising, starting at q0) [, ``encoder_noise``,
     ``noisy_position_inputs``, ``noisy_position``]]; returns the measured-q port, and the initial values
     (block name -> value) that the root context must be given (``ClosedLoop.set_initial_values``).
 
     A sampled-data controller (``sample_period`` > 0) always reads q through the encoder, sampled at
     its tick (``encoder.sample_period`` is then the controller's period). An ideal encoder there is
-    Drake's ZeroOrderHold (C++), holding q0 until its first sample at t = 0. ``state``: the plant's (q, q')."""
+    Drake's ZeroOrderHold (C++), holding q0 until its first sample at t = 0. ``state``: the plant's (q, q').
+
+    ``held_by_plant``: ``state`` is a discrete plant's, stepped at the controller's ticks and held in between (its
+    step and the encoder's samples are one event): the ideal encoder is then the plant's q itself, with no hold,
+    and a quantising or delaying one takes its sample from the step (``Encoder``'s ``held_input``). The readings
+    are those of an encoder sampling each step's q just after it (docs: the tick's order)."""
     encoder, state_port, n = config, state, state.size() // 2
     add = builder.AddNamedSystem
     position_sensor = add("position_sensor", MatrixGain(np.hstack([np.eye(n), np.zeros((n, n))])))
     builder.Connect(state_port, position_sensor.get_input_port())
     q_port = position_sensor.get_output_port()
-    if encoder.ideal and sample_period == 0:
+    if encoder.ideal and (sample_period == 0 or held_by_plant):
         return q_port, {}
     if encoder.ideal:
         hold = add("encoder", ZeroOrderHold(sample_period, n))
         builder.Connect(q_port, hold.get_input_port())
         return hold.get_output_port(), {"encoder": np.asarray(q0, dtype=float)}
     period = sample_period or encoder.sample_period
-    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, period, q0=q0, delay_samples=encoder.delay_samples))
+    sampled = add("encoder", Encoder(n, encoder.counts_per_rev, period, q0=q0, delay_samples=encoder.delay_samples,
+                                     held_input=held_by_plant))
     builder.Connect(q_port, sampled.get_input_port())
     q_port = sampled.get_output_port()
     if encoder.noise_std > 0:

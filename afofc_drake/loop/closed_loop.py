@@ -131,13 +131,16 @@ def add_arm_parts(*, scenario: Scenario, builder: DiagramBuilder) -> ArmParts:
     n = plant.num_velocities()
     h = clock.period
     state = plant.get_state_output_port()
+    # A discrete plant's state changes only at its steps, on the controller's ticks, and is held in between: it is
+    # read directly, where a hold of it would sample it before the step of its own tick.
+    held_by_plant = clock.plant == "discrete"
     q_port, held_initial_values = add_sensing(config=scenario.encoder, builder=builder, state=state, q0=scenario.home,
-                                              sample_period=h)
+                                              sample_period=h, held_by_plant=held_by_plant)
     v_port = None
     if scenario.feedback == "state":
         velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
-        v_port = held(builder, "velocity_sample", velocity_sensor.get_output_port(), h)
+        v_port = held(builder, "velocity_sample", velocity_sensor.get_output_port(), 0.0 if held_by_plant else h)
     return ArmParts(plant=plant, torque_input=added.torque_input, state=state, measured=Measured(q=q_port, v=v_port),
                     held_initial_values=held_initial_values)
 

@@ -66,6 +66,11 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
     plant = MultibodyPlant(time_step=time_step)
     if time_step > 0:
         plant.set_discrete_contact_approximation(DISCRETE_APPROXIMATIONS[approximation])
+        # Its step a discrete update, like the loop's holds, with its outputs computed only when read: sampled
+        # output ports make the step an unrestricted update that also computes every output (reaction forces
+        # included) at each tick, about a quarter of a UR5 tick here. The loop reads its state directly
+        # (``loop.closed_loop.add_arm_parts``), held between the steps.
+        plant.SetUseSampledOutputPorts(False)
     parser = Parser(plant)
     if urdf_path is not None:
         parser.package_map().Add(ERD_PACKAGE, str(erd_share_dir()))

@@ -3,13 +3,19 @@ at every tick, and the trajectories approaching the continuous loop's as the per
 
 import numpy as np
 import pytest
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from scipy.linalg import expm
 
+from afofc_drake.diagrams.sensing import EncoderConfig, add_sensing
 from afofc_drake.laws.adaptation import project, projected_step, projected_step_scalar
 from afofc_drake.laws.fuzzy import paper_basis
 from afofc_drake.loop import make_closed_loop_diagram, make_output_feedback_diagram
+from afofc_drake.models.robots import weld_root
+from afofc_drake.models.two_link import TwoLinkArm, two_link_urdf
 from afofc_drake.scenario import FuzzyConfig, ObserverConfig, RobustConfig, load_scenario
 from afofc_drake.simulation import make_simulator, simulate
 from afofc_drake.systems import (
@@ -17,6 +23,7 @@ from afofc_drake.systems import (
     HighGainObserver,
     RobustAdaptiveTerm,
 )
+from afofc_drake.systems.law_with_state import set_held_values
 from afofc_drake.validation import InputError
 
 
@@ -278,6 +285,46 @@ def test_the_discrete_loop_ticks_in_the_documented_order():
         load_scenario("paper-state-feedback", ["sampling.plant=discrete"])
     with pytest.raises(InputError, match="sampling.discrete_approximation must be one of"):
         load_scenario("paper-state-feedback", ["sampling.period=0.001", "sampling.discrete_approximation=tamsi"])
+
+
+def _readings_on_a_falling_arm(sampled_output_ports: bool, counts: int, delay: int) -> np.ndarray:
+    """Every tick's measured q of the vertical two-link arm falling from (0.3, -0.2) rad under zero torque on a discrete plant
+    (1 ms, lagged), read by ``add_sensing``: on a plant with sampled output ports (its step an unrestricted update,
+    before the encoder's sample: the sample reads the step's q), as an encoder sampling at each tick; on one
+    without (its step and the sample one event: the plant's held q is the sample), through ``held_by_plant``."""
+    h, q0, arm = 0.001, np.array([0.3, -0.2]), TwoLinkArm(vertical=True)
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(MultibodyPlant(h))
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kLagged)
+    plant.SetUseSampledOutputPorts(sampled_output_ports)
+    (model,) = Parser(plant).AddModelsFromString(two_link_urdf(arm), "urdf")
+    weld_root(plant, model)
+    plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -arm.g])
+    plant.Finalize()
+    torque = builder.AddSystem(ConstantVectorSource(np.zeros(2)))
+    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
+    encoder = EncoderConfig(counts_per_rev=counts, delay_samples=delay, sample_period=h)
+    q_port, held = add_sensing(config=encoder, builder=builder, state=plant.get_state_output_port(), q0=q0,
+                               sample_period=h, held_by_plant=not sampled_output_ports)
+    logger = LogVectorOutput(q_port, builder, publish_period=h)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(context), q0)
+    set_held_values(diagram, held, context)
+    simulator.AdvanceTo(0.2)
+    return logger.FindLog(context).data().T
+
+
+@pytest.mark.parametrize("counts, delay", [(0, 0), (4096, 0), (0, 1), (4096, 2)])
+def test_on_a_discrete_plant_the_held_q_reads_as_an_encoder_sampling_after_each_step(counts, delay):
+    """The loop's discrete plant has no sampled output ports (its step a discrete update, its outputs computed
+    only when read) and its sensing reads its held q (``add_sensing(held_by_plant=True)``): every reading equals,
+    to the last bit, that of an encoder sampling the step's q on a plant whose step comes before the samples."""
+    sampled = _readings_on_a_falling_arm(True, counts, delay)
+    held = _readings_on_a_falling_arm(False, counts, delay)
+    np.testing.assert_array_equal(held, sampled)
+    assert np.ptp(held[:, 0]) > 0.05  # the arm fell: the readings are not constants
 
 
 @pytest.mark.parametrize("delay", [0, 1, 3])
