@@ -1,0 +1,100 @@
+"""A tune spec on this tree against the same tune on an earlier revision (default 48583c1: main when issue 37 was
+filed, its "today"), one after the other in one run, each as a user runs it: ``afofc tune SPEC --trials N --workers W
+--run-timeout 300`` (a trial over its budget would end the two tunes differently on a loaded machine), the earlier
+one from a git worktree of that revision. Each tree first runs the spec's base preset for 0.1 s, so that its numba
+cache is warm as a user's is after a first run, and neither tune pays a compile.
+
+Run: .venv/bin/python benchmarks/bench_tune_revisions.py [SPEC] [--against REV] [--trials N] [--workers W]
+[--out FILE]   (SPEC default specs/tune/ur10.yaml, the docs' UR10 tune; REV 48583c1; N 40; W 1, so that the
+sampler draws the same trials in both: with more, its draws follow the trials' finishing order; FILE default
+docs/results/peers/tune_revisions.md, which docs/benchmarks.md includes)
+
+Written: each tree's wall time, its best trial (the least objective among the trials with status ok) and
+objective, the trials whose columns common to both files differ in anything but the timings (expected: none, the
+runs being equal to the last bit), and the ratio.
+"""
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from timing import write_table
+
+from afofc_drake.studies.rows import read_rows
+from afofc_drake.studies.tune import load_tune_spec
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "results" / "peers" / "tune_revisions.md"
+TIMINGS = ("wall", "time")  # column names holding these are timings, which differ from run to run
+
+
+def _afofc(tree: Path, *words: str) -> float:
+    """Wall time [s] of ``afofc WORDS`` run on ``tree``'s package (this interpreter, ``tree`` first on the path)."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "afofc_drake.cli", *words], cwd=tree, env=env, check=True,
+                   stdout=subprocess.DEVNULL)
+    return time.perf_counter() - start
+
+
+def _best(rows: list[dict]) -> tuple[int, float]:
+    """(trial, objective [rad]) of the least objective among the trials with status ok."""
+    ok = [row for row in rows if row["status"] == "ok"]
+    best = min(ok, key=lambda row: float(row["objective"]))
+    return int(best["trial"]), float(best["objective"])
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("spec", nargs="?", default=str(ROOT / "specs" / "tune" / "ur10.yaml"))
+    parser.add_argument("--against", default="48583c1")
+    parser.add_argument("--trials", type=int, default=40)
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--out", default=str(OUT))
+    args = parser.parse_args(argv)
+    spec = Path(args.spec).resolve()
+    base = load_tune_spec(spec).base
+    load_start = os.getloadavg()[0]
+    folder = Path(tempfile.mkdtemp(prefix="bench-tune-revisions-"))
+    earlier = folder / "tree"
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(earlier), args.against], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    results, rows = {}, {}
+    try:
+        for label, tree in ((args.against, earlier), ("this tree", ROOT)):
+            _afofc(tree, "run", base, "--set", "duration=0.1", "--set", "steady_start=0.05", "--out",
+                   str(folder / f"warm-{len(results)}"))
+            out = folder / f"tune-{len(results)}"
+            wall = _afofc(tree, "tune", str(spec), "--out", str(out), "--trials", str(args.trials), "--workers",
+                          str(args.workers), "--run-timeout", "300")
+            rows[label] = read_rows(out / "trials.csv")
+            results[label] = (wall, *_best(rows[label]))
+            print(f"{label}: {wall:.0f} s, best trial {results[label][1]}, {results[label][2]:.4g} rad", flush=True)
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(earlier)], check=False)
+        shutil.rmtree(folder, ignore_errors=True)
+    (old_label, new_label) = results
+    common = [key for key in rows[old_label][0] if key in rows[new_label][0] and not any(w in key for w in TIMINGS)]
+    differing = sum(any(a[key] != b[key] for key in common)
+                    for a, b in zip(rows[old_label], rows[new_label], strict=True))
+    table = ["| code | wall [s] | best trial | best objective [rad] |", "|---|---|---|---|"]
+    for label, (wall, trial, value) in results.items():
+        shown = f"`{label}`" if label != "this tree" else label
+        table.append(f"| {shown} | {wall:.0f} | {trial} | {value:.4g} |")
+    name = spec.relative_to(ROOT) if spec.is_relative_to(ROOT) else spec
+    workers = f"{args.workers} worker{'s' if args.workers > 1 else ''}"
+    ratio = results[old_label][0] / results[new_label][0]
+    table += ["", (f"{len(rows[new_label])} trials of `{name}` on {workers}; trials differing in any common column but "
+                   f"the timings: {differing}; `{old_label}`/this tree **{ratio:.2f}**.")]
+    write_table(Path(args.out), table, f"`benchmarks/bench_tune_revisions.py --against {args.against} --trials "
+                f"{args.trials} --workers {args.workers}`, one after the other", load_start)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
