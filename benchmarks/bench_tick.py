@@ -5,7 +5,7 @@ S default the presets' 16 s; FILE default docs/results/peers/tick.md, which docs
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
-- ``controller_law``'s five input Evals, which compute on demand the C++ blocks upstream of it (the encoder's hold,
+- ``controller_law``'s five input Evals, which compute on demand the C++ blocks upstream of it (the encoder,
   the reference, the position error, the observer), the view of its output's buffer it writes into, and its compiled
   call (``laws.controller_kernel.controller_pass``), timed inside the run with ``time.perf_counter`` around each (an instrumented run of its
   own, so the totals come from an uninstrumented one);
