@@ -1,18 +1,31 @@
 """afofc tune: trials on a real LocalCluster, resumable after a kill, every spec key checked first."""
 
 import csv
+import dataclasses
 import json
+import pickle
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from study_process import signal_after_rows
 
 from afofc_drake.cli import main
 from afofc_drake.results.files import TUNE_BEST, TUNE_CSV
-from afofc_drake.scenario import load_scenario
-from afofc_drake.studies.tune import TrialRecord, dump_tune_spec, tune_spec_from_text
+from afofc_drake.scenario import apply_overrides, check_scenario, load_scenario
+from afofc_drake.studies.engine import run_task
+from afofc_drake.studies.tune import (
+    TrialRecord,
+    check_spec,
+    condition_names,
+    dump_tune_spec,
+    load_tune_spec,
+    overrides_for,
+    tune_spec_from_text,
+)
+from afofc_drake.studies.tune.record import judge
 from afofc_drake.validation import InputError
 
 SHORT = """
@@ -334,3 +347,46 @@ def test_a_bad_constraint_is_one_line_naming_the_field(constraints, message):
     with pytest.raises(InputError) as caught:
         tune_spec_from_text(text)
     assert message in str(caught.value) and "\n" not in str(caught.value), caught.value
+
+
+UR10 = Path(__file__).resolve().parents[2] / "specs" / "tune" / "ur10.yaml"
+TRIAL = {"controller.fuzzy.gamma": 1.5e6, "controller.robust.gamma": 1.0e5, "observer.eps": 3.0e-3,
+         "controller.robust.eps0": 1.0e-3, "controller.gains.Q": 40.0}  # a point inside the docs' UR10 space
+RUN_IN_A_FRESH_PROCESS = ("import pickle, sys; from afofc_drake.studies.engine import run_task; "
+                          "scenario = pickle.loads(open(sys.argv[1], 'rb').read()); "
+                          "open(sys.argv[2], 'wb').write(pickle.dumps(run_task(scenario, None, False)))")
+TIMINGS = ("wall_time_s", "task_wall_s", "real_time_factor")
+
+
+def _figures(outcome, spec, num_joints: int) -> str:
+    """Everything of a trial's outcome but its timings: its metrics and its trials.csv row, as text (NaN equal)."""
+    record, value, constraints = judge({"nominal": outcome}, condition_names(spec), spec, num_joints)
+    row = {k: v for k, v in record.row(num_joints).items() if k not in TIMINGS}
+    metrics = {k: v for k, v in outcome.to_dict().items() if k not in TIMINGS}
+    return json.dumps([metrics, row, value, constraints], sort_keys=True)
+
+
+@pytest.mark.parametrize("fused", ["true", "false"])
+def test_a_trial_gives_the_same_figures_in_a_warm_worker_as_in_a_fresh_process(fused, tmp_path):
+    """A worker runs every trial of a tune in one process: what it keeps from one run to the next (the compiled
+    kernels, Drake's and numba's set-up, the module state) must not reach a trial's numbers, nor may a run of another
+    arm and form in between. The trial runs here twice around a UR5 run of the other form, and once in a fresh
+    process: the same metrics and row to the last digit."""
+    spec = load_tune_spec(UR10)
+    spec = dataclasses.replace(spec, set=[*spec.set, f"controller.fused={fused}", "duration=1", "steady_start=0.5"])
+    base = check_spec(spec)
+    trial = check_scenario(apply_overrides(base, overrides_for(base, spec, TRIAL)))
+    other = check_scenario(apply_overrides(base, ["plant=!LibraryRobot {name: ur5}",
+                                                  f"controller.fused={'false' if fused == 'true' else 'true'}"]))
+    first = run_task(trial, None, False)
+    between = run_task(other, None, False)
+    again = run_task(trial, None, False)
+    (tmp_path / "trial.pickle").write_bytes(pickle.dumps(trial))
+    subprocess.run([sys.executable, "-c", RUN_IN_A_FRESH_PROCESS, str(tmp_path / "trial.pickle"),
+                    str(tmp_path / "outcome.pickle")], check=True)
+    fresh = pickle.loads((tmp_path / "outcome.pickle").read_bytes())
+    assert first.ok and between.ok and fresh.ok, (first.message, between.message, fresh.message)
+    n = base.num_joints
+    assert _figures(first, spec, n) == _figures(fresh, spec, n)
+    assert _figures(again, spec, n) == _figures(fresh, spec, n)
+    assert _figures(between, spec, n) != _figures(fresh, spec, n)  # the comparison can fail
