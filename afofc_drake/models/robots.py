@@ -68,8 +68,8 @@ def _drake_plant(urdf_text: str | None, urdf_path: Path | None, gravity: float, 
         plant.set_discrete_contact_approximation(DISCRETE_APPROXIMATIONS[approximation])
         # Its step a discrete update, like the loop's holds, with its outputs computed only when read: sampled
         # output ports make the step an unrestricted update that also computes every output (reaction forces
-        # included) at each tick, about a quarter of a UR5 tick here. The loop reads its state directly
-        # (``loop.closed_loop.add_arm_parts``), held between the steps.
+        # included) at each tick, read or not. The loop reads its state directly, held between the steps
+        # (``loop.closed_loop.add_arm_parts``).
         plant.SetUseSampledOutputPorts(False)
     parser = Parser(plant)
     if urdf_path is not None:
