@@ -19,8 +19,10 @@ docs/results/peers/peers.md, which docs/benchmarks.md includes)
 5. Slotine-Li on the UR5 (the any-arm compare spec's row) under the encoder, noise and delay, against nominal, with
    its integrator steps and evaluations, each also off the sample grid (error-controlled, as before
    ``simulation.simulator.sample_grid_step``), and the floor of one RK3 step a sample.
-Ratios are the figures to read: the machine is shared, so absolute seconds move from run to run; the load average
-at the start and the end is written with the table.
+Ratios are the figures to read: the machine is shared, so absolute seconds move from run to run (its speed was seen
+to halve for tens of minutes with nothing else running); each table's rows, floors included, are timed in
+interleaved rounds, best of each, so that a drift weighs on all of them alike. The load average at the start and
+the end is written with the table.
 """
 
 import os
@@ -192,46 +194,52 @@ def main(argv: list[str]) -> int:
     load_start = os.getloadavg()[0]
     scenario = load_scenario("ur5-output-feedback")
     run_peer, _ = peer_loop(scenario)
-    best = interleaved({"drake": simulated(scenario), "peer": lambda: best_wall(run_peer, 1)}, repeat)
+    first_run = simulate(scenario)  # the floors' scenario and evaluation count
+    best = interleaved({"drake": simulated(scenario), "peer": lambda: best_wall(run_peer, 1),
+                        "floor": lambda: (cpp_floor(first_run), None),
+                        "law floor": lambda: (law_floor(first_run), None)}, repeat)
     (ur5, drake), (peer_wall, q_peer) = best["drake"], best["peer"]
+    floor, with_law = best["floor"][0], best["law floor"][0]
     index = np.rint(drake.arrays["t"] / scenario.simulator.max_step_size).astype(int)
     agreement = float(np.max(np.abs(q_peer[index] - drake.arrays["q"])))
-    floor = min(cpp_floor(drake) for _ in range(repeat))
     row("`ur5-output-feedback`, 16 s", f"{ur5:.2f} s", f"numpy + Pinocchio, the same law and steps: {peer_wall:.2f} s "
         f"(max difference in q {agreement:.1e} rad)", f"peer/Drake **{peer_wall / ur5:.2f}**")
     row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{floor:.2f} s", "",
         f"floor/Drake {floor / ur5:.2f}")
-    with_law = min(law_floor(drake) for _ in range(repeat))
     row("floor: the same, with the law's call (its inputs evaluated, its kernel, its output) each evaluation",
         f"{with_law:.2f} s", "", f"peer/floor {peer_wall / with_law:.2f} (the most peer/Drake can reach)")
 
     paper_scenario = load_scenario("paper-output-feedback")
-    continuous = simulate(paper_scenario)
-    drake_err, tol, err, _, nfev = scipy_equal_accuracy(continuous, 1)  # the tolerance; timed below
+    first_run = simulate(paper_scenario)
+    drake_err, tol, err, _, nfev = scipy_equal_accuracy(first_run, 1)  # the tolerance; timed below
     from scipy_loop import simulate_scipy  # (on the path scipy_equal_accuracy puts it on: it lives with its tests)
     best = interleaved({"drake": simulated(paper_scenario), "scipy": lambda: best_wall(
-        lambda: simulate_scipy(paper_scenario, continuous.arrays["t"], rtol=tol, atol=tol, method="RK45"), 1)}, repeat)
-    (paper, continuous), (scipy_wall, _) = best["drake"], best["scipy"]
+        lambda: simulate_scipy(paper_scenario, first_run.arrays["t"], rtol=tol, atol=tol, method="RK45"), 1),
+        "floor": lambda: (cpp_floor(first_run), None), "law floor": lambda: (law_floor(first_run), None)}, repeat)
+    (paper, _), (scipy_wall, _) = best["drake"], best["scipy"]
+    flat, with_law = best["floor"][0], best["law floor"][0]
     row("`paper-output-feedback`, continuous", f"{paper:.2f} s (error {drake_err:.1e} rad)",
         f"scipy RK45 at equal accuracy (rtol {tol:.0e}, error {err:.1e} rad, {nfev} evaluations): {scipy_wall:.2f} s",
         f"scipy/Drake **{scipy_wall / paper:.2f}**")
-    flat = min(cpp_floor(continuous) for _ in range(repeat))
     row("floor: the Simulator on that loop's plant, state size and loggers, no Python", f"{flat:.2f} s", "",
         f"floor/Drake {flat / paper:.2f}")
-    with_law = min(law_floor(continuous) for _ in range(repeat))
     row("floor: the same, with the law's call (its inputs evaluated, its kernel, its output) each evaluation",
         f"{with_law:.2f} s", "", f"scipy/floor {scipy_wall / with_law:.2f} (the most scipy/Drake can reach)")
 
+    floors = {"the controller computing nothing": loop_without_arithmetic,
+              "the plant and one Python block computing nothing":
+                  lambda preset, repeat: plant_with_python_blocks(preset, repeat, blocks=1)}
     for preset in ("paper-output-feedback", "ur5-output-feedback"):
-        best = interleaved({"continuous": simulated(load_scenario(preset)),
-                            "discrete": simulated(load_scenario(preset, FORMS["discrete (lagged)"]))}, repeat)
+        timed = {"continuous": simulated(load_scenario(preset)),
+                 "discrete": simulated(load_scenario(preset, FORMS["discrete (lagged)"]))}
+        timed.update({name: (lambda floor=floor, preset=preset: (floor(preset, 1), None))
+                      for name, floor in floors.items()})
+        best = interleaved(timed, repeat)
         (base, _), (wall, _) = best["continuous"], best["discrete"]
         row(f"`{preset}`, discrete at 1 kHz", f"{wall:.2f} s", f"its continuous run (this pair): {base:.2f} s",
             f"discrete/continuous **{wall / base:.2f}**")
-        for name, timed in (("the controller computing nothing", loop_without_arithmetic),
-                            ("the plant and one Python block computing nothing",
-                             lambda preset, repeat: plant_with_python_blocks(preset, repeat, blocks=1))):
-            low = timed(preset, repeat)
+        for name in floors:
+            low = best[name][0]
             row(f"floor: that discrete loop, {name}", f"{low:.2f} s", "", f"floor/continuous {low / base:.2f}")
 
     empty, *warm = fresh_processes("ur5-output-feedback")

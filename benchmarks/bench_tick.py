@@ -1,18 +1,19 @@
 """Where a derivative evaluation or a 1 kHz tick of the fused loop goes, microsecond by microsecond, in one run.
 
-Run: .venv/bin/python benchmarks/bench_tick.py [--repeat N] [--duration S] [--out FILE]   (best of N, default 3;
-S default the presets' 16 s; FILE default docs/results/peers/tick.md, which docs/benchmarks.md includes)
+Run: .venv/bin/python benchmarks/bench_tick.py [--repeat N] [--duration S] [--out FILE]   (N rounds, each timing
+once a round and the best of each kept, default 3; S default the presets' 16 s; FILE default
+docs/results/peers/tick.md, which docs/benchmarks.md includes)
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
 - ``controller_law``'s five input Evals, which compute on demand the C++ blocks upstream of it (the encoder,
   the reference, the position error, the observer), the view of its output's buffer it writes into, and its compiled
-  call (``laws.controller_kernel.controller_pass``), timed inside the run with ``time.perf_counter`` around each (an instrumented run of its
-  own, so the totals come from an uninstrumented one);
+  call (``laws.controller_kernel.controller_pass``), timed inside the run with ``time.perf_counter`` around each (an
+  instrumented run of its own, so the totals come from an uninstrumented one);
 - entering Python: what the binding costs to call a Python output that computes nothing (that block alone, its input
   marked changed before each call);
-- the plant alone: the same plant held at rest at home by a constant torque (its gravity there), with the same integrator settings (or the same discrete
-  step) and one logger at the loop's log period, per its own evaluations or ticks;
+- the plant alone: the same plant held at rest at home by a constant torque (its gravity there), with the same
+  integrator settings (or the same discrete step) and one logger at the loop's log period, per its own evaluations or ticks;
 - the rest: the run's total less all of the above, i.e. the blocks downstream of the law (the split, the states'
   Integrators or holds, the actuator limit), the integrator's work on the controller's states, Drake's event handling
   and cache invalidation, the loggers, the step monitor.
@@ -120,19 +121,24 @@ def breakdown(preset: str, sets: list[str], repeat: int) -> dict[str, float]:
     """[us] per evaluation or tick: the run's total and its parts (the module docstring)."""
     scenario = load_scenario(preset, sets)
     simulate(scenario)  # the kernels loaded, the first build's caches warm
-    best, count = np.inf, None
+    # In rounds, each timing once a round, the best of each kept: a machine whose speed drifts weighs on all alike.
+    best, count, parts, (plant_wall, plant_count) = np.inf, None, None, (np.inf, 1)
+    original = ControllerLaw._calc
     for _ in range(repeat):
         run = simulate(scenario)
         if run.wall_time_s < best:
             best, count = run.wall_time_s, evaluations(run, scenario)
-    parts = _Parts()
-    original = ControllerLaw._calc
-    ControllerLaw._calc = _instrumented(parts)
-    try:
-        simulate(scenario)
-    finally:
-        ControllerLaw._calc = original
-    plant_wall, plant_count = min(plant_alone(scenario) for _ in range(repeat))
+        timed = _Parts()
+        ControllerLaw._calc = _instrumented(timed)
+        try:
+            simulate(scenario)
+        finally:
+            ControllerLaw._calc = original
+        if parts is None or timed.evals + timed.view + timed.kernel < parts.evals + parts.view + parts.kernel:
+            parts = timed
+        plant = plant_alone(scenario)
+        if plant[0] / plant[1] < plant_wall / plant_count:
+            plant_wall, plant_count = plant
     us = 1e6 / count
     row = {"total": best * us, "law's input Evals": parts.evals * us, "compiled call": parts.kernel * us,
            "output view": parts.view * us, "entering Python": entering_python_us() * parts.calls / count,
@@ -158,8 +164,8 @@ def main(argv: list[str]) -> int:
         table.append(f"| {label} | {per} | " + " | ".join(cells) + " |")
         print(table[-1], flush=True)
     command = f"`benchmarks/bench_tick.py --repeat {repeat}`" + (f" `--duration {duration}`" if duration else "")
-    note = (f"Microseconds per derivative evaluation (continuous) or per tick (1 kHz); totals best of {repeat}, parts "
-            "from one instrumented run.")
+    note = (f"Microseconds per derivative evaluation (continuous) or per tick (1 kHz); in {repeat} rounds (a run, an "
+            "instrumented run, the plant alone), the best of each.")
     write_table(out, [*table, "", note], command, load_start)
     return 0
 
