@@ -36,7 +36,9 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 2.0
+    damping_frequency: 0.0
     effort_margin: 0.0
+  fused: true
 reference:
   period: 8.0
   amplitude: [1.0, 1.0]
@@ -85,3 +87,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND

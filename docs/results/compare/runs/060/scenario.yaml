@@ -63,3 +63,10 @@ simulator:
   start_time: 0.0
   target_realtime_rate: 0.0
   publish_every_time_step: false
+driver:
+  watchdog_age: 0.01
+  brake_time: 1.0
+  brake_damping: 10.0
+  gravity_compensation: true
+  status_channel: IIWA_STATUS
+  command_channel: IIWA_COMMAND
