@@ -10,6 +10,7 @@ presets, the Theorem 2 recovery) with plots, reports and Meshcat replays; open i
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 
 from afofc_drake.cli.lcm import add_parsers as add_lcm_parsers
@@ -50,6 +51,10 @@ class Terminated(KeyboardInterrupt):
 
 
 def _raise_terminated(signum, frame):
+    # The stop can land inside distributed's ``sync``, whose cancel callback then fails on the event loop's thread
+    # (a NameError on a future it had not yet set: distributed's race) and tornado logs that with a traceback,
+    # after the stop is decided: the process is ending, so those callback errors are not shown.
+    logging.getLogger("tornado.application").setLevel(logging.CRITICAL)
     raise Terminated
 
 
