@@ -64,30 +64,6 @@ def at_loop_evaluations(run, wall: float, evaluations: int) -> float:
     return wall * run.metrics.integrator["num_derivative_evaluations"] / evaluations
 
 
-def cpp_floor(run, nested: bool = False) -> float:
-    """Wall time [s], at the loop's evaluations (``at_loop_evaluations``), of the same plant, the same continuous
-    state size as the loop (a C++ Integrator holding the controller's and the reference's part) and as many
-    loggers, on the same integrator settings, with no controller and no Python: what the Simulator costs for this
-    loop before any block computes anything.
-    ``nested``: that Integrator inside a Diagram of its own, as the fuzzy controller's Theta is in the loop
-    (each state element is then reached through one more level of Drake's Supervector)."""
-    scenario = run.scenario
-    loop_states = make_closed_loop_diagram(scenario).diagram.CreateDefaultContext().num_continuous_states()
-    builder = DiagramBuilder()
-    plant = add_plant(config=scenario.plant, builder=builder, home=scenario.home).plant
-    size = loop_states - plant.num_multibody_states()
-    inner = DiagramBuilder() if nested else builder
-    held = inner.AddSystem(Integrator(size))
-    rate = inner.AddSystem(ConstantVectorSource(np.zeros(size)))
-    inner.Connect(rate.get_output_port(), held.get_input_port())
-    if nested:
-        inner.ExportOutput(held.get_output_port(), "y")
-        builder.AddSystem(inner.Build())
-    torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
-    builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
-    return at_loop_evaluations(run, *_timed_run(builder, plant, run)[:2])
-
-
 class _LawCall(LeafSystem):
     """The fused law's work alone: its five inputs (fixed values) evaluated and its compiled call made into a buffer of
     the law's output size, then an output of ``size`` numbers (zeros, so that the floor's states stay still) copied,
@@ -108,24 +84,37 @@ class _LawCall(LeafSystem):
         output.SetFromVector(self._zeros)
 
 
-def law_floor(run) -> float:
-    """Wall time [s], at the loop's evaluations, of ``cpp_floor`` with the loop's law called once per derivative evaluation (``_LawCall``, its
-    inputs fixed at the loop's initial values): the loop with every block but the plant, the states' Integrator,
-    the loggers and the law free, which bounds what removing the rest of the glue could give."""
+def cpp_floor(run, nested: bool = False, with_law: bool = False) -> float:
+    """Wall time [s], at the loop's evaluations (``at_loop_evaluations``), of the same plant, the same continuous
+    state size as the loop (a C++ Integrator holding the controller's and the reference's part) and as many
+    loggers, on the same integrator settings, with no controller and no Python: what the Simulator costs for this
+    loop before any block computes anything.
+    ``nested``: that Integrator inside a Diagram of its own, as the fuzzy controller's Theta is in the loop
+    (each state element is then reached through one more level of Drake's Supervector).
+    ``with_law``: the Integrator's rate comes from the loop's law called once per derivative evaluation
+    (``_LawCall``, its inputs fixed at the loop's initial values): the loop with every block but the plant, the
+    states' Integrator, the loggers and the law free, which bounds what removing the rest of the glue could give."""
     scenario = run.scenario
     loop = make_closed_loop_diagram(scenario)
     loop_context = loop.diagram.CreateDefaultContext()
-    law = loop.subsystem("controller_law")
-    law_context = law.GetMyContextFromRoot(loop_context)
     builder = DiagramBuilder()
     plant = add_plant(config=scenario.plant, builder=builder, home=scenario.home).plant
     size = loop_context.num_continuous_states() - plant.num_multibody_states()
-    held = builder.AddSystem(Integrator(size))
-    call = builder.AddSystem(_LawCall(law, size))
-    for i, port in enumerate(call.inputs):
-        value = builder.AddSystem(ConstantVectorSource(law.get_input_port(i).Eval(law_context)))
-        builder.Connect(value.get_output_port(), port)
-    builder.Connect(call.get_output_port(), held.get_input_port())
+    inner = DiagramBuilder() if nested else builder
+    held = inner.AddSystem(Integrator(size))
+    if with_law:
+        law = loop.subsystem("controller_law")
+        law_context = law.GetMyContextFromRoot(loop_context)
+        rate = inner.AddSystem(_LawCall(law, size))
+        for i, port in enumerate(rate.inputs):
+            value = inner.AddSystem(ConstantVectorSource(law.get_input_port(i).Eval(law_context)))
+            inner.Connect(value.get_output_port(), port)
+    else:
+        rate = inner.AddSystem(ConstantVectorSource(np.zeros(size)))
+    inner.Connect(rate.get_output_port(), held.get_input_port())
+    if nested:
+        inner.ExportOutput(held.get_output_port(), "y")
+        builder.AddSystem(inner.Build())
     torque = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_actuators())))
     builder.Connect(torque.get_output_port(), plant.get_actuation_input_port())
     return at_loop_evaluations(run, *_timed_run(builder, plant, run)[:2])
@@ -197,7 +186,7 @@ def main(argv: list[str]) -> int:
     first_run = simulate(scenario)  # the floors' scenario and evaluation count
     best = interleaved({"drake": simulated(scenario), "peer": lambda: best_wall(run_peer, 1),
                         "floor": lambda: (cpp_floor(first_run), None),
-                        "law floor": lambda: (law_floor(first_run), None)}, repeat)
+                        "law floor": lambda: (cpp_floor(first_run, with_law=True), None)}, repeat)
     (ur5, drake), (peer_wall, q_peer) = best["drake"], best["peer"]
     floor, with_law = best["floor"][0], best["law floor"][0]
     index = np.rint(drake.arrays["t"] / scenario.simulator.max_step_size).astype(int)
@@ -215,7 +204,8 @@ def main(argv: list[str]) -> int:
     from scipy_loop import simulate_scipy  # (on the path scipy_equal_accuracy puts it on: it lives with its tests)
     best = interleaved({"drake": simulated(paper_scenario), "scipy": lambda: best_wall(
         lambda: simulate_scipy(paper_scenario, first_run.arrays["t"], rtol=tol, atol=tol, method="RK45"), 1),
-        "floor": lambda: (cpp_floor(first_run), None), "law floor": lambda: (law_floor(first_run), None)}, repeat)
+        "floor": lambda: (cpp_floor(first_run), None),
+        "law floor": lambda: (cpp_floor(first_run, with_law=True), None)}, repeat)
     (paper, _), (scipy_wall, _) = best["drake"], best["scipy"]
     flat, with_law = best["floor"][0], best["law floor"][0]
     row("`paper-output-feedback`, continuous", f"{paper:.2f} s (error {drake_err:.1e} rad)",

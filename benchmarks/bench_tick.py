@@ -13,7 +13,8 @@ run as ``simulate`` makes it, build excluded) per derivative evaluation (continu
 - entering Python: what the binding costs to call a Python output that computes nothing (that block alone, its input
   marked changed before each call);
 - the plant alone: the same plant held at rest at home by a constant torque (its gravity there), with the same
-  integrator settings (or the same discrete step) and one logger at the loop's log period, per its own evaluations or ticks;
+  integrator settings (or the same discrete step) and one logger at the loop's log period, per its own evaluations
+  or ticks;
 - the rest: the run's total less all of the above, i.e. the blocks downstream of the law (the split, the states'
   Integrators or holds, the actuator limit), the integrator's work on the controller's states, Drake's event handling
   and cache invalidation, the loggers, the step monitor.

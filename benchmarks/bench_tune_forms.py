@@ -33,6 +33,12 @@ FORMS = {"blocks": "controller.fused=false", "fused": "controller.fused=true"}
 TIMINGS = ("wall", "time")  # column names holding these are timings, which differ from run to run
 
 
+def trials_differing(first: list[dict], second: list[dict]) -> int:
+    """How many trials (row by row, the same count in both) differ in a column both files have, timings aside."""
+    common = [key for key in first[0] if key in second[0] and not any(word in key for word in TIMINGS)]
+    return sum(any(a[key] != b[key] for key in common) for a, b in zip(first, second, strict=True))
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("spec", nargs="?", default=str(ROOT / "specs" / "tune" / "ur10.yaml"))
@@ -52,16 +58,16 @@ def main(argv: list[str]) -> int:
         rows[form] = read_rows(folder / form / "trials.csv")
         print(f"{form}: {time.perf_counter() - start:.0f} s, best trial {summary.best_trial}, "
               f"{summary.best_value:.4g} rad", flush=True)
-    kept = [key for key in rows["blocks"][0] if not any(word in key for word in TIMINGS)]
-    differing = sum(any(a[key] != b[key] for key in kept) for a, b in zip(rows["blocks"], rows["fused"], strict=True))
+    differing = trials_differing(rows["blocks"], rows["fused"])
     table = ["| form | wall [s] | best trial | best objective [rad] |", "|---|---|---|---|"]
     for form, (wall, summary) in results.items():
         table.append(f"| {form} (`{FORMS[form]}`) | {wall:.0f} | {summary.best_trial} | {summary.best_value:.4g} |")
     (blocks, _), (fused, _) = results["blocks"], results["fused"]
     spec_name = Path(args.spec).resolve()
     spec_name = spec_name.relative_to(ROOT) if spec_name.is_relative_to(ROOT) else spec_name
-    summary_line = (f"{len(rows['fused'])} trials of `{spec_name}` on {args.workers} worker{'s' if args.workers > 1 else ''}; trials differing in any "
-                    f"column but the timings: {differing}; blocks/fused **{blocks / fused:.2f}**.")
+    workers = f"{args.workers} worker{'s' if args.workers > 1 else ''}"
+    summary_line = (f"{len(rows['fused'])} trials of `{spec_name}` on {workers}; trials differing in any column but "
+                    f"the timings: {differing}; blocks/fused **{blocks / fused:.2f}**.")
     table += ["", summary_line]
     write_table(Path(args.out), table, f"`benchmarks/bench_tune_forms.py --trials {args.trials} --workers "
                 f"{args.workers}`, one after the other", load_start)

@@ -25,6 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_tune_forms import trials_differing
 from timing import write_table
 
 from afofc_drake.studies.rows import read_rows
@@ -32,7 +33,6 @@ from afofc_drake.studies.tune import load_tune_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "results" / "peers" / "tune_revisions.md"
-TIMINGS = ("wall", "time")  # column names holding these are timings, which differ from run to run
 
 
 def _afofc(tree: Path, *words: str) -> float:
@@ -89,10 +89,9 @@ def main(argv: list[str]) -> int:
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(earlier)], check=False)
         shutil.rmtree(folder, ignore_errors=True)
     (old_label, new_label) = results
-    common = [key for key in rows[old_label][0] if key in rows[new_label][0] and not any(w in key for w in TIMINGS)]
-    differing = sum(any(a[key] != b[key] for key in common)
-                    for a, b in zip(rows[old_label], rows[new_label], strict=True))
-    table = ["| code | wall [s] | walls of the rounds [s] | best trial | best objective [rad] |", "|---|---|---|---|---|"]
+    differing = trials_differing(rows[old_label], rows[new_label])
+    table = ["| code | wall [s] | walls of the rounds [s] | best trial | best objective [rad] |",
+             "|---|---|---|---|---|"]
     for label, (wall, trial, value) in results.items():
         shown = f"`{label}`" if label != "this tree" else label
         rounds = ", ".join(f"{w:.0f}" for w in walls[label])

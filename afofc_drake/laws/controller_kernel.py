@@ -29,8 +29,9 @@ from afofc_drake.laws.kernels import _LOG2, _SIG_CLIP, ADDITIVE, GRID, PER_JOINT
 
 
 @njit(cache=True)
-def controller_pass(out, e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w, is_gauss, bounds, layout, num_joints,
-                    gamma, lo, hi, delta, h, eps0, gamma_s, lo_s, hi_s, delta_s, budget, limit, scale, scaled):
+def controller_pass(out, e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w, is_gauss, bounds, layout,
+                    num_joints, gamma, lo, hi, delta, h, eps0, gamma_s, lo_s, hi_s, delta_s, budget, limit, scale,
+                    scaled):
     """Writes (tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)),
     concatenated, into ``out`` (5 n + R n + 1), every entry: ``ControllerLaw`` passes its output's own buffer, which
     spares a copy, and returning an array would box it at every call (numba unpickles its dtype each time).
@@ -193,5 +194,5 @@ def warm_call() -> tuple:
     load it from numba's cache (or compile it) before a loop's first evaluation."""
     f, two, i = np.zeros(1), np.zeros(2), np.zeros(1, dtype=np.int64)
     basis = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64), GRID, 0)
-    return controller_pass, (np.zeros(7), two, f, two, f, f, np.zeros((1, 2)), *basis, f, -1.0, 1.0, 0.1, 0.0, 1.0, 1.0, -1.0, 1.0,
-                             0.1, f, f, np.zeros((1, 1)), False)
+    return controller_pass, (np.zeros(7), two, f, two, f, f, np.zeros((1, 2)), *basis, f, -1.0, 1.0, 0.1, 0.0, 1.0,
+                             1.0, -1.0, 1.0, 0.1, f, f, np.zeros((1, 1)), False)

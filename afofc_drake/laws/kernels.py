@@ -9,8 +9,8 @@ loop calls each block's law once: a dozen small numpy calls cost about 1 us each
 same few hundred numbers a fraction of that.
 
 The unfused ``FuzzyLaw`` calls ``fuzzy_pass`` (and ``controller_kernel.controller_pass`` repeats its code, written
-out); the others are the previous formulation, which tests hold it to, bit for bit. Theta is laid out as in ``AdaptiveFuzzyController``:
-joint j's R consequents at j R ... j R + R - 1.
+out); the others are the previous formulation, which tests hold it to, bit for bit. Theta is laid out as in
+``AdaptiveFuzzyController``: joint j's R consequents at j R ... j R + R - 1.
 """
 
 from __future__ import annotations

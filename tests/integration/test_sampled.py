@@ -288,10 +288,11 @@ def test_the_discrete_loop_ticks_in_the_documented_order():
 
 
 def _readings_on_a_falling_arm(sampled_output_ports: bool, counts: int, delay: int) -> np.ndarray:
-    """Every tick's measured q of the vertical two-link arm falling from (0.3, -0.2) rad under zero torque on a discrete plant
-    (1 ms, lagged), read by ``add_sensing``: on a plant with sampled output ports (its step an unrestricted update,
-    before the encoder's sample: the sample reads the step's q), as an encoder sampling at each tick; on one
-    without (its step and the sample one event: the plant's held q is the sample), through ``held_by_plant``."""
+    """Every tick's measured q of the vertical two-link arm falling from (0.3, -0.2) rad under zero torque on a
+    discrete plant (1 ms, lagged), read by ``add_sensing``: on a plant with sampled output ports (its step an
+    unrestricted update, before the encoder's sample: the sample reads the step's q), as an encoder sampling at each
+    tick; on one without (its step and the sample one event: the plant's held q is the sample), through
+    ``held_by_plant``."""
     h, q0, arm = 0.001, np.array([0.3, -0.2]), TwoLinkArm(vertical=True)
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(h))
