@@ -67,12 +67,19 @@ def metrics_table(result) -> str:
                                                         for v in m.time_at_bound or []))
     if m.smoothness is not None:  # the smoothness of the torque the plant receives, over the steady window
         smooth = m.smoothness
-        label = f"above {smooth.chatter_cutoff:g} Hz [%]"
-        lines.append(f"{label:<20}" + "".join(f"{100 * v:12.1f}" for v in smooth.chatter_share))
+        above = f"above {smooth.chatter_cutoff:g} Hz [%]"
+        lines.append(f"{above:<20}" + "".join(f"{100 * v:12.1f}" for v in smooth.chatter_share))
         for key, label in (("max_torque_rate", "max rate [N m/s]"), ("torque_tv_per_s", "TV [N m/s]")):
             lines.append(f"{label:<20}" + "".join(f"{v:12.4g}" for v in getattr(smooth, key)))
+        if smooth.run_chatter_share is not None:  # over the whole run, start included: what a driver sees
+            lines.append(f"{'run: ' + above:<20}" + "".join(f"{100 * v:12.1f}" for v in smooth.run_chatter_share))
+            rate = f"run: p{100 * smooth.rate_share:g} rate"
+            lines.append(f"{rate:<20}" + "".join(f"{v:12.4g}" for v in smooth.run_torque_rate))
+            lines.append(f"{'rate limit [N m/s]':<20}" + "".join(f"{v:12.4g}" for v in smooth.torque_rate_limit))
     lines.append(f"wall time {result.wall_time_s:.2f} s, real-time factor {m.real_time_factor:.1f}, "
                  f"{m.integrator['num_steps_taken']} steps")
-    lines.append(f"status: {result.status}" + (f", {len(m.warnings)} warning(s):" if m.warnings else ""))
+    rough = m.smoothness.rough_joints(result.scenario.smoothness.warn_share) if m.smoothness and result.scenario else []
+    status = f"{result.status}, not smooth over the run ({'; '.join(rough)})" if rough else f"{result.status}"
+    lines.append(f"status: {status}" + (f", {len(m.warnings)} warning(s):" if m.warnings else ""))
     lines += [f"  warning: {w}" for w in m.warnings]
     return "\n".join(lines)

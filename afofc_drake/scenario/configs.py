@@ -9,6 +9,7 @@ composes them; ``afofc_drake.scenario`` re-exports every one.
 
 import dataclasses
 
+import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
@@ -68,18 +69,43 @@ class SamplingConfig:
                              f"{self.discrete_approximation!r}")
 
 
+# libfranka's torque-rate limit over the Franka's largest joint torque: the time a joint takes to reach full effort
+FULL_EFFORT_TIME = 87.0 / 1000.0  # [s] (87 N m at 1000 N m/s)
+
+
 @dataclasses.dataclass
 class SmoothnessConfig:
-    """How a run judges its torque's smoothness (``simulation.metrics.smoothness_metrics``): the share of each
-    joint's steady torque power above ``cutoff``, at the control tick (the log period for a continuous loop)."""
+    """How a run judges its torque's smoothness (``simulation.metrics.smoothness_metrics``) at the control tick (the
+    log period for a continuous loop): the share of each joint's torque power above ``cutoff``, over the steady
+    window and over the whole run, and the torque rate that ``rate_share`` of the run's ticks stay within, against
+    each joint's ``rate_limit``."""
 
     cutoff: float = 20.0  # [Hz] chatter = power above this (every shipped task lives below 2 Hz)
     warn_share: float = 0.05  # [-] a joint whose share passes this gets a warning
+    # [N m/s] per joint (one entry: every joint); [] = the arm's: its effort limit / FULL_EFFORT_TIME (the Franka's
+    # ratio for its largest joints; a Panda under libfranka: [1000.0]), none where the file declares no limit
+    rate_limit: list[float] = dataclasses.field(default_factory=list)
+    rate_share: float = 0.99  # [-] the share of the ticks whose torque rate must be within the limit
 
     def validate(self, context: CheckContext) -> None:
         require_positive(context.field("cutoff"), self.cutoff)
         if not (0 <= self.warn_share <= 1):
             raise InputError(f"{context.field('warn_share')} must be in [0, 1], got {self.warn_share!r}")
+        if not (0 < self.rate_share <= 1):
+            raise InputError(f"{context.field('rate_share')} must be in (0, 1], got {self.rate_share!r}")
+        n = context.num_joints
+        if len(self.rate_limit) not in (0, 1, n):
+            raise InputError(f"{context.field('rate_limit')} must have {n} entries (one per joint), 1 or none (the "
+                             f"arm's), got {len(self.rate_limit)}")
+        for v in self.rate_limit:
+            require_positive(context.field("rate_limit"), v)
+
+    def rate_limits(self, effort_limits) -> list[float]:
+        """[N m/s] per joint: ``rate_limit``, or each joint's effort limit [N m] / FULL_EFFORT_TIME (inf: none)."""
+        effort = np.asarray(effort_limits, dtype=float)
+        if self.rate_limit:
+            return np.broadcast_to(np.asarray(self.rate_limit, dtype=float), effort.shape).tolist()
+        return (effort / FULL_EFFORT_TIME).tolist()
 
 
 def default_simulator_config() -> SimulatorConfig:

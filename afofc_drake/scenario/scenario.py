@@ -49,6 +49,9 @@ class Scenario:
     duration: float = 16.0  # [s]
     steady_start: float = 8.0  # [s] steady-state metrics over t >= steady_start (the last reference period)
     log_period: float = 0.01  # [s] logging period of every VectorLogSink
+    # [rad] a run whose |q_d - q| passes this on any joint has lost the arm: status "lost", whatever its end (every
+    # shipped preset stays well inside it: the paper's own gains reach 2.2 rad)
+    lost_error: float = 3.0
     # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
     # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:
@@ -158,6 +161,7 @@ def _check(s: Scenario) -> None:
     if not (0 <= s.steady_start < s.duration):
         raise InputError(f"steady_start must be in [0, duration) = [0, {s.duration}), got {s.steady_start!r}")
     require_positive("log_period", s.log_period)
+    require_positive("lost_error", s.lost_error)
     if s.log_period > s.duration - s.steady_start:
         raise InputError(f"log_period must be in (0, duration - steady_start] = (0, {s.duration - s.steady_start}] "
                          f"so that the steady window has samples, got {s.log_period!r}")

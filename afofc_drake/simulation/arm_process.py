@@ -21,6 +21,7 @@ import numpy as np
 from pydrake.lcm import DrakeLcm
 
 from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
+from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.lcm_common import tick_of
 from afofc_drake.simulation.logs import collect_arrays
@@ -219,8 +220,11 @@ class ArmProcess:
             metrics.update(limit_flags(arrays, self.scenario.steady_start, self.loop.effort_limits,
                                        plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
             # The arm logs every tick: the torque it applied, as the in-process loop's tick logger reads it.
+            smoothness = self.scenario.smoothness
             smooth = smoothness_metrics(arrays["t"], arrays["tau_applied"], self.h, self.scenario.steady_start,
-                                        self.scenario.smoothness.cutoff, self.scenario.smoothness.warn_share)
+                                        smoothness.cutoff, smoothness.warn_share,
+                                        smoothness.rate_limits(plant_effort_limits(self.scenario.plant)),
+                                        smoothness.rate_share)
             metrics["warnings"] += smooth.pop("warnings")
             metrics.update(smooth)
         return Outcome.from_dict(metrics, self.scenario, arrays)

@@ -132,16 +132,50 @@ def total_variation_per_s(tau: np.ndarray, period: float) -> list[float]:
     return (np.sum(np.abs(np.diff(tau, axis=0)), axis=0) / ((tau.shape[0] - 1) * period)).tolist()
 
 
+def torque_rate_quantile(tau: np.ndarray, period: float, share: float) -> list[float]:
+    """[N m/s] per joint: the ``share`` quantile of |tau_k+1 - tau_k| / ``period`` over the samples (the rate that
+    ``share`` of the ticks stay within); NaN with fewer than two samples."""
+    if tau.shape[0] < 2:
+        return [float("nan")] * tau.shape[1]
+    return (np.quantile(np.abs(np.diff(tau, axis=0)), share, axis=0, method="inverted_cdf") / period).tolist()
+
+
 def smoothness_metrics(t: np.ndarray, tau: np.ndarray, period: float, steady_start: float, cutoff: float,
-                       warn_share: float) -> dict:
-    """The torque's smoothness over the steady window (t >= ``steady_start``) of its samples ``tau`` (samples x
-    joints, at times ``t``, ``period`` [s] apart): per joint the chatter share above ``cutoff`` [Hz]
-    (``chatter_share``), the largest torque rate and the total variation per second [N m/s], the sample period
-    [s] and the cut-off [Hz] used, and a warning for each joint whose share passes ``warn_share``."""
+                       warn_share: float, rate_limit, rate_share: float) -> dict:
+    """The torque's smoothness of its samples ``tau`` (samples x joints, at times ``t``, ``period`` [s] apart), per
+    joint: over the steady window (t >= ``steady_start``) the chatter share above ``cutoff`` [Hz]
+    (``chatter_share``), the largest torque rate and the total variation per second [N m/s]; over the whole run,
+    start included (what an arm's driver sees), the chatter share and the ``rate_share`` quantile of the torque
+    rate [N m/s], against ``rate_limit`` [N m/s] (n); the sample period [s] and the cut-off [Hz] used. A warning
+    for each joint whose steady or whole-run share passes ``warn_share``, or whose whole-run rate quantile passes
+    its limit."""
     window = tau[t >= steady_start]
     share = chatter_share(window, period, cutoff)
+    run_share = chatter_share(tau, period, cutoff)
+    run_rate = torque_rate_quantile(tau, period, rate_share)
+    limit = [float(v) for v in rate_limit]
     warnings = [f"joint {j + 1} chatters: {100 * s:.0f} % of its steady torque's power lies above {cutoff:g} Hz "
                 f"(more than {100 * warn_share:g} %)" for j, s in enumerate(share) if s > warn_share]
+    warnings += [f"joint {j + 1} chatters over the run: {100 * s:.0f} % of its torque's power, start included, lies "
+                 f"above {cutoff:g} Hz (more than {100 * warn_share:g} %)"
+                 for j, s in enumerate(run_share) if s > warn_share and not share[j] > warn_share]
+    warnings += [f"joint {j + 1}'s torque rate passes its limit: {100 * rate_share:g} % of the ticks within "
+                 f"{r:.3g} N m/s, above {limit[j]:.3g} N m/s" for j, r in enumerate(run_rate) if r > limit[j]]
     return {"chatter_share": share, "max_torque_rate": max_torque_rate(window, period),
             "torque_tv_per_s": total_variation_per_s(window, period), "torque_sample_period": float(period),
-            "chatter_cutoff": float(cutoff), "warnings": warnings}
+            "chatter_cutoff": float(cutoff), "run_chatter_share": run_share, "run_torque_rate": run_rate,
+            "torque_rate_limit": limit, "rate_share": float(rate_share), "warnings": warnings}
+
+
+def lost_joints(arrays: dict[str, np.ndarray], bound: float) -> list[tuple[int, float, float]]:
+    """(joint, its largest |q_d - q| [rad], the time [s] it first passed ``bound``) of each joint whose tracking
+    error passes ``bound`` [rad] anywhere in the run: the arm is lost, whatever the run's end."""
+    err = np.abs(arrays["q_desired"] - arrays["q"])
+    if err.shape[0] == 0:
+        return []
+    lost = []
+    for j in range(err.shape[1]):
+        over = np.flatnonzero(err[:, j] > bound)
+        if over.size:
+            lost.append((j, float(err[:, j].max()), float(arrays["t"][over[0]])))
+    return lost

@@ -43,13 +43,32 @@ class TaskSpaceMetrics:
 
 @dataclasses.dataclass
 class Smoothness:
-    """The torque's smoothness over the steady window (``metrics.smoothness_metrics``), per joint."""
+    """The torque's smoothness (``metrics.smoothness_metrics``), per joint: over the steady window, and over the
+    whole run, start included (None in a file older than that)."""
 
-    chatter_share: list[float]  # [-] its power above chatter_cutoff
-    max_torque_rate: list[float]  # [N m/s]
-    torque_tv_per_s: list[float]  # [N m/s] total variation per second
+    chatter_share: list[float]  # [-] its power above chatter_cutoff, steady window
+    max_torque_rate: list[float]  # [N m/s] steady window
+    torque_tv_per_s: list[float]  # [N m/s] total variation per second, steady window
     torque_sample_period: float  # [s]
     chatter_cutoff: float  # [Hz]
+    run_chatter_share: list[float] | None = None  # [-] its power above chatter_cutoff, whole run
+    run_torque_rate: list[float] | None = None  # [N m/s] the rate_share quantile of its rate, whole run
+    torque_rate_limit: list[float] | None = None  # [N m/s] what run_torque_rate is held to
+    rate_share: float | None = None  # [-]
+
+    def rough_joints(self, warn_share: float) -> list[str]:
+        """One phrase per joint that is not smooth over the run: chatter above ``warn_share``, or its rate
+        quantile past its limit (none where the file has no whole-run figures)."""
+        if self.run_chatter_share is None:
+            return []
+        rough = []
+        for j, (share, rate, limit) in enumerate(zip(self.run_chatter_share, self.run_torque_rate,
+                                                     self.torque_rate_limit)):
+            if share > warn_share:
+                rough.append(f"joint {j + 1} chatters ({100 * share:.0f} % above {self.chatter_cutoff:g} Hz)")
+            if rate > limit:
+                rough.append(f"joint {j + 1}'s torque rate {rate:.3g} > {limit:.3g} N m/s")
+        return rough
 
 
 @dataclasses.dataclass
@@ -94,9 +113,10 @@ class Metrics:
         data = dict(data)
         sections = {}
         for name, section in _SECTIONS.items():
-            names = [f.name for f in dataclasses.fields(section)]
-            if all(k in data for k in names):
-                sections[name] = section(**{k: data.pop(k) for k in names})
+            fields = dataclasses.fields(section)
+            required = [f.name for f in fields if f.default is dataclasses.MISSING]
+            if all(k in data for k in required):
+                sections[name] = section(**{f.name: data.pop(f.name) for f in fields if f.name in data})
         known = {f.name for f in dataclasses.fields(cls)} - set(_SECTIONS) - {"extra"}
         return cls(**{k: data.pop(k) for k in list(data) if k in known}, **sections, extra=data)
 
@@ -133,7 +153,7 @@ class Metrics:
 # The per-joint figures (a list a joint), each ``name_q1 .. name_qN`` in a row.
 PER_JOINT = ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "peak_torque", "peak_applied_torque",
              "joint_torque_bound", "effort_limits", "time_at_bound", "chatter_share", "max_torque_rate",
-             "torque_tv_per_s")
+             "torque_tv_per_s", "run_chatter_share", "run_torque_rate", "torque_rate_limit")
 
 
 # The sections' fields, flat in the JSON mapping.
@@ -160,7 +180,8 @@ _JSON_ORDER = ("rms_error", "max_error", "steady_rms_error", "steady_max_error",
                "frame_error_steady_max", "ik_residual_max", "ik_residual", "status", "message", "t_end", "feedback",
                "torque_bound", "joint_torque_bound", "effort_limits", "wall_time_s", "real_time_factor", "integrator",
                "steady_rms_lower_bound", "time_at_bound", "warnings", "chatter_share", "max_torque_rate",
-               "torque_tv_per_s", "torque_sample_period", "chatter_cutoff", "task_wall_s")
+               "torque_tv_per_s", "torque_sample_period", "chatter_cutoff", "run_chatter_share", "run_torque_rate",
+               "torque_rate_limit", "rate_share", "task_wall_s")
 
 
 @dataclasses.dataclass

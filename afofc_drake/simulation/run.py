@@ -16,7 +16,7 @@ from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, likely_causes
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags, lost_joints, smoothness_metrics
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
 from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
@@ -110,10 +110,18 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     plant = loop.subsystem("plant")
     metrics.update(limit_flags(arrays, scenario.steady_start, loop.joint_torque_bound,
                                plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
-    smooth = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start,
-                                scenario.smoothness.cutoff, scenario.smoothness.warn_share)
+    smoothness = scenario.smoothness
+    smooth = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start, smoothness.cutoff,
+                                smoothness.warn_share, smoothness.rate_limits(metrics["effort_limits"]),
+                                smoothness.rate_share)
     metrics["warnings"] += smooth.pop("warnings")
     metrics.update(smooth)
+    lost = lost_joints(arrays, scenario.lost_error)
+    if lost and metrics["status"] == RunStatus.OK:
+        j, worst, at = lost[0]
+        metrics["status"] = RunStatus.LOST
+        metrics["message"] = (f"the arm is lost: joint {j + 1}'s tracking error passed lost_error = "
+                              f"{scenario.lost_error:g} rad at t = {at:.4g} s (largest {worst:.3g} rad)")
     return Outcome.from_dict(metrics, scenario, arrays)
 
 

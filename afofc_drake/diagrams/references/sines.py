@@ -17,7 +17,9 @@ from pydrake.systems.primitives import AffineSystem, Multiplexer, Sine
 from afofc_drake.diagrams.references.common import Envelope, ReferencePorts, add_time_based, check_within_limits
 from afofc_drake.validation import CheckContext, InputError, require_finite, require_positive
 
-REST_TOLERANCE = 1e-9  # [rad/s] |q_d'(0)| below this is at rest
+# |q_d'(0)| at most this share of sum_k 2 pi f_k |A_k| is at rest: a phase written to 4 decimals (1.5708 for pi/2, off
+# by 3.7e-6 rad) passes, one that is 0.01 rad off (a start at 1 % of the peak speed) does not.
+REST_SHARE = 1e-4  # [-]
 
 
 @dataclasses.dataclass
@@ -65,11 +67,13 @@ class Sines:
                              f"{len(self.offset)}")
         if num_joints is not None:
             v0 = sum(2 * np.pi * c.frequency * np.asarray(c.amplitude) * np.cos(c.phase) for c in self.components)
-            moving = np.flatnonzero(np.abs(v0) > REST_TOLERANCE)
+            peak = sum(2 * np.pi * c.frequency * np.abs(np.asarray(c.amplitude)) for c in self.components)
+            moving = np.flatnonzero(np.abs(v0) > REST_SHARE * peak)
             if moving.size:
                 j = int(moving[0])
                 raise InputError(f"{prefix}.components: q_d'(0) = {v0[j]:.4g} rad/s on joint {j + 1}, but the arm "
-                                 "starts at rest; give phases whose sines start at rest (pi/2: a cosine)")
+                                 f"starts at rest (|q_d'(0)| <= {REST_SHARE * peak[j]:.3g} rad/s); give phases whose "
+                                 "sines start at rest: pi/2 (1.5708) or -pi/2 (-1.5708), a cosine")
         if context.plant is not None:
             self._check_plant(context.plant, prefix)
 
