@@ -16,9 +16,10 @@ chatter share, torque total variation per second or largest torque rate).
 ``NUMBER [UNIT]<!-- quote: FILE [FIELD=VALUE ...] KEY [OP ...] -->`` holds a figure quoted in prose to its file
 (``quote_value``): FILE under ``docs/results/`` (JSON, or CSV read as rows); FIELD=VALUE picks the records of a
 list (a CSV's rows, a JSON list of mappings) whose FIELD reads VALUE (quoted with "..." where it has spaces);
-KEY is a dotted path into each (``integrator.num_steps_taken``), or ``count`` (how many records were picked);
+KEY is a field of each, or a dotted path into it (``integrator.num_steps_taken``), or ``count`` (how many records were picked);
 each OP then applies in turn: ``qN`` (joint N's entry, from 1), ``max``, ``min``, ``sum``, ``abs``, ``%`` (times
-100), ``*F`` or ``/F`` (a scale, e.g. ``*1000`` for mm). The page's NUMBER must be the value written to as many
+100), ``*F`` or ``/F`` (a scale, e.g. ``*1000`` for mm), ``/FIELD`` (entry by entry, by another field of the one
+record: ``peak_applied_torque /effort_limits max``). The page's NUMBER must be the value written to as many
 significant digits as NUMBER has (``quote_matches``): the build fails (strict) and
 ``tests/integration/test_docs_numbers.py`` fails where it is not, so a figure cannot outlive its file. The marker
 renders as nothing."""
@@ -95,7 +96,7 @@ def quote_value(body: str, root: Path = RESULTS) -> float:
     else:
         value = []
         for record in records:
-            for part in key.split("."):
+            for part in [key] if isinstance(record, dict) and key in record else key.split("."):  # a CSV column: a.b
                 if not isinstance(record, dict) or part not in record:
                     raise ValueError(f"quote {body!r}: {file.name} has no {key!r}")
                 record = record[part]
@@ -108,6 +109,10 @@ def quote_value(body: str, root: Path = RESULTS) -> float:
             value = {"max": max, "min": min, "sum": sum}[op](_flat(value))
         elif op == "abs":
             value = [abs(v) for v in _flat(value)] if isinstance(value, list) else abs(float(value))
+        elif op[0] == "/" and not re.fullmatch(r"/[\d.e+-]+", op):  # /FIELD: entry by entry, by another field
+            if len(records) != 1 or op[1:] not in records[0]:
+                raise ValueError(f"quote {body!r}: {op!r} needs one record with the field {op[1:]!r}")
+            value = [v / d for v, d in zip(_flat(value), _flat(records[0][op[1:]]), strict=True)]
         elif op == "%" or op[0] in "*/":
             factor = 100.0 if op == "%" else float(op[1:])
             scale = factor if op[0] != "/" else 1.0 / factor
