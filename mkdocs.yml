@@ -51,4 +51,5 @@ nav:
   - Pages and replays: pages.md
   - Benchmarks: benchmarks.md
   - Caveats: caveats.md
+  - Troubleshooting: troubleshooting.md
   - API reference: api.md

@@ -1,5 +1,5 @@
 """Rewrite the result files the docs' tables are made from: ``afofc reproduce``, ``afofc compare``, the arm
-presets, the generic preset on several arms and on the tasks of docs/tasks.md, then copy their data files (not the pages) under
+presets, the generic preset on several arms and on the tasks of docs/tasks.md, the troubleshooting page's runs, then copy their data files (not the pages) under
 docs/results/. Run it after a change that moves a figure:
 
     .venv/bin/python docs/refresh_results.py [--workers N] [--only PART ...]
@@ -55,6 +55,11 @@ TASKS = {
                            "reference=!JointTrajectory {file: examples/ur5_pick_and_place.csv}"],
     "panda-circle": ["examples/task_space.py"],
 }
+# The troubleshooting page's runs (docs: troubleshooting): name -> the command's words after ``afofc``.
+TROUBLE = {
+    "tuned-under-noise": ["run", "tuned-output-feedback", "--set", "encoder.noise_std=0.001", "--set", "encoder.seed=1"],
+    "paper-lost": ["run", "paper-output-feedback", "--set", "lost_error=1"],
+}
 TASK_FIGURES = {"tasks/panda-circle/frame_path.png": "panda-circle.png"}
 SWEEPS = ("specs/sweep/generic-gains.yaml", "specs/sweep/coupled-arms.yaml", "specs/sweep/coupled-rule-base.yaml",
           "specs/sweep/panda-home.yaml")  # the coupled-arm study (docs: arms)
@@ -62,8 +67,9 @@ KEPT = ("metrics.json", "scenario.yaml", "recovery.csv", "compare.csv", "compare
         WALL_FILE, "reference.csv")
 
 
-# What --only may name: the reproduction and the comparisons, the arm presets, the generic preset's arms, the sweeps.
-PARTS = ("studies", "arms", "generic", "sweeps", "tasks")
+# What --only may name: the reproduction and the comparisons, the arm presets, the generic preset's arms, the sweeps,
+# the tasks, the troubleshooting page's runs.
+PARTS = ("studies", "arms", "generic", "sweeps", "tasks", "troubleshooting")
 
 
 def main() -> int:
@@ -103,10 +109,15 @@ def main() -> int:
             subprocess.run([*command, "--out", str(out)], check=False)  # a failed run is a row with its status
             shown = " ".join(f"'{w}'" if " " in w else w for w in (["python"] if example else ["afofc"]) + words)
             (out / COMMAND_FILE).write_text(f"{shown} --out F\n")
+        for name, words in TROUBLE.items() if "troubleshooting" in args.only else ():
+            out = Path(tmp) / "troubleshooting" / name
+            subprocess.run([*afofc, *words, "--out", str(out)], check=False)  # the lost run exits 1, as it should
+            shown = " ".join(f"'{w}'" if " " in w else w for w in ["afofc", *words])
+            (out / COMMAND_FILE).write_text(f"{shown} --out F\n")
         # The folders this script makes, each run's alone: what other commands write beside them (tune/,
         # tasks/bench.md from bench_references.py) is kept.
         for written in Path(tmp).iterdir():
-            grouped = written.name in ("arms", "generic", "sweeps", "tasks")
+            grouped = written.name in ("arms", "generic", "sweeps", "tasks", "troubleshooting")
             for folder in written.iterdir() if grouped else [written]:
                 shutil.rmtree(DOCS_RESULTS / folder.relative_to(tmp), ignore_errors=True)
         for path in Path(tmp).rglob("*"):

@@ -35,7 +35,8 @@ RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as t
 
 EXIT_CODES = """exit codes:
   0    done (a sweep's, tune's or compare's failed runs are rows of its table, not an error)
-  1    afofc run: the run did not finish (failed or timeout; its partial log is written); check-model: FAIL;
+  1    afofc run: the run did not finish or lost the arm (failed, timeout or lost; its log is written);
+       check-model: FAIL;
        afofc control: the arm's status stopped coming
   2    bad input: one line naming the field, the file or the key (nothing ran); or a command line argparse refused
   3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each;

@@ -41,6 +41,7 @@ def _cmd_run(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import likely_causes, load_scenario
     from afofc_drake.simulation import simulate
+    from afofc_drake.simulation.status import RunStatus
 
     scenario = load_scenario(args.scenario, args.set or [])  # every field checked before running
     if args.check:
@@ -52,7 +53,7 @@ def _cmd_run(args) -> int:
     folder = save_run_with_pages(result, args.out)  # the data (results), then its pages
     if not result.ok:
         print(f"afofc: run {result.status}: {result.message}; likely cause: {likely_causes(scenario)}; "
-              f"partial log in {folder}/", file=sys.stderr)
+              f"{'log' if result.status == RunStatus.LOST else 'partial log'} in {folder}/", file=sys.stderr)
         return 1
     print(metrics_table(result))
     print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png, torque.png)")
