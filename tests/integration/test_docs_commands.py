@@ -52,6 +52,13 @@ def _options(subcommand: str) -> set[str]:
     return {option for action in sub._actions for option in action.option_strings}
 
 
+def _required(subcommand: str) -> list[list[str]]:
+    """The option strings of each option ``subcommand`` requires (``--out`` for a run, a study, the arm)."""
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command").choices[subcommand]
+    return [action.option_strings for action in sub._actions if action.required and action.option_strings]
+
+
 @pytest.mark.parametrize("where, command", COMMANDS, ids=[c for _, c in COMMANDS])
 def test_every_documented_command_checks(where, command, monkeypatch, tmp_path, capsys):
     monkeypatch.chdir(ROOT)  # the docs' paths (specs/, examples/) are the repository's
@@ -70,11 +77,15 @@ def test_every_documented_command_checks(where, command, monkeypatch, tmp_path, 
     words = [str(tmp_path / "out") if i in out else w for i, w in enumerate(words)]
     given = [w for i, w in enumerate(words[1:], 1) if not w.startswith("--") and not words[i - 1].startswith("--")]
     mention = (subcommand in ("run", "sweep", "tune", "arm", "control") and not given) or (len(words) == 1 and subcommand != "list")
-    if mention or PLACEHOLDER.search(" ".join(words)):
-        return  # a synopsis, or a mention in prose: its subcommand and option names are what it claims
+    if mention:
+        return  # a mention in prose: its subcommand and option names are what it claims
+    # A command or a synopsis gives what its subcommand requires (a reader copies it): `afofc run F/scenario.yaml`
+    # without --out is refused by argparse.
+    missing = [options[0] for options in _required(subcommand) if not any(o in words for o in options)]
+    assert not missing, f"{where}: {subcommand} requires {missing}"
+    if PLACEHOLDER.search(" ".join(words)):
+        return  # a synopsis: its subcommand and option names are what it claims
     if subcommand in WITH_CHECK:
-        if "--out" not in words:
-            words += ["--out", str(tmp_path / "out")]
         code = main(words + ["--check"])
         assert code == 0, f"{where}: {capsys.readouterr().err.strip()}"
         assert not (tmp_path / "out").exists(), "--check wrote its --out"
@@ -189,3 +200,18 @@ def test_every_documented_scenario_loads(where, text, tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)  # a file it names (examples/...) is the repository's
     (tmp_path / "scenario.yaml").write_text(text)
     load_scenario(str(tmp_path / "scenario.yaml"))
+
+
+def test_the_troubleshooting_page_quotes_its_runs_as_they_ended():
+    """The lost run's line on the page is the committed run's message, and each of the page's runs is a committed
+    result whose command the page gives."""
+    import json
+
+    page = (ROOT / "docs" / "troubleshooting.md").read_text()
+    lost = json.loads((ROOT / "docs" / "results" / "troubleshooting" / "paper-lost" / "metrics.json").read_text())
+    assert lost["status"] == "lost" and f"afofc: run lost: {lost['message']}; likely cause:" in page
+    for folder in sorted((ROOT / "docs" / "results" / "troubleshooting").iterdir()):
+        command = (folder / "command.txt").read_text().strip()
+        assert command in page, f"{folder.name}: {command}"
+    commands = [c for where, c in COMMANDS if where.startswith("troubleshooting.md")]
+    assert len(commands) >= 8, commands

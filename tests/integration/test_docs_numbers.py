@@ -31,7 +31,8 @@ def test_every_quoted_figure_is_its_files(page):
 
 
 def test_the_pages_quote_their_figures():
-    pages = {page.name for page, _ in QUOTED}
+    # A cell (<!-- cell: ... -->) is written by the build itself, so it holds as a quote does.
+    pages = {page.name for page, _ in QUOTED} | {page.name for page in PAGES if "<!-- cell:" in page.read_text()}
     assert len(QUOTED) > 30, len(QUOTED)
     assert {"README.md", "tune.md", "caveats.md", "presets.md", "troubleshooting.md"} <= pages, pages
 
