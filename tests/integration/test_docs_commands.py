@@ -215,3 +215,19 @@ def test_the_troubleshooting_page_quotes_its_runs_as_they_ended():
         assert command in page, f"{folder.name}: {command}"
     commands = [c for where, c in COMMANDS if where.startswith("troubleshooting.md")]
     assert len(commands) >= 8, commands
+
+
+@pytest.mark.slow  # a run and its pages: about 20 s
+def test_the_lost_run_ends_as_the_troubleshooting_page_says(tmp_path, capsys, monkeypatch):
+    """`afofc run paper-output-feedback --set lost_error=1` (cut to the time it is lost): exit 1, the page's line."""
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "lost"
+    code = main(["run", "paper-output-feedback", "--set", "lost_error=1", "--set", "duration=6", "--set",
+                 "steady_start=5", "--out", str(out)])
+    error = capsys.readouterr().err
+    assert code == 1, error
+    line = next(w for w in error.splitlines() if w.startswith("afofc: run lost: "))
+    assert line.startswith("afofc: run lost: the arm is lost: joint 1's tracking error passed lost_error = 1 rad at "
+                           "t = 4.7 s"), line
+    assert line.endswith(f"; log in {out}/"), line  # the whole run's log, not a partial one
+    assert (out / "metrics.json").is_file()
