@@ -19,7 +19,8 @@ list (a CSV's rows, a JSON list of mappings) whose FIELD reads VALUE (quoted wit
 KEY is a field of each, or a dotted path into it (``integrator.num_steps_taken``), or ``count`` (how many records were picked);
 each OP then applies in turn: ``qN`` (joint N's entry, from 1), ``max``, ``min``, ``sum``, ``abs``, ``%`` (times
 100), ``*F`` or ``/F`` (a scale, e.g. ``*1000`` for mm), ``/FIELD`` (entry by entry, by another field of the one
-record: ``peak_applied_torque /effort_limits max``). The page's NUMBER must be the value written to as many
+record: ``peak_applied_torque /effort_limits max``), ``+F`` or ``-F`` (an offset: ``best_ratio -1 %``, a ratio's
+excess in percent). The page's NUMBER must be the value written to as many
 significant digits as NUMBER has (``quote_matches``): the build fails (strict) and
 ``tests/integration/test_docs_numbers.py`` fails where it is not, so a figure cannot outlive its file. The marker
 renders as nothing."""
@@ -113,12 +114,14 @@ def quote_value(body: str, root: Path = RESULTS) -> float:
             if len(records) != 1 or op[1:] not in records[0]:
                 raise ValueError(f"quote {body!r}: {op!r} needs one record with the field {op[1:]!r}")
             value = [v / d for v, d in zip(_flat(value), _flat(records[0][op[1:]]), strict=True)]
+        elif re.fullmatch(r"[+-][\d.]+", op):  # an offset: a ratio's excess is ``-1 %``
+            value = [v + float(op) for v in _flat(value)] if isinstance(value, list) else float(value) + float(op)
         elif op == "%" or op[0] in "*/":
             factor = 100.0 if op == "%" else float(op[1:])
             scale = factor if op[0] != "/" else 1.0 / factor
             value = [v * scale for v in _flat(value)] if isinstance(value, list) else float(value) * scale
         else:
-            raise ValueError(f"quote {body!r}: unknown op {op!r} (qN, max, min, sum, abs, %, *F, /F)")
+            raise ValueError(f"quote {body!r}: unknown op {op!r} (qN, max, min, sum, abs, %, *F, /F, /FIELD, +F, -F)")
     flat = _flat(value)
     if len(flat) != 1:
         raise ValueError(f"quote {body!r}: {len(flat)} values, not one (add qN, max or min)")

@@ -84,7 +84,7 @@ class SmoothnessConfig:
     warn_share: float = 0.05  # [-] a joint whose share passes this gets a warning
     # [N m/s] per joint (one entry: every joint); [] = the arm's: its effort limit / FULL_EFFORT_TIME (the Franka's
     # ratio for its largest joints; a Panda under libfranka: [1000.0]), none where the file declares no limit
-    rate_limit: list[float] = dataclasses.field(default_factory=list)
+    rate_limit: list[float] = dataclasses.field(default_factory=list)  # [N m/s] per joint; []: effort limit / 0.087 s
     rate_share: float = 0.99  # [-] the share of the ticks whose torque rate must be within the limit
 
     def validate(self, context: CheckContext) -> None:

@@ -44,14 +44,14 @@ FEEDBACK_KINDS = ("state", "output")
 
 @dataclasses.dataclass
 class Scenario:
-    description: str = ""
+    description: str = ""  # one line, shown by afofc list and on the run's report
     feedback: str = "output"  # "state" (Theorem 1: e measured) or "output" (Theorem 2: e from the observer)
     duration: float = 16.0  # [s]
     steady_start: float = 8.0  # [s] steady-state metrics over t >= steady_start (the last reference period)
     log_period: float = 0.01  # [s] logging period of every VectorLogSink
-    # [rad] a run whose |q_d - q| passes this on any joint has lost the arm: status "lost", whatever its end (every
-    # shipped preset stays well inside it: the paper's own gains reach 2.2 rad)
-    lost_error: float = 3.0
+    # A run whose |q_d - q| passes this on any joint has lost the arm, whatever its end (every shipped preset stays
+    # well inside it: the paper's own gains reach 2.2 rad). The comment on the field's line is the docs' field table's.
+    lost_error: float = 3.0  # [rad] a tracking error past this on any joint: status "lost"
     # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
     # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:
