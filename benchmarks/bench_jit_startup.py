@@ -30,7 +30,7 @@ scenario = load_scenario(sys.argv[1], ["duration=0.1", "steady_start=0.05"])
 simulate(scenario)
 first, first_cpu = time.perf_counter(), time.process_time()
 kernels_seconds = kernel_cache.seconds_spent()
-loaded = kernel_cache.load(controller_kernel.warm_call())  # 0: the first run loaded it
+loaded = kernel_cache.load(kernel_cache.warm_call(controller_kernel.controller_pass))  # 0: loaded by the run
 simulate(scenario)
 second, second_cpu = time.perf_counter(), time.process_time()
 hits = sum(sum(k.stats.cache_hits.values()) for k in kernel_cache.HOT)

@@ -67,12 +67,12 @@ def at_loop_evaluations(run, wall: float, evaluations: int) -> float:
 class _LawCall(LeafSystem):
     """The fused law's work alone: its five inputs (fixed values) evaluated and its compiled call made into a buffer of
     the law's output size, then an output of ``size`` numbers (zeros, so that the floor's states stay still) copied,
-    once per evaluation of that output. ``law`` is the loop's ``controller_law``, whose kernel and constants it
+    once per evaluation of that output. ``law`` is the loop's ``controller_law``, whose kernel and records it
     calls."""
 
     def __init__(self, law, size: int):
         super().__init__()
-        self._pass, self._constants, self._zeros = law._pass, law._constants, np.zeros(size)
+        self._pass, self._records, self._zeros = law._pass, (law.controller, law.work), np.zeros(size)
         self._buffer = np.zeros(law.get_output_port().size())
         self.inputs = [self.DeclareVectorInputPort(law.get_input_port(i).get_name(), law.get_input_port(i).size())
                        for i in range(law.num_input_ports())]
@@ -80,7 +80,7 @@ class _LawCall(LeafSystem):
                                      prerequisites_of_calc={port.ticket() for port in self.inputs})
 
     def _calc(self, context, output):
-        self._pass(self._buffer, *(port.Eval(context) for port in self.inputs), *self._constants)
+        self._pass(self._buffer, *(port.Eval(context) for port in self.inputs), *self._records)
         output.SetFromVector(self._zeros)
 
 

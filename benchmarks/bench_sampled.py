@@ -24,11 +24,12 @@ import numpy as np
 from bench_closed_loop import best_run, scipy_equal_accuracy
 from timing import inputs_changed, isolated_context, per_call_us
 
-from afofc_drake.laws import kernels, robust_kernels
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
 from afofc_drake.systems.controller_law import ControllerLaw
+from afofc_drake.systems.fuzzy_law import FuzzyLaw
+from afofc_drake.systems.robust_law import RobustLaw
 
 FORMS = {"fused": "controller.fused=true", "blocks": "controller.fused=false"}
 # Block -> the outputs a tick computes in Python (the rest are C++ views of the state); blocks not in a form are
@@ -82,11 +83,15 @@ def without_the_heavy_maths(name: str, period: float, repeat: int, overrides=())
     """Best wall time [s] of the sampled run with xi and the projections replaced by constants (a wrong
     controller, kept only to time the rest): what the loop's structure costs, Python traffic included. Both forms'
     arithmetic is replaced (``ControllerLaw``'s call; ``fuzzy_pass`` and ``robust_pass``), the form run the default."""
-    def fuzzy_law(self, x, theta, s, *_):
-        return np.concatenate([np.zeros(s.size), theta])
+    def fuzzy_law(self, context, output):
+        self.x_port.Eval(context)
+        output.SetFromVector(np.concatenate([np.zeros(self.s_port.Eval(context).size), self.theta_port.Eval(context)]))
 
-    with mock.patch.object(kernels.CompiledBasis, "law", fuzzy_law), \
-            mock.patch.object(robust_kernels, "robust_pass", lambda theta_s, s, *_: np.append(np.zeros(s.size), theta_s)), \
+    def robust_law(self, context, output):
+        s = self.s_port.Eval(context)
+        output.SetFromVector(np.append(np.zeros(s.size), self.theta_s_port.Eval(context)))
+
+    with mock.patch.object(FuzzyLaw, "_calc", fuzzy_law), mock.patch.object(RobustLaw, "_calc", robust_law), \
             mock.patch.object(ControllerLaw, "_calc", _no_controller_pass):
         return best_run(name, repeat, [*overrides, f"sampling.period={period}"]).wall_time_s
 

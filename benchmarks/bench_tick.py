@@ -3,6 +3,8 @@
 Run: .venv/bin/python benchmarks/bench_tick.py [--repeat N] [--duration S] [--out FILE]   (N rounds, each timing
 once a round and the best of each kept, default 3; S default the presets' 16 s; FILE default
 docs/results/peers/tick.md, which docs/benchmarks.md includes)
+     .venv/bin/python benchmarks/bench_tick.py --blocks [--repeat N] [--out FILE]   (the 1 kHz tick block by block,
+per arm: FILE default docs/results/peers/tick_blocks.md, which docs/benchmarks.md includes; ``block_costs``)
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
@@ -28,13 +30,14 @@ from pathlib import Path
 import numpy as np
 from bench_discrete import holding_torque
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
-from timing import inputs_changed, per_call_us, write_table
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPortIndex
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, MatrixGain
+from timing import inputs_changed, isolated_context, per_call_us, write_table
 
+from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.scenario import load_scenario
-from afofc_drake.simulation import apply_simulator_config, simulate
+from afofc_drake.simulation import apply_simulator_config, make_simulator, simulate
 from afofc_drake.systems.controller_law import ControllerLaw
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "peers" / "tick.md"
@@ -61,7 +64,7 @@ def _instrumented(parts: _Parts):
         evaluated = time.perf_counter()
         buffer = output.get_mutable_value()
         viewed = time.perf_counter()
-        self._pass(buffer, *signals, *self._constants)
+        self._pass(buffer, *signals, self.controller, self.work)
         parts.evals += evaluated - start
         parts.view += viewed - evaluated
         parts.kernel += time.perf_counter() - viewed
@@ -149,8 +152,155 @@ def breakdown(preset: str, sets: list[str], repeat: int) -> dict[str, float]:
     return row
 
 
+PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
+XARM7 = "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
+ARMS = {"paper arm (2 joints, 625 rules)": ("paper-output-feedback", DISCRETE),
+        "UR5 (6, per joint)": ("ur5-output-feedback", DISCRETE),
+        "Panda (7, per joint)": ("arm-output-feedback", [PANDA, *DISCRETE]),
+        "xArm7 (7, per joint)": ("arm-output-feedback", [XARM7, *DISCRETE])}
+BLOCKS_OUT = OUT.with_name("tick_blocks.md")
+
+
+def _leaves(diagram, prefix=""):
+    """(dotted name, leaf system, the indices of its output ports that something reads) of every leaf under
+    ``diagram``, depth first (read: connected in its diagram, or exported by it)."""
+    read = {(id(system), int(index)) for system, index in diagram.connection_map().values()}
+    read |= {(id(system), int(index)) for system, index in
+             (diagram.get_output_port_locator(OutputPortIndex(i)) for i in range(diagram.num_output_ports()))}
+    for child in diagram.GetSystems():
+        name = prefix + child.get_name()
+        if hasattr(child, "GetSystems"):
+            yield from _leaves(child, name + ".")
+        else:
+            yield name, child, [i for i in range(child.num_output_ports()) if (id(child), i) in read]
+
+
+def _changer(system, alone):
+    """A callable that marks ``alone``'s inputs (or, with none, its discrete state) changed, as a tick does; None
+    where nothing can change (a constant)."""
+    fixed = [system.get_input_port(i) for i in range(system.num_input_ports())
+             if system.get_input_port(i).HasValue(alone)]
+    if fixed:
+        return fixed[0].FixValue(alone, fixed[0].Eval(alone)).GetMutableData  # notifies the port's dependents
+    if alone.num_discrete_state_groups():
+        return alone.get_mutable_discrete_state_vector  # marks the state's dependents out of date
+    return None
+
+
+def cpu_per_call_us(fn, calls: int = 3000, rounds: int = 3) -> float:
+    """[us] the least CPU time of this process per call of ``fn()`` over ``rounds`` of ``calls`` calls: on a machine
+    shared with other work, CPU time leaves out the time others are scheduled in."""
+    fn()
+    best = np.inf
+    for _ in range(rounds):
+        start = time.process_time()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.process_time() - start) / calls * 1e6)
+    return best
+
+
+def _timed_us(system, alone, work) -> float:
+    """[us] ``work()`` after ``alone``'s inputs or state changed (``_changer``); nan where nothing can change."""
+    changed = _changer(system, alone)
+    if changed is None:
+        return float("nan")
+
+    def call():
+        changed()
+        work()
+    return cpu_per_call_us(call)
+
+
+def _cpu_run_s(scenario) -> float:
+    """[s] CPU time of one ``simulate`` of ``scenario`` (its build included, which a 16 s run makes small)."""
+    start = time.process_time()
+    simulate(scenario)
+    return time.process_time() - start
+
+
+def _cpu_plant_s(scenario) -> float:
+    """[s] CPU time of ``plant_alone``'s run (its build included)."""
+    start = time.process_time()
+    plant_alone(scenario)
+    return time.process_time() - start
+
+
+def python_call_us() -> float:
+    """[us] Python's own call into Drake as ``block_costs`` makes it: an input marked changed, then an Eval of a 1 x 1
+    MatrixGain (C++, next to nothing to compute)."""
+    gain = MatrixGain(np.eye(1))
+    context = gain.CreateDefaultContext()
+    gain.get_input_port().FixValue(context, np.zeros(1))
+    port = gain.get_output_port()
+    return _timed_us(gain, context, lambda: port.Eval(context))
+
+
+def block_costs(preset: str, sets: list[str], at: float = 1.0) -> list[tuple[str, str, float, float, str]]:
+    """(block, its type, output [us], event [us], the event's kind) for every leaf block of the preset's loop, each
+    timed alone (``isolated_context``) at its state after ``at`` seconds of the run, the cost of Python's own call
+    into Drake taken off (``python_call_us``): one evaluation of the outputs something reads, after its inputs (or
+    state) changed; its 1 kHz discrete update (``EvalUniquePeriodicDiscreteUpdate``, "update"), or a logger's publish
+    ("publish")."""
+    scenario = load_scenario(preset, [*sets, f"duration={at}", f"steady_start={at / 2}"])
+    loop = make_closed_loop_diagram(scenario)
+    simulator = make_simulator(loop, scenario)
+    simulator.AdvanceTo(at)
+    root, floor = simulator.get_context(), python_call_us()
+    rows = []
+    for name, system, read in _leaves(loop.diagram):
+        alone = isolated_context(system, root)
+        ports = [system.get_output_port(i) for i in read]
+        output = _timed_us(system, alone, lambda a=alone, p=ports: [port.Eval(a) for port in p]) if ports else float("nan")
+        event, kind = float("nan"), ""
+        if alone.num_discrete_state_groups():
+            event, kind = _timed_us(system, alone, lambda s=system, a=alone: s.EvalUniquePeriodicDiscreteUpdate(a)), "update"
+        elif type(system).__name__ == "VectorLogSink":
+            event, kind = _timed_us(system, alone, lambda s=system, a=alone: s.ForcedPublish(a)), "publish"
+        rows.append((name, type(system).__name__, output - floor, event - floor, kind))
+    return rows
+
+
+def blocks_main(repeat: int, out: Path) -> int:
+    load_start = os.getloadavg()[0]
+    table = ["| arm | block | type | output [us] | event [us] | event |", "|---|---|---|---|---|---|"]
+    ticks = ["| arm | tick [us] | the plant alone [us/tick] | run of 16 s [s CPU] | real time [x] |",
+             "|---|---|---|---|---|"]
+    for label, (preset, sets) in ARMS.items():
+        best = {}
+        for _ in range(repeat):
+            for name, kind, output, event, what in block_costs(preset, sets):
+                old = best.get(name, (kind, np.inf, np.inf, what))
+                best[name] = (kind, np.fmin(old[1], output), np.fmin(old[2], event), what)
+        for name, (kind, output, event, what) in best.items():
+            cells = ["" if not np.isfinite(v) else f"{max(v, 0.0):.2f}" for v in (output, event)]
+            table.append(f"| {label} | {name} | {kind} | {cells[0]} | {cells[1]} | {what} |")
+        scenario = load_scenario(preset, sets)
+        simulate(scenario)  # the kernels loaded, the first build's caches warm
+        wall = min(_cpu_run_s(scenario) for _ in range(repeat))
+        plant = min(_cpu_plant_s(scenario) for _ in range(repeat))
+        count = round(scenario.duration / scenario.sampling.period)
+        ticks.append(f"| {label} | {wall / count * 1e6:.1f} | {plant / count * 1e6:.1f} | {wall:.2f} | "
+                     f"{scenario.duration / wall:.1f} |")
+        print(ticks[-1], flush=True)
+    note = ("CPU time of this process (the machine is shared: CPU time leaves out the time others are scheduled in). "
+            "The tick table: the whole 16 s run at 1 kHz per tick, its build included, and the plant alone as the "
+            f"loop steps it (held at home by its gravity torque, one logger), the least of {repeat} runs. The block "
+            "table: each block timed alone at its state after 1 s of the run (its inputs fixed to their values "
+            f"there), the least over {repeat} rounds, Python's own call into Drake (an input marked changed and the "
+            "Eval of a 1 x 1 MatrixGain) taken off: `output`, one evaluation of the outputs the loop reads, after its "
+            "inputs (or its state) changed; `event`, its discrete update (every 1 kHz block: once a tick) or its "
+            "publish (a logger: once a log period; `torque_log` every tick). Blank: nothing to time (a constant, "
+            "or an output no block reads).")
+    write_table(out, [*ticks, "", *table, "", note], f"`benchmarks/bench_tick.py --blocks --repeat {repeat}`",
+                load_start)
+    return 0
+
+
 def main(argv: list[str]) -> int:
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    if "--blocks" in argv:
+        return blocks_main(repeat, Path(argv[argv.index("--out") + 1]) if "--out" in argv else BLOCKS_OUT)
     out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else OUT
     duration = argv[argv.index("--duration") + 1] if "--duration" in argv else None
     short = [] if duration is None else [f"duration={duration}", f"steady_start={float(duration) / 2}"]

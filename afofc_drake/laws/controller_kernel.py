@@ -1,71 +1,180 @@
-"""The fuzzy controller's whole evaluation as one compiled call: s and the fuzzy input from the error, the basis,
-Theta's projected law, the robust term and theta_s's law, and the torque's assembly tau = K clip(b tau_d + tau_s, -S, S)
-(``diagrams.controllers.fuzzy``).
+"""The fuzzy controller's arithmetic, compiled with numba: the one implementation of each part, which the fused pass
+(``controller_pass``, ``systems.controller_law``) and the unfused blocks (``fuzzy_pass`` for ``systems.fuzzy_law``,
+``robust_pass`` for ``systems.robust_law``) call alike.
 
-``controller_pass`` computes what the unfused loop's ``sliding_gain`` and ``fuzzy_input`` compute, then what
-``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, and then what its C++ blocks compute
-(``fuzzy_budget``, ``torque_sum``, ``saturation``, ``joint_scale``), in their order:
-tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and tests/integration/test_fused_controller.py
-the loops.
+Parts, in a tick's order (eqs. 3, 6, 8, 16, 17):
+- ``sliding_variable``: s = S e, S = phi_g0 B^T P (n x 2n), summed column after column as Drake's MatrixGain sums it;
+- ``fuzzy_input_into``: x = (q, q_d' - e2);
+- ``memberships``, ``grid_product``, ``per_joint_rows`` (``basis_values``): xi(x) of the full grid, the per-joint
+  or the additive rule base (``Basis``);
+- ``law_into``: tau_d = Theta^T xi and Theta's projected law (``Law``), ``robust_into``: tau_s = theta_s tanh(s / eps0)
+  and theta_s's (``Robust``), both through ``projected``, the one projection (and sampled step) of a parameter;
+- ``assemble_into``: tau = K clip(b tau_d + tau_s, -S, S) (``Assembly``).
 
-It is written out in one function, each part the code of the kernel part it repeats (``normalised_memberships``,
-``_tree_product``, ``_per_joint_rows``, ``_law_into``, ``_robust_into``), rather than calling them: with an empty
-cache numba compiled it in 2.9 to 3.3 s CPU here, against 3.7 to 3.9 s with those parts inlined by numba
-(``inline="always"``, whose IR copies cost the difference) and 6.3 to 6.5 s as the chain of kernels it was (one run
-each, alternated, on a loaded 2-core machine; ``kernel_cache.load``'s whole compile, numba's target set-up included,
-went from 5.3 to 6.8 s to 2.4 to 3.7 s). min and max are written out as numba computes them (max(a, b) is
-b if b > a else a, min(a, b) b if b < a else a: the same numbers), which spares compiling their two overloads (about
-0.04 s each in a fresh process). A change to one of those parts is a change here too; the tests above fail until
-both agree.
+The parameters are typed records (``typing.NamedTuple``, which numba passes as tuples): ``Basis``, ``Law``,
+``Robust``, ``Assembly``, and ``Controller`` bundling the four; ``Workspace`` holds a pass's scratch buffers, so
+that a tick allocates nothing. The parts are held to the numpy definition (``laws.fuzzy``, ``laws.adaptation``,
+``laws.robust``) to 1e-12 (tests/unit/laws/test_kernels.py), and the composed pass to the kernel it was written out
+as before (tests/unit/laws/written_out_kernel.py, the oracle) to the last bit (test_controller_kernel.py).
+
+Every part lives in this one file because numba's cache on disk is keyed by the source file of the cached function
+alone: a change to a callee in another file would leave a stale ``controller_pass`` in the cache. The parts are
+compiled once each (no ``inline``: numba's IR inlining copies cost compile time) and LLVM inlines them when it links
+the caller. min and max are written out as numba computes them (max(a, b) is b if b > a else a, min(a, b) b if b < a
+else a: the same numbers), which spares compiling their overloads; math.exp, math.log1p and math.tanh stand for
+their numpy ufuncs on a float (numba lowers both to the same code, without the ufunc's typing).
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from afofc_drake.laws.fuzzy import _TINY
-from afofc_drake.laws.kernels import _LOG2, _SIG_CLIP, ADDITIVE, GRID, PER_JOINT
+from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
+
+GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # the layouts of xi: one row shared (grid, additive), one row a joint
+_LOG2 = math.log(2.0)
+_SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there
+# The passes the systems call, cached on disk; the parts, compiled into them (no CPython or C wrapper of their own:
+# numba spends about 0.07 s on each). error_model="numpy": no division-by-zero checks (ZeroDivisionError) in the
+# generated code, which shortens its compile; no divisor here can be zero (delta, eps0 > 0 by validation, every
+# membership sum > 1e-250 or >= 1), and the numbers are the same.
+_top = njit(cache=True, error_model="numpy")
+_part = njit(no_cpython_wrapper=True, no_cfunc_wrapper=True, error_model="numpy")
 
 
-@njit(cache=True)
-def controller_pass(out, e, q, x_desired, theta, theta_s, sliding, input_of, c, inv_w, is_gauss, bounds, layout,
-                    num_joints, gamma, lo, hi, delta, h, eps0, gamma_s, lo_s, hi_s, delta_s, budget, limit, scale,
-                    scaled):
-    """Writes (tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)),
-    concatenated, into ``out`` (5 n + R n + 1), every entry: ``ControllerLaw`` passes its output's own buffer, which
-    spares a copy, and returning an array would box it at every call (numba unpickles its dtype each time).
+class Basis(NamedTuple):
+    """The fuzzy sets, flat: set k reads input ``input_of[k]``, centre ``c[k]``, 1 / width ``inv_w[k]``, a Gaussian
+    where ``is_gauss[k]`` (else a sigmoid); input i's sets are ``bounds[i]`` ... ``bounds[i + 1] - 1``."""
 
-    From the error ``e`` = (e1, e2) (2n), the measured ``q`` (n) and ``x_desired`` = (q_d, q_d') (2n): s = S e with
-    ``sliding`` S = phi_g0 B^T P (n x 2n), summed column after column as the unfused loop's ``sliding_gain`` (a
-    MatrixGain) sums it, and the fuzzy input x = (q, q_d' - e2) (its ``fuzzy_input``). Then tau_d and Theta's part
-    are ``fuzzy_pass``'s (basis ``input_of`` ... ``num_joints``, law ``gamma`` ... ``h``), tau_s and theta_s's part
-    ``robust_pass``'s (``theta_s`` (1), ``eps0`` ... ``delta_s``, the same s and h), and tau [N m] = K u with
-    u = min(max(b tau_d + tau_s, -S), S), ``budget`` b (n), ``limit`` S (n) and ``scale`` K (n x n), applied where
-    ``scaled`` (K = I otherwise), summed like S e."""
-    n = q.size
-    rates = theta.size
-    # s = S e and x = (q, q_d' - e2), x also to the output (at 3 n); s starts at 0.0 as np.zeros would (np.empty
-    # spares compiling np.zeros)
-    s = np.empty(n)
-    for j in range(n):
-        s[j] = 0.0
-    for k in range(2 * n):
-        for j in range(n):
-            s[j] += sliding[j, k] * e[k]
-    x = np.empty(2 * n)
-    for j in range(n):
-        x[j] = q[j]
-        x[n + j] = x_desired[n + j] - e[n + j]
-        out[3 * n + j] = x[j]
-        out[4 * n + j] = x[n + j]
-    # normalised_memberships: mu, input by input, in the log domain where every set of an input underflows
-    m = c.size
-    mu = np.empty(m)
-    for k in range(m):
-        z = (x[input_of[k]] - c[k]) * inv_w[k]
+    input_of: np.ndarray  # (m) int64
+    c: np.ndarray  # (m) [rad or rad/s]
+    inv_w: np.ndarray  # (m) [1/rad or s/rad]
+    is_gauss: np.ndarray  # (m) bool
+    bounds: np.ndarray  # (inputs + 1) int64
+    layout: int  # GRID, PER_JOINT or ADDITIVE
+    num_joints: int  # n for PER_JOINT and ADDITIVE, 0 for GRID
+
+
+class Law(NamedTuple):
+    """Theta's projected law (eq. 6): Theta' = Proj(Theta, Gd_j xi s_j) in the box [lo, hi] widened by delta."""
+
+    gamma: np.ndarray  # (n) [-] the per-joint gains Gd c_j
+    lo: float  # [N m]
+    hi: float  # [N m]
+    delta: float  # [N m]
+    h: float  # [s] 0: the rate; > 0: the sampled step, clipped to [lo - delta, hi + delta]
+
+
+class Robust(NamedTuple):
+    """The robust term tau_s = theta_s tanh(s / eps0) and theta_s's projected law (eq. 16)."""
+
+    eps0: float  # [-] the width of tanh(s / eps0), in the unit of s
+    gamma: float  # [-] Gs
+    lo: float  # [N m]
+    hi: float  # [N m]
+    delta: float  # [N m]
+    h: float  # [s] as ``Law.h``
+
+
+class Assembly(NamedTuple):
+    """s = S e and tau = K clip(b tau_d + tau_s, -S, S) (eqs. 8, 17)."""
+
+    sliding: np.ndarray  # (n x 2n) [-] S = phi_g0 B^T P
+    budget: np.ndarray  # (n) [-] b
+    limit: np.ndarray  # (n) [N m] S
+    scale: np.ndarray  # (n x n) [-] K
+    scaled: bool  # False: K = I (not applied)
+
+
+class Workspace(NamedTuple):
+    """Scratch buffers a pass writes and reads within one call (``workspace``): no allocation a tick."""
+
+    mu: np.ndarray  # (m) the normalised memberships
+    xi: np.ndarray  # (R, or n R per joint) xi
+    spare: np.ndarray  # (R) the full grid's other level
+    sizes: np.ndarray  # (inputs + 1) int64: the grid's factor sizes
+    s: np.ndarray  # (n) [-] s = S e
+
+
+class Controller(NamedTuple):
+    """What ``controller_pass`` takes besides its signals."""
+
+    basis: Basis
+    law: Law
+    robust: Robust
+    assembly: Assembly
+
+
+def _floats(values) -> np.ndarray:
+    """A C-contiguous float64 copy: the layout the kernels' one signature takes."""
+    return np.ascontiguousarray(values, dtype=float).copy()
+
+
+def basis_record(basis: FuzzyBasis | PerJointBasis | AdditiveBasis) -> Basis:
+    """``basis`` as the kernels take it."""
+    grid = basis if isinstance(basis, FuzzyBasis) else basis._grid
+    layout = PER_JOINT if isinstance(basis, PerJointBasis) else ADDITIVE if isinstance(basis, AdditiveBasis) else GRID
+    return Basis(grid._input_of.astype(np.int64), _floats(grid._c), _floats(grid._inv_w),
+                 grid._is_gauss.astype(np.bool_), np.asarray(grid._bounds, dtype=np.int64), layout,
+                 int(basis.n) if layout != GRID else 0)
+
+
+def workspace(basis: Basis, num_joints: int) -> Workspace:
+    """Buffers for a pass of ``basis`` (``basis_record``) on ``num_joints`` joints."""
+    rules = 1
+    for i in range(basis.bounds.size - 1):
+        rules *= int(basis.bounds[i + 1] - basis.bounds[i])
+    if basis.layout != GRID:
+        width = int(basis.bounds[1] - basis.bounds[0])
+        rules = basis.num_joints * width * width
+    return Workspace(np.zeros(basis.c.size), np.zeros(rules), np.zeros(rules), basis.bounds.copy(),
+                     np.zeros(num_joints))
+
+
+def law_record(gamma, lo: float, hi: float, delta: float, h: float) -> Law:
+    return Law(_floats(gamma), float(lo), float(hi), float(delta), float(h))
+
+
+def robust_record(eps0: float, gamma: float, lo: float, hi: float, delta: float, h: float) -> Robust:
+    return Robust(float(eps0), float(gamma), float(lo), float(hi), float(delta), float(h))
+
+
+def assembly_record(sliding, budget, limit, scale=None) -> Assembly:
+    """K = ``scale`` (None: the identity, not applied)."""
+    n = len(budget)
+    return Assembly(_floats(sliding), _floats(budget), _floats(limit), np.eye(n) if scale is None else _floats(scale),
+                    scale is not None)
+
+
+@_part
+def projected(t, raw, lo, hi, delta, h):
+    """The paper's projection of the rate ``raw`` at the parameter ``t``: an outward rate beyond hi scaled by
+    1 + (hi - t) / delta (zero on the outer edge), likewise below lo. h = 0: that rate; h > 0 [s]: the sampled step
+    clip(t + h rate, lo - delta, hi + delta), which keeps the bound at every tick."""
+    if t > hi and raw > 0.0:
+        raw *= 1.0 + (hi - t) / delta
+    elif t < lo and raw < 0.0:
+        raw *= 1.0 + (t - lo) / delta
+    if h != 0.0:
+        raw, floor, ceiling = t + h * raw, lo - delta, hi + delta
+        raw = floor if floor > raw else raw  # noqa: FURB136 (max(raw, floor))
+        raw = ceiling if ceiling < raw else raw  # noqa: FURB136 (min(raw, ceiling))
+    return raw
+
+
+@_part
+def memberships(mu, x, at, basis):
+    """Into ``mu`` (m): mu_ij / sum_j mu_ij for every set of every input (concatenated in input order), x read at
+    ``at``. An input whose memberships all underflow (far outside every set) is normalised in the log domain: log mu
+    shifted by its largest, numba's np.logaddexp(0, z) written out as it computes it (0 + log1p(exp(z)) for z < 0,
+    z + log1p(exp(-z)) for z > 0, log 2 at 0)."""
+    c, inv_w, bounds, gauss = basis.c, basis.inv_w, basis.bounds, basis.is_gauss
+    for k in range(c.size):
+        z = (x[at + basis.input_of[k]] - c[k]) * inv_w[k]
         clipped = _SIG_CLIP if _SIG_CLIP < z else z  # noqa: FURB136 (min(z, _SIG_CLIP))
-        mu[k] = math.exp(-z * z) if is_gauss[k] else 1.0 / (1.0 + math.exp(clipped))
+        mu[k] = math.exp(-z * z) if gauss[k] else 1.0 / (1.0 + math.exp(clipped))
     for i in range(bounds.size - 1):
         a, b = bounds[i], bounds[i + 1]
         total = 0.0
@@ -77,8 +186,8 @@ def controller_pass(out, e, q, x_desired, theta, theta_s, sliding, input_of, c, 
             continue
         top = -math.inf
         for k in range(a, b):
-            z = (x[input_of[k]] - c[k]) * inv_w[k]
-            if is_gauss[k]:
+            z = (x[at + basis.input_of[k]] - c[k]) * inv_w[k]
+            if gauss[k]:
                 mu[k] = -z * z
             elif z == 0.0:
                 mu[k] = -_LOG2
@@ -95,104 +204,157 @@ def controller_pass(out, e, q, x_desired, theta, theta_s, sliding, input_of, c, 
             total += mu[k]
         for k in range(a, b):
             mu[k] /= total
-    if layout == GRID:
-        # _tree_product: the full grid's xi, factors paired level by level, an odd last one carried (the factors'
-        # sizes in a copy of bounds: an int64 buffer without compiling np.empty for int64 too)
-        count = bounds.size - 1
-        sizes = bounds.copy()
-        for i in range(count):
-            sizes[i] = bounds[i + 1] - bounds[i]
-        xi = mu
-        while count > 1:
-            pairs = count // 2
-            merged = (count + 1) // 2
-            size = 0
-            for p in range(merged):
-                size += sizes[2 * p] * sizes[2 * p + 1] if p < pairs else sizes[count - 1]
-            level = np.empty(size)
-            src = 0
-            dst = 0
-            for p in range(pairs):
-                na, nb = sizes[2 * p], sizes[2 * p + 1]
-                for i in range(na):
-                    for k in range(nb):
-                        level[dst + i * nb + k] = xi[src + i] * xi[src + na + k]
-                src += na + nb
-                dst += na * nb
-                sizes[p] = na * nb
-            if count % 2:
-                for i in range(sizes[count - 1]):
-                    level[dst + i] = xi[src + i]
-                sizes[pairs] = sizes[count - 1]
-            xi, count = level, merged
-    else:
-        # _per_joint_rows: row j joint j's position sets times its velocity sets (divided by n: additive, shared)
+
+
+@_part
+def rule_products(work, basis):
+    """Into ``work.xi`` from ``work.mu``: the full grid's xi (R) in the C order of the outer product, factors paired
+    level by level, an odd last one carried, the levels alternating between ``work.xi`` and ``work.spare`` so that
+    the last lands in xi (``GRID``); or n rows of R, row j joint j's position sets (``bounds[j]``) times its velocity
+    sets (``bounds[n + j]``), each over n where ``ADDITIVE`` (one xi shared, the rows side by side)."""
+    bounds, mu, sizes = basis.bounds, work.mu, work.sizes
+    count = bounds.size - 1
+    if basis.layout != GRID:
+        n = basis.num_joints
         width = bounds[1] - bounds[0]
-        xi = np.empty(num_joints * width * width)
-        for j in range(num_joints):
-            position, velocity = bounds[j], bounds[num_joints + j]
+        for j in range(n):
             for a in range(width):
                 for b in range(width):
-                    product = mu[position + a] * mu[velocity + b]
-                    xi[(j * width + a) * width + b] = product / num_joints if layout == ADDITIVE else product
-    # _law_into: tau_d at n, Theta' or Theta_next at 5 n
-    shared = layout != PER_JOINT
-    rules = xi.size if shared else xi.size // n
+                    product = mu[bounds[j] + a] * mu[bounds[n + j] + b]
+                    work.xi[(j * width + a) * width + b] = product / n if basis.layout == ADDITIVE else product
+        return
+    levels = 0
+    for i in range(count):
+        sizes[i] = bounds[i + 1] - bounds[i]
+        levels += 1 if (1 << levels) < count else 0
+    if levels == 0:
+        for i in range(sizes[0]):
+            work.xi[i] = mu[i]
+    into_xi = levels % 2 == 1
+    src = mu
+    while count > 1:
+        dst = work.xi if into_xi else work.spare
+        pairs = count // 2
+        read = write = 0
+        for p in range(pairs):
+            na, nb = sizes[2 * p], sizes[2 * p + 1]
+            for i in range(na):
+                for k in range(nb):
+                    dst[write + i * nb + k] = src[read + i] * src[read + na + k]
+            read += na + nb
+            write += na * nb
+            sizes[p] = na * nb  # pair p's product is factor p of the next level (read: 2 p, 2 p + 1 >= p)
+        if count % 2:
+            for i in range(sizes[count - 1]):
+                dst[write + i] = src[read + i]
+            sizes[pairs] = sizes[count - 1]
+        src, into_xi, count = dst, not into_xi, (count + 1) // 2
+
+
+@_part
+def law_into(out, tau_at, rates_at, theta, s, xi, law, shared):
+    """Into ``out``: tau_d = Theta^T xi (n) at ``tau_at`` and Theta' (``law.h`` = 0) or Theta_next (R n) at
+    ``rates_at``, Theta column by column (joint j's R consequents at j R); xi one row shared (``shared``) or a row a
+    joint."""
+    n = s.size
+    rules = theta.size // n
     for j in range(n):
         row = 0 if shared else j * rules
-        gain = gamma[j] * s[j]
+        gain = law.gamma[j] * s[j]
         total = 0.0
         for r in range(rules):
             k = j * rules + r
             t = theta[k]
             total += t * xi[row + r]
-            raw = gain * xi[row + r]
-            if t > hi and raw > 0.0:
-                raw *= 1.0 + (hi - t) / delta
-            elif t < lo and raw < 0.0:
-                raw *= 1.0 + (t - lo) / delta
-            if h != 0.0:
-                raw, floor, ceiling = t + h * raw, lo - delta, hi + delta
-                raw = floor if floor > raw else raw  # noqa: FURB136 (max(raw, floor))
-                raw = ceiling if ceiling < raw else raw  # noqa: FURB136 (min(raw, ceiling))
-            out[5 * n + k] = raw
-        out[n + j] = total
-    # _robust_into: tau_s at 2 n, theta_s' or theta_s_next last
-    t_s = theta_s[0]
+            out[rates_at + k] = projected(t, gain * xi[row + r], law.lo, law.hi, law.delta, law.h)
+        out[tau_at + j] = total
+
+
+@_part
+def robust_into(out, tau_at, rate_at, theta_s, s, robust):
+    """Into ``out``: tau_s = theta_s tanh(s / eps0) (n) at ``tau_at``, theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0))
+    (``robust.h`` = 0) or theta_s_next at ``rate_at``."""
     drive = 0.0
-    for j in range(n):
-        t = math.tanh(s[j] / eps0)
-        out[2 * n + j] = t_s * t
+    for j in range(s.size):
+        t = math.tanh(s[j] / robust.eps0)
+        out[tau_at + j] = theta_s * t
         drive += s[j] * t
-    raw = gamma_s * drive
-    if t_s > hi_s and raw > 0.0:
-        raw *= 1.0 + (hi_s - t_s) / delta_s
-    elif t_s < lo_s and raw < 0.0:
-        raw *= 1.0 + (t_s - lo_s) / delta_s
-    if h != 0.0:
-        raw, floor, ceiling = t_s + h * raw, lo_s - delta_s, hi_s + delta_s
-        raw = floor if floor > raw else raw  # noqa: FURB136
-        raw = ceiling if ceiling < raw else raw  # noqa: FURB136
-    out[5 * n + rates] = raw
-    # the assembly: u = clip(b tau_d + tau_s, -S, S), tau = K u (or u)
-    if scaled:
+    out[rate_at] = projected(theta_s, robust.gamma * drive, robust.lo, robust.hi, robust.delta, robust.h)
+
+
+@_top
+def fuzzy_pass(out, x, theta, s, basis, law, work):
+    """Into ``out``: (tau_d (n), Theta' or Theta_next (R n)) at xi(x): ``systems.fuzzy_law``'s call."""
+    memberships(work.mu, x, 0, basis)
+    rule_products(work, basis)
+    law_into(out, 0, s.size, theta, s, work.xi, law, basis.layout != PER_JOINT)
+
+
+@_top
+def robust_pass(out, theta_s, s, robust):
+    """Into ``out``: (tau_s (n), theta_s' or theta_s_next (1)): ``systems.robust_law``'s call."""
+    robust_into(out, 0, s.size, theta_s, s, robust)
+
+
+@_part
+def assemble_into(out, tau_d_at, tau_s_at, assembly):
+    """tau = K u (n) at 0, u = min(max(b tau_d + tau_s, -S), S) from tau_d at ``tau_d_at`` and tau_s at ``tau_s_at``
+    (K u summed column after column as Drake's MatrixGain sums it; u itself where K = I)."""
+    n = assembly.budget.size
+    if assembly.scaled:
         for i in range(n):
             out[i] = 0.0
     for k in range(n):
-        u, floor, ceiling = budget[k] * out[n + k] + out[2 * n + k], -limit[k], limit[k]
+        u = assembly.budget[k] * out[tau_d_at + k] + out[tau_s_at + k]
+        floor, ceiling = -assembly.limit[k], assembly.limit[k]
         u = floor if floor > u else u  # noqa: FURB136
         u = ceiling if ceiling < u else u  # noqa: FURB136
-        if scaled:
+        if assembly.scaled:
             for i in range(n):
-                out[i] += scale[i, k] * u
+                out[i] += assembly.scale[i, k] * u
         else:
             out[k] = u
 
 
-def warm_call() -> tuple:
-    """(``controller_pass``, arguments of the types ``ControllerLaw`` passes): what ``laws.kernel_cache.load`` calls to
-    load it from numba's cache (or compile it) before a loop's first evaluation."""
-    f, two, i = np.zeros(1), np.zeros(2), np.zeros(1, dtype=np.int64)
-    basis = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64), GRID, 0)
-    return controller_pass, (np.zeros(7), two, f, two, f, f, np.zeros((1, 2)), *basis, f, -1.0, 1.0, 0.1, 0.0, 1.0,
-                             1.0, -1.0, 1.0, 0.1, f, f, np.zeros((1, 1)), False)
+@_top
+def controller_pass(out, e, q, x_desired, theta, theta_s, controller, work):
+    """Writes (tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)),
+    concatenated, into ``out`` (5 n + R n + 1), every entry, from the error ``e`` = (e1, e2) (2n), the measured ``q``
+    (n), ``x_desired`` = (q_d, q_d') (2n), Theta (R n) and theta_s (1): ``ControllerLaw`` passes its output's own
+    buffer, which spares a copy (and returning an array would box it at every call). s = S e (S = phi_g0 B^T P) is
+    summed column after column as Drake's MatrixGain sums it, and the fuzzy input is x = (q, q_d' - e2)."""
+    n, sliding, s = q.size, controller.assembly.sliding, work.s
+    for j in range(n):
+        s[j] = 0.0
+        out[3 * n + j] = q[j]
+        out[4 * n + j] = x_desired[n + j] - e[n + j]
+    for k in range(2 * n):
+        for j in range(n):
+            s[j] += sliding[j, k] * e[k]
+    memberships(work.mu, out, 3 * n, controller.basis)
+    rule_products(work, controller.basis)
+    law_into(out, n, 5 * n, theta, s, work.xi, controller.law, controller.basis.layout != PER_JOINT)
+    robust_into(out, 2 * n, 5 * n + theta.size, theta_s[0], s, controller.robust)
+    assemble_into(out, n, 2 * n, controller.assembly)
+
+
+def controller_record(basis, law: Law, robust: Robust, assembly: Assembly) -> Controller:
+    """``Controller`` from a rule base (``laws.fuzzy``) and the three records."""
+    return Controller(basis_record(basis), law, robust, assembly)
+
+
+def _tiny_basis() -> Basis:
+    i = np.zeros(1, dtype=np.int64)
+    return Basis(i, np.zeros(1), np.ones(1), np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64), GRID, 0)
+
+
+def warm_calls() -> tuple:
+    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``fuzzy_pass`` and ``robust_pass``:
+    what ``laws.kernel_cache.load`` calls to load each from numba's cache (or compile it) before a loop's first
+    evaluation."""
+    f, two, basis = np.zeros(1), np.zeros(2), _tiny_basis()
+    law, robust, work = law_record(f, -1.0, 1.0, 0.1, 0.0), robust_record(1.0, 1.0, -1.0, 1.0, 0.1, 0.0), \
+        workspace(basis, 1)
+    controller = Controller(basis, law, robust, assembly_record(np.zeros((1, 2)), f, f))
+    return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)),
+            (fuzzy_pass, (two, f, f, f, basis, law, work)), (robust_pass, (two, 0.0, f, robust)))

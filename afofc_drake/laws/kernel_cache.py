@@ -17,17 +17,12 @@ import sys
 import time
 
 import numba
-import numpy as np
 
-from afofc_drake.laws import controller_kernel, kernels
-from afofc_drake.laws.kernels import GRID, fuzzy_pass
-from afofc_drake.laws.robust_kernels import robust_pass
+from afofc_drake.laws import controller_kernel
 
-# What the systems call: the fused fuzzy controller (``ControllerLaw``), and the unfused blocks' two laws.
-HOT = (controller_kernel.controller_pass, fuzzy_pass, robust_pass)
-# ... and the previous formulations, which tests hold the hot ones to (each compiles where it is first called).
-KERNELS = HOT + (kernels.basis_rows, kernels.normalised_memberships, kernels.grid_basis, kernels.per_joint_basis,
-                 kernels.fuzzy_rates, kernels.fuzzy_tick, kernels.grid_fuzzy_pass, kernels.per_joint_fuzzy_pass)
+# What the systems call: the fused fuzzy controller (``ControllerLaw``), and the unfused blocks' two laws (their parts
+# are compiled into them).
+HOT = tuple(kernel for kernel, _ in controller_kernel.warm_calls())
 _loaded: set = set()  # the kernels loaded in this process
 _started = False
 _spent = 0.0  # [s] in ``load`` in this process
@@ -84,21 +79,9 @@ def _load_cached(kernel, args) -> bool:
 _FAST_LOAD_NUMBA = "0.68."  # the numba whose dispatcher ``_load_cached`` follows (elsewhere: numba's own load)
 
 
-def fuzzy_call() -> tuple:
-    """(``fuzzy_pass``, arguments of the types ``FuzzyLaw`` passes)."""
-    x, f, i = np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.int64)
-    basis = (i, f, f, np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64))
-    return fuzzy_pass, (x[:1], *basis, GRID, 0, f, f, f, -1.0, 1.0, 0.1, 0.0)
-
-
-def robust_call() -> tuple:
-    """(``robust_pass``, arguments of the types ``RobustLaw`` passes)."""
-    return robust_pass, (0.0, np.zeros(2), 1.0, 1.0, -1.0, 1.0, 0.1, 0.0)
-
-
-def every_call() -> tuple:
-    """Each kernel of ``HOT`` with its warm-up arguments."""
-    return controller_kernel.warm_call(), fuzzy_call(), robust_call()
+def warm_call(kernel) -> tuple:
+    """(``kernel``, arguments of the types its system passes), for ``load``: one of ``HOT``."""
+    return next(call for call in controller_kernel.warm_calls() if call[0] is kernel)
 
 
 def load(*calls) -> float:
@@ -107,7 +90,7 @@ def load(*calls) -> float:
     its system passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
     process; returns the seconds it took (0 once loaded)."""
     global _started, _spent
-    todo = [(kernel, args) for kernel, args in (calls or every_call()) if kernel not in _loaded]
+    todo = [(kernel, args) for kernel, args in (calls or controller_kernel.warm_calls()) if kernel not in _loaded]
     if not todo:
         return 0.0
     start = time.perf_counter()

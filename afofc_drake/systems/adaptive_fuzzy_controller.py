@@ -51,7 +51,7 @@ class AdaptiveFuzzyController(Diagram):
     derivative evaluation or a tick enters Python once), ``split`` (Demultiplexer) and ``theta_state``:
     a C++ ``Integrator`` of Theta' starting at theta0, or, sampled, a ``ZeroOrderHold`` that samples
     Theta_next at each tick and starts at theta0 once ``set_initial_values`` has run on the context
-    (``make_simulator`` does it for a loop). The arithmetic is ``laws.kernels`` (compiled); ``laws.fuzzy``
+    (``make_simulator`` does it for a loop). The arithmetic is ``laws.controller_kernel`` (compiled); ``laws.fuzzy``
     and ``laws.adaptation`` define it. Drake sees ``s`` reach ``tau_d`` (one output carries both parts);
     tau_d itself reads only x and Theta.
 

@@ -1,17 +1,18 @@
 """The fuzzy controller's one Python block: the fuzzy law, the robust term and the torque's assembly in one call."""
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import controller_kernel, kernel_cache, kernels
+from afofc_drake.laws import controller_kernel, kernel_cache
+from afofc_drake.laws.controller_kernel import (
+    assembly_record,
+    controller_record,
+    law_record,
+    robust_record,
+    workspace,
+)
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.robust_law import RobustConfig
-
-
-def _floats(values) -> np.ndarray:
-    """A C-contiguous float64 copy: the layout the kernel's one signature takes."""
-    return np.ascontiguousarray(values, dtype=float).copy()
 
 
 class ControllerLaw(LeafSystem):
@@ -37,17 +38,17 @@ class ControllerLaw(LeafSystem):
                  num_joints: int, sliding, gamma, budget, limit, scale=None, sample_period: float = 0.0):
         super().__init__()
         n, h = num_joints, float(sample_period)
-        self.sliding = _floats(sliding)  # S (n x 2n) [-]
-        self.budget, self.limit = _floats(budget), _floats(limit)  # b (n) [-], S (n) [N m]
-        self.scale = np.eye(n) if scale is None else _floats(scale)  # K (n x n) [-]
-        self._constants = (self.sliding, *kernels.CompiledBasis(basis).arguments, _floats(gamma), float(fuzzy.lo),
-                           float(fuzzy.hi), float(fuzzy.delta), h, float(robust.eps0), float(robust.gamma),
-                           float(robust.lo), float(robust.hi), float(robust.delta), self.budget, self.limit,
-                           self.scale, scale is not None)
-        kernel_cache.load(controller_kernel.warm_call())
-        # The compiled function of the kernel's one signature: the dispatcher's type checks of 27 arguments cost
+        assembly = assembly_record(sliding, budget, limit, scale)
+        self.sliding, self.budget, self.limit, self.scale = assembly.sliding, assembly.budget, assembly.limit, \
+            assembly.scale  # S (n x 2n) [-], b (n) [-], S (n) [N m], K (n x n) [-]
+        self.controller = controller_record(basis, law_record(gamma, fuzzy.lo, fuzzy.hi, fuzzy.delta, h),
+                                            robust_record(robust.eps0, robust.gamma, robust.lo, robust.hi,
+                                                          robust.delta, h), assembly)
+        self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
+        kernel_cache.load(kernel_cache.warm_call(controller_kernel.controller_pass))
+        # The compiled function of the kernel's one signature: the dispatcher's type checks of the records cost
         # more than the arithmetic of a small arm, and the arguments' types are fixed here (floats, C-contiguous
-        # float64 and int64 arrays, a bool mask, ints, a bool: what ``warm_call`` passes).
+        # float64 and int64 arrays, a bool mask, ints, a bool: what ``warm_calls`` passes).
         self._pass = kernel_cache.compiled(controller_kernel.controller_pass)
         self.e_port = self.DeclareVectorInputPort("e", 2 * n)
         self.q_port = self.DeclareVectorInputPort("q", n)
@@ -62,4 +63,4 @@ class ControllerLaw(LeafSystem):
         # Into the output's own buffer (a writable view of it): no array returned, no copy.
         self._pass(output.get_mutable_value(), self.e_port.Eval(context), self.q_port.Eval(context),
                    self.x_desired_port.Eval(context), self.theta_port.Eval(context), self.theta_s_port.Eval(context),
-                   *self._constants)
+                   self.controller, self.work)

@@ -2,11 +2,11 @@
 
 import dataclasses
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import kernel_cache, kernels
+from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.laws.adaptation import box_bound, check_box
+from afofc_drake.laws.controller_kernel import basis_record, law_record, workspace
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis, check_rule_base
 from afofc_drake.validation import CheckContext, require_positive
 
@@ -44,15 +44,16 @@ class FuzzyLaw(LeafSystem):
     - ``sample_period`` h > 0: Theta_next = clip(Theta + h Proj(...), lo - delta, hi + delta) [N m]
       (``adaptation.projected_step``).
     One output, so that a derivative evaluation (or a tick) enters Python once, and one compiled call
-    (``laws.kernels.CompiledBasis.law``) computes the basis and both parts. ``gamma`` (n): the per-joint gains Gd c_j.
+    (``laws.controller_kernel.fuzzy_pass``) computes the basis and both parts. ``gamma`` (n): the per-joint gains Gd c_j.
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
                  gamma, sample_period: float = 0.0):
         super().__init__()
-        self.params, self.h, self._gamma = params, float(sample_period), np.asarray(gamma, dtype=float)
-        self._compiled = kernels.CompiledBasis(basis)
-        kernel_cache.load(kernel_cache.fuzzy_call())
+        self.params, self.h = params, float(sample_period)
+        self._basis, self._law = basis_record(basis), law_record(gamma, params.lo, params.hi, params.delta, self.h)
+        self._work = workspace(self._basis, num_joints)  # scratch, written within a call
+        kernel_cache.load(kernel_cache.warm_call(controller_kernel.fuzzy_pass))
         self.x_port = self.DeclareVectorInputPort("x", basis.num_inputs)
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
         self.theta_port = self.DeclareVectorInputPort("theta", basis.num_rules * num_joints)
@@ -61,6 +62,6 @@ class FuzzyLaw(LeafSystem):
                                                             self.theta_port.ticket()})
 
     def _calc(self, context, output):
-        p = self.params
-        output.SetFromVector(self._compiled.law(self.x_port.Eval(context), self.theta_port.Eval(context),
-                                                self.s_port.Eval(context), self._gamma, p.lo, p.hi, p.delta, self.h))
+        # Into the output's own buffer (a writable view of it): no array returned, no copy.
+        controller_kernel.fuzzy_pass(output.get_mutable_value(), self.x_port.Eval(context), self.theta_port.Eval(context),
+                                     self.s_port.Eval(context), self._basis, self._law, self._work)

@@ -17,7 +17,7 @@ class RobustAdaptiveTerm(Diagram):
     With ``sample_period`` h > 0, theta_s is discrete state instead:
     theta_s[k+1] = clip(theta_s[k] + h Proj(...), lo - delta, hi + delta) (``adaptation.projected_step_scalar``).
 
-    Inside: ``law`` (``RobustLaw``, the one Python block, compiled in ``laws.robust_kernels``; ``laws.robust`` and
+    Inside: ``law`` (``RobustLaw``, the one Python block, compiled in ``laws.controller_kernel``; ``laws.robust`` and
     ``laws.adaptation`` define it), ``split`` (Demultiplexer) and ``theta_s_state``: a C++ ``Integrator``, or,
     sampled, a ``ZeroOrderHold`` that starts at theta_s0 once ``set_initial_values`` has run on the context.
 

@@ -4,8 +4,9 @@ import dataclasses
 
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import kernel_cache, robust_kernels
+from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.laws.adaptation import box_bound, check_box
+from afofc_drake.laws.controller_kernel import robust_record
 from afofc_drake.validation import CheckContext, require_positive
 
 
@@ -37,19 +38,19 @@ class RobustLaw(LeafSystem):
     Inputs ``s`` (n) and ``theta_s`` (1) [N m]. Output ``tau_s_and_rate`` (n + 1): tau_s [N m], then
     - ``sample_period`` = 0: theta_s' = Proj(theta_s, Gs s^T tanh(s / eps0)) [N m / s];
     - ``sample_period`` h > 0: theta_s_next = clip(theta_s + h Proj(...), lo - delta, hi + delta) [N m].
-    One output, one call into Python a derivative evaluation (or a tick): ``laws.robust_kernels.robust_pass``.
+    One output, one call into Python a derivative evaluation (or a tick): ``laws.controller_kernel.robust_pass``.
     """
 
     def __init__(self, params: RobustConfig, num_joints: int, sample_period: float = 0.0):
         super().__init__()
         self.params, self.h = params, float(sample_period)
-        kernel_cache.load(kernel_cache.robust_call())
+        self._robust = robust_record(params.eps0, params.gamma, params.lo, params.hi, params.delta, self.h)
+        kernel_cache.load(kernel_cache.warm_call(controller_kernel.robust_pass))
         self.s_port = self.DeclareVectorInputPort("s", num_joints)
         self.theta_s_port = self.DeclareVectorInputPort("theta_s", 1)
         self.DeclareVectorOutputPort("tau_s_and_rate", num_joints + 1, self._calc,
                                      prerequisites_of_calc={self.s_port.ticket(), self.theta_s_port.ticket()})
 
     def _calc(self, context, output):
-        p = self.params
         theta_s, s = float(self.theta_s_port.Eval(context)[0]), self.s_port.Eval(context)
-        output.SetFromVector(robust_kernels.robust_pass(theta_s, s, p.eps0, p.gamma, p.lo, p.hi, p.delta, self.h))
+        controller_kernel.robust_pass(output.get_mutable_value(), theta_s, s, self._robust)

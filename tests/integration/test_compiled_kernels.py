@@ -20,7 +20,7 @@ def test_every_loop_calls_each_kernel_with_one_signature():
     for name, extra in (("paper-output-feedback", ["controller.fused=false"]),
                         ("ur5-output-feedback", ["sampling.period=0.001", "controller.fused=false"])):
         assert simulate(load_scenario(name, short + extra)).status == "ok", name
-    signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernel_cache.KERNELS}
+    signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernel_cache.HOT}
     assert all(count <= 1 for count in signatures.values()), signatures
     # (what these call inside is compiled with them, or loaded with them from the cache)
     called_by_the_systems = ("controller_pass", "fuzzy_pass", "robust_pass")
