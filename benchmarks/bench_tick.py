@@ -79,7 +79,7 @@ def evaluations(run, scenario) -> int:
     return run.metrics.integrator["num_derivative_evaluations"]
 
 
-def plant_alone(scenario) -> tuple[float, int]:
+def plant_alone(scenario, clock=time.perf_counter) -> tuple[float, int]:
     """(wall [s], evaluations or ticks) of the scenario's plant alone, held at rest at its home posture by a constant
     torque (its gravity there), as the loop steps it."""
     builder = DiagramBuilder()
@@ -93,9 +93,9 @@ def plant_alone(scenario) -> tuple[float, int]:
     context = simulator.get_mutable_context()
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), scenario.home)
     simulator.Initialize()
-    start = time.perf_counter()
+    start = clock()
     simulator.AdvanceTo(scenario.duration)
-    wall = time.perf_counter() - start
+    wall = clock() - start
     count = round(scenario.duration / h) if h else simulator.get_integrator().get_num_derivative_evaluations()
     return wall, count
 
@@ -213,16 +213,13 @@ def _timed_us(system, alone, work) -> float:
 
 
 def _cpu_run_s(scenario) -> float:
-    """[s] CPU time of one ``simulate`` of ``scenario`` (its build included, which a 16 s run makes small)."""
+    """[s] CPU time of the loop's run alone (``Simulator.AdvanceTo`` over the scenario's duration, as ``simulate``
+    makes it, its build excluded)."""
+    loop = make_closed_loop_diagram(scenario)
+    simulator = make_simulator(loop, scenario)
+    simulator.Initialize()
     start = time.process_time()
-    simulate(scenario)
-    return time.process_time() - start
-
-
-def _cpu_plant_s(scenario) -> float:
-    """[s] CPU time of ``plant_alone``'s run (its build included)."""
-    start = time.process_time()
-    plant_alone(scenario)
+    simulator.AdvanceTo(scenario.duration)
     return time.process_time() - start
 
 
@@ -236,18 +233,18 @@ def python_call_us() -> float:
     return _timed_us(gain, context, lambda: port.Eval(context))
 
 
-def block_costs(preset: str, sets: list[str], at: float = 1.0) -> list[tuple[str, str, float, float, str]]:
-    """(block, its type, output [us], event [us], the event's kind) for every leaf block of the preset's loop, each
-    timed alone (``isolated_context``) at its state after ``at`` seconds of the run, the cost of Python's own call
-    into Drake taken off (``python_call_us``): one evaluation of the outputs something reads, after its inputs (or
-    state) changed; its 1 kHz discrete update (``EvalUniquePeriodicDiscreteUpdate``, "update"), or a logger's publish
-    ("publish")."""
+def block_costs(preset: str, sets: list[str], at: float = 1.0) -> list[tuple[str, str, int, float, float, str]]:
+    """(block, its type, how many of its outputs are read, output [us], event [us], the event's kind) for every leaf
+    block of the preset's loop, each timed alone (``isolated_context``) at its state after ``at`` seconds of the run,
+    from Python (each figure holds Python's own calls: ``python_call_us``, first row): an evaluation of each output
+    something reads, after its inputs (or state) changed; its 1 kHz discrete update
+    (``EvalUniquePeriodicDiscreteUpdate``, "update"), or a logger's publish ("publish")."""
     scenario = load_scenario(preset, [*sets, f"duration={at}", f"steady_start={at / 2}"])
     loop = make_closed_loop_diagram(scenario)
     simulator = make_simulator(loop, scenario)
     simulator.AdvanceTo(at)
-    root, floor = simulator.get_context(), python_call_us()
-    rows = []
+    root = simulator.get_context()
+    rows = [("Python's call (an input changed, an Eval)", "MatrixGain 1 x 1", 1, python_call_us(), float("nan"), "")]
     for name, system, read in _leaves(loop.diagram):
         alone = isolated_context(system, root)
         ports = [system.get_output_port(i) for i in read]
@@ -257,41 +254,42 @@ def block_costs(preset: str, sets: list[str], at: float = 1.0) -> list[tuple[str
             event, kind = _timed_us(system, alone, lambda s=system, a=alone: s.EvalUniquePeriodicDiscreteUpdate(a)), "update"
         elif type(system).__name__ == "VectorLogSink":
             event, kind = _timed_us(system, alone, lambda s=system, a=alone: s.ForcedPublish(a)), "publish"
-        rows.append((name, type(system).__name__, output - floor, event - floor, kind))
+        rows.append((name, type(system).__name__, len(ports), output, event, kind))
     return rows
 
 
 def blocks_main(repeat: int, out: Path) -> int:
     load_start = os.getloadavg()[0]
-    table = ["| arm | block | type | output [us] | event [us] | event |", "|---|---|---|---|---|---|"]
+    table = ["| arm | block | type | outputs read | output [us] | event [us] | event |", "|---|---|---|---|---|---|---|"]
     ticks = ["| arm | tick [us] | the plant alone [us/tick] | run of 16 s [s CPU] | real time [x] |",
              "|---|---|---|---|---|"]
     for label, (preset, sets) in ARMS.items():
         best = {}
         for _ in range(repeat):
-            for name, kind, output, event, what in block_costs(preset, sets):
-                old = best.get(name, (kind, np.inf, np.inf, what))
-                best[name] = (kind, np.fmin(old[1], output), np.fmin(old[2], event), what)
-        for name, (kind, output, event, what) in best.items():
-            cells = ["" if not np.isfinite(v) else f"{max(v, 0.0):.2f}" for v in (output, event)]
-            table.append(f"| {label} | {name} | {kind} | {cells[0]} | {cells[1]} | {what} |")
+            for name, kind, read, output, event, what in block_costs(preset, sets):
+                old = best.get(name, (kind, read, np.inf, np.inf, what))
+                best[name] = (kind, read, np.fmin(old[2], output), np.fmin(old[3], event), what)
+        for name, (kind, read, output, event, what) in best.items():
+            cells = ["" if not np.isfinite(v) else f"{v:.2f}" for v in (output, event)]
+            table.append(f"| {label} | {name} | {kind} | {read} | {cells[0]} | {cells[1]} | {what} |")
         scenario = load_scenario(preset, sets)
         simulate(scenario)  # the kernels loaded, the first build's caches warm
         wall = min(_cpu_run_s(scenario) for _ in range(repeat))
-        plant = min(_cpu_plant_s(scenario) for _ in range(repeat))
+        plant = min(plant_alone(scenario, time.process_time)[0] for _ in range(repeat))
         count = round(scenario.duration / scenario.sampling.period)
         ticks.append(f"| {label} | {wall / count * 1e6:.1f} | {plant / count * 1e6:.1f} | {wall:.2f} | "
                      f"{scenario.duration / wall:.1f} |")
         print(ticks[-1], flush=True)
     note = ("CPU time of this process (the machine is shared: CPU time leaves out the time others are scheduled in). "
-            "The tick table: the whole 16 s run at 1 kHz per tick, its build included, and the plant alone as the "
-            f"loop steps it (held at home by its gravity torque, one logger), the least of {repeat} runs. The block "
-            "table: each block timed alone at its state after 1 s of the run (its inputs fixed to their values "
-            f"there), the least over {repeat} rounds, Python's own call into Drake (an input marked changed and the "
-            "Eval of a 1 x 1 MatrixGain) taken off: `output`, one evaluation of the outputs the loop reads, after its "
+            "The tick table: the 16 s run at 1 kHz (its Simulator's AdvanceTo, the build excluded) per tick, and the "
+            f"plant alone as the loop steps it (held at home by its gravity torque, one logger), the least of {repeat}"
+            " runs. The block table: each block timed alone at its state after 1 s of the run (its inputs fixed to "
+            f"their values there), the least over {repeat} rounds, each figure from Python and so holding Python's "
+            "own calls into Drake (the first row: an input marked changed and one Eval of a C++ block with next to "
+            "nothing to compute): `output`, one Eval of each output the loop reads (`outputs read` of them) after its "
             "inputs (or its state) changed; `event`, its discrete update (every 1 kHz block: once a tick) or its "
-            "publish (a logger: once a log period; `torque_log` every tick). Blank: nothing to time (a constant, "
-            "or an output no block reads).")
+            "publish (a logger: `log` once a log period, `torque_log` every tick). `theta_monitor` is read by the "
+            "logger only (once a log period). Blank: nothing to time (a constant, or an output no block reads).")
     write_table(out, [*ticks, "", *table, "", note], f"`benchmarks/bench_tick.py --blocks --repeat {repeat}`",
                 load_start)
     return 0
