@@ -1,14 +1,15 @@
 """The loop split at the process boundary, the arm's side: the simulated arm as hardware.
 
-    LCM command ─► [the arm process validates it] ─► command_subscriber ─► command_receiver ─► guard ─┐
+    LCM command ─► [the arm process validates it] ─► command_subscriber ─► command_receiver ─► driver ─┐
     LCM status  ◄── status_publisher ◄── status_sender ◄── encoder q, q', torques                     │
                                                                                                     ▼
         plant (discrete, on the controller's clock; its friction) ◄── actuation (limit, disturbance) ◄──┘
 
 The plant, its sensing and its actuation are the in-process loop's own parts (``closed_loop.add_arm_parts``,
-``diagrams.actuation``); the driver (``diagrams.drivers``) replaces the controller: the command's torque, rate
-limited (``!Panda``), plus gravity compensation (``driver.gravity_compensation``), or the fault brake. The arm
-never runs the controller. It logs the reference only for its folder's metrics (the same block the controller
+``diagrams.actuation``); the driver (``diagrams.drivers``) replaces the controller: its messages, then the same
+chain of behaviours as the in-process loop's (``closed_loop.add_loop_driver``: the lost-command policy, expiry,
+low-pass, rate limit, gravity compensation, the fault brake), whose ``arrived`` input the arm process sets at each
+tick (``ArmLoop.set_arrived``). The arm never runs the controller. It logs the reference only for its folder's metrics (the same block the controller
 runs, so that its tracking error is the in-process loop's).
 """
 
@@ -18,22 +19,20 @@ import dataclasses
 
 import numpy as np
 from pydrake.lcm import DrakeLcmInterface
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
 from pydrake.systems.primitives import VectorLogSink
 
 from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
-from afofc_drake.diagrams.drivers import DriverConfig, add_driver
+from afofc_drake.diagrams.drivers import DriverChain, DriverConfig, DriverCounts, add_driver
 from afofc_drake.loop.closed_loop import (
     LoggedDiagram,
     add_arm_parts,
+    add_loop_driver,
     add_loop_reference,
     log_signals,
 )
-from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
+from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, check_scenario
-from afofc_drake.systems.driver_guard import DriverGuard
 from afofc_drake.validation import InputError
 
 
@@ -49,12 +48,24 @@ class ArmLoop(LoggedDiagram):
     num_joints: int
     effort_limits: np.ndarray  # (n) [N m] the clamp of every command (inf: none)
     held_initial_values: dict[str, np.ndarray]
-    gravity_model: MultibodyPlant | None = None  # kept alive for the gravity compensation
+    chain: DriverChain | None = None  # the driver's behaviours (diagrams.drivers.chain)
     q_desired: OutputPort | None = None  # (n) [rad] the reference's q_d, for a live view
 
     @property
     def feedback(self) -> str:
         return self.scenario.feedback
+
+    def set_arrived(self, root_context, arrived: bool) -> None:
+        """Tell the driver whether a valid command arrived at this tick (else it reuses the last, and counts)."""
+        if self.chain.arrived is not None:
+            self.diagram.GetInputPort("command_arrived").FixValue(root_context, [float(arrived)])
+
+    def driver_stopped(self, root_context) -> bool:
+        """Whether the driver's lost-command policy stops the arm at this tick (too many lost, or too old)."""
+        return self.chain.stopped(root_context)
+
+    def driver_counts(self, root_context) -> DriverCounts:
+        return self.chain.counts(root_context)
 
 
 def require_discrete(scenario: Scenario, who: str) -> None:
@@ -71,25 +82,17 @@ def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface,
     status goes (the controller's bus)."""
     scenario = check_scenario(scenario)
     require_discrete(scenario, "the arm")
-    h = scenario.sampling.period
     builder = DiagramBuilder()
     arm = add_arm_parts(scenario=scenario, builder=builder)
     n = arm.plant.num_velocities()
     config = scenario.driver
     driver = add_driver(config=config, builder=builder, lcm=lcm, status_lcm=status_lcm, num_joints=n)
-    guard = builder.AddNamedSystem("driver_guard", DriverGuard(n, h, config.torque_rate_limit,
-                                                               config.gravity_compensation, config.brake_damping))
-    builder.Connect(driver.commanded_torque, guard.command_port)
-    builder.Connect(arm.state, guard.state_port)
-    builder.ExportInput(guard.fault_port, "fault")
-    gravity_model = None
-    if config.gravity_compensation:  # as SimIiwaDriver: InverseDynamics in gravity-compensation mode on a model
-        gravity_model = make_loop_plant(scenario.plant)
-        gravity = builder.AddNamedSystem("gravity_compensation", InverseDynamics(
-            plant=gravity_model, mode=InverseDynamics.InverseDynamicsMode.kGravityCompensation))
-        builder.Connect(arm.state, gravity.get_input_port_estimated_state())
-        builder.Connect(gravity.get_output_port_generalized_force(), guard.gravity_port)
-    tau = guard.get_output_port()
+    chain = add_loop_driver(scenario=scenario, builder=builder, tau=driver.commanded_torque, state=arm.state,
+                            in_arm=True)
+    builder.ExportInput(chain.fault, "fault")
+    if chain.arrived is not None:
+        builder.ExportInput(chain.arrived, "command_arrived")
+    tau = chain.torque
     applied = add_actuation(config=scenario.actuation, disturbance=scenario.disturbance, builder=builder,
                             plant_config=scenario.plant, tau=tau, plant_torque=arm.torque_input)
     measured = arm.measured
@@ -110,7 +113,7 @@ def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface,
     effort = plant_effort_limits(scenario.plant) if limits is None else np.minimum(limits,
                                                                                    plant_effort_limits(scenario.plant))
     return ArmLoop(diagram, logger, logged_rows, scenario, config, n, np.asarray(effort, dtype=float),
-                   {**arm.held_initial_values, **reference.held_initial_values}, gravity_model, reference.q_desired)
+                   {**arm.held_initial_values, **reference.held_initial_values}, chain, reference.q_desired)
 
 
 def _velocity(builder: DiagramBuilder, state, n: int):

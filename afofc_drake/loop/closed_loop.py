@@ -10,6 +10,9 @@
     error       diagrams/controllers/slot.py: e measured (state feedback) or e_hat of the observer (output)
     controller  diagrams/controllers/: the slot's contract (slot.py) and scenario.controller's variant
                 (one file each: fuzzy.py, pd.py, computed_torque.py, slotine_li.py, python.py)
+    driver      diagrams/drivers/chain.py: scenario.driver's behaviours (!Iiwa, !Panda: gravity compensation, rate
+                limit, low-pass, lost commands, expiry, brake) between the controller's torque and the actuation,
+                the same blocks as the arm's (loop/arm.py); none for !Direct, the default
     actuation   diagrams/actuation.py: [actuator_limit] [+ disturbance] -> plant (whose own friction is the
                 plant's part)
 
@@ -29,11 +32,12 @@ from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Multiplexer,
 from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
 from afofc_drake.diagrams.controllers.slot import ErrorSignals, add_error_source
+from afofc_drake.diagrams.drivers import DriverChain, add_driver_chain
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.diagrams.torque_filter import add_torque_filter
-from afofc_drake.models.plant_config import plant_effort_limits
+from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
 from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
 from afofc_drake.systems.law_with_state import set_held_values
 
@@ -98,6 +102,7 @@ class ClosedLoop(LoggedDiagram):
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
     torque_logger: VectorLogSink | None = None  # "torque_log": the applied torque at every tick (sampled loops)
+    driver: DriverChain | None = None  # the driver's blocks (None: !Direct, the torque unchanged)
 
 
 @dataclasses.dataclass
@@ -191,6 +196,9 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     # The tau itself when the filter is off.
     commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,
                                   sample_period=scenario.sampling.period)
+    driver = add_loop_driver(scenario=scenario, builder=builder, tau=commanded, state=arm.state, in_arm=False)
+    if driver is not None:
+        commanded = driver.torque
     applied = add_actuation(config=scenario.actuation, disturbance=scenario.disturbance, builder=builder,
                             plant_config=scenario.plant, tau=commanded, plant_torque=arm.torque_input)
 
@@ -214,7 +222,17 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
                       {**arm.held_initial_values, **reference.held_initial_values, **controller.held_initial_values},
-                      scenario, torque_logger)
+                      scenario, torque_logger, driver)
+
+
+def add_loop_driver(*, scenario: CheckedScenario, builder: DiagramBuilder, tau: OutputPort, state: OutputPort,
+                    in_arm: bool) -> DriverChain | None:
+    """The scenario's driver chain (``diagrams.drivers.add_driver_chain``) fed by ``tau``, with its own model of
+    the plant for the gravity compensation: the one place the in-process loop and the arm build it."""
+    config = scenario.driver
+    model = make_loop_plant(scenario.plant) if config.gravity_compensation else None
+    return add_driver_chain(config=config, builder=builder, tau=tau, state=state, period=scenario.sampling.period,
+                            duration=scenario.duration, gravity_model=model, in_arm=in_arm)
 
 
 def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:

@@ -16,7 +16,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ControllerBuilder, ControllerConfig, Fuzzy, builder_of, validate_controller
-from afofc_drake.diagrams.drivers import DriverConfig, Iiwa, validate_driver
+from afofc_drake.diagrams.drivers import Direct, DriverConfig, validate_driver
 from afofc_drake.diagrams.references import (
     ReferenceConfig,
     SquareWave,
@@ -73,9 +73,12 @@ class Scenario:
     payload: PayloadConfig = dataclasses.field(default_factory=PayloadConfig)
     smoothness: SmoothnessConfig = dataclasses.field(default_factory=SmoothnessConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
-    # !Iiwa {...} (the default type) or !Panda {...}: the messages `afofc arm` and `afofc control` exchange, and
-    # what the simulated arm's driver adds (diagrams.drivers); the in-process loop does not read it
-    driver: DriverConfig = dataclasses.field(default_factory=Iiwa)
+    # !Direct {} (the default type: no driver, the torque reaches the actuation unchanged), !Iiwa {...} or !Panda
+    # {...}: the messages `afofc arm` and `afofc control` exchange, and the real driver's behaviours (gravity
+    # compensation, rate limit, low-pass, lost commands, expiry, brake; diagrams.drivers), applied by the same
+    # blocks in process (after the controller's torque) and in the arm. The default keeps every preset's numbers
+    # those of the loop alone; `--set 'driver=!Panda {}'` puts a Franka's driver in any run, sweep or tune
+    driver: DriverConfig = dataclasses.field(default_factory=Direct)
 
     @property
     def num_joints(self) -> int:

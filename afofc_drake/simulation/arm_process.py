@@ -14,6 +14,7 @@ code (``FAULT_EXIT_CODES``).
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 
@@ -30,7 +31,7 @@ from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
 
-FAULT_EXIT_CODES = {"watchdog": 3, "no_controller": 4}  # the arm's exit code names its fault
+FAULT_EXIT_CODES = {"watchdog": 3, "no_controller": 4, "lost_commands": 5}  # the arm's exit code names its fault
 REJECTIONS = ("undecodable", "wrong_num_joints", "not_finite", "future_tick", "stale")
 PACES = ("lockstep", "realtime")
 
@@ -135,6 +136,7 @@ class ArmProcess:
 
     def apply(self) -> None:
         """Feed the latest valid command to the diagram, check its age, log the tick."""
+        self.loop.set_arrived(self.context, self.accepted is not None)  # the driver's lost-command policy
         if self.accepted is not None:
             tick, data = self.accepted
             self.internal.Publish(self.driver.command_channel, data)
@@ -151,6 +153,8 @@ class ArmProcess:
             self.latch("watchdog", f"the latest command is for tick {self.applied_tick} (t = "
                                    f"{self.applied_tick * self.h:.4g} s), {age} ticks = {age * self.h * 1e3:.4g} ms "
                                    f"old > driver.watchdog_age = {self.driver.watchdog_age * 1e3:g} ms")
+        if self.fault is None and self.loop.driver_stopped(self.context):
+            self.latch("lost_commands", "the driver stopped (driver.lost_command_limit in a row without a command)")
         self.record()
 
     def record(self) -> None:
@@ -198,8 +202,7 @@ class ArmProcess:
             "missed_commands": self.missed, "missed_share": self.missed / ticks if ticks else 0.0,
             "late_commands": self.late, "rejected_commands": dict(self.rejected),
             "clamped_commands": self.clamped,
-            "rate_limited_ticks": self.loop.subsystem("driver_guard").rate_limited_ticks(
-                self.loop.subsystem("driver_guard").GetMyContextFromRoot(self.context)),
+            "rate_limited_ticks": self.loop.driver_counts(self.context).rate_limited_ticks,
             "tick_overruns": self.overruns,
         }
 
@@ -214,6 +217,7 @@ class ArmProcess:
             "wall_time_s": self.wall, "real_time_factor": t_end / self.wall if self.wall else float("nan"),
             "integrator": {"num_steps_taken": self.k}, "timing": self.timing(),
             "joint_torque_bound": self.loop.effort_limits.tolist(),
+            "driver": dataclasses.asdict(self.loop.driver_counts(self.context)),
         })
         if arrays["t"].size:
             plant = self.loop.subsystem("plant")

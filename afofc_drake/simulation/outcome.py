@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from afofc_drake.diagrams.drivers import DriverCounts
 from afofc_drake.scenario import Scenario, dump_scenario, scenario_record
 from afofc_drake.simulation.status import RunStatus
 
@@ -97,6 +98,7 @@ class Metrics:
     time_at_bound: list[float] | None = None  # [-] share of the steady window at joint_torque_bound
     warnings: list[str] = dataclasses.field(default_factory=list)
     smoothness: Smoothness | None = None
+    driver: DriverCounts | None = None  # the ticks each of the driver's limiters acted (a run with a driver)
     extra: dict = dataclasses.field(default_factory=dict)
 
     def to_dict(self) -> dict:
@@ -118,6 +120,8 @@ class Metrics:
             if all(k in data for k in required):
                 sections[name] = section(**{f.name: data.pop(f.name) for f in fields if f.name in data})
         known = {f.name for f in dataclasses.fields(cls)} - set(_SECTIONS) - {"extra"}
+        if isinstance(data.get("driver"), dict) and set(data["driver"]) == set(_DRIVER_FIELDS):
+            data["driver"] = DriverCounts(**data["driver"])  # a nested mapping in the JSON
         return cls(**{k: data.pop(k) for k in list(data) if k in known}, **sections, extra=data)
 
     def joint(self, name: str, n: int) -> list[float]:
@@ -145,6 +149,8 @@ class Metrics:
         for name, value in _flat_fields(self).items():
             if name in PER_JOINT:
                 row.update({f"{name}_q{j + 1}": v for j, v in enumerate(self.joint(name, num_joints))})
+            elif name == "driver":
+                row.update({f"driver_{k}": v for k, v in (value or {}).items()})
             elif name not in ("warnings", "integrator", "frame", "ik_residual"):
                 row[name] = math.nan if value is None else value
         return row
@@ -156,7 +162,9 @@ PER_JOINT = ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "
              "torque_tv_per_s", "run_chatter_share", "run_torque_rate", "torque_rate_limit")
 
 
-# The sections' fields, flat in the JSON mapping.
+_DRIVER_FIELDS = tuple(f.name for f in dataclasses.fields(DriverCounts))
+
+# The sections' fields, flat in the JSON mapping (the driver's counts are one nested mapping, "driver").
 _SECTIONS = {"theta": ThetaRange, "task_space": TaskSpaceMetrics, "smoothness": Smoothness}
 
 
@@ -168,6 +176,8 @@ def _flat_fields(metrics: Metrics) -> dict:
         if field.name in _SECTIONS:
             if value is not None:
                 flat.update(dataclasses.asdict(value))
+        elif field.name == "driver":
+            flat["driver"] = None if value is None else dataclasses.asdict(value)
         elif field.name != "extra":
             flat[field.name] = value
     return flat
@@ -181,7 +191,7 @@ _JSON_ORDER = ("rms_error", "max_error", "steady_rms_error", "steady_max_error",
                "torque_bound", "joint_torque_bound", "effort_limits", "wall_time_s", "real_time_factor", "integrator",
                "steady_rms_lower_bound", "time_at_bound", "warnings", "chatter_share", "max_torque_rate",
                "torque_tv_per_s", "torque_sample_period", "chatter_cutoff", "run_chatter_share", "run_torque_rate",
-               "torque_rate_limit", "rate_share", "task_wall_s")
+               "torque_rate_limit", "rate_share", "driver", "task_wall_s")
 
 
 @dataclasses.dataclass

@@ -6,6 +6,7 @@ pages: ``afofc_drake.results`` saves a result, ``afofc_drake.pages`` draws it.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -107,6 +108,8 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     })
     if watch.lower_bound is not None:
         metrics["steady_rms_lower_bound"] = watch.lower_bound
+    if loop.driver is not None:  # the ticks each of the driver's limiters acted
+        metrics["driver"] = dataclasses.asdict(loop.driver.counts(simulator.get_context()))
     plant = loop.subsystem("plant")
     metrics.update(limit_flags(arrays, scenario.steady_start, loop.joint_torque_bound,
                                plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))

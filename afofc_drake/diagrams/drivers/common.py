@@ -12,11 +12,11 @@ from afofc_drake.validation import InputError, require_nonnegative, require_posi
 
 @dataclasses.dataclass
 class DriverSettings:
-    """The fields every driver has (``Iiwa`` and ``Panda`` add their channels and their own)."""
+    """The fields every driver has (``Direct``, ``Iiwa`` and ``Panda`` add their channels and their own)."""
 
     watchdog_age: float = 0.01  # [s] a command older than this at a tick latches a fault (a real arm's cycle time)
     brake_time: float = 1.0  # [s] how long a faulted arm holds its brake before it exits
-    brake_damping: float = 10.0  # [N m s/rad] the brake's joint damping: tau = -brake_damping q'
+    brake_damping: float = 10.0  # [N m s/rad] the brake's joint damping (and the expiry's): tau = -brake_damping q'
     gravity_compensation: bool = True  # add g(q) to the commanded torque, as the real drivers do in torque mode
 
     def validate_common(self, prefix: str) -> None:
@@ -28,6 +28,49 @@ class DriverSettings:
         for name in ("status_channel", "command_channel"):
             if not getattr(self, name):
                 raise InputError(f"{prefix}.{name} must not be empty")
+
+
+@dataclasses.dataclass
+class CommandLossConfig:
+    """``driver.command_loss: {share, seed}``: commands lost on purpose (a test's, a study's), the same ticks in
+    process and in the arm, so that the lost-command policy and the expiry act in any run."""
+
+    share: float = 0.0  # [-] the share of ticks whose command is lost, each independently (0: none)
+    seed: int = 0
+
+    def validate(self, prefix: str) -> None:
+        if not 0 <= self.share < 1:
+            raise InputError(f"{prefix}.share must be in [0, 1), got {self.share!r}")
+        if not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError(f"{prefix}.seed must be an integer >= 0, got {self.seed!r}")
+
+
+@dataclasses.dataclass
+class DriverBehaviours(DriverSettings):
+    """What a real torque-mode driver does to the command (``chain.add_driver_chain``), in the order it does it:
+    reuse a lost command and stop after too many in a row, expire an old one to damping, low-pass filter it, limit
+    its rate, add gravity compensation; or brake. ``Iiwa`` and ``Panda`` set their drivers' defaults."""
+
+    torque_rate_limit: float = float("inf")  # [N m/s] the largest change of the command a second (.inf: none)
+    low_pass_cutoff: float = 0.0  # [Hz] the first-order low-pass' cut-off (libfranka's form; 0: none)
+    lost_command_limit: int = 0  # stop (the brake) after this many ticks in a row without a command (0: never)
+    command_expiry: float = 0.0  # [s] a command older than this gives way to damping + gravity compensation (0: never)
+    command_loss: CommandLossConfig = dataclasses.field(default_factory=CommandLossConfig)
+
+    def validate_behaviours(self, context) -> None:
+        self.validate_common(context.prefix)
+        if context.sample_period <= 0:
+            raise InputError(f"{context.prefix} (a driver) runs at the controller's tick: set sampling.period "
+                             "(e.g. 0.001), or driver: !Direct {} for none")
+        if not self.torque_rate_limit > 0:
+            raise InputError(f"{context.field('torque_rate_limit')} must be > 0 (.inf: none), got "
+                             f"{self.torque_rate_limit!r}")
+        require_nonnegative(context.field("low_pass_cutoff"), self.low_pass_cutoff)
+        if not isinstance(self.lost_command_limit, int) or self.lost_command_limit < 0:
+            raise InputError(f"{context.field('lost_command_limit')} must be an integer >= 0, got "
+                             f"{self.lost_command_limit!r}")
+        require_nonnegative(context.field("command_expiry"), self.command_expiry)
+        self.command_loss.validate(context.field("command_loss"))
 
 
 @dataclasses.dataclass

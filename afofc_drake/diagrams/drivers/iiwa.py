@@ -15,23 +15,15 @@ from pydrake.lcm import DrakeLcmInterface
 from pydrake.manipulation import IiwaCommandReceiver, IiwaControlMode, IiwaStatusSender
 from pydrake.systems.framework import DiagramBuilder
 
-from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings, add_lcm_driver
+from afofc_drake.diagrams.drivers.common import DriverBehaviours, DriverPorts, DriverSettings, add_lcm_driver
 from afofc_drake.validation import CheckContext
 
 
-@dataclasses.dataclass
-class Iiwa(DriverSettings):
-    """The iiwa's messages (any num_joints: the messages carry it)."""
-
-    status_channel: str = "IIWA_STATUS"  # the LCM channel of lcmt_iiwa_status (the arm publishes)
-    command_channel: str = "IIWA_COMMAND"  # the LCM channel of lcmt_iiwa_command (the controller publishes)
+class IiwaMessages:
+    """The iiwa's messages (any num_joints: the messages carry it), shared by ``Iiwa`` and ``Direct``."""
 
     STATUS_TYPE = lcmt_iiwa_status
     COMMAND_TYPE = lcmt_iiwa_command
-    torque_rate_limit = float("inf")  # [N m/s] none
-
-    def validate(self, context: CheckContext) -> None:
-        self.validate_common(context.prefix)
 
     @staticmethod
     def status_fields(message) -> tuple[np.ndarray, np.ndarray, int]:
@@ -57,7 +49,35 @@ class Iiwa(DriverSettings):
         return message.utime, np.asarray(message.joint_torque, dtype=float), all(k == num_joints for k in sizes)
 
 
-def add_iiwa_driver(*, config: Iiwa, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
+@dataclasses.dataclass
+class Iiwa(DriverBehaviours, IiwaMessages):
+    """``!Iiwa {...}``: the iiwa's messages and drake-iiwa-driver's behaviour: gravity compensation, a command
+    expires after 0.05 s; no rate limit nor filter of its own."""
+
+    command_expiry: float = 0.05  # [s] drake-iiwa-driver's
+    status_channel: str = "IIWA_STATUS"  # the LCM channel of lcmt_iiwa_status (the arm publishes)
+    command_channel: str = "IIWA_COMMAND"  # the LCM channel of lcmt_iiwa_command (the controller publishes)
+
+    def validate(self, context: CheckContext) -> None:
+        self.validate_behaviours(context)
+
+
+@dataclasses.dataclass
+class Direct(DriverSettings, IiwaMessages):
+    """``!Direct {}`` (the default): no driver. The controller's torque reaches the actuation unchanged, in process
+    and in ``afofc arm`` (the iiwa's messages; the arm's watchdog and brake still act there), so a run's numbers are
+    those of the loop alone and lock-step equals it. ``gravity_compensation`` is here only so that a record written
+    before the drivers applied in process (untagged, then an ``!Iiwa``) reads as it ran: the arm alone adds g(q)."""
+
+    gravity_compensation: bool = False
+    status_channel: str = "IIWA_STATUS"
+    command_channel: str = "IIWA_COMMAND"
+
+    def validate(self, context: CheckContext) -> None:
+        self.validate_common(context.prefix)
+
+
+def add_iiwa_driver(*, config: Iiwa | Direct, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
                     num_joints: int) -> DriverPorts:
     """``common.add_lcm_driver`` with the iiwa's messages, ``IiwaCommandReceiver`` (kTorqueOnly) and
     ``IiwaStatusSender``."""

@@ -15,24 +15,28 @@ from pydrake.lcm import DrakeLcmInterface
 from pydrake.manipulation import PandaCommandReceiver, PandaControlMode, PandaStatusSender
 from pydrake.systems.framework import DiagramBuilder
 
-from afofc_drake.diagrams.drivers.common import DriverPorts, DriverSettings, add_lcm_driver
-from afofc_drake.validation import CheckContext, require_positive
+from afofc_drake.diagrams.drivers.common import DriverBehaviours, DriverPorts, add_lcm_driver
+from afofc_drake.validation import CheckContext
 
 
 @dataclasses.dataclass
-class Panda(DriverSettings):
-    """The Panda's messages (any num_joints: the messages carry it)."""
+class Panda(DriverBehaviours):
+    """The Panda's messages (any num_joints: the messages carry it) and libfranka's / drake-franka-driver's
+    behaviour: gravity compensation, the 1000 N m/s rate limit, the 100 Hz low-pass, a lost command reused and a
+    stop after 20 in a row, a command older than 0.1 s expired to damping."""
 
     status_channel: str = "PANDA_STATUS"  # the LCM channel of lcmt_panda_status (the arm publishes)
     command_channel: str = "PANDA_COMMAND"  # the LCM channel of lcmt_panda_command (the controller publishes)
-    torque_rate_limit: float = 1000.0  # [N m/s] the largest change of the commanded torque a second (libfranka's)
+    torque_rate_limit: float = 1000.0  # [N m/s] libfranka's kMaxTorqueRate
+    low_pass_cutoff: float = 100.0  # [Hz] libfranka's kDefaultCutoffFrequency
+    lost_command_limit: int = 20  # libfranka: communication_constraints_violation after 20 lost in a row
+    command_expiry: float = 0.1  # [s] drake-franka-driver's
 
     STATUS_TYPE = lcmt_panda_status
     COMMAND_TYPE = lcmt_panda_command
 
     def validate(self, context: CheckContext) -> None:
-        self.validate_common(context.prefix)
-        require_positive(context.field("torque_rate_limit"), self.torque_rate_limit)
+        self.validate_behaviours(context)
 
     @staticmethod
     def status_fields(message) -> tuple[np.ndarray, np.ndarray, int]:
