@@ -22,16 +22,16 @@ from pydrake.lcm import DrakeLcmInterface
 from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
 from pydrake.systems.primitives import VectorLogSink
 
-from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
+from afofc_drake.diagrams.actuation import add_actuation
 from afofc_drake.diagrams.drivers import DriverChain, DriverConfig, DriverCounts, add_driver
 from afofc_drake.loop.closed_loop import (
     LoggedDiagram,
     add_arm_parts,
     add_loop_driver,
     add_loop_reference,
+    command_limits,
     log_signals,
 )
-from afofc_drake.models.plant_config import plant_effort_limits
 from afofc_drake.scenario import Scenario, check_scenario
 from afofc_drake.validation import InputError
 
@@ -109,10 +109,7 @@ def make_arm_diagram(scenario: Scenario, lcm: DrakeLcmInterface,
     logger, logged_rows = log_signals(builder, sources, None)
     diagram = builder.Build()
     diagram.set_name("afofc_arm")
-    limits = actuator_limits(scenario.actuation, scenario.plant)
-    effort = plant_effort_limits(scenario.plant) if limits is None else np.minimum(limits,
-                                                                                   plant_effort_limits(scenario.plant))
-    return ArmLoop(diagram, logger, logged_rows, scenario, config, n, np.asarray(effort, dtype=float),
+    return ArmLoop(diagram, logger, logged_rows, scenario, config, n, command_limits(scenario),
                    {**arm.held_initial_values, **reference.held_initial_values}, chain, reference.q_desired)
 
 

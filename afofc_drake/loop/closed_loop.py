@@ -27,12 +27,19 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort, TriggerType
-from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Multiplexer, VectorLogSink, ZeroOrderHold
+from pydrake.systems.primitives import (
+    LogVectorOutput,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+    VectorLogSink,
+    ZeroOrderHold,
+)
 
-from afofc_drake.diagrams.actuation import add_actuation
+from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
 from afofc_drake.diagrams.controllers.slot import ErrorSignals, add_error_source
-from afofc_drake.diagrams.drivers import DriverChain, add_driver_chain
+from afofc_drake.diagrams.drivers import DriverBehaviours, DriverChain, add_driver_chain
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
@@ -228,11 +235,27 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
 def add_loop_driver(*, scenario: CheckedScenario, builder: DiagramBuilder, tau: OutputPort, state: OutputPort,
                     in_arm: bool) -> DriverChain | None:
     """The scenario's driver chain (``diagrams.drivers.add_driver_chain``) fed by ``tau``, with its own model of
-    the plant for the gravity compensation: the one place the in-process loop and the arm build it."""
+    the plant for the gravity compensation: the one place the in-process loop and the arm build it. In process
+    the command is first clamped at ``command_limits`` (block ``driver_command_clamp``), as the arm clamps each
+    command it receives: the driver's filter and rate limit then see the same command on both sides."""
     config = scenario.driver
     model = make_loop_plant(scenario.plant) if config.gravity_compensation else None
+    if not in_arm and isinstance(config, DriverBehaviours):
+        limit = command_limits(scenario)
+        if np.any(np.isfinite(limit)):
+            clamp = builder.AddNamedSystem("driver_command_clamp", Saturation(-limit, limit))
+            builder.Connect(tau, clamp.get_input_port())
+            tau = clamp.get_output_port()
     return add_driver_chain(config=config, builder=builder, tau=tau, state=state, period=scenario.sampling.period,
                             duration=scenario.duration, gravity_model=model, in_arm=in_arm)
+
+
+def command_limits(scenario: Scenario) -> np.ndarray:
+    """(n) [N m] the clamp of every command the driver receives (inf: none): the actuator limit where the
+    actuation has one, and the model file's effort limits."""
+    limits = actuator_limits(scenario.actuation, scenario.plant)
+    effort = plant_effort_limits(scenario.plant)
+    return np.asarray(effort if limits is None else np.minimum(limits, effort), dtype=float)
 
 
 def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:

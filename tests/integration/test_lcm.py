@@ -25,25 +25,33 @@ from afofc_drake.simulation.lcm_pair import run_lockstep_pair
 ROOT = Path(__file__).resolve().parents[2]
 DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
 SHORT = ["duration=0.5", "steady_start=0.25"]
-# Gravity compensation off: the in-process loop has none (the real drivers' addition; docs: On an arm).
+# Gravity compensation off (an !Iiwa's other behaviours on: they act only on a lost or old command).
 NO_GRAVITY = "driver=!Iiwa {gravity_compensation: false}"
 PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
-# The three scenarios of the issue: the paper's in its discrete form, the UR5's, the generic preset on the Panda
-# (its !Panda driver with the rate limit out of the way, which the in-process loop does not have).
+# The scenarios of issues 43 and 44: the paper's in its discrete form with no driver (!Direct, the default), the
+# UR5's through an !Iiwa (gravity compensation, expiry), the generic preset on the Panda through a !Panda without
+# its rate limit and gravity compensation, and through the !Panda as shipped (every behaviour on, the same blocks
+# in process and in the arm). Each equals the in-process run to the last bit.
 SCENARIOS = {
-    "paper-output-feedback": ("paper-output-feedback", [*DISCRETE, *SHORT, NO_GRAVITY]),
-    "ur5-output-feedback": ("ur5-output-feedback", [*DISCRETE, *SHORT, NO_GRAVITY]),
+    "paper-output-feedback": ("paper-output-feedback", [*DISCRETE, *SHORT]),
+    "ur5-output-feedback": ("ur5-output-feedback", [*DISCRETE, *SHORT, "driver=!Iiwa {}"]),
     "arm-output-feedback on the Panda": ("arm-output-feedback", [
         PANDA, *SHORT, "driver=!Panda {gravity_compensation: false, torque_rate_limit: 1.0e+12}"]),
+    "arm-output-feedback on the Panda through !Panda {}": ("arm-output-feedback", [PANDA, *SHORT, "driver=!Panda {}"]),
 }
 ARM_ARRAYS = ("t", "q", "v", "q_measured", "q_desired", "v_desired", "tau", "tau_applied")
 CONTROLLER_ARRAYS = ("t", "q_measured", "q_desired", "tau", "e_hat", "theta_norm", "tau_d", "tau_s")
 
 
-def _assert_bit_equal(reference: dict, arm: dict, controller: dict) -> None:
+def _assert_bit_equal(reference: dict, arm: dict, controller: dict, limits=None) -> None:
+    """``limits``: the arm's clamp of each command it receives (its ``tau`` is the clamped command; the in-process
+    loop's driver clamps it too, so the applied torque is the same)."""
+    at_arm = dict(reference)
+    if limits is not None:
+        at_arm["tau"] = np.clip(reference["tau"], -np.asarray(limits), np.asarray(limits))
     for name in ARM_ARRAYS:
-        assert np.array_equal(reference[name], arm[name]), f"arm {name}: max |diff| " \
-            f"{np.max(np.abs(reference[name] - arm[name])) if reference[name].shape == arm[name].shape else 'shape'}"
+        assert np.array_equal(at_arm[name], arm[name]), f"arm {name}: max |diff| " \
+            f"{np.max(np.abs(at_arm[name] - arm[name])) if at_arm[name].shape == arm[name].shape else 'shape'}"
     for name in CONTROLLER_ARRAYS:
         if name in reference:
             assert np.array_equal(reference[name], controller[name]), f"controller {name}"
@@ -57,20 +65,22 @@ def test_the_lockstep_pair_on_memq_equals_the_in_process_discrete_loop_to_the_la
     in_process = simulate(scenario)
     arm, controller = run_lockstep_pair(scenario)
     assert arm.ok and controller.ok, arm.message
-    _assert_bit_equal(in_process.arrays, arm.arrays, controller.arrays)
+    _assert_bit_equal(in_process.arrays, arm.arrays, controller.arrays, arm.metrics.joint_torque_bound)
+    assert arm.metrics.driver == in_process.metrics.driver or in_process.metrics.driver is None
     timing = arm.metrics.extra["timing"]
     assert timing["command_age_ticks"] == {"0": 501} and timing["missed_commands"] == 0
     assert controller.metrics.extra["timing"]["statuses_answered"] == 501
 
 
 def test_gravity_compensation_adds_g_of_q_to_the_command():
-    """With it on, the torque the plant receives is the command plus g(q), as the real drivers add."""
+    """With it on (an !Iiwa's default; !Direct, the default driver, has none), the torque the plant receives is
+    the command plus g(q), as the real drivers add."""
     from pydrake.multibody.plant import MultibodyPlant  # noqa: F401 (the model's type)
 
     from afofc_drake.models.plant_config import make_loop_plant
 
     scenario = load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.02", "steady_start=0.01",
-                                                      "log_period=0.001"])
+                                                      "log_period=0.001", "driver=!Iiwa {}"])
     arm, _ = run_lockstep_pair(scenario)
     model = make_loop_plant(scenario.plant)
     context = model.CreateDefaultContext()
