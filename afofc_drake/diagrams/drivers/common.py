@@ -59,9 +59,6 @@ class DriverBehaviours(DriverSettings):
 
     def validate_behaviours(self, context) -> None:
         self.validate_common(context.prefix)
-        if context.sample_period <= 0:
-            raise InputError(f"{context.prefix} (a driver) runs at the controller's tick: set sampling.period "
-                             "(e.g. 0.001), or driver: !Direct {} for none")
         if not self.torque_rate_limit > 0:
             raise InputError(f"{context.field('torque_rate_limit')} must be > 0 (.inf: none), got "
                              f"{self.torque_rate_limit!r}")
@@ -71,6 +68,9 @@ class DriverBehaviours(DriverSettings):
                              f"{self.lost_command_limit!r}")
         require_nonnegative(context.field("command_expiry"), self.command_expiry)
         self.command_loss.validate(context.field("command_loss"))
+        if context.sample_period <= 0:
+            raise InputError(f"{context.prefix} (a driver) runs at the controller's tick: set sampling.period "
+                             "(e.g. 0.001), or driver: !Direct {} for none")
 
 
 @dataclasses.dataclass

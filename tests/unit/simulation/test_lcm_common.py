@@ -61,3 +61,14 @@ def test_a_bad_driver_field_is_one_line_naming_it():
         load_scenario("paper-output-feedback", ["driver.watchdog_age=-1"])
     with pytest.raises(InputError, match="driver.torque_rate_limit must be > 0"):
         load_scenario("paper-output-feedback", ["driver=!Panda {torque_rate_limit: 0.0}"])
+
+
+def test_a_driver_on_a_continuous_loop_and_a_bad_loss_are_one_line_naming_them():
+    from afofc_drake.scenario import load_scenario
+
+    with pytest.raises(InputError, match="driver .a driver. runs at the controller's tick"):
+        load_scenario("paper-output-feedback", ["driver=!Panda {}"])
+    with pytest.raises(InputError, match=r"driver.command_loss.share must be in \[0, 1\)"):
+        load_scenario("paper-output-feedback", ["sampling.period=0.001", "driver=!Iiwa {command_loss: {share: 1.5}}"])
+    with pytest.raises(InputError, match="driver.lost_command_limit must be an integer"):
+        load_scenario("paper-output-feedback", ["sampling.period=0.001", "driver=!Panda {lost_command_limit: -1}"])
