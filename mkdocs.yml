@@ -30,6 +30,7 @@ exclude_docs: |
   hooks.py
   refresh_results.py
   chatter_study.py
+  franka_study.py
   sines_scale_study.py
   refresh_tunes.sh
   results/
@@ -48,6 +49,7 @@ nav:
   - Baselines: baselines.md
   - Sampled-data form: sampled.md
   - On an arm: arm.md
+  - On a Franka: franka.md
   - Pages and replays: pages.md
   - Benchmarks: benchmarks.md
   - Caveats: caveats.md

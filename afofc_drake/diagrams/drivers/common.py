@@ -38,11 +38,11 @@ class CommandLossConfig:
     share: float = 0.0  # [-] the share of ticks whose command is lost, each independently (0: none)
     seed: int = 0
 
-    def validate(self, prefix: str) -> None:
+    def validate(self, context) -> None:
         if not 0 <= self.share < 1:
-            raise InputError(f"{prefix}.share must be in [0, 1), got {self.share!r}")
+            raise InputError(f"{context.field('share')} must be in [0, 1), got {self.share!r}")
         if not isinstance(self.seed, int) or self.seed < 0:
-            raise InputError(f"{prefix}.seed must be an integer >= 0, got {self.seed!r}")
+            raise InputError(f"{context.field('seed')} must be an integer >= 0, got {self.seed!r}")
 
 
 @dataclasses.dataclass
@@ -67,7 +67,7 @@ class DriverBehaviours(DriverSettings):
             raise InputError(f"{context.field('lost_command_limit')} must be an integer >= 0, got "
                              f"{self.lost_command_limit!r}")
         require_nonnegative(context.field("command_expiry"), self.command_expiry)
-        self.command_loss.validate(context.field("command_loss"))
+        self.command_loss.validate(context.at("command_loss"))
         if context.sample_period <= 0:
             raise InputError(f"{context.prefix} (a driver) runs at the controller's tick: set sampling.period "
                              "(e.g. 0.001), or driver: !Direct {} for none")

@@ -2,14 +2,15 @@
 # docs: On a Franka): gravity compensation, libfranka's 1000 N m/s torque-rate limit and 100 Hz low-pass, a lost
 # command reused and a stop after 20 in a row, expiry to damping after 0.1 s; the same blocks in `afofc run` and
 # `afofc arm`.
-# - The adaptation Gd 3e5 and the robust term's gamma 3e4, a tenth of the generic preset's: measured (docs: On a
-#   Franka), at 3e6 / 3e5 the fuzzy torque ramps at more than 1000 N m/s from a 0.3 mrad error in the first 0.1 s
-#   (the adaptation's rate, not the error's size, sets the torque's); the rate limit holds the applied torque back,
-#   the error and the adaptation grow meanwhile, and the loop winds up (2.3 rad steady RMS, the limit acting on
-#   more than half the ticks). The driver adds g(q), so the adaptation has only the rest of the load to learn, which
-#   the slower one does within the first second.
+# - The adaptation Gd 1e5 and the robust term's gamma 3e4 (panda-sines-output-feedback's; the generic preset's are
+#   3e6 and 3e5). Measured (docs: On a Franka, the start transient): at 3e6 the fuzzy torque rises at more than
+#   1000 N m/s in the first 0.1 s from an error below a milliradian (the adaptation's rate, not the error, sets the
+#   torque's); the rate limit holds the applied torque back while the error and the adaptation grow, and the loop
+#   winds up, lost within the first second. At 3e5 the start passes but an oscillation grows from 2 s on, with or
+#   without the driver. At 1e5 neither: the driver adds g(q), so the adaptation has only the rest of the load to
+#   learn, and the torque's rate stays a few hundred N m/s, below the limit at every tick.
 # - Everything else as arm-output-feedback (its scale, observer, gains, sampling).
-description: the Franka Panda through its driver (!Panda), generic arm preset with a tenth of its adaptation gains, output feedback, discrete at 1 kHz
+description: the Franka Panda through its driver (!Panda), generic arm preset with slower adaptation (Gd 1e5, robust gamma 3e4), output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -18,7 +19,7 @@ plant: !UrdfArm {file: panda_description/urdf/panda.urdf}
 reference: {period: 8.0, amplitude: [0.5], offset: [], wn: 2.0}
 controller: !Fuzzy
   gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
-  fuzzy: {gamma: 3.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
+  fuzzy: {gamma: 1.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
   robust: {gamma: 3.0e4, eps0: 0.006, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
   joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 20.0}
 observer: {eps: 0.001, H1: [1.0], H2: [1.0]}

@@ -1,6 +1,6 @@
 # arm-sines-output-feedback on the Franka Panda through its driver, `driver: !Panda {}` (issue 44; docs: On a
-# Franka), with a tenth of its adaptation gains (Gd 1e5, the robust term's 3e4), as panda-output-feedback and for
-# the same reason: the adaptation's rate must stay below what the driver's 1000 N m/s rate limit passes.
+# Franka), with a tenth of its adaptation gains (Gd 1e5, the robust term's 3e4), those of panda-output-feedback and
+# for the same reason: the torque's rate, which the adaptation's sets, must stay below the driver's 1000 N m/s.
 description: the Franka Panda through its driver (!Panda) on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
