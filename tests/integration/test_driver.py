@@ -84,3 +84,18 @@ def test_the_lockstep_arm_with_lost_commands_equals_the_in_process_run_to_the_la
     for name in ("q", "v", "tau_applied"):
         assert np.array_equal(in_process.arrays[name], arm.arrays[name]), name
     assert arm.metrics.driver == in_process.metrics.driver and in_process.metrics.driver.expired_ticks > 0
+
+
+@pytest.mark.slow
+def test_the_arm_stopped_by_lost_commands_faults_as_libfranka_at_the_tick_the_in_process_run_brakes():
+    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES
+    from afofc_drake.simulation.lcm_pair import run_lockstep_pair
+
+    driver = "driver=!Panda {lost_command_limit: 3, watchdog_age: 1.0, command_loss: {share: 0.5, seed: 2}}"
+    scenario = load_scenario("paper-output-feedback", [*SHORT, driver])
+    in_process = simulate(scenario)
+    arm, _ = run_lockstep_pair(scenario)
+    first = int(np.argmax(_ages(command_loss_mask(0.5, 2, TICKS + 1)[:TICKS]) >= 3))
+    assert arm.metrics.extra["fault"] == "lost_commands" in FAULT_EXIT_CODES
+    assert arm.metrics.extra["fault_tick"] == first  # the pair stops there (it does not run the brake)
+    assert in_process.metrics.driver.braked_ticks == TICKS - first
