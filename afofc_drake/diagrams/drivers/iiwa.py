@@ -69,9 +69,9 @@ class Direct(DriverSettings, IiwaMessages):
     those of the loop alone and lock-step equals it. ``gravity_compensation`` is here only so that a record written
     before the drivers applied in process (untagged, then an ``!Iiwa``) reads as it ran: the arm alone adds g(q)."""
 
-    gravity_compensation: bool = False
-    status_channel: str = "IIWA_STATUS"
-    command_channel: str = "IIWA_COMMAND"
+    gravity_compensation: bool = False  # the arm's only (a record's): in process the torque passes unchanged
+    status_channel: str = "IIWA_STATUS"  # the LCM channel of lcmt_iiwa_status (the arm publishes)
+    command_channel: str = "IIWA_COMMAND"  # the LCM channel of lcmt_iiwa_command (the controller publishes)
 
     def validate(self, context: CheckContext) -> None:
         self.validate_common(context.prefix)

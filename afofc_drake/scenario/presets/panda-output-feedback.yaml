@@ -3,12 +3,12 @@
 # command reused and a stop after 20 in a row, expiry to damping after 0.1 s; the same blocks in `afofc run` and
 # `afofc arm`.
 # - The adaptation Gd 1e5 and the robust term's gamma 3e4 (panda-sines-output-feedback's; the generic preset's are
-#   3e6 and 3e5). Measured (docs: On a Franka, the start transient): at 3e6 the fuzzy torque rises at more than
-#   1000 N m/s in the first 0.1 s from an error below a milliradian (the adaptation's rate, not the error, sets the
-#   torque's); the rate limit holds the applied torque back while the error and the adaptation grow, and the loop
-#   winds up, lost within the first second. At 3e5 the start passes but an oscillation grows from 2 s on, with or
-#   without the driver. At 1e5 neither: the driver adds g(q), so the adaptation has only the rest of the load to
-#   learn, and the torque's rate stays a few hundred N m/s, below the limit at every tick.
+#   3e6 and 3e5). Measured (docs: On a Franka): at 3e6 the commanded torque climbs faster than 1000 N m/s in the first
+#   0.1 s, from an error below a milliradian (the adaptation's rate, not the error, sets the torque's); the rate
+#   limit holds the applied torque back while the error and the adaptation grow, and the loop winds up, lost within
+#   the first second. At 3e5 the start passes, but the burst that both gains show between 2 and 4 s without a driver
+#   outruns the limit and the arm is lost. At 1e5 neither: the driver adds g(q), so the adaptation has only the rest
+#   of the load to learn, and the torque's rate stays below the limit at every tick after the first second.
 # - Everything else as arm-output-feedback (its scale, observer, gains, sampling).
 description: the Franka Panda through its driver (!Panda), generic arm preset with slower adaptation (Gd 1e5, robust gamma 3e4), output feedback, discrete at 1 kHz
 feedback: output
