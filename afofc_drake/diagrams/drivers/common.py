@@ -36,7 +36,7 @@ class CommandLossConfig:
     process and in the arm, so that the lost-command policy and the expiry act in any run."""
 
     share: float = 0.0  # [-] the share of ticks whose command is lost, each independently (0: none)
-    seed: int = 0
+    seed: int = 0  # the loss's random generator seed (the same ticks for the same seed)
 
     def validate(self, context) -> None:
         if not 0 <= self.share < 1:
