@@ -10,6 +10,9 @@
     error       diagrams/controllers/slot.py: e measured (state feedback) or e_hat of the observer (output)
     controller  diagrams/controllers/: the slot's contract (slot.py) and scenario.controller's variant
                 (one file each: fuzzy.py, pd.py, computed_torque.py, slotine_li.py, python.py)
+    driver      diagrams/drivers/chain.py: scenario.driver's behaviours (!Iiwa, !Panda: gravity compensation, rate
+                limit, low-pass, lost commands, expiry, brake) between the controller's torque and the actuation,
+                the same blocks as the arm's (loop/arm.py); none for !Direct, the default
     actuation   diagrams/actuation.py: [actuator_limit] [+ disturbance] -> plant (whose own friction is the
                 plant's part)
 
@@ -24,16 +27,24 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort, TriggerType
-from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Multiplexer, VectorLogSink, ZeroOrderHold
+from pydrake.systems.primitives import (
+    LogVectorOutput,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+    VectorLogSink,
+    ZeroOrderHold,
+)
 
-from afofc_drake.diagrams.actuation import add_actuation
+from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
 from afofc_drake.diagrams.controllers.slot import ErrorSignals, add_error_source
+from afofc_drake.diagrams.drivers import DriverBehaviours, DriverChain, add_driver_chain
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.references import ReferencePorts, add_reference
 from afofc_drake.diagrams.sensing import add_sensing
 from afofc_drake.diagrams.torque_filter import add_torque_filter
-from afofc_drake.models.plant_config import plant_effort_limits
+from afofc_drake.models.plant_config import make_loop_plant, plant_effort_limits
 from afofc_drake.scenario import CheckedScenario, Scenario, check_scenario
 from afofc_drake.systems.law_with_state import set_held_values
 
@@ -98,6 +109,7 @@ class ClosedLoop(LoggedDiagram):
     held_initial_values: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     scenario: Scenario | None = None  # the scenario it was built from (simulate runs it for scenario.duration)
     torque_logger: VectorLogSink | None = None  # "torque_log": the applied torque at every tick (sampled loops)
+    driver: DriverChain | None = None  # the driver's blocks (None: !Direct, the torque unchanged)
 
 
 @dataclasses.dataclass
@@ -191,6 +203,9 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     # The tau itself when the filter is off.
     commanded = add_torque_filter(config=scenario.torque_filter, builder=builder, tau=controller.tau,
                                   sample_period=scenario.sampling.period)
+    driver = add_loop_driver(scenario=scenario, builder=builder, tau=commanded, state=arm.state, in_arm=False)
+    if driver is not None:
+        commanded = driver.torque
     applied = add_actuation(config=scenario.actuation, disturbance=scenario.disturbance, builder=builder,
                             plant_config=scenario.plant, tau=commanded, plant_torque=arm.torque_input)
 
@@ -214,7 +229,33 @@ def make_closed_loop_diagram(scenario: Scenario, feedback: str | None = None) ->
     bounds = np.asarray(controller.torque_bound, dtype=float)
     return ClosedLoop(diagram, logger, logged_rows, scenario.feedback, float(bounds.max()), n, bounds.tolist(),
                       {**arm.held_initial_values, **reference.held_initial_values, **controller.held_initial_values},
-                      scenario, torque_logger)
+                      scenario, torque_logger, driver)
+
+
+def add_loop_driver(*, scenario: CheckedScenario, builder: DiagramBuilder, tau: OutputPort, state: OutputPort,
+                    in_arm: bool) -> DriverChain | None:
+    """The scenario's driver chain (``diagrams.drivers.add_driver_chain``) fed by ``tau``, with its own model of
+    the plant for the gravity compensation: the one place the in-process loop and the arm build it. In process
+    the command is first clamped at ``command_limits`` (block ``driver_command_clamp``), as the arm clamps each
+    command it receives: the driver's filter and rate limit then see the same command on both sides."""
+    config = scenario.driver
+    model = make_loop_plant(scenario.plant) if config.gravity_compensation else None
+    if not in_arm and isinstance(config, DriverBehaviours):
+        limit = command_limits(scenario)
+        if np.any(np.isfinite(limit)):
+            clamp = builder.AddNamedSystem("driver_command_clamp", Saturation(-limit, limit))
+            builder.Connect(tau, clamp.get_input_port())
+            tau = clamp.get_output_port()
+    return add_driver_chain(config=config, builder=builder, tau=tau, state=state, period=scenario.sampling.period,
+                            duration=scenario.duration, gravity_model=model, in_arm=in_arm)
+
+
+def command_limits(scenario: Scenario) -> np.ndarray:
+    """(n) [N m] the clamp of every command the driver receives (inf: none): the actuator limit where the
+    actuation has one, and the model file's effort limits."""
+    limits = actuator_limits(scenario.actuation, scenario.plant)
+    effort = plant_effort_limits(scenario.plant)
+    return np.asarray(effort if limits is None else np.minimum(limits, effort), dtype=float)
 
 
 def log_signals(builder: DiagramBuilder, sources: dict, period: float | None) -> tuple[VectorLogSink, dict[str, slice]]:
