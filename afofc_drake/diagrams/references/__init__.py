@@ -19,7 +19,7 @@ import typing
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
-from afofc_drake.diagrams.references.common import Envelope, ReferencePorts
+from afofc_drake.diagrams.references.common import PLANTS, Envelope, KeyedCache, ReferencePorts
 from afofc_drake.diagrams.references.joint_trajectory import (
     JointTrajectory,
     add_joint_trajectory,
@@ -124,6 +124,36 @@ def validate_reference(config: ReferenceConfig, context: CheckContext) -> None:
     config.validate(context)
 
 
-__all__ = ["VARIANTS", "Envelope", "JointTrajectory", "ReferenceConfig", "ReferencePorts", "SineComponent", "Sines",
-           "SquareWave", "TaskSpace", "Waypoints", "add_reference", "reference_centre", "reference_envelope", "reference_name",
-           "reference_period", "reference_start", "task_space_solution", "validate_reference"]
+def reference_caches() -> list[KeyedCache]:
+    """Every cache the references keep in a process (``common.KeyedCache``): the arms' plants, the joint files'
+    knots, the paths' IK, the waypoints' trajectories. A study's worker reports their ``stats``; a test clears
+    them."""
+    from afofc_drake.diagrams.references.joint_trajectory import KNOTS
+    from afofc_drake.diagrams.references.task_space import SOLUTIONS
+    from afofc_drake.diagrams.references.waypoints import TRAJECTORIES
+
+    return [PLANTS, KNOTS, SOLUTIONS, TRAJECTORIES]
+
+
+__all__ = [
+    "VARIANTS",
+    "Envelope",
+    "JointTrajectory",
+    "KeyedCache",
+    "ReferenceConfig",
+    "ReferencePorts",
+    "SineComponent",
+    "Sines",
+    "SquareWave",
+    "TaskSpace",
+    "Waypoints",
+    "add_reference",
+    "reference_caches",
+    "reference_centre",
+    "reference_envelope",
+    "reference_name",
+    "reference_period",
+    "reference_start",
+    "task_space_solution",
+    "validate_reference",
+]

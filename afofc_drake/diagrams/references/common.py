@@ -44,16 +44,41 @@ class Envelope:
     peak_acceleration: np.ndarray  # (n) [rad/s^2] max |q_d''|
 
 
-_PLANTS: dict = {}
+class KeyedCache:
+    """What the references compute once per key in a process (an arm's plant, a file's knots, a path's IK), held
+    in the open: each cache is named, counts its hits and misses (``stats``: what a study's worker reports) and
+    empties on ``clear()`` (a test's fresh start). Keys are text (a dataclass with lists does not hash)."""
+
+    def __init__(self, name: str):
+        self.name, self._items, self.hits, self.misses = name, {}, 0, 0
+
+    def get(self, key, make):
+        """The value under ``key``, made by ``make()`` the first time."""
+        if key in self._items:
+            self.hits += 1
+        else:
+            self.misses += 1
+            self._items[key] = make()
+        return self._items[key]
+
+    def clear(self) -> None:
+        self._items.clear()
+        self.hits = self.misses = 0
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def stats(self) -> dict[str, int]:
+        """{"NAME_hits", "NAME_misses", "NAME_size"}: flat, for a row."""
+        return {f"{self.name}_hits": self.hits, f"{self.name}_misses": self.misses, f"{self.name}_size": len(self)}
+
+
+PLANTS = KeyedCache("plants")  # plant config text -> its continuous MultibodyPlant (limits, IK, envelopes)
 
 
 def loop_plant(plant_config):
-    """The scenario's arm as a continuous MultibodyPlant, built once per plant config (keyed by its text: a
-    dataclass with lists does not hash)."""
-    key = repr(plant_config)
-    if key not in _PLANTS:
-        _PLANTS[key] = make_loop_plant(plant_config)
-    return _PLANTS[key]
+    """The scenario's arm as a continuous MultibodyPlant, built once per plant config (``PLANTS``)."""
+    return PLANTS.get(repr(plant_config), lambda: make_loop_plant(plant_config))
 
 
 def clamped_spline(t, q) -> PiecewisePolynomial:

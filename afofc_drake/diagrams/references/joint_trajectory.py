@@ -14,7 +14,13 @@ from pathlib import Path
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
-from afofc_drake.diagrams.references.common import check_within_limits, clamped_spline, joint_columns, read_csv
+from afofc_drake.diagrams.references.common import (
+    KeyedCache,
+    check_within_limits,
+    clamped_spline,
+    joint_columns,
+    read_csv,
+)
 from afofc_drake.diagrams.references.trajectory_source import add_spline, spline_start, task_envelope
 from afofc_drake.models.plant_config import plant_num_joints
 from afofc_drake.validation import CheckContext, InputError
@@ -36,7 +42,7 @@ class JointTrajectory:
             check_within_limits(prefix, context.plant, q, joint_trajectory_envelope(self, context.plant))
 
 
-_READ: dict = {}
+KNOTS = KeyedCache("knots")  # (file, its mtime, plant config) -> a joint CSV's (t, q, spline)
 
 
 def _read(file: str, plant_config, prefix: str):
@@ -52,9 +58,7 @@ def _knots(config: JointTrajectory, plant_config, prefix: str = "reference") -> 
     if not path.is_file():
         raise InputError(f"{prefix}.file {config.file!r}: no such file")
     key = (config.file, path.stat().st_mtime, repr(plant_config))  # the file's text as it is now, on this arm
-    if key not in _READ:
-        _READ[key] = _read(config.file, plant_config, prefix)
-    return _READ[key]
+    return KNOTS.get(key, lambda: _read(config.file, plant_config, prefix))
 
 
 def joint_trajectory_spline(config: JointTrajectory, plant_config) -> PiecewisePolynomial:

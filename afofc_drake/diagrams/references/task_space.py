@@ -18,6 +18,7 @@ from pydrake.multibody.tree import FrameIndex
 from pydrake.trajectories import PiecewisePolynomial
 
 from afofc_drake.diagrams.references.common import (
+    KeyedCache,
     check_knot_times,
     check_within_limits,
     clamped_spline,
@@ -127,12 +128,10 @@ def task_space_solution(config: TaskSpace, plant_config, prefix: str = "referenc
     """The IK of the path, solved once per (config, arm, file's modification time)."""
     mtime = Path(config.file).stat().st_mtime if config.file and Path(config.file).is_file() else 0.0
     key = (repr(config), mtime, repr(plant_config))  # dataclasses with lists do not hash: keyed by their text
-    if key not in _SOLUTIONS:
-        _SOLUTIONS[key] = _solve(config, plant_config, prefix)
-    return _SOLUTIONS[key]
+    return SOLUTIONS.get(key, lambda: _solve(config, plant_config, prefix))
 
 
-_SOLUTIONS: dict = {}
+SOLUTIONS = KeyedCache("ik")  # (config, file mtime, plant config) -> its TaskSolution
 
 
 def add_task_space(*, config: TaskSpace, plant_config, **kwargs):

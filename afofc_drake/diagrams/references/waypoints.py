@@ -9,12 +9,12 @@ Held at rest at the last knot after t_K. The natural period is the task's durati
 """
 
 import dataclasses
-from functools import cache
 
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
 from afofc_drake.diagrams.references.common import (
+    KeyedCache,
     check_knot_times,
     check_within_limits,
     clamped_spline,
@@ -71,13 +71,12 @@ def minimum_jerk(t, q) -> PiecewisePolynomial:
     return with_rest_after(trajectory)
 
 
-@cache
-def _trajectory(key: str, shape: str, t: tuple, q: tuple) -> PiecewisePolynomial:
-    return minimum_jerk(t, q) if shape == "minimum_jerk" else clamped_spline(t, q)
+TRAJECTORIES = KeyedCache("waypoints")  # a Waypoints' text -> its PiecewisePolynomial
 
 
 def waypoints_trajectory(config: Waypoints) -> PiecewisePolynomial:
-    return _trajectory(repr(config), config.shape, tuple(config.t), tuple(tuple(row) for row in config.q))
+    return TRAJECTORIES.get(repr(config), lambda: minimum_jerk(config.t, config.q) if config.shape == "minimum_jerk"
+                            else clamped_spline(config.t, config.q))
 
 
 def add_waypoints(*, config: Waypoints, **kwargs):
