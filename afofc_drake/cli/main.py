@@ -30,7 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-RESUMABLE = ("sweep", "tune", "compare")  # the studies whose rows are kept as they finish
+RESUMABLE = ("sweep", "tune", "compare", "bench")  # the studies whose rows are kept as they finish
 
 
 EXIT_CODES = """exit codes:

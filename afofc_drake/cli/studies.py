@@ -1,4 +1,4 @@
-"""The studies' commands: reproduce, sweep, tune, compare and recovery, each on the study engine."""
+"""The studies' commands: reproduce, sweep, tune, compare, bench and recovery, each on the study engine."""
 
 from __future__ import annotations
 
@@ -120,6 +120,31 @@ def _cmd_compare(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from afofc_drake.results import require_writable
+    from afofc_drake.results.files import BENCH_CSV, BENCH_FAILURES, BENCH_SUMMARY_CSV, BENCH_SUMMARY_MD, REPORT_FILE
+    from afofc_drake.studies.bench import bench_cases, load_bench_spec, run_bench
+    from afofc_drake.studies.progress import Progress
+
+    spec = load_bench_spec(args.spec)  # every field checked before any case is drawn
+    cases = bench_cases(spec)  # every case drawn and checked before a worker starts
+    applicable = [c for c in cases if c.scenario is not None]
+    if args.check:
+        return would_run(f"{len(applicable)} runs into {args.out}/ ({len(cases) - len(applicable)} cannot apply: "
+                         "rows n/a)", [f"{c.run} ({c.draw.kind})" for c in applicable]
+                         + [f"n/a: {c.run}: {c.message}" for c in cases if c.scenario is None])
+    require_writable(args.out)
+    where = args.scheduler or f"a local cluster of {args.workers or 'all cores as'} worker processes"
+    print(f"bench of {len(cases)} runs on {where} into {args.out}/", flush=True)
+    summary = run_bench(spec, args.out, workers=args.workers, scheduler=args.scheduler, progress=Progress(),
+                        cases=cases)
+    folder = Path(args.out)
+    print((folder / BENCH_SUMMARY_MD).read_text(), end="")
+    print(f"{summary.total} runs: {summary.skipped} already done, {summary.ran} this call, {summary.wall_s:.0f} s")
+    print(f"wrote {folder}/ ({BENCH_CSV}, {BENCH_SUMMARY_CSV}, {BENCH_SUMMARY_MD}, {BENCH_FAILURES}, {REPORT_FILE})")
+    return 0
+
+
 def _cmd_reproduce(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import INDEX_FILE
@@ -143,7 +168,7 @@ def add_reproduce_parser(sub) -> None:
 
 
 def add_parsers(sub) -> None:
-    """sweep, tune, compare and recovery."""
+    """sweep, tune, compare, bench and recovery."""
     p = sub.add_parser("sweep", help="many runs on dask.distributed: a grid and a seeded Monte Carlo draw, "
                                      "resumable, failures recorded as rows")
     p.add_argument("spec", help="sweep spec YAML (base, set, grid, random)")
@@ -179,6 +204,15 @@ def add_parsers(sub) -> None:
     p.add_argument("--check", action="store_true", help=CHECK_HELP)
     add_engine_options(p)
     p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("bench", help="a generalisation benchmark: arms x controllers x sensor sets x model errors on "
+                                     "seeded postures and smooth tasks, each run judged as a driver sees it; "
+                                     "resumable, failures as rows with their replay command")
+    p.add_argument("spec", help="bench spec YAML (arms, controllers, sensors, errors, cases; specs/bench/)")
+    p.add_argument("--out", required=True, help="bench folder: bench.csv grows a row per finished run")
+    add_engine_options(p)
+    p.add_argument("--check", action="store_true", help=CHECK_HELP)
+    p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("recovery", help="Theorem 2: max |q_OF - q_SF| for several observer eps")
     p.add_argument("--scenario", default="paper-output-feedback")
