@@ -458,7 +458,7 @@ COLUMNS = [Column(name, name) for name in ("run", "arm", "controller", "sensors"
     Column("home", "home"), Column("task", "task"), Column("status", "status"),
     Column("steady_rms", "steady_rms", _g), Column("chatter", "chatter", _g), Column("rate_ratio", "rate_ratio", _g),
     Column("success", "success"), Column("reason", "reason"), Column("wall_time_s", "wall_time_s", "{:.3g}".format),
-    *[Column(k, k) for k in CACHE_KEYS], Column("message", "message"), Column("replay", "replay")]
+    Column("cpu_s", "cpu_s", "{:.3g}".format), *[Column(k, k) for k in CACHE_KEYS], Column("message", "message"), Column("replay", "replay")]
 
 
 def row_values(case: BenchCase, outcome: Outcome, judged: Judged, caches: dict) -> dict:
@@ -467,7 +467,7 @@ def row_values(case: BenchCase, outcome: Outcome, judged: Judged, caches: dict) 
             "home": json.dumps([round(v, 4) for v in case.draw.home]), "task": json.dumps(case.draw.values),
             "status": outcome.status, "steady_rms": judged.steady_rms, "chatter": judged.chatter,
             "rate_ratio": judged.rate_ratio, "success": int(judged.success), "reason": judged.reason,
-            "wall_time_s": outcome.task_wall_s, **{k: caches.get(k, "") for k in CACHE_KEYS},
+            "wall_time_s": outcome.task_wall_s, **{k: caches.get(k, "") for k in ("cpu_s", *CACHE_KEYS)},
             "message": outcome.message, "replay": case.replay()}
 
 
@@ -475,8 +475,9 @@ def bench_task(scenario, run_timeout: float | None) -> tuple[Outcome, dict]:
     """On a worker: one run (``engine.run_task``), and the worker's reference cache counts after it."""
     from afofc_drake.diagrams.references import reference_caches
 
+    cpu = time.process_time()
     outcome = run_task(scenario, run_timeout, False)
-    stats = {}
+    stats = {"cpu_s": time.process_time() - cpu}  # [s] the worker's CPU time: the run's cost on an idle core
     for cache in reference_caches():
         stats.update(cache.stats())
     return outcome, stats
@@ -534,12 +535,14 @@ def throughput(rows: list[dict], wall_s: float | None = None) -> dict:
     most hits and misses any worker's reference caches reported (cumulative in a worker: its misses are what it
     built, its hits what it reused)."""
     walls = [v for v in (_f(r, "wall_time_s") for r in rows) if math.isfinite(v)]
+    cpus = [v for v in (_f(r, "cpu_s") for r in rows) if math.isfinite(v)]
 
     def most(key):
         return int(max((v for v in (_f(r, key) for r in rows) if math.isfinite(v)), default=0))
 
     return {"runs": len(rows), "run_wall_median_s": float(np.median(walls)) if walls else math.nan,
             "runs_per_worker_minute": 60.0 / float(np.mean(walls)) if walls else math.nan,
+            "runs_per_cpu_minute": 60.0 / float(np.mean(cpus)) if cpus else math.nan,
             "runs_per_minute": len(rows) / wall_s * 60.0 if wall_s else math.nan,
             **{key: most(key) for key in CACHE_KEYS}}
 
@@ -560,7 +563,8 @@ def summary_markdown(summary: list[dict], spec: BenchSpec, speed: dict) -> str:
     lines += ["", f"Success: {wins} of {total} runs. A success: status ok, worst steady RMS <= {spec.tolerance:g} rad, "
               f"every joint over the whole run <= {100 * spec.chatter:g} % of its torque power above the cut-off and "
               f"its 99th-percentile torque rate within its limit. Throughput: {speed['runs_per_worker_minute']:.3g} "
-              f"runs per minute per worker (median run {speed['run_wall_median_s']:.3g} s)"
+              f"runs per minute per worker (median run {speed['run_wall_median_s']:.3g} s), "
+              f"{speed['runs_per_cpu_minute']:.3g} per minute of one core's CPU time"
               + (f", {speed['runs_per_minute']:.3g} runs per minute in the last call" if math.isfinite(
                   speed["runs_per_minute"]) else "")
               + f"; a worker's reference caches at most: {speed['waypoints_hits']} waypoint trajectories reused, "
