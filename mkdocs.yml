@@ -32,6 +32,7 @@ exclude_docs: |
   chatter_study.py
   sines_scale_study.py
   refresh_tunes.sh
+  refresh_bench.sh
   results/
   sweep_tuned.txt
 nav:
@@ -45,6 +46,7 @@ nav:
   - Smooth torque: smooth.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
+  - Generalisation benchmark: bench.md
   - Baselines: baselines.md
   - Sampled-data form: sampled.md
   - On an arm: arm.md

@@ -59,6 +59,7 @@ class BenchArm:
     name: str = ""  # its row label, e.g. panda
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)  # !UrdfArm {file: ...}, !LibraryRobot {...}
     payload: float = 0.0  # [kg] its rated payload: a model error's `payload.mass=rated*F` is F x this
+    hand: str = ""  # a frame of the arm for task-space cases (e.g. panda_hand); "" = none on this arm
     set: list[str] = dataclasses.field(default_factory=list)  # its own overrides, e.g. smoothness.rate_limit=[1000.0]
 
 
@@ -95,6 +96,23 @@ class WaypointsDraw:
 
 
 @dataclasses.dataclass
+class TaskSpaceDraw:
+    """Paths of the arm's ``hand`` frame through IK ``!TaskSpace`` from where the hand is at the home (its posture
+    the home): a circle through it (radius and period drawn, in a plane drawn among xy, xz, yz) or a line out and
+    back (length and time drawn, a uniform direction), at rest at both ends. On an arm with no ``hand``: none."""
+
+    weight: float = 0.0  # [-]
+    shapes: list[str] = dataclasses.field(default_factory=lambda: ["circle", "line"])
+    radius: list[float] = dataclasses.field(default_factory=lambda: [0.03, 0.08])  # [m] a circle's, range
+    length: list[float] = dataclasses.field(default_factory=lambda: [0.05, 0.15])  # [m] a line's, range
+    time: list[float] = dataclasses.field(default_factory=lambda: [3.0, 5.0])  # [s] the path's duration, range
+    knots: int = 17  # points along a circle (a line: 3)
+
+
+SHAPES = ("circle", "line")
+
+
+@dataclasses.dataclass
 class CaseDraws:
     """Seeded draws of cases, per arm (its own stream: seed and the arm's name)."""
 
@@ -105,6 +123,7 @@ class CaseDraws:
     velocity_share: float = 0.5  # [-] every task's peak |q_d'| at most this share of each joint's velocity limit
     sines: SinesDraw = dataclasses.field(default_factory=SinesDraw)
     waypoints: WaypointsDraw = dataclasses.field(default_factory=WaypointsDraw)
+    task_space: TaskSpaceDraw = dataclasses.field(default_factory=TaskSpaceDraw)
 
 
 class Combine(str, enum.Enum):
@@ -189,8 +208,10 @@ def validate_spec(spec: BenchSpec, where: str) -> None:
         raise InputError(f"{where}: cases.margin must be >= 0 [rad], got {d.margin!r}")
     if not (0 < d.velocity_share <= 1):
         raise InputError(f"{where}: cases.velocity_share must be in (0, 1], got {d.velocity_share!r}")
-    if not (d.sines.weight >= 0 and d.waypoints.weight >= 0 and d.sines.weight + d.waypoints.weight > 0):
-        raise InputError(f"{where}: cases.sines.weight and cases.waypoints.weight must be >= 0, not both 0")
+    if not (d.sines.weight >= 0 and d.waypoints.weight >= 0 and d.sines.weight + d.waypoints.weight
+            + max(d.task_space.weight, 0) > 0):
+        raise InputError(f"{where}: cases.sines.weight, cases.waypoints.weight and cases.task_space.weight must be "
+                         ">= 0, not all 0")
     if d.sines.components < 1:
         raise InputError(f"{where}: cases.sines.components must be >= 1, got {d.sines.components!r}")
     _range(f"{where}: cases.sines.amplitude", d.sines.amplitude)
@@ -199,6 +220,16 @@ def validate_spec(spec: BenchSpec, where: str) -> None:
         raise InputError(f"{where}: cases.waypoints.moves must be >= 1, got {d.waypoints.moves!r}")
     _range(f"{where}: cases.waypoints.step", d.waypoints.step)
     _range(f"{where}: cases.waypoints.move_time", d.waypoints.move_time, low=1e-9)
+    ts = d.task_space
+    if not ts.weight >= 0:
+        raise InputError(f"{where}: cases.task_space.weight must be >= 0, got {ts.weight!r}")
+    if not ts.shapes or any(shape not in SHAPES for shape in ts.shapes):
+        raise InputError(f"{where}: cases.task_space.shapes must be some of {', '.join(SHAPES)}, got {ts.shapes!r}")
+    _range(f"{where}: cases.task_space.radius", ts.radius, low=1e-9)
+    _range(f"{where}: cases.task_space.length", ts.length, low=1e-9)
+    _range(f"{where}: cases.task_space.time", ts.time, low=1e-9)
+    if ts.knots < 5:
+        raise InputError(f"{where}: cases.task_space.knots must be >= 5, got {ts.knots!r}")
 
 
 def load_bench_spec(path=None, text: str | None = None) -> BenchSpec:
@@ -238,7 +269,7 @@ class Draw:
     """One drawn case of an arm: its home [rad] and its task (a reference config as its YAML flow text)."""
 
     case: int
-    kind: str  # "sines" or "waypoints"
+    kind: str  # "sines", "waypoints" or "task_space"
     home: list[float]
     reference: str  # the `reference=` override's value
     values: dict  # the drawn numbers (JSON in the row)
@@ -314,24 +345,65 @@ def draw_waypoints(rng, home, lower, upper, velocity, draws: CaseDraws) -> tuple
                     "step": np.abs(np.diff(q, axis=0)).max(axis=1).round(4).tolist()}
 
 
+def draw_task_space(rng, home, arm: BenchArm, draws: CaseDraws) -> tuple[dict, dict]:
+    """(the !TaskSpace mapping, its drawn values): a path of ``arm.hand`` that starts where the hand is at
+    ``home`` (the IK's posture), out and back to it."""
+    from afofc_drake.diagrams.references.common import loop_plant
+    from afofc_drake.models.inverse_kinematics import frame_positions
+
+    ts = draws.task_space
+    start = frame_positions(loop_plant(arm.plant), arm.hand, [home])[0]
+    shape = ts.shapes[int(rng.integers(len(ts.shapes)))]
+    duration = float(rng.uniform(*ts.time))
+    if shape == "circle":
+        radius = float(rng.uniform(*ts.radius))
+        a, b = [(0, 1), (0, 2), (1, 2)][int(rng.integers(3))]
+        theta = np.linspace(0.0, 2 * np.pi, ts.knots)
+        u, v = np.zeros(3), np.zeros(3)
+        u[a], v[b] = 1.0, 1.0
+        points = start + radius * (np.outer(np.cos(theta) - 1.0, u) + np.outer(np.sin(theta), v))
+        t = np.linspace(0.0, duration, ts.knots)
+        values = {"shape": shape, "radius": round(radius, 4), "plane": "xyz"[a] + "xyz"[b], "time": round(duration, 3)}
+    else:
+        length = float(rng.uniform(*ts.length))
+        direction = rng.normal(size=3)
+        direction /= np.linalg.norm(direction)
+        points = np.array([start, start + length * direction, start])
+        t = np.array([0.0, duration / 2, duration])
+        values = {"shape": shape, "length": round(length, 4), "time": round(duration, 3)}
+    config = {"frame": arm.hand, "points": points.tolist(), "t": t.tolist(), "orientation": "free",
+              "posture": home.tolist()}
+    return config, values
+
+
+KINDS = {"sines": "!Sines", "waypoints": "!Waypoints", "task_space": "!TaskSpace"}
+
+
 def draw_cases(arm: BenchArm, draws: CaseDraws) -> list[Draw]:
     """The arm's ``draws.count`` cases, from its own seeded stream: each a home in the middle ``home_share`` of
-    every joint's range and a smooth task that starts at rest there, kind by the weights."""
+    every joint's range and a smooth task that starts at rest there, kind by the weights (task-space paths only on
+    an arm with a ``hand``)."""
     lower, upper, velocity = arm_limits_of(arm.plant)
     if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
         raise InputError(f"arm {arm.name}: every joint needs position limits to draw homes in its range")
     rng = arm_rng(draws.seed, arm.name)
-    weights = np.array([draws.sines.weight, draws.waypoints.weight], dtype=float)
+    kinds, weights = ["sines", "waypoints"], [draws.sines.weight, draws.waypoints.weight]
+    if draws.task_space.weight > 0 and arm.hand:  # (a spec without them draws as before they existed)
+        kinds, weights = kinds + ["task_space"], weights + [draws.task_space.weight]
+    weights = np.asarray(weights, dtype=float)
+    if not weights.sum() > 0:  # only task-space paths asked for, and this arm has no hand: joint tasks, evenly
+        weights = np.ones(2)
     out = []
     for case in range(draws.count):
-        kind = ("sines", "waypoints")[int(rng.choice(2, p=weights / weights.sum()))]
+        kind = kinds[int(rng.choice(len(kinds), p=weights / weights.sum()))]
         home = draw_home(rng, lower, upper, draws.home_share)
         if kind == "sines":
             config, values = draw_sines(rng, home, lower, upper, velocity, draws)
-        else:
+        elif kind == "waypoints":
             config, values = draw_waypoints(rng, home, lower, upper, velocity, draws)
-        tag = "!Sines" if kind == "sines" else "!Waypoints"
-        out.append(Draw(case, kind, home.tolist(), f"{tag} {_flow(config)}", values))
+        else:
+            config, values = draw_task_space(rng, home, arm, draws)
+        out.append(Draw(case, kind, home.tolist(), f"{KINDS[kind]} {_flow(config)}", values))
     return out
 
 

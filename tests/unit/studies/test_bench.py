@@ -183,3 +183,19 @@ def test_the_reference_caches_count_and_clear():
     assert plants.misses == 1 and plants.hits >= 1
     plants.clear()
     assert len(plants) == 0 and plants.stats() == {"plants_hits": 0, "plants_misses": 0, "plants_size": 0}
+
+
+def test_task_space_cases_start_at_the_hand_over_the_home_and_stay_within_the_limits():
+    text = SPEC.replace("payload: 3.0,", "payload: 3.0, hand: panda_hand,").replace(
+        "cases: {count: 6, seed: 3, home_share: 0.5}",
+        "cases: {count: 3, seed: 0, sines: {weight: 0}, waypoints: {weight: 0}, task_space: {weight: 1}}")
+    spec = load_bench_spec(text=text.replace("  ct: {base: arm-sines-output-feedback, compare: computed-torque}\n", ""))
+    cases = [c for c in bench_cases(spec) if c.arm == "panda" and c.sensors == "ideal" and c.error == "none"]
+    assert [c.draw.kind for c in cases] == ["task_space"] * 3  # only on the arm with a hand: the UR5 has none
+    assert all(c.draw.kind != "task_space" for c in bench_cases(spec) if c.arm == "ur5")
+    for c in cases:
+        s = c.scenario
+        lower, upper, _ = arm_limits_of(s.plant)
+        np.testing.assert_allclose(reference_start(s.reference, s.plant), c.draw.home, atol=1e-6)
+        envelope = reference_envelope(s.reference, s.plant)
+        assert np.all(envelope.q_min >= lower - 1e-9) and np.all(envelope.q_max <= upper + 1e-9)
