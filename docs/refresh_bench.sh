@@ -15,7 +15,7 @@ wall=$(( $(date +%s) - start ))
 rm -rf docs/results/bench
 mkdir -p docs/results/bench
 cp "$out"/{bench.csv,bench.yaml,summary.csv,summary.md,failures.md} docs/results/bench/
-for figure in success rms chatter; do cp "$out/$figure.png" "docs/bench-$figure.png"; done
+for figure in success rms chatter rate; do cp "$out/$figure.png" "docs/bench-$figure.png"; done
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 runs=$(( $(wc -l < "$out/bench.csv") - 1 ))
 echo "The last refresh (\`docs/refresh_bench.sh\`): $runs rows, its last call ${wall} s of wall time on 2 workers \

@@ -1,6 +1,6 @@
 """The generalisation benchmark's page (``afofc bench``): its figures from bench.csv's rows (success per arm, the
-distributions of the worst steady RMS error and of the worst whole-run chatter share) and report.html with the
-summary and the failures. Reads rows (dicts of CSV cells); knows nothing of the study that wrote them."""
+distributions of the worst steady RMS error, the worst whole-run chatter share and the worst rate ratio) and
+report.html with the summary and the failures. Reads rows (dicts of CSV cells); knows nothing of the study."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from afofc_drake.results.files import (
     BENCH_CHATTER_FIGURE,
     BENCH_CSV,
     BENCH_FAILURES,
+    BENCH_RATE_FIGURE,
     BENCH_RMS_FIGURE,
     BENCH_SPEC,
     BENCH_SUCCESS_FIGURE,
@@ -98,7 +99,9 @@ def write_bench_page(folder, rows: list[dict], tolerance: float = 0.01, chatter:
         plot_distribution(rows, "steady_rms", "worst steady RMS error [rad]", tolerance, folder / BENCH_RMS_FIGURE)
         plot_distribution(rows, "chatter", "worst whole-run chatter share [%]", chatter,
                           folder / BENCH_CHATTER_FIGURE, scale=100.0)
-        figures = [BENCH_SUCCESS_FIGURE, BENCH_RMS_FIGURE, BENCH_CHATTER_FIGURE]
+        plot_distribution(rows, "rate_ratio", "worst 99th-percentile torque rate / its limit", 1.0,
+                          folder / BENCH_RATE_FIGURE)
+        figures = [BENCH_SUCCESS_FIGURE, BENCH_RMS_FIGURE, BENCH_CHATTER_FIGURE, BENCH_RATE_FIGURE]
     summary = (folder / BENCH_SUMMARY_MD).read_text() if (folder / BENCH_SUMMARY_MD).is_file() else ""
     failures = (folder / BENCH_FAILURES).read_text() if (folder / BENCH_FAILURES).is_file() else ""
     links = " ".join(f"<a href=\"{f}\">{f}</a>" for f in (BENCH_CSV, BENCH_SUMMARY_CSV, BENCH_FAILURES, BENCH_SPEC))

@@ -26,3 +26,4 @@ TUNE_HISTORY, TUNE_SLICE, TUNE_CALLS = "history.png", "parameters.png", "calls.j
 BENCH_SPEC, BENCH_CSV, BENCH_SUMMARY_CSV, BENCH_SUMMARY_MD = "bench.yaml", "bench.csv", "summary.csv", "summary.md"
 BENCH_FAILURES, BENCH_SUCCESS_FIGURE, BENCH_RMS_FIGURE, BENCH_CHATTER_FIGURE = "failures.md", "success.png", \
     "rms.png", "chatter.png"
+BENCH_RATE_FIGURE = "rate.png"

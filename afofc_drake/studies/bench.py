@@ -569,11 +569,18 @@ def _f(row, key) -> float:
         return math.nan
 
 
-def summary_rows(rows: list[dict]) -> list[dict]:
-    """One row per arm x controller x sensor set x model error, in the order the rows' groups first appear."""
-    groups: dict[tuple, list[dict]] = {}
+def spec_order(spec: BenchSpec) -> list[tuple[str, str, str, str]]:
+    """(arm, controller, sensors, error) of every group, in the spec's order."""
+    return [(a.name, c, s, e) for a in spec.arms for c in spec.controllers for s, e in pairs(spec)]
+
+
+def summary_rows(rows: list[dict], order: list[tuple] | None = None) -> list[dict]:
+    """One row per arm x controller x sensor set x model error: in ``order`` (``spec_order``), then any other
+    group in the order its rows first appear."""
+    groups: dict[tuple, list[dict]] = {key: [] for key in order or []}
     for r in rows:
         groups.setdefault((r["arm"], r["controller"], r["sensors"], r["error"]), []).append(r)
+    groups = {key: group for key, group in groups.items() if group}
     out = []
     for (arm, controller, sensors, error), group in groups.items():
         def stat(key, fn, group=group):
@@ -677,7 +684,7 @@ def write_results(folder: Path, spec: BenchSpec, wall_s: float | None = None) ->
     from afofc_drake.pages.bench_page import write_bench_page
 
     rows = read_rows(folder / BENCH_CSV)
-    summary = summary_rows(rows)
+    summary = summary_rows(rows, spec_order(spec))
     speed = throughput(rows, wall_s)
     write_text_atomic(folder / BENCH_SUMMARY_CSV, summary_csv(summary))
     write_text_atomic(folder / BENCH_SUMMARY_MD, summary_markdown(summary, spec, speed))
