@@ -14,7 +14,7 @@ $command
 wall=$(( $(date +%s) - start ))
 rm -rf docs/results/bench
 mkdir -p docs/results/bench
-cp "$out"/{bench.csv,bench.yaml,summary.csv,summary.md,failures.md} docs/results/bench/
+cp "$out"/{bench.csv,bench.yaml,summary.csv,summary.md,failures.txt} docs/results/bench/
 for figure in success rms chatter rate; do cp "$out/$figure.png" "docs/bench-$figure.png"; done
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 runs=$(( $(wc -l < "$out/bench.csv") - 1 ))

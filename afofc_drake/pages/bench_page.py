@@ -91,7 +91,7 @@ def plot_distribution(rows: list[dict], key: str, label: str, limit: float, path
 
 
 def write_bench_page(folder, rows: list[dict], tolerance: float = 0.01, chatter: float = 0.05) -> Path:
-    """The figures and report.html of a bench folder (its summary.md and failures.md already written)."""
+    """The figures and report.html of a bench folder (its summary.md and failures.txt already written)."""
     folder = Path(folder)
     figures = []
     if rows:

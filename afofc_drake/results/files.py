@@ -24,6 +24,6 @@ RECOVERY_DIR, INDEX_FILE = "recovery", "index.html"  # reproduce
 TUNE_SPEC, TUNE_STUDY, TUNE_CSV, TUNE_BEST = "tune.yaml", "study.journal", "trials.csv", "best.yaml"
 TUNE_HISTORY, TUNE_SLICE, TUNE_CALLS = "history.png", "parameters.png", "calls.json"
 BENCH_SPEC, BENCH_CSV, BENCH_SUMMARY_CSV, BENCH_SUMMARY_MD = "bench.yaml", "bench.csv", "summary.csv", "summary.md"
-BENCH_FAILURES, BENCH_SUCCESS_FIGURE, BENCH_RMS_FIGURE, BENCH_CHATTER_FIGURE = "failures.md", "success.png", \
+BENCH_FAILURES, BENCH_SUCCESS_FIGURE, BENCH_RMS_FIGURE, BENCH_CHATTER_FIGURE = "failures.txt", "success.png", \
     "rms.png", "chatter.png"
 BENCH_RATE_FIGURE = "rate.png"
