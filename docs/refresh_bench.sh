@@ -17,6 +17,8 @@ mkdir -p docs/results/bench
 cp "$out"/{bench.csv,bench.yaml,summary.csv,summary.md,failures.txt} docs/results/bench/
 for figure in success rms chatter rate; do cp "$out/$figure.png" "docs/bench-$figure.png"; done
 load=$(cut -d' ' -f1-3 /proc/loadavg)
-runs=$(( $(wc -l < "$out/bench.csv") - 1 ))
-echo "The last refresh (\`docs/refresh_bench.sh\`): $runs rows, its last call ${wall} s of wall time on 2 workers \
-(load average at its end: $load)." > docs/results/bench/wall.md
+cpu=$(python3 -c "import csv, sys; c = [float(r['cpu_s']) for r in csv.DictReader(open(sys.argv[1])) if r['cpu_s']]; \
+print(f'{len(c)} runs, {sum(c) / len(c):.2f} s of CPU a run on the mean, {sum(c) / 2 / 60:.1f} min on 2 idle cores')" \
+"$out/bench.csv")
+echo "The last refresh (\`docs/refresh_bench.sh\`): $cpu; its last call took ${wall} s of wall time on 2 workers \
+(the machine's load average at its end: $load)." > docs/results/bench/wall.md
