@@ -11,6 +11,7 @@ arms:
     joints: []
     gravity: 9.81
   payload: 3.0
+  hand: ''
   set: ['smoothness.rate_limit=[1000.0]']
 - name: xarm7
   plant: !UrdfArm
@@ -18,16 +19,19 @@ arms:
     joints: []
     gravity: 9.81
   payload: 3.5
+  hand: ''
   set: []
 - name: ur5
   plant: !LibraryRobot
     name: ur5
   payload: 5.0
+  hand: ''
   set: []
 - name: ur10
   plant: !LibraryRobot
     name: ur10
   payload: 10.0
+  hand: ''
   set: []
 - name: z1
   plant: !UrdfArm
@@ -35,6 +39,7 @@ arms:
     joints: []
     gravity: 9.81
   payload: 2.0
+  hand: ''
   set: []
 - name: so100
   plant: !UrdfArm
@@ -42,6 +47,7 @@ arms:
     joints: []
     gravity: 9.81
   payload: 0.2
+  hand: ''
   set: []
 controllers:
   generic:
@@ -71,4 +77,11 @@ cases:
     moves: 3
     step: [0.05, 0.25]
     move_time: [1.0, 1.6]
+  task_space:
+    weight: 0.0
+    shapes: [circle, line]
+    radius: [0.03, 0.08]
+    length: [0.05, 0.15]
+    time: [3.0, 5.0]
+    knots: 17
 run_timeout: 0.0
