@@ -121,12 +121,18 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_bench(args) -> int:
+    import dataclasses
+
     from afofc_drake.results import require_writable
     from afofc_drake.results.files import BENCH_CSV, BENCH_FAILURES, BENCH_SUMMARY_CSV, BENCH_SUMMARY_MD, REPORT_FILE
     from afofc_drake.studies.bench import bench_cases, load_bench_spec, run_bench
+    from afofc_drake.studies.bench.spec import validate_spec
     from afofc_drake.studies.progress import Progress
 
     spec = load_bench_spec(args.spec)  # every field checked before any case is drawn
+    if args.set:  # the command line's last word on every run (kept in bench.yaml as `last`)
+        spec = dataclasses.replace(spec, last=[*spec.last, *args.set])
+        validate_spec(spec, "--set")
     cases = bench_cases(spec)  # every case drawn and checked before a worker starts
     applicable = [c for c in cases if c.scenario is not None]
     if args.check:
@@ -210,6 +216,8 @@ def add_parsers(sub) -> None:
                                      "resumable, failures as rows with their replay command")
     p.add_argument("spec", help="bench spec YAML (arms, controllers, sensors, errors, cases; specs/bench/)")
     p.add_argument("--out", required=True, help="bench folder: bench.csv grows a row per finished run")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP + " (applied last on every run, "
+                   "after the arm's, the sensors' and the errors')")
     add_engine_options(p)
     p.add_argument("--check", action="store_true", help=CHECK_HELP)
     p.set_defaults(func=_cmd_bench)

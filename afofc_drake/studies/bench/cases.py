@@ -214,7 +214,8 @@ def bench_cases(spec: BenchSpec, draws: dict[str, list[Draw]] | None = None) -> 
                 for sensors, error in pairs(spec):
                     run = f"{arm.name}/{name}/{sensors}/{error}/{draw.case:03d}"
                     rest = [*(compare.get(controller.compare, []) if controller.compare else []), *controller.set,
-                            *spec.set, *arm.set, *spec.sensors[sensors], *[_rated(i, arm) for i in spec.errors[error]]]
+                            *spec.set, *arm.set, *spec.sensors[sensors], *[_rated(i, arm) for i in spec.errors[error]],
+                            *spec.last]
                     try:
                         start = load_scenario(controller.base, first)
                         overrides = first + sized_overrides(start, rest)

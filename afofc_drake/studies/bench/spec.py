@@ -96,6 +96,8 @@ class BenchSpec:
     """See specs/bench/default.yaml."""
 
     set: list[str] = dataclasses.field(default_factory=list)  # overrides for every run (after the controller's)
+    # overrides for every run applied last, after the arm's, the sensors' and the errors' (`afofc bench --set`)
+    last: list[str] = dataclasses.field(default_factory=list)
     duration: float = 8.0  # [s]
     steady_start: float = 4.0  # [s]
     tolerance: float = 0.01  # [rad] the worst joint's steady RMS error of a success
@@ -141,6 +143,8 @@ def validate_spec(spec: BenchSpec, where: str) -> None:
                                  f"spec's controllers ({', '.join(compare)})")
     for item in spec.set:
         check_override(item, f"{where}: set")
+    for item in spec.last:
+        check_override(item, f"{where}: last")
     if not spec.sensors:
         raise InputError(f"{where}: sensors: name at least one sensor set (ideal: [])")
     if not spec.errors:

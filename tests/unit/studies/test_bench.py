@@ -199,3 +199,16 @@ def test_task_space_cases_start_at_the_hand_over_the_home_and_stay_within_the_li
         np.testing.assert_allclose(reference_start(s.reference, s.plant), c.draw.home, atol=1e-6)
         envelope = reference_envelope(s.reference, s.plant)
         assert np.all(envelope.q_min >= lower - 1e-9) and np.all(envelope.q_max <= upper + 1e-9)
+
+
+def test_the_last_overrides_have_the_last_word_and_are_checked():
+    import dataclasses
+
+    from afofc_drake.studies.bench.spec import validate_spec
+
+    spec = load_bench_spec(text=SPEC.replace("cases: {count: 6", "set: [observer.eps=0.003]\nlast: [observer.eps=0.002]"
+                                             "\ncases: {count: 6"))
+    case = bench_cases(spec)[0]
+    assert case.scenario.observer.eps == 0.002 and case.overrides[-1] == "observer.eps=0.002"
+    with pytest.raises(InputError, match="last: 'observer.epz=1' names no scenario field"):
+        validate_spec(dataclasses.replace(spec, last=["observer.epz=1"]), "--set")
