@@ -1,5 +1,6 @@
 # spec hash 92f80d7dcf8757b9
 set: []
+last: []
 duration: 6.0
 steady_start: 3.0
 tolerance: 0.01
