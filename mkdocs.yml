@@ -33,6 +33,7 @@ exclude_docs: |
   franka_study.py
   sines_scale_study.py
   refresh_tunes.sh
+  refresh_bench.sh
   results/
   sweep_tuned.txt
 nav:
@@ -46,6 +47,7 @@ nav:
   - Smooth torque: smooth.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
+  - Generalisation benchmark: bench.md
   - Baselines: baselines.md
   - Sampled-data form: sampled.md
   - On an arm: arm.md
