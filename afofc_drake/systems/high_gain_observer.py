@@ -8,6 +8,7 @@ from pydrake.systems.analysis import DiscreteTimeApproximation
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LinearSystem
 
+from afofc_drake.laws.observer import DISCRETISATIONS, observer_matrices, tustin_system
 from afofc_drake.validation import CheckContext, InputError, require_positive, require_positive_definite
 
 
@@ -18,10 +19,17 @@ class ObserverConfig:
     eps: float = 0.01  # [s] observer time scale; poles scale like 1/eps
     H1: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H1 (one per joint)
     H2: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # [-] diagonal of H2
+    # The sampled observer's step (read only with sampling.period > 0; laws.observer): "zoh", the exact
+    # zero-order-hold map (at eps near the tick, close to a finite difference of the encoder's counts), or
+    # "tustin", the bilinear map, whose velocity estimate does not pass the tick's alternating noise
+    discretisation: str = "zoh"
 
     def validate(self, context: CheckContext) -> None:
         num_joints = context.num_joints
         require_positive(context.field("eps"), self.eps)
+        if self.discretisation not in DISCRETISATIONS:
+            raise InputError(f"{context.field('discretisation')} must be one of {DISCRETISATIONS}, got "
+                             f"{self.discretisation!r}")
         for name in ("H1", "H2"):
             value = np.asarray(getattr(self, name), dtype=float)
             if value.shape not in ((num_joints,), (num_joints, num_joints)):
@@ -54,6 +62,10 @@ class HighGainObserver(Diagram):
     tick's update makes it e_hat[k]: the controller reads the sample, updates its estimate with it and computes
     its torque from the update, within the tick, as one at 1 kHz on hardware does (docs: the tick's order).
 
+    With ``discretisation: tustin`` the step is the bilinear map instead (``laws.observer.tustin_system``: state
+    z = e_hat - Bt e1, output e_hat[k] = z + Bt e1[k], update z <- Ad z + (Ad + I) Bt e1[k]), which starts from
+    e_hat[-1] = ``e_hat0`` with e1[-1] = 0.
+
     Eq. (13) is linear, so the block is Drake's ``LinearSystem`` (named ``eq13`` inside): no Python runs
     while the loop is simulated.
     """
@@ -64,15 +76,18 @@ class HighGainObserver(Diagram):
         H1, H2 = params.matrices(n)
         self.n = n
         # e_hat' = A_obs e_hat + B_obs e1, eq. (13) as one linear map.
-        self.A_obs = np.block([[-H1 / params.eps, np.eye(n)], [-H2 / params.eps**2, np.zeros((n, n))]])
-        self.B_obs = np.vstack([H1 / params.eps, H2 / params.eps**2])
+        self.A_obs, self.B_obs = observer_matrices(H1, H2, params.eps)
         x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
         if x0.shape != (2 * n,):
             raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
         self.sample_period = float(sample_period)
         C, D = np.eye(2 * n), np.zeros((2 * n, n))
         continuous = LinearSystem(self.A_obs, self.B_obs, C, D)
-        if self.sample_period > 0:
+        if self.sample_period > 0 and params.discretisation == "tustin":
+            self.Ad, Bz, Cz, self.Bd = tustin_system(self.A_obs, self.B_obs, self.sample_period)
+            linear = LinearSystem(self.Ad, Bz, Cz, self.Bd, time_period=self.sample_period)
+            x0 = self.Ad @ x0  # z[0] = e_hat[0] - Bt e1[0] = Ad e_hat[-1] (e1[-1] = 0)
+        elif self.sample_period > 0:
             exact = DiscreteTimeApproximation(continuous, self.sample_period)
             self.Ad, self.Bd = exact.A(), exact.B()
             # y = e_hat[k] = Ad e_hat[k-1] + Bd e1[k], the step this tick's update takes.

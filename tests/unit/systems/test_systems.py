@@ -17,7 +17,7 @@ from afofc_drake.systems import (
     SquareWaveReference,
 )
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
-from afofc_drake.validation import InputError
+from afofc_drake.validation import CheckContext, InputError
 
 
 def ports(system):
@@ -198,3 +198,60 @@ def test_sliding_gain_is_a_matrix_gain_of_B_T_P():
 def test_bad_parameters_name_the_field(make, field):
     with pytest.raises(InputError, match=field):
         make()
+
+
+def test_tustin_maps_the_observer_poles_and_holds_a_ramp():
+    """The bilinear map's poles are z = (1 + s h/2) / (1 - s h/2) of the continuous ones; driven by a ramp e1 = r k h
+    the Tustin observer settles where the continuous one does (e1_hat = e1, e2_hat = r: the observer's steady response
+    to a ramp has no error, its error system being type 2), and the block steps it so."""
+    from afofc_drake.laws.observer import continuous_poles, observer_matrices, tustin, tustin_pole, tustin_system
+    eps, h = 0.002, 0.001
+    A, B = observer_matrices(np.eye(1), np.eye(1), eps)
+    Ad, _ = tustin(A, B, h)
+    expected = sorted(tustin_pole(s, h) for s in continuous_poles(1.0, 1.0, eps))
+    np.testing.assert_allclose(sorted(np.linalg.eigvals(Ad), key=lambda z: (z.real, z.imag)),
+                               sorted(expected, key=lambda z: (z.real, z.imag)), rtol=0, atol=1e-12)
+    Az, Bz, C, D = tustin_system(A, B, h)
+    r, z = 0.3, np.zeros(2)
+    for k in range(2000):
+        u = np.array([r * k * h])
+        x = C @ z + D @ u
+        z = Az @ z + Bz @ u
+    np.testing.assert_allclose(x, [r * 1999 * h, r], rtol=0, atol=1e-9)
+    # the block: Drake's LinearSystem with these matrices, its output the estimate (zero state: e_hat[-1] = 0)
+    dut = HighGainObserver(ObserverConfig(eps=eps, H1=[1.0], H2=[1.0], discretisation="tustin"), 1, sample_period=h)
+    linear = dut.GetSubsystemByName("eq13")
+    for got, want in zip((linear.A(), linear.B(), linear.C(), linear.D()), (Az, Bz, C, D)):
+        np.testing.assert_array_equal(got, want)
+    context = dut.CreateDefaultContext()
+    dut.get_input_port().FixValue(context, [0.01])
+    np.testing.assert_allclose(dut.get_output_port().Eval(context), D @ [0.01], rtol=0, atol=1e-15)
+
+
+def test_tustin_velocity_passes_no_alternating_noise_zoh_does():
+    """The velocity row of the Tustin step has a zero at z = -1: a reading that alternates by one count every tick
+    gives e2_hat -> 0, while the exact ZOH step at eps = h turns it into a velocity of the order count / h."""
+    from afofc_drake.laws.observer import observer_matrices, tustin_system
+    eps = h = 0.001
+    count = 2 * np.pi / 2**17
+    A, B = observer_matrices(np.eye(1), np.eye(1), eps)
+    Az, Bz, C, D = tustin_system(A, B, h)
+    zoh = HighGainObserver(ObserverConfig(eps=eps, H1=[1.0], H2=[1.0]), 1, sample_period=h)
+    Ad, Bd = zoh.Ad, zoh.Bd
+    z, x = np.zeros(2), np.zeros(2)
+    tail_t, tail_z = [], []
+    for k in range(400):
+        u = np.array([count * (k % 2)])
+        y = C @ z + D @ u
+        z = Az @ z + Bz @ u
+        x = Ad @ x + Bd @ u
+        if k >= 300:
+            tail_t.append(abs(y[1]))
+            tail_z.append(abs(x[1]))
+    assert max(tail_t) < 1e-9
+    assert min(tail_z) > 0.1 * count / h
+
+
+def test_observer_discretisation_is_checked():
+    with pytest.raises(InputError, match="observer.discretisation"):
+        ObserverConfig(eps=0.01, discretisation="euler").validate(CheckContext(prefix="observer", num_joints=2))
