@@ -43,6 +43,7 @@ nav:
   - Arms: arms.md
   - Tasks: tasks.md
   - Smooth torque: smooth.md
+  - "The cure: postures and tasks no one tuned for": cure.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
   - Baselines: baselines.md
