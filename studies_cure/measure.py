@@ -6,7 +6,10 @@ from the home and back; sensor sets: ideal, encoder 2^17 counts read one tick la
 A run is a success when it finished, its worst steady RMS <= 0.01 rad, and on every joint over the whole run its
 torque power above 20 Hz <= 5 % and its 99th-percentile torque rate <= the joint's limit.
 
-    python studies_cure/measure.py --candidate NAME [--set k=v ...] --out docs/results/cure/NAME.json [--sensors ideal,...]
+    PYTHONPATH=. python studies_cure/measure.py --candidate NAME [--issue33] [--set k=v ...] \
+        --out docs/results/cure/NAME.json [--sensors ideal,...]
+
+(PYTHONPATH names the tree: python puts the script's folder, not the current one, first on sys.path.)
 """
 
 import argparse
@@ -32,6 +35,9 @@ SENSORS = {
 HOMES = 4
 SEED = 43
 COMMON = ["log_period=0.001", "duration=16.0", "steady_start=8.0"]
+# main's preset before the cure (issue 33's, commit 22f1f5f): every candidate's --set is relative to it. On a tree
+# whose preset holds the cure, --issue33 gives these back first, so a candidate row means the same there.
+ISSUE33 = ["controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001"]
 
 
 def _fmt(v):
@@ -121,7 +127,9 @@ def main(argv=None):
     p.add_argument("--arms", default=",".join(ARMS))
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--out", required=True)
+    p.add_argument("--issue33", action="store_true", help="start from issue 33's preset values (ISSUE33)")
     a = p.parse_args(argv)
+    a.set = (ISSUE33 if a.issue33 else []) + a.set
     todo = [c for c in cases() if c[2] in a.sensors.split(",") and c[0] in a.arms.split(",")]
     with ProcessPoolExecutor(a.workers) as pool:
         rows = []

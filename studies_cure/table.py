@@ -3,6 +3,8 @@ per candidate and sensor set, the successes of 16, the runs that track (steady R
 the worst joint's whole-run chatter share and 99th-percentile torque rate over its limit.
 
     python studies_cure/table.py
+
+and docs/results/cure/per-arm.md: the successes per arm of main's preset and of the shipped one.
 """
 
 import json
@@ -10,6 +12,8 @@ from pathlib import Path
 
 RESULTS = Path(__file__).resolve().parent.parent / "docs" / "results" / "cure"
 ORDER = ["baseline", "scale-w100", "tustin", "eps3", "w100-gamma1e6", "w100-gamma3e5", "w100-gamma3e5-eps3"]
+# issue 33's values, which a row made on the cured tree with --issue33 gives back first (measure.ISSUE33): not shown
+ISSUE33 = {"controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001"}
 SENSOR_NAMES = {"ideal": "ideal", "encoder": "encoder 2^17, one tick late", "payload": "1.5 kg payload at 4 s"}
 
 
@@ -24,7 +28,7 @@ def table() -> str:
              "p99 torque rate / limit, worst joint |"), "|---|---|---|---|---|---|---|"]
     for name in names:
         data = files[name]
-        overrides = "<br>".join(f"`{s}`" for s in data["set"]) or "(main's preset)"
+        overrides = "<br>".join(f"`{s}`" for s in data["set"] if s not in ISSUE33) or "(main's preset)"
         for sensor, s in data["summary"].items():
             lines.append(f"| {name} | {overrides} | {SENSOR_NAMES.get(sensor, sensor)} | {s['success']} of {s['cases']} "
                          f"| {s['tracking']} of {s['cases']} | {_range(s['chatter_min'], s['chatter_max'], '{:.1%}')} "
@@ -33,8 +37,24 @@ def table() -> str:
     return "\n".join(lines) + "\n"
 
 
+def per_arm(names=("baseline", "w100-gamma3e5-eps3")) -> str:
+    """Successes per arm (of 4) and sensor set, for the named candidates."""
+    files = {n: json.loads((RESULTS / f"{n}.json").read_text()) for n in names if (RESULTS / f"{n}.json").exists()}
+    arms = sorted({r["arm"] for data in files.values() for r in data["rows"]})
+    lines = ["| candidate | sensing | " + " | ".join(arms) + " |", "|---|---|" + "---|" * len(arms)]
+    for name, data in files.items():
+        for sensor in data["summary"]:
+            cells = []
+            for arm in arms:
+                rows = [r for r in data["rows"] if r["arm"] == arm and r["sensor"] == sensor]
+                cells.append(f"{sum(r['success'] for r in rows)} of {len(rows)}")
+            lines.append(f"| {name} | {SENSOR_NAMES.get(sensor, sensor)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main():
     (RESULTS / "table.md").write_text(table())
+    (RESULTS / "per-arm.md").write_text(per_arm())
 
 
 if __name__ == "__main__":
