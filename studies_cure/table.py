@@ -4,7 +4,8 @@ the worst joint's whole-run chatter share and 99th-percentile torque rate over i
 
     python studies_cure/table.py
 
-and docs/results/cure/per-arm.md: the successes per arm of main's preset and of the shipped one.
+and docs/results/cure/per-arm.md: the successes per arm of main's preset and of the shipped one;
+docs/results/cure/square-wave.md: arm-output-feedback's square wave on the arms table's arms (arms_check.py).
 """
 
 import json
@@ -22,7 +23,8 @@ def _range(lo, hi, fmt):
 
 
 def table() -> str:
-    files = {p.stem: json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))}
+    files = {p.stem: json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))
+             if not p.stem.startswith("square-wave-")}
     names = [n for n in ORDER if n in files] + sorted(n for n in files if n not in ORDER)
     lines = [("| candidate | overrides | sensing | success | tracks | chatter above 20 Hz, worst joint | "
              "p99 torque rate / limit, worst joint |"), "|---|---|---|---|---|---|---|"]
@@ -52,9 +54,24 @@ def per_arm(names=("baseline", "w100-gamma3e5-eps3")) -> str:
     return "\n".join(lines) + "\n"
 
 
+def square_wave() -> str:
+    """The square wave of arm-output-feedback on docs/arms.md's arms (arms_check.py), per settings file."""
+    lines = ["| settings | arm | status | steady RMS [rad] | chatter above 20 Hz, whole run | p99 torque rate / limit |",
+             "|---|---|---|---|---|---|"]
+    for path in sorted(RESULTS.glob("square-wave-*.json")):
+        data = json.loads(path.read_text())
+        name = path.stem.removeprefix("square-wave-")
+        for r in data["rows"]:
+            lines.append(f"| {name} | {r['arm']} | {r['status']} | {r['steady_rms']:.4f} | {r['run_chatter']:.1%} "
+                         f"| {r['rate_ratio']:.2f}x |")
+            name = ""
+    return "\n".join(lines) + "\n"
+
+
 def main():
     (RESULTS / "table.md").write_text(table())
     (RESULTS / "per-arm.md").write_text(per_arm())
+    (RESULTS / "square-wave.md").write_text(square_wave())
 
 
 if __name__ == "__main__":

@@ -151,7 +151,7 @@ def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_
     M = np.empty_like(M_pin)
     M[np.ix_(order, order)] = M_pin
     damping = np.array([10.0, 10.0, 5.0, 5.0, 5.0, 2.0, 2.0])  # the file's, as Drake reads it
-    np.testing.assert_allclose(K, (M + np.diag(damping) / 100.0) / 2.62, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(K, (M + np.diag(damping) / 20.0) / 2.62, rtol=1e-9, atol=1e-12)
     w0 = make_state_feedback_diagram(apply_overrides(scenario, ["controller.joint_scale.damping_frequency=0"]))
     np.testing.assert_allclose(np.linalg.solve(M, w0.subsystem("controller_law").scale), np.eye(7) / 2.62, atol=1e-9)
     context = loop.diagram.CreateDefaultContext()
@@ -481,7 +481,7 @@ def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_c
 
     M_pin = pin.crba(model, data, offset[order])
     M = drake_order(np.triu(M_pin) + np.triu(M_pin, 1).T)
-    np.testing.assert_allclose(K, (M + np.diag(damping) / 20.0) / 2.62, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(K, (M + np.diag(damping) / 100.0) / 2.62, rtol=1e-9, atol=1e-12)
     times = np.arange(0.0, 4.0, 0.01)  # one period of the harmonics
     q, v, a = sines_value(scenario.reference, times)
     tau = np.array([drake_order(pin.rnea(model, data, qi[order], vi[order], ai[order])) + damping * vi

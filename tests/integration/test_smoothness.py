@@ -57,3 +57,20 @@ def test_the_warning_share_is_the_scenarios(chattering):
     m = simulate(load_scenario("arm-output-feedback", [*SHORT, *CHATTERING, "smoothness.warn_share=1.0"])).to_dict()
     assert not [w for w in m["warnings"] if " chatters: " in w]
     assert m["chatter_share"] == chattering.metrics.smoothness.chatter_share
+
+
+XARM7 = "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
+LATE_ENCODER = ["encoder.counts_per_rev=131072", "encoder.delay_samples=1"]
+
+
+@pytest.mark.slow
+def test_the_smooth_task_preset_holds_the_xarm7_one_tick_late_where_the_square_wave_scale_limit_cycles():
+    """Issue 43 (docs: the cure): the xArm7's stiffly damped wrists, their damping counted as inertia at 20 rad/s in
+    the scale, limit-cycle at the tick under one tick of encoder delay (nearly all the power above 20 Hz on some
+    joint, over the whole run); arm-sines-output-feedback's 100 rad/s, Gd 3e5 and eps 3 ms keep every joint below 5 %."""
+    short = [XARM7, *LATE_ENCODER, "duration=3", "steady_start=1.5"]
+    cured = simulate(load_scenario("arm-sines-output-feedback", short)).metrics.smoothness
+    assert max(cured.run_chatter_share) <= 0.05, cured.run_chatter_share
+    old = simulate(load_scenario("arm-sines-output-feedback", [*short, "controller.joint_scale.damping_frequency=20.0",
+                                                               "controller.fuzzy.gamma=1.0e6", "observer.eps=0.001"]))
+    assert max(old.metrics.smoothness.run_chatter_share) > 0.5, old.metrics.smoothness.run_chatter_share
