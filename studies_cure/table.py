@@ -24,7 +24,7 @@ def _range(lo, hi, fmt):
 
 def table() -> str:
     files = {p.stem: json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))
-             if not p.stem.startswith("square-wave-")}
+             if not p.stem.startswith("square-wave-") and p.stem != "panda-circle"}
     names = [n for n in ORDER if n in files] + sorted(n for n in files if n not in ORDER)
     lines = [("| candidate | overrides | sensing | success | tracks | chatter above 20 Hz, worst joint | "
              "p99 torque rate / limit, worst joint |"), "|---|---|---|---|---|---|---|"]
@@ -68,10 +68,23 @@ def square_wave() -> str:
     return "\n".join(lines) + "\n"
 
 
+def panda_circle() -> str:
+    """The Panda's hand circle (examples/task_space.py's task) under each settings row of panda-circle.json."""
+    data = json.loads((RESULTS / "panda-circle.json").read_text())
+    lines = [("| settings | status | hand error steady RMS [mm] | max [mm] | chatter above 20 Hz, steady | whole run "
+             "| p99 torque rate / 1000 N m/s |"), "|---|---|---|---|---|---|---|"]
+    for r in data["rows"]:
+        lines.append(f"| {r['settings']} | {r['status']} | {r['frame_error_steady_rms'] * 1e3:.2f} "
+                     f"| {r['frame_error_steady_max'] * 1e3:.2f} | {r['steady_chatter']:.1%} | {r['run_chatter']:.1%} "
+                     f"| {r['rate_ratio']:.2f}x |")
+    return "\n".join(lines) + "\n"
+
+
 def main():
     (RESULTS / "table.md").write_text(table())
     (RESULTS / "per-arm.md").write_text(per_arm())
     (RESULTS / "square-wave.md").write_text(square_wave())
+    (RESULTS / "panda-circle.md").write_text(panda_circle())
 
 
 if __name__ == "__main__":

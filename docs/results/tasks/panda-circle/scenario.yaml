@@ -4,6 +4,7 @@ feedback: output
 duration: 16.0
 steady_start: 4.0
 log_period: 0.01
+lost_error: 3.0
 plant: !UrdfArm
   file: panda_description/urdf/panda.urdf
   joints: []
@@ -37,6 +38,7 @@ controller:
     load_margin: 1.5
     damping_frequency: 20.0
     effort_margin: 0.0
+  fused: true
 reference: !TaskSpace
   frame: panda_hand
   points:
@@ -219,6 +221,7 @@ observer:
   eps: 0.001
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -250,6 +253,8 @@ payload:
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005

@@ -4,6 +4,7 @@ feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !UrdfArm
   file: xarm_description/urdf/xarm7.urdf
   joints: []
@@ -16,7 +17,7 @@ controller:
       1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 1000000.0
+    gamma: 300000.0
     lo: -95.0
     hi: 95.0
     delta: 5.0
@@ -35,8 +36,9 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 1.5
-    damping_frequency: 20.0
+    damping_frequency: 100.0
     effort_margin: 0.0
+  fused: true
 reference: !Sines
   offset: [0.334, -0.02, 0.058, -0.001, -0.817, 1.571, 0.809]
   components:
@@ -53,9 +55,10 @@ reference: !Sines
     phase: [1.5707963267948966, 1.5707963267948966, 1.5707963267948966, 1.5707963267948966,
       1.5707963267948966, 1.5707963267948966, 1.5707963267948966]
 observer:
-  eps: 0.001
+  eps: 0.003
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -87,6 +90,8 @@ payload:
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005

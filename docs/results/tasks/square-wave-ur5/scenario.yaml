@@ -4,6 +4,7 @@ feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !LibraryRobot
   name: ur5
 controller:
@@ -34,6 +35,7 @@ controller:
     load_margin: 1.5
     damping_frequency: 20.0
     effort_margin: 0.0
+  fused: true
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
@@ -43,6 +45,7 @@ observer:
   eps: 0.001
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -74,6 +77,8 @@ payload:
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
