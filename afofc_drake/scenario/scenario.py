@@ -16,7 +16,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from afofc_drake.diagrams.actuation import ActuationConfig, DisturbanceConfig
 from afofc_drake.diagrams.controllers import ControllerBuilder, ControllerConfig, Fuzzy, builder_of, validate_controller
-from afofc_drake.diagrams.drivers import DriverConfig, Iiwa, validate_driver
+from afofc_drake.diagrams.drivers import Direct, DriverConfig, validate_driver
 from afofc_drake.diagrams.references import (
     ReferenceConfig,
     SquareWave,
@@ -44,14 +44,14 @@ FEEDBACK_KINDS = ("state", "output")
 
 @dataclasses.dataclass
 class Scenario:
-    description: str = ""
+    description: str = ""  # one line, shown by afofc list and on the run's report
     feedback: str = "output"  # "state" (Theorem 1: e measured) or "output" (Theorem 2: e from the observer)
     duration: float = 16.0  # [s]
     steady_start: float = 8.0  # [s] steady-state metrics over t >= steady_start (the last reference period)
     log_period: float = 0.01  # [s] logging period of every VectorLogSink
-    # [rad] a run whose |q_d - q| passes this on any joint has lost the arm: status "lost", whatever its end (every
-    # shipped preset stays well inside it: the paper's own gains reach 2.2 rad)
-    lost_error: float = 3.0
+    # A run whose |q_d - q| passes this on any joint has lost the arm, whatever its end (every shipped preset stays
+    # well inside it: the paper's own gains reach 2.2 rad). The comment on the field's line is the docs' field table's.
+    lost_error: float = 3.0  # [rad] a tracking error past this on any joint: status "lost"
     # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
     # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:
@@ -73,9 +73,12 @@ class Scenario:
     payload: PayloadConfig = dataclasses.field(default_factory=PayloadConfig)
     smoothness: SmoothnessConfig = dataclasses.field(default_factory=SmoothnessConfig)
     simulator: SimulatorConfig = dataclasses.field(default_factory=default_simulator_config)
-    # !Iiwa {...} (the default type) or !Panda {...}: the messages `afofc arm` and `afofc control` exchange, and
-    # what the simulated arm's driver adds (diagrams.drivers); the in-process loop does not read it
-    driver: DriverConfig = dataclasses.field(default_factory=Iiwa)
+    # !Direct {} (the default type: no driver, the torque reaches the actuation unchanged), !Iiwa {...} or !Panda
+    # {...}: the messages `afofc arm` and `afofc control` exchange, and the real driver's behaviours (gravity
+    # compensation, rate limit, low-pass, lost commands, expiry, brake; diagrams.drivers), applied by the same
+    # blocks in process (after the controller's torque) and in the arm. The default keeps every preset's numbers
+    # those of the loop alone; `--set 'driver=!Panda {}'` puts a Franka's driver in any run, sweep or tune
+    driver: DriverConfig = dataclasses.field(default_factory=Direct)
 
     @property
     def num_joints(self) -> int:
