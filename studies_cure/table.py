@@ -24,7 +24,7 @@ def _range(lo, hi, fmt):
 
 def table() -> str:
     files = {p.stem: json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))
-             if not p.stem.startswith("square-wave-") and p.stem != "panda-circle"}
+             if not p.stem.startswith("square-wave-") and p.stem not in ("panda-circle", "two-link")}
     names = [n for n in ORDER if n in files] + sorted(n for n in files if n not in ORDER)
     lines = [("| candidate | overrides | sensing | success | tracks | chatter above 20 Hz, worst joint | "
              "p99 torque rate / limit, worst joint |"), "|---|---|---|---|---|---|---|"]
@@ -80,11 +80,23 @@ def panda_circle() -> str:
     return "\n".join(lines) + "\n"
 
 
+def two_link() -> str:
+    """tuned-output-feedback (the 2-DOF arm) under the compare spec's sensing, per observer option (two-link.json)."""
+    data = json.loads((RESULTS / "two-link.json").read_text())
+    lines = ["| sensing | observer | status | steady RMS [rad] | chatter above 20 Hz, steady | whole run |",
+             "|---|---|---|---|---|---|"]
+    for r in data["rows"]:
+        lines.append(f"| {r['condition']} | {r['observer']} | {r['status']} | {r['steady_rms']:.4f} "
+                     f"| {r['steady_chatter']:.1%} | {r['run_chatter']:.1%} |")
+    return "\n".join(lines) + "\n"
+
+
 def main():
     (RESULTS / "table.md").write_text(table())
     (RESULTS / "per-arm.md").write_text(per_arm())
     (RESULTS / "square-wave.md").write_text(square_wave())
     (RESULTS / "panda-circle.md").write_text(panda_circle())
+    (RESULTS / "two-link.md").write_text(two_link())
 
 
 if __name__ == "__main__":
