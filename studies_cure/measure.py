@@ -35,8 +35,9 @@ SENSORS = {
 HOMES = 4
 SEED = 43
 COMMON = ["log_period=0.001", "duration=16.0", "steady_start=8.0"]
-# main's preset before the cure (issue 33's, commit 22f1f5f): every candidate's --set is relative to it. On a tree
-# whose preset holds the cure, --issue33 gives these back first, so a candidate row means the same there.
+# arm-output-feedback's values (issue 33's, as on main at 22f1f5f and still on this branch): every candidate's --set
+# is relative to them; --issue33 gives them explicitly first (with --preset arm-sines-output-feedback: issue 33's
+# values on the multi-sine preset, the cure taken back).
 ISSUE33 = ["controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001"]
 
 
@@ -80,14 +81,14 @@ def cases():
 
 
 def run_case(args):
-    (arm, k, sensor), extra = args
+    (arm, k, sensor), extra, preset = args
     from afofc_drake.scenario import load_scenario
     from afofc_drake.simulation import simulate
     overrides = ARMS[arm] + COMMON + [task_of(arm, k)] + SENSORS[sensor] + list(extra)
     start = time.time()
     row = {"arm": arm, "home": k, "sensor": sensor, "task": "sines" if k % 2 == 0 else "waypoints"}
     try:
-        result = simulate(load_scenario(PRESET, overrides))
+        result = simulate(load_scenario(preset, overrides))
     except Exception as error:  # noqa: BLE001 (a failure is a row)
         return {**row, "status": "error", "message": str(error)[:300], "success": False}
     m = result.metrics
@@ -127,16 +128,17 @@ def main(argv=None):
     p.add_argument("--arms", default=",".join(ARMS))
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--out", required=True)
+    p.add_argument("--preset", default=PRESET, help="the base preset (arm-sines-output-feedback: the shipped cure)")
     p.add_argument("--issue33", action="store_true", help="start from issue 33's preset values (ISSUE33)")
     a = p.parse_args(argv)
     a.set = (ISSUE33 if a.issue33 else []) + a.set
     todo = [c for c in cases() if c[2] in a.sensors.split(",") and c[0] in a.arms.split(",")]
     with ProcessPoolExecutor(a.workers) as pool:
         rows = []
-        for row in pool.map(run_case, [(c, a.set) for c in todo]):
+        for row in pool.map(run_case, [(c, a.set, a.preset) for c in todo]):
             rows.append(row)
             print("row", json.dumps(row), flush=True)
-    result = {"candidate": a.candidate, "preset": PRESET, "set": a.set, "seed": SEED, "rows": rows,
+    result = {"candidate": a.candidate, "preset": a.preset, "set": a.set, "seed": SEED, "rows": rows,
               "summary": summary(rows)}
     with open(a.out, "w") as f:
         json.dump(result, f, indent=1)

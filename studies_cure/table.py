@@ -12,7 +12,8 @@ import json
 from pathlib import Path
 
 RESULTS = Path(__file__).resolve().parent.parent / "docs" / "results" / "cure"
-ORDER = ["baseline", "scale-w100", "tustin", "eps3", "w100-gamma1e6", "w100-gamma3e5", "w100-gamma3e5-eps3"]
+ORDER = ["baseline", "scale-w100", "tustin", "eps3", "w100-gamma1e6", "w100-gamma3e5", "w100-gamma3e5-eps3",
+         "shipped-arm-sines"]
 # issue 33's values, which a row made on the cured tree with --issue33 gives back first (measure.ISSUE33): not shown
 ISSUE33 = {"controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001"}
 SENSOR_NAMES = {"ideal": "ideal", "encoder": "encoder 2^17, one tick late", "payload": "1.5 kg payload at 4 s"}
