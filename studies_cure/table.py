@@ -31,7 +31,7 @@ def table() -> str:
              "p99 torque rate / limit, worst joint |"), "|---|---|---|---|---|---|---|"]
     for name in names:
         data = files[name]
-        overrides = "<br>".join(f"`{s}`" for s in data["set"] if s not in ISSUE33) or "(main's preset)"
+        overrides = "<br>".join(f"`{s}`" for s in data["set"] if s not in ISSUE33) or f"(`{data['preset']}` as it is)"
         for sensor, s in data["summary"].items():
             lines.append(f"| {name} | {overrides} | {SENSOR_NAMES.get(sensor, sensor)} | {s['success']} of {s['cases']} "
                          f"| {s['tracking']} of {s['cases']} | {_range(s['chatter_min'], s['chatter_max'], '{:.1%}')} "
