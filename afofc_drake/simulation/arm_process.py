@@ -28,6 +28,7 @@ from afofc_drake.simulation.lcm_common import tick_of
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.outcome import Outcome
+from afofc_drake.simulation.run import torque_samples
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
 
@@ -58,6 +59,12 @@ class ArmProcess:
         self.subscriber = loop.subsystem("command_subscriber")
         self.subscriber_context = self.subscriber.GetMyMutableContextFromRoot(self.context)
         self.logger_context = loop.logger.GetMyContextFromRoot(self.context)
+        # The torque the plant receives at every tick, whatever the log period (the smoothness metrics read it, as
+        # the in-process loop's "torque_log"): the logger's own input, evaluated where the logger records.
+        stack = loop.subsystem("logged_signals")
+        self.applied_port = stack.get_input_port(list(loop.logged_rows).index("tau_applied"))
+        self.stack_context = stack.GetMyContextFromRoot(self.context)
+        self.tau_tick = np.zeros((self.last_tick + 1, loop.num_joints))  # [N m] row k: tick k's applied torque
         self.driver = scenario.driver
         lcm.Subscribe(self.driver.command_channel, self._on_command)
         self.k = 0
@@ -158,6 +165,7 @@ class ArmProcess:
         self.record()
 
     def record(self) -> None:
+        self.tau_tick[self.k] = self.applied_port.Eval(self.stack_context)
         if self.k % self.log_every == 0:
             self.loop.logger.ForcedPublish(self.logger_context)
 
@@ -208,6 +216,9 @@ class ArmProcess:
 
     def result(self, pace: str) -> Outcome:
         arrays = collect_arrays(self.loop, self.context)
+        if arrays["t"].size:  # every tick recorded so far (the start guard records tick 0 only)
+            arrays["t_tick"] = np.arange(self.k + 1) * self.h
+            arrays["tau_tick"] = self.tau_tick[:self.k + 1].copy()
         metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
         t_end = self.k * self.h
         metrics.update({
@@ -223,9 +234,9 @@ class ArmProcess:
             plant = self.loop.subsystem("plant")
             metrics.update(limit_flags(arrays, self.scenario.steady_start, self.loop.effort_limits,
                                        plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
-            # The arm logs every tick: the torque it applied, as the in-process loop's tick logger reads it.
+            # The torque it applied at every tick, as the in-process loop's tick logger reads it (not the log's).
             smoothness = self.scenario.smoothness
-            smooth = smoothness_metrics(arrays["t"], arrays["tau_applied"], self.h, self.scenario.steady_start,
+            smooth = smoothness_metrics(*torque_samples(arrays, self.scenario), self.scenario.steady_start,
                                         smoothness.cutoff, smoothness.warn_share,
                                         smoothness.rate_limits(plant_effort_limits(self.scenario.plant)),
                                         smoothness.rate_share)

@@ -261,3 +261,23 @@ def test_the_controller_with_no_arm_stops_with_one_line_and_its_own_exit_code(tm
     errors = [line for line in error if line.startswith("afofc: error:")]  # beside the progress lines
     assert len(errors) == 1 and "no status on" in errors[0] and "memq://" in errors[0], error
     assert not out.exists()
+
+
+SMOOTHNESS = ("chatter_share", "max_torque_rate", "torque_tv_per_s", "torque_sample_period", "chatter_cutoff")
+
+
+def test_the_arm_reports_the_in_process_runs_smoothness_from_every_tick_whatever_its_log_period():
+    """The arm logs at 10 ms, but its smoothness figures (and its warnings) are those of the torque it applied at
+    every tick: equal to the in-process run's on a bit-equal lock-step run."""
+    name, sets = SCENARIOS["arm-output-feedback on the Panda"]
+    scenario = load_scenario(name, [*sets, "log_period=0.01"])
+    in_process = simulate(scenario)
+    arm, _ = run_lockstep_pair(scenario)
+    assert arm.ok, arm.message
+    np.testing.assert_array_equal(arm.arrays["tau_tick"], in_process.arrays["tau_tick"])
+    assert arm.arrays["t"].size < arm.arrays["t_tick"].size == round(scenario.duration / 0.001) + 1
+    ours, theirs = arm.metrics.to_dict(), in_process.metrics.to_dict()
+    for key in SMOOTHNESS:
+        assert ours[key] == theirs[key], key
+    chatter = [w for w in theirs["warnings"] if "chatters" in w]
+    assert [w for w in ours["warnings"] if "chatters" in w] == chatter
