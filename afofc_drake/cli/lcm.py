@@ -48,8 +48,9 @@ def _cmd_arm(args) -> int:
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
     from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, run_arm
-    from afofc_drake.simulation.lcm_common import open_lcm
+    from afofc_drake.simulation.lcm_common import check_url, open_lcm
 
+    check_url(args.lcm)  # a URL LCM cannot open is one line and exit 2, before anything is built
     scenario = load_scenario(args.scenario, args.set or [])
     require_discrete(scenario, "the arm")  # before any socket opens
     require_writable(args.out)
@@ -75,9 +76,10 @@ def _cmd_control(args) -> int:
     from afofc_drake.scenario import load_scenario
     from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES
     from afofc_drake.simulation.control_process import NoStatus, run_control
-    from afofc_drake.simulation.lcm_common import open_lcm
+    from afofc_drake.simulation.lcm_common import check_url, open_lcm
     from afofc_drake.simulation.status import RunStatus
 
+    check_url(args.lcm)  # a URL LCM cannot open is one line and exit 2, before anything is built
     scenario = load_scenario(args.scenario, args.set or [])
     require_discrete(scenario, "the controller process")  # before any socket opens
     require_writable(args.out)

@@ -281,3 +281,27 @@ def test_the_arm_reports_the_in_process_runs_smoothness_from_every_tick_whatever
         assert ours[key] == theirs[key], key
     chatter = [w for w in theirs["warnings"] if "chatters" in w]
     assert [w for w in ours["warnings"] if "chatters" in w] == chatter
+
+
+@pytest.mark.parametrize("command", ["arm", "control"])
+@pytest.mark.parametrize("url", ["udpm://999.1.1.1:7667?ttl=0", "udp://239.255.76.67:7667", "udpm://239.255.76.67:7667?tll=0"])
+def test_a_url_lcm_cannot_open_is_one_line_naming_lcm_and_exit_2_before_anything_starts(tmp_path, capfd, command, url):
+    """DrakeLcm would print LCM's own complaint and fall back to memq silently: the arm would wait for a controller
+    that can never hear it. A malformed group, an unknown scheme, an unknown option: refused, nothing written."""
+    from afofc_drake.cli import main
+
+    out = tmp_path / command
+    code = main([command, "paper-output-feedback", "--set", DISCRETE[0], "--set", DISCRETE[1], "--lcm", url,
+                 "--out", str(out)])
+    error = capfd.readouterr().err.strip().splitlines()
+    assert code == 2 and len(error) == 1 and error[0].startswith("afofc: error: --lcm"), error
+    assert url in error[0] and not out.exists()
+
+
+def test_the_url_check_asks_lcm_itself_and_keeps_its_reason_on_one_line():
+    """What the parser lets through, LCM's own lcm_create judges: its complaint is caught, not printed."""
+    from afofc_drake.simulation.lcm_common import _quietly, _vendor_lcm_opens, check_url
+
+    assert _quietly(lambda: _vendor_lcm_opens("udpm://999.1.1.1:7667")) == 'Bad multicast IP address "999.1.1.1"'
+    assert _quietly(lambda: _vendor_lcm_opens("memq://")) is None
+    check_url("memq://")  # accepted as it is
