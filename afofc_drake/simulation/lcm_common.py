@@ -11,9 +11,8 @@ import tempfile
 import urllib.parse
 from pathlib import Path
 
-import pydrake
-
 import numpy as np
+import pydrake
 from pydrake.lcm import DrakeLcm
 
 from afofc_drake.validation import InputError
