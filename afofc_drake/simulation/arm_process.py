@@ -24,7 +24,7 @@ from pydrake.lcm import DrakeLcm
 from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.lcm_common import tick_of
+from afofc_drake.simulation.lcm_common import Inbox, tick_of
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.outcome import Outcome
@@ -66,7 +66,8 @@ class ArmProcess:
         self.stack_context = stack.GetMyContextFromRoot(self.context)
         self.tau_tick = np.zeros((self.last_tick + 1, loop.num_joints))  # [N m] row k: tick k's applied torque
         self.driver = scenario.driver
-        lcm.Subscribe(self.driver.command_channel, self._on_command)
+        # Every command is judged as it comes (a queue of one would let a stream of bad ones push out a good one).
+        self.inbox = Inbox(lcm, self.driver.command_channel, self._on_command)
         self.k = 0
         self.accepted: tuple[int, bytes] | None = None  # (tick, message) the latest valid command, not yet fed
         self.applied_tick: int | None = None  # the tick of the command acting now
@@ -129,12 +130,12 @@ class ArmProcess:
                 return True
             remaining = end - time.perf_counter()
             if remaining <= 0:
-                self.lcm.HandleSubscriptions(0)
+                self.inbox.handle(0)
                 return self.has_own_command() or (any_tick and self.accepted is not None)
             if remaining >= 1e-3:
-                self.lcm.HandleSubscriptions(int(remaining * 1e3))
+                self.inbox.handle(int(remaining * 1e3))
             else:
-                self.lcm.HandleSubscriptions(0)
+                self.inbox.handle(0)
                 time.sleep(min(remaining, 2e-4))
 
     # The tick.
@@ -187,7 +188,7 @@ class ArmProcess:
                 return
             self.advance()
             self.publish_status()
-            self.lcm.HandleSubscriptions(0)  # commands still come, and are still never applied
+            self.inbox.handle(0)  # commands still come, and are still never applied
             self.accepted = None
             self.record()
             if realtime:

@@ -305,3 +305,48 @@ def test_the_url_check_asks_lcm_itself_and_keeps_its_reason_on_one_line():
     assert _quietly(lambda: _vendor_lcm_opens("udpm://999.1.1.1:7667")) == 'Bad multicast IP address "999.1.1.1"'
     assert _quietly(lambda: _vendor_lcm_opens("memq://")) is None
     check_url("memq://")  # accepted as it is
+
+
+FLOOD = """
+import sys, time
+import numpy as np
+from pydrake.lcm import DrakeLcm
+from afofc_drake.scenario import load_scenario
+scenario = load_scenario(sys.argv[1], sys.argv[2:])
+driver, lcm, n, k = scenario.driver, DrakeLcm(%r), 7, 0
+bad = [b"garbage", driver.command(0, np.zeros(n), np.zeros(n - 1)).encode(),
+       driver.command(0, np.zeros(n), np.full(n, np.nan)).encode()]
+print("flooding", flush=True)
+while True:
+    for data in bad:
+        lcm.Publish(driver.command_channel, data)
+    k += 1
+    if k %% 4 == 0:
+        time.sleep(1e-4)
+"""
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_a_flood_of_malformed_commands_leaves_a_lockstep_run_on_udpm_bit_equal_to_the_clean_one(tmp_path):
+    """Garbage, wrong sizes and NaN torques published without a pause on the command channel, beside the
+    controller's commands: each is judged as it comes and counted, and none pushes out a valid command (DrakeLcm's
+    subscription queues one message: the arm's watchdog faulted such a run at 11 ms)."""
+    name, sets = SCENARIOS["arm-output-feedback on the Panda"]
+    (tmp_path / "flood.py").write_text(FLOOD % URL)
+    flood = f"{sys.executable} {tmp_path}/flood.py {name} " + " ".join(f"'{s}'" for s in sets)
+    script = (f"{flood} > {tmp_path}/flood.txt 2>&1 & f=$!; "
+              f"while ! grep -q flooding {tmp_path}/flood.txt 2>/dev/null; do sleep 0.05; done; "
+              f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace lockstep')} > {tmp_path}/arm.txt 2>&1 & a=$!; "
+              f"{_cli('control', name, tmp_path / 'control', sets)} > {tmp_path}/control.txt 2>&1; c=$?; wait $a; "
+              "r=$?; kill $f; echo rc $r $c")
+    process = _in_namespace(script, _env())
+    out, _ = process.communicate(timeout=300)
+    assert "rc 0 0" in out, out + (tmp_path / "arm.txt").read_text()[-2000:]
+    metrics = json.loads((tmp_path / "arm" / "metrics.json").read_text())
+    rejected = metrics["timing"]["rejected_commands"]
+    assert rejected["undecodable"] > 100 and rejected["wrong_num_joints"] > 100 and rejected["not_finite"] > 100
+    assert metrics["timing"]["command_age_ticks"] == {"0": 501}
+    in_process = simulate(load_scenario(name, sets))
+    with np.load(tmp_path / "arm" / "log.npz") as arm, np.load(tmp_path / "control" / "log.npz") as control:
+        _assert_bit_equal(in_process.arrays, dict(arm), dict(control))
