@@ -7,6 +7,22 @@ import sys
 from afofc_drake.cli.options import SET_HELP, metrics_table, positive_float
 
 
+def _histogram_lines(name: str, data: dict | None) -> list[str]:
+    """A ``realtime.TimingHistogram``'s summary and its non-empty bins, from its JSON form."""
+    if not data or not data.get("count"):
+        return []
+    from afofc_drake.simulation.realtime import TimingHistogram
+
+    histogram = TimingHistogram(**{**data, "edges_us": [e if e is not None else float("inf")
+                                                        for e in data["edges_us"]]})
+    return [f"{name}: {histogram.summary()}", f"  histogram [us]: {histogram.bars()}"]
+
+
+def _realtime_lines(who: str, timing: dict) -> list[str]:
+    grants = timing.get("realtime") or {}
+    return [f"{who} realtime: {name}: {'yes' if g['granted'] else 'no'} ({g['detail']})" for name, g in grants.items()]
+
+
 def _timing_lines(result) -> list[str]:
     """The timing of `afofc arm` / `afofc control` (an ``Outcome``'s), as the terminal summary prints it."""
     timing = result.metrics.extra.get("timing", {})
@@ -18,15 +34,31 @@ def _timing_lines(result) -> list[str]:
         return [(f"controller compute per tick [us]: p50 {c['p50_us']:.0f}, p99 {c['p99_us']:.0f}, max "
                  f"{c['max_us']:.0f} ({c['count']} ticks; its CPU time: p50 {cpu['p50_us']:.0f}, p99 "
                  f"{cpu['p99_us']:.0f}); statuses missed {timing['statuses_missed']} "
-                 f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}")]
+                 f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}"),
+                *_histogram_lines("controller compute [us]", c)[1:],
+                *_histogram_lines("command lateness after its tick's time", timing.get("lateness")),
+                *_realtime_lines("control", timing)]
     if "command_age_ticks" in timing:  # the arm's
         rejected = timing["rejected_commands"]
         return [f"command age at the arm [ticks]: {timing['command_age_ticks']} (max {timing['command_age_max_ticks']})",
                 (f"missed commands {timing['missed_commands']} of {timing['ticks']} ticks "
-                f"({100 * timing['missed_share']:.2f} %), late {timing['late_commands']}, tick overruns "
-                f"{timing['tick_overruns']}; rejected {sum(rejected.values())} {rejected}; clamped "
-                f"{timing['clamped_commands']}; rate-limited ticks {timing['rate_limited_ticks']}")]
+                f"({100 * timing['missed_share']:.2f} %), late {timing['late_commands']}, lost (reused) "
+                f"{timing.get('lost_commands')}, longest lost run {timing.get('longest_lost_run')} ticks, tick "
+                f"overruns {timing['tick_overruns']}; rejected {sum(rejected.values())} {rejected}; clamped "
+                f"{timing['clamped_commands']}; rate-limited ticks {timing['rate_limited_ticks']}"),
+                *_histogram_lines("command round trip (its tick's start -> the command in)",
+                                  timing.get("command_latency")),
+                *_realtime_lines("arm", timing)]
     return []
+
+
+def _priority(text: str) -> int:
+    import argparse
+
+    value = int(text)
+    if not 1 <= value <= 99:
+        raise argparse.ArgumentTypeError(f"a SCHED_FIFO priority is 1..99, got {value}")
+    return value
 
 
 def _lcm_summary(result, folder, who: str) -> None:
@@ -62,7 +94,8 @@ def _cmd_arm(args) -> int:
         view = LiveView(scenario.plant, scenario.home)
         print(f"arm: watch it move at {view.url}", flush=True)
         watch = view.show
-    result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout, watch=watch)
+    result = run_arm(scenario, lcm, pace=args.pace, start_timeout=args.start_timeout, watch=watch,
+                     priority=args.priority if args.pace == "realtime" else None, cpu=args.cpu)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "arm")
     fault = result.metrics.extra.get("fault")
@@ -86,7 +119,8 @@ def _cmd_control(args) -> int:
     lcm = open_lcm(args.lcm)
     try:
         result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
-                             status_timeout=args.status_timeout, hold_off=args.hold_off)
+                             status_timeout=args.status_timeout, hold_off=args.hold_off, realtime=args.realtime,
+                             priority=args.priority, cpu=args.cpu)
     except NoStatus as err:  # nothing ran and nothing is written, as for afofc arm with no controller
         print(f"afofc: error: {err}", file=sys.stderr)
         return FAULT_EXIT_CODES["no_controller"]  # the same code: the other process never answered
@@ -113,6 +147,10 @@ def add_parsers(sub) -> None:
                    help="lockstep: a tick waits for its command (deterministic); realtime: the wall clock")
     p.add_argument("--start-timeout", type=positive_float, default=30.0,
                    help="wall time [s] to wait for the first command (default 30)")
+    p.add_argument("--priority", type=_priority, default=90,
+                   help="with --pace realtime: SCHED_FIFO at this priority (1..99, default 90: the hardware's clock "
+                        "above its controller's 80), memory locked, the garbage collector off for the loop")
+    p.add_argument("--cpu", type=int, default=None, help="with --pace realtime: run on this CPU only (default: any)")
     p.add_argument("--meshcat", action="store_true", help="show the arm live in Meshcat (localhost), beside a ghost "
                                                            "at q_desired, 25 frames a second of the arm's time")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
@@ -130,5 +168,12 @@ def add_parsers(sub) -> None:
     p.add_argument("--hold-off", type=float, default=0.0,
                    help="answer no status for this long [s] after the first (a real iiwa driver aborts on a command "
                         "within 0.25 s of its first status: give 0.3 there; default 0)")
+    p.add_argument("--realtime", action="store_true",
+                   help="hold the tick on a shared machine: the compiled law only, SCHED_FIFO (--priority), memory "
+                        "locked, --cpu, the garbage collector off for the loop; what the system granted is printed and "
+                        "in metrics.json")
+    p.add_argument("--priority", type=_priority, default=80, help="with --realtime: the SCHED_FIFO priority (1..99, "
+                                                                  "default 80)")
+    p.add_argument("--cpu", type=int, default=None, help="with --realtime: run on this CPU only (default: any)")
     p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
     p.set_defaults(func=_cmd_control)

@@ -14,6 +14,7 @@ code (``FAULT_EXIT_CODES``).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import sys
 import time
@@ -28,6 +29,7 @@ from afofc_drake.simulation.lcm_common import Inbox, tick_of
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.outcome import Outcome
+from afofc_drake.simulation.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.simulation.run import torque_samples
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
@@ -75,7 +77,18 @@ class ArmProcess:
         self.late = 0  # valid commands that came after their own tick had passed
         self.clamped = 0  # commands with a torque beyond the effort limit (clamped)
         self.missed = 0  # ticks whose own command had not come when the tick was applied
-        self.ages: list[int] = []  # [ticks] the applied command's age at each tick
+        # Per tick (row = tick), preallocated: what a driver block will read (issue 44.2: the driver chain's lost-
+        # command policy and expiry). ``fresh[k]``: a valid command newer than the one acting came for tick k (fed at
+        # k); ``age_ticks[k]``: the acting command's age [ticks] at k (0: its own). ``command_fresh`` and
+        # ``command_age`` [s] are tick k's, for a block input.
+        self.fresh = np.zeros(self.last_tick + 1, dtype=bool)
+        self.age_ticks = np.zeros(self.last_tick + 1, dtype=np.int64)
+        self.command_fresh, self.command_age = False, 0.0
+        self.applied_ticks = 0  # how many ticks apply() has run (the rows of fresh and age_ticks filled)
+        # [s] realtime: when each tick's own command came, after its tick's start (the round trip status -> command)
+        self.latency = np.full(self.last_tick + 1, np.nan)
+        self.begin: float | None = None  # realtime: the wall time [s] of tick 0
+        self.realtime = None  # realtime.RealtimeSetup: what the loop asked of the system and got
         self.overruns = 0  # realtime: ticks whose work ended after the next tick's time
         self.fault: str | None = None
         self.fault_tick: int | None = None  # the tick at which the fault latched
@@ -106,6 +119,8 @@ class ArmProcess:
             return
         if tick < self.k:
             self.late += 1
+        elif self.begin is not None:
+            self.latency[tick] = time.perf_counter() - (self.begin + tick * self.h)
         limit = self.loop.effort_limits
         clamped = np.clip(tau, -limit, limit)
         if np.any(clamped != tau):
@@ -144,7 +159,8 @@ class ArmProcess:
 
     def apply(self) -> None:
         """Feed the latest valid command to the diagram, check its age, log the tick."""
-        self.loop.set_arrived(self.context, self.accepted is not None)  # the driver's lost-command policy
+        self.command_fresh = self.accepted is not None
+        self.loop.set_arrived(self.context, self.command_fresh)  # the driver's lost-command policy
         if self.accepted is not None:
             tick, data = self.accepted
             self.internal.Publish(self.driver.command_channel, data)
@@ -154,7 +170,9 @@ class ArmProcess:
             self.subscriber.ExecuteForcedEvents(self.subscriber_context, publish=False)
             self.applied_tick, self.accepted = tick, None
         age = self.k - self.applied_tick
-        self.ages.append(age)
+        self.command_age = age * self.h
+        self.fresh[self.k], self.age_ticks[self.k] = self.command_fresh, age
+        self.applied_ticks += 1
         if age > 0:
             self.missed += 1
         if self.fault is None and age * self.h > self.driver.watchdog_age * (1 + 1e-9):
@@ -202,14 +220,20 @@ class ArmProcess:
 
     # The result.
     def timing(self) -> dict:
-        ages = np.asarray(self.ages, dtype=int)
+        ages = self.age_ticks[:self.applied_ticks]
         ticks = int(ages.size)
+        fresh = self.fresh[:self.applied_ticks]
         return {
             "ticks": ticks,
             "command_age_ticks": {str(a): int(c) for a, c in zip(*np.unique(ages, return_counts=True))},
             "command_age_max_ticks": int(ages.max()) if ticks else None,
             "missed_commands": self.missed, "missed_share": self.missed / ticks if ticks else 0.0,
             "late_commands": self.late, "rejected_commands": dict(self.rejected),
+            # As libfranka counts them: a tick with no fresh command reuses the last (lost); it stops after 20 lost
+            # in a row (communication_constraints_violation).
+            "lost_commands": int(ticks - fresh.sum()), "longest_lost_run": _longest_run(~fresh),
+            "command_latency": TimingHistogram.of(self.latency[~np.isnan(self.latency)]).to_dict(),
+            "realtime": None if self.realtime is None else self.realtime.to_dict(),
             "clamped_commands": self.clamped,
             "rate_limited_ticks": self.loop.driver_counts(self.context).rate_limited_ticks,
             "tick_overruns": self.overruns,
@@ -246,6 +270,14 @@ class ArmProcess:
         return Outcome.from_dict(metrics, self.scenario, arrays)
 
 
+def _longest_run(flags: np.ndarray) -> int:
+    """The longest run of True in ``flags``."""
+    if not flags.any():
+        return 0
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], flags.astype(np.int8), [0]])))
+    return int((edges[1::2] - edges[::2]).max())
+
+
 def _sleep_until(wall: float) -> None:
     remaining = wall - time.perf_counter()
     if remaining > 0:
@@ -253,12 +285,31 @@ def _sleep_until(wall: float) -> None:
 
 
 def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: float = 30.0,
-            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04) -> Outcome:
+            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04,
+            priority: int | None = None, cpu: int | None = None) -> Outcome:
     """Run the arm to ``scenario.duration`` (or a fault). ``lockstep``: each tick waits for its own command (up to
     ``lockstep_wait`` [s] of wall time, after which it goes on with the latest, and the watchdog counts); ``realtime``:
     tick k starts at wall time k h, and its command must come within the tick. ``watch(q, q_desired)`` (a live view)
-    is called every ``watch_period`` [s] of the arm's time."""
+    is called every ``watch_period`` [s] of the arm's time. ``priority`` (realtime only): SCHED_FIFO at it, locked
+    memory and ``cpu`` for the run (``realtime.request_realtime``; what was granted is logged and in the result),
+    and the garbage collector off for the loop."""
     arm = ArmProcess(scenario, lcm, log)
+    realtime = pace == "realtime"
+    if realtime and priority is not None:
+        arm.realtime = request_realtime(priority, cpu)
+    try:
+        with no_garbage_collection(arm.realtime) if arm.realtime is not None else contextlib.nullcontext():
+            if arm.realtime is not None:
+                for line in arm.realtime.lines():
+                    arm.log(f"arm: realtime: {line}")
+            return _run_arm(arm, scenario, pace, start_timeout, lockstep_wait, watch, watch_period)
+    finally:
+        if arm.realtime is not None:
+            release_realtime()
+
+
+def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: float, lockstep_wait: float, watch,
+             watch_period: float) -> Outcome:
     realtime = pace == "realtime"
     arm.log(f"arm: {scenario.driver.status_channel} -> / <- {scenario.driver.command_channel}, "
             f"{arm.loop.num_joints} joints, {pace}; waiting for the first command ...")
@@ -276,6 +327,8 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
             return arm.result(pace)
     watch_every = max(1, round(watch_period / arm.h))
     begin = time.perf_counter()
+    if realtime:
+        arm.begin = begin
     try:
         while True:
             if realtime:
@@ -298,4 +351,6 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
             arm.brake(realtime)
     finally:
         arm.wall = time.perf_counter() - begin
+    if arm.realtime is not None:
+        release_realtime()  # the result and the folder's writing need neither
     return arm.result(pace)

@@ -10,18 +10,23 @@ prints one line and still saves the folder).
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, LeafSystem
 
 from afofc_drake.loop.controller import ControllerLoop, make_controller_diagram
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.lcm_common import percentiles_us, tick_of
+from afofc_drake.simulation.lcm_common import Inbox, tick_of
+from afofc_drake.simulation.lcm_wire import BadMessage, CommandWriter, StatusReader
 from afofc_drake.simulation.metrics import compute_metrics
 from afofc_drake.simulation.outcome import Outcome
+from afofc_drake.simulation.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.simulation.status import RunStatus
+from afofc_drake.validation import InputError
 
 
 class NoStatus(RuntimeError):
@@ -45,16 +50,24 @@ class ControllerProcess:
         self.context = self.simulator.get_mutable_context()
         self.loop.set_initial_values(self.context)
         n = self.loop.num_joints
-        self.loop.q_input.FixValue(self.context, scenario.home)
-        if self.loop.v_input is not None:
-            self.loop.v_input.FixValue(self.context, np.zeros(n))
+        # Fixed once: each status writes into these values in place (a new FixValue would allocate, and free the
+        # old one under whoever holds it); GetMutableData tells the diagram that they changed.
+        self.q_fixed = self.loop.q_input.FixValue(self.context, scenario.home)
+        self.v_fixed = None if self.loop.v_input is None else self.loop.v_input.FixValue(self.context, np.zeros(n))
         self.simulator.Initialize()
         self.logger_context = self.loop.logger.GetMyContextFromRoot(self.context)
-        lcm.Subscribe(self.driver.status_channel, self._on_status)
+        self.reader = StatusReader(self.driver, n)  # the status' q, q' read into preallocated vectors
+        self.writer = CommandWriter(self.driver, n)  # the command written into a preallocated message
+        # The newest status at each handling (a controller a tick behind answers the newest, not the one before).
+        self.inbox = Inbox(lcm, self.driver.status_channel, self._on_status, latest_only=True)
         self.tick: int | None = None  # the tick of the last status answered
         self.last_status_wall: float | None = None
-        self.compute: list[float] = []  # [s] status received -> command published, per status answered
-        self.compute_cpu: list[float] = []  # [s] the CPU time of the same (without the waits a loaded machine adds)
+        # Per tick answered, preallocated (row = tick): [s] status received -> command published, its CPU time
+        # (without the waits a loaded machine adds), and the wall times [s] of the two (for the lateness).
+        size = self.last_tick + 1
+        self.compute, self.compute_cpu = np.full(size, np.nan), np.full(size, np.nan)
+        self.received, self.published = np.full(size, np.nan), np.full(size, np.nan)
+        self.realtime = None  # realtime.RealtimeSetup: what the loop asked of the system and got
         self.skipped = 0  # ticks whose status never came (the gaps between answered statuses' ticks)
         self.ignored = {"undecodable": 0, "wrong_num_joints": 0, "stale": 0}
         self.error: Exception | None = None
@@ -72,22 +85,17 @@ class ControllerProcess:
     def _on_status(self, data: bytes) -> None:
         start, start_cpu = time.perf_counter(), time.thread_time()
         try:
-            message = self.driver.STATUS_TYPE.decode(data)
-        except Exception:  # noqa: BLE001 (a bad message is counted, never raised)
-            self.ignored["undecodable"] += 1
-            return
-        q, v, num_joints = self.driver.status_fields(message)
-        n = self.loop.num_joints
-        if num_joints != n or q.size != n:
-            self.ignored["wrong_num_joints"] += 1
+            utime = self.reader.read(data)  # into self.reader.q, .v
+        except BadMessage as bad:
+            self.ignored[bad.reason] += 1
             return
         if self.first_status_wall is None:
             self.first_status_wall = start
         if start - self.first_status_wall < self.hold_off:
             return
         if self.utime0 is None:
-            self.utime0 = message.utime
-        tick = tick_of(message.utime - self.utime0, self.h)
+            self.utime0 = utime
+        tick = tick_of(utime - self.utime0, self.h)
         if self.tick is not None and tick < self.tick:
             self.ignored["stale"] += 1
             return
@@ -97,30 +105,47 @@ class ControllerProcess:
                 if self.tick is not None:
                     self.skipped += tick - self.tick - 1
                 self.simulator.AdvanceTo(tick * self.h)  # the updates of the ticks before, with the q they read
-            self.loop.q_input.FixValue(self.context, q)
-            if self.loop.v_input is not None:
-                self.loop.v_input.FixValue(self.context, v)
-            tau = self.loop.tau.Eval(self.context)
-            command = self.driver.command(message.utime, q, tau)
-            self.lcm.Publish(self.driver.command_channel, command.encode())
+            self.q_fixed.GetMutableData().get_mutable_value().SetFromVector(self.reader.q)
+            if self.v_fixed is not None:
+                self.v_fixed.GetMutableData().get_mutable_value().SetFromVector(self.reader.v)
+            self.writer.write(utime, self.reader.q, self.loop.tau.Eval(self.context))
+            self.inbox.publish(self.driver.command_channel, self.writer.buffer)
         except Exception as err:  # noqa: BLE001 (an LCM handler cannot raise through C++: kept, raised after)
             self.error = err
             return
         self.last_status_wall = time.perf_counter()
         if new:
-            self.compute.append(self.last_status_wall - start)
-            self.compute_cpu.append(time.thread_time() - start_cpu)
+            if tick <= self.last_tick:
+                self.compute[tick] = self.last_status_wall - start
+                self.compute_cpu[tick] = time.thread_time() - start_cpu
+                self.received[tick], self.published[tick] = start, self.last_status_wall
             self.tick = tick
             if tick % self.log_every == 0:
                 self.loop.logger.ForcedPublish(self.logger_context)
 
+    def lateness(self) -> np.ndarray:
+        """[s] per tick answered: how long after its tick's time the command went out. A tick's time is the first
+        status' wall time plus k h, shifted so that the earliest status of the run came at its tick's time (the
+        two processes' clocks are the one host's; the arm's start is not known here)."""
+        answered = ~np.isnan(self.received)
+        ticks = np.flatnonzero(answered)
+        if not ticks.size:
+            return np.zeros(0)
+        anchor = np.min(self.received[answered] - ticks * self.h)
+        return self.published[answered] - (anchor + ticks * self.h)
+
     def timing(self) -> dict:
-        answered = len(self.compute)
-        return {"compute": percentiles_us(self.compute), "compute_cpu": percentiles_us(self.compute_cpu),
+        compute = self.compute[~np.isnan(self.compute)]
+        answered = int(compute.size)
+        histogram = TimingHistogram.of(compute)
+        return {"compute": histogram.to_dict(),
+                "compute_cpu": TimingHistogram.of(self.compute_cpu[~np.isnan(self.compute_cpu)]).to_dict(),
+                "lateness": TimingHistogram.of(self.lateness()).to_dict(),
                 "statuses_answered": answered,
                 "statuses_missed": self.skipped,
                 "missed_share": self.skipped / (answered + self.skipped) if answered else 0.0,
-                "ignored_statuses": dict(self.ignored)}
+                "ignored_statuses": dict(self.ignored),
+                "realtime": None if self.realtime is None else self.realtime.to_dict()}
 
     def result(self, status: str, message: str, wall: float) -> Outcome:
         n = self.loop.num_joints
@@ -156,7 +181,7 @@ class ControllerProcess:
         return Outcome.from_dict(metrics, self.scenario, arrays)
 
     def handle(self, timeout_s: float) -> None:
-        self.lcm.HandleSubscriptions(max(0, int(timeout_s * 1000)))
+        self.inbox.handle(max(0, int(timeout_s * 1000)))
         if self.error is not None:
             raise self.error
 
@@ -165,13 +190,51 @@ class ControllerProcess:
         return self.tick is not None and self.tick >= self.last_tick
 
 
+def require_compiled(loop: ControllerLoop) -> None:
+    """InputError unless the controller's tick runs no Python block but the compiled law (``ControllerLaw``, whose
+    arithmetic is one compiled call) and the logger's ``ParameterMonitor`` (evaluated at the log ticks only)."""
+    allowed = ("ControllerLaw", "ParameterMonitor")
+
+    def python_leaves(system):
+        for sub in system.GetSystems():
+            if isinstance(sub, Diagram):
+                yield from python_leaves(sub)
+            elif isinstance(sub, LeafSystem) and not type(sub).__module__.startswith("pydrake") \
+                    and type(sub).__name__ not in allowed:
+                yield f"{sub.get_name()} ({type(sub).__name__})"
+
+    found = list(python_leaves(loop.diagram))
+    if found:
+        raise InputError(f"control --realtime runs the compiled law only: this controller ticks Python blocks "
+                         f"({', '.join(found)}); use the fuzzy controller, or run without --realtime")
+
+
 def run_control(scenario: Scenario, lcm, url: str = "", first_status_timeout: float = 10.0,
-                status_timeout: float = 0.5, hold_off: float = 0.0, log=None) -> Outcome:
+                status_timeout: float = 0.5, hold_off: float = 0.0, log=None, realtime: bool = False,
+                priority: int = 80, cpu: int | None = None) -> Outcome:
     """Answer statuses until the scenario's end. No first status within ``first_status_timeout`` [s]: ``NoStatus``
     (what to check); the status stopping for ``status_timeout`` [s]: a result with status "stopped". Ctrl-C: a
     result with status "interrupted". ``hold_off`` [s]: answer no status for this long after the first (the iiwa
-    driver aborts on a command within 0.25 s of its first status)."""
+    driver aborts on a command within 0.25 s of its first status). ``realtime``: the compiled law only
+    (``require_compiled``), SCHED_FIFO at ``priority``, locked memory and ``cpu`` (``realtime.request_realtime``;
+    what was granted is logged and in the result's timing), and the garbage collector off for the loop."""
     control = ControllerProcess(scenario, lcm, log, hold_off)
+    if realtime:
+        require_compiled(control.loop)
+        control.realtime = request_realtime(priority, cpu)
+    try:
+        with no_garbage_collection(control.realtime) if realtime else contextlib.nullcontext():
+            if realtime:
+                for line in control.realtime.lines():
+                    control.log(f"control: realtime: {line}")
+            return _answer(control, scenario, url, first_status_timeout, status_timeout)
+    finally:
+        if realtime:
+            release_realtime()
+
+
+def _answer(control: ControllerProcess, scenario: Scenario, url: str, first_status_timeout: float,
+            status_timeout: float) -> Outcome:
     channel = scenario.driver.status_channel
     control.log(f"control: warmed; waiting for {channel} on {url or 'the bus'} ...")
     start = time.perf_counter()
@@ -195,4 +258,7 @@ def run_control(scenario: Scenario, lcm, url: str = "", first_status_timeout: fl
                 break
     except KeyboardInterrupt:
         status, message = RunStatus.INTERRUPTED, f"interrupted (Ctrl-C) at t = {(control.tick or 0) * control.h:.4g} s"
-    return control.result(status, message, time.perf_counter() - begin)
+    wall = time.perf_counter() - begin
+    if control.realtime is not None:
+        release_realtime()  # the result and the folder's writing need neither
+    return control.result(status, message, wall)

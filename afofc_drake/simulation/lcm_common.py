@@ -118,21 +118,26 @@ def vendor_lcm() -> ctypes.CDLL:
     lib.drake_vendor_lcm_subscribe.argtypes = [ctypes.c_void_p, ctypes.c_char_p, _HANDLER, ctypes.c_void_p]
     lib.drake_vendor_lcm_subscription_set_queue_capacity.argtypes = [ctypes.c_void_p, ctypes.c_int]
     lib.drake_vendor_lcm_handle_timeout.argtypes = [ctypes.c_void_p, ctypes.c_int]
+    lib.drake_vendor_lcm_publish.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint]
     return lib
 
 
 class Inbox:
-    """Every message of one channel, handed to ``handler(data: bytes)`` in order as ``handle`` runs.
+    """The messages of one channel, handed to ``handler(data: bytes)`` as ``handle`` runs: every one in order, or
+    (``latest_only``) the newest of those that came since the last ``handle``; and ``publish`` on the same bus.
 
     DrakeLcm's subscription queues one message: on udpm, one that comes while another waits is dropped (a burst of
     200 on loopback delivered 1), so a stream of malformed commands would push out the valid one before the handler
-    could judge it. On udpm the inbox is its own LCM instance (the same C library) with a queue of ``capacity``
-    messages; on memq (one process, the test form) it subscribes on ``lcm`` itself, which delivers every message."""
+    could judge it, and a controller a tick behind would answer the older status. On udpm the inbox is its own LCM
+    instance (the same C library, Drake's wheel's) with a queue of ``capacity`` messages, and it publishes a
+    preallocated buffer as it is; on memq (one process, the test form) it subscribes on ``lcm`` itself, which
+    delivers every message at once (``latest_only`` does not apply: each is handled as it comes)."""
 
-    def __init__(self, lcm: DrakeLcm, channel: str, handler, capacity: int = 100_000):
-        self.lcm, self.handler = lcm, handler
+    def __init__(self, lcm: DrakeLcm, channel: str, handler, capacity: int = 100_000, latest_only: bool = False):
+        self.lcm, self.handler, self.latest_only = lcm, handler, latest_only
         url = lcm.get_lcm_url()
         self.native = None
+        self.latest: bytes | None = None
         if url.startswith("memq://"):
             lcm.Subscribe(channel, handler)
             return
@@ -143,21 +148,35 @@ class Inbox:
 
         def receive(buffer, _channel, _user):
             message = buffer.contents
-            handler(ctypes.string_at(message.data, message.data_size))
+            data = ctypes.string_at(message.data, message.data_size)
+            if latest_only:
+                self.latest = data
+            else:
+                handler(data)
 
         self._receive = _HANDLER(receive)  # kept: the C library holds only its address
         subscription = self.lib.drake_vendor_lcm_subscribe(self.native, channel.encode(), self._receive, None)
         self.lib.drake_vendor_lcm_subscription_set_queue_capacity(subscription, capacity)
 
     def handle(self, timeout_ms: int, most: int = 10_000) -> int:
-        """Wait up to ``timeout_ms`` [ms] for a message, then hand over those queued (``most`` at a time: a flood
-        cannot hold the caller for ever); how many."""
+        """Wait up to ``timeout_ms`` [ms] for a message, then take those queued (``most`` at a time: a flood
+        cannot hold the caller for ever); how many came."""
         if self.native is None:
             return self.lcm.HandleSubscriptions(timeout_ms)
         count = 0
         while count < most and self.lib.drake_vendor_lcm_handle_timeout(self.native, 0 if count else timeout_ms) > 0:
             count += 1
+        if self.latest is not None:
+            data, self.latest = self.latest, None
+            self.handler(data)
         return count
+
+    def publish(self, channel: str, buffer) -> None:
+        """``buffer`` (bytes, or a ctypes array sent in place) on ``channel``."""
+        if self.native is None:
+            self.lcm.Publish(channel, bytes(buffer))
+        else:
+            self.lib.drake_vendor_lcm_publish(self.native, channel.encode(), buffer, len(buffer))
 
 
 def open_lcm(url: str) -> DrakeLcm:
