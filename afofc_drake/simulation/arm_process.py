@@ -138,20 +138,15 @@ class ArmProcess:
 
     def wait_for_command(self, seconds: float, any_tick: bool = False) -> bool:
         """Handle messages until this tick's command (``any_tick``: any valid one) has come, or ``seconds``. It
-        blocks in LCM's wait (woken by a message) rather than polling: the controller may need the core."""
+        blocks in the inbox's wait (woken by a message) rather than polling: the controller may need the core."""
         end = time.perf_counter() + seconds
         while True:
             if self.has_own_command() or (any_tick and self.accepted is not None):
                 return True
             remaining = end - time.perf_counter()
+            self.inbox.handle(max(0.0, remaining))
             if remaining <= 0:
-                self.inbox.handle(0)
                 return self.has_own_command() or (any_tick and self.accepted is not None)
-            if remaining >= 1e-3:
-                self.inbox.handle(int(remaining * 1e3))
-            else:
-                self.inbox.handle(0)
-                time.sleep(min(remaining, 2e-4))
 
     # The tick.
     def publish_status(self) -> None:

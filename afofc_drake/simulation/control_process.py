@@ -181,7 +181,7 @@ class ControllerProcess:
         return Outcome.from_dict(metrics, self.scenario, arrays)
 
     def handle(self, timeout_s: float) -> None:
-        self.inbox.handle(max(0, int(timeout_s * 1000)))
+        self.inbox.handle(timeout_s)
         if self.error is not None:
             raise self.error
 

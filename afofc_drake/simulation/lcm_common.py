@@ -6,8 +6,10 @@ from __future__ import annotations
 import ctypes
 import ipaddress
 import os
+import select
 import sys
 import tempfile
+import time
 import urllib.parse
 from pathlib import Path
 
@@ -118,6 +120,7 @@ def vendor_lcm() -> ctypes.CDLL:
     lib.drake_vendor_lcm_subscribe.argtypes = [ctypes.c_void_p, ctypes.c_char_p, _HANDLER, ctypes.c_void_p]
     lib.drake_vendor_lcm_subscription_set_queue_capacity.argtypes = [ctypes.c_void_p, ctypes.c_int]
     lib.drake_vendor_lcm_handle_timeout.argtypes = [ctypes.c_void_p, ctypes.c_int]
+    lib.drake_vendor_lcm_get_fileno.argtypes = [ctypes.c_void_p]
     lib.drake_vendor_lcm_publish.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_void_p, ctypes.c_uint]
     return lib
 
@@ -157,14 +160,20 @@ class Inbox:
         self._receive = _HANDLER(receive)  # kept: the C library holds only its address
         subscription = self.lib.drake_vendor_lcm_subscribe(self.native, channel.encode(), self._receive, None)
         self.lib.drake_vendor_lcm_subscription_set_queue_capacity(subscription, capacity)
+        self.fileno = [self.lib.drake_vendor_lcm_get_fileno(self.native)]  # readable when a message is queued
 
-    def handle(self, timeout_ms: int, most: int = 10_000) -> int:
-        """Wait up to ``timeout_ms`` [ms] for a message, then take those queued (``most`` at a time: a flood
-        cannot hold the caller for ever); how many came."""
+    def handle(self, timeout_s: float, most: int = 10_000) -> int:
+        """Wait up to ``timeout_s`` [s] for a message (woken by it: on udpm to the microsecond, on memq to the
+        millisecond), then take those queued (``most`` at a time: a flood cannot hold the caller for ever); how many
+        came."""
         if self.native is None:
-            return self.lcm.HandleSubscriptions(timeout_ms)
+            count = self.lcm.HandleSubscriptions(max(0, int(timeout_s * 1e3)))
+            if not count and 0 < timeout_s < 1e-3:
+                time.sleep(min(timeout_s, 2e-4))  # no sub-millisecond wait on memq: no spinning either
+            return count
+        ready, _, _ = select.select(self.fileno, (), (), max(0.0, timeout_s))
         count = 0
-        while count < most and self.lib.drake_vendor_lcm_handle_timeout(self.native, 0 if count else timeout_ms) > 0:
+        while ready and count < most and self.lib.drake_vendor_lcm_handle_timeout(self.native, 0) > 0:
             count += 1
         if self.latest is not None:
             data, self.latest = self.latest, None

@@ -47,12 +47,16 @@ class RealtimeSetup:
 
 
 def request_realtime(priority: int, cpu: int | None) -> RealtimeSetup:
-    """Ask for SCHED_FIFO at ``priority`` (1..99), mlockall, and ``cpu`` (None: no affinity asked); never raises: a
-    refusal is a ``Grant`` with its reason."""
+    """Ask for SCHED_FIFO at ``priority`` (1..99), mlockall, and ``cpu`` (None: no affinity asked), for every thread
+    of the process (LCM's receive thread, started with the subscription, hands the messages over: left a
+    time-shared thread it waits for a loaded machine's CPU); never raises: a refusal is a ``Grant`` with its
+    reason."""
     grants = []
+    threads = _threads()
     try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        grants.append(Grant("sched_fifo", True, f"priority {priority}"))
+        for tid in threads:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+        grants.append(Grant("sched_fifo", True, f"priority {priority}, {len(threads)} threads"))
     except (OSError, AttributeError) as err:
         grants.append(Grant("sched_fifo", False, f"{type(err).__name__}: {err} (needs root or CAP_SYS_NICE, or an "
                                                  "RLIMIT_RTPRIO of at least the priority)"))
@@ -68,17 +72,27 @@ def request_realtime(priority: int, cpu: int | None) -> RealtimeSetup:
     else:
         allowed = sorted(os.sched_getaffinity(0))
         try:
-            os.sched_setaffinity(0, {cpu})
+            for tid in threads:
+                os.sched_setaffinity(tid, {cpu})
             grants.append(Grant("affinity", True, f"CPU {cpu} of {allowed}"))
         except OSError as err:
             grants.append(Grant("affinity", False, f"CPU {cpu} of {allowed}: {err}"))
     return RealtimeSetup(grants)
 
 
+def _threads() -> list[int]:
+    """The ids of this process' threads (Linux: /proc/self/task; elsewhere this thread only)."""
+    try:
+        return sorted(int(tid) for tid in os.listdir("/proc/self/task"))
+    except OSError:
+        return [0]
+
+
 def release_realtime() -> None:
     """Back to SCHED_OTHER and unlocked memory (the folder's writing after the loop needs neither)."""
-    with contextlib.suppress(OSError, AttributeError):
-        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    for tid in _threads():
+        with contextlib.suppress(OSError, AttributeError):
+            os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
     libc = ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
     libc.munlockall()
 

@@ -1,0 +1,117 @@
+"""`afofc control --realtime` against the arm on a real clock (docs: On an arm, "Realtime"): the Panda, the generic
+preset, two processes on udpm inside a private network namespace, in lock-step and realtime.
+
+Run: .venv/bin/python benchmarks/bench_lcm_realtime.py [--duration S] [--baseline TREE] [--name NAME]
+
+Rows, interleaved in one run (the machine is shared: each row has its load average):
+- lockstep: the reference tracking (and the controller's compute without the wall clock's pressure);
+- realtime: the arm `--pace realtime --cpu 0` (SCHED_FIFO 90), the controller `--realtime --cpu 1` (SCHED_FIFO 80,
+  memory locked, the garbage collector off for the loop);
+- with ``--baseline TREE`` (e.g. /work/main): the same realtime run of that tree's code, without the realtime setup
+  (its CLI has none), for the ratio within the run.
+The driver: ``!Panda {torque_rate_limit: 1.0e+12}`` (the rate limit out of the way: through it the generic preset does
+not track even in lock-step, the driver issue's other part). Writes docs/results/lcm/NAME.json and NAME.md (the page
+includes the table).
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "results" / "lcm"
+URL = "udpm://239.255.76.67:7667?ttl=0"
+NAMESPACE = "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec \"$@\""
+PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
+DRIVER = "driver=!Panda {torque_rate_limit: 1.0e+12}"
+
+
+def pair(tree: Path, sets: list[str], folder: Path, arm_extra: str, control_extra: str) -> dict:
+    args = " ".join(f"--set '{s}'" for s in sets)
+    cli = f"{sys.executable} -m afofc_drake.cli"
+    name = "arm-output-feedback"
+    script = (f"cd {tree} && {cli} arm {name} --lcm '{URL}' --out {folder}/arm {arm_extra} {args} > {folder}/arm.txt "
+              f"2>&1 & cd {tree} && {cli} control {name} --lcm '{URL}' --out {folder}/control {control_extra} {args} "
+              f"> {folder}/control.txt 2>&1; c=$?; wait $!; echo rc $? $c")
+    load_start, start = os.getloadavg(), time.perf_counter()
+    done = subprocess.run(["unshare", "-n", "bash", "-c", NAMESPACE, "bash", "bash", "-c", script], check=False,
+                          capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(tree)})
+    wall, load_end = time.perf_counter() - start, os.getloadavg()
+    if not (folder / "arm" / "metrics.json").exists() or not (folder / "control" / "metrics.json").exists():
+        raise RuntimeError(done.stdout + done.stderr + (folder / "arm.txt").read_text()[-3000:]
+                           + (folder / "control.txt").read_text()[-3000:])
+    arm = json.loads((folder / "arm" / "metrics.json").read_text())
+    control = json.loads((folder / "control" / "metrics.json").read_text())
+    return {"steady_rms_error_worst": max(arm["steady_rms_error"]) if arm["fault"] is None else None,
+            "fault": arm["fault"], "message": arm["message"], "arm_timing": arm["timing"],
+            "controller_timing": control["timing"], "wall_s": wall, "load_start": load_start, "load_end": load_end,
+            "exit_codes": done.stdout.split("rc ")[-1].split()[:2] if "rc " in done.stdout else None,
+            "control_lines": [line for line in (folder / "control.txt").read_text().splitlines()
+                              if "realtime:" in line]}
+
+
+def markdown(result: dict) -> str:
+    lines = [f"`{result['command']}`", "",
+             ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 / "
+              "max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
+              "longest lost run [ticks] | arm tick overruns | load average (1 min) |"),
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    reference = result["rows"]["lockstep"]["steady_rms_error_worst"]
+    for label, row in result["rows"].items():
+        a, t = row["arm_timing"], row["controller_timing"]
+        c, cpu, late = t["compute"], t["compute_cpu"], t.get("lateness")
+        tracking = f"{row['steady_rms_error_worst']:.4g}" if row["fault"] is None else f"fault: {row['message']}"
+        ratio = f"{row['steady_rms_error_worst'] / reference:.3g}" if row["fault"] is None and reference else "-"
+        # Lateness needs a clock: in lock-step the arm waits for each command.
+        late_text = f"{late['p50_us']:.0f} / {late['p99_us']:.0f} / {late['max_us']:.0f}" \
+            if late and late["count"] and label != "lockstep" else "-"
+        lines.append(f"| {label} | {tracking} | {ratio} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / {c['max_us']:.0f} | "
+                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {late_text} | {a['missed_commands']} of "
+                     f"{a['ticks']} ({100 * a['missed_share']:.2f} %) | {a.get('longest_lost_run', '-')} | "
+                     f"{a['tick_overruns']} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
+    for label, row in result["rows"].items():
+        grants = row["controller_timing"].get("realtime")
+        if grants:
+            said = "; ".join(f"{name} {'yes' if g['granted'] else 'no'} ({g['detail']})" for name, g in grants.items())
+            lines += ["", f"{label}, what the controller got: {said}."]
+        hist = row["controller_timing"]["compute"]
+        if "counts" in hist:
+            bins = ", ".join(f"[{lo:g}, {hi if hi is not None else 'inf'}) {n}" for lo, hi, n in
+                             zip(hist["edges_us"], hist["edges_us"][1:], hist["counts"]) if n)
+            lines += ["", f"{label}, controller compute histogram [us]: {bins}."]
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=16.0)
+    parser.add_argument("--baseline", type=Path, help="another tree (e.g. /work/main) run realtime as it is")
+    parser.add_argument("--name", default="realtime-controller")
+    parser.add_argument("--markdown-only", action="store_true", help="rewrite NAME.md from NAME.json")
+    args = parser.parse_args()
+    if args.markdown_only:
+        (OUT / f"{args.name}.md").write_text(markdown(json.loads((OUT / f"{args.name}.json").read_text())))
+        return
+    sets = [PANDA, DRIVER, f"duration={args.duration:g}", f"steady_start={args.duration / 2:g}"]
+    result = {"command": "afofc arm arm-output-feedback --pace realtime --cpu 0 / afofc control arm-output-feedback "
+                         "--realtime --cpu 1 " + " ".join(f"--set '{s}'" for s in sets), "rows": {}}
+    runs = {"lockstep": (ROOT, "--pace lockstep", ""),
+            "realtime": (ROOT, "--pace realtime --cpu 0", "--realtime --cpu 1")}
+    if args.baseline:
+        runs[f"realtime, {args.baseline} as it is"] = (args.baseline, "--pace realtime", "")
+    for label, (tree, arm_extra, control_extra) in runs.items():
+        with tempfile.TemporaryDirectory() as tmp:
+            result["rows"][label] = pair(tree, sets, Path(tmp), arm_extra, control_extra)
+        print(label, json.dumps({k: v for k, v in result["rows"][label].items() if "timing" not in k}), flush=True)
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / f"{args.name}.json").write_text(json.dumps(result, indent=1) + "\n")
+    (OUT / f"{args.name}.md").write_text(markdown(result))
+
+
+if __name__ == "__main__":
+    main()
