@@ -350,3 +350,129 @@ def test_a_flood_of_malformed_commands_leaves_a_lockstep_run_on_udpm_bit_equal_t
     in_process = simulate(load_scenario(name, sets))
     with np.load(tmp_path / "arm" / "log.npz") as arm, np.load(tmp_path / "control" / "log.npz") as control:
         _assert_bit_equal(in_process.arrays, dict(arm), dict(control))
+
+
+# The realtime controller (issue 44.3): the messages read and written in place, the histograms, what the system
+# grants, the per-tick command accounting the driver chain will read.
+@pytest.mark.parametrize("driver_tag", ["!Iiwa {}", "!Panda {}"])
+def test_the_status_reader_and_the_command_writer_equal_the_types_own_decode_and_encode(driver_tag):
+    from afofc_drake.simulation.lcm_wire import BadMessage, CommandWriter, StatusReader
+
+    driver = load_scenario("ur5-output-feedback", [*DISCRETE, f"driver={driver_tag}"]).driver
+    n, rng = 6, np.random.default_rng(1)
+    reader, writer = StatusReader(driver, n), CommandWriter(driver, n)
+    assert reader.fast and writer.fast
+    def status_of(size):
+        status = driver.STATUS_TYPE()
+        status.utime, status.num_joints = 123_456_789_012, size
+        for name, _, dims in zip(status.__slots__, status.__typenames__, status.__dimensions__):
+            if dims:
+                setattr(status, name, list(rng.normal(size=size)))
+        return status.encode()
+
+    data = status_of(n)
+    assert reader.read(data) == 123_456_789_012
+    q, v, _ = driver.status_fields(driver.STATUS_TYPE.decode(data))
+    assert np.array_equal(reader.q, q) and np.array_equal(reader.v, v)
+    for tick in range(3):
+        q, tau = rng.normal(size=n), rng.normal(size=n) * 1e3
+        writer.write(utime_of(tick, 0.001), q, tau)
+        assert bytes(writer.buffer) == driver.command(utime_of(tick, 0.001), q, tau).encode()
+    with pytest.raises(BadMessage, match="wrong_num_joints"):
+        reader.read(status_of(n + 1))
+    with pytest.raises(BadMessage, match="undecodable"):
+        reader.read(b"\x00" * len(data))
+
+
+def test_a_timing_histogram_counts_every_sample_in_its_bin_and_is_json():
+    from afofc_drake.simulation.realtime import EDGES_US, TimingHistogram
+
+    samples = np.array([10, 30, 30, 90, 110, 2500, 20000]) * 1e-6  # [s]
+    histogram = TimingHistogram.of(samples)
+    assert sum(histogram.counts) == histogram.count == 7 and histogram.max_us == pytest.approx(20000)
+    assert histogram.counts[list(EDGES_US).index(25)] == 2  # [25, 50)
+    assert histogram.counts[list(EDGES_US).index(75)] == 1 and histogram.counts[list(EDGES_US).index(100)] == 1
+    assert histogram.counts[-1] == 1  # [10000, inf)
+    assert json.loads(json.dumps(histogram.to_dict(), allow_nan=False))["edges_us"][-1] is None
+    assert TimingHistogram.of([]).count == 0
+
+
+REALTIME_PROBE = """
+import json, os
+from afofc_drake.simulation.realtime import no_garbage_collection, request_realtime
+setup = request_realtime(10, max(os.sched_getaffinity(0)))
+with no_garbage_collection(setup):
+    import gc
+    gc_off = not gc.isenabled()
+print(json.dumps({"grants": setup.to_dict(), "fifo": os.sched_getscheduler(0) == os.SCHED_FIFO, "gc_off": gc_off,
+                  "cpus": sorted(os.sched_getaffinity(0))}))
+"""
+
+
+def test_the_realtime_setup_gets_sched_fifo_locked_memory_and_a_cpu_or_says_why_not():
+    """In a process of its own (the test's stays time-shared): each grant, or its reason."""
+    done = subprocess.run([sys.executable, "-c", REALTIME_PROBE], capture_output=True, text=True, env=_env(),
+                          timeout=60, check=True)
+    probe = json.loads(done.stdout.strip().splitlines()[-1])
+    grants = probe["grants"]
+    assert set(grants) == {"sched_fifo", "mlockall", "affinity", "gc"} and probe["gc_off"]
+    for name in ("sched_fifo", "mlockall", "affinity"):
+        if not grants[name]["granted"]:
+            pytest.skip(f"{name} not permitted here: {grants[name]['detail']}")
+    assert probe["fifo"] and len(probe["cpus"]) == 1, probe
+
+
+def test_control_realtime_refuses_a_controller_with_python_blocks_in_one_line(tmp_path, capfd):
+    from afofc_drake.cli import main
+
+    code = main(["control", "paper-output-feedback", "--set", DISCRETE[0], "--set", DISCRETE[1], "--set",
+                 "controller=!SlotineLi {}", "--set", "feedback=state", "--lcm", "memq://", "--realtime",
+                 "--out", str(tmp_path / "control")])
+    error = [line for line in capfd.readouterr().err.splitlines() if line.startswith("afofc: error:")]
+    assert code == 2 and len(error) == 1 and "compiled law only" in error[0] and "slotine_li" in error[0], error
+
+
+def test_the_arm_keeps_per_tick_whether_a_fresh_command_came_and_the_acting_commands_age():
+    """Tick 0 has its command, ticks 1 and 2 none (the last reused: lost, as libfranka counts), tick 3 its own."""
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.01", "steady_start=0.005", "log_period=0.001",
+                                                       NO_GRAVITY])
+    arm = ArmProcess(scenario, DrakeLcm("memq://"), log=lambda line: None)
+    command = scenario.driver.command
+    for k in range(4):
+        if k in (0, 3):
+            arm._on_command(command(utime_of(k, 0.001), np.zeros(2), np.ones(2)).encode())
+        arm.apply()
+        assert arm.command_fresh == (k in (0, 3)) and arm.command_age == pytest.approx(0.001 * (k in (1, 2)) * k)
+        arm.advance()
+    assert arm.fresh[:4].tolist() == [True, False, False, True] and arm.age_ticks[:4].tolist() == [0, 1, 2, 0]
+    timing = arm.timing()
+    assert timing["lost_commands"] == 2 and timing["longest_lost_run"] == 2 and timing["missed_commands"] == 2
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_the_realtime_pair_on_udpm_reports_what_it_got_and_its_histograms(tmp_path):
+    """A short realtime run (a 1 s watchdog: the timing is measured, not required, on a shared machine); the grants
+    and the histograms in both metrics.json, each histogram counting every tick it timed."""
+    name, sets = SCENARIOS["paper-output-feedback"]
+    sets = [*sets, "duration=1", "steady_start=0.5", "driver=!Iiwa {gravity_compensation: false, watchdog_age: 1.0}"]
+    script = (f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace realtime')} > {tmp_path}/arm.txt 2>&1 & "
+              f"{_cli('control', name, tmp_path / 'control', sets, '--realtime')} > {tmp_path}/control.txt 2>&1; "
+              "c=$?; wait $!; echo rc $? $c")
+    process = subprocess.Popen(["unshare", "-n", "bash", "-c", NAMESPACE, "bash", "bash", "-c", script],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=_env(), text=True)
+    out, _ = process.communicate(timeout=300)
+    if "Operation not permitted" in out:
+        pytest.skip(f"no network namespace without a user namespace here (SCHED_FIFO needs the real root): {out}")
+    assert "rc 0 0" in out, out + (tmp_path / "control.txt").read_text()[-2000:]
+    control = json.loads((tmp_path / "control" / "metrics.json").read_text())["timing"]
+    arm = json.loads((tmp_path / "arm" / "metrics.json").read_text())["timing"]
+    for timing in (control, arm):
+        grants = timing["realtime"]
+        if not grants["sched_fifo"]["granted"]:
+            pytest.skip(f"SCHED_FIFO not permitted here: {grants['sched_fifo']['detail']}")
+        assert grants["mlockall"]["granted"] and grants["gc"]["granted"], grants
+    assert sum(control["compute"]["counts"]) == control["statuses_answered"] == control["lateness"]["count"]
+    assert sum(arm["command_latency"]["counts"]) == arm["command_latency"]["count"] > 0
+    assert "controller compute [us]" in (tmp_path / "control.txt").read_text() or "histogram" in \
+        (tmp_path / "control.txt").read_text()
