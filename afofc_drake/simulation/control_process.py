@@ -124,15 +124,17 @@ class ControllerProcess:
                 self.loop.logger.ForcedPublish(self.logger_context)
 
     def lateness(self) -> np.ndarray:
-        """[s] per tick answered: how long after its tick's time the command went out. A tick's time is the first
-        status' wall time plus k h, shifted so that the earliest status of the run came at its tick's time (the
-        two processes' clocks are the one host's; the arm's start is not known here)."""
+        """[s] per tick answered from tick 1 on: how long after its tick's time the command went out. Tick k's time
+        is k h after an origin such that the earliest status of the run came at its tick's time (the two
+        processes' clocks are the one host's, but the arm's start is not known here). Tick 0 is left out: its
+        status is the arm's start guard's, answered before the arm's clock starts."""
         answered = ~np.isnan(self.received)
+        answered[0] = False
         ticks = np.flatnonzero(answered)
         if not ticks.size:
             return np.zeros(0)
-        anchor = np.min(self.received[answered] - ticks * self.h)
-        return self.published[answered] - (anchor + ticks * self.h)
+        origin = np.min(self.received[answered] - ticks * self.h)
+        return self.published[answered] - (origin + ticks * self.h)
 
     def timing(self) -> dict:
         compute = self.compute[~np.isnan(self.compute)]

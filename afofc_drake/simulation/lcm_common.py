@@ -129,8 +129,7 @@ class Inbox:
     """The messages of one channel, handed to ``handler(data: bytes)`` as ``handle`` runs: every one in order, or
     (``latest_only``) the newest of those that came since the last ``handle``; and ``publish`` on the same bus.
 
-    DrakeLcm's subscription queues one message: on udpm, one that comes while another waits is dropped (a burst of
-    200 on loopback delivered 1), so a stream of malformed commands would push out the valid one before the handler
+    DrakeLcm's subscription queues one message: on udpm, one that comes while another waits is dropped, so a stream of malformed commands would push out the valid one before the handler
     could judge it, and a controller a tick behind would answer the older status. On udpm the inbox is its own LCM
     instance (the same C library, Drake's wheel's) with a queue of ``capacity`` messages, and it publishes a
     preallocated buffer as it is; on memq (one process, the test form) it subscribes on ``lcm`` itself, which

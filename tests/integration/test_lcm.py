@@ -472,7 +472,7 @@ def test_the_realtime_pair_on_udpm_reports_what_it_got_and_its_histograms(tmp_pa
         if not grants["sched_fifo"]["granted"]:
             pytest.skip(f"SCHED_FIFO not permitted here: {grants['sched_fifo']['detail']}")
         assert grants["mlockall"]["granted"] and grants["gc"]["granted"], grants
-    assert sum(control["compute"]["counts"]) == control["statuses_answered"] == control["lateness"]["count"]
+    assert sum(control["compute"]["counts"]) == control["statuses_answered"] == control["lateness"]["count"] + 1
     assert sum(arm["command_latency"]["counts"]) == arm["command_latency"]["count"] > 0
     assert "controller compute [us]" in (tmp_path / "control.txt").read_text() or "histogram" in \
         (tmp_path / "control.txt").read_text()
