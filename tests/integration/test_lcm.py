@@ -263,7 +263,8 @@ def test_the_controller_with_no_arm_stops_with_one_line_and_its_own_exit_code(tm
     assert not out.exists()
 
 
-SMOOTHNESS = ("chatter_share", "max_torque_rate", "torque_tv_per_s", "torque_sample_period", "chatter_cutoff")
+SMOOTHNESS = ("chatter_share", "max_torque_rate", "torque_tv_per_s", "torque_sample_period", "chatter_cutoff",
+              "run_chatter_share", "run_torque_rate", "torque_rate_limit", "rate_share")
 
 
 def test_the_arm_reports_the_in_process_runs_smoothness_from_every_tick_whatever_its_log_period():
@@ -279,8 +280,10 @@ def test_the_arm_reports_the_in_process_runs_smoothness_from_every_tick_whatever
     ours, theirs = arm.metrics.to_dict(), in_process.metrics.to_dict()
     for key in SMOOTHNESS:
         assert ours[key] == theirs[key], key
-    chatter = [w for w in theirs["warnings"] if "chatters" in w]
-    assert [w for w in ours["warnings"] if "chatters" in w] == chatter
+    def smoothness_warnings(warnings):
+        return [w for w in warnings if "chatters" in w or "torque rate" in w]
+
+    assert smoothness_warnings(ours["warnings"]) == smoothness_warnings(theirs["warnings"])
 
 
 @pytest.mark.parametrize("command", ["arm", "control"])
