@@ -56,7 +56,9 @@ def pair(tree: Path, sets: list[str], folder: Path, arm_extra: str, control_extr
 
 
 def markdown(result: dict) -> str:
-    lines = [f"`{result['command']}`", "",
+    sets = result["command"].split("--realtime --cpu 1 ", 1)[1]  # the --set options both processes take
+    lines = [f"`afofc arm arm-output-feedback --pace realtime --cpu 0 --lcm '{URL}' --out F {sets}` and", "",
+             f"`afofc control arm-output-feedback --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
              ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 / "
               "max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
               "longest lost run [ticks] | arm tick overruns | load average (1 min) |"),
