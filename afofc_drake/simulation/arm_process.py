@@ -46,12 +46,7 @@ class ArmProcess:
         self.scenario, self.lcm = scenario, lcm
         self.log = log or (lambda line: print(line, file=sys.stderr, flush=True))
         self.internal = DrakeLcm("memq://")  # the validated commands only
-        # The status is serialized on a bus of its own as soon as it is known (after the step), and its bytes are
-        # sent on ``lcm`` at its tick's time: the sender's evaluation is off the round trip's critical path.
-        self.staging = DrakeLcm("memq://")
-        self.loop: ArmLoop = make_arm_diagram(scenario, self.internal, self.staging)
-        self.status_bytes: bytes | None = None
-        self.staging.Subscribe(scenario.driver.status_channel, self._keep_status)
+        self.loop: ArmLoop = make_arm_diagram(scenario, self.internal, lcm)
         self.h = scenario.sampling.period
         self.last_tick = round(scenario.duration / self.h)
         self.log_every = max(1, round(scenario.log_period / self.h))
@@ -154,20 +149,8 @@ class ArmProcess:
                 return self.has_own_command() or (any_tick and self.accepted is not None)
 
     # The tick.
-    def _keep_status(self, data: bytes) -> None:
-        self.status_bytes = data
-
-    def prepare_status(self) -> None:
-        """Serialize this tick's status (its q, q', torques are known once the step to it is taken)."""
-        self.publisher.ForcedPublish(self.publisher_context)
-        self.staging.HandleSubscriptions(0)
-
-    def send_status(self) -> None:
-        self.lcm.Publish(self.driver.status_channel, self.status_bytes)
-
     def publish_status(self) -> None:
-        self.prepare_status()
-        self.send_status()
+        self.publisher.ForcedPublish(self.publisher_context)
 
     def apply(self) -> None:
         """Feed the latest valid command to the diagram, check its age, log the tick."""
@@ -355,13 +338,10 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
                 break
             arm.advance()
             if realtime:
-                arm.prepare_status()
                 if time.perf_counter() > begin + arm.k * arm.h + 0.5 * arm.h:
                     arm.overruns += 1
                 _sleep_until(begin + arm.k * arm.h)
-                arm.send_status()
-            else:
-                arm.publish_status()
+            arm.publish_status()
         if arm.fault is not None:
             arm.brake(realtime)
     finally:
