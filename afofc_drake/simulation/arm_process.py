@@ -26,6 +26,7 @@ from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.lcm_common import Inbox, tick_of
+from afofc_drake.simulation.lcm_wire import CommandScreen
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.outcome import Outcome
@@ -69,6 +70,7 @@ class ArmProcess:
         self.tau_tick = np.zeros((self.last_tick + 1, loop.num_joints))  # [N m] row k: tick k's applied torque
         self.driver = scenario.driver
         # Every command is judged as it comes (a queue of one would let a stream of bad ones push out a good one).
+        self.screen = CommandScreen(self.driver, self.loop.num_joints)
         self.inbox = Inbox(lcm, self.driver.command_channel, self._on_command)
         self.k = 0
         self.accepted: tuple[int, bytes] | None = None  # (tick, message) the latest valid command, not yet fed
@@ -97,15 +99,25 @@ class ArmProcess:
 
     # The message side.
     def _on_command(self, data: bytes) -> None:
-        try:
-            message = self.driver.COMMAND_TYPE.decode(data)
-        except Exception:  # noqa: BLE001 (any bytes may arrive: a bad message is counted, never raised)
+        # A flood must be judged faster than it comes: no decode for what has not the type's fingerprint, nor for a
+        # command of the valid length and sizes (lcm_wire.CommandScreen); the rest goes through the type's decode.
+        message = None
+        if not data.startswith(self.screen.fingerprint):
             self.rejected["undecodable"] += 1
             return
-        utime, tau, sizes_ok = self.driver.command_fields(message, self.loop.num_joints)
-        if not sizes_ok:
-            self.rejected["wrong_num_joints"] += 1
-            return
+        fast = self.screen.read(data)
+        if fast is not None:
+            utime, tau = fast
+        else:
+            try:
+                message = self.driver.COMMAND_TYPE.decode(data)
+            except Exception:  # noqa: BLE001 (any bytes may arrive: a bad message is counted, never raised)
+                self.rejected["undecodable"] += 1
+                return
+            utime, tau, sizes_ok = self.driver.command_fields(message, self.loop.num_joints)
+            if not sizes_ok:
+                self.rejected["wrong_num_joints"] += 1
+                return
         if not np.all(np.isfinite(tau)):
             self.rejected["not_finite"] += 1
             return
@@ -125,7 +137,7 @@ class ArmProcess:
         clamped = np.clip(tau, -limit, limit)
         if np.any(clamped != tau):
             self.clamped += 1
-            message = self._with_torque(message, clamped)
+            message = self._with_torque(message or self.driver.COMMAND_TYPE.decode(data), clamped)
             data = message.encode()
         self.accepted = (tick, data)
 

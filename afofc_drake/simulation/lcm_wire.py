@@ -115,3 +115,32 @@ class CommandWriter:
         self.tau[:] = tau
         if self.q is not None:
             self.q[:] = q
+
+
+class CommandScreen:
+    """The arm's first look at a command, cheap enough for a flood: ``fingerprint`` (a message without it does not
+    decode), and ``read(data)`` -> (utime, torque (n)) for a message of the one length and sizes a valid command has
+    (then it decodes, and its sizes fit, as the type's own ``decode`` and the driver's ``command_fields`` would
+    say), None for any other (which the caller judges with them)."""
+
+    def __init__(self, driver, num_joints: int):
+        self.n = num_joints
+        template = driver.command(0, np.zeros(num_joints), np.zeros(num_joints)).encode()
+        self.fingerprint, self.length = template[:8], len(template)
+        self.fast = driver.COMMAND_TYPE.__name__ in COMMAND_FIELDS
+        if self.fast:
+            command_type = driver.COMMAND_TYPE
+            message = command_type.decode(template)
+            dims = [d for dims in command_type.__dimensions__ for d in dims or () if isinstance(d, str)]
+            offsets, _ = layout(command_type, {d: getattr(message, d) for d in dims})
+            self.sizes = [(offsets[d], getattr(message, d)) for d in dict.fromkeys(dims)]  # (offset, the valid size)
+            self.utime_at, self.tau_at = offsets["utime"], offsets[COMMAND_FIELDS[command_type.__name__][0]]
+
+    def read(self, data: bytes) -> tuple[int, np.ndarray] | None:
+        if not self.fast or len(data) != self.length or not data.startswith(self.fingerprint):
+            return None
+        for at, size in self.sizes:
+            if struct.unpack_from(">i", data, at)[0] != size:
+                return None
+        return (struct.unpack_from(">q", data, self.utime_at)[0],
+                np.frombuffer(data, ">f8", self.n, self.tau_at).astype(float))

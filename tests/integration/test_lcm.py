@@ -316,16 +316,14 @@ import numpy as np
 from pydrake.lcm import DrakeLcm
 from afofc_drake.scenario import load_scenario
 scenario = load_scenario(sys.argv[1], sys.argv[2:])
-driver, lcm, n, k = scenario.driver, DrakeLcm(%r), 7, 0
+driver, lcm, n = scenario.driver, DrakeLcm(%r), 7
 bad = [b"garbage", driver.command(0, np.zeros(n), np.zeros(n - 1)).encode(),
        driver.command(0, np.zeros(n), np.full(n, np.nan)).encode()]
 print("flooding", flush=True)
 while True:
     for data in bad:
         lcm.Publish(driver.command_channel, data)
-    k += 1
-    if k %% 4 == 0:
-        time.sleep(1e-4)
+    time.sleep(1e-4)  # about ten thousand a second: what an arm that judges each one can keep up with
 """
 
 
@@ -349,6 +347,7 @@ def test_a_flood_of_malformed_commands_leaves_a_lockstep_run_on_udpm_bit_equal_t
     metrics = json.loads((tmp_path / "arm" / "metrics.json").read_text())
     rejected = metrics["timing"]["rejected_commands"]
     assert rejected["undecodable"] > 100 and rejected["wrong_num_joints"] > 100 and rejected["not_finite"] > 100
+    print("rejected during the run:", rejected)  # -s shows the flood's size
     assert metrics["timing"]["command_age_ticks"] == {"0": 501}
     in_process = simulate(load_scenario(name, sets))
     with np.load(tmp_path / "arm" / "log.npz") as arm, np.load(tmp_path / "control" / "log.npz") as control:
