@@ -14,6 +14,7 @@ code (``FAULT_EXIT_CODES``).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import sys
 import time
@@ -24,10 +25,13 @@ from pydrake.lcm import DrakeLcm
 from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.lcm_common import tick_of
+from afofc_drake.simulation.lcm_common import Inbox, tick_of
+from afofc_drake.simulation.lcm_wire import CommandScreen
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.outcome import Outcome
+from afofc_drake.simulation.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
+from afofc_drake.simulation.run import torque_samples
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
 
@@ -58,8 +62,16 @@ class ArmProcess:
         self.subscriber = loop.subsystem("command_subscriber")
         self.subscriber_context = self.subscriber.GetMyMutableContextFromRoot(self.context)
         self.logger_context = loop.logger.GetMyContextFromRoot(self.context)
+        # The torque the plant receives at every tick, whatever the log period (the smoothness metrics read it, as
+        # the in-process loop's "torque_log"): the logger's own input, evaluated where the logger records.
+        stack = loop.subsystem("logged_signals")
+        self.applied_port = stack.get_input_port(list(loop.logged_rows).index("tau_applied"))
+        self.stack_context = stack.GetMyContextFromRoot(self.context)
+        self.tau_tick = np.zeros((self.last_tick + 1, loop.num_joints))  # [N m] row k: tick k's applied torque
         self.driver = scenario.driver
-        lcm.Subscribe(self.driver.command_channel, self._on_command)
+        # Every command is judged as it comes (a queue of one would let a stream of bad ones push out a good one).
+        self.screen = CommandScreen(self.driver, self.loop.num_joints)
+        self.inbox = Inbox(lcm, self.driver.command_channel, self._on_command)
         self.k = 0
         self.accepted: tuple[int, bytes] | None = None  # (tick, message) the latest valid command, not yet fed
         self.applied_tick: int | None = None  # the tick of the command acting now
@@ -67,7 +79,18 @@ class ArmProcess:
         self.late = 0  # valid commands that came after their own tick had passed
         self.clamped = 0  # commands with a torque beyond the effort limit (clamped)
         self.missed = 0  # ticks whose own command had not come when the tick was applied
-        self.ages: list[int] = []  # [ticks] the applied command's age at each tick
+        # Per tick (row = tick), preallocated: what a driver block will read (issue 44.2: the driver chain's lost-
+        # command policy and expiry). ``fresh[k]``: a valid command newer than the one acting came for tick k (fed at
+        # k); ``age_ticks[k]``: the acting command's age [ticks] at k (0: its own). ``command_fresh`` and
+        # ``command_age`` [s] are tick k's, for a block input.
+        self.fresh = np.zeros(self.last_tick + 1, dtype=bool)
+        self.age_ticks = np.zeros(self.last_tick + 1, dtype=np.int64)
+        self.command_fresh, self.command_age = False, 0.0
+        self.applied_ticks = 0  # how many ticks apply() has run (the rows of fresh and age_ticks filled)
+        # [s] realtime: when each tick's own command came, after its tick's start (the round trip status -> command)
+        self.latency = np.full(self.last_tick + 1, np.nan)
+        self.begin: float | None = None  # realtime: the wall time [s] of tick 0
+        self.realtime = None  # realtime.RealtimeSetup: what the loop asked of the system and got
         self.overruns = 0  # realtime: ticks whose work ended after the next tick's time
         self.fault: str | None = None
         self.fault_tick: int | None = None  # the tick at which the fault latched
@@ -76,15 +99,25 @@ class ArmProcess:
 
     # The message side.
     def _on_command(self, data: bytes) -> None:
-        try:
-            message = self.driver.COMMAND_TYPE.decode(data)
-        except Exception:  # noqa: BLE001 (any bytes may arrive: a bad message is counted, never raised)
+        # A flood must be judged faster than it comes: no decode for what has not the type's fingerprint, nor for a
+        # command of the valid length and sizes (lcm_wire.CommandScreen); the rest goes through the type's decode.
+        message = None
+        if not data.startswith(self.screen.fingerprint):
             self.rejected["undecodable"] += 1
             return
-        utime, tau, sizes_ok = self.driver.command_fields(message, self.loop.num_joints)
-        if not sizes_ok:
-            self.rejected["wrong_num_joints"] += 1
-            return
+        fast = self.screen.read(data)
+        if fast is not None:
+            utime, tau = fast
+        else:
+            try:
+                message = self.driver.COMMAND_TYPE.decode(data)
+            except Exception:  # noqa: BLE001 (any bytes may arrive: a bad message is counted, never raised)
+                self.rejected["undecodable"] += 1
+                return
+            utime, tau, sizes_ok = self.driver.command_fields(message, self.loop.num_joints)
+            if not sizes_ok:
+                self.rejected["wrong_num_joints"] += 1
+                return
         if not np.all(np.isfinite(tau)):
             self.rejected["not_finite"] += 1
             return
@@ -98,11 +131,13 @@ class ArmProcess:
             return
         if tick < self.k:
             self.late += 1
+        elif self.begin is not None:
+            self.latency[tick] = time.perf_counter() - (self.begin + tick * self.h)
         limit = self.loop.effort_limits
         clamped = np.clip(tau, -limit, limit)
         if np.any(clamped != tau):
             self.clamped += 1
-            message = self._with_torque(message, clamped)
+            message = self._with_torque(message or self.driver.COMMAND_TYPE.decode(data), clamped)
             data = message.encode()
         self.accepted = (tick, data)
 
@@ -115,20 +150,15 @@ class ArmProcess:
 
     def wait_for_command(self, seconds: float, any_tick: bool = False) -> bool:
         """Handle messages until this tick's command (``any_tick``: any valid one) has come, or ``seconds``. It
-        blocks in LCM's wait (woken by a message) rather than polling: the controller may need the core."""
+        blocks in the inbox's wait (woken by a message) rather than polling: the controller may need the core."""
         end = time.perf_counter() + seconds
         while True:
             if self.has_own_command() or (any_tick and self.accepted is not None):
                 return True
             remaining = end - time.perf_counter()
+            self.inbox.handle(max(0.0, remaining))
             if remaining <= 0:
-                self.lcm.HandleSubscriptions(0)
                 return self.has_own_command() or (any_tick and self.accepted is not None)
-            if remaining >= 1e-3:
-                self.lcm.HandleSubscriptions(int(remaining * 1e3))
-            else:
-                self.lcm.HandleSubscriptions(0)
-                time.sleep(min(remaining, 2e-4))
 
     # The tick.
     def publish_status(self) -> None:
@@ -136,7 +166,8 @@ class ArmProcess:
 
     def apply(self) -> None:
         """Feed the latest valid command to the diagram, check its age, log the tick."""
-        self.loop.set_arrived(self.context, self.accepted is not None)  # the driver's lost-command policy
+        self.command_fresh = self.accepted is not None
+        self.loop.set_arrived(self.context, self.command_fresh)  # the driver's lost-command policy
         if self.accepted is not None:
             tick, data = self.accepted
             self.internal.Publish(self.driver.command_channel, data)
@@ -146,7 +177,9 @@ class ArmProcess:
             self.subscriber.ExecuteForcedEvents(self.subscriber_context, publish=False)
             self.applied_tick, self.accepted = tick, None
         age = self.k - self.applied_tick
-        self.ages.append(age)
+        self.command_age = age * self.h
+        self.fresh[self.k], self.age_ticks[self.k] = self.command_fresh, age
+        self.applied_ticks += 1
         if age > 0:
             self.missed += 1
         if self.fault is None and age * self.h > self.driver.watchdog_age * (1 + 1e-9):
@@ -158,6 +191,7 @@ class ArmProcess:
         self.record()
 
     def record(self) -> None:
+        self.tau_tick[self.k] = self.applied_port.Eval(self.stack_context)
         if self.k % self.log_every == 0:
             self.loop.logger.ForcedPublish(self.logger_context)
 
@@ -179,7 +213,7 @@ class ArmProcess:
                 return
             self.advance()
             self.publish_status()
-            self.lcm.HandleSubscriptions(0)  # commands still come, and are still never applied
+            self.inbox.handle(0)  # commands still come, and are still never applied
             self.accepted = None
             self.record()
             if realtime:
@@ -193,14 +227,20 @@ class ArmProcess:
 
     # The result.
     def timing(self) -> dict:
-        ages = np.asarray(self.ages, dtype=int)
+        ages = self.age_ticks[:self.applied_ticks]
         ticks = int(ages.size)
+        fresh = self.fresh[:self.applied_ticks]
         return {
             "ticks": ticks,
             "command_age_ticks": {str(a): int(c) for a, c in zip(*np.unique(ages, return_counts=True))},
             "command_age_max_ticks": int(ages.max()) if ticks else None,
             "missed_commands": self.missed, "missed_share": self.missed / ticks if ticks else 0.0,
             "late_commands": self.late, "rejected_commands": dict(self.rejected),
+            # As libfranka counts them: a tick with no fresh command reuses the last (lost); it stops after 20 lost
+            # in a row (communication_constraints_violation).
+            "lost_commands": int(ticks - fresh.sum()), "longest_lost_run": _longest_run(~fresh),
+            "command_latency": TimingHistogram.of(self.latency[~np.isnan(self.latency)]).to_dict(),
+            "realtime": None if self.realtime is None else self.realtime.to_dict(),
             "clamped_commands": self.clamped,
             "rate_limited_ticks": self.loop.driver_counts(self.context).rate_limited_ticks,
             "tick_overruns": self.overruns,
@@ -208,6 +248,9 @@ class ArmProcess:
 
     def result(self, pace: str) -> Outcome:
         arrays = collect_arrays(self.loop, self.context)
+        if arrays["t"].size:  # every tick recorded so far (the start guard records tick 0 only)
+            arrays["t_tick"] = np.arange(self.k + 1) * self.h
+            arrays["tau_tick"] = self.tau_tick[:self.k + 1].copy()
         metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
         t_end = self.k * self.h
         metrics.update({
@@ -223,15 +266,23 @@ class ArmProcess:
             plant = self.loop.subsystem("plant")
             metrics.update(limit_flags(arrays, self.scenario.steady_start, self.loop.effort_limits,
                                        plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
-            # The arm logs every tick: the torque it applied, as the in-process loop's tick logger reads it.
+            # The torque it applied at every tick, as the in-process loop's tick logger reads it (not the log's).
             smoothness = self.scenario.smoothness
-            smooth = smoothness_metrics(arrays["t"], arrays["tau_applied"], self.h, self.scenario.steady_start,
+            smooth = smoothness_metrics(*torque_samples(arrays, self.scenario), self.scenario.steady_start,
                                         smoothness.cutoff, smoothness.warn_share,
                                         smoothness.rate_limits(plant_effort_limits(self.scenario.plant)),
                                         smoothness.rate_share)
             metrics["warnings"] += smooth.pop("warnings")
             metrics.update(smooth)
         return Outcome.from_dict(metrics, self.scenario, arrays)
+
+
+def _longest_run(flags: np.ndarray) -> int:
+    """The longest run of True in ``flags``."""
+    if not flags.any():
+        return 0
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], flags.astype(np.int8), [0]])))
+    return int((edges[1::2] - edges[::2]).max())
 
 
 def _sleep_until(wall: float) -> None:
@@ -241,12 +292,31 @@ def _sleep_until(wall: float) -> None:
 
 
 def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: float = 30.0,
-            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04) -> Outcome:
+            lockstep_wait: float = 1.0, log=None, watch=None, watch_period: float = 0.04,
+            priority: int | None = None, cpu: int | None = None) -> Outcome:
     """Run the arm to ``scenario.duration`` (or a fault). ``lockstep``: each tick waits for its own command (up to
     ``lockstep_wait`` [s] of wall time, after which it goes on with the latest, and the watchdog counts); ``realtime``:
     tick k starts at wall time k h, and its command must come within the tick. ``watch(q, q_desired)`` (a live view)
-    is called every ``watch_period`` [s] of the arm's time."""
+    is called every ``watch_period`` [s] of the arm's time. ``priority`` (realtime only): SCHED_FIFO at it, locked
+    memory and ``cpu`` for the run (``realtime.request_realtime``; what was granted is logged and in the result),
+    and the garbage collector off for the loop."""
     arm = ArmProcess(scenario, lcm, log)
+    realtime = pace == "realtime"
+    if realtime and priority is not None:
+        arm.realtime = request_realtime(priority, cpu)
+    try:
+        with no_garbage_collection(arm.realtime) if arm.realtime is not None else contextlib.nullcontext():
+            if arm.realtime is not None:
+                for line in arm.realtime.lines():
+                    arm.log(f"arm: realtime: {line}")
+            return _run_arm(arm, scenario, pace, start_timeout, lockstep_wait, watch, watch_period)
+    finally:
+        if arm.realtime is not None:
+            release_realtime()
+
+
+def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: float, lockstep_wait: float, watch,
+             watch_period: float) -> Outcome:
     realtime = pace == "realtime"
     arm.log(f"arm: {scenario.driver.status_channel} -> / <- {scenario.driver.command_channel}, "
             f"{arm.loop.num_joints} joints, {pace}; waiting for the first command ...")
@@ -264,6 +334,8 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
             return arm.result(pace)
     watch_every = max(1, round(watch_period / arm.h))
     begin = time.perf_counter()
+    if realtime:
+        arm.begin = begin
     try:
         while True:
             if realtime:
@@ -286,4 +358,6 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
             arm.brake(realtime)
     finally:
         arm.wall = time.perf_counter() - begin
+    if arm.realtime is not None:
+        release_realtime()  # the result and the folder's writing need neither
     return arm.result(pace)
