@@ -9,9 +9,9 @@ Rows, interleaved in one run (the machine is shared: each row has its load avera
   memory locked, the garbage collector off for the loop);
 - with ``--baseline TREE`` (e.g. /work/main): the same realtime run of that tree's code, without the realtime setup
   (its CLI has none), for the ratio within the run.
-The driver: ``!Panda {torque_rate_limit: 1.0e+12}`` (the rate limit out of the way: through it the generic preset does
-not track even in lock-step, the driver issue's other part). Writes docs/results/lcm/NAME.json and NAME.md (the page
-includes the table).
+``--preset`` (default arm-output-feedback) and ``--driver`` (default ``!Direct {}``: the torque as sent; e.g.
+``--preset panda-output-feedback --driver '!Panda {}'``, libfranka's chain). Writes docs/results/lcm/NAME.json and
+NAME.md (the page includes the table).
 """
 
 import argparse
@@ -28,13 +28,11 @@ OUT = ROOT / "docs" / "results" / "lcm"
 URL = "udpm://239.255.76.67:7667?ttl=0"
 NAMESPACE = "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec \"$@\""
 PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
-DRIVER = "driver=!Panda {torque_rate_limit: 1.0e+12}"
 
 
-def pair(tree: Path, sets: list[str], folder: Path, arm_extra: str, control_extra: str) -> dict:
+def pair(tree: Path, name: str, sets: list[str], folder: Path, arm_extra: str, control_extra: str) -> dict:
     args = " ".join(f"--set '{s}'" for s in sets)
     cli = f"{sys.executable} -m afofc_drake.cli"
-    name = "arm-output-feedback"
     script = (f"cd {tree} && {cli} arm {name} --lcm '{URL}' --out {folder}/arm {arm_extra} {args} > {folder}/arm.txt "
               f"2>&1 & cd {tree} && {cli} control {name} --lcm '{URL}' --out {folder}/control {control_extra} {args} "
               f"> {folder}/control.txt 2>&1; c=$?; wait $!; echo rc $? $c")
@@ -57,8 +55,9 @@ def pair(tree: Path, sets: list[str], folder: Path, arm_extra: str, control_extr
 
 def markdown(result: dict) -> str:
     sets = result["command"].split("--realtime --cpu 1 ", 1)[1]  # the --set options both processes take
-    lines = [f"`afofc arm arm-output-feedback --pace realtime --cpu 0 --lcm '{URL}' --out F {sets}` and", "",
-             f"`afofc control arm-output-feedback --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
+    name = result.get("preset", "arm-output-feedback")
+    lines = [f"`afofc arm {name} --pace realtime --cpu 0 --lcm '{URL}' --out F {sets}` and", "",
+             f"`afofc control {name} --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
              ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 / "
               "max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
               "longest lost run [ticks] | arm tick overruns | load average (1 min) |"),
@@ -94,21 +93,24 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=16.0)
     parser.add_argument("--baseline", type=Path, help="another tree (e.g. /work/main) run realtime as it is")
     parser.add_argument("--name", default="realtime-controller")
+    parser.add_argument("--preset", default="arm-output-feedback")
+    parser.add_argument("--driver", default="!Direct {}", help="the scenario's driver: field (YAML)")
     parser.add_argument("--markdown-only", action="store_true", help="rewrite NAME.md from NAME.json")
     args = parser.parse_args()
     if args.markdown_only:
         (OUT / f"{args.name}.md").write_text(markdown(json.loads((OUT / f"{args.name}.json").read_text())))
         return
-    sets = [PANDA, DRIVER, f"duration={args.duration:g}", f"steady_start={args.duration / 2:g}"]
-    result = {"command": "afofc arm arm-output-feedback --pace realtime --cpu 0 / afofc control arm-output-feedback "
-                         "--realtime --cpu 1 " + " ".join(f"--set '{s}'" for s in sets), "rows": {}}
+    sets = [PANDA, f"driver={args.driver}", f"duration={args.duration:g}", f"steady_start={args.duration / 2:g}"]
+    result = {"command": f"afofc arm {args.preset} --pace realtime --cpu 0 / afofc control {args.preset} "
+                         "--realtime --cpu 1 " + " ".join(f"--set '{s}'" for s in sets), "preset": args.preset,
+              "rows": {}}
     runs = {"lockstep": (ROOT, "--pace lockstep", ""),
             "realtime": (ROOT, "--pace realtime --cpu 0", "--realtime --cpu 1")}
     if args.baseline:
         runs[f"realtime, {args.baseline} as it is"] = (args.baseline, "--pace realtime", "")
     for label, (tree, arm_extra, control_extra) in runs.items():
         with tempfile.TemporaryDirectory() as tmp:
-            result["rows"][label] = pair(tree, sets, Path(tmp), arm_extra, control_extra)
+            result["rows"][label] = pair(tree, args.preset, sets, Path(tmp), arm_extra, control_extra)
         print(label, json.dumps({k: v for k, v in result["rows"][label].items() if "timing" not in k}), flush=True)
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / f"{args.name}.json").write_text(json.dumps(result, indent=1) + "\n")
