@@ -111,12 +111,10 @@ def load(*calls) -> float:
     return seconds
 
 
-def warm_kernels(scenario=None) -> float:
+def warm_kernels() -> float:
     """Everything a controller's first tick would otherwise wait for: every kernel the systems call, loaded (or
-    compiled once, announced). For a process that ticks a controller in real time, before its first tick; the
-    kernels' signatures are the same for every scenario, so ``scenario`` (accepted for such callers) changes nothing.
-    Returns the seconds it took."""
-    del scenario
+    compiled once, announced). For a process that ticks a controller in real time, before its first tick (the
+    kernels' signatures are the same for every scenario). Returns the seconds it took."""
     return load()
 
 

@@ -37,7 +37,6 @@ from afofc_drake.simulation.status import RunStatus
 
 FAULT_EXIT_CODES = {"watchdog": 3, "no_controller": 4, "lost_commands": 5}  # the arm's exit code names its fault
 REJECTIONS = ("undecodable", "wrong_num_joints", "not_finite", "future_tick", "stale")
-PACES = ("lockstep", "realtime")
 
 
 class ArmProcess:
