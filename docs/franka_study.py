@@ -53,9 +53,9 @@ def _run(label: str) -> dict:
 
 
 def _lockstep(label: str) -> dict:
+    from afofc_drake.hardware.lcm_pair import run_lockstep_pair
     from afofc_drake.scenario import load_scenario
     from afofc_drake.simulation import simulate
-    from afofc_drake.simulation.lcm_pair import run_lockstep_pair
 
     preset, sets = RUNS[label]
     scenario = load_scenario(preset, sets)

@@ -11,7 +11,7 @@ def _histogram_lines(name: str, data: dict | None) -> list[str]:
     """A ``realtime.TimingHistogram``'s summary and its non-empty bins, from its JSON form."""
     if not data or not data.get("count"):
         return []
-    from afofc_drake.simulation.realtime import TimingHistogram
+    from afofc_drake.hardware.realtime import TimingHistogram
 
     histogram = TimingHistogram(**{**data, "edges_us": [e if e is not None else float("inf")
                                                         for e in data["edges_us"]]})
@@ -75,12 +75,12 @@ def _lcm_summary(result, folder, who: str) -> None:
 
 
 def _cmd_arm(args) -> int:
+    from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES, run_arm
+    from afofc_drake.hardware.lcm_common import check_url, open_lcm
     from afofc_drake.loop.arm import require_discrete
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, run_arm
-    from afofc_drake.simulation.lcm_common import check_url, open_lcm
 
     check_url(args.lcm)  # a URL LCM cannot open is one line and exit 2, before anything is built
     scenario = load_scenario(args.scenario, args.set or [])
@@ -103,13 +103,13 @@ def _cmd_arm(args) -> int:
 
 
 def _cmd_control(args) -> int:
+    from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES
+    from afofc_drake.hardware.control_process import NoStatus, run_control
+    from afofc_drake.hardware.lcm_common import check_url, open_lcm
     from afofc_drake.loop.arm import require_discrete
     from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
-    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES
-    from afofc_drake.simulation.control_process import NoStatus, run_control
-    from afofc_drake.simulation.lcm_common import check_url, open_lcm
     from afofc_drake.simulation.status import RunStatus
 
     check_url(args.lcm)  # a URL LCM cannot open is one line and exit 2, before anything is built
@@ -134,7 +134,7 @@ def _cmd_control(args) -> int:
 
 def add_parsers(sub) -> None:
     """`afofc arm` and `afofc control`: the two processes of an arm driven over LCM (docs: On an arm)."""
-    from afofc_drake.simulation.lcm_common import DEFAULT_URL
+    from afofc_drake.hardware.lcm_common import DEFAULT_URL
 
     lcm_help = (f"LCM URL (default {DEFAULT_URL}: ttl=0 keeps the traffic on this host; ttl>0 reaches the LAN, "
                 "where anyone can command the arm)")

@@ -73,7 +73,7 @@ def test_the_default_driver_changes_nothing():
 
 @pytest.mark.slow
 def test_the_lockstep_arm_with_lost_commands_equals_the_in_process_run_to_the_last_bit():
-    from afofc_drake.simulation.lcm_pair import run_lockstep_pair
+    from afofc_drake.hardware.lcm_pair import run_lockstep_pair
 
     driver = ("driver=!Panda {lost_command_limit: 0, watchdog_age: 1.0, command_expiry: 0.002, "
               "command_loss: {share: 0.3, seed: 5}}")
@@ -88,8 +88,8 @@ def test_the_lockstep_arm_with_lost_commands_equals_the_in_process_run_to_the_la
 
 @pytest.mark.slow
 def test_the_arm_stopped_by_lost_commands_faults_as_libfranka_at_the_tick_the_in_process_run_brakes():
-    from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES
-    from afofc_drake.simulation.lcm_pair import run_lockstep_pair
+    from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES
+    from afofc_drake.hardware.lcm_pair import run_lockstep_pair
 
     driver = "driver=!Panda {lost_command_limit: 3, watchdog_age: 1.0, command_loss: {share: 0.5, seed: 2}}"
     scenario = load_scenario("paper-output-feedback", [*SHORT, driver])

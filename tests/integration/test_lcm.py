@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 from pydrake.lcm import DrakeLcm
 
+from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES, ArmProcess
+from afofc_drake.hardware.control_process import ControllerProcess
+from afofc_drake.hardware.lcm_common import utime_of
+from afofc_drake.hardware.lcm_pair import run_lockstep_pair
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
-from afofc_drake.simulation.arm_process import FAULT_EXIT_CODES, ArmProcess
-from afofc_drake.simulation.control_process import ControllerProcess
-from afofc_drake.simulation.lcm_common import utime_of
-from afofc_drake.simulation.lcm_pair import run_lockstep_pair
 
 ROOT = Path(__file__).resolve().parents[2]
 DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
@@ -303,7 +303,7 @@ def test_a_url_lcm_cannot_open_is_one_line_naming_lcm_and_exit_2_before_anything
 
 def test_the_url_check_asks_lcm_itself_and_keeps_its_reason_on_one_line():
     """What the parser lets through, LCM's own lcm_create judges: its complaint is caught, not printed."""
-    from afofc_drake.simulation.lcm_common import _quietly, _vendor_lcm_opens, check_url
+    from afofc_drake.hardware.lcm_common import _quietly, _vendor_lcm_opens, check_url
 
     assert _quietly(lambda: _vendor_lcm_opens("udpm://999.1.1.1:7667")) == 'Bad multicast IP address "999.1.1.1"'
     assert _quietly(lambda: _vendor_lcm_opens("memq://")) is None
@@ -358,7 +358,7 @@ def test_a_flood_of_malformed_commands_leaves_a_lockstep_run_on_udpm_bit_equal_t
 # grants, the per-tick command accounting the driver chain will read.
 @pytest.mark.parametrize("driver_tag", ["!Iiwa {}", "!Panda {}"])
 def test_the_status_reader_and_the_command_writer_equal_the_types_own_decode_and_encode(driver_tag):
-    from afofc_drake.simulation.lcm_wire import BadMessage, CommandWriter, StatusReader
+    from afofc_drake.hardware.lcm_wire import BadMessage, CommandWriter, StatusReader
 
     driver = load_scenario("ur5-output-feedback", [*DISCRETE, f"driver={driver_tag}"]).driver
     n, rng = 6, np.random.default_rng(1)
@@ -387,7 +387,7 @@ def test_the_status_reader_and_the_command_writer_equal_the_types_own_decode_and
 
 
 def test_a_timing_histogram_counts_every_sample_in_its_bin_and_is_json():
-    from afofc_drake.simulation.realtime import EDGES_US, TimingHistogram
+    from afofc_drake.hardware.realtime import EDGES_US, TimingHistogram
 
     samples = np.array([10, 30, 30, 90, 110, 2500, 20000]) * 1e-6  # [s]
     histogram = TimingHistogram.of(samples)
@@ -401,7 +401,7 @@ def test_a_timing_histogram_counts_every_sample_in_its_bin_and_is_json():
 
 REALTIME_PROBE = """
 import json, os
-from afofc_drake.simulation.realtime import no_garbage_collection, request_realtime
+from afofc_drake.hardware.realtime import no_garbage_collection, request_realtime
 setup = request_realtime(10, max(os.sched_getaffinity(0)))
 with no_garbage_collection(setup):
     import gc

@@ -9,8 +9,8 @@ PACKAGE = Path(afofc_drake.__file__).parent
 # Bottom to top; a module may import its own stage and any stage listed before it. As in Drake's hardware_sim,
 # each part's config sits beside its builder (systems, diagrams) and the scenario composes them from above;
 # the loop is assembled from a scenario.
-STAGES = ["validation", "laws", "models", "systems", "diagrams", "scenario", "loop", "simulation", "results", "pages",
-          "studies", "cli"]
+STAGES = ["validation", "laws", "models", "systems", "diagrams", "scenario", "loop", "simulation", "hardware", "results",
+          "pages", "studies", "cli"]
 
 
 def _stage(module: str) -> str:

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from afofc_drake.simulation.lcm_common import open_lcm, tick_of, url_ttl, utime_of
+from afofc_drake.hardware.lcm_common import open_lcm, tick_of, url_ttl, utime_of
 from afofc_drake.systems.driver_guard import rate_limited
 from afofc_drake.validation import InputError
 
@@ -25,7 +25,7 @@ def test_the_ttl_of_a_url_and_the_warning_for_a_lan(capsys):
 
 
 def test_the_warning_names_the_lan_when_ttl_is_positive(capsys, monkeypatch):
-    import afofc_drake.simulation.lcm_common as common
+    import afofc_drake.hardware.lcm_common as common
 
     monkeypatch.setattr(common, "DrakeLcm", lambda url: url)  # no socket: the warning is printed before it opens
     open_lcm("udpm://239.255.76.67:7667?ttl=1")

@@ -18,13 +18,13 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, LeafSystem
 
+from afofc_drake.hardware.lcm_common import Inbox, tick_of
+from afofc_drake.hardware.lcm_wire import BadMessage, CommandWriter, StatusReader
+from afofc_drake.hardware.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.loop.controller import ControllerLoop, make_controller_diagram
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.lcm_common import Inbox, tick_of
-from afofc_drake.simulation.lcm_wire import BadMessage, CommandWriter, StatusReader
 from afofc_drake.simulation.metrics import compute_metrics
 from afofc_drake.simulation.outcome import Outcome
-from afofc_drake.simulation.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.validation import InputError
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from pydrake.lcm import DrakeLcm
 
+from afofc_drake.hardware.arm_process import ArmProcess
+from afofc_drake.hardware.control_process import ControllerProcess
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.arm_process import ArmProcess
-from afofc_drake.simulation.control_process import ControllerProcess
 from afofc_drake.simulation.outcome import Outcome
 from afofc_drake.simulation.status import RunStatus
 

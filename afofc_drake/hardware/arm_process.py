@@ -22,15 +22,15 @@ import time
 import numpy as np
 from pydrake.lcm import DrakeLcm
 
+from afofc_drake.hardware.lcm_common import Inbox, tick_of
+from afofc_drake.hardware.lcm_wire import CommandScreen
+from afofc_drake.hardware.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.lcm_common import Inbox, tick_of
-from afofc_drake.simulation.lcm_wire import CommandScreen
 from afofc_drake.simulation.logs import collect_arrays
 from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
 from afofc_drake.simulation.outcome import Outcome
-from afofc_drake.simulation.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.simulation.run import torque_samples
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
