@@ -27,6 +27,9 @@ class Panda(DriverBehaviours):
 
     status_channel: str = "PANDA_STATUS"  # the LCM channel of lcmt_panda_status (the arm publishes)
     command_channel: str = "PANDA_COMMAND"  # the LCM channel of lcmt_panda_command (the controller publishes)
+    # [s] the watchdog as a backstop at drake-franka-driver's expiry: libfranka has no age limit of its own, it reuses a
+    # lost command and stops after lost_command_limit in a row (20 ms), which a 10 ms watchdog would pre-empt
+    watchdog_age: float = 0.1
     torque_rate_limit: float = 1000.0  # [N m/s] libfranka's kMaxTorqueRate
     low_pass_cutoff: float = 100.0  # [Hz] libfranka's kDefaultCutoffFrequency
     lost_command_limit: int = 20  # libfranka: communication_constraints_violation after 20 lost in a row
