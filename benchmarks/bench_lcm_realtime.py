@@ -92,7 +92,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=16.0)
     parser.add_argument("--baseline", type=Path, help="another tree (e.g. /work/main) run realtime as it is")
-    parser.add_argument("--name", default="realtime-controller")
+    parser.add_argument("--name", default="realtime-direct")
     parser.add_argument("--preset", default="arm-output-feedback")
     parser.add_argument("--driver", default="!Direct {}", help="the scenario's driver: field (YAML)")
     parser.add_argument("--markdown-only", action="store_true", help="rewrite NAME.md from NAME.json")
