@@ -38,7 +38,7 @@ from pydrake.systems.primitives import (
 
 from afofc_drake.diagrams.actuation import actuator_limits, add_actuation
 from afofc_drake.diagrams.controllers import ControllerInputs, ControllerOutputs, add_controller
-from afofc_drake.diagrams.controllers.slot import ErrorSignals, add_error_source
+from afofc_drake.diagrams.controllers.slot import ErrorSignals, ErrorSource
 from afofc_drake.diagrams.drivers import DriverBehaviours, DriverChain, add_driver_chain
 from afofc_drake.diagrams.plant import add_plant
 from afofc_drake.diagrams.references import ReferencePorts, add_reference
@@ -177,9 +177,9 @@ def add_controller_parts(*, scenario: CheckedScenario, builder: DiagramBuilder, 
     n = model.num_velocities()
     h = scenario.sampling.period
     x_desired = reference.x_desired
-    e_port = add_error_source(observer=scenario.observer, builder=builder, feedback=scenario.feedback,
-                              signals=ErrorSignals(q=measured.q, x_desired=x_desired, v=measured.v), sample_period=h)
-    inputs = ControllerInputs(q=measured.q, x_desired=x_desired, a_desired=reference.a_desired, e=e_port, v=measured.v,
+    error = ErrorSource(observer=scenario.observer, builder=builder, feedback=scenario.feedback,
+                        signals=ErrorSignals(q=measured.q, x_desired=x_desired, v=measured.v), sample_period=h)
+    inputs = ControllerInputs(q=measured.q, x_desired=x_desired, a_desired=reference.a_desired, error=error, v=measured.v,
                               feedback=scenario.feedback, plant=model, plant_config=scenario.plant, home=scenario.home,
                               reference=scenario.reference, effort_limits=plant_effort_limits(scenario.plant),
                               sample_period=h, num_joints=n)

@@ -4,6 +4,7 @@ from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.laws.controller_kernel import (
+    Controller,
     assembly_record,
     controller_record,
     law_record,
@@ -13,6 +14,17 @@ from afofc_drake.laws.controller_kernel import (
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.robust_law import RobustConfig
+
+
+def law_parameters(*, basis, fuzzy: FuzzyConfig, robust: RobustConfig, sliding, gamma, budget, limit, scale=None,
+                   sample_period: float = 0.0) -> Controller:
+    """The kernels' ``Controller`` record: the rule base, Theta's law (gains ``gamma``, the fuzzy box), the robust
+    term's, and the torque's assembly (``sliding`` S, ``budget`` b, ``limit`` S, ``scale`` K), stepped every
+    ``sample_period`` [s] (0: the rates)."""
+    h = float(sample_period)
+    return controller_record(basis, law_record(gamma, fuzzy.lo, fuzzy.hi, fuzzy.delta, h),
+                             robust_record(robust.eps0, robust.gamma, robust.lo, robust.hi, robust.delta, h),
+                             assembly_record(sliding, budget, limit, scale))
 
 
 class ControllerLaw(LeafSystem):
@@ -37,13 +49,12 @@ class ControllerLaw(LeafSystem):
     def __init__(self, *, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, fuzzy: FuzzyConfig, robust: RobustConfig,
                  num_joints: int, sliding, gamma, budget, limit, scale=None, sample_period: float = 0.0):
         super().__init__()
-        n, h = num_joints, float(sample_period)
-        assembly = assembly_record(sliding, budget, limit, scale)
+        n = num_joints
+        self.controller = law_parameters(basis=basis, fuzzy=fuzzy, robust=robust, sliding=sliding, gamma=gamma,
+                                         budget=budget, limit=limit, scale=scale, sample_period=sample_period)
+        assembly = self.controller.assembly
         self.sliding, self.budget, self.limit, self.scale = assembly.sliding, assembly.budget, assembly.limit, \
             assembly.scale  # S (n x 2n) [-], b (n) [-], S (n) [N m], K (n x n) [-]
-        self.controller = controller_record(basis, law_record(gamma, fuzzy.lo, fuzzy.hi, fuzzy.delta, h),
-                                            robust_record(robust.eps0, robust.gamma, robust.lo, robust.hi,
-                                                          robust.delta, h), assembly)
         self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
         kernel_cache.load(kernel_cache.warm_call(controller_kernel.controller_pass))
         # The compiled function of the kernel's one signature: the dispatcher's type checks of the records cost

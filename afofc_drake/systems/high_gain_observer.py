@@ -35,6 +35,23 @@ class ObserverConfig:
         return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
 
 
+def sampled_observer(params: ObserverConfig, num_joints: int, sample_period: float, e_hat0=None):
+    """(A, B, C, D, z0): eq. (13) sampled every ``sample_period`` [s] as a discrete linear system of its state z and
+    input e1, e_hat[k] = C z + D e1[k], z <- A z + B e1[k], from z0: the exact zero-order-hold step (Drake's
+    ``DiscreteTimeApproximation``), C = A = Ad, D = B = Bd, z = e_hat[k-1], z0 = ``e_hat0`` (default zero). What
+    ``HighGainObserver`` is sampled, and what the sampled fuzzy controller folds into its one call."""
+    n = num_joints
+    H1, H2 = params.matrices(n)
+    A_obs = np.block([[-H1 / params.eps, np.eye(n)], [-H2 / params.eps**2, np.zeros((n, n))]])
+    B_obs = np.vstack([H1 / params.eps, H2 / params.eps**2])
+    x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
+    if x0.shape != (2 * n,):
+        raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
+    exact = DiscreteTimeApproximation(LinearSystem(A_obs, B_obs, np.eye(2 * n), np.zeros((2 * n, n))), sample_period)
+    Ad, Bd = exact.A(), exact.B()
+    return Ad, Bd, Ad, Bd, x0
+
+
 class HighGainObserver(Diagram):
     """Estimates e = (e1, e2) from the position error e1 = q_d - q alone, eq. (13):
 
@@ -73,10 +90,10 @@ class HighGainObserver(Diagram):
         C, D = np.eye(2 * n), np.zeros((2 * n, n))
         continuous = LinearSystem(self.A_obs, self.B_obs, C, D)
         if self.sample_period > 0:
-            exact = DiscreteTimeApproximation(continuous, self.sample_period)
-            self.Ad, self.Bd = exact.A(), exact.B()
             # y = e_hat[k] = Ad e_hat[k-1] + Bd e1[k], the step this tick's update takes.
-            linear = LinearSystem(self.Ad, self.Bd, self.Ad, self.Bd, time_period=self.sample_period)
+            A, B, C, D, x0 = sampled_observer(params, n, self.sample_period, x0)
+            self.Ad, self.Bd = A, B
+            linear = LinearSystem(A, B, C, D, time_period=self.sample_period)
         else:
             linear = continuous
         linear.configure_default_state(x0)

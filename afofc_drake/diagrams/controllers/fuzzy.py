@@ -20,11 +20,12 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
+from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation, Selector, SelectorParams
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
 from afofc_drake.laws.adaptation import lyapunov_P
+from afofc_drake.laws.controller_kernel import observer_record
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
@@ -39,7 +40,9 @@ from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
 from afofc_drake.systems.controller_law import ControllerLaw
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
+from afofc_drake.systems.high_gain_observer import sampled_observer
 from afofc_drake.systems.law_with_state import add_state_hold
+from afofc_drake.systems.observed_controller_law import ObservedControllerLaw, held_initial
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
@@ -232,7 +235,9 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     """The adaptive fuzzy controller with the robust term and the bound S = S1 + S2 (eq. 17)."""
     n = inputs.num_joints
     add = builder.AddNamedSystem
-    e_port = inputs.e
+    # Sampled, fused and under output feedback, the observer's step is the controller's own (``_add_observed``).
+    observed = config.fused and inputs.sample_period > 0 and inputs.feedback == "output" and not inputs.error.built
+    e_port = None if observed else inputs.e
 
     g = config.gains
     sliding = sliding_gain_matrix(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q), g.phi_g0)  # s = S e (eq. 8)
@@ -251,7 +256,10 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
     scaled = not np.array_equal(gain, np.eye(n))
     parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint, "gain": gain if scaled else None}
-    if config.fused:
+    if observed:
+        tau, theta, signals, held = _add_observed(config, inputs, sliding, gamma, h, **parts)
+        e_port = signals.pop("e_used")
+    elif config.fused:
         tau, theta, signals, held = _add_fused(config, inputs, sliding, gamma, h, **parts)
     else:
         tau, theta, signals, held = _add_blocks(config, inputs, sliding, h, **parts)
@@ -292,6 +300,42 @@ def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, bu
     signals = {"fuzzy_input": split.get_output_port(3), "tau_d": split.get_output_port(1),
                "tau_s": split.get_output_port(2), "theta_s": states["theta_s"]}
     return split.get_output_port(0), states["theta"], signals, held
+
+
+def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint,
+                  gain):
+    """The sampled output-feedback form, one event a tick for the whole controller: ``controller_law``
+    (``ObservedControllerLaw``: the observer's step, eq. 13, then what ``ControllerLaw`` computes, one Python call),
+    ``controller_split`` (Demultiplexer: tau, tau_d, tau_s, x, e_hat, the next held state), ``controller_state``
+    (one ZeroOrderHold of (z, Theta, theta_s)), and ``controller_signals`` (a Selector of Theta and theta_s for the
+    loggers, read at the log period only). The loop then has no ``observer``, ``position_error`` or holds of its
+    own for them: the same numbers to the last bit."""
+    A, B, C, D, z0 = sampled_observer(inputs.error.observer, n, h)
+    law = builder.AddNamedSystem("controller_law", ObservedControllerLaw(
+        basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
+        limit=per_joint, scale=gain, sample_period=h, observer=observer_record(A, B, C, D)))
+    R = basis.num_rules
+    held_size = 2 * n + R * n + 1
+    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, 2 * n, 2 * n, held_size]))
+    builder.Connect(law.get_output_port(), split.get_input_port())
+    builder.Connect(inputs.q, law.GetInputPort("q"))
+    builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
+    state, initial_values = add_state_hold(builder=builder, name="controller_state",
+                                           initial=held_initial(z0, _theta0(config, basis, n), config.robust.theta_s0),
+                                           sample_period=h)
+    builder.Connect(split.get_output_port(5), state.get_input_port())
+    builder.Connect(state.get_output_port(), law.GetInputPort("held"))
+    select = SelectorParams()
+    select.inputs = [SelectorParams.InputPortParams(name="held", size=held_size)]
+    select.outputs = [SelectorParams.OutputPortParams(name="theta", selections=[
+        SelectorParams.OutputSelection(input_port_index=0, input_offset=2 * n + k) for k in range(R * n)]),
+        SelectorParams.OutputPortParams(name="theta_s", selections=[
+            SelectorParams.OutputSelection(input_port_index=0, input_offset=held_size - 1)])]
+    parts = builder.AddNamedSystem("controller_signals", Selector(select))
+    builder.Connect(state.get_output_port(), parts.get_input_port(0))
+    signals = {"e_used": split.get_output_port(4), "fuzzy_input": split.get_output_port(3),
+               "tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": parts.get_output_port(1)}
+    return split.get_output_port(0), parts.get_output_port(0), signals, initial_values
 
 
 def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain):

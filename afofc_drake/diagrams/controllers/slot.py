@@ -32,7 +32,7 @@ class ControllerInputs:
     q: OutputPort  # (n) [rad] measured joint positions (after the sensing part)
     x_desired: OutputPort  # (2n) [rad, rad/s] the reference's (q_d, q_d')
     a_desired: OutputPort  # (n) [rad/s^2] the reference's q_d''
-    e: OutputPort  # (2n) [rad, rad/s] the tracking error: measured (state feedback) or e_hat (output feedback)
+    error: "ErrorSource"  # builds the tracking error ``e`` where a controller first reads it
     v: OutputPort | None  # (n) [rad/s] the plant's velocity: state feedback only, None under output feedback
     feedback: str  # "state" or "output"
     plant: MultibodyPlant  # for controllers that use model knowledge (stated in their docstrings)
@@ -42,6 +42,12 @@ class ControllerInputs:
     effort_limits: np.ndarray  # (n) [N m] the model file's effort limits (inf where none)
     sample_period: float  # [s] the controller's tick; 0 = continuous
     num_joints: int
+
+    @property
+    def e(self) -> OutputPort:
+        """(2n) [rad, rad/s] the tracking error: measured (state feedback) or e_hat (output feedback), its blocks
+        built at the first read (``ErrorSource.port``)."""
+        return self.error.port()
 
 
 @dataclasses.dataclass
@@ -64,6 +70,30 @@ class ErrorSignals:
     q: OutputPort  # (n) [rad] measured joint positions
     x_desired: OutputPort  # (2n) [rad, rad/s] the reference's (q_d, q_d')
     v: OutputPort | None  # (n) [rad/s] the plant's velocity: state feedback only
+
+
+@dataclasses.dataclass
+class ErrorSource:
+    """The loop's tracking error, built (``add_error_source``) where a controller first reads it (``port``), once: a
+    controller that folds the sampled observer into its own call (``!Fuzzy``, fused, h > 0) reads ``observer`` and
+    never the port, and the loop then has no observer block (whose update would cost a tick's event)."""
+
+    observer: ObserverConfig
+    builder: DiagramBuilder
+    feedback: str  # "state" or "output"
+    signals: ErrorSignals
+    sample_period: float = 0.0  # [s]
+    _port: OutputPort | None = None
+
+    def port(self) -> OutputPort:
+        if self._port is None:
+            self._port = add_error_source(observer=self.observer, builder=self.builder, feedback=self.feedback,
+                                          signals=self.signals, sample_period=self.sample_period)
+        return self._port
+
+    @property
+    def built(self) -> bool:
+        return self._port is not None
 
 
 def add_error_source(*, observer: ObserverConfig, builder: DiagramBuilder, feedback: str, signals: ErrorSignals,

@@ -1,0 +1,54 @@
+"""The sampled output-feedback fuzzy controller's one Python block: the observer's step (eq. 13), the fuzzy law, the
+robust term and the torque's assembly in one call a tick."""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from afofc_drake.laws import controller_kernel, kernel_cache
+from afofc_drake.laws.controller_kernel import Observer, workspace
+from afofc_drake.systems.controller_law import law_parameters
+
+
+class ObservedControllerLaw(LeafSystem):
+    """``ControllerLaw`` with the sampled high-gain observer (eq. 13) folded in, for a sampled (h > 0) output-feedback
+    loop: one compiled call a tick (``laws.controller_kernel.observed_controller_pass``) where the observer's
+    ``LinearSystem``, ``position_error`` and the holds of Theta and theta_s were blocks of their own, each with an
+    event a tick. The numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem
+    sums them).
+
+    Inputs ``q`` (n) [rad] (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (2n + R n + 1):
+    the observer's state z (2n; e_hat[k-1] for the exact ZOH step), Theta (R n, column by column) [N m] and theta_s
+    (1) [N m], as one ZeroOrderHold holds them; no state of its own.
+    Output ``torque_and_state`` (9 n + R n + 1): tau, tau_d, tau_s (n each) [N m] and x = (q, q_d' - e2_hat) (2n) as
+    ``ControllerLaw``'s, e_hat[k] = C z + D e1 (2n) [rad, rad/s] with e1 = q_d - q, then the next held state:
+    z_next = A z + B e1 (2n), Theta_next (R n) and theta_s_next (1), one projected step each.
+    ``observer``: the ``Observer`` record (A, B, C, D of the sampled eq. 13); the rest as ``ControllerLaw``'s.
+    """
+
+    def __init__(self, *, basis, fuzzy, robust, num_joints: int, sliding, gamma, budget, limit, scale=None,
+                 sample_period: float, observer: Observer):
+        super().__init__()
+        n = num_joints
+        self.controller = law_parameters(basis=basis, fuzzy=fuzzy, robust=robust, sliding=sliding, gamma=gamma,
+                                         budget=budget, limit=limit, scale=scale, sample_period=sample_period)
+        self.observer = observer
+        self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
+        kernel_cache.load(kernel_cache.warm_call(controller_kernel.observed_controller_pass))
+        self._pass = kernel_cache.compiled(controller_kernel.observed_controller_pass)  # as ControllerLaw's
+        held = 2 * n + basis.num_rules * n + 1
+        self.q_port = self.DeclareVectorInputPort("q", n)
+        self.x_desired_port = self.DeclareVectorInputPort("x_desired", 2 * n)
+        self.held_port = self.DeclareVectorInputPort("held", held)
+        ports = (self.q_port, self.x_desired_port, self.held_port)
+        self.DeclareVectorOutputPort("torque_and_state", 7 * n + held, self._calc,
+                                     prerequisites_of_calc={port.ticket() for port in ports})
+
+    def _calc(self, context, output):
+        # Into the output's own buffer (a writable view of it): no array returned, no copy.
+        self._pass(output.get_mutable_value(), self.q_port.Eval(context), self.x_desired_port.Eval(context),
+                   self.held_port.Eval(context), self.controller, self.observer, self.work)
+
+
+def held_initial(z0, theta0, theta_s0) -> np.ndarray:
+    """The held state before the first tick: (z0 (2n), Theta0 (R n), theta_s0 (1))."""
+    return np.concatenate([np.asarray(z0, dtype=float), np.asarray(theta0, dtype=float).ravel(), [float(theta_s0)]])
