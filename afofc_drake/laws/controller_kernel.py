@@ -381,15 +381,16 @@ def linear_step_into(out, at, M, z, z_at, N, q, x_desired):
 def observed_controller_pass(out, q, x_desired, held, controller, observer, work):
     """The sampled output-feedback controller's tick, the observer's step included: writes (tau, tau_d, tau_s, x (2n),
     e_hat (2n), z_next (2n), Theta_next (R n), theta_s_next (1)) into ``out`` (9 n + R n + 1) from the measured ``q``
-    (n), ``x_desired`` (2n) and the ``held`` state (z (2n), Theta (R n), theta_s (1)), ``ObservedControllerLaw``'s
-    one call: e_hat = C z + D e1 and z_next = A z + B e1 (``linear_step_into``, the ``Observer``), then
-    ``law_terms_into`` reading e = e_hat. The numbers of the observer's LinearSystem feeding ``controller_pass``."""
+    (n), ``x_desired`` (2n) and ``held``, the last tick's ``out`` (its state part, from 7 n: z (2n), Theta (R n),
+    theta_s (1)), ``ObservedControllerLaw``'s one call: e_hat = C z + D e1 and z_next = A z + B e1
+    (``linear_step_into``, the ``Observer``), then ``law_terms_into`` reading e = e_hat. The numbers of the
+    observer's LinearSystem feeding ``controller_pass``."""
     n = q.size
-    m = 2 * n
-    linear_step_into(out, 5 * n, observer.C, held, 0, observer.D, q, x_desired)
-    linear_step_into(out, 7 * n, observer.A, held, 0, observer.B, q, x_desired)
-    rules = held.size - m - 1
-    law_terms_into(out, 9 * n, out, 5 * n, q, x_desired, held[m:m + rules], held[m + rules], controller, work)
+    state = 7 * n
+    linear_step_into(out, 5 * n, observer.C, held, state, observer.D, q, x_desired)
+    linear_step_into(out, state, observer.A, held, state, observer.B, q, x_desired)
+    theta = held[9 * n:held.size - 1]
+    law_terms_into(out, 9 * n, out, 5 * n, q, x_desired, theta, held[held.size - 1], controller, work)
 
 
 def controller_record(basis, law: Law, robust: Robust, assembly: Assembly) -> Controller:
@@ -413,5 +414,5 @@ def warm_calls() -> tuple:
     controller = Controller(basis, law, robust, assembly_record(np.zeros((1, 2)), f, f))
     observer = observer_record(np.zeros((2, 2)), np.zeros((2, 1)), np.zeros((2, 2)), np.zeros((2, 1)))
     return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)),
-            (observed_controller_pass, (np.zeros(11), f, two, np.zeros(4), controller, observer, work)),
+            (observed_controller_pass, (np.zeros(11), f, two, np.zeros(11), controller, observer, work)),
             (fuzzy_pass, (two, f, f, f, basis, law, work)), (robust_pass, (two, 0.0, f, robust)))

@@ -16,11 +16,12 @@ class ObservedControllerLaw(LeafSystem):
     event a tick. The numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem
     sums them).
 
-    Inputs ``q`` (n) [rad] (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (2n + R n + 1):
-    the observer's state z (2n; e_hat[k-1] for the exact ZOH step), Theta (R n, column by column) [N m] and theta_s
-    (1) [N m], as one ZeroOrderHold holds them; no state of its own.
+    Inputs ``q`` (n) [rad] (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (9 n + R n + 1):
+    its own output at the last tick, as one ZeroOrderHold holds it, of which it reads the last part, the state: the
+    observer's z (2n; e_hat[k-1] for the exact ZOH step), Theta (R n, column by column) [N m] and theta_s (1) [N m];
+    no state of its own.
     Output ``torque_and_state`` (9 n + R n + 1): tau, tau_d, tau_s (n each) [N m] and x = (q, q_d' - e2_hat) (2n) as
-    ``ControllerLaw``'s, e_hat[k] = C z + D e1 (2n) [rad, rad/s] with e1 = q_d - q, then the next held state:
+    ``ControllerLaw``'s, e_hat[k] = C z + D e1 (2n) [rad, rad/s] with e1 = q_d - q, then the next state:
     z_next = A z + B e1 (2n), Theta_next (R n) and theta_s_next (1), one projected step each.
     ``observer``: the ``Observer`` record (A, B, C, D of the sampled eq. 13); the rest as ``ControllerLaw``'s.
     """
@@ -35,12 +36,12 @@ class ObservedControllerLaw(LeafSystem):
         self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
         kernel_cache.load(kernel_cache.warm_call(controller_kernel.observed_controller_pass))
         self._pass = kernel_cache.compiled(controller_kernel.observed_controller_pass)  # as ControllerLaw's
-        held = 2 * n + basis.num_rules * n + 1
+        size = 9 * n + basis.num_rules * n + 1
         self.q_port = self.DeclareVectorInputPort("q", n)
         self.x_desired_port = self.DeclareVectorInputPort("x_desired", 2 * n)
-        self.held_port = self.DeclareVectorInputPort("held", held)
+        self.held_port = self.DeclareVectorInputPort("held", size)
         ports = (self.q_port, self.x_desired_port, self.held_port)
-        self.DeclareVectorOutputPort("torque_and_state", 7 * n + held, self._calc,
+        self.DeclareVectorOutputPort("torque_and_state", size, self._calc,
                                      prerequisites_of_calc={port.ticket() for port in ports})
 
     def _calc(self, context, output):
@@ -49,6 +50,8 @@ class ObservedControllerLaw(LeafSystem):
                    self.held_port.Eval(context), self.controller, self.observer, self.work)
 
 
-def held_initial(z0, theta0, theta_s0) -> np.ndarray:
-    """The held state before the first tick: (z0 (2n), Theta0 (R n), theta_s0 (1))."""
-    return np.concatenate([np.asarray(z0, dtype=float), np.asarray(theta0, dtype=float).ravel(), [float(theta_s0)]])
+def held_initial(num_joints: int, z0, theta0, theta_s0) -> np.ndarray:
+    """The held output before the first tick (9 n + R n + 1): zeros where the law's signals go, then the state
+    (z0 (2n), Theta0 (R n), theta_s0 (1))."""
+    return np.concatenate([np.zeros(7 * num_joints), np.asarray(z0, dtype=float),
+                           np.asarray(theta0, dtype=float).ravel(), [float(theta_s0)]])

@@ -306,36 +306,44 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
                   gain):
     """The sampled output-feedback form, one event a tick for the whole controller: ``controller_law``
     (``ObservedControllerLaw``: the observer's step, eq. 13, then what ``ControllerLaw`` computes, one Python call),
-    ``controller_split`` (Demultiplexer: tau, tau_d, tau_s, x, e_hat, the next held state), ``controller_state``
-    (one ZeroOrderHold of (z, Theta, theta_s)), and ``controller_signals`` (a Selector of Theta and theta_s for the
-    loggers, read at the log period only). The loop then has no ``observer``, ``position_error`` or holds of its
-    own for them: the same numbers to the last bit."""
+    ``controller_state`` (one ZeroOrderHold of the law's whole output, whose last part is the next (z, Theta,
+    theta_s): no split a tick), ``controller_split`` (a Selector of tau, tau_d, tau_s, x, e_hat: tau every tick, the
+    rest at the log period) and ``controller_signals`` (a Selector of the held Theta and theta_s, for the loggers).
+    The loop then has no ``observer``, ``position_error`` or holds of its own for them: the same numbers to the last
+    bit."""
     A, B, C, D, z0 = sampled_observer(inputs.error.observer, n, h)
     law = builder.AddNamedSystem("controller_law", ObservedControllerLaw(
         basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
         limit=per_joint, scale=gain, sample_period=h, observer=observer_record(A, B, C, D)))
     R = basis.num_rules
-    held_size = 2 * n + R * n + 1
-    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, 2 * n, 2 * n, held_size]))
+    size = 9 * n + R * n + 1
+    split = _add_split(builder, "controller_split", [n, n, n, 2 * n, 2 * n], size=size)
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.q, law.GetInputPort("q"))
     builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
-    state, initial_values = add_state_hold(builder=builder, name="controller_state",
-                                           initial=held_initial(z0, _theta0(config, basis, n), config.robust.theta_s0),
-                                           sample_period=h)
-    builder.Connect(split.get_output_port(5), state.get_input_port())
+    initial = held_initial(n, z0, _theta0(config, basis, n), config.robust.theta_s0)
+    state, initial_values = add_state_hold(builder=builder, name="controller_state", initial=initial, sample_period=h)
+    builder.Connect(law.get_output_port(), state.get_input_port())
     builder.Connect(state.get_output_port(), law.GetInputPort("held"))
-    select = SelectorParams()
-    select.inputs = [SelectorParams.InputPortParams(name="held", size=held_size)]
-    select.outputs = [SelectorParams.OutputPortParams(name="theta", selections=[
-        SelectorParams.OutputSelection(input_port_index=0, input_offset=2 * n + k) for k in range(R * n)]),
-        SelectorParams.OutputPortParams(name="theta_s", selections=[
-            SelectorParams.OutputSelection(input_port_index=0, input_offset=held_size - 1)])]
-    parts = builder.AddNamedSystem("controller_signals", Selector(select))
+    parts = _add_split(builder, "controller_signals", [R * n, 1], at=9 * n)  # the held Theta, theta_s (at its end)
     builder.Connect(state.get_output_port(), parts.get_input_port(0))
     signals = {"e_used": split.get_output_port(4), "fuzzy_input": split.get_output_port(3),
                "tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": parts.get_output_port(1)}
     return split.get_output_port(0), parts.get_output_port(0), signals, initial_values
+
+
+def _add_split(builder: DiagramBuilder, name: str, sizes: list[int], at: int = 0, size: int | None = None):
+    """Block ``name`` splitting its one input (``size`` entries, default at + sum(sizes)) into outputs of ``sizes``, in
+    order from entry ``at``: Drake's ``Selector`` (C++), not its
+    ``Demultiplexer``, whose outputs depend on time: in a sampled loop each tick's time step would reach, through the
+    torque, every entry of the plant that depends on its input, a second sweep of Drake's cache invalidation a tick."""
+    params = SelectorParams()
+    params.inputs = [SelectorParams.InputPortParams(name="u", size=size or at + sum(sizes))]
+    starts = at + np.cumsum([0, *sizes])
+    params.outputs = [SelectorParams.OutputPortParams(name=f"y{i}", selections=[
+        SelectorParams.OutputSelection(input_port_index=0, input_offset=int(k)) for k in range(start, start + size)])
+        for i, (start, size) in enumerate(zip(starts, sizes))]
+    return builder.AddNamedSystem(name, Selector(params))
 
 
 def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain):
