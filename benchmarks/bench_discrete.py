@@ -30,7 +30,7 @@ from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.models.robots import gravity_at
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator, simulate
-from afofc_drake.systems import controller_law, fuzzy_law, robust_law
+from afofc_drake.systems import controller_law, fuzzy_law, observed_controller_law, robust_law
 
 FORMS = {
     "continuous": [],
@@ -52,7 +52,9 @@ def _timed(simulator: Simulator, duration: float) -> float:
     return time.perf_counter() - start
 
 
-LAWS = (controller_law.ControllerLaw, fuzzy_law.FuzzyLaw, robust_law.RobustLaw)  # the Python blocks of both forms
+# the Python blocks of both forms (the fused one with the observer's step under output feedback)
+LAWS = (controller_law.ControllerLaw, observed_controller_law.ObservedControllerLaw, fuzzy_law.FuzzyLaw,
+        robust_law.RobustLaw)
 
 
 def holding_torque(scenario) -> np.ndarray:
@@ -71,7 +73,7 @@ def loop_without_arithmetic(preset: str, repeat: int, overrides=()) -> float:
 
     def zero(self, context, output):
         out = np.zeros(output.size())
-        if isinstance(self, controller_law.ControllerLaw):
+        if isinstance(self, controller_law.ControllerLaw | observed_controller_law.ObservedControllerLaw):
             out[:hold.size] = hold
         output.SetFromVector(out)
 

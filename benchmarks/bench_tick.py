@@ -5,6 +5,9 @@ once a round and the best of each kept, default 3; S default the presets' 16 s; 
 docs/results/peers/tick.md, which docs/benchmarks.md includes)
      .venv/bin/python benchmarks/bench_tick.py --blocks [--repeat N] [--out FILE]   (the 1 kHz tick block by block,
 per arm: FILE default docs/results/peers/tick_blocks.md, which docs/benchmarks.md includes; ``block_costs``)
+     .venv/bin/python benchmarks/bench_tick.py --fold [--against REV] [--repeat N] [--out FILE]   (the paper arm's
+and the UR5's continuous and 1 kHz runs and the Panda's and xArm7's 1 kHz runs on REV, default 809cfd2, main before
+the fold, and on this tree, in CPU time: FILE default docs/results/peers/tick_fold.md; ``fold_main``)
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
@@ -295,8 +298,79 @@ def blocks_main(repeat: int, out: Path) -> int:
     return 0
 
 
+FOLD_OUT = OUT.with_name("tick_fold.md")
+FOLD_CASES = {"paper arm, continuous": ("paper-output-feedback", []), "paper arm, 1 kHz": ("paper-output-feedback", DISCRETE),
+              "UR5, continuous": ("ur5-output-feedback", []), "UR5, 1 kHz": ("ur5-output-feedback", DISCRETE),
+              "Panda, 1 kHz": ("arm-output-feedback", [PANDA, *DISCRETE]),
+              "xArm7, 1 kHz": ("arm-output-feedback", [XARM7, *DISCRETE])}
+
+
+def cpu_runs_main() -> int:
+    """Child of ``fold_main``, run on one tree's package: one warm-up run, then each of ``FOLD_CASES``' CPU time [s]
+    (``_cpu_run_s``), printed as one JSON line."""
+    import json
+
+    simulate(load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"]))
+    times = {label: _cpu_run_s(load_scenario(preset, sets)) for label, (preset, sets) in FOLD_CASES.items()}
+    print(json.dumps(times), flush=True)
+    return 0
+
+
+def fold_main(against: str, repeat: int, out: Path) -> int:
+    """``FOLD_CASES`` on the tree at ``against`` (a git worktree of it) and on this tree, one process a tree and a
+    round, the trees alternating, ``repeat`` rounds, the least CPU time of each case kept: before/after and each
+    tree's discrete/continuous ratio."""
+    import json
+    import shutil
+    import subprocess
+    import tempfile
+
+    root = Path(__file__).resolve().parents[1]
+    load_start = os.getloadavg()[0]
+    folder = Path(tempfile.mkdtemp(prefix="bench-tick-fold-"))
+    earlier = folder / "tree"
+    subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", str(earlier), against], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    trees = {against: earlier, "this tree": root}
+    best = {label: dict.fromkeys(FOLD_CASES, np.inf) for label in trees}
+    try:
+        for round_ in range(repeat):
+            for label in (list(trees) if round_ % 2 == 0 else list(trees)[::-1]):
+                env = {**os.environ, "PYTHONPATH": str(trees[label])}
+                done = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--cpu-runs"], cwd=trees[label],
+                                      env=env, check=True, capture_output=True, text=True)
+                times = json.loads(done.stdout.strip().splitlines()[-1])
+                best[label] = {k: min(best[label][k], v) for k, v in times.items()}
+                print(f"round {round_}, {label}: {times}", flush=True)
+    finally:
+        subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(earlier)], check=False)
+        shutil.rmtree(folder, ignore_errors=True)
+    before, after = best[against], best["this tree"]
+    table = [f"| run, 16 s | `{against}` [s CPU] | this tree [s CPU] | `{against}` / this tree | real time, this tree [x] |",
+             "|---|---|---|---|---|"]
+    for label in FOLD_CASES:
+        table.append(f"| {label} | {before[label]:.3f} | {after[label]:.3f} | {before[label] / after[label]:.2f} | "
+                     f"{16.0 / after[label]:.1f} |")
+    table += ["", "| arm | 1 kHz / continuous, `" + against + "` | 1 kHz / continuous, this tree | target |",
+              "|---|---|---|---|"]
+    for arm in ("paper arm", "UR5"):
+        ratios = [tree[f"{arm}, 1 kHz"] / tree[f"{arm}, continuous"] for tree in (before, after)]
+        table.append(f"| {arm} | {ratios[0]:.2f} | {ratios[1]:.2f} | <= 1.0 |")
+    note = ("CPU time of the child process of each tree (the machine is shared: CPU time leaves out the time others are "
+            "scheduled in) over each run's Simulator.AdvanceTo, its build excluded; one child a tree a round, the trees "
+            f"alternating, the least of {repeat} rounds. 1 kHz: the lagged discrete plant, output feedback.")
+    write_table(out, [*table, "", note], f"`benchmarks/bench_tick.py --fold --against {against} --repeat {repeat}`",
+                load_start)
+    return 0
+
+
 def main(argv: list[str]) -> int:
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    if "--cpu-runs" in argv:
+        return cpu_runs_main()
+    if "--fold" in argv:
+        against = argv[argv.index("--against") + 1] if "--against" in argv else "809cfd2"
+        return fold_main(against, repeat, Path(argv[argv.index("--out") + 1]) if "--out" in argv else FOLD_OUT)
     if "--blocks" in argv:
         return blocks_main(repeat, Path(argv[argv.index("--out") + 1]) if "--out" in argv else BLOCKS_OUT)
     out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else OUT

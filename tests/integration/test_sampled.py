@@ -101,14 +101,17 @@ def test_the_loop_enters_python_once_per_evaluation_or_tick(monkeypatch, preset,
     """The fuzzy controller's Python runs once per derivative evaluation of the continuous loop, and once per tick
     of the sampled one: fused, one ``controller_law`` computes both laws and the torque; unfused, the fuzzy
     controller's and the robust term's ``law`` each compute their output and their state's rate (or next value) in
-    one call. C++ Integrators or ZeroOrderHolds hold the states. Publishes add at most one call each."""
+    one call; sampled under output feedback, fused, the observer's step too (``ObservedControllerLaw``). C++
+    Integrators or ZeroOrderHolds hold the states. Publishes add at most one call each."""
     from afofc_drake.systems.controller_law import ControllerLaw
     from afofc_drake.systems.fuzzy_law import FuzzyLaw
+    from afofc_drake.systems.observed_controller_law import ObservedControllerLaw
     from afofc_drake.systems.robust_law import RobustLaw
 
-    laws = (ControllerLaw,) if fused else (FuzzyLaw, RobustLaw)
+    observed = fused and period > 0 and preset.endswith("output-feedback")
+    laws = (ObservedControllerLaw,) if observed else (ControllerLaw,) if fused else (FuzzyLaw, RobustLaw)
     calls = {}
-    for cls in (ControllerLaw, FuzzyLaw, RobustLaw):
+    for cls in (ControllerLaw, ObservedControllerLaw, FuzzyLaw, RobustLaw):
         original = cls._calc
         monkeypatch.setattr(cls, "_calc", lambda self, context, output, original=original, name=cls.__name__: (
             calls.__setitem__(name, calls.get(name, 0) + 1), original(self, context, output)))
@@ -132,11 +135,14 @@ def test_the_loop_enters_python_once_per_evaluation_or_tick(monkeypatch, preset,
 
 @pytest.mark.parametrize("period", [0.0, 0.001])
 def test_observer_reference_and_ideal_encoder_are_drake_primitives(period):
-    """No Python LeafSystem inside the observer and the reference, in either form, and the sampled loop's ideal
-    encoder is Drake's ZeroOrderHold holding the home posture until its first sample."""
+    """No Python LeafSystem inside the observer and the reference, in either form (sampled, the fused controller's
+    call makes the observer's step: the loop has no observer block then), and the sampled loop's ideal encoder is
+    Drake's ZeroOrderHold holding the home posture until its first sample."""
     scenario = load_scenario("ur5-output-feedback", [f"sampling.period={period}", "duration=0.02", "steady_start=0.01"])
     loop = make_output_feedback_diagram(scenario)
-    for name in ("observer", "reference"):
+    names = {system.get_name() for system in loop.diagram.GetSystems()}
+    assert ("observer" in names) == (period == 0), names
+    for name in ("observer", "reference") if period == 0 else ("reference",):
         python = _python_leaves(loop.subsystem(name))
         assert python == [], (name, python)
     if period:
@@ -154,7 +160,7 @@ def test_sampled_loop_holds_the_torque_between_ticks():
     scenario = load_scenario("paper-output-feedback", ["sampling.period=0.004", "duration=0.1", "steady_start=0.05"])
     loop = make_output_feedback_diagram(scenario)
     names = {s.get_name() for s in loop.diagram.GetSystems()}
-    assert {"encoder", "reference", "observer", "fuzzy_controller", "robust_term"} <= names
+    assert {"encoder", "reference", "controller_state"} <= names  # the observer's step is in the controller's call
     simulator = make_simulator(loop, scenario)
     split = loop.subsystem("controller_split")  # its first output: the controller's tau
     tau = []

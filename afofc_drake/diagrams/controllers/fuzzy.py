@@ -9,7 +9,10 @@
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 
 Fused (``fused: true``, the default), all of it is one Python block, ``controller_law``, and Theta and theta_s are the
-states of the C++ blocks ``fuzzy_controller`` and ``robust_term``; as blocks of their own (``fused: false``):
+states of the C++ blocks ``fuzzy_controller`` and ``robust_term``; sampled (h > 0) under output feedback, the
+observer's step (eq. 13) is in that one call too and one ZeroOrderHold, ``controller_state``, holds (e_hat, Theta,
+theta_s): one event a tick for the whole controller, the same numbers (``_add_observed``); as blocks of their own
+(``fused: false``):
 ``sliding_gain``, ``fuzzy_input`` (MatrixGains), ``fuzzy_controller``, [``fuzzy_budget``], ``robust_term``,
 ``torque_sum``, ``saturation``, [``joint_scale``], with the same numbers.
 """
@@ -20,7 +23,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation, Selector, SelectorParams
+from pydrake.systems.primitives import Adder, MatrixGain, Saturation, Selector, SelectorParams
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
@@ -235,8 +238,7 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     """The adaptive fuzzy controller with the robust term and the bound S = S1 + S2 (eq. 17)."""
     n = inputs.num_joints
     add = builder.AddNamedSystem
-    # Sampled, fused and under output feedback, the observer's step is the controller's own (``_add_observed``).
-    observed = config.fused and inputs.sample_period > 0 and inputs.feedback == "output" and not inputs.error.built
+    observed = folds_observer(config, inputs)
     e_port = None if observed else inputs.e
 
     g = config.gains
@@ -271,20 +273,26 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     return ControllerOutputs(tau, bound, signals, held)
 
 
+def folds_observer(config: Fuzzy, inputs: ControllerInputs) -> bool:
+    """Sampled, fused and under output feedback (the loop's observer not built yet), the observer's step is the
+    controller's own call (``_add_observed``): one event a tick for the whole controller."""
+    return config.fused and inputs.sample_period > 0 and inputs.feedback == "output" and not inputs.error.built
+
+
 def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
     return np.full(basis.num_rules * n, config.fuzzy.theta0)
 
 
 def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain):
     """``controller_law`` (``ControllerLaw``: s = S e, x, both laws and tau = K clip(b tau_d + tau_s, -S, S), one
-    Python call), ``controller_split`` (Demultiplexer: tau, tau_d, tau_s, x, the two rates) and the states:
+    Python call), ``controller_split`` (a Selector: tau, tau_d, tau_s, x, the two rates) and the states:
     ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
     sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
     law = builder.AddNamedSystem("controller_law", ControllerLaw(
         basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
         limit=per_joint, scale=gain, sample_period=h))
     R = basis.num_rules
-    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, 2 * n, R * n, 1]))
+    split = _add_split(builder, "controller_split", [n, n, n, 2 * n, R * n, 1])
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.e, law.GetInputPort("e"))
     builder.Connect(inputs.q, law.GetInputPort("q"))

@@ -32,7 +32,7 @@ class ControllerInputs:
     q: OutputPort  # (n) [rad] measured joint positions (after the sensing part)
     x_desired: OutputPort  # (2n) [rad, rad/s] the reference's (q_d, q_d')
     a_desired: OutputPort  # (n) [rad/s^2] the reference's q_d''
-    error: "ErrorSource"  # builds the tracking error ``e`` where a controller first reads it
+    error: ErrorSource  # builds the tracking error ``e`` where a controller first reads it
     v: OutputPort | None  # (n) [rad/s] the plant's velocity: state feedback only, None under output feedback
     feedback: str  # "state" or "output"
     plant: MultibodyPlant  # for controllers that use model knowledge (stated in their docstrings)

@@ -111,3 +111,45 @@ def test_a_kernel_loaded_from_the_cache_without_numbas_set_up_is_the_compiled_on
     assert len(fresh.signatures) == 1  # the call ran the loaded code: nothing compiled
     other = njit(cache=True)(kernel.py_func)
     assert not kernel_cache._load_cached(other, (args[0].astype(np.float32), *args[1:]))
+
+
+def _observer_step(A, B, C, D, z, e1):
+    """(e_hat, z_next) as Drake's discrete LinearSystem (the loop's ``observer.eq13``) computes them: its output and
+    its update from the state z with the input e1."""
+    from pydrake.systems.primitives import LinearSystem
+
+    system = LinearSystem(A, B, C, D, time_period=0.001)
+    context = system.CreateDefaultContext()
+    context.SetDiscreteState(z)
+    system.get_input_port().FixValue(context, e1)
+    return (system.get_output_port().Eval(context).copy(),
+            system.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector())
+
+
+@pytest.mark.parametrize("rule_base,n", CASES)
+@pytest.mark.parametrize("scaled", [False, True])
+def test_the_observed_pass_is_the_observers_linear_system_then_the_fused_pass(rule_base, n, scaled):
+    """``observed_controller_pass`` against the blocks it folds: e1 = q_d - q (``position_error``, a MatrixGain), the
+    observer's LinearSystem (its output e_hat and its update, dense A, B, C, D so that every product sums many terms:
+    a full H1, H2 or the Tustin form), then ``controller_pass`` reading e_hat and the held Theta, theta_s: to the
+    last bit."""
+    kernel_cache.load()
+    basis = make_rule_base(rule_base, n, np.zeros(n))
+    for trial in range(10):
+        (_, q, x_desired, theta, theta_s), v = _random_call(basis, n, 0.001, scaled, trial)
+        controller = _records(basis, v)
+        A, C = RNG.normal(0, 0.5, (2 * n, 2 * n)), RNG.normal(0, 0.5, (2 * n, 2 * n))
+        B, D = RNG.normal(0, 50, (2 * n, n)), RNG.normal(0, 50, (2 * n, n))
+        z = RNG.normal(0, 1, 2 * n)
+        held = np.concatenate([RNG.normal(0, 1, 7 * n), z, theta, theta_s])  # the last tick's output
+        observed = np.full(9 * n + theta.size + 1, np.nan)  # every entry written: none is left NaN
+        controller_kernel.observed_controller_pass(observed, q, x_desired, held, controller,
+                                                   controller_kernel.observer_record(A, B, C, D),
+                                                   workspace(controller.basis, n))
+        I, Z = np.eye(n), np.zeros((n, n))
+        e1 = _matrix_gain(np.hstack([I, Z, -I]), np.concatenate([x_desired, q]))
+        e_hat, z_next = _observer_step(A, B, C, D, z, e1)
+        fused = np.full(5 * n + theta.size + 1, np.nan)
+        controller_kernel.controller_pass(fused, e_hat, q, x_desired, theta, theta_s, controller,
+                                          workspace(controller.basis, n))
+        np.testing.assert_array_equal(observed, np.concatenate([fused[:5 * n], e_hat, z_next, fused[5 * n:]]))
