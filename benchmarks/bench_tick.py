@@ -42,6 +42,7 @@ from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import apply_simulator_config, make_simulator, simulate
 from afofc_drake.systems.controller_law import ControllerLaw
+from afofc_drake.systems.observed_controller_law import ObservedControllerLaw
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "peers" / "tick.md"
 DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
@@ -60,14 +61,17 @@ class _Parts:
 
 
 def _instrumented(parts: _Parts):
+    """``ControllerLaw._calc`` (or ``ObservedControllerLaw``'s, the sampled output-feedback form's) timed in parts."""
     def calc(self, context, output):
         start = time.perf_counter()
-        signals = (self.e_port.Eval(context), self.q_port.Eval(context), self.x_desired_port.Eval(context),
-                   self.theta_port.Eval(context), self.theta_s_port.Eval(context))
+        observed = isinstance(self, ObservedControllerLaw)
+        ports = (self.q_port, self.x_desired_port, self.held_port) if observed else (
+            self.e_port, self.q_port, self.x_desired_port, self.theta_port, self.theta_s_port)
+        signals = tuple(port.Eval(context) for port in ports)
         evaluated = time.perf_counter()
         buffer = output.get_mutable_value()
         viewed = time.perf_counter()
-        self._pass(buffer, *signals, self.controller, self.work)
+        self._pass(buffer, *signals, self.controller, *((self.observer,) if observed else ()), self.work)
         parts.evals += evaluated - start
         parts.view += viewed - evaluated
         parts.kernel += time.perf_counter() - viewed
@@ -130,17 +134,19 @@ def breakdown(preset: str, sets: list[str], repeat: int) -> dict[str, float]:
     simulate(scenario)  # the kernels loaded, the first build's caches warm
     # In rounds, each timing once a round, the best of each kept: a machine whose speed drifts weighs on all alike.
     best, count, parts, (plant_wall, plant_count) = np.inf, None, None, (np.inf, 1)
-    original = ControllerLaw._calc
+    originals = {law: law._calc for law in (ControllerLaw, ObservedControllerLaw)}
     for _ in range(repeat):
         run = simulate(scenario)
         if run.wall_time_s < best:
             best, count = run.wall_time_s, evaluations(run, scenario)
         timed = _Parts()
-        ControllerLaw._calc = _instrumented(timed)
+        for law in originals:
+            law._calc = _instrumented(timed)
         try:
             simulate(scenario)
         finally:
-            ControllerLaw._calc = original
+            for law, calc in originals.items():
+                law._calc = calc
         if parts is None or timed.evals + timed.view + timed.kernel < parts.evals + parts.view + parts.kernel:
             parts = timed
         plant = plant_alone(scenario)
@@ -305,15 +311,28 @@ FOLD_CASES = {"paper arm, continuous": ("paper-output-feedback", []), "paper arm
               "xArm7, 1 kHz": ("arm-output-feedback", [XARM7, *DISCRETE])}
 
 
-def cpu_runs_main() -> int:
-    """Child of ``fold_main``, run on one tree's package: one warm-up run, then each of ``FOLD_CASES``' CPU time [s]
-    (``_cpu_run_s``), printed as one JSON line."""
-    import json
+# The child of ``fold_main``, run with one tree's package first on the path: only calls that every revision has, so
+# that it runs the tree's own code (this file's imports need this tree's). One warm-up run, then each case's CPU time
+# [s] over its Simulator's AdvanceTo (as ``_cpu_run_s``), printed as one JSON line.
+_CHILD = """
+import json, sys, time
+from afofc_drake.loop import make_closed_loop_diagram
+from afofc_drake.scenario import load_scenario
+from afofc_drake.simulation import make_simulator, simulate
 
-    simulate(load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"]))
-    times = {label: _cpu_run_s(load_scenario(preset, sets)) for label, (preset, sets) in FOLD_CASES.items()}
-    print(json.dumps(times), flush=True)
-    return 0
+def cpu(scenario):
+    loop = make_closed_loop_diagram(scenario)
+    simulator = make_simulator(loop, scenario)
+    simulator.Initialize()
+    start = time.process_time()
+    simulator.AdvanceTo(scenario.duration)
+    return time.process_time() - start
+
+cases = json.loads(sys.argv[1])
+simulate(load_scenario("ur5-output-feedback", ["sampling.period=0.001", "sampling.plant=discrete", "duration=0.1",
+                                               "steady_start=0.05"]))
+print(json.dumps({label: cpu(load_scenario(preset, sets)) for label, (preset, sets) in cases.items()}), flush=True)
+"""
 
 
 def fold_main(against: str, repeat: int, out: Path) -> int:
@@ -337,7 +356,7 @@ def fold_main(against: str, repeat: int, out: Path) -> int:
         for round_ in range(repeat):
             for label in (list(trees) if round_ % 2 == 0 else list(trees)[::-1]):
                 env = {**os.environ, "PYTHONPATH": str(trees[label])}
-                done = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--cpu-runs"], cwd=trees[label],
+                done = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(FOLD_CASES)], cwd=trees[label],
                                       env=env, check=True, capture_output=True, text=True)
                 times = json.loads(done.stdout.strip().splitlines()[-1])
                 best[label] = {k: min(best[label][k], v) for k, v in times.items()}
@@ -366,8 +385,6 @@ def fold_main(against: str, repeat: int, out: Path) -> int:
 
 def main(argv: list[str]) -> int:
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
-    if "--cpu-runs" in argv:
-        return cpu_runs_main()
     if "--fold" in argv:
         against = argv[argv.index("--against") + 1] if "--against" in argv else "809cfd2"
         return fold_main(against, repeat, Path(argv[argv.index("--out") + 1]) if "--out" in argv else FOLD_OUT)

@@ -23,7 +23,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, MatrixGain, Saturation, Selector, SelectorParams
+from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation, Selector, SelectorParams
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
@@ -285,14 +285,18 @@ def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
 
 def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain):
     """``controller_law`` (``ControllerLaw``: s = S e, x, both laws and tau = K clip(b tau_d + tau_s, -S, S), one
-    Python call), ``controller_split`` (a Selector: tau, tau_d, tau_s, x, the two rates) and the states:
+    Python call), ``controller_split`` (tau, tau_d, tau_s, x, the two rates; a Demultiplexer, sampled a Selector) and the states:
     ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
     sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
     law = builder.AddNamedSystem("controller_law", ControllerLaw(
         basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
         limit=per_joint, scale=gain, sample_period=h))
     R = basis.num_rules
-    split = _add_split(builder, "controller_split", [n, n, n, 2 * n, R * n, 1])
+    sizes = [n, n, n, 2 * n, R * n, 1]
+    # Sampled, a Selector (``_add_split``); continuous, each evaluation changes the state anyway, and the
+    # Demultiplexer copies its parts whole.
+    split = _add_split(builder, "controller_split", sizes) if h > 0 else \
+        builder.AddNamedSystem("controller_split", Demultiplexer(sizes))
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.e, law.GetInputPort("e"))
     builder.Connect(inputs.q, law.GetInputPort("q"))
