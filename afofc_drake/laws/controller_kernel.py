@@ -316,34 +316,26 @@ def assemble_into(out, tau_d_at, tau_s_at, assembly):
             out[k] = u
 
 
-@_part
-def law_terms_into(out, rates_at, e, e_at, q, x_desired, theta, theta_s, controller, work):
-    """Into ``out``: (tau, tau_d, tau_s, x) at 0 and the two states' rates or next values at ``rates_at`` (Theta's
-    R n, then theta_s's 1), from e = (e1, e2) at ``e_at`` of ``e``: s = S e (S = phi_g0 B^T P, summed column after
-    column as Drake's MatrixGain sums it), x = (q, q_d' - e2), both laws and the torque's assembly."""
-    n, sliding, s = q.size, controller.assembly.sliding, work.s
-    for j in range(n):
-        s[j] = 0.0
-        out[3 * n + j] = q[j]
-        out[4 * n + j] = x_desired[n + j] - e[e_at + n + j]
-    for k in range(2 * n):
-        for j in range(n):
-            s[j] += sliding[j, k] * e[e_at + k]
-    memberships(work.mu, out, 3 * n, controller.basis)
-    rule_products(work, controller.basis)
-    law_into(out, n, rates_at, theta, s, work.xi, controller.law, controller.basis.layout != PER_JOINT)
-    robust_into(out, 2 * n, rates_at + theta.size, theta_s, s, controller.robust)
-    assemble_into(out, n, 2 * n, controller.assembly)
-
-
 @_top
 def controller_pass(out, e, q, x_desired, theta, theta_s, controller, work):
     """Writes (tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)),
     concatenated, into ``out`` (5 n + R n + 1), every entry, from the error ``e`` = (e1, e2) (2n), the measured ``q``
     (n), ``x_desired`` = (q_d, q_d') (2n), Theta (R n) and theta_s (1): ``ControllerLaw`` passes its output's own
-    buffer, which spares a copy (and returning an array would box it at every call). The fuzzy input is
-    x = (q, q_d' - e2) (``law_terms_into``)."""
-    law_terms_into(out, 5 * q.size, e, 0, q, x_desired, theta, theta_s[0], controller, work)
+    buffer, which spares a copy (and returning an array would box it at every call). s = S e (S = phi_g0 B^T P) is
+    summed column after column as Drake's MatrixGain sums it, and the fuzzy input is x = (q, q_d' - e2)."""
+    n, sliding, s = q.size, controller.assembly.sliding, work.s
+    for j in range(n):
+        s[j] = 0.0
+        out[3 * n + j] = q[j]
+        out[4 * n + j] = x_desired[n + j] - e[n + j]
+    for k in range(2 * n):
+        for j in range(n):
+            s[j] += sliding[j, k] * e[k]
+    memberships(work.mu, out, 3 * n, controller.basis)
+    rule_products(work, controller.basis)
+    law_into(out, n, 5 * n, theta, s, work.xi, controller.law, controller.basis.layout != PER_JOINT)
+    robust_into(out, 2 * n, 5 * n + theta.size, theta_s[0], s, controller.robust)
+    assemble_into(out, n, 2 * n, controller.assembly)
 
 
 class Observer(NamedTuple):
@@ -378,19 +370,16 @@ def linear_step_into(out, at, M, z, z_at, N, q, x_desired):
 
 
 @_top
-def observed_controller_pass(out, q, x_desired, held, controller, observer, work):
-    """The sampled output-feedback controller's tick, the observer's step included: writes (tau, tau_d, tau_s, x (2n),
-    e_hat (2n), z_next (2n), Theta_next (R n), theta_s_next (1)) into ``out`` (9 n + R n + 1) from the measured ``q``
-    (n), ``x_desired`` (2n) and ``held``, the last tick's ``out`` (its state part, from 7 n: z (2n), Theta (R n),
-    theta_s (1)), ``ObservedControllerLaw``'s one call: e_hat = C z + D e1 and z_next = A z + B e1
-    (``linear_step_into``, the ``Observer``), then ``law_terms_into`` reading e = e_hat. The numbers of the
-    observer's LinearSystem feeding ``controller_pass``."""
+def observer_pass(out, q, x_desired, held, observer):
+    """The sampled observer's step of ``ObservedControllerLaw``'s tick, before its ``controller_pass``: into ``out``
+    (m + 4 n, m = 5 n + R n + 1, the law's output: ``controller_pass``'s m entries, then e_hat (2n) and z_next (2n))
+    e_hat = C z + D e1 at m and z_next = A z + B e1 at m + 2 n (``linear_step_into``, the ``Observer``), z read in
+    ``held`` (the last tick's ``out``) at m + 2 n, from the measured ``q`` (n) and ``x_desired`` (2n). A kernel of its
+    own, not composed with ``controller_pass``: the continuous and the sampled forms share that one's compile."""
     n = q.size
-    state = 7 * n
-    linear_step_into(out, 5 * n, observer.C, held, state, observer.D, q, x_desired)
-    linear_step_into(out, state, observer.A, held, state, observer.B, q, x_desired)
-    theta = held[9 * n:held.size - 1]
-    law_terms_into(out, 9 * n, out, 5 * n, q, x_desired, theta, held[held.size - 1], controller, work)
+    m = out.size - 4 * n
+    linear_step_into(out, m, observer.C, held, m + 2 * n, observer.D, q, x_desired)
+    linear_step_into(out, m + 2 * n, observer.A, held, m + 2 * n, observer.B, q, x_desired)
 
 
 def controller_record(basis, law: Law, robust: Robust, assembly: Assembly) -> Controller:
@@ -404,8 +393,8 @@ def _tiny_basis() -> Basis:
 
 
 def warm_calls() -> tuple:
-    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``observed_controller_pass``,
-    ``fuzzy_pass`` and ``robust_pass``:
+    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``observer_pass``, ``fuzzy_pass`` and
+    ``robust_pass``:
     what ``laws.kernel_cache.load`` calls to load each from numba's cache (or compile it) before a loop's first
     evaluation."""
     f, two, basis = np.zeros(1), np.zeros(2), _tiny_basis()
@@ -414,5 +403,5 @@ def warm_calls() -> tuple:
     controller = Controller(basis, law, robust, assembly_record(np.zeros((1, 2)), f, f))
     observer = observer_record(np.zeros((2, 2)), np.zeros((2, 1)), np.zeros((2, 2)), np.zeros((2, 1)))
     return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)),
-            (observed_controller_pass, (np.zeros(11), f, two, np.zeros(11), controller, observer, work)),
+            (observer_pass, (np.zeros(11), f, two, np.zeros(11), observer)),
             (fuzzy_pass, (two, f, f, f, basis, law, work)), (robust_pass, (two, 0.0, f, robust)))

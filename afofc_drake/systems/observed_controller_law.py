@@ -11,18 +11,19 @@ from afofc_drake.systems.controller_law import law_parameters
 
 class ObservedControllerLaw(LeafSystem):
     """``ControllerLaw`` with the sampled high-gain observer (eq. 13) folded in, for a sampled (h > 0) output-feedback
-    loop: one compiled call a tick (``laws.controller_kernel.observed_controller_pass``) where the observer's
+    loop: one Python call a tick (the compiled ``laws.controller_kernel.observer_pass``, then ``controller_pass``
+    reading its e_hat) where the observer's
     ``LinearSystem``, ``position_error`` and the holds of Theta and theta_s were blocks of their own, each with an
     event a tick. The numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem
     sums them).
 
     Inputs ``q`` (n) [rad] (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (9 n + R n + 1):
-    its own output at the last tick, as one ZeroOrderHold holds it, of which it reads the last part, the state: the
-    observer's z (2n; e_hat[k-1] for the exact ZOH step), Theta (R n, column by column) [N m] and theta_s (1) [N m];
-    no state of its own.
-    Output ``torque_and_state`` (9 n + R n + 1): tau, tau_d, tau_s (n each) [N m] and x = (q, q_d' - e2_hat) (2n) as
-    ``ControllerLaw``'s, e_hat[k] = C z + D e1 (2n) [rad, rad/s] with e1 = q_d - q, then the next state:
-    z_next = A z + B e1 (2n), Theta_next (R n) and theta_s_next (1), one projected step each.
+    its own output at the last tick, as one ZeroOrderHold holds it, of which it reads the state: Theta (R n, column by
+    column) [N m], theta_s (1) [N m] and the observer's z (2n; e_hat[k-1] for the exact ZOH step); no state of its
+    own.
+    Output ``torque_and_state`` (9 n + R n + 1): ``ControllerLaw``'s (tau, tau_d, tau_s (n each) [N m],
+    x = (q, q_d' - e2_hat) (2n), Theta_next (R n), theta_s_next (1), one projected step each), then
+    e_hat[k] = C z + D e1 (2n) [rad, rad/s] with e1 = q_d - q, and z_next = A z + B e1 (2n).
     ``observer``: the ``Observer`` record (A, B, C, D of the sampled eq. 13); the rest as ``ControllerLaw``'s.
     """
 
@@ -34,9 +35,15 @@ class ObservedControllerLaw(LeafSystem):
                                          budget=budget, limit=limit, scale=scale, sample_period=sample_period)
         self.observer = observer
         self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
-        kernel_cache.load(kernel_cache.warm_call(controller_kernel.observed_controller_pass))
-        self._pass = kernel_cache.compiled(controller_kernel.observed_controller_pass)  # as ControllerLaw's
-        size = 9 * n + basis.num_rules * n + 1
+        kernel_cache.load(kernel_cache.warm_call(controller_kernel.observer_pass),
+                          kernel_cache.warm_call(controller_kernel.controller_pass))
+        # The compiled functions of the kernels' one signature each, as ControllerLaw's.
+        self._observe = kernel_cache.compiled(controller_kernel.observer_pass)
+        self._pass = kernel_cache.compiled(controller_kernel.controller_pass)
+        R = basis.num_rules
+        self.m = m = 5 * n + R * n + 1  # where the observer's part of the output starts
+        self.theta_at = 5 * n  # where the held Theta starts (then theta_s at m - 1)
+        size = m + 4 * n
         self.q_port = self.DeclareVectorInputPort("q", n)
         self.x_desired_port = self.DeclareVectorInputPort("x_desired", 2 * n)
         self.held_port = self.DeclareVectorInputPort("held", size)
@@ -45,13 +52,16 @@ class ObservedControllerLaw(LeafSystem):
                                      prerequisites_of_calc={port.ticket() for port in ports})
 
     def _calc(self, context, output):
-        # Into the output's own buffer (a writable view of it): no array returned, no copy.
-        self._pass(output.get_mutable_value(), self.q_port.Eval(context), self.x_desired_port.Eval(context),
-                   self.held_port.Eval(context), self.controller, self.observer, self.work)
+        # Into the output's own buffer (a writable view of it): no array returned, no copy. The observer's step first
+        # (e_hat at m), then the law reading it, with the held Theta and theta_s (views of the held output).
+        out, q, x_desired = output.get_mutable_value(), self.q_port.Eval(context), self.x_desired_port.Eval(context)
+        held, m = self.held_port.Eval(context), self.m
+        self._observe(out, q, x_desired, held, self.observer)
+        self._pass(out, out[m:], q, x_desired, held[self.theta_at:m - 1], held[m - 1:m], self.controller, self.work)
 
 
 def held_initial(num_joints: int, z0, theta0, theta_s0) -> np.ndarray:
-    """The held output before the first tick (9 n + R n + 1): zeros where the law's signals go, then the state
-    (z0 (2n), Theta0 (R n), theta_s0 (1))."""
-    return np.concatenate([np.zeros(7 * num_joints), np.asarray(z0, dtype=float),
-                           np.asarray(theta0, dtype=float).ravel(), [float(theta_s0)]])
+    """The held output before the first tick (9 n + R n + 1): the state (Theta0 (R n), theta_s0 (1), z0 (2n)) where
+    the law's output has it, zeros elsewhere."""
+    n, theta0 = num_joints, np.asarray(theta0, dtype=float).ravel()
+    return np.concatenate([np.zeros(5 * n), theta0, [float(theta_s0)], np.zeros(2 * n), np.asarray(z0, dtype=float)])

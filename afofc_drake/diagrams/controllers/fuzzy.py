@@ -318,9 +318,10 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
                   gain):
     """The sampled output-feedback form, one event a tick for the whole controller: ``controller_law``
     (``ObservedControllerLaw``: the observer's step, eq. 13, then what ``ControllerLaw`` computes, one Python call),
-    ``controller_state`` (one ZeroOrderHold of the law's whole output, whose last part is the next (z, Theta,
-    theta_s): no split a tick), ``controller_split`` (a Selector of tau, tau_d, tau_s, x, e_hat: tau every tick, the
-    rest at the log period) and ``controller_signals`` (a Selector of the held Theta and theta_s, for the loggers).
+    ``controller_state`` (one ZeroOrderHold of the law's whole output, which holds the next (Theta, theta_s, z): no
+    split a tick), ``controller_split`` (a Selector of tau, tau_d, tau_s, x: tau every tick, the rest at the log
+    period), ``controller_estimate`` (e_hat) and ``controller_signals`` (the held Theta and theta_s), Selectors read
+    by the loggers.
     The loop then has no ``observer``, ``position_error`` or holds of its own for them: the same numbers to the last
     bit."""
     A, B, C, D, z0 = sampled_observer(inputs.error.observer, n, h)
@@ -328,8 +329,9 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
         basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
         limit=per_joint, scale=gain, sample_period=h, observer=observer_record(A, B, C, D)))
     R = basis.num_rules
-    size = 9 * n + R * n + 1
-    split = _add_split(builder, "controller_split", [n, n, n, 2 * n, 2 * n], size=size)
+    size = 9 * n + R * n + 1  # (tau, tau_d, tau_s, x, Theta_next, theta_s_next, e_hat, z_next)
+    split = _add_split(builder, "controller_split", [n, n, n, 2 * n], size=size)
+    e_hat = _add_split(builder, "controller_estimate", [2 * n], at=5 * n + R * n + 1, size=size)
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.q, law.GetInputPort("q"))
     builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
@@ -337,9 +339,10 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
     state, initial_values = add_state_hold(builder=builder, name="controller_state", initial=initial, sample_period=h)
     builder.Connect(law.get_output_port(), state.get_input_port())
     builder.Connect(state.get_output_port(), law.GetInputPort("held"))
-    parts = _add_split(builder, "controller_signals", [R * n, 1], at=9 * n)  # the held Theta, theta_s (at its end)
+    parts = _add_split(builder, "controller_signals", [R * n, 1], at=5 * n, size=size)  # the held Theta, theta_s
+    builder.Connect(law.get_output_port(), e_hat.get_input_port())
     builder.Connect(state.get_output_port(), parts.get_input_port(0))
-    signals = {"e_used": split.get_output_port(4), "fuzzy_input": split.get_output_port(3),
+    signals = {"e_used": e_hat.get_output_port(0), "fuzzy_input": split.get_output_port(3),
                "tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": parts.get_output_port(1)}
     return split.get_output_port(0), parts.get_output_port(0), signals, initial_values
 

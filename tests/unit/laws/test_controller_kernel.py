@@ -128,8 +128,8 @@ def _observer_step(A, B, C, D, z, e1):
 
 @pytest.mark.parametrize("rule_base,n", CASES)
 @pytest.mark.parametrize("scaled", [False, True])
-def test_the_observed_pass_is_the_observers_linear_system_then_the_fused_pass(rule_base, n, scaled):
-    """``observed_controller_pass`` against the blocks it folds: e1 = q_d - q (``position_error``, a MatrixGain), the
+def test_the_observer_pass_then_the_fused_pass_is_the_observers_linear_system_then_the_fused_pass(rule_base, n, scaled):
+    """``observer_pass`` then ``controller_pass`` as ``ObservedControllerLaw`` calls them, against the blocks they fold: e1 = q_d - q (``position_error``, a MatrixGain), the
     observer's LinearSystem (its output e_hat and its update, dense A, B, C, D so that every product sums many terms:
     a full H1, H2 or the Tustin form), then ``controller_pass`` reading e_hat and the held Theta, theta_s: to the
     last bit."""
@@ -141,15 +141,16 @@ def test_the_observed_pass_is_the_observers_linear_system_then_the_fused_pass(ru
         A, C = RNG.normal(0, 0.5, (2 * n, 2 * n)), RNG.normal(0, 0.5, (2 * n, 2 * n))
         B, D = RNG.normal(0, 50, (2 * n, n)), RNG.normal(0, 50, (2 * n, n))
         z = RNG.normal(0, 1, 2 * n)
-        held = np.concatenate([RNG.normal(0, 1, 7 * n), z, theta, theta_s])  # the last tick's output
+        held = np.concatenate([RNG.normal(0, 1, 5 * n), theta, theta_s, RNG.normal(0, 1, 2 * n), z])  # last tick's
         observed = np.full(9 * n + theta.size + 1, np.nan)  # every entry written: none is left NaN
-        controller_kernel.observed_controller_pass(observed, q, x_desired, held, controller,
-                                                   controller_kernel.observer_record(A, B, C, D),
-                                                   workspace(controller.basis, n))
+        m = 5 * n + theta.size + 1
+        controller_kernel.observer_pass(observed, q, x_desired, held, controller_kernel.observer_record(A, B, C, D))
+        controller_kernel.controller_pass(observed, observed[m:], q, x_desired, held[5 * n:m - 1], held[m - 1:m],
+                                          controller, workspace(controller.basis, n))  # as ObservedControllerLaw
         I, Z = np.eye(n), np.zeros((n, n))
         e1 = _matrix_gain(np.hstack([I, Z, -I]), np.concatenate([x_desired, q]))
         e_hat, z_next = _observer_step(A, B, C, D, z, e1)
         fused = np.full(5 * n + theta.size + 1, np.nan)
         controller_kernel.controller_pass(fused, e_hat, q, x_desired, theta, theta_s, controller,
                                           workspace(controller.basis, n))
-        np.testing.assert_array_equal(observed, np.concatenate([fused[:5 * n], e_hat, z_next, fused[5 * n:]]))
+        np.testing.assert_array_equal(observed, np.concatenate([fused, e_hat, z_next]))
