@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit
 
 from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
+from afofc_drake.laws.observer_kernel import warm_call as observer_warm_call
 
 GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # the layouts of xi: one row shared (grid, additive), one row a joint
 _LOG2 = math.log(2.0)
@@ -338,50 +339,6 @@ def controller_pass(out, e, q, x_desired, theta, theta_s, controller, work):
     assemble_into(out, n, 2 * n, controller.assembly)
 
 
-class Observer(NamedTuple):
-    """The sampled observer of eq. (13) as a discrete linear system of its state z (2n) and input e1 = q_d - q (n):
-    output e_hat[k] = C z + D e1[k], update z <- A z + B e1[k] (the exact ZOH step: C = A = Ad, D = B = Bd, and z is
-    e_hat[k-1]; ``systems.high_gain_observer.sampled_observer``)."""
-
-    A: np.ndarray  # (2n x 2n) [-]
-    B: np.ndarray  # (2n x n) [-, 1/s]
-    C: np.ndarray  # (2n x 2n) [-]
-    D: np.ndarray  # (2n x n) [-, 1/s]
-
-
-def observer_record(A, B, C, D) -> Observer:
-    return Observer(_floats(A), _floats(B), _floats(C), _floats(D))
-
-
-@_part
-def linear_step_into(out, at, M, z, z_at, N, q, x_desired):
-    """Into ``out`` at ``at`` (2n): M z + N e1, z (2n) read at ``z_at``, e1 = q_d - q (what Drake's MatrixGain
-    [I 0 -I] gives), each product summed column after column from zero and then added, as Drake's LinearSystem forms
-    C x + D u and A x + B u (the same numbers to the last bit)."""
-    rows, n = M.shape[0], q.size
-    for i in range(rows):
-        total = 0.0
-        for k in range(rows):
-            total += M[i, k] * z[z_at + k]
-        drive = 0.0
-        for k in range(n):
-            drive += N[i, k] * (x_desired[k] - q[k])
-        out[at + i] = total + drive
-
-
-@_top
-def observer_pass(out, q, x_desired, held, observer):
-    """The sampled observer's step of ``ObservedControllerLaw``'s tick, before its ``controller_pass``: into ``out``
-    (m + 4 n, m = 5 n + R n + 1, the law's output: ``controller_pass``'s m entries, then e_hat (2n) and z_next (2n))
-    e_hat = C z + D e1 at m and z_next = A z + B e1 at m + 2 n (``linear_step_into``, the ``Observer``), z read in
-    ``held`` (the last tick's ``out``) at m + 2 n, from the measured ``q`` (n) and ``x_desired`` (2n). A kernel of its
-    own, not composed with ``controller_pass``: the continuous and the sampled forms share that one's compile."""
-    n = q.size
-    m = out.size - 4 * n
-    linear_step_into(out, m, observer.C, held, m + 2 * n, observer.D, q, x_desired)
-    linear_step_into(out, m + 2 * n, observer.A, held, m + 2 * n, observer.B, q, x_desired)
-
-
 def controller_record(basis, law: Law, robust: Robust, assembly: Assembly) -> Controller:
     """``Controller`` from a rule base (``laws.fuzzy``) and the three records."""
     return Controller(basis_record(basis), law, robust, assembly)
@@ -393,15 +350,13 @@ def _tiny_basis() -> Basis:
 
 
 def warm_calls() -> tuple:
-    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``observer_pass``, ``fuzzy_pass`` and
-    ``robust_pass``:
+    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``observer_pass``
+    (``laws.observer_kernel``), ``fuzzy_pass`` and ``robust_pass``:
     what ``laws.kernel_cache.load`` calls to load each from numba's cache (or compile it) before a loop's first
     evaluation."""
     f, two, basis = np.zeros(1), np.zeros(2), _tiny_basis()
     law, robust, work = law_record(f, -1.0, 1.0, 0.1, 0.0), robust_record(1.0, 1.0, -1.0, 1.0, 0.1, 0.0), \
         workspace(basis, 1)
     controller = Controller(basis, law, robust, assembly_record(np.zeros((1, 2)), f, f))
-    observer = observer_record(np.zeros((2, 2)), np.zeros((2, 1)), np.zeros((2, 2)), np.zeros((2, 1)))
-    return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)),
-            (observer_pass, (np.zeros(11), f, two, np.zeros(11), observer)),
+    return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)), observer_warm_call(),
             (fuzzy_pass, (two, f, f, f, basis, law, work)), (robust_pass, (two, 0.0, f, robust)))

@@ -4,14 +4,15 @@ robust term and the torque's assembly in one call a tick."""
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import controller_kernel, kernel_cache
-from afofc_drake.laws.controller_kernel import Observer, workspace
+from afofc_drake.laws import controller_kernel, kernel_cache, observer_kernel
+from afofc_drake.laws.controller_kernel import workspace
+from afofc_drake.laws.observer_kernel import Observer
 from afofc_drake.systems.controller_law import law_parameters
 
 
 class ObservedControllerLaw(LeafSystem):
     """``ControllerLaw`` with the sampled high-gain observer (eq. 13) folded in, for a sampled (h > 0) output-feedback
-    loop: one Python call a tick (the compiled ``laws.controller_kernel.observer_pass``, then ``controller_pass``
+    loop: one Python call a tick (the compiled ``laws.observer_kernel.observer_pass``, then ``laws.controller_kernel.controller_pass``
     reading its e_hat) where the observer's
     ``LinearSystem``, ``position_error`` and the holds of Theta and theta_s were blocks of their own, each with an
     event a tick. The numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem
@@ -35,10 +36,10 @@ class ObservedControllerLaw(LeafSystem):
                                          budget=budget, limit=limit, scale=scale, sample_period=sample_period)
         self.observer = observer
         self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
-        kernel_cache.load(kernel_cache.warm_call(controller_kernel.observer_pass),
+        kernel_cache.load(kernel_cache.warm_call(observer_kernel.observer_pass),
                           kernel_cache.warm_call(controller_kernel.controller_pass))
         # The compiled functions of the kernels' one signature each, as ControllerLaw's.
-        self._observe = kernel_cache.compiled(controller_kernel.observer_pass)
+        self._observe = kernel_cache.compiled(observer_kernel.observer_pass)
         self._pass = kernel_cache.compiled(controller_kernel.controller_pass)
         R = basis.num_rules
         self.m = m = 5 * n + R * n + 1  # where the observer's part of the output starts

@@ -28,7 +28,6 @@ from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturat
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
 from afofc_drake.laws.adaptation import lyapunov_P
-from afofc_drake.laws.controller_kernel import observer_record
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
@@ -39,6 +38,7 @@ from afofc_drake.laws.joint_scale import (
     per_unit_inertia_scale,
     per_unit_mass_matrix_scale,
 )
+from afofc_drake.laws.observer_kernel import observer_record
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
 from afofc_drake.systems.controller_law import ControllerLaw

@@ -8,7 +8,7 @@ import written_out_kernel
 from numba import njit
 from pydrake.systems.primitives import MatrixGain
 
-from afofc_drake.laws import controller_kernel, kernel_cache
+from afofc_drake.laws import controller_kernel, kernel_cache, observer_kernel
 from afofc_drake.laws.controller_kernel import (
     assembly_record,
     basis_record,
@@ -144,7 +144,7 @@ def test_the_observer_pass_then_the_fused_pass_is_the_observers_linear_system_th
         held = np.concatenate([RNG.normal(0, 1, 5 * n), theta, theta_s, RNG.normal(0, 1, 2 * n), z])  # last tick's
         observed = np.full(9 * n + theta.size + 1, np.nan)  # every entry written: none is left NaN
         m = 5 * n + theta.size + 1
-        controller_kernel.observer_pass(observed, q, x_desired, held, controller_kernel.observer_record(A, B, C, D))
+        observer_kernel.observer_pass(observed, q, x_desired, held, observer_kernel.observer_record(A, B, C, D))
         controller_kernel.controller_pass(observed, observed[m:], q, x_desired, held[5 * n:m - 1], held[m - 1:m],
                                           controller, workspace(controller.basis, n))  # as ObservedControllerLaw
         I, Z = np.eye(n), np.zeros((n, n))
