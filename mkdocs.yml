@@ -33,6 +33,7 @@ exclude_docs: |
   franka_study.py
   sines_scale_study.py
   refresh_tunes.sh
+  refresh_bench.sh
   results/
   sweep_tuned.txt
 nav:
@@ -44,8 +45,10 @@ nav:
   - Arms: arms.md
   - Tasks: tasks.md
   - Smooth torque: smooth.md
+  - "The cure: postures and tasks no one tuned for": cure.md
   - Sweeps and clusters: sweeps.md
   - Tuning with Optuna: tune.md
+  - Generalisation benchmark: bench.md
   - Baselines: baselines.md
   - Sampled-data form: sampled.md
   - On an arm: arm.md

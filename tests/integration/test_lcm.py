@@ -261,3 +261,220 @@ def test_the_controller_with_no_arm_stops_with_one_line_and_its_own_exit_code(tm
     errors = [line for line in error if line.startswith("afofc: error:")]  # beside the progress lines
     assert len(errors) == 1 and "no status on" in errors[0] and "memq://" in errors[0], error
     assert not out.exists()
+
+
+SMOOTHNESS = ("chatter_share", "max_torque_rate", "torque_tv_per_s", "torque_sample_period", "chatter_cutoff",
+              "run_chatter_share", "run_torque_rate", "torque_rate_limit", "rate_share")
+
+
+def test_the_arm_reports_the_in_process_runs_smoothness_from_every_tick_whatever_its_log_period():
+    """The arm logs at 10 ms, but its smoothness figures (and its warnings) are those of the torque it applied at
+    every tick: equal to the in-process run's on a bit-equal lock-step run."""
+    name, sets = SCENARIOS["arm-output-feedback on the Panda"]
+    scenario = load_scenario(name, [*sets, "log_period=0.01"])
+    in_process = simulate(scenario)
+    arm, _ = run_lockstep_pair(scenario)
+    assert arm.ok, arm.message
+    np.testing.assert_array_equal(arm.arrays["tau_tick"], in_process.arrays["tau_tick"])
+    assert arm.arrays["t"].size < arm.arrays["t_tick"].size == round(scenario.duration / 0.001) + 1
+    ours, theirs = arm.metrics.to_dict(), in_process.metrics.to_dict()
+    for key in SMOOTHNESS:
+        assert ours[key] == theirs[key], key
+    def smoothness_warnings(warnings):
+        return [w for w in warnings if "chatters" in w or "torque rate" in w]
+
+    assert smoothness_warnings(ours["warnings"]) == smoothness_warnings(theirs["warnings"])
+
+
+@pytest.mark.parametrize("command", ["arm", "control"])
+@pytest.mark.parametrize("url", ["udpm://999.1.1.1:7667?ttl=0", "udp://239.255.76.67:7667", "udpm://239.255.76.67:7667?tll=0"])
+def test_a_url_lcm_cannot_open_is_one_line_naming_lcm_and_exit_2_before_anything_starts(tmp_path, capfd, command, url):
+    """DrakeLcm would print LCM's own complaint and fall back to memq silently: the arm would wait for a controller
+    that can never hear it. A malformed group, an unknown scheme, an unknown option: refused, nothing written."""
+    from afofc_drake.cli import main
+
+    out = tmp_path / command
+    code = main([command, "paper-output-feedback", "--set", DISCRETE[0], "--set", DISCRETE[1], "--lcm", url,
+                 "--out", str(out)])
+    error = capfd.readouterr().err.strip().splitlines()
+    assert code == 2 and len(error) == 1 and error[0].startswith("afofc: error: --lcm"), error
+    assert url in error[0] and not out.exists()
+
+
+def test_the_url_check_asks_lcm_itself_and_keeps_its_reason_on_one_line():
+    """What the parser lets through, LCM's own lcm_create judges: its complaint is caught, not printed."""
+    from afofc_drake.simulation.lcm_common import _quietly, _vendor_lcm_opens, check_url
+
+    assert _quietly(lambda: _vendor_lcm_opens("udpm://999.1.1.1:7667")) == 'Bad multicast IP address "999.1.1.1"'
+    assert _quietly(lambda: _vendor_lcm_opens("memq://")) is None
+    check_url("memq://")  # accepted as it is
+
+
+FLOOD = """
+import sys, time
+import numpy as np
+from pydrake.lcm import DrakeLcm
+from afofc_drake.scenario import load_scenario
+scenario = load_scenario(sys.argv[1], sys.argv[2:])
+driver, lcm, n = scenario.driver, DrakeLcm(%r), 7
+bad = [b"garbage", driver.command(0, np.zeros(n), np.zeros(n - 1)).encode(),
+       driver.command(0, np.zeros(n), np.full(n, np.nan)).encode()]
+print("flooding", flush=True)
+while True:
+    for data in bad:
+        lcm.Publish(driver.command_channel, data)
+    time.sleep(1e-4)  # about ten thousand a second: what an arm that judges each one can keep up with
+"""
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_a_flood_of_malformed_commands_leaves_a_lockstep_run_on_udpm_bit_equal_to_the_clean_one(tmp_path):
+    """Garbage, wrong sizes and NaN torques published without a pause on the command channel, beside the
+    controller's commands: each is judged as it comes and counted, and none pushes out a valid command (DrakeLcm's
+    subscription queues one message: the arm's watchdog faulted such a run at 11 ms)."""
+    name, sets = SCENARIOS["arm-output-feedback on the Panda"]
+    (tmp_path / "flood.py").write_text(FLOOD % URL)
+    flood = f"{sys.executable} {tmp_path}/flood.py {name} " + " ".join(f"'{s}'" for s in sets)
+    script = (f"{flood} > {tmp_path}/flood.txt 2>&1 & f=$!; "
+              f"while ! grep -q flooding {tmp_path}/flood.txt 2>/dev/null; do sleep 0.05; done; "
+              f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace lockstep')} > {tmp_path}/arm.txt 2>&1 & a=$!; "
+              f"{_cli('control', name, tmp_path / 'control', sets)} > {tmp_path}/control.txt 2>&1; c=$?; wait $a; "
+              "r=$?; kill $f; echo rc $r $c")
+    process = _in_namespace(script, _env())
+    out, _ = process.communicate(timeout=300)
+    assert "rc 0 0" in out, out + (tmp_path / "arm.txt").read_text()[-2000:]
+    metrics = json.loads((tmp_path / "arm" / "metrics.json").read_text())
+    rejected = metrics["timing"]["rejected_commands"]
+    assert rejected["undecodable"] > 100 and rejected["wrong_num_joints"] > 100 and rejected["not_finite"] > 100
+    print("rejected during the run:", rejected)  # -s shows the flood's size
+    assert metrics["timing"]["command_age_ticks"] == {"0": 501}
+    in_process = simulate(load_scenario(name, sets))
+    with np.load(tmp_path / "arm" / "log.npz") as arm, np.load(tmp_path / "control" / "log.npz") as control:
+        _assert_bit_equal(in_process.arrays, dict(arm), dict(control))
+
+
+# The realtime controller (issue 44.3): the messages read and written in place, the histograms, what the system
+# grants, the per-tick command accounting the driver chain will read.
+@pytest.mark.parametrize("driver_tag", ["!Iiwa {}", "!Panda {}"])
+def test_the_status_reader_and_the_command_writer_equal_the_types_own_decode_and_encode(driver_tag):
+    from afofc_drake.simulation.lcm_wire import BadMessage, CommandWriter, StatusReader
+
+    driver = load_scenario("ur5-output-feedback", [*DISCRETE, f"driver={driver_tag}"]).driver
+    n, rng = 6, np.random.default_rng(1)
+    reader, writer = StatusReader(driver, n), CommandWriter(driver, n)
+    assert reader.fast and writer.fast
+    def status_of(size):
+        status = driver.STATUS_TYPE()
+        status.utime, status.num_joints = 123_456_789_012, size
+        for name, _, dims in zip(status.__slots__, status.__typenames__, status.__dimensions__):
+            if dims:
+                setattr(status, name, list(rng.normal(size=size)))
+        return status.encode()
+
+    data = status_of(n)
+    assert reader.read(data) == 123_456_789_012
+    q, v, _ = driver.status_fields(driver.STATUS_TYPE.decode(data))
+    assert np.array_equal(reader.q, q) and np.array_equal(reader.v, v)
+    for tick in range(3):
+        q, tau = rng.normal(size=n), rng.normal(size=n) * 1e3
+        writer.write(utime_of(tick, 0.001), q, tau)
+        assert bytes(writer.buffer) == driver.command(utime_of(tick, 0.001), q, tau).encode()
+    with pytest.raises(BadMessage, match="wrong_num_joints"):
+        reader.read(status_of(n + 1))
+    with pytest.raises(BadMessage, match="undecodable"):
+        reader.read(b"\x00" * len(data))
+
+
+def test_a_timing_histogram_counts_every_sample_in_its_bin_and_is_json():
+    from afofc_drake.simulation.realtime import EDGES_US, TimingHistogram
+
+    samples = np.array([10, 30, 30, 90, 110, 2500, 20000]) * 1e-6  # [s]
+    histogram = TimingHistogram.of(samples)
+    assert sum(histogram.counts) == histogram.count == 7 and histogram.max_us == pytest.approx(20000)
+    assert histogram.counts[list(EDGES_US).index(25)] == 2  # [25, 50)
+    assert histogram.counts[list(EDGES_US).index(75)] == 1 and histogram.counts[list(EDGES_US).index(100)] == 1
+    assert histogram.counts[-1] == 1  # [10000, inf)
+    assert json.loads(json.dumps(histogram.to_dict(), allow_nan=False))["edges_us"][-1] is None
+    assert TimingHistogram.of([]).count == 0
+
+
+REALTIME_PROBE = """
+import json, os
+from afofc_drake.simulation.realtime import no_garbage_collection, request_realtime
+setup = request_realtime(10, max(os.sched_getaffinity(0)))
+with no_garbage_collection(setup):
+    import gc
+    gc_off = not gc.isenabled()
+print(json.dumps({"grants": setup.to_dict(), "fifo": os.sched_getscheduler(0) == os.SCHED_FIFO, "gc_off": gc_off,
+                  "cpus": sorted(os.sched_getaffinity(0))}))
+"""
+
+
+def test_the_realtime_setup_gets_sched_fifo_locked_memory_and_a_cpu_or_says_why_not():
+    """In a process of its own (the test's stays time-shared): each grant, or its reason."""
+    done = subprocess.run([sys.executable, "-c", REALTIME_PROBE], capture_output=True, text=True, env=_env(),
+                          timeout=60, check=True)
+    probe = json.loads(done.stdout.strip().splitlines()[-1])
+    grants = probe["grants"]
+    assert set(grants) == {"sched_fifo", "mlockall", "affinity", "gc"} and probe["gc_off"]
+    for name in ("sched_fifo", "mlockall", "affinity"):
+        if not grants[name]["granted"]:
+            pytest.skip(f"{name} not permitted here: {grants[name]['detail']}")
+    assert probe["fifo"] and len(probe["cpus"]) == 1, probe
+
+
+def test_control_realtime_refuses_a_controller_with_python_blocks_in_one_line(tmp_path, capfd):
+    from afofc_drake.cli import main
+
+    code = main(["control", "paper-output-feedback", "--set", DISCRETE[0], "--set", DISCRETE[1], "--set",
+                 "controller=!SlotineLi {}", "--set", "feedback=state", "--lcm", "memq://", "--realtime",
+                 "--out", str(tmp_path / "control")])
+    error = [line for line in capfd.readouterr().err.splitlines() if line.startswith("afofc: error:")]
+    assert code == 2 and len(error) == 1 and "compiled law only" in error[0] and "slotine_li" in error[0], error
+
+
+def test_the_arm_keeps_per_tick_whether_a_fresh_command_came_and_the_acting_commands_age():
+    """Tick 0 has its command, ticks 1 and 2 none (the last reused: lost, as libfranka counts), tick 3 its own."""
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.01", "steady_start=0.005", "log_period=0.001",
+                                                       NO_GRAVITY])
+    arm = ArmProcess(scenario, DrakeLcm("memq://"), log=lambda line: None)
+    command = scenario.driver.command
+    for k in range(4):
+        if k in (0, 3):
+            arm._on_command(command(utime_of(k, 0.001), np.zeros(2), np.ones(2)).encode())
+        arm.apply()
+        assert arm.command_fresh == (k in (0, 3)) and arm.command_age == pytest.approx(0.001 * (k in (1, 2)) * k)
+        arm.advance()
+    assert arm.fresh[:4].tolist() == [True, False, False, True] and arm.age_ticks[:4].tolist() == [0, 1, 2, 0]
+    timing = arm.timing()
+    assert timing["lost_commands"] == 2 and timing["longest_lost_run"] == 2 and timing["missed_commands"] == 2
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_the_realtime_pair_on_udpm_reports_what_it_got_and_its_histograms(tmp_path):
+    """A short realtime run (a 1 s watchdog: the timing is measured, not required, on a shared machine); the grants
+    and the histograms in both metrics.json, each histogram counting every tick it timed."""
+    name, sets = SCENARIOS["paper-output-feedback"]
+    sets = [*sets, "duration=1", "steady_start=0.5", "driver=!Iiwa {gravity_compensation: false, watchdog_age: 1.0}"]
+    script = (f"{_cli('arm', name, tmp_path / 'arm', sets, '--pace realtime')} > {tmp_path}/arm.txt 2>&1 & "
+              f"{_cli('control', name, tmp_path / 'control', sets, '--realtime')} > {tmp_path}/control.txt 2>&1; "
+              "c=$?; wait $!; echo rc $? $c")
+    process = subprocess.Popen(["unshare", "-n", "bash", "-c", NAMESPACE, "bash", "bash", "-c", script],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=_env(), text=True)
+    out, _ = process.communicate(timeout=300)
+    if "Operation not permitted" in out:
+        pytest.skip(f"no network namespace without a user namespace here (SCHED_FIFO needs the real root): {out}")
+    assert "rc 0 0" in out, out + (tmp_path / "control.txt").read_text()[-2000:]
+    control = json.loads((tmp_path / "control" / "metrics.json").read_text())["timing"]
+    arm = json.loads((tmp_path / "arm" / "metrics.json").read_text())["timing"]
+    for timing in (control, arm):
+        grants = timing["realtime"]
+        if not grants["sched_fifo"]["granted"]:
+            pytest.skip(f"SCHED_FIFO not permitted here: {grants['sched_fifo']['detail']}")
+        assert grants["mlockall"]["granted"] and grants["gc"]["granted"], grants
+    assert sum(control["compute"]["counts"]) == control["statuses_answered"] == control["lateness"]["count"] + 1
+    assert sum(arm["command_latency"]["counts"]) == arm["command_latency"]["count"] > 0
+    assert "controller compute [us]" in (tmp_path / "control.txt").read_text() or "histogram" in \
+        (tmp_path / "control.txt").read_text()
