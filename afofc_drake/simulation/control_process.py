@@ -194,8 +194,9 @@ class ControllerProcess:
 
 def require_compiled(loop: ControllerLoop) -> None:
     """InputError unless the controller's tick runs no Python block but the compiled law (``ControllerLaw``, whose
-    arithmetic is one compiled call) and the logger's ``ParameterMonitor`` (evaluated at the log ticks only)."""
-    allowed = ("ControllerLaw", "ParameterMonitor")
+    arithmetic is one compiled call, or ``ObservedControllerLaw``, the sampled output-feedback form's, two) and the
+    logger's ``ParameterMonitor`` (evaluated at the log ticks only)."""
+    allowed = ("ControllerLaw", "ObservedControllerLaw", "ParameterMonitor")
 
     def python_leaves(system):
         for sub in system.GetSystems():

@@ -17,6 +17,9 @@ CASES = {
     "paper-state-feedback": ("paper-state-feedback", ["duration=3", "steady_start=1"]),
     "ur5": ("ur5-output-feedback", ["duration=2", "steady_start=1"]),
     "ur5-1kHz": ("ur5-output-feedback", ["duration=1", "steady_start=0.5", *DISCRETE]),
+    # the fused form folds the observer's step (Tustin here: C != A) into its call, the unfused one has its block
+    "ur5-1kHz-tustin": ("ur5-output-feedback", ["duration=1", "steady_start=0.5", "observer.discretisation=tustin",
+                                                *DISCRETE]),
     "paper-1kHz-encoder": ("paper-output-feedback", ["duration=1", "steady_start=0.5", "encoder.counts_per_rev=4096",
                                                      *DISCRETE]),
     "panda": ("arm-output-feedback", [PANDA, "duration=1", "steady_start=0.5", "sampling.period=0",
