@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit
 
 from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
+from afofc_drake.laws.observer_kernel import warm_call as observer_warm_call
 
 GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # the layouts of xi: one row shared (grid, additive), one row a joint
 _LOG2 = math.log(2.0)
@@ -349,12 +350,13 @@ def _tiny_basis() -> Basis:
 
 
 def warm_calls() -> tuple:
-    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``fuzzy_pass`` and ``robust_pass``:
+    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``observer_pass``
+    (``laws.observer_kernel``), ``fuzzy_pass`` and ``robust_pass``:
     what ``laws.kernel_cache.load`` calls to load each from numba's cache (or compile it) before a loop's first
     evaluation."""
     f, two, basis = np.zeros(1), np.zeros(2), _tiny_basis()
     law, robust, work = law_record(f, -1.0, 1.0, 0.1, 0.0), robust_record(1.0, 1.0, -1.0, 1.0, 0.1, 0.0), \
         workspace(basis, 1)
     controller = Controller(basis, law, robust, assembly_record(np.zeros((1, 2)), f, f))
-    return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)),
+    return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)), observer_warm_call(),
             (fuzzy_pass, (two, f, f, f, basis, law, work)), (robust_pass, (two, 0.0, f, robust)))

@@ -43,6 +43,27 @@ class ObserverConfig:
         return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
 
 
+def sampled_observer(params: ObserverConfig, num_joints: int, sample_period: float, e_hat0=None):
+    """(A, B, C, D, z0): eq. (13) sampled every ``sample_period`` [s] as a discrete linear system of its state z and
+    input e1, e_hat[k] = C z + D e1[k], z <- A z + B e1[k], from z0 (``e_hat0`` is e_hat[-1], default zero): for
+    ``discretisation: zoh`` the exact zero-order-hold step (Drake's ``DiscreteTimeApproximation``), C = A = Ad,
+    D = B = Bd, z = e_hat[k-1], z0 = e_hat0; for ``tustin`` the bilinear map (``laws.observer.tustin_system``),
+    z0 = Ad e_hat0. What ``HighGainObserver`` is sampled, and what the sampled fuzzy controller folds into its one
+    call."""
+    n = num_joints
+    H1, H2 = params.matrices(n)
+    A_obs, B_obs = observer_matrices(H1, H2, params.eps)
+    x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
+    if x0.shape != (2 * n,):
+        raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
+    if params.discretisation == "tustin":
+        Ad, Bz, Cz, Bd = tustin_system(A_obs, B_obs, sample_period)
+        return Ad, Bz, Cz, Bd, Ad @ x0  # z[0] = e_hat[0] - Bt e1[0] = Ad e_hat[-1] (e1[-1] = 0)
+    exact = DiscreteTimeApproximation(LinearSystem(A_obs, B_obs, np.eye(2 * n), np.zeros((2 * n, n))), sample_period)
+    Ad, Bd = exact.A(), exact.B()
+    return Ad, Bd, Ad, Bd, x0
+
+
 class HighGainObserver(Diagram):
     """Estimates e = (e1, e2) from the position error e1 = q_d - q alone, eq. (13):
 
@@ -83,15 +104,11 @@ class HighGainObserver(Diagram):
         self.sample_period = float(sample_period)
         C, D = np.eye(2 * n), np.zeros((2 * n, n))
         continuous = LinearSystem(self.A_obs, self.B_obs, C, D)
-        if self.sample_period > 0 and params.discretisation == "tustin":
-            self.Ad, Bz, Cz, self.Bd = tustin_system(self.A_obs, self.B_obs, self.sample_period)
-            linear = LinearSystem(self.Ad, Bz, Cz, self.Bd, time_period=self.sample_period)
-            x0 = self.Ad @ x0  # z[0] = e_hat[0] - Bt e1[0] = Ad e_hat[-1] (e1[-1] = 0)
-        elif self.sample_period > 0:
-            exact = DiscreteTimeApproximation(continuous, self.sample_period)
-            self.Ad, self.Bd = exact.A(), exact.B()
-            # y = e_hat[k] = Ad e_hat[k-1] + Bd e1[k], the step this tick's update takes.
-            linear = LinearSystem(self.Ad, self.Bd, self.Ad, self.Bd, time_period=self.sample_period)
+        if self.sample_period > 0:
+            # zoh: y = e_hat[k] = Ad e_hat[k-1] + Bd e1[k], the step this tick's update takes (``sampled_observer``).
+            A, B, C, D, x0 = sampled_observer(params, n, self.sample_period, x0)
+            self.Ad, self.Bd = A, D
+            linear = LinearSystem(A, B, C, D, time_period=self.sample_period)
         else:
             linear = continuous
         linear.configure_default_state(x0)

@@ -9,7 +9,10 @@
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 
 Fused (``fused: true``, the default), all of it is one Python block, ``controller_law``, and Theta and theta_s are the
-states of the C++ blocks ``fuzzy_controller`` and ``robust_term``; as blocks of their own (``fused: false``):
+states of the C++ blocks ``fuzzy_controller`` and ``robust_term``; sampled (h > 0) under output feedback, the
+observer's step (eq. 13) is in that one call too and one ZeroOrderHold, ``controller_state``, holds (e_hat, Theta,
+theta_s): one event a tick for the whole controller, the same numbers (``_add_observed``); as blocks of their own
+(``fused: false``):
 ``sliding_gain``, ``fuzzy_input`` (MatrixGains), ``fuzzy_controller``, [``fuzzy_budget``], ``robust_term``,
 ``torque_sum``, ``saturation``, [``joint_scale``], with the same numbers.
 """
@@ -20,7 +23,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
+from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation, Selector, SelectorParams
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
@@ -35,11 +38,14 @@ from afofc_drake.laws.joint_scale import (
     per_unit_inertia_scale,
     per_unit_mass_matrix_scale,
 )
+from afofc_drake.laws.observer_kernel import observer_record
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
 from afofc_drake.systems.controller_law import ControllerLaw
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
+from afofc_drake.systems.high_gain_observer import sampled_observer
 from afofc_drake.systems.law_with_state import add_state_hold
+from afofc_drake.systems.observed_controller_law import ObservedControllerLaw, held_initial
 from afofc_drake.systems.parameter_monitor import ParameterMonitor
 from afofc_drake.systems.robust_law import RobustConfig
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
@@ -232,7 +238,8 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     """The adaptive fuzzy controller with the robust term and the bound S = S1 + S2 (eq. 17)."""
     n = inputs.num_joints
     add = builder.AddNamedSystem
-    e_port = inputs.e
+    observed = folds_observer(config, inputs)
+    e_port = None if observed else inputs.e
 
     g = config.gains
     sliding = sliding_gain_matrix(np.diag(g.KP), np.diag(g.KD), np.diag(g.Q), g.phi_g0)  # s = S e (eq. 8)
@@ -251,7 +258,10 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
     scaled = not np.array_equal(gain, np.eye(n))
     parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint, "gain": gain if scaled else None}
-    if config.fused:
+    if observed:
+        tau, theta, signals, held = _add_observed(config, inputs, sliding, gamma, h, **parts)
+        e_port = signals.pop("e_used")
+    elif config.fused:
         tau, theta, signals, held = _add_fused(config, inputs, sliding, gamma, h, **parts)
     else:
         tau, theta, signals, held = _add_blocks(config, inputs, sliding, h, **parts)
@@ -263,20 +273,30 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     return ControllerOutputs(tau, bound, signals, held)
 
 
+def folds_observer(config: Fuzzy, inputs: ControllerInputs) -> bool:
+    """Sampled, fused and under output feedback (the loop's observer not built yet), the observer's step is the
+    controller's own call (``_add_observed``): one event a tick for the whole controller."""
+    return config.fused and inputs.sample_period > 0 and inputs.feedback == "output" and not inputs.error.built
+
+
 def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
     return np.full(basis.num_rules * n, config.fuzzy.theta0)
 
 
 def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain):
     """``controller_law`` (``ControllerLaw``: s = S e, x, both laws and tau = K clip(b tau_d + tau_s, -S, S), one
-    Python call), ``controller_split`` (Demultiplexer: tau, tau_d, tau_s, x, the two rates) and the states:
+    Python call), ``controller_split`` (tau, tau_d, tau_s, x, the two rates; a Demultiplexer, sampled a Selector) and the states:
     ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
     sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
     law = builder.AddNamedSystem("controller_law", ControllerLaw(
         basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
         limit=per_joint, scale=gain, sample_period=h))
     R = basis.num_rules
-    split = builder.AddNamedSystem("controller_split", Demultiplexer([n, n, n, 2 * n, R * n, 1]))
+    sizes = [n, n, n, 2 * n, R * n, 1]
+    # Sampled, a Selector (``_add_split``); continuous, each evaluation changes the state anyway, and the
+    # Demultiplexer copies its parts whole.
+    split = _add_split(builder, "controller_split", sizes) if h > 0 else \
+        builder.AddNamedSystem("controller_split", Demultiplexer(sizes))
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.e, law.GetInputPort("e"))
     builder.Connect(inputs.q, law.GetInputPort("q"))
@@ -292,6 +312,53 @@ def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, bu
     signals = {"fuzzy_input": split.get_output_port(3), "tau_d": split.get_output_port(1),
                "tau_s": split.get_output_port(2), "theta_s": states["theta_s"]}
     return split.get_output_port(0), states["theta"], signals, held
+
+
+def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint,
+                  gain):
+    """The sampled output-feedback form, one event a tick for the whole controller: ``controller_law``
+    (``ObservedControllerLaw``: the observer's step, eq. 13, then what ``ControllerLaw`` computes, one Python call),
+    ``controller_state`` (one ZeroOrderHold of the law's whole output, which holds the next (Theta, theta_s, z): no
+    split a tick), ``controller_split`` (a Selector of tau, tau_d, tau_s, x: tau every tick, the rest at the log
+    period), ``controller_estimate`` (e_hat) and ``controller_signals`` (the held Theta and theta_s), Selectors read
+    by the loggers.
+    The loop then has no ``observer``, ``position_error`` or holds of its own for them: the same numbers to the last
+    bit."""
+    A, B, C, D, z0 = sampled_observer(inputs.error.observer, n, h)
+    law = builder.AddNamedSystem("controller_law", ObservedControllerLaw(
+        basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
+        limit=per_joint, scale=gain, sample_period=h, observer=observer_record(A, B, C, D)))
+    R = basis.num_rules
+    size = 9 * n + R * n + 1  # (tau, tau_d, tau_s, x, Theta_next, theta_s_next, e_hat, z_next)
+    split = _add_split(builder, "controller_split", [n, n, n, 2 * n], size=size)
+    e_hat = _add_split(builder, "controller_estimate", [2 * n], at=5 * n + R * n + 1, size=size)
+    builder.Connect(law.get_output_port(), split.get_input_port())
+    builder.Connect(inputs.q, law.GetInputPort("q"))
+    builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
+    initial = held_initial(n, z0, _theta0(config, basis, n), config.robust.theta_s0)
+    state, initial_values = add_state_hold(builder=builder, name="controller_state", initial=initial, sample_period=h)
+    builder.Connect(law.get_output_port(), state.get_input_port())
+    builder.Connect(state.get_output_port(), law.GetInputPort("held"))
+    parts = _add_split(builder, "controller_signals", [R * n, 1], at=5 * n, size=size)  # the held Theta, theta_s
+    builder.Connect(law.get_output_port(), e_hat.get_input_port())
+    builder.Connect(state.get_output_port(), parts.get_input_port(0))
+    signals = {"e_used": e_hat.get_output_port(0), "fuzzy_input": split.get_output_port(3),
+               "tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": parts.get_output_port(1)}
+    return split.get_output_port(0), parts.get_output_port(0), signals, initial_values
+
+
+def _add_split(builder: DiagramBuilder, name: str, sizes: list[int], at: int = 0, size: int | None = None):
+    """Block ``name`` splitting its one input (``size`` entries, default at + sum(sizes)) into outputs of ``sizes``, in
+    order from entry ``at``: Drake's ``Selector`` (C++), not its
+    ``Demultiplexer``, whose outputs depend on time: in a sampled loop each tick's time step would reach, through the
+    torque, every entry of the plant that depends on its input, a second sweep of Drake's cache invalidation a tick."""
+    params = SelectorParams()
+    params.inputs = [SelectorParams.InputPortParams(name="u", size=size or at + sum(sizes))]
+    starts = at + np.cumsum([0, *sizes])
+    params.outputs = [SelectorParams.OutputPortParams(name=f"y{i}", selections=[
+        SelectorParams.OutputSelection(input_port_index=0, input_offset=int(k)) for k in range(start, start + size)])
+        for i, (start, size) in enumerate(zip(starts, sizes))]
+    return builder.AddNamedSystem(name, Selector(params))
 
 
 def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain):
