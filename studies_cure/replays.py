@@ -58,8 +58,9 @@ def main() -> None:
     parser.add_argument("--afofc", default=str(ROOT / ".venv" / "bin" / "afofc"))
     parser.add_argument("--out", default="/tmp/replays")
     args = parser.parse_args()
-    rows = ["| bench row | --set | status | steady RMS [rad] | chatter | rate / limit | budget [N m] | peak torque "
-            "[N m] |", "|---|---|---|---|---|---|---|---|"]
+    header = ("| bench row | --set | status | steady RMS [rad] | chatter | rate / limit | budget [N m] | peak torque "
+              "[N m] |")
+    rows = [header, "|---|---|---|---|---|---|---|---|"]
     for k, (row, sets) in enumerate(REPLAYS):
         folder = pathlib.Path(args.out) / f"{k:02d}-{re.sub('[^a-z0-9]+', '-', row)}"
         command = [args.afofc, *replay_command(row), *[x for s in sets for x in ("--set", s)], "--out", str(folder)]
