@@ -17,6 +17,10 @@
 #   limit-cycled at the tick under one tick of encoder delay) and the observer's eps 3 ms, three ticks (at 1 ms, the
 #   tick, its velocity is a finite difference of the encoder's counts). arm-output-feedback keeps issue 33's
 #   values: its square wave asks for the fast adaptation, and with these the Panda lost it (docs: the cure, the front).
+# - Measured again on the generalisation bench (issue 43; docs: the cure, the second round): its neighbours there, the
+#   loop gain (joint_scale.reference_inertia), the fuzzy box (fuzzy.lo/hi) and the observer's eps, each trade the
+#   encoder's chatter or the runs lost against the payload and the tracking, and none succeeds on more runs with
+#   fewer lost (docs/results/cure/bench-front.md, from docs/results/cure/bench-*/summary.csv): these values stay.
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
