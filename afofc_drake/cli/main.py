@@ -34,7 +34,7 @@ RESUMABLE = ("sweep", "tune", "compare", "bench")  # the studies whose rows are 
 
 
 EXIT_CODES = """exit codes:
-  0    done (a sweep's, tune's or compare's failed runs are rows of its table, not an error)
+  0    done (a sweep's, tune's, compare's or bench's failed runs are rows of its table, not an error)
   1    afofc run: the run did not finish or lost the arm (failed, timeout or lost; its log is written);
        check-model: FAIL;
        afofc control: the arm's status stopped coming
@@ -42,6 +42,7 @@ EXIT_CODES = """exit codes:
   3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each;
        afofc arm: its watchdog faulted (a command too old), it braked and wrote its folder
   4    afofc arm: no controller answered its first statuses; afofc control: no first status came from the arm
+  5    afofc arm: its driver stopped after driver.lost_command_limit commands lost in a row (libfranka's rule)
   130  interrupted (Ctrl-C); 143 terminated (SIGTERM): what is kept is said, a resumable study resumes
 """
 
