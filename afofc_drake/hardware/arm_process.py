@@ -8,7 +8,7 @@ accepted command is republished on the arm's own in-process bus, which is all th
 
 Before its first command the arm holds t = 0 and republishes that status (the start guard, as the iiwa driver
 waits for its controller). A fault (watchdog: the latest command is older than ``driver.watchdog_age``) zeroes the
-command and brakes the joints (``DriverGuard``) for ``driver.brake_time``, then the arm stops with the fault's exit
+command and brakes the joints (the driver's guard, ``laws.driver_kernel``) for ``driver.brake_time``, then the arm stops with the fault's exit
 code (``FAULT_EXIT_CODES``).
 """
 

@@ -18,11 +18,17 @@ import time
 
 import numba
 
-from afofc_drake.laws import controller_kernel
+from afofc_drake.laws import controller_kernel, driver_kernel
 
-# What the systems call: the fused fuzzy controller (``ControllerLaw``), and the unfused blocks' two laws (their parts
-# are compiled into them).
-HOT = tuple(kernel for kernel, _ in controller_kernel.warm_calls())
+
+def _warm_calls() -> tuple:
+    """(kernel, arguments of the types its system passes) for every kernel the systems call."""
+    return (*controller_kernel.warm_calls(), driver_kernel.warm_call())
+
+
+# What the systems call: the fused fuzzy controller (``ControllerLaw``, ``ObservedControllerLaw``), the unfused blocks'
+# two laws (their parts are compiled into them), and the driver's tick (``DriverTick``).
+HOT = tuple(kernel for kernel, _ in _warm_calls())
 _loaded: set = set()  # the kernels loaded in this process
 _started = False
 _spent = 0.0  # [s] in ``load`` in this process
@@ -81,7 +87,7 @@ _FAST_LOAD_NUMBA = "0.68."  # the numba whose dispatcher ``_load_cached`` follow
 
 def warm_call(kernel) -> tuple:
     """(``kernel``, arguments of the types its system passes), for ``load``: one of ``HOT``."""
-    return next(call for call in controller_kernel.warm_calls() if call[0] is kernel)
+    return next(call for call in _warm_calls() if call[0] is kernel)
 
 
 def load(*calls) -> float:
@@ -90,7 +96,7 @@ def load(*calls) -> float:
     its system passes), called once; none: every kernel of ``HOT``. Only what a block calls is loaded, once a
     process; returns the seconds it took (0 once loaded)."""
     global _started, _spent
-    todo = [(kernel, args) for kernel, args in (calls or controller_kernel.warm_calls()) if kernel not in _loaded]
+    todo = [(kernel, args) for kernel, args in (calls or _warm_calls()) if kernel not in _loaded]
     if not todo:
         return 0.0
     start = time.perf_counter()

@@ -20,10 +20,12 @@ def test_every_loop_calls_each_kernel_with_one_signature():
     for name, extra in (("paper-output-feedback", ["controller.fused=false"]),
                         ("ur5-output-feedback", ["sampling.period=0.001", "controller.fused=false"])):
         assert simulate(load_scenario(name, short + extra)).status == "ok", name
+    for driver in ("!Panda {}", "!Iiwa {command_loss: {share: 0.1, seed: 1}}"):
+        assert simulate(load_scenario("panda-output-feedback", [*short, f"driver={driver}"])).status == "ok", driver
     signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernel_cache.HOT}
     assert all(count <= 1 for count in signatures.values()), signatures
     # (what these call inside is compiled with them, or loaded with them from the cache)
-    called_by_the_systems = ("controller_pass", "observer_pass", "fuzzy_pass", "robust_pass")
+    called_by_the_systems = ("controller_pass", "observer_pass", "fuzzy_pass", "robust_pass", "driver_pass")
     assert all(signatures[name] == 1 for name in called_by_the_systems), signatures
 
 

@@ -4,7 +4,7 @@ the same chain in the lock-step arm gives the same bits, a lost command included
 import numpy as np
 import pytest
 
-from afofc_drake.laws.driver import command_loss_mask
+from afofc_drake.laws.driver_kernel import command_loss_mask
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 from afofc_drake.simulation.outcome import Metrics

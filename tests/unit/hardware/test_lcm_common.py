@@ -1,10 +1,9 @@
-"""The LCM processes' small pieces: ticks from utime, the ttl warning, the driver's rate limit."""
+"""The LCM processes' small pieces: ticks from utime, the ttl warning."""
 
 import numpy as np
 import pytest
 
 from afofc_drake.hardware.lcm_common import open_lcm, tick_of, url_ttl, utime_of
-from afofc_drake.systems.driver_guard import rate_limited
 from afofc_drake.validation import InputError
 
 
@@ -31,14 +30,6 @@ def test_the_warning_names_the_lan_when_ttl_is_positive(capsys, monkeypatch):
     open_lcm("udpm://239.255.76.67:7667?ttl=1")
     err = capsys.readouterr().err
     assert "warning" in err and "ttl=1" in err and "anyone on the LAN" in err
-
-
-def test_the_rate_limit_moves_at_most_its_step_and_keeps_a_command_within_it_bit_for_bit():
-    previous = np.array([0.0, 1.0, -1.0, 0.1])
-    command = np.array([5.0, 0.3, -3.0, 0.1 + 1e-17 + 0.7])
-    out = rate_limited(command, previous, 1.0)
-    np.testing.assert_array_equal(out, [1.0, 0.3, -2.0, command[3]])
-    assert out[3] == command[3]  # not previous + (command - previous)
 
 
 def test_each_driver_checks_the_sizes_its_receiver_needs():

@@ -1,5 +1,7 @@
-"""The arm driver's arithmetic, Drake-free (``systems/driver_*.py`` wire it to ports; ``diagrams/drivers/chain.py``
-composes them). What libfranka, drake-franka-driver and drake-iiwa-driver do to a torque command, per tick h:
+"""The oracle of ``laws.driver_kernel``: the driver's arithmetic as the package had it before the chain's five blocks
+(the lost-command policy, the expiry, a LinearSystem low-pass, the rate limit, the guard) were folded into one compiled
+pass, each behaviour a numpy function, and ``WrittenOutChain`` composing them tick by tick as those blocks did.
+What libfranka, drake-franka-driver and drake-iiwa-driver do to a torque command, per tick h:
 
     lost command   a tick without a fresh command reuses the last one; age a = ticks since the last fresh one
     stop           a >= lost_command_limit (libfranka: 20), or a h > watchdog_age: a latched fault (the brake)
@@ -65,3 +67,52 @@ def command_loss_mask(share: float, seed: int, num_ticks: int) -> np.ndarray:
     if share <= 0:
         return np.zeros(num_ticks, dtype=bool)
     return np.random.default_rng(seed).random(num_ticks) < share
+
+
+class WrittenOutChain:
+    """The five blocks' states and their order at a tick, in numpy: ``tick`` returns the torque and advances."""
+
+    def __init__(self, *, num_joints: int, period: float, lost_command_limit: int, watchdog_age: float,
+                 command_expiry: float, damping: float, low_pass_cutoff: float, torque_rate_limit: float,
+                 count_after: float, loss: np.ndarray):
+        n = num_joints
+        self.period, self.limit, self.watchdog_age, self.expiry = period, lost_command_limit, watchdog_age, \
+            command_expiry
+        self.damping, self.max_step, self.count_after, self.loss = damping, torque_rate_limit * period, count_after, \
+            loss
+        self.low_pass = low_pass_matrices(low_pass_cutoff, n, period) if low_pass_cutoff > 0 else None
+        self.command, self.y, self.last = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.k = self.age = 0
+        self.latch = False
+        self.counts = {name: 0 for name in ("reused", "stopped", "expired", "acted", "late", "braked", "dropped")}
+
+    def tick(self, command, arrived: bool, velocity, fault: bool, gravity) -> np.ndarray:
+        c = self.counts
+        dropped = bool(self.loss[min(self.k, self.loss.size - 1)])
+        fresh = arrived and not dropped
+        age = command_age(fresh, self.age)
+        used = np.array(command, dtype=float) if fresh else self.command
+        stop = self.latch or stopped(age, self.period, self.limit, self.watchdog_age)
+        tau = used
+        if expired(age, self.period, self.expiry):
+            tau = damping_torque(velocity, self.damping)
+            c["expired"] += 1
+        if self.low_pass is not None:
+            _, _, C, D = self.low_pass  # y = C x + D u; the state's A x + B u is the same y
+            tau = C @ self.y + D @ tau
+            self.y = tau
+        if np.isfinite(self.max_step):
+            limited = rate_limited(tau, self.last, self.max_step)
+            acted = bool(np.any(limited != tau))
+            c["acted"] += acted
+            c["late"] += acted and self.k * self.period >= self.count_after - 1e-12
+            tau = self.last = limited
+        braking = fault or stop
+        if braking:
+            tau = damping_torque(velocity, self.damping)
+        c["reused"] += not fresh
+        c["stopped"] += stop
+        c["braked"] += braking
+        c["dropped"] += dropped
+        self.command, self.age, self.latch, self.k = used, age, stop, self.k + 1
+        return tau + gravity
