@@ -1,5 +1,5 @@
 """mkdocs hook: fills ``<!-- results: KIND PATH -->`` markers with tables made from the result files under
-``docs/results/`` by ``afofc_drake.pages.tables`` (``docs/refresh_results.py`` rewrites those files).
+``docs/results/`` by ``afofc_drake.pages.tables`` (``research/refresh_results.py`` rewrites those files).
 
 KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each), ``tasks``
 (the same, with each run's reference and a task-space run's frame error),

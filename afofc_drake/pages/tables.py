@@ -184,7 +184,7 @@ def sweep_markdown(folder) -> str:
 
 
 def pruning_markdown(folder) -> str:
-    """One row per ``benchmarks/bench_pruning.py`` result (*.json) under ``folder``: the pruner, the trials and how
+    """One row per ``research/bench_pruning.py`` result (*.json) under ``folder``: the pruner, the trials and how
     many were pruned, both wall times [s] and their ratio, both best objectives [rad] and their ratio, and how the
     two tunes ran (one after the other, or side by side; results from before it was recorded ran one after the
     other on 2 workers), and how many trials, from the first, drew the same parameters in both tunes."""

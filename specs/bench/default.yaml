@@ -2,7 +2,7 @@
 # each joint range, each on a smooth task that starts at rest there (multi-sines and minimum-jerk moves), under
 # ideal sensing, an encoder of 2^17 counts a turn read one tick late, and a payload of half the arm's rated payload
 # grasped mid-run that no controller is told of. Each run judged over the whole run, start included (docs: bench).
-# afofc bench specs/bench/default.yaml --out results/bench   (docs/results/bench/: docs/refresh_bench.sh)
+# afofc bench specs/bench/default.yaml --out results/bench   (docs/results/bench/: research/refresh_bench.sh)
 duration: 6.0  # [s] a 2-core machine runs the 360 runs in about 15 min at this length
 steady_start: 3.0  # [s] the steady window holds the slowest sine's whole period (frequencies >= 1/3 Hz)
 tolerance: 0.01  # [rad]

@@ -8,7 +8,7 @@
 #   offset + 0.19 rad; read there, the Panda's joint 2 budget effort / K_22 was 1.03 times the load its path needs,
 #   and it fell: 1.95 rad steady RMS; docs: smooth torque, a smooth task).
 # - The preset for smooth tasks that start at rest, at postures and on tasks no one tuned for, with an encoder read
-#   one tick late (issue 43; docs: the cure, its table from docs/results/cure/*.json, made by studies_cure/measure.py
+#   one tick late (issue 43; docs: the cure, its table from docs/results/cure/*.json, made by research/cure/measure.py
 #   over a seeded set of homes in the middle half of each joint range on four arms, sines and minimum-jerk moves,
 #   judged over the whole run, start included, at the tick; the row w100-gamma3e5-eps3 is this preset's values):
 #   the fuzzy adaptation Gd 3e5 (3e6, the square wave's, and 1e6, this preset's before, raised the torque that holds

@@ -2,7 +2,7 @@
 # The controller and a discrete plant tick together at 1 kHz, as hardware runs an arm. Gs, eps and eps0 were found
 # by `afofc tune specs/tune/two-link-robust.yaml` (its best trial, rounded to 3 digits), for the worst of the
 # nominal case, a 4096-count encoder, 1e-3 rad noise and a 1 ms delay. Gd and Q's position weight are the chatter
-# study's (docs/chatter_study.py, docs: smooth torque): the tune's Gd 4.93e7 and Q 117 won their tracking with a
+# study's (research/chatter_study.py, docs: smooth torque): the tune's Gd 4.93e7 and Q 117 won their tracking with a
 # torque that switched at the tick (87 to 98 % of its power above 20 Hz); Gd 1e7 and Q 30 put the adaptation's
 # loop well below the tick, smooth in the nominal case and within 0.01 rad under the three sensor errors (which
 # still chatter: the encoder's steps and the noise pass through the observer's velocity into the robust term's

@@ -2,7 +2,7 @@
 and off it (the scenario's own error-controlled settings), each against the same run at accuracy 1e-7 off the
 grid: how far each is from it, in how many steps.
 
-Run: .venv/bin/python benchmarks/bench_sample_grid.py [--duration S] [--out FILE]   (default 4 s; FILE default
+Run: .venv/bin/python research/bench_sample_grid.py [--duration S] [--out FILE]   (default 4 s; FILE default
 docs/results/peers/sample_grid.md, which docs/benchmarks.md includes)
 
 Rows: Slotine-Li on the UR5 (the any-arm compare spec's row) under the encoder, noise and delay, and the paper's
@@ -16,6 +16,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the benchmarks' shared glue (timing, bench_tick)
 from timing import write_table
 
 from afofc_drake.loop import make_closed_loop_diagram
@@ -71,7 +73,7 @@ def main(argv: list[str]) -> int:
             cells.append(f"{steps} steps, {wall:.2f} s; max \\|q - q_ref\\| {np.max(np.abs(q - q_reference)):.1e} rad")
         table.append(f"| {name} | " + " | ".join(cells) + " |")
         print(table[-1], f"(reference: {reference_steps} steps)", flush=True)
-    write_table(out, table, f"`benchmarks/bench_sample_grid.py --duration {duration:g}`: {duration:g} s runs; q_ref: the "
+    write_table(out, table, f"`research/bench_sample_grid.py --duration {duration:g}`: {duration:g} s runs; q_ref: the "
                 f"same run off the grid at accuracy {REFERENCE_ACCURACY:g} (maximum step 0.9 sample periods)", load_start)
     return 0
 

@@ -6,7 +6,7 @@ from the home and back; sensor sets: ideal, encoder 2^17 counts read one tick la
 A run is a success when it finished, its worst steady RMS <= 0.01 rad, and on every joint over the whole run its
 torque power above 20 Hz <= 5 % and its 99th-percentile torque rate <= the joint's limit.
 
-    PYTHONPATH=. python studies_cure/measure.py --candidate NAME [--issue33] [--set k=v ...] \
+    PYTHONPATH=. python research/cure/measure.py --candidate NAME [--issue33] [--set k=v ...] \
         --out docs/results/cure/NAME.json [--sensors ideal,...]
 
 (PYTHONPATH names the tree: python puts the script's folder, not the current one, first on sys.path.)

@@ -6,7 +6,7 @@ cache is warm as a user's is after a first run, and neither tune pays a compile.
 times, the order reversed each round (earlier, this, this, earlier, ...), so that a machine whose speed drifts over
 the minutes of a tune weighs on both alike; each tree's best wall is kept.
 
-Run: .venv/bin/python benchmarks/bench_tune_revisions.py [SPEC] [--against REV] [--trials N] [--workers W]
+Run: .venv/bin/python research/bench_tune_revisions.py [SPEC] [--against REV] [--trials N] [--workers W]
 [--rounds R] [--out FILE]   (SPEC default specs/tune/ur10.yaml, the docs' UR10 tune; REV 48583c1; N 40; W 1, so that the
 sampler draws the same trials in both: with more, its draws follow the trials' finishing order; FILE default
 docs/results/peers/tune_revisions.md, which docs/benchmarks.md includes; R default 1)
@@ -25,6 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the benchmarks' shared glue (timing, bench_tick)
 from bench_tune_forms import trials_differing
 from timing import write_table
 
@@ -101,7 +102,7 @@ def main(argv: list[str]) -> int:
     ratio = results[old_label][0] / results[new_label][0]
     table += ["", (f"{len(rows[new_label])} trials of `{name}` on {workers}; trials differing in any common column but "
                    f"the timings: {differing}; `{old_label}`/this tree **{ratio:.2f}**.")]
-    write_table(Path(args.out), table, f"`benchmarks/bench_tune_revisions.py --against {args.against} --trials "
+    write_table(Path(args.out), table, f"`research/bench_tune_revisions.py --against {args.against} --trials "
                 f"{args.trials} --workers {args.workers} --rounds {args.rounds}`, best of each tree, one tune after "
                 "the other", load_start)
     return 0

@@ -1,7 +1,7 @@
 """A tune spec run in both forms of the fuzzy controller, one after the other in one run: the fused loop (one Python
 block) against ``controller.fused=false`` (a block each), the same trials expected to the last digit.
 
-Run: .venv/bin/python benchmarks/bench_tune_forms.py [SPEC] [--trials N] [--workers W] [--out FILE]
+Run: .venv/bin/python research/bench_tune_forms.py [SPEC] [--trials N] [--workers W] [--out FILE]
 (SPEC default specs/tune/ur10.yaml, the docs' UR10 tune; N default 40; W default 1; FILE default
 docs/results/peers/tune_forms.md, which docs/benchmarks.md includes)
 
@@ -22,6 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the benchmarks' shared glue (timing, bench_tick)
 from timing import write_table
 
 from afofc_drake.studies.rows import read_rows
@@ -69,7 +70,7 @@ def main(argv: list[str]) -> int:
     summary_line = (f"{len(rows['fused'])} trials of `{spec_name}` on {workers}; trials differing in any column but "
                     f"the timings: {differing}; blocks/fused **{blocks / fused:.2f}**.")
     table += ["", summary_line]
-    write_table(Path(args.out), table, f"`benchmarks/bench_tune_forms.py --trials {args.trials} --workers "
+    write_table(Path(args.out), table, f"`research/bench_tune_forms.py --trials {args.trials} --workers "
                 f"{args.workers}`, one after the other", load_start)
     return 0
 

@@ -2,10 +2,10 @@
 presets, the generic preset on several arms and on the tasks of docs/tasks.md, the troubleshooting page's runs, then copy their data files (not the pages) under
 docs/results/. Run it after a change that moves a figure:
 
-    .venv/bin/python docs/refresh_results.py [--workers N] [--only PART ...]
+    .venv/bin/python research/refresh_results.py [--workers N] [--only PART ...]
 
 Run it from the repository's root (the sweeps' specs are read from specs/sweep/). The tunes (docs/results/tune/)
-take longer and are rewritten by ``docs/refresh_tunes.sh``.
+take longer and are rewritten by ``research/refresh_tunes.sh``.
 """
 
 import argparse
@@ -20,7 +20,7 @@ from pathlib import Path
 
 from afofc_drake.pages.tables import COMMAND_FILE, WALL_FILE
 
-DOCS_RESULTS = Path(__file__).parent / "results"
+DOCS_RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results"
 ARM_PRESETS = ("ur5-output-feedback", "double-pendulum-output-feedback")
 # The generic preset on arms it was never tuned for: name -> the plant override.
 GENERIC_ARMS = {

@@ -12,7 +12,7 @@ their range: the scale before) or its centre (the offset: the scale now):
 
 Writes docs/results/chatter/sines-scale.{json,md}:
 
-    PYTHONPATH=. .venv/bin/python docs/sines_scale_study.py
+    PYTHONPATH=. .venv/bin/python research/sines_scale_study.py
 """
 
 import json
@@ -28,7 +28,7 @@ from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.models.robots import effort_limits, joint_damping, mass_matrix_at
 from afofc_drake.scenario import load_scenario
 
-OUT = Path(__file__).parent / "results" / "chatter"
+OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "chatter"
 PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
 POSTURES = {"searched home": [], "ready posture": ["reference.offset=[0, -0.785, 0, -2.356, 0, 1.571, 0.785]"]}
 SAMPLES = np.arange(0.0, 4.0, 0.01)  # [s] one period of the harmonics (0.25, 0.5, 1 Hz)
@@ -76,7 +76,7 @@ def main() -> int:
     table = rows()
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "sines-scale.json").write_text(json.dumps(table, indent=1) + "\n")
-    (OUT / "sines-scale.md").write_text(markdown(table) + "\nMade by `python docs/sines_scale_study.py`.\n")
+    (OUT / "sines-scale.md").write_text(markdown(table) + "\nMade by `python research/sines_scale_study.py`.\n")
     print(markdown(table))
     return 0
 

@@ -2,7 +2,7 @@
 summary, copied with its bench.yaml) -> docs/results/cure/bench-front.md, one row per candidate, its successes per
 arm under each sensor set and error (ideal / encoder / payload), its total and the runs it lost.
 
-    PYTHONPATH=. .venv/bin/python studies_cure/bench_front.py
+    PYTHONPATH=. .venv/bin/python research/cure/bench_front.py
 
 A candidate's folder name says what it sets (its bench.yaml's `last` holds the exact --set values); the rows are in
 the order of CANDIDATES, then any other folder by name.
@@ -13,7 +13,7 @@ import pathlib
 
 import yaml
 
-RESULTS = pathlib.Path(__file__).resolve().parents[1] / "docs" / "results" / "cure"
+RESULTS = pathlib.Path(__file__).resolve().parents[2] / "docs" / "results" / "cure"
 BASELINE = RESULTS.parent / "bench" / "bench.csv"
 CANDIDATES = ()  # the order of the candidates named here first; the rest by name
 SETS = (("ideal", "none"), ("encoder", "none"), ("ideal", "payload"))

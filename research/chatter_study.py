@@ -15,7 +15,7 @@ shipped presets as they are, full runs, the generic one on the multi-sine too), 
 the Panda and on the 2-DOF tuned preset), ``scale`` (no runs: the eigenvalues of each joint scale's input matrix
 M^-1 K per arm, docs: smooth torque). Each writes docs/results/chatter/GROUP.{csv,json,md}:
 
-    PYTHONPATH=. .venv/bin/python docs/chatter_study.py [--only GROUP ...] [--workers 2]
+    PYTHONPATH=. .venv/bin/python research/chatter_study.py [--only GROUP ...] [--workers 2]
 """
 
 import argparse
@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-OUT = Path(__file__).parent / "results" / "chatter"
+OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "chatter"
 CUTOFF = 20.0  # [Hz]
 WALL_BUDGET = 150.0  # [s] a row that takes longer reads "timeout" (the continuous Panda: a stiff joint's tiny steps)
 CHATTER_SHARE = 0.05  # [-] the target: at most this share of the torque's power above the cut-off, every joint
@@ -436,7 +436,7 @@ def main() -> int:
             rows = scale_rows()
             OUT.mkdir(parents=True, exist_ok=True)
             (OUT / "scale.json").write_text(json.dumps(rows, indent=1) + "\n")
-            (OUT / "scale.md").write_text(scale_markdown(rows) + "\nMade by `python docs/chatter_study.py --only "
+            (OUT / "scale.md").write_text(scale_markdown(rows) + "\nMade by `python research/chatter_study.py --only "
                                           "scale`: the eigenvalues of M_ref M(q)^-1 K, lowest to highest.\n")
             continue
         rows = GROUPS[group]()
@@ -454,7 +454,7 @@ def main() -> int:
                       f"{max(r.get('chatter_share', [float('nan')])):.3f}, rate "
                       f"{max(r.get('torque_rate', [float('nan')])):.4g} ({r['wall_s']} s)", flush=True)
         done = [{**cache[_key(r)], "base": r["base"], "case": r["case"]} for r in rows]
-        command = f"python docs/chatter_study.py --only {group} --workers {args.workers}"
+        command = f"python research/chatter_study.py --only {group} --workers {args.workers}"
         write(group, done, command)
         print(f"{group}: {len(done)} runs in {time.perf_counter() - start:.0f} s on {os.cpu_count()} cores",
               file=sys.stderr)

@@ -2,7 +2,7 @@
 per candidate and sensor set, the successes of 16, the runs that track (steady RMS <= 0.01 rad), and the ranges of
 the worst joint's whole-run chatter share and 99th-percentile torque rate over its limit.
 
-    python studies_cure/table.py
+    python research/cure/table.py
 
 and docs/results/cure/per-arm.md: the successes per arm of main's preset and of the shipped one;
 docs/results/cure/square-wave.md: arm-output-feedback's square wave on the arms table's arms (arms_check.py).
@@ -11,7 +11,7 @@ docs/results/cure/square-wave.md: arm-output-feedback's square wave on the arms 
 import json
 from pathlib import Path
 
-RESULTS = Path(__file__).resolve().parent.parent / "docs" / "results" / "cure"
+RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results" / "cure"
 ORDER = ["baseline", "scale-w100", "tustin", "eps3", "w100-gamma1e6", "w100-gamma3e5", "w100-gamma3e5-eps3",
          "shipped-arm-sines"]
 # issue 33's values, which a row made on the cured tree with --issue33 gives back first (measure.ISSUE33): not shown

@@ -1,7 +1,7 @@
 """Where a tune's wall time goes, on one worker: the runs themselves against everything around them (the cluster,
 Dask's round trips, Optuna, the files and the page), and where a tick of its loop goes.
 
-Run: .venv/bin/python benchmarks/bench_tune_parts.py [SPEC] [--trials N] [--set KEY=VALUE ...] [--repeat R] [--out FILE]
+Run: .venv/bin/python research/bench_tune_parts.py [SPEC] [--trials N] [--set KEY=VALUE ...] [--repeat R] [--out FILE]
 (SPEC default specs/tune/ur10.yaml, the docs' UR10 tune; N default 40; each --set is added to the spec's; R default 3,
 for the tick split; FILE default docs/results/peers/tune_parts.md)
 
@@ -31,6 +31,7 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the benchmarks' shared glue (timing, bench_tick)
 from bench_tick import breakdown
 from timing import write_table
 
@@ -136,7 +137,7 @@ def main(argv: list[str]) -> int:
     table += ["", "| a tick of its loop [us] | " + " | ".join(columns) + " |", "|---|" + "---|" * len(columns),
               f"| {row['count']} ticks | " + " | ".join(f"{row[c]:.1f}" for c in columns) + " |"]
     print(table[-1], flush=True)
-    write_table(Path(args.out), table, f"`benchmarks/bench_tune_parts.py --trials {args.trials}{sets}`", load_start)
+    write_table(Path(args.out), table, f"`research/bench_tune_parts.py --trials {args.trials}{sets}`", load_start)
     return 0
 
 

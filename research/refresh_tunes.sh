@@ -3,7 +3,7 @@
 # tune table is made from them). Takes tens of minutes: .venv/bin/... must exist (the README's install).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# With names (e.g. `docs/refresh_tunes.sh panda xarm7`), only those specs.
+# With names (e.g. `research/refresh_tunes.sh panda xarm7`), only those specs.
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(two-link-output-feedback two-link-robust two-link-robust-smooth ur3 ur10 panda xarm7 z1 so100)
 for name in "${names[@]}"; do

@@ -1,13 +1,14 @@
 """The generic preset with candidate overrides on docs/arms.md's arms (square wave, its shipped task): worst steady RMS,
 whole-run chatter share and p99 torque rate over the limit, at a 1 ms log (the Panda held to 1000 N m/s).
 
-    PYTHONPATH=. python studies_cure/arms_check.py [--set k=v ...] [--out docs/results/cure/square-wave-NAME.json]
+    PYTHONPATH=. python research/cure/arms_check.py [--set k=v ...] [--out docs/results/cure/square-wave-NAME.json]
 """
 import argparse
 import json
 import sys
+from pathlib import Path
 
-sys.path.insert(0, "docs")
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # research/, for refresh_results
 from refresh_results import GENERIC_ARMS
 
 

@@ -1,7 +1,7 @@
 """Diagnose the default bench's failures: replay a few rows of docs/results/bench/failures.txt (main's preset) as
 they failed and with one candidate setting each, and tabulate what metrics.json says per joint.
 
-    PYTHONPATH=. .venv/bin/python studies_cure/replays.py [--afofc .venv/bin/afofc] [--out /tmp/replays]
+    PYTHONPATH=. .venv/bin/python research/cure/replays.py [--afofc .venv/bin/afofc] [--out /tmp/replays]
     # -> docs/results/cure/replays.md
 
 Each row: the bench row, the --set added to its replay command, status, the worst joint's steady RMS, the worst
@@ -18,7 +18,7 @@ import subprocess
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 FAILURES = ROOT / "docs" / "results" / "bench" / "failures.txt"
 OUT = ROOT / "docs" / "results" / "cure" / "replays.md"
 BOX = ["controller.fuzzy.lo=-2000", "controller.fuzzy.hi=2000"]

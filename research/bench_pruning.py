@@ -1,6 +1,6 @@
 """Pruning against none: the same tune spec run twice in one run, with its pruner and without, on the engine.
 
-Run: .venv/bin/python benchmarks/bench_pruning.py SPEC [--pruner KIND:PERCENTILE:WARMUP[:WINDOW[:RULES]]]
+Run: .venv/bin/python research/bench_pruning.py SPEC [--pruner KIND:PERCENTILE:WARMUP[:WINDOW[:RULES]]]
         [--trials N] [--workers W] [--out FOLDER]
 
 The pruner is the spec's, or ``--pruner`` (e.g. ``percentile:50:5``, or ``percentile:40:5:0.5`` for reports over

@@ -2,7 +2,7 @@
 through `driver: !Panda {}`, one in lock-step against its in-process run, and the start transient that tells why
 the generic gains diverge under the rate limit.
 
-Run: .venv/bin/python docs/franka_study.py [--jobs 2]
+Run: .venv/bin/python research/franka_study.py [--jobs 2]
 Writes docs/results/franka/measurements.json (every figure) and measurements.md (the page's tables, made from it).
 """
 
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-OUT = Path(__file__).resolve().parent / "results" / "franka"
+OUT = Path(__file__).resolve().parents[1] / "docs" / "results" / "franka"
 PANDA = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
 RUNS = {  # label -> (preset, overrides)
     "arm-output-feedback, no driver (!Direct)": ("arm-output-feedback", [PANDA]),
