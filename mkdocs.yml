@@ -28,14 +28,7 @@ markdown_extensions:
   - pymdownx.superfences
 exclude_docs: |
   hooks.py
-  refresh_results.py
-  chatter_study.py
-  franka_study.py
-  sines_scale_study.py
-  refresh_tunes.sh
-  refresh_bench.sh
   results/
-  sweep_tuned.txt
 nav:
   - Home: index.md
   - The controller as implemented: controller.md

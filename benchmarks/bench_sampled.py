@@ -13,23 +13,20 @@ tick (each block timed through its Python binding, so a C++ block's figure inclu
 real-time factor of the runs of paper-output-feedback and tuned-nominal-output-feedback sampled at
 H, with the continuous runs beside them (the default form), and last the continuous paper-output-feedback against
 the scipy version of the same loop at equal accuracy (as in bench_closed_loop.py), and the sampled run once more
-with xi and the projections replaced by constants: a wrong controller, timed only to show what the loop's
-structure costs without its heaviest maths. All in one run, best of --repeat N (default 3); compare ratios.
+with its controller's outputs constant (bench_discrete.py's floor: the holding torque, Theta and theta_s zero): a
+wrong controller, timed only to show what the loop's structure costs without its arithmetic. All in one run, best
+of --repeat N (default 3); compare ratios.
 """
 
 import sys
-from unittest import mock
 
-import numpy as np
 from bench_closed_loop import best_run, scipy_equal_accuracy
+from bench_discrete import loop_without_arithmetic
 from timing import inputs_changed, isolated_context, per_call_us
 
 from afofc_drake.loop import make_closed_loop_diagram
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import make_simulator
-from afofc_drake.systems.controller_law import ControllerLaw
-from afofc_drake.systems.fuzzy_law import FuzzyLaw
-from afofc_drake.systems.robust_law import RobustLaw
 
 FORMS = {"fused": "controller.fused=true", "blocks": "controller.fused=false"}
 # Block -> the outputs a tick computes in Python (the rest are C++ views of the state); blocks not in a form are
@@ -72,28 +69,11 @@ def tick_cost(name: str, period: float, overrides=()) -> dict:
     return costs
 
 
-def _no_controller_pass(self, context, output):
-    """``ControllerLaw``'s output, its inputs read, with every torque zero and the next Theta, theta_s as they are."""
-    self.x_port.Eval(context)
-    s, theta, theta_s = self.s_port.Eval(context), self.theta_port.Eval(context), self.theta_s_port.Eval(context)
-    output.SetFromVector(np.concatenate([np.zeros(3 * s.size), theta, theta_s]))
-
-
-def without_the_heavy_maths(name: str, period: float, repeat: int, overrides=()) -> float:
-    """Best wall time [s] of the sampled run with xi and the projections replaced by constants (a wrong
-    controller, kept only to time the rest): what the loop's structure costs, Python traffic included. Both forms'
-    arithmetic is replaced (``ControllerLaw``'s call; ``fuzzy_pass`` and ``robust_pass``), the form run the default."""
-    def fuzzy_law(self, context, output):
-        self.x_port.Eval(context)
-        output.SetFromVector(np.concatenate([np.zeros(self.s_port.Eval(context).size), self.theta_port.Eval(context)]))
-
-    def robust_law(self, context, output):
-        s = self.s_port.Eval(context)
-        output.SetFromVector(np.append(np.zeros(s.size), self.theta_s_port.Eval(context)))
-
-    with mock.patch.object(FuzzyLaw, "_calc", fuzzy_law), mock.patch.object(RobustLaw, "_calc", robust_law), \
-            mock.patch.object(ControllerLaw, "_calc", _no_controller_pass):
-        return best_run(name, repeat, [*overrides, f"sampling.period={period}"]).wall_time_s
+def controller_computing_nothing(name: str, repeat: int, overrides=()) -> float:
+    """Best wall time [s] of the sampled run (``overrides`` set its period) with every Python law's output constant
+    and uncomputed (bench_discrete's floor on the continuous plant: the holding torque, Theta and theta_s zero; a
+    wrong controller, kept only to time the rest): what the loop's structure costs, Python traffic included."""
+    return loop_without_arithmetic(name, repeat, overrides, form="sampled, continuous plant")
 
 
 def main(argv: list[str]) -> int:
@@ -124,8 +104,8 @@ def main(argv: list[str]) -> int:
           f"{drake_err:.2e}): scipy {wall:.3f} s, Drake {run.wall_time_s:.3f} s, "
           f"scipy/Drake {wall / run.wall_time_s:.2f}")
     ticks = round(duration / period)
-    wall = without_the_heavy_maths("paper-output-feedback", period, repeat, base)
-    print(f"paper-output-feedback sampled, xi and the projections replaced by constants: wall {wall:.2f} s, "
+    wall = controller_computing_nothing("paper-output-feedback", repeat, [*base, f"sampling.period={period}"])
+    print(f"paper-output-feedback sampled, its controller computing nothing (the holding torque): wall {wall:.2f} s, "
           f"{wall / ticks * 1e6:.0f} us a tick, real-time factor {duration / wall:.1f}")
     return 0
 
