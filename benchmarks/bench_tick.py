@@ -71,7 +71,13 @@ def _instrumented(parts: _Parts):
         evaluated = time.perf_counter()
         buffer = output.get_mutable_value()
         viewed = time.perf_counter()
-        self._pass(buffer, *signals, self.controller, *((self.observer,) if observed else ()), self.work)
+        if observed:  # as ObservedControllerLaw._calc: the observer's step, then the law reading its e_hat
+            (q, x_desired, held), m = signals, self.m
+            self._observe(buffer, q, x_desired, held, self.observer)
+            self._pass(buffer, buffer[m:], q, x_desired, held[self.theta_at:m - 1], held[m - 1:m], self.controller,
+                       self.work)
+        else:
+            self._pass(buffer, *signals, self.controller, self.work)
         parts.evals += evaluated - start
         parts.view += viewed - evaluated
         parts.kernel += time.perf_counter() - viewed
