@@ -230,7 +230,6 @@ def _blank_none_repr(value) -> str:
     return "" if value is None or (isinstance(value, float) and math.isnan(value)) else repr(value)
 
 
-def trials_csv(study, spec, num_joints: int) -> str:
-    """trials.csv: a row per counted trial, in the order they were asked."""
-    columns = trials_columns(list(spec.space), list(spec.conditions), num_joints)
+def trials_csv(study, columns: list[Column], num_joints: int) -> str:
+    """trials.csv: a row per counted trial, in the order they were asked, in the tune's ``trials_columns``."""
     return table_text(columns, [trial_row(t, num_joints) for t in counted(study)])

@@ -12,7 +12,7 @@ from pathlib import Path
 from afofc_drake.pages.tune_page import write_tune_page
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import TUNE_BEST, TUNE_CALLS, TUNE_CSV, TUNE_SPEC, TUNE_STUDY
-from afofc_drake.scenario import apply_overrides, check_scenario, dump_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, dump_scenario
 from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.engine import engine, prepare_workers, wall_budget
 from afofc_drake.studies.folder import claim_folder
@@ -26,6 +26,7 @@ from afofc_drake.studies.tune.record import (
     judge,
     objective_of,
     pruned_record,
+    trials_columns,
     trials_csv,
 )
 from afofc_drake.studies.tune.scheduler import TrialInFlight, TrialRuns
@@ -92,6 +93,18 @@ def tell(study, done: TrialInFlight, spec: TuneSpec, num_joints: int) -> RunStat
     return RunStatus(record.status)
 
 
+def winner_scenario(base: Scenario, spec: TuneSpec, winner) -> Scenario:
+    """The best trial's scenario (best.yaml), its description naming the trial and its objective."""
+    scenario = base if TrialRecord.of(winner).base else apply_overrides(base, overrides_for(base, spec, winner.params))
+    return dataclasses.replace(scenario, description=f"{scenario.description} (afofc tune: trial {winner.number}, "
+                                                     f"{winner.value:.4g} rad)")
+
+
+def write_trials(folder: Path, study, columns: list, num_joints: int) -> None:
+    """trials.csv as the study stands: rewritten after each trial, so that a running tune can be read."""
+    write_text_atomic(folder / TUNE_CSV, trials_csv(study, columns, num_joints))
+
+
 def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str | None = None,
              run_timeout: float | None = None, client=None, progress: Progress | None = None) -> TuneSummary:
     """Run the spec's trials not yet in ``folder``'s study, on the engine; write trials.csv, best.yaml and
@@ -103,6 +116,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
     close_interrupted(study)
     space = distributions(spec)
     n = base.num_joints
+    columns = trials_columns(list(spec.space), list(spec.conditions), n)
     start = time.perf_counter()
     ran = 0
     budget = run_timeout
@@ -128,7 +142,7 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
                     if progress:
                         progress.update(f"trial {trial.number} (the base)", status)
             todo, ran = todo - 1, ran + 1
-            write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
+            write_trials(folder, study, columns, n)
         base_record = TrialRecord.of(base_trial(study))
         if todo > 0 and budget is None:
             wall = base_record.task_wall_s
@@ -150,16 +164,13 @@ def run_tune(spec: TuneSpec, folder, workers: int | None = None, scheduler: str 
                 if progress:
                     progress.update(f"trial {done.trial.number}", status,
                                     f"best {leader.value if leader else math.inf:.3g} rad")
-                write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
+                write_trials(folder, study, columns, n)
     winner = best(study)
-    write_text_atomic(folder / TUNE_CSV, trials_csv(study, spec, n))
-    if winner is not None:
-        scenario = (base if TrialRecord.of(winner).base
-                    else apply_overrides(base, overrides_for(base, spec, winner.params)))
-        scenario = dataclasses.replace(scenario, description=f"{scenario.description} (afofc tune: trial "
-                                                             f"{winner.number}, {winner.value:.4g} rad)")
-        write_text_atomic(folder / TUNE_BEST, dump_scenario(scenario))
+    write_trials(folder, study, columns, n)
+    best_yaml = None if winner is None else dump_scenario(winner_scenario(base, spec, winner))
     write_tune_page(study, len(spec.space), folder, winner, objective_of(base_trial(study)))
+    if best_yaml is not None:  # written with calls.json, the call's last files
+        write_text_atomic(folder / TUNE_BEST, best_yaml)
     calls = json.loads((folder / TUNE_CALLS).read_text()) if (folder / TUNE_CALLS).is_file() else []
     calls.append({"trials_run": ran, "wall_s": time.perf_counter() - start, "workers": slots if todo_at_start else 0,
                   "trial_budget_s": budget, "finished_after": len(counted(study))})
