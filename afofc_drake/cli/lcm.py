@@ -3,52 +3,51 @@
 from __future__ import annotations
 
 import sys
+from typing import TYPE_CHECKING
 
 from afofc_drake.cli.options import SET_HELP, metrics_table, positive_float
 
+if TYPE_CHECKING:  # the run's modules load with the command, not with `afofc --help`
+    from afofc_drake.simulation.outcome import Metrics
+    from afofc_drake.simulation.timing import RealtimeSetup, TimingHistogram
 
-def _histogram_lines(name: str, data: dict | None) -> list[str]:
-    """A ``realtime.TimingHistogram``'s summary and its non-empty bins, from its JSON form."""
-    if not data or not data.get("count"):
+
+def _histogram_lines(name: str, histogram: TimingHistogram) -> list[str]:
+    """A histogram's summary and its non-empty bins (none without a sample)."""
+    if not histogram.count:
         return []
-    from afofc_drake.hardware.realtime import TimingHistogram
-
-    histogram = TimingHistogram(**{**data, "edges_us": [e if e is not None else float("inf")
-                                                        for e in data["edges_us"]]})
     return [f"{name}: {histogram.summary()}", f"  histogram [us]: {histogram.bars()}"]
 
 
-def _realtime_lines(who: str, timing: dict) -> list[str]:
-    grants = timing.get("realtime") or {}
-    return [f"{who} realtime: {name}: {'yes' if g['granted'] else 'no'} ({g['detail']})" for name, g in grants.items()]
+def _realtime_lines(who: str, realtime: RealtimeSetup | None) -> list[str]:
+    return [f"{who} realtime: {line}" for line in (realtime.lines() if realtime is not None else [])]
 
 
-def _timing_lines(result) -> list[str]:
-    """The timing of `afofc arm` / `afofc control` (an ``Outcome``'s), as the terminal summary prints it."""
-    timing = result.metrics.extra.get("timing", {})
-    if "compute" in timing:  # the controller's
-        c = timing["compute"]
-        if not c["count"]:
+def _timing_lines(metrics: Metrics) -> list[str]:
+    """The timing of `afofc arm` / `afofc control` (its ``Metrics.timing``), as the terminal summary prints it."""
+    from afofc_drake.simulation.timing import ArmTiming, ControllerTiming
+
+    timing = metrics.timing
+    if isinstance(timing, ControllerTiming):
+        c, cpu = timing.compute, timing.compute_cpu
+        if not c.count:
             return ["timing: no status answered"]
-        cpu = timing["compute_cpu"]
-        return [(f"controller compute per tick [us]: p50 {c['p50_us']:.0f}, p99 {c['p99_us']:.0f}, max "
-                 f"{c['max_us']:.0f} ({c['count']} ticks; its CPU time: p50 {cpu['p50_us']:.0f}, p99 "
-                 f"{cpu['p99_us']:.0f}); statuses missed {timing['statuses_missed']} "
-                 f"({100 * timing['missed_share']:.2f} %), ignored {timing['ignored_statuses']}"),
+        return [(f"controller compute per tick [us]: p50 {c.p50_us:.0f}, p99 {c.p99_us:.0f}, max {c.max_us:.0f} "
+                 f"({c.count} ticks; its CPU time: p50 {cpu.p50_us:.0f}, p99 {cpu.p99_us:.0f}); statuses missed "
+                 f"{timing.statuses_missed} ({100 * timing.missed_share:.2f} %), ignored {timing.ignored_statuses}"),
                 *_histogram_lines("controller compute [us]", c)[1:],
-                *_histogram_lines("command lateness after its tick's time", timing.get("lateness")),
-                *_realtime_lines("control", timing)]
-    if "command_age_ticks" in timing:  # the arm's
-        rejected = timing["rejected_commands"]
-        return [f"command age at the arm [ticks]: {timing['command_age_ticks']} (max {timing['command_age_max_ticks']})",
-                (f"missed commands {timing['missed_commands']} of {timing['ticks']} ticks "
-                f"({100 * timing['missed_share']:.2f} %), late {timing['late_commands']}, lost (reused) "
-                f"{timing.get('lost_commands')}, longest lost run {timing.get('longest_lost_run')} ticks, tick "
-                f"overruns {timing['tick_overruns']}; rejected {sum(rejected.values())} {rejected}; clamped "
-                f"{timing['clamped_commands']}; rate-limited ticks {timing['rate_limited_ticks']}"),
-                *_histogram_lines("command round trip (its tick's start -> the command in)",
-                                  timing.get("command_latency")),
-                *_realtime_lines("arm", timing)]
+                *_histogram_lines("command lateness after its tick's time", timing.lateness),
+                *_realtime_lines("control", timing.realtime)]
+    if isinstance(timing, ArmTiming):
+        rejected = timing.rejected_commands
+        return [f"command age at the arm [ticks]: {timing.command_age_ticks} (max {timing.command_age_max_ticks})",
+                (f"missed commands {timing.missed_commands} of {timing.ticks} ticks "
+                 f"({100 * timing.missed_share:.2f} %), late {timing.late_commands}, lost (reused) "
+                 f"{timing.lost_commands}, longest lost run {timing.longest_lost_run} ticks, tick overruns "
+                 f"{timing.tick_overruns}; rejected {sum(rejected.values())} {rejected}; clamped "
+                 f"{timing.clamped_commands}; rate-limited ticks {timing.rate_limited_ticks}"),
+                *_histogram_lines("command round trip (its tick's start -> the command in)", timing.command_latency),
+                *_realtime_lines("arm", timing.realtime)]
     return []
 
 
@@ -66,7 +65,7 @@ def _lcm_summary(result, folder, who: str) -> None:
         print(metrics_table(result))
     else:
         print(f"status: {result.status}")
-    for line in _timing_lines(result):
+    for line in _timing_lines(result.metrics):
         print(line)
     if result.message:
         print(f"{who}: {result.message}")
@@ -98,7 +97,7 @@ def _cmd_arm(args) -> int:
                      priority=args.priority if args.pace == "realtime" else None, cpu=args.cpu)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "arm")
-    fault = result.metrics.extra.get("fault")
+    fault = result.metrics.arm.fault if result.metrics.arm is not None else None
     return FAULT_EXIT_CODES[fault] if fault else 0
 
 

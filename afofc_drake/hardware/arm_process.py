@@ -15,7 +15,6 @@ code (``FAULT_EXIT_CODES``).
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import sys
 import time
 
@@ -24,16 +23,16 @@ from pydrake.lcm import DrakeLcm
 
 from afofc_drake.hardware.lcm_common import Inbox, tick_of
 from afofc_drake.hardware.lcm_wire import CommandScreen
-from afofc_drake.hardware.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
+from afofc_drake.hardware.realtime import no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
+from afofc_drake.simulation.finish import PlantLimits, finish_run
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
-from afofc_drake.simulation.outcome import Outcome
-from afofc_drake.simulation.run import torque_samples
+from afofc_drake.simulation.outcome import ArmFault, Metrics, Outcome
 from afofc_drake.simulation.simulator import make_simulator
 from afofc_drake.simulation.status import RunStatus
+from afofc_drake.simulation.timing import ArmTiming, TimingHistogram
 
 FAULT_EXIT_CODES = {"watchdog": 3, "no_controller": 4, "lost_commands": 5}  # the arm's exit code names its fault
 REJECTIONS = ("undecodable", "wrong_num_joints", "not_finite", "future_tick", "stale")
@@ -225,55 +224,44 @@ class ArmProcess:
               q_desired.Eval(q_desired.get_system().GetMyContextFromRoot(self.context)))
 
     # The result.
-    def timing(self) -> dict:
+    def timing(self) -> ArmTiming:
         ages = self.age_ticks[:self.applied_ticks]
         ticks = int(ages.size)
         fresh = self.fresh[:self.applied_ticks]
-        return {
-            "ticks": ticks,
-            "command_age_ticks": {str(a): int(c) for a, c in zip(*np.unique(ages, return_counts=True))},
-            "command_age_max_ticks": int(ages.max()) if ticks else None,
-            "missed_commands": self.missed, "missed_share": self.missed / ticks if ticks else 0.0,
-            "late_commands": self.late, "rejected_commands": dict(self.rejected),
+        return ArmTiming(
+            ticks=ticks,
+            command_age_ticks={str(a): int(c) for a, c in zip(*np.unique(ages, return_counts=True))},
+            command_age_max_ticks=int(ages.max()) if ticks else None,
+            missed_commands=self.missed, missed_share=self.missed / ticks if ticks else 0.0,
+            late_commands=self.late, rejected_commands=dict(self.rejected),
             # As libfranka counts them: a tick with no fresh command reuses the last (lost); it stops after 20 lost
             # in a row (communication_constraints_violation).
-            "lost_commands": int(ticks - fresh.sum()), "longest_lost_run": _longest_run(~fresh),
-            "command_latency": TimingHistogram.of(self.latency[~np.isnan(self.latency)]).to_dict(),
-            "realtime": None if self.realtime is None else self.realtime.to_dict(),
-            "clamped_commands": self.clamped,
-            "rate_limited_ticks": self.loop.driver_counts(self.context).rate_limited_ticks,
-            "tick_overruns": self.overruns,
-        }
+            lost_commands=int(ticks - fresh.sum()), longest_lost_run=_longest_run(~fresh),
+            command_latency=TimingHistogram.of(self.latency[~np.isnan(self.latency)]),
+            realtime=self.realtime,
+            clamped_commands=self.clamped,
+            rate_limited_ticks=self.loop.driver_counts(self.context).rate_limited_ticks,
+            tick_overruns=self.overruns,
+        )
 
     def result(self, pace: str) -> Outcome:
         arrays = collect_arrays(self.loop, self.context)
         if arrays["t"].size:  # every tick recorded so far (the start guard records tick 0 only)
             arrays["t_tick"] = np.arange(self.k + 1) * self.h
             arrays["tau_tick"] = self.tau_tick[:self.k + 1].copy()
-        metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
         t_end = self.k * self.h
-        metrics.update({
-            "status": RunStatus.OK if self.fault is None else RunStatus.FAULT, "message": self.message, "fault": self.fault,
-            "fault_tick": self.fault_tick, "last_command_tick": self.applied_tick,
-            "t_end": t_end, "feedback": self.scenario.feedback, "process": "arm", "pace": pace,
-            "wall_time_s": self.wall, "real_time_factor": t_end / self.wall if self.wall else float("nan"),
-            "integrator": {"num_steps_taken": self.k}, "timing": self.timing(),
-            "joint_torque_bound": self.loop.effort_limits.tolist(),
-            "driver": dataclasses.asdict(self.loop.driver_counts(self.context)),
-        })
-        if arrays["t"].size:
-            plant = self.loop.subsystem("plant")
-            metrics.update(limit_flags(arrays, self.scenario.steady_start, self.loop.effort_limits,
-                                       plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
-            # The torque it applied at every tick, as the in-process loop's tick logger reads it (not the log's).
-            smoothness = self.scenario.smoothness
-            smooth = smoothness_metrics(*torque_samples(arrays, self.scenario), self.scenario.steady_start,
-                                        smoothness.cutoff, smoothness.warn_share,
-                                        smoothness.rate_limits(plant_effort_limits(self.scenario.plant)),
-                                        smoothness.rate_share)
-            metrics["warnings"] += smooth.pop("warnings")
-            metrics.update(smooth)
-        return Outcome.from_dict(metrics, self.scenario, arrays)
+        facts = Metrics(t_end=t_end, feedback=self.scenario.feedback, process="arm", pace=pace,
+                        real_time_factor=t_end / self.wall if self.wall else float("nan"),
+                        integrator={"num_steps_taken": self.k}, timing=self.timing(),
+                        joint_torque_bound=self.loop.effort_limits.tolist(),
+                        driver=self.loop.driver_counts(self.context),
+                        arm=ArmFault(self.fault, self.fault_tick, self.applied_tick))
+        # The torque it applied at every tick, as the in-process loop's tick logger reads it (not the log's).
+        plant = self.loop.subsystem("plant")
+        limits = PlantLimits(self.loop.effort_limits, plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits(),
+                             plant_effort_limits(self.scenario.plant))
+        status = RunStatus.OK if self.fault is None else RunStatus.FAULT
+        return finish_run(self.scenario, arrays, status, self.message, self.wall, facts, limits)
 
 
 def _longest_run(flags: np.ndarray) -> int:

@@ -20,12 +20,13 @@ from pydrake.systems.framework import Diagram, LeafSystem
 
 from afofc_drake.hardware.lcm_common import Inbox, tick_of
 from afofc_drake.hardware.lcm_wire import BadMessage, CommandWriter, StatusReader
-from afofc_drake.hardware.realtime import TimingHistogram, no_garbage_collection, release_realtime, request_realtime
+from afofc_drake.hardware.realtime import no_garbage_collection, release_realtime, request_realtime
 from afofc_drake.loop.controller import ControllerLoop, make_controller_diagram
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.metrics import compute_metrics
-from afofc_drake.simulation.outcome import Outcome
+from afofc_drake.simulation.finish import finish_run
+from afofc_drake.simulation.outcome import Metrics, Outcome
 from afofc_drake.simulation.status import RunStatus
+from afofc_drake.simulation.timing import ControllerTiming, TimingHistogram
 from afofc_drake.validation import InputError
 
 
@@ -136,20 +137,18 @@ class ControllerProcess:
         origin = np.min(self.received[answered] - ticks * self.h)
         return self.published[answered] - (origin + ticks * self.h)
 
-    def timing(self) -> dict:
+    def timing(self) -> ControllerTiming:
         compute = self.compute[~np.isnan(self.compute)]
         answered = int(compute.size)
-        histogram = TimingHistogram.of(compute)
-        return {"compute": histogram.to_dict(),
-                "compute_cpu": TimingHistogram.of(self.compute_cpu[~np.isnan(self.compute_cpu)]).to_dict(),
-                "lateness": TimingHistogram.of(self.lateness()).to_dict(),
-                "statuses_answered": answered,
-                "statuses_missed": self.skipped,
-                "missed_share": self.skipped / (answered + self.skipped) if answered else 0.0,
-                "ignored_statuses": dict(self.ignored),
-                "realtime": None if self.realtime is None else self.realtime.to_dict()}
+        return ControllerTiming(
+            compute=TimingHistogram.of(compute),
+            compute_cpu=TimingHistogram.of(self.compute_cpu[~np.isnan(self.compute_cpu)]),
+            lateness=TimingHistogram.of(self.lateness()),
+            statuses_answered=answered, statuses_missed=self.skipped,
+            missed_share=self.skipped / (answered + self.skipped) if answered else 0.0,
+            ignored_statuses=dict(self.ignored), realtime=self.realtime)
 
-    def result(self, status: str, message: str, wall: float) -> Outcome:
+    def result(self, status: RunStatus, message: str, wall: float) -> Outcome:
         n = self.loop.num_joints
         log = self.loop.logger.FindLog(self.context)
         data = {name: log.data()[rows].T for name, rows in self.loop.logged_rows.items()}
@@ -171,16 +170,13 @@ class ControllerProcess:
             arrays["e_hat"] = data["e_used"]
             arrays["v_hat"] = arrays["v"]
         arrays = {k: np.ascontiguousarray(v) for k, v in arrays.items()}
-        metrics = compute_metrics(arrays, self.scenario.steady_start) if arrays["t"].size else {}
         t_end = (self.tick or 0) * self.h
-        metrics.update({
-            "status": status, "message": message, "t_end": t_end, "feedback": self.scenario.feedback,
-            "process": "control", "torque_bound": self.loop.torque_bound,
-            "joint_torque_bound": self.loop.joint_torque_bound, "wall_time_s": wall,
-            "real_time_factor": t_end / wall if wall else float("nan"),
-            "integrator": {"num_steps_taken": self.tick or 0}, "timing": self.timing(),
-        })
-        return Outcome.from_dict(metrics, self.scenario, arrays)
+        facts = Metrics(t_end=t_end, feedback=self.scenario.feedback, process="control",
+                        torque_bound=self.loop.torque_bound, joint_torque_bound=self.loop.joint_torque_bound,
+                        real_time_factor=t_end / wall if wall else float("nan"),
+                        integrator={"num_steps_taken": self.tick or 0}, timing=self.timing())
+        # No plant here: the limit flags and the torque's smoothness are the arm's.
+        return finish_run(self.scenario, arrays, status, message, wall, facts)
 
     def handle(self, timeout_s: float) -> None:
         self.inbox.handle(timeout_s)

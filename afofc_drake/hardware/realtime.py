@@ -1,8 +1,8 @@
 """What a process needs to hold a 1 kHz tick on a shared machine, each asked of the system and reported as granted
 or not (with why): SCHED_FIFO (``os.sched_setscheduler``), locked memory (``mlockall(MCL_CURRENT | MCL_FUTURE)``
 through ctypes: no page fault in the loop), a CPU of its own (``os.sched_setaffinity``), and Python's garbage
-collector frozen and off for the loop (``gc.freeze``, ``gc.disable``: no collection pause in a tick). And the
-timing's histograms (``TimingHistogram``): compute time and lateness per tick, with bin edges and counts.
+collector frozen and off for the loop (``gc.freeze``, ``gc.disable``: no collection pause in a tick). The grants and the
+timing's histograms are typed in ``simulation.timing`` (the metrics hold them).
 """
 
 from __future__ import annotations
@@ -10,40 +10,12 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
-import dataclasses
 import gc
 import os
 
-import numpy as np
+from afofc_drake.simulation.timing import Grant, RealtimeSetup
 
 MCL_CURRENT, MCL_FUTURE = 1, 2  # <sys/mman.h>
-# [us] the histograms' bin edges: fine below a tick (1000 us), then coarse; the last bin takes everything above.
-EDGES_US = (0, 25, 50, 75, 100, 125, 150, 200, 250, 300, 400, 500, 750, 1000, 1500, 2000, 5000, 10000, float("inf"))
-
-
-@dataclasses.dataclass
-class Grant:
-    """One thing asked of the system: whether it was granted, and what (or why not)."""
-
-    name: str  # "sched_fifo", "mlockall", "affinity", "gc"
-    granted: bool
-    detail: str  # e.g. "priority 80", "CPU 1 of {0, 1}", or the refusal's reason
-
-    def line(self) -> str:
-        return f"{self.name}: {'yes' if self.granted else 'no'} ({self.detail})"
-
-
-@dataclasses.dataclass
-class RealtimeSetup:
-    """What was asked for the loop, and what it got (``grants``, in the order asked)."""
-
-    grants: list[Grant]
-
-    def lines(self) -> list[str]:
-        return [grant.line() for grant in self.grants]
-
-    def to_dict(self) -> dict:
-        return {grant.name: {"granted": grant.granted, "detail": grant.detail} for grant in self.grants}
 
 
 def request_realtime(priority: int, cpu: int | None) -> RealtimeSetup:
@@ -114,41 +86,3 @@ def no_garbage_collection(setup: RealtimeSetup | None = None):
         gc.unfreeze()
         if was_enabled:
             gc.enable()
-
-
-@dataclasses.dataclass
-class TimingHistogram:
-    """A duration's distribution over the ticks [us]: ``counts[i]`` samples in [edges_us[i], edges_us[i + 1])."""
-
-    edges_us: list[float]
-    counts: list[int]
-    count: int
-    p50_us: float | None
-    p99_us: float | None
-    max_us: float | None
-
-    @classmethod
-    def of(cls, samples_s) -> TimingHistogram:
-        x = np.asarray(samples_s, dtype=float) * 1e6
-        counts, _ = np.histogram(x, bins=np.asarray(EDGES_US))
-        if x.size == 0:
-            return cls(list(EDGES_US), counts.tolist(), 0, None, None, None)
-        return cls(list(EDGES_US), counts.tolist(), int(x.size), float(np.percentile(x, 50)),
-                   float(np.percentile(x, 99)), float(x.max()))
-
-    def to_dict(self) -> dict:
-        # JSON has no infinity: the last edge is written as null (no upper bound).
-        return {**dataclasses.asdict(self), "edges_us": [e if np.isfinite(e) else None for e in self.edges_us]}
-
-    def summary(self) -> str:
-        if not self.count:
-            return "no samples"
-        return f"p50 {self.p50_us:.0f}, p99 {self.p99_us:.0f}, max {self.max_us:.0f} us ({self.count} ticks)"
-
-    def bars(self) -> str:
-        """One line: each non-empty bin as ``[lo, hi) count``."""
-        cells = []
-        for lo, hi, c in zip(self.edges_us, self.edges_us[1:], self.counts):
-            if c:
-                cells.append(f"[{lo:g}, {'inf' if not np.isfinite(hi) else f'{hi:g}'}) {c}")
-        return ", ".join(cells) if cells else "empty"

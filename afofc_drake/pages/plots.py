@@ -213,7 +213,7 @@ def plot_torque_smoothness(result, path) -> Path:
     cut-off dashed. Chatter is a band in the first and power right of the cut-off in the second."""
     import numpy as np
 
-    from afofc_drake.simulation.run import torque_samples
+    from afofc_drake.simulation.finish import torque_samples
 
     t, tau, period = torque_samples(result.arrays, result.scenario)
     steady = t >= result.scenario.steady_start

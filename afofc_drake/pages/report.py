@@ -13,6 +13,7 @@ from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.scenario import dump_scenario
 from afofc_drake.simulation import Metrics, Outcome
 from afofc_drake.simulation.status import RunStatus
+from afofc_drake.simulation.timing import timing_to_dict
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
@@ -90,8 +91,9 @@ def run_report(result: Outcome, figures: list[str], replay: str | None) -> str:
     parts.append(table(["quantity", "value"], [[k, float(v)] for k, v in extra]))
     if m.integrator is not None:
         parts.append(f"<pre>integrator: {html.escape(json.dumps(m.integrator))}</pre>")
-    if "timing" in m.extra:  # afofc arm / afofc control: the loop over LCM
-        parts.append(f"<h3>Timing</h3><pre>{html.escape(json.dumps(m.extra['timing'], indent=1))}</pre>")
+    timing = timing_to_dict(m.timing) if m.timing is not None else m.extra.get("timing")  # an older file's: as read
+    if timing is not None:  # afofc arm / afofc control: the loop over LCM
+        parts.append(f"<h3>Timing</h3><pre>{html.escape(json.dumps(timing, indent=1))}</pre>")
     parts.append("<h2>Figures</h2>")
     parts += [f"<img src=\"{html.escape(f)}\" alt=\"{html.escape(f)}\">" for f in figures]
     if replay:

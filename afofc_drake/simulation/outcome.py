@@ -17,6 +17,7 @@ import numpy as np
 from afofc_drake.diagrams.drivers import DriverCounts
 from afofc_drake.scenario import Scenario, dump_scenario, scenario_record
 from afofc_drake.simulation.status import RunStatus
+from afofc_drake.simulation.timing import ArmTiming, ControllerTiming, timing_from_dict, timing_to_dict
 
 
 @dataclasses.dataclass
@@ -73,11 +74,23 @@ class Smoothness:
 
 
 @dataclasses.dataclass
+class ArmFault:
+    """How the LCM arm's run ended (``afofc arm``): its fault (None: none; a key of
+    ``arm_process.FAULT_EXIT_CODES``), the tick it latched at, and the tick of the last command applied. Written
+    whole, None included."""
+
+    fault: str | None
+    fault_tick: int | None
+    last_command_tick: int | None
+
+
+@dataclasses.dataclass
 class Metrics:
     """A run's figures. Per joint [rad, N m]: the tracking errors over the run and over the steady window (t >=
     steady_start), the torque's peaks (the controller's, and the one the plant receives). A figure a run does not
-    have (it stopped first, an older file, a process that keeps none) is None; ``extra`` holds what a process adds
-    besides (the LCM arm's timing and fault), as read."""
+    have (it stopped first, an older file, a process that keeps none) is None. An LCM process adds its own: which
+    it is, its pace, the arm's fault and its timing (``simulation.timing``). ``extra`` holds what the type does not
+    know (an older file's), as read."""
 
     rms_error: list[float] | None = None
     max_error: list[float] | None = None
@@ -99,11 +112,15 @@ class Metrics:
     warnings: list[str] = dataclasses.field(default_factory=list)
     smoothness: Smoothness | None = None
     driver: DriverCounts | None = None  # the ticks each of the driver's limiters acted (a run with a driver)
+    arm: ArmFault | None = None  # the LCM arm's only
+    process: str | None = None  # "arm" or "control": a run over LCM (None: in one process)
+    pace: str | None = None  # the arm's: "lockstep" or "realtime"
+    timing: ArmTiming | ControllerTiming | None = None  # the LCM process' (a nested mapping in the JSON)
     extra: dict = dataclasses.field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """The JSON mapping: every figure the run has, by name (a section's fields flat), then ``extra``'s."""
-        flat = {k: v for k, v in _flat_fields(self).items() if v is not None}
+        flat = {k: v for k, v in _flat_fields(self).items() if v is not None or k in _WRITTEN_NONE}
         if not self.warnings and "time_at_bound" not in flat and "chatter_share" not in flat:
             flat.pop("warnings")  # a run with no window figures has no warnings entry (as written before)
         return {**{k: flat[k] for k in _JSON_ORDER if k in flat}, **self.extra}
@@ -122,6 +139,11 @@ class Metrics:
         known = {f.name for f in dataclasses.fields(cls)} - set(_SECTIONS) - {"extra"}
         if isinstance(data.get("driver"), dict) and set(data["driver"]) == set(_DRIVER_FIELDS):
             data["driver"] = DriverCounts(**data["driver"])  # a nested mapping in the JSON
+        timing = timing_from_dict(data.get("timing"))
+        if timing is not None:
+            data["timing"] = timing
+        elif "timing" in data:
+            known.discard("timing")  # an older process' mapping: kept as read
         return cls(**{k: data.pop(k) for k in list(data) if k in known}, **sections, extra=data)
 
     def joint(self, name: str, n: int) -> list[float]:
@@ -151,7 +173,7 @@ class Metrics:
                 row.update({f"{name}_q{j + 1}": v for j, v in enumerate(self.joint(name, num_joints))})
             elif name == "driver":
                 row.update({f"driver_{k}": v for k, v in (value or {}).items()})
-            elif name not in ("warnings", "integrator", "frame", "ik_residual"):
+            elif name not in _JSON_ONLY:
                 row[name] = math.nan if value is None else value
         return row
 
@@ -164,8 +186,13 @@ PER_JOINT = ("rms_error", "max_error", "steady_rms_error", "steady_max_error", "
 
 _DRIVER_FIELDS = tuple(f.name for f in dataclasses.fields(DriverCounts))
 
-# The sections' fields, flat in the JSON mapping (the driver's counts are one nested mapping, "driver").
-_SECTIONS = {"theta": ThetaRange, "task_space": TaskSpaceMetrics, "smoothness": Smoothness}
+# The sections' fields, flat in the JSON mapping (the driver's counts are one nested mapping, "driver", and so is
+# an LCM process' "timing").
+_SECTIONS = {"theta": ThetaRange, "task_space": TaskSpaceMetrics, "smoothness": Smoothness, "arm": ArmFault}
+# Written even when None (the arm's fault: null is no fault), where their section is there.
+_WRITTEN_NONE = tuple(f.name for f in dataclasses.fields(ArmFault))
+# Left to the JSON: no column of a row (an LCM process' own, the arm's fault among them: a study runs in process).
+_JSON_ONLY = ("warnings", "integrator", "frame", "ik_residual", "process", "pace", "timing", *_WRITTEN_NONE)
 
 
 def _flat_fields(metrics: Metrics) -> dict:
@@ -178,6 +205,8 @@ def _flat_fields(metrics: Metrics) -> dict:
                 flat.update(dataclasses.asdict(value))
         elif field.name == "driver":
             flat["driver"] = None if value is None else dataclasses.asdict(value)
+        elif field.name == "timing":
+            flat["timing"] = None if value is None else timing_to_dict(value)
         elif field.name != "extra":
             flat[field.name] = value
     return flat
@@ -191,7 +220,8 @@ _JSON_ORDER = ("rms_error", "max_error", "steady_rms_error", "steady_max_error",
                "torque_bound", "joint_torque_bound", "effort_limits", "wall_time_s", "real_time_factor", "integrator",
                "steady_rms_lower_bound", "time_at_bound", "warnings", "chatter_share", "max_torque_rate",
                "torque_tv_per_s", "torque_sample_period", "chatter_cutoff", "run_chatter_share", "run_torque_rate",
-               "torque_rate_limit", "rate_share", "driver", "task_wall_s")
+               "torque_rate_limit", "rate_share", "driver", "task_wall_s", "fault", "fault_tick",
+               "last_command_tick", "process", "pace", "timing")
 
 
 @dataclasses.dataclass

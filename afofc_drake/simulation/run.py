@@ -6,7 +6,6 @@ pages: ``afofc_drake.results`` saves a result, ``afofc_drake.pages`` draws it.
 
 from __future__ import annotations
 
-import dataclasses
 import time
 
 import numpy as np
@@ -16,13 +15,14 @@ from pydrake.systems.analysis import Simulator
 from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario, likely_causes
+from afofc_drake.simulation.finish import PlantLimits, finish_run
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import compute_metrics, limit_flags, lost_joints, smoothness_metrics
+from afofc_drake.simulation.metrics import lost_joints
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
-from afofc_drake.simulation.outcome import Outcome
+from afofc_drake.simulation.outcome import Metrics, Outcome
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
 from afofc_drake.simulation.status import RunStatus
-from afofc_drake.simulation.task_metrics import add_task_space_arrays, task_space_metrics
+from afofc_drake.simulation.task_metrics import add_task_space_arrays
 
 
 def add_payload(loop, context, payload) -> None:
@@ -58,7 +58,7 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     ("pruned": a tuner's hopeless trial), and ``steady_bound`` (``monitor.SteadyBound``) stops it ("pruned") once its
     steady RMS error is sure to end above a threshold, with that bound in ``metrics.steady_rms_lower_bound``;
     like the rest of the monitor they add no step boundary.
-    The metrics include the torque's smoothness (``metrics.smoothness_metrics`` on ``torque_samples``: every tick
+    The metrics include the torque's smoothness (``metrics.smoothness_metrics`` on ``finish.torque_samples``: every tick
     of a sampled loop), and ``metrics.warnings`` names each joint that chatters.
     Bad input still raises InputError, before anything is built.
     """
@@ -92,48 +92,24 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     wall = time.perf_counter() - start
     arrays = collect_arrays(loop, simulator.get_context())
     add_task_space_arrays(scenario, arrays)
-    metrics = compute_metrics(arrays, scenario.steady_start)
-    metrics.update(task_space_metrics(scenario, arrays))
-    metrics.update({
-        "status": watch.status,
-        "message": watch.message,
-        "t_end": float(simulator.get_context().get_time()),
-        "feedback": scenario.feedback,
-        "torque_bound": loop.torque_bound,
-        "joint_torque_bound": loop.joint_torque_bound,
-        "effort_limits": plant_effort_limits(scenario.plant).tolist(),  # [N m] the model file's (inf: none)
-        "wall_time_s": wall,
-        "real_time_factor": simulator.get_context().get_time() / wall,
-        "integrator": integrator_statistics(simulator),
-    })
-    if watch.lower_bound is not None:
-        metrics["steady_rms_lower_bound"] = watch.lower_bound
-    if loop.driver is not None:  # the ticks each of the driver's limiters acted
-        metrics["driver"] = dataclasses.asdict(loop.driver.counts(simulator.get_context()))
-    plant = loop.subsystem("plant")
-    metrics.update(limit_flags(arrays, scenario.steady_start, loop.joint_torque_bound,
-                               plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()))
-    smoothness = scenario.smoothness
-    smooth = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start, smoothness.cutoff,
-                                smoothness.warn_share, smoothness.rate_limits(metrics["effort_limits"]),
-                                smoothness.rate_share)
-    metrics["warnings"] += smooth.pop("warnings")
-    metrics.update(smooth)
+    t_end = float(simulator.get_context().get_time())
+    status, message = watch.status, watch.message
     lost = lost_joints(arrays, scenario.lost_error)
-    if lost and metrics["status"] == RunStatus.OK:
+    if lost and status == RunStatus.OK:
         j, worst, at = lost[0]
-        metrics["status"] = RunStatus.LOST
-        metrics["message"] = (f"the arm is lost: joint {j + 1}'s tracking error passed lost_error = "
-                              f"{scenario.lost_error:g} rad at t = {at:.4g} s (largest {worst:.3g} rad)")
-    return Outcome.from_dict(metrics, scenario, arrays)
-
-
-def torque_samples(arrays: dict[str, np.ndarray], scenario: Scenario) -> tuple[np.ndarray, np.ndarray, float]:
-    """(t [s], the torque the plant receives [N m], their period [s]) as the smoothness metrics read them: at every
-    tick of a sampled loop, at the log period of a continuous one."""
-    if "tau_tick" in arrays:
-        return arrays["t_tick"], arrays["tau_tick"], scenario.sampling.period
-    return arrays["t"], arrays["tau_applied"], scenario.log_period
+        status = RunStatus.LOST
+        message = (f"the arm is lost: joint {j + 1}'s tracking error passed lost_error = {scenario.lost_error:g} rad "
+                   f"at t = {at:.4g} s (largest {worst:.3g} rad)")
+    effort = plant_effort_limits(scenario.plant).tolist()  # [N m] the model file's (inf: none)
+    plant = loop.subsystem("plant")
+    facts = Metrics(t_end=t_end, feedback=scenario.feedback, torque_bound=loop.torque_bound,
+                    joint_torque_bound=loop.joint_torque_bound, effort_limits=effort,
+                    real_time_factor=simulator.get_context().get_time() / wall,
+                    integrator=integrator_statistics(simulator), steady_rms_lower_bound=watch.lower_bound,
+                    driver=None if loop.driver is None else loop.driver.counts(simulator.get_context()))
+    limits = PlantLimits(loop.joint_torque_bound, plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits(),
+                         effort)
+    return finish_run(scenario, arrays, status, message, wall, facts, limits)
 
 
 def _advance(simulator: Simulator, watch: RunMonitor, to: float, chunk: float | None, tick: float) -> None:

@@ -96,6 +96,6 @@ def test_the_arm_stopped_by_lost_commands_faults_as_libfranka_at_the_tick_the_in
     in_process = simulate(scenario)
     arm, _ = run_lockstep_pair(scenario)
     first = int(np.argmax(_ages(command_loss_mask(0.5, 2, TICKS + 1)[:TICKS]) >= 3))
-    assert arm.metrics.extra["fault"] == "lost_commands" in FAULT_EXIT_CODES
-    assert arm.metrics.extra["fault_tick"] == first  # the pair stops there (it does not run the brake)
+    assert arm.metrics.arm.fault == "lost_commands" in FAULT_EXIT_CODES
+    assert arm.metrics.arm.fault_tick == first  # the pair stops there (it does not run the brake)
     assert in_process.metrics.driver.braked_ticks == TICKS - first

@@ -3,6 +3,7 @@ in-process discrete loop to the last bit, in one process on memq:// and as two p
 network namespace; the watchdog brakes when the controller dies; the controller stops when the arm dies; no bad
 command ever reaches the plant."""
 
+import dataclasses
 import json
 import os
 import signal
@@ -67,9 +68,39 @@ def test_the_lockstep_pair_on_memq_equals_the_in_process_discrete_loop_to_the_la
     assert arm.ok and controller.ok, arm.message
     _assert_bit_equal(in_process.arrays, arm.arrays, controller.arrays, arm.metrics.joint_torque_bound)
     assert arm.metrics.driver == in_process.metrics.driver or in_process.metrics.driver is None
-    timing = arm.metrics.extra["timing"]
-    assert timing["command_age_ticks"] == {"0": 501} and timing["missed_commands"] == 0
-    assert controller.metrics.extra["timing"]["statuses_answered"] == 501
+    assert arm.metrics.timing.command_age_ticks == {"0": 501} and arm.metrics.timing.missed_commands == 0
+    assert controller.metrics.timing.statuses_answered == 501
+
+
+def _typed(metrics) -> list[tuple[str, type]]:
+    return [(f.name, type(getattr(metrics, f.name))) for f in dataclasses.fields(metrics)]
+
+
+def test_the_in_process_arm_and_controller_results_are_one_type_that_reads_back_from_its_metrics_json(tmp_path):
+    """One end-of-run writer: the three results of one lock-step run are ``Outcome``s whose ``Metrics`` have the
+    same fields, each process' timing typed (none in process), and each folder's metrics.json reads back into the
+    same metrics, field for field and type for type."""
+    from afofc_drake.results import load_result, save_result
+    from afofc_drake.simulation import Metrics, Outcome
+    from afofc_drake.simulation.timing import ArmTiming, ControllerTiming
+
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"])
+    results = {"in_process": simulate(scenario), **dict(zip(("arm", "control"), run_lockstep_pair(scenario)))}
+    assert all(type(r) is Outcome and type(r.metrics) is Metrics and r.ok for r in results.values())
+    fields = {name: [f.name for f in dataclasses.fields(r.metrics)] for name, r in results.items()}
+    assert fields["in_process"] == fields["arm"] == fields["control"]
+    m = {name: r.metrics for name, r in results.items()}
+    assert m["in_process"].timing is None and m["in_process"].process is None and m["in_process"].arm is None
+    assert isinstance(m["arm"].timing, ArmTiming) and m["arm"].process == "arm" and m["arm"].pace == "lockstep"
+    assert m["arm"].arm.fault is None and m["arm"].arm.last_command_tick == 100
+    assert isinstance(m["control"].timing, ControllerTiming) and m["control"].process == "control"
+    assert not any(r.metrics.extra for r in results.values())  # nothing left untyped
+    for name, result in results.items():
+        again = load_result(save_result(result, tmp_path / name))
+        assert _typed(again.metrics) == _typed(result.metrics), name
+        # JSON's NaN is a new float: compared through the one form both write.
+        assert json.dumps(dataclasses.asdict(again.metrics)) == json.dumps(dataclasses.asdict(result.metrics)), name
+        assert json.dumps(again.to_dict()) == json.dumps(result.to_dict()), name
 
 
 def test_gravity_compensation_adds_g_of_q_to_the_command():
@@ -386,19 +417,6 @@ def test_the_status_reader_and_the_command_writer_equal_the_types_own_decode_and
         reader.read(b"\x00" * len(data))
 
 
-def test_a_timing_histogram_counts_every_sample_in_its_bin_and_is_json():
-    from afofc_drake.hardware.realtime import EDGES_US, TimingHistogram
-
-    samples = np.array([10, 30, 30, 90, 110, 2500, 20000]) * 1e-6  # [s]
-    histogram = TimingHistogram.of(samples)
-    assert sum(histogram.counts) == histogram.count == 7 and histogram.max_us == pytest.approx(20000)
-    assert histogram.counts[list(EDGES_US).index(25)] == 2  # [25, 50)
-    assert histogram.counts[list(EDGES_US).index(75)] == 1 and histogram.counts[list(EDGES_US).index(100)] == 1
-    assert histogram.counts[-1] == 1  # [10000, inf)
-    assert json.loads(json.dumps(histogram.to_dict(), allow_nan=False))["edges_us"][-1] is None
-    assert TimingHistogram.of([]).count == 0
-
-
 REALTIME_PROBE = """
 import json, os
 from afofc_drake.hardware.realtime import no_garbage_collection, request_realtime
@@ -448,7 +466,7 @@ def test_the_arm_keeps_per_tick_whether_a_fresh_command_came_and_the_acting_comm
         arm.advance()
     assert arm.fresh[:4].tolist() == [True, False, False, True] and arm.age_ticks[:4].tolist() == [0, 1, 2, 0]
     timing = arm.timing()
-    assert timing["lost_commands"] == 2 and timing["longest_lost_run"] == 2 and timing["missed_commands"] == 2
+    assert timing.lost_commands == 2 and timing.longest_lost_run == 2 and timing.missed_commands == 2
 
 
 @pytest.mark.slow

@@ -1,0 +1,60 @@
+"""The one end of every run, in one process (``simulate``) or over LCM (the arm's and the controller's processes):
+its figures measured from its arrays, with what the runner knows of it, as one ``Outcome`` (typed ``Metrics``),
+which ``pages.save_run_with_pages`` writes the same for all three."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from afofc_drake.scenario import Scenario
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
+from afofc_drake.simulation.outcome import Metrics, Outcome
+from afofc_drake.simulation.status import RunStatus
+from afofc_drake.simulation.task_metrics import task_space_metrics
+
+
+@dataclasses.dataclass
+class PlantLimits:
+    """What the torque the plant received is held to, for the runs that drive a plant (the controller's has none):
+    the bound whose share of the steady window is ``time_at_bound``, the position limits the reference is checked
+    against, and the model's effort limits (the smoothness' rate limits)."""
+
+    torque_bound: np.ndarray | list[float]  # [N m] per joint
+    lower: np.ndarray  # [rad]
+    upper: np.ndarray  # [rad]
+    effort: np.ndarray | list[float]  # [N m] per joint (inf: none)
+
+
+def torque_samples(arrays: dict[str, np.ndarray], scenario: Scenario) -> tuple[np.ndarray, np.ndarray, float]:
+    """(t [s], the torque the plant receives [N m], their period [s]) as the smoothness metrics read them: at every
+    tick of a sampled loop, at the log period of a continuous one."""
+    if "tau_tick" in arrays:
+        return arrays["t_tick"], arrays["tau_tick"], scenario.sampling.period
+    return arrays["t"], arrays["tau_applied"], scenario.log_period
+
+
+def finish_run(scenario: Scenario, arrays: dict[str, np.ndarray], status: RunStatus, message: str,
+               wall_time_s: float, facts: Metrics, limits: PlantLimits | None = None) -> Outcome:
+    """A run's ``Outcome``: the figures of its ``arrays`` (none where it logged no sample: tracking, torque peaks,
+    the fuzzy law's theta, a task-space reference's; with ``limits``, the limit flags and the torque's smoothness,
+    whose warnings follow the flags'), then every field that the runner set in ``facts`` (its time reached, its
+    bounds, its integrator, its driver's counts, an LCM process' fault and timing)."""
+    figures = {}
+    if arrays["t"].size:
+        figures = compute_metrics(arrays, scenario.steady_start)
+        figures.update(task_space_metrics(scenario, arrays))
+        if limits is not None:
+            figures.update(limit_flags(arrays, scenario.steady_start, limits.torque_bound, limits.lower,
+                                       limits.upper))
+            smoothness = scenario.smoothness
+            smooth = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start, smoothness.cutoff,
+                                        smoothness.warn_share, smoothness.rate_limits(limits.effort),
+                                        smoothness.rate_share)
+            figures["warnings"] += smooth.pop("warnings")
+            figures.update(smooth)
+    measured = Metrics.from_dict(figures)
+    told = {f.name: getattr(facts, f.name) for f in dataclasses.fields(facts)
+            if f.name not in ("warnings", "extra") and getattr(facts, f.name) is not None}
+    return Outcome(scenario, status, message, dataclasses.replace(measured, **told), arrays, wall_time_s)
