@@ -124,10 +124,9 @@ def basis_record(basis: FuzzyBasis | PerJointBasis | AdditiveBasis) -> Basis:
 
 def workspace(basis: Basis, num_joints: int) -> Workspace:
     """Buffers for a pass of ``basis`` (``basis_record``) on ``num_joints`` joints."""
-    rules = 1
-    for i in range(basis.bounds.size - 1):
-        rules *= int(basis.bounds[i + 1] - basis.bounds[i])
-    if basis.layout != GRID:
+    if basis.layout == GRID:
+        rules = int(np.prod(np.diff(basis.bounds)))
+    else:
         width = int(basis.bounds[1] - basis.bounds[0])
         rules = basis.num_joints * width * width
     return Workspace(np.zeros(basis.c.size), np.zeros(rules), np.zeros(rules), basis.bounds.copy(),

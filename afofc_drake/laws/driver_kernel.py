@@ -105,39 +105,40 @@ def _lost_command(out, held, command, fresh, law, n):
 
 
 @_part
-def _expiry(tau, out, held, velocity, law, n):
-    """tau = -D q' when the command in use has expired (counted); else tau stays the command in use."""
+def _expiry(out, held, velocity, law, n):
+    """The torque out[:n] = -D q' when the command in use has expired (counted); else it stays the command in use."""
     s = 4 * n
     expired = _late(out[s + AGE], law.period, law.command_expiry)
     out[s + EXPIRED] = held[s + EXPIRED] + (1.0 if expired else 0.0)
     if expired:
         for i in range(n):
-            tau[i] = -law.damping * velocity[i]
+            out[i] = -law.damping * velocity[i]
 
 
 @_part
-def _low_pass(tau, out, held, law, n):
-    """tau = (1 - g) y[k-1] + g tau, into tau and the memory's y (out[2n:3n]): Drake's LinearSystem's C x + D u."""
+def _low_pass(out, held, law, n):
+    """The torque out[:n] = (1 - g) y[k-1] + g out[:n], into it and the memory's y (out[2n:3n]): Drake's
+    LinearSystem's C x + D u."""
     y = 2 * n
     for i in range(n):
-        filtered = (0.0 + law.keep * held[y + i]) + (0.0 + law.gain * tau[i])
+        filtered = (0.0 + law.keep * held[y + i]) + (0.0 + law.gain * out[i])
         out[y + i] = filtered
-        tau[i] = filtered
+        out[i] = filtered
 
 
 @_part
-def _rate_limit(tau, out, held, law, n, t):
-    """tau moved from the last output toward itself by at most r h per joint, into tau and the memory's last output
-    (out[3n:4n]); counts the ticks it acted (and those at t >= count_after)."""
+def _rate_limit(out, held, law, n, t):
+    """The torque out[:n] moved from the last output toward itself by at most r h per joint, into it and the
+    memory's last output (out[3n:4n]); counts the ticks it acted (and those at t >= count_after)."""
     last, s, step_max = 3 * n, 4 * n, law.max_step
     acted = False
     for i in range(n):
-        step = tau[i] - held[last + i]
+        step = out[i] - held[last + i]
         if not abs(step) <= step_max:
             limited = held[last + i] + (step_max if step > step_max else -step_max)
-            acted = acted or limited != tau[i]
-            tau[i] = limited
-        out[last + i] = tau[i]
+            acted = acted or limited != out[i]
+            out[i] = limited
+        out[last + i] = out[i]
     out[s + ACTED] = held[s + ACTED] + (1.0 if acted else 0.0)
     late = acted and t >= law.count_after - 1e-12
     out[s + LATE] = held[s + LATE] + (1.0 if late else 0.0)
@@ -167,11 +168,11 @@ def driver_pass(out, held, command, arrived, state, fault, gravity, law):
         stop = _lost_command(out, held, command, arrived[0] > 0 and not dropped, law, n)
         for i in range(n):
             out[i] = out[n + i]
-        _expiry(out, out, held, velocity, law, n)
+        _expiry(out, held, velocity, law, n)
         if law.gain > 0:
-            _low_pass(out, out, held, law, n)
+            _low_pass(out, held, law, n)
         if law.max_step < math.inf:
-            _rate_limit(out, out, held, law, n, k * law.period)
+            _rate_limit(out, held, law, n, k * law.period)
     else:
         for i in range(n):
             out[i] = command[i]
