@@ -7,6 +7,7 @@ Rows, interleaved in one run (the machine is shared: each row has its load avera
 - lockstep: the reference tracking (and the controller's compute without the wall clock's pressure);
 - realtime: the arm `--pace realtime --cpu 0` (SCHED_FIFO 90), the controller `--realtime --cpu 1` (SCHED_FIFO 80,
   memory locked, the garbage collector off for the loop);
+- the host's floor: a lone SCHED_FIFO process that only sleeps to each millisecond, on each core in turn;
 - with ``--baseline TREE`` (e.g. /work/main): the same realtime run of that tree's code, without the realtime setup
   (its CLI has none), for the ratio within the run.
 ``--preset`` (default arm-output-feedback) and ``--driver`` (default ``!Direct {}``: the torque as sent; e.g.
@@ -53,6 +54,33 @@ def pair(tree: Path, name: str, sets: list[str], folder: Path, arm_extra: str, c
                               if "realtime:" in line]}
 
 
+SLEEPER = """
+import json, sys, time
+import numpy as np
+from afofc_drake.hardware.realtime import no_garbage_collection, request_realtime
+from afofc_drake.simulation.timing import TimingHistogram
+setup = request_realtime(90, int(sys.argv[1]))
+late = np.empty(round(float(sys.argv[2]) * 1000))
+with no_garbage_collection(setup):
+    start = time.perf_counter()
+    for k in range(late.size):
+        due = start + (k + 1) * 1e-3
+        if due > time.perf_counter():
+            time.sleep(due - time.perf_counter())
+        late[k] = time.perf_counter() - due
+print(json.dumps({"grants": setup.to_dict(), "late": TimingHistogram.of(late).to_dict(),
+                  "over_1ms": int((late > 1e-3).sum()), "over_5ms": int((late > 5e-3).sum())}))
+"""
+
+
+def sleeper(cpu: int, seconds: float) -> dict:
+    """The host's floor: a lone SCHED_FIFO process (the arm's setup) that only sleeps to each millisecond on
+    ``cpu``; how late it woke up."""
+    done = subprocess.run([sys.executable, "-c", SLEEPER, str(cpu), str(seconds)], capture_output=True, text=True,
+                          check=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    return {**json.loads(done.stdout), "load_start": os.getloadavg()}
+
+
 def markdown(result: dict) -> str:
     sets = result["command"].split("--realtime --cpu 1 ", 1)[1]  # the --set options both processes take
     name = result.get("preset", "arm-output-feedback")
@@ -60,12 +88,13 @@ def markdown(result: dict) -> str:
              f"`afofc control {name} --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
              ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 / "
               "max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
-              "longest lost run [ticks] | arm tick overruns | load average (1 min) |"),
-             "|---|---|---|---|---|---|---|---|---|---|"]
+              "longest lost run [ticks] | arm tick overruns | arm clock slip [ms] | load average (1 min) |"),
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     reference = result["rows"]["lockstep"]["steady_rms_error_worst"]
     for label, row in result["rows"].items():
         a, t = row["arm_timing"], row["controller_timing"]
         c, cpu, late = t["compute"], t["compute_cpu"], t.get("lateness")
+        slip = f"{1e3 * a['clock_slip']:.1f}" if "clock_slip" in a else "-"  # an older file has none
         tracking = f"{row['steady_rms_error_worst']:.4g}" if row["fault"] is None else f"fault: {row['message']}"
         ratio = f"{row['steady_rms_error_worst'] / reference:.3g}" if row["fault"] is None and reference else "-"
         # Lateness needs a clock: in lock-step the arm waits for each command.
@@ -74,7 +103,7 @@ def markdown(result: dict) -> str:
         lines.append(f"| {label} | {tracking} | {ratio} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / {c['max_us']:.0f} | "
                      f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {late_text} | {a['missed_commands']} of "
                      f"{a['ticks']} ({100 * a['missed_share']:.2f} %) | {a.get('longest_lost_run', '-')} | "
-                     f"{a['tick_overruns']} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
+                     f"{a['tick_overruns']} | {slip} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
     for label, row in result["rows"].items():
         grants = row["controller_timing"].get("realtime")
         if grants:
@@ -85,6 +114,12 @@ def markdown(result: dict) -> str:
             bins = ", ".join(f"[{lo:g}, {hi if hi is not None else 'inf'}) {n}" for lo, hi, n in
                              zip(hist["edges_us"], hist["edges_us"][1:], hist["counts"]) if n)
             lines += ["", f"{label}, controller compute histogram [us]: {bins}."]
+    for label, floor in result.get("sleepers", {}).items():
+        late = floor["late"]
+        lines += ["", (f"Just after, a lone SCHED_FIFO process that only sleeps to each millisecond ({label}, "
+                       f"{late['count'] / 1000:g} s): woke up late by p50 / p99 / max {late['p50_us']:.0f} / "
+                       f"{late['p99_us']:.0f} / {late['max_us']:.0f} us, over 1 ms {floor['over_1ms']} times, "
+                       f"over 5 ms {floor['over_5ms']}.")]
     return "\n".join(lines) + "\n"
 
 
@@ -112,6 +147,8 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             result["rows"][label] = pair(tree, args.preset, sets, Path(tmp), arm_extra, control_extra)
         print(label, json.dumps({k: v for k, v in result["rows"][label].items() if "timing" not in k}), flush=True)
+    # The host's own floor, on each core the pair ran on.
+    result["sleepers"] = {f"CPU {cpu}": sleeper(cpu, args.duration) for cpu in (0, 1)}
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / f"{args.name}.json").write_text(json.dumps(result, indent=1) + "\n")
     (OUT / f"{args.name}.md").write_text(markdown(result))

@@ -89,7 +89,8 @@ class ArmProcess:
         self.latency = np.full(self.last_tick + 1, np.nan)
         self.begin: float | None = None  # realtime: the wall time [s] of tick 0
         self.realtime = None  # realtime.RealtimeSetup: what the loop asked of the system and got
-        self.overruns = 0  # realtime: ticks whose work ended after the next tick's time
+        self.overruns = 0  # realtime: ticks whose work ended more than half a tick after the next tick's time
+        self.slipped = 0.0  # [s] realtime: how far the arm's clock slipped at its overruns, in all
         self.fault: str | None = None
         self.fault_tick: int | None = None  # the tick at which the fault latched
         self.message = ""
@@ -242,6 +243,7 @@ class ArmProcess:
             clamped_commands=self.clamped,
             rate_limited_ticks=self.loop.driver_counts(self.context).rate_limited_ticks,
             tick_overruns=self.overruns,
+            clock_slip=self.slipped,
         )
 
     def result(self, pace: str) -> Outcome:
@@ -337,8 +339,14 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
                 break
             arm.advance()
             if realtime:
-                if time.perf_counter() > begin + arm.k * arm.h + 0.5 * arm.h:
+                behind = time.perf_counter() - (begin + arm.k * arm.h)
+                if behind > 0.5 * arm.h:
+                    # The arm's own process was held (the host's stall): a real arm's clock is not, so its clock
+                    # slips to now rather than run the ticks it missed back to back, each without its command.
                     arm.overruns += 1
+                    arm.slipped += behind
+                    begin += behind
+                    arm.begin = begin
                 _sleep_until(begin + arm.k * arm.h)
             arm.publish_status()
         if arm.fault is not None:

@@ -126,15 +126,17 @@ class ControllerProcess:
 
     def lateness(self) -> np.ndarray:
         """[s] per tick answered from tick 1 on: how long after its tick's time the command went out. Tick k's time
-        is k h after an origin such that the earliest status of the run came at its tick's time (the two
-        processes' clocks are the one host's, but the arm's start is not known here). Tick 0 is left out: its
+        is k h after an origin such that the earliest status from tick k on came at its tick's time (the two
+        processes' clocks are the one host's, but the arm's start is not known here, and the arm's clock slips
+        forward, never back, when its own process is held: ``ArmTiming.clock_slip``). Tick 0 is left out: its
         status is the arm's start guard's, answered before the arm's clock starts."""
         answered = ~np.isnan(self.received)
         answered[0] = False
         ticks = np.flatnonzero(answered)
         if not ticks.size:
             return np.zeros(0)
-        origin = np.min(self.received[answered] - ticks * self.h)
+        offsets = self.received[answered] - ticks * self.h
+        origin = np.minimum.accumulate(offsets[::-1])[::-1]  # the earliest offset from each tick on
         return self.published[answered] - (origin + ticks * self.h)
 
     def timing(self) -> ControllerTiming:

@@ -106,7 +106,10 @@ class ArmTiming:
     realtime: RealtimeSetup | None
     clamped_commands: int  # commands with a torque beyond the effort limit (clamped)
     rate_limited_ticks: int
-    tick_overruns: int  # realtime: ticks whose work ended after the next tick's time
+    # realtime: ticks whose work ended more than half a tick after the next tick's time (the arm's process held);
+    # at each the arm's clock slips to now, as a real arm's is never held by its host: ``clock_slip`` [s] in all.
+    tick_overruns: int
+    clock_slip: float
 
 
 @dataclasses.dataclass

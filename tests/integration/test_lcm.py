@@ -496,3 +496,44 @@ def test_the_realtime_pair_on_udpm_reports_what_it_got_and_its_histograms(tmp_pa
     assert sum(arm["command_latency"]["counts"]) == arm["command_latency"]["count"] > 0
     assert "controller compute [us]" in (tmp_path / "control.txt").read_text() or "histogram" in \
         (tmp_path / "control.txt").read_text()
+
+
+# The arm held by its host (issue 44.3): a real arm's clock is never held, so the simulated arm's slips to now and
+# counts it, rather than run the ticks it missed back to back, faster than the arm's time.
+ARM_HELD = """
+import json, sys, time
+from afofc_drake.hardware.arm_process import run_arm
+from afofc_drake.hardware.lcm_common import open_lcm
+from afofc_drake.scenario import load_scenario
+calls = []
+def held_once(q, q_desired):
+    calls.append(1)
+    if len(calls) == 2:  # at t = 0.25 s: 100 ms without a tick
+        time.sleep(0.100)
+result = run_arm(load_scenario(sys.argv[1], sys.argv[3:]), open_lcm(sys.argv[2]), pace="realtime", watch=held_once,
+                 watch_period=0.25)
+timing = result.metrics.timing
+print("HELD", json.dumps({"overruns": timing.tick_overruns, "slip": timing.clock_slip, "fault": result.metrics.arm.fault,
+                          "longest_lost_run": timing.longest_lost_run, "ticks": timing.ticks}))
+"""
+
+
+@pytest.mark.slow
+@needs_namespace
+def test_an_arm_held_by_its_host_slips_its_clock_instead_of_racing_through_the_ticks_it_missed(tmp_path):
+    name, sets = SCENARIOS["paper-output-feedback"]
+    sets = [*sets, "duration=1", "steady_start=0.5", "driver=!Iiwa {gravity_compensation: false, watchdog_age: 1.0}"]
+    (tmp_path / "arm.py").write_text(ARM_HELD)
+    arm = f"{sys.executable} {tmp_path / 'arm.py'} {name} '{URL}' " + " ".join(f"'{s}'" for s in sets)
+    script = (f"{arm} > {tmp_path}/arm.txt 2>&1 & {_cli('control', name, tmp_path / 'control', sets)} > "
+              f"{tmp_path}/control.txt 2>&1; wait $!; echo rc $?")
+    out, _ = _in_namespace(script, _env()).communicate(timeout=300)
+    text = (tmp_path / "arm.txt").read_text()
+    assert "rc 0" in out and "HELD" in text, out + text[-3000:]
+    held = json.loads(text.split("HELD", 1)[1])
+    assert held["fault"] is None and held["ticks"] == 1001, held
+    assert 0.095 <= held["slip"], held  # the 100 ms, less the tick it may absorb
+    # Without the slip the arm runs the missed ticks back to back as fast as its controller answers: 150 to 180
+    # overruns in a row. With it, one, and those of the machine's own stalls.
+    assert 1 <= held["overruns"] < 50, held
+    assert held["longest_lost_run"] < 20, held  # libfranka's stop

@@ -60,7 +60,7 @@ ARM = ArmTiming(ticks=3, command_age_ticks={"0": 2, "1": 1}, command_age_max_tic
                 missed_share=1 / 3, late_commands=0, rejected_commands={"stale": 2}, lost_commands=1,
                 longest_lost_run=1, command_latency=_histogram(),
                 realtime=RealtimeSetup([Grant("gc", True, "collector off")]), clamped_commands=0,
-                rate_limited_ticks=0, tick_overruns=0)
+                rate_limited_ticks=0, tick_overruns=0, clock_slip=0.0)
 CONTROLLER = ControllerTiming(compute=_histogram(), compute_cpu=_histogram(), lateness=TimingHistogram.of([]),
                               statuses_answered=3, statuses_missed=0, missed_share=0.0,
                               ignored_statuses={"undecodable": 0}, realtime=None)
