@@ -23,8 +23,9 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation, Selector, SelectorParams
+from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
 
+from afofc_drake.diagrams.concatenation import add_split
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
 from afofc_drake.laws.adaptation import lyapunov_P
@@ -285,17 +286,17 @@ def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
 
 def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain):
     """``controller_law`` (``ControllerLaw``: s = S e, x, both laws and tau = K clip(b tau_d + tau_s, -S, S), one
-    Python call), ``controller_split`` (tau, tau_d, tau_s, x, the two rates; a Demultiplexer, sampled a Selector) and the states:
-    ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
+    Python call), ``controller_split`` (tau, tau_d, tau_s, x, the two rates; a Demultiplexer, sampled a Selector)
+    and the states: ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
     sampled (h > 0) a ``ZeroOrderHold`` of its next value."""
     law = builder.AddNamedSystem("controller_law", ControllerLaw(
         basis=basis, fuzzy=config.fuzzy, robust=config.robust, num_joints=n, sliding=sliding, gamma=gamma, budget=b,
         limit=per_joint, scale=gain, sample_period=h))
     R = basis.num_rules
     sizes = [n, n, n, 2 * n, R * n, 1]
-    # Sampled, a Selector (``_add_split``); continuous, each evaluation changes the state anyway, and the
-    # Demultiplexer copies its parts whole.
-    split = _add_split(builder, "controller_split", sizes) if h > 0 else \
+    # Sampled, a Selector (``concatenation.add_split``); continuous, each evaluation changes the state anyway, and
+    # the Demultiplexer copies its parts whole.
+    split = add_split(builder=builder, name="controller_split", sizes=sizes) if h > 0 else \
         builder.AddNamedSystem("controller_split", Demultiplexer(sizes))
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.e, law.GetInputPort("e"))
@@ -330,8 +331,8 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
         limit=per_joint, scale=gain, sample_period=h, observer=observer_record(A, B, C, D)))
     R = basis.num_rules
     size = 9 * n + R * n + 1  # (tau, tau_d, tau_s, x, Theta_next, theta_s_next, e_hat, z_next)
-    split = _add_split(builder, "controller_split", [n, n, n, 2 * n], size=size)
-    e_hat = _add_split(builder, "controller_estimate", [2 * n], at=5 * n + R * n + 1, size=size)
+    split = add_split(builder=builder, name="controller_split", sizes=[n, n, n, 2 * n], size=size)
+    e_hat = add_split(builder=builder, name="controller_estimate", sizes=[2 * n], at=5 * n + R * n + 1, size=size)
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.q, law.GetInputPort("q"))
     builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
@@ -339,26 +340,13 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
     state, initial_values = add_state_hold(builder=builder, name="controller_state", initial=initial, sample_period=h)
     builder.Connect(law.get_output_port(), state.get_input_port())
     builder.Connect(state.get_output_port(), law.GetInputPort("held"))
-    parts = _add_split(builder, "controller_signals", [R * n, 1], at=5 * n, size=size)  # the held Theta, theta_s
+    parts = add_split(builder=builder, name="controller_signals", sizes=[R * n, 1], at=5 * n,
+                      size=size)  # the held Theta, theta_s
     builder.Connect(law.get_output_port(), e_hat.get_input_port())
     builder.Connect(state.get_output_port(), parts.get_input_port(0))
     signals = {"e_used": e_hat.get_output_port(0), "fuzzy_input": split.get_output_port(3),
                "tau_d": split.get_output_port(1), "tau_s": split.get_output_port(2), "theta_s": parts.get_output_port(1)}
     return split.get_output_port(0), parts.get_output_port(0), signals, initial_values
-
-
-def _add_split(builder: DiagramBuilder, name: str, sizes: list[int], at: int = 0, size: int | None = None):
-    """Block ``name`` splitting its one input (``size`` entries, default at + sum(sizes)) into outputs of ``sizes``, in
-    order from entry ``at``: Drake's ``Selector`` (C++), not its
-    ``Demultiplexer``, whose outputs depend on time: in a sampled loop each tick's time step would reach, through the
-    torque, every entry of the plant that depends on its input, a second sweep of Drake's cache invalidation a tick."""
-    params = SelectorParams()
-    params.inputs = [SelectorParams.InputPortParams(name="u", size=size or at + sum(sizes))]
-    starts = at + np.cumsum([0, *sizes])
-    params.outputs = [SelectorParams.OutputPortParams(name=f"y{i}", selections=[
-        SelectorParams.OutputSelection(input_port_index=0, input_offset=int(k)) for k in range(start, start + size)])
-        for i, (start, size) in enumerate(zip(starts, sizes))]
-    return builder.AddNamedSystem(name, Selector(params))
 
 
 def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain):

@@ -25,8 +25,9 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
-from pydrake.systems.primitives import ConstantVectorSource, PassThrough, Selector, SelectorParams, ZeroOrderHold
+from pydrake.systems.primitives import ConstantVectorSource, PassThrough, ZeroOrderHold
 
+from afofc_drake.diagrams.concatenation import add_split
 from afofc_drake.diagrams.drivers.common import DriverBehaviours, DriverSettings
 from afofc_drake.laws import driver_kernel
 from afofc_drake.laws.driver_kernel import driver_law
@@ -112,7 +113,7 @@ def add_driver_chain(*, config: DriverSettings, builder: DiagramBuilder, tau: Ou
     builder.Connect(memory.get_output_port(), tick.held_port)
     builder.Connect(tau, tick.command_port)
     builder.Connect(state, tick.state_port)
-    torque = add("driver_torque", _torque_selector(n, tick.size))
+    torque = add_split(builder=builder, name="driver_torque", sizes=[n], size=tick.size)  # the torque, first
     builder.Connect(tick.get_output_port(), torque.get_input_port())
     chain = DriverChain(torque=torque.get_output_port(), fault=tick.fault_port, tick=tick, memory=memory,
                         period=period)
@@ -133,12 +134,3 @@ def add_driver_chain(*, config: DriverSettings, builder: DiagramBuilder, tau: Ou
         builder.Connect(gravity.get_output_port_generalized_force(), tick.gravity_port)
     return chain
 
-
-def _torque_selector(n: int, size: int) -> Selector:
-    """The torque (the first n entries) of the driver's output: Drake's ``Selector`` (C++; its output, unlike a
-    Demultiplexer's, does not depend on the time)."""
-    params = SelectorParams()
-    params.inputs = [SelectorParams.InputPortParams(name="u", size=size)]
-    params.outputs = [SelectorParams.OutputPortParams(name="torque", selections=[
-        SelectorParams.OutputSelection(input_port_index=0, input_offset=i) for i in range(n)])]
-    return Selector(params)
