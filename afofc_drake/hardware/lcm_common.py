@@ -1,5 +1,4 @@
-"""What the arm and controller processes share: ticks from utime, the URL check, an inbox that loses no message,
-the timing summary."""
+"""What the arm and controller processes share: ticks from utime, the URL check, an inbox that loses no message."""
 
 from __future__ import annotations
 
@@ -13,7 +12,6 @@ import time
 import urllib.parse
 from pathlib import Path
 
-import numpy as np
 import pydrake
 from pydrake.lcm import DrakeLcm
 
@@ -129,8 +127,9 @@ class Inbox:
     """The messages of one channel, handed to ``handler(data: bytes)`` as ``handle`` runs: every one in order, or
     (``latest_only``) the newest of those that came since the last ``handle``; and ``publish`` on the same bus.
 
-    DrakeLcm's subscription queues one message: on udpm, one that comes while another waits is dropped, so a stream of malformed commands would push out the valid one before the handler
-    could judge it, and a controller a tick behind would answer the older status. On udpm the inbox is its own LCM
+    DrakeLcm's subscription queues one message: on udpm, one that comes while another waits is dropped, so a stream
+    of malformed commands would push out the valid one before the handler could judge it, and a controller a tick
+    behind would answer the older status. On udpm the inbox is its own LCM
     instance (the same C library, Drake's wheel's) with a queue of ``capacity`` messages, and it publishes a
     preallocated buffer as it is; on memq (one process, the test form) it subscribes on ``lcm`` itself, which
     delivers every message at once (``latest_only`` does not apply: each is handled as it comes)."""
@@ -196,11 +195,3 @@ def open_lcm(url: str) -> DrakeLcm:
               "authentication: anyone on the LAN can read the status and command the arm", file=sys.stderr)
     return DrakeLcm(url)
 
-
-def percentiles_us(samples_s) -> dict:
-    """p50, p99 and max [us] of durations [s] (empty: None)."""
-    x = np.asarray(samples_s, dtype=float) * 1e6
-    if x.size == 0:
-        return {"p50_us": None, "p99_us": None, "max_us": None, "count": 0}
-    return {"p50_us": float(np.percentile(x, 50)), "p99_us": float(np.percentile(x, 99)), "max_us": float(x.max()),
-            "count": int(x.size)}
