@@ -65,8 +65,9 @@ def holding_torque(scenario) -> np.ndarray:
 
 def loop_without_arithmetic(preset: str, repeat: int, overrides=(), form: str = "discrete (lagged)") -> float:
     """[s] best wall time of the preset's loop in ``form`` (a key of FORMS; ``overrides`` after its own, so that
-    they win) with its controller's outputs constant and uncomputed: ``controller_law``'s (or ``ObservedControllerLaw``'s) the
-    ``holding_torque`` and zeros (Theta, theta_s constant), or under ``controller.fused=false`` both laws' zeros."""
+    they win) with its controller's outputs constant and uncomputed: ``controller_law``'s (or
+    ``ObservedControllerLaw``'s) the ``holding_torque`` and zeros (Theta, theta_s constant), or under
+    ``controller.fused=false`` both laws' zeros."""
     scenario = load_scenario(preset, [*FORMS[form], *overrides])
     calcs = [law._calc for law in LAWS]
     hold = holding_torque(scenario)

@@ -86,8 +86,8 @@ def markdown(result: dict) -> str:
     name = result.get("preset", "arm-output-feedback")
     lines = [f"`afofc arm {name} --pace realtime --cpu 0 --lcm '{URL}' --out F {sets}` and", "",
              f"`afofc control {name} --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
-             ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 / "
-              "max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
+             ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 "
+              "/ max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
               "longest lost run [ticks] | arm tick overruns | arm clock slip [ms] | load average (1 min) |"),
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     reference = result["rows"]["lockstep"]["steady_rms_error_worst"]

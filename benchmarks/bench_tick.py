@@ -263,10 +263,12 @@ def block_costs(preset: str, sets: list[str], at: float = 1.0) -> list[tuple[str
     for name, system, read in _leaves(loop.diagram):
         alone = isolated_context(system, root)
         ports = [system.get_output_port(i) for i in read]
-        output = _timed_us(system, alone, lambda a=alone, p=ports: [port.Eval(a) for port in p]) if ports else float("nan")
+        output = (_timed_us(system, alone, lambda a=alone, p=ports: [port.Eval(a) for port in p]) if ports
+                  else float("nan"))
         event, kind = float("nan"), ""
         if alone.num_discrete_state_groups():
-            event, kind = _timed_us(system, alone, lambda s=system, a=alone: s.EvalUniquePeriodicDiscreteUpdate(a)), "update"
+            event, kind = (_timed_us(system, alone, lambda s=system, a=alone: s.EvalUniquePeriodicDiscreteUpdate(a)),
+                           "update")
         elif type(system).__name__ == "VectorLogSink":
             event, kind = _timed_us(system, alone, lambda s=system, a=alone: s.ForcedPublish(a)), "publish"
         rows.append((name, type(system).__name__, len(ports), output, event, kind))
@@ -275,7 +277,8 @@ def block_costs(preset: str, sets: list[str], at: float = 1.0) -> list[tuple[str
 
 def blocks_main(repeat: int, out: Path) -> int:
     load_start = os.getloadavg()[0]
-    table = ["| arm | block | type | outputs read | output [us] | event [us] | event |", "|---|---|---|---|---|---|---|"]
+    table = ["| arm | block | type | outputs read | output [us] | event [us] | event |",
+             "|---|---|---|---|---|---|---|"]
     ticks = ["| arm | tick [us] | the plant alone [us/tick] | run of 16 s [s CPU] | real time [x] |",
              "|---|---|---|---|---|"]
     for label, (preset, sets) in ARMS.items():
@@ -311,7 +314,8 @@ def blocks_main(repeat: int, out: Path) -> int:
 
 
 FOLD_OUT = OUT.with_name("tick_fold.md")
-FOLD_CASES = {"paper arm, continuous": ("paper-output-feedback", []), "paper arm, 1 kHz": ("paper-output-feedback", DISCRETE),
+FOLD_CASES = {"paper arm, continuous": ("paper-output-feedback", []),
+              "paper arm, 1 kHz": ("paper-output-feedback", DISCRETE),
               "UR5, continuous": ("ur5-output-feedback", []), "UR5, 1 kHz": ("ur5-output-feedback", DISCRETE),
               "Panda, 1 kHz": ("arm-output-feedback", [PANDA, *DISCRETE]),
               "xArm7, 1 kHz": ("arm-output-feedback", [XARM7, *DISCRETE])}
@@ -371,7 +375,8 @@ def fold_main(against: str, repeat: int, out: Path) -> int:
         subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(earlier)], check=False)
         shutil.rmtree(folder, ignore_errors=True)
     before, after = best[against], best["this tree"]
-    table = [f"| run, 16 s | `{against}` [s CPU] | this tree [s CPU] | `{against}` / this tree | real time, this tree [x] |",
+    table = [(f"| run, 16 s | `{against}` [s CPU] | this tree [s CPU] | `{against}` / this tree | "
+              "real time, this tree [x] |"),
              "|---|---|---|---|---|"]
     for label in FOLD_CASES:
         table.append(f"| {label} | {before[label]:.3f} | {after[label]:.3f} | {before[label] / after[label]:.2f} | "
@@ -381,9 +386,9 @@ def fold_main(against: str, repeat: int, out: Path) -> int:
     for arm in ("paper arm", "UR5"):
         ratios = [tree[f"{arm}, 1 kHz"] / tree[f"{arm}, continuous"] for tree in (before, after)]
         table.append(f"| {arm} | {ratios[0]:.2f} | {ratios[1]:.2f} | <= 1.0 |")
-    note = ("CPU time of the child process of each tree (the machine is shared: CPU time leaves out the time others are "
-            "scheduled in) over each run's Simulator.AdvanceTo, its build excluded; one child a tree a round, the trees "
-            f"alternating, the least of {repeat} rounds. 1 kHz: the lagged discrete plant, output feedback.")
+    note = ("CPU time of the child process of each tree (the machine is shared: CPU time leaves out the time others "
+            "are scheduled in) over each run's Simulator.AdvanceTo, its build excluded; one child a tree a round, the "
+            f"trees alternating, the least of {repeat} rounds. 1 kHz: the lagged discrete plant, output feedback.")
     write_table(out, [*table, "", note], f"`benchmarks/bench_tick.py --fold --against {against} --repeat {repeat}`",
                 load_start)
     return 0

@@ -2,10 +2,10 @@
 ``docs/results/`` by ``afofc_drake.pages.tables`` (``research/refresh_results.py`` rewrites those files).
 
 KIND is ``runs`` (a folder of run folders), ``arms`` (run folders with the command that made each), ``tasks``
-(the same, with each run's reference and a task-space run's frame error),
-``tunes`` (tune folders), ``conditions`` (a tune over conditions: its base and best trials), ``sweep`` (a sweep's rows), ``pruning`` (bench_pruning.py's results), ``timings`` (the wall times of the studies below PATH), ``recovery`` (a
-recovery.csv) or ``include`` (a generated
-markdown file, such as compare.md, put in as it is). A missing file fails the build.
+(the same, with each run's reference and a task-space run's frame error), ``tunes`` (tune folders), ``conditions``
+(a tune over conditions: its base and best trials), ``sweep`` (a sweep's rows), ``pruning`` (bench_pruning.py's
+results), ``timings`` (the wall times of the studies below PATH), ``recovery`` (a recovery.csv) or ``include`` (a
+generated markdown file, such as compare.md, put in as it is). A missing file fails the build.
 
 ``<!-- fields: scenario -->`` is the table of every scenario field, read from the dataclasses themselves,
 ``<!-- fields: log -->`` the arrays of a run's log.npz with their units (``simulation.ARRAY_DOC``), and
@@ -16,8 +16,9 @@ chatter share, torque total variation per second or largest torque rate).
 ``NUMBER [UNIT]<!-- quote: FILE [FIELD=VALUE ...] KEY [OP ...] -->`` holds a figure quoted in prose to its file
 (``quote_value``): FILE under ``docs/results/`` (JSON, or CSV read as rows); FIELD=VALUE picks the records of a
 list (a CSV's rows, a JSON list of mappings) whose FIELD reads VALUE (quoted with "..." where it has spaces);
-KEY is a field of each, or a dotted path into it (``integrator.num_steps_taken``), or ``count`` (how many records were picked);
-each OP then applies in turn: ``qN`` (joint N's entry, from 1), ``max``, ``min``, ``sum``, ``abs``, ``%`` (times
+KEY is a field of each, or a dotted path into it (``integrator.num_steps_taken``), or ``count`` (how many records
+were picked); each OP then applies in turn: ``qN`` (joint N's entry, from 1), ``max``, ``min``, ``sum``, ``abs``,
+``%`` (times
 100), ``*F`` or ``/F`` (a scale, e.g. ``*1000`` for mm), ``/FIELD`` (entry by entry, by another field of the one
 record: ``peak_applied_torque /effort_limits max``), ``+F`` or ``-F`` (an offset: ``best_ratio -1 %``, a ratio's
 excess in percent). The page's NUMBER must be the value written to as many

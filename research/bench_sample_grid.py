@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the benchmarks' shared glue (timing, bench_tick)
+# the benchmarks' shared glue (timing, bench_tick)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from timing import write_table
 
 from afofc_drake.loop import make_closed_loop_diagram
@@ -74,7 +75,8 @@ def main(argv: list[str]) -> int:
         table.append(f"| {name} | " + " | ".join(cells) + " |")
         print(table[-1], f"(reference: {reference_steps} steps)", flush=True)
     write_table(out, table, f"`research/bench_sample_grid.py --duration {duration:g}`: {duration:g} s runs; q_ref: the "
-                f"same run off the grid at accuracy {REFERENCE_ACCURACY:g} (maximum step 0.9 sample periods)", load_start)
+                f"same run off the grid at accuracy {REFERENCE_ACCURACY:g} (maximum step 0.9 sample periods)",
+                load_start)
     return 0
 
 

@@ -31,7 +31,8 @@ import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))  # the benchmarks' shared glue (timing, bench_tick)
+# the benchmarks' shared glue (timing, bench_tick)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from bench_tick import breakdown
 from timing import write_table
 

@@ -1,6 +1,6 @@
 """Rewrite the result files the docs' tables are made from: ``afofc reproduce``, ``afofc compare``, the arm
-presets, the generic preset on several arms and on the tasks of docs/tasks.md, the troubleshooting page's runs, then copy their data files (not the pages) under
-docs/results/. Run it after a change that moves a figure:
+presets, the generic preset on several arms and on the tasks of docs/tasks.md, the troubleshooting page's runs, then
+copy their data files (not the pages) under docs/results/. Run it after a change that moves a figure:
 
     .venv/bin/python research/refresh_results.py [--workers N] [--only PART ...]
 
@@ -57,7 +57,8 @@ TASKS = {
 }
 # The troubleshooting page's runs (docs: troubleshooting): name -> the command's words after ``afofc``.
 TROUBLE = {
-    "tuned-under-noise": ["run", "tuned-output-feedback", "--set", "encoder.noise_std=0.001", "--set", "encoder.seed=1"],
+    "tuned-under-noise": ["run", "tuned-output-feedback", "--set", "encoder.noise_std=0.001", "--set",
+                          "encoder.seed=1"],
     "paper-lost": ["run", "paper-output-feedback", "--set", "lost_error=1"],
 }
 TASK_FIGURES = {"tasks/panda-circle/frame_path.png": "panda-circle.png"}

@@ -44,7 +44,8 @@ def _timing_lines(metrics: Metrics) -> list[str]:
                 (f"missed commands {timing.missed_commands} of {timing.ticks} ticks "
                  f"({100 * timing.missed_share:.2f} %), late {timing.late_commands}, lost (reused) "
                  f"{timing.lost_commands}, longest lost run {timing.longest_lost_run} ticks, tick overruns "
-                 f"{timing.tick_overruns} (its clock slipped {1e3 * timing.clock_slip:.3g} ms); rejected {sum(rejected.values())} {rejected}; clamped "
+                 f"{timing.tick_overruns} (its clock slipped {1e3 * timing.clock_slip:.3g} ms); rejected "
+                 f"{sum(rejected.values())} {rejected}; clamped "
                  f"{timing.clamped_commands}; rate-limited ticks {timing.rate_limited_ticks}"),
                 *_histogram_lines("command round trip (its tick's start -> the command in)", timing.command_latency),
                 *_realtime_lines("arm", timing.realtime)]

@@ -78,9 +78,9 @@ def metrics_table(result) -> str:
             lines.append(f"{'rate limit [N m/s]':<20}" + "".join(f"{v:12.4g}" for v in smooth.torque_rate_limit))
     if m.driver is not None:  # the ticks each of the driver's limiters acted (docs: On a Franka)
         d = m.driver
-        lines.append(f"driver: of {d.ticks} ticks, rate limited {d.rate_limited_ticks} ({d.rate_limited_ticks_after_1s} "
-                     f"after 1 s), reused {d.reused_ticks} ({d.dropped_ticks} dropped), expired {d.expired_ticks}, "
-                     f"braked {d.braked_ticks}")
+        lines.append(f"driver: of {d.ticks} ticks, rate limited {d.rate_limited_ticks} "
+                     f"({d.rate_limited_ticks_after_1s} after 1 s), reused {d.reused_ticks} ({d.dropped_ticks} "
+                     f"dropped), expired {d.expired_ticks}, braked {d.braked_ticks}")
     lines.append(f"wall time {result.wall_time_s:.2f} s, real-time factor {m.real_time_factor:.1f}, "
                  f"{m.integrator['num_steps_taken']} steps")
     rough = m.smoothness.rough_joints(result.scenario.smoothness.warn_share) if m.smoothness and result.scenario else []

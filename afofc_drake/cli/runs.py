@@ -56,7 +56,8 @@ def _cmd_run(args) -> int:
               f"{'log' if result.status == RunStatus.LOST else 'partial log'} in {folder}/", file=sys.stderr)
         return 1
     print(metrics_table(result))
-    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png, torque.png)")
+    print(f"wrote {folder}/ (report.html, replay.html, log.npz, metrics.json, scenario.yaml, tracking.png, errors.png, "
+          "torque.png)")
     return 0
 
 

@@ -150,7 +150,8 @@ def add_arm_parts(*, scenario: Scenario, builder: DiagramBuilder) -> ArmParts:
                                               sample_period=h, held_by_plant=held_by_plant)
     v_port = None
     if scenario.feedback == "state":
-        velocity_sensor = builder.AddNamedSystem("velocity_sensor", MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
+        velocity_sensor = builder.AddNamedSystem("velocity_sensor",
+                                                 MatrixGain(np.hstack([np.zeros((n, n)), np.eye(n)])))
         builder.Connect(state, velocity_sensor.get_input_port())
         v_port = held(builder, "velocity_sample", velocity_sensor.get_output_port(), 0.0 if held_by_plant else h)
     return ArmParts(plant=plant, torque_input=added.torque_input, state=state, measured=Measured(q=q_port, v=v_port),
@@ -179,10 +180,10 @@ def add_controller_parts(*, scenario: CheckedScenario, builder: DiagramBuilder, 
     x_desired = reference.x_desired
     error = ErrorSource(observer=scenario.observer, builder=builder, feedback=scenario.feedback,
                         signals=ErrorSignals(q=measured.q, x_desired=x_desired, v=measured.v), sample_period=h)
-    inputs = ControllerInputs(q=measured.q, x_desired=x_desired, a_desired=reference.a_desired, error=error, v=measured.v,
-                              feedback=scenario.feedback, plant=model, plant_config=scenario.plant, home=scenario.home,
-                              reference=scenario.reference, effort_limits=plant_effort_limits(scenario.plant),
-                              sample_period=h, num_joints=n)
+    inputs = ControllerInputs(q=measured.q, x_desired=x_desired, a_desired=reference.a_desired, error=error,
+                              v=measured.v, feedback=scenario.feedback, plant=model, plant_config=scenario.plant,
+                              home=scenario.home, reference=scenario.reference,
+                              effort_limits=plant_effort_limits(scenario.plant), sample_period=h, num_joints=n)
     return add_controller(config=scenario.controller, builder=builder, inputs=inputs,
                           slot_builder=scenario.slot_builder)
 

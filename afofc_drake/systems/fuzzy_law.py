@@ -44,7 +44,8 @@ class FuzzyLaw(LeafSystem):
     - ``sample_period`` h > 0: Theta_next = clip(Theta + h Proj(...), lo - delta, hi + delta) [N m]
       (``adaptation.projected_step``).
     One output, so that a derivative evaluation (or a tick) enters Python once, and one compiled call
-    (``laws.controller_kernel.fuzzy_pass``) computes the basis and both parts. ``gamma`` (n): the per-joint gains Gd c_j.
+    (``laws.controller_kernel.fuzzy_pass``) computes the basis and both parts. ``gamma`` (n): the per-joint gains
+    Gd c_j.
     """
 
     def __init__(self, basis: FuzzyBasis | PerJointBasis | AdditiveBasis, params: FuzzyConfig, num_joints: int,
@@ -63,5 +64,6 @@ class FuzzyLaw(LeafSystem):
 
     def _calc(self, context, output):
         # Into the output's own buffer (a writable view of it): no array returned, no copy.
-        controller_kernel.fuzzy_pass(output.get_mutable_value(), self.x_port.Eval(context), self.theta_port.Eval(context),
-                                     self.s_port.Eval(context), self._basis, self._law, self._work)
+        controller_kernel.fuzzy_pass(output.get_mutable_value(), self.x_port.Eval(context),
+                                     self.theta_port.Eval(context), self.s_port.Eval(context), self._basis, self._law,
+                                     self._work)

@@ -12,11 +12,10 @@ from afofc_drake.systems.controller_law import law_parameters
 
 class ObservedControllerLaw(LeafSystem):
     """``ControllerLaw`` with the sampled high-gain observer (eq. 13) folded in, for a sampled (h > 0) output-feedback
-    loop: one Python call a tick (the compiled ``laws.observer_kernel.observer_pass``, then ``laws.controller_kernel.controller_pass``
-    reading its e_hat) where the observer's
-    ``LinearSystem``, ``position_error`` and the holds of Theta and theta_s were blocks of their own, each with an
-    event a tick. The numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem
-    sums them).
+    loop: one Python call a tick (the compiled ``laws.observer_kernel.observer_pass``, then
+    ``laws.controller_kernel.controller_pass`` reading its e_hat) where the observer's ``LinearSystem``,
+    ``position_error`` and the holds of Theta and theta_s were blocks of their own, each with an event a tick. The
+    numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem sums them).
 
     Inputs ``q`` (n) [rad] (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (9 n + R n + 1):
     its own output at the last tick, as one ZeroOrderHold holds it, of which it reads the state: Theta (R n, column by

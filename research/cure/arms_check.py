@@ -27,7 +27,8 @@ def main():
         m, s = r.metrics, r.metrics.smoothness
         rate = max(x / lim for x, lim in zip(s.run_torque_rate, s.torque_rate_limit))
         rows.append({"arm": name, "status": str(r.status.value), "steady_rms": max(m.steady_rms_error),
-                     "steady_chatter": max(s.chatter_share), "run_chatter": max(s.run_chatter_share), "rate_ratio": rate})
+                     "steady_chatter": max(s.chatter_share), "run_chatter": max(s.run_chatter_share),
+                     "rate_ratio": rate})
         print(json.dumps(rows[-1]), flush=True)
     if a.out:
         with open(a.out, "w") as f:

@@ -98,9 +98,9 @@ def run_case(args):
     chat = s.run_chatter_share if s else [float("nan")]
     status = getattr(result.status, "value", str(result.status))
     ok = status == "ok" and rms <= 0.01 and max(chat) <= 0.05 and max(ratio) <= 1.0
-    return {**row, "status": status, "steady_rms": rms, "run_chatter": max(chat), "chatter_joint": int(np.argmax(chat)) + 1,
-            "rate_ratio": max(ratio), "rate_joint": int(np.argmax(ratio)) + 1, "success": bool(ok),
-            "wall": time.time() - start}
+    return {**row, "status": status, "steady_rms": rms, "run_chatter": max(chat),
+            "chatter_joint": int(np.argmax(chat)) + 1, "rate_ratio": max(ratio),
+            "rate_joint": int(np.argmax(ratio)) + 1, "success": bool(ok), "wall": time.time() - start}
 
 
 def summary(rows):

@@ -33,7 +33,8 @@ def table() -> str:
         data = files[name]
         overrides = "<br>".join(f"`{s}`" for s in data["set"] if s not in ISSUE33) or f"(`{data['preset']}` as it is)"
         for sensor, s in data["summary"].items():
-            lines.append(f"| {name} | {overrides} | {SENSOR_NAMES.get(sensor, sensor)} | {s['success']} of {s['cases']} "
+            lines.append(f"| {name} | {overrides} | {SENSOR_NAMES.get(sensor, sensor)} "
+                         f"| {s['success']} of {s['cases']} "
                          f"| {s['tracking']} of {s['cases']} | {_range(s['chatter_min'], s['chatter_max'], '{:.1%}')} "
                          f"| {_range(s['rate_ratio_min'], s['rate_ratio_max'], '{:.2f}x')} |")
             overrides = ""
@@ -57,7 +58,8 @@ def per_arm(names=("baseline", "w100-gamma3e5-eps3")) -> str:
 
 def square_wave() -> str:
     """The square wave of arm-output-feedback on docs/arms.md's arms (arms_check.py), per settings file."""
-    lines = ["| settings | arm | status | steady RMS [rad] | chatter above 20 Hz, whole run | p99 torque rate / limit |",
+    lines = [("| settings | arm | status | steady RMS [rad] | chatter above 20 Hz, whole run | "
+              "p99 torque rate / limit |"),
              "|---|---|---|---|---|---|"]
     for path in sorted(RESULTS.glob("square-wave-*.json")):
         data = json.loads(path.read_text())

@@ -40,7 +40,8 @@ def test_the_pages_quote_their_figures():
 @pytest.mark.parametrize("number, value, holds", [
     ("0.0094", 0.009435245581946134, True), ("0.0095", 0.009435245581946134, False),
     ("1818", 1818, True), ("1820", 1818, False), ("60", 60, True), ("4.93e7", 49318020.775, True),
-    ("4.4", 4.4034743, True), ("4", 4.4034743, True), ("4.5", 4.4034743, False), ("1.469653942039896", 1.469653942039896, True),
+    ("4.4", 4.4034743, True), ("4", 4.4034743, True), ("4.5", 4.4034743, False),
+    ("1.469653942039896", 1.469653942039896, True),
 ])
 def test_a_number_holds_to_the_digits_it_is_written_with(number, value, holds):
     assert hooks.quote_matches(number, value) is holds

@@ -454,8 +454,8 @@ def test_control_realtime_refuses_a_controller_with_python_blocks_in_one_line(tm
 
 def test_the_arm_keeps_per_tick_whether_a_fresh_command_came_and_the_acting_commands_age():
     """Tick 0 has its command, ticks 1 and 2 none (the last reused: lost, as libfranka counts), tick 3 its own."""
-    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.01", "steady_start=0.005", "log_period=0.001",
-                                                       NO_GRAVITY])
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.01", "steady_start=0.005",
+                                                       "log_period=0.001", NO_GRAVITY])
     arm = ArmProcess(scenario, DrakeLcm("memq://"), log=lambda line: None)
     command = scenario.driver.command
     for k in range(4):
@@ -513,8 +513,9 @@ def held_once(q, q_desired):
 result = run_arm(load_scenario(sys.argv[1], sys.argv[3:]), open_lcm(sys.argv[2]), pace="realtime", watch=held_once,
                  watch_period=0.25)
 timing = result.metrics.timing
-print("HELD", json.dumps({"overruns": timing.tick_overruns, "slip": timing.clock_slip, "fault": result.metrics.arm.fault,
-                          "longest_lost_run": timing.longest_lost_run, "ticks": timing.ticks}))
+print("HELD", json.dumps({"overruns": timing.tick_overruns, "slip": timing.clock_slip,
+                          "fault": result.metrics.arm.fault, "longest_lost_run": timing.longest_lost_run,
+                          "ticks": timing.ticks}))
 """
 
 

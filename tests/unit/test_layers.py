@@ -9,8 +9,8 @@ PACKAGE = Path(afofc_drake.__file__).parent
 # Bottom to top; a module may import its own stage and any stage listed before it. As in Drake's hardware_sim,
 # each part's config sits beside its builder (systems, diagrams) and the scenario composes them from above;
 # the loop is assembled from a scenario.
-STAGES = ["validation", "laws", "models", "systems", "diagrams", "scenario", "loop", "simulation", "hardware", "results",
-          "pages", "studies", "cli"]
+STAGES = ["validation", "laws", "models", "systems", "diagrams", "scenario", "loop", "simulation", "hardware",
+          "results", "pages", "studies", "cli"]
 
 
 def _stage(module: str) -> str:
@@ -52,7 +52,8 @@ def test_the_check_sees_a_violation(tmp_path):
 def test_every_package_folder_is_a_regular_package():
     """A folder without __init__.py would be left out of a non-editable install (data folders: package-data)."""
     missing = [str(d.relative_to(PACKAGE)) for d in PACKAGE.rglob("*")
-               if d.is_dir() and d.name not in ("__pycache__", "presets", "specs") and not (d / "__init__.py").is_file()]
+               if d.is_dir() and d.name not in ("__pycache__", "presets", "specs")
+               and not (d / "__init__.py").is_file()]
     assert not missing, missing
 
 

@@ -77,8 +77,8 @@ class Direct(DriverSettings, IiwaMessages):
         self.validate_common(context.prefix)
 
 
-def add_iiwa_driver(*, config: Iiwa | Direct, builder: DiagramBuilder, lcm: DrakeLcmInterface, status_lcm: DrakeLcmInterface,
-                    num_joints: int) -> DriverPorts:
+def add_iiwa_driver(*, config: Iiwa | Direct, builder: DiagramBuilder, lcm: DrakeLcmInterface,
+                    status_lcm: DrakeLcmInterface, num_joints: int) -> DriverPorts:
     """``common.add_lcm_driver`` with the iiwa's messages, ``IiwaCommandReceiver`` (kTorqueOnly) and
     ``IiwaStatusSender``."""
     return add_lcm_driver(

@@ -129,10 +129,10 @@ def _observer_step(A, B, C, D, z, e1):
 @pytest.mark.parametrize("rule_base,n", CASES)
 @pytest.mark.parametrize("scaled", [False, True])
 def test_the_observer_pass_then_the_fused_pass_is_the_observers_linear_system_then_the_fused_pass(rule_base, n, scaled):
-    """``observer_pass`` then ``controller_pass`` as ``ObservedControllerLaw`` calls them, against the blocks they fold: e1 = q_d - q (``position_error``, a MatrixGain), the
-    observer's LinearSystem (its output e_hat and its update, dense A, B, C, D so that every product sums many terms:
-    a full H1, H2 or the Tustin form), then ``controller_pass`` reading e_hat and the held Theta, theta_s: to the
-    last bit."""
+    """``observer_pass`` then ``controller_pass`` as ``ObservedControllerLaw`` calls them, against the blocks they
+    fold: e1 = q_d - q (``position_error``, a MatrixGain), the observer's LinearSystem (its output e_hat and its
+    update, dense A, B, C, D so that every product sums many terms: a full H1, H2 or the Tustin form), then
+    ``controller_pass`` reading e_hat and the held Theta, theta_s: to the last bit."""
     kernel_cache.load()
     basis = make_rule_base(rule_base, n, np.zeros(n))
     for trial in range(10):

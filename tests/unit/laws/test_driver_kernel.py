@@ -112,8 +112,8 @@ def test_the_loss_mask_is_seeded_and_near_its_share():
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_the_pass_equals_the_five_blocks_it_replaced_to_the_last_bit(seed):
     """Every behaviour on at once (a loss, lost commands reused, expiry, the low-pass, the rate limit, a fault late
-    in the run, a stop after
-    lost commands before it), random commands, velocities and gravity: the same torque and counts as the written-out chain."""
+    in the run, a stop after lost commands before it), random commands, velocities and gravity: the same torque and
+    counts as the written-out chain."""
     rng = np.random.default_rng(seed)
     n, ticks = 3, 600
     settings = {"period": H, "lost_command_limit": 8, "watchdog_age": 0.0, "command_expiry": 0.003, "damping": 7.5,

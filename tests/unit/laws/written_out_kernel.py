@@ -9,8 +9,8 @@ Theta's projected law, the robust term and theta_s's law, and the torque's assem
 ``controller_pass`` computes what the unfused loop's ``sliding_gain`` and ``fuzzy_input`` compute, then what
 ``laws.kernels.fuzzy_pass`` and ``laws.robust_kernels.robust_pass`` compute, and then what its C++ blocks compute
 (``fuzzy_budget``, ``torque_sum``, ``saturation``, ``joint_scale``), in their order:
-tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and tests/integration/test_fused_controller.py
-the loops.
+tests/unit/laws/test_controller_kernel.py holds it to them to the last bit, and
+tests/integration/test_fused_controller.py the loops.
 
 It is written out in one function, each part the code of the kernel part it repeats (``normalised_memberships``,
 ``_tree_product``, ``_per_joint_rows``, ``_law_into``, ``_robust_into``), rather than calling them: with an empty

@@ -50,7 +50,8 @@ def test_the_cli_prints_one_line_for_a_broken_file(tmp_path, capsys, no_diagram_
     ("plant=!URDFArm {file: arm.urdf}",
      r"plant: unknown tag !URDFArm \(did you mean !UrdfArm\?\); one of !TwoLinkArm, !LibraryRobot, !UrdfArm$"),
     ("controller=!Fuzy {}", r"unknown tag !Fuzy \(did you mean !Fuzzy\?\); one of !Fuzzy, !Pd, !ComputedTorque"),
-    ("observer.epsilon=0.005", r"observer.epsilon: unknown field \(did you mean eps\?\); observer has eps, H1, H2, discretisation$"),
+    ("observer.epsilon=0.005",
+     r"observer.epsilon: unknown field \(did you mean eps\?\); observer has eps, H1, H2, discretisation$"),
     ("controller.robust.eps=0.1", (r"controller.robust.eps: unknown field \(did you mean eps0\?\); controller.robust "
                                   r"has gamma, eps0")),
     ("controller.gains.KP=[1, 2, 3]", r"^controller.gains.KP must have 2 entries \(one per joint\) or 1, got 3$"),
