@@ -8,13 +8,12 @@ accepted command is republished on the arm's own in-process bus, which is all th
 
 Before its first command the arm holds t = 0 and republishes that status (the start guard, as the iiwa driver
 waits for its controller). A fault (watchdog: the latest command is older than ``driver.watchdog_age``) zeroes the
-command and brakes the joints (the driver's guard, ``laws.driver_kernel``) for ``driver.brake_time``, then the arm stops with the fault's exit
-code (``FAULT_EXIT_CODES``).
+command and brakes the joints (the driver's guard, ``laws.driver_kernel``) for ``driver.brake_time``, then the arm
+stops with the fault's exit code (``FAULT_EXIT_CODES``).
 """
 
 from __future__ import annotations
 
-import contextlib
 import sys
 import time
 
@@ -23,7 +22,7 @@ from pydrake.lcm import DrakeLcm
 
 from afofc_drake.hardware.lcm_common import Inbox, tick_of
 from afofc_drake.hardware.lcm_wire import CommandScreen
-from afofc_drake.hardware.realtime import no_garbage_collection, release_realtime, request_realtime
+from afofc_drake.hardware.realtime import realtime_loop, request_realtime
 from afofc_drake.loop.arm import ArmLoop, make_arm_diagram
 from afofc_drake.models import plant_effort_limits
 from afofc_drake.scenario import Scenario
@@ -290,22 +289,15 @@ def run_arm(scenario: Scenario, lcm, pace: str = "lockstep", start_timeout: floa
     memory and ``cpu`` for the run (``realtime.request_realtime``; what was granted is logged and in the result),
     and the garbage collector off for the loop."""
     arm = ArmProcess(scenario, lcm, log)
-    realtime = pace == "realtime"
-    if realtime and priority is not None:
+    if pace == "realtime" and priority is not None:
         arm.realtime = request_realtime(priority, cpu)
-    try:
-        with no_garbage_collection(arm.realtime) if arm.realtime is not None else contextlib.nullcontext():
-            if arm.realtime is not None:
-                for line in arm.realtime.lines():
-                    arm.log(f"arm: realtime: {line}")
-            return _run_arm(arm, scenario, pace, start_timeout, lockstep_wait, watch, watch_period)
-    finally:
-        if arm.realtime is not None:
-            release_realtime()
+    with realtime_loop(arm.realtime, arm.log, "arm"):
+        _run_arm(arm, scenario, pace, start_timeout, lockstep_wait, watch, watch_period)
+    return arm.result(pace)
 
 
 def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: float, lockstep_wait: float, watch,
-             watch_period: float) -> Outcome:
+             watch_period: float) -> None:
     realtime = pace == "realtime"
     arm.log(f"arm: {scenario.driver.status_channel} -> / <- {scenario.driver.command_channel}, "
             f"{arm.loop.num_joints} joints, {pace}; waiting for the first command ...")
@@ -320,7 +312,7 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
                                                        f"within {start_timeout:g} s")
             arm.log(f"arm: {arm.message}")
             arm.record()
-            return arm.result(pace)
+            return
     watch_every = max(1, round(watch_period / arm.h))
     begin = time.perf_counter()
     if realtime:
@@ -353,6 +345,3 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
             arm.brake(realtime)
     finally:
         arm.wall = time.perf_counter() - begin
-    if arm.realtime is not None:
-        release_realtime()  # the result and the folder's writing need neither
-    return arm.result(pace)

@@ -3,14 +3,13 @@ controller's diagram, steps it to the status' tick, and publishes the command: t
 measured q in joint_position (the real iiwa driver reads it in torque mode), the torque.
 
 Its tick 0 is the first status it answers (a real driver stamps its status with the host's clock; the simulated
-arm with its own time from 0). It warms its compiled kernels (one evaluation at the home posture) before it waits for the first status, and stops
-at the scenario's end, when the status stops for ``status_timeout``, or on Ctrl-C (``KeyboardInterrupt``: the caller
-prints one line and still saves the folder).
+arm with its own time from 0). It warms its compiled kernels (one evaluation at the home posture) before it waits
+for the first status, and stops at the scenario's end, when the status stops for ``status_timeout``, or on Ctrl-C
+(``KeyboardInterrupt``: the caller prints one line and still saves the folder).
 """
 
 from __future__ import annotations
 
-import contextlib
 import sys
 import time
 
@@ -20,7 +19,7 @@ from pydrake.systems.framework import Diagram, LeafSystem
 
 from afofc_drake.hardware.lcm_common import Inbox, tick_of
 from afofc_drake.hardware.lcm_wire import BadMessage, CommandWriter, StatusReader
-from afofc_drake.hardware.realtime import no_garbage_collection, release_realtime, request_realtime
+from afofc_drake.hardware.realtime import realtime_loop, request_realtime
 from afofc_drake.loop.controller import ControllerLoop, make_controller_diagram
 from afofc_drake.scenario import Scenario
 from afofc_drake.simulation.finish import finish_run
@@ -223,19 +222,15 @@ def run_control(scenario: Scenario, lcm, url: str = "", first_status_timeout: fl
     if realtime:
         require_compiled(control.loop)
         control.realtime = request_realtime(priority, cpu)
-    try:
-        with no_garbage_collection(control.realtime) if realtime else contextlib.nullcontext():
-            if realtime:
-                for line in control.realtime.lines():
-                    control.log(f"control: realtime: {line}")
-            return _answer(control, scenario, url, first_status_timeout, status_timeout)
-    finally:
-        if realtime:
-            release_realtime()
+    with realtime_loop(control.realtime, control.log, "control"):
+        status, message, wall = _answer(control, scenario, url, first_status_timeout, status_timeout)
+    return control.result(status, message, wall)
 
 
 def _answer(control: ControllerProcess, scenario: Scenario, url: str, first_status_timeout: float,
-            status_timeout: float) -> Outcome:
+            status_timeout: float) -> tuple[RunStatus, str, float]:
+    """Answer until the end (``NoStatus`` if no first status came): (the run's status, its message, its wall time
+    [s] from the first status answered)."""
     channel = scenario.driver.status_channel
     control.log(f"control: warmed; waiting for {channel} on {url or 'the bus'} ...")
     start = time.perf_counter()
@@ -259,7 +254,4 @@ def _answer(control: ControllerProcess, scenario: Scenario, url: str, first_stat
                 break
     except KeyboardInterrupt:
         status, message = RunStatus.INTERRUPTED, f"interrupted (Ctrl-C) at t = {(control.tick or 0) * control.h:.4g} s"
-    wall = time.perf_counter() - begin
-    if control.realtime is not None:
-        release_realtime()  # the result and the folder's writing need neither
-    return control.result(status, message, wall)
+    return status, message, time.perf_counter() - begin

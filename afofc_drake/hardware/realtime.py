@@ -86,3 +86,21 @@ def no_garbage_collection(setup: RealtimeSetup | None = None):
         gc.unfreeze()
         if was_enabled:
             gc.enable()
+
+
+@contextlib.contextmanager
+def realtime_loop(setup: RealtimeSetup | None, log, who: str):
+    """A process' loop under what ``request_realtime`` granted (``setup``; None: none asked, nothing done): the
+    garbage collector off (``no_garbage_collection``), each grant logged as ``<who>: realtime: <grant>``, and on the
+    way out, however the loop leaves, SCHED_OTHER and unlocked memory again (the result and the folder's writing
+    need neither)."""
+    if setup is None:
+        yield
+        return
+    try:
+        with no_garbage_collection(setup):
+            for line in setup.lines():
+                log(f"{who}: realtime: {line}")
+            yield
+    finally:
+        release_realtime()
