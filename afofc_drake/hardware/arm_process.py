@@ -86,7 +86,7 @@ class ArmProcess:
         self.applied_ticks = 0  # how many ticks apply() has run (the rows of fresh and age_ticks filled)
         # [s] realtime: when each tick's own command came, after its tick's start (the round trip status -> command)
         self.latency = np.full(self.last_tick + 1, np.nan)
-        self.begin: float | None = None  # realtime: the wall time [s] of tick 0
+        self.begin: float | None = None  # realtime: the wall time [s] of tick 0 (moved forward at each slip)
         self.realtime = None  # realtime.RealtimeSetup: what the loop asked of the system and got
         self.overruns = 0  # realtime: ticks whose work ended more than half a tick after the next tick's time
         self.slipped = 0.0  # [s] realtime: how far the arm's clock slipped at its overruns, in all
@@ -314,7 +314,7 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
             arm.record()
             return
     watch_every = max(1, round(watch_period / arm.h))
-    begin = time.perf_counter()
+    started = begin = time.perf_counter()  # begin: tick 0 on the arm's clock, which slips forward at an overrun
     if realtime:
         arm.begin = begin
     try:
@@ -344,4 +344,4 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
         if arm.fault is not None:
             arm.brake(realtime)
     finally:
-        arm.wall = time.perf_counter() - begin
+        arm.wall = time.perf_counter() - started  # the slips included: the wall time the run took

@@ -515,7 +515,7 @@ result = run_arm(load_scenario(sys.argv[1], sys.argv[3:]), open_lcm(sys.argv[2])
 timing = result.metrics.timing
 print("HELD", json.dumps({"overruns": timing.tick_overruns, "slip": timing.clock_slip,
                           "fault": result.metrics.arm.fault, "longest_lost_run": timing.longest_lost_run,
-                          "ticks": timing.ticks}))
+                          "ticks": timing.ticks, "real_time_factor": result.metrics.real_time_factor}))
 """
 
 
@@ -534,6 +534,8 @@ def test_an_arm_held_by_its_host_slips_its_clock_instead_of_racing_through_the_t
     held = json.loads(text.split("HELD", 1)[1])
     assert held["fault"] is None and held["ticks"] == 1001, held
     assert 0.095 <= held["slip"], held  # the 100 ms, less the tick it may absorb
+    # Its wall time is the run's, slips included: 1 s of the arm's time took at least 1.095 s.
+    assert held["real_time_factor"] <= 1 / 1.095, held
     # Without the slip the arm runs the missed ticks back to back as fast as its controller answers: 150 to 180
     # overruns in a row. With it, one, and those of the machine's own stalls.
     assert 1 <= held["overruns"] < 50, held
