@@ -52,6 +52,8 @@ class ArmProcess:
         self.context = self.simulator.get_mutable_context()
         self.fault_port = self.loop.diagram.GetInputPort("fault")
         self.fault_port.FixValue(self.context, [0.0])
+        # Fixed once, written in place at every tick (no lookup by name, no new value a tick).
+        self.arrived = self.loop.fix_arrived(self.context)
         self.simulator.Initialize()
         loop = self.loop
         self.publisher = loop.subsystem("status_publisher")
@@ -165,7 +167,8 @@ class ArmProcess:
     def apply(self) -> None:
         """Feed the latest valid command to the diagram, check its age, log the tick."""
         self.command_fresh = self.accepted is not None
-        self.loop.set_arrived(self.context, self.command_fresh)  # the driver's lost-command policy
+        if self.arrived is not None:  # the driver's lost-command policy
+            self.arrived.GetMutableData().get_mutable_value().SetAtIndex(0, float(self.command_fresh))
         if self.accepted is not None:
             tick, data = self.accepted
             self.internal.Publish(self.driver.command_channel, data)

@@ -9,8 +9,8 @@ The plant, its sensing and its actuation are the in-process loop's own parts (``
 ``diagrams.actuation``); the driver (``diagrams.drivers``) replaces the controller: its messages, then the same
 chain of behaviours as the in-process loop's (``closed_loop.add_loop_driver``: the lost-command policy, expiry,
 low-pass, rate limit, gravity compensation, the fault brake), whose ``arrived`` input the arm process sets at each
-tick (``ArmLoop.set_arrived``). The arm never runs the controller. It logs the reference only for its folder's metrics (the same block the controller
-runs, so that its tracking error is the in-process loop's).
+tick (``ArmLoop.fix_arrived``). The arm never runs the controller. It logs the reference only for its folder's
+metrics (the same block the controller runs, so that its tracking error is the in-process loop's).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.lcm import DrakeLcmInterface
-from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
+from pydrake.systems.framework import Diagram, DiagramBuilder, FixedInputPortValue, OutputPort
 from pydrake.systems.primitives import VectorLogSink
 
 from afofc_drake.diagrams.actuation import add_actuation
@@ -55,10 +55,13 @@ class ArmLoop(LoggedDiagram):
     def feedback(self) -> str:
         return self.scenario.feedback
 
-    def set_arrived(self, root_context, arrived: bool) -> None:
-        """Tell the driver whether a valid command arrived at this tick (else it reuses the last, and counts)."""
-        if self.chain.arrived is not None:
-            self.diagram.GetInputPort("command_arrived").FixValue(root_context, [float(arrived)])
+    def fix_arrived(self, root_context) -> FixedInputPortValue | None:
+        """The driver's ``command_arrived`` input fixed at 0 in ``root_context``: the value the arm process writes at
+        each tick, in place (1: a valid command arrived; 0: the driver reuses the last, and counts); None for a
+        driver without the lost-command policy (``!Direct``)."""
+        if self.chain.arrived is None:
+            return None
+        return self.diagram.GetInputPort("command_arrived").FixValue(root_context, [0.0])
 
     def driver_stopped(self, root_context) -> bool:
         """Whether the driver's lost-command policy stops the arm at this tick (too many lost, or too old)."""
