@@ -185,9 +185,15 @@ def driver_pass(out, held, command, arrived, state, fault, gravity, law):
         out[i] = out[i] + gravity[i]
 
 
+def memory_scalar(out: np.ndarray, num_joints: int, index: int) -> float:
+    """The memory's scalar ``index`` (``TICK`` ... ``DROPPED``) in a pass's output, or the held one, for
+    ``num_joints``: after the torque and the memory's three vectors."""
+    return float(out[4 * num_joints + index])
+
+
 def stopped(out: np.ndarray, num_joints: int) -> bool:
     """Whether the pass that wrote ``out`` stopped the arm (the lost-command policy's latch)."""
-    return bool(out[4 * num_joints + LATCH] > 0)
+    return memory_scalar(out, num_joints, LATCH) > 0
 
 
 def warm_call() -> tuple:

@@ -69,11 +69,10 @@ class DriverChain:
 
     def counts(self, root_context) -> DriverCounts:
         """The counts so far in ``root_context`` (those of the ticks stepped)."""
-        s = self.tick.n + 3 * self.tick.n
         held = self._held(root_context)
 
         def count(index: int) -> int:
-            return int(held[s + index])
+            return int(driver_kernel.memory_scalar(held, self.tick.n, index))
 
         k = driver_kernel
         return DriverCounts(
