@@ -37,6 +37,26 @@ def layout(message_type, sizes: dict[str, int]) -> tuple[dict[str, int], int]:
     return offsets, at
 
 
+def size_fields(message_type) -> list[str]:
+    """The fields of ``message_type`` that size its arrays (e.g. num_joints), each once, in order."""
+    return list(dict.fromkeys(d for dims in message_type.__dimensions__ for d in dims or () if isinstance(d, str)))
+
+
+def command_template(driver, num_joints: int) -> bytes:
+    """A valid command's bytes (utime 0, zero torque) of the driver's command type for ``num_joints``."""
+    return driver.command(0, np.zeros(num_joints), np.zeros(num_joints)).encode()
+
+
+def command_layout(command_type, template: bytes) -> tuple[dict[str, int], dict[str, int]]:
+    """(field -> its byte offset, size field -> its value) of a command of ``command_type`` of primitives laid out
+    as ``template`` (``command_template``)."""
+    message = command_type.decode(template)
+    sizes = {d: getattr(message, d) for d in size_fields(command_type)}
+    offsets, length = layout(command_type, sizes)
+    assert length == len(template), (command_type.__name__, length, len(template))
+    return offsets, sizes
+
+
 class BadMessage(ValueError):
     """A message the controller ignores; ``reason`` is its count's name."""
 
@@ -56,8 +76,7 @@ class StatusReader:
         if self.fast:
             status_type = driver.STATUS_TYPE
             q_field, v_field = STATUS_FIELDS[status_type.__name__]
-            dims = {d for dims in status_type.__dimensions__ for d in dims or () if isinstance(d, str)}
-            offsets, self.length = layout(status_type, dict.fromkeys(dims, num_joints))
+            offsets, self.length = layout(status_type, dict.fromkeys(size_fields(status_type), num_joints))
             self.fingerprint = status_type._get_packed_fingerprint()
             self.num_joints_at = offsets["num_joints"]
             self.utime_at, self.q_at, self.v_at = offsets["utime"], offsets[q_field], offsets[v_field]
@@ -86,16 +105,12 @@ class CommandWriter:
 
     def __init__(self, driver, num_joints: int):
         self.driver, n = driver, num_joints
-        template = driver.command(0, np.zeros(n), np.zeros(n)).encode()
+        template = command_template(driver, n)
         self.buffer = (ctypes.c_char * len(template)).from_buffer_copy(template)
         self.fast = driver.COMMAND_TYPE.__name__ in COMMAND_FIELDS
         if self.fast:
-            command_type = driver.COMMAND_TYPE
-            tau_field, q_field = COMMAND_FIELDS[command_type.__name__]
-            message = command_type.decode(template)
-            offsets, length = layout(command_type, {d: getattr(message, d) for dims in command_type.__dimensions__
-                                                    for d in dims or () if isinstance(d, str)})
-            assert length == len(template), (command_type.__name__, length, len(template))
+            tau_field, q_field = COMMAND_FIELDS[driver.COMMAND_TYPE.__name__]
+            offsets, _ = command_layout(driver.COMMAND_TYPE, template)
             self.utime_at = offsets["utime"]
             self.tau = np.frombuffer(self.buffer, ">f8", n, offsets[tau_field])
             self.q = None if q_field is None else np.frombuffer(self.buffer, ">f8", n, offsets[q_field])
@@ -125,16 +140,13 @@ class CommandScreen:
 
     def __init__(self, driver, num_joints: int):
         self.n = num_joints
-        template = driver.command(0, np.zeros(num_joints), np.zeros(num_joints)).encode()
+        template = command_template(driver, num_joints)
         self.fingerprint, self.length = template[:8], len(template)
         self.fast = driver.COMMAND_TYPE.__name__ in COMMAND_FIELDS
         if self.fast:
-            command_type = driver.COMMAND_TYPE
-            message = command_type.decode(template)
-            dims = [d for dims in command_type.__dimensions__ for d in dims or () if isinstance(d, str)]
-            offsets, _ = layout(command_type, {d: getattr(message, d) for d in dims})
-            self.sizes = [(offsets[d], getattr(message, d)) for d in dict.fromkeys(dims)]  # (offset, the valid size)
-            self.utime_at, self.tau_at = offsets["utime"], offsets[COMMAND_FIELDS[command_type.__name__][0]]
+            offsets, sizes = command_layout(driver.COMMAND_TYPE, template)
+            self.sizes = [(offsets[d], size) for d, size in sizes.items()]  # (offset, the valid size)
+            self.utime_at, self.tau_at = offsets["utime"], offsets[COMMAND_FIELDS[driver.COMMAND_TYPE.__name__][0]]
 
     def read(self, data: bytes) -> tuple[int, np.ndarray] | None:
         if not self.fast or len(data) != self.length or not data.startswith(self.fingerprint):
