@@ -43,6 +43,14 @@ class ObserverConfig:
         return as_matrix(np.asarray(self.H1, dtype=float)), as_matrix(np.asarray(self.H2, dtype=float))
 
 
+def initial_estimate(e_hat0, num_joints: int) -> np.ndarray:
+    """e_hat0 (2n) [rad, rad/s] as floats (None: zero); InputError unless it has 2 n entries."""
+    x0 = np.zeros(2 * num_joints) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
+    if x0.shape != (2 * num_joints,):
+        raise InputError(f"observer e_hat0 must have {2 * num_joints} entries, got shape {x0.shape}")
+    return x0
+
+
 def sampled_observer(params: ObserverConfig, num_joints: int, sample_period: float, e_hat0=None):
     """(A, B, C, D, z0): eq. (13) sampled every ``sample_period`` [s] as a discrete linear system of its state z and
     input e1, e_hat[k] = C z + D e1[k], z <- A z + B e1[k], from z0 (``e_hat0`` is e_hat[-1], default zero): for
@@ -53,9 +61,7 @@ def sampled_observer(params: ObserverConfig, num_joints: int, sample_period: flo
     n = num_joints
     H1, H2 = params.matrices(n)
     A_obs, B_obs = observer_matrices(H1, H2, params.eps)
-    x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
-    if x0.shape != (2 * n,):
-        raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
+    x0 = initial_estimate(e_hat0, n)
     if params.discretisation == "tustin":
         Ad, Bz, Cz, Bd = tustin_system(A_obs, B_obs, sample_period)
         return Ad, Bz, Cz, Bd, Ad @ x0  # z[0] = e_hat[0] - Bt e1[0] = Ad e_hat[-1] (e1[-1] = 0)
@@ -98,19 +104,15 @@ class HighGainObserver(Diagram):
         self.n = n
         # e_hat' = A_obs e_hat + B_obs e1, eq. (13) as one linear map.
         self.A_obs, self.B_obs = observer_matrices(H1, H2, params.eps)
-        x0 = np.zeros(2 * n) if e_hat0 is None else np.asarray(e_hat0, dtype=float)
-        if x0.shape != (2 * n,):
-            raise InputError(f"observer e_hat0 must have {2 * n} entries, got shape {x0.shape}")
         self.sample_period = float(sample_period)
-        C, D = np.eye(2 * n), np.zeros((2 * n, n))
-        continuous = LinearSystem(self.A_obs, self.B_obs, C, D)
         if self.sample_period > 0:
             # zoh: y = e_hat[k] = Ad e_hat[k-1] + Bd e1[k], the step this tick's update takes (``sampled_observer``).
-            A, B, C, D, x0 = sampled_observer(params, n, self.sample_period, x0)
+            A, B, C, D, x0 = sampled_observer(params, n, self.sample_period, e_hat0)
             self.Ad, self.Bd = A, D
             linear = LinearSystem(A, B, C, D, time_period=self.sample_period)
         else:
-            linear = continuous
+            x0 = initial_estimate(e_hat0, n)
+            linear = LinearSystem(self.A_obs, self.B_obs, np.eye(2 * n), np.zeros((2 * n, n)))
         linear.configure_default_state(x0)
         builder = DiagramBuilder()
         builder.AddNamedSystem("eq13", linear)

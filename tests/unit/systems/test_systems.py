@@ -255,3 +255,14 @@ def test_tustin_velocity_passes_no_alternating_noise_zoh_does():
 def test_observer_discretisation_is_checked():
     with pytest.raises(InputError, match="observer.discretisation"):
         ObserverConfig(eps=0.01, discretisation="euler").validate(CheckContext(prefix="observer", num_joints=2))
+
+
+@pytest.mark.parametrize("sample_period", [0.0, 0.001])
+def test_observer_initial_estimate_is_its_state_and_a_wrong_length_is_refused(sample_period):
+    with pytest.raises(InputError, match="e_hat0 must have 4 entries"):
+        HighGainObserver(ObserverConfig(eps=0.01), 2, [0.1, 0.2, 0.3], sample_period=sample_period)
+    e_hat0 = [0.1, -0.2, 0.3, -0.4]
+    observer = HighGainObserver(ObserverConfig(eps=0.01), 2, e_hat0, sample_period=sample_period)
+    context = observer.CreateDefaultContext()
+    state = context.get_continuous_state_vector() if sample_period == 0 else context.get_discrete_state(0)
+    np.testing.assert_array_equal(state.CopyToVector(), e_hat0)  # zoh: z = e_hat[k-1], e_hat[-1] = e_hat0
