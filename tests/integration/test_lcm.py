@@ -418,13 +418,15 @@ def test_the_status_reader_and_the_command_writer_equal_the_types_own_decode_and
 
 
 REALTIME_PROBE = """
-import json, os
-from afofc_drake.hardware.realtime import no_garbage_collection, request_realtime
+import gc, json, os
+from afofc_drake.hardware.realtime import realtime_loop, request_realtime
 setup = request_realtime(10, max(os.sched_getaffinity(0)))
-with no_garbage_collection(setup):
-    import gc
+lines = []
+with realtime_loop(setup, lines.append, "probe"):
     gc_off = not gc.isenabled()
-print(json.dumps({"grants": setup.to_dict(), "fifo": os.sched_getscheduler(0) == os.SCHED_FIFO, "gc_off": gc_off,
+    fifo = os.sched_getscheduler(0) == os.SCHED_FIFO
+released = os.sched_getscheduler(0) == os.SCHED_OTHER and gc.isenabled()
+print(json.dumps({"grants": setup.to_dict(), "fifo": fifo, "gc_off": gc_off, "released": released, "lines": lines,
                   "cpus": sorted(os.sched_getaffinity(0))}))
 """
 
@@ -436,6 +438,8 @@ def test_the_realtime_setup_gets_sched_fifo_locked_memory_and_a_cpu_or_says_why_
     probe = json.loads(done.stdout.strip().splitlines()[-1])
     grants = probe["grants"]
     assert set(grants) == {"sched_fifo", "mlockall", "affinity", "gc"} and probe["gc_off"]
+    assert probe["released"], probe  # SCHED_OTHER and the collector back once the loop is left
+    assert [line.split(":")[2] for line in probe["lines"]] == [" sched_fifo", " mlockall", " affinity", " gc"], probe
     for name in ("sched_fifo", "mlockall", "affinity"):
         if not grants[name]["granted"]:
             pytest.skip(f"{name} not permitted here: {grants[name]['detail']}")
