@@ -459,8 +459,9 @@ def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_c
     from afofc_drake.models import load_urdf_arm
 
     panda = "plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"
-    scenario = load_scenario("arm-sines-output-feedback", [panda, "sampling.period=0", "sampling.plant=continuous",
-                                                           "actuation.limit=none"])
+    scenario = load_scenario("arm-sines-output-feedback", [
+        panda, "sampling.period=0", "sampling.plant=continuous", "actuation.limit=none",
+        "controller.joint_scale.posture=centre"])  # the scale read once, at the centre
     offset = np.asarray(scenario.reference.offset)
     assert np.abs(np.asarray(scenario.home) - offset).max() > 0.18  # the start is the range's edge
     loop = make_state_feedback_diagram(dataclasses.replace(scenario, feedback="state"))

@@ -4,7 +4,7 @@
     s  = phi_g0 B^T P e                           eq. (8)
     x  = (q, q_d' - e2)                           (q, q') or (q, v_hat)
     tau = K clip(B tau_d(x) + tau_s(s), -S_j, S_j)   K: diag(k), or M(q_c) / M_ref under per_unit_mass_matrix, q_c the
-                                                     reference's centre
+                                                     reference's centre (posture: reference, M(q_d(t)) / M_ref)
     S_j = min(b_j S1 + S2, effort_limit_j / K_jj)      (the budget capped by the joint's effort limit)
     B = diag(b), b_j >= 1 with joint j's Gd / b_j: a wider fuzzy box where the joint's load needs it
 
@@ -26,18 +26,21 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
 
 from afofc_drake.diagrams.concatenation import add_split
+from afofc_drake.diagrams.controllers.fuzzy_scale import (
+    JointScaleConfig,
+    add_following_scale,
+    joint_scale,
+    scale_posture,
+)
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
-from afofc_drake.diagrams.references import reference_centre, reference_envelope
+from afofc_drake.diagrams.references import reference_envelope
 from afofc_drake.laws.adaptation import lyapunov_P
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
     effort_cap,
-    impedance_inertia,
     joint_load,
     mass_matrix_scale_load,
-    per_unit_inertia_scale,
-    per_unit_mass_matrix_scale,
 )
 from afofc_drake.laws.observer_kernel import observer_record
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
@@ -53,15 +56,9 @@ from afofc_drake.systems.sliding_gain import sliding_gain_matrix
 from afofc_drake.validation import (
     CheckContext,
     InputError,
-    require_listed_values,
-    require_nonnegative,
     require_per_joint,
     require_positive,
 )
-
-JOINT_SCALE_SOURCES = ("none", "home_inertia", "per_unit_inertia", "per_unit_inverse_inertia", "per_unit_mass_matrix",
-                       "per_unit_effort", "listed")
-UR5_REFERENCE_EFFORT = 150.0  # [N m] the effort limit of the UR5's joint with k = 1 (shoulder lift)
 
 
 @dataclasses.dataclass
@@ -87,76 +84,6 @@ class GainsConfig:
         lyapunov_P(np.diag(self.KP), np.diag(self.KD), np.diag(self.Q))
 
 
-# [kg m^2] the inertia the per-unit gains were tuned for: the UR5's largest M_ii at its home posture (shoulder
-# lift, M_22 at (0, -1.57, 1.57, -1.57, -1.57, 0)). Gains, boxes and budget under ``per_unit_inertia`` read as
-# "per this much joint inertia".
-UR5_REFERENCE_INERTIA = 2.62
-
-
-@dataclasses.dataclass
-class JointScaleConfig:
-    """Per-joint scale k_j of the fuzzy controller's torque: tau = diag(k) clip(tau_d + tau_s, -S_j, S_j).
-
-    Equivalent to scaling joint j's adaptation gains Gd, Gs, its boxes and its budget S by k_j (the
-    laws are linear in Theta, so Theta_j = k_j Theta~_j). It is model knowledge taken from the URDF, read at
-    q_home = the reference's centre (``scale_posture``: the offset of a square wave, where it starts, or of sines,
-    which start at the edge of their range; a spline's start):
-
-    - ``home_inertia``: k_j = M_jj(q_home) / max_i M_ii(q_home), in (0, 1], relative to the arm itself;
-    - ``per_unit_inertia``: k_j = M_jj(q_home) / ``reference_inertia``, so that the gains, boxes and budget
-      are per unit of joint inertia and carry from arm to arm (the default reference is the UR5's). A joint
-      whose load (gravity over the reference's range, its damping at the peak velocity, M_jj at the peak
-      acceleration) is large per unit of inertia gets a fuzzy box b_j >= 1 times wider, with its adaptation
-      gain / b_j, so that its budget covers ``load_margin`` x that load without stiffer adaptation
-      (``laws.joint_scale.budget_factor``);
-    - ``per_unit_inverse_inertia``: k_j = 1 / (M(q_home)^-1)_jj / ``reference_inertia``, the inertia joint j
-      meets when the other joints are free to move (below M_jj on a coupled arm), with the same budget rule;
-    - ``per_unit_mass_matrix``: not a per-joint scale but the matrix K = M(q_home) / ``reference_inertia``
-      (tau = K u), so that the plant's input matrix M(q)^-1 K is I / M_ref at home: every joint direction,
-      coupled ones included, has the same loop gain (a diagonal k leaves M^-1 diag(k)'s eigenvalues up to 2.6
-      times apart on the Panda). Joint j's fuzzy box widens where the load u_j = (K^-1 tau)_j needs it
-      (``laws.joint_scale.mass_matrix_scale_load``), its budget is capped at effort_j / K_jj, and the
-      actuation's limit clamps what the other joints' u_i add;
-    - ``per_unit_effort``: k_j = effort_limit_j / ``reference_effort``, with the same budget rule (a joint with
-      no effort limit is refused);
-    - ``listed``: ``values``.
-
-    ``damping_frequency`` w > 0 makes the inertia scales read M + diag(D) / w for M: a joint whose file declares a
-    damping D far above its inertia (D / M_jj above 1e4 1/s on the xArm7's and Z1's wrists) is then scaled by the
-    torque its motion at w meets, not by its tiny inertia alone.
-
-    In the Lyapunov argument the plant's input matrix becomes M^-1 K, and phi_g0 bounds that instead
-    of M^-1 (Assumption 2): with K from the home inertia, M^-1 K is close to a multiple of I near home
-    (equal to it at home under ``per_unit_mass_matrix``), which is what the scalar phi_g0 assumes.
-    """
-
-    source: str = "none"  # one of JOINT_SCALE_SOURCES: "none" (k = 1), "home_inertia", "per_unit_*" or "listed"
-    values: list[float] = dataclasses.field(default_factory=list)  # [-] k_j per joint, for "listed"
-    reference_inertia: float = UR5_REFERENCE_INERTIA  # [kg m^2] M_ref, for the per_unit_*inertia scales
-    reference_effort: float = UR5_REFERENCE_EFFORT  # [N m] for "per_unit_effort"
-    load_margin: float = 2.0  # [-] a joint's budget covers its load this many times, for the "per_unit_*" scales
-    # [rad/s] w: the *inertia scales take M + diag(D) / w, each joint's damping D counted as inertia at w (0: off;
-    # laws.joint_scale.impedance_inertia), so that a damping-dominated light joint gets a loop like the others'
-    damping_frequency: float = 0.0
-    effort_margin: float = 0.0  # [-] ... plus this share of its effort limit (unmodelled disturbance), likewise
-
-    def validate(self, context: CheckContext) -> None:
-        if self.source not in JOINT_SCALE_SOURCES:
-            raise InputError(f"{context.field('source')} must be one of {JOINT_SCALE_SOURCES}, got {self.source!r}")
-        require_listed_values(context, "source", "values", self)
-        require_positive(context.field("reference_inertia"), self.reference_inertia)
-        require_positive(context.field("reference_effort"), self.reference_effort)
-        require_nonnegative(context.field("load_margin"), self.load_margin)
-        require_nonnegative(context.field("damping_frequency"), self.damping_frequency)
-        require_nonnegative(context.field("effort_margin"), self.effort_margin)
-        if self.effort_margin and self.source == "per_unit_mass_matrix":
-            raise InputError(f"{context.field('effort_margin')} is not read with source: per_unit_mass_matrix (its "
-                             f"budget follows the load K^-1 tau), got {self.effort_margin!r}")
-        if self.effort_margin >= 1:
-            raise InputError(f"{context.field('effort_margin')} is a share of the effort limit, in [0, 1), got "
-                             f"{self.effort_margin!r}")
-
-
 @dataclasses.dataclass
 class Fuzzy:
     """``controller: !Fuzzy {gains, fuzzy, robust, joint_scale}``: the paper's controller (the default).
@@ -179,39 +106,6 @@ class Fuzzy:
     def validate(self, context: CheckContext) -> None:
         for name in ("gains", "fuzzy", "robust", "joint_scale"):
             getattr(self, name).validate(context.at(name))
-
-
-def scale_posture(inputs: ControllerInputs) -> np.ndarray:
-    """[rad] where the scale reads the arm's inertia: the reference's centre (``references.reference_centre``), not
-    its start. A square wave starts at its centre; sines start at the edge of their range, and the Panda's mass-matrix
-    scale read there capped joint 2's budget (effort / K_22) at 77 against the 74 its path needs before any margin:
-    the arm fell (docs: smooth torque, a smooth task)."""
-    n = inputs.num_joints
-    return np.broadcast_to(reference_centre(inputs.reference, inputs.plant_config), (n,)).astype(float)
-
-
-def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarray:
-    """k (n) [-]: ones, listed, M_jj(q_home) / max_i M_ii(q_home) or M_jj(q_home) / M_ref, from the plant
-    (model knowledge); K (n x n) = M(q_home) / M_ref under ``per_unit_mass_matrix``."""
-    if config.source == "listed":
-        return np.asarray(config.values, dtype=float)
-    if config.source == "none":
-        return np.ones(inputs.num_joints)
-    if config.source == "per_unit_effort":
-        if not np.all(np.isfinite(inputs.effort_limits)):
-            raise InputError("controller.joint_scale.source: per_unit_effort needs every joint's effort limit, and "
-                             f"the arm declares {inputs.effort_limits.tolist()}")
-        return np.asarray(inputs.effort_limits, dtype=float) / config.reference_effort
-    mass = impedance_inertia(mass_matrix_at(inputs.plant, scale_posture(inputs)), joint_damping(inputs.plant),
-                             config.damping_frequency)
-    if config.source == "per_unit_mass_matrix":
-        return per_unit_mass_matrix_scale(mass, config.reference_inertia)
-    if config.source == "per_unit_inverse_inertia":
-        return per_unit_inertia_scale(1.0 / np.diag(np.linalg.inv(mass)), config.reference_inertia)
-    inertia = np.diag(mass)
-    if config.source == "home_inertia":
-        return inertia / inertia.max()
-    return per_unit_inertia_scale(inertia, config.reference_inertia)
 
 
 def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, scale: np.ndarray) -> np.ndarray:
@@ -258,7 +152,9 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     per_joint = np.minimum(bounds, effort_cap(scale_matrix, inputs.effort_limits))
     gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
     scaled = not np.array_equal(gain, np.eye(n))
-    parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint, "gain": gain if scaled else None}
+    follows = config.joint_scale.posture == "reference"  # K(q_d) after the law, which then gives u unscaled
+    parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint,
+             "gain": gain if scaled and not follows else None}
     if observed:
         tau, theta, signals, held = _add_observed(config, inputs, sliding, gamma, h, **parts)
         e_port = signals.pop("e_used")
@@ -269,8 +165,15 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     monitor = add("theta_monitor", ParameterMonitor(basis.num_rules * n))
     builder.Connect(theta, monitor.get_input_port())
     signals = {"e_used": e_port, **signals, "theta_summary": monitor.get_output_port()}
-    # The largest |tau_j| the controller can command: sum_i |K_ji| S_i, within the effort limit where it has one.
-    bound = np.minimum(np.abs(gain) @ per_joint, inputs.effort_limits) if scale_matrix.ndim == 2 else per_joint * k
+    # The largest |tau_j| the controller can command: sum_i |K_ji| S_i, within the effort limit where it has one
+    # (K following the reference: the largest over the reference's range, every joint at once).
+    if follows:
+        tau, gains = add_following_scale(config=config.joint_scale, builder=builder, inputs=inputs, u=tau)
+        bound = np.minimum(np.max([np.abs(K) @ per_joint for K in gains], axis=0), inputs.effort_limits)
+    elif scale_matrix.ndim == 2:
+        bound = np.minimum(np.abs(gain) @ per_joint, inputs.effort_limits)
+    else:
+        bound = per_joint * k
     return ControllerOutputs(tau, bound, signals, held)
 
 

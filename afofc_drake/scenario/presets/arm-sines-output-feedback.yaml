@@ -21,6 +21,10 @@
 #   loop gain (joint_scale.reference_inertia), the fuzzy box (fuzzy.lo/hi) and the observer's eps, each trade the
 #   encoder's chatter or the runs lost against the payload and the tracking, and none succeeds on more runs with
 #   fewer lost (docs/results/cure/bench-front.md, from docs/results/cure/bench-*/summary.csv): these values stay.
+# - The torque scale K = M / M_ref read at the reference's q_d at every tick (joint_scale.posture: reference,
+#   diagrams.posture_scale), not once at the task's centre: on the Panda's homes where joints 1 and 3 are nearly
+#   coaxial (q2 near 0) M moves fast, M(q)^-1 K left I / M_ref within 0.15 rad of q2 and the arm was lost on 7 of
+#   the bench's 20 homes under ideal sensing (docs: the cure, the scale that follows the reference).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
@@ -37,7 +41,8 @@ controller: !Fuzzy
   gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
   fuzzy: {gamma: 3.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
   robust: {gamma: 3.0e5, eps0: 0.006, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 100.0}
+  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 100.0,
+                posture: reference}
 observer: {eps: 0.003, H1: [1.0], H2: [1.0], discretisation: zoh}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}
