@@ -4,10 +4,10 @@
 
 of Drake primitives: ``InverseDynamics`` on the controller's own gravity-free model of the plant gives M(q_d) vd at
 q' = 0 (vd = u / M_ref), a ``MatrixGain`` the damping's share. Read at one posture (the reference's centre), the
-scale leaves the plant's input matrix M(q)^-1 K far from I / M_ref wherever M moves fast: the Panda's nearly coaxial
-joints 1 and 3 (q2 near 0) put eigenvalues of M(q)^-1 K M_ref from 0.3 to 2.3 within 0.15 rad of q2, and the
-decentralised laws then push those two joints apart until the arm is lost (docs: the cure). Read at q_d, the input
-matrix is I / M_ref along the whole task while the arm tracks, and no sensor noise enters the scale."""
+scale leaves the plant's input matrix M(q)^-1 K far from I / M_ref wherever M moves fast: near the Panda's nearly
+coaxial joints 1 and 3 (q2 near 0) the decentralised laws then push those two joints apart until the arm is lost
+(docs: the cure, docs/results/cure/posture-scale.md). Read at q_d, the input matrix is I / M_ref along the whole
+task while the arm tracks, and no sensor noise or delay enters the scale."""
 
 import numpy as np
 from pydrake.systems.controllers import InverseDynamics

@@ -1,6 +1,9 @@
 """The bench's candidates side by side: docs/results/cure/bench-*/summary.csv (each one `afofc bench` run's own
 summary, copied with its bench.yaml) -> docs/results/cure/bench-front.md, one row per candidate, its successes per
-arm under each sensor set and error (ideal / encoder / payload), its total and the runs it lost.
+arm under each sensor set and error (ideal / encoder / payload), its total and the runs it lost. Each group's first
+row is the preset the candidates were set on (the first round's, K read at the task's centre:
+docs/results/cure/bench-centre/, the default bench's committed result before the scale followed the reference), its
+last on the whole bench the preset as shipped (docs/results/bench/, K read at the reference).
 
     PYTHONPATH=. .venv/bin/python research/cure/bench_front.py
 
@@ -14,7 +17,8 @@ import pathlib
 import yaml
 
 RESULTS = pathlib.Path(__file__).resolve().parents[2] / "docs" / "results" / "cure"
-BASELINE = RESULTS.parent / "bench" / "bench.csv"
+BASELINE = RESULTS / "bench-centre" / "bench.csv"  # the preset the candidates were set on
+SHIPPED = RESULTS.parent / "bench"  # the default bench on the preset as shipped
 CANDIDATES = ()  # the order of the candidates named here first; the rest by name
 SETS = (("ideal", "none"), ("encoder", "none"), ("ideal", "payload"))
 
@@ -56,18 +60,19 @@ def front_row(folder: pathlib.Path) -> tuple[str, list[str]]:
 
 
 def baseline_row(arms: list[str], count: int) -> list[str]:
-    """Main's preset on the same cases: docs/results/bench/bench.csv (the committed default bench, 20 cases an arm)
+    """The candidates' preset on the same cases: bench-centre/bench.csv (the default bench, 20 cases an arm)
     restricted to these arms and their first ``count`` cases (each arm draws its own stream: the same cases)."""
     rows = [r for r in csv.DictReader(BASELINE.open()) if r["arm"] in arms and int(r["case"]) < count]
     cells = [" / ".join(str(sum(int(r["success"]) for r in rows if (r["arm"], r["sensors"], r["error"]) == (arm, s, e)))
                         for s, e in SETS) for arm in arms]
     total = sum(int(r["success"]) for r in rows)
     lost = sum(r["status"] != "ok" for r in rows)
-    return ["baseline (main)", "docs/results/bench/bench.csv", *cells, f"{total} of {len(rows)}", str(lost)]
+    return ["baseline (K at the centre)", "docs/results/cure/bench-centre/bench.csv", *cells, f"{total} of {len(rows)}",
+            str(lost)]
 
 
 def main() -> None:
-    folders = sorted(p for p in RESULTS.glob("bench-*") if (p / "summary.csv").exists())
+    folders = sorted(p for p in RESULTS.glob("bench-*") if (p / "summary.csv").exists() and p != BASELINE.parent)
     folders.sort(key=lambda p: (CANDIDATES.index(p.name) if p.name in CANDIDATES else len(CANDIDATES), p.name))
     groups: dict[str, list[list[str]]] = {}
     for folder in folders:
@@ -76,6 +81,9 @@ def main() -> None:
             count = read_spec(folder)["cases"]["count"]
             groups[arms] = [baseline_row(arms.split(","), count)]
         groups[arms].append(row)
+    arms, row = front_row(SHIPPED)
+    groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])]).append(
+        ["shipped (K at the reference)", "`controller.joint_scale.posture: reference` (docs/results/bench/)", *row[2:]])
     out = []
     for arms, rows in groups.items():
         names = arms.split(",")

@@ -1,5 +1,7 @@
-"""Diagnose the default bench's failures: replay a few rows of docs/results/bench/failures.txt (main's preset) as
-they failed and with one candidate setting each, and tabulate what metrics.json says per joint.
+"""Diagnose the default bench's failures of the second round: replay a few rows of
+docs/results/cure/bench-centre/failures.txt (the preset before its scale followed the reference: each replay is given
+``controller.joint_scale.posture=centre``) as they failed and with one candidate setting each, and tabulate what
+metrics.json says per joint.
 
     PYTHONPATH=. .venv/bin/python research/cure/replays.py [--afofc .venv/bin/afofc] [--out /tmp/replays]
     # -> docs/results/cure/replays.md
@@ -19,7 +21,8 @@ import subprocess
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-FAILURES = ROOT / "docs" / "results" / "bench" / "failures.txt"
+FAILURES = ROOT / "docs" / "results" / "cure" / "bench-centre" / "failures.txt"
+CENTRE = ["--set", "controller.joint_scale.posture=centre"]  # the scale those failures ran with
 OUT = ROOT / "docs" / "results" / "cure" / "replays.md"
 BOX = ["controller.fuzzy.lo=-2000", "controller.fuzzy.hi=2000"]
 REPLAYS = (  # (bench row, the candidate's --set)
@@ -46,7 +49,7 @@ def replay_command(row: str) -> list[str]:
     index = next(i for i, line in enumerate(lines) if line.startswith(f"- `{row}`"))
     command = shlex.split(lines[index + 1].strip().strip("`"))
     cut = command.index("--out")
-    return command[1:cut] + command[cut + 2:]  # without "afofc" and --out PATH
+    return command[1:cut] + command[cut + 2:] + CENTRE  # without "afofc" and --out PATH
 
 
 def fmt(values) -> str:

@@ -23,8 +23,8 @@
 #   fewer lost (docs/results/cure/bench-front.md, from docs/results/cure/bench-*/summary.csv): these values stay.
 # - The torque scale K = M / M_ref read at the reference's q_d at every tick (joint_scale.posture: reference,
 #   diagrams.posture_scale), not once at the task's centre: on the Panda's homes where joints 1 and 3 are nearly
-#   coaxial (q2 near 0) M moves fast, M(q)^-1 K left I / M_ref within 0.15 rad of q2 and the arm was lost on 7 of
-#   the bench's 20 homes under ideal sensing (docs: the cure, the scale that follows the reference).
+#   coaxial (q2 near 0) M moves fast, M(q)^-1 K read at the centre left I / M_ref as q2 moved and the arm was lost
+#   (docs: the cure, the scale that follows the reference; docs/results/cure/posture-scale.md).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0

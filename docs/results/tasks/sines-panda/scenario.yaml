@@ -38,6 +38,7 @@ controller:
     load_margin: 1.5
     damping_frequency: 100.0
     effort_margin: 0.0
+    posture: reference
   fused: true
 reference: !Sines
   offset: [0.91, -0.572, -0.92, -1.094, 0.267, 0.839, -0.391]
@@ -104,6 +105,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND

@@ -38,6 +38,7 @@ controller:
     load_margin: 1.5
     damping_frequency: 20.0
     effort_margin: 0.0
+    posture: centre
   fused: true
 reference: !Waypoints
   q:
@@ -97,6 +98,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND
