@@ -19,6 +19,18 @@ def check_box(name: str, lo: float, hi: float, delta: float, initial_name: str, 
         raise InputError(f"{name}.{initial_name} must lie in its box [lo, hi] = [{lo}, {hi}]")
 
 
+def warm_consequents(holding, budget, lo: float, hi: float) -> np.ndarray:
+    """c (n) [N m]: joint j's consequents all at c_j make its fuzzy output c_j wherever x is (xi sums to one), and
+    b_j c_j = u_j, the unscaled torque u = K^-1 G(q_home) that holds the arm at home [N m] (``holding``; b, the
+    per-joint ``budget`` factor), clipped into the box [lo, hi]."""
+    return np.clip(np.asarray(holding, dtype=float) / np.asarray(budget, dtype=float), lo, hi)
+
+
+def constant_columns(values, num_rules: int) -> np.ndarray:
+    """Theta (R n, column by column, as the laws hold it) whose column j is ``values[j]`` in every row."""
+    return np.repeat(np.asarray(values, dtype=float), num_rules)
+
+
 def box_bound(lo: float, hi: float, delta: float) -> float:
     """max |theta| over [lo - delta, hi + delta], where projection keeps theta."""
     return max(abs(lo), abs(hi)) + delta

@@ -8,7 +8,7 @@ from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.laws.adaptation import box_bound, check_box
 from afofc_drake.laws.controller_kernel import basis_record, law_record, workspace
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis, check_rule_base
-from afofc_drake.validation import CheckContext, require_positive
+from afofc_drake.validation import CheckContext, InputError, require_positive
 
 
 @dataclasses.dataclass
@@ -20,6 +20,10 @@ class FuzzyConfig:
     hi: float = 10.0  # [N m] upper bound of every consequent
     delta: float = 0.1  # [N m] projection boundary width
     theta0: float = 0.0  # [N m] initial value of every consequent
+    # true: Theta(0) from the model instead, joint j's consequents all equal to its share of the torque that holds
+    # the arm at home (laws.adaptation.warm_consequents), so that the first torque holds the arm where it starts at
+    # rest; theta0 is then not read
+    warm_start: bool = False
     # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (PerJointBasis); "additive": every joint
     # reads every joint's 25-rule block (AdditiveBasis, 25 n rules shared)
     rule_base: str = "full"
@@ -28,6 +32,11 @@ class FuzzyConfig:
         prefix = context.prefix
         require_positive(f"{prefix}.gamma", self.gamma)
         check_box(prefix, self.lo, self.hi, self.delta, "theta0", self.theta0)
+        if not isinstance(self.warm_start, bool):
+            raise InputError(f"{prefix}.warm_start must be true or false, got {self.warm_start!r}")
+        if self.warm_start and self.theta0 != 0:
+            raise InputError(f"{prefix}.theta0 is not read with warm_start: true (Theta(0) comes from the model), "
+                             f"got {self.theta0!r}")
         check_rule_base(self.rule_base, context.num_joints, f"{prefix}.rule_base")
 
     def torque_bound(self) -> float:

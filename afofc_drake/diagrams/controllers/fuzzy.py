@@ -30,11 +30,12 @@ from afofc_drake.diagrams.controllers.fuzzy_scale import (
     JointScaleConfig,
     add_following_scale,
     joint_scale,
+    scale_at_start,
     scale_posture,
 )
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_velocity_from_error
 from afofc_drake.diagrams.references import reference_envelope
-from afofc_drake.laws.adaptation import lyapunov_P
+from afofc_drake.laws.adaptation import constant_columns, lyapunov_P, warm_consequents
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
     budget_factor,
@@ -153,8 +154,10 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     gain = scale_matrix if scale_matrix.ndim == 2 else np.diag(k)
     scaled = not np.array_equal(gain, np.eye(n))
     follows = config.joint_scale.posture == "reference"  # K(q_d) after the law, which then gives u unscaled
+    warm = warm_theta(config, inputs, scale_at_start(config.joint_scale, inputs, scale_matrix), b) \
+        if config.fuzzy.warm_start else None
     parts = {"builder": builder, "n": n, "basis": basis, "b": b, "per_joint": per_joint,
-             "gain": gain if scaled and not follows else None}
+             "gain": gain if scaled and not follows else None, "warm": warm}
     if observed:
         tau, theta, signals, held = _add_observed(config, inputs, sliding, gamma, h, **parts)
         e_port = signals.pop("e_used")
@@ -183,11 +186,22 @@ def folds_observer(config: Fuzzy, inputs: ControllerInputs) -> bool:
     return config.fused and inputs.sample_period > 0 and inputs.feedback == "output" and not inputs.error.built
 
 
-def _theta0(config: Fuzzy, basis, n: int) -> np.ndarray:
-    return np.full(basis.num_rules * n, config.fuzzy.theta0)
+def _theta0(config: Fuzzy, basis, n: int, warm=None) -> np.ndarray:
+    """Theta(0): theta0 everywhere, or under ``warm_start`` joint j's column all ``warm[j]``."""
+    return np.full(basis.num_rules * n, config.fuzzy.theta0) if warm is None else constant_columns(warm, basis.num_rules)
 
 
-def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain):
+def warm_theta(config: Fuzzy, inputs: ControllerInputs, scale, b) -> np.ndarray:
+    """c (n) [N m] under ``fuzzy.warm_start`` (``laws.adaptation.warm_consequents``): the first torque
+    K(q_home) clip(b c) is G(q_home), the torque that holds the arm at home (where it and the reference start at
+    rest), within the box; ``scale`` is K (n x n) or k (n) where the run starts (``scale_at_start``)."""
+    holding = gravity_at(inputs.plant, inputs.home)
+    u = np.linalg.solve(scale, holding) if np.ndim(scale) == 2 else holding / scale
+    return warm_consequents(u, b, config.fuzzy.lo, config.fuzzy.hi)
+
+
+def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint, gain,
+               warm):
     """``controller_law`` (``ControllerLaw``: s = S e, x, both laws and tau = K clip(b tau_d + tau_s, -S, S), one
     Python call), ``controller_split`` (tau, tau_d, tau_s, x, the two rates; a Demultiplexer, sampled a Selector)
     and the states: ``fuzzy_controller`` (Theta, R n) and ``robust_term`` (theta_s, 1), each an ``Integrator`` of its rate, or
@@ -206,7 +220,7 @@ def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, bu
     builder.Connect(inputs.q, law.GetInputPort("q"))
     builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
     held, states = {}, {}
-    for name, port, index, initial in (("fuzzy_controller", "theta", 4, _theta0(config, basis, n)),
+    for name, port, index, initial in (("fuzzy_controller", "theta", 4, _theta0(config, basis, n, warm)),
                                        ("robust_term", "theta_s", 5, [config.robust.theta_s0])):
         state, initial_values = add_state_hold(builder=builder, name=name, initial=initial, sample_period=h)
         held.update(initial_values)
@@ -219,7 +233,7 @@ def _add_fused(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, bu
 
 
 def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *, builder, n, basis, b, per_joint,
-                  gain):
+                  gain, warm):
     """The sampled output-feedback form, one event a tick for the whole controller: ``controller_law``
     (``ObservedControllerLaw``: the observer's step, eq. 13, then what ``ControllerLaw`` computes, one Python call),
     ``controller_state`` (one ZeroOrderHold of the law's whole output, which holds the next (Theta, theta_s, z): no
@@ -239,7 +253,7 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
     builder.Connect(law.get_output_port(), split.get_input_port())
     builder.Connect(inputs.q, law.GetInputPort("q"))
     builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
-    initial = held_initial(n, z0, _theta0(config, basis, n), config.robust.theta_s0)
+    initial = held_initial(n, z0, _theta0(config, basis, n, warm), config.robust.theta_s0)
     state, initial_values = add_state_hold(builder=builder, name="controller_state", initial=initial, sample_period=h)
     builder.Connect(law.get_output_port(), state.get_input_port())
     builder.Connect(state.get_output_port(), law.GetInputPort("held"))
@@ -252,7 +266,8 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
     return split.get_output_port(0), parts.get_output_port(0), signals, initial_values
 
 
-def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain):
+def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder, n, basis, b, per_joint, gain,
+                warm):
     """The same controller as blocks of their own: ``sliding_gain`` (MatrixGain), ``fuzzy_input_signals`` and
     ``fuzzy_input`` (x = (q, q_d' - e2): (q, q') under state feedback, (q, v_hat) under output feedback),
     ``fuzzy_controller`` (``AdaptiveFuzzyController``), ``robust_term`` (``RobustAdaptiveTerm``), ``torque_sum``,
@@ -263,7 +278,8 @@ def _add_blocks(config: Fuzzy, inputs: ControllerInputs, sliding, h, *, builder,
     s = s.get_output_port()
     x = add_velocity_from_error(builder=builder, inputs=inputs, name="fuzzy_input", signals_name="fuzzy_input_signals")
     controller = add("fuzzy_controller", AdaptiveFuzzyController(
-        basis, config.fuzzy, n, sample_period=h, gain_scale=None if np.all(b == 1.0) else 1.0 / b))
+        basis, config.fuzzy, n, theta0=_theta0(config, basis, n, warm), sample_period=h,
+        gain_scale=None if np.all(b == 1.0) else 1.0 / b))
     robust = add("robust_term", RobustAdaptiveTerm(config.robust, n, sample_period=h))
     builder.Connect(x, controller.GetInputPort("x"))
     builder.Connect(s, controller.GetInputPort("s"))

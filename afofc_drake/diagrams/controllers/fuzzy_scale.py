@@ -143,6 +143,16 @@ def joint_scale(config: JointScaleConfig, inputs: ControllerInputs) -> np.ndarra
     return per_unit_inertia_scale(inertia, config.reference_inertia)
 
 
+def scale_at_start(config: JointScaleConfig, inputs: ControllerInputs, scale: np.ndarray) -> np.ndarray:
+    """K where the run starts, at home: ``scale`` (``joint_scale``'s k or K), or under ``posture: reference`` the
+    scale read at q_d(0) = q_home, as ``diagrams.posture_scale`` reads it there."""
+    if config.posture != "reference":
+        return scale
+    mass = impedance_inertia(mass_matrix_at(inputs.plant, inputs.home), joint_damping(inputs.plant),
+                             config.damping_frequency)
+    return per_unit_mass_matrix_scale(mass, config.reference_inertia)
+
+
 def add_following_scale(*, config: JointScaleConfig, builder: DiagramBuilder, inputs: ControllerInputs, u):
     """tau = K(q_d) u (``diagrams.posture_scale``), and K at the reference's range's corners (q_min, home, q_max)."""
     model, damping = posture_model(inputs.plant_config), joint_damping(inputs.plant)

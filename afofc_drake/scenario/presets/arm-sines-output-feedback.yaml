@@ -25,6 +25,11 @@
 #   diagrams.posture_scale), not once at the task's centre: on the Panda's homes where joints 1 and 3 are nearly
 #   coaxial (q2 near 0) M moves fast, M(q)^-1 K read at the centre left I / M_ref as q2 moved and the arm was lost
 #   (docs: the cure, the scale that follows the reference; docs/results/cure/posture-scale.md).
+# - Theta(0) from the model (fuzzy.warm_start: true): the first torque holds the arm at home, where it starts at
+#   rest, instead of rising from zero as the arm sags (the start's torque rate and the budget of a light arm), and
+#   the robust term's boundary layer eps0 8 ms (6 ms before: with the warm start, the late encoder's counts chattered
+#   through it on the UR5's and the UR10's light wrists). Measured on the bench, with their neighbours (docs: the
+#   cure, the fourth round; docs/results/cure/bench-front.md).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
@@ -39,8 +44,8 @@ reference: !Sines
     - {amplitude: [0.02], frequency: 1.0, phase: [1.5707963267948966]}
 controller: !Fuzzy
   gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
-  fuzzy: {gamma: 3.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
-  robust: {gamma: 3.0e5, eps0: 0.006, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+  fuzzy: {gamma: 3.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint, warm_start: true}
+  robust: {gamma: 3.0e5, eps0: 0.008, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
   joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 100.0,
                 posture: reference}
 observer: {eps: 0.003, H1: [1.0], H2: [1.0], discretisation: zoh}
