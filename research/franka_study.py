@@ -21,7 +21,9 @@ RUNS = {  # label -> (preset, overrides)
     "arm-output-feedback through !Panda {}": ("arm-output-feedback", [PANDA, "driver=!Panda {}"]),
     "arm-output-feedback through !Panda {torque_rate_limit: .inf}": (
         "arm-output-feedback", [PANDA, "driver=!Panda {torque_rate_limit: .inf}"]),
-    "arm-sines-output-feedback through !Panda {}": ("arm-sines-output-feedback", [PANDA, "driver=!Panda {}"]),
+    # the driver adds g(q) itself, so the preset's warm start (Theta(0) holding gravity) is off: it would count twice
+    "arm-sines-output-feedback through !Panda {}": ("arm-sines-output-feedback", [
+        PANDA, "driver=!Panda {}", "controller.fuzzy.warm_start=false"]),
     "panda-output-feedback (through !Panda {})": ("panda-output-feedback", []),
     "panda-sines-output-feedback (through !Panda {})": ("panda-sines-output-feedback", []),
 }

@@ -35,10 +35,14 @@ def read_spec(folder: pathlib.Path) -> dict:
     return yaml.load((folder / "bench.yaml").read_text(), Loader=_TagsAsData) or {}
 
 
+# A folder run with the preset as it then was, no --set: what that preset was.
+NOTES = {"bench-r3-base": "the third round's preset (K at the reference; 1df12f8), the r3-* rows' base"}
+
+
 def candidate_settings(folder: pathlib.Path) -> str:
-    """The --set values the bench ran with (its bench.yaml's `last`), or the preset's own values."""
+    """The --set values the bench ran with (its bench.yaml's `last`), or what the preset was (``NOTES``)."""
     last = read_spec(folder).get("last") or []
-    return ", ".join(f"`{item}`" for item in last) or "the preset as shipped"
+    return ", ".join(f"`{item}`" for item in last) or NOTES.get(folder.name, "the preset as shipped")
 
 
 def front_row(folder: pathlib.Path) -> tuple[str, list[str]]:
@@ -83,7 +87,7 @@ def main() -> None:
         groups[arms].append(row)
     arms, row = front_row(SHIPPED)
     groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])]).append(
-        ["shipped (K at the reference)", "`controller.joint_scale.posture: reference` (docs/results/bench/)", *row[2:]])
+        ["shipped", "the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms", *row[2:]])
     out = []
     for arms, rows in groups.items():
         names = arms.split(",")

@@ -1,8 +1,9 @@
 """Why the Panda was lost on its nearly coaxial homes, and what the scale that follows the reference changes: the
 bench's first Panda case (panda/generic/ideal/none/000, q2 = 0.03 rad at home, crossing 0 on its first move) run with
-K read once at the task's centre (``controller.joint_scale.posture=centre``) and with K read at q_d (``reference``,
-the preset's). Along each run, the plant's input matrix per unit, M(q)^-1 K M_ref (I wherever K is M at q), read at
-the logged q: its eigenvalues' spread and the worst joint's error.
+K read once at the task's centre (``controller.joint_scale.posture=centre``) and with K read at q_d
+(``reference``, the preset's), the rest as the third round had it (``THIRD_ROUND``: Theta from zero, eps0 6 ms).
+Along each run, the plant's input matrix per unit, M(q)^-1 K M_ref (I wherever K is M at q), read at the logged q:
+its eigenvalues' spread and the worst joint's error.
 
     PYTHONPATH=. .venv/bin/python research/cure/posture_scale.py   # docs/results/cure/posture-scale.{json,md}
 """
@@ -23,6 +24,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "results" / "cure"
 CASE = "panda/generic/ideal/none/000"
 TIMES = (0.0, 0.5, 1.0, 1.2, 1.4)  # [s] where the table reads each run
+THIRD_ROUND = ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006"]  # the scale alone changed
 
 
 def main() -> None:
@@ -35,7 +37,7 @@ def main() -> None:
                               scale.reference_inertia)  # the waypoints' centre is their start, the home
     out = {"case": CASE, "home_q2": float(case.scenario.home[1]), "runs": []}
     for posture in ("centre", "reference"):
-        outcome = simulate(apply_overrides(case.scenario, [f"controller.joint_scale.posture={posture}"]))
+        outcome = simulate(apply_overrides(case.scenario, [*THIRD_ROUND, f"controller.joint_scale.posture={posture}"]))
         judged = judge(outcome, spec.tolerance, spec.chatter)
         t, q, q_d = outcome.arrays["t"], outcome.arrays["q"], outcome.arrays["q_desired"]
         samples = []

@@ -22,10 +22,11 @@ controller:
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: true
     rule_base: per_joint
   robust:
     gamma: 300000.0
-    eps0: 0.006
+    eps0: 0.008
     lo: -45.0
     hi: 45.0
     delta: 5.0

@@ -22,6 +22,7 @@ controller:
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: false
     rule_base: per_joint
   robust:
     gamma: 300000.0
