@@ -24,8 +24,10 @@ ROWS = (  # (settings, preset, its --set)
     ("arm-output-feedback with the cure's three values", "arm-output-feedback", CURE),
     ("arm-output-feedback, K at the reference", "arm-output-feedback", ["controller.joint_scale.posture=reference"]),
     ("arm-sines-output-feedback, the third round's (the cure's three values, K at the reference)",
-     "arm-sines-output-feedback", ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006"]),
-    ("arm-sines-output-feedback (and Theta from the model, eps0 8 ms)", "arm-sines-output-feedback", []),
+     "arm-sines-output-feedback", ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
+                                   "controller.joint_scale.load_margin=1.5"]),
+    ("arm-sines-output-feedback (and Theta from the model, eps0 8 ms, load margin 3)", "arm-sines-output-feedback",
+     []),
 )
 
 

@@ -24,7 +24,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "results" / "cure"
 CASE = "panda/generic/ideal/none/000"
 TIMES = (0.0, 0.5, 1.0, 1.2, 1.4)  # [s] where the table reads each run
-THIRD_ROUND = ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006"]  # the scale alone changed
+# the scale alone changed: Theta from zero, eps0 6 ms, the load margin 1.5
+THIRD_ROUND = ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
+               "controller.joint_scale.load_margin=1.5"]
 
 
 def main() -> None:

@@ -75,5 +75,6 @@ def test_the_smooth_task_preset_holds_the_xarm7_one_tick_late_where_the_square_w
     old = simulate(load_scenario("arm-sines-output-feedback", [
         *short, "controller.joint_scale.damping_frequency=20.0", "controller.fuzzy.gamma=1.0e6", "observer.eps=0.001",
         # and the rest as before the cure: the scale read once, Theta from zero, the boundary layer 6 ms
-        "controller.joint_scale.posture=centre", "controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006"]))
+        "controller.joint_scale.posture=centre", "controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
+        "controller.joint_scale.load_margin=1.5"]))
     assert max(old.metrics.smoothness.run_chatter_share) > 0.5, old.metrics.smoothness.run_chatter_share

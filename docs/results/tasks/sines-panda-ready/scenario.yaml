@@ -36,7 +36,7 @@ controller:
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
-    load_margin: 1.5
+    load_margin: 3.0
     damping_frequency: 100.0
     effort_margin: 0.0
     posture: reference
