@@ -86,9 +86,9 @@ def main() -> None:
             groups[arms] = [baseline_row(arms.split(","), count)]
         groups[arms].append(row)
     arms, row = front_row(SHIPPED)
-    groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])]).append(
-        ["shipped", "the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, "
-         "load margin 3", *row[2:]])
+    groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])])
+    shipped = "the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, load margin 3"
+    groups[arms].append(["shipped", shipped, *row[2:]])
     out = []
     for arms, rows in groups.items():
         names = arms.split(",")
