@@ -87,7 +87,8 @@ def main() -> None:
         groups[arms].append(row)
     arms, row = front_row(SHIPPED)
     groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])])
-    shipped = "the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, load margin 3"
+    shipped = ("the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, load margin 3, "
+               "damping at 50 rad/s")
     groups[arms].append(["shipped", shipped, *row[2:]])
     out = []
     for arms, rows in groups.items():

@@ -25,9 +25,10 @@ ROWS = (  # (settings, preset, its --set)
     ("arm-output-feedback, K at the reference", "arm-output-feedback", ["controller.joint_scale.posture=reference"]),
     ("arm-sines-output-feedback, the third round's (the cure's three values, K at the reference)",
      "arm-sines-output-feedback", ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
-                                   "controller.joint_scale.load_margin=1.5"]),
-    ("arm-sines-output-feedback (and Theta from the model, eps0 8 ms, load margin 3)", "arm-sines-output-feedback",
-     []),
+                                   "controller.joint_scale.load_margin=1.5",
+                                   "controller.joint_scale.damping_frequency=100.0"]),
+    ("arm-sines-output-feedback (and Theta from the model, eps0 8 ms, load margin 3, damping at 50 rad/s)",
+     "arm-sines-output-feedback", []),
 )
 
 

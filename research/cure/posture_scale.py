@@ -24,15 +24,15 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "results" / "cure"
 CASE = "panda/generic/ideal/none/000"
 TIMES = (0.0, 0.5, 1.0, 1.2, 1.4)  # [s] where the table reads each run
-# the scale alone changed: Theta from zero, eps0 6 ms, the load margin 1.5
+# the scale alone changed: Theta from zero, eps0 6 ms, the load margin 1.5, the damping at 100 rad/s
 THIRD_ROUND = ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
-               "controller.joint_scale.load_margin=1.5"]
+               "controller.joint_scale.load_margin=1.5", "controller.joint_scale.damping_frequency=100.0"]
 
 
 def main() -> None:
     spec = load_bench_spec(ROOT / "specs" / "bench" / "default.yaml")
     case = next(c for c in bench_cases(spec) if c.run == CASE)
-    scale = case.scenario.controller.joint_scale
+    scale = apply_overrides(case.scenario, THIRD_ROUND).controller.joint_scale  # the third round's scale
     model = posture_model(case.scenario.plant)
     damping = joint_damping(model)
     centre = posture_scale_at(model, case.scenario.reference.q[0], damping, scale.damping_frequency,

@@ -482,7 +482,8 @@ def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_c
 
     M_pin = pin.crba(model, data, offset[order])
     M = drake_order(np.triu(M_pin) + np.triu(M_pin, 1).T)
-    np.testing.assert_allclose(K, (M + np.diag(damping) / 100.0) / 2.62, rtol=1e-9, atol=1e-12)
+    w = scenario.controller.joint_scale.damping_frequency
+    np.testing.assert_allclose(K, (M + np.diag(damping) / w) / 2.62, rtol=1e-9, atol=1e-12)
     times = np.arange(0.0, 4.0, 0.01)  # one period of the harmonics
     q, v, a = sines_value(scenario.reference, times)
     tau = np.array([drake_order(pin.rnea(model, data, qi[order], vi[order], ai[order])) + damping * vi

@@ -61,7 +61,8 @@ def test_on_the_panda_bench_home_with_joints_1_and_3_near_coaxial_only_the_follo
     spec = load_bench_spec(ROOT / "specs" / "bench" / "default.yaml")
     case = next(c for c in bench_cases(spec) if c.run == "panda/generic/ideal/none/000")
     third_round = ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
-                   "controller.joint_scale.load_margin=1.5"]  # the scale alone changed
+                   "controller.joint_scale.load_margin=1.5",
+                   "controller.joint_scale.damping_frequency=100.0"]  # the scale alone changed
     following = apply_overrides(case.scenario, [*third_round, "controller.joint_scale.posture=reference"])
     fixed = apply_overrides(case.scenario, [*third_round, "controller.joint_scale.posture=centre"])
     assert abs(following.home[1]) < 0.05

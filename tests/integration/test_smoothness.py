@@ -67,7 +67,7 @@ LATE_ENCODER = ["encoder.counts_per_rev=131072", "encoder.delay_samples=1"]
 def test_the_smooth_task_preset_holds_the_xarm7_one_tick_late_where_the_square_wave_scale_limit_cycles():
     """Issue 43 (docs: the cure): the xArm7's stiffly damped wrists, their damping counted as inertia at 20 rad/s in
     the scale, limit-cycle at the tick under one tick of encoder delay (nearly all the power above 20 Hz on some
-    joint, over the whole run); arm-sines-output-feedback's 100 rad/s, Gd 3e5 and eps 3 ms keep every joint below
+    joint, over the whole run); arm-sines-output-feedback's 50 rad/s, Gd 3e5 and eps 3 ms keep every joint below
     5 %."""
     short = [XARM7, *LATE_ENCODER, "duration=3", "steady_start=1.5"]
     cured = simulate(load_scenario("arm-sines-output-feedback", short)).metrics.smoothness

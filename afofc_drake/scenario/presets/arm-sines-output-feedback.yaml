@@ -32,6 +32,8 @@
 #   cure, the fourth round; docs/results/cure/bench-front.md).
 # - The budget covers 3 times the load the URDF gives along the task (joint_scale.load_margin, 1.5 before): a joint's
 #   fuzzy box is then wide enough to take a payload no controller is told of (docs: the cure, the fourth round).
+# - The joint damping counted as inertia at 50 rad/s (100 in the first round, which 20 limit-cycled): with the rest
+#   of the fourth round, the xArm7's and the Z1's damped wrists hold their payload rows there (docs: the cure).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
@@ -48,7 +50,7 @@ controller: !Fuzzy
   gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
   fuzzy: {gamma: 3.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint, warm_start: true}
   robust: {gamma: 3.0e5, eps0: 0.008, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 3.0, damping_frequency: 100.0,
+  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 3.0, damping_frequency: 50.0,
                 posture: reference}
 observer: {eps: 0.003, H1: [1.0], H2: [1.0], discretisation: zoh}
 actuation: {limit: declared}  # the file's effort limits, where it declares them

@@ -37,7 +37,7 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 3.0
-    damping_frequency: 100.0
+    damping_frequency: 50.0
     effort_margin: 0.0
     posture: reference
   fused: true
