@@ -14,7 +14,7 @@ from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder, OutputPort
 from pydrake.systems.primitives import Adder, MatrixGain
 
-from afofc_drake.laws.joint_scale import impedance_inertia
+from afofc_drake.laws.joint_scale import impedance_inertia, per_unit_mass_matrix_scale
 from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.models.robots import mass_matrix_at
 
@@ -28,8 +28,10 @@ def posture_model(plant_config):
 
 
 def posture_scale_at(model, q, damping, damping_frequency: float, reference_inertia: float) -> np.ndarray:
-    """K(q) (n x n) [-], what ``add_posture_scale`` applies at the posture q [rad]."""
-    return impedance_inertia(mass_matrix_at(model, q), damping, damping_frequency) / reference_inertia
+    """K(q) (n x n) [-], what ``add_posture_scale`` applies at the posture q [rad] (any plant of the arm: M does not
+    depend on gravity)."""
+    return per_unit_mass_matrix_scale(impedance_inertia(mass_matrix_at(model, q), damping, damping_frequency),
+                                      reference_inertia)
 
 
 def add_posture_scale(*, builder: DiagramBuilder, model, x_desired: OutputPort, u: OutputPort, damping,

@@ -178,8 +178,7 @@ def _check(s: Scenario) -> None:
                  "smoothness"):
         getattr(s, name).validate(context.at(name))
     validate_driver(s.driver, context.at("driver"))
-    if isinstance(s.controller, Fuzzy) and s.controller.fuzzy.warm_start and \
-            getattr(s.driver, "gravity_compensation", False):
+    if isinstance(s.controller, Fuzzy) and s.controller.fuzzy.warm_start and s.driver.gravity_compensation:
         raise InputError("controller.fuzzy.warm_start: true starts Theta at the torque that holds the arm, and the "
                          "driver adds g(q) itself (driver.gravity_compensation: true): gravity would count twice")
     validate_simulator(s.simulator, context.at("simulator"))

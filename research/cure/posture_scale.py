@@ -49,8 +49,9 @@ def main() -> None:
                 break
             K = centre if posture == "centre" else posture_scale_at(model, q_d[i], damping, scale.damping_frequency,
                                                                     scale.reference_inertia)
-            eig = np.linalg.eigvals(np.linalg.solve(model_mass(model, q[i], damping, scale), K)).real * \
-                scale.reference_inertia
+            # M(q)^-1 K M_ref = K(q)^-1 K, with K(q) the scale read at q
+            eig = np.linalg.eigvals(np.linalg.solve(posture_scale_at(model, q[i], damping, scale.damping_frequency,
+                                                                     scale.reference_inertia), K)).real
             samples.append({"t": float(t[i]), "q2": float(q[i][1]), "eig_min": float(eig.min()),
                             "eig_max": float(eig.max()), "worst_error": float(np.abs(q[i] - q_d[i]).max())})
         out["runs"].append({"posture": posture, "status": str(outcome.status.value), "message": outcome.message,
@@ -69,12 +70,6 @@ def main() -> None:
     rows += ["", f"`research/cure/posture_scale.py`: the bench's case {CASE} (home q2 = {out['home_q2']:.3f} rad)."]
     (RESULTS / "posture-scale.md").write_text("\n".join(rows) + "\n")
     print("\n".join(rows))
-
-
-def model_mass(model, q, damping, scale) -> np.ndarray:
-    """M(q) + diag(D) / w, what K would be at q times M_ref (so M(q)^-1 K M_ref is I where K is read at q)."""
-    return posture_scale_at(model, q, damping, scale.damping_frequency, scale.reference_inertia) * \
-        scale.reference_inertia
 
 
 if __name__ == "__main__":

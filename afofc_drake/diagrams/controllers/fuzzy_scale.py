@@ -148,9 +148,8 @@ def scale_at_start(config: JointScaleConfig, inputs: ControllerInputs, scale: np
     scale read at q_d(0) = q_home, as ``diagrams.posture_scale`` reads it there."""
     if config.posture != "reference":
         return scale
-    mass = impedance_inertia(mass_matrix_at(inputs.plant, inputs.home), joint_damping(inputs.plant),
-                             config.damping_frequency)
-    return per_unit_mass_matrix_scale(mass, config.reference_inertia)
+    return posture_scale_at(inputs.plant, inputs.home, joint_damping(inputs.plant), config.damping_frequency,
+                            config.reference_inertia)
 
 
 def add_following_scale(*, config: JointScaleConfig, builder: DiagramBuilder, inputs: ControllerInputs, u):
