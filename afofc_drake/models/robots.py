@@ -214,6 +214,20 @@ def gravity_at(plant: MultibodyPlant, q) -> np.ndarray:
     return -plant.CalcGravityGeneralizedForces(context)
 
 
+def payload_body(plant: MultibodyPlant, name: str = ""):
+    """The body a payload is added to: the one named ``name``, or where it is "" the last link (the child of the
+    joint with the highest velocity index). InputError naming the arm's links where it has no such body."""
+    if not name:
+        last = max((plant.get_joint(i) for i in plant.GetJointIndices() if plant.get_joint(i).num_velocities()),
+                   key=lambda joint: joint.velocity_start())
+        return last.child_body()
+    if not plant.HasBodyNamed(name):
+        links = sorted(plant.get_body(b).name() for b in plant.GetBodyIndices(plant.GetModelInstanceByName(
+            plant.GetModelInstanceName(plant.get_joint(JointIndex(0)).model_instance()))))
+        raise InputError(f"the arm has no link {name!r}; its links: {', '.join(links)}")
+    return plant.GetBodyByName(name)
+
+
 def joint_damping(plant: MultibodyPlant) -> np.ndarray:
     """[N m s/rad] each joint's viscous damping from the model file, in velocity order (0 where none)."""
     damping = np.zeros(plant.num_velocities())

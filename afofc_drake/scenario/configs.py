@@ -12,7 +12,8 @@ import dataclasses
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 
-from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
+from afofc_drake.models.plant_config import make_loop_plant
+from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS, payload_body
 from afofc_drake.validation import CheckContext, InputError, require_finite, require_nonnegative, require_positive
 
 PLANT_CLOCKS = ("continuous", "discrete")
@@ -23,12 +24,14 @@ INTEGRATION_SCHEMES = ("runge_kutta2", "runge_kutta3", "runge_kutta5", "bogacki_
 
 @dataclasses.dataclass
 class PayloadConfig:
-    """A point mass added to the last link while the arm moves: the plant changes at ``at_time``, no controller
-    is told."""
+    """A point mass added to a link while the arm moves: the plant changes at ``at_time``, no controller is told.
+    A grasped load sits on the link that holds it: the last link of an arm that ends at its flange, the hand (not a
+    finger) of one whose file goes on to its gripper's moving jaw."""
 
     mass: float = 0.0  # [kg] 0 = none
     at_time: float = 4.0  # [s] when it is added
-    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m] in the last link's frame
+    offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m] in the link's frame
+    body: str = ""  # the link it is added to; "" = the last link (the child of the last joint)
 
     def validate(self, context: CheckContext) -> None:
         require_nonnegative(context.field("mass"), self.mass)
@@ -39,6 +42,11 @@ class PayloadConfig:
             raise InputError(f"{context.field('offset')} must have 3 entries (x, y, z in the last link's frame), got "
                              f"{len(self.offset)}")
         require_finite(context.field("offset"), self.offset)
+        if self.mass > 0 and self.body and context.plant is not None:
+            try:
+                payload_body(make_loop_plant(context.plant), self.body)
+            except InputError as error:
+                raise InputError(f"{context.field('body')}: {error}") from None
 
 
 @dataclasses.dataclass

@@ -14,6 +14,7 @@ from pydrake.systems.analysis import Simulator
 
 from afofc_drake.loop import ClosedLoop, make_closed_loop_diagram
 from afofc_drake.models import plant_effort_limits
+from afofc_drake.models.robots import payload_body
 from afofc_drake.scenario import Scenario, likely_causes
 from afofc_drake.simulation.finish import PlantLimits, finish_run
 from afofc_drake.simulation.logs import collect_arrays
@@ -26,13 +27,12 @@ from afofc_drake.simulation.task_metrics import add_task_space_arrays
 
 
 def add_payload(loop, context, payload) -> None:
-    """The last link's spatial inertia plus a point mass of ``payload.mass`` [kg] at ``payload.offset`` [m] in its
-    frame, set in the plant's context (a parameter change: the run goes on from the same state)."""
+    """The payload's link's spatial inertia (``payload.body``, the last link by default) plus a point mass of
+    ``payload.mass`` [kg] at ``payload.offset`` [m] in its frame, set in the plant's context (a parameter change: the
+    run goes on from the same state)."""
     plant = loop.subsystem("plant")
     plant_context = plant.GetMyMutableContextFromRoot(context)
-    last_joint = max((plant.get_joint(i) for i in plant.GetJointIndices() if plant.get_joint(i).num_velocities()),
-                     key=lambda joint: joint.velocity_start())
-    body = last_joint.child_body()
+    body = payload_body(plant, payload.body)
     inertia = body.CalcSpatialInertiaInBodyFrame(plant_context)
     inertia += SpatialInertia.MakeFromCentralInertia(payload.mass, np.asarray(payload.offset, dtype=float),
                                                       RotationalInertia(0.0, 0.0, 0.0))  # a point mass

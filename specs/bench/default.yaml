@@ -16,7 +16,9 @@ arms:
   - {name: ur5, plant: !LibraryRobot {name: ur5}, payload: 5.0}
   - {name: ur10, plant: !LibraryRobot {name: ur10}, payload: 10.0}
   - {name: z1, plant: !UrdfArm {file: z1_description/urdf/z1.urdf}, payload: 2.0}
-  - {name: so100, plant: !UrdfArm {file: so_arm_description/urdf/so100.urdf}, payload: 0.2}
+  # The SO-100's file ends at its gripper's moving jaw: the payload is held by the gripper's body, not on the jaw.
+  - {name: so100, plant: !UrdfArm {file: so_arm_description/urdf/so100.urdf}, payload: 0.2,
+     set: [payload.body=gripper]}
 controllers:
   generic: {base: arm-sines-output-feedback}  # the generic preset for smooth tasks
 sensors:

@@ -1,4 +1,4 @@
-# spec hash 92f80d7dcf8757b9
+# spec hash 2227183a86328131
 set: []
 last: []
 duration: 6.0
@@ -49,7 +49,7 @@ arms:
     gravity: 9.81
   payload: 0.2
   hand: ''
-  set: []
+  set: [payload.body=gripper]
 controllers:
   generic:
     base: arm-sines-output-feedback
