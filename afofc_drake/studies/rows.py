@@ -44,7 +44,15 @@ def table_row(columns: list[Column], values: dict) -> dict[str, str]:
 def table_text(columns: list[Column], rows: list[dict]) -> str:
     """A whole table as CSV text: the header, then each flat row of ``rows``."""
     names = [c.name for c in columns]
-    return ",".join(names) + "\n" + "".join(_csv_line(names, table_row(columns, r)) for r in rows)
+    return header_line(names) + "".join(_csv_line(names, table_row(columns, r)) for r in rows)
+
+
+def header_line(names: list[str]) -> str:
+    """A CSV header line, a name with a comma in it (a condition's, e.g. ``objective[encoder 2^17, one tick late]``)
+    quoted as csv writes a value."""
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n").writerow(names)
+    return buffer.getvalue()
 
 
 def _csv_line(columns: list[str], row: dict) -> str:
@@ -75,7 +83,7 @@ class RowFile:
         self.path, self.table, self.columns = path, columns, [c.name for c in columns]
         self.rows = read_rows(path)
         # Rewrite atomically with only complete rows (drops a half-written line left by a kill).
-        header = ",".join(self.columns) + "\n"  # column names are dotted fields and plain words: no quoting
+        header = header_line(self.columns)
         write_text_atomic(path, header + "".join(_csv_line(self.columns, r) for r in self.rows))
         self.done = {r["run"] for r in self.rows}
 

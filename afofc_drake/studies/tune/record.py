@@ -110,7 +110,9 @@ def judge(outcomes: dict[str, Outcome], names: list[str], spec,
     violation = max(torque_violation(outcomes[name].metrics.peak_applied_torque or [],
                                      outcomes[name].metrics.effort_limits or [], spec.peak_torque_limit)
                     for name in names)
-    per_condition = [smoothness_violations(_smoothness_figures(outcomes[name]), spec.constraints) for name in names]
+    window = spec.constraints.window
+    per_condition = [smoothness_violations(_smoothness_figures(outcomes[name], window), spec.constraints)
+                     for name in names]
     smooth = {key: max(v[key] for v in per_condition) for key in per_condition[0]}  # the worst condition's
     if broken:  # a condition that did not finish makes the trial infeasible, the condition named
         violation, reasons = max(violation, 1.0), broken
@@ -122,6 +124,7 @@ def judge(outcomes: dict[str, Outcome], names: list[str], spec,
     record.status = (RunStatus.INFEASIBLE if worst > 0 else RunStatus.OK).value
     record.reason = "; ".join(reasons)
     for attr, key in (("chatter", "chatter_share"), ("torque_rate", "max_torque_rate")):  # over joints, conditions
+        key = WINDOW_FIGURES[window][key]
         values = np.array([outcomes[name].metrics.joint(key, num_joints) for name in names], dtype=float)
         setattr(record, attr, float(np.nanmax(values)) if np.isfinite(values).any() else math.nan)
     record.constraint = worst
@@ -129,9 +132,17 @@ def judge(outcomes: dict[str, Outcome], names: list[str], spec,
     return record, AGGREGATES[spec.aggregate](finished), constraints
 
 
-def _smoothness_figures(outcome: Outcome) -> dict[str, list[float]]:
+# A constraint window -> the constraint's metric -> the Smoothness field that window reads.
+WINDOW_FIGURES = {"steady": {"chatter_share": "chatter_share", "max_torque_rate": "max_torque_rate"},
+                  "run": {"chatter_share": "run_chatter_share", "max_torque_rate": "run_torque_rate"}}
+
+
+def _smoothness_figures(outcome: Outcome, window: str = "steady") -> dict[str, list[float]]:
+    """The constraints' metric -> its per-joint figures over ``window`` (none where the run has no such figure)."""
     smooth = outcome.metrics.smoothness
-    return {} if smooth is None else {"chatter_share": smooth.chatter_share, "max_torque_rate": smooth.max_torque_rate}
+    if smooth is None:
+        return {}
+    return {key: getattr(smooth, field) for key, field in WINDOW_FIGURES[window].items()}
 
 
 def pruned_record(outcomes: dict[str, Outcome], reason: str, period: int | None, num_joints: int) -> TrialRecord:

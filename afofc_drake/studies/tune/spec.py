@@ -82,16 +82,25 @@ class PrunerConfig:
 
 
 
+CONSTRAINT_WINDOWS = ("steady", "run")
+
+
 @dataclasses.dataclass
 
 class TuneConstraints:
     """Smoothness a trial must keep to be feasible, over every joint and condition (each optional; the torque the
-    plant receives, as ``simulation.metrics.smoothness_metrics`` measures it over the steady window)."""
+    plant receives, as ``simulation.metrics.smoothness_metrics`` measures it). ``window: run`` holds the whole run,
+    start included, as a real arm's driver and the bench judge it: the chatter share over the run
+    (``run_chatter_share``) and the rate on 99 % of its ticks (``run_torque_rate``, the scenario's
+    ``smoothness.rate_share``); ``steady``, the steady window's share and its largest rate."""
 
-    chatter: typing.Optional[float] = None  # noqa: UP045 ([-] the largest chatter_share; e.g. 0.05)
-    torque_rate: typing.Optional[float] = None  # noqa: UP045 ([N m/s] the largest max_torque_rate; e.g. 1000)
+    chatter: typing.Optional[float] = None  # noqa: UP045 ([-] the largest chatter share; e.g. 0.05)
+    torque_rate: typing.Optional[float] = None  # noqa: UP045 ([N m/s] the largest torque rate; e.g. 1000)
+    window: str = "steady"  # "steady" (t >= steady_start) or "run" (the whole run, start included)
 
     def validate(self, prefix: str = "constraints") -> None:
+        if self.window not in CONSTRAINT_WINDOWS:
+            raise InputError(f"{prefix}.window must be one of {CONSTRAINT_WINDOWS}, got {self.window!r}")
         if self.chatter is not None and not (0 < self.chatter <= 1):
             raise InputError(f"{prefix}.chatter must be a share in (0, 1], got {self.chatter!r}")
         if self.torque_rate is not None and not (self.torque_rate > 0 and math.isfinite(self.torque_rate)):

@@ -26,3 +26,12 @@ def test_a_row_file_keeps_its_finished_rows_and_drops_a_line_cut_off_by_a_kill(t
         f.write("b,half a li")  # a kill mid-line
     again = RowFile(path, columns)
     assert again.done == {"a"} and read_rows(path) == [{"run": "a", "message": "with, a comma", "wall_time_s": "1.5"}]
+
+
+def test_a_column_named_with_a_comma_reads_back_as_one_column(tmp_path):
+    """A tune's condition names a column (``objective[NAME]``), and a name may hold a comma."""
+    columns = [*same("run", "objective[encoder 2^17, one tick late]"), Column("wall_time_s", "wall_time_s", float_repr)]
+    text = table_text(columns, [{"run": "a", "objective[encoder 2^17, one tick late]": 0.5, "wall_time_s": 1.0}])
+    path = tmp_path / "rows.csv"
+    path.write_text(text)
+    assert read_rows(path) == [{"run": "a", "objective[encoder 2^17, one tick late]": "0.5", "wall_time_s": "1.0"}]

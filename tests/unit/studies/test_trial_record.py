@@ -4,9 +4,13 @@ from its conditions' outcomes."""
 import json
 import math
 
+import pytest
+
 from afofc_drake.simulation import Metrics, Outcome, RunStatus
+from afofc_drake.simulation.outcome import Smoothness
 from afofc_drake.studies.tune.record import TrialRecord, judge, pruned_record, trials_columns
 from afofc_drake.studies.tune.spec import TuneConstraints, TuneSpec
+from afofc_drake.validation import InputError
 
 
 def test_a_record_writes_only_what_differs_from_its_defaults_and_reads_back_the_same():
@@ -51,6 +55,28 @@ def test_the_verdict_reads_each_condition_s_outcome():
     smooth = TuneSpec(constraints=TuneConstraints(chatter=0.05))
     record, _, constraints = judge({"nominal": _ran([0.1, 0.2])}, ["nominal"], smooth, 2)
     assert record.status == "infeasible" and constraints["chatter"] == 1.0  # not measured: infeasible
+
+
+def test_a_run_window_judges_the_whole_run_start_included():
+    """A start that chatters (whole run 20 %) behind a smooth steady window (1 %): feasible on the steady window,
+    infeasible with ``window: run``, and the record's figures are the window's."""
+    outcome = _ran([0.1, 0.2])
+    outcome.metrics.smoothness = Smoothness(chatter_share=[0.01, 0.01], max_torque_rate=[900.0, 900.0],
+                                            torque_tv_per_s=[1.0, 1.0], torque_sample_period=0.001,
+                                            chatter_cutoff=20.0, run_chatter_share=[0.2, 0.01],
+                                            run_torque_rate=[500.0, 1200.0], torque_rate_limit=[1000.0, 1000.0])
+    steady = TuneSpec(constraints=TuneConstraints(chatter=0.05, torque_rate=1000.0))
+    record, _, constraints = judge({"nominal": outcome}, ["nominal"], steady, 2)
+    assert record.status == "ok" and record.chatter == 0.01 and record.torque_rate == 900.0
+    run = TuneSpec(constraints=TuneConstraints(chatter=0.05, torque_rate=1000.0, window="run"))
+    record, _, constraints = judge({"nominal": outcome}, ["nominal"], run, 2)
+    assert record.status == "infeasible" and record.chatter == 0.2 and record.torque_rate == 1200.0
+    assert constraints["chatter"] == pytest.approx(3.0) and constraints["torque_rate"] == pytest.approx(0.2)
+
+
+def test_a_constraint_window_it_does_not_know_is_refused():
+    with pytest.raises(InputError, match=r"^constraints\.window must be one of \('steady', 'run'\), got 'start'$"):
+        TuneConstraints(chatter=0.05, window="start").validate()
 
 
 def test_a_pruned_record_keeps_the_conditions_it_finished():
