@@ -97,6 +97,13 @@ def require_per_joint(name: str, value, num_joints: int) -> None:
         raise InputError(f"{name} must have {num_joints} entries (one per joint) or 1, got {len(value)}")
 
 
+def require_positive_gains(context: CheckContext, config, names=("kp", "kd")) -> None:
+    """Each of ``config``'s per-joint gains ``names`` has one entry per joint, every one > 0 (a baseline's kp, kd)."""
+    for name in names:
+        require_per_joint(context.field(name), getattr(config, name), context.num_joints)
+        require_positive(context.field(name), getattr(config, name))
+
+
 def require_listed_values(context: CheckContext, kind: str, values: str, config) -> None:
     """``config.<values>`` has one positive entry per joint when ``config.<kind>`` is "listed", and none otherwise
     (the actuator limit's ``values``, the joint scale's)."""

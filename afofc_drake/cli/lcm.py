@@ -74,19 +74,26 @@ def _lcm_summary(result, folder, who: str) -> None:
     print(f"wrote {folder}/ (report.html{replay}, log.npz, metrics.json with its timing, scenario.yaml)")
 
 
-def _cmd_arm(args) -> int:
-    from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES, run_arm
+def _opened(args, who: str):
+    """(scenario, lcm) of an LCM process's command line, every check made before the socket opens: its URL (a URL
+    LCM cannot open is one line and exit 2, before anything is built), its scenario, its clock and its --out."""
     from afofc_drake.hardware.lcm_common import check_url, open_lcm
     from afofc_drake.loop.arm import require_discrete
-    from afofc_drake.pages import save_run_with_pages
     from afofc_drake.results import require_writable
     from afofc_drake.scenario import load_scenario
 
-    check_url(args.lcm)  # a URL LCM cannot open is one line and exit 2, before anything is built
+    check_url(args.lcm)
     scenario = load_scenario(args.scenario, args.set or [])
-    require_discrete(scenario, "the arm")  # before any socket opens
+    require_discrete(scenario, who)
     require_writable(args.out)
-    lcm = open_lcm(args.lcm)
+    return scenario, open_lcm(args.lcm)
+
+
+def _cmd_arm(args) -> int:
+    from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES, run_arm
+    from afofc_drake.pages import save_run_with_pages
+
+    scenario, lcm = _opened(args, "the arm")
     watch = None
     if args.meshcat:
         from afofc_drake.pages.live import LiveView
@@ -105,18 +112,10 @@ def _cmd_arm(args) -> int:
 def _cmd_control(args) -> int:
     from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES
     from afofc_drake.hardware.control_process import NoStatus, run_control
-    from afofc_drake.hardware.lcm_common import check_url, open_lcm
-    from afofc_drake.loop.arm import require_discrete
     from afofc_drake.pages import save_run_with_pages
-    from afofc_drake.results import require_writable
-    from afofc_drake.scenario import load_scenario
     from afofc_drake.simulation.status import RunStatus
 
-    check_url(args.lcm)  # a URL LCM cannot open is one line and exit 2, before anything is built
-    scenario = load_scenario(args.scenario, args.set or [])
-    require_discrete(scenario, "the controller process")  # before any socket opens
-    require_writable(args.out)
-    lcm = open_lcm(args.lcm)
+    scenario, lcm = _opened(args, "the controller process")
     try:
         result = run_control(scenario, lcm, url=args.lcm, first_status_timeout=args.first_status_timeout,
                              status_timeout=args.status_timeout, hold_off=args.hold_off, realtime=args.realtime,
@@ -132,35 +131,44 @@ def _cmd_control(args) -> int:
     return {RunStatus.OK: 0, RunStatus.STOPPED: 1, RunStatus.INTERRUPTED: 130}[status]
 
 
-def add_parsers(sub) -> None:
-    """`afofc arm` and `afofc control`: the two processes of an arm driven over LCM (docs: On an arm)."""
+def _process_parser(sub, name: str, *, help: str, scenario: str, out: str, realtime: str, priority: int, func):
+    """One LCM process's parser with the arguments both share: the scenario, the URL, --out, --priority, --cpu and
+    --set (``realtime``: the option that turns its realtime setup on, which --priority and --cpu need)."""
     from afofc_drake.hardware.lcm_common import DEFAULT_URL
 
-    lcm_help = (f"LCM URL (default {DEFAULT_URL}: ttl=0 keeps the traffic on this host; ttl>0 reaches the LAN, "
-                "where anyone can command the arm)")
-    p = sub.add_parser("arm", help="the simulated arm as hardware: publish its status every tick, apply the latest "
-                                   "valid command's torque (with the driver's gravity compensation and watchdog)")
-    p.add_argument("scenario", help="a preset name or a YAML file (its discrete form: sampling.plant=discrete)")
-    p.add_argument("--lcm", default=DEFAULT_URL, help=lcm_help)
-    p.add_argument("--out", required=True, help="result folder (written atomically, also after a fault)")
+    p = sub.add_parser(name, help=help)
+    p.add_argument("scenario", help=scenario)
+    p.add_argument("--lcm", default=DEFAULT_URL, help=f"LCM URL (default {DEFAULT_URL}: ttl=0 keeps the traffic on "
+                                                      "this host; ttl>0 reaches the LAN, where anyone can command the arm)")
+    p.add_argument("--out", required=True, help=out)
+    p.add_argument("--priority", type=_priority, default=priority,
+                   help=f"with {realtime}: SCHED_FIFO at this priority (1..99, default {priority}), memory locked, the "
+                        "garbage collector off for the loop")
+    p.add_argument("--cpu", type=int, default=None, help=f"with {realtime}: run on this CPU only (default: any)")
+    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
+    p.set_defaults(func=func)
+    return p
+
+
+def add_parsers(sub) -> None:
+    """`afofc arm` and `afofc control`: the two processes of an arm driven over LCM (docs: On an arm). The arm's
+    clock runs above its controller's: SCHED_FIFO 90 against 80."""
+    p = _process_parser(sub, "arm", help="the simulated arm as hardware: publish its status every tick, apply the "
+                        "latest valid command's torque (with the driver's gravity compensation and watchdog)",
+                        scenario="a preset name or a YAML file (its discrete form: sampling.plant=discrete)",
+                        out="result folder (written atomically, also after a fault)", realtime="--pace realtime",
+                        priority=90, func=_cmd_arm)
     p.add_argument("--pace", choices=("lockstep", "realtime"), default="lockstep",
                    help="lockstep: a tick waits for its command (deterministic); realtime: the wall clock")
     p.add_argument("--start-timeout", type=positive_float, default=30.0,
                    help="wall time [s] to wait for the first command (default 30)")
-    p.add_argument("--priority", type=_priority, default=90,
-                   help="with --pace realtime: SCHED_FIFO at this priority (1..99, default 90: the hardware's clock "
-                        "above its controller's 80), memory locked, the garbage collector off for the loop")
-    p.add_argument("--cpu", type=int, default=None, help="with --pace realtime: run on this CPU only (default: any)")
     p.add_argument("--meshcat", action="store_true", help="show the arm live in Meshcat (localhost), beside a ghost "
                                                            "at q_desired, 25 frames a second of the arm's time")
-    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
-    p.set_defaults(func=_cmd_arm)
 
-    p = sub.add_parser("control", help="the controller as its own process: read the arm's status, publish the "
-                                       "command at every status")
-    p.add_argument("scenario", help="a preset name or a YAML file (the same as the arm's)")
-    p.add_argument("--lcm", default=DEFAULT_URL, help=lcm_help)
-    p.add_argument("--out", required=True, help="result folder (written atomically)")
+    p = _process_parser(sub, "control", help="the controller as its own process: read the arm's status, publish the "
+                        "command at every status", scenario="a preset name or a YAML file (the same as the arm's)",
+                        out="result folder (written atomically)", realtime="--realtime", priority=80,
+                        func=_cmd_control)
     p.add_argument("--first-status-timeout", type=positive_float, default=10.0,
                    help="wall time [s] to wait for the first status (default 10)")
     p.add_argument("--status-timeout", type=positive_float, default=0.5,
@@ -172,8 +180,3 @@ def add_parsers(sub) -> None:
                    help="hold the tick on a shared machine: the compiled law only, SCHED_FIFO (--priority), memory "
                         "locked, --cpu, the garbage collector off for the loop; what the system granted is printed and "
                         "in metrics.json")
-    p.add_argument("--priority", type=_priority, default=80, help="with --realtime: the SCHED_FIFO priority (1..99, "
-                                                                  "default 80)")
-    p.add_argument("--cpu", type=int, default=None, help="with --realtime: run on this CPU only (default: any)")
-    p.add_argument("--set", action="append", metavar="FIELD=VALUE", help=SET_HELP)
-    p.set_defaults(func=_cmd_control)

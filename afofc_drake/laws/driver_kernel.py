@@ -17,6 +17,7 @@ changes. Each part is written as the blocks it replaced computed it, to the last
 ``LinearSystem`` sums C x + D u on a diagonal; a joint within the rate limit keeps its command's own bits).
 """
 
+import dataclasses
 import math
 from typing import NamedTuple
 
@@ -67,17 +68,28 @@ def low_pass_gain(cutoff: float, period: float) -> float:
     return period / (period + 1.0 / (2.0 * math.pi * cutoff)) if cutoff > 0 else 0.0
 
 
-def driver_law(*, period: float, behaves: bool, lost_command_limit: int = 0, watchdog_age: float = 0.0,
-               command_expiry: float = 0.0, damping: float = 0.0, low_pass_cutoff: float = 0.0,
-               torque_rate_limit: float = math.inf, count_after: float = 1.0, loss_share: float = 0.0,
-               loss_seed: int = 0, duration: float = 0.0) -> DriverLaw:
-    """The record of a driver's settings (units as ``DriverLaw``'s; ``torque_rate_limit`` [N m/s], ``low_pass_cutoff``
-    [Hz], the loss drawn over ``duration`` [s] of ticks), typed as the pass's one signature takes it."""
-    g = low_pass_gain(low_pass_cutoff, period)
-    mask = command_loss_mask(loss_share, loss_seed, round(duration / period) + 1)
-    return DriverLaw(float(period), bool(behaves), int(lost_command_limit), float(watchdog_age),
-                     float(command_expiry), float(damping), float(g), float(1 - g),
-                     float(torque_rate_limit * period), float(count_after), mask)
+@dataclasses.dataclass(frozen=True)
+class DriverLawSettings:
+    """What a driver does, in its users' units (``driver_law`` turns them into the pass's ``DriverLaw``)."""
+
+    behaves: bool = True  # False: the guard alone (``!Direct`` in the arm: the watchdog's brake)
+    lost_command_limit: int = 0  # [ticks] stop after this many in a row without a command (0: never)
+    watchdog_age: float = 0.0  # [s] stop on a command older than this (0: never)
+    command_expiry: float = 0.0  # [s] a command older than this gives way to damping (0: never)
+    damping: float = 0.0  # [N m s/rad] the brake's and the expiry's D
+    low_pass_cutoff: float = 0.0  # [Hz] libfranka's low-pass (0: none)
+    torque_rate_limit: float = math.inf  # [N m/s] per joint (inf: none)
+    count_after: float = 1.0  # [s] the rate limit's late count starts at this time
+
+
+def driver_law(settings: DriverLawSettings, *, period: float, loss=None) -> DriverLaw:
+    """The record of a driver's ``settings`` at the tick ``period`` [s], typed as the pass's one signature takes it;
+    ``loss`` (ticks) bool, the ticks whose command is lost (``command_loss_mask``; None: none)."""
+    g = low_pass_gain(settings.low_pass_cutoff, period)
+    mask = np.zeros(1, dtype=np.bool_) if loss is None else np.asarray(loss, dtype=np.bool_)
+    return DriverLaw(float(period), bool(settings.behaves), int(settings.lost_command_limit),
+                     float(settings.watchdog_age), float(settings.command_expiry), float(settings.damping), float(g),
+                     float(1 - g), float(settings.torque_rate_limit * period), float(settings.count_after), mask)
 
 
 @_part
@@ -199,6 +211,6 @@ def stopped(out: np.ndarray, num_joints: int) -> bool:
 def warm_call() -> tuple:
     """(``driver_pass``, arguments of the types ``DriverLaw`` passes), for ``laws.kernel_cache.load``."""
     n, one = 1, np.zeros(1)
-    law = driver_law(period=0.001, behaves=True, duration=0.001)
+    law = driver_law(DriverLawSettings(), period=0.001, loss=command_loss_mask(0.0, 0, 2))
     return driver_pass, (np.zeros(n + memory_size(n)), np.zeros(n + memory_size(n)), one, one, np.zeros(2), one,
                          one, law)

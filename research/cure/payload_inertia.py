@@ -45,19 +45,22 @@ def main() -> None:
     arms = []
     for arm in spec.arms:
         payload = [_rated(item, arm) for item in spec.errors["payload"]]  # the bench's payload row, sized for the arm
-        scenario = load_scenario(spec.controllers["generic"].base, [f"plant={plant_text(arm.plant)}", *arm.set, *payload])
+        base = spec.controllers["generic"].base
+        scenario = load_scenario(base, [f"plant={plant_text(arm.plant)}", *arm.set, *payload])
         plant = make_loop_plant(arm.plant)
         mass = scenario.payload.mass
         body = payload_body(plant, scenario.payload.body)
         damping = np.diag(joint_damping(plant)) / frequency
         mine = [r for r in rows if r["arm"] == arm.name and r["error"] == "payload"]
         left = [gain_left(plant, body, mass, np.array(json.loads(r["home"])), damping) for r in mine]
-        arms.append({"arm": arm.name, "damping_frequency": frequency, "payload_kg": mass, "link": body.name(), "gain_left_median": float(np.median(left)),
+        arms.append({"arm": arm.name, "damping_frequency": frequency, "payload_kg": mass, "link": body.name(),
+                     "gain_left_median": float(np.median(left)),
                      "gain_left_min": float(np.min(left)), "gain_left_max": float(np.max(left)),
                      "payload_success": sum(int(r["success"]) for r in mine), "cases": len(mine)})
         print(arms[-1], flush=True)
     (RESULTS / "payload-inertia.json").write_text(json.dumps(arms, indent=1) + "\n")  # records a quote can pick
-    lines = ["| arm | payload [kg] | on link | gain left, median (range) | bench payload row |", "|---|---|---|---|---|"]
+    lines = ["| arm | payload [kg] | on link | gain left, median (range) | bench payload row |",
+             "|---|---|---|---|---|"]
     lines += [f"| {a['arm']} | {a['payload_kg']:g} | {a['link']} | {a['gain_left_median']:.2f} "
               f"({a['gain_left_min']:.2f} to {a['gain_left_max']:.2f}) | {a['payload_success']} of {a['cases']} |"
               for a in arms]

@@ -14,7 +14,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_state_estimate
 from afofc_drake.models.plant_config import make_loop_plant, scaled_mass_context
-from afofc_drake.validation import CheckContext, require_per_joint, require_positive
+from afofc_drake.validation import CheckContext, require_positive, require_positive_gains
 
 
 @dataclasses.dataclass
@@ -28,11 +28,8 @@ class ComputedTorque:
     PER_JOINT = ("kp", "kd")
 
     def validate(self, context: CheckContext) -> None:
-        prefix, num_joints = context.prefix, context.num_joints
-        for name in ("kp", "kd"):
-            require_per_joint(f"{prefix}.{name}", getattr(self, name), num_joints)
-            require_positive(f"{prefix}.{name}", getattr(self, name))
-        require_positive(f"{prefix}.model_mass_scale", self.model_mass_scale)
+        require_positive_gains(context, self)
+        require_positive(context.field("model_mass_scale"), self.model_mass_scale)
 
 
 def add_computed_torque(*, config: ComputedTorque, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:

@@ -11,7 +11,7 @@ from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 
 from afofc_drake.diagrams.controllers.slot import ControllerInputs, ControllerOutputs, add_state_estimate
-from afofc_drake.validation import CheckContext, require_per_joint, require_positive
+from afofc_drake.validation import CheckContext, require_positive_gains
 
 
 @dataclasses.dataclass
@@ -24,10 +24,7 @@ class Pd:
     PER_JOINT = ("kp", "kd")
 
     def validate(self, context: CheckContext) -> None:
-        prefix, num_joints = context.prefix, context.num_joints
-        for name in ("kp", "kd"):
-            require_per_joint(f"{prefix}.{name}", getattr(self, name), num_joints)
-            require_positive(f"{prefix}.{name}", getattr(self, name))
+        require_positive_gains(context, self)
 
 
 def add_pd(*, config: Pd, builder: DiagramBuilder, inputs: ControllerInputs) -> ControllerOutputs:

@@ -30,7 +30,7 @@ from pydrake.systems.primitives import ConstantVectorSource, PassThrough, ZeroOr
 from afofc_drake.diagrams.concatenation import add_split
 from afofc_drake.diagrams.drivers.common import DriverBehaviours, DriverSettings
 from afofc_drake.laws import driver_kernel
-from afofc_drake.laws.driver_kernel import driver_law
+from afofc_drake.laws.driver_kernel import DriverLawSettings, command_loss_mask, driver_law
 from afofc_drake.systems.driver_tick import DriverTick
 
 COUNT_AFTER = 1.0  # [s] the rate limiter's late count starts here: the start transient (torque from 0) left out
@@ -99,13 +99,14 @@ def add_driver_chain(*, config: DriverSettings, builder: DiagramBuilder, tau: Ou
     add = builder.AddNamedSystem
     n = tau.size()
     if behaves:
-        law = driver_law(period=period, behaves=True, lost_command_limit=config.lost_command_limit,
-                         watchdog_age=config.watchdog_age, command_expiry=config.command_expiry,
-                         damping=config.brake_damping, low_pass_cutoff=config.low_pass_cutoff,
-                         torque_rate_limit=config.torque_rate_limit, count_after=COUNT_AFTER,
-                         loss_share=config.command_loss.share, loss_seed=config.command_loss.seed, duration=duration)
+        settings = DriverLawSettings(lost_command_limit=config.lost_command_limit, watchdog_age=config.watchdog_age,
+                                     command_expiry=config.command_expiry, damping=config.brake_damping,
+                                     low_pass_cutoff=config.low_pass_cutoff,
+                                     torque_rate_limit=config.torque_rate_limit, count_after=COUNT_AFTER)
+        loss = command_loss_mask(config.command_loss.share, config.command_loss.seed, round(duration / period) + 1)
+        law = driver_law(settings, period=period, loss=loss)
     else:
-        law = driver_law(period=period, behaves=False, damping=config.brake_damping)
+        law = driver_law(DriverLawSettings(behaves=False, damping=config.brake_damping), period=period)
     tick = add("driver_tick", DriverTick(law=law, num_joints=n, gravity_compensation=config.gravity_compensation))
     memory = add("driver_memory", ZeroOrderHold(period, tick.size))
     builder.Connect(tick.get_output_port(), memory.get_input_port())

@@ -8,7 +8,14 @@ import pytest
 from written_out_driver import WrittenOutChain
 
 from afofc_drake.laws import driver_kernel as dk
-from afofc_drake.laws.driver_kernel import command_loss_mask, driver_law, driver_pass, low_pass_gain, memory_size
+from afofc_drake.laws.driver_kernel import (
+    DriverLawSettings,
+    command_loss_mask,
+    driver_law,
+    driver_pass,
+    low_pass_gain,
+    memory_size,
+)
 
 H = 0.001
 
@@ -36,7 +43,7 @@ def _count(held, n, index) -> int:
 
 
 def test_the_rate_limit_ramps_a_step_at_its_limit_and_counts_the_ticks_it_acted():
-    law = driver_law(period=H, behaves=True, torque_rate_limit=1000.0, count_after=0.005)
+    law = driver_law(DriverLawSettings(torque_rate_limit=1000.0, count_after=0.005), period=H)
     out, held = _ticks(law, [[10.0, 0.5]] * 20)
     np.testing.assert_array_equal(out[:, 0], np.minimum(10.0, np.arange(1, 21, dtype=float)))  # 1 N m a tick
     np.testing.assert_array_equal(out[:, 1], 0.5)  # within the step at once, its own bits
@@ -44,7 +51,7 @@ def test_the_rate_limit_ramps_a_step_at_its_limit_and_counts_the_ticks_it_acted(
 
 
 def test_a_joint_within_the_rate_limit_keeps_its_commands_own_bits():
-    law = driver_law(period=H, behaves=True, torque_rate_limit=1000.0)  # 1 N m a tick
+    law = driver_law(DriverLawSettings(torque_rate_limit=1000.0), period=H)  # 1 N m a tick
     command = [5.0, 0.3, -3.0, 0.1 + 1e-17 + 0.7]
     out, _ = _ticks(law, [[0.0, 1.0, -1.0, 0.1], command])
     np.testing.assert_array_equal(out[1, :4], [1.0, 0.3, -2.0, command[3]])  # not last + (command - last)
@@ -53,12 +60,12 @@ def test_a_joint_within_the_rate_limit_keeps_its_commands_own_bits():
 def test_the_low_pass_is_libfrankas_first_order_filter_at_the_tick():
     g = low_pass_gain(100.0, H)
     assert math.isclose(g, 0.38586954509503757, rel_tol=1e-12)  # h / (h + 1 / (2 pi 100 Hz)) at 1 kHz
-    out, _ = _ticks(driver_law(period=H, behaves=True, low_pass_cutoff=100.0), [[1.0]] * 10)
+    out, _ = _ticks(driver_law(DriverLawSettings(low_pass_cutoff=100.0), period=H), [[1.0]] * 10)
     np.testing.assert_allclose(out[:, 0], 1 - (1 - g) ** np.arange(1, 11), rtol=0, atol=1e-15)
 
 
 def test_a_lost_command_reuses_the_last_and_n_lost_in_a_row_stop_the_arm_with_the_brake():
-    law = driver_law(period=H, behaves=True, lost_command_limit=3, damping=10.0)
+    law = driver_law(DriverLawSettings(lost_command_limit=3, damping=10.0), period=H)
     fresh = [1, 0, 1, 0, 0, 0, 1, 1]
     velocity = np.array([0.5])
     out, held = _ticks(law, [[k + 1.0] for k in range(8)], arrived=fresh, velocity=velocity)
@@ -72,13 +79,13 @@ def test_a_lost_command_reuses_the_last_and_n_lost_in_a_row_stop_the_arm_with_th
 
 
 def test_the_watchdog_stops_a_command_older_than_its_age():
-    law = driver_law(period=H, behaves=True, watchdog_age=0.002)
+    law = driver_law(DriverLawSettings(watchdog_age=0.002), period=H)
     out, _ = _ticks(law, [[1.0]] * 5, arrived=[1, 0, 0, 0, 0])
     np.testing.assert_array_equal(out[:, 4 + dk.LATCH], [0, 0, 0, 1, 1])  # 3 ms old > 2 ms
 
 
 def test_an_expired_command_gives_way_to_damping():
-    law = driver_law(period=H, behaves=True, command_expiry=0.002, damping=10.0)
+    law = driver_law(DriverLawSettings(command_expiry=0.002, damping=10.0), period=H)
     out, held = _ticks(law, [[5.0, 6.0]] * 5, arrived=[1, 0, 0, 0, 0], velocity=np.array([1.0, -2.0]))
     np.testing.assert_array_equal(out[:, :2], [[5, 6], [5, 6], [5, 6], [-10, 20], [-10, 20]])  # 3 ms > 2 ms
     assert _count(held, 2, dk.EXPIRED) == 2 and _count(held, 2, dk.LATCH) == 0
@@ -86,7 +93,8 @@ def test_an_expired_command_gives_way_to_damping():
 
 @pytest.mark.parametrize("behaves", [True, False])
 def test_the_guard_brakes_on_a_fault_and_adds_gravity(behaves):
-    law = driver_law(period=H, behaves=behaves, damping=10.0)  # behaves False: !Direct in the arm, the guard alone
+    # behaves False: !Direct in the arm, the guard alone
+    law = driver_law(DriverLawSettings(behaves=behaves, damping=10.0), period=H)
     out, held = _ticks(law, [[5.0, 6.0]] * 4, velocity=np.array([1.0, -2.0]), fault=[0, 0, 1, 1],
                        gravity=[0.5, 0.25])
     np.testing.assert_array_equal(out[:, :2], [[5.5, 6.25], [5.5, 6.25], [-9.5, 20.25], [-9.5, 20.25]])
@@ -94,7 +102,7 @@ def test_the_guard_brakes_on_a_fault_and_adds_gravity(behaves):
 
 
 def test_the_injected_loss_drops_the_masked_ticks_as_lost_commands():
-    law = driver_law(period=H, behaves=True, loss_share=0.3, loss_seed=7, duration=0.05)
+    law = driver_law(DriverLawSettings(), period=H, loss=command_loss_mask(0.3, 7, 51))
     out, held = _ticks(law, [[1.0]] * 50)
     mask = command_loss_mask(0.3, 7, 51)[:50]
     np.testing.assert_array_equal(out[:, 4 + dk.AGE] > 0, mask)  # a dropped tick ages the command
@@ -116,10 +124,10 @@ def test_the_pass_equals_the_five_blocks_it_replaced_to_the_last_bit(seed):
     counts as the written-out chain."""
     rng = np.random.default_rng(seed)
     n, ticks = 3, 600
-    settings = {"period": H, "lost_command_limit": 8, "watchdog_age": 0.0, "command_expiry": 0.003, "damping": 7.5,
+    settings = {"lost_command_limit": 8, "watchdog_age": 0.0, "command_expiry": 0.003, "damping": 7.5,
                 "low_pass_cutoff": 100.0, "torque_rate_limit": 1000.0, "count_after": 0.2}
-    law = driver_law(behaves=True, loss_share=0.25, loss_seed=seed, duration=ticks * H, **settings)
-    oracle = WrittenOutChain(num_joints=n, loss=law.loss, **settings)
+    law = driver_law(DriverLawSettings(**settings), period=H, loss=command_loss_mask(0.25, seed, ticks + 1))
+    oracle = WrittenOutChain(num_joints=n, loss=law.loss, period=H, **settings)
     commands = np.cumsum(rng.normal(0, 1.5, (ticks, n)), axis=0)  # steps above and below 1 N m a tick
     arrived = rng.random(ticks) > 0.05
     arrived[400:410] = False  # 8 lost in a row at the latest: the stop, latched to the end
