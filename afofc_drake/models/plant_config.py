@@ -6,7 +6,6 @@ dataclass fields of a scenario.
 
 import dataclasses
 import typing
-from functools import cache
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
@@ -14,6 +13,7 @@ from pydrake.multibody.tree import BodyIndex
 
 from afofc_drake.laws.home import least_coupled_home
 from afofc_drake.laws.joint_scale import square_wave_peak_acceleration
+from afofc_drake.models.keyed_cache import KeyedCache
 from afofc_drake.models.robots import (
     KNOWN_ROBOTS,
     TWO_LINK_ROBOTS,
@@ -46,16 +46,25 @@ PlantConfig = typing.Union[TwoLinkArm, LibraryRobot, UrdfArm]  # noqa: UP007 (py
 PLANT_CONTEXT = CheckContext(prefix="plant")  # where a plant config handed in from Python names its bad field
 
 
-@cache
+# An arm's joint count and effort limits, and its home for a reference's range: read once per key in a process.
+ARM_INFO = KeyedCache("arm_info")
+HOMES = KeyedCache("homes")
+
+
 def _urdf_arm_info(file: str, joints: tuple[str, ...]) -> tuple[int, tuple[float, ...]]:
-    prepared = prepare_urdf(file, joints)
-    return len(prepared.arm_joints), tuple(prepared.effort_limits[name] for name in prepared.arm_joints)
+    def read():
+        prepared = prepare_urdf(file, joints)
+        return len(prepared.arm_joints), tuple(prepared.effort_limits[name] for name in prepared.arm_joints)
+
+    return ARM_INFO.get(repr(("UrdfArm", file, joints)), read)
 
 
-@cache
 def _library_robot_info(name: str) -> tuple[int, tuple[float, ...]]:
-    plant = load_robot(name).plant
-    return plant.num_velocities(), tuple(effort_limits(plant))
+    def read():
+        plant = load_robot(name).plant
+        return plant.num_velocities(), tuple(effort_limits(plant))
+
+    return ARM_INFO.get(repr(("LibraryRobot", name)), read)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,7 +117,7 @@ def make_loop_plant(config: PlantConfig, time_step: float = 0.0, approximation: 
 
 
 def plant_num_joints(config: PlantConfig) -> int:
-    """Joint count of a plant slot occupant, without building a diagram (cached per robot name)."""
+    """Joint count of a plant slot occupant, without building a diagram (read once per arm: ``ARM_INFO``)."""
     return _variant(config).info(config)[0]
 
 
@@ -134,8 +143,12 @@ def scaled_mass_context(plant: MultibodyPlant, scale: float):
     return context
 
 
-@cache
 def _home_of(kind: str, key: tuple, amplitude: tuple[float, ...], acceleration: tuple[float, ...]) -> tuple[float, ...]:
+    return HOMES.get(repr((kind, key, amplitude, acceleration)), lambda: _least_coupled(kind, key, amplitude,
+                                                                                        acceleration))
+
+
+def _least_coupled(kind: str, key: tuple, amplitude: tuple[float, ...], acceleration: tuple[float, ...]):
     config = LibraryRobot(*key) if kind == "LibraryRobot" else UrdfArm(key[0], list(key[1]), key[2])
     plant = make_loop_plant(config)
     context = plant.CreateDefaultContext()

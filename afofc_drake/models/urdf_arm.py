@@ -15,9 +15,9 @@ folder named NAME, or holding a package.xml named NAME) and from example-robot-d
 
 import dataclasses
 import xml.etree.ElementTree as ET
-from functools import lru_cache
 from pathlib import Path
 
+from afofc_drake.models.keyed_cache import KeyedCache
 from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
 from afofc_drake.validation import CheckContext, InputError
 
@@ -86,10 +86,17 @@ def _package_dirs(path: Path, text: str) -> dict:
     return dirs
 
 
-@lru_cache(maxsize=64)
+PREPARED = KeyedCache("urdf")  # (file, joints, prefix) -> its PreparedUrdf
+
+
 def prepare_urdf(file: str, joints: tuple[str, ...] = (), prefix: str = "plant") -> PreparedUrdf:
-    """The prepared text of ``file``; InputError naming the file when it is missing, is not a URDF, has no
-    revolute joint, names an unknown or non-revolute joint, or is not one tree with one root link."""
+    """The prepared text of ``file`` (read once per process: ``PREPARED``); InputError naming the file when it is
+    missing, is not a URDF, has no revolute joint, names an unknown or non-revolute joint, or is not one tree with
+    one root link."""
+    return PREPARED.get(repr((file, tuple(joints), prefix)), lambda: _prepare(file, tuple(joints), prefix))
+
+
+def _prepare(file: str, joints: tuple[str, ...], prefix: str) -> PreparedUrdf:
     if not file:
         raise InputError(f"{prefix}.file must name a URDF file")
     path = resolve_urdf_path(file)

@@ -14,6 +14,7 @@ from pydrake.systems.primitives import MatrixGain, ZeroOrderHold
 from pydrake.trajectories import PiecewisePolynomial
 
 from afofc_drake.models.inverse_kinematics import arm_joint_names, arm_limits
+from afofc_drake.models.keyed_cache import KeyedCache
 from afofc_drake.models.plant_config import make_loop_plant
 from afofc_drake.validation import InputError
 
@@ -42,35 +43,6 @@ class Envelope:
     q_max: np.ndarray  # (n) [rad]
     peak_velocity: np.ndarray  # (n) [rad/s] max |q_d'|
     peak_acceleration: np.ndarray  # (n) [rad/s^2] max |q_d''|
-
-
-class KeyedCache:
-    """What the references compute once per key in a process (an arm's plant, a file's knots, a path's IK), held
-    in the open: each cache is named, counts its hits and misses (``stats``: what a study's worker reports) and
-    empties on ``clear()`` (a test's fresh start). Keys are text (a dataclass with lists does not hash)."""
-
-    def __init__(self, name: str):
-        self.name, self._items, self.hits, self.misses = name, {}, 0, 0
-
-    def get(self, key, make):
-        """The value under ``key``, made by ``make()`` the first time."""
-        if key in self._items:
-            self.hits += 1
-        else:
-            self.misses += 1
-            self._items[key] = make()
-        return self._items[key]
-
-    def clear(self) -> None:
-        self._items.clear()
-        self.hits = self.misses = 0
-
-    def __len__(self) -> int:
-        return len(self._items)
-
-    def stats(self) -> dict[str, int]:
-        """{"NAME_hits", "NAME_misses", "NAME_size"}: flat, for a row."""
-        return {f"{self.name}_hits": self.hits, f"{self.name}_misses": self.misses, f"{self.name}_size": len(self)}
 
 
 PLANTS = KeyedCache("plants")  # plant config text -> its continuous MultibodyPlant (limits, IK, envelopes)
