@@ -227,7 +227,8 @@ _JSON_ORDER = ("rms_error", "max_error", "steady_rms_error", "steady_max_error",
 @dataclasses.dataclass
 class Outcome:
     """One run's outcome: ``simulate``'s (and the LCM processes') return, a study task's answer. A run that failed
-    is an outcome, not an exception: ``status`` says how it ended (``RunStatus``), ``message`` when and why. Its
+    is an outcome, not an exception: ``status`` says how it ended (``RunStatus``; a study's own outcome of a run it
+    never let finish or could not apply carries the study's word, a ``str`` enum too), ``message`` when and why. Its
     ``arrays`` are the logs (``logs.ARRAY_DOC``), empty where a study did not keep them; ``scenario`` is the one it
     ran (None for a task that never started one)."""
 

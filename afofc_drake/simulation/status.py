@@ -1,4 +1,4 @@
-"""The status words of a run and of a study's row, defined once. A ``RunStatus`` is a ``str`` (its value), so
+"""The status words of a run, defined once (a study's own words for its rows: ``studies.status.StudyStatus``). A ``RunStatus`` is a ``str`` (its value), so
 that metrics.json, the CSVs and Optuna's user attributes hold the same words as before, and a status read back
 from a file compares equal to its member (``RunStatus.OK == "ok"``)."""
 
@@ -11,9 +11,6 @@ class RunStatus(str, enum.Enum):
     LOST = "lost"  # it ran to its end (or failed) with its tracking error past scenario.lost_error: the arm is lost
     TIMEOUT = "timeout"  # stopped at its wall-clock budget: slow, not wrong
     PRUNED = "pruned"  # stopped by a study that found it hopeless (a tune's pruner or bound)
-    CANCELLED = "cancelled"  # a tune's run never finished: its trial was pruned or stopped first
-    INFEASIBLE = "infeasible"  # a tune's trial that finished over an effort or torque limit
-    NOT_APPLICABLE = "n/a"  # a compare row whose controller or condition cannot apply to the arm
     FAULT = "fault"  # the simulated arm's driver faulted (its watchdog), braked and stopped
     STOPPED = "stopped"  # the controller process: the arm's status stopped coming
     INTERRUPTED = "interrupted"  # the controller process: Ctrl-C

@@ -42,12 +42,13 @@ from afofc_drake.studies.folder import claim_folder, content_hash
 from afofc_drake.studies.progress import Progress
 from afofc_drake.studies.rows import Column, RowFile, float_repr, per_joint, same, table_text
 from afofc_drake.studies.spec import load_spec
+from afofc_drake.studies.status import StudyStatus, row_status
 from afofc_drake.validation import InputError
 
 SPEC_DIR = Path(__file__).parent / "specs"
 TWO_LINK_SPEC, ANY_ARM_SPEC = SPEC_DIR / "two-link.yaml", SPEC_DIR / "any-arm.yaml"
 BASE = "tuned-output-feedback"
-NOT_APPLICABLE = RunStatus.NOT_APPLICABLE  # a row's status where the controller or the condition cannot apply
+NOT_APPLICABLE = StudyStatus.NOT_APPLICABLE  # a row's status where the controller or the condition cannot apply
 OVER_BUDGET = "over budget"  # the table's word for a run stopped at its wall budget (status timeout): no failure
 TRACKS = 0.5  # [-] a cell tracks when its worst steady RMS error is below this x the smallest amplitude
 
@@ -152,7 +153,7 @@ def row_outcome(row: dict, num_joints: int) -> Outcome:
     theta = [float(row.get(key) or "nan") for key in SCALARS]
     metrics = Metrics(**figures, smoothness=smoothness,
                       theta=ThetaRange(*theta, math.nan) if all(math.isfinite(v) for v in theta) else None)
-    return Outcome(None, RunStatus(row["status"]), row.get("message", ""), metrics,
+    return Outcome(None, row_status(row["status"]), row.get("message", ""), metrics,
                    wall_time_s=float(row["wall_time_s"]))
 
 

@@ -30,7 +30,7 @@ from pydrake.common.yaml import yaml_dump_typed
 
 from afofc_drake.results.atomic import write_text_atomic
 from afofc_drake.results.files import BENCH_CSV, BENCH_FAILURES, BENCH_SPEC, BENCH_SUMMARY_CSV, BENCH_SUMMARY_MD
-from afofc_drake.simulation import Outcome, RunStatus
+from afofc_drake.simulation import Outcome
 from afofc_drake.studies.bench.cases import BenchCase, Draw, arm_limits_of, bench_cases, draw_cases, pairs, plant_text
 from afofc_drake.studies.bench.rows import (
     COLUMNS,
@@ -50,6 +50,7 @@ from afofc_drake.studies.engine import engine, one_line, prepare_workers, run_ta
 from afofc_drake.studies.folder import claim_folder, content_hash
 from afofc_drake.studies.progress import Progress
 from afofc_drake.studies.rows import RowFile, read_rows
+from afofc_drake.studies.status import StudyStatus
 
 
 def bench_task(scenario, run_timeout: float | None) -> tuple[Outcome, dict]:
@@ -113,7 +114,7 @@ def run_bench(spec: BenchSpec, folder, workers: int | None = None, scheduler: st
             progress.update(case.run, str(outcome.status), str(judged.reason))
 
     for case in [c for c in todo if c.scenario is None]:
-        done(case, Outcome(None, RunStatus.NOT_APPLICABLE, case.message), {})
+        done(case, Outcome(None, StudyStatus.NOT_APPLICABLE, case.message), {})
     runnable = [c for c in todo if c.scenario is not None]
     with engine(client, workers, scheduler, needed=bool(runnable)) as running:
         if runnable:

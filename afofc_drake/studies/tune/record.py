@@ -13,6 +13,7 @@ import numpy as np
 
 from afofc_drake.simulation import Outcome, RunStatus
 from afofc_drake.studies.rows import Column, float_repr, per_joint, same, table_text
+from afofc_drake.studies.status import StudyStatus
 from afofc_drake.studies.tune.pruning import (
     AGGREGATES,
     SMOOTHNESS_CONSTRAINTS,
@@ -121,7 +122,7 @@ def judge(outcomes: dict[str, Outcome], names: list[str], spec,
         reasons += [f"{SMOOTHNESS_CONSTRAINTS[key][2]} {100 * v:.0f} % over its limit "
                     f"({getattr(spec.constraints, SMOOTHNESS_CONSTRAINTS[key][0]):g})" for key, v in smooth.items() if v > 0]
     worst = max([violation, *smooth.values()])
-    record.status = (RunStatus.INFEASIBLE if worst > 0 else RunStatus.OK).value
+    record.status = (StudyStatus.INFEASIBLE if worst > 0 else RunStatus.OK).value
     record.reason = "; ".join(reasons)
     for attr, key in (("chatter", "chatter_share"), ("torque_rate", "max_torque_rate")):  # over joints, conditions
         key = WINDOW_FIGURES[window][key]

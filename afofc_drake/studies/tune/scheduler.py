@@ -7,8 +7,9 @@ import typing
 import uuid
 
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation import Outcome, RunStatus
+from afofc_drake.simulation import Outcome
 from afofc_drake.studies.engine import outcome_of, submit
+from afofc_drake.studies.status import StudyStatus
 from afofc_drake.studies.tune.pruning import (
     aggregate_lower_bound,
     condition_objective,
@@ -130,7 +131,7 @@ class TrialRuns:
             Event(f"{self.channel}/{number}/{self.names.index(other)}/stop", client=self.client).set()
             if other != running and future.key in self.in_flight:
                 future.cancel()
-                self._finish(future, Outcome.failed("", RunStatus.CANCELLED))
+                self._finish(future, Outcome.failed("", StudyStatus.CANCELLED))
 
     def _threshold(self) -> tuple[float, list[int]] | None:
         """The pruner's median or percentile of the completed trials' feasible objectives [rad], and those trials'

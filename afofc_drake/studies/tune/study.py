@@ -17,6 +17,7 @@ from afofc_drake.simulation import RunStatus
 from afofc_drake.studies.engine import engine, prepare_workers, wall_budget
 from afofc_drake.studies.folder import claim_folder
 from afofc_drake.studies.progress import Progress
+from afofc_drake.studies.status import StudyStatus, row_status
 from afofc_drake.studies.tune.record import (
     TrialRecord,
     base_trial,
@@ -72,7 +73,7 @@ def open_study(folder: Path, spec: TuneSpec):
     return study
 
 
-def tell(study, done: TrialInFlight, spec: TuneSpec, num_joints: int) -> RunStatus:
+def tell(study, done: TrialInFlight, spec: TuneSpec, num_joints: int) -> RunStatus | StudyStatus:
     """Tell Optuna a finished trial from its record (``record.judge``, or ``record.pruned_record``); its status."""
     from optuna.trial import TrialState
 
@@ -90,7 +91,7 @@ def tell(study, done: TrialInFlight, spec: TuneSpec, num_joints: int) -> RunStat
         for name, violation in constraints.items():
             trial.set_constraint(name, violation)
         study.tell(trial, value)
-    return RunStatus(record.status)
+    return row_status(record.status)
 
 
 def winner_scenario(base: Scenario, spec: TuneSpec, winner) -> Scenario:

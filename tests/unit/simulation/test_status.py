@@ -15,5 +15,5 @@ def test_a_status_writes_as_its_word_and_reads_back_as_its_member():
         csv.DictWriter(buffer, ["status"], lineterminator="\n").writerow({"status": status})
         assert buffer.getvalue() == f"{status.value}\n" and f"{status}" == str(status) == status.value
         assert RunStatus(status.value) is status and status == status.value
-    assert [s.value for s in RunStatus] == ["ok", "failed", "lost", "timeout", "pruned", "cancelled", "infeasible", "n/a",
-                                          "fault", "stopped", "interrupted"]
+    assert [s.value for s in RunStatus] == ["ok", "failed", "lost", "timeout", "pruned", "fault", "stopped",
+                                          "interrupted"]

@@ -8,6 +8,7 @@ import pytest
 
 from afofc_drake.simulation import Metrics, Outcome, RunStatus
 from afofc_drake.simulation.outcome import Smoothness
+from afofc_drake.studies.status import StudyStatus
 from afofc_drake.studies.tune.record import TrialRecord, judge, pruned_record, trials_columns
 from afofc_drake.studies.tune.spec import TuneConstraints, TuneSpec
 from afofc_drake.validation import InputError
@@ -80,6 +81,6 @@ def test_a_constraint_window_it_does_not_know_is_refused():
 
 
 def test_a_pruned_record_keeps_the_conditions_it_finished():
-    record = pruned_record({"nominal": _ran([0.1, 0.2]), "noise": Outcome.failed("", RunStatus.CANCELLED)},
+    record = pruned_record({"nominal": _ran([0.1, 0.2]), "noise": Outcome.failed("", StudyStatus.CANCELLED)},
                            "pruned after nominal", None, 2)
     assert record.status == "pruned" and record.conditions == {"nominal": 0.2} and record.wall_time_s == 2.0
