@@ -206,6 +206,19 @@ class ArmProcess:
         self.k += 1
         self.simulator.AdvanceTo(self.k * self.h)
 
+    def step(self, wait, watch=None, watch_every: int = 1) -> bool:
+        """One tick of the arm, the one tick loop of every pace: ``wait()`` for this tick's command, apply it (and
+        hand the arm to ``watch`` every ``watch_every`` ticks), then step to the next tick; False once the run is
+        over (its last tick applied, or a fault), not stepped. The status of the next tick is the caller's."""
+        wait()
+        self.apply()
+        if watch is not None and self.k % watch_every == 0:
+            self.show(watch)
+        if self.fault is not None or self.k >= self.last_tick:
+            return False
+        self.advance()
+        return True
+
     def brake(self, realtime: bool) -> None:
         """Hold the brake for ``driver.brake_time``, still publishing the status every tick."""
         start = time.perf_counter()
@@ -320,19 +333,16 @@ def _run_arm(arm: ArmProcess, scenario: Scenario, pace: str, start_timeout: floa
     started = begin = time.perf_counter()  # begin: tick 0 on the arm's clock, which slips forward at an overrun
     if realtime:
         arm.begin = begin
+
+    def wait() -> None:  # for this tick's command: realtime, until 0.9 of the tick has gone (the clock's begin)
+        if realtime:
+            due = begin + arm.k * arm.h
+            arm.wait_for_command(max(0.0, due + 0.9 * arm.h - time.perf_counter()))
+        elif not arm.has_own_command():
+            arm.wait_for_command(lockstep_wait)
+
     try:
-        while True:
-            if realtime:
-                due = begin + arm.k * arm.h
-                arm.wait_for_command(max(0.0, due + 0.9 * arm.h - time.perf_counter()))
-            elif not arm.has_own_command():
-                arm.wait_for_command(lockstep_wait)
-            arm.apply()
-            if watch is not None and arm.k % watch_every == 0:
-                arm.show(watch)
-            if arm.fault is not None or arm.k >= arm.last_tick:
-                break
-            arm.advance()
+        while arm.step(wait, watch, watch_every):
             if realtime:
                 behind = time.perf_counter() - (begin + arm.k * arm.h)
                 if behind > 0.5 * arm.h:

@@ -19,15 +19,14 @@ def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[Outcome, 
     log = (lambda line: None) if quiet else None
     arm = ArmProcess(scenario, lcm, log)
     control = ControllerProcess(scenario, lcm, log)
-    while True:
-        arm.publish_status()
+    def answered() -> None:
         for _ in range(4):  # memq delivers at the next handling: the status, then the command
             lcm.HandleSubscriptions(0)
             if arm.has_own_command():
-                break
-        arm.apply()
-        if arm.fault is not None or arm.k >= arm.last_tick:
-            break
-        arm.advance()
+                return
+
+    arm.publish_status()
+    while arm.step(answered):  # the arm's own tick loop (hardware.arm_process.ArmProcess.step)
+        arm.publish_status()
     control.handle(0)
     return arm.result("lockstep"), control.result(RunStatus.OK, "", 0.0)
