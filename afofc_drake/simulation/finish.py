@@ -41,20 +41,17 @@ def finish_run(scenario: Scenario, arrays: dict[str, np.ndarray], status: RunSta
     the fuzzy law's theta, a task-space reference's; with ``limits``, the limit flags and the torque's smoothness,
     whose warnings follow the flags'), then every field that the runner set in ``facts`` (its time reached, its
     bounds, its integrator, its driver's counts, an LCM process' fault and timing)."""
-    figures = {}
+    measured = Metrics()
     if arrays["t"].size:
-        figures = compute_metrics(arrays, scenario.steady_start)
-        figures.update(task_space_metrics(scenario, arrays))
+        measured = dataclasses.replace(compute_metrics(arrays, scenario.steady_start),
+                                       task_space=task_space_metrics(scenario, arrays))
         if limits is not None:
-            figures.update(limit_flags(arrays, scenario.steady_start, limits.torque_bound, limits.lower,
-                                       limits.upper))
-            smoothness = scenario.smoothness
-            smooth = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start, smoothness.cutoff,
-                                        smoothness.warn_share, smoothness.rate_limits(limits.effort),
-                                        smoothness.rate_share)
-            figures["warnings"] += smooth.pop("warnings")
-            figures.update(smooth)
-    measured = Metrics.from_dict(figures)
+            flags = limit_flags(arrays, scenario.steady_start, limits.torque_bound, limits.lower, limits.upper)
+            config = scenario.smoothness
+            smooth, rough = smoothness_metrics(*torque_samples(arrays, scenario), scenario.steady_start, config.cutoff,
+                                               config.warn_share, config.rate_limits(limits.effort), config.rate_share)
+            measured = dataclasses.replace(measured, time_at_bound=flags.time_at_bound,
+                                           warnings=flags.warnings + rough, smoothness=smooth)
     told = {f.name: getattr(facts, f.name) for f in dataclasses.fields(facts)
             if f.name not in ("warnings", "extra") and getattr(facts, f.name) is not None}
     return Outcome(scenario, status, message, dataclasses.replace(measured, **told), arrays, wall_time_s)

@@ -1,8 +1,12 @@
-"""Tracking, torque and smoothness metrics of a run's arrays, per joint."""
+"""Tracking, torque and smoothness metrics of a run's arrays, per joint, typed where they are measured
+(``outcome.Metrics`` and its sections), so that a run's figures are one type from here to its metrics.json."""
 
+import dataclasses
 import math
 
 import numpy as np
+
+from afofc_drake.simulation.outcome import Metrics, Smoothness, ThetaRange
 
 
 def _per_joint_rms(err: np.ndarray) -> list[float]:
@@ -17,25 +21,27 @@ def _per_joint_max(values: np.ndarray) -> list[float]:
     return np.max(np.abs(values), axis=0).tolist()
 
 
-def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> dict:
-    """Tracking and torque metrics per joint [rad, N m]; steady over t >= steady_start."""
+def compute_metrics(arrays: dict[str, np.ndarray], steady_start: float) -> Metrics:
+    """Tracking and torque metrics per joint [rad, N m]; steady over t >= steady_start; the fuzzy law's theta
+    range where the run logged it."""
     err = arrays["q_desired"] - arrays["q"]
     steady = arrays["t"] >= steady_start
-    metrics = {
-        "rms_error": _per_joint_rms(err),
-        "max_error": _per_joint_max(err),
-        "steady_rms_error": _per_joint_rms(err[steady]),
-        "steady_max_error": _per_joint_max(err[steady]),
-        "peak_torque": _per_joint_max(arrays["tau"]),
-        "peak_applied_torque": _per_joint_max(arrays["tau_applied"]),
-    }
+    theta = None
     if "theta_min" in arrays and arrays["t"].size:  # the fuzzy controller's parameters
-        metrics.update({
-            "theta_min": float(arrays["theta_min"].min()),
-            "theta_max": float(arrays["theta_max"].max()),
-            "theta_s_final": float(arrays["theta_s"][-1]),
-        })
-    return metrics
+        theta = ThetaRange(theta_min=float(arrays["theta_min"].min()), theta_max=float(arrays["theta_max"].max()),
+                           theta_s_final=float(arrays["theta_s"][-1]))
+    return Metrics(rms_error=_per_joint_rms(err), max_error=_per_joint_max(err),
+                   steady_rms_error=_per_joint_rms(err[steady]), steady_max_error=_per_joint_max(err[steady]),
+                   peak_torque=_per_joint_max(arrays["tau"]), peak_applied_torque=_per_joint_max(arrays["tau_applied"]),
+                   theta=theta)
+
+
+@dataclasses.dataclass
+class LimitFlags:
+    """Where a run sits at its limits (``limit_flags``)."""
+
+    time_at_bound: list[float]  # [-] per joint, the share of the steady window at the controller's bound (NaN: none)
+    warnings: list[str]  # one line each: a joint at its bound, a reference over a joint's position limits
 
 
 def window_worst_rms(t: np.ndarray, err: np.ndarray, start: float, end: float) -> float:
@@ -65,7 +71,7 @@ AT_BOUND_SHARE = 0.2  # [-] a joint whose |tau| sits at its budget this share of
 AT_BOUND_TOLERANCE = 1e-3  # [-] |tau_j| >= (1 - this) x its bound counts as at the bound
 
 
-def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound, lower, upper) -> dict:
+def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound, lower, upper) -> LimitFlags:
     """Where a run sits at its limits: per joint, the share of the steady window (t >= steady_start) that |tau_j|
     spends at the controller's own bound ``joint_bound`` [N m] (NaN where it keeps none), and the warnings: a
     joint at its bound for more than ``AT_BOUND_SHARE`` of that window, and a reference that reaches a joint's
@@ -90,7 +96,7 @@ def limit_flags(arrays: dict[str, np.ndarray], steady_start: float, joint_bound,
                 warnings.append(f"the reference takes joint {j + 1} over its position limits: it swings over "
                                 f"[{reach_low[j]:.3g}, {reach_high[j]:.3g}] rad, the joint's range is "
                                 f"[{lower[j]:.3g}, {upper[j]:.3g}] rad")
-    return {"time_at_bound": share.tolist(), "warnings": warnings}
+    return LimitFlags(time_at_bound=share.tolist(), warnings=warnings)
 
 
 # Smoothness of the torque the plant receives, per joint, on uniform samples (the control tick of a sampled loop,
@@ -141,14 +147,14 @@ def torque_rate_quantile(tau: np.ndarray, period: float, share: float) -> list[f
 
 
 def smoothness_metrics(t: np.ndarray, tau: np.ndarray, period: float, steady_start: float, cutoff: float,
-                       warn_share: float, rate_limit, rate_share: float) -> dict:
+                       warn_share: float, rate_limit, rate_share: float) -> tuple[Smoothness, list[str]]:
     """The torque's smoothness of its samples ``tau`` (samples x joints, at times ``t``, ``period`` [s] apart), per
     joint: over the steady window (t >= ``steady_start``) the chatter share above ``cutoff`` [Hz]
     (``chatter_share``), the largest torque rate and the total variation per second [N m/s]; over the whole run,
     start included (what an arm's driver sees), the chatter share and the ``rate_share`` quantile of the torque
-    rate [N m/s], against ``rate_limit`` [N m/s] (n); the sample period [s] and the cut-off [Hz] used. A warning
-    for each joint whose steady or whole-run share passes ``warn_share``, or whose whole-run rate quantile passes
-    its limit."""
+    rate [N m/s], against ``rate_limit`` [N m/s] (n); the sample period [s] and the cut-off [Hz] used. With it, a
+    warning for each joint whose steady or whole-run share passes ``warn_share``, or whose whole-run rate quantile
+    passes its limit."""
     window = tau[t >= steady_start]
     share = chatter_share(window, period, cutoff)
     run_share = chatter_share(tau, period, cutoff)
@@ -161,10 +167,10 @@ def smoothness_metrics(t: np.ndarray, tau: np.ndarray, period: float, steady_sta
                  for j, s in enumerate(run_share) if s > warn_share and not share[j] > warn_share]
     warnings += [f"joint {j + 1}'s torque rate passes its limit: {100 * rate_share:g} % of the ticks within "
                  f"{r:.3g} N m/s, above {limit[j]:.3g} N m/s" for j, r in enumerate(run_rate) if r > limit[j]]
-    return {"chatter_share": share, "max_torque_rate": max_torque_rate(window, period),
-            "torque_tv_per_s": total_variation_per_s(window, period), "torque_sample_period": float(period),
-            "chatter_cutoff": float(cutoff), "run_chatter_share": run_share, "run_torque_rate": run_rate,
-            "torque_rate_limit": limit, "rate_share": float(rate_share), "warnings": warnings}
+    return Smoothness(chatter_share=share, max_torque_rate=max_torque_rate(window, period),
+                      torque_tv_per_s=total_variation_per_s(window, period), torque_sample_period=float(period),
+                      chatter_cutoff=float(cutoff), run_chatter_share=run_share, run_torque_rate=run_rate,
+                      torque_rate_limit=limit, rate_share=float(rate_share)), warnings
 
 
 def lost_joints(arrays: dict[str, np.ndarray], bound: float) -> list[tuple[int, float, float]]:

@@ -6,6 +6,7 @@ import numpy as np
 from afofc_drake.diagrams.references import TaskSpace, task_space_solution
 from afofc_drake.diagrams.references.common import loop_plant
 from afofc_drake.models.inverse_kinematics import frame_positions
+from afofc_drake.simulation.outcome import TaskSpaceMetrics
 
 # The arrays a task-space run adds to those of ``logs.ARRAY_DOC`` (which every run has).
 FRAME_ARRAYS = {
@@ -24,21 +25,21 @@ def add_task_space_arrays(scenario, arrays: dict[str, np.ndarray]) -> None:
     arrays["frame_target"] = solution.target.vector_values(arrays["t"]).T if arrays["t"].size else np.zeros((0, 3))
 
 
-def task_space_metrics(scenario, arrays: dict[str, np.ndarray]) -> dict:
+def task_space_metrics(scenario, arrays: dict[str, np.ndarray]) -> TaskSpaceMetrics | None:
     """``frame_error_steady_rms`` and ``frame_error_steady_max`` [m] (|p - p_target| over t >= steady_start),
     ``frame_error_rms`` [m] over the whole run, and the IK's residual per knot (``ik_residual`` [m]) and its
-    max (``ik_residual_max``); empty for any other reference."""
+    max (``ik_residual_max``); None for any other reference."""
     if "frame_position" not in arrays:
-        return {}
+        return None
     solution = task_space_solution(scenario.reference, scenario.plant)
     error = np.linalg.norm(arrays["frame_position"] - arrays["frame_target"], axis=1)
     steady = error[arrays["t"] >= scenario.steady_start]
     nan = float("nan")
-    return {
-        "frame": scenario.reference.frame,
-        "frame_error_rms": float(np.sqrt(np.mean(error**2))) if error.size else nan,
-        "frame_error_steady_rms": float(np.sqrt(np.mean(steady**2))) if steady.size else nan,
-        "frame_error_steady_max": float(steady.max()) if steady.size else nan,
-        "ik_residual_max": float(solution.residual.max()),
-        "ik_residual": solution.residual.tolist(),
-    }
+    return TaskSpaceMetrics(
+        frame=scenario.reference.frame,
+        frame_error_rms=float(np.sqrt(np.mean(error**2))) if error.size else nan,
+        frame_error_steady_rms=float(np.sqrt(np.mean(steady**2))) if steady.size else nan,
+        frame_error_steady_max=float(steady.max()) if steady.size else nan,
+        ik_residual_max=float(solution.residual.max()),
+        ik_residual=solution.residual.tolist(),
+    )

@@ -42,18 +42,18 @@ def test_limit_flags_measure_the_share_at_the_budget_and_a_reference_beyond_the_
     q_desired = np.column_stack([0.5 * np.sin(t), np.zeros_like(t), 1.2 * np.ones_like(t)])
     flags = limit_flags({"t": t, "tau": tau, "q_desired": q_desired}, 1.0, [10.0, np.inf, 7.0],
                         lower=[-1.0, -1.0, -1.0], upper=[1.0, 1.0, 1.0])
-    share = flags["time_at_bound"]
+    share = flags.time_at_bound
     assert share[0] == pytest.approx(51 / 101) and np.isnan(share[1]) and share[2] == 1.0, share
-    assert len(flags["warnings"]) == 3, flags["warnings"]
-    assert flags["warnings"][0].startswith("joint 1 sits at its torque budget (10 N m) 50 %")
-    assert flags["warnings"][2].startswith("the reference takes joint 3 over its position limits")
+    assert len(flags.warnings) == 3, flags.warnings
+    assert flags.warnings[0].startswith("joint 1 sits at its torque budget (10 N m) 50 %")
+    assert flags.warnings[2].startswith("the reference takes joint 3 over its position limits")
     calm = limit_flags({"t": t, "tau": 0.5 * tau, "q_desired": 0.5 * q_desired}, 1.0, [10.0, np.inf, 7.0],
                        lower=[-1.0] * 3, upper=[1.0] * 3)
-    assert calm["warnings"] == [] and calm["time_at_bound"][0] == 0.0
+    assert calm.warnings == [] and calm.time_at_bound[0] == 0.0
     # A joint with no limits (a URDF's lower = upper = 0, as double_pendulum_simple's) does not warn.
     free = limit_flags({"t": t, "tau": 0.5 * tau, "q_desired": q_desired}, 1.0, [10.0, np.inf, 7.0],
                        lower=[0.0, 0.0, -1.0], upper=[0.0, 0.0, 1.0])
-    assert len(free["warnings"]) == 1 and free["warnings"][0].startswith("the reference takes joint 3"), free
+    assert len(free.warnings) == 1 and free.warnings[0].startswith("the reference takes joint 3"), free
 
 
 def test_a_period_check_reads_each_period_s_worst_rms_changes_no_number_and_can_stop_the_run():

@@ -66,13 +66,13 @@ def test_smoothness_reads_the_steady_window_and_warns_per_joint():
     calm = np.sin(2 * np.pi * 1 * t)
     # Joint 2 chatters in the steady window only (t >= 2 s): a 100 Hz square of 1 N m on a 1 Hz sine.
     chattering = calm + np.where(t >= 2, np.sign(np.sin(2 * np.pi * 100 * (t + H / 2))), 0.0)
-    m = smoothness_metrics(t, np.column_stack([calm, chattering]), H, 2.0, 20.0, 0.05, [np.inf, np.inf], 0.99)
-    assert m["chatter_share"][0] == pytest.approx(0.0, abs=1e-12)
-    assert m["chatter_share"][1] > 0.5
-    assert m["torque_sample_period"] == H
-    assert len(m["warnings"]) == 1 and m["warnings"][0].startswith("joint 2 chatters")
-    before = smoothness_metrics(t, np.column_stack([calm, chattering]), H, 0.0, 20.0, 1.0, [np.inf, np.inf], 0.99)
-    assert before["warnings"] == []  # warn_share 1: never
+    m, warnings = smoothness_metrics(t, np.column_stack([calm, chattering]), H, 2.0, 20.0, 0.05, [np.inf] * 2, 0.99)
+    assert m.chatter_share[0] == pytest.approx(0.0, abs=1e-12)
+    assert m.chatter_share[1] > 0.5
+    assert m.torque_sample_period == H
+    assert len(warnings) == 1 and warnings[0].startswith("joint 2 chatters")
+    _, before = smoothness_metrics(t, np.column_stack([calm, chattering]), H, 0.0, 20.0, 1.0, [np.inf] * 2, 0.99)
+    assert before == []  # warn_share 1: never
 
 
 def test_the_whole_run_sees_a_start_that_the_steady_window_does_not():
@@ -80,15 +80,15 @@ def test_the_whole_run_sees_a_start_that_the_steady_window_does_not():
     calm = np.sin(2 * np.pi * 1 * t)
     # Joint 2 chatters in its first second only: a 100 Hz square of 1 N m, whose every jump is 2 N m in one tick.
     start = calm + np.where(t < 1, np.sign(np.sin(2 * np.pi * 100 * (t + H / 2))), 0.0)
-    m = smoothness_metrics(t, np.column_stack([calm, start]), H, 2.0, 20.0, 0.05, [1e3, 1e3], 0.99)
-    assert m["chatter_share"][1] == pytest.approx(0.0, abs=1e-12)  # the steady window is calm
-    assert m["run_chatter_share"][0] == pytest.approx(0.0, abs=1e-12)
-    assert m["run_chatter_share"][1] > 0.3  # the square's power (1 N m^2 over 1 s) against the sine's (0.5 over 4 s)
+    m, warnings = smoothness_metrics(t, np.column_stack([calm, start]), H, 2.0, 20.0, 0.05, [1e3, 1e3], 0.99)
+    assert m.chatter_share[1] == pytest.approx(0.0, abs=1e-12)  # the steady window is calm
+    assert m.run_chatter_share[0] == pytest.approx(0.0, abs=1e-12)
+    assert m.run_chatter_share[1] > 0.3  # the square's power (1 N m^2 over 1 s) against the sine's (0.5 over 4 s)
     # 200 jumps of 2 N m in 4000 ticks: 5 % of the ticks at 2000 N m/s, so the 99th percentile is a jump
-    assert m["run_torque_rate"][1] == pytest.approx(2.0 / H, rel=1e-2)
+    assert m.run_torque_rate[1] == pytest.approx(2.0 / H, rel=1e-2)
     # the calm joint's largest rate is the 1 Hz sine's slope, 2 pi N m/s: under it at every tick
-    assert m["run_torque_rate"][0] <= 2 * np.pi * 1.0 + 1e-9
-    assert [w.split(":")[0] for w in m["warnings"]] == ["joint 2 chatters over the run", "joint 2's torque rate passes its limit"]
+    assert m.run_torque_rate[0] <= 2 * np.pi * 1.0 + 1e-9
+    assert [w.split(":")[0] for w in warnings] == ["joint 2 chatters over the run", "joint 2's torque rate passes its limit"]
 
 
 def test_rate_quantile_is_the_share_of_ticks_within_it():
