@@ -39,7 +39,7 @@ class PayloadConfig:
             raise InputError(f"{context.field('at_time')} must be in (0, duration) = (0, {context.duration}), got "
                              f"{self.at_time!r}")
         if len(self.offset) != 3:
-            raise InputError(f"{context.field('offset')} must have 3 entries (x, y, z in the last link's frame), got "
+            raise InputError(f"{context.field('offset')} must have 3 entries (x, y, z in its link's frame), got "
                              f"{len(self.offset)}")
         require_finite(context.field("offset"), self.offset)
         if self.mass > 0 and self.body and context.plant is not None:

@@ -13,8 +13,8 @@ states of the C++ blocks ``fuzzy_controller`` and ``robust_term``; sampled (h > 
 observer's step (eq. 13) is in that one call too and one ZeroOrderHold, ``controller_state``, holds (e_hat, Theta,
 theta_s): one event a tick for the whole controller, the same numbers (``_add_observed``); as blocks of their own
 (``fused: false``):
-``sliding_gain``, ``fuzzy_input`` (MatrixGains), ``fuzzy_controller``, [``fuzzy_budget``], ``robust_term``,
-``torque_sum``, ``saturation``, [``joint_scale``], with the same numbers.
+``sliding_gain``, ``fuzzy_input_signals`` and ``fuzzy_input``, ``fuzzy_controller``, [``fuzzy_budget``],
+``robust_term``, ``torque_sum``, ``saturation``, [``joint_scale``], with the same numbers.
 """
 
 # No `from __future__ import annotations`: pydrake's YAML reader needs real types in the configs.
