@@ -23,7 +23,7 @@ def _cmd_recovery(args) -> int:
     print(result.csv(), end="")
     slopes = ", ".join(f"{s:.2f}" for s in result.loglog_slope())
     print(f"log-log slope of max |q_OF - q_SF| against eps, per joint: {slopes}")
-    print(f"wrote {args.out}/ (recovery.csv, recovery.png)")
+    print(f"wrote {args.out}/ (recovery.csv, recovery.png, report.html)")
     return 0
 
 

@@ -79,7 +79,7 @@ def mass_matrix_scale_load(scale, mass, gravity_at_corners, damping, peak_veloci
 def impedance_inertia(mass, damping, frequency: float) -> np.ndarray:
     """[kg m^2] M + diag(D) / w: the inertia a joint's torque meets at the frequency w [rad/s] when its damping D
     [N m s/rad] is counted as inertia (|M s^2 + D s| / w^2 <= M + D / w at s = j w). A light joint whose file
-    declares a stiff damping (the xArm7's and Z1's wrists: D / M_jj above 1e4 1/s) is damping-dominated: scaled by
+    declares a stiff damping (the xArm7's and Z1's wrists: D / M_jj above 1e3 1/s) is damping-dominated: scaled by
     M_jj alone its loop is orders of magnitude slower than the others'. w = 0: M unchanged."""
     mass = np.asarray(mass, dtype=float)
     return mass if frequency == 0 else mass + np.diag(np.asarray(damping, dtype=float)) / frequency

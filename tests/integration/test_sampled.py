@@ -239,8 +239,8 @@ def test_sampled_reference_is_exact_at_every_tick():
 
 
 def _plant_under_held_torque(h: float, discrete: bool, approximation: str = "lagged", duration: float = 1.0):
-    """q(duration) of the vertical two-link arm under a 3-5 Hz torque held every h: on a discrete plant of step
-    h, or on the continuous plant integrated to 1e-10."""
+    """q(duration) of the vertical two-link arm under a torque of two sines at 3 and 5 rad/s held every h: on a
+    discrete plant of step h, or on the continuous plant integrated to 1e-10."""
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import Sine, ZeroOrderHold

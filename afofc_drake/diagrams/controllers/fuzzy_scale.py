@@ -65,8 +65,8 @@ class JointScaleConfig:
     - ``listed``: ``values``.
 
     ``damping_frequency`` w > 0 makes the inertia scales read M + diag(D) / w for M: a joint whose file declares a
-    damping D far above its inertia (D / M_jj above 1e4 1/s on the xArm7's and Z1's wrists) is then scaled by the
-    torque its motion at w meets, not by its tiny inertia alone.
+    damping D far above its inertia (D / M_jj above 1e3 1/s on the xArm7's and Z1's last joints, 1.4e4 on the
+    xArm7's) is then scaled by the torque its motion at w meets, not by its tiny inertia alone.
 
     In the Lyapunov argument the plant's input matrix becomes M^-1 K, and phi_g0 bounds that instead
     of M^-1 (Assumption 2): with K from the home inertia, M^-1 K is close to a multiple of I near home

@@ -38,8 +38,8 @@ COUNT_AFTER = 1.0  # [s] the rate limiter's late count starts here: the start tr
 
 @dataclasses.dataclass
 class DriverCounts:
-    """The ticks at which each of the driver's limiters acted (``metrics.json``: ``driver_<field>``). The low-pass
-    acts at every tick and is not counted."""
+    """The ticks at which each of the driver's limiters acted (``metrics.json``: a ``driver`` mapping; a study's
+    CSV: ``driver_<field>``). The low-pass acts at every tick and is not counted."""
 
     rate_limited_ticks: int  # the rate limit changed the command
     rate_limited_ticks_after_1s: int  # the same at t >= 1 s

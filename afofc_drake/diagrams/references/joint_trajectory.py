@@ -5,7 +5,7 @@ The file has a header, a time column ``t`` [s] (increasing; shifted so that its 
 column per joint [rad], named by the arm's joint names or ``q1..qn`` (other columns are ignored). The spline
 is at rest at the first and the last row (the arm starts at rest at the first row) and holds the last row after.
 The natural period is the file's duration. A relative path is read from the scenario file's folder, then from
-the working folder; a run's folder holds a copy (``trajectory.csv``).
+the working folder; a run's folder holds a copy (``reference.csv``).
 """
 
 import dataclasses
