@@ -1,6 +1,6 @@
 # The generic preset on the SO-100 (discrete at 1 kHz), as shipped (the mass-matrix scale, eps 0.001, Q 100,
-# Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint. docs/results/tune/so100/ is
-# an earlier run, from the preset before issue 33 (Gd 1e8, Q 1000 at the per-M_jj scale).
+# Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint over the whole run
+# (docs/results/tune/so100/).
 # afofc tune specs/tune/so100.yaml --out results/tune-so100
 base: arm-output-feedback
 set: ["plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}"]
@@ -13,4 +13,5 @@ space:
 trials: 60
 seed: 0
 sampler: tpe
-constraints: {chatter: 0.05}  # [-] every joint at most 5 % of its torque power above 20 Hz (docs: smooth torque)
+# Every joint at most 5 % of its torque power above 20 Hz over the whole run, start included (docs: smooth torque).
+constraints: {chatter: 0.05, window: run}

@@ -17,4 +17,5 @@ space:
 trials: 60
 seed: 0
 sampler: tpe
-constraints: {chatter: 0.05}  # [-] every joint at most 5 % of its torque power above 20 Hz (docs: smooth torque)
+# Every joint at most 5 % of its torque power above 20 Hz over the whole run, start included (docs: smooth torque).
+constraints: {chatter: 0.05, window: run}

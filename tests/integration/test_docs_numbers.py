@@ -53,7 +53,7 @@ def test_editing_a_committed_result_fails_the_page(tmp_path):
     shutil.copytree(ROOT / "docs" / "results" / "generic" / "panda", tmp_path / "generic" / "panda")
     shutil.copy(ROOT / "docs" / "results" / "tune" / "panda" / "trials.csv", tmp_path / "trials.csv")
     page = ("The Panda tracks within 0.0094 rad<!-- quote: generic/panda/metrics.json steady_rms_error max -->, "
-            "its tune had 60<!-- quote: trials.csv status=infeasible count --> infeasible trials.")
+            "its tune had 21<!-- quote: trials.csv status=infeasible count --> infeasible trials.")
     assert hooks.check_quotes(page, tmp_path) == []
     metrics = tmp_path / "generic" / "panda" / "metrics.json"
     data = json.loads(metrics.read_text())
@@ -63,7 +63,7 @@ def test_editing_a_committed_result_fails_the_page(tmp_path):
     trials.write_text(trials.read_text().replace(",infeasible,", ",ok,", 1))
     problems = hooks.check_quotes(page, tmp_path)
     assert len(problems) == 2 and problems[0].startswith("0.0094 written, its file gives 0.01"), problems
-    assert problems[1].startswith("60 written, its file gives 59"), problems
+    assert problems[1].startswith("21 written, its file gives 20"), problems
 
 
 def test_a_quote_that_names_nothing_fails(tmp_path):

@@ -1,4 +1,4 @@
-# spec hash c20388eddad24d71
+# spec hash cb86691936c67ea7
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
 space:
@@ -39,6 +39,7 @@ wall_budget_factor: 8.0
 min_wall_budget: 20.0
 constraints:
   chatter: 0.05
+  window: run
 aggregate: worst
 pruner:
   kind: none

@@ -1,9 +1,10 @@
-description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 58, 0.002797 rad)'
+description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 52, 0.00143 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !UrdfArm
   file: so_arm_description/urdf/so100.urdf
   joints: []
@@ -12,39 +13,44 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [292.69170674602464, 292.69170674602464, 292.69170674602464, 292.69170674602464,
-      292.69170674602464, 292.69170674602464, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [175.18667793728426, 175.18667793728426, 175.18667793728426, 175.18667793728426,
+      175.18667793728426, 175.18667793728426, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 4056659.911869705
+    gamma: 8502638.07006033
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: false
     rule_base: per_joint
   robust:
-    gamma: 187666.25033353857
-    eps0: 0.001687206163982591
+    gamma: 501056.3459922045
+    eps0: 0.0008605265422087211
     lo: -45.0
     hi: 45.0
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: per_unit_inertia
+    source: per_unit_mass_matrix
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
-    load_margin: 2.0
+    load_margin: 1.5
+    damping_frequency: 20.0
     effort_margin: 0.0
+    posture: centre
+  fused: true
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [-1.5, 1.014, -0.606, -0.999, 1.55, 0.345]
   wn: 2.0
 observer:
-  eps: 0.0007300702847178713
+  eps: 0.0007073604928151107
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -73,9 +79,12 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -88,6 +97,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND

@@ -1,4 +1,4 @@
-# spec hash 5c264b8e735588af
+# spec hash c94bb1b9b433c170
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
 space:
@@ -39,6 +39,7 @@ wall_budget_factor: 8.0
 min_wall_budget: 20.0
 constraints:
   chatter: 0.05
+  window: run
 aggregate: worst
 pruner:
   kind: none

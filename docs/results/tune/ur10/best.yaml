@@ -1,28 +1,30 @@
-description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 47, 0.0001604 rad)'
+description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 46, 0.0002542 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !LibraryRobot
   name: ur10
 controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [76.47577279048181, 76.47577279048181, 76.47577279048181, 76.47577279048181,
-      76.47577279048181, 76.47577279048181, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [56.50398594027778, 56.50398594027778, 56.50398594027778, 56.50398594027778,
+      56.50398594027778, 56.50398594027778, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 4662954.251303499
+    gamma: 4070654.8401869363
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: false
     rule_base: per_joint
   robust:
-    gamma: 92420.7877866934
-    eps0: 0.0006536625111752736
+    gamma: 438805.2408606264
+    eps0: 0.0013759218220756088
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -33,16 +35,20 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 2.0
+    damping_frequency: 0.0
     effort_margin: 0.0
+    posture: centre
+  fused: true
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.185, -0.547, -1.514, 1.487, 1.078, -1.571]
   wn: 2.0
 observer:
-  eps: 0.0016459988388784564
+  eps: 0.001569825064891065
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -71,9 +77,12 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -86,6 +95,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND

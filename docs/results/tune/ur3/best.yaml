@@ -1,28 +1,30 @@
-description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 47, 0.0003135 rad)'
+description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 53, 0.0003933 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !LibraryRobot
   name: ur3
 controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [65.03881057039483, 65.03881057039483, 65.03881057039483, 65.03881057039483,
-      65.03881057039483, 65.03881057039483, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [52.62896873620281, 52.62896873620281, 52.62896873620281, 52.62896873620281,
+      52.62896873620281, 52.62896873620281, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 4642973.839710798
+    gamma: 4594942.547983608
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: false
     rule_base: per_joint
   robust:
-    gamma: 293074.19127332495
-    eps0: 0.0006189752792028012
+    gamma: 56420.65869109809
+    eps0: 0.0005760207666303488
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -33,16 +35,20 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 2.0
+    damping_frequency: 0.0
     effort_margin: 0.0
+    posture: centre
+  fused: true
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.432, -0.049, 1.571, 0.867, 1.064, -1.571]
   wn: 2.0
 observer:
-  eps: 0.0017483186992633723
+  eps: 0.0016687316036420854
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -71,9 +77,12 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -86,6 +95,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND

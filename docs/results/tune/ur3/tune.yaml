@@ -1,7 +1,8 @@
-# spec hash 1c69b41df5ff57a6
+# spec hash 04211afae202da05
 base: arm-output-feedback
 set: ['plant=!LibraryRobot {name: ur3}', observer.eps=0.0025, 'controller.gains.Q=[30.0,
-    1.0]', controller.fuzzy.gamma=1.0e6]
+    1.0]', controller.fuzzy.gamma=1.0e6, controller.joint_scale.source=per_unit_inertia,
+  controller.robust.eps0=0.002, controller.joint_scale.load_margin=2.0, controller.joint_scale.damping_frequency=0.0]
 space:
   controller.fuzzy.gamma:
     low: 200000.0
@@ -40,6 +41,7 @@ wall_budget_factor: 8.0
 min_wall_budget: 20.0
 constraints:
   chatter: 0.05
+  window: run
 aggregate: worst
 pruner:
   kind: none

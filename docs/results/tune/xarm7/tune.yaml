@@ -1,4 +1,4 @@
-# spec hash 80852579799288df
+# spec hash e56c5ea3bdc91c01
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}']
 space:
@@ -39,6 +39,7 @@ wall_budget_factor: 8.0
 min_wall_budget: 20.0
 constraints:
   chatter: 0.05
+  window: run
 aggregate: worst
 pruner:
   kind: none

@@ -1,9 +1,10 @@
-description: 'any serial arm, per-unit-inertia gains, per-joint rule base, output
-  feedback, discrete at 1 kHz (afofc tune: trial 46, 0.01403 rad)'
+description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 54, 7.571e-05 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !UrdfArm
   file: z1_description/urdf/z1.urdf
   joints: []
@@ -12,40 +13,45 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [335.2171913717146, 335.2171913717146, 335.2171913717146, 335.2171913717146,
-      335.2171913717146, 335.2171913717146, 335.2171913717146, 1.0, 1.0, 1.0, 1.0,
+    Q: [450.9753012244863, 450.9753012244863, 450.9753012244863, 450.9753012244863,
+      450.9753012244863, 450.9753012244863, 450.9753012244863, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 4275992.211966436
+    gamma: 3000752.905974603
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: false
     rule_base: per_joint
   robust:
-    gamma: 493833.5784067411
-    eps0: 0.019006198401159604
+    gamma: 350968.17204364215
+    eps0: 0.0031816796502176278
     lo: -45.0
     hi: 45.0
     delta: 5.0
     theta_s0: 0.0
   joint_scale:
-    source: per_unit_inertia
+    source: per_unit_mass_matrix
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
-    load_margin: 2.0
+    load_margin: 1.5
+    damping_frequency: 20.0
     effort_margin: 0.0
+    posture: centre
+  fused: true
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
   offset: [0.616, 0.707, -0.639, 0.011, 0.77, 1.124, -0.73]
   wn: 2.0
 observer:
-  eps: 0.0007596671429636352
+  eps: 0.0010374452702959485
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -74,9 +80,12 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -89,6 +98,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND

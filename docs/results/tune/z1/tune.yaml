@@ -1,4 +1,4 @@
-# spec hash 603ae695c10f3b1e
+# spec hash e0687876dfe9c737
 base: arm-output-feedback
 set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}']
 space:
@@ -39,6 +39,7 @@ wall_budget_factor: 8.0
 min_wall_budget: 20.0
 constraints:
   chatter: 0.05
+  window: run
 aggregate: worst
 pruner:
   kind: none
