@@ -19,6 +19,7 @@ def run_lockstep_pair(scenario: Scenario, quiet: bool = True) -> tuple[Outcome, 
     log = (lambda line: None) if quiet else None
     arm = ArmProcess(scenario, lcm, log)
     control = ControllerProcess(scenario, lcm, log)
+
     def answered() -> None:
         for _ in range(4):  # memq delivers at the next handling: the status, then the command
             lcm.HandleSubscriptions(0)

@@ -222,8 +222,8 @@ def payload_body(plant: MultibodyPlant, name: str = ""):
                    key=lambda joint: joint.velocity_start())
         return last.child_body()
     if not plant.HasBodyNamed(name):
-        links = sorted(plant.get_body(b).name() for b in plant.GetBodyIndices(plant.GetModelInstanceByName(
-            plant.GetModelInstanceName(plant.get_joint(JointIndex(0)).model_instance()))))
+        arm = plant.get_joint(JointIndex(0)).model_instance()
+        links = sorted(plant.get_body(b).name() for b in plant.GetBodyIndices(arm))
         raise InputError(f"the arm has no link {name!r}; its links: {', '.join(links)}")
     return plant.GetBodyByName(name)
 

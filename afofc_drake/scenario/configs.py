@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 
-from afofc_drake.models.plant_config import make_loop_plant
+from afofc_drake.diagrams.references.common import loop_plant
 from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS, payload_body
 from afofc_drake.validation import CheckContext, InputError, require_finite, require_nonnegative, require_positive
 
@@ -44,7 +44,7 @@ class PayloadConfig:
         require_finite(context.field("offset"), self.offset)
         if self.mass > 0 and self.body and context.plant is not None:
             try:
-                payload_body(make_loop_plant(context.plant), self.body)
+                payload_body(loop_plant(context.plant), self.body)
             except InputError as error:
                 raise InputError(f"{context.field('body')}: {error}") from None
 
