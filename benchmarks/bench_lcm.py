@@ -163,7 +163,9 @@ def main() -> None:
     if args.only in (None, "realtime"):
         (OUT / f"{args.name}.json").write_text(json.dumps(realtime(args.duration, args.driver), indent=1) + "\n")
     equal = json.loads((OUT / "equality.json").read_text()) if (OUT / "equality.json").exists() else None
-    rows = [json.loads(path.read_text()) for path in sorted(OUT.glob("realtime*.json"))]
+    # Its own realtime files (bench_lcm_realtime.py's, with "rows", make their own tables).
+    rows = [rt for rt in (json.loads(path.read_text()) for path in sorted(OUT.glob("realtime*.json")))
+            if "rows" not in rt]
     (OUT / "measurements.md").write_text("\n".join(markdown(equal if i == 0 else None, rt)
                                                    for i, rt in enumerate(rows or [None])))
 

@@ -5,14 +5,16 @@ Run: .venv/bin/python benchmarks/bench_lcm_realtime.py [--duration S] [--baselin
 
 Rows, interleaved in one run (the machine is shared: each row has its load average):
 - lockstep: the reference tracking (and the controller's compute without the wall clock's pressure);
-- realtime: the arm `--pace realtime --cpu 0` (SCHED_FIFO 90), the controller `--realtime --cpu 1` (SCHED_FIFO 80,
-  memory locked, the garbage collector off for the loop);
+- realtime (``--repeat`` N of them): the arm `--pace realtime --cpu 0` (SCHED_FIFO 90), the controller
+  `--realtime --cpu 1` (SCHED_FIFO 80, memory locked, idle states off, the garbage collector off for the loop);
 - the host's floor: a lone SCHED_FIFO process that only sleeps to each millisecond, on each core in turn;
 - with ``--baseline TREE`` (e.g. /work/main): the same realtime run of that tree's code, without the realtime setup
   (its CLI has none), for the ratio within the run.
-``--preset`` (default arm-output-feedback) and ``--driver`` (default ``!Direct {}``: the torque as sent; e.g.
-``--preset panda-output-feedback --driver '!Panda {}'``, libfranka's chain). Writes docs/results/lcm/NAME.json and
-NAME.md (the page includes the table).
+``--preset`` (default arm-output-feedback) and ``--driver`` (default ``!Direct {}``: the torque as
+sent; ``--preset panda-output-feedback --driver '!Panda {}'``: libfranka's chain, which the Panda presets need: their
+gravity compensation is the driver's). ``--repeat N``: N realtime rows, one after the other (the host's
+noise differs from minute to minute; the table says how many meet issue 44's targets). Writes
+docs/results/lcm/NAME.json and NAME.md (the page includes the table).
 """
 
 import argparse
@@ -81,6 +83,27 @@ def sleeper(cpu: int, seconds: float) -> dict:
     return {**json.loads(done.stdout), "load_start": os.getloadavg()}
 
 
+# Issue 44's realtime targets: compute p99 and max [us], missed commands [share], tracking / lock-step.
+TARGETS = {"p99_us": 300.0, "max_us": 1000.0, "missed_share": 0.005, "tracking_ratio": 1.5}
+
+
+def misses(row: dict, reference: float) -> list[str]:
+    """The targets a realtime row misses (none: it meets them all)."""
+    if row["fault"] is not None:
+        return ["faulted"]
+    compute, a = row["controller_timing"]["compute"], row["arm_timing"]
+    said = []
+    if compute["p99_us"] > TARGETS["p99_us"]:
+        said.append(f"compute p99 {compute['p99_us']:.0f} us")
+    if compute["max_us"] > TARGETS["max_us"]:
+        said.append(f"compute max {compute['max_us']:.0f} us")
+    if a["missed_share"] > TARGETS["missed_share"]:
+        said.append(f"missed {100 * a['missed_share']:.2f} %")
+    if row["steady_rms_error_worst"] / reference > TARGETS["tracking_ratio"]:
+        said.append(f"tracking {row['steady_rms_error_worst'] / reference:.3g}x")
+    return said
+
+
 def markdown(result: dict) -> str:
     sets = result["command"].split("--realtime --cpu 1 ", 1)[1]  # the --set options both processes take
     name = result.get("preset", "arm-output-feedback")
@@ -104,6 +127,16 @@ def markdown(result: dict) -> str:
                      f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {late_text} | {a['missed_commands']} of "
                      f"{a['ticks']} ({100 * a['missed_share']:.2f} %) | {a.get('longest_lost_run', '-')} | "
                      f"{a['tick_overruns']} | {slip} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
+    realtime = {label: row for label, row in result["rows"].items() if label.startswith("realtime")
+                and "as it is" not in label}
+    if reference and realtime:
+        missed = {label: misses(row, reference) for label, row in realtime.items()}
+        met = sum(not m for m in missed.values())
+        lines += ["", (f"Issue 44's targets (compute p99 <= {TARGETS['p99_us']:.0f} us and max <= "
+                       f"{TARGETS['max_us'] / 1000:g} ms, missed commands <= {100 * TARGETS['missed_share']:g} %, "
+                       f"tracking <= {TARGETS['tracking_ratio']:g}x lock-step): met by {met} of {len(realtime)} "
+                       "realtime runs") + ("." if met == len(realtime) else "; " + "; ".join(
+                           f"{label} misses {', '.join(m)}" for label, m in missed.items() if m) + ".")]
     for label, row in result["rows"].items():
         grants = row["controller_timing"].get("realtime")
         if grants:
@@ -129,6 +162,7 @@ def main() -> None:
     parser.add_argument("--baseline", type=Path, help="another tree (e.g. /work/main) run realtime as it is")
     parser.add_argument("--name", default="realtime-direct")
     parser.add_argument("--preset", default="arm-output-feedback")
+    parser.add_argument("--repeat", type=int, default=1, help="realtime rows, one after the other")
     parser.add_argument("--driver", default="!Direct {}", help="the scenario's driver: field (YAML)")
     parser.add_argument("--markdown-only", action="store_true", help="rewrite NAME.md from NAME.json")
     args = parser.parse_args()
@@ -139,8 +173,10 @@ def main() -> None:
     result = {"command": f"afofc arm {args.preset} --pace realtime --cpu 0 / afofc control {args.preset} "
                          "--realtime --cpu 1 " + " ".join(f"--set '{s}'" for s in sets), "preset": args.preset,
               "rows": {}}
-    runs = {"lockstep": (ROOT, "--pace lockstep", ""),
-            "realtime": (ROOT, "--pace realtime --cpu 0", "--realtime --cpu 1")}
+    runs = {"lockstep": (ROOT, "--pace lockstep", "")}
+    for k in range(args.repeat):
+        runs["realtime" if args.repeat == 1 else f"realtime {k + 1}"] = (ROOT, "--pace realtime --cpu 0",
+                                                                        "--realtime --cpu 1")
     if args.baseline:
         runs[f"realtime, {args.baseline} as it is"] = (args.baseline, "--pace realtime", "")
     for label, (tree, arm_extra, control_extra) in runs.items():

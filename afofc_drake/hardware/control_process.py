@@ -1,6 +1,9 @@
-"""``afofc control``: the controller as its own process. At every status it fixes the measured q (and q') on the
-controller's diagram, steps it to the status' tick, and publishes the command: the status' utime echoed, the
-measured q in joint_position (the real iiwa driver reads it in torque mode), the torque.
+"""``afofc control``: the controller as its own process. At every status it steps the controller's diagram to the
+status' tick (the updates of ticks whose status never came), fixes the measured q (and q') on it, and publishes the
+command: the status' utime echoed, the measured q in joint_position (the real iiwa driver reads it in torque mode),
+the torque. Then, with the command out, it takes the tick's own update (the observer's step, Theta's and
+theta_s'), which the next status would otherwise wait for: a status costs its torque alone. A second status of a
+tick already answered gets the same command again.
 
 Its tick 0 is the first status it answers (a real driver stamps its status with the host's clock; the simulated
 arm with its own time from 0). It warms its compiled kernels (one evaluation at the home posture) before it waits
@@ -60,7 +63,8 @@ class ControllerProcess:
         self.writer = CommandWriter(self.driver, n)  # the command written into a preallocated message
         # The newest status at each handling (a controller a tick behind answers the newest, not the one before).
         self.inbox = Inbox(lcm, self.driver.status_channel, self._on_status, latest_only=True)
-        self.tick: int | None = None  # the tick of the last status answered
+        self.tick: int | None = None  # the tick of the last status answered (its update done)
+        self.answered = np.zeros(n)  # [N m] the torque sent for that tick
         self.last_status_wall: float | None = None
         # Per tick answered, preallocated (row = tick): [s] status received -> command published, its CPU time
         # (without the waits a loaded machine adds), and the wall times [s] of the two (for the lateness).
@@ -101,27 +105,40 @@ class ControllerProcess:
             return
         new = self.tick is None or tick > self.tick
         try:
-            if new and tick > 0:
+            if not new:  # the tick's update is done: its command again (the same q gives the same torque)
+                self.writer.write(utime, self.reader.q, self.answered)
+                self.inbox.publish(self.driver.command_channel, self.writer.buffer)
+                self.last_status_wall = time.perf_counter()
+                return
+            if tick > 0:
                 if self.tick is not None:
                     self.skipped += tick - self.tick - 1
-                self.simulator.AdvanceTo(tick * self.h)  # the updates of the ticks before, with the q they read
+                # To this tick: the updates of the ticks in between (a status that never came), with the q last read.
+                self.simulator.AdvanceTo(tick * self.h)
             self.q_fixed.GetMutableData().get_mutable_value().SetFromVector(self.reader.q)
             if self.v_fixed is not None:
                 self.v_fixed.GetMutableData().get_mutable_value().SetFromVector(self.reader.v)
-            self.writer.write(utime, self.reader.q, self.loop.tau.Eval(self.context))
+            self.answered[:] = self.loop.tau.Eval(self.context)
+            self.writer.write(utime, self.reader.q, self.answered)
             self.inbox.publish(self.driver.command_channel, self.writer.buffer)
         except Exception as err:  # noqa: BLE001 (an LCM handler cannot raise through C++: kept, raised after)
             self.error = err
             return
         self.last_status_wall = time.perf_counter()
-        if new:
-            if tick <= self.last_tick:
-                self.compute[tick] = self.last_status_wall - start
-                self.compute_cpu[tick] = time.thread_time() - start_cpu
-                self.received[tick], self.published[tick] = start, self.last_status_wall
-            self.tick = tick
+        if tick <= self.last_tick:
+            self.compute[tick] = self.last_status_wall - start
+            self.compute_cpu[tick] = time.thread_time() - start_cpu
+            self.received[tick], self.published[tick] = start, self.last_status_wall
+        self.tick = tick
+        try:
             if tick % self.log_every == 0:
                 self.loop.logger.ForcedPublish(self.logger_context)
+            # This tick's update now, after the command went out, not when the next status comes: AdvanceTo at the
+            # context's own time performs the updates due then (with the q just fixed) and goes no further. The
+            # next status then costs its torque alone; the arithmetic and its order are the same.
+            self.simulator.AdvanceTo(tick * self.h)
+        except Exception as err:  # noqa: BLE001
+            self.error = err
 
     def lateness(self) -> np.ndarray:
         """[s] per tick answered from tick 1 on: how long after its tick's time the command went out. Tick k's time

@@ -18,7 +18,7 @@ EDGES_US = (0, 25, 50, 75, 100, 125, 150, 200, 250, 300, 400, 500, 750, 1000, 15
 class Grant:
     """One thing asked of the system: whether it was granted, and what (or why not)."""
 
-    name: str  # "sched_fifo", "mlockall", "affinity", "gc"
+    name: str  # "sched_fifo", "mlockall", "affinity", "cpu_dma_latency", "gc"
     granted: bool
     detail: str  # e.g. "priority 80", "CPU 1 of {0, 1}", or the refusal's reason
 
@@ -28,9 +28,11 @@ class Grant:
 
 @dataclasses.dataclass
 class RealtimeSetup:
-    """What was asked for the loop, and what it got (``grants``, in the order asked)."""
+    """What was asked for the loop, and what it got (``grants``, in the order asked); ``latency_request``: the open
+    /dev/cpu_dma_latency whose request holds while it stays open (None: none held)."""
 
     grants: list[Grant]
+    latency_request: int | None = dataclasses.field(default=None, repr=False, compare=False)
 
     def lines(self) -> list[str]:
         return [grant.line() for grant in self.grants]

@@ -22,6 +22,7 @@ from afofc_drake.hardware.lcm_common import utime_of
 from afofc_drake.hardware.lcm_pair import run_lockstep_pair
 from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
+from afofc_drake.simulation.status import RunStatus
 
 ROOT = Path(__file__).resolve().parents[2]
 DISCRETE = ["sampling.period=0.001", "sampling.plant=discrete"]
@@ -160,6 +161,34 @@ def test_no_bad_command_is_ever_applied_and_each_is_counted():
     assert arm.rejected == {"undecodable": ticks, "wrong_num_joints": ticks, "not_finite": 2 * ticks,
                             "future_tick": ticks, "stale": ticks - 1}
     assert sum(arm.rejected.values()) == published
+
+
+def test_a_status_repeated_at_every_tick_is_answered_with_the_same_command_and_the_run_is_unchanged():
+    """The controller performs a tick's update right after its command goes out: a second status of the same tick
+    (a driver's resend) gets the same command again, not a torque from the next tick's state, and the run equals
+    the clean one to the last bit, arm and controller."""
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05", NO_GRAVITY])
+    clean, clean_control = run_lockstep_pair(scenario)
+    lcm = DrakeLcm("memq://")
+    arm = ArmProcess(scenario, lcm, log=lambda line: None)
+    control = ControllerProcess(scenario, lcm, log=lambda line: None)
+    sent = []
+    lcm.Subscribe(scenario.driver.command_channel, sent.append)
+    while True:
+        for _ in range(2):
+            arm.publish_status()
+            lcm.HandleSubscriptions(0)
+        arm.apply()
+        if arm.k >= arm.last_tick:
+            break
+        arm.advance()
+    assert len(sent) == 2 * (arm.last_tick + 1) and all(a == b for a, b in zip(sent[::2], sent[1::2]))
+    result = arm.result("lockstep")
+    for name in ARM_ARRAYS:
+        assert np.array_equal(result.arrays[name], clean.arrays[name]), name
+    log = control.result(RunStatus.OK, "", 1.0).arrays
+    for name in CONTROLLER_ARRAYS:
+        assert np.array_equal(log[name], clean_control.arrays[name]), name
 
 
 def test_a_torque_beyond_the_effort_limit_is_clamped_and_counted():
@@ -422,28 +451,32 @@ import gc, json, os
 from afofc_drake.hardware.realtime import realtime_loop, request_realtime
 setup = request_realtime(10, max(os.sched_getaffinity(0)))
 lines = []
+held = setup.latency_request is not None
 with realtime_loop(setup, lines.append, "probe"):
     gc_off = not gc.isenabled()
     fifo = os.sched_getscheduler(0) == os.SCHED_FIFO
-released = os.sched_getscheduler(0) == os.SCHED_OTHER and gc.isenabled()
+    # The kernel's PM QoS target while the request is held: the smallest of all requests, so 0.
+    latency = int.from_bytes(open("/dev/cpu_dma_latency", "rb").read(4), "little") if held else None
+released = os.sched_getscheduler(0) == os.SCHED_OTHER and gc.isenabled() and setup.latency_request is None
 print(json.dumps({"grants": setup.to_dict(), "fifo": fifo, "gc_off": gc_off, "released": released, "lines": lines,
-                  "cpus": sorted(os.sched_getaffinity(0))}))
+                  "cpus": sorted(os.sched_getaffinity(0)), "latency": latency}))
 """
 
 
-def test_the_realtime_setup_gets_sched_fifo_locked_memory_and_a_cpu_or_says_why_not():
-    """In a process of its own (the test's stays time-shared): each grant, or its reason."""
+def test_the_realtime_setup_gets_sched_fifo_locked_memory_a_cpu_and_no_idle_latency_or_says_why_not():
+    """In a process of its own (the test's stays time-shared): each grant, or its reason; all of it given back."""
     done = subprocess.run([sys.executable, "-c", REALTIME_PROBE], capture_output=True, text=True, env=_env(),
                           timeout=60, check=True)
     probe = json.loads(done.stdout.strip().splitlines()[-1])
     grants = probe["grants"]
-    assert set(grants) == {"sched_fifo", "mlockall", "affinity", "gc"} and probe["gc_off"]
-    assert probe["released"], probe  # SCHED_OTHER and the collector back once the loop is left
-    assert [line.split(":")[2] for line in probe["lines"]] == [" sched_fifo", " mlockall", " affinity", " gc"], probe
-    for name in ("sched_fifo", "mlockall", "affinity"):
+    names = ["sched_fifo", "mlockall", "affinity", "cpu_dma_latency", "gc"]
+    assert list(grants) == names and probe["gc_off"]
+    assert probe["released"], probe  # SCHED_OTHER, the collector and the idle states back once the loop is left
+    assert [line.split(":")[2] for line in probe["lines"]] == [f" {name}" for name in names], probe
+    for name in names[:4]:
         if not grants[name]["granted"]:
             pytest.skip(f"{name} not permitted here: {grants[name]['detail']}")
-    assert probe["fifo"] and len(probe["cpus"]) == 1, probe
+    assert probe["fifo"] and len(probe["cpus"]) == 1 and probe["latency"] == 0, probe
 
 
 def test_control_realtime_refuses_a_controller_with_python_blocks_in_one_line(tmp_path, capfd):

@@ -277,7 +277,8 @@ def test_the_discrete_loop_ticks_in_the_documented_order():
     """A discrete plant reads its torque before the tick's updates, and the controller computes that torque from
     this tick's q and reference: the reference moves at t = h, the torque answers it at the same tick, and the
     plant moves at the next. On a continuous plant the sampled controller reads the samples the encoder took at
-    the tick, so its torque answers at the same tick too."""
+    the tick, and the torque it holds from that tick on shows in the log (the hold's value before a tick's
+    updates) at the next tick, 2h."""
     h = 0.001
     common = [f"sampling.period={h}", f"log_period={h}", "duration=0.01", "steady_start=0.005",
               "controller=!Pd {kp: [100], kd: [10]}"]
