@@ -20,6 +20,7 @@ docs/results/lcm/NAME.json and NAME.md (the page includes the table).
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -110,9 +111,10 @@ def markdown(result: dict) -> str:
     lines = [f"`afofc arm {name} --pace realtime --cpu 0 --lcm '{URL}' --out F {sets}` and", "",
              f"`afofc control {name} --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
              ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 "
-              "/ max [us] | its CPU time p50 / p99 [us] | command lateness p50 / p99 / max [us] | missed commands | "
-              "longest lost run [ticks] | arm tick overruns | arm clock slip [ms] | load average (1 min) |"),
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "/ max [us] | its CPU time p50 / p99 [us] | then its update p50 / max [us] | command lateness p50 / p99 "
+              "/ max [us] | missed commands | longest lost run [ticks] | arm tick overruns | arm clock slip [ms] | "
+              "load average (1 min) |"),
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     reference = result["rows"]["lockstep"]["steady_rms_error_worst"]
     for label, row in result["rows"].items():
         a, t = row["arm_timing"], row["controller_timing"]
@@ -123,8 +125,10 @@ def markdown(result: dict) -> str:
         # Lateness needs a clock: in lock-step the arm waits for each command.
         late_text = f"{late['p50_us']:.0f} / {late['p99_us']:.0f} / {late['max_us']:.0f}" \
             if late and late["count"] and label != "lockstep" else "-"
+        update = t.get("update")  # an older file's controller had none (its update came with the next status)
+        update_text = f"{update['p50_us']:.0f} / {update['max_us']:.0f}" if update and update["count"] else "-"
         lines.append(f"| {label} | {tracking} | {ratio} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / {c['max_us']:.0f} | "
-                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {late_text} | {a['missed_commands']} of "
+                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {update_text} | {late_text} | {a['missed_commands']} of "
                      f"{a['ticks']} ({100 * a['missed_share']:.2f} %) | {a.get('longest_lost_run', '-')} | "
                      f"{a['tick_overruns']} | {slip} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
     realtime = {label: row for label, row in result["rows"].items() if label.startswith("realtime")
@@ -165,6 +169,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=1, help="realtime rows, one after the other")
     parser.add_argument("--driver", default="!Direct {}", help="the scenario's driver: field (YAML)")
     parser.add_argument("--markdown-only", action="store_true", help="rewrite NAME.md from NAME.json")
+    parser.add_argument("--keep", type=Path, help="keep each row's two run folders and logs under KEEP/ROW")
     args = parser.parse_args()
     if args.markdown_only:
         (OUT / f"{args.name}.md").write_text(markdown(json.loads((OUT / f"{args.name}.json").read_text())))
@@ -182,6 +187,8 @@ def main() -> None:
     for label, (tree, arm_extra, control_extra) in runs.items():
         with tempfile.TemporaryDirectory() as tmp:
             result["rows"][label] = pair(tree, args.preset, sets, Path(tmp), arm_extra, control_extra)
+            if args.keep:
+                shutil.copytree(tmp, args.keep / label.replace(" ", "-"), dirs_exist_ok=True)
         print(label, json.dumps({k: v for k, v in result["rows"][label].items() if "timing" not in k}), flush=True)
     # The host's own floor, on each core the pair ran on.
     result["sleepers"] = {f"CPU {cpu}": sleeper(cpu, args.duration) for cpu in (0, 1)}

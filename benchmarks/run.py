@@ -70,7 +70,12 @@ SUITES = {
     ),
     "lcm": (  # the arm and its controller as two processes (docs/results/lcm/ written by the scripts themselves)
         Step("bench_lcm.py", quick=None, fixed="lcm/", page="arm.md"),
-        Step("bench_lcm_realtime.py", ("--name", "realtime-direct"), None, fixed="lcm/", page="arm.md"),
+        Step("bench_lcm_realtime.py", ("--repeat", "3", "--preset", "panda-output-feedback", "--driver", "!Panda {}",
+                                       "--name", "realtime-panda-chain"), None, fixed="lcm/", page="arm.md"),
+        Step("bench_lcm_realtime.py", ("--repeat", "3", "--name", "realtime-direct"), None, fixed="lcm/",
+             page="arm.md"),
+        Step("bench_lcm_realtime.py", ("--repeat", "3", "--preset", "arm-sines-output-feedback", "--name",
+                                       "realtime-sines"), None, fixed="lcm/", page="arm.md"),
     ),
 }
 

@@ -33,7 +33,8 @@ def _timing_lines(metrics: Metrics) -> list[str]:
         if not c.count:
             return ["timing: no status answered"]
         return [(f"controller compute per tick [us]: p50 {c.p50_us:.0f}, p99 {c.p99_us:.0f}, max {c.max_us:.0f} "
-                 f"({c.count} ticks; its CPU time: p50 {cpu.p50_us:.0f}, p99 {cpu.p99_us:.0f}); statuses missed "
+                 f"({c.count} ticks; its CPU time: p50 {cpu.p50_us:.0f}, p99 {cpu.p99_us:.0f}; then the tick's "
+                 f"update: p50 {timing.update.p50_us:.0f}, max {timing.update.max_us:.0f}); statuses missed "
                  f"{timing.statuses_missed} ({100 * timing.missed_share:.2f} %), ignored {timing.ignored_statuses}"),
                 *_histogram_lines("controller compute [us]", c)[1:],
                 *_histogram_lines("command lateness after its tick's time", timing.lateness),

@@ -70,6 +70,7 @@ class ControllerProcess:
         # (without the waits a loaded machine adds), and the wall times [s] of the two (for the lateness).
         size = self.last_tick + 1
         self.compute, self.compute_cpu = np.full(size, np.nan), np.full(size, np.nan)
+        self.update = np.full(size, np.nan)  # [s] command published -> the tick's update done
         self.received, self.published = np.full(size, np.nan), np.full(size, np.nan)
         self.realtime = None  # realtime.RealtimeSetup: what the loop asked of the system and got
         self.skipped = 0  # ticks whose status never came (the gaps between answered statuses' ticks)
@@ -139,6 +140,9 @@ class ControllerProcess:
             self.simulator.AdvanceTo(tick * self.h)
         except Exception as err:  # noqa: BLE001
             self.error = err
+            return
+        if tick <= self.last_tick:
+            self.update[tick] = time.perf_counter() - self.last_status_wall
 
     def lateness(self) -> np.ndarray:
         """[s] per tick answered from tick 1 on: how long after its tick's time the command went out. Tick k's time
@@ -161,6 +165,7 @@ class ControllerProcess:
         return ControllerTiming(
             compute=TimingHistogram.of(compute),
             compute_cpu=TimingHistogram.of(self.compute_cpu[~np.isnan(self.compute_cpu)]),
+            update=TimingHistogram.of(self.update[~np.isnan(self.update)]),
             lateness=TimingHistogram.of(self.lateness()),
             statuses_answered=answered, statuses_missed=self.skipped,
             missed_share=self.skipped / (answered + self.skipped) if answered else 0.0,

@@ -117,10 +117,12 @@ class ArmTiming:
 @dataclasses.dataclass
 class ControllerTiming:
     """The controller's side (``afofc control``): per tick answered, status in -> command out (wall and CPU time),
-    how late after its tick's time the command went out, the statuses missed and ignored, the realtime grants."""
+    command out -> the tick's update done (wall), how late after its tick's time the command went out, the statuses
+    missed and ignored, the realtime grants."""
 
     compute: TimingHistogram
     compute_cpu: TimingHistogram
+    update: TimingHistogram
     lateness: TimingHistogram
     statuses_answered: int
     statuses_missed: int  # ticks whose status never came
@@ -129,7 +131,7 @@ class ControllerTiming:
     realtime: RealtimeSetup | None
 
 
-_HISTOGRAMS = ("command_latency", "compute", "compute_cpu", "lateness")
+_HISTOGRAMS = ("command_latency", "compute", "compute_cpu", "update", "lateness")
 
 
 def timing_to_dict(timing: ArmTiming | ControllerTiming) -> dict:

@@ -61,7 +61,8 @@ ARM = ArmTiming(ticks=3, command_age_ticks={"0": 2, "1": 1}, command_age_max_tic
                 longest_lost_run=1, command_latency=_histogram(),
                 realtime=RealtimeSetup([Grant("gc", True, "collector off")]), clamped_commands=0,
                 rate_limited_ticks=0, tick_overruns=0, clock_slip=0.0)
-CONTROLLER = ControllerTiming(compute=_histogram(), compute_cpu=_histogram(), lateness=TimingHistogram.of([]),
+CONTROLLER = ControllerTiming(compute=_histogram(), compute_cpu=_histogram(), update=_histogram(),
+                              lateness=TimingHistogram.of([]),
                               statuses_answered=3, statuses_missed=0, missed_share=0.0,
                               ignored_statuses={"undecodable": 0}, realtime=None)
 
