@@ -1,5 +1,9 @@
 """A task in the task space: the Panda's hand draws a horizontal circle (radius 0.1 m, 0.2 Hz), the generic preset
-tracking the joint path that inverse kinematics solved for it.
+for smooth tasks that start at rest (``arm-sines-output-feedback``'s controller) tracking the joint path that inverse
+kinematics solved for it. The sensing is ideal, so the robust term's boundary layer is the narrower 6 ms: the preset's
+8 ms is against an encoder read one tick late, whose counts chatter through 6 ms on the light wrists of the
+generalisation bench's arms; on this circle 8 ms leaves the Panda's joint 1 at the edge of 5 % of its torque power
+above 20 Hz (docs: the cure, the Panda's hand circle).
 
     .venv/bin/python examples/task_space.py [--duration 16] [--out results/panda-circle]
 
@@ -23,6 +27,7 @@ PANDA = "!UrdfArm {file: panda_description/urdf/panda.urdf}"
 READY = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]  # [rad] the Panda's ready posture
 CENTRE, RADIUS, FREQUENCY = np.array([0.4, 0.0, 0.5]), 0.1, 0.2  # [m], [m], [Hz]
 TASK, STEP, RAMP = 16.0, 0.1, 2.0  # [s] the task's duration, between points, speeding up and slowing down
+EPS0 = 0.006  # [s] the robust term's boundary layer under ideal sensing (the preset's 8 ms: an encoder a tick late)
 
 
 def circle(task: float = TASK, step: float = STEP, ramp: float = RAMP) -> tuple[np.ndarray, np.ndarray]:
@@ -53,8 +58,9 @@ def main(argv=None) -> dict:
     parser.add_argument("--duration", type=float, default=16.0)
     parser.add_argument("--out", help="also save the run folder (data, figures, report, replay) here")
     args = parser.parse_args(argv)
-    scenario = load_scenario("arm-output-feedback", [f"plant={PANDA}", task_reference(), f"duration={args.duration}",
-                                                     f"steady_start={min(4.0, args.duration / 2)}"])
+    scenario = load_scenario("arm-sines-output-feedback", [
+        f"plant={PANDA}", task_reference(), f"duration={args.duration}", f"steady_start={min(4.0, args.duration / 2)}",
+        f"controller.robust.eps0={EPS0}"])
     result = simulate(scenario)
     m = result.to_dict()
     print(f"status {m['status']}, worst joint steady RMS {max(m['steady_rms_error']):.2g} rad; hand position error "

@@ -29,6 +29,8 @@ ROWS = (  # (settings, preset, its --set)
                                    "controller.joint_scale.damping_frequency=100.0"]),
     ("arm-sines-output-feedback (and Theta from the model, eps0 8 ms, load margin 3, damping at 50 rad/s)",
      "arm-sines-output-feedback", []),
+    ("arm-sines-output-feedback with eps0 6 ms (examples/task_space.py: ideal sensing)",
+     "arm-sines-output-feedback", ["controller.robust.eps0=0.006"]),
 )
 
 

@@ -1,5 +1,5 @@
-description: any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
-  base, output feedback, discrete at 1 kHz
+description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale,
+  per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 4.0
@@ -17,12 +17,12 @@ controller:
       1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 3000000.0
+    gamma: 300000.0
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
-    warm_start: false
+    warm_start: true
     rule_base: per_joint
   robust:
     gamma: 300000.0
@@ -36,10 +36,10 @@ controller:
     values: []
     reference_inertia: 2.62
     reference_effort: 150.0
-    load_margin: 1.5
-    damping_frequency: 20.0
+    load_margin: 3.0
+    damping_frequency: 50.0
     effort_margin: 0.0
-    posture: centre
+    posture: reference
   fused: true
 reference: !TaskSpace
   frame: panda_hand
@@ -220,7 +220,7 @@ reference: !TaskSpace
   orientation: hold
   posture: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
 observer:
-  eps: 0.001
+  eps: 0.003
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   discretisation: zoh
@@ -252,6 +252,7 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05

@@ -73,6 +73,7 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
