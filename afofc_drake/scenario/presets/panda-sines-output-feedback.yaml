@@ -1,6 +1,8 @@
-# arm-sines-output-feedback on the Franka Panda through its driver, `driver: !Panda {}` (issue 44; docs: On a
-# Franka), with a tenth of its adaptation gains (Gd 1e5, the robust term's 3e4), those of panda-output-feedback and
-# for the same reason: the torque's rate, which the adaptation's sets, must stay below the driver's 1000 N m/s.
+# The multi-sine on the Franka Panda through its driver, `driver: !Panda {}` (issue 44; docs: On a Franka), with
+# arm-output-feedback's settings and panda-output-feedback's adaptation gains (Gd 1e5, the robust term's 3e4), for
+# the same reason: the torque's rate, which the adaptation's sets, must stay below the driver's 1000 N m/s. It was
+# made from arm-sines-output-feedback before issue 43's cure, which it does not carry (warm start, the scale read
+# at the reference, eps 3 ms, eps0 8 ms, the load margin 3, damping at 50 rad/s).
 description: the Franka Panda through its driver (!Panda) on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
