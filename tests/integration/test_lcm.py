@@ -573,8 +573,10 @@ def test_an_arm_held_by_its_host_slips_its_clock_instead_of_racing_through_the_t
     assert 0.095 <= held["slip"], held  # the 100 ms, less the tick it may absorb
     # Its wall time is the run's, slips included: 1 s of the arm's time took at least 1.095 s.
     assert held["real_time_factor"] <= 1 / 1.095, held
-    # Without the slip the arm runs the missed ticks back to back as fast as its controller answers: 150 to 180
-    # overruns in a row. With it, one, and those of the machine's own stalls (67 counted once on a loaded 2-core
-    # machine, a test run beside another suite).
-    assert 1 <= held["overruns"] < 100, held
+    # Without the slip the arm runs the missed ticks back to back as fast as its controller answers (150 to 180
+    # overruns in a row), its clock never slipping and its run taking 1 s of wall time: the slip and the real-time
+    # factor above refuse it. With it, one overrun at the hold, and those of the machine's own stalls, which a
+    # loaded machine multiplies (67 and 119 counted on a loaded 2-core machine, a test run beside other work):
+    # their count is not the test's.
+    assert held["overruns"] >= 1, held
     assert held["longest_lost_run"] < 20, held  # libfranka's stop
