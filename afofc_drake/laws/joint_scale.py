@@ -62,6 +62,17 @@ def budget_factor(load, k, fuzzy_bound: float, robust_bound: float, load_margin:
     return np.maximum(1.0, (need - robust_bound) / fuzzy_bound)
 
 
+def adaptation_gains(gamma: float, budget, rate_follows_budget: float) -> np.ndarray:
+    """[-] joint j's adaptation gain Gd b_j^(r - 1) for its fuzzy output scaled by its budget factor b_j
+    (``budget_factor``), r = ``rate_follows_budget`` in [0, 1]: Psi_j = b_j Theta_j then moves at Gd b_j^r. r = 0: at
+    Gd on every joint, whatever its box (the paper's law on a box b_j times wider); r = 1: b_j Gd, the same time to
+    cross its box on every joint; between, a joint whose box the budget widened adapts faster, not as much faster."""
+    budget = np.asarray(budget, dtype=float)
+    if rate_follows_budget == 0:
+        return gamma * (1.0 / budget)  # as the law has always been written: the presets' numbers to the last bit
+    return gamma * budget ** (float(rate_follows_budget) - 1.0)
+
+
 def mass_matrix_scale_load(scale, mass, gravity_at_corners, damping, peak_velocity, peak_acceleration) -> np.ndarray:
     """[N m] what u_j must hold under tau = K u (``per_unit_mass_matrix_scale``): u = K^-1 tau, so gravity needs
     max over the corners of |K^-1 g(q)|, the joint damping |K^-1| |D q'| at the peak velocity, and the reference's

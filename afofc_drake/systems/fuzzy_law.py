@@ -24,6 +24,10 @@ class FuzzyConfig:
     # the arm at home (laws.adaptation.warm_consequents), so that the first torque holds the arm where it starts at
     # rest; theta0 is then not read
     warm_start: bool = False
+    # [-] in [0, 1]: how far a joint's adaptation speeds up with its budget factor b_j (the box's widening for its
+    # load): its gain Gd b_j^(r - 1), so that b_j Theta_j moves at Gd b_j^r (laws.joint_scale.adaptation_gains). 0 (the
+    # paper's law on the wider box): at Gd on every joint; read only where the budget widens a box
+    rate_follows_budget: float = 0.0
     # "full": the paper's 5^(2n) grid; "per_joint": 25 rules a joint (PerJointBasis); "additive": every joint
     # reads every joint's 25-rule block (AdditiveBasis, 25 n rules shared)
     rule_base: str = "full"
@@ -38,6 +42,8 @@ class FuzzyConfig:
             raise InputError(f"{prefix}.theta0 is not read with warm_start: true (Theta(0) comes from the model), "
                              f"got {self.theta0!r}")
         check_rule_base(self.rule_base, context.num_joints, f"{prefix}.rule_base")
+        if not 0.0 <= self.rate_follows_budget <= 1.0:
+            raise InputError(f"{prefix}.rate_follows_budget must be in [0, 1], got {self.rate_follows_budget!r}")
 
     def torque_bound(self) -> float:
         """S1 >= max |tau_d|: xi sums to one, so |tau_d| <= max |Theta| <= max(|lo|, |hi|) + delta."""

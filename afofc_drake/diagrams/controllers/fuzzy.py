@@ -38,6 +38,7 @@ from afofc_drake.diagrams.references import reference_envelope
 from afofc_drake.laws.adaptation import constant_columns, lyapunov_P, warm_consequents
 from afofc_drake.laws.fuzzy import make_rule_base
 from afofc_drake.laws.joint_scale import (
+    adaptation_gains,
     budget_factor,
     effort_cap,
     joint_load,
@@ -146,7 +147,7 @@ def add_fuzzy_controller(*, config: Fuzzy, builder: DiagramBuilder, inputs: Cont
     scale_matrix = joint_scale(config.joint_scale, inputs)  # k (n), or K (n x n) under per_unit_mass_matrix
     k = np.diag(scale_matrix) if scale_matrix.ndim == 2 else scale_matrix
     b = joint_budget_factor(config, inputs, scale_matrix)  # ones but where a joint's load needs a wider box
-    gamma = config.fuzzy.gamma * (1.0 / b)
+    gamma = adaptation_gains(config.fuzzy.gamma, b, config.fuzzy.rate_follows_budget)
     # S_j = b_j S1 + S2 (eq. 17, with joint j's fuzzy box b_j times wider), and each joint's budget k_j S_j
     # capped by its effort limit: S_j = min(b_j S1 + S2, limit_j / K_jj) before the scale.
     bounds = b * config.fuzzy.torque_bound() + config.robust.torque_bound()

@@ -5,6 +5,7 @@ import pytest
 
 from afofc_drake.laws.home import cross_coupling, gravity_jacobian, least_coupled_home
 from afofc_drake.laws.joint_scale import (
+    adaptation_gains,
     budget_factor,
     effort_cap,
     impedance_inertia,
@@ -140,3 +141,12 @@ def test_a_wider_box_equals_a_scaled_output_with_a_scaled_down_gain():
     for b in (1.7, 25.0):
         np.testing.assert_allclose(project(b * theta, b * rate, -10.0 * b, 10.0 * b, 0.5 * b),
                                    b * project(theta, rate, -10.0, 10.0, 0.5), rtol=1e-12, atol=1e-12)
+
+
+def test_the_adaptation_follows_the_budget_by_the_share_asked():
+    """Gd b^(r - 1): r = 0 the paper's law on a wider box (b Theta moves at Gd), r = 1 the same time to cross each
+    box, r = 0.5 between (b Theta at Gd sqrt(b))."""
+    b = np.array([1.0, 4.0, 16.0])
+    np.testing.assert_array_equal(adaptation_gains(3e5, b, 0.0), 3e5 / b)
+    np.testing.assert_allclose(adaptation_gains(3e5, b, 1.0), [3e5, 3e5, 3e5], rtol=1e-15)
+    np.testing.assert_allclose(b * adaptation_gains(3e5, b, 0.5), 3e5 * np.sqrt(b), rtol=1e-15)
