@@ -150,3 +150,12 @@ def test_the_adaptation_follows_the_budget_by_the_share_asked():
     np.testing.assert_array_equal(adaptation_gains(3e5, b, 0.0), 3e5 / b)
     np.testing.assert_allclose(adaptation_gains(3e5, b, 1.0), [3e5, 3e5, 3e5], rtol=1e-15)
     np.testing.assert_allclose(b * adaptation_gains(3e5, b, 0.5), 3e5 * np.sqrt(b), rtol=1e-15)
+
+
+@pytest.mark.parametrize("value", [-0.1, 1.5])
+def test_a_share_outside_zero_to_one_is_refused_naming_its_field(value):
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.validation import InputError
+
+    with pytest.raises(InputError, match=r"controller.fuzzy.rate_follows_budget must be in \[0, 1\]"):
+        load_scenario("arm-sines-output-feedback", [f"controller.fuzzy.rate_follows_budget={value}"])
