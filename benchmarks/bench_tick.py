@@ -8,6 +8,8 @@ per arm: FILE default docs/results/peers/tick_blocks.md, which docs/benchmarks.m
      .venv/bin/python benchmarks/bench_tick.py --fold [--against REV] [--repeat N] [--out FILE]   (the paper arm's
 and the UR5's continuous and 1 kHz runs and the Panda's and xArm7's 1 kHz runs on REV, default 809cfd2, main before
 the fold, and on this tree, in CPU time: FILE default docs/results/peers/tick_fold.md; ``fold_main``)
+     .venv/bin/python benchmarks/bench_tick.py --floor [--repeat N] [--out FILE]   (the same runs on this tree beside
+their plants alone, in CPU time: FILE default docs/results/peers/tick_floor.md; ``floor_main``)
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
@@ -174,6 +176,7 @@ ARMS = {"paper arm (2 joints, 625 rules)": ("paper-output-feedback", DISCRETE),
         "Panda (7, per joint)": ("arm-output-feedback", [PANDA, *DISCRETE]),
         "xArm7 (7, per joint)": ("arm-output-feedback", [XARM7, *DISCRETE])}
 BLOCKS_OUT = OUT.with_name("tick_blocks.md")
+FLOOR_OUT = OUT.with_name("tick_floor.md")
 
 
 def _leaves(diagram, prefix=""):
@@ -394,8 +397,48 @@ def fold_main(against: str, repeat: int, out: Path) -> int:
     return 0
 
 
+def floor_main(repeat: int, out: Path) -> int:
+    """``FOLD_CASES`` on this tree: each loop's CPU time over its AdvanceTo beside its plant alone's (``plant_alone``,
+    in CPU time), the least of ``repeat`` rounds: the share of a run that is the plant's, and the real-time factor
+    the loop would reach if its controller cost nothing."""
+    def loop_cpu(scenario) -> float:
+        simulator = make_simulator(make_closed_loop_diagram(scenario), scenario)
+        simulator.Initialize()
+        start = time.process_time()
+        simulator.AdvanceTo(scenario.duration)
+        return time.process_time() - start
+
+    load_start = os.getloadavg()[0]
+    simulate(load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"]))  # warm
+    scenarios = {label: load_scenario(preset, sets) for label, (preset, sets) in FOLD_CASES.items()}
+    loop = dict.fromkeys(FOLD_CASES, np.inf)
+    plant = dict.fromkeys(FOLD_CASES, np.inf)
+    for _ in range(repeat):
+        for label, scenario in scenarios.items():
+            loop[label] = min(loop[label], loop_cpu(scenario))
+            plant[label] = min(plant[label], plant_alone(scenario, clock=time.process_time)[0])
+        print({label: (round(loop[label], 3), round(plant[label], 3)) for label in FOLD_CASES}, flush=True)
+    table = [("| run, 16 s | the loop [s CPU] | its plant alone [s CPU] | the plant's share | real time, the loop [x] "
+              "| real time, the plant alone [x] |"), "|---|---|---|---|---|---|"]
+    for label in FOLD_CASES:
+        table.append(f"| {label} | {loop[label]:.3f} | {plant[label]:.3f} | {plant[label] / loop[label]:.0%} | "
+                     f"{16.0 / loop[label]:.1f} | {16.0 / plant[label]:.1f} |")
+    table += ["", "| arm | the 1 kHz plant alone / the continuous loop | the 1 kHz loop / the continuous loop |",
+              "|---|---|---|"]
+    for arm in ("paper arm", "UR5"):
+        continuous = loop[f"{arm}, continuous"]
+        table.append(f"| {arm} | {plant[f'{arm}, 1 kHz'] / continuous:.2f} | {loop[f'{arm}, 1 kHz'] / continuous:.2f} |")
+    note = ("CPU time over each run's Simulator.AdvanceTo, its build excluded, the least of "
+            f"{repeat} rounds. The plant alone: the same plant, held at rest at home by its gravity torque, with the "
+            "same integrator settings or discrete step and one logger at the loop's log period (``plant_alone``).")
+    write_table(out, [*table, "", note], f"`benchmarks/bench_tick.py --floor --repeat {repeat}`", load_start)
+    return 0
+
+
 def main(argv: list[str]) -> int:
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    if "--floor" in argv:
+        return floor_main(repeat, Path(argv[argv.index("--out") + 1]) if "--out" in argv else FLOOR_OUT)
     if "--fold" in argv:
         against = argv[argv.index("--against") + 1] if "--against" in argv else "809cfd2"
         return fold_main(against, repeat, Path(argv[argv.index("--out") + 1]) if "--out" in argv else FOLD_OUT)

@@ -58,6 +58,7 @@ SUITES = {
         Step("bench_tick.py", ("--repeat", "5"), SHORT, table="peers/tick.md"),
         Step("bench_tick.py", ("--blocks", "--repeat", "3"), None, table="peers/tick_blocks.md"),
         Step("bench_tick.py", ("--fold", "--against", "809cfd2", "--repeat", "5"), None, table="peers/tick_fold.md"),
+        Step("bench_tick.py", ("--floor", "--repeat", "3"), None, table="peers/tick_floor.md"),
     ),
     "peers": (  # the loops against hand-written peers, the discrete form, the first run, Slotine-Li sampled
         Step("bench_peers.py", ("--repeat", "5"), ("--repeat", "1"), table="peers/peers.md"),
