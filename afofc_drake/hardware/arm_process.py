@@ -61,6 +61,8 @@ class ArmProcess:
         self.subscriber = loop.subsystem("command_subscriber")
         self.subscriber_context = self.subscriber.GetMyMutableContextFromRoot(self.context)
         self.logger_context = loop.logger.GetMyContextFromRoot(self.context)
+        # Room for every log entry of the run: a full log grows by copying itself, within the tick that fills it.
+        loop.logger.GetMutableLog(self.logger_context).Reserve(self.last_tick // self.log_every + 2)
         # The torque the plant receives at every tick, whatever the log period (the smoothness metrics read it, as
         # the in-process loop's "torque_log"): the logger's own input, evaluated where the logger records.
         stack = loop.subsystem("logged_signals")

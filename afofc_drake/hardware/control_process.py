@@ -59,6 +59,8 @@ class ControllerProcess:
         self.v_fixed = None if self.loop.v_input is None else self.loop.v_input.FixValue(self.context, np.zeros(n))
         self.simulator.Initialize()
         self.logger_context = self.loop.logger.GetMyContextFromRoot(self.context)
+        # Room for every log entry of the run: a full log grows by copying itself, within the tick that fills it.
+        self.loop.logger.GetMutableLog(self.logger_context).Reserve(self.last_tick // self.log_every + 2)
         self.reader = StatusReader(self.driver, n)  # the status' q, q' read into preallocated vectors
         self.writer = CommandWriter(self.driver, n)  # the command written into a preallocated message
         # The newest status at each handling (a controller a tick behind answers the newest, not the one before).
