@@ -128,7 +128,8 @@ def markdown(result: dict) -> str:
         update = t.get("update")  # an older file's controller had none (its update came with the next status)
         update_text = f"{update['p50_us']:.0f} / {update['max_us']:.0f}" if update and update["count"] else "-"
         lines.append(f"| {label} | {tracking} | {ratio} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / {c['max_us']:.0f} | "
-                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {update_text} | {late_text} | {a['missed_commands']} of "
+                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {update_text} | {late_text} | "
+                     f"{a['missed_commands']} of "
                      f"{a['ticks']} ({100 * a['missed_share']:.2f} %) | {a.get('longest_lost_run', '-')} | "
                      f"{a['tick_overruns']} | {slip} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
     realtime = {label: row for label, row in result["rows"].items() if label.startswith("realtime")

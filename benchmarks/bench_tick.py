@@ -401,13 +401,6 @@ def floor_main(repeat: int, out: Path) -> int:
     """``FOLD_CASES`` on this tree: each loop's CPU time over its AdvanceTo beside its plant alone's (``plant_alone``,
     in CPU time), the least of ``repeat`` rounds: the share of a run that is the plant's, and the real-time factor
     the loop would reach if its controller cost nothing."""
-    def loop_cpu(scenario) -> float:
-        simulator = make_simulator(make_closed_loop_diagram(scenario), scenario)
-        simulator.Initialize()
-        start = time.process_time()
-        simulator.AdvanceTo(scenario.duration)
-        return time.process_time() - start
-
     load_start = os.getloadavg()[0]
     simulate(load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"]))  # warm
     scenarios = {label: load_scenario(preset, sets) for label, (preset, sets) in FOLD_CASES.items()}
@@ -415,7 +408,7 @@ def floor_main(repeat: int, out: Path) -> int:
     plant = dict.fromkeys(FOLD_CASES, np.inf)
     for _ in range(repeat):
         for label, scenario in scenarios.items():
-            loop[label] = min(loop[label], loop_cpu(scenario))
+            loop[label] = min(loop[label], _cpu_run_s(scenario))
             plant[label] = min(plant[label], plant_alone(scenario, clock=time.process_time)[0])
         print({label: (round(loop[label], 3), round(plant[label], 3)) for label in FOLD_CASES}, flush=True)
     table = [("| run, 16 s | the loop [s CPU] | its plant alone [s CPU] | the plant's share | real time, the loop [x] "
@@ -427,7 +420,8 @@ def floor_main(repeat: int, out: Path) -> int:
               "|---|---|---|"]
     for arm in ("paper arm", "UR5"):
         continuous = loop[f"{arm}, continuous"]
-        table.append(f"| {arm} | {plant[f'{arm}, 1 kHz'] / continuous:.2f} | {loop[f'{arm}, 1 kHz'] / continuous:.2f} |")
+        table.append(f"| {arm} | {plant[f'{arm}, 1 kHz'] / continuous:.2f} | "
+                     f"{loop[f'{arm}, 1 kHz'] / continuous:.2f} |")
     note = ("CPU time over each run's Simulator.AdvanceTo, its build excluded, the least of "
             f"{repeat} rounds. The plant alone: the same plant, held at rest at home by its gravity torque, with the "
             "same integrator settings or discrete step and one logger at the loop's log period (``plant_alone``).")

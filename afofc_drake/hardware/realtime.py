@@ -24,9 +24,9 @@ CPU_DMA_LATENCY = "/dev/cpu_dma_latency"  # the kernel's PM QoS request for the 
 
 def request_realtime(priority: int, cpu: int | None) -> RealtimeSetup:
     """Ask for SCHED_FIFO at ``priority`` (1..99), mlockall, ``cpu`` (None: no affinity asked) and a CPU idle exit
-    latency of 0 us (held until ``release_realtime``), the first three for every thread of the process (LCM's receive thread, started with the subscription, hands the messages over: left a
-    time-shared thread it waits for a loaded machine's CPU); never raises: a refusal is a ``Grant`` with its
-    reason."""
+    latency of 0 us (held until ``release_realtime``), the first three for every thread of the process (LCM's receive
+    thread, started with the subscription, hands the messages over: left a time-shared thread it waits for a loaded
+    machine's CPU); never raises: a refusal is a ``Grant`` with its reason."""
     grants = []
     threads = _threads()
     try:

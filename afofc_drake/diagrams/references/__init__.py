@@ -125,8 +125,8 @@ def validate_reference(config: ReferenceConfig, context: CheckContext) -> None:
 
 
 def reference_caches() -> list[KeyedCache]:
-    """Every cache the references keep in a process (``models.keyed_cache.KeyedCache``): the arms' plants, the joint files'
-    knots, the paths' IK, the waypoints' trajectories. A study's worker reports their ``stats``; a test clears
+    """Every cache the references keep in a process (``models.keyed_cache.KeyedCache``): the arms' plants, the joint
+    files' knots, the paths' IK, the waypoints' trajectories. A study's worker reports their ``stats``; a test clears
     them."""
     from afofc_drake.diagrams.references.joint_trajectory import KNOTS
     from afofc_drake.diagrams.references.task_space import SOLUTIONS
