@@ -13,7 +13,7 @@ their plants alone, in CPU time: FILE default docs/results/peers/tick_floor.md; 
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
-- ``controller_law``'s five input Evals, which compute on demand the C++ blocks upstream of it (the encoder,
+- ``controller_law``'s input Evals (five; one for the sampled output-feedback form's), which compute on demand the C++ blocks upstream of it (the encoder,
   the reference, the position error, the observer), the view of its output's buffer it writes into, and its compiled
   call (``laws.controller_kernel.controller_pass``), timed inside the run with ``time.perf_counter`` around each (an
   instrumented run of its own, so the totals come from an uninstrumented one);
@@ -67,17 +67,14 @@ def _instrumented(parts: _Parts):
     def calc(self, context, output):
         start = time.perf_counter()
         observed = isinstance(self, ObservedControllerLaw)
-        ports = (self.q_port, self.x_desired_port, self.held_port) if observed else (
+        ports = (self.signals_port,) if observed else (
             self.e_port, self.q_port, self.x_desired_port, self.theta_port, self.theta_s_port)
         signals = tuple(port.Eval(context) for port in ports)
         evaluated = time.perf_counter()
         buffer = output.get_mutable_value()
         viewed = time.perf_counter()
-        if observed:  # as ObservedControllerLaw._calc: the observer's step, then the law reading its e_hat
-            (q, x_desired, held), m = signals, self.m
-            self._observe(buffer, q, x_desired, held, self.observer)
-            self._pass(buffer, buffer[m:], q, x_desired, held[self.theta_at:m - 1], held[m - 1:m], self.controller,
-                       self.work)
+        if observed:  # as ObservedControllerLaw._calc: one compiled call, the observer's step then the law
+            self._pass(buffer, *signals, self.observer, self.controller, self.work)
         else:
             self._pass(buffer, *signals, self.controller, self.work)
         parts.evals += evaluated - start

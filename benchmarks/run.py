@@ -58,6 +58,8 @@ SUITES = {
         Step("bench_tick.py", ("--repeat", "5"), SHORT, table="peers/tick.md"),
         Step("bench_tick.py", ("--blocks", "--repeat", "3"), None, table="peers/tick_blocks.md"),
         Step("bench_tick.py", ("--fold", "--against", "809cfd2", "--repeat", "5"), None, table="peers/tick_fold.md"),
+        Step("bench_tick.py", ("--fold", "--against", "da224b5", "--repeat", "5"), None,
+             table="peers/tick_one_call.md"),  # the sampled law's one input and one compiled call
         Step("bench_tick.py", ("--floor", "--repeat", "3"), None, table="peers/tick_floor.md"),
     ),
     "peers": (  # the loops against hand-written peers, the discrete form, the first run, Slotine-Li sampled

@@ -214,8 +214,8 @@ class ControllerProcess:
 
 
 def require_compiled(loop: ControllerLoop) -> None:
-    """InputError unless the controller's tick runs no Python block but the compiled law (``ControllerLaw``, whose
-    arithmetic is one compiled call, or ``ObservedControllerLaw``, the sampled output-feedback form's, two) and the
+    """InputError unless the controller's tick runs no Python block but the compiled law (``ControllerLaw``, or
+    ``ObservedControllerLaw``, the sampled output-feedback form's: one compiled call each) and the
     logger's ``ParameterMonitor`` (evaluated at the log ticks only)."""
     allowed = ("ControllerLaw", "ObservedControllerLaw", "ParameterMonitor")
 

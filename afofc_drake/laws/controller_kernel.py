@@ -1,5 +1,6 @@
 """The fuzzy controller's arithmetic, compiled with numba: the one implementation of each part, which the fused pass
-(``controller_pass``, ``systems.controller_law``) and the unfused blocks (``fuzzy_pass`` for ``systems.fuzzy_law``,
+(``controller_pass``, ``systems.controller_law``), its sampled output-feedback form (``observed_pass``, the observer's
+step first: ``systems.observed_controller_law``) and the unfused blocks (``fuzzy_pass`` for ``systems.fuzzy_law``,
 ``robust_pass`` for ``systems.robust_law``) call alike.
 
 Parts, in a tick's order (eqs. 3, 6, 8, 16, 17):
@@ -9,11 +10,12 @@ Parts, in a tick's order (eqs. 3, 6, 8, 16, 17):
   or the additive rule base (``Basis``);
 - ``law_into``: tau_d = Theta^T xi and Theta's projected law (``Law``), ``robust_into``: tau_s = theta_s tanh(s / eps0)
   and theta_s's (``Robust``), both through ``projected``, the one projection (and sampled step) of a parameter;
-- ``assemble_into``: tau = K clip(b tau_d + tau_s, -S, S) (``Assembly``).
+- ``assemble_into``: tau = K clip(b tau_d + tau_s, -S, S) (``Assembly``);
+- ``linear_step_into``: the sampled high-gain observer's step (eq. 13), e_hat = C z + D e1 and z_next = A z + B e1
+  (``Observer``), which ``observed_pass`` takes before the rest.
 
-The parameters are typed records (``typing.NamedTuple``, which numba passes as tuples): ``Basis``, ``Law``,
-``Robust``, ``Assembly``, and ``Controller`` bundling the four; ``Workspace`` holds a pass's scratch buffers, so
-that a tick allocates nothing. The parts are held to the numpy definition (``laws.fuzzy``, ``laws.adaptation``,
+The parameters are the typed records of ``laws.kernel_records`` (``typing.NamedTuple``, which numba passes as
+tuples), built there; a pass reads them by field name alone. The parts are held to the numpy definition (``laws.fuzzy``, ``laws.adaptation``,
 ``laws.robust``) to 1e-12 (tests/unit/laws/test_kernels.py), and the composed pass to the kernel it was written out
 as before (tests/unit/laws/written_out_kernel.py, the oracle) to the last bit (test_controller_kernel.py).
 
@@ -26,13 +28,10 @@ their numpy ufuncs on a float (numba lowers both to the same code, without the u
 """
 
 import math
-from typing import NamedTuple
 
-import numpy as np
 from numba import njit
 
-from afofc_drake.laws.fuzzy import _TINY, AdditiveBasis, FuzzyBasis, PerJointBasis
-from afofc_drake.laws.observer_kernel import warm_call as observer_warm_call
+from afofc_drake.laws.fuzzy import _TINY
 
 GRID, PER_JOINT, ADDITIVE = 0, 1, 2  # the layouts of xi: one row shared (grid, additive), one row a joint
 _LOG2 = math.log(2.0)
@@ -43,109 +42,6 @@ _SIG_CLIP = 700.0  # exp(700) is finite: the sigmoid's exponent is clipped there
 # membership sum > 1e-250 or >= 1), and the numbers are the same.
 _top = njit(cache=True, error_model="numpy")
 _part = njit(no_cpython_wrapper=True, no_cfunc_wrapper=True, error_model="numpy")
-
-
-class Basis(NamedTuple):
-    """The fuzzy sets, flat: set k reads input ``input_of[k]``, centre ``c[k]``, 1 / width ``inv_w[k]``, a Gaussian
-    where ``is_gauss[k]`` (else a sigmoid); input i's sets are ``bounds[i]`` ... ``bounds[i + 1] - 1``."""
-
-    input_of: np.ndarray  # (m) int64
-    c: np.ndarray  # (m) [rad or rad/s]
-    inv_w: np.ndarray  # (m) [1/rad or s/rad]
-    is_gauss: np.ndarray  # (m) bool
-    bounds: np.ndarray  # (inputs + 1) int64
-    layout: int  # GRID, PER_JOINT or ADDITIVE
-    num_joints: int  # n for PER_JOINT and ADDITIVE, 0 for GRID
-
-
-class Law(NamedTuple):
-    """Theta's projected law (eq. 6): Theta' = Proj(Theta, Gd_j xi s_j) in the box [lo, hi] widened by delta."""
-
-    gamma: np.ndarray  # (n) [-] the per-joint gains Gd c_j
-    lo: float  # [N m]
-    hi: float  # [N m]
-    delta: float  # [N m]
-    h: float  # [s] 0: the rate; > 0: the sampled step, clipped to [lo - delta, hi + delta]
-
-
-class Robust(NamedTuple):
-    """The robust term tau_s = theta_s tanh(s / eps0) and theta_s's projected law (eq. 16)."""
-
-    eps0: float  # [-] the width of tanh(s / eps0), in the unit of s
-    gamma: float  # [-] Gs
-    lo: float  # [N m]
-    hi: float  # [N m]
-    delta: float  # [N m]
-    h: float  # [s] as ``Law.h``
-
-
-class Assembly(NamedTuple):
-    """s = S e and tau = K clip(b tau_d + tau_s, -S, S) (eqs. 8, 17)."""
-
-    sliding: np.ndarray  # (n x 2n) [-] S = phi_g0 B^T P
-    budget: np.ndarray  # (n) [-] b
-    limit: np.ndarray  # (n) [N m] S
-    scale: np.ndarray  # (n x n) [-] K
-    scaled: bool  # False: K = I (not applied)
-
-
-class Workspace(NamedTuple):
-    """Scratch buffers a pass writes and reads within one call (``workspace``): no allocation a tick."""
-
-    mu: np.ndarray  # (m) the normalised memberships
-    xi: np.ndarray  # (R, or n R per joint) xi
-    spare: np.ndarray  # (R) the full grid's other level
-    sizes: np.ndarray  # (inputs + 1) int64: the grid's factor sizes
-    s: np.ndarray  # (n) [-] s = S e
-
-
-class Controller(NamedTuple):
-    """What ``controller_pass`` takes besides its signals."""
-
-    basis: Basis
-    law: Law
-    robust: Robust
-    assembly: Assembly
-
-
-def _floats(values) -> np.ndarray:
-    """A C-contiguous float64 copy: the layout the kernels' one signature takes."""
-    return np.ascontiguousarray(values, dtype=float).copy()
-
-
-def basis_record(basis: FuzzyBasis | PerJointBasis | AdditiveBasis) -> Basis:
-    """``basis`` as the kernels take it."""
-    grid = basis if isinstance(basis, FuzzyBasis) else basis._grid
-    layout = PER_JOINT if isinstance(basis, PerJointBasis) else ADDITIVE if isinstance(basis, AdditiveBasis) else GRID
-    return Basis(grid._input_of.astype(np.int64), _floats(grid._c), _floats(grid._inv_w),
-                 grid._is_gauss.astype(np.bool_), np.asarray(grid._bounds, dtype=np.int64), layout,
-                 int(basis.n) if layout != GRID else 0)
-
-
-def workspace(basis: Basis, num_joints: int) -> Workspace:
-    """Buffers for a pass of ``basis`` (``basis_record``) on ``num_joints`` joints."""
-    if basis.layout == GRID:
-        rules = int(np.prod(np.diff(basis.bounds)))
-    else:
-        width = int(basis.bounds[1] - basis.bounds[0])
-        rules = basis.num_joints * width * width
-    return Workspace(np.zeros(basis.c.size), np.zeros(rules), np.zeros(rules), basis.bounds.copy(),
-                     np.zeros(num_joints))
-
-
-def law_record(gamma, lo: float, hi: float, delta: float, h: float) -> Law:
-    return Law(_floats(gamma), float(lo), float(hi), float(delta), float(h))
-
-
-def robust_record(eps0: float, gamma: float, lo: float, hi: float, delta: float, h: float) -> Robust:
-    return Robust(float(eps0), float(gamma), float(lo), float(hi), float(delta), float(h))
-
-
-def assembly_record(sliding, budget, limit, scale=None) -> Assembly:
-    """K = ``scale`` (None: the identity, not applied)."""
-    n = len(budget)
-    return Assembly(_floats(sliding), _floats(budget), _floats(limit), np.eye(n) if scale is None else _floats(scale),
-                    scale is not None)
 
 
 @_part
@@ -316,8 +212,8 @@ def assemble_into(out, tau_d_at, tau_s_at, assembly):
             out[k] = u
 
 
-@_top
-def controller_pass(out, e, q, x_desired, theta, theta_s, controller, work):
+@_part
+def controller_into(out, e, q, x_desired, theta, theta_s, controller, work):
     """Writes (tau (n), tau_d (n), tau_s (n), x (2 n), Theta' or Theta_next (R n), theta_s' or theta_s_next (1)),
     concatenated, into ``out`` (5 n + R n + 1), every entry, from the error ``e`` = (e1, e2) (2n), the measured ``q``
     (n), ``x_desired`` = (q_d, q_d') (2n), Theta (R n) and theta_s (1): ``ControllerLaw`` passes its output's own
@@ -338,24 +234,37 @@ def controller_pass(out, e, q, x_desired, theta, theta_s, controller, work):
     assemble_into(out, n, 2 * n, controller.assembly)
 
 
-def controller_record(basis, law: Law, robust: Robust, assembly: Assembly) -> Controller:
-    """``Controller`` from a rule base (``laws.fuzzy``) and the three records."""
-    return Controller(basis_record(basis), law, robust, assembly)
+@_top
+def controller_pass(out, e, q, x_desired, theta, theta_s, controller, work):
+    """``controller_into``: ``ControllerLaw``'s call."""
+    controller_into(out, e, q, x_desired, theta, theta_s, controller, work)
 
 
-def _tiny_basis() -> Basis:
-    i = np.zeros(1, dtype=np.int64)
-    return Basis(i, np.zeros(1), np.ones(1), np.zeros(1, dtype=np.bool_), np.array([0, 1], dtype=np.int64), GRID, 0)
+@_part
+def linear_step_into(out, at, M, z, z_at, N, q, x_desired):
+    """Into ``out`` at ``at`` (2n): M z + N e1, z read at ``z_at``, e1 = q_d - q (as Drake's MatrixGain [I 0 -I] gives
+    it); each product summed column after column from zero, then the two added, as Drake's LinearSystem forms
+    C x + D u and A x + B u: the same numbers to the last bit."""
+    rows, n = M.shape[0], q.size
+    for i in range(rows):
+        total = 0.0
+        for k in range(rows):
+            total += M[i, k] * z[z_at + k]
+        drive = 0.0
+        for k in range(n):
+            drive += N[i, k] * (x_desired[k] - q[k])
+        out[at + i] = total + drive
 
 
-def warm_calls() -> tuple:
-    """(kernel, arguments of the types the systems pass) for ``controller_pass``, ``observer_pass``
-    (``laws.observer_kernel``), ``fuzzy_pass`` and ``robust_pass``:
-    what ``laws.kernel_cache.load`` calls to load each from numba's cache (or compile it) before a loop's first
-    evaluation."""
-    f, two, basis = np.zeros(1), np.zeros(2), _tiny_basis()
-    law, robust, work = law_record(f, -1.0, 1.0, 0.1, 0.0), robust_record(1.0, 1.0, -1.0, 1.0, 0.1, 0.0), \
-        workspace(basis, 1)
-    controller = Controller(basis, law, robust, assembly_record(np.zeros((1, 2)), f, f))
-    return ((controller_pass, (np.zeros(7), two, f, two, f, f, controller, work)), observer_warm_call(),
-            (fuzzy_pass, (two, f, f, f, basis, law, work)), (robust_pass, (two, 0.0, f, robust)))
+@_top
+def observed_pass(out, signals, observer, controller, work):
+    """``ObservedControllerLaw``'s whole tick, one call: from ``signals`` = (q (n) [rad] measured, x_desired (2n),
+    held (m + 4 n): the last tick's ``out``), into ``out`` (m + 4 n, m = 5 n + R n + 1, every entry) the observer's
+    step at m, e_hat = C z + D e1 (2n) and z_next = A z + B e1 (2n) at m + 2 n, z read at m + 2 n of held, then
+    ``controller_into`` at 0 reading that e_hat and the held Theta (at 5 n) and theta_s (at m - 1)."""
+    n = observer.B.shape[1]
+    q, x_desired, held = signals[:n], signals[n:3 * n], signals[3 * n:]
+    m = out.size - 4 * n
+    linear_step_into(out, m, observer.C, held, m + 2 * n, observer.D, q, x_desired)
+    linear_step_into(out, m + 2 * n, observer.A, held, m + 2 * n, observer.B, q, x_desired)
+    controller_into(out, out[m:], q, x_desired, held[5 * n:m - 1], held[m - 1:m], controller, work)

@@ -18,12 +18,12 @@ import time
 
 import numba
 
-from afofc_drake.laws import controller_kernel, driver_kernel
+from afofc_drake.laws import driver_kernel, kernel_records
 
 
 def _warm_calls() -> tuple:
     """(kernel, arguments of the types its system passes) for every kernel the systems call."""
-    return (*controller_kernel.warm_calls(), driver_kernel.warm_call())
+    return (*kernel_records.warm_calls(), driver_kernel.warm_call())
 
 
 # What the systems call: the fused fuzzy controller (``ControllerLaw``, ``ObservedControllerLaw``), the unfused blocks'

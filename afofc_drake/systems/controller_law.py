@@ -3,7 +3,8 @@
 from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import controller_kernel, kernel_cache
-from afofc_drake.laws.controller_kernel import (
+from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
+from afofc_drake.laws.kernel_records import (
     Controller,
     assembly_record,
     controller_record,
@@ -11,7 +12,6 @@ from afofc_drake.laws.controller_kernel import (
     robust_record,
     workspace,
 )
-from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
 from afofc_drake.systems.robust_law import RobustConfig
 

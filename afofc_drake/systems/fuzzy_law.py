@@ -6,8 +6,8 @@ from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.laws.adaptation import box_bound, check_box
-from afofc_drake.laws.controller_kernel import basis_record, law_record, workspace
 from afofc_drake.laws.fuzzy import AdditiveBasis, FuzzyBasis, PerJointBasis, check_rule_base
+from afofc_drake.laws.kernel_records import basis_record, law_record, workspace
 from afofc_drake.validation import CheckContext, InputError, require_positive
 
 

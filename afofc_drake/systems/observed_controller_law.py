@@ -1,26 +1,25 @@
 """The sampled output-feedback fuzzy controller's one Python block: the observer's step (eq. 13), the fuzzy law, the
-robust term and the torque's assembly in one call a tick."""
+robust term and the torque's assembly in one compiled call a tick."""
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from afofc_drake.laws import controller_kernel, kernel_cache, observer_kernel
-from afofc_drake.laws.controller_kernel import workspace
-from afofc_drake.laws.observer_kernel import Observer
+from afofc_drake.laws import controller_kernel, kernel_cache
+from afofc_drake.laws.kernel_records import Observer, workspace
 from afofc_drake.systems.controller_law import law_parameters
 
 
 class ObservedControllerLaw(LeafSystem):
     """``ControllerLaw`` with the sampled high-gain observer (eq. 13) folded in, for a sampled (h > 0) output-feedback
-    loop: one Python call a tick (the compiled ``laws.observer_kernel.observer_pass``, then
-    ``laws.controller_kernel.controller_pass`` reading its e_hat) where the observer's ``LinearSystem``,
+    loop: one Python call a tick, one input read and one compiled call (``laws.controller_kernel.observed_pass``: the
+    observer's step, then ``controller_pass``'s arithmetic reading its e_hat), where the observer's ``LinearSystem``,
     ``position_error`` and the holds of Theta and theta_s were blocks of their own, each with an event a tick. The
     numbers are theirs to the last bit (the observer's products summed as Drake's LinearSystem sums them).
 
-    Inputs ``q`` (n) [rad] (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (9 n + R n + 1):
-    its own output at the last tick, as one ZeroOrderHold holds it, of which it reads the state: Theta (R n, column by
-    column) [N m], theta_s (1) [N m] and the observer's z (2n; e_hat[k-1] for the exact ZOH step); no state of its
-    own.
+    Input ``signals`` (3 n + 9 n + R n + 1), concatenated by a C++ Selector (``controller_inputs``): ``q`` (n) [rad]
+    (measured), ``x_desired`` (2n) = (q_d [rad], q_d' [rad/s]) and ``held`` (9 n + R n + 1): its own output at the last
+    tick, as one ZeroOrderHold holds it, of which it reads the state: Theta (R n, column by column) [N m], theta_s (1)
+    [N m] and the observer's z (2n; e_hat[k-1] for the exact ZOH step); no state of its own.
     Output ``torque_and_state`` (9 n + R n + 1): ``ControllerLaw``'s (tau, tau_d, tau_s (n each) [N m],
     x = (q, q_d' - e2_hat) (2n), Theta_next (R n), theta_s_next (1), one projected step each), then
     e_hat[k] = C z + D e1 (2n) [rad, rad/s] with e1 = q_d - q, and z_next = A z + B e1 (2n).
@@ -35,29 +34,17 @@ class ObservedControllerLaw(LeafSystem):
                                          budget=budget, limit=limit, scale=scale, sample_period=sample_period)
         self.observer = observer
         self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
-        kernel_cache.load(kernel_cache.warm_call(observer_kernel.observer_pass),
-                          kernel_cache.warm_call(controller_kernel.controller_pass))
-        # The compiled functions of the kernels' one signature each, as ControllerLaw's.
-        self._observe = kernel_cache.compiled(observer_kernel.observer_pass)
-        self._pass = kernel_cache.compiled(controller_kernel.controller_pass)
-        R = basis.num_rules
-        self.m = m = 5 * n + R * n + 1  # where the observer's part of the output starts
-        self.theta_at = 5 * n  # where the held Theta starts (then theta_s at m - 1)
-        size = m + 4 * n
-        self.q_port = self.DeclareVectorInputPort("q", n)
-        self.x_desired_port = self.DeclareVectorInputPort("x_desired", 2 * n)
-        self.held_port = self.DeclareVectorInputPort("held", size)
-        ports = (self.q_port, self.x_desired_port, self.held_port)
+        kernel_cache.load(kernel_cache.warm_call(controller_kernel.observed_pass))
+        self._pass = kernel_cache.compiled(controller_kernel.observed_pass)  # as ControllerLaw's
+        self.size = size = 9 * n + basis.num_rules * n + 1
+        self.signals_port = self.DeclareVectorInputPort("signals", 3 * n + size)
         self.DeclareVectorOutputPort("torque_and_state", size, self._calc,
-                                     prerequisites_of_calc={port.ticket() for port in ports})
+                                     prerequisites_of_calc={self.signals_port.ticket()})
 
     def _calc(self, context, output):
-        # Into the output's own buffer (a writable view of it): no array returned, no copy. The observer's step first
-        # (e_hat at m), then the law reading it, with the held Theta and theta_s (views of the held output).
-        out, q, x_desired = output.get_mutable_value(), self.q_port.Eval(context), self.x_desired_port.Eval(context)
-        held, m = self.held_port.Eval(context), self.m
-        self._observe(out, q, x_desired, held, self.observer)
-        self._pass(out, out[m:], q, x_desired, held[self.theta_at:m - 1], held[m - 1:m], self.controller, self.work)
+        # Into the output's own buffer (a writable view of it): no array returned, no copy.
+        self._pass(output.get_mutable_value(), self.signals_port.Eval(context), self.observer, self.controller,
+                   self.work)
 
 
 def held_initial(num_joints: int, z0, theta0, theta_s0) -> np.ndarray:

@@ -6,7 +6,7 @@ from pydrake.systems.framework import LeafSystem
 
 from afofc_drake.laws import controller_kernel, kernel_cache
 from afofc_drake.laws.adaptation import box_bound, check_box
-from afofc_drake.laws.controller_kernel import robust_record
+from afofc_drake.laws.kernel_records import robust_record
 from afofc_drake.validation import CheckContext, require_positive
 
 

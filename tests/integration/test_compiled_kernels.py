@@ -25,7 +25,7 @@ def test_every_loop_calls_each_kernel_with_one_signature():
     signatures = {kernel.__name__: len(kernel.signatures) for kernel in kernel_cache.HOT}
     assert all(count <= 1 for count in signatures.values()), signatures
     # (what these call inside is compiled with them, or loaded with them from the cache)
-    called_by_the_systems = ("controller_pass", "observer_pass", "fuzzy_pass", "robust_pass", "driver_pass")
+    called_by_the_systems = ("controller_pass", "observed_pass", "fuzzy_pass", "robust_pass", "driver_pass")
     assert all(signatures[name] == 1 for name in called_by_the_systems), signatures
 
 

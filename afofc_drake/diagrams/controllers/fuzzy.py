@@ -25,7 +25,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
 
-from afofc_drake.diagrams.concatenation import add_split
+from afofc_drake.diagrams.concatenation import add_concatenation, add_split
 from afofc_drake.diagrams.controllers.fuzzy_scale import (
     JointScaleConfig,
     add_following_scale,
@@ -44,7 +44,7 @@ from afofc_drake.laws.joint_scale import (
     joint_load,
     mass_matrix_scale_load,
 )
-from afofc_drake.laws.observer_kernel import observer_record
+from afofc_drake.laws.kernel_records import observer_record
 from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
 from afofc_drake.systems.controller_law import ControllerLaw
@@ -237,6 +237,7 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
                   gain, warm):
     """The sampled output-feedback form, one event a tick for the whole controller: ``controller_law``
     (``ObservedControllerLaw``: the observer's step, eq. 13, then what ``ControllerLaw`` computes, one Python call),
+    ``controller_inputs`` (a Selector concatenating q, x_desired and the held output: the law's one input, one Eval a tick),
     ``controller_state`` (one ZeroOrderHold of the law's whole output, which holds the next (Theta, theta_s, z): no
     split a tick), ``controller_split`` (a Selector of tau, tau_d, tau_s, x: tau every tick, the rest at the log
     period), ``controller_estimate`` (e_hat) and ``controller_signals`` (the held Theta and theta_s), Selectors read
@@ -252,12 +253,14 @@ def _add_observed(config: Fuzzy, inputs: ControllerInputs, sliding, gamma, h, *,
     split = add_split(builder=builder, name="controller_split", sizes=[n, n, n, 2 * n], size=size)
     e_hat = add_split(builder=builder, name="controller_estimate", sizes=[2 * n], at=5 * n + R * n + 1, size=size)
     builder.Connect(law.get_output_port(), split.get_input_port())
-    builder.Connect(inputs.q, law.GetInputPort("q"))
-    builder.Connect(inputs.x_desired, law.GetInputPort("x_desired"))
+    signals = add_concatenation(builder=builder, name="controller_inputs", sizes=[n, 2 * n, size])
+    builder.Connect(inputs.q, signals.get_input_port(0))
+    builder.Connect(inputs.x_desired, signals.get_input_port(1))
+    builder.Connect(signals.get_output_port(), law.GetInputPort("signals"))
     initial = held_initial(n, z0, _theta0(config, basis, n, warm), config.robust.theta_s0)
     state, initial_values = add_state_hold(builder=builder, name="controller_state", initial=initial, sample_period=h)
     builder.Connect(law.get_output_port(), state.get_input_port())
-    builder.Connect(state.get_output_port(), law.GetInputPort("held"))
+    builder.Connect(state.get_output_port(), signals.get_input_port(2))
     parts = add_split(builder=builder, name="controller_signals", sizes=[R * n, 1], at=5 * n,
                       size=size)  # the held Theta, theta_s
     builder.Connect(law.get_output_port(), e_hat.get_input_port())

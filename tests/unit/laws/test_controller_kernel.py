@@ -8,8 +8,9 @@ import written_out_kernel
 from numba import njit
 from pydrake.systems.primitives import MatrixGain
 
-from afofc_drake.laws import controller_kernel, kernel_cache, observer_kernel
-from afofc_drake.laws.controller_kernel import (
+from afofc_drake.laws import controller_kernel, kernel_cache, kernel_records
+from afofc_drake.laws.fuzzy import make_rule_base
+from afofc_drake.laws.kernel_records import (
     assembly_record,
     basis_record,
     controller_record,
@@ -17,7 +18,6 @@ from afofc_drake.laws.controller_kernel import (
     robust_record,
     workspace,
 )
-from afofc_drake.laws.fuzzy import make_rule_base
 
 RNG = np.random.default_rng(23)
 CASES = [("full", 2), ("full", 3), ("per_joint", 6), ("additive", 3)]
@@ -128,8 +128,9 @@ def _observer_step(A, B, C, D, z, e1):
 
 @pytest.mark.parametrize("rule_base,n", CASES)
 @pytest.mark.parametrize("scaled", [False, True])
-def test_the_observer_pass_then_the_fused_pass_is_the_observers_linear_system_then_the_fused_pass(rule_base, n, scaled):
-    """``observer_pass`` then ``controller_pass`` as ``ObservedControllerLaw`` calls them, against the blocks they
+def test_the_observed_pass_is_the_observers_linear_system_then_the_fused_pass(rule_base, n, scaled):
+    """``observed_pass`` as ``ObservedControllerLaw`` calls it (q, x_desired and the held output in one vector), against
+    the blocks it
     fold: e1 = q_d - q (``position_error``, a MatrixGain), the observer's LinearSystem (its output e_hat and its
     update, dense A, B, C, D so that every product sums many terms: a full H1, H2 or the Tustin form), then
     ``controller_pass`` reading e_hat and the held Theta, theta_s: to the last bit."""
@@ -143,10 +144,9 @@ def test_the_observer_pass_then_the_fused_pass_is_the_observers_linear_system_th
         z = RNG.normal(0, 1, 2 * n)
         held = np.concatenate([RNG.normal(0, 1, 5 * n), theta, theta_s, RNG.normal(0, 1, 2 * n), z])  # last tick's
         observed = np.full(9 * n + theta.size + 1, np.nan)  # every entry written: none is left NaN
-        m = 5 * n + theta.size + 1
-        observer_kernel.observer_pass(observed, q, x_desired, held, observer_kernel.observer_record(A, B, C, D))
-        controller_kernel.controller_pass(observed, observed[m:], q, x_desired, held[5 * n:m - 1], held[m - 1:m],
-                                          controller, workspace(controller.basis, n))  # as ObservedControllerLaw
+        controller_kernel.observed_pass(observed, np.concatenate([q, x_desired, held]),
+                                        kernel_records.observer_record(A, B, C, D), controller,
+                                        workspace(controller.basis, n))  # as ObservedControllerLaw
         I, Z = np.eye(n), np.zeros((n, n))
         e1 = _matrix_gain(np.hstack([I, Z, -I]), np.concatenate([x_desired, q]))
         e_hat, z_next = _observer_step(A, B, C, D, z, e1)

@@ -7,7 +7,6 @@ from numba import njit
 
 from afofc_drake.laws import controller_kernel
 from afofc_drake.laws.adaptation import project, project_scalar, projected_step, projected_step_scalar
-from afofc_drake.laws.controller_kernel import basis_record, law_record, robust_record, workspace
 from afofc_drake.laws.fuzzy import (
     GAUSS,
     SIG,
@@ -17,6 +16,7 @@ from afofc_drake.laws.fuzzy import (
     PerJointBasis,
     paper_basis,
 )
+from afofc_drake.laws.kernel_records import basis_record, law_record, robust_record, workspace
 from afofc_drake.laws.robust import robust_torque
 
 TOL = 1e-12
