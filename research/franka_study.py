@@ -1,8 +1,10 @@
 """The Panda through its driver (docs: On a Franka; issue 44): the generic presets and the Panda presets, in process
 through `driver: !Panda {}`, one in lock-step against its in-process run, and the start transient that tells why
-the generic gains diverge under the rate limit.
+the generic gains diverge under the rate limit; and each preset with a few commands lost (reused), as a realtime run
+loses a few (``LATE``).
 
-Run: .venv/bin/python research/franka_study.py [--jobs 2]
+Run: .venv/bin/python research/franka_study.py [--jobs 2] [--late-only]   (--late-only: the LATE rows alone, into the
+json's other figures as they are)
 Writes docs/results/franka/measurements.json (every figure) and measurements.md (the page's tables, made from it).
 """
 
@@ -38,6 +40,21 @@ START = {"Gd 3e6, robust gamma 3e5 (arm-output-feedback's), through !Panda {}": 
          "Gd 3e5, robust gamma 3e4, no driver": [*TENTH, "driver=!Direct {}"],
          "Gd 1e5, robust gamma 3e4 (panda-output-feedback), through !Panda {}": []}
 START_TIMES = (0.05, 0.1, 1.0, 3.9)
+# A realtime run's few late commands (0.11 to 0.16 % of the ticks in docs/results/lcm/realtime-direct.md): the arm
+# applies the last command again at such a tick, as libfranka reuses a lost one. In process, ``command_loss`` drops a
+# seeded LATE_SHARE of the commands, the driver's lost-command policy reusing the last; without a driver, through a
+# !Panda with every other behaviour off (seed 0, no loss: the !Direct run's numbers).
+LATE_SHARE = 0.0015
+LATE_SEEDS = range(1, 7)
+BARE = ("!Panda {{torque_rate_limit: .inf, low_pass_cutoff: 0.0, gravity_compensation: false, lost_command_limit: 0, "
+        "command_expiry: 0.0, command_loss: {{share: {share}, seed: {seed}}}}}")
+THROUGH = "!Panda {{command_loss: {{share: {share}, seed: {seed}}}}}"
+LATE = {  # label -> (preset, overrides, the driver with the loss)
+    "arm-output-feedback, no driver": ("arm-output-feedback", [PANDA], BARE),
+    "arm-sines-output-feedback, no driver": ("arm-sines-output-feedback", [PANDA], BARE),
+    "panda-output-feedback (through !Panda {})": ("panda-output-feedback", [], THROUGH),
+    "panda-sines-output-feedback (through !Panda {})": ("panda-sines-output-feedback", [], THROUGH),
+}
 
 
 def _run(label: str) -> dict:
@@ -89,6 +106,45 @@ def _start(label: str) -> dict:
             "rate_limited_ticks": None if driver is None else driver.rate_limited_ticks}
 
 
+def _late(case: tuple[str, int]) -> dict:
+    from afofc_drake.scenario import load_scenario
+    from afofc_drake.simulation import simulate
+
+    label, seed = case
+    preset, sets, driver = LATE[label]
+    share = LATE_SHARE if seed else 0.0
+    outcome = simulate(load_scenario(preset, [*sets, "driver=" + driver.format(share=share, seed=seed)]))
+    a = outcome.arrays
+    after = a["t"] > 0.5
+    return {"label": label, "seed": seed, "share": share, "status": outcome.status.value,
+            "steady_rms_worst": outcome.metrics.worst("steady_rms_error"),
+            "max_error_after_0.5s": float(np.abs(a["q_desired"] - a["q"])[after].max()),
+            "dropped_ticks": outcome.metrics.driver.dropped_ticks}
+
+
+def late_runs(jobs: int) -> list[dict]:
+    cases = [(label, seed) for label in LATE for seed in (0, *LATE_SEEDS)]
+    with ProcessPoolExecutor(jobs) as pool:
+        return list(pool.map(_late, cases))
+
+
+def _late_markdown(rows: list[dict]) -> list[str]:
+    lines = [(f"| Panda, 16 s, {LATE_SHARE:.2%} of the commands lost (reused), seeds {LATE_SEEDS[0]} to "
+             f"{LATE_SEEDS[-1]} | none lost: steady RMS, worst joint [rad] | lost: steady RMS median / worst [rad] | "
+             "worst / none lost | largest error after 0.5 s, none lost / worst seed [rad] | commands lost, median | "
+             "status not ok |"), "|---|---|---|---|---|---|---|"]
+    for label in dict.fromkeys(r["label"] for r in rows):
+        clean = next(r for r in rows if r["label"] == label and r["seed"] == 0)
+        lossy = [r for r in rows if r["label"] == label and r["seed"] != 0]
+        rms = [r["steady_rms_worst"] for r in lossy]
+        bad = sum(r["status"] != "ok" for r in lossy)
+        lines.append(f"| {label} | {_fmt(clean['steady_rms_worst'])} | {_fmt(float(np.median(rms)))} / "
+                     f"{_fmt(max(rms))} | {max(rms) / clean['steady_rms_worst']:.2f} | "
+                     f"{_fmt(clean['max_error_after_0.5s'], 3)} / {_fmt(max(r['max_error_after_0.5s'] for r in lossy), 3)}"
+                     f" | {np.median([r['dropped_ticks'] for r in lossy]):g} | {bad} of {len(lossy)} |")
+    return lines
+
+
 def _fmt(x, digits=4) -> str:
     return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}g}"
 
@@ -123,6 +179,8 @@ def markdown(results: dict) -> str:
         limited = "– (no driver)" if r["rate_limited_ticks"] is None else str(r["rate_limited_ticks"])
         lines.append(f"| {r['label']} | {r['status']} | {errors} | {_fmt(r['command_rate_max_first_0.1s'], 4)} | "
                      f"{_fmt(r['command_rate_p99_after_1s'], 3)} | {limited} |")
+    if "late" in results:
+        lines += ["", *_late_markdown(results["late"])]
     return "\n".join(lines) + "\n"
 
 
@@ -130,14 +188,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--render", action="store_true", help="only rewrite measurements.md from the json")
+    parser.add_argument("--late-only", action="store_true", help="only the LATE rows, into the json as it is")
     args = parser.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
-    if not args.render:
+    if args.late_only:
+        results = json.loads((OUT / "measurements.json").read_text())
+        results["late"] = late_runs(args.jobs)
+        (OUT / "measurements.json").write_text(json.dumps(results, indent=1) + "\n")
+    elif not args.render:
         with ProcessPoolExecutor(args.jobs) as pool:
             lockstep = pool.submit(_lockstep, LOCKSTEP)
             runs = list(pool.map(_run, RUNS))
             start = list(pool.map(_start, START))
             results = {"runs": runs, "lockstep": lockstep.result(), "start": start}
+        results["late"] = late_runs(args.jobs)
         (OUT / "measurements.json").write_text(json.dumps(results, indent=1) + "\n")
     results = json.loads((OUT / "measurements.json").read_text())
     (OUT / "measurements.md").write_text(markdown(results))
