@@ -73,7 +73,8 @@ CANDIDATES = {
 BEFORE = {"arm-output-feedback": ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
                                   "controller.joint_scale.source=per_unit_inertia", "controller.robust.eps0=0.002",
                                   "controller.joint_scale.load_margin=2.0",
-                                  "controller.joint_scale.damping_frequency=0.0"],
+                                  "controller.joint_scale.damping_frequency=0.0",
+                                  "controller.joint_scale.posture=centre"],
           "tuned-output-feedback": ["controller.fuzzy.gamma=4.93e7", "controller.gains.Q=[117.0, 117.0, 1.0, 1.0]"]}
 
 
@@ -278,7 +279,8 @@ def scale_rows() -> list[dict]:
         row = {"base": arm}
         for source in SCALES:
             scenario = load_scenario("arm-output-feedback", [plant, f"controller.joint_scale.source={source}",
-                                                             "controller.joint_scale.damping_frequency=0"])
+                                                             "controller.joint_scale.damping_frequency=0",
+                                                             "controller.joint_scale.posture=centre"])
             loop = make_output_feedback_diagram(scenario)
             gain = loop.subsystem("controller_law").scale  # K (n x n) [-], diag(k) for a per-joint scale
             ref = scenario.controller.joint_scale.reference_inertia

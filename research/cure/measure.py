@@ -35,10 +35,12 @@ SENSORS = {
 HOMES = 4
 SEED = 43
 COMMON = ["log_period=0.001", "duration=16.0", "steady_start=8.0"]
-# arm-output-feedback's values (issue 33's, as on main at 22f1f5f and still on this branch): every candidate's --set
-# is relative to them; --issue33 gives them explicitly first (with --preset arm-sines-output-feedback: issue 33's
-# values on the multi-sine preset, the cure taken back).
-ISSUE33 = ["controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001"]
+# arm-output-feedback's values (issue 33's, as on main at 22f1f5f and on this tree until the square wave took K at the
+# reference): every candidate's --set is relative to them; --issue33 gives them explicitly first (with --preset
+# arm-sines-output-feedback: issue 33's values on the multi-sine preset, the cure taken back). The rows made without
+# it ran on the preset of then, whose scale was read at the centre: today the same rows need --issue33.
+ISSUE33 = ["controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001",
+           "controller.joint_scale.posture=centre"]
 
 
 def _fmt(v):

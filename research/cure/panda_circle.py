@@ -18,11 +18,14 @@ from afofc_drake.scenario import load_scenario
 from afofc_drake.simulation import simulate
 
 RESULTS = ROOT / "docs" / "results" / "cure"
+CENTRE = ["controller.joint_scale.posture=centre", "controller.joint_scale.damping_frequency=20.0"]
 CURE = ["controller.fuzzy.gamma=3.0e5", "controller.joint_scale.damping_frequency=100.0", "observer.eps=0.003"]
 ROWS = (  # (settings, preset, its --set)
-    ("arm-output-feedback", "arm-output-feedback", []),
-    ("arm-output-feedback with the cure's three values", "arm-output-feedback", CURE),
-    ("arm-output-feedback, K at the reference", "arm-output-feedback", ["controller.joint_scale.posture=reference"]),
+    # arm-output-feedback with issue 33's scale (K at the centre, damping at 20 rad/s), as it shipped when this ran
+    ("arm-output-feedback", "arm-output-feedback", CENTRE),
+    ("arm-output-feedback with the cure's three values", "arm-output-feedback", [*CENTRE, *CURE]),
+    ("arm-output-feedback, K at the reference", "arm-output-feedback", ["controller.joint_scale.posture=reference",
+                                                                        "controller.joint_scale.damping_frequency=20.0"]),
     ("arm-sines-output-feedback, the third round's (the cure's three values, K at the reference)",
      "arm-sines-output-feedback", ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
                                    "controller.joint_scale.load_margin=1.5",

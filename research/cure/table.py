@@ -5,7 +5,8 @@ the worst joint's whole-run chatter share and 99th-percentile torque rate over i
     python research/cure/table.py
 
 and docs/results/cure/per-arm.md: the successes per arm of main's preset and of the shipped one;
-docs/results/cure/square-wave.md: arm-output-feedback's square wave on the arms table's arms (arms_check.py).
+docs/results/cure/square-wave.md: arm-output-feedback's square wave on the arms table's arms (arms_check.py);
+docs/results/cure/square-wave-beyond.md: the same square wave one step away from that table (square_wave_beyond.py).
 """
 
 import json
@@ -15,7 +16,8 @@ RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results" / "cure"
 ORDER = ["baseline", "scale-w100", "tustin", "eps3", "w100-gamma1e6", "w100-gamma3e5", "w100-gamma3e5-eps3",
          "shipped-arm-sines"]
 # issue 33's values, which a row made on the cured tree with --issue33 gives back first (measure.ISSUE33): not shown
-ISSUE33 = {"controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001"}
+ISSUE33 = {"controller.fuzzy.gamma=3.0e6", "controller.joint_scale.damping_frequency=20.0", "observer.eps=0.001",
+           "controller.joint_scale.posture=centre"}
 SENSOR_NAMES = {"ideal": "ideal", "encoder": "encoder 2^17, one tick late", "payload": "1.5 kg payload at 4 s"}
 
 
@@ -63,12 +65,34 @@ def square_wave() -> str:
               "p99 torque rate / limit |"),
              "|---|---|---|---|---|---|"]
     for path in sorted(RESULTS.glob("square-wave-*.json")):
+        if path.stem == "square-wave-beyond":
+            continue
         data = json.loads(path.read_text())
         name = path.stem.removeprefix("square-wave-")
         for r in data["rows"]:
             lines.append(f"| {name} | {r['arm']} | {r['status']} | {r['steady_rms']:.4f} | {r['run_chatter']:.1%} "
                          f"| {r['rate_ratio']:.2f}x |")
             name = ""
+    return "\n".join(lines) + "\n"
+
+
+def square_wave_beyond() -> str:
+    """Per settings row of square-wave-beyond.json and group of cases: the successes (status ok, worst steady RMS
+    <= 0.01 rad, whole-run chatter <= 5 %), the worst steady RMS, the largest error and the worst whole-run chatter."""
+    data = json.loads((RESULTS / "square-wave-beyond.json").read_text())
+    lines = [("| settings | cases | successes | not ok (status) | steady RMS, worst [rad] | largest error, worst "
+              "[rad] | chatter above 20 Hz, whole run, worst |"), "|---|---|---|---|---|---|---|"]
+    for settings in data["settings"]:
+        mine = [r for r in data["rows"] if r["settings"] == settings]
+        name = settings
+        for group in dict.fromkeys(r["group"] for r in mine):
+            rows = [r for r in mine if r["group"] == group]
+            arms = ", ".join(dict.fromkeys(r["arm"] for r in rows))
+            lines.append(f"| {name} | {group} ({len(rows)}: {arms}) | {sum(r['success'] for r in rows)} | "
+                         f"{sum(r['status'] != 'ok' for r in rows)} | {max(r['steady_rms'] for r in rows):.4f} | "
+                         f"{max(r['max_error'] for r in rows):.3f} | {max(r['run_chatter'] for r in rows):.1%} |")
+            name = ""
+        lines.append(f"|  | all | **{sum(r['success'] for r in mine)} of {len(mine)}** |  |  |  |  |")
     return "\n".join(lines) + "\n"
 
 
@@ -99,6 +123,7 @@ def main():
     (RESULTS / "table.md").write_text(table())
     (RESULTS / "per-arm.md").write_text(per_arm())
     (RESULTS / "square-wave.md").write_text(square_wave())
+    (RESULTS / "square-wave-beyond.md").write_text(square_wave_beyond())
     (RESULTS / "panda-circle.md").write_text(panda_circle())
     (RESULTS / "two-link.md").write_text(two_link())
 

@@ -6,7 +6,8 @@
 base: arm-output-feedback
 set: ["observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6",
       "controller.robust.eps0=0.002", "controller.joint_scale.load_margin=2.0",
-      "controller.joint_scale.damping_frequency=0.0"]
+      "controller.joint_scale.damping_frequency=0.0",
+      "controller.joint_scale.posture=centre"]
 grid:
   plant:
     - "!UrdfArm {file: panda_description/urdf/panda.urdf}"

@@ -7,7 +7,8 @@ base: arm-output-feedback
 set: ["observer.eps=0.0025", "controller.gains.Q=[30.0, 1.0]", "controller.fuzzy.gamma=1.0e6",
       "controller.joint_scale.source=per_unit_inertia",
       "controller.robust.eps0=0.002", "controller.joint_scale.load_margin=2.0",
-      "controller.joint_scale.damping_frequency=0.0"]  # the preset's scale when this sweep ran
+      "controller.joint_scale.damping_frequency=0.0",
+      "controller.joint_scale.posture=centre"]  # the preset's scale when this sweep ran
 grid:
   plant:
     - "!UrdfArm {file: panda_description/urdf/panda.urdf}"

@@ -6,7 +6,8 @@
 base: arm-output-feedback
 set: [controller.joint_scale.source=per_unit_inertia,
       "controller.robust.eps0=0.002", "controller.joint_scale.load_margin=2.0",
-      "controller.joint_scale.damping_frequency=0.0"]  # the preset's scale when this sweep ran (before docs: smooth)
+      "controller.joint_scale.damping_frequency=0.0",
+      "controller.joint_scale.posture=centre"]  # the preset's scale when this sweep ran (before docs: smooth)
 grid:
   plant:
     - "!UrdfArm {file: panda_description/urdf/panda.urdf}"

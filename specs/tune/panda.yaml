@@ -3,7 +3,9 @@
 # (docs/results/tune/panda/).
 # afofc tune specs/tune/panda.yaml --out results/tune-panda
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"]
+set: ["plant=!UrdfArm {file: panda_description/urdf/panda.urdf}",
+      "controller.joint_scale.posture=centre",
+      "controller.joint_scale.damping_frequency=20.0"]  # the preset's scale when this tune ran
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 1.0e9, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

@@ -3,7 +3,9 @@
 # (docs/results/tune/so100/).
 # afofc tune specs/tune/so100.yaml --out results/tune-so100
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}"]
+set: ["plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}",
+      "controller.joint_scale.posture=centre",
+      "controller.joint_scale.damping_frequency=20.0"]  # the preset's scale when this tune ran
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 1.0e9, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

@@ -3,7 +3,9 @@
 # (docs/results/tune/xarm7/).
 # afofc tune specs/tune/xarm7.yaml --out results/tune-xarm7
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"]
+set: ["plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}",
+      "controller.joint_scale.posture=centre",
+      "controller.joint_scale.damping_frequency=20.0"]  # the preset's scale when this tune ran
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 1.0e9, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

@@ -3,7 +3,9 @@
 # (docs/results/tune/z1/).
 # afofc tune specs/tune/z1.yaml --out results/tune-z1
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: z1_description/urdf/z1.urdf}"]
+set: ["plant=!UrdfArm {file: z1_description/urdf/z1.urdf}",
+      "controller.joint_scale.posture=centre",
+      "controller.joint_scale.damping_frequency=20.0"]  # the preset's scale when this tune ran
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 1.0e9, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

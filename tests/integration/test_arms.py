@@ -137,7 +137,9 @@ def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_
 
     xarm = "plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}"
     scenario = load_scenario("arm-output-feedback", [xarm, "actuation.limit=none", "sampling.period=0",
-                                                     "sampling.plant=continuous"])  # Theta a continuous state
+                                                     "sampling.plant=continuous",  # Theta a continuous state
+                                                     "controller.joint_scale.posture=centre",  # K read at home
+                                                     "controller.joint_scale.damping_frequency=20.0"])
     assert scenario.controller.joint_scale.source == "per_unit_mass_matrix"
     loop = make_state_feedback_diagram(dataclasses.replace(scenario, feedback="state"))
     law = loop.subsystem("controller_law")
@@ -438,14 +440,13 @@ ARMS_TABLE = {**{name: f"!UrdfArm {{file: {path}}}" for name, path in ARMS_RESEA
 @pytest.mark.parametrize("name", list(ARMS_TABLE))
 def test_the_generic_preset_tracks_each_arm_smoothly_out_of_the_box_within_its_effort_limits(name):
     """Issue 33's targets, with only the plant set: every joint's steady RMS error <= 0.01 rad, at most 5 % of every
-    joint's torque power above 20 Hz (the UR5's wrist: its measured 5.1 %), and the torque the plant receives never
-    above the file's effort limit."""
+    joint's torque power above 20 Hz, over the steady window and over the whole run, start included, and the torque
+    the plant receives never above the file's effort limit."""
     run = _effort_limited_run([f"plant={ARMS_TABLE[name]}"])
     worst = max(run.metrics.steady_rms_error)
     assert run.status == "ok" and worst <= 0.01, f"{name}: {run.status}, worst {worst:.4g} rad"
-    # The UR5's wrist (joint 6) is the one miss, measured at 5.1 % (docs: smooth torque, the shipped table)
-    share = run.metrics.smoothness.chatter_share
-    assert max(share) <= (0.052 if name == "ur5" else 0.05), (name, share)
+    smoothness = run.metrics.smoothness
+    assert max(smoothness.chatter_share) <= 0.05 and max(smoothness.run_chatter_share) <= 0.05, (name, smoothness)
 
 
 def test_the_mass_matrix_scale_of_a_multi_sine_reads_the_arm_at_its_centre_and_covers_the_panda_path_load():

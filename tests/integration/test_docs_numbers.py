@@ -52,17 +52,19 @@ def test_editing_a_committed_result_fails_the_page(tmp_path):
     rerun that moved the figure would) and the same page no longer does."""
     shutil.copytree(ROOT / "docs" / "results" / "generic" / "panda", tmp_path / "generic" / "panda")
     shutil.copy(ROOT / "docs" / "results" / "tune" / "panda" / "trials.csv", tmp_path / "trials.csv")
-    page = ("The Panda tracks within 0.0094 rad<!-- quote: generic/panda/metrics.json steady_rms_error max -->, "
-            "its tune had 21<!-- quote: trials.csv status=infeasible count --> infeasible trials.")
-    assert hooks.check_quotes(page, tmp_path) == []
     metrics = tmp_path / "generic" / "panda" / "metrics.json"
     data = json.loads(metrics.read_text())
-    data["steady_rms_error"][4] = 0.0101  # its worst joint, as a rerun might move it
+    written = f"{max(data['steady_rms_error']):.2g}"  # the committed figure, as a page would quote it
+    infeasible = sum(",infeasible," in line for line in (tmp_path / "trials.csv").read_text().splitlines())
+    page = (f"The Panda tracks within {written} rad<!-- quote: generic/panda/metrics.json steady_rms_error max -->, "
+            f"its tune had {infeasible}<!-- quote: trials.csv status=infeasible count --> infeasible trials.")
+    assert hooks.check_quotes(page, tmp_path) == []
+    data["steady_rms_error"][0] = 0.0101  # above every joint, as a rerun might move it
     metrics.write_text(json.dumps(data))
     trials = tmp_path / "trials.csv"
     trials.write_text(trials.read_text().replace(",infeasible,", ",ok,", 1))
     problems = hooks.check_quotes(page, tmp_path)
-    assert len(problems) == 2 and problems[0].startswith("0.0094 written, its file gives 0.01"), problems
+    assert len(problems) == 2 and problems[0].startswith(f"{written} written, its file gives 0.01"), problems
     assert problems[1].startswith("21 written, its file gives 20"), problems
 
 

@@ -24,6 +24,9 @@ CASES = {
                                                      *DISCRETE]),
     "panda": ("arm-output-feedback", [PANDA, "duration=1", "steady_start=0.5", "sampling.period=0",
                                       "sampling.plant=continuous"]),
+    # K read once at the centre: the dense K inside the law's assembly (the preset reads it at q_d, after the law)
+    "panda-centre": ("arm-output-feedback", [PANDA, "duration=1", "steady_start=0.5", "sampling.period=0",
+                                             "sampling.plant=continuous", "controller.joint_scale.posture=centre"]),
     "panda-1kHz": ("arm-output-feedback", [PANDA, "duration=1", "steady_start=0.5"]),
 }
 
@@ -39,7 +42,7 @@ def test_the_fused_controller_runs_the_blocks_run_to_the_last_bit(case):
 
 
 
-@pytest.mark.parametrize("case,dense", [("ur5", False), ("panda", True)])
+@pytest.mark.parametrize("case,dense", [("ur5", False), ("panda-centre", True)])
 def test_the_cases_cover_a_budget_and_a_dense_scale(case, dense):
     """What the cases above exercise: budgets b_j > 1 and K off the identity (diagonal on the UR5, dense on the
     Panda), so that the fused assembly is held to ``fuzzy_budget`` and ``joint_scale`` where they act."""

@@ -11,7 +11,8 @@ SHORT = ["duration=3", "steady_start=1", "reference.period=2"]  # a reference ju
 # The generic preset's gains before the chatter study (issue 33): fast adaptation at the per-M_jj scale
 CHATTERING = ["controller.fuzzy.gamma=1e8", "controller.gains.Q=[1000.0, 1.0]",
               "controller.joint_scale.source=per_unit_inertia", "controller.robust.eps0=0.002",
-              "controller.joint_scale.load_margin=2.0", "controller.joint_scale.damping_frequency=0.0"]
+              "controller.joint_scale.load_margin=2.0", "controller.joint_scale.damping_frequency=0.0",
+              "controller.joint_scale.posture=centre"]
 
 
 @pytest.fixture(scope="module")

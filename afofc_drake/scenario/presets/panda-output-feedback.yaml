@@ -9,7 +9,8 @@
 #   the first second. At 3e5 the start passes, but the burst that both gains show between 2 and 4 s without a driver
 #   outruns the limit and the arm is lost. At 1e5 neither: the driver adds g(q), so the adaptation has only the rest
 #   of the load to learn, and the torque's rate stays below the limit at every tick after the first second.
-# - Everything else as arm-output-feedback (its scale, observer, gains, sampling).
+# - Everything else as arm-output-feedback (its observer, gains, sampling), with issue 33's scale: K read at the
+#   square wave's offset (posture: centre), damping at 20 rad/s.
 description: the Franka Panda through its driver (!Panda), generic arm preset with slower adaptation (Gd 1e5, robust gamma 3e4), output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0

@@ -4,6 +4,7 @@ feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 3.0
 plant: !LibraryRobot
   name: ur5
 controller:
@@ -18,6 +19,8 @@ controller:
     hi: 95.0
     delta: 5.0
     theta0: 0.0
+    warm_start: false
+    rate_follows_budget: 0.0
     rule_base: per_joint
   robust:
     gamma: 300000.0
@@ -32,8 +35,10 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 1.5
-    damping_frequency: 20.0
+    damping_frequency: 50.0
     effort_margin: 0.0
+    posture: reference
+  fused: true
 reference:
   period: 8.0
   amplitude: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
@@ -43,6 +48,7 @@ observer:
   eps: 0.001
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  discretisation: zoh
 torque_filter:
   time_constant: 0.0
 actuation:
@@ -71,9 +77,12 @@ payload:
   mass: 0.0
   at_time: 4.0
   offset: [0.0, 0.0, 0.0]
+  body: ''
 smoothness:
   cutoff: 20.0
   warn_share: 0.05
+  rate_limit: []
+  rate_share: 0.99
 simulator:
   integration_scheme: runge_kutta3
   max_step_size: 0.005
@@ -86,6 +95,6 @@ driver:
   watchdog_age: 0.01
   brake_time: 1.0
   brake_damping: 10.0
-  gravity_compensation: true
+  gravity_compensation: false
   status_channel: IIWA_STATUS
   command_channel: IIWA_COMMAND

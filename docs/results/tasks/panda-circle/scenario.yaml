@@ -23,6 +23,7 @@ controller:
     delta: 5.0
     theta0: 0.0
     warm_start: true
+    rate_follows_budget: 0.0
     rule_base: per_joint
   robust:
     gamma: 300000.0

@@ -20,6 +20,7 @@ controller:
     delta: 5.0
     theta0: 0.0
     warm_start: false
+    rate_follows_budget: 0.0
     rule_base: per_joint
   robust:
     gamma: 300000.0
@@ -34,9 +35,9 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 1.5
-    damping_frequency: 20.0
+    damping_frequency: 50.0
     effort_margin: 0.0
-    posture: centre
+    posture: reference
   fused: true
 reference: !JointTrajectory
   file: reference.csv

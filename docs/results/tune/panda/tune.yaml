@@ -1,6 +1,7 @@
 # spec hash cb86691936c67ea7
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
+set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}', controller.joint_scale.posture=centre,
+  controller.joint_scale.damping_frequency=20.0]
 space:
   controller.fuzzy.gamma:
     low: 1000000.0

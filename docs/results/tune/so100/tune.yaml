@@ -1,6 +1,7 @@
 # spec hash c94bb1b9b433c170
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
+set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}', controller.joint_scale.posture=centre,
+  controller.joint_scale.damping_frequency=20.0]
 space:
   controller.fuzzy.gamma:
     low: 1000000.0

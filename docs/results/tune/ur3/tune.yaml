@@ -2,7 +2,8 @@
 base: arm-output-feedback
 set: ['plant=!LibraryRobot {name: ur3}', observer.eps=0.0025, 'controller.gains.Q=[30.0,
     1.0]', controller.fuzzy.gamma=1.0e6, controller.joint_scale.source=per_unit_inertia,
-  controller.robust.eps0=0.002, controller.joint_scale.load_margin=2.0, controller.joint_scale.damping_frequency=0.0]
+  controller.robust.eps0=0.002, controller.joint_scale.load_margin=2.0, controller.joint_scale.damping_frequency=0.0,
+  controller.joint_scale.posture=centre]
 space:
   controller.fuzzy.gamma:
     low: 200000.0

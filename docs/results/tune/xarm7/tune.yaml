@@ -1,6 +1,7 @@
 # spec hash e56c5ea3bdc91c01
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}']
+set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}', controller.joint_scale.posture=centre,
+  controller.joint_scale.damping_frequency=20.0]
 space:
   controller.fuzzy.gamma:
     low: 1000000.0

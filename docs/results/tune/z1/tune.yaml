@@ -1,6 +1,7 @@
 # spec hash e0687876dfe9c737
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}']
+set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}', controller.joint_scale.posture=centre,
+  controller.joint_scale.damping_frequency=20.0]
 space:
   controller.fuzzy.gamma:
     low: 1000000.0
