@@ -16,7 +16,8 @@
 #   inertia at 100 rad/s in the scale (damping_frequency; at 20 the xArm7's and Z1's stiffly damped wrists
 #   limit-cycled at the tick under one tick of encoder delay) and the observer's eps 3 ms, three ticks (at 1 ms, the
 #   tick, its velocity is a finite difference of the encoder's counts). arm-output-feedback keeps issue 33's
-#   values: its square wave asks for the fast adaptation, and with these the Panda lost it (docs: the cure, the front).
+#   adaptation and observer: its square wave asks for the fast adaptation, and with these the Panda lost it (docs: the
+#   cure, the front); it shares this preset's scale (read at q_d, the damping at 50 rad/s) since the seventh round.
 # - Measured again on the generalisation bench (issue 43; docs: the cure, the second round): its neighbours there, the
 #   loop gain (joint_scale.reference_inertia), the fuzzy box (fuzzy.lo/hi) and the observer's eps, each trade the
 #   encoder's chatter or the runs lost against the payload and the tracking, and none succeeds on more runs with
