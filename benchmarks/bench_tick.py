@@ -13,9 +13,10 @@ their plants alone, in CPU time: FILE default docs/results/peers/tick_floor.md; 
 
 For ur5-output-feedback and paper-output-feedback, continuous and discrete at 1 kHz (lagged), the run's wall time (the
 run as ``simulate`` makes it, build excluded) per derivative evaluation (continuous) or per tick (discrete), split into:
-- ``controller_law``'s input Evals (five; one for the sampled output-feedback form's), which compute on demand the C++ blocks upstream of it (the encoder,
-  the reference, the position error, the observer), the view of its output's buffer it writes into, and its compiled
-  call (``laws.controller_kernel.controller_pass``), timed inside the run with ``time.perf_counter`` around each (an
+- ``controller_law``'s input Evals (five; one for the sampled output-feedback form's), which compute on demand the
+  C++ blocks upstream of it (the encoder, the reference, the position error, the observer), the view of its output's
+  buffer it writes into, and its compiled call (``laws.controller_kernel.controller_pass``, or ``observed_pass`` for
+  the sampled output-feedback form), timed inside the run with ``time.perf_counter`` around each (an
   instrumented run of its own, so the totals come from an uninstrumented one);
 - entering Python: what the binding costs to call a Python output that computes nothing (that block alone, its input
   marked changed before each call);

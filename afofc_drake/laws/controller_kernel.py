@@ -3,21 +3,21 @@
 step first: ``systems.observed_controller_law``) and the unfused blocks (``fuzzy_pass`` for ``systems.fuzzy_law``,
 ``robust_pass`` for ``systems.robust_law``) call alike.
 
-Parts, in a tick's order (eqs. 3, 6, 8, 16, 17):
-- ``sliding_variable``: s = S e, S = phi_g0 B^T P (n x 2n), summed column after column as Drake's MatrixGain sums it;
-- ``fuzzy_input_into``: x = (q, q_d' - e2);
-- ``memberships``, ``grid_product``, ``per_joint_rows`` (``basis_values``): xi(x) of the full grid, the per-joint
-  or the additive rule base (``Basis``);
+Parts, in a tick's order (eqs. 3, 6, 8, 13, 16, 17):
+- ``linear_step_into`` (the sampled output-feedback form only): the high-gain observer's step (eq. 13),
+  e_hat = C z + D e1 and z_next = A z + B e1 (``Observer``), which ``observed_pass`` takes first;
+- ``controller_into``: s = S e, S = phi_g0 B^T P (n x 2n), summed column after column as Drake's MatrixGain sums it,
+  and the fuzzy input x = (q, q_d' - e2), then the parts below;
+- ``memberships`` and ``rule_products``: xi(x) of the full grid, the per-joint or the additive rule base (``Basis``);
 - ``law_into``: tau_d = Theta^T xi and Theta's projected law (``Law``), ``robust_into``: tau_s = theta_s tanh(s / eps0)
   and theta_s's (``Robust``), both through ``projected``, the one projection (and sampled step) of a parameter;
-- ``assemble_into``: tau = K clip(b tau_d + tau_s, -S, S) (``Assembly``);
-- ``linear_step_into``: the sampled high-gain observer's step (eq. 13), e_hat = C z + D e1 and z_next = A z + B e1
-  (``Observer``), which ``observed_pass`` takes before the rest.
+- ``assemble_into``: tau = K clip(b tau_d + tau_s, -S, S) (``Assembly``).
 
 The parameters are the typed records of ``laws.kernel_records`` (``typing.NamedTuple``, which numba passes as
-tuples), built there; a pass reads them by field name alone. The parts are held to the numpy definition (``laws.fuzzy``, ``laws.adaptation``,
-``laws.robust``) to 1e-12 (tests/unit/laws/test_kernels.py), and the composed pass to the kernel it was written out
-as before (tests/unit/laws/written_out_kernel.py, the oracle) to the last bit (test_controller_kernel.py).
+tuples), built there; a pass reads them by field name alone. The parts are held to the numpy definition
+(``laws.fuzzy``, ``laws.adaptation``, ``laws.robust``) to 1e-12 (tests/unit/laws/test_kernels.py), and the composed
+pass to the kernel it was written out as before (tests/unit/laws/written_out_kernel.py, the oracle) to the last bit
+(test_controller_kernel.py).
 
 Every part lives in this one file because numba's cache on disk is keyed by the source file of the cached function
 alone: a change to a callee in another file would leave a stale ``controller_pass`` in the cache. The parts are

@@ -1,12 +1,13 @@
-# The generic arm preset (arm-output-feedback: its sampling, plant and gains; not its Gd, scale damping nor observer
-# eps) on a multi-sine for any arm: three cosines per joint about the arm's home posture, 0.12 rad at 0.25 Hz,
+# The generic arm preset (arm-output-feedback: its sampling, plant, gains and scale; not its Gd nor observer eps)
+# on a multi-sine for any arm: three cosines per joint about the arm's home posture, 0.12 rad at 0.25 Hz,
 # 0.05 rad at 0.5 Hz and 0.02 rad at 1 Hz (harmonics: the sum repeats every 4 s, so the steady window t >= 8 s holds
 # two whole periods). Each joint reaches +-0.19 rad about home, at most 0.47 rad/s and 1.6 rad/s^2 (docs: tasks).
 # Cosines (phase pi/2) start at rest, at home + 0.19 rad. Switch the arm with --set 'plant=!UrdfArm {file: PATH}'.
 # - reference.offset: [] is the arm's own home posture for this range (laws.home), as in arm-output-feedback.
-#   The torque scale K reads the arm's inertia at the task's centre, the offset (the sines start at its edge,
-#   offset + 0.19 rad; read there, the Panda's joint 2 budget effort / K_22 was 1.03 times the load its path needs,
-#   and it fell: 1.95 rad steady RMS; docs: smooth torque, a smooth task).
+#   The fuzzy boxes, budgets and caps read the arm's inertia at the task's centre, the offset (the sines start at its
+#   edge, offset + 0.19 rad; read there, the Panda's joint 2 budget effort / K_22 was 1.03 times the load its path
+#   needs, and it fell: 1.95 rad steady RMS; docs: smooth torque, a smooth task); the scale K itself is read at q_d
+#   (below).
 # - The preset for smooth tasks that start at rest, at postures and on tasks no one tuned for, with an encoder read
 #   one tick late (issue 43; docs: the cure, its table from docs/results/cure/*.json, made by research/cure/measure.py
 #   over a seeded set of homes in the middle half of each joint range on four arms, sines and minimum-jerk moves,
