@@ -1,5 +1,6 @@
-"""The generic square-wave preset one step away from its arms table (issue 43's first table, redone): under the
-bench's encoder set on every arm of the table, at four homes drawn in the middle half of each joint's range (the
+"""The generic square-wave preset one step away from its arms table (issue 43's first table, redone): its rows (the
+Panda at its home, one tick late, at 2^17 counts a turn and both; the xArm7 one tick late), under the bench's encoder
+set on every arm of the table, at four homes drawn in the middle half of each joint's range (the
 Panda, the xArm7, the UR5, the Z1), with 0.15 % of the Panda's commands lost and the last one reused (six seeds), and
 through the Panda's driver (`!Panda {}`), per settings row.
 
@@ -53,8 +54,14 @@ def homes(arm: str) -> list[list[str]]:
     return out
 
 
+# Issue 43's first table, its rows of a sensor one step away (its drawn-home row is the home group)
+ISSUE43 = [("panda", []), ("panda", ["encoder.delay_samples=1"]), ("xarm7", ["encoder.delay_samples=1"]),
+           ("panda", ["encoder.counts_per_rev=131072"]), ("panda", ENCODER)]
+
+
 def cases() -> list[dict]:
-    out = [{"group": "encoder", "arm": arm, "set": ENCODER} for arm in GENERIC_ARMS]
+    out = [{"group": "issue 43's table", "arm": arm, "set": sets} for arm, sets in ISSUE43]
+    out += [{"group": "encoder", "arm": arm, "set": ENCODER} for arm in GENERIC_ARMS]
     out += [{"group": "home", "arm": arm, "set": h} for arm in HOME_ARMS for h in homes(arm)]
     out += [{"group": "lost commands", "arm": "panda", "set": [LOSS.format(seed=s)]} for s in range(1, 7)]
     out.append({"group": "!Panda {}", "arm": "panda", "set": ["driver=!Panda {}"]})
