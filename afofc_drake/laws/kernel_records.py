@@ -113,7 +113,7 @@ def basis_record(basis: FuzzyBasis | PerJointBasis | AdditiveBasis) -> Basis:
 
 def observer_record(A, B, C, D) -> Observer:
     """C-contiguous float64 copies: the layout the kernel's one signature takes."""
-    return Observer(*(np.ascontiguousarray(m, dtype=float).copy() for m in (A, B, C, D)))
+    return Observer(*(_floats(m) for m in (A, B, C, D)))
 
 
 def workspace(basis: Basis, num_joints: int) -> Workspace:

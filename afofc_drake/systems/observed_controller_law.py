@@ -36,7 +36,7 @@ class ObservedControllerLaw(LeafSystem):
         self.work = workspace(self.controller.basis, n)  # the pass's scratch buffers, written within a call
         kernel_cache.load(kernel_cache.warm_call(controller_kernel.observed_pass))
         self._pass = kernel_cache.compiled(controller_kernel.observed_pass)  # as ControllerLaw's
-        self.size = size = 9 * n + basis.num_rules * n + 1
+        size = 9 * n + basis.num_rules * n + 1
         self.signals_port = self.DeclareVectorInputPort("signals", 3 * n + size)
         self.DeclareVectorOutputPort("torque_and_state", size, self._calc,
                                      prerequisites_of_calc={self.signals_port.ticket()})

@@ -17,7 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # research/, for refresh_results
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # research/, for refresh_results and franka_study
+from franka_study import BARE, LATE_SHARE
+from measure import SENSORS
 from refresh_results import GENERIC_ARMS
 
 OUT = Path(__file__).resolve().parents[2] / "docs" / "results" / "cure" / "square-wave-beyond.json"
@@ -29,10 +31,8 @@ SETTINGS = {  # name -> overrides of arm-output-feedback
     "K at the reference, damping at 50 rad/s": ["controller.joint_scale.posture=reference",
                                                 "controller.joint_scale.damping_frequency=50.0"],
 }
-ENCODER = ["encoder.counts_per_rev=131072", "encoder.delay_samples=1"]  # the bench's encoder set
+ENCODER = SENSORS["encoder"]  # the bench's encoder set, as the cure's seeded set has it
 HOME_ARMS, HOMES, HOME_SEED = ("panda", "xarm7", "ur5", "z1"), 4, 7
-LOSS = ("driver=!Panda {{torque_rate_limit: .inf, low_pass_cutoff: 0.0, gravity_compensation: false, "
-        "lost_command_limit: 0, command_expiry: 0.0, command_loss: {{share: 0.0015, seed: {seed}}}}}")
 TOLERANCE, CHATTER = 0.01, 0.05  # [rad], [-]: the bench's targets (steady RMS; whole-run power above 20 Hz)
 
 
@@ -63,7 +63,9 @@ def cases() -> list[dict]:
     out = [{"group": "issue 43's table", "arm": arm, "set": sets} for arm, sets in ISSUE43]
     out += [{"group": "encoder", "arm": arm, "set": ENCODER} for arm in GENERIC_ARMS]
     out += [{"group": "home", "arm": arm, "set": h} for arm in HOME_ARMS for h in homes(arm)]
-    out += [{"group": "lost commands", "arm": "panda", "set": [LOSS.format(seed=s)]} for s in range(1, 7)]
+    # as On a Franka's lost-command table: a !Panda with every other behaviour off, the last command reused
+    out += [{"group": "lost commands", "arm": "panda", "set": ["driver=" + BARE.format(share=LATE_SHARE, seed=s)]}
+            for s in range(1, 7)]
     out.append({"group": "!Panda {}", "arm": "panda", "set": ["driver=!Panda {}"]})
     return out
 
