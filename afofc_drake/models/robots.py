@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
-from pydrake.multibody.tree import JointIndex
+from pydrake.multibody.tree import JacobianWrtVariable, JointIndex
 
 from afofc_drake.models.library import ERD_PACKAGE, erd_share_dir
 from afofc_drake.models.two_link import ARM_CONTEXT, PAPER_ARM, TwoLinkArm, two_link_urdf
@@ -212,6 +212,17 @@ def gravity_at(plant: MultibodyPlant, q) -> np.ndarray:
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, np.asarray(q, dtype=float))
     return -plant.CalcGravityGeneralizedForces(context)
+
+
+def point_mass_gravity(plant: MultibodyPlant, q, body, mass: float) -> np.ndarray:
+    """[N m] the torque that holds a point mass ``mass`` [kg] at ``body``'s origin still at q, J_v(q)^T m g (g the
+    plant's gravity field), besides the arm's own ``gravity_at``. ``body`` from ``payload_body``."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, np.asarray(q, dtype=float))
+    world = plant.world_frame()
+    jacobian = plant.CalcJacobianTranslationalVelocity(context, JacobianWrtVariable.kV, body.body_frame(),
+                                                       np.zeros(3), world, world)
+    return -jacobian.T @ (mass * plant.gravity_field().gravity_vector())
 
 
 def payload_body(plant: MultibodyPlant, name: str = ""):

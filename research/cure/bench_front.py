@@ -40,9 +40,12 @@ NOTES = {"bench-r3-base": "the third round's preset (K at the reference; 1df12f8
 
 
 def candidate_settings(folder: pathlib.Path) -> str:
-    """The --set values the bench ran with (its bench.yaml's `last`), or what the preset was (``NOTES``)."""
-    last = read_spec(folder).get("last") or []
-    return ", ".join(f"`{item}`" for item in last) or NOTES.get(folder.name, "the preset as shipped")
+    """The --set values the bench ran with (its bench.yaml's `last`), its controllers' own overrides and an arm's own
+    of the controller, or what the preset was (``NOTES``)."""
+    spec = read_spec(folder)
+    items = [*(spec.get("last") or []), *(i for c in (spec.get("controllers") or {}).values() for i in c.get("set", [])),
+             *(f"{a['name']}: {i}" for a in spec.get("arms") or [] for i in a.get("set", []) if i.startswith("controller."))]
+    return ", ".join(f"`{item}`" for item in items) or NOTES.get(folder.name, "the preset as shipped")
 
 
 def front_row(folder: pathlib.Path) -> tuple[str, list[str]]:

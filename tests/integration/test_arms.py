@@ -169,32 +169,46 @@ def test_the_mass_matrix_scale_is_one_matrix_gain_that_makes_the_input_matrix_a_
 @pytest.mark.parametrize("override,field", [
     ("controller.joint_scale.damping_frequency=-1", "controller.joint_scale.damping_frequency"),
     ("controller.joint_scale.effort_margin=0.1", "effort_margin is not read with source: per_unit_mass_matrix"),
+    ("controller.joint_scale.rated_payload=-1", r"^controller\.joint_scale\.rated_payload must be >= 0"),
+    ("controller.joint_scale.rated_payload_body=hand",
+     r"^controller\.joint_scale\.rated_payload_body: the arm has no link 'hand'; its links: "),
 ])
 def test_bad_mass_matrix_scale_input_names_the_field(override, field):
     with pytest.raises(InputError, match=field):
         load_scenario("arm-output-feedback", [override])
 
 
-def test_the_ur5_budgets_cover_twice_the_load_from_pinocchio_plus_a_tenth_of_the_effort(ur5):
+@pytest.mark.parametrize("rated", [0.0, 2.0])
+def test_the_ur5_budgets_cover_twice_the_load_from_pinocchio_plus_a_tenth_of_the_effort(ur5, rated):
     """The budget rule, against the load recomputed with Pinocchio: B_j = min(max(k_j S, 2 load_j + 0.1 limit_j),
-    limit_j), load_j = max |g_j| over the reference's corners + M_jj x its peak acceleration (no damping here)."""
+    limit_j), load_j = max |g_j| over the reference's corners + M_jj x its peak acceleration (no damping here); with
+    ``rated_payload`` m, g holds m at the last link's origin too (J^T m g, the last joint's Jacobian)."""
     import pinocchio as pin
 
     model = load_robot("ur5").pin_model
     data = model.createData()
     home, a, wn = np.array(UR5_HOME), np.array(ur5.reference.amplitude), ur5.reference.wn
-    gravity = np.max([np.abs(pin.computeGeneralizedGravity(model, data, q)) for q in (home - a, home, home + a)],
-                     axis=0)
+
+    def holding(q):
+        pin.computeJointJacobians(model, data, q)
+        jacobian = pin.getJointJacobian(model, data, model.njoints - 1, pin.LOCAL_WORLD_ALIGNED)[:3]
+        return pin.computeGeneralizedGravity(model, data, q) + jacobian.T @ [0.0, 0.0, rated * 9.81]
+
+    gravity = np.max([np.abs(holding(q)) for q in (home - a, home, home + a)], axis=0)
     inertia = np.diag(pin.crba(model, data, home))
     load = gravity + inertia * 2 * a * wn**2
     k = inertia / 2.62
     S = ur5.controller.fuzzy.torque_bound() + ur5.controller.robust.torque_bound()
     expected = np.minimum(np.maximum(k * S, 2 * load + 0.1 * np.array(UR5_EFFORT)), UR5_EFFORT)
-    loop = make_output_feedback_diagram(ur5)
+    scenario = load_scenario("ur5-output-feedback", [f"controller.joint_scale.rated_payload={rated}"])
+    loop = make_output_feedback_diagram(scenario)
     np.testing.assert_allclose(loop.joint_torque_bound, expected, rtol=1e-6,
                                err_msg="the budget is not 2 x load + 10 % of the effort limit, capped by it")
     # The comparison's disturbance (5 % of each effort limit) is within every joint's budget, the wrist's too.
     assert np.all(np.array(loop.joint_torque_bound) > 2 * 0.05 * np.array(UR5_EFFORT))
+    if rated:  # the elbow's budget, set by the load, grows with the payload's gravity (the shoulder's is at its limit)
+        unloaded = make_output_feedback_diagram(ur5).joint_torque_bound
+        assert loop.joint_torque_bound[2] > 1.2 * unloaded[2]
 
 
 def test_a_python_controller_fills_the_slot_without_touching_the_fuzzy_builder(tmp_path):

@@ -45,7 +45,7 @@ from afofc_drake.laws.joint_scale import (
     mass_matrix_scale_load,
 )
 from afofc_drake.laws.kernel_records import observer_record
-from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at
+from afofc_drake.models.robots import gravity_at, joint_damping, mass_matrix_at, payload_body, point_mass_gravity
 from afofc_drake.systems import AdaptiveFuzzyController, RobustAdaptiveTerm
 from afofc_drake.systems.controller_law import ControllerLaw
 from afofc_drake.systems.fuzzy_law import FuzzyConfig
@@ -110,6 +110,14 @@ class Fuzzy:
             getattr(self, name).validate(context.at(name))
 
 
+def budget_gravity(kind, plant, q) -> np.ndarray:
+    """[N m] the gravity a budget holds at q: the file's, plus ``rated_payload`` at its link where one is given."""
+    gravity = gravity_at(plant, q)
+    if kind.rated_payload == 0:
+        return gravity
+    return gravity + point_mass_gravity(plant, q, payload_body(plant, kind.rated_payload_body), kind.rated_payload)
+
+
 def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, scale: np.ndarray) -> np.ndarray:
     """b (n) >= 1 under the ``per_unit_*`` scales (``laws.joint_scale.budget_factor``, the load from the URDF along
     the reference); ones otherwise. ``scale``: ``joint_scale``'s k (n), or K (n x n) under ``per_unit_mass_matrix``."""
@@ -119,12 +127,13 @@ def joint_budget_factor(config: Fuzzy, inputs: ControllerInputs, scale: np.ndarr
     envelope = reference_envelope(inputs.reference, inputs.plant_config)
     corners = (envelope.q_min, inputs.home, envelope.q_max)  # the reference's range, every joint at once
     mass = mass_matrix_at(inputs.plant, scale_posture(inputs))
+    holding = [budget_gravity(kind, inputs.plant, q) for q in corners]
     if kind.source == "per_unit_mass_matrix":  # the load in u = K^-1 tau, against the unscaled budget (k = 1)
-        load = mass_matrix_scale_load(scale, mass, [gravity_at(inputs.plant, q) for q in corners],
+        load = mass_matrix_scale_load(scale, mass, holding,
                                       joint_damping(inputs.plant), envelope.peak_velocity, envelope.peak_acceleration)
         return budget_factor(load, np.ones(inputs.num_joints), config.fuzzy.torque_bound(),
                              config.robust.torque_bound(), kind.load_margin)
-    gravity = np.max([np.abs(gravity_at(inputs.plant, q)) for q in corners], axis=0)
+    gravity = np.max(np.abs(holding), axis=0)
     load = joint_load(np.diag(mass), gravity, joint_damping(inputs.plant), envelope.peak_velocity,
                       envelope.peak_acceleration)
     return budget_factor(load, scale, config.fuzzy.torque_bound(), config.robust.torque_bound(), kind.load_margin,

@@ -11,8 +11,9 @@ from pydrake.systems.framework import DiagramBuilder
 from afofc_drake.diagrams.controllers.slot import ControllerInputs
 from afofc_drake.diagrams.posture_scale import add_posture_scale, posture_model, posture_scale_at
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
+from afofc_drake.diagrams.references.common import loop_plant
 from afofc_drake.laws.joint_scale import impedance_inertia, per_unit_inertia_scale, per_unit_mass_matrix_scale
-from afofc_drake.models.robots import joint_damping, mass_matrix_at
+from afofc_drake.models.robots import joint_damping, mass_matrix_at, payload_body
 from afofc_drake.validation import (
     CheckContext,
     InputError,
@@ -68,6 +69,10 @@ class JointScaleConfig:
     damping D far above its inertia (D / M_jj above 1e3 1/s on the xArm7's and Z1's last joints, 1.4e4 on the
     xArm7's) is then scaled by the torque its motion at w meets, not by its tiny inertia alone.
 
+    ``rated_payload`` m > 0 makes the per_unit_* budgets hold m at ``rated_payload_body`` too: the gravity in their
+    load is G(q) + J(q)^T m g at the reference's corners (``models.robots.point_mass_gravity``), a bound from the arm's
+    data sheet in the projection's box, as the paper's bounds are. K, the gains and the warm start read the file alone.
+
     In the Lyapunov argument the plant's input matrix becomes M^-1 K, and phi_g0 bounds that instead
     of M^-1 (Assumption 2): with K from the home inertia, M^-1 K is close to a multiple of I near home
     (equal to it at home under ``per_unit_mass_matrix``), which is what the scalar phi_g0 assumes.
@@ -86,6 +91,11 @@ class JointScaleConfig:
     # at every evaluation, at the reference's q_d (diagrams.posture_scale), so that M(q)^-1 K stays I / M_ref along
     # the task where M moves fast (the Panda's nearly coaxial joints 1 and 3)
     posture: str = "centre"
+    # [kg] a point mass at rated_payload_body that the per_unit_* budgets hold besides the file's gravity (x
+    # load_margin, as the rest of the load): the arm's rated payload from its data sheet, a bound on what it may
+    # grasp, not a load any run is told of. 0: the file alone. The scale K and the warm start read the file alone.
+    rated_payload: float = 0.0
+    rated_payload_body: str = ""  # the link that holds it: "" = the last link (as ``payload.body``)
 
     def validate(self, context: CheckContext) -> None:
         if self.source not in JOINT_SCALE_SOURCES:
@@ -102,6 +112,15 @@ class JointScaleConfig:
         require_nonnegative(context.field("load_margin"), self.load_margin)
         require_nonnegative(context.field("damping_frequency"), self.damping_frequency)
         require_nonnegative(context.field("effort_margin"), self.effort_margin)
+        require_nonnegative(context.field("rated_payload"), self.rated_payload)
+        if self.rated_payload and not self.source.startswith("per_unit"):
+            raise InputError(f"{context.field('rated_payload')} sizes the budget of the per_unit_* scales, got source "
+                             f"{self.source!r}")
+        if self.rated_payload_body and context.plant is not None:
+            try:
+                payload_body(loop_plant(context.plant), self.rated_payload_body)
+            except InputError as error:
+                raise InputError(f"{context.field('rated_payload_body')}: {error}") from None
         if self.effort_margin and self.source == "per_unit_mass_matrix":
             raise InputError(f"{context.field('effort_margin')} is not read with source: per_unit_mass_matrix (its "
                              f"budget follows the load K^-1 tau), got {self.effort_margin!r}")

@@ -213,7 +213,7 @@ def bench_cases(spec: BenchSpec, draws: dict[str, list[Draw]] | None = None) -> 
                          f"duration={spec.duration!r}", f"steady_start={spec.steady_start!r}"]
                 for sensors, error in pairs(spec):
                     run = f"{arm.name}/{name}/{sensors}/{error}/{draw.case:03d}"
-                    rest = [*(compare.get(controller.compare, []) if controller.compare else []), *controller.set,
+                    rest = [*(compare.get(controller.compare, []) if controller.compare else []), *[_rated(i, arm) for i in controller.set],
                             *spec.set, *arm.set, *spec.sensors[sensors], *[_rated(i, arm) for i in spec.errors[error]],
                             *spec.last]
                     try:

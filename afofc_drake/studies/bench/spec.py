@@ -135,7 +135,7 @@ def validate_spec(spec: BenchSpec, where: str) -> None:
     compare = None
     for name, c in spec.controllers.items():
         for item in c.set:
-            check_override(item, f"{where}: controllers.{name}.set")
+            check_override(_unrated(item), f"{where}: controllers.{name}.set")
         if c.compare:
             compare = compare or _compare_controllers()
             if c.compare not in compare:
@@ -209,7 +209,8 @@ def _compare_controllers() -> dict[str, list[str]]:
     return load_compare_spec(ANY_ARM_SPEC).controllers
 
 
-# `field=rated*F`: F x the arm's rated payload [kg] (one value), the bench's own sizing beside compare's
+# `field=rated*F` in a model error or a controller: F x the arm's rated payload [kg] (one value), the bench's own
+# sizing beside compare's
 RATED = "rated*"
 
 

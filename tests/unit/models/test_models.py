@@ -16,6 +16,7 @@ from afofc_drake.models.robots import (
     load_robot,
     make_pinocchio_model,
     make_plant,
+    point_mass_gravity,
 )
 from afofc_drake.models.two_link import PAPER_ARM, TwoLinkArm, two_link_urdf
 from afofc_drake.validation import InputError
@@ -145,3 +146,15 @@ def test_a_joint_with_an_empty_range_has_no_limits_and_a_real_range_is_kept():
     assert np.all(free.GetPositionLowerLimits() == -np.inf) and np.all(free.GetPositionUpperLimits() == np.inf)
     ur5 = make_loop_plant(LibraryRobot(name="ur5"))
     assert np.allclose(ur5.GetPositionUpperLimits(), [6.28, 6.28, 3.14, 6.28, 6.28, 6.28], atol=0.01)
+
+
+def test_a_point_mass_at_the_elbow_holds_as_the_heavier_first_link():
+    """``point_mass_gravity``: 1 kg at link 2's origin (the elbow) is the vertical TwoLinkArm with m1 + 1 (its point
+    mass sits at the tip of link 1), so its gravity adds exactly the difference of the two closed forms."""
+    arm = TwoLinkArm(vertical=True)
+    plant = make_plant(arm)
+    heavier = TwoLinkArm(m1=arm.m1 + 1.0, vertical=True)
+    for q in ([0.3, -0.7], [1.2, 2.0], [-2.0, 0.4]):
+        extra = point_mass_gravity(plant, q, plant.GetBodyByName("link2"), 1.0)
+        np.testing.assert_allclose(extra, heavier.gravity(np.array(q)) - arm.gravity(np.array(q)), atol=1e-12)
+        assert extra[1] == 0.0 and abs(extra[0]) > 0.1  # on the axis of joint 2: only joint 1 holds it

@@ -212,3 +212,13 @@ def test_the_last_overrides_have_the_last_word_and_are_checked():
     assert case.scenario.observer.eps == 0.002 and case.overrides[-1] == "observer.eps=0.002"
     with pytest.raises(InputError, match="last: 'observer.epz=1' names no scenario field"):
         validate_spec(dataclasses.replace(spec, last=["observer.epz=1"]), "--set")
+
+
+def test_a_controller_sized_by_the_rated_payload_reads_each_arm_s_own():
+    """``rated*F`` in a controller's overrides is F x the arm's rated payload, arm by arm, as in a model error's."""
+    text = SPEC.replace("  ct: {base: arm-sines-output-feedback, compare: computed-torque}\n",
+                        "  rated: {base: arm-sines-output-feedback, set: [controller.joint_scale.rated_payload=rated*1.0]}\n")
+    cases = {c.run: c for c in bench_cases(load_bench_spec(text=text))}
+    assert cases["ur5/rated/ideal/none/000"].scenario.controller.joint_scale.rated_payload == 5.0
+    assert cases["panda/rated/encoder/none/000"].scenario.controller.joint_scale.rated_payload == 3.0
+    assert cases["ur5/fuzzy/ideal/none/000"].scenario.controller.joint_scale.rated_payload == 0.0
