@@ -1,11 +1,9 @@
-# The generic preset on the Franka Panda (discrete at 1 kHz), as shipped (the mass-matrix scale, eps 0.001, Q 100,
-# Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint over the whole run
-# (docs/results/tune/panda/).
+# The generic preset on the Franka Panda (discrete at 1 kHz), as shipped (the mass-matrix scale read at the
+# reference, eps 0.001, Q 100, Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint over the
+# whole run (docs/results/tune/panda/).
 # afofc tune specs/tune/panda.yaml --out results/tune-panda
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: panda_description/urdf/panda.urdf}",
-      "controller.joint_scale.posture=centre",
-      "controller.joint_scale.damping_frequency=20.0"]  # the preset's scale when this tune ran
+set: ["plant=!UrdfArm {file: panda_description/urdf/panda.urdf}"]
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 1.0e9, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

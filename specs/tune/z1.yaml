@@ -1,11 +1,9 @@
-# The generic preset on the Unitree Z1 (discrete at 1 kHz), as shipped (the mass-matrix scale, eps 0.001, Q 100,
-# Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint over the whole run
+# The generic preset on the Unitree Z1 (discrete at 1 kHz), as shipped (the mass-matrix scale read at the reference,
+# eps 0.001, Q 100, Gd 3e6, eps0 0.006: trial 0), its gains searched under the chatter constraint over the whole run
 # (docs/results/tune/z1/).
 # afofc tune specs/tune/z1.yaml --out results/tune-z1
 base: arm-output-feedback
-set: ["plant=!UrdfArm {file: z1_description/urdf/z1.urdf}",
-      "controller.joint_scale.posture=centre",
-      "controller.joint_scale.damping_frequency=20.0"]  # the preset's scale when this tune ran
+set: ["plant=!UrdfArm {file: z1_description/urdf/z1.urdf}"]
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 1.0e9, log: true}
   controller.robust.gamma: {low: 3.0e4, high: 1.0e6, log: true}

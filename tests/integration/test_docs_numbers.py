@@ -65,7 +65,7 @@ def test_editing_a_committed_result_fails_the_page(tmp_path):
     trials.write_text(trials.read_text().replace(",infeasible,", ",ok,", 1))
     problems = hooks.check_quotes(page, tmp_path)
     assert len(problems) == 2 and problems[0].startswith(f"{written} written, its file gives 0.01"), problems
-    assert problems[1].startswith("21 written, its file gives 20"), problems
+    assert problems[1].startswith(f"{infeasible} written, its file gives {infeasible - 1}"), problems
 
 
 def test_a_quote_that_names_nothing_fails(tmp_path):

@@ -1,7 +1,6 @@
-# spec hash cb86691936c67ea7
+# spec hash f13c3e4b88121800
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}', controller.joint_scale.posture=centre,
-  controller.joint_scale.damping_frequency=20.0]
+set: ['plant=!UrdfArm {file: panda_description/urdf/panda.urdf}']
 space:
   controller.fuzzy.gamma:
     low: 1000000.0

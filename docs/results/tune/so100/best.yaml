@@ -1,5 +1,5 @@
 description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
-  base, output feedback, discrete at 1 kHz (afofc tune: trial 52, 0.00143 rad)'
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 58, 3.265e-05 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -13,20 +13,21 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [175.18667793728426, 175.18667793728426, 175.18667793728426, 175.18667793728426,
-      175.18667793728426, 175.18667793728426, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    Q: [901.3467686026552, 901.3467686026552, 901.3467686026552, 901.3467686026552,
+      901.3467686026552, 901.3467686026552, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 8502638.07006033
+    gamma: 10187815.473952457
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     warm_start: false
+    rate_follows_budget: 0.0
     rule_base: per_joint
   robust:
-    gamma: 501056.3459922045
-    eps0: 0.0008605265422087211
+    gamma: 996617.2570212355
+    eps0: 0.000560883005062104
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -37,9 +38,11 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 1.5
-    damping_frequency: 20.0
+    damping_frequency: 50.0
     effort_margin: 0.0
-    posture: centre
+    posture: reference
+    rated_payload: 0.0
+    rated_payload_body: ''
   fused: true
 reference:
   period: 8.0
@@ -47,7 +50,7 @@ reference:
   offset: [-1.5, 1.014, -0.606, -0.999, 1.55, 0.345]
   wn: 2.0
 observer:
-  eps: 0.0007073604928151107
+  eps: 0.000899308380335425
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   discretisation: zoh

@@ -1,7 +1,6 @@
-# spec hash c94bb1b9b433c170
+# spec hash 35644ec50c8a03e8
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}', controller.joint_scale.posture=centre,
-  controller.joint_scale.damping_frequency=20.0]
+set: ['plant=!UrdfArm {file: so_arm_description/urdf/so100.urdf}']
 space:
   controller.fuzzy.gamma:
     low: 1000000.0

@@ -1,5 +1,5 @@
 description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
-  base, output feedback, discrete at 1 kHz (afofc tune: trial 42, 6.874e-05 rad)'
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 57, 6.614e-05 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -13,21 +13,22 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [356.72640229415833, 356.72640229415833, 356.72640229415833, 356.72640229415833,
-      356.72640229415833, 356.72640229415833, 356.72640229415833, 1.0, 1.0, 1.0, 1.0,
+    Q: [1365.9145959501946, 1365.9145959501946, 1365.9145959501946, 1365.9145959501946,
+      1365.9145959501946, 1365.9145959501946, 1365.9145959501946, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 1657222.7398513216
+    gamma: 2812464.208804824
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     warm_start: false
+    rate_follows_budget: 0.0
     rule_base: per_joint
   robust:
-    gamma: 302622.7501511805
-    eps0: 0.002938345644656691
+    gamma: 925180.094075812
+    eps0: 0.007810580199053427
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -38,9 +39,11 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 1.5
-    damping_frequency: 20.0
+    damping_frequency: 50.0
     effort_margin: 0.0
-    posture: centre
+    posture: reference
+    rated_payload: 0.0
+    rated_payload_body: ''
   fused: true
 reference:
   period: 8.0
@@ -48,7 +51,7 @@ reference:
   offset: [-0.627, -0.458, -0.749, 0.419, -1.271, -0.502, -1.571]
   wn: 2.0
 observer:
-  eps: 0.001170676593652583
+  eps: 0.0014527023812714944
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   discretisation: zoh

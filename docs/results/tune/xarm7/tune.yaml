@@ -1,7 +1,6 @@
-# spec hash e56c5ea3bdc91c01
+# spec hash 784fc8ac7b13b270
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}', controller.joint_scale.posture=centre,
-  controller.joint_scale.damping_frequency=20.0]
+set: ['plant=!UrdfArm {file: xarm_description/urdf/xarm7.urdf}']
 space:
   controller.fuzzy.gamma:
     low: 1000000.0

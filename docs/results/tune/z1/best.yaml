@@ -1,5 +1,5 @@
 description: 'any serial arm, smooth torque, mass-matrix torque scale, per-joint rule
-  base, output feedback, discrete at 1 kHz (afofc tune: trial 54, 7.571e-05 rad)'
+  base, output feedback, discrete at 1 kHz (afofc tune: trial 45, 3.775e-05 rad)'
 feedback: output
 duration: 16.0
 steady_start: 8.0
@@ -13,21 +13,22 @@ controller:
   gains:
     KP: [150.0, 150.0, 150.0, 150.0, 150.0, 150.0, 150.0]
     KD: [120.0, 120.0, 120.0, 120.0, 120.0, 120.0, 120.0]
-    Q: [450.9753012244863, 450.9753012244863, 450.9753012244863, 450.9753012244863,
-      450.9753012244863, 450.9753012244863, 450.9753012244863, 1.0, 1.0, 1.0, 1.0,
+    Q: [369.84363262701925, 369.84363262701925, 369.84363262701925, 369.84363262701925,
+      369.84363262701925, 369.84363262701925, 369.84363262701925, 1.0, 1.0, 1.0, 1.0,
       1.0, 1.0, 1.0]
     phi_g0: 1.0
   fuzzy:
-    gamma: 3000752.905974603
+    gamma: 11894297.53658495
     lo: -95.0
     hi: 95.0
     delta: 5.0
     theta0: 0.0
     warm_start: false
+    rate_follows_budget: 0.0
     rule_base: per_joint
   robust:
-    gamma: 350968.17204364215
-    eps0: 0.0031816796502176278
+    gamma: 376239.5554520709
+    eps0: 0.0010408812721269662
     lo: -45.0
     hi: 45.0
     delta: 5.0
@@ -38,9 +39,11 @@ controller:
     reference_inertia: 2.62
     reference_effort: 150.0
     load_margin: 1.5
-    damping_frequency: 20.0
+    damping_frequency: 50.0
     effort_margin: 0.0
-    posture: centre
+    posture: reference
+    rated_payload: 0.0
+    rated_payload_body: ''
   fused: true
 reference:
   period: 8.0
@@ -48,7 +51,7 @@ reference:
   offset: [0.616, 0.707, -0.639, 0.011, 0.77, 1.124, -0.73]
   wn: 2.0
 observer:
-  eps: 0.0010374452702959485
+  eps: 0.0010935292000739609
   H1: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   H2: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   discretisation: zoh

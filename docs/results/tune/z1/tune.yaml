@@ -1,7 +1,6 @@
-# spec hash e0687876dfe9c737
+# spec hash 531b65cfd2b2d500
 base: arm-output-feedback
-set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}', controller.joint_scale.posture=centre,
-  controller.joint_scale.damping_frequency=20.0]
+set: ['plant=!UrdfArm {file: z1_description/urdf/z1.urdf}']
 space:
   controller.fuzzy.gamma:
     low: 1000000.0
