@@ -185,9 +185,12 @@ def shipped_rows() -> list[dict]:
     rows.append({"base": "Panda", "case": "arm-sines-output-feedback, at the ready posture",
                  "preset": "arm-sines-output-feedback", "set": [ARMS["Panda"], f"reference.offset={PANDA_READY}"]})
     conditions = CONDITIONS
-    for preset in ("tuned-output-feedback", "tuned-state-feedback"):
+    for preset in ("tuned-output-feedback", "tuned-state-feedback", "tuned-scaled-output-feedback"):
         rows += [{"base": "2-DOF", "case": f"{preset}, {name}", "preset": preset, "set": overrides}
                  for name, overrides in conditions.items()]
+    rows.append({"base": "2-DOF", "case": "tuned-scaled-output-feedback, encoder 2^17, one tick late",
+                 "preset": "tuned-scaled-output-feedback",
+                 "set": ["encoder.counts_per_rev=131072", "encoder.delay_samples=1"]})  # its tune's fifth condition
     rows.append({"base": "2-DOF", "case": "tuned-nominal-output-feedback", "preset": "tuned-nominal-output-feedback",
                  "set": []})
     return rows

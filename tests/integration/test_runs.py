@@ -101,6 +101,21 @@ def test_the_tuned_preset_tracks_under_each_sensor_error_within_its_budget(condi
         assert max(m["chatter_share"]) <= 0.05, m["chatter_share"]
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("condition", [[], ["encoder.counts_per_rev=4096"], ["encoder.noise_std=0.001", "encoder.seed=1"],
+                                       ["encoder.delay_samples=1", "encoder.sample_period=0.001"],
+                                       ["encoder.counts_per_rev=131072", "encoder.delay_samples=1"]])
+def test_the_scaled_tuned_preset_tracks_smoothly_under_every_sensor_condition(condition):
+    """Issue 43's 2-DOF target, met by the generic structure tuned on the paper's arm: <= 0.01 rad on both joints with
+    <= 5 % of each joint's torque power above 20 Hz over the whole run, start included, under the nominal case, the
+    comparison's three sensor errors and 2^17 counts read one tick late; the applied torque within 250 N m."""
+    outcome = simulate(load_scenario("tuned-scaled-output-feedback", [*condition, "log_period=0.001"]))
+    m = outcome.to_dict()
+    assert m["status"] == "ok" and max(m["steady_rms_error"]) <= 0.01, (condition, m["steady_rms_error"])
+    assert max(outcome.metrics.smoothness.run_chatter_share) <= 0.05, outcome.metrics.smoothness.run_chatter_share
+    assert np.max(np.abs(outcome.arrays["tau_applied"])) <= 250.0
+
+
 def test_paper_preset_tracks_badly_as_the_design_page_predicts(paper_runs):
     # |tau_d| <= 10.1 N m cannot deliver joint 1's ~160 N m: reported, not hidden.
     assert paper_runs["output"].metrics.steady_rms_error[0] > 0.1
