@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # With names (e.g. `research/refresh_tunes.sh panda xarm7`), only those specs.
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(two-link-output-feedback two-link-robust two-link-robust-smooth two-link-sensors ur3 ur10 panda xarm7 z1 so100)
+[ ${#names[@]} -gt 0 ] || names=(two-link-output-feedback two-link-robust two-link-robust-smooth two-link-sensors two-link-scaled-sensors ur3 ur10 panda xarm7 z1 so100)
 for name in "${names[@]}"; do
   out="results/tune-$name"
   rm -rf "$out"

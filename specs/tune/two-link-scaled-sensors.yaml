@@ -1,5 +1,5 @@
 # The paper's arm under output feedback with the generic preset's structure (arm-output-feedback: the mass-matrix
-# torque scale read at the reference, per-joint rule base, warm start, 1 kHz), tuned for the sensors a researcher
+# torque scale read at the reference, per-joint rule base, 1 kHz), tuned for the sensors a researcher
 # has: the worst of the nominal case, the default comparison's three sensor errors and a realistic encoder (2^17
 # counts a turn read one tick late), each held over the whole run, start included, to at most 5 % of each joint's
 # torque power above 20 Hz, within tuned-output-feedback's peak torque of 250 N m. The scale's M_ref is searched:

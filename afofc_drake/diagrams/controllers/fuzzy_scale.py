@@ -71,7 +71,7 @@ class JointScaleConfig:
 
     ``rated_payload`` m > 0 makes the per_unit_* budgets hold m at ``rated_payload_body`` too: the gravity in their
     load is G(q) + J(q)^T m g at the reference's corners (``models.robots.point_mass_gravity``), a bound from the arm's
-    data sheet in the projection's box, as the paper's bounds are. K, the gains and the warm start read the file alone.
+    data sheet in the projection's box, as the paper's bounds are. K, KP, KD, Q and the warm start read the file alone.
 
     In the Lyapunov argument the plant's input matrix becomes M^-1 K, and phi_g0 bounds that instead
     of M^-1 (Assumption 2): with K from the home inertia, M^-1 K is close to a multiple of I near home
