@@ -97,7 +97,9 @@ def misses(row: dict, reference: float) -> list[str]:
     if compute["p99_us"] > TARGETS["p99_us"]:
         said.append(f"compute p99 {compute['p99_us']:.0f} us")
     if compute["max_us"] > TARGETS["max_us"]:
-        said.append(f"compute max {compute['max_us']:.0f} us")
+        # Its CPU time says how much of that tick the controller ran: the rest it was not scheduled (preempted).
+        cpu = row["controller_timing"]["compute_cpu"]["max_us"]
+        said.append(f"compute max {compute['max_us']:.0f} us (its CPU time at most {cpu:.0f} us)")
     if a["missed_share"] > TARGETS["missed_share"]:
         said.append(f"missed {100 * a['missed_share']:.2f} %")
     if row["steady_rms_error_worst"] / reference > TARGETS["tracking_ratio"]:
@@ -111,7 +113,7 @@ def markdown(result: dict) -> str:
     lines = [f"`afofc arm {name} --pace realtime --cpu 0 --lcm '{URL}' --out F {sets}` and", "",
              f"`afofc control {name} --realtime --cpu 1 --lcm '{URL}' --out F {sets}`", "",
              ("| run (the Panda) | steady RMS, worst joint [rad] | tracking / lock-step | controller compute p50 / p99 "
-              "/ max [us] | its CPU time p50 / p99 [us] | then its update p50 / max [us] | command lateness p50 / p99 "
+              "/ max [us] | its CPU time p50 / p99 / max [us] | then its update p50 / max [us] | command lateness p50 / p99 "
               "/ max [us] | missed commands | longest lost run [ticks] | arm tick overruns | arm clock slip [ms] | "
               "load average (1 min) |"),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -128,7 +130,7 @@ def markdown(result: dict) -> str:
         update = t.get("update")  # an older file's controller had none (its update came with the next status)
         update_text = f"{update['p50_us']:.0f} / {update['max_us']:.0f}" if update and update["count"] else "-"
         lines.append(f"| {label} | {tracking} | {ratio} | {c['p50_us']:.0f} / {c['p99_us']:.0f} / {c['max_us']:.0f} | "
-                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} | {update_text} | {late_text} | "
+                     f"{cpu['p50_us']:.0f} / {cpu['p99_us']:.0f} / {cpu['max_us']:.0f} | {update_text} | {late_text} | "
                      f"{a['missed_commands']} of "
                      f"{a['ticks']} ({100 * a['missed_share']:.2f} %) | {a.get('longest_lost_run', '-')} | "
                      f"{a['tick_overruns']} | {slip} | {row['load_start'][0]:.1f} to {row['load_end'][0]:.1f} |")
