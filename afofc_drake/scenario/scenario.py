@@ -52,6 +52,9 @@ class Scenario:
     # A run whose |q_d - q| passes this on any joint has lost the arm, whatever its end (every shipped preset stays
     # well inside it: the paper's own gains reach 2.2 rad). The comment on the field's line is the docs' field table's.
     lost_error: float = 3.0  # [rad] a tracking error past this on any joint: status "lost"
+    # A joint with limits is lost sooner: an error past half its range means the arm fell to a limit or swung across
+    # it (on a light arm's short joint range the error of an arm that fell may never reach lost_error).
+    lost_range_share: float = 0.5  # [-] ... or past this share of its joint's range, where it has limits (0: off)
     # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
     # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:
@@ -165,6 +168,9 @@ def _check(s: Scenario) -> None:
         raise InputError(f"steady_start must be in [0, duration) = [0, {s.duration}), got {s.steady_start!r}")
     require_positive("log_period", s.log_period)
     require_positive("lost_error", s.lost_error)
+    if not (0 <= s.lost_range_share <= 1):
+        raise InputError(f"lost_range_share must be in [0, 1] (a share of each joint's range; 0: off), got "
+                         f"{s.lost_range_share!r}")
     if s.log_period > s.duration - s.steady_start:
         raise InputError(f"log_period must be in (0, duration - steady_start] = (0, {s.duration - s.steady_start}] "
                          f"so that the steady window has samples, got {s.log_period!r}")

@@ -173,15 +173,26 @@ def smoothness_metrics(t: np.ndarray, tau: np.ndarray, period: float, steady_sta
                       torque_rate_limit=limit, rate_share=float(rate_share)), warnings
 
 
-def lost_joints(arrays: dict[str, np.ndarray], bound: float) -> list[tuple[int, float, float]]:
-    """(joint, its largest |q_d - q| [rad], the time [s] it first passed ``bound``) of each joint whose tracking
-    error passes ``bound`` [rad] anywhere in the run: the arm is lost, whatever the run's end."""
+def lost_bounds(bound: float, lower=None, upper=None, share: float = 0.0) -> np.ndarray | float:
+    """[rad] the tracking error past which each joint is lost: ``bound``, or ``share`` x its range where that is
+    smaller (a joint without limits, or ``share`` 0, keeps ``bound``)."""
+    if lower is None or upper is None or share == 0:
+        return bound
+    span = np.asarray(upper, dtype=float) - np.asarray(lower, dtype=float)
+    return np.where(np.isfinite(span), np.minimum(bound, share * span), bound)
+
+
+def lost_joints(arrays: dict[str, np.ndarray], bound) -> list[tuple[int, float, float, float]]:
+    """(joint, its largest |q_d - q| [rad], the time [s] it first passed its bound, that bound [rad]) of each joint
+    whose tracking error passes ``bound`` [rad] (one for every joint, or one each: ``lost_bounds``) anywhere in the
+    run: the arm is lost, whatever the run's end."""
     err = np.abs(arrays["q_desired"] - arrays["q"])
     if err.shape[0] == 0:
         return []
+    bounds = np.broadcast_to(np.asarray(bound, dtype=float), err.shape[1:])
     lost = []
     for j in range(err.shape[1]):
-        over = np.flatnonzero(err[:, j] > bound)
+        over = np.flatnonzero(err[:, j] > bounds[j])
         if over.size:
-            lost.append((j, float(err[:, j].max()), float(arrays["t"][over[0]])))
+            lost.append((j, float(err[:, j].max()), float(arrays["t"][over[0]]), float(bounds[j])))
     return lost

@@ -92,7 +92,8 @@ def main() -> None:
     groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])])
     shipped = ("the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, load margin 3, "
                "damping at 50 rad/s; the SO-100's payload held by its gripper's body (the fifth round; the rows above "
-               "put it on the moving jaw)")
+               "put it on the moving jaw); a run also lost past half a limited joint's range (`lost_range_share`), which the "
+               "rows above were not judged by")
     groups[arms].append(["shipped", shipped, *row[2:]])
     out = []
     for arms, rows in groups.items():
