@@ -245,7 +245,8 @@ def _field_comments(cls) -> dict[str, str]:
 
 
 def _own_field_comments(cls) -> dict[str, str]:
-    """field name -> the comment on its line in ``cls``'s source (units first, in brackets)."""
+    """field name -> the comment on its line in ``cls``'s source (units first, in brackets), or, for a field whose
+    line has none, the comment lines just above it."""
     import inspect
     import io
     import tokenize
@@ -258,6 +259,16 @@ def _own_field_comments(cls) -> dict[str, str]:
             name = line.split(":", 1)[0].strip()
             if name.isidentifier() and ":" in line:
                 comments.setdefault(name, token.string.lstrip("# ").strip())
+    above: list[str] = []
+    for raw in lines:
+        line = raw.strip()
+        if line.startswith("#"):
+            above.append(line.lstrip("# ").strip())
+            continue
+        name = line.split(":", 1)[0].strip()
+        if above and name.isidentifier() and ":" in line and "=" in line and not line.startswith(("def ", "class ")):
+            comments.setdefault(name, " ".join(above))
+        above = []
     return comments
 
 

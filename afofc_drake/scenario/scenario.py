@@ -54,7 +54,7 @@ class Scenario:
     lost_error: float = 3.0  # [rad] a tracking error past this on any joint: status "lost"
     # A joint with limits is lost sooner: an error past half its range means the arm fell to a limit or swung across
     # it (on a light arm's short joint range the error of an arm that fell may never reach lost_error).
-    lost_range_share: float = 0.5  # [-] ... or past this share of its joint's range, where it has limits (0: off)
+    lost_range_share: float = 0.5  # [-] a joint with limits is also lost past this share of its range (0: off)
     # !TwoLinkArm {...} (the default type, so an untagged mapping is a TwoLinkArm) or !LibraryRobot {name: ur5}
     plant: PlantConfig = dataclasses.field(default_factory=TwoLinkArm)
     # !Fuzzy {...} (the default type), !Pd {...}, !ComputedTorque {...}, !SlotineLi {...} or !Python {...}:

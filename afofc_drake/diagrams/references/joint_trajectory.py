@@ -28,6 +28,8 @@ from afofc_drake.validation import CheckContext, InputError
 
 @dataclasses.dataclass
 class JointTrajectory:
+    """A joint trajectory from a CSV file (t and a column a joint), splined through its rows."""
+
     file: str = ""  # CSV: a header, column t [s], one column per joint [rad] (the arm's joint names or q1..qn)
 
     PER_JOINT = ()

@@ -35,6 +35,8 @@ REACH_TOLERANCE = 1e-4  # [m] a knot whose IK solution leaves more than this to 
 
 @dataclasses.dataclass
 class TaskSpace:
+    """A path of a frame of the arm through points in the world, turned into joint knots by Drake's IK."""
+
     frame: str = ""  # a frame of the arm, e.g. panda_hand
     points: list[list[float]] = dataclasses.field(default_factory=list)  # [m] (x, y, z) in the world, one per knot
     file: str = ""  # instead of points and t: a CSV with columns t [s], x, y, z [m]

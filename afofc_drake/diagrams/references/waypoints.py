@@ -28,6 +28,8 @@ SHAPES = ("minimum_jerk", "cubic")
 
 @dataclasses.dataclass
 class Waypoints:
+    """Joint-space knots q_k at times t_k, at rest at the first and the last (minimum-jerk moves or a cubic)."""
+
     q: list[list[float]] = dataclasses.field(default_factory=list)  # [rad] one row per knot, one entry per joint
     t: list[float] = dataclasses.field(default_factory=list)  # [s] one per knot, increasing from 0
     shape: str = "minimum_jerk"  # or "cubic"
