@@ -93,6 +93,7 @@ def _opened(args, who: str):
 def _cmd_arm(args) -> int:
     from afofc_drake.hardware.arm_process import FAULT_EXIT_CODES, run_arm
     from afofc_drake.pages import save_run_with_pages
+    from afofc_drake.simulation.status import RunStatus
 
     scenario, lcm = _opened(args, "the arm")
     watch = None
@@ -107,7 +108,9 @@ def _cmd_arm(args) -> int:
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "arm")
     fault = result.metrics.arm.fault if result.metrics.arm is not None else None
-    return FAULT_EXIT_CODES[fault] if fault else 0
+    if fault:
+        return FAULT_EXIT_CODES[fault]
+    return 1 if result.status == RunStatus.LOST else 0  # as afofc run: it ran to its end, the arm lost
 
 
 def _cmd_control(args) -> int:
@@ -129,7 +132,7 @@ def _cmd_control(args) -> int:
         print(f"afofc control: {result.message}", file=sys.stderr)
     folder = save_run_with_pages(result, args.out, replay=result.arrays["t"].size > 1)
     _lcm_summary(result, folder, "control")
-    return {RunStatus.OK: 0, RunStatus.STOPPED: 1, RunStatus.INTERRUPTED: 130}[status]
+    return {RunStatus.OK: 0, RunStatus.STOPPED: 1, RunStatus.LOST: 1, RunStatus.INTERRUPTED: 130}[status]
 
 
 def _process_parser(sub, name: str, *, help: str, scenario: str, out: str, realtime: str, priority: int, func):

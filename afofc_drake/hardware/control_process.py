@@ -20,6 +20,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, LeafSystem
 
+from afofc_drake.diagrams.references.common import loop_plant
 from afofc_drake.hardware.lcm_common import Inbox, tick_of
 from afofc_drake.hardware.lcm_wire import BadMessage, CommandWriter, StatusReader
 from afofc_drake.hardware.realtime import realtime_loop, request_realtime
@@ -200,8 +201,11 @@ class ControllerProcess:
                         torque_bound=self.loop.torque_bound, joint_torque_bound=self.loop.joint_torque_bound,
                         real_time_factor=t_end / wall if wall else float("nan"),
                         integrator={"num_steps_taken": self.tick or 0}, timing=self.timing())
-        # No plant here: the limit flags and the torque's smoothness are the arm's.
-        return finish_run(self.scenario, arrays, status, message, wall, facts)
+        # No plant here: the limit flags and the torque's smoothness are the arm's; the arm's joint ranges (from its
+        # model) judge a lost arm as the arm's process does.
+        arm = loop_plant(self.scenario.plant)
+        return finish_run(self.scenario, arrays, status, message, wall, facts,
+                          position_limits=(arm.GetPositionLowerLimits(), arm.GetPositionUpperLimits()))
 
     def handle(self, timeout_s: float) -> None:
         self.inbox.handle(timeout_s)

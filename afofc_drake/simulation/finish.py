@@ -9,7 +9,7 @@ import dataclasses
 import numpy as np
 
 from afofc_drake.scenario import Scenario
-from afofc_drake.simulation.metrics import compute_metrics, limit_flags, smoothness_metrics
+from afofc_drake.simulation.metrics import compute_metrics, limit_flags, lost_bounds, lost_joints, smoothness_metrics
 from afofc_drake.simulation.outcome import Metrics, Outcome
 from afofc_drake.simulation.status import RunStatus
 from afofc_drake.simulation.task_metrics import task_space_metrics
@@ -35,12 +35,35 @@ def torque_samples(arrays: dict[str, np.ndarray], scenario: Scenario) -> tuple[n
     return arrays["t"], arrays["tau_applied"], scenario.log_period
 
 
+def lost_status(scenario: Scenario, arrays: dict[str, np.ndarray], status: RunStatus, message: str,
+                position_limits=None) -> tuple[RunStatus, str]:
+    """``status`` as it is, or ``LOST`` with its message for a run that ran to its end (``OK``) with its tracking
+    error past ``lost_error`` on a joint, or past ``lost_range_share`` of a joint's range ((lower, upper) [rad],
+    ``position_limits``; none: lost_error alone) where that is less."""
+    if status != RunStatus.OK or "q" not in arrays:
+        return status, message
+    lower, upper = position_limits if position_limits is not None else (None, None)
+    lost = lost_joints(arrays, lost_bounds(scenario.lost_error, lower, upper, scenario.lost_range_share))
+    if not lost:
+        return status, message
+    j, worst, at, bound = lost[0]
+    passed = f"lost_error = {bound:g} rad" if bound == scenario.lost_error else \
+        f"{bound:.3g} rad (lost_range_share = {scenario.lost_range_share:g} of its range)"
+    return RunStatus.LOST, (f"the arm is lost: joint {j + 1}'s tracking error passed {passed} at t = {at:.4g} s "
+                            f"(largest {worst:.3g} rad)")
+
+
 def finish_run(scenario: Scenario, arrays: dict[str, np.ndarray], status: RunStatus, message: str,
-               wall_time_s: float, facts: Metrics, limits: PlantLimits | None = None) -> Outcome:
+               wall_time_s: float, facts: Metrics, limits: PlantLimits | None = None,
+               position_limits=None) -> Outcome:
     """A run's ``Outcome``: the figures of its ``arrays`` (none where it logged no sample: tracking, torque peaks,
     the fuzzy law's theta, a task-space reference's; with ``limits``, the limit flags and the torque's smoothness,
     whose warnings follow the flags'), then every field that the runner set in ``facts`` (its time reached, its
-    bounds, its integrator, its driver's counts, an LCM process' fault and timing)."""
+    bounds, its integrator, its driver's counts, an LCM process' fault and timing). A run that ran to its end with
+    the arm lost ends ``LOST`` (``lost_status``, the joints' ranges from ``limits`` or ``position_limits``)."""
+    if position_limits is None and limits is not None:
+        position_limits = (limits.lower, limits.upper)
+    status, message = lost_status(scenario, arrays, status, message, position_limits)
     measured = Metrics()
     if arrays["t"].size:
         measured = dataclasses.replace(compute_metrics(arrays, scenario.steady_start),

@@ -18,7 +18,6 @@ from afofc_drake.models.robots import payload_body
 from afofc_drake.scenario import Scenario, likely_causes
 from afofc_drake.simulation.finish import PlantLimits, finish_run
 from afofc_drake.simulation.logs import collect_arrays
-from afofc_drake.simulation.metrics import lost_bounds, lost_joints
 from afofc_drake.simulation.monitor import PeriodCheck, RunMonitor, SteadyBound
 from afofc_drake.simulation.outcome import Metrics, Outcome
 from afofc_drake.simulation.simulator import integrator_statistics, make_simulator
@@ -95,14 +94,6 @@ def simulate(scenario_or_loop: Scenario | ClosedLoop, wall_budget: float | None 
     t_end = float(simulator.get_context().get_time())
     status, message = watch.status, watch.message
     plant = loop.subsystem("plant")
-    lost = lost_joints(arrays, lost_bounds(scenario.lost_error, plant.GetPositionLowerLimits(),
-                                           plant.GetPositionUpperLimits(), scenario.lost_range_share))
-    if lost and status == RunStatus.OK:
-        j, worst, at, bound = lost[0]
-        status = RunStatus.LOST
-        passed = f"lost_error = {bound:g} rad" if bound == scenario.lost_error else \
-            f"{bound:.3g} rad (lost_range_share = {scenario.lost_range_share:g} of its range)"
-        message = f"the arm is lost: joint {j + 1}'s tracking error passed {passed} at t = {at:.4g} s (largest {worst:.3g} rad)"
     effort = plant_effort_limits(scenario.plant).tolist()  # [N m] the model file's (inf: none)
     facts = Metrics(t_end=t_end, feedback=scenario.feedback, torque_bound=loop.torque_bound,
                     joint_torque_bound=loop.joint_torque_bound, effort_limits=effort,

@@ -8,8 +8,8 @@ import enum
 class RunStatus(str, enum.Enum):
     OK = "ok"  # the run reached its duration
     FAILED = "failed"  # diverged, its step collapsed, Drake's integrator gave up, or an exception (its message says)
-    LOST = "lost"  # it ran to its end with its tracking error past scenario.lost_error: the arm is lost (a run that
-    # failed or timed out keeps that status)
+    LOST = "lost"  # it ran to its end with its tracking error past scenario.lost_error, or lost_range_share of a
+    # limited joint's range: the arm is lost (a run that failed or timed out keeps that status)
     TIMEOUT = "timeout"  # stopped at its wall-clock budget: slow, not wrong
     PRUNED = "pruned"  # stopped by a study that found it hopeless (a tune's pruner or bound)
     FAULT = "fault"  # the simulated arm's driver faulted (its watchdog), braked and stopped

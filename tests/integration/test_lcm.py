@@ -73,6 +73,19 @@ def test_the_lockstep_pair_on_memq_equals_the_in_process_discrete_loop_to_the_la
     assert controller.metrics.timing.statuses_answered == 501
 
 
+@pytest.mark.parametrize("name, sets", [
+    ("paper-output-feedback", [*DISCRETE, *SHORT, "lost_error=0.05"]),  # past lost_error
+    ("arm-output-feedback", [PANDA, *SHORT, "lost_range_share=0.0005"]),  # past a share of a limited joint's range
+])
+def test_a_lost_arm_is_lost_in_process_in_the_arm_and_in_the_controller_alike(name, sets):
+    """One end-of-run writer judges a lost arm: the three results of one lock-step run end ``LOST`` with one message."""
+    scenario = load_scenario(name, sets)
+    results = [simulate(scenario), *run_lockstep_pair(scenario)]
+    assert [r.status for r in results] == [RunStatus.LOST] * 3
+    assert results[0].message.startswith("the arm is lost: joint ")
+    assert results[1].message == results[0].message == results[2].message
+
+
 def _typed(metrics) -> list[tuple[str, type]]:
     return [(f.name, type(getattr(metrics, f.name))) for f in dataclasses.fields(metrics)]
 
