@@ -191,6 +191,13 @@ def shipped_rows() -> list[dict]:
     rows.append({"base": "2-DOF", "case": "tuned-scaled-output-feedback, encoder 2^17, one tick late",
                  "preset": "tuned-scaled-output-feedback",
                  "set": ["encoder.counts_per_rev=131072", "encoder.delay_samples=1"]})  # its tune's fifth condition
+    # Its tune held it to the sensors alone: the comparison's other conditions (a disturbance, model errors, the
+    # actuator limit, friction, a payload), as the comparison runs them on tuned-output-feedback.
+    from afofc_drake.studies.compare import TWO_LINK_SPEC, load_compare_spec
+
+    others = {k: v for k, v in load_compare_spec(TWO_LINK_SPEC).conditions.items() if k not in conditions}
+    rows += [{"base": "2-DOF", "case": f"tuned-scaled-output-feedback, {name}", "preset": "tuned-scaled-output-feedback",
+              "set": overrides} for name, overrides in others.items()]
     rows.append({"base": "2-DOF", "case": "tuned-nominal-output-feedback", "preset": "tuned-nominal-output-feedback",
                  "set": []})
     return rows
