@@ -22,6 +22,7 @@ theta_s): one event a tick for the whole controller, the same numbers (``_add_ob
 import dataclasses
 
 import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain, Saturation
 
@@ -110,7 +111,7 @@ class Fuzzy:
             getattr(self, name).validate(context.at(name))
 
 
-def budget_gravity(kind, plant, q) -> np.ndarray:
+def budget_gravity(kind: JointScaleConfig, plant: MultibodyPlant, q) -> np.ndarray:
     """[N m] the gravity a budget holds at q: the file's, plus ``rated_payload`` at its link where one is given."""
     gravity = gravity_at(plant, q)
     if kind.rated_payload == 0:
