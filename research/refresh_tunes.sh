@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Run the shipped tune specs on 2 local workers and keep their data files under docs/results/tune/ (the docs'
 # tune table is made from them). Takes tens of minutes: .venv/bin/... must exist (the README's install).
+# AFOFC=path/to/afofc to use another install (as research/refresh_bench.sh takes it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # With names (e.g. `research/refresh_tunes.sh panda xarm7`), only those specs.
@@ -9,7 +10,7 @@ names=("$@")
 for name in "${names[@]}"; do
   out="results/tune-$name"
   rm -rf "$out"
-  command=".venv/bin/afofc tune specs/tune/$name.yaml --out $out --workers 2"
+  command="${AFOFC:-.venv/bin/afofc} tune specs/tune/$name.yaml --out $out --workers 2"
   echo "+ $command"
   $command
   rm -rf "docs/results/tune/$name"
