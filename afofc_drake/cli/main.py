@@ -37,7 +37,8 @@ EXIT_CODES = """exit codes:
   0    done (a sweep's, tune's, compare's or bench's failed runs are rows of its table, not an error)
   1    afofc run: the run did not finish or lost the arm (failed, timeout or lost; its log is written);
        check-model: FAIL;
-       afofc control: the arm's status stopped coming
+       afofc control: the arm's status stopped coming;
+       afofc arm, afofc control: the arm was lost (past lost_error or lost_range_share; its folder is written)
   2    bad input: one line naming the field, the file or the key (nothing ran); or a command line argparse refused
   3    a study that needs every run (recovery, reproduce) had one that did not finish: one line naming each;
        afofc arm: its watchdog faulted (a command too old), it braked and wrote its folder
