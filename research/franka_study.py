@@ -28,6 +28,11 @@ RUNS = {  # label -> (preset, overrides)
         PANDA, "driver=!Panda {}", "controller.fuzzy.warm_start=false"]),
     "panda-output-feedback (through !Panda {})": ("panda-output-feedback", []),
     "panda-sines-output-feedback (through !Panda {})": ("panda-sines-output-feedback", []),
+    # drake-franka-driver's torque mode filters at its own --low_pass_freq, 30 Hz by default, not libfranka's 100 Hz
+    "panda-output-feedback through !Panda {low_pass_cutoff: 30} (drake-franka-driver's default)": (
+        "panda-output-feedback", ["driver=!Panda {low_pass_cutoff: 30.0}"]),
+    "panda-sines-output-feedback through !Panda {low_pass_cutoff: 30} (drake-franka-driver's default)": (
+        "panda-sines-output-feedback", ["driver=!Panda {low_pass_cutoff: 30.0}"]),
 }
 LOCKSTEP = "panda-output-feedback (through !Panda {})"
 # The first 4.5 s of panda-output-feedback (the square wave's first step at 4 s included), logged at every tick, at
