@@ -37,13 +37,16 @@ RUNS = {  # label -> (preset, overrides)
 LOCKSTEP = "panda-output-feedback (through !Panda {})"
 # The first 4.5 s of panda-output-feedback (the square wave's first step at 4 s included), logged at every tick, at
 # the generic preset's adaptation gains, a tenth of them, and the Panda preset's; through !Panda {} and without it.
-GENERIC = ["controller.fuzzy.gamma=3e6", "controller.robust.gamma=3e5"]
-TENTH = ["controller.fuzzy.gamma=3e5", "controller.robust.gamma=3e4"]
+# On issue 33's scale (read once at the offset, damping at 20 rad/s), the Panda presets' until the cure's seventh
+# round reached them: the table as it was measured.
+ISSUE33 = ["controller.joint_scale.posture=centre", "controller.joint_scale.damping_frequency=20.0"]
+GENERIC = [*ISSUE33, "controller.fuzzy.gamma=3e6", "controller.robust.gamma=3e5"]
+TENTH = [*ISSUE33, "controller.fuzzy.gamma=3e5", "controller.robust.gamma=3e4"]
 START = {"Gd 3e6, robust gamma 3e5 (arm-output-feedback's), through !Panda {}": GENERIC,
          "Gd 3e6, robust gamma 3e5, no driver": [*GENERIC, "driver=!Direct {}"],
          "Gd 3e5, robust gamma 3e4, through !Panda {}": TENTH,
          "Gd 3e5, robust gamma 3e4, no driver": [*TENTH, "driver=!Direct {}"],
-         "Gd 1e5, robust gamma 3e4 (panda-output-feedback), through !Panda {}": []}
+         "Gd 1e5, robust gamma 3e4 (panda-output-feedback), through !Panda {}": ISSUE33}
 START_TIMES = (0.05, 0.1, 1.0, 3.9)
 # A realtime run's few late commands (0.11 to 0.16 % of the ticks in docs/results/lcm/realtime-direct.md): the arm
 # applies the last command again at such a tick, as libfranka reuses a lost one. In process, ``command_loss`` drops a

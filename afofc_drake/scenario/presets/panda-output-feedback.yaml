@@ -9,8 +9,10 @@
 #   the first second. At 3e5 the start passes, but the burst that both gains show between 2 and 4 s without a driver
 #   outruns the limit and the arm is lost. At 1e5 neither: the driver adds g(q), so the adaptation has only the rest
 #   of the load to learn, and the torque's rate stays below the limit at every tick after the first second.
-# - Everything else as arm-output-feedback (its observer, gains, sampling), with issue 33's scale: K read at the
-#   square wave's offset (posture: centre), damping at 20 rad/s.
+# - Everything else as arm-output-feedback (its observer, gains, sampling, and since the cure's seventh round its
+#   scale: K read at the reference's q_d every tick, damping at 50 rad/s; on issue 33's scale, read once at the
+#   offset with damping at 20 rad/s, it tracked ten times less closely and was past 0.01 rad through a 30 Hz
+#   low-pass, drake-franka-driver's default).
 description: the Franka Panda through its driver (!Panda), generic arm preset with slower adaptation (Gd 1e5, robust gamma 3e4), output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
@@ -22,7 +24,8 @@ controller: !Fuzzy
   gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
   fuzzy: {gamma: 1.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint}
   robust: {gamma: 3.0e4, eps0: 0.006, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
-  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 20.0}
+  joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 1.5, damping_frequency: 50.0,
+                posture: reference}
 observer: {eps: 0.001, H1: [1.0], H2: [1.0]}
 actuation: {limit: declared}  # the file's effort limits, where it declares them
 disturbance: {kind: none, amplitude: [0.0]}
