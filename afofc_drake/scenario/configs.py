@@ -12,8 +12,8 @@ import dataclasses
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 
-from afofc_drake.diagrams.references.common import loop_plant
-from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS, payload_body
+from afofc_drake.diagrams.references.common import check_payload_link
+from afofc_drake.models.robots import DISCRETE_APPROXIMATIONS
 from afofc_drake.validation import CheckContext, InputError, require_finite, require_nonnegative, require_positive
 
 PLANT_CLOCKS = ("continuous", "discrete")
@@ -43,10 +43,7 @@ class PayloadConfig:
                              f"{len(self.offset)}")
         require_finite(context.field("offset"), self.offset)
         if self.mass > 0 and self.body and context.plant is not None:
-            try:
-                payload_body(loop_plant(context.plant), self.body)
-            except InputError as error:
-                raise InputError(f"{context.field('body')}: {error}") from None
+            check_payload_link(context.field("body"), context.plant, self.body)
 
 
 @dataclasses.dataclass

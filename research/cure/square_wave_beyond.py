@@ -18,14 +18,13 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # research/, for refresh_results and franka_study
-from franka_study import BARE, LATE_SHARE
+from franka_study import BARE, ISSUE33, LATE_SHARE
 from measure import SENSORS
 from refresh_results import GENERIC_ARMS
 
 OUT = Path(__file__).resolve().parents[2] / "docs" / "results" / "cure" / "square-wave-beyond.json"
 SETTINGS = {  # name -> overrides of arm-output-feedback
-    "issue 33's (K at the centre, damping at 20 rad/s)": ["controller.joint_scale.posture=centre",
-                                                          "controller.joint_scale.damping_frequency=20.0"],
+    "issue 33's (K at the centre, damping at 20 rad/s)": ISSUE33,
     "K at the reference": ["controller.joint_scale.posture=reference",
                            "controller.joint_scale.damping_frequency=20.0"],
     "K at the reference, damping at 50 rad/s": ["controller.joint_scale.posture=reference",

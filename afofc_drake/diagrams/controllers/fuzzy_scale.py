@@ -11,9 +11,9 @@ from pydrake.systems.framework import DiagramBuilder
 from afofc_drake.diagrams.controllers.slot import ControllerInputs
 from afofc_drake.diagrams.posture_scale import add_posture_scale, posture_model, posture_scale_at
 from afofc_drake.diagrams.references import reference_centre, reference_envelope
-from afofc_drake.diagrams.references.common import loop_plant
+from afofc_drake.diagrams.references.common import check_payload_link
 from afofc_drake.laws.joint_scale import impedance_inertia, per_unit_inertia_scale, per_unit_mass_matrix_scale
-from afofc_drake.models.robots import joint_damping, mass_matrix_at, payload_body
+from afofc_drake.models.robots import joint_damping, mass_matrix_at
 from afofc_drake.validation import (
     CheckContext,
     InputError,
@@ -117,10 +117,7 @@ class JointScaleConfig:
             raise InputError(f"{context.field('rated_payload')} sizes the budget of the per_unit_* scales, got source "
                              f"{self.source!r}")
         if self.rated_payload_body and context.plant is not None:
-            try:
-                payload_body(loop_plant(context.plant), self.rated_payload_body)
-            except InputError as error:
-                raise InputError(f"{context.field('rated_payload_body')}: {error}") from None
+            check_payload_link(context.field("rated_payload_body"), context.plant, self.rated_payload_body)
         if self.effort_margin and self.source == "per_unit_mass_matrix":
             raise InputError(f"{context.field('effort_margin')} is not read with source: per_unit_mass_matrix (its "
                              f"budget follows the load K^-1 tau), got {self.effort_margin!r}")

@@ -16,6 +16,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from afofc_drake.models.inverse_kinematics import arm_joint_names, arm_limits
 from afofc_drake.models.keyed_cache import KeyedCache
 from afofc_drake.models.plant_config import make_loop_plant
+from afofc_drake.models.robots import payload_body
 from afofc_drake.validation import InputError
 
 HOLD_AFTER_END = 1e6  # [s] a trajectory holds its last knot at rest this long after its end (past any run)
@@ -51,6 +52,15 @@ PLANTS = KeyedCache("plants")  # plant config text -> its continuous MultibodyPl
 def loop_plant(plant_config):
     """The scenario's arm as a continuous MultibodyPlant, built once per plant config (``PLANTS``)."""
     return PLANTS.get(repr(plant_config), lambda: make_loop_plant(plant_config))
+
+
+def check_payload_link(field: str, plant_config, name: str) -> None:
+    """InputError naming ``field`` where the arm of ``plant_config`` has no link ``name``
+    (``models.robots.payload_body``, whose message lists its links)."""
+    try:
+        payload_body(loop_plant(plant_config), name)
+    except InputError as error:
+        raise InputError(f"{field}: {error}") from None
 
 
 def clamped_spline(t, q) -> PiecewisePolynomial:
