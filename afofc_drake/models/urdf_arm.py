@@ -89,6 +89,22 @@ def _package_dirs(path: Path, text: str) -> dict:
 PREPARED = KeyedCache("urdf")  # (file, joints, prefix) -> its PreparedUrdf
 
 
+UNREAD_JOINT_TAGS = ("safety_controller", "calibration")  # a joint's elements neither library models
+
+
+def _drop_unread(root) -> None:
+    """What Drake would warn of at every load (the Panda's file: each joint's ``<safety_controller>``, its fingers'
+    ``<mimic>``; the Z1's and the SO-100's joint friction) and ignore: the elements neither library reads, the
+    ``<mimic>`` of a joint fixed here (a joint without a degree of freedom mimics nothing) and a joint's friction (the
+    plant models none: a scenario's ``friction`` adds it)."""
+    for joint in root.findall("joint"):
+        for tag in UNREAD_JOINT_TAGS + (("mimic",) if joint.get("type") == "fixed" else ()):
+            for element in joint.findall(tag):
+                joint.remove(element)
+    for dynamics in root.iter("dynamics"):  # MultibodyPlant models no joint friction (nor does Pinocchio's ABA)
+        dynamics.attrib.pop("friction", None)
+
+
 def prepare_urdf(file: str, joints: tuple[str, ...] = (), prefix: str = "plant") -> PreparedUrdf:
     """The prepared text of ``file`` (read once per process: ``PREPARED``); InputError naming the file when it is
     missing, is not a URDF, has no revolute joint, names an unknown or non-revolute joint, or is not one tree with
@@ -143,8 +159,7 @@ def _prepare(file: str, joints: tuple[str, ...], prefix: str) -> PreparedUrdf:
                 limit.set("velocity", limit.get("velocity", "0"))
         elif kind in MOVABLE_JOINT_TYPES:
             joint.set("type", "fixed")  # at its zero position
-    for dynamics in root.iter("dynamics"):  # MultibodyPlant models no joint friction (nor does Pinocchio's ABA)
-        dynamics.attrib.pop("friction", None)
+    _drop_unread(root)
     for transmission in root.findall("transmission"):  # the actuators come from the arm's joints alone
         root.remove(transmission)
     children = {j.find("child").get("link") for j in root.findall("joint") if j.find("child") is not None}
@@ -165,6 +180,7 @@ def _prepare(file: str, joints: tuple[str, ...], prefix: str) -> PreparedUrdf:
             joint.append(all_joints[name].find("limit"))
     for transmission in visual_root.findall("transmission"):
         visual_root.remove(transmission)
+    _drop_unread(visual_root)
     visual_text = ET.tostring(visual_root, encoding="unicode")
     return PreparedUrdf(path, text, visual_text, arm, limits, _package_dirs(path, visual_text), serial)
 

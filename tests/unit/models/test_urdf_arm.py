@@ -88,3 +88,25 @@ def test_the_library_list_holds_the_serial_arms_and_not_the_trees():
     arms = dict(library_urdf_arms())
     assert arms[XARM7] == 7 and arms["panda_description/urdf/panda.urdf"] == 7 and arms["ur_description/urdf/ur5_robot.urdf"] == 6
     assert not any(path.startswith(("talos", "anymal", "romeo", "go1")) for path in arms), sorted(arms)
+
+
+@pytest.mark.parametrize("file", ["panda_description/urdf/panda.urdf", "z1_description/urdf/z1.urdf"])
+def test_the_prepared_files_load_without_drakes_warnings(file, caplog):
+    """The Panda's joints carry ``<safety_controller>`` and its fixed fingers ``<mimic>``, the Z1's joints friction:
+    none is modelled, and each made Drake warn at every load (dozens of lines a run). The masses and joints stay."""
+    import xml.etree.ElementTree as ET
+
+    prepared = prepare_urdf(file)
+    original = ET.parse(prepared.path).getroot()
+    assert any(j.find("safety_controller") is not None or j.find("mimic") is not None
+               or any(d.get("friction") for d in j.iter("dynamics")) for j in original.findall("joint"))
+    for text in (prepared.text, prepared.visual_text):
+        root = ET.fromstring(text)
+        assert not [j.get("name") for j in root.findall("joint")
+                    if j.find("safety_controller") is not None or (j.get("type") == "fixed" and j.find("mimic"))]
+    with caplog.at_level("WARNING", logger="drake"):
+        robot = load_urdf_arm(UrdfArm(file=file))
+    assert not [r.getMessage() for r in caplog.records if "urdf" in r.getMessage()]
+    assert robot.num_joints == 7
+    report = check_model(robot, samples=5, seed=2)
+    assert report.ok, report.table()
