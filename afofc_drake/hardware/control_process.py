@@ -2,8 +2,8 @@
 status' tick (the updates of ticks whose status never came), fixes the measured q (and q') on it, and publishes the
 command: the status' utime echoed, the measured q in joint_position (the real iiwa driver reads it in torque mode),
 the torque. Then, with the command out, it takes the tick's own update (the observer's step, Theta's and
-theta_s'), which the next status would otherwise wait for: a status costs its torque alone. A second status of a
-tick already answered gets the same command again.
+theta_s'), and moves the clock to the next tick, which the next status would otherwise wait for: a status costs
+its torque alone. A second status of a tick already answered gets the same command again.
 
 Its tick 0 is the first status it answers (a real driver stamps its status with the host's clock; the simulated
 arm with its own time from 0). It warms its compiled kernels (one evaluation at the home posture) before it waits
@@ -118,7 +118,9 @@ class ControllerProcess:
                 if self.tick is not None:
                     self.skipped += tick - self.tick - 1
                 # To this tick: the updates of the ticks in between (a status that never came), with the q last read.
-                self.simulator.AdvanceTo(tick * self.h)
+                # The clock is already here when the last status was the tick before (moved on after its update).
+                if self.context.get_time() < tick * self.h:
+                    self.simulator.AdvanceTo(tick * self.h)
             self.q_fixed.GetMutableData().get_mutable_value().SetFromVector(self.reader.q)
             if self.v_fixed is not None:
                 self.v_fixed.GetMutableData().get_mutable_value().SetFromVector(self.reader.v)
@@ -138,9 +140,12 @@ class ControllerProcess:
             if tick % self.log_every == 0:
                 self.loop.logger.ForcedPublish(self.logger_context)
             # This tick's update now, after the command went out, not when the next status comes: AdvanceTo at the
-            # context's own time performs the updates due then (with the q just fixed) and goes no further. The
-            # next status then costs its torque alone; the arithmetic and its order are the same.
+            # context's own time performs the updates due then (with the q just fixed) and goes no further. Then the
+            # clock to the next tick, which leaves that tick's updates due (they read the next status' q): the next
+            # status then costs its torque alone; the arithmetic and its order are the same.
             self.simulator.AdvanceTo(tick * self.h)
+            if tick < self.last_tick:
+                self.simulator.AdvanceTo((tick + 1) * self.h)
         except Exception as err:  # noqa: BLE001
             self.error = err
             return

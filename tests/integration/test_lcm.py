@@ -204,6 +204,47 @@ def test_a_status_repeated_at_every_tick_is_answered_with_the_same_command_and_t
         assert np.array_equal(log[name], clean_control.arrays[name]), name
 
 
+def _answers(scenario, q_of_tick: dict) -> tuple[dict, ControllerProcess]:
+    """The controller's command torque per tick [N m], given a status (q from ``q_of_tick``, at rest) for each tick
+    the dict names, in order."""
+    from afofc_drake.hardware.lcm_wire import STATUS_FIELDS
+
+    lcm = DrakeLcm("memq://")
+    control = ControllerProcess(scenario, lcm, log=lambda line: None)
+    driver, n = scenario.driver, len(scenario.home)
+    commands = {}
+    lcm.Subscribe(driver.command_channel, lambda data: commands.__setitem__(
+        round(driver.COMMAND_TYPE.decode(data).utime * 1e-3), list(driver.COMMAND_TYPE.decode(data).joint_torque)))
+    message = driver.STATUS_TYPE()
+    message.num_joints = n
+    for field in message.__slots__:
+        if isinstance(getattr(message, field), list):
+            setattr(message, field, [0.0] * n)
+    q_field = STATUS_FIELDS[driver.STATUS_TYPE.__name__][0]
+    for tick, q in q_of_tick.items():
+        message.utime = utime_of(tick, scenario.sampling.period)
+        setattr(message, q_field, list(q))
+        control._on_status(message.encode())
+        lcm.HandleSubscriptions(0)
+    return commands, control
+
+
+def test_a_status_that_never_came_is_as_if_the_last_q_came_again():
+    """Ticks whose status is missing: the controller runs their updates with the q it last read, as it would had
+    that q come again at them; every tick both answered has the same command to the last bit, and the missed ones
+    are counted. (The clock moves on to the next tick right after each update, outside the next status' compute.)"""
+    scenario = load_scenario("paper-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05", NO_GRAVITY])
+    home = np.asarray(scenario.home, dtype=float)
+    q = {k: home + 0.02 * np.sin(0.05 * k + np.arange(home.size)) for k in range(101)}
+    missing = {20, 21, 57}
+    gaps, control = _answers(scenario, {k: v for k, v in q.items() if k not in missing})
+    last = {k: q[max(j for j in q if j <= k and j not in missing)] for k in q}
+    full, _ = _answers(scenario, last)
+    assert control.skipped == len(missing) and set(gaps) == set(q) - missing
+    assert all(gaps[k] == full[k] for k in gaps)
+    assert any(full[k] != full[k - 1] for k in range(1, 101))  # the torque moves: the test can fail
+
+
 def test_a_torque_beyond_the_effort_limit_is_clamped_and_counted():
     scenario = load_scenario("ur5-output-feedback", [*DISCRETE, "duration=0.1", "steady_start=0.05"])
     arm = ArmProcess(scenario, DrakeLcm("memq://"), log=lambda line: None)
