@@ -14,8 +14,9 @@ joint's steady RMS error; ``<!-- cell: FILE | CONTROLLER | CONDITION | chatter -
 chatter share, torque total variation per second or largest torque rate).
 
 ``NUMBER [UNIT]<!-- quote: FILE [FIELD=VALUE ...] KEY [OP ...] -->`` holds a figure quoted in prose to its file
-(``quote_value``): FILE under ``docs/results/`` (JSON, or CSV read as rows); FIELD=VALUE picks the records of a
-list (a CSV's rows, a JSON list of mappings) whose FIELD reads VALUE (quoted with "..." where it has spaces);
+(``quote_value``): FILE under ``docs/results/`` (JSON, or CSV read as rows), ``FILE#NAME`` the list NAME of a JSON
+mapping (``franka/measurements.json#runs``); FIELD=VALUE picks the records of a list (a CSV's rows, a JSON list of
+mappings) whose FIELD reads VALUE (quoted with "..." where it has spaces);
 KEY is a field of each, or a dotted path into it (``integrator.num_steps_taken``), or ``count`` (how many records
 were picked); each OP then applies in turn: ``qN`` (joint N's entry, from 1), ``max``, ``min``, ``sum``, ``abs``,
 ``%`` (times
@@ -77,8 +78,13 @@ def quote_value(body: str, root: Path = RESULTS) -> float:
     words = shlex.split(body)
     if not words:
         raise ValueError("an empty quote")
-    file, words = root / words[0], words[1:]
+    name, _, inner = words[0].partition("#")
+    file, words = root / name, words[1:]
     data = _records(file)
+    if inner:
+        if not isinstance(data, dict) or inner not in data:
+            raise ValueError(f"quote {body!r}: {file.name} has no {inner!r} at its top")
+        data = data[inner]
     filters = [w for w in words if "=" in w]
     rest = [w for w in words if "=" not in w]
     if not rest:

@@ -75,10 +75,16 @@ def test_a_quote_that_names_nothing_fails(tmp_path):
     assert hooks.check_quotes("2<!-- quote: m.json b max -->", tmp_path)  # no key
     assert hooks.check_quotes("2<!-- quote: m.json a -->", tmp_path)  # two values, none chosen
     assert hooks.check_quotes("a figure <!-- quote: m.json a max -->", tmp_path)  # no number before it
+    # A list of records inside a mapping: FILE#NAME, then picked as a CSV's rows are.
+    (tmp_path / "r.json").write_text(json.dumps({"runs": [{"label": "x y", "e": 0.25}, {"label": "z", "e": 0.5}]}))
+    assert hooks.check_quotes('0.25<!-- quote: r.json#runs "label=x y" e -->', tmp_path) == []
+    assert hooks.check_quotes('0.5<!-- quote: r.json#runs "label=x y" e -->', tmp_path)  # another record's
+    assert hooks.check_quotes('0.25<!-- quote: r.json#rows "label=x y" e -->', tmp_path)  # no such list
+    assert hooks.check_quotes('0.25<!-- quote: r.json "label=x y" e -->', tmp_path)  # a mapping, not a list
 
 
 def test_the_quotes_read_the_committed_files_they_name():
     for page, m in QUOTED:
-        file = m.group("body").split()[0]
+        file = m.group("body").split()[0].partition("#")[0]
         assert (ROOT / "docs" / "results" / file).is_file(), f"{page.name}: {file}"
         assert re.fullmatch(r"[\w./-]+", file), file
