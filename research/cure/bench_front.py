@@ -36,7 +36,8 @@ def read_spec(folder: pathlib.Path) -> dict:
 
 
 # A folder run with the preset as it then was, no --set: what that preset was.
-NOTES = {"bench-r3-base": "the third round's preset (K at the reference; 1df12f8), the r3-* rows' base"}
+NOTES = {"bench-r3-base": "the third round's preset (K at the reference; 1df12f8), the r3-* rows' base",
+         "bench-r9-base": "the preset as shipped before the ninth round (theta_s from 0; 1d509bf), the r9-* rows' base"}
 
 
 def candidate_settings(folder: pathlib.Path) -> str:
@@ -91,9 +92,9 @@ def main() -> None:
     arms, row = front_row(SHIPPED)
     groups.setdefault(arms, [baseline_row(arms.split(","), read_spec(SHIPPED)["cases"]["count"])])
     shipped = ("the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, load margin 3, "
-               "damping at 50 rad/s; the SO-100's payload held by its gripper's body (the fifth round; the rows above "
-               "put it on the moving jaw); a run also lost past half a limited joint's range (`lost_range_share`), which the "
-               "rows above were not judged by")
+               "damping at 50 rad/s, theta_s from its bound (the ninth round); the SO-100's payload held by its "
+               "gripper's body (the fifth round; the rows up to r6-* put it on the moving jaw); a run also lost past half "
+               "a limited joint's range (`lost_range_share`), which the rows up to r8-* were not judged by")
     groups[arms].append(["shipped", shipped, *row[2:]])
     out = []
     for arms, rows in groups.items():

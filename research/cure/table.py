@@ -28,7 +28,7 @@ def _range(lo, hi, fmt):
 def table() -> str:
     files = {p.stem: json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))
              if not p.stem.startswith("square-wave-")
-             and p.stem not in ("panda-circle", "two-link", "posture-scale", "payload-inertia")}
+             and p.stem not in ("panda-circle", "two-link", "posture-scale", "payload-inertia", "start-burst")}
     names = [n for n in ORDER if n in files] + sorted(n for n in files if n not in ORDER)
     lines = [("| candidate | overrides | sensing | success | tracks | chatter above 20 Hz, worst joint | "
              "p99 torque rate / limit, worst joint |"), "|---|---|---|---|---|---|---|"]

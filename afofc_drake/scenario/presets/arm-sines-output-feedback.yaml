@@ -36,6 +36,10 @@
 #   fuzzy box is then wide enough to take a payload no controller is told of (docs: the cure, the fourth round).
 # - The joint damping counted as inertia at 50 rad/s (100 in the first round, which 20 limit-cycled): with the rest
 #   of the fourth round, the xArm7's and the Z1's damped wrists hold their payload rows there (docs: the cure).
+# - theta_s(0) at its box's top (robust.theta_s0: 45, 0 before): in every bench run theta_s climbed there within its
+#   first second, and that climb was the start's torque rate (a xArm7 run failed on it alone). Started there, the
+#   bench's median torque rate falls on most rows and the xArm7's encoder and payload rows reach 90 % (docs: the
+#   cure, the ninth round; docs/results/cure/bench-front.md).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
@@ -51,7 +55,7 @@ reference: !Sines
 controller: !Fuzzy
   gains: {KP: [150.0], KD: [120.0], Q: [100.0, 1.0], phi_g0: 1.0}
   fuzzy: {gamma: 3.0e5, lo: -95.0, hi: 95.0, delta: 5.0, theta0: 0.0, rule_base: per_joint, warm_start: true}
-  robust: {gamma: 3.0e5, eps0: 0.008, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 0.0}
+  robust: {gamma: 3.0e5, eps0: 0.008, lo: -45.0, hi: 45.0, delta: 5.0, theta_s0: 45.0}
   joint_scale: {source: per_unit_mass_matrix, reference_inertia: 2.62, load_margin: 3.0, damping_frequency: 50.0,
                 posture: reference}
 observer: {eps: 0.003, H1: [1.0], H2: [1.0], discretisation: zoh}

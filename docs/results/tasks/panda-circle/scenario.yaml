@@ -5,6 +5,7 @@ duration: 16.0
 steady_start: 4.0
 log_period: 0.01
 lost_error: 3.0
+lost_range_share: 0.5
 plant: !UrdfArm
   file: panda_description/urdf/panda.urdf
   joints: []
@@ -31,7 +32,7 @@ controller:
     lo: -45.0
     hi: 45.0
     delta: 5.0
-    theta_s0: 0.0
+    theta_s0: 45.0
   joint_scale:
     source: per_unit_mass_matrix
     values: []
@@ -41,6 +42,8 @@ controller:
     damping_frequency: 50.0
     effort_margin: 0.0
     posture: reference
+    rated_payload: 0.0
+    rated_payload_body: ''
   fused: true
 reference: !TaskSpace
   frame: panda_hand

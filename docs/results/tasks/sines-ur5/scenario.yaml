@@ -5,6 +5,7 @@ duration: 16.0
 steady_start: 8.0
 log_period: 0.01
 lost_error: 3.0
+lost_range_share: 0.5
 plant: !LibraryRobot
   name: ur5
 controller:
@@ -28,7 +29,7 @@ controller:
     lo: -45.0
     hi: 45.0
     delta: 5.0
-    theta_s0: 0.0
+    theta_s0: 45.0
   joint_scale:
     source: per_unit_mass_matrix
     values: []
@@ -38,6 +39,8 @@ controller:
     damping_frequency: 50.0
     effort_margin: 0.0
     posture: reference
+    rated_payload: 0.0
+    rated_payload_body: ''
   fused: true
 reference: !Sines
   offset: [1.393, 1.495, -1.571, 1.571, 1.571, 1.571]
