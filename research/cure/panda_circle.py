@@ -30,8 +30,8 @@ ROWS = (  # (settings, preset, its --set)
      "arm-sines-output-feedback", ["controller.fuzzy.warm_start=false", "controller.robust.eps0=0.006",
                                    "controller.joint_scale.load_margin=1.5",
                                    "controller.joint_scale.damping_frequency=100.0", "controller.robust.theta_s0=0.0"]),
-    ("arm-sines-output-feedback (and Theta from the model, eps0 8 ms, load margin 3, damping at 50 rad/s, theta_s "
-     "from its bound)",
+    (("arm-sines-output-feedback (and Theta from the model, eps0 8 ms, load margin 3, damping at 50 rad/s, theta_s "
+      "from its bound)"),
      "arm-sines-output-feedback", []),
     ("arm-sines-output-feedback with eps0 6 ms (examples/task_space.py: ideal sensing)",
      "arm-sines-output-feedback", ["controller.robust.eps0=0.006"]),
