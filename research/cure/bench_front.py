@@ -94,7 +94,8 @@ def main() -> None:
     shipped = ("the preset as shipped (docs/results/bench/): K at the reference, warm start, eps0 8 ms, load margin 3, "
                "damping at 50 rad/s, theta_s from its bound (the ninth round); the SO-100's payload held by its "
                "gripper's body (the fifth round; the rows up to r6-* put it on the moving jaw); a run also lost past half "
-               "a limited joint's range (`lost_range_share`), which the rows up to r8-* were not judged by")
+               "a limited joint's range (`lost_range_share`), which the rows up to r8-* were not judged by, and past "
+               "0.5 rad (the spec's `lost_error`), which no other row was judged by")
     groups[arms].append(["shipped", shipped, *row[2:]])
     out = []
     for arms, rows in groups.items():

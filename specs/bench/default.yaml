@@ -7,6 +7,10 @@ duration: 6.0  # [s] a 2-core machine runs the 360 runs in about 15 min at this 
 steady_start: 3.0  # [s] the steady window holds the slowest sine's whole period (frequencies >= 1/3 Hz)
 tolerance: 0.01  # [rad]
 chatter: 0.05  # [-]
+# A run whose error passes 0.5 rad on a joint is lost (its status, its replay's too): the tasks move at most
+# 0.25 rad a move and 0.24 rad about home, and under the default 3 rad the UR10's wrist that let its payload fall
+# hung 0.5 to 1.4 rad off its task and printed ok.
+lost_error: 0.5  # [rad]
 arms:
   # Rated payloads from the makers' data sheets: Panda 3 kg, xArm7 3.5 kg, UR5 5 kg, UR10 10 kg, Z1 2 kg; the SO-100
   # (a hobby arm of STS3215 servos) has no rated payload: 0.2 kg, about what its users report it lifts at reach.

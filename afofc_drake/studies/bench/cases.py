@@ -210,7 +210,8 @@ def bench_cases(spec: BenchSpec, draws: dict[str, list[Draw]] | None = None) -> 
         for name, controller in spec.controllers.items():
             for draw in draws[arm.name]:
                 first = [f"plant={plant_text(arm.plant)}", f"reference={draw.reference}",
-                         f"duration={spec.duration!r}", f"steady_start={spec.steady_start!r}"]
+                         f"duration={spec.duration!r}", f"steady_start={spec.steady_start!r}",
+                         *([f"lost_error={spec.lost_error!r}"] if spec.lost_error else [])]
                 for sensors, error in pairs(spec):
                     run = f"{arm.name}/{name}/{sensors}/{error}/{draw.case:03d}"
                     rest = [*(compare.get(controller.compare, []) if controller.compare else []), *[_rated(i, arm) for i in controller.set],

@@ -101,6 +101,9 @@ class BenchSpec:
     duration: float = 8.0  # [s]
     steady_start: float = 4.0  # [s]
     tolerance: float = 0.01  # [rad] the worst joint's steady RMS error of a success
+    # A run whose tracking error passes this on any joint ends "lost" (the scenario's lost_error, set on every run
+    # and in its replay; 0: the scenario's own, 3 rad, which a paper preset's square wave needs).
+    lost_error: float = 0.0  # [rad]
     chatter: float = 0.05  # [-] every joint's torque power above the cut-off, whole run, of a success
     arms: list[BenchArm] = dataclasses.field(default_factory=list)
     controllers: dict[str, BenchController] = dataclasses.field(default_factory=dict)
@@ -159,6 +162,11 @@ def validate_spec(spec: BenchSpec, where: str) -> None:
                          f"{spec.steady_start!r}, {spec.duration!r}")
     if not spec.tolerance > 0:
         raise InputError(f"{where}: tolerance must be > 0 [rad], got {spec.tolerance!r}")
+    if not (spec.lost_error >= 0 and math.isfinite(spec.lost_error)):
+        raise InputError(f"{where}: lost_error must be >= 0 [rad] (0: the scenario's own), got {spec.lost_error!r}")
+    if 0 < spec.lost_error <= spec.tolerance:
+        raise InputError(f"{where}: lost_error must be above tolerance ({spec.tolerance!r} rad), got "
+                         f"{spec.lost_error!r}")
     if not (0 < spec.chatter <= 1):
         raise InputError(f"{where}: chatter must be in (0, 1], got {spec.chatter!r}")
     if not spec.run_timeout >= 0:

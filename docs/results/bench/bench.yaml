@@ -1,9 +1,10 @@
-# spec hash 2227183a86328131
+# spec hash edfa4bfc2dff46dd
 set: []
 last: []
 duration: 6.0
 steady_start: 3.0
 tolerance: 0.01
+lost_error: 0.5
 chatter: 0.05
 arms:
 - name: panda

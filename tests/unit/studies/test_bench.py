@@ -56,6 +56,8 @@ def spec():
     ("cases: {waypoints: {moves: 0}}", "cases.waypoints.moves"),
     ("tolerance: -1", "tolerance"),
     ("chatter: 2", "chatter"),
+    ("lost_error: -1", "lost_error"),
+    ("lost_error: 0.005", "lost_error"),  # within the tolerance: a run that succeeds would end lost
     ("combine: all", "combine"),
     ("sensors: {noisy: [encoder.nosie_std=1.0e-4]}", "sensors.noisy"),
     ("errors: {payload: [payload.mas=rated*0.5]}", "errors.payload"),
@@ -134,6 +136,18 @@ def test_the_replay_command_loads_the_very_scenario(spec):
     assert words[:3] == ["afofc", "run", case.base] and words[-2:] == ["--out", "/tmp/x"]
     sets = [words[k + 1] for k, w in enumerate(words) if w == "--set"]
     assert dump_scenario(load_scenario(case.base, sets)) == dump_scenario(case.scenario)
+
+
+def test_the_spec_s_lost_error_is_every_run_s_and_its_replay_s(spec):
+    import shlex
+
+    assert all(c.scenario.lost_error == 3.0 for c in bench_cases(spec))  # 0: the scenario's own
+    tight = load_bench_spec(text=SPEC + "lost_error: 0.5\n")
+    cases = bench_cases(tight)
+    assert all(c.scenario.lost_error == 0.5 for c in cases)
+    words = shlex.split(cases[3].replay("/tmp/x"))
+    sets = [words[k + 1] for k, w in enumerate(words) if w == "--set"]
+    assert load_scenario(cases[3].base, sets).lost_error == 0.5
 
 
 def _outcome(status=RunStatus.OK, rms=0.005, share=0.01, rate=500.0, limit=1000.0):
