@@ -2,7 +2,8 @@
 timed against in bench_peers.py.
 
 The same law as the diagram (observer eq. 13, s = phi_g0 B^T P e, the per-joint fuzzy basis and its projected
-law, the robust term, the per-joint saturation and scale, the URDF's effort limit, the reference filter) and the
+law with each joint's budget factor b_j: its output b_j Theta_j, its rate Gd b_j^(r - 1), eq. 17's bound b_j S1 + S2;
+the robust term, the per-joint saturation and scale, the URDF's effort limit, the reference filter) and the
 same integration: Drake's RungeKutta3Integrator stages (k1 at t, k2 at t + h/2 from x + h/2 k1, k3 at t + h from
 x - h k1 + 2 h k2; x + h/6 (k1 + 4 k2 + k3)) at the preset's fixed step. Vectorised numpy throughout, as a user
 would write it; the constants come from the scenario through the package's own helpers (they are set-up, not
@@ -16,8 +17,9 @@ from types import SimpleNamespace
 import numpy as np
 import pinocchio as pin
 
-from afofc_drake.diagrams.controllers.fuzzy import joint_scale
+from afofc_drake.diagrams.controllers.fuzzy import joint_budget_factor, joint_scale
 from afofc_drake.laws.fuzzy import PerJointBasis
+from afofc_drake.laws.joint_scale import adaptation_gains
 from afofc_drake.models.plant_config import load_plant_robot, plant_effort_limits
 from afofc_drake.scenario import Scenario
 from afofc_drake.systems.sliding_gain import sliding_gain_matrix
@@ -38,10 +40,15 @@ def peer_loop(scenario: Scenario):
     B_obs = np.vstack([H1 / ob.eps, H2 / ob.eps**2])
     basis = PerJointBasis(n, s.home)
     R = basis.num_rules
-    k = joint_scale(s.controller.joint_scale, SimpleNamespace(plant=robot.plant, home=s.home, num_joints=n,
-                                                              reference=s.reference, plant_config=s.plant))
-    S = np.minimum(fz.torque_bound() + rb.torque_bound(), plant_effort_limits(s.plant) / k)
     effort = plant_effort_limits(s.plant)
+    inputs = SimpleNamespace(plant=robot.plant, home=s.home, num_joints=n, reference=s.reference, plant_config=s.plant,
+                             effort_limits=effort)
+    k = joint_scale(s.controller.joint_scale, inputs)
+    # b_j: joint j's fuzzy output B Theta_j where its load needs a wider box, its rate Gd b_j^(r - 1) (eq. 17's S1
+    # widened to b_j S1)
+    b = joint_budget_factor(s.controller, inputs, k)
+    gamma = adaptation_gains(fz.gamma, b, fz.rate_follows_budget)
+    S = np.minimum(b * fz.torque_bound() + rb.torque_bound(), effort / k)
     damping = model.damping[inv]  # Drake's plant has the URDF's joint damping; Pinocchio's ABA does not
     wn, half = ref.wn, ref.period / 2
     offset, amplitude = np.asarray(ref.offset, dtype=float), np.asarray(ref.amplitude, dtype=float)
@@ -58,10 +65,10 @@ def peer_loop(scenario: Scenario):
         sl = K @ e
         Xi = basis(np.concatenate([q, vd - e[n:]]))
         tanh = np.tanh(sl / rb.eps0)
-        tau_d = np.einsum("jr,jr->j", theta.reshape(n, R), Xi)
+        tau_d = b * np.einsum("jr,jr->j", theta.reshape(n, R), Xi)
         tau = np.clip(k * np.clip(tau_d + theta_s * tanh, -S, S), -effort, effort)
         qdd = pin.aba(model, data, q[perm], v[perm], (tau - damping * v)[perm])[inv]
-        raw = ((fz.gamma * sl)[:, None] * Xi).reshape(-1)
+        raw = ((gamma * sl)[:, None] * Xi).reshape(-1)
         out = np.empty_like(y)
         out[iq], out[iv], out[iqd] = v, qdd, vd
         out[ivd] = wn**2 * (r - qd) - 2 * wn * vd
