@@ -40,11 +40,15 @@
 #   first second, and that climb was the start's torque rate (a xArm7 run failed on it alone). Started there, the
 #   bench's median torque rate falls on most rows and the xArm7's encoder and payload rows reach 90 % (docs: the
 #   cure, the ninth round; docs/results/cure/bench-front.md).
+# - lost_error 0.5 rad (3 by default, which the paper's square wave needs): a smooth task swings each joint at most
+#   0.19 rad about home here, and the bench's 0.25 rad a move; a joint 0.5 rad off it has lost the arm (on the bench
+#   under 3 rad, the UR10's wrist that let its payload fall hung 0.5 to 1.4 rad off its task and printed ok).
 description: any serial arm on a multi-sine, smooth torque, mass-matrix torque scale, per-joint rule base, output feedback, discrete at 1 kHz
 feedback: output
 duration: 16.0
 steady_start: 8.0
 log_period: 0.01
+lost_error: 0.5
 plant: !LibraryRobot {name: ur5}
 reference: !Sines
   offset: []

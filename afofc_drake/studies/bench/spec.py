@@ -102,7 +102,7 @@ class BenchSpec:
     steady_start: float = 4.0  # [s]
     tolerance: float = 0.01  # [rad] the worst joint's steady RMS error of a success
     # A run whose tracking error passes this on any joint ends "lost" (the scenario's lost_error, set on every run
-    # and in its replay; 0: the scenario's own, 3 rad, which a paper preset's square wave needs).
+    # and in its replay; 0: the base preset's own: 3 rad by default, which a paper preset's square wave needs).
     lost_error: float = 0.0  # [rad]
     chatter: float = 0.05  # [-] every joint's torque power above the cut-off, whole run, of a success
     arms: list[BenchArm] = dataclasses.field(default_factory=list)

@@ -141,13 +141,14 @@ def test_the_replay_command_loads_the_very_scenario(spec):
 def test_the_spec_s_lost_error_is_every_run_s_and_its_replay_s(spec):
     import shlex
 
-    assert all(c.scenario.lost_error == 3.0 for c in bench_cases(spec))  # 0: the scenario's own
-    tight = load_bench_spec(text=SPEC + "lost_error: 0.5\n")
+    own = load_scenario("arm-sines-output-feedback").lost_error
+    assert all(c.scenario.lost_error == own for c in bench_cases(spec))  # 0: the base preset's own
+    tight = load_bench_spec(text=SPEC + "lost_error: 0.3\n")
     cases = bench_cases(tight)
-    assert all(c.scenario.lost_error == 0.5 for c in cases)
+    assert own != 0.3 and all(c.scenario.lost_error == 0.3 for c in cases)
     words = shlex.split(cases[3].replay("/tmp/x"))
     sets = [words[k + 1] for k, w in enumerate(words) if w == "--set"]
-    assert load_scenario(cases[3].base, sets).lost_error == 0.5
+    assert load_scenario(cases[3].base, sets).lost_error == 0.3
 
 
 def _outcome(status=RunStatus.OK, rms=0.005, share=0.01, rate=500.0, limit=1000.0):
