@@ -28,6 +28,7 @@ from afofc_drake.scenario.loading import (
     dump_scenario,
     load_scenario,
     preset_names,
+    read_scenario,
     scenario_from_yaml_text,
     scenario_record,
 )
@@ -77,6 +78,7 @@ __all__ = [
     "load_scenario",
     "plain",
     "preset_names",
+    "read_scenario",
     "scenario_from_yaml_text",
     "scenario_record",
 ]

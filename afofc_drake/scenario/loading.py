@@ -130,11 +130,12 @@ def _old_shape(raw, where: str) -> None:
 
 
 def _load(where: str, **kwargs) -> Scenario:
-    raw = _raw_yaml(kwargs.get("data"), kwargs.get("filename"))
-    _old_shape(raw, where)
     try:
         return yaml_load_typed(**kwargs)
     except Exception as err:
+        # The plain parse, for the message alone (PyYAML's pure-Python parser: a file read once where it loads).
+        raw = _raw_yaml(kwargs.get("data"), kwargs.get("filename"))
+        _old_shape(raw, where)  # an old-shape file never loads typed: its unknown keys or its controller's name
         if (syntax := yaml_syntax_error(err, where)) is not None:
             raise syntax from err
         if not isinstance(err, (RuntimeError, ValueError, TypeError)):
@@ -142,9 +143,9 @@ def _load(where: str, **kwargs) -> Scenario:
         raise InputError(f"{where}: {explain(raw, kwargs['schema']) or ' '.join(str(err).split())}") from err
 
 
-def load_scenario(name_or_path: str, overrides: list[str] = ()) -> CheckedScenario:
-    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides; checked (the
-    one check: a ``CheckedScenario`` is built and run as it is)."""
+def read_scenario(name_or_path: str) -> Scenario:
+    """A preset name (see ``preset_names()``) or a YAML file path, read as it is written: before any override and
+    not checked (``load_scenario`` does both). A study that starts many runs from one preset reads it once."""
     path = Path(name_or_path)
     if name_or_path in preset_names():
         path = PRESET_DIR / f"{name_or_path}.yaml"
@@ -153,8 +154,13 @@ def load_scenario(name_or_path: str, overrides: list[str] = ()) -> CheckedScenar
         raise InputError(f"unknown scenario {name_or_path!r}{close}: not a preset ({', '.join(preset_names())}) "
                          "nor a YAML file")
     scenario = _load(str(path), schema=Scenario, filename=str(path))
-    scenario = _reference_file_beside(scenario, path.parent)
-    scenario = apply_overrides(scenario, overrides)  # then the per-joint lists are sized by the arm
+    return _reference_file_beside(scenario, path.parent)
+
+
+def load_scenario(name_or_path: str, overrides: list[str] = ()) -> CheckedScenario:
+    """A preset name (see ``preset_names()``) or a YAML file path, then ``key.sub=value`` overrides; checked (the
+    one check: a ``CheckedScenario`` is built and run as it is)."""
+    scenario = apply_overrides(read_scenario(name_or_path), overrides)  # then the per-joint lists are sized by the arm
     return check_scenario(scenario)
 
 

@@ -10,7 +10,7 @@ import zlib
 import numpy as np
 import yaml
 
-from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, load_scenario
+from afofc_drake.scenario import Scenario, apply_overrides, check_scenario, read_scenario
 from afofc_drake.studies.bench.spec import (
     BenchArm,
     BenchSpec,
@@ -205,6 +205,7 @@ def bench_cases(spec: BenchSpec, draws: dict[str, list[Draw]] | None = None) -> 
     """Every run, arm by arm, each checked (a case that cannot apply is a case with its message, a row n/a)."""
     compare = _compare_controllers() if any(c.compare for c in spec.controllers.values()) else {}
     draws = draws or {arm.name: draw_cases(arm, spec.cases) for arm in spec.arms}
+    bases = {}  # each controller's base preset, read once (its YAML parse was most of this function's time)
     out = []
     for arm in spec.arms:
         for name, controller in spec.controllers.items():
@@ -218,7 +219,9 @@ def bench_cases(spec: BenchSpec, draws: dict[str, list[Draw]] | None = None) -> 
                             *spec.set, *arm.set, *spec.sensors[sensors], *[_rated(i, arm) for i in spec.errors[error]],
                             *spec.last]
                     try:
-                        start = load_scenario(controller.base, first)
+                        if controller.base not in bases:
+                            bases[controller.base] = read_scenario(controller.base)
+                        start = check_scenario(apply_overrides(bases[controller.base], first))
                         overrides = first + sized_overrides(start, rest)
                         scenario = check_scenario(apply_overrides(start, overrides[len(first):]))
                         message = ""
