@@ -7,8 +7,10 @@ set: [sampling.period=0.001, sampling.plant=discrete]
 space:
   controller.fuzzy.gamma: {low: 1.0e6, high: 5.0e7, log: true}     # Gd
   controller.robust.gamma: {low: 1.0e5, high: 3.0e6, log: true}    # Gs
-  observer.eps: {low: 1.0e-3, high: 1.0e-2, log: true}  # [s]
-  controller.robust.eps0: {low: 3.0e-4, high: 5.0e-3, log: true}
+  # eps and eps0 up to 30 and 20 ms (10 and 5 before): all 50 trials of the narrower space chattered, the least at
+  # eps 9.3 ms and eps0 4.6 ms, against its top (docs: tune)
+  observer.eps: {low: 1.0e-3, high: 3.0e-2, log: true}  # [s]
+  controller.robust.eps0: {low: 3.0e-4, high: 2.0e-2, log: true}  # [s]
   controller.gains.Q: {low: 10.0, high: 120.0, entries: [0, 1]}    # the position weights of Q
 conditions:  # as the default comparison's (afofc compare): the trial's objective is the worst of them
   nominal: []

@@ -1,4 +1,4 @@
-# spec hash 4b89b24fcd2a6e3e
+# spec hash 689eac81b5a1f52d
 base: tuned-nominal-output-feedback
 set: [sampling.period=0.001, sampling.plant=discrete]
 space:
@@ -16,7 +16,7 @@ space:
     entries: [0, 1]
   controller.robust.eps0:
     low: 0.0003
-    high: 0.005
+    high: 0.02
     log: true
     choices: []
     entries: []
@@ -28,7 +28,7 @@ space:
     entries: []
   observer.eps:
     low: 0.001
-    high: 0.01
+    high: 0.03
     log: true
     choices: []
     entries: []
@@ -40,6 +40,7 @@ min_wall_budget: 20.0
 peak_torque_limit: 250.0
 constraints:
   chatter: 0.05
+  window: steady
 conditions:
   delay 1 ms: [encoder.delay_samples=1, encoder.sample_period=0.001]
   encoder 4096 counts/rev: [encoder.counts_per_rev=4096]
